@@ -1,0 +1,86 @@
+# pantilt: calibrate and aim home-built pan-tilt camera rigs.
+# Targets: pantilt::core (header-only kinematics, Eigen only), pantilt::io (file formats,
+# yaml-cpp), pantilt::sim (synthetic rigs), and the umbrella pantilt::pantilt.
+cmake_minimum_required(VERSION 3.21)
+project(pantilt VERSION 0.1.0 DESCRIPTION "Calibrate and aim home-built pan-tilt camera rigs" LANGUAGES CXX)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+option(PANTILT_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
+option(PANTILT_BUILD_APPS "Build pt_aim and the other tools" ON)
+option(PANTILT_BUILD_BENCH "Build the benchmarks in bench/" ${PROJECT_IS_TOP_LEVEL})
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/pantilt/version.hpp @ONLY)
+
+# --- pantilt::core: kinematics, header-only, Eigen only -------------------------------------
+add_library(pantilt_core INTERFACE)
+add_library(pantilt::core ALIAS pantilt_core)
+set_target_properties(pantilt_core PROPERTIES EXPORT_NAME core)
+target_include_directories(pantilt_core INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(pantilt_core INTERFACE Eigen3::Eigen)
+target_compile_features(pantilt_core INTERFACE cxx_std_17)
+
+# --- pantilt::io: calibration file and (later) dataset formats, yaml-cpp --------------------
+add_library(pantilt_io
+  src/io/atomic_file.cpp
+  src/io/calibration_file.cpp
+  src/io/yaml_reader.cpp)
+add_library(pantilt::io ALIAS pantilt_io)
+set_target_properties(pantilt_io PROPERTIES EXPORT_NAME io OUTPUT_NAME pantilt_io)
+target_link_libraries(pantilt_io PUBLIC pantilt_core PRIVATE yaml-cpp)
+
+# --- pantilt::sim: synthetic rigs with known truth (header-only for now) --------------------
+add_library(pantilt_sim INTERFACE)
+add_library(pantilt::sim ALIAS pantilt_sim)
+set_target_properties(pantilt_sim PROPERTIES EXPORT_NAME sim)
+target_link_libraries(pantilt_sim INTERFACE pantilt_core)
+
+# --- pantilt::pantilt: everything ----------------------------------------------------------
+add_library(pantilt_pantilt INTERFACE)
+add_library(pantilt::pantilt ALIAS pantilt_pantilt)
+set_target_properties(pantilt_pantilt PROPERTIES EXPORT_NAME pantilt)
+target_link_libraries(pantilt_pantilt INTERFACE pantilt_core pantilt_io pantilt_sim)
+
+if(PANTILT_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+
+if(PANTILT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(PANTILT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+# --- install and the exported package ------------------------------------------------------
+set(PANTILT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pantilt)
+install(TARGETS pantilt_core pantilt_io pantilt_sim pantilt_pantilt EXPORT pantiltTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/pantilt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${PROJECT_BINARY_DIR}/include/pantilt/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pantilt)
+install(EXPORT pantiltTargets NAMESPACE pantilt:: DESTINATION ${PANTILT_CMAKE_DIR})
+configure_package_config_file(cmake/pantiltConfig.cmake.in ${PROJECT_BINARY_DIR}/pantiltConfig.cmake
+  INSTALL_DESTINATION ${PANTILT_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/pantiltConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/pantiltConfig.cmake ${PROJECT_BINARY_DIR}/pantiltConfigVersion.cmake
+  DESTINATION ${PANTILT_CMAKE_DIR})

@@ -1,0 +1,10 @@
+# The command-line tools. CLI11 is included by one file per tool (it costs ~4 s a file).
+find_package(CLI11 REQUIRED)
+
+add_library(pantilt_apps_common STATIC common/parse.cpp)
+target_include_directories(pantilt_apps_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pantilt_apps_common PUBLIC pantilt::core)
+
+add_executable(pt_aim pt_aim/main.cpp pt_aim/aim_command.cpp)
+target_link_libraries(pt_aim PRIVATE pantilt::pantilt pantilt_apps_common CLI11::CLI11)
+install(TARGETS pt_aim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,19 @@
+// Parsing of the tools' command-line values ("X,Y,Z" lists), with messages that name the option.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace pantilt::apps {
+
+/// "0.1,-0.2,2" -> {0.1, -0.2, 2}. Throws InputError naming `option` unless `text` holds
+/// exactly `count` finite numbers separated by commas.
+std::vector<double> parse_numbers(const std::string& text, std::size_t count, const std::string& option);
+
+/// Exit codes shared by the tools.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitUnreachable = 3;
+
+}  // namespace pantilt::apps

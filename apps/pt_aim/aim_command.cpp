@@ -1,0 +1,113 @@
+// pt_aim: the pan and tilt pulses that put a world point on the optical axis (or any pixel)
+// of a calibrated rig.
+#include "pt_aim/aim_command.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <ostream>
+#include <string>
+
+#include "common/parse.hpp"
+#include "pantilt/core/error.hpp"
+#include "pantilt/io/calibration_file.hpp"
+
+namespace pantilt::apps {
+namespace {
+
+std::string json_number(double value) {
+  if (!std::isfinite(value)) return "null";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.17g", value);
+  return buffer;
+}
+
+std::string json_string(const std::string& text) {
+  std::string quoted = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') quoted += '\\';
+    if (c == '\n') {
+      quoted += "\\n";
+      continue;
+    }
+    quoted += c;
+  }
+  return quoted + "\"";
+}
+
+void print_json(const AimResult& r, AimSolver solver, std::ostream& out) {
+  out << "{\"status\": " << json_string(to_string(r.status)) << ", \"pan_rad\": " << json_number(r.pan_rad)
+      << ", \"tilt_rad\": " << json_number(r.tilt_rad) << ", \"pan_us\": " << json_number(r.pan_us)
+      << ", \"tilt_us\": " << json_number(r.tilt_us) << ", \"range_m\": " << json_number(r.range_m)
+      << ", \"residual_m\": " << json_number(r.residual_m) << ", \"iterations\": " << r.iterations
+      << ", \"solver\": " << json_string(to_string(solver)) << ", \"message\": " << json_string(r.message)
+      << "}\n";
+}
+
+void print_text(const AimResult& r, AimSolver solver, std::ostream& out) {
+  char line[160];
+  std::snprintf(line, sizeof line, "status      %s\n", to_string(r.status));
+  out << line;
+  std::snprintf(line, sizeof line, "pan         %10.4f deg  %9.3f us  (firmware step: %.1f us)\n",
+                rad_to_deg(r.pan_rad), r.pan_us, quantise_pulse_us(r.pan_us));
+  out << line;
+  std::snprintf(line, sizeof line, "tilt        %10.4f deg  %9.3f us  (firmware step: %.1f us)\n",
+                rad_to_deg(r.tilt_rad), r.tilt_us, quantise_pulse_us(r.tilt_us));
+  out << line;
+  std::snprintf(line, sizeof line, "range       %.6f m\n", r.range_m);
+  out << line;
+  std::snprintf(line, sizeof line, "residual    %.3g m\n", r.residual_m);
+  out << line;
+  std::snprintf(line, sizeof line, "iterations  %d (%s)\n", r.iterations, to_string(solver));
+  out << line;
+}
+
+}  // namespace
+
+int run_aim(const AimCommand& command, std::ostream& out, std::ostream& err) {
+  AimResult result;
+  try {
+    const PanTiltModeld model = io::read_calibration(command.calibration_path).model;
+    const std::vector<double> target = parse_numbers(command.target, 3, "--target");
+    AimOptions options;
+    options.solver = command.solver;
+    if (command.pixel) {
+      const std::vector<double> pixel = parse_numbers(*command.pixel, 2, "--pixel");
+      if (pixel[0] < -0.5 || pixel[1] < -0.5 || pixel[0] > model.camera.width - 0.5 ||
+          pixel[1] > model.camera.height - 0.5) {
+        throw InputError("--pixel '" + *command.pixel + "' is outside the " +
+                         std::to_string(model.camera.width) + " x " + std::to_string(model.camera.height) +
+                         " image");
+      }
+      options.pixel = Eigen::Vector2d(pixel[0], pixel[1]);
+    }
+    if (command.from_us) {
+      const std::vector<double> from = parse_numbers(*command.from_us, 2, "--from");
+      const auto check = [&](const ServoMapd& servo, double pulse_us, const char* joint) {
+        if (!servo.pulse_within_limits(pulse_us)) {
+          throw InputError("--from: " + std::string(joint) + " " + std::to_string(pulse_us) +
+                           " us is outside the calibrated limits [" + std::to_string(servo.min_us()) + ", " +
+                           std::to_string(servo.max_us()) + "] us");
+        }
+      };
+      check(model.pan_servo, from[0], "pan");
+      check(model.tilt_servo, from[1], "tilt");
+      options.from = model.angles_from_pulses(from[0], from[1]);
+    }
+    result = aim(model, Eigen::Vector3d(target[0], target[1], target[2]), options);
+  } catch (const Error& e) {
+    err << "pt_aim: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  if (command.json) {
+    print_json(result, command.solver, out);
+  } else {
+    print_text(result, command.solver, out);
+  }
+  if (result.status != AimStatus::ok) {
+    err << "pt_aim: cannot aim at the target (" << to_string(result.status) << "): " << result.message << "\n";
+    return kExitUnreachable;
+  }
+  return kExitOk;
+}
+
+}  // namespace pantilt::apps

@@ -1,0 +1,51 @@
+// pt_aim's command line (CLI11); the work is in aim_command.cpp.
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <map>
+
+#include "common/parse.hpp"
+#include "pantilt/version.hpp"
+#include "pt_aim/aim_command.hpp"
+
+int main(int argc, char** argv) {
+  using pantilt::AimSolver;
+  pantilt::apps::AimCommand command;
+  CLI::App app{
+      "pt_aim: the pan and tilt that put a 3D target on the camera's optical axis (or on any\n"
+      "pixel) of a calibrated pan-tilt rig. Prints the angles in degrees and the servo pulses\n"
+      "in microseconds, the range along the ray, the residual and the solver's iterations.\n"
+      "This is a dry run: nothing is sent to a device.\n\n"
+      "Exit codes: 0 aimed; 2 bad input (message on stderr); 3 the target cannot be reached\n"
+      "(unreachable, outside the servo limits, or the solver did not converge).",
+      "pt_aim"};
+  app.set_version_flag("--version", std::string("pt_aim (pantilt) ") + pantilt::kVersion);
+  app.add_option("--calib", command.calibration_path, "Calibration file (pantilt-calibration/1 YAML)")
+      ->required();
+  app.add_option("--target", command.target,
+                 "Target X,Y,Z in metres in the world frame (the camera at rest, OpenCV axes: x right, "
+                 "y down, z forward), e.g. --target=0.1,-0.2,2")
+      ->required();
+  app.add_option("--pixel", command.pixel, "Pixel U,V to put on the target (default: the principal point)");
+  app.add_option("--from", command.from_us,
+                 "Current pose as PAN_US,TILT_US: of several solutions the nearest is chosen "
+                 "(default: the rest pulses)");
+  const std::map<std::string, AimSolver> solvers{{"newton", AimSolver::newton},
+                                                 {"jacobian-transpose", AimSolver::jacobian_transpose},
+                                                 {"ideal", AimSolver::ideal}};
+  app.add_option("--solver", command.solver,
+                 "newton (default: damped Newton to 1e-9 m), jacobian-transpose (the paper's "
+                 "Algorithm 1, stops at 1 mm) or ideal (axes through the optical centre, closed form)")
+      ->transform(CLI::CheckedTransformer(solvers, CLI::ignore_case));
+  app.add_flag("--json", command.json,
+               "Print one JSON object: status, pan_rad, tilt_rad, pan_us, tilt_us, range_m, residual_m, "
+               "iterations, solver, message");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return pantilt::apps::kExitBadInput;
+  }
+  return pantilt::apps::run_aim(command, std::cout, std::cerr);
+}

@@ -1,0 +1,526 @@
+/// @file aim.hpp
+/// Inverse kinematics (the paper's section 3.3): the pan and tilt angles that put a world
+/// target on the camera ray through a chosen pixel (the optical axis by default).
+///
+/// Unknowns theta = (pan, tilt, s): the point s * d of the unit camera ray d must land on the
+/// target t, f(theta) = A_pan(pan) A_tilt(tilt) (s d) - t = 0, three equations in three
+/// unknowns, s the range along the ray in metres. Three solvers, kept side by side:
+///  - newton (default): damped Newton (Levenberg-Marquardt steps when a plain Newton step does
+///    not reduce |f|) with the analytic 3x3 Jacobian, started from the closed form of the
+///    model's own axis directions, to |f| below 1e-9 m;
+///  - jacobian_transpose: the paper's Algorithm 1 exactly, kept as its baseline;
+///  - ideal: the closed form of the ideal model (axes through the optical centre along the
+///    camera's y and x), the SPCM-style baseline.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <optional>
+#include <sstream>
+#include <string>
+
+#include "pantilt/core/pan_tilt_model.hpp"
+#include "pantilt/core/units.hpp"
+
+namespace pantilt {
+
+enum class AimSolver { newton, jacobian_transpose, ideal };
+enum class AimStatus { ok, unreachable, out_of_limits, no_convergence };
+
+inline const char* to_string(AimSolver solver) {
+  switch (solver) {
+    case AimSolver::newton: return "newton";
+    case AimSolver::jacobian_transpose: return "jacobian-transpose";
+    case AimSolver::ideal: return "ideal";
+  }
+  return "?";
+}
+
+inline const char* to_string(AimStatus status) {
+  switch (status) {
+    case AimStatus::ok: return "ok";
+    case AimStatus::unreachable: return "unreachable";
+    case AimStatus::out_of_limits: return "out_of_limits";
+    case AimStatus::no_convergence: return "no_convergence";
+  }
+  return "?";
+}
+
+struct AimOptions {
+  AimSolver solver = AimSolver::newton;
+  /// The pixel that should land on the target; the principal point (optical axis) if empty.
+  std::optional<Eigen::Vector2d> pixel;
+  /// The current pose: of several solutions, the one nearest it is chosen.
+  JointAngles from;
+  /// newton: stop when |f| is below this (metres).
+  double tolerance_m = 1e-9;
+  /// newton: Jacobian evaluations allowed from each start.
+  int max_iterations = 30;
+};
+
+struct AimResult {
+  AimStatus status = AimStatus::no_convergence;
+  double pan_rad = 0.0;
+  double tilt_rad = 0.0;
+  /// The pulses for the angles through the servo maps (not quantised: see quantise_pulse_us).
+  double pan_us = 0.0;
+  double tilt_us = 0.0;
+  /// s: the distance from the optical centre to the target along the ray.
+  double range_m = 0.0;
+  /// |A_pan A_tilt (s d) - t|, the miss of the model's ray point at range s (for `ideal`, s is
+  /// the foot of the perpendicular from the target to the model's ray, so this is how far the
+  /// ideal answer misses on this rig).
+  double residual_m = 0.0;
+  /// Jacobian evaluations (newton, jacobian_transpose; summed over starts); 0 for ideal.
+  int iterations = 0;
+  /// Why, when status is not ok.
+  std::string message;
+};
+
+AimResult aim(const PanTiltModeld& model, const Eigen::Vector3d& target_world_m,
+              const AimOptions& options = {});
+
+/// Tracking: a point seen at `pixel` with depth `z_m` (along the optical axis, as a depth
+/// camera reports it) while the rig stands at `current` -> the world point -> the aim at it
+/// (options.from is replaced by `current`).
+struct TrackResult {
+  Eigen::Vector3d target_world_m = Eigen::Vector3d::Zero();
+  AimResult aim;
+};
+TrackResult track(const PanTiltModeld& model, const JointAngles& current,
+                  const Eigen::Vector2d& pixel, double z_m, AimOptions options = {});
+
+/// The ideal counterpart of a model: axes through the optical centre along camera y and x,
+/// with the signs of the model's own directions, and the model's servos and camera.
+inline PanTiltModeld ideal_counterpart(const PanTiltModeld& model) {
+  return PanTiltModeld::ideal(model.camera, model.pan_servo, model.tilt_servo,
+                              model.pan_axis.direction().y() < 0.0 ? -1.0 : 1.0,
+                              model.tilt_axis.direction().x() < 0.0 ? -1.0 : 1.0);
+}
+
+namespace aim_detail {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+/// The residual f = A_pan A_tilt (s d) - t and its Jacobian J = [df/dpan, df/dtilt, df/ds]:
+///   u = A_tilt(tilt)(s d),  w = A_pan(pan) u,
+///   df/dpan = n_pan x (w - p_pan),  df/dtilt = R_pan (n_tilt x (u - p_tilt)),
+///   df/ds = R_pan R_tilt d.
+struct Evaluation {
+  Vector3d residual;
+  Matrix3d jacobian;
+};
+
+inline Evaluation evaluate(const PanTiltModeld& model, const Vector3d& ray, const Vector3d& target,
+                           const Vector3d& theta) {
+  const RotationAxisd& pan = model.pan_axis;
+  const RotationAxisd& tilt = model.tilt_axis;
+  const Matrix3d r_pan = pan.rotation(theta[0]);
+  const Matrix3d r_tilt = tilt.rotation(theta[1]);
+  const Vector3d u = tilt.point() + r_tilt * (theta[2] * ray - tilt.point());
+  const Vector3d w = pan.point() + r_pan * (u - pan.point());
+  Evaluation e;
+  e.residual = w - target;
+  e.jacobian.col(0) = pan.derivative_of_turned_point(w);
+  e.jacobian.col(1) = r_pan * tilt.derivative_of_turned_point(u);
+  e.jacobian.col(2) = r_pan * (r_tilt * ray);
+  return e;
+}
+
+inline Vector3d ray_point_world(const PanTiltModeld& model, const Vector3d& ray, double pan_rad,
+                                double tilt_rad, double s) {
+  return model.world_from_camera(s * ray, pan_rad, tilt_rad);
+}
+
+/// The angle of the turn about unit `axis` that takes `from` onto `to` (their parts normal
+/// to the axis).
+inline double angle_about(const Vector3d& axis, const Vector3d& from, const Vector3d& to) {
+  const Vector3d f = from - axis * axis.dot(from);
+  const Vector3d t = to - axis * axis.dot(to);
+  return std::atan2(axis.dot(f.cross(t)), f.dot(t));
+}
+
+/// Two turns about intersecting axes (Paden-Kahan subproblem 2): all (alpha, beta) with
+/// R_a(alpha) R_b(beta) u = v for unit a, b, u, v. The intermediate z = R_b(beta) u must satisfy
+/// a.z = a.v, b.z = b.u and |z| = 1; write z = x1 a + x2 b + x3 (a x b). No solution when the
+/// direction v cannot be reached; one when the two coincide.
+struct TwoRotations {
+  std::array<JointAngles, 2> solutions;
+  int count = 0;
+};
+
+inline TwoRotations solve_two_rotations(const Vector3d& a, const Vector3d& b, const Vector3d& u,
+                                        const Vector3d& v) {
+  TwoRotations result;
+  const double c = a.dot(b);
+  const Vector3d w = a.cross(b);
+  const double w2 = w.squaredNorm();  // = 1 - c^2
+  if (w2 < 1e-12) return result;      // parallel axes: a one-parameter family, not a rig
+  const double av = a.dot(v);
+  const double bu = b.dot(u);
+  const double x1 = (av - c * bu) / w2;
+  const double x2 = (bu - c * av) / w2;
+  double x3_squared_w2 = 1.0 - (x1 * x1 + x2 * x2 + 2.0 * c * x1 * x2);
+  if (x3_squared_w2 < 0.0) {
+    if (x3_squared_w2 < -1e-12) return result;
+    x3_squared_w2 = 0.0;
+  }
+  const double x3 = std::sqrt(x3_squared_w2 / w2);
+  for (const double sign : {1.0, -1.0}) {
+    const Vector3d z = x1 * a + x2 * b + sign * x3 * w;
+    result.solutions[std::size_t(result.count++)] = {angle_about(a, z, v), angle_about(b, u, z)};
+    if (x3 == 0.0) break;
+  }
+  return result;
+}
+
+/// The angle + 2 pi k nearest `reference`.
+inline double nearest_turn(double angle_rad, double reference_rad) {
+  return angle_rad - 2.0 * kPi * std::round((angle_rad - reference_rad) / (2.0 * kPi));
+}
+
+/// The angle + 2 pi k within [min, max] nearest `reference`, or the one nearest `reference`
+/// if none is within the limits.
+inline double wrap_into_limits(double angle_rad, double reference_rad, double min_rad, double max_rad) {
+  const double nearest = nearest_turn(angle_rad, reference_rad);
+  double best = nearest;
+  double best_distance = HUGE_VAL;
+  for (int k = -2; k <= 2; ++k) {
+    const double candidate = nearest + 2.0 * kPi * k;
+    if (candidate < min_rad || candidate > max_rad) continue;
+    if (std::abs(candidate - reference_rad) < best_distance) {
+      best = candidate;
+      best_distance = std::abs(candidate - reference_rad);
+    }
+  }
+  return best;
+}
+
+inline bool within_limits(const PanTiltModeld& model, double pan_rad, double tilt_rad) {
+  return pan_rad >= model.pan_servo.min_rad() && pan_rad <= model.pan_servo.max_rad() &&
+         tilt_rad >= model.tilt_servo.min_rad() && tilt_rad <= model.tilt_servo.max_rad();
+}
+
+inline double pose_distance(const JointAngles& a, const JointAngles& b) {
+  return std::hypot(a.pan_rad - b.pan_rad, a.tilt_rad - b.tilt_rad);
+}
+
+inline void fill_pulses(const PanTiltModeld& model, AimResult& result) {
+  result.pan_us = model.pan_servo.pulse_us(result.pan_rad);
+  result.tilt_us = model.tilt_servo.pulse_us(result.tilt_rad);
+}
+
+inline std::string limits_message(const PanTiltModeld& model, double pan_rad, double tilt_rad) {
+  std::ostringstream message;
+  message << "the nearest solution needs pan " << rad_to_deg(pan_rad) << " deg and tilt "
+          << rad_to_deg(tilt_rad) << " deg; the servo limits allow pan ["
+          << rad_to_deg(model.pan_servo.min_rad()) << ", " << rad_to_deg(model.pan_servo.max_rad())
+          << "] deg and tilt [" << rad_to_deg(model.tilt_servo.min_rad()) << ", "
+          << rad_to_deg(model.tilt_servo.max_rad()) << "] deg";
+  return message.str();
+}
+
+/// Closed-form starts for Newton: the two-rotation solution for the model's own directions as
+/// if both axes passed through the optical centre, corrected once for where the optical centre
+/// really is at that pose (its offset from the axes is what the closed form ignores).
+struct Start {
+  Vector3d theta;
+};
+
+inline int closed_form_starts(const PanTiltModeld& model, const Vector3d& ray, const Vector3d& target,
+                              const JointAngles& from, std::array<Start, 2>& starts) {
+  const Vector3d& a = model.pan_axis.direction();
+  const Vector3d& b = model.tilt_axis.direction();
+  const TwoRotations first = solve_two_rotations(a, b, ray, target.normalized());
+  int count = 0;
+  for (int i = 0; i < first.count; ++i) {
+    const JointAngles& uncorrected = first.solutions[std::size_t(i)];
+    JointAngles guess = uncorrected;
+    const Vector3d centre = ray_point_world(model, ray, guess.pan_rad, guess.tilt_rad, 0.0);
+    const Vector3d to_target = target - centre;
+    if (to_target.squaredNorm() > 0.0) {
+      const TwoRotations corrected = solve_two_rotations(a, b, ray, to_target.normalized());
+      double best = HUGE_VAL;
+      for (int j = 0; j < corrected.count; ++j) {
+        const JointAngles& candidate = corrected.solutions[std::size_t(j)];
+        const double distance = pose_distance(candidate, uncorrected);
+        if (distance < best) {
+          best = distance;
+          guess = candidate;
+        }
+      }
+    }
+    guess.pan_rad = nearest_turn(guess.pan_rad, from.pan_rad);
+    guess.tilt_rad = nearest_turn(guess.tilt_rad, from.tilt_rad);
+    const Vector3d centre_now = ray_point_world(model, ray, guess.pan_rad, guess.tilt_rad, 0.0);
+    const Vector3d direction_now = ray_point_world(model, ray, guess.pan_rad, guess.tilt_rad, 1.0) - centre_now;
+    starts[std::size_t(count++)].theta =
+        Vector3d(guess.pan_rad, guess.tilt_rad, std::max((target - centre_now).dot(direction_now), 1e-3));
+  }
+  // Nearest the current pose first.
+  if (count == 2 && pose_distance({starts[1].theta[0], starts[1].theta[1]}, from) <
+                        pose_distance({starts[0].theta[0], starts[0].theta[1]}, from)) {
+    std::swap(starts[0], starts[1]);
+  }
+  return count;
+}
+
+struct NewtonRun {
+  Vector3d theta;
+  double residual_m = HUGE_VAL;
+  int iterations = 0;
+  bool converged = false;
+  /// Not converged and the gradient J^T f (nearly) vanished: a least-squares minimum that is
+  /// not a solution, i.e. no ray through the target near here.
+  bool stationary = false;
+};
+
+inline NewtonRun newton(const PanTiltModeld& model, const Vector3d& ray, const Vector3d& target,
+                        const Vector3d& theta0, double tolerance_m, int max_iterations) {
+  NewtonRun run;
+  run.theta = theta0;
+  Evaluation e = evaluate(model, ray, target, run.theta);
+  run.residual_m = e.residual.norm();
+  double damping = 0.0;  // 0: a plain Newton step; > 0: Levenberg-Marquardt
+  Vector3d gradient = Vector3d::Zero();
+  while (run.residual_m >= tolerance_m && run.iterations < max_iterations) {
+    ++run.iterations;
+    Vector3d step;
+    if (damping == 0.0) {
+      step = -e.jacobian.partialPivLu().solve(e.residual);
+    } else {
+      Matrix3d normal = e.jacobian.transpose() * e.jacobian;
+      normal.diagonal() *= 1.0 + damping;
+      step = -normal.ldlt().solve(e.jacobian.transpose() * e.residual);
+    }
+    gradient = e.jacobian.transpose() * e.residual;
+    const Vector3d candidate = run.theta + step;
+    const Evaluation trial = evaluate(model, ray, target, candidate);
+    const double trial_residual = trial.residual.norm();
+    if (step.allFinite() && trial_residual < run.residual_m) {
+      run.theta = candidate;
+      e = trial;
+      run.residual_m = trial_residual;
+      damping = damping < 1e-9 ? 0.0 : damping * 0.1;
+    } else {
+      damping = damping == 0.0 ? 1e-4 : damping * 10.0;
+      if (damping > 1e12) break;
+    }
+  }
+  run.converged = run.residual_m < tolerance_m;
+  if (!run.converged) {
+    gradient = e.jacobian.transpose() * e.residual;
+    // The cosine between the residual and the Jacobian's range: near zero, no direction of
+    // (pan, tilt, s) reduces the miss any more.
+    run.stationary = gradient.norm() <= 1e-4 * e.jacobian.norm() * run.residual_m;
+  }
+  return run;
+}
+
+inline AimResult aim_newton(const PanTiltModeld& model, const Vector3d& ray, const Vector3d& target,
+                            const AimOptions& options) {
+  std::array<Start, 2> starts;
+  int count = closed_form_starts(model, ray, target, options.from, starts);
+  if (count == 0) {
+    // The target's direction is out of reach of the axes' directions alone: try from the
+    // current pose; only the offsets could still make it reachable.
+    const Vector3d centre = ray_point_world(model, ray, options.from.pan_rad, options.from.tilt_rad, 0.0);
+    starts[0].theta = Vector3d(options.from.pan_rad, options.from.tilt_rad, (target - centre).norm());
+    count = 1;
+  }
+  AimResult result;
+  int iterations = 0;
+  std::optional<AimResult> outside_limits;
+  bool behind_camera = false;
+  bool stationary = true;
+  NewtonRun best_run;
+  best_run.theta = starts[0].theta;
+  for (int i = 0; i < count; ++i) {
+    const NewtonRun run = newton(model, ray, target, starts[std::size_t(i)].theta, options.tolerance_m,
+                                 options.max_iterations);
+    iterations += run.iterations;
+    if (run.residual_m < best_run.residual_m) best_run = run;
+    if (!run.converged) {
+      stationary = stationary && run.stationary;
+      continue;
+    }
+    if (run.theta[2] <= 0.0) {
+      behind_camera = true;
+      continue;
+    }
+    AimResult candidate;
+    candidate.pan_rad = wrap_into_limits(run.theta[0], options.from.pan_rad, model.pan_servo.min_rad(),
+                                         model.pan_servo.max_rad());
+    candidate.tilt_rad = wrap_into_limits(run.theta[1], options.from.tilt_rad, model.tilt_servo.min_rad(),
+                                          model.tilt_servo.max_rad());
+    candidate.range_m = run.theta[2];
+    candidate.residual_m = run.residual_m;
+    fill_pulses(model, candidate);
+    if (within_limits(model, candidate.pan_rad, candidate.tilt_rad)) {
+      candidate.status = AimStatus::ok;
+      candidate.iterations = iterations;
+      return candidate;
+    }
+    if (!outside_limits) {
+      candidate.status = AimStatus::out_of_limits;
+      candidate.message = limits_message(model, candidate.pan_rad, candidate.tilt_rad);
+      outside_limits = candidate;
+    }
+  }
+  if (outside_limits) {
+    outside_limits->iterations = iterations;
+    return *outside_limits;
+  }
+  result.pan_rad = best_run.theta[0];
+  result.tilt_rad = best_run.theta[1];
+  result.range_m = best_run.theta[2];
+  result.residual_m = best_run.residual_m;
+  result.iterations = iterations;
+  fill_pulses(model, result);
+  std::ostringstream message;
+  if (behind_camera) {
+    result.status = AimStatus::unreachable;
+    message << "the target is behind the camera: the only poses that put the ray's line through "
+               "it see it at negative range";
+  } else if (stationary) {
+    result.status = AimStatus::unreachable;
+    message << "no pose puts the ray through the target (the closest miss is "
+            << best_run.residual_m * 1e3
+            << " mm): it is closer to the axes than their offsets from the camera allow, or its "
+               "direction is beyond what the two axes can turn to";
+  } else {
+    result.status = AimStatus::no_convergence;
+    message << "Newton's method did not converge within " << options.max_iterations
+            << " iterations from each start (residual " << best_run.residual_m << " m)";
+  }
+  result.message = message.str();
+  return result;
+}
+
+/// The paper's Algorithm 1 as written: start at pan = tilt = 0 and s = |t| (the paper writes
+/// -|P_dst|; its ray runs the other way), step theta += k J^T e with
+/// k = <e, J J^T e> / <J J^T e, J J^T e>, stop at |e| < 1 mm or after 100 iterations.
+inline AimResult aim_jacobian_transpose(const PanTiltModeld& model, const Vector3d& ray,
+                                        const Vector3d& target) {
+  constexpr double kStop_m = 1e-3;
+  constexpr int kMaxIterations = 100;
+  Vector3d theta(0.0, 0.0, target.norm());
+  AimResult result;
+  Evaluation e = evaluate(model, ray, target, theta);
+  double error_m = e.residual.norm();
+  while (error_m >= kStop_m && result.iterations < kMaxIterations) {
+    ++result.iterations;
+    const Vector3d error = -e.residual;  // e = P_dst - P_world
+    const Vector3d jt_e = e.jacobian.transpose() * error;
+    const Vector3d j_jt_e = e.jacobian * jt_e;
+    const double denominator = j_jt_e.squaredNorm();
+    if (!(denominator > 0.0)) break;
+    theta += (error.dot(j_jt_e) / denominator) * jt_e;
+    e = evaluate(model, ray, target, theta);
+    error_m = e.residual.norm();
+  }
+  result.pan_rad = theta[0];
+  result.tilt_rad = theta[1];
+  result.range_m = theta[2];
+  result.residual_m = error_m;
+  fill_pulses(model, result);
+  if (error_m >= kStop_m) {
+    result.status = AimStatus::no_convergence;
+    std::ostringstream message;
+    message << "the Jacobian-transpose iteration stopped after " << result.iterations
+            << " iterations " << error_m * 1e3 << " mm from the target (it stops at 1 mm)";
+    result.message = message.str();
+  } else if (result.range_m <= 0.0) {
+    result.status = AimStatus::unreachable;
+    result.message = "the Jacobian-transpose iteration converged to a pose that sees the target behind the camera";
+  } else if (!within_limits(model, result.pan_rad, result.tilt_rad)) {
+    result.status = AimStatus::out_of_limits;
+    result.message = limits_message(model, result.pan_rad, result.tilt_rad);
+  } else {
+    result.status = AimStatus::ok;
+  }
+  return result;
+}
+
+inline AimResult aim_ideal(const PanTiltModeld& model, const Vector3d& ray, const Vector3d& target,
+                           const AimOptions& options) {
+  const PanTiltModeld ideal = ideal_counterpart(model);
+  const TwoRotations closed_form = solve_two_rotations(
+      ideal.pan_axis.direction(), ideal.tilt_axis.direction(), ray, target.normalized());
+  AimResult result;
+  if (closed_form.count == 0 || !target.allFinite() || target.norm() == 0.0) {
+    result.status = AimStatus::unreachable;
+    result.message = "the ideal model cannot turn the ray to the target's direction";
+    return result;
+  }
+  double best_distance = HUGE_VAL;
+  bool found_within_limits = false;
+  for (int i = 0; i < closed_form.count; ++i) {
+    JointAngles pose = closed_form.solutions[std::size_t(i)];
+    pose.pan_rad = wrap_into_limits(pose.pan_rad, options.from.pan_rad, model.pan_servo.min_rad(),
+                                    model.pan_servo.max_rad());
+    pose.tilt_rad = wrap_into_limits(pose.tilt_rad, options.from.tilt_rad, model.tilt_servo.min_rad(),
+                                     model.tilt_servo.max_rad());
+    const bool inside = within_limits(model, pose.pan_rad, pose.tilt_rad);
+    const double distance = pose_distance(pose, options.from);
+    if ((inside && !found_within_limits) || (inside == found_within_limits && distance < best_distance)) {
+      found_within_limits = inside;
+      best_distance = distance;
+      result.pan_rad = pose.pan_rad;
+      result.tilt_rad = pose.tilt_rad;
+    }
+  }
+  // How the answer lands on the model being aimed: the foot of the perpendicular on its ray.
+  const Vector3d centre = ray_point_world(model, ray, result.pan_rad, result.tilt_rad, 0.0);
+  const Vector3d direction = ray_point_world(model, ray, result.pan_rad, result.tilt_rad, 1.0) - centre;
+  result.range_m = (target - centre).dot(direction);
+  result.residual_m =
+      (ray_point_world(model, ray, result.pan_rad, result.tilt_rad, result.range_m) - target).norm();
+  fill_pulses(model, result);
+  if (found_within_limits) {
+    result.status = AimStatus::ok;
+  } else {
+    result.status = AimStatus::out_of_limits;
+    result.message = limits_message(model, result.pan_rad, result.tilt_rad);
+  }
+  return result;
+}
+
+}  // namespace aim_detail
+
+inline AimResult aim(const PanTiltModeld& model, const Eigen::Vector3d& target_world_m,
+                     const AimOptions& options) {
+  if (!target_world_m.allFinite()) {
+    AimResult result;
+    result.status = AimStatus::unreachable;
+    result.message = "the target is not a finite point";
+    return result;
+  }
+  const Eigen::Vector3d ray =
+      options.pixel ? model.camera.ray(*options.pixel) : Eigen::Vector3d::UnitZ().eval();
+  switch (options.solver) {
+    case AimSolver::jacobian_transpose:
+      return aim_detail::aim_jacobian_transpose(model, ray, target_world_m);
+    case AimSolver::ideal:
+      return aim_detail::aim_ideal(model, ray, target_world_m, options);
+    case AimSolver::newton:
+      break;
+  }
+  return aim_detail::aim_newton(model, ray, target_world_m, options);
+}
+
+inline TrackResult track(const PanTiltModeld& model, const JointAngles& current,
+                         const Eigen::Vector2d& pixel, double z_m, AimOptions options) {
+  TrackResult result;
+  result.target_world_m = model.world_from_camera(model.camera.unproject(pixel, z_m),
+                                                  current.pan_rad, current.tilt_rad);
+  options.from = current;
+  result.aim = aim(model, result.target_world_m, options);
+  return result;
+}
+
+}  // namespace pantilt

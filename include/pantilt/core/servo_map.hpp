@@ -1,0 +1,95 @@
+/// @file servo_map.hpp
+/// The affine map between a hobby servo's pulse width and the joint angle,
+///   angle_rad = gain_rad_per_us * (pulse_us - rest_us),
+/// with the servo's limits in microseconds (and so in radians), and quantisation to the
+/// firmware's 0.5 us step. rest_us defines angle zero, i.e. the world (rest) frame.
+///
+/// Invariants: gain_rad_per_us > 0 (the axis direction carries the sign: a larger pulse turns
+/// positively about it), min_us < max_us, min_us <= rest_us <= max_us.
+#pragma once
+
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <type_traits>
+
+#include "pantilt/core/error.hpp"
+#include "pantilt/core/units.hpp"
+
+namespace pantilt {
+
+/// The firmware's pulse resolution: Timer1 ticks of 0.5 us (prescaler 8 at 16 MHz).
+inline constexpr double kPulseStep_us = 0.5;
+
+/// Rounds a pulse width to the nearest step the firmware can make (ties away from zero).
+inline double quantise_pulse_us(double pulse_us) {
+  return std::round(pulse_us / kPulseStep_us) * kPulseStep_us;
+}
+
+template <typename Scalar>
+class ServoMap {
+ public:
+  /// A 1500 us centred servo of 0.09 deg/us over 500..2500 us (the common hobby servo).
+  ServoMap() : ServoMap(Scalar(1500.0), Scalar(deg_to_rad(0.09)), 500.0, 2500.0) {}
+
+  /// Throws InputError when an invariant does not hold.
+  ServoMap(const Scalar& rest_us, const Scalar& gain_rad_per_us, double min_us, double max_us)
+      : rest_us_(rest_us), gain_rad_per_us_(gain_rad_per_us), min_us_(min_us), max_us_(max_us) {
+    if constexpr (std::is_floating_point_v<Scalar>) {
+      if (const std::string problem = invariant_violation(); !problem.empty()) {
+        throw InputError("ServoMap: " + problem);
+      }
+    }
+  }
+
+  const Scalar& rest_us() const { return rest_us_; }
+  const Scalar& gain_rad_per_us() const { return gain_rad_per_us_; }
+  double min_us() const { return min_us_; }
+  double max_us() const { return max_us_; }
+
+  Scalar angle_rad(const Scalar& pulse_us) const { return gain_rad_per_us_ * (pulse_us - rest_us_); }
+  Scalar pulse_us(const Scalar& angle_rad) const { return rest_us_ + angle_rad / gain_rad_per_us_; }
+
+  /// The joint angles at the pulse limits (min_rad < 0 < max_rad unless rest sits on a limit).
+  Scalar min_rad() const { return angle_rad(Scalar(min_us_)); }
+  Scalar max_rad() const { return angle_rad(Scalar(max_us_)); }
+
+  bool pulse_within_limits(double pulse_us) const { return pulse_us >= min_us_ && pulse_us <= max_us_; }
+
+  /// The pulse for an angle, rounded to the firmware's 0.5 us step.
+  double quantised_pulse_us(double angle_rad) const { return quantise_pulse_us(pulse_us(angle_rad)); }
+
+  /// The empty string when the invariants hold, else what is wrong (for error messages).
+  std::string invariant_violation() const {
+    std::ostringstream problem;
+    if (!std::isfinite(rest_us_) || !std::isfinite(gain_rad_per_us_) || !std::isfinite(min_us_) ||
+        !std::isfinite(max_us_)) {
+      problem << "rest_us, gain_rad_per_us, min_us and max_us must be finite numbers";
+    } else if (!(gain_rad_per_us_ > 0.0)) {
+      problem << "gain_rad_per_us is " << gain_rad_per_us_
+              << "; it must be positive (a larger pulse turns positively about the axis "
+                 "direction; flip the direction instead)";
+    } else if (!(min_us_ < max_us_)) {
+      problem << "min_us " << min_us_ << " must be below max_us " << max_us_;
+    } else if (rest_us_ < min_us_ || rest_us_ > max_us_) {
+      problem << "rest_us " << rest_us_ << " is outside the limits [" << min_us_ << ", " << max_us_
+              << "]";
+    }
+    return problem.str();
+  }
+
+  template <typename Other>
+  ServoMap<Other> cast() const {
+    return ServoMap<Other>(Other(rest_us_), Other(gain_rad_per_us_), min_us_, max_us_);
+  }
+
+ private:
+  Scalar rest_us_;
+  Scalar gain_rad_per_us_;
+  double min_us_;
+  double max_us_;
+};
+
+using ServoMapd = ServoMap<double>;
+
+}  // namespace pantilt

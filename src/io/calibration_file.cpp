@@ -1,0 +1,146 @@
+// Reads and writes the calibration file (docs/calibration-file.md) with yaml-cpp. Every value
+// is checked as it is read, and every error names the file, the line and the key.
+#include "pantilt/io/calibration_file.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "pantilt/core/error.hpp"
+#include "pantilt/io/atomic_file.hpp"
+#include "yaml_reader.hpp"
+
+namespace pantilt::io {
+namespace {
+
+RotationAxisd read_axis(const YamlReader& reader, const YAML::Node& joint, const std::string& name) {
+  const Eigen::Vector3d direction = reader.vector3(joint, name, "direction");
+  const double length = direction.norm();
+  if (std::abs(length - 1.0) > 1e-3) {
+    std::ostringstream what;
+    what << "has length " << length << "; it must be a unit vector (within 1e-3)";
+    reader.fail(joint["direction"], name + ".direction", what.str());
+  }
+  return RotationAxisd(direction, reader.vector3(joint, name, "point_m"));
+}
+
+ServoMapd read_servo(const YamlReader& reader, const YAML::Node& joint, const std::string& name) {
+  const double rest_us = reader.number(joint, name, "rest_us");
+  const double gain = reader.number(joint, name, "gain_rad_per_us");
+  const double min_us = reader.number(joint, name, "min_us");
+  const double max_us = reader.number(joint, name, "max_us");
+  if (!(gain > 0.0)) {
+    std::ostringstream what;
+    what << "is " << gain
+         << "; it must be positive (a larger pulse turns the camera positively about "
+            "'direction': flip the direction instead of the gain)";
+    reader.fail(joint["gain_rad_per_us"], name + ".gain_rad_per_us", what.str());
+  }
+  if (!(min_us < max_us)) {
+    std::ostringstream what;
+    what << min_us << " must be below max_us " << max_us;
+    reader.fail(joint["min_us"], name + ".min_us", what.str());
+  }
+  if (rest_us < min_us || rest_us > max_us) {
+    std::ostringstream what;
+    what << rest_us << " is outside the limits [" << min_us << ", " << max_us << "]";
+    reader.fail(joint["rest_us"], name + ".rest_us", what.str());
+  }
+  return ServoMapd(rest_us, gain, min_us, max_us);
+}
+
+PinholeCamerad read_camera(const YamlReader& reader, const YAML::Node& root) {
+  const YAML::Node node = reader.map(root, "", "camera");
+  PinholeCamerad camera;
+  camera.width = reader.positive_integer(node, "camera", "width");
+  camera.height = reader.positive_integer(node, "camera", "height");
+  camera.fx = reader.positive_number(node, "camera", "fx");
+  camera.fy = reader.positive_number(node, "camera", "fy");
+  camera.cx = reader.number(node, "camera", "cx");
+  camera.cy = reader.number(node, "camera", "cy");
+  const std::vector<double> distortion = reader.numbers(node, "camera", "distortion", 5);
+  std::copy(distortion.begin(), distortion.end(), camera.distortion.begin());
+  return camera;
+}
+
+/// The shortest decimal that reads back as exactly `value` ("1081.37", not "1081.3699999999999").
+std::string shortest(double value) {
+  char text[32];
+  const std::to_chars_result end = std::to_chars(text, text + sizeof text, value);
+  return std::string(text, end.ptr);
+}
+
+void emit_vector(YAML::Emitter& out, const Eigen::Vector3d& v) {
+  out << YAML::Flow << YAML::BeginSeq << shortest(v.x()) << shortest(v.y()) << shortest(v.z()) << YAML::EndSeq;
+}
+
+void emit_joint(YAML::Emitter& out, const char* name, const RotationAxisd& axis, const ServoMapd& servo) {
+  out << YAML::Key << name << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "direction" << YAML::Value;
+  emit_vector(out, axis.direction());
+  out << YAML::Key << "point_m" << YAML::Value;
+  emit_vector(out, axis.point());
+  out << YAML::Key << "rest_us" << YAML::Value << shortest(servo.rest_us());
+  out << YAML::Key << "gain_rad_per_us" << YAML::Value << shortest(servo.gain_rad_per_us());
+  out << YAML::Key << "min_us" << YAML::Value << shortest(servo.min_us());
+  out << YAML::Key << "max_us" << YAML::Value << shortest(servo.max_us());
+  out << YAML::EndMap;
+}
+
+}  // namespace
+
+Calibration parse_calibration(const std::string& yaml_text, const std::string& source_name) {
+  const YamlReader reader(source_name);
+  const YAML::Node root = reader.load(yaml_text);
+  reader.expect_format(root, kCalibrationFormat);
+  Calibration calibration;
+  calibration.model.camera = read_camera(reader, root);
+  const YAML::Node pan = reader.map(root, "", "pan");
+  const YAML::Node tilt = reader.map(root, "", "tilt");
+  calibration.model.pan_axis = read_axis(reader, pan, "pan");
+  calibration.model.pan_servo = read_servo(reader, pan, "pan");
+  calibration.model.tilt_axis = read_axis(reader, tilt, "tilt");
+  calibration.model.tilt_servo = read_servo(reader, tilt, "tilt");
+  if (calibration.model.pan_axis.direction().cross(calibration.model.tilt_axis.direction()).norm() < 1e-3) {
+    reader.fail(tilt["direction"], "tilt.direction", "is parallel to pan.direction; the two axes must differ");
+  }
+  return calibration;
+}
+
+Calibration read_calibration(const std::filesystem::path& path) {
+  return parse_calibration(read_text_file(path), path.string());
+}
+
+std::string format_calibration(const Calibration& calibration) {
+  const PanTiltModeld& model = calibration.model;
+  YAML::Emitter out;
+  out << YAML::Comment(
+      "pantilt calibration. Frames: OpenCV camera axes (x right, y down, z forward); the world "
+      "is the camera at rest. Units: metres, radians, microseconds. A larger pulse turns the "
+      "camera positively (right-hand rule) about each direction.");
+  out << YAML::BeginMap;
+  out << YAML::Key << "format" << YAML::Value << kCalibrationFormat;
+  out << YAML::Key << "camera" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "width" << YAML::Value << model.camera.width;
+  out << YAML::Key << "height" << YAML::Value << model.camera.height;
+  out << YAML::Key << "fx" << YAML::Value << shortest(model.camera.fx);
+  out << YAML::Key << "fy" << YAML::Value << shortest(model.camera.fy);
+  out << YAML::Key << "cx" << YAML::Value << shortest(model.camera.cx);
+  out << YAML::Key << "cy" << YAML::Value << shortest(model.camera.cy);
+  out << YAML::Key << "distortion" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (const double k : model.camera.distortion) out << shortest(k);
+  out << YAML::EndSeq << YAML::EndMap;
+  emit_joint(out, "pan", model.pan_axis, model.pan_servo);
+  emit_joint(out, "tilt", model.tilt_axis, model.tilt_servo);
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+void write_calibration(const std::filesystem::path& path, const Calibration& calibration) {
+  write_file_atomically(path, format_calibration(calibration));
+}
+
+}  // namespace pantilt::io

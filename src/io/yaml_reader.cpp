@@ -1,0 +1,157 @@
+// YamlReader: typed access to YAML nodes with file:line:key error messages.
+#include "yaml_reader.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "pantilt/core/error.hpp"
+
+namespace pantilt::io {
+namespace {
+
+std::string dotted(const std::string& parent_name, const std::string& key) {
+  return parent_name.empty() ? key : parent_name + "." + key;
+}
+
+std::string describe(const YAML::Node& node) {
+  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  if (node.IsSequence()) return "a list";
+  if (node.IsMap()) return "a map";
+  return "nothing";
+}
+
+}  // namespace
+
+YAML::Node YamlReader::load(const std::string& text) const {
+  try {
+    YAML::Node root = YAML::Load(text);
+    if (!root.IsMap()) {
+      throw InputError(source_ + ": not a YAML map of keys (is this the right file?)");
+    }
+    return root;
+  } catch (const YAML::ParserException& e) {
+    throw InputError(source_ + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+  }
+}
+
+void YamlReader::expect_format(const YAML::Node& root, const std::string& format) const {
+  const std::string found = string(root, "", "format");
+  if (found != format) {
+    fail(root["format"], "format", "is '" + found + "'; this reader understands '" + format + "'");
+  }
+}
+
+void YamlReader::fail(const YAML::Node& node, const std::string& key, const std::string& what) const {
+  std::ostringstream message;
+  message << source_;
+  if (node.IsDefined() && node.Mark().line >= 0) message << ":" << node.Mark().line + 1;
+  message << ": " << key << ": " << what;
+  throw InputError(message.str());
+}
+
+YAML::Node YamlReader::child(const YAML::Node& parent, const std::string& parent_name,
+                             const std::string& key) const {
+  const YAML::Node node = parent[key];
+  if (!node.IsDefined() || node.IsNull()) {
+    std::ostringstream message;
+    message << source_;
+    if (parent.Mark().line >= 0) message << ":" << parent.Mark().line + 1;
+    message << ": " << (parent_name.empty() ? "" : parent_name + ": ") << "missing key '" << key << "'";
+    throw InputError(message.str());
+  }
+  return node;
+}
+
+YAML::Node YamlReader::map(const YAML::Node& parent, const std::string& parent_name,
+                           const std::string& key) const {
+  const YAML::Node node = child(parent, parent_name, key);
+  if (!node.IsMap()) fail(node, dotted(parent_name, key), "must be a map of keys, got " + describe(node));
+  return node;
+}
+
+double YamlReader::to_number(const YAML::Node& node, const std::string& key) const {
+  double value = 0.0;
+  bool parsed = node.IsScalar();
+  if (parsed) {
+    try {
+      value = node.as<double>();
+    } catch (const YAML::BadConversion&) {
+      parsed = false;
+    }
+  }
+  if (!parsed) fail(node, key, "must be a number, got " + describe(node));
+  if (!std::isfinite(value)) fail(node, key, "must be a finite number, got " + describe(node));
+  return value;
+}
+
+double YamlReader::number(const YAML::Node& parent, const std::string& parent_name,
+                          const std::string& key) const {
+  return to_number(child(parent, parent_name, key), dotted(parent_name, key));
+}
+
+double YamlReader::positive_number(const YAML::Node& parent, const std::string& parent_name,
+                                   const std::string& key) const {
+  const double value = number(parent, parent_name, key);
+  if (!(value > 0.0)) fail(parent[key], dotted(parent_name, key), "must be positive, got " + describe(parent[key]));
+  return value;
+}
+
+int YamlReader::positive_integer(const YAML::Node& parent, const std::string& parent_name,
+                                 const std::string& key) const {
+  const YAML::Node node = child(parent, parent_name, key);
+  int value = 0;
+  bool parsed = node.IsScalar();
+  if (parsed) {
+    try {
+      value = node.as<int>();
+    } catch (const YAML::BadConversion&) {
+      parsed = false;
+    }
+  }
+  if (!parsed || value <= 0) {
+    fail(node, dotted(parent_name, key), "must be a positive whole number, got " + describe(node));
+  }
+  return value;
+}
+
+std::string YamlReader::string(const YAML::Node& parent, const std::string& parent_name,
+                               const std::string& key) const {
+  const YAML::Node node = child(parent, parent_name, key);
+  if (!node.IsScalar()) fail(node, dotted(parent_name, key), "must be text, got " + describe(node));
+  return node.Scalar();
+}
+
+std::vector<double> YamlReader::numbers(const YAML::Node& parent, const std::string& parent_name,
+                                        const std::string& key, std::size_t count) const {
+  const YAML::Node node = child(parent, parent_name, key);
+  const std::string name = dotted(parent_name, key);
+  if (!node.IsSequence() || node.size() != count) {
+    std::ostringstream what;
+    what << "must be a list of " << count << " numbers, got " << describe(node);
+    if (node.IsSequence()) what << " of " << node.size();
+    fail(node, name, what.str());
+  }
+  std::vector<double> values;
+  for (std::size_t i = 0; i < count; ++i) {
+    values.push_back(to_number(node[i], name + "[" + std::to_string(i) + "]"));
+  }
+  return values;
+}
+
+Eigen::Vector3d YamlReader::vector3(const YAML::Node& parent, const std::string& parent_name,
+                                    const std::string& key) const {
+  const std::vector<double> v = numbers(parent, parent_name, key, 3);
+  return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
+std::string read_text_file(const std::filesystem::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw FileError(path.string() + ": cannot open for reading (does it exist?)");
+  std::ostringstream content;
+  content << file.rdbuf();
+  if (file.bad()) throw FileError(path.string() + ": read error");
+  return content.str();
+}
+
+}  // namespace pantilt::io

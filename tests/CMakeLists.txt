@@ -1,0 +1,42 @@
+# Tests: GoogleTest, one executable per target under test. Every test checks numbers against
+# known truth (the presets in pantilt/sim).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(pantilt_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBRARIES} GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST)
+endfunction()
+
+pantilt_add_test(core_test
+  SOURCES core/rotation_axis_test.cpp core/servo_map_test.cpp core/pinhole_camera_test.cpp
+          core/pan_tilt_model_test.cpp core/aim_test.cpp
+  LIBRARIES pantilt::core pantilt::sim)
+
+pantilt_add_test(io_test
+  SOURCES io/calibration_file_test.cpp
+  LIBRARIES pantilt::io pantilt::sim)
+
+if(PANTILT_BUILD_APPS)
+  pantilt_add_test(apps_test
+    SOURCES apps/pt_aim_test.cpp
+    LIBRARIES pantilt::io pantilt::sim)
+  target_compile_definitions(apps_test PRIVATE PT_AIM_PATH="$<TARGET_FILE:pt_aim>")
+  add_dependencies(apps_test pt_aim)
+endif()
+
+# The installed package works for a consumer: install into a temporary prefix, then configure,
+# build and run tests/consumer against it with find_package(pantilt CONFIG REQUIRED).
+add_test(NAME install_and_consume
+  COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${PROJECT_BINARY_DIR}
+    -DCONSUMER_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_and_consume
+    -DGENERATOR=${CMAKE_GENERATOR}
+    -DCXX_FLAGS=${CMAKE_CXX_FLAGS}
+    -DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}
+    -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_consume.cmake)

@@ -1,0 +1,144 @@
+// pt_aim end to end: a calibration file written to disk, the binary run as a user runs it,
+// its JSON checked against forward kinematics, and its exit codes.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "pantilt/core/aim.hpp"
+#include "pantilt/io/calibration_file.hpp"
+#include "pantilt/sim/presets.hpp"
+#include "support/temp_dir.hpp"
+
+namespace pantilt {
+namespace {
+
+struct ToolRun {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string slurp(const std::filesystem::path& path) {
+  std::ifstream file(path);
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+class PtAim : public ::testing::Test {
+ protected:
+  void SetUp() override { io::write_calibration(calib_, {model_}); }
+
+  ToolRun run(const std::string& arguments) const {
+    const std::string command = std::string(PT_AIM_PATH) + " " + arguments + " >" +
+                                (dir_.path() / "out").string() + " 2>" + (dir_.path() / "err").string();
+    const int status = std::system(command.c_str());
+    ToolRun r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(dir_.path() / "out");
+    r.err = slurp(dir_.path() / "err");
+    return r;
+  }
+
+  static double json_value(const std::string& json, const std::string& key) {
+    std::smatch match;
+    const std::regex pattern("\"" + key + "\": ([-+0-9.eE]+)");
+    if (!std::regex_search(json, match, pattern)) {
+      ADD_FAILURE() << "no " << key << " in " << json;
+      return NAN;
+    }
+    return std::stod(match[1]);
+  }
+
+  static std::string target_arg(const Eigen::Vector3d& t) {
+    std::ostringstream text;
+    text.precision(17);
+    text << "--target=" << t.x() << "," << t.y() << "," << t.z();
+    return text.str();
+  }
+
+  testing::TempDir dir_;
+  PanTiltModeld model_ = sim::paper_model();
+  std::filesystem::path calib_ = dir_.path() / "calib.yaml";
+};
+
+TEST_F(PtAim, JsonAimPutsTheTargetOnTheOpticalAxis) {
+  const Eigen::Vector3d target = model_.world_from_camera(Eigen::Vector3d(0, 0, 2.5), 0.3, -0.2);
+  const ToolRun r = run("--calib " + calib_.string() + " " + target_arg(target) + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"status\": \"ok\""), std::string::npos) << r.out;
+  EXPECT_NEAR(json_value(r.out, "pan_rad"), 0.3, 1e-9);
+  EXPECT_NEAR(json_value(r.out, "tilt_rad"), -0.2, 1e-9);
+  EXPECT_NEAR(json_value(r.out, "pan_us"), model_.pan_servo.pulse_us(0.3), 1e-6);
+  EXPECT_NEAR(json_value(r.out, "tilt_us"), model_.tilt_servo.pulse_us(-0.2), 1e-6);
+  EXPECT_NEAR(json_value(r.out, "range_m"), 2.5, 1e-9);
+  EXPECT_LT(json_value(r.out, "residual_m"), 1e-9);
+  EXPECT_GE(json_value(r.out, "iterations"), 1);
+}
+
+TEST_F(PtAim, AnyPixelAndCurrentPose) {
+  const Eigen::Vector2d pixel(400, 300);
+  const Eigen::Vector3d target = model_.world_from_camera(1.7 * model_.camera.ray(pixel), -0.5, 0.3);
+  const ToolRun r = run("--calib " + calib_.string() + " " + target_arg(target) +
+                    " --pixel 400,300 --from 1100,1700 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const double pan = json_value(r.out, "pan_rad");
+  const double tilt = json_value(r.out, "tilt_rad");
+  EXPECT_NEAR((model_.camera.project(model_.camera_from_world(target, pan, tilt)) - pixel).norm(), 0.0, 1e-6);
+}
+
+TEST_F(PtAim, TextOutputAndEverySolver) {
+  const Eigen::Vector3d target(0.2, -0.1, 2.0);
+  for (const char* solver : {"newton", "jacobian-transpose", "ideal"}) {
+    const ToolRun r = run("--calib " + calib_.string() + " " + target_arg(target) + " --solver " + solver);
+    EXPECT_EQ(r.exit_code, 0) << solver << ": " << r.err;
+    EXPECT_NE(r.out.find("status      ok"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(" deg "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(std::string("(") + solver + ")"), std::string::npos) << r.out;
+  }
+}
+
+TEST_F(PtAim, UnreachableTargetExitsThree) {
+  const ToolRun r = run("--calib " + calib_.string() + " --target=-2,0,-1 --json");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.out.find("\"status\": \"out_of_limits\""), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("limits"), std::string::npos) << r.err;
+}
+
+TEST_F(PtAim, BadInputExitsTwoWithAMessage) {
+  struct Case {
+    std::string arguments;
+    std::string expected_in_stderr;
+  };
+  std::ofstream(dir_.path() / "broken.yaml") << "format: pantilt-calibration/1\ncamera: {width: 640}\n";
+  const std::string calib = "--calib " + calib_.string() + " ";
+  const std::vector<Case> cases{
+      {"--calib /nonexistent.yaml --target 0,0,1", "/nonexistent.yaml"},
+      {"--calib " + (dir_.path() / "broken.yaml").string() + " --target 0,0,1", "broken.yaml:2: camera: missing key 'height'"},
+      {calib + "--target 0,1", "--target '0,1': expected 3"},
+      {calib + "--target 0,x,1", "'x' is not a finite number"},
+      {calib + "--target 0,0,1 --pixel 5000,10", "outside the 1920 x 1080 image"},
+      {calib + "--target 0,0,1 --from 3000,1500", "--from: pan 3000"},
+      {calib + "--target 0,0,1 --solver magic", "solver"},
+      {"--target 0,0,1", "--calib is required"},
+  };
+  for (const Case& c : cases) {
+    const ToolRun r = run(c.arguments);
+    EXPECT_EQ(r.exit_code, 2) << c.arguments << "\n" << r.out << r.err;
+    EXPECT_NE(r.err.find(c.expected_in_stderr), std::string::npos) << c.arguments << ":\n" << r.err;
+  }
+}
+
+TEST_F(PtAim, HelpExplainsAndExitsZero) {
+  const ToolRun r = run("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* word : {"--calib", "--target", "--pixel", "--from", "--solver", "--json", "Exit codes"}) {
+    EXPECT_NE(r.out.find(word), std::string::npos) << word;
+  }
+}
+
+}  // namespace
+}  // namespace pantilt

@@ -1,0 +1,242 @@
+// Aiming: forward(inverse(t)) puts t on the requested ray, over many random rigs and the
+// paper's geometry; the analytic Jacobian; the choice among solutions; the failure statuses.
+#include "pantilt/core/aim.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "pantilt/sim/presets.hpp"
+#include "support/eigen_near.hpp"
+
+namespace pantilt {
+namespace {
+
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+
+struct Reachable {
+  Vector3d target;
+  Vector2d pixel;
+  JointAngles pose;
+};
+
+/// A target made by forward kinematics from a random pose within the limits (so reachable by
+/// construction) through a random pixel (or the principal point) at 0.45..8 m.
+Reachable reachable_target(const PanTiltModeld& model, std::mt19937_64& rng, bool any_pixel) {
+  Reachable r;
+  r.pose = {sim::uniform(rng, model.pan_servo.min_rad(), model.pan_servo.max_rad()),
+            sim::uniform(rng, model.tilt_servo.min_rad(), model.tilt_servo.max_rad())};
+  r.pixel = any_pixel ? Vector2d(sim::uniform(rng, 0, model.camera.width - 1),
+                                 sim::uniform(rng, 0, model.camera.height - 1))
+                      : model.camera.principal_point();
+  const double range = sim::uniform(rng, 0.45, 8.0);
+  r.target = model.world_from_camera(range * model.camera.ray(r.pixel), r.pose.pan_rad, r.pose.tilt_rad);
+  return r;
+}
+
+/// A miss of 1e-9 m at 0.45 m seen by a focal length up to 2300 px is at most 5e-6 px.
+constexpr double kPixelTolerance = 1e-5;
+
+/// The target lands on the pixel at the returned pose: its reprojection error in pixels.
+double pixel_error(const PanTiltModeld& model, const AimResult& result, const Reachable& r) {
+  const Vector3d seen = model.camera_from_world(r.target, result.pan_rad, result.tilt_rad);
+  return (model.camera.project(seen) - r.pixel).norm();
+}
+
+TEST(Aim, AnalyticJacobianEqualsNumeric) {
+  std::mt19937_64 rng(10);
+  for (std::uint64_t seed = 0; seed < 200; ++seed) {
+    const PanTiltModeld model = sim::random_model(seed);
+    const Vector3d ray = model.camera.ray(Vector2d(sim::uniform(rng, 0, 600), sim::uniform(rng, 0, 400)));
+    const Vector3d target(0.2, -0.1, 2.0);
+    const Vector3d theta(sim::uniform(rng, -1.5, 1.5), sim::uniform(rng, -0.8, 0.8), sim::uniform(rng, 0.4, 8));
+    const Eigen::Matrix3d analytic = aim_detail::evaluate(model, ray, target, theta).jacobian;
+    Eigen::Matrix3d numeric;
+    const double h = 1e-6;
+    for (int i = 0; i < 3; ++i) {
+      const Vector3d step = Vector3d::Unit(i) * h;
+      numeric.col(i) = (aim_detail::evaluate(model, ray, target, theta + step).residual -
+                        aim_detail::evaluate(model, ray, target, theta - step).residual) /
+                       (2 * h);
+    }
+    EXPECT_EIGEN_NEAR(analytic, numeric, 1e-7);
+  }
+}
+
+TEST(Aim, TwoRotationClosedFormIsExact) {
+  std::mt19937_64 rng(11);
+  for (int trial = 0; trial < 1000; ++trial) {
+    const Vector3d a = sim::skewed(rng, Vector3d::UnitY(), 0.3);
+    const Vector3d b = sim::skewed(rng, Vector3d::UnitX(), 0.3);
+    const Vector3d u = sim::skewed(rng, Vector3d::UnitZ(), 0.5);
+    const double alpha = sim::uniform(rng, -kPi, kPi);
+    const double beta = sim::uniform(rng, -1.0, 1.0);
+    const RotationAxisd pan(a, Vector3d::Zero());
+    const RotationAxisd tilt(b, Vector3d::Zero());
+    const Vector3d v = pan.rotation(alpha) * tilt.rotation(beta) * u;
+    const aim_detail::TwoRotations solutions = aim_detail::solve_two_rotations(a, b, u, v);
+    ASSERT_GE(solutions.count, 1);
+    for (int i = 0; i < solutions.count; ++i) {
+      const JointAngles& s = solutions.solutions[std::size_t(i)];
+      EXPECT_EIGEN_NEAR((pan.rotation(s.pan_rad) * tilt.rotation(s.tilt_rad) * u).eval(), v, 1e-12);
+    }
+  }
+}
+
+TEST(Aim, NewtonHitsEveryReachableTargetOnRandomRigsThroughAnyPixel) {
+  std::mt19937_64 rng(12);
+  int solved = 0;
+  int total = 0;
+  for (std::uint64_t seed = 0; seed < 200; ++seed) {
+    const PanTiltModeld model = sim::random_model(seed);
+    for (int trial = 0; trial < 50; ++trial) {
+      const Reachable r = reachable_target(model, rng, /*any_pixel=*/true);
+      AimOptions options;
+      options.pixel = r.pixel;
+      options.from = r.pose;  // the generating pose is then the nearest solution
+      const AimResult result = aim(model, r.target, options);
+      ++total;
+      ASSERT_EQ(result.status, AimStatus::ok) << "rig " << seed << " trial " << trial << ": " << result.message;
+      EXPECT_LT(result.residual_m, 1e-9);
+      EXPECT_LT(pixel_error(model, result, r), kPixelTolerance);
+      EXPECT_NEAR(result.pan_rad, r.pose.pan_rad, 1e-6);
+      EXPECT_NEAR(result.tilt_rad, r.pose.tilt_rad, 1e-6);
+      EXPECT_NEAR(result.pan_us, model.pan_servo.pulse_us(r.pose.pan_rad), 1e-3);
+      solved += result.status == AimStatus::ok;
+    }
+  }
+  EXPECT_EQ(solved, total);
+}
+
+TEST(Aim, NewtonOnPaperGeometryConvergesWithinEightIterationsFromRest) {
+  const PanTiltModeld model = sim::paper_model();
+  std::mt19937_64 rng(13);
+  int max_iterations = 0;
+  for (int trial = 0; trial < 5000; ++trial) {
+    const Reachable r = reachable_target(model, rng, /*any_pixel=*/false);
+    const AimResult result = aim(model, r.target);
+    ASSERT_EQ(result.status, AimStatus::ok) << "trial " << trial << ": " << result.message;
+    EXPECT_LT(result.residual_m, 1e-9);
+    EXPECT_LT(pixel_error(model, result, r), kPixelTolerance);
+    max_iterations = std::max(max_iterations, result.iterations);
+  }
+  EXPECT_LE(max_iterations, 8);
+}
+
+TEST(Aim, JacobianTransposeIsThePapersBaseline) {
+  const PanTiltModeld model = sim::paper_model();
+  std::mt19937_64 rng(14);
+  int ok = 0;
+  const int trials = 1000;
+  for (int trial = 0; trial < trials; ++trial) {
+    const Reachable r = reachable_target(model, rng, /*any_pixel=*/false);
+    AimOptions options;
+    options.solver = AimSolver::jacobian_transpose;
+    const AimResult result = aim(model, r.target, options);
+    if (result.status == AimStatus::ok) {
+      ++ok;
+      // It stops at 1 mm, so the target lands within 1 mm of the ray point.
+      EXPECT_LT(result.residual_m, 1e-3);
+      EXPECT_LE(result.iterations, 100);
+    } else {
+      EXPECT_FALSE(result.message.empty());
+    }
+  }
+  // The paper's algorithm is slow but mostly gets there; record the rate it reaches.
+  EXPECT_GT(ok, trials * 8 / 10);
+}
+
+TEST(Aim, IdealSolverIsExactOnAnIdealRigAndMissesOnASkewedOne) {
+  const PanTiltModeld skewed = sim::paper_model();
+  const PanTiltModeld ideal = ideal_counterpart(skewed);
+  std::mt19937_64 rng(15);
+  AimOptions options;
+  options.solver = AimSolver::ideal;
+  double worst_ideal = 0.0;
+  double mean_miss_on_skewed = 0.0;
+  const int trials = 1000;
+  for (int trial = 0; trial < trials; ++trial) {
+    const Reachable on_ideal = reachable_target(ideal, rng, false);
+    const AimResult exact = aim(ideal, on_ideal.target, options);
+    ASSERT_EQ(exact.status, AimStatus::ok);
+    worst_ideal = std::max(worst_ideal, exact.residual_m);
+    const Reachable on_skewed = reachable_target(skewed, rng, false);
+    mean_miss_on_skewed += aim(skewed, on_skewed.target, options).residual_m / trials;
+  }
+  EXPECT_LT(worst_ideal, 1e-12);
+  // The paper's axes pass ~10 cm from the optical centre and are skewed by ~10 deg: centimetres.
+  EXPECT_GT(mean_miss_on_skewed, 0.01);
+}
+
+TEST(Aim, ChoosesTheSolutionNearestTheCurrentPose) {
+  // Wide limits so both branches, (pan, tilt) and about (pan + pi, pi - tilt), are allowed.
+  PanTiltModeld model = sim::random_model(16);
+  model.pan_servo = sim::hobby_servo(179.0, 0.2);
+  model.tilt_servo = sim::hobby_servo(179.0, 0.2);
+  const Vector3d target(0.5, -1.0, 2.0);
+  AimOptions options;
+  const AimResult near_rest = aim(model, target, options);
+  ASSERT_EQ(near_rest.status, AimStatus::ok) << near_rest.message;
+  EXPECT_LT(std::abs(near_rest.pan_rad), 1.0);
+  options.from = {near_rest.pan_rad > 0 ? near_rest.pan_rad - kPi : near_rest.pan_rad + kPi,
+                  near_rest.tilt_rad > 0 ? kPi - near_rest.tilt_rad : -kPi - near_rest.tilt_rad};
+  const AimResult flipped = aim(model, target, options);
+  ASSERT_EQ(flipped.status, AimStatus::ok) << flipped.message;
+  EXPECT_GT(std::abs(flipped.pan_rad - near_rest.pan_rad), 2.0);
+  EXPECT_LT(flipped.residual_m, 1e-9);
+  EXPECT_LT(aim_detail::pose_distance({flipped.pan_rad, flipped.tilt_rad}, options.from), 0.5);
+}
+
+TEST(Aim, TargetBeyondTheServoLimitsIsOutOfLimits) {
+  const PanTiltModeld model = sim::paper_model();
+  for (const AimSolver solver : {AimSolver::newton, AimSolver::ideal}) {
+    AimOptions options;
+    options.solver = solver;
+    // Behind and to the side: pan would need about -120 deg; the servo allows +-90.
+    const AimResult result = aim(model, Vector3d(-2.0, 0.0, -1.0), options);
+    EXPECT_EQ(result.status, AimStatus::out_of_limits) << to_string(solver);
+    EXPECT_NE(result.message.find("limits"), std::string::npos) << result.message;
+  }
+  // Above the tilt range: 60 deg up with tilt limited to +-45 deg.
+  const AimResult too_high = aim(model, Vector3d(0.0, -3.4, 2.0));
+  EXPECT_EQ(too_high.status, AimStatus::out_of_limits) << too_high.message;
+}
+
+TEST(Aim, TargetInsideTheAxisOffsetsIsUnreachable) {
+  // The optical axis always stays 10 cm to the side of the pan axis (pan axis along y through
+  // x = 0.1, tilt about the camera's x): a target on the pan axis can never be on the ray.
+  PinholeCamerad camera;
+  camera.width = 640;
+  camera.height = 480;
+  camera.fx = camera.fy = 500;
+  camera.cx = 319.5;
+  camera.cy = 239.5;
+  const PanTiltModeld model{RotationAxisd(Vector3d::UnitY(), Vector3d(0.1, 0, 0)),
+                            RotationAxisd(Vector3d::UnitX(), Vector3d::Zero()), sim::hobby_servo(90),
+                            sim::hobby_servo(45), camera};
+  const AimResult result = aim(model, Vector3d(0.1, 0.3, 0.0));
+  EXPECT_EQ(result.status, AimStatus::unreachable) << result.message;
+  EXPECT_NE(result.message.find("offsets"), std::string::npos) << result.message;
+  EXPECT_NEAR(result.residual_m, 0.1, 1e-6);  // the closest the ray gets to the target
+}
+
+TEST(Aim, NonFiniteTargetIsNotAimedAt) {
+  EXPECT_EQ(aim(sim::paper_model(), Vector3d(NAN, 0, 1)).status, AimStatus::unreachable);
+}
+
+TEST(Aim, TrackingAimsAtWhatThePixelSawAtDepth) {
+  const PanTiltModeld model = sim::random_model(17);
+  const JointAngles current{0.3, -0.2};
+  const Vector3d world_point(0.4, 0.1, 1.5);
+  const Vector3d seen = model.camera_from_world(world_point, current.pan_rad, current.tilt_rad);
+  const Vector2d pixel = model.camera.project(seen);
+  const TrackResult tracked = track(model, current, pixel, seen.z());
+  EXPECT_EIGEN_NEAR(tracked.target_world_m, world_point, 1e-12);
+  ASSERT_EQ(tracked.aim.status, AimStatus::ok);
+  const Vector3d after = model.camera_from_world(world_point, tracked.aim.pan_rad, tracked.aim.tilt_rad);
+  EXPECT_EIGEN_NEAR(model.camera.project(after), model.camera.principal_point(), 1e-6);
+}
+
+}  // namespace
+}  // namespace pantilt

@@ -1,0 +1,71 @@
+// PinholeCamera: OpenCV's distortion model by hand, project/unproject round trips, rays.
+#include "pantilt/core/pinhole_camera.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "pantilt/sim/presets.hpp"
+#include "support/eigen_near.hpp"
+
+namespace pantilt {
+namespace {
+
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+
+TEST(PinholeCamera, MatchesOpenCvFormulaByHand) {
+  PinholeCamerad camera;
+  camera.width = 640;
+  camera.height = 480;
+  camera.fx = 500;
+  camera.fy = 510;
+  camera.cx = 320;
+  camera.cy = 240;
+  camera.distortion = {0.1, 0.01, 0.001, 0.002, 0.0001};
+  // x' = 0.1, y' = 0.2, r^2 = 0.05: radial = 1 + 0.1*0.05 + 0.01*0.0025 + 0.0001*0.000125
+  const double radial = 1.0000250125 + 0.005;
+  const double xd = 0.1 * radial + 2 * 0.001 * 0.1 * 0.2 + 0.002 * (0.05 + 2 * 0.01);
+  const double yd = 0.2 * radial + 0.001 * (0.05 + 2 * 0.04) + 2 * 0.002 * 0.1 * 0.2;
+  EXPECT_EIGEN_NEAR(camera.project(Vector3d(0.2, 0.4, 2.0)), Vector2d(500 * xd + 320, 510 * yd + 240), 1e-12);
+}
+
+TEST(PinholeCamera, UnprojectInvertsProjectOnRandomCameras) {
+  std::mt19937_64 rng(6);
+  for (std::uint64_t seed = 0; seed < 50; ++seed) {
+    const PinholeCamerad camera = sim::random_model(seed).camera;
+    for (int trial = 0; trial < 200; ++trial) {
+      const Vector2d pixel(sim::uniform(rng, 0, camera.width - 1), sim::uniform(rng, 0, camera.height - 1));
+      const double z = sim::uniform(rng, 0.3, 8.0);
+      const Vector3d point = camera.unproject(pixel, z);
+      EXPECT_NEAR(point.z(), z, 1e-15);
+      EXPECT_EIGEN_NEAR(camera.project(point), pixel, 1e-9);
+      const Vector3d ray = camera.ray(pixel);
+      EXPECT_NEAR(ray.norm(), 1.0, 1e-15);
+      EXPECT_EIGEN_NEAR(camera.project(3.0 * ray), pixel, 1e-9);
+    }
+  }
+}
+
+TEST(PinholeCamera, PrincipalPointRayIsTheOpticalAxis) {
+  const PinholeCamerad camera = sim::random_model(7).camera;
+  EXPECT_EIGEN_NEAR(camera.ray(camera.principal_point()), Vector3d::UnitZ(), 1e-15);
+}
+
+TEST(PinholeCamera, DistortionJacobianEqualsNumeric) {
+  std::mt19937_64 rng(8);
+  for (std::uint64_t seed = 0; seed < 50; ++seed) {
+    const PinholeCamerad camera = sim::random_model(seed).camera;
+    const Vector2d x(sim::uniform(rng, -0.6, 0.6), sim::uniform(rng, -0.4, 0.4));
+    Eigen::Matrix2d numeric;
+    const double h = 1e-7;
+    for (int i = 0; i < 2; ++i) {
+      const Vector2d step = Vector2d::Unit(i) * h;
+      numeric.col(i) = (camera.distort(x + step) - camera.distort(x - step)) / (2 * h);
+    }
+    EXPECT_EIGEN_NEAR(camera.distortion_jacobian(x), numeric, 1e-7);
+  }
+}
+
+}  // namespace
+}  // namespace pantilt

@@ -1,0 +1,127 @@
+// The calibration file: exact round trip, atomic writing, and a message naming file, line and
+// key for each malformed case.
+#include "pantilt/io/calibration_file.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+#include "pantilt/core/error.hpp"
+#include "pantilt/sim/presets.hpp"
+#include "support/eigen_near.hpp"
+#include "support/temp_dir.hpp"
+
+namespace pantilt::io {
+namespace {
+
+std::string paper_text() { return format_calibration(Calibration{sim::paper_model()}); }
+
+TEST(CalibrationFile, RoundTripIsExact) {
+  for (std::uint64_t seed = 0; seed < 50; ++seed) {
+    const PanTiltModeld model = sim::random_model(seed);
+    const PanTiltModeld read = parse_calibration(format_calibration({model}), "test.yaml").model;
+    EXPECT_EIGEN_NEAR(read.pan_axis.direction(), model.pan_axis.direction(), 1e-16);
+    EXPECT_EIGEN_NEAR(read.pan_axis.point(), model.pan_axis.point(), 1e-16);
+    EXPECT_EIGEN_NEAR(read.tilt_axis.direction(), model.tilt_axis.direction(), 1e-16);
+    EXPECT_EIGEN_NEAR(read.tilt_axis.point(), model.tilt_axis.point(), 1e-16);
+    EXPECT_EQ(read.pan_servo.rest_us(), model.pan_servo.rest_us());
+    EXPECT_EQ(read.pan_servo.gain_rad_per_us(), model.pan_servo.gain_rad_per_us());
+    EXPECT_EQ(read.tilt_servo.min_us(), model.tilt_servo.min_us());
+    EXPECT_EQ(read.tilt_servo.max_us(), model.tilt_servo.max_us());
+    EXPECT_EQ(read.camera.width, model.camera.width);
+    EXPECT_EQ(read.camera.fx, model.camera.fx);
+    EXPECT_EQ(read.camera.cy, model.camera.cy);
+    EXPECT_EQ(read.camera.distortion, model.camera.distortion);
+  }
+}
+
+TEST(CalibrationFile, WritesAtomicallyAndReadsBack) {
+  const testing::TempDir dir;
+  const std::filesystem::path path = dir.path() / "calib.yaml";
+  write_calibration(path, {sim::paper_model()});
+  const PanTiltModeld read = read_calibration(path).model;
+  EXPECT_EIGEN_NEAR(read.pan_axis.direction(), sim::paper_model().pan_axis.direction(), 1e-16);
+  // No temporary file is left beside it.
+  int files = 0;
+  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(dir.path())) ++files;
+  EXPECT_EQ(files, 1);
+}
+
+TEST(CalibrationFile, FailedWriteLeavesTheOldFileAlone) {
+  const testing::TempDir dir;
+  const std::filesystem::path missing_dir = dir.path() / "no" / "such" / "calib.yaml";
+  EXPECT_THROW(write_calibration(missing_dir, {sim::paper_model()}), FileError);
+  EXPECT_FALSE(std::filesystem::exists(missing_dir));
+}
+
+TEST(CalibrationFile, MissingFileNamesIt) {
+  try {
+    read_calibration("/nonexistent/calib.yaml");
+    FAIL() << "no error";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/calib.yaml"), std::string::npos);
+  }
+}
+
+/// `paper_text()` with the first match of `pattern` replaced, parsed: the message it gives.
+std::string error_after(const std::string& pattern, const std::string& replacement) {
+  const std::string text = std::regex_replace(paper_text(), std::regex(pattern), replacement,
+                                              std::regex_constants::format_first_only);
+  EXPECT_NE(text, paper_text()) << "pattern " << pattern << " did not match";
+  try {
+    parse_calibration(text, "calib.yaml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+struct Malformed {
+  const char* name;
+  const char* pattern;
+  const char* replacement;
+  const char* expected;  // a regex the message must contain
+};
+
+class CalibrationFileMalformed : public ::testing::TestWithParam<Malformed> {};
+
+TEST_P(CalibrationFileMalformed, IsRejectedWithFileLineAndKey) {
+  const Malformed& m = GetParam();
+  const std::string message = error_after(m.pattern, m.replacement);
+  EXPECT_TRUE(std::regex_search(message, std::regex(m.expected))) << message;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, CalibrationFileMalformed,
+    ::testing::Values(
+        Malformed{"unknown_format", "pantilt-calibration/1", "pantilt-calibration/9",
+                  "calib.yaml:\\d+: format: is 'pantilt-calibration/9'"},
+        Malformed{"missing_key", "  gain_rad_per_us: [^\\n]*\\n", "", "calib.yaml:\\d+: pan: missing key 'gain_rad_per_us'"},
+        Malformed{"wrong_type", "rest_us: 1500", "rest_us: fifteen", "calib.yaml:\\d+: pan.rest_us: must be a number, got 'fifteen'"},
+        Malformed{"nan", "rest_us: 1500", "rest_us: .nan", "calib.yaml:\\d+: pan.rest_us: must be a finite number"},
+        Malformed{"inf", "fx: 1081.37", "fx: .inf", "calib.yaml:\\d+: camera.fx: must be a finite number"},
+        Malformed{"list_size", "direction: \\[([^,\\]]+), ([^,\\]]+), ([^\\]]+)\\]", "direction: [$1, $2]",
+                  "calib.yaml:\\d+: pan.direction: must be a list of 3 numbers"},
+        Malformed{"not_unit", "direction: \\[([^,\\]]+), ([^,\\]]+), ([^\\]]+)\\]", "direction: [0.5, 0.5, 0.5]",
+                  "calib.yaml:\\d+: pan.direction: has length 0.866\\d*; it must be a unit vector"},
+        Malformed{"min_above_max", "min_us: 500", "min_us: 2600", "calib.yaml:\\d+: pan.min_us: 2600 must be below max_us 2500"},
+        Malformed{"rest_outside", "rest_us: 1500", "rest_us: 2600", "calib.yaml:\\d+: pan.rest_us: 2600 is outside the limits"},
+        Malformed{"zero_gain", "gain_rad_per_us: [^\\n]*", "gain_rad_per_us: 0", "calib.yaml:\\d+: pan.gain_rad_per_us: is 0; it must be positive"},
+        Malformed{"bad_width", "width: 1920", "width: -3", "calib.yaml:\\d+: camera.width: must be a positive whole number"},
+        Malformed{"missing_section", "\ntilt:", "\ntilted:", "calib.yaml:\\d+: missing key 'tilt'"},
+        Malformed{"not_yaml", "format:", "format: [", "calib.yaml:\\d+: not valid YAML"}),
+    [](const ::testing::TestParamInfo<Malformed>& param_info) { return std::string(param_info.param.name); });
+
+TEST(CalibrationFile, LineNumbersPointAtTheKey) {
+  const std::string message = error_after("rest_us: 1500", "rest_us: fifteen");
+  // The first rest_us is the pan joint's; find its line in the text.
+  const std::string text = paper_text();
+  const std::size_t at = text.find("rest_us:");
+  const long line = 1 + std::count(text.begin(), text.begin() + long(at), '\n');
+  EXPECT_NE(message.find("calib.yaml:" + std::to_string(line) + ":"), std::string::npos) << message;
+}
+
+}  // namespace
+}  // namespace pantilt::io
