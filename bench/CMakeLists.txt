@@ -1,1 +1,6 @@
-# benchmarks added below
+# Benchmarks (Google Benchmark). Each reports ratios against the baseline measured in the same
+# run; the figures and the command that produced them are in docs/benchmarks.md.
+find_package(benchmark REQUIRED)
+
+add_executable(bench_aim bench_aim.cpp)
+target_link_libraries(bench_aim PRIVATE pantilt::core pantilt::sim benchmark::benchmark)

@@ -19,6 +19,7 @@ pantilt_add_test(core_test
 pantilt_add_test(io_test
   SOURCES io/calibration_file_test.cpp
   LIBRARIES pantilt::io pantilt::sim)
+target_compile_definitions(io_test PRIVATE PANTILT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 if(PANTILT_BUILD_APPS)
   pantilt_add_test(apps_test

@@ -78,7 +78,7 @@ TEST(Aim, TwoRotationClosedFormIsExact) {
     const aim_detail::TwoRotations solutions = aim_detail::solve_two_rotations(a, b, u, v);
     ASSERT_GE(solutions.count, 1);
     for (int i = 0; i < solutions.count; ++i) {
-      const JointAngles& s = solutions.solutions[std::size_t(i)];
+      const JointAngles s = solutions.solutions[std::size_t(i)].angles();
       EXPECT_EIGEN_NEAR((pan.rotation(s.pan_rad) * tilt.rotation(s.tilt_rad) * u).eval(), v, 1e-12);
     }
   }

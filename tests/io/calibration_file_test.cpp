@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <sstream>
 
 #include "pantilt/core/error.hpp"
 #include "pantilt/sim/presets.hpp"
@@ -121,6 +122,21 @@ TEST(CalibrationFile, LineNumbersPointAtTheKey) {
   const std::size_t at = text.find("rest_us:");
   const long line = 1 + std::count(text.begin(), text.begin() + long(at), '\n');
   EXPECT_NE(message.find("calib.yaml:" + std::to_string(line) + ":"), std::string::npos) << message;
+}
+
+}  // namespace
+}  // namespace pantilt::io
+
+namespace pantilt::io {
+namespace {
+
+TEST(CalibrationFile, ShippedExampleIsThePaperRig) {
+  // examples/paper-rig.yaml is what format_calibration writes for the paper's rig: it cannot
+  // drift from the format or the preset unnoticed.
+  std::ifstream file(PANTILT_SOURCE_DIR "/examples/paper-rig.yaml");
+  std::ostringstream shipped;
+  shipped << file.rdbuf();
+  EXPECT_EQ(shipped.str(), paper_text());
 }
 
 }  // namespace

@@ -106,6 +106,44 @@ namespace aim_detail {
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
+/// A joint turn held as its cosine and sine, so that the closed form and Newton's small steps
+/// build rotations without trigonometric calls; the angle is read off once at the end.
+struct Turn {
+  double cos = 1.0;
+  double sin = 0.0;
+
+  static Turn of(double angle_rad) {
+    if (angle_rad == 0.0) return {};  // the rest pose, the usual `from`
+    return {std::cos(angle_rad), std::sin(angle_rad)};
+  }
+
+  /// The angle in (-pi, pi].
+  double angle() const { return std::atan2(sin, cos); }
+
+  /// cos(this - other), which grows as the two turns get nearer.
+  double closeness(const Turn& other) const { return cos * other.cos + sin * other.sin; }
+
+  /// This turn followed by `delta`: angle-addition formulas, with sin and cos of a small delta
+  /// from their Taylor series (|delta| < 0.5: the first omitted terms are below 1e-22).
+  Turn then(double delta) const {
+    double c = 0.0;
+    double s = 0.0;
+    if (std::abs(delta) < 0.5) {
+      const double d2 = delta * delta;
+      s = delta * (1.0 + d2 * (-1.0 / 6 + d2 * (1.0 / 120 + d2 * (-1.0 / 5040 + d2 * (1.0 / 362880 +
+          d2 * (-1.0 / 39916800 + d2 * (1.0 / 6227020800.0 + d2 * (-1.0 / 1307674368000.0 +
+          d2 * (1.0 / 355687428096000.0)))))))));
+      c = 1.0 + d2 * (-0.5 + d2 * (1.0 / 24 + d2 * (-1.0 / 720 + d2 * (1.0 / 40320 + d2 * (-1.0 / 3628800 +
+          d2 * (1.0 / 479001600.0 + d2 * (-1.0 / 87178291200.0 + d2 * (1.0 / 20922789888000.0 +
+          d2 * (-1.0 / 6402373705728000.0)))))))));
+    } else {
+      c = std::cos(delta);
+      s = std::sin(delta);
+    }
+    return {cos * c - sin * s, sin * c + cos * s};
+  }
+};
+
 /// The residual f = A_pan A_tilt (s d) - t and its Jacobian J = [df/dpan, df/dtilt, df/ds]:
 ///   u = A_tilt(tilt)(s d),  w = A_pan(pan) u,
 ///   df/dpan = n_pan x (w - p_pan),  df/dtilt = R_pan (n_tilt x (u - p_tilt)),
@@ -115,65 +153,113 @@ struct Evaluation {
   Matrix3d jacobian;
 };
 
-inline Evaluation evaluate(const PanTiltModeld& model, const Vector3d& ray, const Vector3d& target,
-                           const Vector3d& theta) {
+/// The intermediate points u (after the tilt) and w (after the pan) of the ray point s d.
+struct RayPoint {
+  Vector3d u;
+  Vector3d w;
+};
+
+inline RayPoint ray_point(const PanTiltModeld& model, const Vector3d& ray, const Turn& pan_turn,
+                          const Turn& tilt_turn, double s) {
   const RotationAxisd& pan = model.pan_axis;
   const RotationAxisd& tilt = model.tilt_axis;
-  const Matrix3d r_pan = pan.rotation(theta[0]);
-  const Matrix3d r_tilt = tilt.rotation(theta[1]);
-  const Vector3d u = tilt.point() + r_tilt * (theta[2] * ray - tilt.point());
-  const Vector3d w = pan.point() + r_pan * (u - pan.point());
-  Evaluation e;
-  e.residual = w - target;
-  e.jacobian.col(0) = pan.derivative_of_turned_point(w);
-  e.jacobian.col(1) = r_pan * tilt.derivative_of_turned_point(u);
-  e.jacobian.col(2) = r_pan * (r_tilt * ray);
-  return e;
+  // Rodrigues on vectors: a few turned vectors cost less than two rotation matrices.
+  const Vector3d u = tilt.point() + tilt.turn_vector(s * ray - tilt.point(), tilt_turn.cos, tilt_turn.sin);
+  return {u, pan.point() + pan.turn_vector(u - pan.point(), pan_turn.cos, pan_turn.sin)};
 }
 
-inline Vector3d ray_point_world(const PanTiltModeld& model, const Vector3d& ray, double pan_rad,
-                                double tilt_rad, double s) {
-  return model.world_from_camera(s * ray, pan_rad, tilt_rad);
+/// The ray's direction in the world at a pose: R_pan R_tilt d.
+inline Vector3d ray_direction(const PanTiltModeld& model, const Vector3d& ray, const Turn& pan_turn,
+                              const Turn& tilt_turn) {
+  return model.pan_axis.turn_vector(model.tilt_axis.turn_vector(ray, tilt_turn.cos, tilt_turn.sin),
+                                    pan_turn.cos, pan_turn.sin);
 }
 
-/// The angle of the turn about unit `axis` that takes `from` onto `to` (their parts normal
-/// to the axis).
-inline double angle_about(const Vector3d& axis, const Vector3d& from, const Vector3d& to) {
+inline Matrix3d jacobian_at(const PanTiltModeld& model, const Vector3d& ray, const Turn& pan_turn,
+                            const Turn& tilt_turn, const RayPoint& point) {
+  const RotationAxisd& pan = model.pan_axis;
+  const RotationAxisd& tilt = model.tilt_axis;
+  Matrix3d jacobian;
+  jacobian.col(0) = pan.derivative_of_turned_point(point.w);
+  jacobian.col(1) = pan.turn_vector(tilt.derivative_of_turned_point(point.u), pan_turn.cos, pan_turn.sin);
+  jacobian.col(2) = ray_direction(model, ray, pan_turn, tilt_turn);
+  return jacobian;
+}
+
+inline Evaluation evaluate(const PanTiltModeld& model, const Vector3d& ray, const Vector3d& target,
+                           const Turn& pan_turn, const Turn& tilt_turn, double s) {
+  const RayPoint point = ray_point(model, ray, pan_turn, tilt_turn, s);
+  return {point.w - target, jacobian_at(model, ray, pan_turn, tilt_turn, point)};
+}
+
+/// The same at theta = (pan, tilt, s).
+inline Evaluation evaluate(const PanTiltModeld& model, const Vector3d& ray, const Vector3d& target,
+                           const Vector3d& theta) {
+  return evaluate(model, ray, target, Turn::of(theta[0]), Turn::of(theta[1]), theta[2]);
+}
+
+/// The turn about unit `axis` that takes `from` onto `to` (their parts normal to the axis).
+inline Turn turn_about(const Vector3d& axis, const Vector3d& from, const Vector3d& to) {
   const Vector3d f = from - axis * axis.dot(from);
   const Vector3d t = to - axis * axis.dot(to);
-  return std::atan2(axis.dot(f.cross(t)), f.dot(t));
+  const double x = f.dot(t);
+  const double y = axis.dot(f.cross(t));
+  const double length_squared = x * x + y * y;
+  if (!(length_squared > 0.0)) return Turn{};  // from or to on the axis: any turn will do
+  const double inverse_length = 1.0 / std::sqrt(length_squared);
+  return {x * inverse_length, y * inverse_length};
 }
 
-/// Two turns about intersecting axes (Paden-Kahan subproblem 2): all (alpha, beta) with
+/// Two turns about intersecting axes (Paden-Kahan subproblem 2): (alpha, beta) with
 /// R_a(alpha) R_b(beta) u = v for unit a, b, u, v. The intermediate z = R_b(beta) u must satisfy
-/// a.z = a.v, b.z = b.u and |z| = 1; write z = x1 a + x2 b + x3 (a x b). No solution when the
-/// direction v cannot be reached; one when the two coincide.
+/// a.z = a.v, b.z = b.u and |z| = 1; write z = x1 a + x2 b + x3 (a x b). The two branches are
+/// the two signs of x3 (`branch` = +1 or -1). False when the direction v cannot be reached.
+struct TurnPair {
+  Turn pan;
+  Turn tilt;
+  JointAngles angles() const { return {pan.angle(), tilt.angle()}; }
+  /// Grows as the pair gets nearer `other` (the sum of the cosines of the differences).
+  double closeness(const TurnPair& other) const {
+    return pan.closeness(other.pan) + tilt.closeness(other.tilt);
+  }
+};
+
+inline bool solve_two_rotations_branch(const Vector3d& a, const Vector3d& b, const Vector3d& u,
+                                       const Vector3d& v, double branch, TurnPair& solution) {
+  const double c = a.dot(b);
+  const Vector3d w = a.cross(b);
+  const double w2 = w.squaredNorm();  // = 1 - c^2
+  if (w2 < 1e-12) return false;       // parallel axes: a one-parameter family, not a rig
+  const double inverse_w2 = 1.0 / w2;
+  const double av = a.dot(v);
+  const double bu = b.dot(u);
+  const double x1 = (av - c * bu) * inverse_w2;
+  const double x2 = (bu - c * av) * inverse_w2;
+  double x3_squared_w2 = 1.0 - (x1 * x1 + x2 * x2 + 2.0 * c * x1 * x2);
+  if (x3_squared_w2 < 0.0) {
+    if (x3_squared_w2 < -1e-12) return false;
+    x3_squared_w2 = 0.0;
+  }
+  const Vector3d z = x1 * a + x2 * b + branch * std::sqrt(x3_squared_w2 * inverse_w2) * w;
+  solution = {turn_about(a, z, v), turn_about(b, u, z)};
+  return true;
+}
+
+/// Both branches (they coincide when x3 = 0), with the branch sign of each.
 struct TwoRotations {
-  std::array<JointAngles, 2> solutions;
+  std::array<TurnPair, 2> solutions;
+  std::array<double, 2> branches{1.0, -1.0};
   int count = 0;
 };
 
 inline TwoRotations solve_two_rotations(const Vector3d& a, const Vector3d& b, const Vector3d& u,
                                         const Vector3d& v) {
   TwoRotations result;
-  const double c = a.dot(b);
-  const Vector3d w = a.cross(b);
-  const double w2 = w.squaredNorm();  // = 1 - c^2
-  if (w2 < 1e-12) return result;      // parallel axes: a one-parameter family, not a rig
-  const double av = a.dot(v);
-  const double bu = b.dot(u);
-  const double x1 = (av - c * bu) / w2;
-  const double x2 = (bu - c * av) / w2;
-  double x3_squared_w2 = 1.0 - (x1 * x1 + x2 * x2 + 2.0 * c * x1 * x2);
-  if (x3_squared_w2 < 0.0) {
-    if (x3_squared_w2 < -1e-12) return result;
-    x3_squared_w2 = 0.0;
-  }
-  const double x3 = std::sqrt(x3_squared_w2 / w2);
-  for (const double sign : {1.0, -1.0}) {
-    const Vector3d z = x1 * a + x2 * b + sign * x3 * w;
-    result.solutions[std::size_t(result.count++)] = {angle_about(a, z, v), angle_about(b, u, z)};
-    if (x3 == 0.0) break;
+  for (const double branch : {1.0, -1.0}) {
+    if (solve_two_rotations_branch(a, b, u, v, branch, result.solutions[std::size_t(result.count)])) {
+      result.branches[std::size_t(result.count)] = branch;
+      ++result.count;
+    }
   }
   return result;
 }
@@ -206,7 +292,9 @@ inline bool within_limits(const PanTiltModeld& model, double pan_rad, double til
 }
 
 inline double pose_distance(const JointAngles& a, const JointAngles& b) {
-  return std::hypot(a.pan_rad - b.pan_rad, a.tilt_rad - b.tilt_rad);
+  const double pan = a.pan_rad - b.pan_rad;
+  const double tilt = a.tilt_rad - b.tilt_rad;
+  return std::sqrt(pan * pan + tilt * tilt);
 }
 
 inline void fill_pulses(const PanTiltModeld& model, AimResult& result) {
@@ -224,53 +312,41 @@ inline std::string limits_message(const PanTiltModeld& model, double pan_rad, do
   return message.str();
 }
 
-/// Closed-form starts for Newton: the two-rotation solution for the model's own directions as
-/// if both axes passed through the optical centre, corrected once for where the optical centre
-/// really is at that pose (its offset from the axes is what the closed form ignores).
-struct Start {
-  Vector3d theta;
+/// A point of Newton's search: the two turns and the range s along the ray.
+struct AimState {
+  Turn pan;
+  Turn tilt;
+  double s = 0.0;
 };
 
-inline int closed_form_starts(const PanTiltModeld& model, const Vector3d& ray, const Vector3d& target,
-                              const JointAngles& from, std::array<Start, 2>& starts) {
-  const Vector3d& a = model.pan_axis.direction();
-  const Vector3d& b = model.tilt_axis.direction();
-  const TwoRotations first = solve_two_rotations(a, b, ray, target.normalized());
-  int count = 0;
-  for (int i = 0; i < first.count; ++i) {
-    const JointAngles& uncorrected = first.solutions[std::size_t(i)];
-    JointAngles guess = uncorrected;
-    const Vector3d centre = ray_point_world(model, ray, guess.pan_rad, guess.tilt_rad, 0.0);
-    const Vector3d to_target = target - centre;
-    if (to_target.squaredNorm() > 0.0) {
-      const TwoRotations corrected = solve_two_rotations(a, b, ray, to_target.normalized());
-      double best = HUGE_VAL;
-      for (int j = 0; j < corrected.count; ++j) {
-        const JointAngles& candidate = corrected.solutions[std::size_t(j)];
-        const double distance = pose_distance(candidate, uncorrected);
-        if (distance < best) {
-          best = distance;
-          guess = candidate;
-        }
-      }
+/// The camera's optical centre in the world at a pose: A_pan A_tilt 0.
+inline Vector3d optical_centre(const PanTiltModeld& model, const Turn& pan, const Turn& tilt) {
+  const RotationAxisd& pan_axis = model.pan_axis;
+  const RotationAxisd& tilt_axis = model.tilt_axis;
+  const Vector3d u = tilt_axis.point() - tilt_axis.turn_vector(tilt_axis.point(), tilt.cos, tilt.sin);
+  return pan_axis.point() + pan_axis.turn_vector(u - pan_axis.point(), pan.cos, pan.sin);
+}
+
+/// A start for Newton on one branch: the two-rotation closed form for the model's own axis
+/// directions, as if both axes passed through the optical centre (`uncorrected`), corrected
+/// once for where the optical centre really is at that pose (the offset the closed form
+/// ignores), with s the distance from there to the target.
+inline AimState corrected_start(const PanTiltModeld& model, const Vector3d& ray, const Vector3d& target,
+                                const TurnPair& uncorrected, double branch) {
+  const Vector3d to_target = target - optical_centre(model, uncorrected.pan, uncorrected.tilt);
+  TurnPair start = uncorrected;
+  if (to_target.squaredNorm() > 0.0) {
+    TurnPair corrected;
+    if (solve_two_rotations_branch(model.pan_axis.direction(), model.tilt_axis.direction(), ray,
+                                   to_target.normalized(), branch, corrected)) {
+      start = corrected;
     }
-    guess.pan_rad = nearest_turn(guess.pan_rad, from.pan_rad);
-    guess.tilt_rad = nearest_turn(guess.tilt_rad, from.tilt_rad);
-    const Vector3d centre_now = ray_point_world(model, ray, guess.pan_rad, guess.tilt_rad, 0.0);
-    const Vector3d direction_now = ray_point_world(model, ray, guess.pan_rad, guess.tilt_rad, 1.0) - centre_now;
-    starts[std::size_t(count++)].theta =
-        Vector3d(guess.pan_rad, guess.tilt_rad, std::max((target - centre_now).dot(direction_now), 1e-3));
   }
-  // Nearest the current pose first.
-  if (count == 2 && pose_distance({starts[1].theta[0], starts[1].theta[1]}, from) <
-                        pose_distance({starts[0].theta[0], starts[0].theta[1]}, from)) {
-    std::swap(starts[0], starts[1]);
-  }
-  return count;
+  return {start.pan, start.tilt, to_target.norm()};
 }
 
 struct NewtonRun {
-  Vector3d theta;
+  AimState state;
   double residual_m = HUGE_VAL;
   int iterations = 0;
   bool converged = false;
@@ -279,32 +355,39 @@ struct NewtonRun {
   bool stationary = false;
 };
 
+/// Newton's method on f(pan, tilt, s) = 0; a step that does not reduce |f| is retried with
+/// Levenberg-Marquardt damping, which falls away again once steps succeed.
 inline NewtonRun newton(const PanTiltModeld& model, const Vector3d& ray, const Vector3d& target,
-                        const Vector3d& theta0, double tolerance_m, int max_iterations) {
+                        const AimState& start, double tolerance_m, int max_iterations) {
   NewtonRun run;
-  run.theta = theta0;
-  Evaluation e = evaluate(model, ray, target, run.theta);
+  run.state = start;
+  Evaluation e = evaluate(model, ray, target, start.pan, start.tilt, start.s);
   run.residual_m = e.residual.norm();
   double damping = 0.0;  // 0: a plain Newton step; > 0: Levenberg-Marquardt
-  Vector3d gradient = Vector3d::Zero();
   while (run.residual_m >= tolerance_m && run.iterations < max_iterations) {
     ++run.iterations;
     Vector3d step;
     if (damping == 0.0) {
-      step = -e.jacobian.partialPivLu().solve(e.residual);
+      step = -(e.jacobian.inverse() * e.residual);
     } else {
       Matrix3d normal = e.jacobian.transpose() * e.jacobian;
       normal.diagonal() *= 1.0 + damping;
       step = -normal.ldlt().solve(e.jacobian.transpose() * e.residual);
     }
-    gradient = e.jacobian.transpose() * e.residual;
-    const Vector3d candidate = run.theta + step;
-    const Evaluation trial = evaluate(model, ray, target, candidate);
-    const double trial_residual = trial.residual.norm();
-    if (step.allFinite() && trial_residual < run.residual_m) {
-      run.theta = candidate;
-      e = trial;
-      run.residual_m = trial_residual;
+    if (!step.allFinite()) {
+      damping = damping == 0.0 ? 1e-4 : damping * 10.0;
+      continue;
+    }
+    const AimState trial{run.state.pan.then(step[0]), run.state.tilt.then(step[1]), run.state.s + step[2]};
+    const RayPoint trial_point = ray_point(model, ray, trial.pan, trial.tilt, trial.s);
+    const Vector3d trial_residual = trial_point.w - target;
+    const double trial_norm = trial_residual.norm();
+    if (trial_norm < run.residual_m) {
+      run.state = trial;
+      run.residual_m = trial_norm;
+      e.residual = trial_residual;
+      // The Jacobian only when another step will need it.
+      if (trial_norm >= tolerance_m) e.jacobian = jacobian_at(model, ray, trial.pan, trial.tilt, trial_point);
       damping = damping < 1e-9 ? 0.0 : damping * 0.1;
     } else {
       damping = damping == 0.0 ? 1e-4 : damping * 10.0;
@@ -313,7 +396,7 @@ inline NewtonRun newton(const PanTiltModeld& model, const Vector3d& ray, const V
   }
   run.converged = run.residual_m < tolerance_m;
   if (!run.converged) {
-    gradient = e.jacobian.transpose() * e.residual;
+    const Vector3d gradient = e.jacobian.transpose() * e.residual;
     // The cosine between the residual and the Jacobian's range: near zero, no direction of
     // (pan, tilt, s) reduces the miss any more.
     run.stationary = gradient.norm() <= 1e-4 * e.jacobian.norm() * run.residual_m;
@@ -323,41 +406,49 @@ inline NewtonRun newton(const PanTiltModeld& model, const Vector3d& ray, const V
 
 inline AimResult aim_newton(const PanTiltModeld& model, const Vector3d& ray, const Vector3d& target,
                             const AimOptions& options) {
-  std::array<Start, 2> starts;
-  int count = closed_form_starts(model, ray, target, options.from, starts);
-  if (count == 0) {
-    // The target's direction is out of reach of the axes' directions alone: try from the
-    // current pose; only the offsets could still make it reachable.
-    const Vector3d centre = ray_point_world(model, ray, options.from.pan_rad, options.from.tilt_rad, 0.0);
-    starts[0].theta = Vector3d(options.from.pan_rad, options.from.tilt_rad, (target - centre).norm());
-    count = 1;
+  // The branches of the closed form, nearest the current pose first; each is corrected and
+  // polished by Newton only when the ones before it gave no solution within the limits.
+  const TurnPair from{Turn::of(options.from.pan_rad), Turn::of(options.from.tilt_rad)};
+  TwoRotations closed_form =
+      solve_two_rotations(model.pan_axis.direction(), model.tilt_axis.direction(), ray, target.normalized());
+  if (closed_form.count == 2 && closed_form.solutions[1].closeness(from) > closed_form.solutions[0].closeness(from)) {
+    std::swap(closed_form.solutions[0], closed_form.solutions[1]);
+    std::swap(closed_form.branches[0], closed_form.branches[1]);
   }
-  AimResult result;
+  const int starts = std::max(closed_form.count, 1);
+  const auto start = [&](int i) {
+    if (closed_form.count == 0) {
+      // The target's direction is out of reach of the axes' directions alone: try from the
+      // current pose; only the offsets could still make it reachable.
+      return AimState{from.pan, from.tilt, (target - optical_centre(model, from.pan, from.tilt)).norm()};
+    }
+    return corrected_start(model, ray, target, closed_form.solutions[std::size_t(i)],
+                           closed_form.branches[std::size_t(i)]);
+  };
+
   int iterations = 0;
   std::optional<AimResult> outside_limits;
   bool behind_camera = false;
   bool stationary = true;
   NewtonRun best_run;
-  best_run.theta = starts[0].theta;
-  for (int i = 0; i < count; ++i) {
-    const NewtonRun run = newton(model, ray, target, starts[std::size_t(i)].theta, options.tolerance_m,
-                                 options.max_iterations);
+  for (int i = 0; i < starts; ++i) {
+    const NewtonRun run = newton(model, ray, target, start(i), options.tolerance_m, options.max_iterations);
     iterations += run.iterations;
     if (run.residual_m < best_run.residual_m) best_run = run;
     if (!run.converged) {
       stationary = stationary && run.stationary;
       continue;
     }
-    if (run.theta[2] <= 0.0) {
+    if (run.state.s <= 0.0) {
       behind_camera = true;
       continue;
     }
     AimResult candidate;
-    candidate.pan_rad = wrap_into_limits(run.theta[0], options.from.pan_rad, model.pan_servo.min_rad(),
+    candidate.pan_rad = wrap_into_limits(run.state.pan.angle(), options.from.pan_rad, model.pan_servo.min_rad(),
                                          model.pan_servo.max_rad());
-    candidate.tilt_rad = wrap_into_limits(run.theta[1], options.from.tilt_rad, model.tilt_servo.min_rad(),
-                                          model.tilt_servo.max_rad());
-    candidate.range_m = run.theta[2];
+    candidate.tilt_rad = wrap_into_limits(run.state.tilt.angle(), options.from.tilt_rad,
+                                          model.tilt_servo.min_rad(), model.tilt_servo.max_rad());
+    candidate.range_m = run.state.s;
     candidate.residual_m = run.residual_m;
     fill_pulses(model, candidate);
     if (within_limits(model, candidate.pan_rad, candidate.tilt_rad)) {
@@ -375,9 +466,10 @@ inline AimResult aim_newton(const PanTiltModeld& model, const Vector3d& ray, con
     outside_limits->iterations = iterations;
     return *outside_limits;
   }
-  result.pan_rad = best_run.theta[0];
-  result.tilt_rad = best_run.theta[1];
-  result.range_m = best_run.theta[2];
+  AimResult result;
+  result.pan_rad = nearest_turn(best_run.state.pan.angle(), options.from.pan_rad);
+  result.tilt_rad = nearest_turn(best_run.state.tilt.angle(), options.from.tilt_rad);
+  result.range_m = best_run.state.s;
   result.residual_m = best_run.residual_m;
   result.iterations = iterations;
   fill_pulses(model, result);
@@ -459,8 +551,9 @@ inline AimResult aim_ideal(const PanTiltModeld& model, const Vector3d& ray, cons
   }
   double best_distance = HUGE_VAL;
   bool found_within_limits = false;
+  TurnPair chosen;
   for (int i = 0; i < closed_form.count; ++i) {
-    JointAngles pose = closed_form.solutions[std::size_t(i)];
+    JointAngles pose = closed_form.solutions[std::size_t(i)].angles();
     pose.pan_rad = wrap_into_limits(pose.pan_rad, options.from.pan_rad, model.pan_servo.min_rad(),
                                     model.pan_servo.max_rad());
     pose.tilt_rad = wrap_into_limits(pose.tilt_rad, options.from.tilt_rad, model.tilt_servo.min_rad(),
@@ -472,14 +565,14 @@ inline AimResult aim_ideal(const PanTiltModeld& model, const Vector3d& ray, cons
       best_distance = distance;
       result.pan_rad = pose.pan_rad;
       result.tilt_rad = pose.tilt_rad;
+      chosen = closed_form.solutions[std::size_t(i)];
     }
   }
   // How the answer lands on the model being aimed: the foot of the perpendicular on its ray.
-  const Vector3d centre = ray_point_world(model, ray, result.pan_rad, result.tilt_rad, 0.0);
-  const Vector3d direction = ray_point_world(model, ray, result.pan_rad, result.tilt_rad, 1.0) - centre;
+  const Vector3d centre = optical_centre(model, chosen.pan, chosen.tilt);
+  const Vector3d direction = ray_direction(model, ray, chosen.pan, chosen.tilt);
   result.range_m = (target - centre).dot(direction);
-  result.residual_m =
-      (ray_point_world(model, ray, result.pan_rad, result.tilt_rad, result.range_m) - target).norm();
+  result.residual_m = (ray_point(model, ray, chosen.pan, chosen.tilt, result.range_m).w - target).norm();
   fill_pulses(model, result);
   if (found_within_limits) {
     result.status = AimStatus::ok;

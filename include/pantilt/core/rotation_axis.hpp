@@ -49,8 +49,12 @@ class RotationAxis {
   Matrix3 rotation(const Scalar& angle_rad) const {
     using std::cos;
     using std::sin;
-    const Scalar c = cos(angle_rad);
-    const Scalar s = sin(angle_rad);
+    return rotation_from_cos_sin(cos(angle_rad), sin(angle_rad));
+  }
+
+  /// Rodrigues' formula, R = c I + s [n]x + (1 - c) n n^T, for a turn whose cosine and sine
+  /// are given (c^2 + s^2 = 1): lets a solver that tracks them skip the trigonometry.
+  Matrix3 rotation_from_cos_sin(const Scalar& c, const Scalar& s) const {
     const Vector3& n = direction_;
     Matrix3 n_cross;
     n_cross << Scalar(0), -n.z(), n.y(), n.z(), Scalar(0), -n.x(), -n.y(), n.x(), Scalar(0);
@@ -64,6 +68,13 @@ class RotationAxis {
     transform.linear() = r;
     transform.translation() = point_ - r * point_;
     return transform;
+  }
+
+  /// v turned about the direction (a free vector: the line's position does not matter) by the
+  /// turn whose cosine and sine are given: c v + s (n x v) + (1 - c)(n . v) n.
+  Vector3 turn_vector(const Vector3& v, const Scalar& c, const Scalar& s) const {
+    const Vector3& n = direction_;
+    return c * v + s * n.cross(v) + ((Scalar(1) - c) * n.dot(v)) * n;
   }
 
   /// x turned by angle_rad about the line.

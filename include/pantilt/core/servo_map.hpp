@@ -61,9 +61,13 @@ class ServoMap {
 
   /// The empty string when the invariants hold, else what is wrong (for error messages).
   std::string invariant_violation() const {
+    const bool finite = std::isfinite(rest_us_) && std::isfinite(gain_rad_per_us_) &&
+                        std::isfinite(min_us_) && std::isfinite(max_us_);
+    if (finite && gain_rad_per_us_ > 0.0 && min_us_ < max_us_ && rest_us_ >= min_us_ && rest_us_ <= max_us_) {
+      return {};
+    }
     std::ostringstream problem;
-    if (!std::isfinite(rest_us_) || !std::isfinite(gain_rad_per_us_) || !std::isfinite(min_us_) ||
-        !std::isfinite(max_us_)) {
+    if (!finite) {
       problem << "rest_us, gain_rad_per_us, min_us and max_us must be finite numbers";
     } else if (!(gain_rad_per_us_ > 0.0)) {
       problem << "gain_rad_per_us is " << gain_rad_per_us_
