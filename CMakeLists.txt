@@ -39,22 +39,30 @@ target_compile_features(pantilt_core INTERFACE cxx_std_17)
 add_library(pantilt_io
   src/io/atomic_file.cpp
   src/io/calibration_file.cpp
+  src/io/dataset.cpp
   src/io/yaml_reader.cpp)
 add_library(pantilt::io ALIAS pantilt_io)
 set_target_properties(pantilt_io PROPERTIES EXPORT_NAME io OUTPUT_NAME pantilt_io)
 target_link_libraries(pantilt_io PUBLIC pantilt_core PRIVATE yaml-cpp)
 
-# --- pantilt::sim: synthetic rigs with known truth (header-only for now) --------------------
-add_library(pantilt_sim INTERFACE)
+# --- pantilt::sim: synthetic rigs with known truth and their observations, Eigen only -------
+add_library(pantilt_sim src/sim/scenario.cpp)
 add_library(pantilt::sim ALIAS pantilt_sim)
-set_target_properties(pantilt_sim PROPERTIES EXPORT_NAME sim)
-target_link_libraries(pantilt_sim INTERFACE pantilt_core)
+set_target_properties(pantilt_sim PROPERTIES EXPORT_NAME sim OUTPUT_NAME pantilt_sim)
+target_link_libraries(pantilt_sim PUBLIC pantilt_core)
+
+# --- pantilt::render: the synthetic rig's images and dataset on disk, OpenCV -----------------
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+add_library(pantilt_render src/sim/render.cpp src/sim/write_dataset.cpp)
+add_library(pantilt::render ALIAS pantilt_render)
+set_target_properties(pantilt_render PROPERTIES EXPORT_NAME render OUTPUT_NAME pantilt_render)
+target_link_libraries(pantilt_render PUBLIC pantilt_sim pantilt_io ${OpenCV_LIBS} PRIVATE yaml-cpp)
 
 # --- pantilt::pantilt: everything ----------------------------------------------------------
 add_library(pantilt_pantilt INTERFACE)
 add_library(pantilt::pantilt ALIAS pantilt_pantilt)
 set_target_properties(pantilt_pantilt PROPERTIES EXPORT_NAME pantilt)
-target_link_libraries(pantilt_pantilt INTERFACE pantilt_core pantilt_io pantilt_sim)
+target_link_libraries(pantilt_pantilt INTERFACE pantilt_core pantilt_io pantilt_sim pantilt_render)
 
 if(PANTILT_BUILD_APPS)
   add_subdirectory(apps)
@@ -71,7 +79,7 @@ endif()
 
 # --- install and the exported package ------------------------------------------------------
 set(PANTILT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pantilt)
-install(TARGETS pantilt_core pantilt_io pantilt_sim pantilt_pantilt EXPORT pantiltTargets
+install(TARGETS pantilt_core pantilt_io pantilt_sim pantilt_render pantilt_pantilt EXPORT pantiltTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -41,3 +41,7 @@ add_test(NAME install_and_consume
     -DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}
     -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_consume.cmake)
+
+pantilt_add_test(sim_test
+  SOURCES sim/render_test.cpp sim/scenario_test.cpp io/dataset_test.cpp
+  LIBRARIES pantilt::render)

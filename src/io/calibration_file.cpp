@@ -4,13 +4,13 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
 #include "pantilt/core/error.hpp"
 #include "pantilt/io/atomic_file.hpp"
+#include "pantilt/io/number_format.hpp"
 #include "yaml_reader.hpp"
 
 namespace pantilt::io {
@@ -52,29 +52,8 @@ ServoMapd read_servo(const YamlReader& reader, const YAML::Node& joint, const st
   return ServoMapd(rest_us, gain, min_us, max_us);
 }
 
-PinholeCamerad read_camera(const YamlReader& reader, const YAML::Node& root) {
-  const YAML::Node node = reader.map(root, "", "camera");
-  PinholeCamerad camera;
-  camera.width = reader.positive_integer(node, "camera", "width");
-  camera.height = reader.positive_integer(node, "camera", "height");
-  camera.fx = reader.positive_number(node, "camera", "fx");
-  camera.fy = reader.positive_number(node, "camera", "fy");
-  camera.cx = reader.number(node, "camera", "cx");
-  camera.cy = reader.number(node, "camera", "cy");
-  const std::vector<double> distortion = reader.numbers(node, "camera", "distortion", 5);
-  std::copy(distortion.begin(), distortion.end(), camera.distortion.begin());
-  return camera;
-}
-
-/// The shortest decimal that reads back as exactly `value` ("1081.37", not "1081.3699999999999").
-std::string shortest(double value) {
-  char text[32];
-  const std::to_chars_result end = std::to_chars(text, text + sizeof text, value);
-  return std::string(text, end.ptr);
-}
-
 void emit_vector(YAML::Emitter& out, const Eigen::Vector3d& v) {
-  out << YAML::Flow << YAML::BeginSeq << shortest(v.x()) << shortest(v.y()) << shortest(v.z()) << YAML::EndSeq;
+  out << YAML::Flow << YAML::BeginSeq << shortest_decimal(v.x()) << shortest_decimal(v.y()) << shortest_decimal(v.z()) << YAML::EndSeq;
 }
 
 void emit_joint(YAML::Emitter& out, const char* name, const RotationAxisd& axis, const ServoMapd& servo) {
@@ -83,10 +62,10 @@ void emit_joint(YAML::Emitter& out, const char* name, const RotationAxisd& axis,
   emit_vector(out, axis.direction());
   out << YAML::Key << "point_m" << YAML::Value;
   emit_vector(out, axis.point());
-  out << YAML::Key << "rest_us" << YAML::Value << shortest(servo.rest_us());
-  out << YAML::Key << "gain_rad_per_us" << YAML::Value << shortest(servo.gain_rad_per_us());
-  out << YAML::Key << "min_us" << YAML::Value << shortest(servo.min_us());
-  out << YAML::Key << "max_us" << YAML::Value << shortest(servo.max_us());
+  out << YAML::Key << "rest_us" << YAML::Value << shortest_decimal(servo.rest_us());
+  out << YAML::Key << "gain_rad_per_us" << YAML::Value << shortest_decimal(servo.gain_rad_per_us());
+  out << YAML::Key << "min_us" << YAML::Value << shortest_decimal(servo.min_us());
+  out << YAML::Key << "max_us" << YAML::Value << shortest_decimal(servo.max_us());
   out << YAML::EndMap;
 }
 
@@ -123,16 +102,8 @@ std::string format_calibration(const Calibration& calibration) {
       "camera positively (right-hand rule) about each direction.");
   out << YAML::BeginMap;
   out << YAML::Key << "format" << YAML::Value << kCalibrationFormat;
-  out << YAML::Key << "camera" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "width" << YAML::Value << model.camera.width;
-  out << YAML::Key << "height" << YAML::Value << model.camera.height;
-  out << YAML::Key << "fx" << YAML::Value << shortest(model.camera.fx);
-  out << YAML::Key << "fy" << YAML::Value << shortest(model.camera.fy);
-  out << YAML::Key << "cx" << YAML::Value << shortest(model.camera.cx);
-  out << YAML::Key << "cy" << YAML::Value << shortest(model.camera.cy);
-  out << YAML::Key << "distortion" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-  for (const double k : model.camera.distortion) out << shortest(k);
-  out << YAML::EndSeq << YAML::EndMap;
+  out << YAML::Key << "camera" << YAML::Value;
+  emit_camera(out, model.camera, {});
   emit_joint(out, "pan", model.pan_axis, model.pan_servo);
   emit_joint(out, "tilt", model.tilt_axis, model.tilt_servo);
   out << YAML::EndMap;

@@ -1,11 +1,13 @@
 // YamlReader: typed access to YAML nodes with file:line:key error messages.
 #include "yaml_reader.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
 #include "pantilt/core/error.hpp"
+#include "pantilt/io/number_format.hpp"
 
 namespace pantilt::io {
 namespace {
@@ -143,6 +145,36 @@ Eigen::Vector3d YamlReader::vector3(const YAML::Node& parent, const std::string&
                                     const std::string& key) const {
   const std::vector<double> v = numbers(parent, parent_name, key, 3);
   return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
+PinholeCamerad read_camera(const YamlReader& reader, const YAML::Node& root, const std::string& key) {
+  const YAML::Node node = reader.map(root, "", key);
+  PinholeCamerad camera;
+  camera.width = reader.positive_integer(node, key, "width");
+  camera.height = reader.positive_integer(node, key, "height");
+  camera.fx = reader.positive_number(node, key, "fx");
+  camera.fy = reader.positive_number(node, key, "fy");
+  camera.cx = reader.number(node, key, "cx");
+  camera.cy = reader.number(node, key, "cy");
+  const std::vector<double> distortion = reader.numbers(node, key, "distortion", 5);
+  std::copy(distortion.begin(), distortion.end(), camera.distortion.begin());
+  return camera;
+}
+
+void emit_camera(YAML::Emitter& out, const PinholeCamerad& camera,
+                 const std::vector<std::pair<std::string, double>>& extra) {
+  out << YAML::BeginMap;
+  out << YAML::Key << "width" << YAML::Value << camera.width;
+  out << YAML::Key << "height" << YAML::Value << camera.height;
+  out << YAML::Key << "fx" << YAML::Value << shortest_decimal(camera.fx);
+  out << YAML::Key << "fy" << YAML::Value << shortest_decimal(camera.fy);
+  out << YAML::Key << "cx" << YAML::Value << shortest_decimal(camera.cx);
+  out << YAML::Key << "cy" << YAML::Value << shortest_decimal(camera.cy);
+  out << YAML::Key << "distortion" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (const double k : camera.distortion) out << shortest_decimal(k);
+  out << YAML::EndSeq;
+  for (const auto& [name, value] : extra) out << YAML::Key << name << YAML::Value << shortest_decimal(value);
+  out << YAML::EndMap;
 }
 
 std::string read_text_file(const std::filesystem::path& path) {

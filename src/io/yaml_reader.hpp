@@ -7,7 +7,10 @@
 #include <Eigen/Core>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "pantilt/core/pinhole_camera.hpp"
 
 namespace pantilt::io {
 
@@ -41,6 +44,13 @@ class YamlReader {
 
   std::string source_;
 };
+
+/// The camera map (width, height, fx, fy, cx, cy, distortion) under `key` of the root.
+PinholeCamerad read_camera(const YamlReader& reader, const YAML::Node& root, const std::string& key = "camera");
+
+/// Emits that map, followed by `extra` keys (name, value) inside it.
+void emit_camera(YAML::Emitter& out, const PinholeCamerad& camera,
+                 const std::vector<std::pair<std::string, double>>& extra);
 
 /// The whole content of a text file; FileError naming it when it cannot be read.
 std::string read_text_file(const std::filesystem::path& path);

@@ -12,13 +12,9 @@
 
 #include "pantilt/core/pan_tilt_model.hpp"
 #include "pantilt/core/units.hpp"
+#include "pantilt/sim/random.hpp"
 
 namespace pantilt::sim {
-
-/// Uniform in [low, high) from the top 53 bits of one engine draw.
-inline double uniform(std::mt19937_64& rng, double low, double high) {
-  return low + (high - low) * double(rng() >> 11) * 0x1.0p-53;
-}
 
 /// The hobby servo the presets assume: `gain_deg_per_us` around 1500 us, limits at
 /// +-limit_deg.

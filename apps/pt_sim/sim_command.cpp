@@ -1,0 +1,114 @@
+// pt_sim: writes a synthetic dataset (rig.yaml, frames.csv, corners.csv, truth.yaml, images).
+#include "pt_sim/sim_command.hpp"
+
+#include <unistd.h>
+
+#include <ostream>
+
+#include "common/parse.hpp"
+#include "pantilt/core/error.hpp"
+#include "pantilt/sim/render.hpp"
+
+namespace pantilt::apps {
+namespace {
+
+void check(bool ok, const std::string& what) {
+  if (!ok) throw InputError(what);
+}
+
+void apply_overrides(const SimCommand& c, sim::Scenario& s) {
+  if (c.noise_free) {
+    s.sensor.pixel_sigma_px = 0.0;
+    s.sensor.depth_noise = false;
+    s.sensor.holes_per_frame = 0;
+    s.sensor.dark_square_dropout = 0.0;
+    s.sensor.flying_pixels = false;
+    s.sensor.lateral_sigma_px = 0.0;
+    s.sensor.image_noise_sigma = 0.0;
+    s.pan_behaviour = s.tilt_behaviour = {};
+  }
+  if (c.pan_frames) {
+    check(*c.pan_frames >= 2 && *c.pan_frames <= 10000, "--pan-frames must be 2..10000");
+    s.pan_frames = *c.pan_frames;
+  }
+  if (c.tilt_frames) {
+    check(*c.tilt_frames >= 2 && *c.tilt_frames <= 10000, "--tilt-frames must be 2..10000");
+    s.tilt_frames = *c.tilt_frames;
+  }
+  if (c.pixel_sigma_px) {
+    check(*c.pixel_sigma_px >= 0 && *c.pixel_sigma_px < 10, "--pixel-sigma must be in [0, 10) px");
+    s.sensor.pixel_sigma_px = *c.pixel_sigma_px;
+  }
+  if (c.no_depth_noise) s.sensor.depth_noise = false;
+  if (c.no_flying_pixels) s.sensor.flying_pixels = false;
+  if (c.integer_depth) s.sensor.integer_depth_lookup = true;
+  if (c.holes) {
+    check(*c.holes >= 0 && *c.holes <= 1000, "--holes must be 0..1000");
+    s.sensor.holes_per_frame = *c.holes;
+  }
+  if (c.dark_dropout) {
+    check(*c.dark_dropout >= 0 && *c.dark_dropout <= 1, "--dark-dropout must be a probability in [0, 1]");
+    s.sensor.dark_square_dropout = *c.dark_dropout;
+  }
+  if (c.image_noise) {
+    check(*c.image_noise >= 0 && *c.image_noise <= 50, "--image-noise must be 0..50 grey levels");
+    s.sensor.image_noise_sigma = *c.image_noise;
+  }
+  if (c.blur_px) {
+    check(*c.blur_px >= 0 && *c.blur_px <= 5, "--blur must be 0..5 px");
+    s.sensor.blur_sigma_px = *c.blur_px;
+  }
+  const auto gain = [](const ServoMapd& nominal, double pct) {
+    check(pct > -50 && pct < 50, "gain errors must be within +-50 %");
+    return ServoMapd(nominal.rest_us(), nominal.gain_rad_per_us() * (1 + pct / 100), nominal.min_us(), nominal.max_us());
+  };
+  if (c.pan_gain_error_pct) s.truth.pan_servo = gain(s.pan_nominal, *c.pan_gain_error_pct);
+  if (c.tilt_gain_error_pct) s.truth.tilt_servo = gain(s.tilt_nominal, *c.tilt_gain_error_pct);
+  for (sim::ServoBehaviour* b : {&s.pan_behaviour, &s.tilt_behaviour}) {
+    if (c.backlash_us) {
+      check(*c.backlash_us >= 0 && *c.backlash_us <= 100, "--backlash-us must be 0..100");
+      b->backlash_us = *c.backlash_us;
+    }
+    if (c.deadband_us) {
+      check(*c.deadband_us >= 0 && *c.deadband_us <= 100, "--deadband-us must be 0..100");
+      b->deadband_us = *c.deadband_us;
+    }
+    if (c.jitter_us) {
+      check(*c.jitter_us >= 0 && *c.jitter_us <= 100, "--jitter-us must be 0..100");
+      b->jitter_us = *c.jitter_us;
+    }
+  }
+}
+
+}  // namespace
+
+int run_sim(const SimCommand& command, std::ostream& out, std::ostream& err) {
+  try {
+    sim::Scenario scenario = sim::scenario_by_name(command.preset, command.seed);
+    apply_overrides(command, scenario);
+    const bool terminal = ::isatty(STDERR_FILENO) != 0;
+    sim::DatasetWriteOptions options;
+    options.images = !command.no_images;
+    options.threads = command.threads;
+    if (terminal) {
+      options.progress = [&err](int done, int total) {
+        err << "\rpt_sim: rendering frame " << done << "/" << total << (done == total ? "\n" : "") << std::flush;
+      };
+    }
+    sim::write_dataset(scenario, command.out, options);
+    const std::size_t frames = sim::sweep_pulses(scenario).size();
+    out << "pt_sim: wrote " << command.out << ": preset " << scenario.name << ", seed " << command.seed << ", "
+        << frames << " frames of " << scenario.board.cols << " x " << scenario.board.rows << " corners";
+    if (options.images) {
+      out << ", " << scenario.truth.camera.width << " x " << scenario.truth.camera.height << " images"
+          << (scenario.sensor.has_depth ? " with depth" : " (RGB only)");
+    }
+    out << "; the truth is in truth.yaml\n";
+    return kExitOk;
+  } catch (const std::exception& e) {
+    err << "pt_sim: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+}
+
+}  // namespace pantilt::apps

@@ -1,0 +1,102 @@
+/// @file dataset.hpp
+/// The dataset directory (`format: pantilt-dataset/1`; see docs/dataset-format.md), as
+/// written by pt_sim, by a live capture or by hand:
+///   rig.yaml     camera intrinsics, board, nominal servo maps
+///   frames.csv   frame,pan_us,tilt_us,color,depth   (paths relative to the dataset)
+///   corners.csv  frame,row,col,x_m,y_m,z_m          (optional: 3D corners, camera frame)
+///   color/*.png, depth/*.png                         (depth: 16-bit, depth_scale_m units, 0 = none)
+/// Readers stop at the first problem with an InputError naming file, line and field.
+#pragma once
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "pantilt/core/pinhole_camera.hpp"
+
+namespace pantilt::io {
+
+inline constexpr const char* kDatasetFormat = "pantilt-dataset/1";
+inline constexpr const char* kFramesHeader = "frame,pan_us,tilt_us,color,depth";
+inline constexpr const char* kCornersHeader = "frame,row,col,x_m,y_m,z_m";
+
+struct DatasetBoard {
+  int cols = 0;  ///< inner corners along x
+  int rows = 0;  ///< inner corners along y
+  double square_m = 0.0;
+};
+
+/// The servo maps the user believes in (datasheet gain around the rest pulse).
+struct NominalServos {
+  double pan_rest_us = 1500.0;
+  double tilt_rest_us = 1500.0;
+  double pan_gain_rad_per_us = 0.0;
+  double tilt_gain_rad_per_us = 0.0;
+};
+
+struct DatasetRig {
+  PinholeCamerad camera;
+  double depth_scale_m = 0.001;
+  DatasetBoard board;
+  NominalServos servo;
+};
+
+struct DatasetFrame {
+  int frame = 0;
+  double pan_us = 0.0;
+  double tilt_us = 0.0;
+  std::string color;  ///< relative path; empty when the dataset has no images
+  std::string depth;  ///< relative path; empty for RGB only
+};
+
+struct DatasetCorner {
+  int frame = 0;
+  int row = 0;
+  int col = 0;
+  Eigen::Vector3d camera_m = Eigen::Vector3d::Zero();
+};
+
+struct Dataset {
+  std::filesystem::path directory;
+  DatasetRig rig;
+  std::vector<DatasetFrame> frames;
+  bool has_corners = false;
+  std::vector<DatasetCorner> corners;
+  /// Index into `frames` of the first frame with both rest pulses (the world frame), or -1.
+  int rest_frame = -1;
+};
+
+struct DatasetReadOptions {
+  /// A dataset without a rest frame is an error unless this is false.
+  bool require_rest_frame = true;
+  /// Check that every image named in frames.csv exists and is a PNG of the camera's size with
+  /// the right bit depth (8-bit colour, 16-bit single-channel depth).
+  bool check_images = true;
+};
+
+Dataset read_dataset(const std::filesystem::path& directory, const DatasetReadOptions& options = {});
+
+DatasetRig parse_rig(const std::string& yaml_text, const std::string& source_name);
+std::vector<DatasetFrame> parse_frames(const std::string& csv_text, const std::string& source_name);
+std::vector<DatasetCorner> parse_corners(const std::string& csv_text, const std::string& source_name,
+                                         const DatasetRig& rig, const std::vector<DatasetFrame>& frames);
+
+std::string format_rig(const DatasetRig& rig);
+std::string format_frames(const std::vector<DatasetFrame>& frames);
+std::string format_corners(const std::vector<DatasetCorner>& corners);
+
+/// The index of the first frame whose pulses equal the rest pulses, or -1.
+int find_rest_frame(const std::vector<DatasetFrame>& frames, const NominalServos& servo);
+
+/// What a PNG file's header says (width, height, bit depth, channels); InputError naming the
+/// file when it is not a PNG, FileError when it cannot be read.
+struct PngInfo {
+  int width = 0;
+  int height = 0;
+  int bit_depth = 0;
+  int channels = 0;
+};
+PngInfo read_png_info(const std::filesystem::path& path);
+
+}  // namespace pantilt::io

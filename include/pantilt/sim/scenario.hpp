@@ -1,0 +1,141 @@
+/// @file scenario.hpp
+/// A synthetic pan-tilt rig with known truth, and what it observes during a calibration sweep.
+///
+/// The truth: a PanTiltModel (skewed, offset axes) whose servo maps are the servos' *true*
+/// behaviour, which differs from the nominal map the user believes in (gain error), plus what
+/// a hobby servo does that no affine map captures: each move settles somewhere inside a
+/// deadband, offset by backlash against the direction of approach, with pulse jitter; a
+/// servo that is not commanded holds where it settled. The world frame is the camera at
+/// power-on (both servos at rest, not yet moved), which is the dataset's first frame.
+///
+/// The sweep: the rest frame, then pan end to end with tilt at rest, then tilt end to end with
+/// pan back at rest (so that pan is only nominally at rest: backlash). The sweep ranges are
+/// the largest for which the whole board stays in the image.
+///
+/// Observations (the fast level): each corner's true position in the camera frame, its noisy
+/// pixel, and (RGB-D) its noisy 3D position from the pixel and the depth there, with the
+/// time-of-flight depth noise sigma_z(z) = 1.5 - 0.5 z + 0.3 z^2 mm (z in m; Fankhauser et al.
+/// 2015, Kinect v2).
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pantilt/core/pan_tilt_model.hpp"
+
+namespace pantilt::sim {
+
+/// What a hobby servo really does, beyond its true affine map.
+struct ServoBehaviour {
+  /// Backlash: a move settles this far short of the commanded pulse, against the direction of
+  /// approach (half on each side: +-backlash_us/2).
+  double backlash_us = 0.0;
+  /// Each move settles uniformly within +-deadband_us/2 of where backlash puts it.
+  double deadband_us = 0.0;
+  /// Pulse jitter (standard deviation) added to each move.
+  double jitter_us = 0.0;
+};
+
+/// A checkerboard: `cols` x `rows` inner corners (x along cols, y along rows) of `square_m`.
+/// Board frame: origin at inner corner (row 0, col 0), x along the columns, y along the
+/// rows, z into the board (away from a camera that sees it), as OpenCV's object points.
+struct Board {
+  int cols = 10;
+  int rows = 7;
+  double square_m = 0.1;
+  /// White margin around the outermost squares, in squares (a detector needs a quiet border).
+  double margin_squares = 0.75;
+
+  Eigen::Vector3d corner_m(int row, int col) const { return Eigen::Vector3d(col * square_m, row * square_m, 0.0); }
+  int corner_count() const { return cols * rows; }
+};
+
+/// The sensor's imperfections; each part switches off on its own.
+struct SensorModel {
+  bool has_depth = true;
+  double depth_scale_m = 0.001;  ///< depth image unit (Kinect v2: mm)
+  double pixel_sigma_px = 0.1;   ///< corner detection noise
+  bool depth_noise = true;       ///< axial sigma_z(z) of a time-of-flight sensor
+  double lateral_sigma_px = 0.5; ///< lateral depth noise: jitter of where depth is sampled (images)
+  int holes_per_frame = 0;       ///< blobs of missing depth (0) per depth image
+  double dark_square_dropout = 0.0;  ///< probability that a dark square reads no depth
+  bool flying_pixels = true;     ///< mixed depth at depth edges (images)
+  bool integer_depth_lookup = false; ///< the paper's integer-pixel colour-to-depth conversion
+  double image_noise_sigma = 2.0;    ///< colour image noise, grey levels
+  double blur_sigma_px = 1.0;        ///< optical blur of the colour image (lens and demosaicing)
+};
+
+/// Axial depth noise of the Kinect v2 (Fankhauser et al. 2015), metres, z in metres.
+inline double depth_sigma_m(double z_m) { return (1.5 - 0.5 * z_m + 0.3 * z_m * z_m) * 1e-3; }
+
+struct Scenario {
+  std::string name;
+  std::uint64_t seed = 0;
+  /// The truth; its servo maps are the true maps (the true gain).
+  PanTiltModeld truth;
+  ServoBehaviour pan_behaviour;
+  ServoBehaviour tilt_behaviour;
+  /// What the user believes: the nominal servo maps (rest pulse, datasheet gain, limits).
+  ServoMapd pan_nominal;
+  ServoMapd tilt_nominal;
+  Board board;
+  Eigen::Isometry3d world_T_board = Eigen::Isometry3d::Identity();
+  /// A plane behind the board (distance along the optical axis at rest), for depth and colour.
+  double background_z_m = 3.0;
+  SensorModel sensor;
+  int pan_frames = 28;
+  int tilt_frames = 10;
+};
+
+/// The paper's set-up: its Table 1 axes (see presets.hpp), Kinect v2 colour camera, a board of
+/// 8 x 11 squares of 100 mm (7 x 10 inner corners) 2 m ahead; servos of nominal 0.09 deg/us
+/// around 1500 us whose true gains are 3 % high (pan) and 2 % low (tilt), 3 us of backlash,
+/// 1 us of deadband and 0.3 us of jitter.
+Scenario paper_scenario(std::uint64_t seed = 1);
+
+/// A desktop webcam rig: 1280 x 720, fx 900, a board of 10 x 7 squares of 25 mm (9 x 6 inner
+/// corners) at 0.7 m, axes skewed by 2-4 deg and offset by 2-5 cm, no depth.
+Scenario desk_scenario(std::uint64_t seed = 1);
+
+/// A random plausible rig (random_model), board and servo errors, with depth.
+Scenario random_scenario(std::uint64_t seed);
+
+/// `name` is paper, desk or random; throws InputError otherwise.
+Scenario scenario_by_name(const std::string& name, std::uint64_t seed);
+
+struct CornerObservation {
+  int row = 0;
+  int col = 0;
+  Eigen::Vector3d true_camera_m;  ///< noise-free, camera frame of this frame
+  Eigen::Vector2d true_pixel;     ///< noise-free projection
+  Eigen::Vector2d pixel;          ///< with detection noise
+  /// With depth: back-projected from the noisy pixel and the noisy depth there; without
+  /// depth: the true position (an RGB-only rig gets its 3D from PnP, not from here).
+  Eigen::Vector3d camera_m;
+  bool has_depth = false;
+};
+
+struct FrameObservation {
+  int frame = 0;
+  double pan_us = 0.0;  ///< commanded
+  double tilt_us = 0.0;
+  JointAngles true_angles;  ///< where the servos really settled
+  std::vector<CornerObservation> corners;  ///< row-major: index row * cols + col
+};
+
+/// The commanded pulses of the sweep (rest, pan end to end, tilt end to end), ranges chosen so
+/// that the whole board, its white margin included, stays in the image with 1 % to spare.
+std::vector<std::pair<double, double>> sweep_pulses(const Scenario& scenario);
+
+/// Runs the sweep on the true rig: settles the servos (behaviour drawn from the seed) and
+/// observes the board. Deterministic for the scenario's seed.
+std::vector<FrameObservation> observe_sweep(const Scenario& scenario);
+
+/// The calibration a perfect calibrator would return: the true axes, the true affine servo
+/// maps (gain) with the nominal limits, the camera.
+PanTiltModeld true_calibration(const Scenario& scenario);
+
+}  // namespace pantilt::sim

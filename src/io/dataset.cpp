@@ -1,0 +1,334 @@
+// Reads and writes the dataset directory (docs/dataset-format.md): rig.yaml with yaml-cpp,
+// frames.csv and corners.csv by hand, and the PNG headers of the images (no image library:
+// the width, height, bit depth and colour type are in the first 26 bytes).
+#include "pantilt/io/dataset.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "pantilt/core/error.hpp"
+#include "pantilt/io/number_format.hpp"
+#include "yaml_reader.hpp"
+
+namespace pantilt::io {
+namespace {
+
+/// One CSV file's lines, split into fields, with errors that name file, line and field.
+class CsvReader {
+ public:
+  CsvReader(const std::string& text, std::string source, const std::string& header)
+      : source_(std::move(source)), header_(header) {
+    std::istringstream lines(text);
+    std::string line;
+    int number = 0;
+    while (std::getline(lines, line)) {
+      ++number;
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      if (number == 1) {
+        if (line != header) {
+          throw InputError(source_ + ":1: the header is '" + line + "'; expected '" + header + "'");
+        }
+        continue;
+      }
+      if (line.empty()) continue;
+      rows_.push_back({number, split(line)});
+    }
+    if (number == 0) throw InputError(source_ + ": empty file; expected the header '" + header + "'");
+    const std::size_t fields = split(header).size();
+    for (const Row& row : rows_) {
+      if (row.fields.size() != fields) {
+        std::ostringstream message;
+        message << source_ << ":" << row.line << ": " << row.fields.size() << " fields; expected " << fields
+                << " (" << header << ")";
+        throw InputError(message.str());
+      }
+    }
+  }
+
+  struct Row {
+    int line = 0;
+    std::vector<std::string> fields;
+  };
+  const std::vector<Row>& rows() const { return rows_; }
+
+  [[noreturn]] void fail(const Row& row, std::size_t field, const std::string& what) const {
+    std::ostringstream message;
+    message << source_ << ":" << row.line << ": " << split(header_)[field] << ": " << what;
+    throw InputError(message.str());
+  }
+
+  double number(const Row& row, std::size_t field) const {
+    const std::string& text = row.fields[field];
+    char* end = nullptr;
+    errno = 0;
+    const double value = std::strtod(text.c_str(), &end);
+    if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(value)) {
+      fail(row, field, "'" + text + "' is not a finite number");
+    }
+    return value;
+  }
+
+  int whole_number(const Row& row, std::size_t field, int minimum) const {
+    const std::string& text = row.fields[field];
+    char* end = nullptr;
+    errno = 0;
+    const long value = std::strtol(text.c_str(), &end, 10);
+    if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || value < minimum ||
+        value > 1000000000L) {
+      fail(row, field, "'" + text + "' is not a whole number of at least " + std::to_string(minimum));
+    }
+    return int(value);
+  }
+
+ private:
+  static std::vector<std::string> split(const std::string& line) {
+    std::vector<std::string> fields;
+    std::size_t begin = 0;
+    while (true) {
+      const std::size_t comma = line.find(',', begin);
+      fields.push_back(line.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin));
+      if (comma == std::string::npos) break;
+      begin = comma + 1;
+    }
+    return fields;
+  }
+
+  std::string source_;
+  std::string header_;
+  std::vector<Row> rows_;
+};
+
+void check_image(const std::filesystem::path& directory, const std::string& relative, const DatasetRig& rig,
+                 bool depth, const std::string& where) {
+  const std::filesystem::path path = directory / relative;
+  if (!std::filesystem::is_regular_file(path)) {
+    throw InputError(where + ": " + (depth ? "depth" : "color") + ": " + path.string() + " does not exist");
+  }
+  const PngInfo info = read_png_info(path);
+  if (info.width != rig.camera.width || info.height != rig.camera.height) {
+    std::ostringstream message;
+    message << path.string() << ": " << info.width << " x " << info.height << " pixels; rig.yaml's camera is "
+            << rig.camera.width << " x " << rig.camera.height << " (named at " << where << ")";
+    throw InputError(message.str());
+  }
+  if (depth && (info.bit_depth != 16 || info.channels != 1)) {
+    std::ostringstream message;
+    message << path.string() << ": a " << info.bit_depth << "-bit " << info.channels
+            << "-channel PNG; a depth image must be 16-bit single-channel (named at " << where << ")";
+    throw InputError(message.str());
+  }
+  if (!depth && info.bit_depth != 8) {
+    std::ostringstream message;
+    message << path.string() << ": a " << info.bit_depth << "-bit PNG; a colour image must be 8-bit (named at "
+            << where << ")";
+    throw InputError(message.str());
+  }
+}
+
+}  // namespace
+
+PngInfo read_png_info(const std::filesystem::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw FileError(path.string() + ": cannot open for reading");
+  std::array<unsigned char, 26> header{};
+  file.read(reinterpret_cast<char*>(header.data()), header.size());
+  static constexpr std::array<unsigned char, 8> kSignature{0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (file.gcount() != std::streamsize(header.size()) || !std::equal(kSignature.begin(), kSignature.end(), header.begin()) ||
+      std::string(header.begin() + 12, header.begin() + 16) != "IHDR") {
+    throw InputError(path.string() + ": not a PNG file");
+  }
+  const auto be32 = [&](std::size_t at) {
+    return int((unsigned(header[at]) << 24) | (unsigned(header[at + 1]) << 16) | (unsigned(header[at + 2]) << 8) |
+               unsigned(header[at + 3]));
+  };
+  PngInfo info;
+  info.width = be32(16);
+  info.height = be32(20);
+  info.bit_depth = header[24];
+  switch (header[25]) {  // colour type
+    case 0: info.channels = 1; break;  // grey
+    case 2: info.channels = 3; break;  // RGB
+    case 3: info.channels = 1; break;  // palette
+    case 4: info.channels = 2; break;  // grey + alpha
+    case 6: info.channels = 4; break;  // RGBA
+    default: throw InputError(path.string() + ": not a PNG file (unknown colour type)");
+  }
+  return info;
+}
+
+DatasetRig parse_rig(const std::string& yaml_text, const std::string& source_name) {
+  const YamlReader reader(source_name);
+  const YAML::Node root = reader.load(yaml_text);
+  reader.expect_format(root, kDatasetFormat);
+  DatasetRig rig;
+  rig.camera = read_camera(reader, root);
+  rig.depth_scale_m = reader.positive_number(root["camera"], "camera", "depth_scale_m");
+  const YAML::Node board = reader.map(root, "", "board");
+  const auto corners = [&](const char* key) {
+    const int count = reader.positive_integer(board, "board", key);
+    if (count < 3) {
+      reader.fail(board[key], std::string("board.") + key,
+                  std::to_string(count) + " inner corners: too small to be a board (at least 3 along each side)");
+    }
+    return count;
+  };
+  rig.board.cols = corners("cols");
+  rig.board.rows = corners("rows");
+  rig.board.square_m = reader.positive_number(board, "board", "square_m");
+  const YAML::Node servo = reader.map(root, "", "servo");
+  rig.servo.pan_rest_us = reader.number(servo, "servo", "pan_rest_us");
+  rig.servo.tilt_rest_us = reader.number(servo, "servo", "tilt_rest_us");
+  rig.servo.pan_gain_rad_per_us = reader.positive_number(servo, "servo", "pan_gain_rad_per_us");
+  rig.servo.tilt_gain_rad_per_us = reader.positive_number(servo, "servo", "tilt_gain_rad_per_us");
+  return rig;
+}
+
+std::vector<DatasetFrame> parse_frames(const std::string& csv_text, const std::string& source_name) {
+  const CsvReader csv(csv_text, source_name, kFramesHeader);
+  std::vector<DatasetFrame> frames;
+  std::map<int, int> line_of_frame;
+  for (const CsvReader::Row& row : csv.rows()) {
+    DatasetFrame frame;
+    frame.frame = csv.whole_number(row, 0, 0);
+    if (const auto [at, inserted] = line_of_frame.emplace(frame.frame, row.line); !inserted) {
+      csv.fail(row, 0, "frame " + std::to_string(frame.frame) + " appears twice (also on line " +
+                           std::to_string(at->second) + ")");
+    }
+    frame.pan_us = csv.number(row, 1);
+    frame.tilt_us = csv.number(row, 2);
+    frame.color = row.fields[3];
+    frame.depth = row.fields[4];
+    if (frame.color.empty() && !frame.depth.empty()) csv.fail(row, 3, "empty, but the frame has a depth image");
+    frames.push_back(frame);
+  }
+  if (frames.empty()) throw InputError(source_name + ": no frames (only the header)");
+  return frames;
+}
+
+std::vector<DatasetCorner> parse_corners(const std::string& csv_text, const std::string& source_name,
+                                         const DatasetRig& rig, const std::vector<DatasetFrame>& frames) {
+  const CsvReader csv(csv_text, source_name, kCornersHeader);
+  std::set<int> known_frames;
+  for (const DatasetFrame& frame : frames) known_frames.insert(frame.frame);
+  std::map<std::array<int, 3>, int> line_of_corner;
+  std::vector<DatasetCorner> corners;
+  for (const CsvReader::Row& row : csv.rows()) {
+    DatasetCorner corner;
+    corner.frame = csv.whole_number(row, 0, 0);
+    if (known_frames.count(corner.frame) == 0) {
+      csv.fail(row, 0, "frame " + std::to_string(corner.frame) + " is not in frames.csv");
+    }
+    corner.row = csv.whole_number(row, 1, 0);
+    if (corner.row >= rig.board.rows) {
+      csv.fail(row, 1, std::to_string(corner.row) + " is outside the board's rows 0.." + std::to_string(rig.board.rows - 1));
+    }
+    corner.col = csv.whole_number(row, 2, 0);
+    if (corner.col >= rig.board.cols) {
+      csv.fail(row, 2, std::to_string(corner.col) + " is outside the board's cols 0.." + std::to_string(rig.board.cols - 1));
+    }
+    corner.camera_m = Eigen::Vector3d(csv.number(row, 3), csv.number(row, 4), csv.number(row, 5));
+    if (!(corner.camera_m.z() > 0.0)) csv.fail(row, 5, "must be positive: a corner the camera sees is in front of it");
+    if (const auto [at, inserted] = line_of_corner.emplace(std::array<int, 3>{corner.frame, corner.row, corner.col}, row.line);
+        !inserted) {
+      csv.fail(row, 0, "corner (" + std::to_string(corner.row) + ", " + std::to_string(corner.col) + ") of frame " +
+                           std::to_string(corner.frame) + " appears twice (also on line " + std::to_string(at->second) + ")");
+    }
+    corners.push_back(corner);
+  }
+  return corners;
+}
+
+int find_rest_frame(const std::vector<DatasetFrame>& frames, const NominalServos& servo) {
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    if (frames[i].pan_us == servo.pan_rest_us && frames[i].tilt_us == servo.tilt_rest_us) return int(i);
+  }
+  return -1;
+}
+
+Dataset read_dataset(const std::filesystem::path& directory, const DatasetReadOptions& options) {
+  if (!std::filesystem::is_directory(directory)) {
+    throw FileError(directory.string() + ": not a dataset directory (it does not exist or is not a directory)");
+  }
+  Dataset dataset;
+  dataset.directory = directory;
+  const std::filesystem::path rig_path = directory / "rig.yaml";
+  const std::filesystem::path frames_path = directory / "frames.csv";
+  const std::filesystem::path corners_path = directory / "corners.csv";
+  dataset.rig = parse_rig(read_text_file(rig_path), rig_path.string());
+  dataset.frames = parse_frames(read_text_file(frames_path), frames_path.string());
+  dataset.has_corners = std::filesystem::exists(corners_path);
+  if (dataset.has_corners) {
+    dataset.corners = parse_corners(read_text_file(corners_path), corners_path.string(), dataset.rig, dataset.frames);
+  }
+  for (std::size_t i = 0; i < dataset.frames.size(); ++i) {
+    const DatasetFrame& frame = dataset.frames[i];
+    const std::string where = frames_path.string() + ":" + std::to_string(i + 2);
+    if (frame.color.empty() && !dataset.has_corners) {
+      throw InputError(where + ": color: empty, and there is no corners.csv: the frame has nothing to calibrate from");
+    }
+    if (options.check_images && !frame.color.empty()) check_image(directory, frame.color, dataset.rig, false, where);
+    if (options.check_images && !frame.depth.empty()) check_image(directory, frame.depth, dataset.rig, true, where);
+  }
+  dataset.rest_frame = find_rest_frame(dataset.frames, dataset.rig.servo);
+  if (dataset.rest_frame < 0 && options.require_rest_frame) {
+    std::ostringstream message;
+    message << frames_path.string() << ": no frame has the rest pulses (pan " << dataset.rig.servo.pan_rest_us
+            << " us, tilt " << dataset.rig.servo.tilt_rest_us
+            << " us, from rig.yaml); the rest pose defines the world frame, so a dataset needs one";
+    throw InputError(message.str());
+  }
+  return dataset;
+}
+
+std::string format_rig(const DatasetRig& rig) {
+  YAML::Emitter out;
+  out << YAML::Comment("pantilt dataset: camera intrinsics (OpenCV model), the checkerboard, the nominal servo maps");
+  out << YAML::BeginMap;
+  out << YAML::Key << "format" << YAML::Value << kDatasetFormat;
+  out << YAML::Key << "camera" << YAML::Value;
+  emit_camera(out, rig.camera, {{"depth_scale_m", rig.depth_scale_m}});
+  out << YAML::Key << "board" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "cols" << YAML::Value << rig.board.cols;
+  out << YAML::Key << "rows" << YAML::Value << rig.board.rows;
+  out << YAML::Key << "square_m" << YAML::Value << shortest_decimal(rig.board.square_m);
+  out << YAML::EndMap;
+  out << YAML::Key << "servo" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "pan_rest_us" << YAML::Value << shortest_decimal(rig.servo.pan_rest_us);
+  out << YAML::Key << "tilt_rest_us" << YAML::Value << shortest_decimal(rig.servo.tilt_rest_us);
+  out << YAML::Key << "pan_gain_rad_per_us" << YAML::Value << shortest_decimal(rig.servo.pan_gain_rad_per_us);
+  out << YAML::Key << "tilt_gain_rad_per_us" << YAML::Value << shortest_decimal(rig.servo.tilt_gain_rad_per_us);
+  out << YAML::EndMap << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+std::string format_frames(const std::vector<DatasetFrame>& frames) {
+  std::string text = std::string(kFramesHeader) + "\n";
+  for (const DatasetFrame& f : frames) {
+    if (f.color.find(',') != std::string::npos || f.depth.find(',') != std::string::npos) {
+      throw InputError("frames.csv: image paths must not contain commas ('" + f.color + "', '" + f.depth + "')");
+    }
+    text += std::to_string(f.frame) + "," + shortest_decimal(f.pan_us) + "," + shortest_decimal(f.tilt_us) + "," +
+            f.color + "," + f.depth + "\n";
+  }
+  return text;
+}
+
+std::string format_corners(const std::vector<DatasetCorner>& corners) {
+  std::string text = std::string(kCornersHeader) + "\n";
+  for (const DatasetCorner& c : corners) {
+    text += std::to_string(c.frame) + "," + std::to_string(c.row) + "," + std::to_string(c.col) + "," +
+            shortest_decimal(c.camera_m.x()) + "," + shortest_decimal(c.camera_m.y()) + "," +
+            shortest_decimal(c.camera_m.z()) + "\n";
+  }
+  return text;
+}
+
+}  // namespace pantilt::io

@@ -1,0 +1,277 @@
+// The synthetic rig's presets, its sweep and its corner observations (see scenario.hpp).
+#include "pantilt/sim/scenario.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "pantilt/core/error.hpp"
+#include "pantilt/core/units.hpp"
+#include "pantilt/sim/presets.hpp"
+#include "pantilt/sim/random.hpp"
+
+namespace pantilt::sim {
+namespace {
+
+/// Stream numbers for the independent random parts of a scenario.
+enum Stream : std::uint64_t { kServoStream = 1, kCornerStream = 2 };
+
+/// A board `distance_m` ahead on the optical axis, centred, turned by small angles (deg) about
+/// the camera's x and y so that it is not exactly fronto-parallel.
+Eigen::Isometry3d board_ahead(const Board& board, double distance_m, double about_x_deg, double about_y_deg) {
+  Eigen::Isometry3d world_T_board = Eigen::Isometry3d::Identity();
+  world_T_board.linear() = (Eigen::AngleAxisd(deg_to_rad(about_y_deg), Eigen::Vector3d::UnitY()) *
+                            Eigen::AngleAxisd(deg_to_rad(about_x_deg), Eigen::Vector3d::UnitX()))
+                               .toRotationMatrix();
+  const Eigen::Vector3d centre_in_board((board.cols - 1) * board.square_m / 2, (board.rows - 1) * board.square_m / 2, 0);
+  world_T_board.translation() = Eigen::Vector3d(0, 0, distance_m) - world_T_board.linear() * centre_in_board;
+  return world_T_board;
+}
+
+ServoMapd with_gain(const ServoMapd& map, double gain_rad_per_us) {
+  return ServoMapd(map.rest_us(), gain_rad_per_us, map.min_us(), map.max_us());
+}
+
+/// A servo as it really moves: the true affine map, plus backlash, deadband and jitter on each
+/// move; a repeated command does not move it.
+class SimulatedServo {
+ public:
+  SimulatedServo(const ServoMapd& true_map, const ServoBehaviour& behaviour)
+      : map_(true_map), behaviour_(behaviour), commanded_us_(true_map.rest_us()) {}
+
+  double move_to(double pulse_us, Rng& rng) {
+    if (pulse_us != commanded_us_) {
+      const double direction = pulse_us > commanded_us_ ? 1.0 : -1.0;
+      commanded_us_ = pulse_us;
+      const double settled_us = pulse_us - direction * behaviour_.backlash_us / 2 +
+                                uniform(rng, -behaviour_.deadband_us / 2, behaviour_.deadband_us / 2) +
+                                normal(rng, behaviour_.jitter_us);
+      angle_rad_ = map_.angle_rad(settled_us);
+    }
+    return angle_rad_;
+  }
+
+ private:
+  ServoMapd map_;
+  ServoBehaviour behaviour_;
+  double commanded_us_;
+  double angle_rad_ = 0.0;  // power-on: at rest, the world frame
+};
+
+/// Whether the whole board, its white margin included, is in the image with a `margin`
+/// (fraction of the image size) to spare: a detector needs the outer squares' edges.
+bool board_visible(const Scenario& s, double pan_rad, double tilt_rad, double margin) {
+  const PinholeCamerad& camera = s.truth.camera;
+  const double sq = s.board.square_m;
+  const double m = s.board.margin_squares * sq;
+  const Eigen::Vector2d low(-sq - m, -sq - m);
+  const Eigen::Vector2d high(s.board.cols * sq + m, s.board.rows * sq + m);
+  constexpr int kSamples = 8;  // along each side of the outline (distortion bends it)
+  for (int side = 0; side < 4; ++side) {
+    for (int i = 0; i <= kSamples; ++i) {
+      const double f = double(i) / kSamples;
+      const Eigen::Vector2d q = side == 0 ? Eigen::Vector2d(low.x() + f * (high.x() - low.x()), low.y())
+                                : side == 1 ? Eigen::Vector2d(low.x() + f * (high.x() - low.x()), high.y())
+                                : side == 2 ? Eigen::Vector2d(low.x(), low.y() + f * (high.y() - low.y()))
+                                            : Eigen::Vector2d(high.x(), low.y() + f * (high.y() - low.y()));
+      const Eigen::Vector3d p =
+          s.truth.camera_from_world(s.world_T_board * Eigen::Vector3d(q.x(), q.y(), 0.0), pan_rad, tilt_rad);
+      if (p.z() <= 0.0) return false;
+      const Eigen::Vector2d pixel = camera.project(p);
+      if (pixel.x() < margin * camera.width || pixel.x() > (1 - margin) * camera.width ||
+          pixel.y() < margin * camera.height || pixel.y() > (1 - margin) * camera.height) {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+/// The furthest pulse from rest, in steps of 1 us toward `limit_us`, at which every corner is
+/// still in view with its margin (the other joint at rest), rounded to the firmware's step.
+double furthest_visible_pulse(const Scenario& s, bool pan, double limit_us) {
+  const ServoMapd& servo = pan ? s.truth.pan_servo : s.truth.tilt_servo;
+  const double step = limit_us > servo.rest_us() ? 1.0 : -1.0;
+  double pulse = servo.rest_us();
+  while ((limit_us - (pulse + step)) * step >= 0.0) {
+    const double angle = servo.angle_rad(pulse + step);
+    if (!board_visible(s, pan ? angle : 0.0, pan ? 0.0 : angle, 0.01)) break;
+    pulse += step;
+  }
+  return quantise_pulse_us(pulse);
+}
+
+std::vector<double> linspace(double low, double high, int count) {
+  std::vector<double> values;
+  for (int i = 0; i < count; ++i) values.push_back(count == 1 ? low : low + (high - low) * i / (count - 1));
+  return values;
+}
+
+}  // namespace
+
+Scenario paper_scenario(std::uint64_t seed) {
+  Scenario s;
+  s.name = "paper";
+  s.seed = seed;
+  s.truth = paper_model();
+  s.pan_nominal = s.truth.pan_servo;
+  s.tilt_nominal = s.truth.tilt_servo;
+  s.truth.pan_servo = with_gain(s.pan_nominal, s.pan_nominal.gain_rad_per_us() * 1.03);
+  s.truth.tilt_servo = with_gain(s.tilt_nominal, s.tilt_nominal.gain_rad_per_us() * 0.98);
+  s.pan_behaviour = {3.0, 1.0, 0.3};
+  s.tilt_behaviour = {3.0, 1.0, 0.3};
+  s.board = Board{10, 7, 0.1, 0.75};
+  s.world_T_board = board_ahead(s.board, 2.0, 3.0, -4.0);
+  s.background_z_m = 3.2;
+  s.sensor.holes_per_frame = 3;
+  s.pan_frames = 28;
+  s.tilt_frames = 10;
+  return s;
+}
+
+Scenario desk_scenario(std::uint64_t seed) {
+  Scenario s;
+  s.name = "desk";
+  s.seed = seed;
+  PinholeCamerad camera;
+  camera.width = 1280;
+  camera.height = 720;
+  camera.fx = 905.0;
+  camera.fy = 903.0;
+  camera.cx = 641.3;
+  camera.cy = 358.2;
+  camera.distortion = {-0.08, 0.05, 0.0005, -0.0003, 0.0};
+  const ServoMapd pan_nominal = hobby_servo(90.0);
+  const ServoMapd tilt_nominal = hobby_servo(45.0);
+  s.pan_nominal = pan_nominal;
+  s.tilt_nominal = tilt_nominal;
+  // Pan about camera -y skewed by ~3 deg, 3-4 cm behind and beside the lens; tilt about +x
+  // skewed by ~2 deg, 4 cm above and 2.5 cm behind it.
+  const Eigen::Vector3d pan_direction = (Eigen::AngleAxisd(deg_to_rad(3.0), Eigen::Vector3d(1, 0, 0.4).normalized()) *
+                                         Eigen::Vector3d(0, -1, 0));
+  const Eigen::Vector3d tilt_direction = (Eigen::AngleAxisd(deg_to_rad(2.2), Eigen::Vector3d(0, 0.5, 1).normalized()) *
+                                          Eigen::Vector3d(1, 0, 0));
+  s.truth = PanTiltModeld{RotationAxisd(pan_direction, Eigen::Vector3d(0.021, 0.0, -0.034)),
+                          RotationAxisd(tilt_direction, Eigen::Vector3d(0.0, -0.041, -0.025)),
+                          with_gain(pan_nominal, pan_nominal.gain_rad_per_us() * 1.04),
+                          with_gain(tilt_nominal, tilt_nominal.gain_rad_per_us() * 0.97), camera};
+  s.pan_behaviour = {4.0, 2.0, 0.5};
+  s.tilt_behaviour = {4.0, 2.0, 0.5};
+  s.board = Board{9, 6, 0.025, 0.75};
+  s.world_T_board = board_ahead(s.board, 0.7, -2.0, 3.0);
+  s.background_z_m = 1.3;
+  s.sensor.has_depth = false;
+  s.sensor.pixel_sigma_px = 0.05;
+  s.sensor.holes_per_frame = 0;
+  s.pan_frames = 21;
+  s.tilt_frames = 10;
+  return s;
+}
+
+Scenario random_scenario(std::uint64_t seed) {
+  Scenario s;
+  s.name = "random";
+  s.seed = seed;
+  s.truth = random_model(seed);
+  Rng rng = stream(seed, 99);
+  s.pan_nominal = s.truth.pan_servo;
+  s.tilt_nominal = s.truth.tilt_servo;
+  s.truth.pan_servo = with_gain(s.pan_nominal, s.pan_nominal.gain_rad_per_us() * (1 + uniform(rng, -0.05, 0.05)));
+  s.truth.tilt_servo = with_gain(s.tilt_nominal, s.tilt_nominal.gain_rad_per_us() * (1 + uniform(rng, -0.05, 0.05)));
+  s.pan_behaviour = {uniform(rng, 0, 5), uniform(rng, 0, 2), uniform(rng, 0, 0.5)};
+  s.tilt_behaviour = {uniform(rng, 0, 5), uniform(rng, 0, 2), uniform(rng, 0, 0.5)};
+  const int cols = int(uniform(rng, 5, 12));
+  const int rows = int(uniform(rng, 4, std::min(cols, 9)));
+  const double distance = uniform(rng, 0.6, 3.0);
+  // The board (with its margin) spans 20..35 % of the image width and at most 45 % of its
+  // height at that distance, so that both sweeps can turn it well across the view.
+  const double margin = 0.75;
+  const double across = uniform(rng, 0.2, 0.35) * s.truth.camera.width / s.truth.camera.fx * distance / (cols + 1 + 2 * margin);
+  const double down = 0.45 * s.truth.camera.height / s.truth.camera.fy * distance / (rows + 1 + 2 * margin);
+  s.board = Board{cols, rows, std::min(across, down), margin};
+  s.world_T_board = board_ahead(s.board, distance, uniform(rng, -5, 5), uniform(rng, -5, 5));
+  s.background_z_m = distance * uniform(rng, 1.3, 2.0);
+  s.sensor.holes_per_frame = 2;
+  s.pan_frames = int(uniform(rng, 12, 30));
+  s.tilt_frames = int(uniform(rng, 8, 14));
+  return s;
+}
+
+Scenario scenario_by_name(const std::string& name, std::uint64_t seed) {
+  if (name == "paper") return paper_scenario(seed);
+  if (name == "desk") return desk_scenario(seed);
+  if (name == "random") return random_scenario(seed);
+  throw InputError("unknown preset '" + name + "': use paper, desk or random");
+}
+
+std::vector<std::pair<double, double>> sweep_pulses(const Scenario& s) {
+  const double pan_rest = s.truth.pan_servo.rest_us();
+  const double tilt_rest = s.truth.tilt_servo.rest_us();
+  std::vector<std::pair<double, double>> pulses{{pan_rest, tilt_rest}};
+  const double pan_low = furthest_visible_pulse(s, true, s.truth.pan_servo.min_us());
+  const double pan_high = furthest_visible_pulse(s, true, s.truth.pan_servo.max_us());
+  // Only the first frame has both rest pulses: it is the rest pose, the world frame.
+  const auto off_rest = [](double pulse_us, double rest_us) {
+    return pulse_us == rest_us ? pulse_us + kPulseStep_us : pulse_us;
+  };
+  for (const double pan : linspace(pan_low, pan_high, s.pan_frames)) {
+    pulses.emplace_back(off_rest(quantise_pulse_us(pan), pan_rest), tilt_rest);
+  }
+  const double tilt_low = furthest_visible_pulse(s, false, s.truth.tilt_servo.min_us());
+  const double tilt_high = furthest_visible_pulse(s, false, s.truth.tilt_servo.max_us());
+  for (const double tilt : linspace(tilt_low, tilt_high, s.tilt_frames)) {
+    pulses.emplace_back(pan_rest, off_rest(quantise_pulse_us(tilt), tilt_rest));
+  }
+  return pulses;
+}
+
+std::vector<FrameObservation> observe_sweep(const Scenario& s) {
+  SimulatedServo pan(s.truth.pan_servo, s.pan_behaviour);
+  SimulatedServo tilt(s.truth.tilt_servo, s.tilt_behaviour);
+  Rng servo_rng = stream(s.seed, kServoStream);
+  const PinholeCamerad& camera = s.truth.camera;
+  std::vector<FrameObservation> frames;
+  const std::vector<std::pair<double, double>> pulses = sweep_pulses(s);
+  for (std::size_t k = 0; k < pulses.size(); ++k) {
+    FrameObservation frame;
+    frame.frame = int(k);
+    frame.pan_us = pulses[k].first;
+    frame.tilt_us = pulses[k].second;
+    // The tilt servo rides on the pan arm; both are commanded together, pan first.
+    frame.true_angles.pan_rad = pan.move_to(frame.pan_us, servo_rng);
+    frame.true_angles.tilt_rad = tilt.move_to(frame.tilt_us, servo_rng);
+    const Eigen::Isometry3d camera_T_board =
+        s.truth.world_T_camera(frame.true_angles.pan_rad, frame.true_angles.tilt_rad).inverse() * s.world_T_board;
+    const Eigen::Vector3d plane_normal = camera_T_board.linear().col(2);
+    const double plane_offset = plane_normal.dot(camera_T_board.translation());
+    Rng corner_rng = stream(s.seed, kCornerStream, k);
+    for (int row = 0; row < s.board.rows; ++row) {
+      for (int col = 0; col < s.board.cols; ++col) {
+        CornerObservation c;
+        c.row = row;
+        c.col = col;
+        c.true_camera_m = camera_T_board * s.board.corner_m(row, col);
+        c.true_pixel = camera.project(c.true_camera_m);
+        c.pixel = c.true_pixel + Eigen::Vector2d(normal(corner_rng, s.sensor.pixel_sigma_px),
+                                                 normal(corner_rng, s.sensor.pixel_sigma_px));
+        c.camera_m = c.true_camera_m;
+        if (s.sensor.has_depth) {
+          // Depth where the (noisy) pixel looks at the board, read at the integer pixel when
+          // the paper's colour-to-depth conversion is simulated.
+          const Eigen::Vector2d lookup = s.sensor.integer_depth_lookup ? c.pixel.array().round().matrix() : c.pixel;
+          const Eigen::Vector3d ray = camera.ray(lookup);
+          const double z = (plane_offset / plane_normal.dot(ray)) * ray.z();
+          const double z_measured = z + (s.sensor.depth_noise ? normal(corner_rng, depth_sigma_m(z)) : 0.0);
+          c.camera_m = camera.unproject(lookup, z_measured);
+          c.has_depth = true;
+        }
+        frame.corners.push_back(c);
+      }
+    }
+    frames.push_back(std::move(frame));
+  }
+  return frames;
+}
+
+PanTiltModeld true_calibration(const Scenario& scenario) { return scenario.truth; }
+
+}  // namespace pantilt::sim

@@ -1,0 +1,170 @@
+// The dataset readers: a dataset written by the synthetic rig reads back; each malformed case
+// stops with a message naming file, line and field.
+#include "pantilt/io/dataset.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <regex>
+#include <sstream>
+
+#include "pantilt/core/error.hpp"
+#include "pantilt/sim/render.hpp"
+#include "support/temp_dir.hpp"
+
+namespace pantilt::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+void replace_in(const fs::path& path, const std::string& pattern, const std::string& replacement) {
+  const std::string before = slurp(path);
+  const std::string after = std::regex_replace(before, std::regex(pattern), replacement,
+                                               std::regex_constants::format_first_only);
+  ASSERT_NE(before, after) << pattern << " not in " << path;
+  std::ofstream(path, std::ios::binary) << after;
+}
+
+/// A small RGB-D dataset from the synthetic rig, copied fresh for each case.
+class DatasetMalformed : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    source_ = new testing::TempDir();
+    sim::Scenario s = sim::paper_scenario(1);
+    s.pan_frames = 3;
+    s.tilt_frames = 3;
+    sim::write_dataset(s, source_->path() / "dataset");
+  }
+  static void TearDownTestSuite() { delete source_; }
+
+  void SetUp() override { fs::copy(source_->path() / "dataset", dir(), fs::copy_options::recursive); }
+  fs::path dir() const { return work_.path() / "dataset"; }
+
+  /// The message read_dataset gives, or "(no error)".
+  std::string error(const DatasetReadOptions& options = {}) const {
+    try {
+      read_dataset(dir(), options);
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "(no error)";
+  }
+
+  static testing::TempDir* source_;
+  testing::TempDir work_;
+};
+testing::TempDir* DatasetMalformed::source_ = nullptr;
+
+#define EXPECT_ERROR(pattern) \
+  do { const std::string message = error(); EXPECT_TRUE(std::regex_search(message, std::regex(pattern))) << message; } while (0)
+
+TEST_F(DatasetMalformed, TheUntouchedDatasetReads) {
+  const Dataset d = read_dataset(dir());
+  EXPECT_EQ(d.frames.size(), 7u);
+  EXPECT_EQ(d.rest_frame, 0);
+  EXPECT_EQ(d.rig.board.cols, 10);
+  EXPECT_DOUBLE_EQ(d.rig.depth_scale_m, 0.001);
+}
+
+TEST_F(DatasetMalformed, MissingRigFile) {
+  fs::remove(dir() / "rig.yaml");
+  EXPECT_ERROR("rig.yaml: cannot open for reading");
+}
+
+TEST_F(DatasetMalformed, UnknownFormatTag) {
+  replace_in(dir() / "rig.yaml", "pantilt-dataset/1", "pantilt-dataset/7");
+  EXPECT_ERROR("rig.yaml:\\d+: format: is 'pantilt-dataset/7'");
+}
+
+TEST_F(DatasetMalformed, BoardTooSmall) {
+  replace_in(dir() / "rig.yaml", "rows: 7", "rows: 1");
+  EXPECT_ERROR("rig.yaml:\\d+: board.rows: 1 inner corners: too small to be a board");
+}
+
+TEST_F(DatasetMalformed, MissingDepthScale) {
+  replace_in(dir() / "rig.yaml", "  depth_scale_m: [^\\n]*\\n", "");
+  EXPECT_ERROR("rig.yaml:\\d+: camera: missing key 'depth_scale_m'");
+}
+
+TEST_F(DatasetMalformed, WrongFramesHeader) {
+  replace_in(dir() / "frames.csv", "frame,pan_us", "frame,pan");
+  EXPECT_ERROR("frames.csv:1: the header is 'frame,pan,tilt_us,color,depth'");
+}
+
+TEST_F(DatasetMalformed, PulseThatIsNotANumber) {
+  replace_in(dir() / "frames.csv", "\\n2,([^,]*),", "\n2,fast,");
+  EXPECT_ERROR("frames.csv:4: pan_us: 'fast' is not a finite number");
+}
+
+TEST_F(DatasetMalformed, DuplicateFrameNumber) {
+  replace_in(dir() / "frames.csv", "\\n3,", "\n2,");
+  EXPECT_ERROR("frames.csv:5: frame: frame 2 appears twice \\(also on line 4\\)");
+}
+
+TEST_F(DatasetMalformed, WrongFieldCount) {
+  replace_in(dir() / "frames.csv", "\\n4,([^,]*),", "\n4,");
+  EXPECT_ERROR("frames.csv:6: 4 fields; expected 5");
+}
+
+TEST_F(DatasetMalformed, MissingImage) {
+  fs::remove(dir() / "color" / "frame_002.png");
+  EXPECT_ERROR("frames.csv:4: color: .*color/frame_002.png does not exist");
+}
+
+TEST_F(DatasetMalformed, WrongImageSize) {
+  cv::imwrite((dir() / "color" / "frame_001.png").string(), cv::Mat(480, 640, CV_8UC3, cv::Scalar(0)));
+  EXPECT_ERROR("color/frame_001.png: 640 x 480 pixels; rig.yaml's camera is 1920 x 1080");
+}
+
+TEST_F(DatasetMalformed, DepthImageOfTheWrongBitDepth) {
+  cv::imwrite((dir() / "depth" / "frame_003.png").string(), cv::Mat(1080, 1920, CV_8UC1, cv::Scalar(0)));
+  EXPECT_ERROR("depth/frame_003.png: a 8-bit 1-channel PNG; a depth image must be 16-bit single-channel");
+}
+
+TEST_F(DatasetMalformed, NotAPng) {
+  std::ofstream(dir() / "color" / "frame_000.png") << "GIF89a";
+  EXPECT_ERROR("color/frame_000.png: not a PNG file");
+}
+
+TEST_F(DatasetMalformed, NoRestFrameUnlessAllowed) {
+  replace_in(dir() / "frames.csv", "\\n0,1500,1500,", "\n0,1500,1501,");
+  EXPECT_ERROR("frames.csv: no frame has the rest pulses \\(pan 1500 us, tilt 1500 us");
+  DatasetReadOptions options;
+  options.require_rest_frame = false;
+  EXPECT_EQ(read_dataset(dir(), options).rest_frame, -1);
+}
+
+TEST_F(DatasetMalformed, CornerOutsideTheBoard) {
+  replace_in(dir() / "corners.csv", "\\n0,0,9,", "\n0,0,10,");
+  EXPECT_ERROR("corners.csv:\\d+: col: 10 is outside the board's cols 0..9");
+}
+
+TEST_F(DatasetMalformed, CornerOfAnUnknownFrame) {
+  replace_in(dir() / "corners.csv", "\\n0,0,0,", "\n42,0,0,");
+  EXPECT_ERROR("corners.csv:2: frame: frame 42 is not in frames.csv");
+}
+
+TEST_F(DatasetMalformed, DuplicateCorner) {
+  replace_in(dir() / "corners.csv", "\\n0,0,1,", "\n0,0,0,");
+  EXPECT_ERROR("corners.csv:3: frame: corner \\(0, 0\\) of frame 0 appears twice \\(also on line 2\\)");
+}
+
+TEST_F(DatasetMalformed, NonFiniteCorner) {
+  replace_in(dir() / "corners.csv", "\\n0,0,0,([^,]*),", "\n0,0,0,nan,");
+  EXPECT_ERROR("corners.csv:2: x_m: 'nan' is not a finite number");
+}
+
+TEST_F(DatasetMalformed, MissingDirectory) {
+  EXPECT_THROW(read_dataset(work_.path() / "nothing"), FileError);
+}
+
+}  // namespace
+}  // namespace pantilt::io

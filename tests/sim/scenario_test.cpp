@@ -1,0 +1,122 @@
+// The synthetic rig's observation level against its own truth: the rest frame is the world,
+// servos behave as specified, noise has the specified spread, sweeps keep the board in view.
+#include "pantilt/sim/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include "pantilt/core/units.hpp"
+#include "support/eigen_near.hpp"
+
+namespace pantilt::sim {
+namespace {
+
+TEST(Scenario, RestFrameIsTheWorldAndOnlyItHasBothRestPulses) {
+  for (const Scenario& s : {paper_scenario(1), desk_scenario(1), random_scenario(5)}) {
+    const std::vector<FrameObservation> frames = observe_sweep(s);
+    ASSERT_EQ(int(frames.size()), 1 + s.pan_frames + s.tilt_frames) << s.name;
+    EXPECT_EQ(frames[0].true_angles.pan_rad, 0.0);
+    EXPECT_EQ(frames[0].true_angles.tilt_rad, 0.0);
+    for (const CornerObservation& c : frames[0].corners) {
+      EXPECT_EIGEN_NEAR(c.true_camera_m, (s.world_T_board * s.board.corner_m(c.row, c.col)).eval(), 1e-12);
+    }
+    for (std::size_t k = 1; k < frames.size(); ++k) {
+      EXPECT_FALSE(frames[k].pan_us == s.pan_nominal.rest_us() && frames[k].tilt_us == s.tilt_nominal.rest_us());
+    }
+  }
+}
+
+TEST(Scenario, PaperSweepIs28PanAnd10TiltFramesAfterRest) {
+  const Scenario s = paper_scenario(1);
+  const auto pulses = sweep_pulses(s);
+  ASSERT_EQ(pulses.size(), 39u);
+  for (int k = 1; k <= 28; ++k) EXPECT_EQ(pulses[std::size_t(k)].second, 1500.0);
+  for (int k = 29; k < 39; ++k) EXPECT_EQ(pulses[std::size_t(k)].first, 1500.0);
+  // End to end: about +-20 deg of pan and +-12 deg of tilt keep the 1.25 m board in view.
+  EXPECT_GT(rad_to_deg(s.pan_nominal.angle_rad(pulses[28].first) - s.pan_nominal.angle_rad(pulses[1].first)), 35.0);
+  EXPECT_GT(rad_to_deg(s.tilt_nominal.angle_rad(pulses[38].second) - s.tilt_nominal.angle_rad(pulses[29].second)), 20.0);
+}
+
+TEST(Scenario, ServosSettleWithBacklashAgainstTheDirectionOfApproach) {
+  Scenario s = paper_scenario(2);
+  s.pan_behaviour = {4.0, 0.0, 0.0};
+  s.tilt_behaviour = {};
+  const std::vector<FrameObservation> frames = observe_sweep(s);
+  // The pan sweep moves down to its start, then up: later frames settle 2 us short.
+  for (int k = 2; k <= s.pan_frames; ++k) {
+    const FrameObservation& f = frames[std::size_t(k)];
+    EXPECT_NEAR(f.true_angles.pan_rad, s.truth.pan_servo.angle_rad(f.pan_us - 2.0), 1e-12);
+    EXPECT_EQ(f.true_angles.tilt_rad, 0.0);  // not commanded: holds
+  }
+  EXPECT_NEAR(frames[1].true_angles.pan_rad, s.truth.pan_servo.angle_rad(frames[1].pan_us + 2.0), 1e-12);
+  // Back at the rest pulse for the tilt sweep, pan is 2 us off zero: not exactly at rest.
+  const FrameObservation& tilt_frame = frames[std::size_t(s.pan_frames + 1)];
+  EXPECT_NEAR(tilt_frame.true_angles.pan_rad, s.truth.pan_servo.angle_rad(1500.0 + 2.0), 1e-12);
+  // The true gain is the preset's +3 %, not the nominal one.
+  EXPECT_NEAR(s.truth.pan_servo.gain_rad_per_us() / s.pan_nominal.gain_rad_per_us(), 1.03, 1e-12);
+}
+
+TEST(Scenario, PixelAndDepthNoiseHaveTheirSpread) {
+  Scenario s = paper_scenario(3);
+  s.sensor.pixel_sigma_px = 0.5;
+  double pixel_sum = 0.0;
+  double depth_sum = 0.0;
+  int n = 0;
+  for (int seed = 0; seed < 5; ++seed) {
+    s.seed = std::uint64_t(seed);
+    for (const FrameObservation& f : observe_sweep(s)) {
+      for (const CornerObservation& c : f.corners) {
+        pixel_sum += (c.pixel - c.true_pixel).squaredNorm() / 2;
+        // Along the optical axis the 3D error is the depth error at (almost) the true z.
+        const double dz = c.camera_m.z() - s.truth.camera.unproject(c.pixel, c.true_camera_m.z()).z();
+        depth_sum += dz * dz / (depth_sigma_m(c.true_camera_m.z()) * depth_sigma_m(c.true_camera_m.z()));
+        ++n;
+      }
+    }
+  }
+  // n ~ 13,650 samples: the sample standard deviation is within ~1 % of sigma; allow 5 %.
+  EXPECT_NEAR(std::sqrt(pixel_sum / n), 0.5, 0.025);
+  EXPECT_NEAR(std::sqrt(depth_sum / n), 1.0, 0.05);
+}
+
+TEST(Scenario, IntegerDepthLookupPutsCornersOnIntegerPixelRays) {
+  Scenario s = paper_scenario(4);
+  s.sensor.integer_depth_lookup = true;
+  for (const CornerObservation& c : observe_sweep(s)[5].corners) {
+    const Eigen::Vector2d pixel = s.truth.camera.project(c.camera_m);
+    EXPECT_NEAR(pixel.x(), std::round(pixel.x()), 1e-6);
+    EXPECT_NEAR(pixel.y(), std::round(pixel.y()), 1e-6);
+  }
+}
+
+TEST(Scenario, SameSeedSameObservations) {
+  const auto a = observe_sweep(paper_scenario(6));
+  const auto b = observe_sweep(paper_scenario(6));
+  const auto c = observe_sweep(paper_scenario(7));
+  EXPECT_EQ(a[10].corners[3].camera_m, b[10].corners[3].camera_m);
+  EXPECT_NE(a[10].corners[3].camera_m, c[10].corners[3].camera_m);
+}
+
+TEST(Scenario, RandomRigsSweepMoreThanTenDegreesWithTheBoardInView) {
+  for (std::uint64_t seed = 0; seed < 100; ++seed) {
+    const Scenario s = random_scenario(seed);
+    const auto frames = observe_sweep(s);
+    const FrameObservation& pan_first = frames[1];
+    const FrameObservation& pan_last = frames[std::size_t(s.pan_frames)];
+    const FrameObservation& tilt_first = frames[std::size_t(s.pan_frames + 1)];
+    const FrameObservation& tilt_last = frames.back();
+    EXPECT_GT(rad_to_deg(pan_last.true_angles.pan_rad - pan_first.true_angles.pan_rad), 10.0) << "seed " << seed;
+    EXPECT_GT(rad_to_deg(tilt_last.true_angles.tilt_rad - tilt_first.true_angles.tilt_rad), 10.0) << "seed " << seed;
+    for (const FrameObservation& f : frames) {
+      for (const CornerObservation& c : f.corners) {
+        EXPECT_TRUE(c.true_pixel.x() > 0 && c.true_pixel.x() < s.truth.camera.width && c.true_pixel.y() > 0 &&
+                    c.true_pixel.y() < s.truth.camera.height)
+            << "seed " << seed << " frame " << f.frame;
+      }
+    }
+  }
+}
+
+TEST(Scenario, UnknownPresetIsAnError) { EXPECT_THROW(scenario_by_name("garden", 1), InputError); }
+
+}  // namespace
+}  // namespace pantilt::sim
