@@ -4,3 +4,6 @@ find_package(benchmark REQUIRED)
 
 add_executable(bench_aim bench_aim.cpp)
 target_link_libraries(bench_aim PRIVATE pantilt::core pantilt::sim benchmark::benchmark)
+
+add_executable(bench_render bench_render.cpp)
+target_link_libraries(bench_render PRIVATE pantilt::render)

@@ -27,6 +27,12 @@ if(PANTILT_BUILD_APPS)
     LIBRARIES pantilt::io pantilt::sim)
   target_compile_definitions(apps_test PRIVATE PT_AIM_PATH="$<TARGET_FILE:pt_aim>")
   add_dependencies(apps_test pt_aim)
+
+  pantilt_add_test(pt_sim_test
+    SOURCES apps/pt_sim_test.cpp
+    LIBRARIES pantilt::io pantilt::sim)
+  target_compile_definitions(pt_sim_test PRIVATE PT_SIM_PATH="$<TARGET_FILE:pt_sim>")
+  add_dependencies(pt_sim_test pt_sim)
 endif()
 
 # The installed package works for a consumer: install into a temporary prefix, then configure,

@@ -1,0 +1,113 @@
+// pt_sim end to end: run as a user runs it; the dataset it writes reads back; same seed, same
+// bytes; bad input exits 2 and leaves nothing behind.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "pantilt/io/calibration_file.hpp"
+#include "pantilt/io/dataset.hpp"
+#include "pantilt/sim/scenario.hpp"
+#include "support/temp_dir.hpp"
+
+namespace pantilt {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ToolRun {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string slurp(const fs::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+class PtSim : public ::testing::Test {
+ protected:
+  ToolRun run(const std::string& arguments) const {
+    const std::string command = std::string(PT_SIM_PATH) + " " + arguments + " >" + (dir_.path() / "out.txt").string() +
+                                " 2>" + (dir_.path() / "err.txt").string();
+    const int status = std::system(command.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir_.path() / "out.txt"), slurp(dir_.path() / "err.txt")};
+  }
+  testing::TempDir dir_;
+};
+
+TEST_F(PtSim, WritesAReadableDatasetWithItsTruth) {
+  const fs::path out = dir_.path() / "paper";
+  const ToolRun r = run("--preset paper --seed 3 --no-images --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("39 frames of 10 x 7 corners"), std::string::npos) << r.out;
+  EXPECT_TRUE(r.err.empty()) << "no progress line when stderr is not a terminal: " << r.err;
+  const io::Dataset dataset = io::read_dataset(out);
+  EXPECT_EQ(dataset.frames.size(), 39u);
+  EXPECT_EQ(dataset.corners.size(), 39u * 70u);
+  EXPECT_EQ(dataset.rest_frame, 0);
+  // truth.yaml is a calibration file: the paper's axes with the true (+3 %) pan gain.
+  const PanTiltModeld truth = io::read_calibration(out / "truth.yaml").model;
+  const sim::Scenario scenario = sim::paper_scenario(3);
+  EXPECT_NEAR((truth.pan_axis.direction() - scenario.truth.pan_axis.direction()).norm(), 0.0, 1e-15);
+  EXPECT_NEAR(truth.pan_servo.gain_rad_per_us() / dataset.rig.servo.pan_gain_rad_per_us, 1.03, 1e-12);
+}
+
+TEST_F(PtSim, SameSeedSameBytes) {
+  for (const char* name : {"a", "b"}) {
+    ASSERT_EQ(run(std::string("--preset random --seed 11 --no-images --out ") + (dir_.path() / name).string()).exit_code, 0);
+  }
+  for (const char* file : {"rig.yaml", "frames.csv", "corners.csv", "truth.yaml"}) {
+    EXPECT_EQ(slurp(dir_.path() / "a" / file), slurp(dir_.path() / "b" / file)) << file;
+  }
+}
+
+TEST_F(PtSim, OverridesReachTheDataset) {
+  const fs::path out = dir_.path() / "desk";
+  ASSERT_EQ(run("--preset desk --no-images --pan-frames 7 --tilt-frames 6 --pan-gain-error-pct -5 --out " + out.string()).exit_code, 0);
+  const io::Dataset dataset = io::read_dataset(out);
+  EXPECT_EQ(dataset.frames.size(), 14u);
+  EXPECT_TRUE(dataset.frames[1].depth.empty());
+  const PanTiltModeld truth = io::read_calibration(out / "truth.yaml").model;
+  EXPECT_NEAR(truth.pan_servo.gain_rad_per_us() / dataset.rig.servo.pan_gain_rad_per_us, 0.95, 1e-12);
+}
+
+TEST_F(PtSim, BadInputExitsTwoAndWritesNothing) {
+  std::ofstream(dir_.path() / "taken") << "x";
+  fs::create_directory(dir_.path() / "full");
+  std::ofstream(dir_.path() / "full" / "keep") << "x";
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"--preset garden --out " + (dir_.path() / "g").string(), "garden"},
+      {"--preset paper --out " + (dir_.path() / "full").string(), "not an empty directory"},
+      {"--preset paper --out " + (dir_.path() / "taken").string(), "not an empty directory"},
+      {"--preset paper --pan-frames 1 --out " + (dir_.path() / "p").string(), "--pan-frames must be 2..10000"},
+      {"--preset paper --dark-dropout 2 --out " + (dir_.path() / "d").string(), "probability"},
+      {"--preset paper --out " + (dir_.path() / "no" / "such" / "dir").string(), "no such directory"},
+      {"--out " + (dir_.path() / "x").string(), "--preset is required"},
+  };
+  for (const auto& [arguments, expected] : cases) {
+    const ToolRun r = run(arguments);
+    EXPECT_EQ(r.exit_code, 2) << arguments;
+    EXPECT_NE(r.err.find(expected), std::string::npos) << arguments << ":\n" << r.err;
+  }
+  for (const char* name : {"g", "p", "d", "x"}) EXPECT_FALSE(fs::exists(dir_.path() / name)) << name;
+  EXPECT_EQ(slurp(dir_.path() / "full" / "keep"), "x");
+}
+
+TEST_F(PtSim, HelpListsEveryOption) {
+  const ToolRun r = run("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* option : {"--preset", "--seed", "--out", "--no-images", "--threads", "--pan-frames", "--tilt-frames",
+                             "--noise-free", "--pixel-sigma", "--no-depth-noise", "--no-flying-pixels", "--integer-depth",
+                             "--holes", "--dark-dropout", "--image-noise", "--blur", "--pan-gain-error-pct",
+                             "--tilt-gain-error-pct", "--backlash-us", "--deadband-us", "--jitter-us"}) {
+    EXPECT_NE(r.out.find(option), std::string::npos) << option;
+  }
+}
+
+}  // namespace
+}  // namespace pantilt
