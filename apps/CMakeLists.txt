@@ -12,3 +12,7 @@ install(TARGETS pt_aim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_executable(pt_sim pt_sim/main.cpp pt_sim/sim_command.cpp)
 target_link_libraries(pt_sim PRIVATE pantilt::render pantilt_apps_common CLI11::CLI11)
 install(TARGETS pt_sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+add_executable(pt_calibrate pt_calibrate/main.cpp pt_calibrate/calibrate_command.cpp)
+target_link_libraries(pt_calibrate PRIVATE pantilt::calib pantilt::io pantilt_apps_common CLI11::CLI11)
+install(TARGETS pt_calibrate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -3,12 +3,17 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# LABELS slow: Monte Carlo and rendering tests, which the asan pass of scripts/test skips.
 function(pantilt_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${ARG_LIBRARIES} GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST)
+  if(ARG_LABELS)
+    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "${ARG_LABELS}")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST)
+  endif()
 endfunction()
 
 pantilt_add_test(core_test
@@ -33,6 +38,13 @@ if(PANTILT_BUILD_APPS)
     LIBRARIES pantilt::io pantilt::sim)
   target_compile_definitions(pt_sim_test PRIVATE PT_SIM_PATH="$<TARGET_FILE:pt_sim>")
   add_dependencies(pt_sim_test pt_sim)
+
+  pantilt_add_test(pt_calibrate_test
+    SOURCES apps/pt_calibrate_test.cpp
+    LIBRARIES pantilt::io)
+  target_compile_definitions(pt_calibrate_test PRIVATE PT_SIM_PATH="$<TARGET_FILE:pt_sim>"
+    PT_CALIBRATE_PATH="$<TARGET_FILE:pt_calibrate>" PT_AIM_PATH="$<TARGET_FILE:pt_aim>")
+  add_dependencies(pt_calibrate_test pt_sim pt_calibrate pt_aim)
 endif()
 
 # The installed package works for a consumer: install into a temporary prefix, then configure,
@@ -49,5 +61,19 @@ add_test(NAME install_and_consume
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_consume.cmake)
 
 pantilt_add_test(sim_test
-  SOURCES sim/render_test.cpp sim/scenario_test.cpp io/dataset_test.cpp
+  SOURCES sim/scenario_test.cpp io/dataset_test.cpp
   LIBRARIES pantilt::render)
+
+pantilt_add_test(render_test
+  SOURCES sim/render_test.cpp
+  LIBRARIES pantilt::render
+  LABELS slow)
+
+pantilt_add_test(calib_test
+  SOURCES calib/calibrate_test.cpp
+  LIBRARIES pantilt::calib pantilt::sim)
+
+pantilt_add_test(calib_monte_carlo_test
+  SOURCES calib/monte_carlo_test.cpp
+  LIBRARIES pantilt::calib pantilt::sim
+  LABELS slow)

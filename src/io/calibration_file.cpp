@@ -56,7 +56,8 @@ void emit_vector(YAML::Emitter& out, const Eigen::Vector3d& v) {
   out << YAML::Flow << YAML::BeginSeq << shortest_decimal(v.x()) << shortest_decimal(v.y()) << shortest_decimal(v.z()) << YAML::EndSeq;
 }
 
-void emit_joint(YAML::Emitter& out, const char* name, const RotationAxisd& axis, const ServoMapd& servo) {
+void emit_joint(YAML::Emitter& out, const char* name, const RotationAxisd& axis, const ServoMapd& servo,
+                const std::optional<JointEstimate>& estimate) {
   out << YAML::Key << name << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "direction" << YAML::Value;
   emit_vector(out, axis.direction());
@@ -66,7 +67,47 @@ void emit_joint(YAML::Emitter& out, const char* name, const RotationAxisd& axis,
   out << YAML::Key << "gain_rad_per_us" << YAML::Value << shortest_decimal(servo.gain_rad_per_us());
   out << YAML::Key << "min_us" << YAML::Value << shortest_decimal(servo.min_us());
   out << YAML::Key << "max_us" << YAML::Value << shortest_decimal(servo.max_us());
+  if (estimate) {
+    const auto optional_number = [&](const char* key, double value) {
+      if (std::isfinite(value)) out << YAML::Key << key << YAML::Value << shortest_decimal(value);
+    };
+    optional_number("sigma_direction_deg", estimate->sigma_direction_deg);
+    optional_number("sigma_point_mm", estimate->sigma_point_mm);
+    optional_number("sigma_gain_pct", estimate->sigma_gain_pct);
+    optional_number("backlash_us", estimate->backlash_us);
+  }
   out << YAML::EndMap;
+}
+
+std::optional<JointEstimate> read_estimate(const YamlReader& reader, const YAML::Node& joint, const std::string& name) {
+  if (!joint["sigma_direction_deg"] && !joint["sigma_point_mm"] && !joint["sigma_gain_pct"] && !joint["backlash_us"]) {
+    return std::nullopt;
+  }
+  JointEstimate e;
+  const auto optional_number = [&](const char* key) {
+    return joint[key] ? reader.number(joint, name, key) : std::nan("");
+  };
+  e.sigma_direction_deg = optional_number("sigma_direction_deg");
+  e.sigma_point_mm = optional_number("sigma_point_mm");
+  e.sigma_gain_pct = optional_number("sigma_gain_pct");
+  e.backlash_us = joint["backlash_us"] ? reader.number(joint, name, "backlash_us") : 0.0;
+  return e;
+}
+
+std::optional<FitSummary> read_fit(const YamlReader& reader, const YAML::Node& root) {
+  if (!root["fit"]) return std::nullopt;
+  const YAML::Node node = reader.map(root, "", "fit");
+  FitSummary fit;
+  fit.method = reader.string(node, "fit", "method");
+  fit.dataset = node["dataset"] ? reader.string(node, "fit", "dataset") : "";
+  fit.date = node["date"] ? reader.string(node, "fit", "date") : "";
+  fit.tool = node["tool"] ? reader.string(node, "fit", "tool") : "";
+  fit.frames = int(reader.number(node, "fit", "frames"));
+  fit.corners = int(reader.number(node, "fit", "corners"));
+  fit.outlier_corners = int(reader.number(node, "fit", "outlier_corners"));
+  fit.outlier_frames = int(reader.number(node, "fit", "outlier_frames"));
+  fit.rms_residual_mm = reader.number(node, "fit", "rms_residual_mm");
+  return fit;
 }
 
 }  // namespace
@@ -83,6 +124,9 @@ Calibration parse_calibration(const std::string& yaml_text, const std::string& s
   calibration.model.pan_servo = read_servo(reader, pan, "pan");
   calibration.model.tilt_axis = read_axis(reader, tilt, "tilt");
   calibration.model.tilt_servo = read_servo(reader, tilt, "tilt");
+  calibration.pan = read_estimate(reader, pan, "pan");
+  calibration.tilt = read_estimate(reader, tilt, "tilt");
+  calibration.fit = read_fit(reader, root);
   if (calibration.model.pan_axis.direction().cross(calibration.model.tilt_axis.direction()).norm() < 1e-3) {
     reader.fail(tilt["direction"], "tilt.direction", "is parallel to pan.direction; the two axes must differ");
   }
@@ -104,8 +148,22 @@ std::string format_calibration(const Calibration& calibration) {
   out << YAML::Key << "format" << YAML::Value << kCalibrationFormat;
   out << YAML::Key << "camera" << YAML::Value;
   emit_camera(out, model.camera, {});
-  emit_joint(out, "pan", model.pan_axis, model.pan_servo);
-  emit_joint(out, "tilt", model.tilt_axis, model.tilt_servo);
+  emit_joint(out, "pan", model.pan_axis, model.pan_servo, calibration.pan);
+  emit_joint(out, "tilt", model.tilt_axis, model.tilt_servo, calibration.tilt);
+  if (calibration.fit) {
+    const FitSummary& fit = *calibration.fit;
+    out << YAML::Key << "fit" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "method" << YAML::Value << fit.method;
+    out << YAML::Key << "dataset" << YAML::Value << fit.dataset;
+    out << YAML::Key << "date" << YAML::Value << fit.date;
+    out << YAML::Key << "tool" << YAML::Value << fit.tool;
+    out << YAML::Key << "frames" << YAML::Value << fit.frames;
+    out << YAML::Key << "corners" << YAML::Value << fit.corners;
+    out << YAML::Key << "outlier_corners" << YAML::Value << fit.outlier_corners;
+    out << YAML::Key << "outlier_frames" << YAML::Value << fit.outlier_frames;
+    out << YAML::Key << "rms_residual_mm" << YAML::Value << shortest_decimal(fit.rms_residual_mm);
+    out << YAML::EndMap;
+  }
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }

@@ -41,6 +41,14 @@ class DatasetMalformed : public ::testing::Test {
     sim::Scenario s = sim::paper_scenario(1);
     s.pan_frames = 3;
     s.tilt_frames = 3;
+    // A small camera with the same field of view: the reader only looks at the PNG headers.
+    PinholeCamerad& camera = s.truth.camera;
+    camera.width /= 8;
+    camera.height /= 8;
+    camera.fx /= 8;
+    camera.fy /= 8;
+    camera.cx = (camera.width - 1) / 2.0;
+    camera.cy = (camera.height - 1) / 2.0;
     sim::write_dataset(s, source_->path() / "dataset");
   }
   static void TearDownTestSuite() { delete source_; }
@@ -120,12 +128,12 @@ TEST_F(DatasetMalformed, MissingImage) {
 }
 
 TEST_F(DatasetMalformed, WrongImageSize) {
-  cv::imwrite((dir() / "color" / "frame_001.png").string(), cv::Mat(480, 640, CV_8UC3, cv::Scalar(0)));
-  EXPECT_ERROR("color/frame_001.png: 640 x 480 pixels; rig.yaml's camera is 1920 x 1080");
+  cv::imwrite((dir() / "color" / "frame_001.png").string(), cv::Mat(100, 64, CV_8UC3, cv::Scalar(0)));
+  EXPECT_ERROR("color/frame_001.png: 64 x 100 pixels; rig.yaml's camera is 240 x 135");
 }
 
 TEST_F(DatasetMalformed, DepthImageOfTheWrongBitDepth) {
-  cv::imwrite((dir() / "depth" / "frame_003.png").string(), cv::Mat(1080, 1920, CV_8UC1, cv::Scalar(0)));
+  cv::imwrite((dir() / "depth" / "frame_003.png").string(), cv::Mat(135, 240, CV_8UC1, cv::Scalar(0)));
   EXPECT_ERROR("depth/frame_003.png: a 8-bit 1-channel PNG; a depth image must be 16-bit single-channel");
 }
 

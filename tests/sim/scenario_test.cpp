@@ -81,7 +81,8 @@ TEST(Scenario, PixelAndDepthNoiseHaveTheirSpread) {
 TEST(Scenario, IntegerDepthLookupPutsCornersOnIntegerPixelRays) {
   Scenario s = paper_scenario(4);
   s.sensor.integer_depth_lookup = true;
-  for (const CornerObservation& c : observe_sweep(s)[5].corners) {
+  const std::vector<FrameObservation> frames = observe_sweep(s);
+  for (const CornerObservation& c : frames[5].corners) {
     const Eigen::Vector2d pixel = s.truth.camera.project(c.camera_m);
     EXPECT_NEAR(pixel.x(), std::round(pixel.x()), 1e-6);
     EXPECT_NEAR(pixel.y(), std::round(pixel.y()), 1e-6);

@@ -77,9 +77,12 @@ class RotationAxis {
     return c * v + s * n.cross(v) + ((Scalar(1) - c) * n.dot(v)) * n;
   }
 
-  /// x turned by angle_rad about the line.
+  /// x turned by angle_rad about the line (Rodrigues on the vector: cheaper than the matrix,
+  /// which matters when Scalar is a ceres::Jet).
   Vector3 rotate(const Vector3& x, const Scalar& angle_rad) const {
-    return point_ + rotation(angle_rad) * (x - point_);
+    using std::cos;
+    using std::sin;
+    return point_ + turn_vector(x - point_, cos(angle_rad), sin(angle_rad));
   }
 
   /// d/d(angle) of rotate(x, angle), given the already turned point y = rotate(x, angle):

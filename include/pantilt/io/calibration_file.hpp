@@ -6,6 +6,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "pantilt/core/pan_tilt_model.hpp"
@@ -14,9 +15,37 @@ namespace pantilt::io {
 
 inline constexpr const char* kCalibrationFormat = "pantilt-calibration/1";
 
-/// What a calibration file holds. Later fields (uncertainties, fit statistics) join here.
+/// One joint's 1-sigma uncertainties and servo extras, as pt_calibrate estimates them.
+struct JointEstimate {
+  double sigma_direction_deg = 0.0;
+  double sigma_point_mm = 0.0;
+  double sigma_gain_pct = 0.0;  ///< NaN when the gain was not estimated (nominal)
+  double backlash_us = 0.0;
+};
+
+/// How the calibration was made (the `fit:` section).
+struct FitSummary {
+  std::string method;
+  std::string dataset;
+  std::string date;  ///< ISO 8601, UTC
+  std::string tool;  ///< "pt_calibrate (pantilt) 0.1.0"
+  int frames = 0;
+  int corners = 0;
+  int outlier_corners = 0;
+  int outlier_frames = 0;
+  double rms_residual_mm = 0.0;
+};
+
+/// What a calibration file holds: the model, and when a calibration made it, the estimates'
+/// uncertainties and the fit summary.
 struct Calibration {
+  Calibration() = default;
+  Calibration(const PanTiltModeld& calibrated_model) : model(calibrated_model) {}  // NOLINT: implicit on purpose
+
   PanTiltModeld model;
+  std::optional<JointEstimate> pan;
+  std::optional<JointEstimate> tilt;
+  std::optional<FitSummary> fit;
 };
 
 /// Throws FileError when the file cannot be read, InputError when its content is not a valid

@@ -1,0 +1,39 @@
+// pt_calibrate's command line (CLI11); the work is in calibrate_command.cpp.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "common/parse.hpp"
+#include "pantilt/version.hpp"
+#include "pt_calibrate/calibrate_command.hpp"
+
+int main(int argc, char** argv) {
+  pantilt::apps::CalibrateCommand c;
+  CLI::App app{
+      "pt_calibrate: calibrates a pan-tilt rig from a checkerboard sweep: both rotation axes\n"
+      "(direction and position in the rest camera frame) and both servos' pulse-to-angle maps,\n"
+      "with their 1-sigma uncertainties. Reads a dataset directory (rig.yaml, frames.csv and, for\n"
+      "now, corners.csv: the 3D corners per frame) and writes the calibration file.\n"
+      "Methods: rigid (default: the board turns rigidly about each axis; a maximum-likelihood\n"
+      "fit of both axes, one angle per servo move and the corners, then the servo gains and\n"
+      "backlash), joint (the paper's plane-and-circle model fitted geometrically), linear (the\n"
+      "paper's closed form). joint and linear take the servo angles as commanded.\n"
+      "Exit codes: 0 written; 2 bad input or a failed fit (the reason on stderr; nothing written).",
+      "pt_calibrate"};
+  app.set_version_flag("--version", std::string("pt_calibrate (pantilt) ") + pantilt::kVersion);
+  app.add_option("--dataset", c.dataset, "Dataset directory (see docs/dataset-format.md)")->required();
+  app.add_option("--out", c.out, "Calibration file to write (atomically)")->required();
+  app.add_option("--method", c.method, "rigid, joint or linear")->capture_default_str();
+  app.add_option("--report", c.report, "Also write the printed summary to this file");
+  app.add_option("--pixel-sigma", c.pixel_sigma_px,
+                 "Corner detection noise in px, for the RGB-D noise model's lateral part")
+      ->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return pantilt::apps::kExitBadInput;
+  }
+  return pantilt::apps::run_calibrate(c, std::cout, std::cerr);
+}

@@ -1,0 +1,110 @@
+/// @file calibrate.hpp
+/// Calibration of both rotation axes (direction and position) and both servo maps from a
+/// checkerboard sweep (the paper's section 3.1, and beyond it; docs/calibration.md).
+///
+/// Input: frames with the commanded pulses and the 3D corners (row, col) in that frame's
+/// camera frame. The first frame with both rest pulses is the world. Methods:
+///  - linear: the paper exactly: per sweep the plane fit of its Eq. 6 (|n| = 1, the offsets
+///    d, d_h, d_w eliminated, n the smallest eigenvector) and the circle fit of Eq. 7
+///    (linearised, centre constrained to the plane of corner (0, 0)); servo maps nominal.
+///  - joint: per sweep a Ceres fit of the same parameters with geometric residuals
+///    (out-of-plane distance; in-plane radius error), started from linear.
+///  - rigid (default): every corner of a frame turned by the same angle about the same line,
+///    the board rigid: the axis on ceres::LineManifold, an angle per servo move, the world
+///    positions of the corners; residuals whitened by each corner's noise model. Both axes
+///    and all frames (pan-only, tilt-only, mixed) together through the full model, tilt then
+///    pan. Then each servo's map (gain; backlash when the sweep ran both ways) from the
+///    recovered angles against the commanded pulses.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "pantilt/core/pan_tilt_model.hpp"
+
+namespace pantilt::calib {
+
+/// How a corner's 3D position is uncertain.
+struct NoiseModel {
+  enum class Kind { isotropic, rgbd };
+  Kind kind = Kind::rgbd;
+  /// isotropic: sigma of each coordinate.
+  double sigma_m = 1e-3;
+  /// rgbd: lateral sigma from the corner detector (px, with the camera's fx), and the axial
+  /// depth sigma 1.5 - 0.5 z + 0.3 z^2 mm of a time-of-flight camera along the viewing ray.
+  double pixel_sigma_px = 0.1;
+  double fx_px = 1000.0;
+};
+
+struct CornerMeasurement {
+  int row = 0;
+  int col = 0;
+  Eigen::Vector3d camera_m = Eigen::Vector3d::Zero();
+};
+
+struct Frame {
+  int frame = 0;  ///< the dataset's frame number, for messages
+  double pan_us = 0.0;
+  double tilt_us = 0.0;
+  std::vector<CornerMeasurement> corners;
+};
+
+struct Input {
+  int board_cols = 0;
+  int board_rows = 0;
+  double square_m = 0.0;
+  /// The nominal servo maps (rest pulses define the world; gains are the datasheet's).
+  ServoMapd pan_nominal;
+  ServoMapd tilt_nominal;
+  PinholeCamerad camera;  ///< carried into the calibration file
+  NoiseModel noise;
+  std::vector<Frame> frames;
+};
+
+enum class Method { linear, joint, rigid };
+const char* to_string(Method method);
+Method method_from_string(const std::string& name);  ///< throws InputError
+
+struct Options {
+  Method method = Method::rigid;
+  /// Cauchy loss on the whitened residuals (scale 3 sigma); 0 switches it off.
+  double robust_scale_sigma = 3.0;
+  /// A corner whose whitened residual exceeds this is counted as an outlier.
+  double outlier_threshold_sigma = 5.0;
+  int max_iterations = 100;
+};
+
+/// 1-sigma uncertainties of one joint.
+struct JointUncertainty {
+  double direction_deg = 0.0;
+  double point_mm = 0.0;   ///< of the canonical point
+  double gain_pct = 0.0;   ///< of the gain, relative
+  double backlash_us = 0.0;  ///< estimated backlash (0 when the sweep ran one way)
+};
+
+struct FrameResidual {
+  int frame = 0;
+  double rms_mm = 0.0;
+  int outliers = 0;
+};
+
+struct Result {
+  PanTiltModeld model;
+  JointUncertainty pan;
+  JointUncertainty tilt;
+  Method method = Method::rigid;
+  int frames_used = 0;
+  int corners_used = 0;
+  int outlier_corners = 0;
+  int outlier_frames = 0;  ///< frames with more than a quarter of their corners outliers
+  double rms_residual_mm = 0.0;
+  std::vector<FrameResidual> frames;
+  int iterations = 0;
+};
+
+/// Throws InputError for input that cannot give a trustworthy calibration (see the file
+/// comment of calibrate.cpp for the list), and Error when the fit did not converge.
+Result calibrate(const Input& input, const Options& options = {});
+
+}  // namespace pantilt::calib

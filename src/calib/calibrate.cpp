@@ -1,0 +1,382 @@
+// calibrate(): the closed form per sweep, then (rigid) the maximum-likelihood fit of both axes,
+// one angle per servo move and the corners' world positions over every frame, the servo maps
+// from the recovered angles, and the uncertainties (ceres::Covariance, scaled by the reduced
+// chi-square of the whitened residuals).
+#include "pantilt/calib/calibrate.hpp"
+
+#include <ceres/ceres.h>
+#include <ceres/covariance.h>
+#include <ceres/line_manifold.h>
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <map>
+#include <memory>
+
+#include "cost_functions.hpp"
+#include "internal.hpp"
+#include "pantilt/core/error.hpp"
+#include "pantilt/core/units.hpp"
+
+namespace pantilt::calib {
+
+const char* to_string(Method method) {
+  switch (method) {
+    case Method::linear: return "linear";
+    case Method::joint: return "joint";
+    case Method::rigid: return "rigid";
+  }
+  return "?";
+}
+
+Method method_from_string(const std::string& name) {
+  if (name == "linear") return Method::linear;
+  if (name == "joint") return Method::joint;
+  if (name == "rigid") return Method::rigid;
+  throw InputError("unknown calibration method '" + name + "': use rigid, joint or linear");
+}
+
+namespace {
+
+using detail::Line;
+
+std::vector<int> with_rest(int rest, const std::vector<int>& sweep) {
+  std::vector<int> frames{rest};
+  frames.insert(frames.end(), sweep.begin(), sweep.end());
+  return frames;
+}
+
+/// A servo move: a run of consecutive frames with the same commanded pulse.
+struct Move {
+  double pulse_us = 0.0;
+  double approach = 0.0;  ///< +1 arriving from below, -1 from above, 0 never moved (power-on)
+  double angle_rad = 0.0;
+  bool fixed = false;     ///< the rest frame's pose: angle zero by definition
+};
+
+/// Each frame's move index for one servo, and the moves.
+struct Moves {
+  std::vector<int> of_frame;
+  std::vector<Move> moves;
+};
+
+Moves moves_of(const Input& input, bool pan, int rest) {
+  Moves m;
+  double commanded = pan ? input.pan_nominal.rest_us() : input.tilt_nominal.rest_us();
+  for (std::size_t k = 0; k < input.frames.size(); ++k) {
+    const double pulse = pan ? input.frames[k].pan_us : input.frames[k].tilt_us;
+    if (m.moves.empty() || pulse != commanded) {
+      Move move;
+      move.pulse_us = pulse;
+      move.approach = pulse > commanded ? 1.0 : pulse < commanded ? -1.0 : 0.0;
+      m.moves.push_back(move);
+      commanded = pulse;
+    }
+    m.of_frame.push_back(int(m.moves.size()) - 1);
+  }
+  m.moves[std::size_t(m.of_frame[std::size_t(rest)])].fixed = true;
+  return m;
+}
+
+/// angle = gain (pulse - rest) - h approach, by least squares over the free moves; backlash
+/// = 2 h / gain. The gain's 1-sigma combines the servo's own scatter (deadband, jitter: the
+/// residuals) with the angles' estimation covariance from the fit, whose off-diagonal part
+/// (errors shared through the board's corners) the residuals cannot show.
+struct ServoFit {
+  double gain = 0.0;
+  double gain_sigma = 0.0;
+  double backlash_us = 0.0;
+};
+
+ServoFit fit_servo(const std::vector<Move>& moves, double rest_us, const Eigen::MatrixXd& angle_covariance) {
+  std::vector<const Move*> free;
+  for (const Move& m : moves) {
+    if (!m.fixed) free.push_back(&m);
+  }
+  bool both_ways = false;
+  for (const Move* m : free) both_ways = both_ways || (m->approach != 0.0 && m->approach != free.front()->approach);
+  const int parameters = both_ways ? 2 : 1;
+  const Eigen::Index n = Eigen::Index(free.size());
+  Eigen::MatrixXd a(n, parameters);
+  Eigen::VectorXd b(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    a(i, 0) = free[std::size_t(i)]->pulse_us - rest_us;
+    if (both_ways) a(i, 1) = -free[std::size_t(i)]->approach;
+    b[i] = free[std::size_t(i)]->angle_rad;
+  }
+  const Eigen::MatrixXd ata_inverse = (a.transpose() * a).inverse();
+  const Eigen::VectorXd x = ata_inverse * (a.transpose() * b);
+  const double rss = (a * x - b).squaredNorm();
+  const double scatter = n > parameters ? rss / double(n - parameters) : 0.0;
+  const double servo_variance = std::max(0.0, scatter - angle_covariance.diagonal().mean());
+  const Eigen::MatrixXd total = angle_covariance + servo_variance * Eigen::MatrixXd::Identity(n, n);
+  const Eigen::MatrixXd x_covariance = ata_inverse * a.transpose() * total * a * ata_inverse;
+  ServoFit fit;
+  fit.gain = x[0];
+  fit.gain_sigma = std::sqrt(x_covariance(0, 0));
+  fit.backlash_us = both_ways && x[0] != 0.0 ? 2 * x[1] / x[0] : 0.0;
+  return fit;
+}
+
+/// The canonical point p = o - (o.n) n of a line (o, n) and its covariance from the line's
+/// 6 x 6 covariance: J = [I - n n^T, -(n o^T + (o.n) I)].
+Eigen::Matrix3d point_covariance(const double* line, const Eigen::Matrix<double, 6, 6>& covariance) {
+  const Eigen::Map<const Eigen::Vector3d> o(line);
+  const Eigen::Map<const Eigen::Vector3d> n(line + 3);
+  Eigen::Matrix<double, 3, 6> j;
+  j.leftCols<3>() = Eigen::Matrix3d::Identity() - n * n.transpose();
+  j.rightCols<3>() = -(n * o.transpose() + n.dot(o) * Eigen::Matrix3d::Identity());
+  return j * covariance * j.transpose();
+}
+
+/// Residual statistics of a model over every frame: per-frame RMS (mm) and outliers.
+void residual_statistics(const Input& input, const std::vector<JointAngles>& angles, const PanTiltModeld& model,
+                         const std::map<std::pair<int, int>, Eigen::Vector3d>& world, const Options& options,
+                         Result& result, double* chi_square) {
+  double sum_squares = 0.0;
+  int count = 0;
+  double chi2 = 0.0;
+  result.frames.clear();
+  result.outlier_corners = 0;
+  result.outlier_frames = 0;
+  for (std::size_t k = 0; k < input.frames.size(); ++k) {
+    const Frame& f = input.frames[k];
+    FrameResidual frame;
+    frame.frame = f.frame;
+    double frame_squares = 0.0;
+    for (const CornerMeasurement& c : f.corners) {
+      const auto found = world.find({c.row, c.col});
+      if (found == world.end()) continue;
+      const Eigen::Vector3d error =
+          c.camera_m - model.camera_from_world(found->second, angles[k].pan_rad, angles[k].tilt_rad);
+      const double whitened = (detail::whitening(input.noise, c.camera_m) * error).squaredNorm();
+      chi2 += whitened;
+      if (std::sqrt(whitened) > options.outlier_threshold_sigma) ++frame.outliers;
+      frame_squares += error.squaredNorm();
+      ++count;
+    }
+    frame.rms_mm = f.corners.empty() ? 0.0 : std::sqrt(frame_squares / double(f.corners.size())) * 1e3;
+    sum_squares += frame_squares;
+    result.outlier_corners += frame.outliers;
+    if (frame.outliers * 4 > int(f.corners.size())) ++result.outlier_frames;
+    result.frames.push_back(frame);
+  }
+  result.corners_used = count;
+  result.frames_used = int(input.frames.size());
+  result.rms_residual_mm = count > 0 ? std::sqrt(sum_squares / count) * 1e3 : 0.0;
+  if (chi_square != nullptr) *chi_square = chi2;
+}
+
+PanTiltModeld model_from(const Input& input, const Line& pan, const Line& tilt, const ServoMapd& pan_servo,
+                         const ServoMapd& tilt_servo) {
+  return PanTiltModeld{RotationAxisd(pan.direction, pan.point), RotationAxisd(tilt.direction, tilt.point), pan_servo,
+                       tilt_servo, input.camera};
+}
+
+std::map<std::pair<int, int>, Eigen::Vector3d> rest_corners(const Input& input, int rest) {
+  std::map<std::pair<int, int>, Eigen::Vector3d> world;
+  for (const CornerMeasurement& c : input.frames[std::size_t(rest)].corners) world[{c.row, c.col}] = c.camera_m;
+  return world;
+}
+
+/// The closed-form (linear) or per-sweep geometric (joint) axes with the nominal servo maps,
+/// angles as commanded, as the paper does.
+Result calibrate_per_sweep(const Input& input, const detail::Sweeps& sweeps, const Options& options, Line pan, Line tilt) {
+  const auto angles_of = [&](const std::vector<int>& sweep, const Line& line) {
+    return detail::turn_angles(input, sweep, sweeps.rest, line);
+  };
+  const auto pulses_of = [&](const std::vector<int>& sweep, bool is_pan) {
+    std::vector<double> pulses;
+    for (const int k : sweep) pulses.push_back(is_pan ? input.frames[std::size_t(k)].pan_us : input.frames[std::size_t(k)].tilt_us);
+    return pulses;
+  };
+  std::vector<double> pan_angles = angles_of(sweeps.pan, pan);
+  std::vector<double> tilt_angles = angles_of(sweeps.tilt, tilt);
+  detail::orient(pan, pan_angles, pulses_of(sweeps.pan, true), input.pan_nominal.rest_us());
+  detail::orient(tilt, tilt_angles, pulses_of(sweeps.tilt, false), input.tilt_nominal.rest_us());
+  Result result;
+  result.method = options.method;
+  result.model = model_from(input, pan, tilt, input.pan_nominal, input.tilt_nominal);
+  std::vector<JointAngles> commanded;
+  for (const Frame& f : input.frames) commanded.push_back(result.model.angles_from_pulses(f.pan_us, f.tilt_us));
+  residual_statistics(input, commanded, result.model, rest_corners(input, sweeps.rest), options, result, nullptr);
+  const double not_estimated = std::nan("");
+  result.pan = {not_estimated, not_estimated, not_estimated, 0.0};
+  result.tilt = {not_estimated, not_estimated, not_estimated, 0.0};
+  return result;
+}
+
+Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const Options& options, Line pan_start,
+                       Line tilt_start) {
+  // Start: the closed-form lines, oriented; each move's angle from the frames' measured turn
+  // (pure sweep frames) or the nominal map (mixed frames); the corners where the rest frame
+  // saw them.
+  std::vector<double> pan_sweep_angles = detail::turn_angles(input, sweeps.pan, sweeps.rest, pan_start);
+  std::vector<double> tilt_sweep_angles = detail::turn_angles(input, sweeps.tilt, sweeps.rest, tilt_start);
+  {
+    std::vector<double> pulses;
+    for (const int k : sweeps.pan) pulses.push_back(input.frames[std::size_t(k)].pan_us);
+    detail::orient(pan_start, pan_sweep_angles, pulses, input.pan_nominal.rest_us());
+    pulses.clear();
+    for (const int k : sweeps.tilt) pulses.push_back(input.frames[std::size_t(k)].tilt_us);
+    detail::orient(tilt_start, tilt_sweep_angles, pulses, input.tilt_nominal.rest_us());
+  }
+  Moves pan_moves = moves_of(input, true, sweeps.rest);
+  Moves tilt_moves = moves_of(input, false, sweeps.rest);
+  for (Move& m : pan_moves.moves) m.angle_rad = m.fixed ? 0.0 : input.pan_nominal.angle_rad(m.pulse_us);
+  for (Move& m : tilt_moves.moves) m.angle_rad = m.fixed ? 0.0 : input.tilt_nominal.angle_rad(m.pulse_us);
+  for (std::size_t i = 0; i < sweeps.pan.size(); ++i) {
+    Move& m = pan_moves.moves[std::size_t(pan_moves.of_frame[std::size_t(sweeps.pan[i])])];
+    if (!m.fixed) m.angle_rad = pan_sweep_angles[i];
+  }
+  for (std::size_t i = 0; i < sweeps.tilt.size(); ++i) {
+    Move& m = tilt_moves.moves[std::size_t(tilt_moves.of_frame[std::size_t(sweeps.tilt[i])])];
+    if (!m.fixed) m.angle_rad = tilt_sweep_angles[i];
+  }
+  std::map<std::pair<int, int>, Eigen::Vector3d> world = rest_corners(input, sweeps.rest);
+  double pan_line[6];
+  double tilt_line[6];
+  Eigen::Vector3d::Map(pan_line) = pan_start.point;
+  Eigen::Vector3d::Map(pan_line + 3) = pan_start.direction.normalized();
+  Eigen::Vector3d::Map(tilt_line) = tilt_start.point;
+  Eigen::Vector3d::Map(tilt_line + 3) = tilt_start.direction.normalized();
+
+  ceres::Problem problem;
+  for (std::size_t k = 0; k < input.frames.size(); ++k) {
+    double* pan_angle = &pan_moves.moves[std::size_t(pan_moves.of_frame[k])].angle_rad;
+    double* tilt_angle = &tilt_moves.moves[std::size_t(tilt_moves.of_frame[k])].angle_rad;
+    for (const CornerMeasurement& c : input.frames[k].corners) {
+      const auto found = world.find({c.row, c.col});
+      if (found == world.end()) continue;
+      problem.AddResidualBlock(
+          detail::RigidCornerResidual::Create(c.camera_m, detail::whitening(input.noise, c.camera_m)),
+          options.robust_scale_sigma > 0 ? new ceres::CauchyLoss(options.robust_scale_sigma) : nullptr, pan_line,
+          tilt_line, pan_angle, tilt_angle, found->second.data());
+    }
+  }
+  problem.SetManifold(pan_line, new ceres::LineManifold<3>);
+  problem.SetManifold(tilt_line, new ceres::LineManifold<3>);
+  // Gauge: the rest frame is the world, so its angles are zero by definition.
+  for (Moves* moves : {&pan_moves, &tilt_moves}) {
+    for (Move& m : moves->moves) {
+      if (m.fixed && problem.HasParameterBlock(&m.angle_rad)) problem.SetParameterBlockConstant(&m.angle_rad);
+    }
+  }
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::DENSE_SCHUR;
+  solver.max_num_iterations = options.max_iterations;
+  solver.function_tolerance = 1e-12;
+  solver.gradient_tolerance = 1e-12;
+  solver.parameter_tolerance = 1e-12;
+  solver.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, &problem, &summary);
+  if (summary.termination_type != ceres::CONVERGENCE) {
+    throw Error("the rigid fit did not converge after " + std::to_string(summary.iterations.size()) +
+                " iterations: " + summary.message);
+  }
+
+  // Uncertainty from the Jacobian at the solution (ceres::Covariance, sparse QR), later scaled
+  // by the reduced chi-square of the whitened residuals, so that a noise model that is right
+  // up to a factor still gives honest sigmas.
+  ceres::Covariance::Options covariance_options;
+  covariance_options.algorithm_type = ceres::SPARSE_QR;
+  ceres::Covariance covariance(covariance_options);
+  std::vector<std::pair<const double*, const double*>> blocks{{pan_line, pan_line}, {tilt_line, tilt_line}};
+  std::vector<std::vector<const double*>> free_angles(2);
+  for (int joint = 0; joint < 2; ++joint) {
+    for (const Move& m : (joint == 0 ? pan_moves : tilt_moves).moves) {
+      if (!m.fixed) free_angles[std::size_t(joint)].push_back(&m.angle_rad);
+    }
+    const std::vector<const double*>& angles = free_angles[std::size_t(joint)];
+    for (std::size_t i = 0; i < angles.size(); ++i) {
+      for (std::size_t j = i; j < angles.size(); ++j) blocks.emplace_back(angles[i], angles[j]);
+    }
+  }
+  if (!covariance.Compute(blocks, &problem)) throw Error("the calibration's covariance could not be computed");
+  const auto angle_covariance = [&](int joint) {
+    const std::vector<const double*>& angles = free_angles[std::size_t(joint)];
+    Eigen::MatrixXd c(Eigen::Index(angles.size()), Eigen::Index(angles.size()));
+    for (std::size_t i = 0; i < angles.size(); ++i) {
+      for (std::size_t j = i; j < angles.size(); ++j) {
+        double value = 0.0;
+        covariance.GetCovarianceBlock(angles[i], angles[j], &value);
+        c(Eigen::Index(i), Eigen::Index(j)) = c(Eigen::Index(j), Eigen::Index(i)) = value;
+      }
+    }
+    return c;
+  };
+
+  Line pan{Eigen::Map<const Eigen::Vector3d>(pan_line + 3).normalized(), Eigen::Map<const Eigen::Vector3d>(pan_line)};
+  Line tilt{Eigen::Map<const Eigen::Vector3d>(tilt_line + 3).normalized(), Eigen::Map<const Eigen::Vector3d>(tilt_line)};
+  // The reduced chi-square needs the residuals, which need the model: first without scaling.
+  Eigen::MatrixXd pan_angle_covariance = angle_covariance(0);
+  Eigen::MatrixXd tilt_angle_covariance = angle_covariance(1);
+  ServoFit pan_fit = fit_servo(pan_moves.moves, input.pan_nominal.rest_us(), Eigen::MatrixXd::Zero(pan_angle_covariance.rows(), pan_angle_covariance.cols()));
+  ServoFit tilt_fit = fit_servo(tilt_moves.moves, input.tilt_nominal.rest_us(), Eigen::MatrixXd::Zero(tilt_angle_covariance.rows(), tilt_angle_covariance.cols()));
+  // The sign convention: a larger pulse turns positively about the direction.
+  if (pan_fit.gain < 0) {
+    pan.direction = -pan.direction;
+    for (Move& m : pan_moves.moves) m.angle_rad = -m.angle_rad;
+  }
+  if (tilt_fit.gain < 0) {
+    tilt.direction = -tilt.direction;
+    for (Move& m : tilt_moves.moves) m.angle_rad = -m.angle_rad;
+  }
+  const auto servo = [](const ServoMapd& nominal, double gain) {
+    return ServoMapd(nominal.rest_us(), gain, nominal.min_us(), nominal.max_us());
+  };
+  Result result;
+  result.method = Method::rigid;
+  result.iterations = int(summary.iterations.size());
+  result.model = model_from(input, pan, tilt, servo(input.pan_nominal, std::abs(pan_fit.gain)),
+                            servo(input.tilt_nominal, std::abs(tilt_fit.gain)));
+  std::vector<JointAngles> angles;
+  for (std::size_t k = 0; k < input.frames.size(); ++k) {
+    angles.push_back({pan_moves.moves[std::size_t(pan_moves.of_frame[k])].angle_rad,
+                      tilt_moves.moves[std::size_t(tilt_moves.of_frame[k])].angle_rad});
+  }
+  double chi_square = 0.0;
+  residual_statistics(input, angles, result.model, world, options, result, &chi_square);
+
+  const int parameters = 8 + 3 * int(world.size()) + int(free_angles[0].size() + free_angles[1].size());
+  const int residuals = 3 * result.corners_used;
+  const double variance_factor = residuals > parameters ? chi_square / (residuals - parameters) : 1.0;
+  for (const auto& [line, uncertainty] : {std::pair<const double*, JointUncertainty*>{pan_line, &result.pan},
+                                          std::pair<const double*, JointUncertainty*>{tilt_line, &result.tilt}}) {
+    Eigen::Matrix<double, 6, 6, Eigen::RowMajor> c;
+    covariance.GetCovarianceBlock(line, line, c.data());
+    const Eigen::Matrix<double, 6, 6> scaled = c * variance_factor;
+    uncertainty->direction_deg = rad_to_deg(std::sqrt(scaled.bottomRightCorner<3, 3>().trace()));
+    uncertainty->point_mm = std::sqrt(point_covariance(line, scaled).trace()) * 1e3;
+  }
+  pan_fit = fit_servo(pan_moves.moves, input.pan_nominal.rest_us(), pan_angle_covariance * variance_factor);
+  tilt_fit = fit_servo(tilt_moves.moves, input.tilt_nominal.rest_us(), tilt_angle_covariance * variance_factor);
+  result.pan.gain_pct = 100 * pan_fit.gain_sigma / pan_fit.gain;
+  result.pan.backlash_us = pan_fit.backlash_us;
+  result.tilt.gain_pct = 100 * tilt_fit.gain_sigma / tilt_fit.gain;
+  result.tilt.backlash_us = tilt_fit.backlash_us;
+  return result;
+}
+
+}  // namespace
+
+Result calibrate(const Input& input, const Options& options) {
+  const detail::Sweeps sweeps = detail::split_and_validate(input);
+  const Line pan = detail::linear_axis(input, with_rest(sweeps.rest, sweeps.pan));
+  const Line tilt = detail::linear_axis(input, with_rest(sweeps.rest, sweeps.tilt));
+  switch (options.method) {
+    case Method::linear:
+      return calibrate_per_sweep(input, sweeps, options, pan, tilt);
+    case Method::joint:
+      return calibrate_per_sweep(
+          input, sweeps, options,
+          detail::joint_axis(input, with_rest(sweeps.rest, sweeps.pan), pan, options.robust_scale_sigma),
+          detail::joint_axis(input, with_rest(sweeps.rest, sweeps.tilt), tilt, options.robust_scale_sigma));
+    case Method::rigid:
+      break;
+  }
+  return calibrate_rigid(input, sweeps, options, pan, tilt);
+}
+
+}  // namespace pantilt::calib

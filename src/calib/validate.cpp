@@ -1,0 +1,148 @@
+// Input checks and the split into sweeps. Refused, each with a message naming the frame:
+// no rest frame; a rest frame without every corner; corners missing (under half) or
+// non-finite; a corner index off the board; a sweep of fewer than 5 frames or under 10 deg;
+// a board whose corner order flips against the rest frame; corners spaced unlike the board.
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include "internal.hpp"
+#include "pantilt/core/error.hpp"
+#include "pantilt/core/units.hpp"
+
+namespace pantilt::calib::detail {
+namespace {
+
+std::string frame_name(const Frame& f) { return "frame " + std::to_string(f.frame); }
+
+/// The mean vector between neighbouring corners along the columns and along the rows, and
+/// the median spacing, of one frame.
+struct BoardAxes {
+  Eigen::Vector3d along_cols = Eigen::Vector3d::Zero();
+  Eigen::Vector3d along_rows = Eigen::Vector3d::Zero();
+  double median_spacing_m = 0.0;
+};
+
+BoardAxes board_axes(const Input& input, const Frame& frame) {
+  std::map<std::pair<int, int>, Eigen::Vector3d> at;
+  for (const CornerMeasurement& c : frame.corners) at[{c.row, c.col}] = c.camera_m;
+  BoardAxes axes;
+  std::vector<double> spacing;
+  for (const auto& [index, p] : at) {
+    const auto right = at.find({index.first, index.second + 1});
+    const auto below = at.find({index.first + 1, index.second});
+    if (right != at.end()) {
+      axes.along_cols += right->second - p;
+      spacing.push_back((right->second - p).norm());
+    }
+    if (below != at.end()) {
+      axes.along_rows += below->second - p;
+      spacing.push_back((below->second - p).norm());
+    }
+  }
+  (void)input;
+  if (!spacing.empty()) {
+    std::nth_element(spacing.begin(), spacing.begin() + long(spacing.size() / 2), spacing.end());
+    axes.median_spacing_m = spacing[spacing.size() / 2];
+  }
+  return axes;
+}
+
+void check_sweep(const Input& input, const std::vector<int>& sweep, const char* name, const ServoMapd& servo, bool pan) {
+  if (sweep.size() < 5) {
+    std::ostringstream message;
+    message << "the " << name << " sweep has " << sweep.size()
+            << " frames; at least 5 are needed (frames with the other servo at its rest pulse)";
+    throw InputError(message.str());
+  }
+  double low = 0.0;
+  double high = 0.0;
+  for (const int k : sweep) {
+    const Frame& f = input.frames[std::size_t(k)];
+    const double angle = servo.angle_rad(pan ? f.pan_us : f.tilt_us);
+    low = std::min(low, angle);
+    high = std::max(high, angle);
+  }
+  if (rad_to_deg(high - low) < 10.0) {
+    std::ostringstream message;
+    message << "the " << name << " sweep covers " << rad_to_deg(high - low)
+            << " deg (nominal); at least 10 deg are needed to tell where the axis is";
+    throw InputError(message.str());
+  }
+}
+
+}  // namespace
+
+Sweeps split_and_validate(const Input& input) {
+  if (input.board_cols < 3 || input.board_rows < 3 || !(input.square_m > 0.0)) {
+    throw InputError("the board must have at least 3 x 3 inner corners and a positive square size");
+  }
+  const std::size_t all = std::size_t(input.board_cols * input.board_rows);
+  Sweeps sweeps;
+  for (std::size_t k = 0; k < input.frames.size(); ++k) {
+    const Frame& f = input.frames[k];
+    for (const CornerMeasurement& c : f.corners) {
+      if (!c.camera_m.allFinite()) throw InputError(frame_name(f) + ": corner (" + std::to_string(c.row) + ", " + std::to_string(c.col) + ") is not finite");
+      if (c.row < 0 || c.row >= input.board_rows || c.col < 0 || c.col >= input.board_cols) {
+        throw InputError(frame_name(f) + ": corner (" + std::to_string(c.row) + ", " + std::to_string(c.col) + ") is off the board");
+      }
+    }
+    const bool pan_rest = f.pan_us == input.pan_nominal.rest_us();
+    const bool tilt_rest = f.tilt_us == input.tilt_nominal.rest_us();
+    if (pan_rest && tilt_rest) {
+      if (sweeps.rest < 0) sweeps.rest = int(k);
+      continue;  // a later return to rest adds nothing the sweeps do not
+    }
+    if (f.corners.size() * 2 < all) {
+      std::ostringstream message;
+      message << frame_name(f) << ": " << f.corners.size() << " of " << all
+              << " corners; at least half are needed (drop the frame or fix the detection)";
+      throw InputError(message.str());
+    }
+    (tilt_rest ? sweeps.pan : pan_rest ? sweeps.tilt : sweeps.mixed).push_back(int(k));
+  }
+  if (sweeps.rest < 0) {
+    throw InputError("no frame has both rest pulses: the rest pose defines the world frame, so a sweep needs one");
+  }
+  const Frame& rest = input.frames[std::size_t(sweeps.rest)];
+  if (rest.corners.size() != all) {
+    std::ostringstream message;
+    message << frame_name(rest) << " (the rest frame): " << rest.corners.size() << " of " << all
+            << " corners; the rest frame defines the board in the world and needs every corner";
+    throw InputError(message.str());
+  }
+  check_sweep(input, sweeps.pan, "pan", input.pan_nominal, true);
+  check_sweep(input, sweeps.tilt, "tilt", input.tilt_nominal, false);
+
+  const BoardAxes rest_axes = board_axes(input, rest);
+  for (const Frame& f : input.frames) {
+    const BoardAxes axes = board_axes(input, f);
+    if (std::abs(axes.median_spacing_m - input.square_m) > 0.2 * input.square_m) {
+      std::ostringstream message;
+      message << frame_name(f) << ": neighbouring corners are " << axes.median_spacing_m * 1e3
+              << " mm apart (median), but the board's squares are " << input.square_m * 1e3
+              << " mm: these points are not the board (wrong square size, units, or corners)";
+      throw InputError(message.str());
+    }
+    if (axes.along_cols.dot(rest_axes.along_cols) < 0.0 || axes.along_rows.dot(rest_axes.along_rows) < 0.0) {
+      throw InputError(frame_name(f) + ": the corner order is flipped against the rest frame (its rows or columns run "
+                       "the other way); every frame must number the corners the same way");
+    }
+  }
+  return sweeps;
+}
+
+Eigen::Matrix3d whitening(const NoiseModel& noise, const Eigen::Vector3d& measured_m) {
+  if (noise.kind == NoiseModel::Kind::isotropic) return Eigen::Matrix3d::Identity() / noise.sigma_m;
+  const double z = measured_m.z();
+  const double range = measured_m.norm();
+  const Eigen::Vector3d u = measured_m / range;
+  // A depth error dz moves the point along its ray by dz * range / z.
+  const double axial = (1.5 - 0.5 * z + 0.3 * z * z) * 1e-3 * range / z;
+  const double lateral = noise.pixel_sigma_px * z / noise.fx_px;
+  const Eigen::Matrix3d along = u * u.transpose();
+  return (Eigen::Matrix3d::Identity() - along) / lateral + along / axial;
+}
+
+}  // namespace pantilt::calib::detail

@@ -1,0 +1,134 @@
+// pt_calibrate end to end: a pt_sim dataset calibrated as a user would, the result checked
+// against truth.yaml within its own sigmas, then aimed with pt_aim; bad input exits 2 and
+// writes nothing.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "pantilt/core/units.hpp"
+#include "pantilt/io/calibration_file.hpp"
+#include "support/temp_dir.hpp"
+
+namespace pantilt {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ToolRun {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string slurp(const fs::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+class PtCalibrate : public ::testing::Test {
+ protected:
+  ToolRun run(const std::string& tool, const std::string& arguments) const {
+    const std::string command = tool + " " + arguments + " >" + (dir_.path() / "out.txt").string() + " 2>" +
+                                (dir_.path() / "err.txt").string();
+    const int status = std::system(command.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir_.path() / "out.txt"), slurp(dir_.path() / "err.txt")};
+  }
+  fs::path simulate(const std::string& preset, int seed) const {
+    const fs::path out = dir_.path() / (preset + std::to_string(seed));
+    const ToolRun r = run(PT_SIM_PATH, "--preset " + preset + " --seed " + std::to_string(seed) + " --no-images --out " + out.string());
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return out;
+  }
+  testing::TempDir dir_;
+};
+
+TEST_F(PtCalibrate, RecoversTheTruthWithinItsSigmasAndAimsWithIt) {
+  const fs::path dataset = simulate("paper", 21);
+  const fs::path calib = dir_.path() / "calib.yaml";
+  const ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --out " + calib.string() + " --report " +
+                                               (dir_.path() / "report.txt").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("method rigid: 39 frames, 2730 corners"), std::string::npos) << r.out;
+  EXPECT_EQ(slurp(dir_.path() / "report.txt") + "wrote " + calib.string() + "\n", r.out);
+  const io::Calibration result = io::read_calibration(calib);
+  const io::Calibration truth = io::read_calibration(dataset / "truth.yaml");
+  ASSERT_TRUE(result.pan && result.tilt && result.fit);
+  EXPECT_EQ(result.fit->method, "rigid");
+  EXPECT_EQ(result.fit->corners, 2730);
+  for (const auto& [estimated, true_axis, estimate] :
+       {std::tuple{&result.model.pan_axis, &truth.model.pan_axis, &*result.pan},
+        std::tuple{&result.model.tilt_axis, &truth.model.tilt_axis, &*result.tilt}}) {
+    const double direction_deg = rad_to_deg(std::acos(std::min(1.0, estimated->direction().dot(true_axis->direction()))));
+    EXPECT_LT(direction_deg, 4 * estimate->sigma_direction_deg);
+    EXPECT_LT((estimated->point() - true_axis->point()).norm() * 1e3, 4 * estimate->sigma_point_mm);
+  }
+  EXPECT_LT(std::abs(result.model.pan_servo.gain_rad_per_us() / truth.model.pan_servo.gain_rad_per_us() - 1) * 100,
+            4 * result.pan->sigma_gain_pct);
+
+  // Aim with the result: the target lands on the true rig's optical axis within millimetres.
+  const Eigen::Vector3d target(0.3, -0.2, 2.0);
+  const ToolRun aim = run(PT_AIM_PATH, "--calib " + calib.string() + " --target=0.3,-0.2,2.0 --json");
+  ASSERT_EQ(aim.exit_code, 0) << aim.err;
+  std::smatch pan;
+  std::smatch tilt;
+  ASSERT_TRUE(std::regex_search(aim.out, pan, std::regex("\"pan_us\": ([-0-9.e]+)")));
+  ASSERT_TRUE(std::regex_search(aim.out, tilt, std::regex("\"tilt_us\": ([-0-9.e]+)")));
+  const JointAngles actual = truth.model.angles_from_pulses(std::stod(pan[1]), std::stod(tilt[1]));
+  const Eigen::Vector3d seen = truth.model.camera_from_world(target, actual.pan_rad, actual.tilt_rad);
+  EXPECT_LT(std::hypot(seen.x(), seen.y()) * 1e3, 3.0) << "mm off the optical axis";
+}
+
+TEST_F(PtCalibrate, EveryMethodRunsAndTheDeskRigCalibratesFromPnpCorners) {
+  const fs::path paper = simulate("paper", 22);
+  for (const char* method : {"linear", "joint", "rigid"}) {
+    const ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + paper.string() + " --method " + method + " --out " +
+                                                 (dir_.path() / (std::string(method) + ".yaml")).string());
+    EXPECT_EQ(r.exit_code, 0) << method << ": " << r.err;
+  }
+  const fs::path desk = simulate("desk", 23);
+  const ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + desk.string() + " --out " + (dir_.path() / "desk.yaml").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const PanTiltModeld result = io::read_calibration(dir_.path() / "desk.yaml").model;
+  const PanTiltModeld truth = io::read_calibration(desk / "truth.yaml").model;
+  EXPECT_LT((result.pan_axis.point() - truth.pan_axis.point()).norm() * 1e3, 5.0);
+  EXPECT_LT((result.tilt_axis.point() - truth.tilt_axis.point()).norm() * 1e3, 5.0);
+}
+
+TEST_F(PtCalibrate, BadInputExitsTwoAndWritesNothing) {
+  const fs::path dataset = simulate("paper", 24);
+  const fs::path calib = dir_.path() / "calib.yaml";
+  // Too few tilt frames: keep the header, the rest frame, the pan sweep and 3 tilt frames.
+  {
+    std::istringstream lines(slurp(dataset / "frames.csv"));
+    std::string kept;
+    std::string line;
+    for (int i = 0; std::getline(lines, line) && i < 1 + 1 + 28 + 3; ++i) kept += line + "\n";
+    std::ofstream(dataset / "frames.csv") << kept;
+    // corners.csv still names the dropped frames: remove their rows too.
+    std::istringstream corner_lines(slurp(dataset / "corners.csv"));
+    std::string corners;
+    while (std::getline(corner_lines, line)) {
+      if (line.rfind("frame", 0) == 0 || std::stoi(line) <= 31) corners += line + "\n";
+    }
+    std::ofstream(dataset / "corners.csv") << corners;
+  }
+  ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --out " + calib.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("the tilt sweep has 3 frames; at least 5 are needed"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(calib));
+  r = run(PT_CALIBRATE_PATH, "--dataset " + (dir_.path() / "none").string() + " --out " + calib.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("not a dataset directory"), std::string::npos) << r.err;
+  r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --method magic --out " + calib.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("unknown calibration method 'magic'"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(calib));
+}
+
+}  // namespace
+}  // namespace pantilt

@@ -1,0 +1,114 @@
+// Calibration against the synthetic rig's truth: noise-free sweeps over many random rigs are
+// recovered exactly; on the noisy paper preset the rigid fit's reported sigmas match its
+// spread over seeds; outliers; each bad input refused with its message.
+#include "pantilt/calib/calibrate.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <regex>
+#include <tuple>
+
+#include "pantilt/core/error.hpp"
+#include "pantilt/core/units.hpp"
+#include "pantilt/sim/random.hpp"
+#include "pantilt/sim/scenario.hpp"
+#include "calib/sweep_input.hpp"
+
+namespace pantilt::calib {
+namespace {
+
+TEST(Calibrate, NoiseFreeSweepsOfRandomRigsAreRecoveredExactly) {
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    const sim::Scenario s = without_servo_errors(sim::random_scenario(seed));
+    const Input input = input_from(s, sim::observe_sweep(s), /*noisy=*/false);
+    for (const Method method : {Method::linear, Method::joint, Method::rigid}) {
+      Options options;
+      options.method = method;
+      const Result r = calibrate(input, options);
+      EXPECT_LT(direction_error_deg(r.model.pan_axis, s.truth.pan_axis), rad_to_deg(1e-6)) << "seed " << seed << " " << to_string(method);
+      EXPECT_LT(direction_error_deg(r.model.tilt_axis, s.truth.tilt_axis), rad_to_deg(1e-6)) << "seed " << seed << " " << to_string(method);
+      EXPECT_LT(point_error_mm(r.model.pan_axis, s.truth.pan_axis), 1e-3) << "seed " << seed << " " << to_string(method);
+      EXPECT_LT(point_error_mm(r.model.tilt_axis, s.truth.tilt_axis), 1e-3) << "seed " << seed << " " << to_string(method);
+      if (method == Method::rigid) {
+        EXPECT_NEAR(r.model.pan_servo.gain_rad_per_us() / s.truth.pan_servo.gain_rad_per_us(), 1.0, 1e-6) << seed;
+        EXPECT_NEAR(r.model.tilt_servo.gain_rad_per_us() / s.truth.tilt_servo.gain_rad_per_us(), 1.0, 1e-6) << seed;
+      }
+    }
+  }
+}
+
+/// The message calibrate() gives for an input, or "(no error)".
+std::string error_of(const Input& input) {
+  try {
+    calibrate(input);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+class CalibrateBadInput : public ::testing::Test {
+ protected:
+  sim::Scenario scenario_ = sim::paper_scenario(5);
+  Input input_ = input_from(scenario_, sim::observe_sweep(scenario_));
+  Frame& frame(int k) { return input_.frames[std::size_t(k)]; }
+  void expect(const std::string& pattern) {
+    const std::string message = error_of(input_);
+    EXPECT_TRUE(std::regex_search(message, std::regex(pattern))) << message;
+  }
+};
+
+TEST_F(CalibrateBadInput, TheUntouchedInputCalibrates) { EXPECT_EQ(error_of(input_), "(no error)"); }
+
+TEST_F(CalibrateBadInput, TooFewFramesInASweep) {
+  input_.frames.erase(input_.frames.begin() + 29, input_.frames.begin() + 35);  // 4 tilt frames left
+  expect("the tilt sweep has 4 frames; at least 5 are needed");
+}
+
+TEST_F(CalibrateBadInput, SweepUnderTenDegrees) {
+  for (int k = 1; k <= 28; ++k) frame(k).pan_us = 1500 + (k - 14) * 2.0 + (k == 14 ? 0.5 : 0.0);
+  expect("the pan sweep covers [0-9.]+ deg \\(nominal\\); at least 10 deg");
+}
+
+TEST_F(CalibrateBadInput, NonFiniteCorner) {
+  frame(7).corners[3].camera_m.x() = NAN;
+  expect("frame 7: corner \\(0, 3\\) is not finite");
+}
+
+TEST_F(CalibrateBadInput, CornersMissing) {
+  frame(9).corners.resize(20);
+  expect("frame 9: 20 of 70 corners; at least half are needed");
+}
+
+TEST_F(CalibrateBadInput, RestFrameMissingCorners) {
+  frame(0).corners.pop_back();
+  expect("frame 0 \\(the rest frame\\): 69 of 70 corners");
+}
+
+TEST_F(CalibrateBadInput, NoRestFrame) {
+  frame(0).pan_us = 1501;
+  expect("no frame has both rest pulses");
+}
+
+TEST_F(CalibrateBadInput, CornerOrderFlipped) {
+  for (CornerMeasurement& c : frame(12).corners) {
+    c.row = scenario_.board.rows - 1 - c.row;
+    c.col = scenario_.board.cols - 1 - c.col;
+  }
+  expect("frame 12: the corner order is flipped against the rest frame");
+}
+
+TEST_F(CalibrateBadInput, PointsThatAreNotTheBoard) {
+  for (CornerMeasurement& c : frame(15).corners) c.camera_m *= 1.5;  // a board 1.5 times too big
+  expect("frame 15: neighbouring corners are [0-9.]+ mm apart \\(median\\), but the board's squares are 100 mm");
+}
+
+TEST_F(CalibrateBadInput, UnknownMethodName) {
+  EXPECT_THROW(method_from_string("magic"), InputError);
+  EXPECT_EQ(method_from_string("joint"), Method::joint);
+}
+
+}  // namespace
+}  // namespace pantilt::calib

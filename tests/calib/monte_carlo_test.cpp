@@ -1,0 +1,106 @@
+// Calibration on the noisy paper preset, Monte Carlo over seeds: the rigid fit's reported
+// sigmas match its spread, it beats the paper's closed form, the true gains lie within 3 sigma,
+// and its robust loss holds against gross outliers. Labelled slow: run in the dev pass only.
+#include <gtest/gtest.h>
+
+#include <iostream>
+#include <tuple>
+
+#include "calib/sweep_input.hpp"
+#include "pantilt/sim/random.hpp"
+
+namespace pantilt::calib {
+namespace {
+
+struct Spread {
+  double sum_squares = 0.0;
+  double sum_reported = 0.0;
+  int n = 0;
+  void add(double error, double reported) {
+    sum_squares += error * error;
+    sum_reported += reported;
+    ++n;
+  }
+  double rms() const { return std::sqrt(sum_squares / n); }
+  double mean_reported() const { return sum_reported / n; }
+};
+
+/// The direction error about the axis' two perpendicular directions is what sigma_direction_deg
+/// (the root of the trace of the direction's covariance) measures; the point error likewise.
+TEST(Calibrate, RigidSigmasMatchTheSpreadOverSeedsAndBeatTheLinearFit) {
+  constexpr int kSeeds = 40;
+  Spread rigid_direction, rigid_point, linear_direction, linear_point;
+  int gains_within_3_sigma = 0;
+  for (int seed = 0; seed < kSeeds; ++seed) {
+    const sim::Scenario s = sim::paper_scenario(std::uint64_t(1000 + seed));
+    const Input input = input_from(s, sim::observe_sweep(s));
+    const Result rigid = calibrate(input);
+    Options linear_options;
+    linear_options.method = Method::linear;
+    const Result linear = calibrate(input, linear_options);
+    for (const auto& [axis, truth, sigma] :
+         {std::tuple{&rigid.model.pan_axis, &s.truth.pan_axis, &rigid.pan}, std::tuple{&rigid.model.tilt_axis, &s.truth.tilt_axis, &rigid.tilt}}) {
+      rigid_direction.add(direction_error_deg(*axis, *truth), sigma->direction_deg);
+      rigid_point.add(point_error_mm(*axis, *truth), sigma->point_mm);
+    }
+    linear_direction.add(direction_error_deg(linear.model.pan_axis, s.truth.pan_axis), 0);
+    linear_direction.add(direction_error_deg(linear.model.tilt_axis, s.truth.tilt_axis), 0);
+    linear_point.add(point_error_mm(linear.model.pan_axis, s.truth.pan_axis), 0);
+    linear_point.add(point_error_mm(linear.model.tilt_axis, s.truth.tilt_axis), 0);
+    const auto within = [](double estimate, double truth, double sigma_pct) {
+      return std::abs(estimate / truth - 1.0) * 100 <= 3 * sigma_pct;
+    };
+    gains_within_3_sigma += within(rigid.model.pan_servo.gain_rad_per_us(), s.truth.pan_servo.gain_rad_per_us(), rigid.pan.gain_pct);
+    gains_within_3_sigma += within(rigid.model.tilt_servo.gain_rad_per_us(), s.truth.tilt_servo.gain_rad_per_us(), rigid.tilt.gain_pct);
+  }
+  std::cout << "direction: rigid rms " << rigid_direction.rms() << " deg (reported " << rigid_direction.mean_reported()
+            << "), linear rms " << linear_direction.rms() << " deg\n"
+            << "point: rigid rms " << rigid_point.rms() << " mm (reported " << rigid_point.mean_reported()
+            << "), linear rms " << linear_point.rms() << " mm\n"
+            << "gains within 3 sigma: " << gains_within_3_sigma << " of " << 2 * kSeeds << "\n";
+  // 80 axis estimates: the RMS of the errors estimates the true spread to about 8 %; the
+  // reported sigma must agree within 30 %.
+  EXPECT_NEAR(rigid_direction.rms() / rigid_direction.mean_reported(), 1.0, 0.3);
+  EXPECT_NEAR(rigid_point.rms() / rigid_point.mean_reported(), 1.0, 0.3);
+  EXPECT_LT(rigid_direction.rms(), linear_direction.rms());
+  EXPECT_LT(rigid_point.rms(), linear_point.rms());
+  // 3 sigma holds 99.7 % of a normal spread: at most one miss in 80 is allowed for.
+  EXPECT_GE(gains_within_3_sigma, 2 * kSeeds - 1);
+}
+
+TEST(Calibrate, RobustLossKeepsGrossOutliersAtBay) {
+  // 5 % of the corners replaced by gross errors (10..50 cm off): the Cauchy loss keeps the
+  // rigid fit within twice its clean error, and the outliers are counted.
+  double clean_error = 0.0;
+  double dirty_error = 0.0;
+  int counted = 0;
+  int planted = 0;
+  for (int seed = 0; seed < 8; ++seed) {
+    const sim::Scenario s = sim::paper_scenario(std::uint64_t(2000 + seed));
+    const Input clean = input_from(s, sim::observe_sweep(s));
+    Input dirty = clean;
+    sim::Rng rng = sim::stream(std::uint64_t(seed), 77);
+    for (Frame& f : dirty.frames) {
+      if (f.pan_us == s.pan_nominal.rest_us() && f.tilt_us == s.tilt_nominal.rest_us()) continue;  // the world
+      for (CornerMeasurement& c : f.corners) {
+        if (sim::uniform(rng, 0, 1) < 0.05) {
+          c.camera_m += Eigen::Vector3d(sim::uniform(rng, -1, 1), sim::uniform(rng, -1, 1), sim::uniform(rng, -1, 1))
+                            .normalized() * sim::uniform(rng, 0.1, 0.5);
+          ++planted;
+        }
+      }
+    }
+    const Result a = calibrate(clean);
+    const Result b = calibrate(dirty);
+    clean_error += point_error_mm(a.model.pan_axis, s.truth.pan_axis) + point_error_mm(a.model.tilt_axis, s.truth.tilt_axis);
+    dirty_error += point_error_mm(b.model.pan_axis, s.truth.pan_axis) + point_error_mm(b.model.tilt_axis, s.truth.tilt_axis);
+    counted += b.outlier_corners - a.outlier_corners;
+  }
+  std::cout << "point error: clean " << clean_error / 16 << " mm, with 5 % outliers " << dirty_error / 16 << " mm; "
+            << counted << " of " << planted << " planted outliers counted\n";
+  EXPECT_LT(dirty_error, 2 * clean_error);
+  EXPECT_GE(counted, planted * 95 / 100);
+}
+
+}  // namespace
+}  // namespace pantilt::calib
