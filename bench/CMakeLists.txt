@@ -7,3 +7,6 @@ target_link_libraries(bench_aim PRIVATE pantilt::core pantilt::sim benchmark::be
 
 add_executable(bench_render bench_render.cpp)
 target_link_libraries(bench_render PRIVATE pantilt::render)
+
+add_executable(bench_calibrate bench_calibrate.cpp)
+target_link_libraries(bench_calibrate PRIVATE pantilt::calib pantilt::sim)

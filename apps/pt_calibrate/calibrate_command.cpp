@@ -20,7 +20,7 @@
 namespace pantilt::apps {
 namespace {
 
-calib::Input input_from(const io::Dataset& dataset, double pixel_sigma_px) {
+calib::Input input_from(const io::Dataset& dataset, const CalibrateCommand& command) {
   const io::DatasetRig& rig = dataset.rig;
   calib::Input input;
   input.board_cols = rig.board.cols;
@@ -32,8 +32,10 @@ calib::Input input_from(const io::Dataset& dataset, double pixel_sigma_px) {
   input.tilt_nominal = nominal(rig.servo.tilt_rest_us, rig.servo.tilt_gain_rad_per_us);
   input.camera = rig.camera;
   const bool depth = !dataset.frames.empty() && !dataset.frames.front().depth.empty();
-  input.noise.kind = depth ? calib::NoiseModel::Kind::rgbd : calib::NoiseModel::Kind::isotropic;
-  input.noise.pixel_sigma_px = pixel_sigma_px;
+  const bool rgbd = command.noise == "rgbd" || (command.noise == "auto" && depth);
+  input.noise.kind = rgbd ? calib::NoiseModel::Kind::rgbd : calib::NoiseModel::Kind::isotropic;
+  input.noise.pixel_sigma_px = command.pixel_sigma_px;
+  input.noise.sigma_m = command.sigma_mm * 1e-3;
   input.noise.fx_px = rig.camera.fx;
   std::map<int, std::size_t> index_of_frame;
   for (const io::DatasetFrame& f : dataset.frames) {
@@ -110,7 +112,11 @@ int run_calibrate(const CalibrateCommand& command, std::ostream& out, std::ostre
       throw InputError(command.dataset + ": no corners.csv; detecting the corners in the images is not yet implemented");
     }
     if (!(command.pixel_sigma_px > 0)) throw InputError("--pixel-sigma must be positive");
-    const calib::Input input = input_from(dataset, command.pixel_sigma_px);
+    if (!(command.sigma_mm > 0)) throw InputError("--sigma-mm must be positive");
+    if (command.noise != "auto" && command.noise != "rgbd" && command.noise != "isotropic") {
+      throw InputError("--noise must be rgbd, isotropic or auto, not '" + command.noise + "'");
+    }
+    const calib::Input input = input_from(dataset, command);
     const calib::Result result = calib::calibrate(input, options);
 
     io::Calibration calibration;

@@ -24,9 +24,13 @@ int main(int argc, char** argv) {
   app.add_option("--out", c.out, "Calibration file to write (atomically)")->required();
   app.add_option("--method", c.method, "rigid, joint or linear")->capture_default_str();
   app.add_option("--report", c.report, "Also write the printed summary to this file");
-  app.add_option("--pixel-sigma", c.pixel_sigma_px,
-                 "Corner detection noise in px, for the RGB-D noise model's lateral part")
+  app.add_option("--noise", c.noise,
+                 "Noise model of the 3D corners: rgbd (time-of-flight depth noise along the viewing ray, "
+                 "detector noise across it), isotropic, or auto (rgbd when frames.csv names depth images)")
       ->capture_default_str();
+  app.add_option("--pixel-sigma", c.pixel_sigma_px, "rgbd: corner detection noise in px (the lateral part)")
+      ->capture_default_str();
+  app.add_option("--sigma-mm", c.sigma_mm, "isotropic: noise of each coordinate in mm")->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

@@ -40,6 +40,8 @@ namespace {
 
 using detail::Line;
 
+constexpr std::size_t kMaxCorrelatedMoves = 150;
+
 std::vector<int> with_rest(int rest, const std::vector<int>& sweep) {
   std::vector<int> frames{rest};
   frames.insert(frames.end(), sweep.begin(), sweep.end());
@@ -130,9 +132,11 @@ Eigen::Matrix3d point_covariance(const double* line, const Eigen::Matrix<double,
 }
 
 /// Residual statistics of a model over every frame: per-frame RMS (mm) and outliers.
+/// A corner is an outlier when its whitened residual exceeds the threshold times
+/// `sigma_scale` (the square root of the reduced chi-square when the sigmas are scaled by it).
 void residual_statistics(const Input& input, const std::vector<JointAngles>& angles, const PanTiltModeld& model,
                          const std::map<std::pair<int, int>, Eigen::Vector3d>& world, const Options& options,
-                         Result& result, double* chi_square) {
+                         Result& result, double* chi_square, double sigma_scale = 1.0) {
   double sum_squares = 0.0;
   int count = 0;
   double chi2 = 0.0;
@@ -151,7 +155,7 @@ void residual_statistics(const Input& input, const std::vector<JointAngles>& ang
           c.camera_m - model.camera_from_world(found->second, angles[k].pan_rad, angles[k].tilt_rad);
       const double whitened = (detail::whitening(input.noise, c.camera_m) * error).squaredNorm();
       chi2 += whitened;
-      if (std::sqrt(whitened) > options.outlier_threshold_sigma) ++frame.outliers;
+      if (std::sqrt(whitened) > options.outlier_threshold_sigma * sigma_scale) ++frame.outliers;
       frame_squares += error.squaredNorm();
       ++count;
     }
@@ -265,10 +269,11 @@ Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const O
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::DENSE_SCHUR;
   solver.max_num_iterations = options.max_iterations;
-  solver.function_tolerance = 1e-12;
-  solver.gradient_tolerance = 1e-12;
-  solver.parameter_tolerance = 1e-12;
-  solver.num_threads = 1;
+  // Relative changes of 1e-10 are far below the noise; two threads evaluate the residuals.
+  solver.function_tolerance = 1e-10;
+  solver.gradient_tolerance = 1e-10;
+  solver.parameter_tolerance = 1e-10;
+  solver.num_threads = 2;
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &problem, &summary);
   if (summary.termination_type != ceres::CONVERGENCE) {
@@ -288,17 +293,20 @@ Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const O
     for (const Move& m : (joint == 0 ? pan_moves : tilt_moves).moves) {
       if (!m.fixed) free_angles[std::size_t(joint)].push_back(&m.angle_rad);
     }
+    // Every pair up to kMaxCorrelatedMoves moves; beyond that (long sweeps) the variances only,
+    // as the number of pairs grows with the square.
     const std::vector<const double*>& angles = free_angles[std::size_t(joint)];
     for (std::size_t i = 0; i < angles.size(); ++i) {
-      for (std::size_t j = i; j < angles.size(); ++j) blocks.emplace_back(angles[i], angles[j]);
+      const std::size_t last = angles.size() <= kMaxCorrelatedMoves ? angles.size() : i + 1;
+      for (std::size_t j = i; j < last; ++j) blocks.emplace_back(angles[i], angles[j]);
     }
   }
   if (!covariance.Compute(blocks, &problem)) throw Error("the calibration's covariance could not be computed");
   const auto angle_covariance = [&](int joint) {
     const std::vector<const double*>& angles = free_angles[std::size_t(joint)];
-    Eigen::MatrixXd c(Eigen::Index(angles.size()), Eigen::Index(angles.size()));
+    Eigen::MatrixXd c = Eigen::MatrixXd::Zero(Eigen::Index(angles.size()), Eigen::Index(angles.size()));
     for (std::size_t i = 0; i < angles.size(); ++i) {
-      for (std::size_t j = i; j < angles.size(); ++j) {
+      for (std::size_t j = i; j < (angles.size() <= kMaxCorrelatedMoves ? angles.size() : i + 1); ++j) {
         double value = 0.0;
         covariance.GetCovarianceBlock(angles[i], angles[j], &value);
         c(Eigen::Index(i), Eigen::Index(j)) = c(Eigen::Index(j), Eigen::Index(i)) = value;
@@ -341,7 +349,9 @@ Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const O
 
   const int parameters = 8 + 3 * int(world.size()) + int(free_angles[0].size() + free_angles[1].size());
   const int residuals = 3 * result.corners_used;
-  const double variance_factor = residuals > parameters ? chi_square / (residuals - parameters) : 1.0;
+  const double variance_factor =
+      options.scale_by_residuals && residuals > parameters ? chi_square / (residuals - parameters) : 1.0;
+  residual_statistics(input, angles, result.model, world, options, result, nullptr, std::sqrt(variance_factor));
   for (const auto& [line, uncertainty] : {std::pair<const double*, JointUncertainty*>{pan_line, &result.pan},
                                           std::pair<const double*, JointUncertainty*>{tilt_line, &result.tilt}}) {
     Eigen::Matrix<double, 6, 6, Eigen::RowMajor> c;

@@ -50,8 +50,9 @@ class PtCalibrate : public ::testing::Test {
 TEST_F(PtCalibrate, RecoversTheTruthWithinItsSigmasAndAimsWithIt) {
   const fs::path dataset = simulate("paper", 21);
   const fs::path calib = dir_.path() / "calib.yaml";
-  const ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --out " + calib.string() + " --report " +
-                                               (dir_.path() / "report.txt").string());
+  // The dataset has no images (so frames.csv names no depth): say that its corners are RGB-D.
+  const ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --noise rgbd --out " + calib.string() +
+                                               " --report " + (dir_.path() / "report.txt").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("method rigid: 39 frames, 2730 corners"), std::string::npos) << r.out;
   EXPECT_EQ(slurp(dir_.path() / "report.txt") + "wrote " + calib.string() + "\n", r.out);
@@ -60,6 +61,7 @@ TEST_F(PtCalibrate, RecoversTheTruthWithinItsSigmasAndAimsWithIt) {
   ASSERT_TRUE(result.pan && result.tilt && result.fit);
   EXPECT_EQ(result.fit->method, "rigid");
   EXPECT_EQ(result.fit->corners, 2730);
+  EXPECT_LE(result.fit->outlier_corners, 2);  // clean data: 5 sigma is next to never exceeded
   for (const auto& [estimated, true_axis, estimate] :
        {std::tuple{&result.model.pan_axis, &truth.model.pan_axis, &*result.pan},
         std::tuple{&result.model.tilt_axis, &truth.model.tilt_axis, &*result.tilt}}) {

@@ -73,6 +73,10 @@ struct Options {
   /// A corner whose whitened residual exceeds this is counted as an outlier.
   double outlier_threshold_sigma = 5.0;
   int max_iterations = 100;
+  /// Scale the covariance by the reduced chi-square of the whitened residuals (robust to a
+  /// noise model that is right up to a factor). Off: the sigmas follow from the noise model
+  /// alone; on noise-free input at the truth that is the Cramer-Rao bound.
+  bool scale_by_residuals = true;
 };
 
 /// 1-sigma uncertainties of one joint.

@@ -1,0 +1,110 @@
+// Calibration accuracy and speed on the synthetic `paper` preset.
+//  1. Accuracy: Monte-Carlo RMSE over seeds of each method's direction (deg), point (mm) and
+//     gain (%) errors against the truth, next to the Cramer-Rao bound: the rigid model's
+//     1-sigma from its Fisher information at the truth (noise-free sweep, unscaled covariance).
+//  2. Speed: the paper-sized problem (39 frames x 70 corners) from 3D corners to the result,
+//     and how the solve time grows with the number of frames.
+//
+//   build/release/bench/bench_calibrate [seeds=50]
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+#include "pantilt/calib/calibrate.hpp"
+#include "pantilt/core/units.hpp"
+#include "pantilt/sim/scenario.hpp"
+
+namespace {
+
+using namespace pantilt;
+
+calib::Input input_from(const sim::Scenario& s, bool noisy) {
+  calib::Input input;
+  input.board_cols = s.board.cols;
+  input.board_rows = s.board.rows;
+  input.square_m = s.board.square_m;
+  input.pan_nominal = s.pan_nominal;
+  input.tilt_nominal = s.tilt_nominal;
+  input.camera = s.truth.camera;
+  input.noise.pixel_sigma_px = s.sensor.pixel_sigma_px;
+  input.noise.fx_px = s.truth.camera.fx;
+  for (const sim::FrameObservation& f : sim::observe_sweep(s)) {
+    calib::Frame frame{f.frame, f.pan_us, f.tilt_us, {}};
+    for (const sim::CornerObservation& c : f.corners) frame.corners.push_back({c.row, c.col, noisy ? c.camera_m : c.true_camera_m});
+    input.frames.push_back(frame);
+  }
+  return input;
+}
+
+struct Errors {
+  double direction = 0, point = 0, gain = 0;
+  int n = 0;
+  void add(const calib::Result& r, const sim::Scenario& s) {
+    for (const auto& [a, t, g, tg] : {std::tuple{&r.model.pan_axis, &s.truth.pan_axis, r.model.pan_servo.gain_rad_per_us(), s.truth.pan_servo.gain_rad_per_us()},
+                                      std::tuple{&r.model.tilt_axis, &s.truth.tilt_axis, r.model.tilt_servo.gain_rad_per_us(), s.truth.tilt_servo.gain_rad_per_us()}}) {
+      direction += std::pow(rad_to_deg(std::acos(std::min(1.0, a->direction().dot(t->direction())))), 2);
+      point += std::pow((a->point() - t->point()).norm() * 1e3, 2);
+      gain += std::pow((g / tg - 1) * 100, 2);
+      ++n;
+    }
+  }
+  double rms(double sum) const { return std::sqrt(sum / n); }
+};
+
+double milliseconds(const calib::Input& input, int repeats) {
+  std::vector<double> times;
+  for (int i = 0; i < repeats; ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    calib::calibrate(input);
+    times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  }
+  std::sort(times.begin(), times.end());
+  return times[times.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int seeds = argc > 1 ? std::max(2, std::atoi(argv[1])) : 50;
+  // 1. Accuracy.
+  Errors linear, joint, rigid;
+  for (int seed = 0; seed < seeds; ++seed) {
+    const sim::Scenario s = sim::paper_scenario(std::uint64_t(5000 + seed));
+    const calib::Input input = input_from(s, true);
+    for (const auto& [method, errors] : {std::pair{calib::Method::linear, &linear}, std::pair{calib::Method::joint, &joint},
+                                         std::pair{calib::Method::rigid, &rigid}}) {
+      calib::Options options;
+      options.method = method;
+      errors->add(calib::calibrate(input, options), s);
+    }
+  }
+  // The bound: the rigid model's covariance at the truth from the noise model alone.
+  calib::Options at_truth;
+  at_truth.scale_by_residuals = false;
+  at_truth.robust_scale_sigma = 0.0;
+  const calib::Result bound = calib::calibrate(input_from(sim::paper_scenario(5000), false), at_truth);
+  const double bound_direction = std::sqrt((std::pow(bound.pan.direction_deg, 2) + std::pow(bound.tilt.direction_deg, 2)) / 2);
+  const double bound_point = std::sqrt((std::pow(bound.pan.point_mm, 2) + std::pow(bound.tilt.point_mm, 2)) / 2);
+  std::printf("Accuracy over %d seeds of the paper preset (RMSE over both axes):\n\n", seeds);
+  std::printf("| method | direction (deg) | point (mm) | gain (%%) | direction / bound | point / bound |\n|---|---|---|---|---|---|\n");
+  for (const auto& [name, e] : {std::pair{"linear", &linear}, std::pair{"joint", &joint}, std::pair{"rigid", &rigid}}) {
+    std::printf("| %s | %.4f | %.3f | %.3f | %.2f | %.2f |\n", name, e->rms(e->direction), e->rms(e->point), e->rms(e->gain),
+                e->rms(e->direction) / bound_direction, e->rms(e->point) / bound_point);
+  }
+  std::printf("| Cramer-Rao bound (rigid model) | %.4f | %.3f | | 1.00 | 1.00 |\n\n", bound_direction, bound_point);
+
+  // 2. Speed.
+  std::printf("Speed (rigid, median):\n\n| frames | corners | ms | ms per frame |\n|---|---|---|---|\n");
+  for (const int frames : {39, 100, 300, 1000}) {
+    sim::Scenario s = sim::paper_scenario(7);
+    s.pan_frames = int(std::lround((frames - 1) * 28.0 / 38.0));
+    s.tilt_frames = frames - 1 - s.pan_frames;
+    const calib::Input input = input_from(s, true);
+    const double ms = milliseconds(input, frames <= 100 ? 7 : 3);
+    std::printf("| %d | %d | %.1f | %.2f |\n", frames, frames * 70, ms, ms / frames);
+  }
+  return 0;
+}
