@@ -1,9 +1,8 @@
 // pt_aim's command line (CLI11); the work is in aim_command.cpp.
-#include <CLI/CLI.hpp>
 #include <iostream>
 #include <map>
 
-#include "common/parse.hpp"
+#include "common/cli.hpp"
 #include "pantilt/version.hpp"
 #include "pt_aim/aim_command.hpp"
 
@@ -39,13 +38,6 @@ int main(int argc, char** argv) {
   app.add_flag("--json", command.json,
                "Print one JSON object: status, pan_rad, tilt_rad, pan_us, tilt_us, range_m, residual_m, "
                "iterations, solver, message");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::Success& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return pantilt::apps::kExitBadInput;
-  }
+  if (const auto exit_code = pantilt::apps::parse_or_exit_code(app, argc, argv)) return *exit_code;
   return pantilt::apps::run_aim(command, std::cout, std::cerr);
 }

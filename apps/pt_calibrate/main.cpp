@@ -1,8 +1,7 @@
 // pt_calibrate's command line (CLI11); the work is in calibrate_command.cpp.
-#include <CLI/CLI.hpp>
 #include <iostream>
 
-#include "common/parse.hpp"
+#include "common/cli.hpp"
 #include "pantilt/version.hpp"
 #include "pt_calibrate/calibrate_command.hpp"
 
@@ -31,13 +30,6 @@ int main(int argc, char** argv) {
   app.add_option("--pixel-sigma", c.pixel_sigma_px, "rgbd: corner detection noise in px (the lateral part)")
       ->capture_default_str();
   app.add_option("--sigma-mm", c.sigma_mm, "isotropic: noise of each coordinate in mm")->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::Success& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return pantilt::apps::kExitBadInput;
-  }
+  if (const auto exit_code = pantilt::apps::parse_or_exit_code(app, argc, argv)) return *exit_code;
   return pantilt::apps::run_calibrate(c, std::cout, std::cerr);
 }

@@ -1,8 +1,7 @@
 // pt_sim's command line (CLI11); the work is in sim_command.cpp.
-#include <CLI/CLI.hpp>
 #include <iostream>
 
-#include "common/parse.hpp"
+#include "common/cli.hpp"
 #include "pantilt/version.hpp"
 #include "pt_sim/sim_command.hpp"
 
@@ -48,13 +47,6 @@ int main(int argc, char** argv) {
   servo->add_option("--backlash-us", c.backlash_us, "Backlash of both servos, us (paper 3, desk 4)");
   servo->add_option("--deadband-us", c.deadband_us, "Deadband of both servos, us (paper 1, desk 2)");
   servo->add_option("--jitter-us", c.jitter_us, "Pulse jitter of both servos, us (paper 0.3, desk 0.5)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::Success& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return pantilt::apps::kExitBadInput;
-  }
+  if (const auto exit_code = pantilt::apps::parse_or_exit_code(app, argc, argv)) return *exit_code;
   return pantilt::apps::run_sim(c, std::cout, std::cerr);
 }

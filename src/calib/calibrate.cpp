@@ -9,6 +9,7 @@
 #include <ceres/line_manifold.h>
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -132,17 +133,19 @@ Eigen::Matrix3d point_covariance(const double* line, const Eigen::Matrix<double,
 }
 
 /// Residual statistics of a model over every frame: per-frame RMS (mm) and outliers.
-/// A corner is an outlier when its whitened residual exceeds the threshold times
-/// `sigma_scale` (the square root of the reduced chi-square when the sigmas are scaled by it).
+/// Residual statistics of a model over every frame: per-frame RMS (mm), the chi-square of
+/// the whitened residuals, and the outliers: corners whose whitened residual exceeds the
+/// threshold in units of the residuals' robust scale (their median norm over that of a 3D
+/// unit normal, 1.538), so that gross outliers do not hide themselves by inflating it.
 void residual_statistics(const Input& input, const std::vector<JointAngles>& angles, const PanTiltModeld& model,
                          const std::map<std::pair<int, int>, Eigen::Vector3d>& world, const Options& options,
-                         Result& result, double* chi_square, double sigma_scale = 1.0) {
+                         Result& result, double* chi_square) {
+  std::vector<std::vector<double>> whitened(input.frames.size());
+  std::vector<double> all;
   double sum_squares = 0.0;
   int count = 0;
   double chi2 = 0.0;
   result.frames.clear();
-  result.outlier_corners = 0;
-  result.outlier_frames = 0;
   for (std::size_t k = 0; k < input.frames.size(); ++k) {
     const Frame& f = input.frames[k];
     FrameResidual frame;
@@ -153,17 +156,29 @@ void residual_statistics(const Input& input, const std::vector<JointAngles>& ang
       if (found == world.end()) continue;
       const Eigen::Vector3d error =
           c.camera_m - model.camera_from_world(found->second, angles[k].pan_rad, angles[k].tilt_rad);
-      const double whitened = (detail::whitening(input.noise, c.camera_m) * error).squaredNorm();
-      chi2 += whitened;
-      if (std::sqrt(whitened) > options.outlier_threshold_sigma * sigma_scale) ++frame.outliers;
+      const double norm = (detail::whitening(input.noise, c.camera_m) * error).norm();
+      chi2 += norm * norm;
+      whitened[k].push_back(norm);
+      all.push_back(norm);
       frame_squares += error.squaredNorm();
       ++count;
     }
     frame.rms_mm = f.corners.empty() ? 0.0 : std::sqrt(frame_squares / double(f.corners.size())) * 1e3;
     sum_squares += frame_squares;
-    result.outlier_corners += frame.outliers;
-    if (frame.outliers * 4 > int(f.corners.size())) ++result.outlier_frames;
     result.frames.push_back(frame);
+  }
+  double scale = 1.0;
+  if (options.scale_by_residuals && !all.empty()) {
+    std::nth_element(all.begin(), all.begin() + long(all.size() / 2), all.end());
+    scale = std::max(all[all.size() / 2] / 1.5382, 1e-12);
+  }
+  result.outlier_corners = 0;
+  result.outlier_frames = 0;
+  for (std::size_t k = 0; k < input.frames.size(); ++k) {
+    FrameResidual& frame = result.frames[k];
+    for (const double norm : whitened[k]) frame.outliers += norm > options.outlier_threshold_sigma * scale;
+    result.outlier_corners += frame.outliers;
+    if (frame.outliers * 4 > int(input.frames[k].corners.size())) ++result.outlier_frames;
   }
   result.corners_used = count;
   result.frames_used = int(input.frames.size());
@@ -351,7 +366,6 @@ Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const O
   const int residuals = 3 * result.corners_used;
   const double variance_factor =
       options.scale_by_residuals && residuals > parameters ? chi_square / (residuals - parameters) : 1.0;
-  residual_statistics(input, angles, result.model, world, options, result, nullptr, std::sqrt(variance_factor));
   for (const auto& [line, uncertainty] : {std::pair<const double*, JointUncertainty*>{pan_line, &result.pan},
                                           std::pair<const double*, JointUncertainty*>{tilt_line, &result.tilt}}) {
     Eigen::Matrix<double, 6, 6, Eigen::RowMajor> c;

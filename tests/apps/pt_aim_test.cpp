@@ -10,38 +10,21 @@
 #include "pantilt/core/aim.hpp"
 #include "pantilt/io/calibration_file.hpp"
 #include "pantilt/sim/presets.hpp"
+#include "support/run_tool.hpp"
 #include "support/temp_dir.hpp"
 
 namespace pantilt {
 namespace {
 
-struct ToolRun {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const std::filesystem::path& path) {
-  std::ifstream file(path);
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
+using testing::run_tool;
+using testing::slurp;
+using testing::ToolRun;
 
 class PtAim : public ::testing::Test {
  protected:
   void SetUp() override { io::write_calibration(calib_, {model_}); }
 
-  ToolRun run(const std::string& arguments) const {
-    const std::string command = std::string(PT_AIM_PATH) + " " + arguments + " >" +
-                                (dir_.path() / "out").string() + " 2>" + (dir_.path() / "err").string();
-    const int status = std::system(command.c_str());
-    ToolRun r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(dir_.path() / "out");
-    r.err = slurp(dir_.path() / "err");
-    return r;
-  }
+  ToolRun run(const std::string& arguments) const { return run_tool(PT_AIM_PATH, arguments, dir_.path()); }
 
   static double json_value(const std::string& json, const std::string& key) {
     std::smatch match;

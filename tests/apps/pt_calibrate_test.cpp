@@ -10,33 +10,22 @@
 
 #include "pantilt/core/units.hpp"
 #include "pantilt/io/calibration_file.hpp"
+#include "support/run_tool.hpp"
 #include "support/temp_dir.hpp"
 
 namespace pantilt {
 namespace {
 
+using testing::run_tool;
+using testing::slurp;
+using testing::ToolRun;
+
 namespace fs = std::filesystem;
-
-struct ToolRun {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const fs::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
 
 class PtCalibrate : public ::testing::Test {
  protected:
   ToolRun run(const std::string& tool, const std::string& arguments) const {
-    const std::string command = tool + " " + arguments + " >" + (dir_.path() / "out.txt").string() + " 2>" +
-                                (dir_.path() / "err.txt").string();
-    const int status = std::system(command.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir_.path() / "out.txt"), slurp(dir_.path() / "err.txt")};
+    return run_tool(tool, arguments, dir_.path());
   }
   fs::path simulate(const std::string& preset, int seed) const {
     const fs::path out = dir_.path() / (preset + std::to_string(seed));

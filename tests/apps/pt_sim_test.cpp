@@ -9,34 +9,21 @@
 #include "pantilt/io/calibration_file.hpp"
 #include "pantilt/io/dataset.hpp"
 #include "pantilt/sim/scenario.hpp"
+#include "support/run_tool.hpp"
 #include "support/temp_dir.hpp"
 
 namespace pantilt {
 namespace {
 
+using testing::run_tool;
+using testing::slurp;
+using testing::ToolRun;
+
 namespace fs = std::filesystem;
-
-struct ToolRun {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const fs::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
 
 class PtSim : public ::testing::Test {
  protected:
-  ToolRun run(const std::string& arguments) const {
-    const std::string command = std::string(PT_SIM_PATH) + " " + arguments + " >" + (dir_.path() / "out.txt").string() +
-                                " 2>" + (dir_.path() / "err.txt").string();
-    const int status = std::system(command.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir_.path() / "out.txt"), slurp(dir_.path() / "err.txt")};
-  }
+  ToolRun run(const std::string& arguments) const { return run_tool(PT_SIM_PATH, arguments, dir_.path()); }
   testing::TempDir dir_;
 };
 
