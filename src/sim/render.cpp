@@ -20,6 +20,8 @@ constexpr double kBlack = 20.0;
 /// is resolved to 1/n px (a 4 x 4 grid would resolve it to 1/4 px and bias the corners).
 constexpr int kSamples = 64;
 constexpr int kLatticeStep = 23;  // coprime with kSamples
+constexpr int kDepthSamples = 16;
+constexpr int kDepthLatticeStep = 5;  // coprime with kDepthSamples
 
 enum Stream : std::uint64_t { kColourNoise = 11, kDepthNoise = 12, kHoles = 13, kDropout = 14, kLateral = 15 };
 
@@ -188,8 +190,24 @@ RenderedFrame render_frame(const Scenario& s, const FrameObservation& frame, con
         }
       }
       row_intensity[u] = float(sum_intensity / kSamples);
-      if (sensor.flying_pixels) {
-        // A time-of-flight pixel that sees two surfaces reports a depth between them.
+      if (sensor.flying_pixels && sensor.lateral_sigma_px > 0.0) {
+        // A time-of-flight pixel that sees two surfaces reports a depth between them, mixed
+        // over a footprint that lateral noise shifts (16 samples on a lattice suffice for depth).
+        const double shift_u = normal(lateral, sensor.lateral_sigma_px);
+        const double shift_v = normal(lateral, sensor.lateral_sigma_px);
+        double shifted_z = 0.0;
+        int shifted_valid = 0;
+        for (int i = 0; i < kDepthSamples; ++i) {
+          const double du = (i + 0.5) / kDepthSamples - 0.5 + shift_u;
+          const double dv = ((i * kDepthLatticeStep) % kDepthSamples + 0.5) / kDepthSamples - 0.5 + shift_v;
+          const Hit hit = scene.sample(rays.ray(u + du, v + dv));
+          if (hit.valid) {
+            shifted_z += hit.z;
+            ++shifted_valid;
+          }
+        }
+        row_depth[u] = shifted_valid > 0 ? float(shifted_z / shifted_valid) : 0.0f;
+      } else if (sensor.flying_pixels) {
         row_depth[u] = valid > 0 ? float(sum_z / valid) : 0.0f;
       } else {
         // One surface, from where the pixel really samples (lateral noise).

@@ -156,6 +156,26 @@ TEST(Renderer, FlyingPixelsLieBetweenBoardAndBackground) {
   EXPECT_GE(mixed, 1);
 }
 
+TEST(Renderer, LateralNoiseMovesDepthOnlyAtDepthEdges) {
+  Scenario s = noise_free(paper_scenario(6));
+  s.sensor.flying_pixels = true;
+  const RayMap rays(s.truth.camera);
+  const FrameObservation frame = observe_sweep(s)[0];
+  const cv::Mat still = render_frame(s, frame, rays).depth;
+  s.sensor.lateral_sigma_px = 0.5;
+  const cv::Mat shaken = render_frame(s, frame, rays).depth;
+  cv::Mat differ;
+  cv::compare(still, shaken, differ, cv::CMP_NE);
+  const int changed = cv::countNonZero(differ);
+  // The board's outline is ~3,000 px long at this distance; its mixed pixels move, the rest not.
+  EXPECT_GT(changed, 100);
+  EXPECT_LT(changed, 20000);
+  // The board's centre and the background far from it read the same.
+  const Eigen::Vector2d centre = s.truth.camera.project(s.world_T_board * Eigen::Vector3d(0.45, 0.3, 0));
+  EXPECT_EQ(still.at<std::uint16_t>(int(centre.y()), int(centre.x())), shaken.at<std::uint16_t>(int(centre.y()), int(centre.x())));
+  EXPECT_EQ(still.at<std::uint16_t>(20, 20), shaken.at<std::uint16_t>(20, 20));
+}
+
 std::string slurp(const std::filesystem::path& path) {
   std::ifstream file(path, std::ios::binary);
   std::ostringstream text;
