@@ -15,29 +15,14 @@
 
 #include "pantilt/calib/calibrate.hpp"
 #include "pantilt/core/units.hpp"
+#include "pantilt/sim/calibration_input.hpp"
 #include "pantilt/sim/scenario.hpp"
 
 namespace {
 
 using namespace pantilt;
 
-calib::Input input_from(const sim::Scenario& s, bool noisy) {
-  calib::Input input;
-  input.board_cols = s.board.cols;
-  input.board_rows = s.board.rows;
-  input.square_m = s.board.square_m;
-  input.pan_nominal = s.pan_nominal;
-  input.tilt_nominal = s.tilt_nominal;
-  input.camera = s.truth.camera;
-  input.noise.pixel_sigma_px = s.sensor.pixel_sigma_px;
-  input.noise.fx_px = s.truth.camera.fx;
-  for (const sim::FrameObservation& f : sim::observe_sweep(s)) {
-    calib::Frame frame{f.frame, f.pan_us, f.tilt_us, {}};
-    for (const sim::CornerObservation& c : f.corners) frame.corners.push_back({c.row, c.col, noisy ? c.camera_m : c.true_camera_m});
-    input.frames.push_back(frame);
-  }
-  return input;
-}
+calib::Input input_from(const sim::Scenario& s, bool noisy) { return sim::calibration_input(s, sim::observe_sweep(s), noisy); }
 
 struct Errors {
   double direction = 0, point = 0, gain = 0;

@@ -49,6 +49,17 @@ std::vector<int> with_rest(int rest, const std::vector<int>& sweep) {
   return frames;
 }
 
+/// Turns `line` so that a larger pulse turns positively about it (the sign convention), and
+/// returns each sweep frame's turn angle about it, measured from the corners.
+std::vector<double> orient_sweep(const Input& input, const detail::Sweeps& sweeps, bool pan, Line& line) {
+  const std::vector<int>& sweep = pan ? sweeps.pan : sweeps.tilt;
+  std::vector<double> angles = detail::turn_angles(input, sweep, sweeps.rest, line);
+  std::vector<double> pulses;
+  for (const int k : sweep) pulses.push_back(pan ? input.frames[std::size_t(k)].pan_us : input.frames[std::size_t(k)].tilt_us);
+  detail::orient(line, angles, pulses, pan ? input.pan_nominal.rest_us() : input.tilt_nominal.rest_us());
+  return angles;
+}
+
 /// A servo move: a run of consecutive frames with the same commanded pulse.
 struct Move {
   double pulse_us = 0.0;
@@ -201,18 +212,8 @@ std::map<std::pair<int, int>, Eigen::Vector3d> rest_corners(const Input& input, 
 /// The closed-form (linear) or per-sweep geometric (joint) axes with the nominal servo maps,
 /// angles as commanded, as the paper does.
 Result calibrate_per_sweep(const Input& input, const detail::Sweeps& sweeps, const Options& options, Line pan, Line tilt) {
-  const auto angles_of = [&](const std::vector<int>& sweep, const Line& line) {
-    return detail::turn_angles(input, sweep, sweeps.rest, line);
-  };
-  const auto pulses_of = [&](const std::vector<int>& sweep, bool is_pan) {
-    std::vector<double> pulses;
-    for (const int k : sweep) pulses.push_back(is_pan ? input.frames[std::size_t(k)].pan_us : input.frames[std::size_t(k)].tilt_us);
-    return pulses;
-  };
-  std::vector<double> pan_angles = angles_of(sweeps.pan, pan);
-  std::vector<double> tilt_angles = angles_of(sweeps.tilt, tilt);
-  detail::orient(pan, pan_angles, pulses_of(sweeps.pan, true), input.pan_nominal.rest_us());
-  detail::orient(tilt, tilt_angles, pulses_of(sweeps.tilt, false), input.tilt_nominal.rest_us());
+  orient_sweep(input, sweeps, true, pan);
+  orient_sweep(input, sweeps, false, tilt);
   Result result;
   result.method = options.method;
   result.model = model_from(input, pan, tilt, input.pan_nominal, input.tilt_nominal);
@@ -230,16 +231,8 @@ Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const O
   // Start: the closed-form lines, oriented; each move's angle from the frames' measured turn
   // (pure sweep frames) or the nominal map (mixed frames); the corners where the rest frame
   // saw them.
-  std::vector<double> pan_sweep_angles = detail::turn_angles(input, sweeps.pan, sweeps.rest, pan_start);
-  std::vector<double> tilt_sweep_angles = detail::turn_angles(input, sweeps.tilt, sweeps.rest, tilt_start);
-  {
-    std::vector<double> pulses;
-    for (const int k : sweeps.pan) pulses.push_back(input.frames[std::size_t(k)].pan_us);
-    detail::orient(pan_start, pan_sweep_angles, pulses, input.pan_nominal.rest_us());
-    pulses.clear();
-    for (const int k : sweeps.tilt) pulses.push_back(input.frames[std::size_t(k)].tilt_us);
-    detail::orient(tilt_start, tilt_sweep_angles, pulses, input.tilt_nominal.rest_us());
-  }
+  const std::vector<double> pan_sweep_angles = orient_sweep(input, sweeps, true, pan_start);
+  const std::vector<double> tilt_sweep_angles = orient_sweep(input, sweeps, false, tilt_start);
   Moves pan_moves = moves_of(input, true, sweeps.rest);
   Moves tilt_moves = moves_of(input, false, sweeps.rest);
   for (Move& m : pan_moves.moves) m.angle_rad = m.fixed ? 0.0 : input.pan_nominal.angle_rad(m.pulse_us);
@@ -332,28 +325,22 @@ Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const O
 
   Line pan{Eigen::Map<const Eigen::Vector3d>(pan_line + 3).normalized(), Eigen::Map<const Eigen::Vector3d>(pan_line)};
   Line tilt{Eigen::Map<const Eigen::Vector3d>(tilt_line + 3).normalized(), Eigen::Map<const Eigen::Vector3d>(tilt_line)};
-  // The reduced chi-square needs the residuals, which need the model: first without scaling.
-  Eigen::MatrixXd pan_angle_covariance = angle_covariance(0);
-  Eigen::MatrixXd tilt_angle_covariance = angle_covariance(1);
-  ServoFit pan_fit = fit_servo(pan_moves.moves, input.pan_nominal.rest_us(), Eigen::MatrixXd::Zero(pan_angle_covariance.rows(), pan_angle_covariance.cols()));
-  ServoFit tilt_fit = fit_servo(tilt_moves.moves, input.tilt_nominal.rest_us(), Eigen::MatrixXd::Zero(tilt_angle_covariance.rows(), tilt_angle_covariance.cols()));
   // The sign convention: a larger pulse turns positively about the direction.
-  if (pan_fit.gain < 0) {
-    pan.direction = -pan.direction;
-    for (Move& m : pan_moves.moves) m.angle_rad = -m.angle_rad;
-  }
-  if (tilt_fit.gain < 0) {
-    tilt.direction = -tilt.direction;
-    for (Move& m : tilt_moves.moves) m.angle_rad = -m.angle_rad;
-  }
-  const auto servo = [](const ServoMapd& nominal, double gain) {
-    return ServoMapd(nominal.rest_us(), gain, nominal.min_us(), nominal.max_us());
+  const auto orient_moves = [](Line& line, Moves& moves, double rest_us) {
+    double slope = 0.0;
+    for (const Move& m : moves.moves) slope += m.fixed ? 0.0 : m.angle_rad * (m.pulse_us - rest_us);
+    if (slope < 0.0) {
+      line.direction = -line.direction;
+      for (Move& m : moves.moves) m.angle_rad = -m.angle_rad;
+    }
   };
+  orient_moves(pan, pan_moves, input.pan_nominal.rest_us());
+  orient_moves(tilt, tilt_moves, input.tilt_nominal.rest_us());
   Result result;
   result.method = Method::rigid;
   result.iterations = int(summary.iterations.size());
-  result.model = model_from(input, pan, tilt, servo(input.pan_nominal, std::abs(pan_fit.gain)),
-                            servo(input.tilt_nominal, std::abs(tilt_fit.gain)));
+  // The servo maps come last (they need the reduced chi-square); the residuals do not use them.
+  result.model = model_from(input, pan, tilt, input.pan_nominal, input.tilt_nominal);
   std::vector<JointAngles> angles;
   for (std::size_t k = 0; k < input.frames.size(); ++k) {
     angles.push_back({pan_moves.moves[std::size_t(pan_moves.of_frame[k])].angle_rad,
@@ -374,8 +361,13 @@ Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const O
     uncertainty->direction_deg = rad_to_deg(std::sqrt(scaled.bottomRightCorner<3, 3>().trace()));
     uncertainty->point_mm = std::sqrt(point_covariance(line, scaled).trace()) * 1e3;
   }
-  pan_fit = fit_servo(pan_moves.moves, input.pan_nominal.rest_us(), pan_angle_covariance * variance_factor);
-  tilt_fit = fit_servo(tilt_moves.moves, input.tilt_nominal.rest_us(), tilt_angle_covariance * variance_factor);
+  const ServoFit pan_fit = fit_servo(pan_moves.moves, input.pan_nominal.rest_us(), angle_covariance(0) * variance_factor);
+  const ServoFit tilt_fit = fit_servo(tilt_moves.moves, input.tilt_nominal.rest_us(), angle_covariance(1) * variance_factor);
+  const auto servo = [](const ServoMapd& nominal, double gain) {
+    return ServoMapd(nominal.rest_us(), gain, nominal.min_us(), nominal.max_us());
+  };
+  result.model.pan_servo = servo(input.pan_nominal, pan_fit.gain);
+  result.model.tilt_servo = servo(input.tilt_nominal, tilt_fit.gain);
   result.pan.gain_pct = 100 * pan_fit.gain_sigma / pan_fit.gain;
   result.pan.backlash_us = pan_fit.backlash_us;
   result.tilt.gain_pct = 100 * tilt_fit.gain_sigma / tilt_fit.gain;

@@ -24,7 +24,7 @@ struct BoardAxes {
   double median_spacing_m = 0.0;
 };
 
-BoardAxes board_axes(const Input& input, const Frame& frame) {
+BoardAxes board_axes(const Frame& frame) {
   std::map<std::pair<int, int>, Eigen::Vector3d> at;
   for (const CornerMeasurement& c : frame.corners) at[{c.row, c.col}] = c.camera_m;
   BoardAxes axes;
@@ -41,7 +41,6 @@ BoardAxes board_axes(const Input& input, const Frame& frame) {
       spacing.push_back((below->second - p).norm());
     }
   }
-  (void)input;
   if (!spacing.empty()) {
     std::nth_element(spacing.begin(), spacing.begin() + long(spacing.size() / 2), spacing.end());
     axes.median_spacing_m = spacing[spacing.size() / 2];
@@ -115,9 +114,9 @@ Sweeps split_and_validate(const Input& input) {
   check_sweep(input, sweeps.pan, "pan", input.pan_nominal, true);
   check_sweep(input, sweeps.tilt, "tilt", input.tilt_nominal, false);
 
-  const BoardAxes rest_axes = board_axes(input, rest);
+  const BoardAxes rest_axes = board_axes(rest);
   for (const Frame& f : input.frames) {
-    const BoardAxes axes = board_axes(input, f);
+    const BoardAxes axes = board_axes(f);
     if (std::abs(axes.median_spacing_m - input.square_m) > 0.2 * input.square_m) {
       std::ostringstream message;
       message << frame_name(f) << ": neighbouring corners are " << axes.median_spacing_m * 1e3

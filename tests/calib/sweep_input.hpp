@@ -7,6 +7,7 @@
 
 #include "pantilt/calib/calibrate.hpp"
 #include "pantilt/core/units.hpp"
+#include "pantilt/sim/calibration_input.hpp"
 #include "pantilt/sim/scenario.hpp"
 
 namespace pantilt::calib {
@@ -14,27 +15,7 @@ namespace pantilt::calib {
 /// The calibrator's input from a simulated sweep: the measured (noisy) 3D corners, or the
 /// true ones.
 inline Input input_from(const sim::Scenario& s, const std::vector<sim::FrameObservation>& frames, bool noisy = true) {
-  Input input;
-  input.board_cols = s.board.cols;
-  input.board_rows = s.board.rows;
-  input.square_m = s.board.square_m;
-  input.pan_nominal = s.pan_nominal;
-  input.tilt_nominal = s.tilt_nominal;
-  input.camera = s.truth.camera;
-  input.noise.kind = NoiseModel::Kind::rgbd;
-  input.noise.pixel_sigma_px = std::max(s.sensor.pixel_sigma_px, 0.01);
-  input.noise.fx_px = s.truth.camera.fx;
-  for (const sim::FrameObservation& f : frames) {
-    Frame frame;
-    frame.frame = f.frame;
-    frame.pan_us = f.pan_us;
-    frame.tilt_us = f.tilt_us;
-    for (const sim::CornerObservation& c : f.corners) {
-      frame.corners.push_back({c.row, c.col, noisy ? c.camera_m : c.true_camera_m});
-    }
-    input.frames.push_back(frame);
-  }
-  return input;
+  return sim::calibration_input(s, frames, noisy);
 }
 
 inline double direction_error_deg(const RotationAxisd& a, const RotationAxisd& b) {

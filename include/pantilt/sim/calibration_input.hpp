@@ -1,0 +1,37 @@
+/// @file calibration_input.hpp
+/// The calibrator's input from a simulated sweep, for tests and benchmarks: the measured
+/// (noisy) 3D corners, or the true ones, with the scenario's nominal servos and an RGB-D noise
+/// model matching its sensor. Header-only; needs pantilt::sim and pantilt::calib.
+#pragma once
+
+#include <algorithm>
+#include <vector>
+
+#include "pantilt/calib/calibrate.hpp"
+#include "pantilt/sim/scenario.hpp"
+
+namespace pantilt::sim {
+
+inline calib::Input calibration_input(const Scenario& s, const std::vector<FrameObservation>& frames,
+                                      bool measured = true) {
+  calib::Input input;
+  input.board_cols = s.board.cols;
+  input.board_rows = s.board.rows;
+  input.square_m = s.board.square_m;
+  input.pan_nominal = s.pan_nominal;
+  input.tilt_nominal = s.tilt_nominal;
+  input.camera = s.truth.camera;
+  input.noise.kind = calib::NoiseModel::Kind::rgbd;
+  input.noise.pixel_sigma_px = std::max(s.sensor.pixel_sigma_px, 0.01);  // > 0: a noise-free sweep still whitens
+  input.noise.fx_px = s.truth.camera.fx;
+  for (const FrameObservation& f : frames) {
+    calib::Frame frame{f.frame, f.pan_us, f.tilt_us, {}};
+    for (const CornerObservation& c : f.corners) {
+      frame.corners.push_back({c.row, c.col, measured ? c.camera_m : c.true_camera_m});
+    }
+    input.frames.push_back(frame);
+  }
+  return input;
+}
+
+}  // namespace pantilt::sim
