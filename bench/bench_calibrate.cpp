@@ -83,13 +83,18 @@ int main(int argc, char** argv) {
 
   // 2. Speed.
   std::printf("Speed (rigid, median):\n\n| frames | corners | ms | ms per frame |\n|---|---|---|---|\n");
-  for (const int frames : {39, 100, 300, 1000}) {
+  const std::vector<int> sizes{39, 100, 300, 1000};
+  std::vector<double> times;
+  for (const int frames : sizes) {
     sim::Scenario s = sim::paper_scenario(7);
     s.pan_frames = int(std::lround((frames - 1) * 28.0 / 38.0));
     s.tilt_frames = frames - 1 - s.pan_frames;
     const calib::Input input = input_from(s, true);
-    const double ms = milliseconds(input, frames <= 100 ? 7 : 3);
-    std::printf("| %d | %d | %.1f | %.2f |\n", frames, frames * 70, ms, ms / frames);
+    times.push_back(milliseconds(input, frames <= 100 ? 7 : 3));
+    std::printf("| %d | %d | %.1f | %.2f |\n", frames, frames * 70, times.back(), times.back() / frames);
   }
+  // Growth: time ~ frames^k between the smallest and the largest size (k = 1: linear).
+  std::printf("\nGrowth exponent from %d to %d frames: %.2f\n", sizes.front(), sizes.back(),
+              std::log(times.back() / times.front()) / std::log(double(sizes.back()) / sizes.front()));
   return 0;
 }

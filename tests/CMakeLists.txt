@@ -73,6 +73,11 @@ pantilt_add_test(calib_test
   SOURCES calib/calibrate_test.cpp
   LIBRARIES pantilt::calib pantilt::sim)
 
+# The internal pieces of pantilt::calib (its cost functions and covariance), built from source.
+pantilt_add_test(calib_internal_test
+  SOURCES calib/cost_functions_test.cpp ${PROJECT_SOURCE_DIR}/src/calib/covariance.cpp
+  LIBRARIES pantilt::core pantilt::sim Ceres::ceres)
+
 pantilt_add_test(calib_monte_carlo_test
   SOURCES calib/monte_carlo_test.cpp
   LIBRARIES pantilt::calib pantilt::sim

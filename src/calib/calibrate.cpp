@@ -1,11 +1,10 @@
 // calibrate(): the closed form per sweep, then (rigid) the maximum-likelihood fit of both axes,
 // one angle per servo move and the corners' world positions over every frame, the servo maps
 // from the recovered angles, and the uncertainties (ceres::Covariance, scaled by the reduced
-// chi-square of the whitened residuals).
+// chi-square of the whitened residuals; covariance.cpp).
 #include "pantilt/calib/calibrate.hpp"
 
 #include <ceres/ceres.h>
-#include <ceres/covariance.h>
 #include <ceres/line_manifold.h>
 
 #include <Eigen/Cholesky>
@@ -15,6 +14,7 @@
 #include <memory>
 
 #include "cost_functions.hpp"
+#include "covariance.hpp"
 #include "internal.hpp"
 #include "pantilt/core/error.hpp"
 #include "pantilt/core/units.hpp"
@@ -40,8 +40,6 @@ Method method_from_string(const std::string& name) {
 namespace {
 
 using detail::Line;
-
-constexpr std::size_t kMaxCorrelatedMoves = 150;
 
 std::vector<int> with_rest(int rest, const std::vector<int>& sweep) {
   std::vector<int> frames{rest};
@@ -95,14 +93,17 @@ Moves moves_of(const Input& input, bool pan, int rest) {
 /// angle = gain (pulse - rest) - h approach, by least squares over the free moves; backlash
 /// = 2 h / gain. The gain's 1-sigma combines the servo's own scatter (deadband, jitter: the
 /// residuals) with the angles' estimation covariance from the fit, whose off-diagonal part
-/// (errors shared through the board's corners) the residuals cannot show.
+/// (errors shared through the board's corners) the residuals cannot show. The moves' angles
+/// are the fit's eliminated blocks from `first_angle` on; `variance_factor` scales the
+/// covariance.
 struct ServoFit {
   double gain = 0.0;
   double gain_sigma = 0.0;
   double backlash_us = 0.0;
 };
 
-ServoFit fit_servo(const std::vector<Move>& moves, double rest_us, const Eigen::MatrixXd& angle_covariance) {
+ServoFit fit_servo(const std::vector<Move>& moves, double rest_us, const detail::FitCovariance& covariance,
+                   const Eigen::VectorXd& angle_variances, Eigen::Index first_angle, double variance_factor) {
   std::vector<const Move*> free;
   for (const Move& m : moves) {
     if (!m.fixed) free.push_back(&m);
@@ -122,9 +123,14 @@ ServoFit fit_servo(const std::vector<Move>& moves, double rest_us, const Eigen::
   const Eigen::VectorXd x = ata_inverse * (a.transpose() * b);
   const double rss = (a * x - b).squaredNorm();
   const double scatter = n > parameters ? rss / double(n - parameters) : 0.0;
-  const double servo_variance = std::max(0.0, scatter - angle_covariance.diagonal().mean());
-  const Eigen::MatrixXd total = angle_covariance + servo_variance * Eigen::MatrixXd::Identity(n, n);
-  const Eigen::MatrixXd x_covariance = ata_inverse * a.transpose() * total * a * ata_inverse;
+  const double servo_variance =
+      std::max(0.0, scatter - variance_factor * angle_variances.segment(first_angle, n).mean());
+  Eigen::MatrixXd a_of_all_angles = Eigen::MatrixXd::Zero(angle_variances.size(), parameters);
+  a_of_all_angles.middleRows(first_angle, n) = a;
+  const Eigen::MatrixXd x_covariance =
+      ata_inverse *
+      (variance_factor * covariance.eliminated_quadratic(a_of_all_angles) + servo_variance * a.transpose() * a) *
+      ata_inverse;
   ServoFit fit;
   fit.gain = x[0];
   fit.gain_sigma = std::sqrt(x_covariance(0, 0));
@@ -253,7 +259,11 @@ Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const O
   Eigen::Vector3d::Map(tilt_line) = tilt_start.point;
   Eigen::Vector3d::Map(tilt_line + 3) = tilt_start.direction.normalized();
 
-  ceres::Problem problem;
+  // One robust loss for every corner, owned here (Ceres would otherwise own one per block).
+  ceres::CauchyLoss loss(options.robust_scale_sigma > 0 ? options.robust_scale_sigma : 1.0);
+  ceres::Problem::Options problem_options;
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
   for (std::size_t k = 0; k < input.frames.size(); ++k) {
     double* pan_angle = &pan_moves.moves[std::size_t(pan_moves.of_frame[k])].angle_rad;
     double* tilt_angle = &tilt_moves.moves[std::size_t(tilt_moves.of_frame[k])].angle_rad;
@@ -262,7 +272,7 @@ Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const O
       if (found == world.end()) continue;
       problem.AddResidualBlock(
           detail::RigidCornerResidual::Create(c.camera_m, detail::whitening(input.noise, c.camera_m)),
-          options.robust_scale_sigma > 0 ? new ceres::CauchyLoss(options.robust_scale_sigma) : nullptr, pan_line,
+          options.robust_scale_sigma > 0 ? &loss : nullptr, pan_line,
           tilt_line, pan_angle, tilt_angle, found->second.data());
     }
   }
@@ -275,13 +285,18 @@ Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const O
     }
   }
   ceres::Solver::Options solver;
-  solver.linear_solver_type = ceres::DENSE_SCHUR;
+  // Sparse normal Cholesky (Eigen's): J^T J is small (the corners and lines are dense, the
+  // angles each touch only them), and on the paper-sized problem it beat Ceres' Schur solvers,
+  // whose per-cell locks cost more than the arithmetic. One thread: the evaluation is cheap
+  // with the analytic Jacobian, and a second thread measured slower.
+  solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  solver.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
   solver.max_num_iterations = options.max_iterations;
-  // Relative changes of 1e-10 are far below the noise; two threads evaluate the residuals.
+  // Relative changes of 1e-10 are far below the noise.
   solver.function_tolerance = 1e-10;
   solver.gradient_tolerance = 1e-10;
   solver.parameter_tolerance = 1e-10;
-  solver.num_threads = 2;
+  solver.num_threads = 1;
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &problem, &summary);
   if (summary.termination_type != ceres::CONVERGENCE) {
@@ -289,39 +304,21 @@ Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const O
                 " iterations: " + summary.message);
   }
 
-  // Uncertainty from the Jacobian at the solution (ceres::Covariance, sparse QR), later scaled
-  // by the reduced chi-square of the whitened residuals, so that a noise model that is right
-  // up to a factor still gives honest sigmas.
-  ceres::Covariance::Options covariance_options;
-  covariance_options.algorithm_type = ceres::SPARSE_QR;
-  ceres::Covariance covariance(covariance_options);
-  std::vector<std::pair<const double*, const double*>> blocks{{pan_line, pan_line}, {tilt_line, tilt_line}};
-  std::vector<std::vector<const double*>> free_angles(2);
-  for (int joint = 0; joint < 2; ++joint) {
-    for (const Move& m : (joint == 0 ? pan_moves : tilt_moves).moves) {
-      if (!m.fixed) free_angles[std::size_t(joint)].push_back(&m.angle_rad);
-    }
-    // Every pair up to kMaxCorrelatedMoves moves; beyond that (long sweeps) the variances only,
-    // as the number of pairs grows with the square.
-    const std::vector<const double*>& angles = free_angles[std::size_t(joint)];
-    for (std::size_t i = 0; i < angles.size(); ++i) {
-      const std::size_t last = angles.size() <= kMaxCorrelatedMoves ? angles.size() : i + 1;
-      for (std::size_t j = i; j < last; ++j) blocks.emplace_back(angles[i], angles[j]);
+  // Uncertainty from the Jacobian at the solution (covariance.hpp), later scaled by the
+  // reduced chi-square of the whitened residuals, so that a noise model that is right up to a
+  // factor still gives honest sigmas.
+  std::vector<double*> free_angles;
+  Eigen::Index first_tilt_angle = 0;
+  for (Moves* moves : {&pan_moves, &tilt_moves}) {
+    if (moves == &tilt_moves) first_tilt_angle = Eigen::Index(free_angles.size());
+    for (Move& m : moves->moves) {
+      if (!m.fixed) free_angles.push_back(&m.angle_rad);
     }
   }
-  if (!covariance.Compute(blocks, &problem)) throw Error("the calibration's covariance could not be computed");
-  const auto angle_covariance = [&](int joint) {
-    const std::vector<const double*>& angles = free_angles[std::size_t(joint)];
-    Eigen::MatrixXd c = Eigen::MatrixXd::Zero(Eigen::Index(angles.size()), Eigen::Index(angles.size()));
-    for (std::size_t i = 0; i < angles.size(); ++i) {
-      for (std::size_t j = i; j < (angles.size() <= kMaxCorrelatedMoves ? angles.size() : i + 1); ++j) {
-        double value = 0.0;
-        covariance.GetCovarianceBlock(angles[i], angles[j], &value);
-        c(Eigen::Index(i), Eigen::Index(j)) = c(Eigen::Index(j), Eigen::Index(i)) = value;
-      }
-    }
-    return c;
-  };
+  std::vector<double*> kept{pan_line, tilt_line};
+  for (auto& [key, corner] : world) kept.push_back(corner.data());
+  const detail::FitCovariance covariance(problem, free_angles, kept);
+  const Eigen::VectorXd angle_variances = covariance.eliminated_variances();
 
   Line pan{Eigen::Map<const Eigen::Vector3d>(pan_line + 3).normalized(), Eigen::Map<const Eigen::Vector3d>(pan_line)};
   Line tilt{Eigen::Map<const Eigen::Vector3d>(tilt_line + 3).normalized(), Eigen::Map<const Eigen::Vector3d>(tilt_line)};
@@ -349,20 +346,20 @@ Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const O
   double chi_square = 0.0;
   residual_statistics(input, angles, result.model, world, options, result, &chi_square);
 
-  const int parameters = 8 + 3 * int(world.size()) + int(free_angles[0].size() + free_angles[1].size());
+  const int parameters = 8 + 3 * int(world.size()) + int(free_angles.size());
   const int residuals = 3 * result.corners_used;
   const double variance_factor =
       options.scale_by_residuals && residuals > parameters ? chi_square / (residuals - parameters) : 1.0;
   for (const auto& [line, uncertainty] : {std::pair<const double*, JointUncertainty*>{pan_line, &result.pan},
                                           std::pair<const double*, JointUncertainty*>{tilt_line, &result.tilt}}) {
-    Eigen::Matrix<double, 6, 6, Eigen::RowMajor> c;
-    covariance.GetCovarianceBlock(line, line, c.data());
-    const Eigen::Matrix<double, 6, 6> scaled = c * variance_factor;
+    const Eigen::Matrix<double, 6, 6> scaled = covariance.kept_block(line) * variance_factor;
     uncertainty->direction_deg = rad_to_deg(std::sqrt(scaled.bottomRightCorner<3, 3>().trace()));
     uncertainty->point_mm = std::sqrt(point_covariance(line, scaled).trace()) * 1e3;
   }
-  const ServoFit pan_fit = fit_servo(pan_moves.moves, input.pan_nominal.rest_us(), angle_covariance(0) * variance_factor);
-  const ServoFit tilt_fit = fit_servo(tilt_moves.moves, input.tilt_nominal.rest_us(), angle_covariance(1) * variance_factor);
+  const ServoFit pan_fit =
+      fit_servo(pan_moves.moves, input.pan_nominal.rest_us(), covariance, angle_variances, 0, variance_factor);
+  const ServoFit tilt_fit = fit_servo(tilt_moves.moves, input.tilt_nominal.rest_us(), covariance, angle_variances,
+                                      first_tilt_angle, variance_factor);
   const auto servo = [](const ServoMapd& nominal, double gain) {
     return ServoMapd(nominal.rest_us(), gain, nominal.min_us(), nominal.max_us());
   };

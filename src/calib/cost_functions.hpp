@@ -1,12 +1,13 @@
-// Ceres cost functors of the estimators (not installed). Each: the residual's math and units,
-// the measurement in const members, a templated operator(), and Create() with the dimensions.
+// Ceres cost functions of the estimators (not installed). Each: the residual's math and units,
+// the measurement in const members, a templated operator() (or, where it pays, an analytic
+// Evaluate), and Create() with the dimensions.
 #pragma once
 
 #include <ceres/ceres.h>
 
 #include <Eigen/Core>
+#include <cmath>
 
-#include "pantilt/core/rotation_axis.hpp"
 
 namespace pantilt::calib::detail {
 
@@ -15,25 +16,82 @@ namespace pantilt::calib::detail {
 ///   r = W (v - A_tilt(-tilt) A_pan(-pan) X)            (dimensionless, unit variance)
 /// v: the measured corner in this frame's camera frame (m); X: the corner in the world (m);
 /// lines as (origin, unit direction) on ceres::LineManifold<3>; angles in rad.
-struct RigidCornerResidual {
+///
+/// The Jacobian is analytic: this residual is the whole cost of the rigid fit, and automatic
+/// differentiation with 17 Jet components made it most of the solve time. With A(a) x =
+/// o + R(a)(x - o), R(a) u = c u + s (n x u) + (1 - c)(n.u) n:
+///   dA/dx = R,  dA/do = I - R,  dA/da = n x (A x - o),
+///   dA/dn = (-s [u]x + (1 - c)((n.u) I + n u^T)) (I - n n^T)    (u = x - o; the projection:
+///           the direction is normalised, so its radial part changes nothing).
+/// calib_test checks it against numeric differentiation (ceres::GradientChecker).
+class RigidCornerResidual : public ceres::SizedCostFunction<3, 6, 6, 1, 1, 3> {
+ public:
   RigidCornerResidual(const Eigen::Vector3d& measured_m, const Eigen::Matrix3d& whitening)
       : measured_m_(measured_m), whitening_(whitening) {}
 
-  template <typename T>
-  bool operator()(const T* const pan_line, const T* const tilt_line, const T* const pan_rad,
-                  const T* const tilt_rad, const T* const world_m, T* residual) const {
-    using Vector3 = Eigen::Matrix<T, 3, 1>;
-    const RotationAxis<T> pan(Eigen::Map<const Vector3>(pan_line + 3), Eigen::Map<const Vector3>(pan_line));
-    const RotationAxis<T> tilt(Eigen::Map<const Vector3>(tilt_line + 3), Eigen::Map<const Vector3>(tilt_line));
-    const Vector3 predicted = tilt.rotate(pan.rotate(Eigen::Map<const Vector3>(world_m), -pan_rad[0]), -tilt_rad[0]);
-    Vector3::Map(residual) = whitening_.cast<T>() * (measured_m_.cast<T>() - predicted);
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const Turn pan(parameters[0], -parameters[2][0], Eigen::Map<const Eigen::Vector3d>(parameters[4]));
+    const Turn tilt(parameters[1], -parameters[3][0], pan.turned);
+    Eigen::Vector3d::Map(residuals) = whitening_ * (measured_m_ - tilt.turned);
+    if (jacobians == nullptr) return true;
+    // d residual / d z = -W for the predicted point z; through the tilt turn to the pan turn.
+    const Eigen::Matrix3d minus_w = -whitening_;
+    const Eigen::Matrix3d minus_w_rt = minus_w * tilt.rotation;
+    using Jacobian6 = Eigen::Map<Eigen::Matrix<double, 3, 6, Eigen::RowMajor>>;
+    using Jacobian3 = Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>;
+    if (jacobians[0] != nullptr) {
+      Jacobian6 j(jacobians[0]);
+      j.leftCols<3>() = minus_w_rt * pan.d_origin();
+      j.rightCols<3>() = minus_w_rt * pan.d_direction;
+    }
+    if (jacobians[1] != nullptr) {
+      Jacobian6 j(jacobians[1]);
+      j.leftCols<3>() = minus_w * tilt.d_origin();
+      j.rightCols<3>() = minus_w * tilt.d_direction;
+    }
+    // The angles enter negated (A(-pan), A(-tilt)).
+    if (jacobians[2] != nullptr) Eigen::Vector3d::Map(jacobians[2]) = -(minus_w_rt * pan.d_angle());
+    if (jacobians[3] != nullptr) Eigen::Vector3d::Map(jacobians[3]) = -(minus_w * tilt.d_angle());
+    if (jacobians[4] != nullptr) {
+      Jacobian3 j(jacobians[4]);
+      j = minus_w_rt * pan.rotation;
+    }
     return true;
   }
 
   static ceres::CostFunction* Create(const Eigen::Vector3d& measured_m, const Eigen::Matrix3d& whitening) {
-    return new ceres::AutoDiffCostFunction<RigidCornerResidual, 3, 6, 6, 1, 1, 3>(
-        new RigidCornerResidual(measured_m, whitening));
+    return new RigidCornerResidual(measured_m, whitening);
   }
+
+ private:
+  /// x turned by angle about the line (origin, direction) = line[0..2], line[3..5], and the
+  /// pieces of its derivatives.
+  struct Turn {
+    Turn(const double* line, double angle_rad, const Eigen::Vector3d& x) : origin(line), direction(line + 3) {
+      const double c = std::cos(angle_rad);
+      const double s = std::sin(angle_rad);
+      const Eigen::Vector3d n = direction;
+      Eigen::Matrix3d n_cross;
+      n_cross << 0, -n.z(), n.y(), n.z(), 0, -n.x(), -n.y(), n.x(), 0;
+      rotation = c * Eigen::Matrix3d::Identity() + s * n_cross + (1 - c) * n * n.transpose();
+      const Eigen::Vector3d u = x - origin;
+      offset = rotation * u;
+      turned = origin + offset;
+      Eigen::Matrix3d u_cross;
+      u_cross << 0, -u.z(), u.y(), u.z(), 0, -u.x(), -u.y(), u.x(), 0;
+      d_direction = (-s * u_cross + (1 - c) * (n.dot(u) * Eigen::Matrix3d::Identity() + n * u.transpose())) *
+                    (Eigen::Matrix3d::Identity() - n * n.transpose());
+    }
+    Eigen::Matrix3d d_origin() const { return Eigen::Matrix3d::Identity() - rotation; }
+    Eigen::Vector3d d_angle() const { return direction.cross(offset); }
+
+    Eigen::Map<const Eigen::Vector3d> origin;
+    Eigen::Map<const Eigen::Vector3d> direction;
+    Eigen::Matrix3d rotation;
+    Eigen::Vector3d offset;  ///< R (x - o)
+    Eigen::Vector3d turned;  ///< o + R (x - o)
+    Eigen::Matrix3d d_direction;
+  };
 
   const Eigen::Vector3d measured_m_;
   const Eigen::Matrix3d whitening_;

@@ -46,19 +46,29 @@ Line linear_axis(const Input& input, const std::vector<int>& frames) {
   const Eigen::Vector3d e1 = n.unitOrthogonal();
   const Eigen::Vector3d e2 = n.cross(e1);
   const Eigen::Vector3d c0 = -offsets[0] * n;
-  std::map<std::pair<int, int>, int> corner_column;
-  for (const auto& ij : index) corner_column.emplace(ij, int(corner_column.size()));
-  Eigen::MatrixXd design = Eigen::MatrixXd::Zero(m, 2 + Eigen::Index(corner_column.size()));
+  // Each corner's rho_ij is a free offset of its rows: eliminated by subtracting the corner's
+  // mean row (Frisch-Waugh), which leaves two unknowns and costs O(rows), not a QR of a
+  // rows x (2 + corners) design.
+  Eigen::MatrixXd design(m, 2);
   Eigen::VectorXd rhs(m);
+  std::map<std::pair<int, int>, std::pair<Eigen::Vector3d, int>> corner_sum;  // (x, y, rhs), count
   for (Eigen::Index r = 0; r < m; ++r) {
     const Eigen::Vector3d& p = v[std::size_t(r)];
     const double s = index[std::size_t(r)].first * offsets[1] + index[std::size_t(r)].second * offsets[2];
     design(r, 0) = 2 * p.dot(e1);
     design(r, 1) = 2 * p.dot(e2);
-    design(r, 2 + corner_column[index[std::size_t(r)]]) = -1.0;
     rhs[r] = p.squaredNorm() + 2 * s * p.dot(n) - 2 * p.dot(c0);
+    auto& [sum, count] = corner_sum.try_emplace(index[std::size_t(r)], Eigen::Vector3d::Zero(), 0).first->second;
+    sum += Eigen::Vector3d(design(r, 0), design(r, 1), rhs[r]);
+    ++count;
   }
-  const Eigen::VectorXd solution = design.colPivHouseholderQr().solve(rhs);
+  for (Eigen::Index r = 0; r < m; ++r) {
+    const auto& [sum, count] = corner_sum.at(index[std::size_t(r)]);
+    const Eigen::Vector3d mean = sum / count;
+    design.row(r) -= mean.head<2>().transpose();
+    rhs[r] -= mean[2];
+  }
+  const Eigen::Vector2d solution = design.colPivHouseholderQr().solve(rhs);
   Line line;
   line.direction = n;
   line.point = c0 + solution[0] * e1 + solution[1] * e2;
