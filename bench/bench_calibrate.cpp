@@ -55,12 +55,12 @@ double milliseconds(const calib::Input& input, int repeats) {
 int main(int argc, char** argv) {
   const int seeds = argc > 1 ? std::max(2, std::atoi(argv[1])) : 50;
   // 1. Accuracy.
-  Errors linear, joint, rigid;
+  Errors linear, joint, rigid, refined;
   for (int seed = 0; seed < seeds; ++seed) {
     const sim::Scenario s = sim::paper_scenario(std::uint64_t(5000 + seed));
     const calib::Input input = input_from(s, true);
     for (const auto& [method, errors] : {std::pair{calib::Method::linear, &linear}, std::pair{calib::Method::joint, &joint},
-                                         std::pair{calib::Method::rigid, &rigid}}) {
+                                         std::pair{calib::Method::rigid, &rigid}, std::pair{calib::Method::refined, &refined}}) {
       calib::Options options;
       options.method = method;
       errors->add(calib::calibrate(input, options), s);
@@ -75,7 +75,8 @@ int main(int argc, char** argv) {
   const double bound_point = std::sqrt((std::pow(bound.pan.point_mm, 2) + std::pow(bound.tilt.point_mm, 2)) / 2);
   std::printf("Accuracy over %d seeds of the paper preset (RMSE over both axes):\n\n", seeds);
   std::printf("| method | direction (deg) | point (mm) | gain (%%) | direction / bound | point / bound |\n|---|---|---|---|---|---|\n");
-  for (const auto& [name, e] : {std::pair{"linear", &linear}, std::pair{"joint", &joint}, std::pair{"rigid", &rigid}}) {
+  for (const auto& [name, e] : {std::pair{"linear", &linear}, std::pair{"joint", &joint}, std::pair{"rigid", &rigid},
+                                std::pair{"refined", &refined}}) {
     std::printf("| %s | %.4f | %.3f | %.3f | %.2f | %.2f |\n", name, e->rms(e->direction), e->rms(e->point), e->rms(e->gain),
                 e->rms(e->direction) / bound_direction, e->rms(e->point) / bound_point);
   }

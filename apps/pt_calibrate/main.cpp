@@ -14,14 +14,16 @@ int main(int argc, char** argv) {
       "now, corners.csv: the 3D corners per frame) and writes the calibration file.\n"
       "Methods: rigid (default: the board turns rigidly about each axis; a maximum-likelihood\n"
       "fit of both axes, one angle per servo move and the corners, then the servo gains and\n"
-      "backlash), joint (the paper's plane-and-circle model fitted geometrically), linear (the\n"
-      "paper's closed form). joint and linear take the servo angles as commanded.\n"
+      "backlash), refined (rigid, then the axes, the servo maps and the corners fitted together,\n"
+      "each move's angle tied to its servo's map by the servo's own scatter), joint (the paper's\n"
+      "plane-and-circle model fitted geometrically), linear (the paper's closed form). joint and\n"
+      "linear take the servo angles as commanded.\n"
       "Exit codes: 0 written; 2 bad input or a failed fit (the reason on stderr; nothing written).",
       "pt_calibrate"};
   app.set_version_flag("--version", std::string("pt_calibrate (pantilt) ") + pantilt::kVersion);
   app.add_option("--dataset", c.dataset, "Dataset directory (see docs/dataset-format.md)")->required();
   app.add_option("--out", c.out, "Calibration file to write (atomically)")->required();
-  app.add_option("--method", c.method, "rigid, joint or linear")->capture_default_str();
+  app.add_option("--method", c.method, "rigid, refined, joint or linear")->capture_default_str();
   app.add_option("--report", c.report, "Also write the printed summary to this file");
   app.add_option("--noise", c.noise,
                  "Noise model of the 3D corners: rgbd (time-of-flight depth noise along the viewing ray, "

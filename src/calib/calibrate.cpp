@@ -26,6 +26,7 @@ const char* to_string(Method method) {
     case Method::linear: return "linear";
     case Method::joint: return "joint";
     case Method::rigid: return "rigid";
+    case Method::refined: return "refined";
   }
   return "?";
 }
@@ -34,7 +35,8 @@ Method method_from_string(const std::string& name) {
   if (name == "linear") return Method::linear;
   if (name == "joint") return Method::joint;
   if (name == "rigid") return Method::rigid;
-  throw InputError("unknown calibration method '" + name + "': use rigid, joint or linear");
+  if (name == "refined") return Method::refined;
+  throw InputError("unknown calibration method '" + name + "': use rigid, refined, joint or linear");
 }
 
 namespace {
@@ -100,7 +102,23 @@ struct ServoFit {
   double gain = 0.0;
   double gain_sigma = 0.0;
   double backlash_us = 0.0;
+  double h_rad = 0.0;
+  bool both_ways = false;
+  /// The servo's own angle variance (the residuals' scatter less the angles' estimation
+  /// variance), at least the latter: the refinement's prior is never far firmer than the data.
+  double servo_variance = 0.0;
 };
+
+/// Whether the servo's moves came from both sides (then its backlash is estimated).
+bool ran_both_ways(const std::vector<Move>& moves) {
+  double first = 0.0;
+  for (const Move& m : moves) {
+    if (m.fixed || m.approach == 0.0) continue;
+    if (first != 0.0 && m.approach != first) return true;
+    first = m.approach;
+  }
+  return false;
+}
 
 ServoFit fit_servo(const std::vector<Move>& moves, double rest_us, const detail::FitCovariance& covariance,
                    const Eigen::VectorXd& angle_variances, Eigen::Index first_angle, double variance_factor) {
@@ -108,8 +126,7 @@ ServoFit fit_servo(const std::vector<Move>& moves, double rest_us, const detail:
   for (const Move& m : moves) {
     if (!m.fixed) free.push_back(&m);
   }
-  bool both_ways = false;
-  for (const Move* m : free) both_ways = both_ways || (m->approach != 0.0 && m->approach != free.front()->approach);
+  const bool both_ways = ran_both_ways(moves);
   const int parameters = both_ways ? 2 : 1;
   const Eigen::Index n = Eigen::Index(free.size());
   Eigen::MatrixXd a(n, parameters);
@@ -135,6 +152,11 @@ ServoFit fit_servo(const std::vector<Move>& moves, double rest_us, const detail:
   fit.gain = x[0];
   fit.gain_sigma = std::sqrt(x_covariance(0, 0));
   fit.backlash_us = both_ways && x[0] != 0.0 ? 2 * x[1] / x[0] : 0.0;
+  fit.h_rad = both_ways ? x[1] : 0.0;
+  fit.both_ways = both_ways;
+  // Floored by the angles' variance from the noise model alone (unscaled: noise-free input
+  // would otherwise give a zero sigma).
+  fit.servo_variance = std::max(servo_variance, angle_variances.segment(first_angle, n).mean());
   return fit;
 }
 
@@ -232,8 +254,64 @@ Result calibrate_per_sweep(const Input& input, const detail::Sweeps& sweeps, con
   return result;
 }
 
+/// Solves a fit over the corners; throws Error naming `what` when it does not converge.
+int solve(ceres::Problem& problem, const Options& options, const std::string& what) {
+  ceres::Solver::Options solver;
+  // Sparse normal Cholesky (Eigen's): J^T J is small (the corners and lines are dense, the
+  // angles each touch only them), and on the paper-sized problem it beat Ceres' Schur solvers,
+  // whose per-cell locks cost more than the arithmetic. One thread: the evaluation is cheap
+  // with the analytic Jacobian, and a second thread measured slower.
+  solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  solver.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+  solver.max_num_iterations = options.max_iterations;
+  // Relative changes of 1e-10 are far below the noise.
+  solver.function_tolerance = 1e-10;
+  solver.gradient_tolerance = 1e-10;
+  solver.parameter_tolerance = 1e-10;
+  solver.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, &problem, &summary);
+  if (summary.termination_type != ceres::CONVERGENCE) {
+    throw Error("the " + what + " did not converge after " + std::to_string(summary.iterations.size()) +
+                " iterations: " + summary.message);
+  }
+  return int(summary.iterations.size());
+}
+
+/// The reduced chi-square of the whitened residuals (1 when switched off or undetermined).
+double variance_factor(const Options& options, double chi_square, int residuals, int parameters) {
+  return options.scale_by_residuals && residuals > parameters ? chi_square / (residuals - parameters) : 1.0;
+}
+
+/// A line's direction (deg) and canonical point (mm) 1-sigma.
+void line_uncertainty(const detail::FitCovariance& covariance, const double* line, double variance_factor,
+                      JointUncertainty& uncertainty) {
+  const Eigen::Matrix<double, 6, 6> scaled = covariance.kept_block(line) * variance_factor;
+  uncertainty.direction_deg = rad_to_deg(std::sqrt(scaled.bottomRightCorner<3, 3>().trace()));
+  uncertainty.point_mm = std::sqrt(point_covariance(line, scaled).trace()) * 1e3;
+}
+
+/// The refinement's servo maps: each servo's start (gain, h with backlash_us = 2 h / gain),
+/// whether its backlash is estimated, and its own angle scatter (sigma of ServoMapResidual).
+struct ServoPrior {
+  double gain[2] = {0.0, 0.0};
+  double h_rad[2] = {0.0, 0.0};
+  bool backlash[2] = {false, false};
+  double sigma_rad[2] = {0.0, 0.0};
+};
+
+/// A line's parameter block (origin, unit direction) on ceres::LineManifold<3>.
+void add_line(ceres::Problem& problem, double* line, const Line& start) {
+  Eigen::Vector3d::Map(line) = start.point;
+  Eigen::Vector3d::Map(line + 3) = start.direction.normalized();
+  problem.AddParameterBlock(line, 6, new ceres::LineManifold<3>);
+}
+
+/// The rigid fit; with `prior` (the refinement) each move's angle is also tied to its servo's
+/// map (ServoMapResidual) and the maps are fitted with everything else instead of afterwards.
+/// `prior_out`, when given, receives the maps and scatters that a refinement starts from.
 Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const Options& options, Line pan_start,
-                       Line tilt_start) {
+                       Line tilt_start, const ServoPrior* prior, ServoPrior* prior_out) {
   // Start: the closed-form lines, oriented; each move's angle from the frames' measured turn
   // (pure sweep frames) or the nominal map (mixed frames); the corners where the rest frame
   // saw them.
@@ -252,18 +330,15 @@ Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const O
     if (!m.fixed) m.angle_rad = tilt_sweep_angles[i];
   }
   std::map<std::pair<int, int>, Eigen::Vector3d> world = rest_corners(input, sweeps.rest);
-  double pan_line[6];
-  double tilt_line[6];
-  Eigen::Vector3d::Map(pan_line) = pan_start.point;
-  Eigen::Vector3d::Map(pan_line + 3) = pan_start.direction.normalized();
-  Eigen::Vector3d::Map(tilt_line) = tilt_start.point;
-  Eigen::Vector3d::Map(tilt_line + 3) = tilt_start.direction.normalized();
-
   // One robust loss for every corner, owned here (Ceres would otherwise own one per block).
   ceres::CauchyLoss loss(options.robust_scale_sigma > 0 ? options.robust_scale_sigma : 1.0);
   ceres::Problem::Options problem_options;
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
+  double pan_line[6];
+  double tilt_line[6];
+  add_line(problem, pan_line, pan_start);
+  add_line(problem, tilt_line, tilt_start);
   for (std::size_t k = 0; k < input.frames.size(); ++k) {
     double* pan_angle = &pan_moves.moves[std::size_t(pan_moves.of_frame[k])].angle_rad;
     double* tilt_angle = &tilt_moves.moves[std::size_t(tilt_moves.of_frame[k])].angle_rad;
@@ -276,33 +351,35 @@ Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const O
           tilt_line, pan_angle, tilt_angle, found->second.data());
     }
   }
-  problem.SetManifold(pan_line, new ceres::LineManifold<3>);
-  problem.SetManifold(tilt_line, new ceres::LineManifold<3>);
+  // The refinement: the maps' parameters servo[joint] = {gain rad/us, h rad}.
+  double servo[2][2] = {{0.0, 0.0}, {0.0, 0.0}};
+  std::vector<double*> servo_blocks;
+  if (prior != nullptr) {
+    for (int joint = 0; joint < 2; ++joint) {
+      servo[joint][0] = prior->gain[joint];
+      servo[joint][1] = prior->h_rad[joint];
+      const double rest_us = joint == 0 ? input.pan_nominal.rest_us() : input.tilt_nominal.rest_us();
+      for (Move& m : (joint == 0 ? pan_moves : tilt_moves).moves) {
+        if (m.fixed) continue;
+        problem.AddResidualBlock(
+            detail::ServoMapResidual::Create(m.pulse_us - rest_us, m.approach, prior->sigma_rad[joint]), nullptr,
+            &m.angle_rad, &servo[joint][0], &servo[joint][1]);
+      }
+      servo_blocks.push_back(&servo[joint][0]);
+      if (prior->backlash[joint]) {
+        servo_blocks.push_back(&servo[joint][1]);
+      } else {
+        problem.SetParameterBlockConstant(&servo[joint][1]);
+      }
+    }
+  }
   // Gauge: the rest frame is the world, so its angles are zero by definition.
   for (Moves* moves : {&pan_moves, &tilt_moves}) {
     for (Move& m : moves->moves) {
       if (m.fixed && problem.HasParameterBlock(&m.angle_rad)) problem.SetParameterBlockConstant(&m.angle_rad);
     }
   }
-  ceres::Solver::Options solver;
-  // Sparse normal Cholesky (Eigen's): J^T J is small (the corners and lines are dense, the
-  // angles each touch only them), and on the paper-sized problem it beat Ceres' Schur solvers,
-  // whose per-cell locks cost more than the arithmetic. One thread: the evaluation is cheap
-  // with the analytic Jacobian, and a second thread measured slower.
-  solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  solver.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
-  solver.max_num_iterations = options.max_iterations;
-  // Relative changes of 1e-10 are far below the noise.
-  solver.function_tolerance = 1e-10;
-  solver.gradient_tolerance = 1e-10;
-  solver.parameter_tolerance = 1e-10;
-  solver.num_threads = 1;
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver, &problem, &summary);
-  if (summary.termination_type != ceres::CONVERGENCE) {
-    throw Error("the rigid fit did not converge after " + std::to_string(summary.iterations.size()) +
-                " iterations: " + summary.message);
-  }
+  const int iterations = solve(problem, options, "rigid fit");
 
   // Uncertainty from the Jacobian at the solution (covariance.hpp), later scaled by the
   // reduced chi-square of the whitened residuals, so that a noise model that is right up to a
@@ -317,6 +394,7 @@ Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const O
   }
   std::vector<double*> kept{pan_line, tilt_line};
   for (auto& [key, corner] : world) kept.push_back(corner.data());
+  kept.insert(kept.end(), servo_blocks.begin(), servo_blocks.end());
   const detail::FitCovariance covariance(problem, free_angles, kept);
   const Eigen::VectorXd angle_variances = covariance.eliminated_variances();
 
@@ -334,8 +412,8 @@ Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const O
   orient_moves(pan, pan_moves, input.pan_nominal.rest_us());
   orient_moves(tilt, tilt_moves, input.tilt_nominal.rest_us());
   Result result;
-  result.method = Method::rigid;
-  result.iterations = int(summary.iterations.size());
+  result.method = prior != nullptr ? Method::refined : Method::rigid;
+  result.iterations = iterations;
   // The servo maps come last (they need the reduced chi-square); the residuals do not use them.
   result.model = model_from(input, pan, tilt, input.pan_nominal, input.tilt_nominal);
   std::vector<JointAngles> angles;
@@ -346,29 +424,42 @@ Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const O
   double chi_square = 0.0;
   residual_statistics(input, angles, result.model, world, options, result, &chi_square);
 
-  const int parameters = 8 + 3 * int(world.size()) + int(free_angles.size());
-  const int residuals = 3 * result.corners_used;
-  const double variance_factor =
-      options.scale_by_residuals && residuals > parameters ? chi_square / (residuals - parameters) : 1.0;
-  for (const auto& [line, uncertainty] : {std::pair<const double*, JointUncertainty*>{pan_line, &result.pan},
-                                          std::pair<const double*, JointUncertainty*>{tilt_line, &result.tilt}}) {
-    const Eigen::Matrix<double, 6, 6> scaled = covariance.kept_block(line) * variance_factor;
-    uncertainty->direction_deg = rad_to_deg(std::sqrt(scaled.bottomRightCorner<3, 3>().trace()));
-    uncertainty->point_mm = std::sqrt(point_covariance(line, scaled).trace()) * 1e3;
-  }
+  const double factor = variance_factor(options, chi_square, 3 * result.corners_used,
+                                        8 + 3 * int(world.size()) + int(free_angles.size() + servo_blocks.size()));
+  line_uncertainty(covariance, pan_line, factor, result.pan);
+  line_uncertainty(covariance, tilt_line, factor, result.tilt);
   const ServoFit pan_fit =
-      fit_servo(pan_moves.moves, input.pan_nominal.rest_us(), covariance, angle_variances, 0, variance_factor);
-  const ServoFit tilt_fit = fit_servo(tilt_moves.moves, input.tilt_nominal.rest_us(), covariance, angle_variances,
-                                      first_tilt_angle, variance_factor);
-  const auto servo = [](const ServoMapd& nominal, double gain) {
+      fit_servo(pan_moves.moves, input.pan_nominal.rest_us(), covariance, angle_variances, 0, factor);
+  const ServoFit tilt_fit =
+      fit_servo(tilt_moves.moves, input.tilt_nominal.rest_us(), covariance, angle_variances, first_tilt_angle, factor);
+  const auto servo_map = [](const ServoMapd& nominal, double gain) {
     return ServoMapd(nominal.rest_us(), gain, nominal.min_us(), nominal.max_us());
   };
-  result.model.pan_servo = servo(input.pan_nominal, pan_fit.gain);
-  result.model.tilt_servo = servo(input.tilt_nominal, tilt_fit.gain);
-  result.pan.gain_pct = 100 * pan_fit.gain_sigma / pan_fit.gain;
-  result.pan.backlash_us = pan_fit.backlash_us;
-  result.tilt.gain_pct = 100 * tilt_fit.gain_sigma / tilt_fit.gain;
-  result.tilt.backlash_us = tilt_fit.backlash_us;
+  if (prior == nullptr) {
+    result.model.pan_servo = servo_map(input.pan_nominal, pan_fit.gain);
+    result.model.tilt_servo = servo_map(input.tilt_nominal, tilt_fit.gain);
+    result.pan.gain_pct = 100 * pan_fit.gain_sigma / pan_fit.gain;
+    result.pan.backlash_us = pan_fit.backlash_us;
+    result.tilt.gain_pct = 100 * tilt_fit.gain_sigma / tilt_fit.gain;
+    result.tilt.backlash_us = tilt_fit.backlash_us;
+  } else {
+    result.model.pan_servo = servo_map(input.pan_nominal, servo[0][0]);
+    result.model.tilt_servo = servo_map(input.tilt_nominal, servo[1][0]);
+    for (int joint = 0; joint < 2; ++joint) {
+      JointUncertainty& u = joint == 0 ? result.pan : result.tilt;
+      u.gain_pct = 100 * std::sqrt(covariance.kept_block(&servo[joint][0])(0, 0) * factor) / servo[joint][0];
+      u.backlash_us = prior->backlash[joint] ? 2 * servo[joint][1] / servo[joint][0] : 0.0;
+    }
+  }
+  if (prior_out != nullptr) {
+    for (int joint = 0; joint < 2; ++joint) {
+      const ServoFit& fit = joint == 0 ? pan_fit : tilt_fit;
+      prior_out->gain[joint] = fit.gain;
+      prior_out->h_rad[joint] = fit.h_rad;
+      prior_out->backlash[joint] = fit.both_ways;
+      prior_out->sigma_rad[joint] = std::sqrt(fit.servo_variance);
+    }
+  }
   return result;
 }
 
@@ -387,9 +478,15 @@ Result calibrate(const Input& input, const Options& options) {
           detail::joint_axis(input, with_rest(sweeps.rest, sweeps.pan), pan, options.robust_scale_sigma),
           detail::joint_axis(input, with_rest(sweeps.rest, sweeps.tilt), tilt, options.robust_scale_sigma));
     case Method::rigid:
+      return calibrate_rigid(input, sweeps, options, pan, tilt, nullptr, nullptr);
+    case Method::refined:
       break;
   }
-  return calibrate_rigid(input, sweeps, options, pan, tilt);
+  ServoPrior prior;
+  const int rigid_iterations = calibrate_rigid(input, sweeps, options, pan, tilt, nullptr, &prior).iterations;
+  Result refined = calibrate_rigid(input, sweeps, options, pan, tilt, &prior, nullptr);
+  refined.iterations += rigid_iterations;
+  return refined;
 }
 
 }  // namespace pantilt::calib

@@ -97,6 +97,37 @@ class RigidCornerResidual : public ceres::SizedCostFunction<3, 6, 6, 1, 1, 3> {
   const Eigen::Matrix3d whitening_;
 };
 
+/// A servo move's angle tied to its servo's map by the servo's own scatter (deadband,
+/// jitter: what the map cannot say), the refinement's prior:
+///   r = (angle - (gain (pulse - rest) - h approach)) / sigma      (dimensionless)
+/// approach +1 arriving from below, -1 from above; angle, h and sigma in rad, gain in rad/us.
+class ServoMapResidual : public ceres::SizedCostFunction<1, 1, 1, 1> {
+ public:
+  ServoMapResidual(double from_rest_us, double approach, double sigma_rad)
+      : from_rest_us_(from_rest_us), approach_(approach), sigma_rad_(sigma_rad) {}
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const double angle = parameters[0][0];
+    const double gain = parameters[1][0];
+    const double h = parameters[2][0];
+    residuals[0] = (angle - (gain * from_rest_us_ - h * approach_)) / sigma_rad_;
+    if (jacobians == nullptr) return true;
+    if (jacobians[0] != nullptr) jacobians[0][0] = 1.0 / sigma_rad_;
+    if (jacobians[1] != nullptr) jacobians[1][0] = -from_rest_us_ / sigma_rad_;
+    if (jacobians[2] != nullptr) jacobians[2][0] = approach_ / sigma_rad_;
+    return true;
+  }
+
+  static ceres::CostFunction* Create(double from_rest_us, double approach, double sigma_rad) {
+    return new ServoMapResidual(from_rest_us, approach, sigma_rad);
+  }
+
+ private:
+  const double from_rest_us_;
+  const double approach_;
+  const double sigma_rad_;
+};
+
 /// The paper's geometric model of one sweep, its residuals made geometric (metres): corner
 /// (i, j) lies on the plane n.v + d + i d_h + j d_w = 0 and on the circle about the axis
 /// through c_ij = c - n (i d_h + j d_w) of radius r_ij:

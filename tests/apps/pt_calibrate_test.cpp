@@ -76,7 +76,7 @@ TEST_F(PtCalibrate, RecoversTheTruthWithinItsSigmasAndAimsWithIt) {
 
 TEST_F(PtCalibrate, EveryMethodRunsAndTheDeskRigCalibratesFromPnpCorners) {
   const fs::path paper = simulate("paper", 22);
-  for (const char* method : {"linear", "joint", "rigid"}) {
+  for (const char* method : {"linear", "joint", "rigid", "refined"}) {
     const ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + paper.string() + " --method " + method + " --out " +
                                                  (dir_.path() / (std::string(method) + ".yaml")).string());
     EXPECT_EQ(r.exit_code, 0) << method << ": " << r.err;

@@ -23,7 +23,7 @@ TEST(Calibrate, NoiseFreeSweepsOfRandomRigsAreRecoveredExactly) {
   for (std::uint64_t seed = 0; seed < 20; ++seed) {
     const sim::Scenario s = without_servo_errors(sim::random_scenario(seed));
     const Input input = input_from(s, sim::observe_sweep(s), /*noisy=*/false);
-    for (const Method method : {Method::linear, Method::joint, Method::rigid}) {
+    for (const Method method : {Method::linear, Method::joint, Method::rigid, Method::refined}) {
       Options options;
       options.method = method;
       const Result r = calibrate(input, options);
@@ -31,7 +31,7 @@ TEST(Calibrate, NoiseFreeSweepsOfRandomRigsAreRecoveredExactly) {
       EXPECT_LT(direction_error_deg(r.model.tilt_axis, s.truth.tilt_axis), rad_to_deg(1e-6)) << "seed " << seed << " " << to_string(method);
       EXPECT_LT(point_error_mm(r.model.pan_axis, s.truth.pan_axis), 1e-3) << "seed " << seed << " " << to_string(method);
       EXPECT_LT(point_error_mm(r.model.tilt_axis, s.truth.tilt_axis), 1e-3) << "seed " << seed << " " << to_string(method);
-      if (method == Method::rigid) {
+      if (method == Method::rigid || method == Method::refined) {
         EXPECT_NEAR(r.model.pan_servo.gain_rad_per_us() / s.truth.pan_servo.gain_rad_per_us(), 1.0, 1e-6) << seed;
         EXPECT_NEAR(r.model.tilt_servo.gain_rad_per_us() / s.truth.tilt_servo.gain_rad_per_us(), 1.0, 1e-6) << seed;
       }

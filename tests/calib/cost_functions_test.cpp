@@ -1,5 +1,5 @@
-// The rigid fit's pieces against references: the analytic Jacobian of RigidCornerResidual
-// against numeric differentiation (ceres::GradientChecker, through the lines' manifold), and
+// The rigid fit's pieces against references: the analytic Jacobians of RigidCornerResidual
+// and ServoMapResidual against numeric differentiation (ceres::GradientChecker, through the lines' manifold), and
 // FitCovariance's blockwise inverse against ceres::Covariance, over random rigs.
 #include <ceres/ceres.h>
 #include <ceres/covariance.h>
@@ -51,6 +51,22 @@ TEST(RigidCornerResidual, AnalyticJacobianEqualsNumericOverRandomRigs) {
     const std::vector<double*> parameters{pan.data(), tilt.data(), &pan_rad, &tilt_rad, world.data()};
     ceres::GradientChecker::ProbeResults results;
     EXPECT_TRUE(checker.Probe(parameters.data(), 1e-6, &results)) << "trial " << trial << ": " << results.error_log;
+  }
+}
+
+TEST(ServoMapResidual, AnalyticJacobianEqualsNumeric) {
+  sim::Rng rng(3);
+  for (int trial = 0; trial < 50; ++trial) {
+    double angle = sim::uniform(rng, -1.0, 1.0);
+    double gain = sim::uniform(rng, 1e-3, 2e-3);
+    double h = sim::uniform(rng, -1e-3, 1e-3);
+    const std::unique_ptr<ceres::CostFunction> cost(ServoMapResidual::Create(
+        sim::uniform(rng, -800, 800), trial % 3 - 1.0, sim::uniform(rng, 1e-4, 1e-2)));
+    const std::vector<const ceres::Manifold*>* no_manifolds = nullptr;
+    const ceres::GradientChecker checker(cost.get(), no_manifolds, ceres::NumericDiffOptions{});
+    const std::vector<double*> parameters{&angle, &gain, &h};
+    ceres::GradientChecker::ProbeResults results;
+    EXPECT_TRUE(checker.Probe(parameters.data(), 1e-7, &results)) << results.error_log;
   }
 }
 

@@ -1,5 +1,5 @@
-// Calibration on the noisy paper preset, Monte Carlo over seeds: the rigid fit's reported
-// sigmas match its spread, it beats the paper's closed form, the true gains lie within 3 sigma,
+// Calibration on the noisy paper preset, Monte Carlo over seeds: the rigid and refined fits' reported
+// sigmas match their spread, they beat the paper's closed form, the true gains lie within 3 sigma,
 // and its robust loss holds against gross outliers. Labelled slow: run in the dev pass only.
 #include <gtest/gtest.h>
 
@@ -27,45 +27,57 @@ struct Spread {
 
 /// The direction error about the axis' two perpendicular directions is what sigma_direction_deg
 /// (the root of the trace of the direction's covariance) measures; the point error likewise.
-TEST(Calibrate, RigidSigmasMatchTheSpreadOverSeedsAndBeatTheLinearFit) {
+TEST(Calibrate, RigidAndRefinedSigmasMatchTheSpreadOverSeedsAndBeatTheLinearFit) {
   constexpr int kSeeds = 40;
-  Spread rigid_direction, rigid_point, linear_direction, linear_point;
-  int gains_within_3_sigma = 0;
+  struct Estimator {
+    Method method;
+    Spread direction, point;
+    int gains_within_3_sigma = 0;
+  };
+  Estimator estimators[] = {{Method::rigid, {}, {}}, {Method::refined, {}, {}}};
+  Spread linear_direction, linear_point;
   for (int seed = 0; seed < kSeeds; ++seed) {
     const sim::Scenario s = sim::paper_scenario(std::uint64_t(1000 + seed));
     const Input input = input_from(s, sim::observe_sweep(s));
-    const Result rigid = calibrate(input);
+    for (Estimator& e : estimators) {
+      Options options;
+      options.method = e.method;
+      const Result r = calibrate(input, options);
+      for (const auto& [axis, truth, sigma] :
+           {std::tuple{&r.model.pan_axis, &s.truth.pan_axis, &r.pan}, std::tuple{&r.model.tilt_axis, &s.truth.tilt_axis, &r.tilt}}) {
+        e.direction.add(direction_error_deg(*axis, *truth), sigma->direction_deg);
+        e.point.add(point_error_mm(*axis, *truth), sigma->point_mm);
+      }
+      const auto within = [](double estimate, double truth, double sigma_pct) {
+        return std::abs(estimate / truth - 1.0) * 100 <= 3 * sigma_pct;
+      };
+      e.gains_within_3_sigma += within(r.model.pan_servo.gain_rad_per_us(), s.truth.pan_servo.gain_rad_per_us(), r.pan.gain_pct);
+      e.gains_within_3_sigma += within(r.model.tilt_servo.gain_rad_per_us(), s.truth.tilt_servo.gain_rad_per_us(), r.tilt.gain_pct);
+    }
     Options linear_options;
     linear_options.method = Method::linear;
     const Result linear = calibrate(input, linear_options);
-    for (const auto& [axis, truth, sigma] :
-         {std::tuple{&rigid.model.pan_axis, &s.truth.pan_axis, &rigid.pan}, std::tuple{&rigid.model.tilt_axis, &s.truth.tilt_axis, &rigid.tilt}}) {
-      rigid_direction.add(direction_error_deg(*axis, *truth), sigma->direction_deg);
-      rigid_point.add(point_error_mm(*axis, *truth), sigma->point_mm);
-    }
     linear_direction.add(direction_error_deg(linear.model.pan_axis, s.truth.pan_axis), 0);
     linear_direction.add(direction_error_deg(linear.model.tilt_axis, s.truth.tilt_axis), 0);
     linear_point.add(point_error_mm(linear.model.pan_axis, s.truth.pan_axis), 0);
     linear_point.add(point_error_mm(linear.model.tilt_axis, s.truth.tilt_axis), 0);
-    const auto within = [](double estimate, double truth, double sigma_pct) {
-      return std::abs(estimate / truth - 1.0) * 100 <= 3 * sigma_pct;
-    };
-    gains_within_3_sigma += within(rigid.model.pan_servo.gain_rad_per_us(), s.truth.pan_servo.gain_rad_per_us(), rigid.pan.gain_pct);
-    gains_within_3_sigma += within(rigid.model.tilt_servo.gain_rad_per_us(), s.truth.tilt_servo.gain_rad_per_us(), rigid.tilt.gain_pct);
   }
-  std::cout << "direction: rigid rms " << rigid_direction.rms() << " deg (reported " << rigid_direction.mean_reported()
-            << "), linear rms " << linear_direction.rms() << " deg\n"
-            << "point: rigid rms " << rigid_point.rms() << " mm (reported " << rigid_point.mean_reported()
-            << "), linear rms " << linear_point.rms() << " mm\n"
-            << "gains within 3 sigma: " << gains_within_3_sigma << " of " << 2 * kSeeds << "\n";
-  // 80 axis estimates: the RMS of the errors estimates the true spread to about 8 %; the
-  // reported sigma must agree within 30 %.
-  EXPECT_NEAR(rigid_direction.rms() / rigid_direction.mean_reported(), 1.0, 0.3);
-  EXPECT_NEAR(rigid_point.rms() / rigid_point.mean_reported(), 1.0, 0.3);
-  EXPECT_LT(rigid_direction.rms(), linear_direction.rms());
-  EXPECT_LT(rigid_point.rms(), linear_point.rms());
-  // 3 sigma holds 99.7 % of a normal spread: at most one miss in 80 is allowed for.
-  EXPECT_GE(gains_within_3_sigma, 2 * kSeeds - 1);
+  for (const Estimator& e : estimators) {
+    SCOPED_TRACE(to_string(e.method));
+    std::cout << to_string(e.method) << ": direction rms " << e.direction.rms() << " deg (reported "
+              << e.direction.mean_reported() << "), point rms " << e.point.rms() << " mm (reported "
+              << e.point.mean_reported() << "), gains within 3 sigma: " << e.gains_within_3_sigma << " of "
+              << 2 * kSeeds << "\n";
+    // 80 axis estimates: the RMS of the errors estimates the true spread to about 8 %; the
+    // reported sigma must agree within 30 %.
+    EXPECT_NEAR(e.direction.rms() / e.direction.mean_reported(), 1.0, 0.3);
+    EXPECT_NEAR(e.point.rms() / e.point.mean_reported(), 1.0, 0.3);
+    EXPECT_LT(e.direction.rms(), linear_direction.rms());
+    EXPECT_LT(e.point.rms(), linear_point.rms());
+    // 3 sigma holds 99.7 % of a normal spread: at most one miss in 80 is allowed for.
+    EXPECT_GE(e.gains_within_3_sigma, 2 * kSeeds - 1);
+  }
+  std::cout << "linear: direction rms " << linear_direction.rms() << " deg, point rms " << linear_point.rms() << " mm\n";
 }
 
 TEST(Calibrate, RobustLossKeepsGrossOutliersAtBay) {

@@ -15,6 +15,9 @@
 ///    and all frames (pan-only, tilt-only, mixed) together through the full model, tilt then
 ///    pan. Then each servo's map (gain; backlash when the sweep ran both ways) from the
 ///    recovered angles against the commanded pulses.
+///  - refined: rigid, then the final refinement of both axes and both servo maps (gain;
+///    backlash when the sweep ran both ways) together with the corners over every frame,
+///    each angle from its servo's map as aiming uses it, instead of a free angle per move.
 #pragma once
 
 #include <Eigen/Core>
@@ -62,7 +65,7 @@ struct Input {
   std::vector<Frame> frames;
 };
 
-enum class Method { linear, joint, rigid };
+enum class Method { linear, joint, rigid, refined };
 const char* to_string(Method method);
 Method method_from_string(const std::string& name);  ///< throws InputError
 
