@@ -58,6 +58,13 @@ add_library(pantilt::render ALIAS pantilt_render)
 set_target_properties(pantilt_render PROPERTIES EXPORT_NAME render OUTPUT_NAME pantilt_render)
 target_link_libraries(pantilt_render PUBLIC pantilt_sim pantilt_io ${OpenCV_LIBS} PRIVATE yaml-cpp)
 
+# --- pantilt::vision: checkerboard corners in images, in 3D from depth or PnP, OpenCV --------
+add_library(pantilt_vision src/vision/board_detection.cpp src/vision/corner_order.cpp src/vision/corners_3d.cpp
+                           src/vision/dataset_corners.cpp)
+add_library(pantilt::vision ALIAS pantilt_vision)
+set_target_properties(pantilt_vision PROPERTIES EXPORT_NAME vision OUTPUT_NAME pantilt_vision)
+target_link_libraries(pantilt_vision PUBLIC pantilt_core pantilt_io ${OpenCV_LIBS})
+
 # --- pantilt::calib: the axis and servo calibration, Ceres -----------------------------------
 find_package(Ceres 2.1 REQUIRED)
 add_library(pantilt_calib src/calib/calibrate.cpp src/calib/covariance.cpp src/calib/joint.cpp src/calib/linear.cpp src/calib/validate.cpp)
@@ -69,7 +76,7 @@ target_link_libraries(pantilt_calib PUBLIC pantilt_core PRIVATE Ceres::ceres)
 add_library(pantilt_pantilt INTERFACE)
 add_library(pantilt::pantilt ALIAS pantilt_pantilt)
 set_target_properties(pantilt_pantilt PROPERTIES EXPORT_NAME pantilt)
-target_link_libraries(pantilt_pantilt INTERFACE pantilt_core pantilt_io pantilt_sim pantilt_render pantilt_calib)
+target_link_libraries(pantilt_pantilt INTERFACE pantilt_core pantilt_io pantilt_sim pantilt_render pantilt_vision pantilt_calib)
 
 if(PANTILT_BUILD_APPS)
   add_subdirectory(apps)
@@ -86,7 +93,7 @@ endif()
 
 # --- install and the exported package ------------------------------------------------------
 set(PANTILT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pantilt)
-install(TARGETS pantilt_core pantilt_io pantilt_sim pantilt_render pantilt_calib pantilt_pantilt EXPORT pantiltTargets
+install(TARGETS pantilt_core pantilt_io pantilt_sim pantilt_render pantilt_vision pantilt_calib pantilt_pantilt EXPORT pantiltTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

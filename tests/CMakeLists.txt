@@ -45,6 +45,14 @@ if(PANTILT_BUILD_APPS)
   target_compile_definitions(pt_calibrate_test PRIVATE PT_SIM_PATH="$<TARGET_FILE:pt_sim>"
     PT_CALIBRATE_PATH="$<TARGET_FILE:pt_calibrate>" PT_AIM_PATH="$<TARGET_FILE:pt_aim>")
   add_dependencies(pt_calibrate_test pt_sim pt_calibrate pt_aim)
+
+  pantilt_add_test(pt_calibrate_images_test
+    SOURCES apps/pt_calibrate_images_test.cpp
+    LIBRARIES pantilt::io pantilt::vision
+    LABELS slow)
+  target_compile_definitions(pt_calibrate_images_test PRIVATE PT_SIM_PATH="$<TARGET_FILE:pt_sim>"
+    PT_CALIBRATE_PATH="$<TARGET_FILE:pt_calibrate>")
+  add_dependencies(pt_calibrate_images_test pt_sim pt_calibrate)
 endif()
 
 # The installed package works for a consumer: install into a temporary prefix, then configure,
@@ -82,3 +90,7 @@ pantilt_add_test(calib_monte_carlo_test
   SOURCES calib/monte_carlo_test.cpp
   LIBRARIES pantilt::calib pantilt::sim
   LABELS slow)
+
+pantilt_add_test(vision_test
+  SOURCES vision/corner_order_test.cpp vision/corners_3d_test.cpp
+  LIBRARIES pantilt::vision pantilt::sim)

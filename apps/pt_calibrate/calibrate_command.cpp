@@ -1,6 +1,10 @@
-// pt_calibrate: both axes and both servo maps from a dataset's 3D corners (corners.csv).
+// pt_calibrate: both axes and both servo maps from a dataset: the 3D corners found in its
+// images (pantilt::vision), or its corners.csv.
 #include "pt_calibrate/calibrate_command.hpp"
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -16,11 +20,15 @@
 #include "pantilt/io/calibration_file.hpp"
 #include "pantilt/io/dataset.hpp"
 #include "pantilt/version.hpp"
+#include "pantilt/vision/dataset_corners.hpp"
 
 namespace pantilt::apps {
 namespace {
 
-calib::Input input_from(const io::Dataset& dataset, const CalibrateCommand& command) {
+/// The calibrator's input: the dataset's rig and frames with these corners (each with its own
+/// covariance when `covariances` is not empty); frames without corners are left out.
+calib::Input input_from(const io::Dataset& dataset, const CalibrateCommand& command, bool rgbd,
+                        const std::vector<io::DatasetCorner>& corners, const std::vector<Eigen::Matrix3d>& covariances) {
   const io::DatasetRig& rig = dataset.rig;
   calib::Input input;
   input.board_cols = rig.board.cols;
@@ -31,8 +39,6 @@ calib::Input input_from(const io::Dataset& dataset, const CalibrateCommand& comm
   input.pan_nominal = nominal(rig.servo.pan_rest_us, rig.servo.pan_gain_rad_per_us);
   input.tilt_nominal = nominal(rig.servo.tilt_rest_us, rig.servo.tilt_gain_rad_per_us);
   input.camera = rig.camera;
-  const bool depth = !dataset.frames.empty() && !dataset.frames.front().depth.empty();
-  const bool rgbd = command.noise == "rgbd" || (command.noise == "auto" && depth);
   input.noise.kind = rgbd ? calib::NoiseModel::Kind::rgbd : calib::NoiseModel::Kind::isotropic;
   input.noise.pixel_sigma_px = command.pixel_sigma_px;
   input.noise.sigma_m = command.sigma_mm * 1e-3;
@@ -42,10 +48,42 @@ calib::Input input_from(const io::Dataset& dataset, const CalibrateCommand& comm
     index_of_frame[f.frame] = input.frames.size();
     input.frames.push_back({f.frame, f.pan_us, f.tilt_us, {}});
   }
-  for (const io::DatasetCorner& c : dataset.corners) {
-    input.frames[index_of_frame.at(c.frame)].corners.push_back({c.row, c.col, c.camera_m});
+  for (std::size_t i = 0; i < corners.size(); ++i) {
+    const io::DatasetCorner& c = corners[i];
+    input.frames[index_of_frame.at(c.frame)].corners.push_back(
+        {c.row, c.col, c.camera_m, covariances.empty() ? Eigen::Matrix3d::Zero().eval() : covariances[i]});
   }
+  input.frames.erase(std::remove_if(input.frames.begin(), input.frames.end(),
+                                    [](const calib::Frame& f) { return f.corners.empty(); }),
+                     input.frames.end());
   return input;
+}
+
+/// The corners found in the dataset's images, with the warnings for the frames skipped.
+struct ImageCorners {
+  vision::DatasetCorners found;
+  std::vector<io::DatasetCorner> corners;
+  std::vector<Eigen::Matrix3d> covariances;
+};
+
+ImageCorners corners_from_images(const io::Dataset& dataset, const CalibrateCommand& command, std::ostream& err) {
+  vision::CornerOptions options;
+  options.mode = vision::corner_mode_from_string(command.mode);
+  options.pixel_sigma_px = command.pixel_sigma_px;
+  options.threads = command.threads;
+  if (::isatty(STDERR_FILENO) != 0) {
+    options.progress = [&err](int done, int total) {
+      err << "\rpt_calibrate: finding the board in frame " << done << "/" << total << (done == total ? "\n" : "")
+          << std::flush;
+    };
+  }
+  ImageCorners result{vision::dataset_corners(dataset, options), {}, {}};
+  for (const std::string& warning : result.found.warnings) err << "pt_calibrate: warning: " << warning << "\n";
+  for (const vision::FrameCorners& f : result.found.frames) {
+    result.corners.insert(result.corners.end(), f.corners.begin(), f.corners.end());
+    result.covariances.insert(result.covariances.end(), f.covariance_m2.begin(), f.covariance_m2.end());
+  }
+  return result;
 }
 
 std::string now_utc() {
@@ -105,18 +143,41 @@ int run_calibrate(const CalibrateCommand& command, std::ostream& out, std::ostre
   try {
     calib::Options options;
     options.method = calib::method_from_string(command.method);
-    io::DatasetReadOptions read_options;
-    read_options.check_images = false;  // the corners are what is calibrated from here
-    const io::Dataset dataset = io::read_dataset(command.dataset, read_options);
-    if (!dataset.has_corners) {
-      throw InputError(command.dataset + ": no corners.csv; detecting the corners in the images is not yet implemented");
-    }
     if (!(command.pixel_sigma_px > 0)) throw InputError("--pixel-sigma must be positive");
     if (!(command.sigma_mm > 0)) throw InputError("--sigma-mm must be positive");
     if (command.noise != "auto" && command.noise != "rgbd" && command.noise != "isotropic") {
       throw InputError("--noise must be rgbd, isotropic or auto, not '" + command.noise + "'");
     }
-    const calib::Input input = input_from(dataset, command);
+    vision::corner_mode_from_string(command.mode);  // checked before the work
+    io::DatasetReadOptions read_options;
+    read_options.check_images = !command.corners_only;
+    const io::Dataset dataset = io::read_dataset(command.dataset, read_options);
+    const bool has_images = !dataset.frames.empty() && std::all_of(dataset.frames.begin(), dataset.frames.end(),
+                                                                   [](const io::DatasetFrame& f) { return !f.color.empty(); });
+    const bool from_images = has_images && !command.corners_only;
+    if (!from_images && !dataset.has_corners) {
+      throw InputError(command.dataset + (has_images ? ": --corners-only, but there is no corners.csv"
+                                                     : ": frames.csv names no images and there is no corners.csv"));
+    }
+    if (!from_images && !command.save_corners.empty()) throw InputError("--save-corners needs the images (not --corners-only)");
+    calib::Input input;
+    std::string source;
+    std::string corners_csv;  // --save-corners, written with the calibration
+    if (from_images) {
+      const ImageCorners found = corners_from_images(dataset, command, err);
+      const bool rgbd = found.found.mode == vision::CornerMode::rgbd;
+      input = input_from(dataset, command, rgbd, found.corners, found.covariances);
+      source = "corners from the images (" + std::string(vision::to_string(found.found.mode)) + (rgbd ? ", depth" : ", PnP") +
+               "): board found in " + std::to_string(found.found.frames_used) + " of " +
+               std::to_string(dataset.frames.size()) + " frames, " + std::to_string(found.corners.size()) + " corners" +
+               (rgbd ? ", " + std::to_string(found.found.dropped_corners) + " dropped for want of depth" : "") + "\n";
+      if (!command.save_corners.empty()) corners_csv = io::format_corners(found.corners);
+    } else {
+      const bool depth = !dataset.frames.empty() && !dataset.frames.front().depth.empty();
+      input = input_from(dataset, command, command.noise == "rgbd" || (command.noise == "auto" && depth),
+                         dataset.corners, {});
+      source = "corners from corners.csv\n";
+    }
     const calib::Result result = calib::calibrate(input, options);
 
     io::Calibration calibration;
@@ -130,9 +191,10 @@ int run_calibrate(const CalibrateCommand& command, std::ostream& out, std::ostre
                                      std::string("pt_calibrate (pantilt) ") + kVersion, result.frames_used,
                                      result.corners_used, result.outlier_corners, result.outlier_frames,
                                      result.rms_residual_mm};
-    const std::string text = summary(result, input);
+    const std::string text = source + summary(result, input);
     io::write_calibration(command.out, calibration);
     if (!command.report.empty()) io::write_file_atomically(command.report, text);
+    if (!command.save_corners.empty()) io::write_file_atomically(command.save_corners, corners_csv);
     out << text << "wrote " << command.out << "\n";
     return kExitOk;
   } catch (const std::exception& e) {

@@ -10,8 +10,12 @@ int main(int argc, char** argv) {
   CLI::App app{
       "pt_calibrate: calibrates a pan-tilt rig from a checkerboard sweep: both rotation axes\n"
       "(direction and position in the rest camera frame) and both servos' pulse-to-angle maps,\n"
-      "with their 1-sigma uncertainties. Reads a dataset directory (rig.yaml, frames.csv and, for\n"
-      "now, corners.csv: the 3D corners per frame) and writes the calibration file.\n"
+      "with their 1-sigma uncertainties. Reads a dataset directory (rig.yaml, frames.csv, the\n"
+      "colour and depth images, or corners.csv: the 3D corners per frame) and writes the\n"
+      "calibration file. With images, the board's corners are found in every frame (in parallel,\n"
+      "progress on a terminal), put in one order, and taken to 3D from the depth image (rgbd) or\n"
+      "from the board's pose by PnP (rgb, a plain webcam); frames where the board is not found or\n"
+      "is cut off are skipped with a warning.\n"
       "Methods: rigid (default: the board turns rigidly about each axis; a maximum-likelihood\n"
       "fit of both axes, one angle per servo move and the corners, then the servo gains and\n"
       "backlash), refined (rigid, then the axes, the servo maps and the corners fitted together,\n"
@@ -27,11 +31,20 @@ int main(int argc, char** argv) {
   app.add_option("--report", c.report, "Also write the printed summary to this file");
   app.add_option("--noise", c.noise,
                  "Noise model of the 3D corners: rgbd (time-of-flight depth noise along the viewing ray, "
-                 "detector noise across it), isotropic, or auto (rgbd when frames.csv names depth images)")
+                 "detector noise across it), isotropic, or auto (rgbd when frames.csv names depth images); "
+                 "for corners.csv (corners from images follow --mode)")
       ->capture_default_str();
   app.add_option("--pixel-sigma", c.pixel_sigma_px, "rgbd: corner detection noise in px (the lateral part)")
       ->capture_default_str();
   app.add_option("--sigma-mm", c.sigma_mm, "isotropic: noise of each coordinate in mm")->capture_default_str();
+  app.add_option("--mode", c.mode,
+                 "Images: rgbd (3D from the depth images), rgb (PnP with the known board; each corner's "
+                 "covariance from the pose's), or auto (rgbd when every frame has a depth image)")
+      ->capture_default_str();
+  app.add_flag("--corners-only", c.corners_only, "Calibrate from corners.csv even when the dataset has images");
+  app.add_option("--save-corners", c.save_corners,
+                 "Also write the 3D corners found in the images to this file (corners.csv format)");
+  app.add_option("--threads", c.threads, "Frames processed in parallel (0: one per core)")->capture_default_str();
   if (const auto exit_code = pantilt::apps::parse_or_exit_code(app, argc, argv)) return *exit_code;
   return pantilt::apps::run_calibrate(c, std::cout, std::cerr);
 }

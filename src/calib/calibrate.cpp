@@ -195,7 +195,7 @@ void residual_statistics(const Input& input, const std::vector<JointAngles>& ang
       if (found == world.end()) continue;
       const Eigen::Vector3d error =
           c.camera_m - model.camera_from_world(found->second, angles[k].pan_rad, angles[k].tilt_rad);
-      const double norm = (detail::whitening(input.noise, c.camera_m) * error).norm();
+      const double norm = (detail::whitening(input.noise, c) * error).norm();
       chi2 += norm * norm;
       whitened[k].push_back(norm);
       all.push_back(norm);
@@ -346,7 +346,7 @@ Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const O
       const auto found = world.find({c.row, c.col});
       if (found == world.end()) continue;
       problem.AddResidualBlock(
-          detail::RigidCornerResidual::Create(c.camera_m, detail::whitening(input.noise, c.camera_m)),
+          detail::RigidCornerResidual::Create(c.camera_m, detail::whitening(input.noise, c)),
           options.robust_scale_sigma > 0 ? &loss : nullptr, pan_line,
           tilt_line, pan_angle, tilt_angle, found->second.data());
     }

@@ -39,7 +39,8 @@ std::vector<double> turn_angles(const Input& input, const std::vector<int>& fram
 /// convention (a larger pulse turns positively about the direction).
 void orient(Line& line, std::vector<double>& angles, const std::vector<double>& pulses_us, double rest_us);
 
-/// Whitening matrix W (residual -> W residual has unit covariance) for a measured point.
-Eigen::Matrix3d whitening(const NoiseModel& noise, const Eigen::Vector3d& measured_m);
+/// Whitening matrix W (residual -> W residual has unit covariance) for a measured corner: from
+/// its own covariance when it has one (W = L^-1, covariance = L L^T), else the noise model.
+Eigen::Matrix3d whitening(const NoiseModel& noise, const CornerMeasurement& corner);
 
 }  // namespace pantilt::calib::detail

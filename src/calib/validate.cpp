@@ -2,6 +2,7 @@
 // no rest frame; a rest frame without every corner; corners missing (under half) or
 // non-finite; a corner index off the board; a sweep of fewer than 5 frames or under 10 deg;
 // a board whose corner order flips against the rest frame; corners spaced unlike the board.
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -83,6 +84,11 @@ Sweeps split_and_validate(const Input& input) {
     const Frame& f = input.frames[k];
     for (const CornerMeasurement& c : f.corners) {
       if (!c.camera_m.allFinite()) throw InputError(frame_name(f) + ": corner (" + std::to_string(c.row) + ", " + std::to_string(c.col) + ") is not finite");
+      if (!c.covariance_m2.isZero() &&
+          (!c.covariance_m2.allFinite() || Eigen::LLT<Eigen::Matrix3d>(c.covariance_m2).info() != Eigen::Success)) {
+        throw InputError(frame_name(f) + ": corner (" + std::to_string(c.row) + ", " + std::to_string(c.col) +
+                         ")'s covariance is not positive definite");
+      }
       if (c.row < 0 || c.row >= input.board_rows || c.col < 0 || c.col >= input.board_cols) {
         throw InputError(frame_name(f) + ": corner (" + std::to_string(c.row) + ", " + std::to_string(c.col) + ") is off the board");
       }
@@ -132,7 +138,12 @@ Sweeps split_and_validate(const Input& input) {
   return sweeps;
 }
 
-Eigen::Matrix3d whitening(const NoiseModel& noise, const Eigen::Vector3d& measured_m) {
+Eigen::Matrix3d whitening(const NoiseModel& noise, const CornerMeasurement& corner) {
+  if (!corner.covariance_m2.isZero()) {
+    const Eigen::LLT<Eigen::Matrix3d> factor(corner.covariance_m2);
+    return factor.matrixL().solve(Eigen::Matrix3d::Identity());
+  }
+  const Eigen::Vector3d& measured_m = corner.camera_m;
   if (noise.kind == NoiseModel::Kind::isotropic) return Eigen::Matrix3d::Identity() / noise.sigma_m;
   const double z = measured_m.z();
   const double range = measured_m.norm();

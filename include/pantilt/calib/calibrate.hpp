@@ -44,6 +44,8 @@ struct CornerMeasurement {
   int row = 0;
   int col = 0;
   Eigen::Vector3d camera_m = Eigen::Vector3d::Zero();
+  /// This corner's own covariance (m^2), e.g. from a PnP pose; zero: the input's NoiseModel.
+  Eigen::Matrix3d covariance_m2 = Eigen::Matrix3d::Zero();
 };
 
 struct Frame {

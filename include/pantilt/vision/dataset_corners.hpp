@@ -1,0 +1,55 @@
+/// @file dataset_corners.hpp
+/// A dataset's images -> the calibrator's 3D corners: the board found in every frame (in
+/// parallel), its corners put in one canonical order (corner_order.hpp), and each corner in
+/// 3D from the depth image (RGB-D) or from the board's pose by PnP (RGB only). Frames where
+/// the board is not found or is cut off are skipped with a warning naming the file; a missing
+/// or unreadable image, or one of the wrong size or bit depth, is an InputError naming it.
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "pantilt/io/dataset.hpp"
+
+namespace pantilt::vision {
+
+enum class CornerMode { rgbd, rgb, automatic };
+const char* to_string(CornerMode mode);
+CornerMode corner_mode_from_string(const std::string& name);  ///< rgbd, rgb or auto; throws InputError
+
+struct CornerOptions {
+  CornerMode mode = CornerMode::automatic;  ///< automatic: rgbd when every frame has a depth image
+  /// The corner detector's noise (px): the PnP corners' covariance scales with it.
+  double pixel_sigma_px = 0.1;
+  unsigned threads = 0;                      ///< 0: one per core
+  std::function<void(int, int)> progress;    ///< (frames done, frames in all), from any thread
+};
+
+struct FrameCorners {
+  int frame = 0;
+  bool used = false;
+  std::string warning;   ///< why the frame was skipped, naming its file
+  std::string detector;  ///< which OpenCV detector found the board
+  /// Canonical (row, col) order, index row * cols + col; RGB-D corners without enough valid
+  /// depth are left out of `corners` (and counted in dropped_corners).
+  std::vector<Eigen::Vector2d> pixels;
+  std::vector<io::DatasetCorner> corners;
+  std::vector<Eigen::Matrix3d> covariance_m2;  ///< RGB only: per corner, from the PnP pose
+  int dropped_corners = 0;
+};
+
+struct DatasetCorners {
+  CornerMode mode = CornerMode::rgbd;  ///< the mode used (never automatic)
+  std::vector<FrameCorners> frames;    ///< one per dataset frame, in its order
+  int frames_used = 0;
+  int dropped_corners = 0;
+  std::vector<std::string> warnings;   ///< the skipped frames' warnings
+};
+
+/// Throws InputError (bad or missing images, no board in the rest frame, an undecidable
+/// corner order) with a message naming the frame and file.
+DatasetCorners dataset_corners(const io::Dataset& dataset, const CornerOptions& options = {});
+
+}  // namespace pantilt::vision

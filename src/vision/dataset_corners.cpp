@@ -1,0 +1,219 @@
+// dataset_corners(): detection and 3D per frame in parallel (each in the detector's own
+// order: the 3D of a pixel does not depend on the order, so both are permuted afterwards),
+// then the canonical order frame by frame outwards from the rest frame in pulses.
+#include "pantilt/vision/dataset_corners.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <optional>
+#include <mutex>
+#include <opencv2/imgcodecs.hpp>
+#include <thread>
+
+#include "pantilt/core/error.hpp"
+#include "pantilt/vision/board_detection.hpp"
+#include "pantilt/vision/corner_order.hpp"
+#include "pantilt/vision/corners_3d.hpp"
+
+namespace pantilt::vision {
+
+const char* to_string(CornerMode mode) {
+  switch (mode) {
+    case CornerMode::rgbd: return "rgbd";
+    case CornerMode::rgb: return "rgb";
+    case CornerMode::automatic: return "auto";
+  }
+  return "?";
+}
+
+CornerMode corner_mode_from_string(const std::string& name) {
+  if (name == "rgbd") return CornerMode::rgbd;
+  if (name == "rgb") return CornerMode::rgb;
+  if (name == "auto") return CornerMode::automatic;
+  throw InputError("unknown corner mode '" + name + "': use rgbd, rgb or auto");
+}
+
+namespace {
+
+/// One frame in the detector's order: its pixels and each pixel's 3D corner (if any).
+struct RawFrame {
+  FrameCorners result;
+  std::vector<Eigen::Vector2d> pixels;
+  std::vector<std::optional<Eigen::Vector3d>> points;
+  std::vector<Eigen::Matrix3d> covariances;
+};
+
+cv::Mat read_image(const std::filesystem::path& path, int flags, int expected_type, const io::DatasetRig& rig,
+                   const char* what) {
+  if (!std::filesystem::exists(path)) throw InputError(path.string() + ": no such " + std::string(what) + " image");
+  const cv::Mat image = cv::imread(path.string(), flags);
+  if (image.empty()) throw InputError(path.string() + ": cannot be decoded as an image (corrupt or not a PNG)");
+  if (image.cols != rig.camera.width || image.rows != rig.camera.height) {
+    throw InputError(path.string() + ": " + std::to_string(image.cols) + " x " + std::to_string(image.rows) +
+                     " pixels; rig.yaml's camera is " + std::to_string(rig.camera.width) + " x " +
+                     std::to_string(rig.camera.height));
+  }
+  if (image.type() != expected_type) {
+    throw InputError(path.string() + ": a " + std::string(what) + " image must be " +
+                     (expected_type == CV_16UC1 ? "16-bit single-channel" : "8-bit colour or grey"));
+  }
+  return image;
+}
+
+RawFrame process_frame(const io::Dataset& dataset, std::size_t index, CornerMode mode, double pixel_sigma_px) {
+  const io::DatasetFrame& f = dataset.frames[index];
+  const io::DatasetRig& rig = dataset.rig;
+  RawFrame raw;
+  raw.result.frame = f.frame;
+  if (f.color.empty()) throw InputError("frames.csv: frame " + std::to_string(f.frame) + " names no colour image");
+  const std::filesystem::path color_path = dataset.directory / f.color;
+  const cv::Mat color = read_image(color_path, cv::IMREAD_COLOR, CV_8UC3, rig, "colour");
+  const BoardDetection detection = detect_board(color, rig.board.cols, rig.board.rows);
+  if (!detection.found) {
+    raw.result.warning = f.color + ": " + detection.reason + "; frame " + std::to_string(f.frame) + " skipped";
+    return raw;
+  }
+  raw.result.detector = detection.detector;
+  raw.pixels = detection.pixels;
+  if (mode == CornerMode::rgbd) {
+    const std::filesystem::path depth_path = dataset.directory / f.depth;
+    const cv::Mat depth = read_image(depth_path, cv::IMREAD_UNCHANGED, CV_16UC1, rig, "depth");
+    DepthFitOptions fit;
+    // A third of the spacing each side: the window stays on the four squares at the corner.
+    fit.half_window_px = std::clamp(int(corner_spacing_px(raw.pixels, rig.board.cols, rig.board.rows) / 3), 2, 15);
+    for (const Eigen::Vector2d& p : raw.pixels) raw.points.push_back(corner_from_depth(depth, rig.depth_scale_m, rig.camera, p, fit));
+  } else {
+    const std::optional<PnpCorners> pnp =
+        corners_from_pnp(raw.pixels, rig.board.cols, rig.board.rows, rig.board.square_m, rig.camera, pixel_sigma_px);
+    if (!pnp) {
+      raw.result.warning = f.color + ": the board's pose could not be found (PnP failed); frame " +
+                           std::to_string(f.frame) + " skipped";
+      raw.pixels.clear();
+      return raw;
+    }
+    for (const Eigen::Vector3d& p : pnp->camera_m) raw.points.emplace_back(p);
+    raw.covariances = pnp->covariance_m2;
+  }
+  return raw;
+}
+
+double pulse_distance(const io::DatasetFrame& a, const io::DatasetFrame& b) {
+  return std::abs(a.pan_us - b.pan_us) + std::abs(a.tilt_us - b.tilt_us);
+}
+
+}  // namespace
+
+DatasetCorners dataset_corners(const io::Dataset& dataset, const CornerOptions& options) {
+  const io::DatasetRig& rig = dataset.rig;
+  const int cols = rig.board.cols;
+  const int rows = rig.board.rows;
+  DatasetCorners out;
+  const bool every_frame_has_depth = std::all_of(dataset.frames.begin(), dataset.frames.end(),
+                                                 [](const io::DatasetFrame& f) { return !f.depth.empty(); });
+  out.mode = options.mode == CornerMode::automatic ? (every_frame_has_depth ? CornerMode::rgbd : CornerMode::rgb)
+                                                   : options.mode;
+  if (out.mode == CornerMode::rgbd && !every_frame_has_depth) {
+    throw InputError("frames.csv: --mode rgbd needs a depth image for every frame; use --mode rgb (PnP)");
+  }
+  if (dataset.rest_frame < 0) throw InputError("frames.csv: no rest frame (both servos at their rest pulses)");
+
+  // 1. Every frame, in parallel.
+  std::vector<RawFrame> raw(dataset.frames.size());
+  std::atomic<std::size_t> next{0};
+  std::atomic<int> done{0};
+  std::mutex mutex;
+  std::exception_ptr failure;
+  const auto work = [&]() {
+    for (std::size_t k = next++; k < raw.size(); k = next++) {
+      try {
+        raw[k] = process_frame(dataset, k, out.mode, options.pixel_sigma_px);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        if (!failure) failure = std::current_exception();
+        next = raw.size();
+      }
+      const int finished = ++done;
+      if (options.progress) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        options.progress(finished, int(raw.size()));
+      }
+    }
+  };
+  const unsigned threads = options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < std::min<unsigned>(threads, unsigned(raw.size())); ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+
+  // 2. The canonical order: the rest frame's, then outwards in pulses, each frame matched to
+  // the nearest frame already ordered.
+  const std::size_t rest = std::size_t(dataset.rest_frame);
+  if (raw[rest].pixels.empty()) {
+    throw InputError(dataset.frames[rest].color + ": the rest frame must show the whole board (" +
+                     raw[rest].result.warning + ")");
+  }
+  std::vector<std::vector<int>> order(raw.size());
+  std::vector<std::vector<Eigen::Vector2d>> ordered_pixels(raw.size());
+  order[rest] = order_rest_frame(raw[rest].pixels, cols, rows);
+  ordered_pixels[rest] = reorder(raw[rest].pixels, order[rest]);
+  std::vector<std::size_t> pending;
+  for (std::size_t k = 0; k < raw.size(); ++k) {
+    if (k != rest && !raw[k].pixels.empty()) pending.push_back(k);
+  }
+  std::stable_sort(pending.begin(), pending.end(), [&](std::size_t a, std::size_t b) {
+    return pulse_distance(dataset.frames[a], dataset.frames[rest]) < pulse_distance(dataset.frames[b], dataset.frames[rest]);
+  });
+  std::vector<std::size_t> done_frames{rest};
+  for (const std::size_t k : pending) {
+    std::size_t reference = rest;
+    for (const std::size_t d : done_frames) {
+      if (pulse_distance(dataset.frames[k], dataset.frames[d]) < pulse_distance(dataset.frames[k], dataset.frames[reference])) {
+        reference = d;
+      }
+    }
+    const OrderMatch match = order_like(raw[k].pixels, ordered_pixels[reference], cols, rows);
+    if (!match.decided) {
+      char numbers[160];
+      std::snprintf(numbers, sizeof numbers, "the best grid orientation is %.1f px from it, the next %.1f px", match.best_px,
+                    match.second_px);
+      throw InputError(dataset.frames[k].color + ": the corner order cannot be decided against frame " +
+                       std::to_string(dataset.frames[reference].frame) + " (" + numbers +
+                       "); the sweep's steps may be too large for the board to be followed");
+    }
+    order[k] = match.map;
+    ordered_pixels[k] = reorder(raw[k].pixels, order[k]);
+    done_frames.push_back(k);
+  }
+
+  // 3. The corners in canonical order.
+  for (std::size_t k = 0; k < raw.size(); ++k) {
+    FrameCorners result = std::move(raw[k].result);
+    if (!order[k].empty()) {
+      result.used = true;
+      result.pixels = ordered_pixels[k];
+      const std::vector<std::optional<Eigen::Vector3d>> points = reorder(raw[k].points, order[k]);
+      const std::vector<Eigen::Matrix3d> covariances =
+          raw[k].covariances.empty() ? std::vector<Eigen::Matrix3d>{} : reorder(raw[k].covariances, order[k]);
+      for (int i = 0; i < cols * rows; ++i) {
+        if (!points[std::size_t(i)]) {
+          ++result.dropped_corners;
+          continue;
+        }
+        result.corners.push_back({result.frame, i / cols, i % cols, *points[std::size_t(i)]});
+        if (!covariances.empty()) result.covariance_m2.push_back(covariances[std::size_t(i)]);
+      }
+      ++out.frames_used;
+      out.dropped_corners += result.dropped_corners;
+    } else {
+      out.warnings.push_back(result.warning);
+    }
+    out.frames.push_back(std::move(result));
+  }
+  return out;
+}
+
+}  // namespace pantilt::vision

@@ -1,0 +1,187 @@
+// pt_calibrate on rendered images, as a user with an RGB-D camera (paper preset) or a webcam
+// (desk preset) would run it: images -> corners -> calibration, checked against truth.yaml;
+// heavy depth damage at the corners; frames without a board skipped with a warning; bad
+// images stop with a message naming the file and write nothing. Labelled slow (rendering).
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "pantilt/core/units.hpp"
+#include "pantilt/io/calibration_file.hpp"
+#include "pantilt/io/dataset.hpp"
+#include "support/run_tool.hpp"
+#include "support/temp_dir.hpp"
+
+namespace pantilt {
+namespace {
+
+using testing::run_tool;
+using testing::ToolRun;
+namespace fs = std::filesystem;
+
+struct AxisErrors {
+  double direction_deg[2];
+  double point_mm[2];
+  double sigma_direction_deg[2];
+  double sigma_point_mm[2];
+};
+
+AxisErrors errors(const io::Calibration& result, const io::Calibration& truth) {
+  AxisErrors e{};
+  const RotationAxisd* estimated[] = {&result.model.pan_axis, &result.model.tilt_axis};
+  const RotationAxisd* true_axis[] = {&truth.model.pan_axis, &truth.model.tilt_axis};
+  const io::JointEstimate* sigma[] = {&*result.pan, &*result.tilt};
+  for (int j = 0; j < 2; ++j) {
+    e.direction_deg[j] = rad_to_deg(std::acos(std::min(1.0, estimated[j]->direction().dot(true_axis[j]->direction()))));
+    e.point_mm[j] = (estimated[j]->point() - true_axis[j]->point()).norm() * 1e3;
+    e.sigma_direction_deg[j] = sigma[j]->sigma_direction_deg;
+    e.sigma_point_mm[j] = sigma[j]->sigma_point_mm;
+  }
+  return e;
+}
+
+class PtCalibrateImages : public ::testing::Test {
+ protected:
+  ToolRun run(const std::string& tool, const std::string& arguments) const {
+    return run_tool(tool, arguments, dir_.path());
+  }
+  /// A rendered dataset (one per preset, seed and options, shared by the tests of a run).
+  static fs::path render(const std::string& preset, int seed, const std::string& options = "") {
+    static testing::TempDir datasets;
+    const fs::path out = datasets.path() / (preset + std::to_string(seed) + (options.empty() ? "" : "-damaged"));
+    if (!fs::exists(out)) {
+      const ToolRun r = run_tool(PT_SIM_PATH, "--preset " + preset + " --seed " + std::to_string(seed) + " " + options +
+                                                  " --out " + out.string(),
+                                 datasets.path());
+      EXPECT_EQ(r.exit_code, 0) << r.err;
+    }
+    return out;
+  }
+  /// A copy of a dataset to damage.
+  fs::path copy(const fs::path& dataset) const {
+    const fs::path out = dir_.path() / dataset.filename();
+    fs::copy(dataset, out, fs::copy_options::recursive);
+    return out;
+  }
+  testing::TempDir dir_;
+};
+
+TEST_F(PtCalibrateImages, RgbdImagesOfThePaperRigCalibrateWithinTheirSigmas) {
+  const fs::path dataset = render("paper", 41);
+  const fs::path calib = dir_.path() / "calib.yaml";
+  const fs::path corners = dir_.path() / "corners.csv";
+  const ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --out " + calib.string() +
+                                               " --save-corners " + corners.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("corners from the images (rgbd, depth): board found in 39 of 39 frames, 2730 corners"),
+            std::string::npos)
+      << r.out;
+  const AxisErrors e = errors(io::read_calibration(calib), io::read_calibration(dataset / "truth.yaml"));
+  for (int j = 0; j < 2; ++j) {
+    SCOPED_TRACE(j == 0 ? "pan" : "tilt");
+    EXPECT_LT(e.direction_deg[j], 3 * e.sigma_direction_deg[j]);
+    EXPECT_LT(e.point_mm[j], 3 * e.sigma_point_mm[j]);
+    // Measured (docs/benchmarks.md): 0.06 and 0.15 mm, 0.0006 and 0.0015 deg sigma.
+    EXPECT_LT(e.point_mm[j], 1.0);
+    EXPECT_LT(e.direction_deg[j], 0.01);
+  }
+  // The saved corners are a corners.csv the tool reads back.
+  const io::Dataset read = io::read_dataset(dataset, {true, false});
+  EXPECT_EQ(io::parse_corners(testing::slurp(corners), corners.string(), read.rig, read.frames).size(), 2730u);
+}
+
+TEST_F(PtCalibrateImages, HolesAndFlyingPixelsAtTheCornersDoNotMoveTheResultBeyondItsSigma) {
+  const fs::path clean = render("paper", 41);
+  const fs::path damaged = render("paper", 41, "--holes 40 --dark-dropout 0.5");
+  io::Calibration results[2];
+  for (int i = 0; i < 2; ++i) {
+    const fs::path calib = dir_.path() / ("calib" + std::to_string(i) + ".yaml");
+    const ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + (i == 0 ? clean : damaged).string() + " --out " + calib.string());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    if (i == 1) std::cout << r.out;
+    results[i] = io::read_calibration(calib);
+  }
+  const AxisErrors e = errors(results[1], results[0]);  // damaged against clean
+  for (int j = 0; j < 2; ++j) {
+    SCOPED_TRACE(j == 0 ? "pan" : "tilt");
+    EXPECT_LT(e.direction_deg[j], e.sigma_direction_deg[j]);
+    EXPECT_LT(e.point_mm[j], e.sigma_point_mm[j]);
+  }
+}
+
+TEST_F(PtCalibrateImages, WebcamImagesOfTheDeskRigCalibrateByPnp) {
+  const fs::path dataset = render("desk", 42);
+  const fs::path calib = dir_.path() / "calib.yaml";
+  const ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --out " + calib.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("corners from the images (rgb, PnP)"), std::string::npos) << r.out;
+  const AxisErrors e = errors(io::read_calibration(calib), io::read_calibration(dataset / "truth.yaml"));
+  for (int j = 0; j < 2; ++j) {
+    SCOPED_TRACE(j == 0 ? "pan" : "tilt");
+    // Measured: 0.2 and 0.3 mm, 0.001 deg. The sigmas of PnP corners are too small (each
+    // frame's corners share its pose error, which the per-corner covariances leave out), so
+    // the bound here is the measured error with a margin, not 3 sigma.
+    EXPECT_LT(e.point_mm[j], 1.5);
+    EXPECT_LT(e.direction_deg[j], 0.02);
+  }
+}
+
+TEST_F(PtCalibrateImages, AFrameWithoutTheBoardIsSkippedWithAWarningNamingIt) {
+  const fs::path dataset = copy(render("desk", 42));
+  const cv::Mat blank(720, 1280, CV_8UC3, cv::Scalar(128, 128, 128));
+  cv::imwrite((dataset / "color/frame_005.png").string(), blank);
+  const ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --out " + (dir_.path() / "c.yaml").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: color/frame_005.png: no board found"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("board found in 31 of 32 frames"), std::string::npos) << r.out;
+}
+
+TEST_F(PtCalibrateImages, BadImagesStopWithTheFileNamedAndWriteNothing) {
+  const fs::path desk = render("desk", 42);
+  const fs::path paper = render("paper", 41);
+  const cv::Mat blank(720, 1280, CV_8UC3, cv::Scalar(128, 128, 128));
+  struct Case {
+    const char* name;
+    fs::path dataset;
+    std::function<void(const fs::path&)> damage;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"rest frame without the board", desk,
+       [&](const fs::path& d) { cv::imwrite((d / "color/frame_000.png").string(), blank); },
+       "color/frame_000.png: the rest frame must show the whole board"},
+      {"corrupt PNG", desk,
+       [](const fs::path& d) { fs::resize_file(d / "color/frame_003.png", 200); },
+       "color/frame_003.png: cannot be decoded"},
+      {"missing image", desk, [](const fs::path& d) { fs::remove(d / "color/frame_004.png"); }, "frame_004.png"},
+      {"depth of the wrong bit depth", paper,
+       [](const fs::path& d) {
+         cv::imwrite((d / "depth/frame_002.png").string(), cv::Mat(1080, 1920, CV_8UC1, cv::Scalar(7)));
+       },
+       "depth/frame_002.png"},
+      {"depth of the wrong size", paper,
+       [](const fs::path& d) {
+         cv::imwrite((d / "depth/frame_006.png").string(), cv::Mat(540, 960, CV_16UC1, cv::Scalar(2000)));
+       },
+       "depth/frame_006.png"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const fs::path dataset = dir_.path() / (std::string("case-") + c.name);
+    fs::copy(c.dataset, dataset, fs::copy_options::recursive);
+    c.damage(dataset);
+    const fs::path calib = dir_.path() / "never.yaml";
+    const fs::path corners = dir_.path() / "never.csv";
+    const ToolRun r = run(PT_CALIBRATE_PATH, "--dataset '" + dataset.string() + "' --out " + calib.string() +
+                                                 " --save-corners " + corners.string());
+    EXPECT_EQ(r.exit_code, 2) << r.out;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(calib));
+    EXPECT_FALSE(fs::exists(corners));
+  }
+}
+
+}  // namespace
+}  // namespace pantilt
