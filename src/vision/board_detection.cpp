@@ -36,7 +36,7 @@ BoardDetection detect_board(const cv::Mat& image, int cols, int rows) {
                                 cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_FAST_CHECK)) {
     detection.detector = "findChessboardCorners";
   } else if (cv::checkChessboard(grey, pattern) &&
-             cv::findChessboardCornersSB(grey, pattern, corners, cv::CALIB_CB_EXHAUSTIVE | cv::CALIB_CB_ACCURACY)) {
+             cv::findChessboardCornersSB(grey, pattern, corners, cv::CALIB_CB_ACCURACY)) {
     // The SB detector only where the quick check sees a board: on a frame without one it
     // would cost a fifth of a second. Its corners are already sub-pixel.
     detection.detector = "findChessboardCornersSB";

@@ -1,0 +1,115 @@
+// Corner extraction speed on the synthetic `paper` preset (1920 x 1080, RGB-D):
+//  1. per frame: findChessboardCorners (FAST_CHECK) + cornerSubPix against the SB detector
+//     (the baseline), a frame without a board with and without FAST_CHECK, and the depth plane
+//     fits of the 70 corners;
+//  2. the whole dataset from images to the calibration (read, detect, 3D, order, calibrate) on
+//     1 and 2 threads.
+//
+//   build/release/bench/bench_vision [repeats=5]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <unistd.h>
+
+#include "pantilt/calib/calibrate.hpp"
+#include "pantilt/io/dataset.hpp"
+#include "pantilt/sim/render.hpp"
+#include "pantilt/vision/board_detection.hpp"
+#include "pantilt/vision/corners_3d.hpp"
+#include "pantilt/vision/dataset_corners.hpp"
+
+namespace {
+
+using namespace pantilt;
+
+double median_ms(int repeats, const std::function<void()>& work) {
+  std::vector<double> times;
+  for (int i = 0; i < repeats; ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    work();
+    times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  }
+  std::sort(times.begin(), times.end());
+  return times[times.size() / 2];
+}
+
+calib::Input input_of(const io::Dataset& d, const vision::DatasetCorners& found) {
+  calib::Input input;
+  input.board_cols = d.rig.board.cols;
+  input.board_rows = d.rig.board.rows;
+  input.square_m = d.rig.board.square_m;
+  input.pan_nominal = ServoMapd(d.rig.servo.pan_rest_us, d.rig.servo.pan_gain_rad_per_us, 500, 2500);
+  input.tilt_nominal = ServoMapd(d.rig.servo.tilt_rest_us, d.rig.servo.tilt_gain_rad_per_us, 500, 2500);
+  input.camera = d.rig.camera;
+  input.noise.fx_px = d.rig.camera.fx;
+  for (std::size_t k = 0; k < d.frames.size(); ++k) {
+    calib::Frame f{d.frames[k].frame, d.frames[k].pan_us, d.frames[k].tilt_us, {}};
+    for (const io::DatasetCorner& c : found.frames[k].corners) f.corners.push_back({c.row, c.col, c.camera_m});
+    if (!f.corners.empty()) input.frames.push_back(f);
+  }
+  return input;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int repeats = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
+  const sim::Scenario s = sim::paper_scenario(1);
+  const std::vector<sim::FrameObservation> frames = sim::observe_sweep(s);
+  const sim::RenderedFrame frame = sim::render_frame(s, frames[5], sim::RayMap(s.truth.camera));
+  cv::Mat grey;
+  cv::cvtColor(frame.color, grey, cv::COLOR_BGR2GRAY);
+  const cv::Size pattern(s.board.cols, s.board.rows);
+  const cv::Mat blank(grey.size(), CV_8UC1, cv::Scalar(128));
+
+  std::printf("Per frame (%d x %d, median of %d):\n\n| step | ms | ratio |\n|---|---|---|\n", grey.cols, grey.rows, repeats);
+  const double classic = median_ms(repeats, [&] { vision::detect_board(frame.color, s.board.cols, s.board.rows); });
+  const double sb = median_ms(repeats, [&] {
+    std::vector<cv::Point2f> corners;
+    cv::findChessboardCornersSB(grey, pattern, corners, cv::CALIB_CB_ACCURACY);
+  });
+  std::printf("| detect_board (findChessboardCorners + cornerSubPix) | %.1f | %.3f |\n", classic, classic / sb);
+  std::printf("| findChessboardCornersSB (baseline) | %.1f | 1.000 |\n", sb);
+  const double no_board = median_ms(repeats, [&] { vision::detect_board(blank, s.board.cols, s.board.rows); });
+  const double no_board_slow = median_ms(std::min(repeats, 3), [&] {
+    std::vector<cv::Point2f> corners;
+    cv::findChessboardCorners(blank, pattern, corners, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
+  });
+  std::printf("| detect_board on a frame without a board | %.1f | %.3f |\n", no_board, no_board / sb);
+  std::printf("| findChessboardCorners without FAST_CHECK, no board | %.1f | %.3f |\n", no_board_slow, no_board_slow / sb);
+  const vision::BoardDetection detection = vision::detect_board(frame.color, s.board.cols, s.board.rows);
+  vision::DepthFitOptions fit;
+  fit.half_window_px = std::clamp(int(vision::corner_spacing_px(detection.pixels, s.board.cols, s.board.rows) / 3), 2, 15);
+  const double depth = median_ms(repeats, [&] {
+    for (const Eigen::Vector2d& p : detection.pixels) {
+      vision::corner_from_depth(frame.depth, s.sensor.depth_scale_m, s.truth.camera, p, fit);
+    }
+  });
+  std::printf("| depth plane fits of the %zu corners | %.1f | %.3f |\n\n", detection.pixels.size(), depth, depth / sb);
+
+  // 2. The whole dataset.
+  const std::filesystem::path directory =
+      std::filesystem::temp_directory_path() / ("pantilt-bench-vision-" + std::to_string(::getpid()));
+  sim::write_dataset(s, directory);
+  std::printf("The whole paper dataset (%zu frames), images to calibration (median of %d):\n\n"
+              "| threads | s | speed-up |\n|---|---|---|\n", frames.size(), std::min(repeats, 3));
+  double one = 0.0;
+  for (const unsigned threads : {1u, 2u}) {
+    const double ms = median_ms(std::min(repeats, 3), [&] {
+      const io::Dataset d = io::read_dataset(directory);
+      vision::CornerOptions options;
+      options.threads = threads;
+      const vision::DatasetCorners found = vision::dataset_corners(d, options);
+      calib::calibrate(input_of(d, found));
+    });
+    if (threads == 1) one = ms;
+    std::printf("| %u | %.2f | %.2fx |\n", threads, ms / 1e3, one / ms);
+  }
+  std::filesystem::remove_all(directory);
+  return 0;
+}
