@@ -74,7 +74,7 @@ pantilt_add_test(sim_test
 
 pantilt_add_test(render_test
   SOURCES sim/render_test.cpp
-  LIBRARIES pantilt::render
+  LIBRARIES pantilt::render pantilt::vision
   LABELS slow)
 
 pantilt_add_test(calib_test

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "pantilt/io/dataset.hpp"
+#include "pantilt/vision/board_detection.hpp"
 #include "support/temp_dir.hpp"
 
 namespace pantilt::sim {
@@ -27,27 +28,21 @@ Scenario noise_free(Scenario s) {
   return s;
 }
 
-/// Detected corners (OpenCV: findChessboardCorners with FAST_CHECK, then cornerSubPix), each
-/// matched to the nearest true projection: the largest distance, in px.
+/// Detected corners (pantilt::vision::detect_board: findChessboardCorners with FAST_CHECK,
+/// then cornerSubPix), each matched to the nearest true projection: the largest distance, px.
 double worst_detection_error(const Scenario& s, const FrameObservation& frame, const cv::Mat& color) {
-  cv::Mat grey;
-  cv::cvtColor(color, grey, cv::COLOR_BGR2GRAY);
-  std::vector<cv::Point2f> found;
-  const bool ok = cv::findChessboardCorners(grey, cv::Size(s.board.cols, s.board.rows), found,
-                                            cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE |
-                                                cv::CALIB_CB_FAST_CHECK);
-  EXPECT_TRUE(ok) << s.name << " frame " << frame.frame << ": board not found";
-  if (!ok) return HUGE_VAL;
-  cv::cornerSubPix(grey, found, cv::Size(5, 5), cv::Size(-1, -1),
-                   cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 100, 1e-4));
-  EXPECT_EQ(found.size(), frame.corners.size());
+  const vision::BoardDetection detection = vision::detect_board(color, s.board.cols, s.board.rows);
+  EXPECT_TRUE(detection.found) << s.name << " frame " << frame.frame << ": " << detection.reason;
+  if (!detection.found) return HUGE_VAL;
+  EXPECT_EQ(detection.detector, "findChessboardCorners");
+  EXPECT_EQ(detection.pixels.size(), frame.corners.size());
   double worst = 0.0;
   std::vector<bool> taken(frame.corners.size());
-  for (const cv::Point2f& p : found) {
+  for (const Eigen::Vector2d& p : detection.pixels) {
     double best = HUGE_VAL;
     std::size_t best_index = 0;
     for (std::size_t i = 0; i < frame.corners.size(); ++i) {
-      const double d = (frame.corners[i].true_pixel - Eigen::Vector2d(p.x, p.y)).norm();
+      const double d = (frame.corners[i].true_pixel - p).norm();
       if (d < best) {
         best = d;
         best_index = i;
