@@ -72,11 +72,17 @@ add_library(pantilt::calib ALIAS pantilt_calib)
 set_target_properties(pantilt_calib PROPERTIES EXPORT_NAME calib OUTPUT_NAME pantilt_calib)
 target_link_libraries(pantilt_calib PUBLIC pantilt_core PRIVATE Ceres::ceres)
 
+# --- pantilt::report: the calibration report picture, OpenCV --------------------------------
+add_library(pantilt_report src/report/calibration_report.cpp)
+add_library(pantilt::report ALIAS pantilt_report)
+set_target_properties(pantilt_report PROPERTIES EXPORT_NAME report OUTPUT_NAME pantilt_report)
+target_link_libraries(pantilt_report PUBLIC pantilt_core pantilt_calib ${OpenCV_LIBS} PRIVATE pantilt_io)
+
 # --- pantilt::pantilt: everything ----------------------------------------------------------
 add_library(pantilt_pantilt INTERFACE)
 add_library(pantilt::pantilt ALIAS pantilt_pantilt)
 set_target_properties(pantilt_pantilt PROPERTIES EXPORT_NAME pantilt)
-target_link_libraries(pantilt_pantilt INTERFACE pantilt_core pantilt_io pantilt_sim pantilt_render pantilt_vision pantilt_calib)
+target_link_libraries(pantilt_pantilt INTERFACE pantilt_core pantilt_io pantilt_sim pantilt_render pantilt_vision pantilt_calib pantilt_report)
 
 if(PANTILT_BUILD_APPS)
   add_subdirectory(apps)
@@ -93,7 +99,7 @@ endif()
 
 # --- install and the exported package ------------------------------------------------------
 set(PANTILT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pantilt)
-install(TARGETS pantilt_core pantilt_io pantilt_sim pantilt_render pantilt_vision pantilt_calib pantilt_pantilt EXPORT pantiltTargets
+install(TARGETS pantilt_core pantilt_io pantilt_sim pantilt_render pantilt_vision pantilt_calib pantilt_report pantilt_pantilt EXPORT pantiltTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

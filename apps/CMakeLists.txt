@@ -14,5 +14,5 @@ target_link_libraries(pt_sim PRIVATE pantilt::render pantilt_apps_common CLI11::
 install(TARGETS pt_sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 add_executable(pt_calibrate pt_calibrate/main.cpp pt_calibrate/calibrate_command.cpp)
-target_link_libraries(pt_calibrate PRIVATE pantilt::calib pantilt::vision pantilt::io pantilt_apps_common CLI11::CLI11)
+target_link_libraries(pt_calibrate PRIVATE pantilt::calib pantilt::vision pantilt::report pantilt::io pantilt_apps_common CLI11::CLI11)
 install(TARGETS pt_calibrate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

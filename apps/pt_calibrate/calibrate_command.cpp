@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <opencv2/imgcodecs.hpp>
 #include <ctime>
 #include <map>
 #include <ostream>
@@ -19,6 +20,7 @@
 #include "pantilt/io/atomic_file.hpp"
 #include "pantilt/io/calibration_file.hpp"
 #include "pantilt/io/dataset.hpp"
+#include "pantilt/report/calibration_report.hpp"
 #include "pantilt/version.hpp"
 #include "pantilt/vision/dataset_corners.hpp"
 
@@ -195,7 +197,15 @@ int run_calibrate(const CalibrateCommand& command, std::ostream& out, std::ostre
     io::write_calibration(command.out, calibration);
     if (!command.report.empty()) io::write_file_atomically(command.report, text);
     if (!command.save_corners.empty()) io::write_file_atomically(command.save_corners, corners_csv);
+    if (!command.report_dir.empty()) {
+      // The rest frame's image when there is one, else the report draws on a grey canvas.
+      const io::DatasetFrame& rest = dataset.frames[std::size_t(std::max(0, dataset.rest_frame))];
+      const cv::Mat rest_image = rest.color.empty() ? cv::Mat() : cv::imread((dataset.directory / rest.color).string());
+      report::write_calibration_report(command.report_dir, report::draw_calibration_report(input, result, rest_image, text),
+                                       text);
+    }
     out << text << "wrote " << command.out << "\n";
+    if (!command.report_dir.empty()) out << "wrote " << command.report_dir << "/report.png and report.txt\n";
     return kExitOk;
   } catch (const std::exception& e) {
     err << "pt_calibrate: " << e.what() << "\n";

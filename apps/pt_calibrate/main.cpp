@@ -29,6 +29,9 @@ int main(int argc, char** argv) {
   app.add_option("--out", c.out, "Calibration file to write (atomically)")->required();
   app.add_option("--method", c.method, "rigid, refined, joint or linear")->capture_default_str();
   app.add_option("--report", c.report, "Also write the printed summary to this file");
+  app.add_option("--report-dir", c.report_dir,
+                 "Also write report.png (the rest frame with the corners, the fitted sweeps of five corners over "
+                 "the observed ones, both axes; the residuals per frame and their histogram) and report.txt here");
   app.add_option("--noise", c.noise,
                  "Noise model of the 3D corners: rgbd (time-of-flight depth noise along the viewing ray, "
                  "detector noise across it), isotropic, or auto (rgbd when frames.csv names depth images); "

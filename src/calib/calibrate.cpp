@@ -199,6 +199,7 @@ void residual_statistics(const Input& input, const std::vector<JointAngles>& ang
       chi2 += norm * norm;
       whitened[k].push_back(norm);
       all.push_back(norm);
+      frame.corner_mm.push_back(error.norm() * 1e3);
       frame_squares += error.squaredNorm();
       ++count;
     }

@@ -1,7 +1,7 @@
 // pt_calibrate on rendered images, as a user with an RGB-D camera (paper preset) or a webcam
 // (desk preset) would run it: images -> corners -> calibration, checked against truth.yaml;
-// heavy depth damage at the corners; frames without a board skipped with a warning; bad
-// images stop with a message naming the file and write nothing. Labelled slow (rendering).
+// heavy depth damage at the corners; the report picture; frames without a board skipped with
+// a warning; bad images stop with a message naming the file and write nothing. Labelled slow (rendering).
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -72,9 +72,16 @@ TEST_F(PtCalibrateImages, RgbdImagesOfThePaperRigCalibrateWithinTheirSigmas) {
   const fs::path dataset = render("paper", 41);
   const fs::path calib = dir_.path() / "calib.yaml";
   const fs::path corners = dir_.path() / "corners.csv";
+  const fs::path report = dir_.path() / "report";
   const ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --out " + calib.string() +
-                                               " --save-corners " + corners.string());
+                                               " --save-corners " + corners.string() + " --report-dir " + report.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The report: a picture the size the layout gives, and the printed summary as text.
+  const cv::Mat picture = cv::imread((report / "report.png").string());
+  ASSERT_FALSE(picture.empty());
+  EXPECT_EQ(picture.cols, 1600);
+  EXPECT_GE(picture.rows, 800);
+  EXPECT_EQ(r.out.rfind(testing::slurp(report / "report.txt"), 0), 0u) << r.out;
   EXPECT_NE(r.out.find("corners from the images (rgbd, depth): board found in 39 of 39 frames, 2730 corners"),
             std::string::npos)
       << r.out;
@@ -174,12 +181,14 @@ TEST_F(PtCalibrateImages, BadImagesStopWithTheFileNamedAndWriteNothing) {
     c.damage(dataset);
     const fs::path calib = dir_.path() / "never.yaml";
     const fs::path corners = dir_.path() / "never.csv";
+    const fs::path report = dir_.path() / "never-report";
     const ToolRun r = run(PT_CALIBRATE_PATH, "--dataset '" + dataset.string() + "' --out " + calib.string() +
-                                                 " --save-corners " + corners.string());
+                                                 " --save-corners " + corners.string() + " --report-dir " + report.string());
     EXPECT_EQ(r.exit_code, 2) << r.out;
     EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(calib));
     EXPECT_FALSE(fs::exists(corners));
+    EXPECT_FALSE(fs::exists(report));
   }
 }
 

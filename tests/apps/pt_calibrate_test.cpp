@@ -10,6 +10,7 @@
 
 #include "pantilt/core/units.hpp"
 #include "pantilt/io/calibration_file.hpp"
+#include "pantilt/io/dataset.hpp"
 #include "support/run_tool.hpp"
 #include "support/temp_dir.hpp"
 
@@ -41,10 +42,17 @@ TEST_F(PtCalibrate, RecoversTheTruthWithinItsSigmasAndAimsWithIt) {
   const fs::path calib = dir_.path() / "calib.yaml";
   // The dataset has no images (so frames.csv names no depth): say that its corners are RGB-D.
   const ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --noise rgbd --out " + calib.string() +
-                                               " --report " + (dir_.path() / "report.txt").string());
+                                               " --report " + (dir_.path() / "report.txt").string() + " --report-dir " +
+                                               (dir_.path() / "report").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Without images the report draws on a grey canvas: a PNG all the same.
+  const io::PngInfo picture = io::read_png_info(dir_.path() / "report/report.png");
+  EXPECT_EQ(picture.width, 1600);
+  EXPECT_EQ(slurp(dir_.path() / "report/report.txt"), slurp(dir_.path() / "report.txt"));
   EXPECT_NE(r.out.find("method rigid: 39 frames, 2730 corners"), std::string::npos) << r.out;
-  EXPECT_EQ(slurp(dir_.path() / "report.txt") + "wrote " + calib.string() + "\n", r.out);
+  EXPECT_EQ(slurp(dir_.path() / "report.txt") + "wrote " + calib.string() + "\nwrote " +
+                (dir_.path() / "report").string() + "/report.png and report.txt\n",
+            r.out);
   const io::Calibration result = io::read_calibration(calib);
   const io::Calibration truth = io::read_calibration(dataset / "truth.yaml");
   ASSERT_TRUE(result.pan && result.tilt && result.fit);

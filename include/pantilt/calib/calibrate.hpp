@@ -96,6 +96,7 @@ struct FrameResidual {
   int frame = 0;
   double rms_mm = 0.0;
   int outliers = 0;
+  std::vector<double> corner_mm;  ///< each corner's residual |measured - model|, mm
 };
 
 struct Result {

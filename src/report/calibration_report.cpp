@@ -1,0 +1,244 @@
+// draw_calibration_report(): the rest image (scaled to the left panel) with the corners, the
+// projected sweep arcs of five corners (the board's four outer corners and its centre) over
+// the observed positions, the two axes' projections; on the right the per-frame RMS bars and
+// the residual histogram; below, the summary.
+#include "pantilt/report/calibration_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+#include <unistd.h>
+
+#include "pantilt/core/error.hpp"
+#include "pantilt/io/atomic_file.hpp"
+
+namespace pantilt::report {
+
+namespace {
+
+const cv::Scalar kPan(40, 120, 255);    // orange (BGR)
+const cv::Scalar kTilt(255, 160, 40);   // blue
+const cv::Scalar kCorner(60, 220, 60);  // green
+const cv::Scalar kInk(30, 30, 30);
+const cv::Scalar kPaper(250, 250, 250);
+constexpr int kWidth = 1600;
+constexpr int kImageWidth = 960;
+constexpr int kTop = 40;
+
+void text(cv::Mat& canvas, const std::string& line, cv::Point at, double scale = 0.5, const cv::Scalar& colour = kInk) {
+  cv::putText(canvas, line, at, cv::FONT_HERSHEY_SIMPLEX, scale, colour, 1, cv::LINE_AA);
+}
+
+/// The frames of one sweep: the other servo at its rest pulse and this one moved.
+std::vector<std::size_t> sweep_frames(const calib::Input& input, bool pan) {
+  std::vector<std::size_t> frames;
+  for (std::size_t k = 0; k < input.frames.size(); ++k) {
+    const calib::Frame& f = input.frames[k];
+    const bool pan_moved = f.pan_us != input.pan_nominal.rest_us();
+    const bool tilt_moved = f.tilt_us != input.tilt_nominal.rest_us();
+    if (pan ? (pan_moved && !tilt_moved) : (tilt_moved && !pan_moved)) frames.push_back(k);
+  }
+  return frames;
+}
+
+/// The left panel: the rest image scaled by `scale` with corners, arcs and axes.
+void draw_image_panel(cv::Mat& canvas, const calib::Input& input, const calib::Result& result, const cv::Mat& rest_image,
+                      double scale) {
+  const PinholeCamerad& camera = result.model.camera;
+  cv::Mat image;
+  if (rest_image.empty()) {
+    image = cv::Mat(camera.height, camera.width, CV_8UC3, cv::Scalar(200, 200, 200));
+  } else {
+    image = rest_image.clone();
+  }
+  cv::Mat scaled;
+  cv::resize(image, scaled, cv::Size(), scale, scale, cv::INTER_AREA);
+  cv::Mat panel = canvas(cv::Rect(0, kTop, scaled.cols, scaled.rows));
+  scaled.copyTo(panel);
+  const auto to_panel = [&](const Eigen::Vector2d& pixel) {
+    return cv::Point2d((pixel.x() + 0.5) * scale - 0.5, (pixel.y() + 0.5) * scale - 0.5);
+  };
+  const auto inside = [&](const Eigen::Vector2d& p) {
+    return p.allFinite() && p.x() > -camera.width && p.x() < 2 * camera.width && p.y() > -camera.height &&
+           p.y() < 2 * camera.height;
+  };
+  // The rest frame's corners (its pulses are the rest pulses).
+  const calib::Frame* rest = nullptr;
+  for (const calib::Frame& f : input.frames) {
+    if (f.pan_us == input.pan_nominal.rest_us() && f.tilt_us == input.tilt_nominal.rest_us()) {
+      rest = &f;
+      break;
+    }
+  }
+  if (rest == nullptr) return;
+  std::map<std::pair<int, int>, Eigen::Vector3d> world;
+  for (const calib::CornerMeasurement& c : rest->corners) {
+    world[{c.row, c.col}] = c.camera_m;
+    cv::circle(panel, to_panel(camera.project(c.camera_m)), 3, kCorner, 1, cv::LINE_AA);
+  }
+  // Five corners' trajectories: the calibrated model swept over each sweep's angles (line),
+  // and where the corner was measured in each frame of the sweep (dots).
+  const int last_row = input.board_rows - 1;
+  const int last_col = input.board_cols - 1;
+  const std::pair<int, int> chosen[] = {{0, 0}, {0, last_col}, {last_row, 0}, {last_row, last_col}, {last_row / 2, last_col / 2}};
+  for (const bool pan : {true, false}) {
+    const std::vector<std::size_t> frames = sweep_frames(input, pan);
+    if (frames.empty()) continue;
+    const ServoMapd& servo = pan ? result.model.pan_servo : result.model.tilt_servo;
+    double low = 0.0;
+    double high = 0.0;
+    for (const std::size_t k : frames) {
+      const double angle = servo.angle_rad(pan ? input.frames[k].pan_us : input.frames[k].tilt_us);
+      low = std::min(low, angle);
+      high = std::max(high, angle);
+    }
+    const cv::Scalar& colour = pan ? kPan : kTilt;
+    for (const auto& corner : chosen) {
+      const auto found = world.find(corner);
+      if (found == world.end()) continue;
+      std::vector<cv::Point> arc;
+      for (int i = 0; i <= 100; ++i) {
+        const double angle = low + (high - low) * i / 100.0;
+        const Eigen::Vector3d seen =
+            result.model.camera_from_world(found->second, pan ? angle : 0.0, pan ? 0.0 : angle);
+        const Eigen::Vector2d pixel = camera.project(seen);
+        if (seen.z() > 0 && inside(pixel)) arc.push_back(to_panel(pixel));
+      }
+      cv::polylines(panel, arc, false, colour, 2, cv::LINE_AA);
+      for (const std::size_t k : frames) {
+        for (const calib::CornerMeasurement& c : input.frames[k].corners) {
+          if (c.row != corner.first || c.col != corner.second) continue;
+          cv::circle(panel, to_panel(camera.project(c.camera_m)), 3, kInk, cv::FILLED, cv::LINE_AA);
+        }
+      }
+    }
+  }
+  text(panel, "rest frame: corners (green); fitted sweeps of five corners (pan orange, tilt blue) over the observed (dots)",
+       cv::Point(8, scaled.rows - 10), 0.42, kInk);
+}
+
+/// Both axes where they pass the camera, in two orthographic views of the rest camera frame
+/// (top: x right, z up the page; side: z right, y down), +-250 mm about the optical centre:
+/// each axis as a line with its point closest to the optical centre, the camera as a wedge.
+void draw_axes_views(cv::Mat& canvas, const calib::Result& result, const cv::Rect& area) {
+  constexpr double kHalfRange = 0.25;
+  const int size = std::min(area.width / 2 - 20, area.height - 30);
+  for (int view = 0; view < 2; ++view) {
+    const cv::Rect box(area.x + view * (area.width / 2) + 10, area.y + 22, size, size);
+    cv::rectangle(canvas, box, kInk, 1);
+    text(canvas, view == 0 ? "top view (x right, z forward)" : "side view (z right, y down)", cv::Point(box.x, box.y - 6),
+         0.42);
+    // (horizontal, vertical) of a point in this view, in pixels of the box.
+    const auto to_box = [&](const Eigen::Vector3d& p) {
+      const double h = view == 0 ? p.x() : p.z();
+      const double v = view == 0 ? -p.z() : p.y();
+      return cv::Point(box.x + int((h / kHalfRange + 1) * size / 2), box.y + int((v / kHalfRange + 1) * size / 2));
+    };
+    const cv::Point centre = to_box(Eigen::Vector3d::Zero());
+    const cv::Point forward = to_box(Eigen::Vector3d(0, 0, 0.04));
+    cv::line(canvas, centre, forward, kInk, 2, cv::LINE_AA);
+    cv::circle(canvas, centre, 3, kInk, cv::FILLED, cv::LINE_AA);
+    cv::Mat clip = canvas(box);
+    for (const bool pan : {true, false}) {
+      const RotationAxisd& axis = pan ? result.model.pan_axis : result.model.tilt_axis;
+      const cv::Point offset(box.x, box.y);
+      cv::line(clip, to_box(axis.point() - 2 * kHalfRange * axis.direction()) - offset,
+               to_box(axis.point() + 2 * kHalfRange * axis.direction()) - offset, pan ? kPan : kTilt, 2, cv::LINE_AA);
+      cv::circle(canvas, to_box(axis.point()), 4, pan ? kPan : kTilt, cv::FILLED, cv::LINE_AA);
+    }
+  }
+  text(canvas, "axes (pan orange, tilt blue), +-250 mm about the optical centre", cv::Point(area.x + 10, area.y + area.height - 2),
+       0.42);
+}
+
+/// A bar chart of the per-frame RMS and a histogram of the corner residuals, in `area`.
+void draw_residuals(cv::Mat& canvas, const calib::Result& result, const cv::Rect& area) {
+  const int half = area.height / 2;
+  const cv::Rect bars(area.x + 50, area.y + 30, area.width - 70, half - 70);
+  const cv::Rect histogram(area.x + 50, area.y + half + 30, area.width - 70, half - 70);
+  double worst = 0.0;
+  std::vector<double> corners;
+  for (const calib::FrameResidual& f : result.frames) {
+    worst = std::max(worst, f.rms_mm);
+    corners.insert(corners.end(), f.corner_mm.begin(), f.corner_mm.end());
+  }
+  std::ostringstream title;
+  title.precision(3);
+  title << "RMS residual per frame (mm), max " << worst;
+  text(canvas, title.str(), cv::Point(bars.x, bars.y - 10));
+  cv::rectangle(canvas, bars, kInk, 1);
+  const double top = worst > 0 ? worst * 1.1 : 1.0;
+  const double width = double(bars.width) / double(std::max<std::size_t>(1, result.frames.size()));
+  for (std::size_t k = 0; k < result.frames.size(); ++k) {
+    const int h = int(bars.height * result.frames[k].rms_mm / top);
+    const cv::Scalar colour = result.frames[k].outliers > 0 ? cv::Scalar(60, 60, 220) : cv::Scalar(120, 120, 120);
+    cv::rectangle(canvas, cv::Point(bars.x + int(double(k) * width) + 1, bars.y + bars.height - h),
+                  cv::Point(bars.x + int(double(k + 1) * width) - 1, bars.y + bars.height), colour, cv::FILLED);
+  }
+  text(canvas, "frame", cv::Point(bars.x + bars.width - 40, bars.y + bars.height + 18), 0.45);
+
+  if (corners.empty()) return;
+  std::sort(corners.begin(), corners.end());
+  const double p99 = corners[std::min(corners.size() - 1, std::size_t(0.99 * double(corners.size())))];
+  const double range = p99 > 0 ? p99 * 1.05 : 1.0;
+  constexpr int kBins = 40;
+  std::vector<int> counts(kBins, 0);
+  for (const double r : corners) counts[std::size_t(std::min(kBins - 1, int(r / range * kBins)))]++;
+  const int tallest = *std::max_element(counts.begin(), counts.end());
+  std::ostringstream label;
+  label.precision(3);
+  label << "corner residuals (mm): " << corners.size() << " corners, median " << corners[corners.size() / 2]
+        << ", 99% below " << p99;
+  text(canvas, label.str(), cv::Point(histogram.x, histogram.y - 10));
+  cv::rectangle(canvas, histogram, kInk, 1);
+  for (int b = 0; b < kBins; ++b) {
+    const int h = int(histogram.height * double(counts[std::size_t(b)]) / std::max(1, tallest));
+    cv::rectangle(canvas, cv::Point(histogram.x + b * histogram.width / kBins + 1, histogram.y + histogram.height - h),
+                  cv::Point(histogram.x + (b + 1) * histogram.width / kBins - 1, histogram.y + histogram.height),
+                  cv::Scalar(120, 120, 120), cv::FILLED);
+  }
+  std::ostringstream axis_end;
+  axis_end.precision(3);
+  axis_end << range << " mm";
+  text(canvas, "0", cv::Point(histogram.x - 4, histogram.y + histogram.height + 18), 0.45);
+  text(canvas, axis_end.str(), cv::Point(histogram.x + histogram.width - 60, histogram.y + histogram.height + 18), 0.45);
+}
+
+}  // namespace
+
+cv::Mat draw_calibration_report(const calib::Input& input, const calib::Result& result, const cv::Mat& rest_image,
+                                const std::string& summary) {
+  const PinholeCamerad& camera = result.model.camera;
+  const double scale = double(kImageWidth) / std::max(1, camera.width);
+  const int image_height = int(std::lround(camera.height * scale));
+  std::vector<std::string> lines;
+  std::istringstream stream(summary);
+  for (std::string line; std::getline(stream, line);) lines.push_back(line);
+  const int height = kTop + std::max(image_height, 540) + 20 + std::max(22 * int(lines.size()), 240) + 10;
+  cv::Mat canvas(height, kWidth, CV_8UC3, kPaper);
+  text(canvas, std::string("pantilt calibration report: method ") + calib::to_string(result.method), cv::Point(10, 27), 0.7);
+  draw_image_panel(canvas, input, result, rest_image, scale);
+  draw_residuals(canvas, result, cv::Rect(kImageWidth, kTop, kWidth - kImageWidth, std::max(image_height, 540)));
+  int y = kTop + std::max(image_height, 540) + 30;
+  draw_axes_views(canvas, result, cv::Rect(kImageWidth, y - 24, kWidth - kImageWidth, std::max(height - y + 20, 200)));
+  for (const std::string& line : lines) {
+    text(canvas, line, cv::Point(10, y), 0.5);
+    y += 22;
+  }
+  return canvas;
+}
+
+void write_calibration_report(const std::filesystem::path& directory, const cv::Mat& report, const std::string& summary) {
+  std::error_code error;
+  std::filesystem::create_directories(directory, error);
+  if (error) throw FileError(directory.string() + ": cannot create the report directory: " + error.message());
+  std::vector<unsigned char> png;
+  if (!cv::imencode(".png", report, png, {cv::IMWRITE_PNG_COMPRESSION, 9})) throw FileError(directory.string() + "/report.png: cannot encode the PNG");
+  io::write_file_atomically(directory / "report.png", std::string(png.begin(), png.end()));
+  io::write_file_atomically(directory / "report.txt", summary);
+}
+
+}  // namespace pantilt::report
