@@ -284,10 +284,15 @@ double variance_factor(const Options& options, double chi_square, int residuals,
   return options.scale_by_residuals && residuals > parameters ? chi_square / (residuals - parameters) : 1.0;
 }
 
-/// A line's direction (deg) and canonical point (mm) 1-sigma.
+/// A line's direction (deg) and canonical point (mm) 1-sigma. Corners with their own
+/// covariances (PnP) share each frame's pose error, which those covariances leave out: their
+/// lines take the frame-clustered sandwich covariance (`row_frame`: each residual row's
+/// frame), which needs no model of that correlation; otherwise the model-based covariance
+/// scaled by the reduced chi-square.
 void line_uncertainty(const detail::FitCovariance& covariance, const double* line, double variance_factor,
-                      JointUncertainty& uncertainty) {
-  const Eigen::Matrix<double, 6, 6> scaled = covariance.kept_block(line) * variance_factor;
+                      bool frame_correlated, const std::vector<int>& row_frame, JointUncertainty& uncertainty) {
+  const Eigen::Matrix<double, 6, 6> scaled = frame_correlated ? covariance.kept_block_clustered(line, row_frame)
+                                                              : covariance.kept_block(line) * variance_factor;
   uncertainty.direction_deg = rad_to_deg(std::sqrt(scaled.bottomRightCorner<3, 3>().trace()));
   uncertainty.point_mm = std::sqrt(point_covariance(line, scaled).trace()) * 1e3;
 }
@@ -340,12 +345,16 @@ Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const O
   double tilt_line[6];
   add_line(problem, pan_line, pan_start);
   add_line(problem, tilt_line, tilt_start);
+  std::vector<int> row_frame;  // each residual row's frame (-1: not a corner's)
+  bool frame_correlated = false;
   for (std::size_t k = 0; k < input.frames.size(); ++k) {
     double* pan_angle = &pan_moves.moves[std::size_t(pan_moves.of_frame[k])].angle_rad;
     double* tilt_angle = &tilt_moves.moves[std::size_t(tilt_moves.of_frame[k])].angle_rad;
     for (const CornerMeasurement& c : input.frames[k].corners) {
       const auto found = world.find({c.row, c.col});
       if (found == world.end()) continue;
+      row_frame.insert(row_frame.end(), 3, int(k));
+      frame_correlated = frame_correlated || !c.covariance_m2.isZero();
       problem.AddResidualBlock(
           detail::RigidCornerResidual::Create(c.camera_m, detail::whitening(input.noise, c)),
           options.robust_scale_sigma > 0 ? &loss : nullptr, pan_line,
@@ -365,6 +374,7 @@ Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const O
         problem.AddResidualBlock(
             detail::ServoMapResidual::Create(m.pulse_us - rest_us, m.approach, prior->sigma_rad[joint]), nullptr,
             &m.angle_rad, &servo[joint][0], &servo[joint][1]);
+        row_frame.push_back(-1);
       }
       servo_blocks.push_back(&servo[joint][0]);
       if (prior->backlash[joint]) {
@@ -427,8 +437,8 @@ Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const O
 
   const double factor = variance_factor(options, chi_square, 3 * result.corners_used,
                                         8 + 3 * int(world.size()) + int(free_angles.size() + servo_blocks.size()));
-  line_uncertainty(covariance, pan_line, factor, result.pan);
-  line_uncertainty(covariance, tilt_line, factor, result.tilt);
+  line_uncertainty(covariance, pan_line, factor, frame_correlated, row_frame, result.pan);
+  line_uncertainty(covariance, tilt_line, factor, frame_correlated, row_frame, result.tilt);
   const ServoFit pan_fit =
       fit_servo(pan_moves.moves, input.pan_nominal.rest_us(), covariance, angle_variances, 0, factor);
   const ServoFit tilt_fit =

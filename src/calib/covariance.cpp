@@ -29,8 +29,8 @@ FitCovariance::FitCovariance(ceres::Problem& problem, const std::vector<double*>
   options.parameter_blocks = eliminated;
   options.parameter_blocks.insert(options.parameter_blocks.end(), kept.begin(), kept.end());
   options.num_threads = 2;
-  ceres::CRSMatrix crs;
-  problem.Evaluate(options, nullptr, nullptr, nullptr, &crs);
+  ceres::CRSMatrix& crs = jacobian_;
+  problem.Evaluate(options, nullptr, &residuals_, nullptr, &crs);
   const Eigen::Index n_eliminated = Eigen::Index(eliminated.size());
   Eigen::Index n_kept = 0;
   for (const double* block : kept) {
@@ -75,12 +75,63 @@ FitCovariance::FitCovariance(ceres::Problem& problem, const std::vector<double*>
 Eigen::MatrixXd FitCovariance::kept_block(const double* block) const {
   const Eigen::Index offset = kept_offset_.at(block);
   const int tangent = tangent_size(problem_, block);
-  const Eigen::MatrixXd c = kept_covariance_.block(offset, offset, tangent, tangent);
+  return ambient(block, kept_covariance_.block(offset, offset, tangent, tangent));
+}
+
+Eigen::MatrixXd FitCovariance::ambient(const double* block, const Eigen::MatrixXd& tangent_covariance) const {
   const ceres::Manifold* manifold = problem_.GetManifold(block);
-  if (manifold == nullptr) return c;
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> plus(manifold->AmbientSize(), tangent);
+  if (manifold == nullptr) return tangent_covariance;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> plus(manifold->AmbientSize(),
+                                                                              manifold->TangentSize());
   manifold->PlusJacobian(block, plus.data());
-  return plus * c * plus.transpose();
+  return plus * tangent_covariance * plus.transpose();
+}
+
+Eigen::MatrixXd FitCovariance::kept_block_clustered(const double* block, const std::vector<int>& row_cluster) const {
+  const Eigen::Index n_eliminated = d_inverse_b_.rows();
+  const Eigen::Index n_kept = kept_covariance_.rows();
+  const Eigen::Index offset = kept_offset_.at(block);
+  const int tangent = tangent_size(problem_, block);
+  // Each cluster's gradient g = J^T r, then the block's part of H^-1 g:
+  // S^-1 (g_kept - (D^-1 B^T)^T g_eliminated).
+  std::map<int, std::vector<int>> rows_of;
+  for (int row = 0; row < jacobian_.num_rows; ++row) {
+    const int cluster = row_cluster.at(std::size_t(row));
+    rows_of[cluster < 0 ? -1 - row : cluster].push_back(row);
+  }
+  Eigen::MatrixXd meat = Eigen::MatrixXd::Zero(tangent, tangent);
+  Eigen::VectorXd g_eliminated(n_eliminated);
+  Eigen::VectorXd g_kept(n_kept);
+  const Eigen::Index first_column = n_eliminated + offset;
+  int informative = 0;  // clusters whose rows depend on the block
+  for (const auto& [cluster, rows] : rows_of) {
+    g_eliminated.setZero();
+    g_kept.setZero();
+    bool depends = false;
+    for (const int row : rows) {
+      const double r = residuals_[std::size_t(row)];
+      for (int i = jacobian_.rows[std::size_t(row)]; i < jacobian_.rows[std::size_t(row) + 1]; ++i) {
+        const int col = jacobian_.cols[std::size_t(i)];
+        depends = depends || (col >= first_column && col < first_column + tangent && jacobian_.values[std::size_t(i)] != 0);
+        const double v = jacobian_.values[std::size_t(i)] * r;
+        if (col < n_eliminated) {
+          g_eliminated[col] += v;
+        } else {
+          g_kept[col - n_eliminated] += v;
+        }
+      }
+    }
+    const Eigen::VectorXd x =
+        kept_covariance_.middleRows(offset, tangent) * (g_kept - d_inverse_b_.transpose() * g_eliminated);
+    meat += x * x.transpose();
+    informative += depends;
+  }
+  // The finite-sample correction G / (G - p) for G informative clusters and p = the block's
+  // degrees of freedom (a line is seen by a dozen frames of its sweep, not hundreds).
+  if (informative <= tangent + 1) {
+    throw Error("the calibration's covariance: too few frames see this axis for a frame-clustered covariance");
+  }
+  return ambient(block, meat * (double(informative) / double(informative - tangent)));
 }
 
 Eigen::MatrixXd FitCovariance::eliminated_quadratic(const Eigen::MatrixXd& a) const {

@@ -6,6 +6,7 @@
 // angles) grew faster and was most of the calibration's time.
 #pragma once
 
+#include <ceres/crs_matrix.h>
 #include <ceres/problem.h>
 
 #include <Eigen/Core>
@@ -31,8 +32,21 @@ class FitCovariance {
   /// The variances of the eliminated blocks.
   Eigen::VectorXd eliminated_variances() const;
 
+  /// The cluster-robust ("sandwich") covariance of a kept block, ambient: H^-1 (sum_c g_c
+  /// g_c^T) H^-1 with g_c = J_c^T r_c over the residual rows of cluster c (row_cluster[row];
+  /// -1: the row is a cluster of its own). Right whatever the correlation of the errors
+  /// within a cluster (e.g. the corners of one PnP frame, which share its pose error),
+  /// where the model-based (J^T J)^-1 assumes none; times G / (G - p) for the G clusters
+  /// that depend on the block and its p degrees of freedom. Not to be scaled by the
+  /// residuals. Throws Error when G <= p + 1.
+  Eigen::MatrixXd kept_block_clustered(const double* block, const std::vector<int>& row_cluster) const;
+
  private:
+  Eigen::MatrixXd ambient(const double* block, const Eigen::MatrixXd& tangent_covariance) const;
+
   ceres::Problem& problem_;
+  ceres::CRSMatrix jacobian_;
+  std::vector<double> residuals_;
   std::map<const double*, Eigen::Index> kept_offset_;  ///< tangent column among the kept
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> eliminated_normal_;  ///< D
   Eigen::MatrixXd d_inverse_b_;  ///< D^-1 B^T (eliminated x kept)

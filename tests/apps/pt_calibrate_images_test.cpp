@@ -127,9 +127,12 @@ TEST_F(PtCalibrateImages, WebcamImagesOfTheDeskRigCalibrateByPnp) {
   const AxisErrors e = errors(io::read_calibration(calib), io::read_calibration(dataset / "truth.yaml"));
   for (int j = 0; j < 2; ++j) {
     SCOPED_TRACE(j == 0 ? "pan" : "tilt");
-    // Measured: 0.2 and 0.3 mm, 0.001 deg. The sigmas of PnP corners are too small (each
-    // frame's corners share its pose error, which the per-corner covariances leave out), so
-    // the bound here is the measured error with a margin, not 3 sigma.
+    // PnP corners share their frame's pose error: the sigmas are the frame-clustered ones.
+    // Over 10 seeds the errors' RMS is 1.35x (point) and 1.21x (direction) the reported
+    // sigma, the worst of 20 axes 3.5x (docs/benchmarks.md): hence 4 sigma here, and the
+    // measured errors (0.5 mm, 0.005 deg RMS) with a margin.
+    EXPECT_LT(e.point_mm[j], 4 * e.sigma_point_mm[j]);
+    EXPECT_LT(e.direction_deg[j], 4 * e.sigma_direction_deg[j]);
     EXPECT_LT(e.point_mm[j], 1.5);
     EXPECT_LT(e.direction_deg[j], 0.02);
   }
