@@ -94,3 +94,8 @@ pantilt_add_test(calib_monte_carlo_test
 pantilt_add_test(vision_test
   SOURCES vision/corner_order_test.cpp vision/corners_3d_test.cpp
   LIBRARIES pantilt::vision pantilt::sim)
+
+pantilt_add_test(vision_dataset_test
+  SOURCES vision/dataset_corners_test.cpp
+  LIBRARIES pantilt::vision pantilt::render
+  LABELS slow)

@@ -63,7 +63,7 @@ cv::Mat read_image(const std::filesystem::path& path, int flags, int expected_ty
   return image;
 }
 
-RawFrame process_frame(const io::Dataset& dataset, std::size_t index, CornerMode mode, double pixel_sigma_px) {
+RawFrame process_frame(const io::Dataset& dataset, std::size_t index, CornerMode mode, const CornerOptions& options) {
   const io::DatasetFrame& f = dataset.frames[index];
   const io::DatasetRig& rig = dataset.rig;
   RawFrame raw;
@@ -71,7 +71,8 @@ RawFrame process_frame(const io::Dataset& dataset, std::size_t index, CornerMode
   if (f.color.empty()) throw InputError("frames.csv: frame " + std::to_string(f.frame) + " names no colour image");
   const std::filesystem::path color_path = dataset.directory / f.color;
   const cv::Mat color = read_image(color_path, cv::IMREAD_COLOR, CV_8UC3, rig, "colour");
-  const BoardDetection detection = detect_board(color, rig.board.cols, rig.board.rows);
+  const BoardDetection detection = options.detector ? options.detector(color, rig.board.cols, rig.board.rows)
+                                                    : detect_board(color, rig.board.cols, rig.board.rows);
   if (!detection.found) {
     raw.result.warning = f.color + ": " + detection.reason + "; frame " + std::to_string(f.frame) + " skipped";
     return raw;
@@ -87,7 +88,7 @@ RawFrame process_frame(const io::Dataset& dataset, std::size_t index, CornerMode
     for (const Eigen::Vector2d& p : raw.pixels) raw.points.push_back(corner_from_depth(depth, rig.depth_scale_m, rig.camera, p, fit));
   } else {
     const std::optional<PnpCorners> pnp =
-        corners_from_pnp(raw.pixels, rig.board.cols, rig.board.rows, rig.board.square_m, rig.camera, pixel_sigma_px);
+        corners_from_pnp(raw.pixels, rig.board.cols, rig.board.rows, rig.board.square_m, rig.camera, options.pixel_sigma_px);
     if (!pnp) {
       raw.result.warning = f.color + ": the board's pose could not be found (PnP failed); frame " +
                            std::to_string(f.frame) + " skipped";
@@ -129,7 +130,7 @@ DatasetCorners dataset_corners(const io::Dataset& dataset, const CornerOptions& 
   const auto work = [&]() {
     for (std::size_t k = next++; k < raw.size(); k = next++) {
       try {
-        raw[k] = process_frame(dataset, k, out.mode, options.pixel_sigma_px);
+        raw[k] = process_frame(dataset, k, out.mode, options);
       } catch (...) {
         const std::lock_guard<std::mutex> lock(mutex);
         if (!failure) failure = std::current_exception();

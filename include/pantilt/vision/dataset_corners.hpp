@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "pantilt/io/dataset.hpp"
+#include "pantilt/vision/board_detection.hpp"
 
 namespace pantilt::vision {
 
@@ -24,6 +25,9 @@ struct CornerOptions {
   /// The corner detector's noise (px): the PnP corners' covariance scales with it.
   double pixel_sigma_px = 0.1;
   unsigned threads = 0;                      ///< 0: one per core
+  /// Finds the board in one colour image; detect_board when empty. A place for another
+  /// detector, and for tests that hand back frames in other orders.
+  std::function<BoardDetection(const cv::Mat& image, int cols, int rows)> detector;
   std::function<void(int, int)> progress;    ///< (frames done, frames in all), from any thread
 };
 
