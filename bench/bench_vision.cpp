@@ -71,10 +71,10 @@ int main(int argc, char** argv) {
   const double classic = median_ms(repeats, [&] { vision::detect_board(frame.color, s.board.cols, s.board.rows); });
   const double sb = median_ms(repeats, [&] {
     std::vector<cv::Point2f> corners;
-    cv::findChessboardCornersSB(grey, pattern, corners, cv::CALIB_CB_ACCURACY);
+    cv::findChessboardCornersSB(grey, pattern, corners, 0);
   });
   std::printf("| detect_board (findChessboardCorners + cornerSubPix) | %.1f | %.3f |\n", classic, classic / sb);
-  std::printf("| findChessboardCornersSB (baseline) | %.1f | 1.000 |\n", sb);
+  std::printf("| findChessboardCornersSB, full resolution (baseline) | %.1f | 1.000 |\n", sb);
   const double no_board = median_ms(repeats, [&] { vision::detect_board(blank, s.board.cols, s.board.rows); });
   const double no_board_slow = median_ms(std::min(repeats, 3), [&] {
     std::vector<cv::Point2f> corners;

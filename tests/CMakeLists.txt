@@ -92,7 +92,7 @@ pantilt_add_test(calib_monte_carlo_test
   LABELS slow)
 
 pantilt_add_test(vision_test
-  SOURCES vision/corner_order_test.cpp vision/corners_3d_test.cpp
+  SOURCES vision/board_detection_test.cpp vision/corner_order_test.cpp vision/corners_3d_test.cpp
   LIBRARIES pantilt::vision pantilt::sim)
 
 pantilt_add_test(vision_dataset_test

@@ -68,6 +68,14 @@ struct ImageCorners {
   std::vector<Eigen::Matrix3d> covariances;
 };
 
+/// " (findChessboardCornersSB in N)" when the fallback detector found the board anywhere.
+std::string fallback_note(const vision::DatasetCorners& found) {
+  const long fallback = std::count_if(found.frames.begin(), found.frames.end(), [](const vision::FrameCorners& f) {
+    return f.detector == "findChessboardCornersSB";
+  });
+  return fallback > 0 ? " (findChessboardCornersSB in " + std::to_string(fallback) + ")" : "";
+}
+
 ImageCorners corners_from_images(const io::Dataset& dataset, const CalibrateCommand& command, std::ostream& err) {
   vision::CornerOptions options;
   options.mode = vision::corner_mode_from_string(command.mode);
@@ -171,7 +179,8 @@ int run_calibrate(const CalibrateCommand& command, std::ostream& out, std::ostre
       input = input_from(dataset, command, rgbd, found.corners, found.covariances);
       source = "corners from the images (" + std::string(vision::to_string(found.found.mode)) + (rgbd ? ", depth" : ", PnP") +
                "): board found in " + std::to_string(found.found.frames_used) + " of " +
-               std::to_string(dataset.frames.size()) + " frames, " + std::to_string(found.corners.size()) + " corners" +
+               std::to_string(dataset.frames.size()) + " frames" + fallback_note(found.found) + ", " +
+               std::to_string(found.corners.size()) + " corners" +
                (rgbd ? ", " + std::to_string(found.found.dropped_corners) + " dropped for want of depth" : "") + "\n";
       if (!command.save_corners.empty()) corners_csv = io::format_corners(found.corners);
     } else {

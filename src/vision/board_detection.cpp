@@ -1,6 +1,7 @@
-// detect_board(): the classic detector with a fast rejection of frames without a board, its
-// corners refined with a window sized from the corner spacing; the sector-based detector as
-// the fallback; corners too near the border for the refinement count as a board cut off.
+// detect_board(): the classic detector with a fast rejection of frames without a board; the
+// sector-based detector on a reduced image as the fallback; the corners of either refined
+// with a window sized from the corner spacing; corners too near the border for the
+// refinement count as a board cut off.
 #include "pantilt/vision/board_detection.hpp"
 
 #include <algorithm>
@@ -35,14 +36,20 @@ BoardDetection detect_board(const cv::Mat& image, int cols, int rows) {
   if (cv::findChessboardCorners(grey, pattern, corners,
                                 cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_FAST_CHECK)) {
     detection.detector = "findChessboardCorners";
-  } else if (cv::checkChessboard(grey, pattern) &&
-             cv::findChessboardCornersSB(grey, pattern, corners, cv::CALIB_CB_ACCURACY)) {
-    // The SB detector only where the quick check sees a board: on a frame without one it
-    // would cost a fifth of a second. Its corners are already sub-pixel.
-    detection.detector = "findChessboardCornersSB";
   } else {
-    detection.reason = "no board found (or only part of it in view)";
-    return detection;
+    // The sector-based detector finds boards the classic one misses (small squares, blur),
+    // but costs 0.2 s on a full-HD frame without a board (and a second more with its
+    // ACCURACY flag): it runs on the image scaled to at most 960 px, and its corners are
+    // refined at full resolution below, as the classic ones are.
+    const double scale = std::min(1.0, 960.0 / double(std::max(grey.cols, grey.rows)));
+    cv::Mat small = grey;
+    if (scale < 1.0) cv::resize(grey, small, cv::Size(), scale, scale, cv::INTER_AREA);
+    if (!cv::findChessboardCornersSB(small, pattern, corners, 0)) {
+      detection.reason = "no board found (or only part of it in view)";
+      return detection;
+    }
+    for (cv::Point2f& p : corners) p = (p + cv::Point2f(0.5f, 0.5f)) / float(scale) - cv::Point2f(0.5f, 0.5f);
+    detection.detector = "findChessboardCornersSB";
   }
   for (const cv::Point2f& p : corners) detection.pixels.emplace_back(p.x, p.y);
   // The refinement window: a quarter of the corner spacing each side, so it never reaches the
@@ -57,11 +64,9 @@ BoardDetection detect_board(const cv::Mat& image, int cols, int rows) {
       return detection;
     }
   }
-  if (detection.detector == "findChessboardCorners") {
-    cv::cornerSubPix(grey, corners, cv::Size(half, half), cv::Size(-1, -1),
-                     cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 100, 1e-4));
-    for (std::size_t i = 0; i < corners.size(); ++i) detection.pixels[i] = Eigen::Vector2d(corners[i].x, corners[i].y);
-  }
+  cv::cornerSubPix(grey, corners, cv::Size(half, half), cv::Size(-1, -1),
+                   cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 100, 1e-4));
+  for (std::size_t i = 0; i < corners.size(); ++i) detection.pixels[i] = Eigen::Vector2d(corners[i].x, corners[i].y);
   detection.found = true;
   return detection;
 }

@@ -128,11 +128,12 @@ TEST_F(PtCalibrateImages, WebcamImagesOfTheDeskRigCalibrateByPnp) {
   for (int j = 0; j < 2; ++j) {
     SCOPED_TRACE(j == 0 ? "pan" : "tilt");
     // PnP corners share their frame's pose error: the sigmas are the frame-clustered ones.
-    // Over 10 seeds the errors' RMS is 1.35x (point) and 1.21x (direction) the reported
-    // sigma, the worst of 20 axes 3.5x (docs/benchmarks.md): hence 4 sigma here, and the
-    // measured errors (0.5 mm, 0.005 deg RMS) with a margin.
-    EXPECT_LT(e.point_mm[j], 4 * e.sigma_point_mm[j]);
-    EXPECT_LT(e.direction_deg[j], 4 * e.sigma_direction_deg[j]);
+    // This seed: 2.4 and 0.4 sigma (point), 2.1 and 0.2 (direction). Over 10 seeds the
+    // errors' RMS is 1.35x (point) and 1.21x (direction) the reported sigma, the worst of 20
+    // axes 3.5x (docs/benchmarks.md); and the measured errors (0.5 mm, 0.005 deg RMS) with
+    // a margin.
+    EXPECT_LT(e.point_mm[j], 3 * e.sigma_point_mm[j]);
+    EXPECT_LT(e.direction_deg[j], 3 * e.sigma_direction_deg[j]);
     EXPECT_LT(e.point_mm[j], 1.5);
     EXPECT_LT(e.direction_deg[j], 0.02);
   }

@@ -1,8 +1,8 @@
 /// @file board_detection.hpp
 /// Finds a checkerboard's inner corners in an image (OpenCV): findChessboardCorners with
-/// CALIB_CB_FAST_CHECK (a frame without a board costs milliseconds) refined by cornerSubPix,
-/// falling back to findChessboardCornersSB when the classic detector fails on a frame that
-/// shows a board. The corners come in the detector's own order; corner_order.hpp makes it
+/// CALIB_CB_FAST_CHECK (a frame without a board costs milliseconds), falling back to
+/// findChessboardCornersSB (on the image scaled to at most 960 px) when it fails; the corners
+/// refined by cornerSubPix at full resolution. The corners come in the detector's own order; corner_order.hpp makes it
 /// the same on every frame.
 #pragma once
 
