@@ -88,6 +88,33 @@ if(PANTILT_BUILD_APPS)
   add_subdirectory(apps)
 endif()
 
+# --- the firmware: cross-compiled with avr-gcc when it is present (firmware/CMakeLists.txt) ----
+find_program(PANTILT_AVR_GCC avr-gcc)
+set(firmware_default OFF)
+if(PANTILT_AVR_GCC AND EXISTS /usr/share/arduino/hardware/arduino/avr/cores/arduino)
+  set(firmware_default ON)
+endif()
+option(PANTILT_BUILD_FIRMWARE "Build the Arduino firmware (needs gcc-avr, avr-libc, arduino-core-avr)"
+       ${firmware_default})
+if(PANTILT_BUILD_FIRMWARE)
+  include(ExternalProject)
+  set(PANTILT_PORT /dev/ttyACM0 CACHE STRING "Serial port of the board, for the upload target")
+  ExternalProject_Add(pantilt_firmware
+    SOURCE_DIR ${PROJECT_SOURCE_DIR}/firmware
+    BINARY_DIR ${PROJECT_BINARY_DIR}/firmware
+    CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${PROJECT_SOURCE_DIR}/cmake/avr-gcc.cmake -DCMAKE_BUILD_TYPE=MinSizeRel
+               -DPANTILT_PORT=${PANTILT_PORT}
+    BUILD_ALWAYS ON
+    INSTALL_COMMAND ""
+    BUILD_BYPRODUCTS ${PROJECT_BINARY_DIR}/firmware/pantilt.elf)
+  set(PANTILT_FIRMWARE_ELF ${PROJECT_BINARY_DIR}/firmware/pantilt.elf)
+  add_custom_target(upload
+    COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR}/firmware --target upload
+    DEPENDS pantilt_firmware
+    USES_TERMINAL
+    COMMENT "Flashing the firmware to ${PANTILT_PORT} (configure with -DPANTILT_PORT=...)")
+endif()
+
 if(PANTILT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -99,3 +99,24 @@ pantilt_add_test(vision_dataset_test
   SOURCES vision/dataset_corners_test.cpp
   LIBRARIES pantilt::vision pantilt::render
   LABELS slow)
+
+# The firmware's protocol and command logic, compiled for the host from firmware/pantilt.
+pantilt_add_test(firmware_protocol_test
+  SOURCES firmware/protocol_test.cpp ${PROJECT_SOURCE_DIR}/firmware/pantilt/protocol.cpp)
+target_include_directories(firmware_protocol_test PRIVATE ${PROJECT_SOURCE_DIR}/firmware/pantilt)
+
+# The same code under libFuzzer (clang), run for a bounded number of inputs as a test.
+find_program(PANTILT_CLANGXX clang++)
+if(PANTILT_CLANGXX)
+  set(fuzz_sources ${CMAKE_CURRENT_SOURCE_DIR}/firmware/protocol_fuzz.cpp ${PROJECT_SOURCE_DIR}/firmware/pantilt/protocol.cpp)
+  add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/firmware_protocol_fuzzer
+    COMMAND ${PANTILT_CLANGXX} -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined
+            -I${PROJECT_SOURCE_DIR}/firmware/pantilt ${fuzz_sources} -o ${CMAKE_CURRENT_BINARY_DIR}/firmware_protocol_fuzzer
+    DEPENDS ${fuzz_sources} ${PROJECT_SOURCE_DIR}/firmware/pantilt/protocol.h
+    COMMENT "libFuzzer target of the firmware protocol")
+  add_custom_target(firmware_protocol_fuzz ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/firmware_protocol_fuzzer)
+  add_test(NAME FirmwareProtocol.Fuzz
+    COMMAND ${CMAKE_CURRENT_BINARY_DIR}/firmware_protocol_fuzzer -runs=100000 -max_len=256 -seed=1)
+  # Already under AddressSanitizer and UBSan: the asan pass of scripts/test skips it.
+  set_tests_properties(FirmwareProtocol.Fuzz PROPERTIES LABELS slow)
+endif()

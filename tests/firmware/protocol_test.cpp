@@ -1,0 +1,227 @@
+// The firmware's protocol and command logic (firmware/pantilt/protocol.cpp) on the host:
+// every command and reply, the checksums, line assembly (CR, LF, CRLF, overflow), the
+// settings' bytes, and over 10,000 random lines (valid and invalid) no pulse leaves the
+// limits.
+#include "protocol.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <string>
+
+namespace pantilt_fw {
+namespace {
+
+/// "text*HH" with the line's CRC-8, as the host sends it.
+std::string with_checksum(const std::string& text) {
+  char suffix[4];
+  std::snprintf(suffix, sizeof suffix, "*%02X", crc8(reinterpret_cast<const uint8_t*>(text.data()), text.size()));
+  return text + suffix;
+}
+
+/// The reply's text without its checksum; fails the test when the checksum is wrong.
+std::string run(State& state, const std::string& line) {
+  char reply[96];
+  handle_line(state, line.c_str(), reply, sizeof reply);
+  const std::string r = reply;
+  const std::size_t star = r.rfind('*');
+  EXPECT_NE(star, std::string::npos) << r;
+  EXPECT_EQ(with_checksum(r.substr(0, star)), r) << "the reply's checksum";
+  return r.substr(0, star);
+}
+
+class Protocol : public ::testing::Test {
+ protected:
+  Protocol() { init_state(state_, default_settings()); }
+  State state_{};
+};
+
+TEST_F(Protocol, TheBannerAndVersion) {
+  char line[64];
+  banner(line, sizeof line);
+  EXPECT_EQ(std::string(line), with_checksum("pantilt-fw " PANTILT_FW_VERSION " ready"));
+  EXPECT_EQ(run(state_, "V"), "ok V pantilt-fw " PANTILT_FW_VERSION);
+}
+
+TEST_F(Protocol, ParksInTheMiddleAndMovesInHalfMicrosecondSteps) {
+  EXPECT_EQ(run(state_, "S"), "ok S 1500 1500 1500 1500 settled attached");
+  EXPECT_EQ(run(state_, "M 1512.5 1400"), "ok M 1512.5 1400");
+  EXPECT_EQ(state_.target_half_us[kPan], 3025);
+  EXPECT_EQ(run(state_, "S"), "ok S 1500 1500 1512.5 1400 moving attached");
+  step_frame(state_);
+  EXPECT_EQ(run(state_, "s"), "ok S 1512.5 1400 1512.5 1400 settled attached");
+  EXPECT_EQ(run(state_, with_checksum("M 1600.0 1700.50")), "ok M 1600 1700.5");
+}
+
+TEST_F(Protocol, MovesOutsideTheLimitsAreRefusedAndNothingMoves) {
+  EXPECT_EQ(run(state_, "M 2450 1500"), "error:3 pan 2450 outside 600..2400; nothing done");
+  EXPECT_EQ(run(state_, "M 1500 599.5"), "error:3 tilt 599.5 outside 600..2400; nothing done");
+  EXPECT_EQ(state_.target_half_us[kPan], 3000);
+  EXPECT_EQ(state_.target_half_us[kTilt], 3000);
+}
+
+TEST_F(Protocol, BadArgumentsAndUnknownCommands) {
+  for (const char* line : {"M 1500", "M 1500 1500 1500", "M 1500.25 1500", "M -1500 1500", "M 1500x 1500", "M abc",
+                           "M 123456 1500", "S now", "R 1.2", "L 600 2400 600"}) {
+    EXPECT_EQ(run(state_, line).rfind("error:2 ", 0), 0u) << line;
+  }
+  for (const char* line : {"X", "MOVE 1500 1500", "?", "\x01\x02"}) {
+    EXPECT_EQ(run(state_, line).rfind("error:1 ", 0), 0u) << line;
+  }
+  EXPECT_EQ(state_.target_half_us[kPan], 3000);
+}
+
+TEST_F(Protocol, ChecksumsAreVerifiedAndAWrongOneRunsNothing) {
+  const std::string good = with_checksum("M 1700 1300");
+  std::string bad = good;
+  bad[bad.size() - 1] = bad[bad.size() - 1] == '0' ? '1' : '0';
+  EXPECT_EQ(run(state_, bad), "error:4 checksum mismatch; nothing done");
+  EXPECT_EQ(run(state_, "M 1700 1300*G1"), "error:4 a checksum is *HH, two hex digits, at the end");
+  EXPECT_EQ(run(state_, "M 1700 1300*1"), "error:4 a checksum is *HH, two hex digits, at the end");
+  EXPECT_EQ(state_.target_half_us[kPan], 3000);
+  EXPECT_EQ(run(state_, good), "ok M 1700 1300");
+  // A flipped byte anywhere in the line is caught (CRC-8 finds every single-bit error).
+  for (std::size_t i = 0; i + 3 < good.size(); ++i) {
+    for (int bit = 0; bit < 8; ++bit) {
+      std::string corrupted = good;
+      corrupted[i] = char(corrupted[i] ^ (1 << bit));
+      if (corrupted[i] == '*' || corrupted[i] == '\0') continue;
+      State fresh{};
+      init_state(fresh, default_settings());
+      run(fresh, corrupted);
+      EXPECT_EQ(fresh.target_half_us[kPan], 3000) << i << " " << bit;
+    }
+  }
+}
+
+TEST_F(Protocol, LimitsAreSetCheckedAndClampTheTarget) {
+  EXPECT_EQ(run(state_, "L"), "ok L 600 2400 600 2400");
+  EXPECT_EQ(run(state_, "M 2300 700"), "ok M 2300 700");
+  EXPECT_EQ(run(state_, "L 1000 2000 800 2200.5"), "ok L 1000 2000 800 2200.5");
+  EXPECT_TRUE(state_.settings_changed);
+  EXPECT_EQ(state_.target_half_us[kPan], 4000);  // clamped to the new maximum
+  EXPECT_EQ(state_.target_half_us[kTilt], 1600);
+  for (const char* line : {"L 400 2000 800 2200", "L 1000 2600 800 2200", "L 2000 1000 800 2200", "L 1000 1000 800 2200"}) {
+    EXPECT_EQ(run(state_, line).rfind("error:6 ", 0), 0u) << line;
+  }
+  EXPECT_EQ(run(state_, "L"), "ok L 1000 2000 800 2200.5");
+}
+
+TEST_F(Protocol, TheSlewLimitMovesAtMostItsRatePerFrame) {
+  EXPECT_EQ(run(state_, "R 10"), "ok R 10");
+  EXPECT_EQ(run(state_, "R"), "ok R 10");
+  EXPECT_EQ(run(state_, "R 2000.5").rfind("error:2 ", 0), 0u);
+  run(state_, "M 1535 1480");
+  int frames = 0;
+  std::vector<uint16_t> pan;
+  while (state_.current_half_us[kPan] != state_.target_half_us[kPan] || state_.current_half_us[kTilt] != state_.target_half_us[kTilt]) {
+    step_frame(state_);
+    pan.push_back(state_.current_half_us[kPan]);
+    ++frames;
+  }
+  EXPECT_EQ(frames, 4);  // 35 us at 10 us per frame
+  EXPECT_EQ(pan, (std::vector<uint16_t>{3020, 3040, 3060, 3070}));
+  EXPECT_EQ(state_.current_half_us[kTilt], 2960);
+}
+
+TEST_F(Protocol, AttachDetachAndHang) {
+  EXPECT_EQ(run(state_, "D"), "ok D");
+  EXPECT_FALSE(state_.attached);
+  EXPECT_EQ(run(state_, "S"), "ok S 1500 1500 1500 1500 settled detached");
+  EXPECT_EQ(run(state_, "A"), "ok A");
+  EXPECT_TRUE(state_.attached);
+  EXPECT_EQ(run(state_, "H"), "ok H (the watchdog resets the board)");
+  EXPECT_TRUE(state_.hang_requested);
+}
+
+TEST(LineAssembler, CrLfCrlfAndOverflow) {
+  LineAssembler a;
+  const auto feed = [&a](const std::string& bytes) {
+    std::vector<std::string> events;
+    for (const char c : bytes) {
+      const LineAssembler::Event e = a.feed(c);
+      if (e == LineAssembler::kLine) events.push_back(a.line());
+      if (e == LineAssembler::kOverflow) events.push_back("<overflow>");
+    }
+    return events;
+  };
+  EXPECT_EQ(feed("S\rV\nM 1 2\r\n\r\n"), (std::vector<std::string>{"S", "V", "M 1 2"}));
+  EXPECT_EQ(feed(std::string(64, 'x') + "\n"), (std::vector<std::string>{std::string(64, 'x')}));
+  EXPECT_EQ(feed(std::string(65, 'M') + " 1500 1500\nS\n"), (std::vector<std::string>{"<overflow>", "S"}));
+  char reply[96];
+  overflow_reply(reply, sizeof reply);
+  EXPECT_EQ(std::string(reply).rfind("error:5 ", 0), 0u);
+}
+
+TEST(Settings, RoundTripAndCorruptionFallsBackToDefaults) {
+  Settings s = default_settings();
+  s.min_half_us[kTilt] = 1700;
+  s.slew_half_us_per_frame = 20;
+  uint8_t bytes[kSettingsBytes];
+  encode_settings(s, bytes);
+  Settings out = default_settings();
+  ASSERT_TRUE(decode_settings(bytes, out));
+  EXPECT_EQ(out.min_half_us[kTilt], 1700);
+  EXPECT_EQ(out.slew_half_us_per_frame, 20);
+  for (std::size_t i = 0; i < kSettingsBytes; ++i) {
+    uint8_t corrupted[kSettingsBytes];
+    std::copy(bytes, bytes + kSettingsBytes, corrupted);
+    corrupted[i] ^= 0x10;
+    Settings untouched = default_settings();
+    EXPECT_FALSE(decode_settings(corrupted, untouched)) << i;
+    EXPECT_EQ(untouched.min_half_us[kTilt], default_settings().min_half_us[kTilt]);
+  }
+  uint8_t blank[kSettingsBytes];
+  std::fill(blank, blank + kSettingsBytes, 0xFF);  // a new board's EEPROM
+  EXPECT_FALSE(decode_settings(blank, out));
+}
+
+TEST(RandomLines, TenThousandNeverTakeAPulseOutsideTheLimits) {
+  std::mt19937 rng(2026);
+  State state{};
+  init_state(state, default_settings());
+  const char* commands[] = {"M", "S", "L", "R", "A", "D", "V", "m", "X", ""};
+  int accepted_moves = 0;
+  for (int i = 0; i < 10000; ++i) {
+    std::string line = commands[rng() % 10];
+    const int arguments = int(rng() % 5);
+    for (int a = 0; a < arguments; ++a) {
+      line += ' ';
+      switch (rng() % 4) {
+        case 0: line += std::to_string(rng() % 3000); break;
+        case 1: line += std::to_string(rng() % 3000) + (rng() % 2 ? ".5" : ".25"); break;
+        case 2: line += std::to_string(int(rng() % 200) - 100); break;
+        default:
+          for (int k = 0; k < int(rng() % 6); ++k) line += char(rng() % 256);
+      }
+    }
+    if (rng() % 3 == 0) {
+      // A well-formed move anywhere in the servos' hard range, inside the limits or not.
+      const auto pulse = [&rng] { return std::to_string(500 + rng() % 2000) + (rng() % 2 ? ".5" : ""); };
+      line = "M " + pulse() + " " + pulse();
+    }
+    if (rng() % 3 == 0) line = with_checksum(line);
+    if (rng() % 10 == 0 && !line.empty()) line[rng() % line.size()] = char(rng() % 256);
+    // The line as the assembler hands it over: no line end inside, at most 64 characters.
+    std::string clean;
+    for (const char c : line) {
+      if (c != '\r' && c != '\n' && c != '\0') clean += c;
+    }
+    clean = clean.substr(0, kLineMax);
+    char reply[96];
+    handle_line(state, clean.c_str(), reply, sizeof reply);
+    accepted_moves += std::string(reply).rfind("ok M", 0) == 0;
+    state.hang_requested = false;
+    for (int f = 0; f < int(rng() % 3); ++f) step_frame(state);
+    for (int j = 0; j < 2; ++j) {
+      ASSERT_GE(state.current_half_us[j], state.settings.min_half_us[j]) << clean;
+      ASSERT_LE(state.current_half_us[j], state.settings.max_half_us[j]) << clean;
+      ASSERT_GE(state.settings.min_half_us[j], kHardMinHalfUs);
+      ASSERT_LE(state.settings.max_half_us[j], kHardMaxHalfUs);
+    }
+  }
+  EXPECT_GT(accepted_moves, 100);  // the test did move the servos
+}
+
+}  // namespace
+}  // namespace pantilt_fw
