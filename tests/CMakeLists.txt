@@ -120,3 +120,15 @@ if(PANTILT_CLANGXX)
   # Already under AddressSanitizer and UBSan: the asan pass of scripts/test skips it.
   set_tests_properties(FirmwareProtocol.Fuzz PROPERTIES LABELS slow)
 endif()
+
+# The real firmware ELF on a simulated ATmega328P (libsimavr).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SIMAVR IMPORTED_TARGET simavr)
+if(PANTILT_BUILD_FIRMWARE AND SIMAVR_FOUND)
+  pantilt_add_test(firmware_sim_test
+    SOURCES firmware/firmware_sim_test.cpp firmware/sim_board.cpp ${PROJECT_SOURCE_DIR}/firmware/pantilt/protocol.cpp
+    LIBRARIES PkgConfig::SIMAVR elf)
+  target_include_directories(firmware_sim_test PRIVATE ${PROJECT_SOURCE_DIR}/firmware/pantilt)
+  target_compile_definitions(firmware_sim_test PRIVATE PT_FIRMWARE_ELF="${PANTILT_FIRMWARE_ELF}")
+  add_dependencies(firmware_sim_test pantilt_firmware)
+endif()
