@@ -84,10 +84,6 @@ add_library(pantilt::pantilt ALIAS pantilt_pantilt)
 set_target_properties(pantilt_pantilt PROPERTIES EXPORT_NAME pantilt)
 target_link_libraries(pantilt_pantilt INTERFACE pantilt_core pantilt_io pantilt_sim pantilt_render pantilt_vision pantilt_calib pantilt_report)
 
-if(PANTILT_BUILD_APPS)
-  add_subdirectory(apps)
-endif()
-
 # --- the firmware: cross-compiled with avr-gcc when it is present (firmware/CMakeLists.txt) ----
 find_program(PANTILT_AVR_GCC avr-gcc)
 set(firmware_default OFF)
@@ -108,11 +104,24 @@ if(PANTILT_BUILD_FIRMWARE)
     INSTALL_COMMAND ""
     BUILD_BYPRODUCTS ${PROJECT_BINARY_DIR}/firmware/pantilt.elf)
   set(PANTILT_FIRMWARE_ELF ${PROJECT_BINARY_DIR}/firmware/pantilt.elf)
+  # pantilt::fwsim: the firmware ELF on a simulated board (libsimavr), for pt_fwsim and tests.
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(SIMAVR IMPORTED_TARGET simavr)
+  if(SIMAVR_FOUND)
+    add_library(pantilt_fwsim STATIC src/fwsim/sim_board.cpp)
+    add_library(pantilt::fwsim ALIAS pantilt_fwsim)
+    target_include_directories(pantilt_fwsim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+    target_link_libraries(pantilt_fwsim PUBLIC PkgConfig::SIMAVR elf)
+  endif()
   add_custom_target(upload
     COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR}/firmware --target upload
     DEPENDS pantilt_firmware
     USES_TERMINAL
     COMMENT "Flashing the firmware to ${PANTILT_PORT} (configure with -DPANTILT_PORT=...)")
+endif()
+
+if(PANTILT_BUILD_APPS)
+  add_subdirectory(apps)
 endif()
 
 if(PANTILT_BUILD_TESTS)

@@ -15,13 +15,10 @@ add_executable(bench_vision bench_vision.cpp)
 target_link_libraries(bench_vision PRIVATE pantilt::vision pantilt::render pantilt::calib)
 
 # The firmware's round trips on the simulated board (needs the ELF and libsimavr).
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(SIMAVR IMPORTED_TARGET simavr)
-if(PANTILT_BUILD_FIRMWARE AND SIMAVR_FOUND)
-  add_executable(bench_firmware bench_firmware.cpp ${PROJECT_SOURCE_DIR}/tests/firmware/sim_board.cpp
-                                ${PROJECT_SOURCE_DIR}/firmware/pantilt/protocol.cpp)
-  target_include_directories(bench_firmware PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/firmware/pantilt)
-  target_link_libraries(bench_firmware PRIVATE PkgConfig::SIMAVR elf)
+if(TARGET pantilt_fwsim)
+  add_executable(bench_firmware bench_firmware.cpp ${PROJECT_SOURCE_DIR}/firmware/pantilt/protocol.cpp)
+  target_include_directories(bench_firmware PRIVATE ${PROJECT_SOURCE_DIR}/firmware/pantilt)
+  target_link_libraries(bench_firmware PRIVATE pantilt::fwsim)
   target_compile_definitions(bench_firmware PRIVATE PT_FIRMWARE_ELF="${PANTILT_FIRMWARE_ELF}")
   add_dependencies(bench_firmware pantilt_firmware)
 endif()

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "firmware/sim_board.hpp"
+#include "pantilt/fwsim/sim_board.hpp"
 #include "protocol.h"
 
 namespace {
@@ -25,7 +25,7 @@ std::string with_checksum(const std::string& text) {
 
 int main(int argc, char** argv) {
   const int commands = argc > 1 ? std::max(10, std::atoi(argv[1])) : 200;
-  pantilt::testing::SimBoard board(PT_FIRMWARE_ELF);
+  pantilt::fwsim::SimBoard board(PT_FIRMWARE_ELF);
   board.read_line(500);
   std::printf("Round trips on the simulated board, median of %d (simulated time):\n\n"
               "| command | bytes out + in | us | line limit us | ratio |\n|---|---|---|---|---|\n", commands);

@@ -122,13 +122,17 @@ if(PANTILT_CLANGXX)
 endif()
 
 # The real firmware ELF on a simulated ATmega328P (libsimavr).
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(SIMAVR IMPORTED_TARGET simavr)
-if(PANTILT_BUILD_FIRMWARE AND SIMAVR_FOUND)
+if(TARGET pantilt_fwsim)
   pantilt_add_test(firmware_sim_test
-    SOURCES firmware/firmware_sim_test.cpp firmware/sim_board.cpp ${PROJECT_SOURCE_DIR}/firmware/pantilt/protocol.cpp
-    LIBRARIES PkgConfig::SIMAVR elf)
+    SOURCES firmware/firmware_sim_test.cpp ${PROJECT_SOURCE_DIR}/firmware/pantilt/protocol.cpp
+    LIBRARIES pantilt::fwsim)
   target_include_directories(firmware_sim_test PRIVATE ${PROJECT_SOURCE_DIR}/firmware/pantilt)
   target_compile_definitions(firmware_sim_test PRIVATE PT_FIRMWARE_ELF="${PANTILT_FIRMWARE_ELF}")
   add_dependencies(firmware_sim_test pantilt_firmware)
+  if(PANTILT_BUILD_APPS)
+    pantilt_add_test(pt_fwsim_test SOURCES apps/pt_fwsim_test.cpp)
+    target_compile_definitions(pt_fwsim_test PRIVATE PT_FWSIM_PATH="$<TARGET_FILE:pt_fwsim>"
+      PT_FIRMWARE_ELF="${PANTILT_FIRMWARE_ELF}")
+    add_dependencies(pt_fwsim_test pt_fwsim pantilt_firmware)
+  endif()
 endif()

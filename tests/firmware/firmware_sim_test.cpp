@@ -8,10 +8,11 @@
 #include <cstdio>
 #include <random>
 
-#include "firmware/sim_board.hpp"
+#include "pantilt/fwsim/sim_board.hpp"
 #include "protocol.h"
 
 namespace pantilt::testing {
+using fwsim::SimBoard;
 namespace {
 
 /// "text*HH" as the host sends it.

@@ -1,5 +1,5 @@
 // SimBoard (sim_board.hpp) on libsimavr 1.6.
-#include "firmware/sim_board.hpp"
+#include "pantilt/fwsim/sim_board.hpp"
 
 #include <simavr/avr_ioport.h>
 #include <simavr/avr_timer.h>
@@ -8,10 +8,13 @@
 #include <simavr/sim_elf.h>
 #include <simavr/sim_io.h>
 
+#include <cstdarg>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 
-namespace pantilt::testing {
+namespace pantilt::fwsim {
 
 namespace {
 
@@ -20,6 +23,12 @@ constexpr uint16_t kOcr1al = 0x88;  // data addresses of OCR1AL and OCR1BL on th
 constexpr uint16_t kOcr1bl = 0x8A;
 
 void no_sleep(avr_t*, avr_cycle_count_t) {}  // run as fast as the host can, not in real time
+
+/// simavr's chatter ("Loaded 5748 .text", timer set-ups) to stdout would mix with a tool's
+/// output: only its errors, to stderr.
+void errors_only(avr_t*, const int level, const char* format, va_list arguments) {
+  if (level <= LOG_ERROR) std::vfprintf(stderr, format, arguments);
+}
 
 avr_cycle_count_t reconfigure_timer1(avr_t* avr, avr_cycle_count_t, void*) {
   uint8_t internal_clock = 0;
@@ -30,6 +39,7 @@ avr_cycle_count_t reconfigure_timer1(avr_t* avr, avr_cycle_count_t, void*) {
 }  // namespace
 
 SimBoard::SimBoard(const std::string& elf_path) {
+  avr_global_logger_set(errors_only);
   elf_firmware_t firmware;
   std::memset(&firmware, 0, sizeof firmware);
   if (elf_read_firmware(elf_path.c_str(), &firmware) != 0) throw std::runtime_error(elf_path + ": cannot read the ELF");
@@ -40,6 +50,15 @@ SimBoard::SimBoard(const std::string& elf_path) {
   if (avr_ == nullptr) throw std::runtime_error("simavr has no atmega328p");
   avr_init(avr_);
   avr_load_firmware(avr_, &firmware);
+  // The board holds its own copy now; the ELF reader's buffers are ours to free.
+  std::free(firmware.flash);
+  std::free(firmware.eeprom);
+  std::free(firmware.fuse);
+  std::free(firmware.lockbits);
+#if ELF_SYMBOLS
+  for (std::uint32_t i = 0; i < firmware.symbolcount; ++i) std::free(firmware.symbol[i]);
+  std::free(firmware.symbol);
+#endif
   avr_->sleep = no_sleep;
   // The UART's defaults sleep while polled and echo lines to stdout: off.
   std::uint32_t flags = 0;
@@ -115,6 +134,12 @@ std::string SimBoard::command(const std::string& line, double timeout_ms) {
   return read_line(timeout_ms);
 }
 
+std::string SimBoard::take_output() {
+  std::string out;
+  out.swap(received_);
+  return out;
+}
+
 std::vector<double> SimBoard::take_widths(int joint) {
   std::vector<double> widths;
   widths.swap(widths_[joint]);
@@ -130,4 +155,4 @@ void SimBoard::reset() {
 
 double SimBoard::now_ms() const { return double(avr_->cycle) / (kHz / 1e3); }
 
-}  // namespace pantilt::testing
+}  // namespace pantilt::fwsim

@@ -1,6 +1,7 @@
-// The real firmware ELF on a simulated ATmega328P at 16 MHz (libsimavr): bytes into its UART,
-// its reply lines out, and the widths of the pulses on PB1 (D9, pan) and PB2 (D10, tilt)
-// timed in CPU cycles.
+/// @file sim_board.hpp
+/// The real firmware ELF on a simulated ATmega328P at 16 MHz (libsimavr): bytes into its UART,
+/// its bytes and reply lines out, and the widths of the pulses on PB1 (D9, pan) and PB2 (D10,
+/// tilt) timed in CPU cycles. Used by pt_fwsim, the firmware tests and bench_firmware.
 //
 // simavr 1.6 workaround: in Timer1 mode 14 a write to OCR1A/OCR1B does not take effect until
 // the timer is reconfigured (simavr issue 579); on real hardware OCR1x are double buffered
@@ -19,7 +20,7 @@
 struct avr_t;
 struct avr_irq_t;
 
-namespace pantilt::testing {
+namespace pantilt::fwsim {
 
 class SimBoard {
  public:
@@ -37,6 +38,8 @@ class SimBoard {
   std::string read_line(double timeout_ms = 100.0);
   /// Sends `line` + LF and returns the reply line.
   std::string command(const std::string& line, double timeout_ms = 100.0);
+  /// Everything the UART sent since the last call (or read_line), and forgets it.
+  std::string take_output();
   /// The widths (us) of the complete high pulses on PB1 (joint 0) or PB2 (joint 1) seen so
   /// far, oldest first, and forgets them.
   std::vector<double> take_widths(int joint);
@@ -66,4 +69,4 @@ class SimBoard {
   std::vector<double> widths_[2];
 };
 
-}  // namespace pantilt::testing
+}  // namespace pantilt::fwsim

@@ -1,0 +1,105 @@
+// pt_fwsim: the board runs in simavr; its UART is bridged to the master side of a pty whose
+// slave path is printed (and linked, with --link). The board is held in reset until a client
+// opens the pty (serial libraries flush input on open, so a banner sent before would be
+// lost), and reset again on each new opening, as an Uno is reset by DTR. The master reports
+// POLLHUP while no one holds the slave open. Paced to real time unless --fast.
+#include "pt_fwsim/fwsim_command.hpp"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <pty.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <ostream>
+#include <thread>
+
+#include "common/parse.hpp"
+#include "pantilt/fwsim/sim_board.hpp"
+
+namespace pantilt::apps {
+
+namespace {
+
+/// The pty pair; the slave end is closed at once (clients open it by name).
+struct Pty {
+  int master = -1;
+  std::string slave_path;
+  ~Pty() {
+    if (master >= 0) ::close(master);
+  }
+};
+
+Pty open_pty() {
+  Pty pty;
+  int slave = -1;
+  char name[256];
+  termios raw{};
+  cfmakeraw(&raw);
+  if (::openpty(&pty.master, &slave, name, &raw, nullptr) != 0) throw std::runtime_error("cannot open a pseudo-terminal");
+  pty.slave_path = name;
+  ::close(slave);
+  ::fcntl(pty.master, F_SETFL, ::fcntl(pty.master, F_GETFL) | O_NONBLOCK);
+  return pty;
+}
+
+bool client_connected(int master) {
+  pollfd p{master, POLLIN, 0};
+  ::poll(&p, 1, 0);
+  return (p.revents & POLLHUP) == 0;
+}
+
+}  // namespace
+
+int run_fwsim(const FwsimCommand& command, std::ostream& out, std::ostream& err, const std::atomic<bool>& stop) {
+  try {
+    if (!std::filesystem::is_regular_file(command.firmware)) {
+      throw std::runtime_error(command.firmware + ": no such firmware ELF");
+    }
+    fwsim::SimBoard board(command.firmware);
+    Pty pty = open_pty();
+    if (!command.link.empty()) {
+      std::filesystem::remove(command.link);
+      std::filesystem::create_symlink(pty.slave_path, command.link);
+    }
+    out << "pt_fwsim: the board's serial port is " << (command.link.empty() ? pty.slave_path : command.link)
+        << (command.link.empty() ? "" : " -> " + pty.slave_path) << std::endl;
+    constexpr double kSliceMs = 1.0;
+    const auto start = std::chrono::steady_clock::now();
+    double simulated_ms = 0.0;
+    bool connected = false;
+    char buffer[256];
+    while (!stop && (command.seconds <= 0.0 || simulated_ms < command.seconds * 1e3)) {
+      const bool now_connected = client_connected(pty.master);
+      if (now_connected && !connected) {
+        board.reset();  // as DTR resets an Uno when the port is opened
+        if (!command.quiet) err << "pt_fwsim: a client opened the port; the board reset" << std::endl;
+      }
+      connected = now_connected;
+      if (!connected) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        continue;
+      }
+      const ssize_t n = ::read(pty.master, buffer, sizeof buffer);
+      if (n > 0) board.send(std::string(buffer, std::size_t(n)));
+      board.run_ms(kSliceMs);
+      simulated_ms += kSliceMs;
+      const std::string output = board.take_output();
+      if (!output.empty() && ::write(pty.master, output.data(), output.size()) < 0) {
+        // The client went away mid-write: it reconnects or not; the board runs on.
+      }
+      if (!command.fast) {
+        std::this_thread::sleep_until(start + std::chrono::microseconds(std::int64_t(simulated_ms * 1e3)));
+      }
+    }
+    if (!command.link.empty()) std::filesystem::remove(command.link);
+    return kExitOk;
+  } catch (const std::exception& e) {
+    err << "pt_fwsim: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+}
+
+}  // namespace pantilt::apps

@@ -1,0 +1,23 @@
+// pt_fwsim's work, apart from its command line: the firmware ELF on a simulated board behind
+// a pseudo-terminal.
+#pragma once
+
+#include <atomic>
+#include <iosfwd>
+#include <string>
+
+namespace pantilt::apps {
+
+struct FwsimCommand {
+  std::string firmware;   ///< the ELF
+  std::string link;       ///< optional: a symlink to the pty's path
+  bool fast = false;      ///< as fast as the host runs, not in real time
+  double seconds = 0.0;   ///< stop after this much simulated time (0: run until stopped)
+  bool quiet = false;     ///< no per-connection messages
+};
+
+/// Returns the exit code: 0 stopped (signal or --seconds); 2 bad input (no ELF, no pty).
+/// `stop` ends the run from another thread or a signal handler.
+int run_fwsim(const FwsimCommand& command, std::ostream& out, std::ostream& err, const std::atomic<bool>& stop);
+
+}  // namespace pantilt::apps

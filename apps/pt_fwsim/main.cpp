@@ -1,0 +1,34 @@
+// pt_fwsim's command line (CLI11); the work is in fwsim_command.cpp.
+#include <csignal>
+#include <iostream>
+
+#include "common/cli.hpp"
+#include "pantilt/version.hpp"
+#include "pt_fwsim/fwsim_command.hpp"
+
+namespace {
+std::atomic<bool> stop{false};
+void on_signal(int) { stop = true; }
+}  // namespace
+
+int main(int argc, char** argv) {
+  pantilt::apps::FwsimCommand c;
+  CLI::App app{
+      "pt_fwsim: runs the pantilt firmware ELF on a simulated ATmega328P at 16 MHz (simavr) and\n"
+      "exposes its serial port as a pseudo-terminal, so every host tool talks to it exactly as\n"
+      "to a real board (115200 baud, docs/protocol.md). The pty's path is printed (or linked with\n"
+      "--link). The board starts, as an Uno does, when a client opens the port, and is reset on\n"
+      "each new opening. Runs in real time until Ctrl-C (or --seconds of simulated time).\n"
+      "Exit codes: 0 stopped; 2 bad input (no ELF, no pty).",
+      "pt_fwsim"};
+  app.set_version_flag("--version", std::string("pt_fwsim (pantilt) ") + pantilt::kVersion);
+  app.add_option("firmware", c.firmware, "The firmware ELF (build/<preset>/firmware/pantilt.elf)")->required();
+  app.add_option("--link", c.link, "Also make this symlink to the pty (replaced if it exists)");
+  app.add_flag("--fast", c.fast, "Run as fast as the host can instead of in real time");
+  app.add_option("--seconds", c.seconds, "Stop after this much simulated time (0: until Ctrl-C)")->capture_default_str();
+  app.add_flag("--quiet", c.quiet, "No message when a client opens the port");
+  if (const auto exit_code = pantilt::apps::parse_or_exit_code(app, argc, argv)) return *exit_code;
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  return pantilt::apps::run_fwsim(c, std::cout, std::cerr, stop);
+}

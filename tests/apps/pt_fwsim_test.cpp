@@ -1,0 +1,80 @@
+// pt_fwsim as a host tool sees it: the firmware behind a pty, opened like a serial port; the
+// board boots when the port is opened (banner), answers, and boots again on a new opening.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <string>
+#include <thread>
+
+#include "support/temp_dir.hpp"
+
+extern char** environ;
+
+namespace pantilt {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A line from a non-blocking fd, waiting up to `seconds` of wall time.
+std::string read_line(int fd, double seconds) {
+  std::string line;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    char c;
+    const ssize_t n = ::read(fd, &c, 1);
+    if (n == 1) {
+      if (c == '\n') return line;
+      line += c;
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  }
+  return line + "<timeout>";
+}
+
+int open_port(const fs::path& link) {
+  const int fd = ::open(link.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK);
+  termios raw{};
+  if (fd >= 0 && ::tcgetattr(fd, &raw) == 0) {
+    cfmakeraw(&raw);
+    ::tcsetattr(fd, TCSANOW, &raw);
+  }
+  return fd;
+}
+
+TEST(PtFwsim, TheBoardBehindThePtyAnswersLikeARealOneAndBootsOnEachOpening) {
+  testing::TempDir dir;
+  const fs::path link = dir.path() / "board";
+  const std::string link_arg = "--link=" + link.string();
+  const char* argv[] = {PT_FWSIM_PATH, PT_FIRMWARE_ELF, link_arg.c_str(), "--quiet", "--seconds=60", nullptr};
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, PT_FWSIM_PATH, nullptr, nullptr, const_cast<char**>(argv), environ), 0);
+  for (int i = 0; i < 500 && !fs::exists(link); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(fs::exists(link));
+  for (int opening = 0; opening < 2; ++opening) {
+    const int fd = open_port(link);
+    ASSERT_GE(fd, 0);
+    EXPECT_EQ(read_line(fd, 5.0).substr(0, 22), "pantilt-fw 1.0.0 ready") << "opening " << opening;
+    ASSERT_EQ(::write(fd, "V\n", 2), 2);
+    EXPECT_EQ(read_line(fd, 5.0).substr(0, 21), "ok V pantilt-fw 1.0.0");
+    ASSERT_EQ(::write(fd, "M 1512.5 1400\n", 14), 14);
+    EXPECT_EQ(read_line(fd, 5.0).substr(0, 17), "ok M 1512.5 1400*");
+    ::close(fd);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+  EXPECT_FALSE(fs::exists(link));  // removed on the way out
+}
+
+}  // namespace
+}  // namespace pantilt
