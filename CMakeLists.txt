@@ -78,6 +78,14 @@ add_library(pantilt::report ALIAS pantilt_report)
 set_target_properties(pantilt_report PROPERTIES EXPORT_NAME report OUTPUT_NAME pantilt_report)
 target_link_libraries(pantilt_report PUBLIC pantilt_core pantilt_calib ${OpenCV_LIBS} PRIVATE pantilt_io)
 
+# --- pantilt::device: the serial link to the firmware, libserial (pkg-config only) ------------
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBSERIAL REQUIRED IMPORTED_TARGET libserial)
+add_library(pantilt_device src/device/servo_link.cpp)
+add_library(pantilt::device ALIAS pantilt_device)
+set_target_properties(pantilt_device PROPERTIES EXPORT_NAME device OUTPUT_NAME pantilt_device)
+target_link_libraries(pantilt_device PUBLIC pantilt_core PRIVATE PkgConfig::LIBSERIAL)
+
 # --- pantilt::pantilt: everything ----------------------------------------------------------
 add_library(pantilt_pantilt INTERFACE)
 add_library(pantilt::pantilt ALIAS pantilt_pantilt)

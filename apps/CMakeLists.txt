@@ -6,7 +6,7 @@ target_include_directories(pantilt_apps_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(pantilt_apps_common PUBLIC pantilt::core)
 
 add_executable(pt_aim pt_aim/main.cpp pt_aim/aim_command.cpp)
-target_link_libraries(pt_aim PRIVATE pantilt::pantilt pantilt_apps_common CLI11::CLI11)
+target_link_libraries(pt_aim PRIVATE pantilt::core pantilt::io pantilt::device pantilt_apps_common CLI11::CLI11)
 install(TARGETS pt_aim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 add_executable(pt_sim pt_sim/main.cpp pt_sim/sim_command.cpp)

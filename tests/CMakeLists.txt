@@ -134,5 +134,11 @@ if(TARGET pantilt_fwsim)
     target_compile_definitions(pt_fwsim_test PRIVATE PT_FWSIM_PATH="$<TARGET_FILE:pt_fwsim>"
       PT_FIRMWARE_ELF="${PANTILT_FIRMWARE_ELF}")
     add_dependencies(pt_fwsim_test pt_fwsim pantilt_firmware)
+    pantilt_add_test(pt_aim_device_test SOURCES apps/pt_aim_device_test.cpp)
+    target_compile_definitions(pt_aim_device_test PRIVATE PT_FWSIM_PATH="$<TARGET_FILE:pt_fwsim>"
+      PT_AIM_PATH="$<TARGET_FILE:pt_aim>" PT_FIRMWARE_ELF="${PANTILT_FIRMWARE_ELF}"
+      PANTILT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    target_link_libraries(pt_aim_device_test PRIVATE util)
+    add_dependencies(pt_aim_device_test pt_fwsim pt_aim pantilt_firmware)
   endif()
 endif()

@@ -15,5 +15,6 @@ std::vector<double> parse_numbers(const std::string& text, std::size_t count, co
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitUnreachable = 3;
+inline constexpr int kExitDevice = 4;  ///< the board could not be reached or did not do it
 
 }  // namespace pantilt::apps

@@ -11,6 +11,8 @@
 #include "pantilt/core/error.hpp"
 #include "pantilt/io/calibration_file.hpp"
 
+#include "pantilt/device/servo_link.hpp"
+
 namespace pantilt::apps {
 namespace {
 
@@ -63,9 +65,42 @@ void print_text(const AimResult& r, AimSolver solver, std::ostream& out) {
 
 }  // namespace
 
+/// Sends the pulses to the board and waits until its servos settled; the exit code.
+int move_device(const AimCommand& command, double pan_us, double tilt_us, std::ostream& out, std::ostream& err) {
+  const std::string& port = *command.device;
+  const double timeout_s = command.settle_timeout_s;
+  try {
+    device::SerialOptions options;
+    options.banner_timeout_s = command.banner_timeout_s;
+    const std::unique_ptr<device::ServoLink> link = device::open_serial_link(port, options);
+    link->move(pan_us, tilt_us);
+    const device::ServoStatus s = link->wait_until_settled(timeout_s);
+    out << "device      " << port << " (" << link->firmware() << "): moved to pan " << s.pan_us << " us, tilt "
+        << s.tilt_us << " us, settled\n";
+    return kExitOk;
+  } catch (const Error& e) {
+    err << "pt_aim: " << e.what() << "\n";
+    return kExitDevice;
+  }
+}
+
 int run_aim(const AimCommand& command, std::ostream& out, std::ostream& err) {
+  if (command.pulses) {
+    std::vector<double> pulses;
+    try {
+      if (!command.device) throw InputError("--pulses needs --device (it moves the board, nothing else)");
+      pulses = parse_numbers(*command.pulses, 2, "--pulses");
+    } catch (const Error& e) {
+      err << "pt_aim: " << e.what() << "\n";
+      return kExitBadInput;
+    }
+    return move_device(command, pulses[0], pulses[1], out, err);
+  }
   AimResult result;
   try {
+    if (command.calibration_path.empty() || command.target.empty()) {
+      throw InputError("--calib and --target are needed to aim (or --device with --pulses to move)");
+    }
     const PanTiltModeld model = io::read_calibration(command.calibration_path).model;
     const std::vector<double> target = parse_numbers(command.target, 3, "--target");
     AimOptions options;
@@ -107,6 +142,7 @@ int run_aim(const AimCommand& command, std::ostream& out, std::ostream& err) {
     err << "pt_aim: cannot aim at the target (" << to_string(result.status) << "): " << result.message << "\n";
     return kExitUnreachable;
   }
+  if (command.device) return move_device(command, result.pan_us, result.tilt_us, out, err);
   return kExitOk;
 }
 

@@ -12,6 +12,9 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <vector>
 #include <filesystem>
 #include <ostream>
 #include <thread>
@@ -67,28 +70,52 @@ int run_fwsim(const FwsimCommand& command, std::ostream& out, std::ostream& err,
     out << "pt_fwsim: the board's serial port is " << (command.link.empty() ? pty.slave_path : command.link)
         << (command.link.empty() ? "" : " -> " + pty.slave_path) << std::endl;
     constexpr double kSliceMs = 1.0;
-    const auto start = std::chrono::steady_clock::now();
     double simulated_ms = 0.0;
     bool connected = false;
+    bool started = false;
     char buffer[256];
+    double latest[2] = {0.0, 0.0};
+    double printed[2] = {0.0, 0.0};
+    // Paced against the wall clock from the first opening (real time unless --fast).
+    auto start = std::chrono::steady_clock::now();
     while (!stop && (command.seconds <= 0.0 || simulated_ms < command.seconds * 1e3)) {
       const bool now_connected = client_connected(pty.master);
       if (now_connected && !connected) {
         board.reset();  // as DTR resets an Uno when the port is opened
+        if (!started) start = std::chrono::steady_clock::now();
         if (!command.quiet) err << "pt_fwsim: a client opened the port; the board reset" << std::endl;
       }
       connected = now_connected;
-      if (!connected) {
+      started = started || connected;
+      if (!started) {
+        // Held in reset until the first client opens the port; from then on it runs, as a
+        // board does whether or not anyone listens.
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
         continue;
       }
-      const ssize_t n = ::read(pty.master, buffer, sizeof buffer);
+      const ssize_t n = connected ? ::read(pty.master, buffer, sizeof buffer) : 0;
       if (n > 0) board.send(std::string(buffer, std::size_t(n)));
       board.run_ms(kSliceMs);
       simulated_ms += kSliceMs;
+      if (command.print_widths) {
+        // The widths measured on the pins (edges in CPU cycles), when either changed by more
+        // than the edge timing's resolution.
+        for (int joint = 0; joint < 2; ++joint) {
+          const std::vector<double> widths = board.take_widths(joint);
+          if (!widths.empty()) latest[joint] = widths.back();
+        }
+        if (std::abs(latest[0] - printed[0]) > 0.3 || std::abs(latest[1] - printed[1]) > 0.3) {
+          char line[96];
+          std::snprintf(line, sizeof line, "widths pan %.2f us tilt %.2f us at %.3f s", latest[0], latest[1],
+                        board.now_ms() / 1e3);
+          out << line << std::endl;
+          printed[0] = latest[0];
+          printed[1] = latest[1];
+        }
+      }
       const std::string output = board.take_output();
-      if (!output.empty() && ::write(pty.master, output.data(), output.size()) < 0) {
-        // The client went away mid-write: it reconnects or not; the board runs on.
+      if (connected && !output.empty() && ::write(pty.master, output.data(), output.size()) < 0) {
+        // The client went away mid-write: what the board sent is lost, as on a real line.
       }
       if (!command.fast) {
         std::this_thread::sleep_until(start + std::chrono::microseconds(std::int64_t(simulated_ms * 1e3)));

@@ -14,6 +14,7 @@ struct FwsimCommand {
   bool fast = false;      ///< as fast as the host runs, not in real time
   double seconds = 0.0;   ///< stop after this much simulated time (0: run until stopped)
   bool quiet = false;     ///< no per-connection messages
+  bool print_widths = false;  ///< a line on stdout whenever a measured pulse width changes
 };
 
 /// Returns the exit code: 0 stopped (signal or --seconds); 2 bad input (no ELF, no pty).

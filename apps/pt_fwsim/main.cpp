@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
   app.add_flag("--fast", c.fast, "Run as fast as the host can instead of in real time");
   app.add_option("--seconds", c.seconds, "Stop after this much simulated time (0: until Ctrl-C)")->capture_default_str();
   app.add_flag("--quiet", c.quiet, "No message when a client opens the port");
+  app.add_flag("--print-widths", c.print_widths,
+               "Print 'widths pan P us tilt T us at S s' on stdout whenever a pulse width measured on D9/D10 changes");
   if (const auto exit_code = pantilt::apps::parse_or_exit_code(app, argc, argv)) return *exit_code;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

@@ -106,7 +106,8 @@ TEST_F(PtAim, BadInputExitsTwoWithAMessage) {
       {calib + "--target 0,0,1 --pixel 5000,10", "outside the 1920 x 1080 image"},
       {calib + "--target 0,0,1 --from 3000,1500", "--from: pan 3000"},
       {calib + "--target 0,0,1 --solver magic", "solver"},
-      {"--target 0,0,1", "--calib is required"},
+      {"--target 0,0,1", "--calib and --target are needed to aim"},
+      {"--pulses 1500,1500", "--pulses needs --device"},
   };
   for (const Case& c : cases) {
     const ToolRun r = run(c.arguments);

@@ -1,0 +1,66 @@
+/// @file servo_link.hpp
+/// The host's side of the serial link to the pantilt firmware (docs/protocol.md): a
+/// ServoLink interface and its serial implementation (libserial). Opens the port, waits for
+/// the board's banner (opening resets an Uno through DTR), checks that it is this firmware,
+/// sends every command with its checksum, checks every reply's, resends a command (they are
+/// all absolute, so a resend is safe) on a timeout or a corrupted line, and polls until a
+/// move has settled. Pulses are rounded to the firmware's 0.5 us step here and nowhere else.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "pantilt/core/error.hpp"
+
+namespace pantilt::device {
+
+/// The board could not be reached or did not do what was asked; the message says which and
+/// what to do.
+class DeviceError : public Error {
+ public:
+  using Error::Error;
+};
+
+struct ServoStatus {
+  double pan_us = 0.0;
+  double tilt_us = 0.0;
+  double target_pan_us = 0.0;
+  double target_tilt_us = 0.0;
+  bool settled = false;
+  bool attached = false;
+};
+
+class ServoLink {
+ public:
+  virtual ~ServoLink() = default;
+  /// Commands both servos (rounded to 0.5 us); throws DeviceError when the firmware refuses
+  /// (outside its limits: the reply's message) or does not answer.
+  virtual void move(double pan_us, double tilt_us) = 0;
+  virtual ServoStatus status() = 0;
+  /// Polls the status until both servos reached their targets; throws DeviceError after
+  /// `timeout_s`.
+  virtual ServoStatus wait_until_settled(double timeout_s) = 0;
+  /// "pantilt-fw 1.0.0"
+  virtual std::string firmware() const = 0;
+};
+
+struct SerialOptions {
+  double banner_timeout_s = 3.0;  ///< an Uno's bootloader takes about 1.5 s after the reset
+  double reply_timeout_s = 0.5;
+  int attempts = 4;               ///< sends of one command before giving up
+};
+
+/// Opens `port` at 115200 baud. Throws DeviceError: no such port; permission denied (with
+/// the group to join); not this firmware; no reply.
+std::unique_ptr<ServoLink> open_serial_link(const std::string& port, const SerialOptions& options = {});
+
+/// The line the host sends for a command: text, '*', the CRC-8 of the text in two hex digits.
+std::string with_checksum(const std::string& text);
+
+/// A reply's text when its checksum holds (empty optional otherwise).
+bool verify_checksum(const std::string& line, std::string& text);
+
+/// The firmware's step: a pulse rounded to 0.5 us, as text ("1512.5", "1500").
+std::string pulse_text(double pulse_us);
+
+}  // namespace pantilt::device

@@ -1,0 +1,229 @@
+// pt_aim with a board: pt_aim -> pty -> pt_fwsim (the real firmware ELF on simavr), the pulse
+// widths measured on the simulated pins equal to the pulses pt_aim computed within the 0.5 us
+// step; the clear errors; and through a relay that corrupts or drops 1 % of the bytes each
+// way, no wrong move is ever made and every command ends moved or reported as failed.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <pty.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <regex>
+#include <string>
+#include <thread>
+
+#include "support/run_tool.hpp"
+#include "support/temp_dir.hpp"
+
+extern char** environ;
+
+namespace pantilt {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::run_tool;
+using testing::ToolRun;
+
+/// pt_fwsim in the background with its widths printed to a file; stopped on destruction.
+class Fwsim {
+ public:
+  Fwsim(const fs::path& dir) : link_(dir / "board"), widths_(dir / "widths.txt") {
+    const std::string link = "--link=" + link_.string();
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, widths_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const char* argv[] = {PT_FWSIM_PATH, PT_FIRMWARE_ELF, link.c_str(), "--quiet", "--print-widths", "--seconds=120", nullptr};
+    EXPECT_EQ(posix_spawn(&pid_, PT_FWSIM_PATH, &actions, nullptr, const_cast<char**>(argv), environ), 0);
+    posix_spawn_file_actions_destroy(&actions);
+    for (int i = 0; i < 500 && !fs::exists(link_); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ~Fwsim() {
+    ::kill(pid_, SIGTERM);
+    int status = 0;
+    ::waitpid(pid_, &status, 0);
+  }
+  const fs::path& port() const { return link_; }
+  /// The last widths pt_fwsim measured (pan, tilt), after `wait_ms` of wall time.
+  std::pair<double, double> last_widths(int wait_ms = 150) const {
+    std::this_thread::sleep_for(std::chrono::milliseconds(wait_ms));
+    std::ifstream file(widths_);
+    std::string line;
+    std::string last;
+    while (std::getline(file, line)) {
+      if (line.rfind("widths ", 0) == 0) last = line;
+    }
+    std::smatch m;
+    if (!std::regex_search(last, m, std::regex("pan ([0-9.]+) us tilt ([0-9.]+) us"))) return {0.0, 0.0};
+    return {std::stod(m[1]), std::stod(m[2])};
+  }
+
+ private:
+  fs::path link_;
+  fs::path widths_;
+  pid_t pid_ = 0;
+};
+
+std::pair<double, double> firmware_steps(const std::string& out) {
+  std::smatch pan;
+  std::smatch tilt;
+  const std::string text = out;
+  std::regex_search(text, pan, std::regex("pan .*firmware step: ([0-9.]+) us"));
+  std::regex_search(text, tilt, std::regex("tilt .*firmware step: ([0-9.]+) us"));
+  return {pan.empty() ? 0.0 : std::stod(pan[1]), tilt.empty() ? 0.0 : std::stod(tilt[1])};
+}
+
+TEST(PtAimDevice, TheMeasuredWidthsAreThePulsesPtAimComputed) {
+  testing::TempDir dir;
+  Fwsim board(dir.path());
+  ASSERT_TRUE(fs::exists(board.port()));
+  for (const char* target : {"0.3,-0.2,2.0", "-0.3,0.25,1.5", "0.05,0.1,3.0"}) {
+    const ToolRun r = run_tool(PT_AIM_PATH,
+                               std::string("--calib ") + PANTILT_SOURCE_DIR + "/examples/paper-rig.yaml --target=" + target +
+                                   " --device " + board.port().string(),
+                               dir.path());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("settled"), std::string::npos) << r.out;
+    const auto [pan, tilt] = firmware_steps(r.out);
+    const auto [measured_pan, measured_tilt] = board.last_widths();
+    // Edges are timed to the instruction (0.06-0.2 us); the firmware's step is 0.5 us.
+    EXPECT_NEAR(measured_pan, pan, 0.25) << target;
+    EXPECT_NEAR(measured_tilt, tilt, 0.25) << target;
+  }
+  const ToolRun raw = run_tool(PT_AIM_PATH, "--device " + board.port().string() + " --pulses 1234.5,1765", dir.path());
+  ASSERT_EQ(raw.exit_code, 0) << raw.err;
+  const auto [pan, tilt] = board.last_widths();
+  EXPECT_NEAR(pan, 1234.5, 0.25);
+  EXPECT_NEAR(tilt, 1765.0, 0.25);
+}
+
+TEST(PtAimDevice, DeviceProblemsExitFourWithAClearMessage) {
+  testing::TempDir dir;
+  Fwsim board(dir.path());
+  const ToolRun refused = run_tool(PT_AIM_PATH, "--device " + board.port().string() + " --pulses 2450,1500", dir.path());
+  EXPECT_EQ(refused.exit_code, 4);
+  EXPECT_NE(refused.err.find("refused the move: error:3 pan 2450 outside 600..2400"), std::string::npos) << refused.err;
+  const ToolRun absent = run_tool(PT_AIM_PATH, "--device " + (dir.path() / "nothing").string() + " --pulses 1500,1500", dir.path());
+  EXPECT_EQ(absent.exit_code, 4);
+  EXPECT_NE(absent.err.find("no such port"), std::string::npos) << absent.err;
+  // Something that is not the firmware: a pty nobody answers on.
+  int master = -1;
+  int slave = -1;
+  char name[256];
+  ASSERT_EQ(::openpty(&master, &slave, name, nullptr, nullptr), 0);
+  const ToolRun silent = run_tool(PT_AIM_PATH, std::string("--device ") + name + " --pulses 1500,1500", dir.path());
+  EXPECT_EQ(silent.exit_code, 4);
+  EXPECT_NE(silent.err.find("no valid reply"), std::string::npos) << silent.err;
+  ::close(slave);
+  ::close(master);
+}
+
+/// A pty for the host whose bytes go to and from the board's port, each byte corrupted (a bit
+/// flipped) or dropped with probability `rate`, each way.
+class NoisyRelay {
+ public:
+  NoisyRelay(const fs::path& board_port, double rate) : rate_(rate) {
+    char name[256];
+    termios raw{};
+    cfmakeraw(&raw);
+    EXPECT_EQ(::openpty(&host_master_, &host_slave_, name, &raw, nullptr), 0);
+    path_ = name;
+    board_ = ::open(board_port.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK);
+    termios board_raw{};
+    ::tcgetattr(board_, &board_raw);
+    cfmakeraw(&board_raw);
+    ::tcsetattr(board_, TCSANOW, &board_raw);
+    ::fcntl(host_master_, F_SETFL, ::fcntl(host_master_, F_GETFL) | O_NONBLOCK);
+    thread_ = std::thread([this] { run(); });
+  }
+  ~NoisyRelay() {
+    stop_ = true;
+    thread_.join();
+    ::close(board_);
+    ::close(host_slave_);
+    ::close(host_master_);
+  }
+  const std::string& path() const { return path_; }
+  int damaged() const { return damaged_; }
+
+ private:
+  void forward(int from, int to, std::mt19937& rng) {
+    char buffer[256];
+    const ssize_t n = ::read(from, buffer, sizeof buffer);
+    for (ssize_t i = 0; i < n; ++i) {
+      const double u = std::uniform_real_distribution<double>(0, 1)(rng);
+      if (u < rate_ / 2) {
+        ++damaged_;
+        continue;  // dropped
+      }
+      char c = buffer[i];
+      if (u < rate_) {
+        ++damaged_;
+        c = char(c ^ (1 << (rng() % 8)));
+      }
+      if (::write(to, &c, 1) != 1) return;
+    }
+  }
+  void run() {
+    std::mt19937 rng(99);
+    while (!stop_) {
+      forward(host_master_, board_, rng);
+      forward(board_, host_master_, rng);
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+  }
+  double rate_;
+  int host_master_ = -1;
+  int host_slave_ = -1;
+  int board_ = -1;
+  std::string path_;
+  std::thread thread_;
+  std::atomic<bool> stop_{false};
+  std::atomic<int> damaged_{0};
+};
+
+TEST(PtAimDevice, ThroughALineThatCorruptsOnePercentNoWrongMoveIsMade) {
+  testing::TempDir dir;
+  Fwsim board(dir.path());
+  NoisyRelay relay(board.port(), 0.01);
+  std::mt19937 rng(5);
+  std::pair<double, double> previous{1500.0, 1500.0};
+  int moved = 0;
+  int failed = 0;
+  for (int i = 0; i < 30; ++i) {
+    const double pan = 1000 + 0.5 * double(rng() % 1600);
+    const double tilt = 1000 + 0.5 * double(rng() % 1600);
+    char pulses[64];
+    std::snprintf(pulses, sizeof pulses, "%.1f,%.1f", pan, tilt);
+    // The relay holds the board's port open: no reset, no banner to wait for.
+    const ToolRun r = run_tool(PT_AIM_PATH, "--banner-timeout 0.2 --device " + relay.path() + " --pulses " + pulses, dir.path());
+    if (r.exit_code != 0) std::cout << "failed as reported: " << r.err;
+    const auto [measured_pan, measured_tilt] = board.last_widths(120);
+    const bool at_new = std::abs(measured_pan - pan) < 0.25 && std::abs(measured_tilt - tilt) < 0.25;
+    const bool at_old = std::abs(measured_pan - previous.first) < 0.25 && std::abs(measured_tilt - previous.second) < 0.25;
+    if (r.exit_code == 0) {
+      EXPECT_TRUE(at_new) << pulses << ": reported moved, measured " << measured_pan << ", " << measured_tilt;
+      ++moved;
+    } else {
+      EXPECT_EQ(r.exit_code, 4) << r.err;
+      EXPECT_FALSE(r.err.empty());
+      // Failed: the board is where it was, or (the reply was lost) where it was told to go.
+      EXPECT_TRUE(at_new || at_old) << pulses << ": failed and measured " << measured_pan << ", " << measured_tilt;
+      ++failed;
+    }
+    if (at_new) previous = {pan, tilt};
+  }
+  std::cout << moved << " moved, " << failed << " reported failed, " << relay.damaged() << " bytes damaged\n";
+  EXPECT_GT(relay.damaged(), 0);
+  EXPECT_GT(moved, 20);
+}
+
+}  // namespace
+}  // namespace pantilt
