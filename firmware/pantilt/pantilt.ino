@@ -13,20 +13,20 @@
 
 #include "protocol.h"
 
-namespace {
+// File-local with `static`, not an unnamed namespace: the Arduino IDE writes prototypes for
+// the .ino's functions at global scope.
+static pantilt_fw::State state;
+static pantilt_fw::LineAssembler assembler;
+static volatile uint8_t frames_elapsed = 0;  // counted by the overflow interrupt, consumed by loop()
+static char reply[96];
 
-pantilt_fw::State state;
-pantilt_fw::LineAssembler assembler;
-volatile uint8_t frames_elapsed = 0;  // counted by the overflow interrupt, consumed by loop()
-char reply[96];
-
-void send_line(const char* line) {
+static void send_line(const char* line) {
   Serial.print(line);
   Serial.print('\n');
 }
 
 /// 16-bit timer registers are written through a shared temporary byte: with interrupts off.
-void write_widths() {
+static void write_widths() {
   const uint8_t sreg = SREG;
   cli();
   OCR1A = state.current_half_us[pantilt_fw::kPan] - 1;
@@ -34,7 +34,7 @@ void write_widths() {
   SREG = sreg;
 }
 
-void set_attached(bool attached) {
+static void set_attached(bool attached) {
   if (attached) {
     TCCR1A |= _BV(COM1A1) | _BV(COM1B1);
   } else {
@@ -42,7 +42,7 @@ void set_attached(bool attached) {
   }
 }
 
-void load_settings() {
+static void load_settings() {
   uint8_t bytes[pantilt_fw::kSettingsBytes];
   eeprom_read_block(bytes, nullptr, sizeof bytes);
   pantilt_fw::Settings settings = pantilt_fw::default_settings();
@@ -54,14 +54,12 @@ void load_settings() {
   pantilt_fw::init_state(state, settings);
 }
 
-void save_settings() {
+static void save_settings() {
   uint8_t bytes[pantilt_fw::kSettingsBytes];
   pantilt_fw::encode_settings(state.settings, bytes);
   eeprom_update_block(bytes, nullptr, sizeof bytes);
   state.settings_changed = false;
 }
-
-}  // namespace
 
 // After a watchdog reset the watchdog stays on with its shortest timeout: switch it off
 // before the C runtime and Arduino's init() run (avr-libc's .init3 idiom).

@@ -1,7 +1,7 @@
 // The real firmware ELF on a simulated ATmega328P (sim_board.hpp): the banner, every command
 // and its reply, pulse widths equal to the command within the 0.5 us step, limits, the slew
 // profile, garbage and bad checksums answered and never run, EEPROM limits across a reset,
-// the watchdog after a hang, and 2,000 random lines without a pulse outside the limits.
+// the watchdog after a hang, and 10,000 random lines without a pulse outside the limits.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -152,7 +152,7 @@ TEST_F(Firmware, RandomLinesNeverTakeAPulseOutsideTheLimits) {
   board_.take_widths(0);
   board_.take_widths(1);
   int replies = 0;
-  for (int i = 0; i < 2000; ++i) {
+  for (int i = 0; i < 10000; ++i) {
     std::string line;
     switch (rng() % 4) {
       case 0: line = "M " + std::to_string(500 + rng() % 2000) + " " + std::to_string(500 + rng() % 2000); break;
@@ -174,7 +174,7 @@ TEST_F(Firmware, RandomLinesNeverTakeAPulseOutsideTheLimits) {
     }
   }
   board_.run_ms(100);
-  EXPECT_GT(replies, 1900);
+  EXPECT_GT(replies, 9500);
   for (int joint = 0; joint < 2; ++joint) {
     const std::vector<double> widths = board_.take_widths(joint);
     ASSERT_GT(widths.size(), 50u);
