@@ -40,6 +40,7 @@ add_library(pantilt_io
   src/io/atomic_file.cpp
   src/io/calibration_file.cpp
   src/io/dataset.cpp
+  src/io/urdf.cpp
   src/io/yaml_reader.cpp)
 add_library(pantilt::io ALIAS pantilt_io)
 set_target_properties(pantilt_io PROPERTIES EXPORT_NAME io OUTPUT_NAME pantilt_io)

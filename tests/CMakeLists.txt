@@ -22,9 +22,12 @@ pantilt_add_test(core_test
   LIBRARIES pantilt::core pantilt::sim)
 
 pantilt_add_test(io_test
-  SOURCES io/calibration_file_test.cpp
+  SOURCES io/calibration_file_test.cpp io/urdf_test.cpp
   LIBRARIES pantilt::io pantilt::sim)
 target_compile_definitions(io_test PRIVATE PANTILT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
+target_link_libraries(io_test PRIVATE PkgConfig::TINYXML2)
 
 if(PANTILT_BUILD_APPS)
   pantilt_add_test(apps_test

@@ -20,6 +20,7 @@
 #include "pantilt/io/atomic_file.hpp"
 #include "pantilt/io/calibration_file.hpp"
 #include "pantilt/io/dataset.hpp"
+#include "pantilt/io/urdf.hpp"
 #include "pantilt/report/calibration_report.hpp"
 #include "pantilt/version.hpp"
 #include "pantilt/vision/dataset_corners.hpp"
@@ -206,6 +207,7 @@ int run_calibrate(const CalibrateCommand& command, std::ostream& out, std::ostre
     io::write_calibration(command.out, calibration);
     if (!command.report.empty()) io::write_file_atomically(command.report, text);
     if (!command.save_corners.empty()) io::write_file_atomically(command.save_corners, corners_csv);
+    if (!command.urdf.empty()) io::write_file_atomically(command.urdf, io::format_urdf(result.model));
     if (!command.report_dir.empty()) {
       // The rest frame's image when there is one, else the report draws on a grey canvas.
       const io::DatasetFrame& rest = dataset.frames[std::size_t(std::max(0, dataset.rest_frame))];

@@ -12,6 +12,7 @@ struct CalibrateCommand {
   std::string method = "rigid";
   std::string report;  ///< optional: the summary also written here
   std::string report_dir;  ///< optional: report.png and report.txt written here
+  std::string urdf;        ///< optional: the calibrated rig as URDF
   double pixel_sigma_px = 0.1;
   std::string noise = "auto";  ///< rgbd, isotropic, or auto (rgbd when frames.csv names depth images)
   double sigma_mm = 1.0;       ///< isotropic noise per coordinate

@@ -47,6 +47,9 @@ int main(int argc, char** argv) {
   app.add_flag("--corners-only", c.corners_only, "Calibrate from corners.csv even when the dataset has images");
   app.add_option("--save-corners", c.save_corners,
                  "Also write the 3D corners found in the images to this file (corners.csv format)");
+  app.add_option("--urdf", c.urdf,
+                 "Also write the calibrated rig as URDF (pan and tilt revolute joints with the calibrated axes, "
+                 "origins and limits, and the camera's optical frame) for ROS tools");
   app.add_option("--threads", c.threads, "Frames processed in parallel (0: one per core)")->capture_default_str();
   if (const auto exit_code = pantilt::apps::parse_or_exit_code(app, argc, argv)) return *exit_code;
   return pantilt::apps::run_calibrate(c, std::cout, std::cerr);

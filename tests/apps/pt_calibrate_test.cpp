@@ -43,12 +43,14 @@ TEST_F(PtCalibrate, RecoversTheTruthWithinItsSigmasAndAimsWithIt) {
   // The dataset has no images (so frames.csv names no depth): say that its corners are RGB-D.
   const ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --noise rgbd --out " + calib.string() +
                                                " --report " + (dir_.path() / "report.txt").string() + " --report-dir " +
-                                               (dir_.path() / "report").string());
+                                               (dir_.path() / "report").string() + " --urdf " +
+                                               (dir_.path() / "rig.urdf").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // Without images the report draws on a grey canvas: a PNG all the same.
   const io::PngInfo picture = io::read_png_info(dir_.path() / "report/report.png");
   EXPECT_EQ(picture.width, 1600);
   EXPECT_EQ(slurp(dir_.path() / "report/report.txt"), slurp(dir_.path() / "report.txt"));
+  EXPECT_NE(slurp(dir_.path() / "rig.urdf").find("<joint name=\"pan\" type=\"revolute\">"), std::string::npos);
   EXPECT_NE(r.out.find("method rigid: 39 frames, 2730 corners"), std::string::npos) << r.out;
   EXPECT_EQ(slurp(dir_.path() / "report.txt") + "wrote " + calib.string() + "\nwrote " +
                 (dir_.path() / "report").string() + "/report.png and report.txt\n",
