@@ -91,7 +91,7 @@ target_link_libraries(pantilt_device PUBLIC pantilt_core PRIVATE PkgConfig::LIBS
 add_library(pantilt_pantilt INTERFACE)
 add_library(pantilt::pantilt ALIAS pantilt_pantilt)
 set_target_properties(pantilt_pantilt PROPERTIES EXPORT_NAME pantilt)
-target_link_libraries(pantilt_pantilt INTERFACE pantilt_core pantilt_io pantilt_sim pantilt_render pantilt_vision pantilt_calib pantilt_report)
+target_link_libraries(pantilt_pantilt INTERFACE pantilt_core pantilt_io pantilt_sim pantilt_render pantilt_vision pantilt_calib pantilt_report pantilt_device)
 
 # --- the firmware: cross-compiled with avr-gcc when it is present (firmware/CMakeLists.txt) ----
 find_program(PANTILT_AVR_GCC avr-gcc)
@@ -144,7 +144,7 @@ endif()
 
 # --- install and the exported package ------------------------------------------------------
 set(PANTILT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pantilt)
-install(TARGETS pantilt_core pantilt_io pantilt_sim pantilt_render pantilt_vision pantilt_calib pantilt_report pantilt_pantilt EXPORT pantiltTargets
+install(TARGETS pantilt_core pantilt_io pantilt_sim pantilt_render pantilt_vision pantilt_calib pantilt_report pantilt_device pantilt_pantilt EXPORT pantiltTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
