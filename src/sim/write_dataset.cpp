@@ -2,15 +2,13 @@
 // frames in parallel. Everything goes into a temporary directory that is renamed into place.
 #include <yaml-cpp/yaml.h>
 
-#include <atomic>
 #include <cstdio>
-#include <mutex>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <thread>
 #include <unistd.h>
 
 #include "pantilt/core/error.hpp"
+#include "pantilt/core/parallel_for.hpp"
 #include "pantilt/io/atomic_file.hpp"
 #include "pantilt/io/calibration_file.hpp"
 #include "pantilt/io/dataset.hpp"
@@ -140,34 +138,14 @@ void write_dataset(const Scenario& s, const std::filesystem::path& directory, co
       fs::create_directory(temporary / "color");
       if (s.sensor.has_depth) fs::create_directory(temporary / "depth");
       const RayMap rays(s.truth.camera);
-      std::atomic<int> next{0};
-      std::atomic<int> done{0};
-      std::mutex failure_mutex;
-      std::exception_ptr failure;
-      const auto work = [&]() {
-        for (int k = next++; k < int(frames.size()); k = next++) {
-          try {
-            const RenderedFrame image = render_frame(s, frames[std::size_t(k)], rays);
-            write_png(temporary / frame_name("color", frames[std::size_t(k)].frame), image.color);
-            if (!image.depth.empty()) write_png(temporary / frame_name("depth", frames[std::size_t(k)].frame), image.depth);
-          } catch (...) {
-            const std::lock_guard<std::mutex> lock(failure_mutex);
-            if (!failure) failure = std::current_exception();
-            next = int(frames.size());
-          }
-          const int finished = ++done;
-          if (options.progress) {
-            const std::lock_guard<std::mutex> lock(failure_mutex);
-            options.progress(finished, int(frames.size()));
-          }
-        }
-      };
-      const unsigned threads = options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
-      std::vector<std::thread> pool;
-      for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-      work();
-      for (std::thread& t : pool) t.join();
-      if (failure) std::rethrow_exception(failure);
+      parallel_for(
+          frames.size(), options.threads,
+          [&](std::size_t k) {
+            const RenderedFrame image = render_frame(s, frames[k], rays);
+            write_png(temporary / frame_name("color", frames[k].frame), image.color);
+            if (!image.depth.empty()) write_png(temporary / frame_name("depth", frames[k].frame), image.depth);
+          },
+          options.progress);
     }
     if (fs::exists(directory)) fs::remove(directory);  // the empty directory it replaces
     fs::rename(temporary, directory);

@@ -4,16 +4,13 @@
 #include "pantilt/vision/dataset_corners.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 #include <optional>
-#include <mutex>
 #include <opencv2/imgcodecs.hpp>
-#include <thread>
 
 #include "pantilt/core/error.hpp"
+#include "pantilt/core/parallel_for.hpp"
 #include "pantilt/vision/board_detection.hpp"
 #include "pantilt/vision/corner_order.hpp"
 #include "pantilt/vision/corners_3d.hpp"
@@ -123,32 +120,8 @@ DatasetCorners dataset_corners(const io::Dataset& dataset, const CornerOptions& 
 
   // 1. Every frame, in parallel.
   std::vector<RawFrame> raw(dataset.frames.size());
-  std::atomic<std::size_t> next{0};
-  std::atomic<int> done{0};
-  std::mutex mutex;
-  std::exception_ptr failure;
-  const auto work = [&]() {
-    for (std::size_t k = next++; k < raw.size(); k = next++) {
-      try {
-        raw[k] = process_frame(dataset, k, out.mode, options);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(mutex);
-        if (!failure) failure = std::current_exception();
-        next = raw.size();
-      }
-      const int finished = ++done;
-      if (options.progress) {
-        const std::lock_guard<std::mutex> lock(mutex);
-        options.progress(finished, int(raw.size()));
-      }
-    }
-  };
-  const unsigned threads = options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < std::min<unsigned>(threads, unsigned(raw.size())); ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  parallel_for(raw.size(), options.threads,
+               [&](std::size_t k) { raw[k] = process_frame(dataset, k, out.mode, options); }, options.progress);
 
   // 2. The canonical order: the rest frame's, then outwards in pulses, each frame matched to
   // the nearest frame already ordered.
