@@ -42,12 +42,12 @@ class RigidCornerResidual : public ceres::SizedCostFunction<3, 6, 6, 1, 1, 3> {
     if (jacobians[0] != nullptr) {
       Jacobian6 j(jacobians[0]);
       j.leftCols<3>() = minus_w_rt * pan.d_origin();
-      j.rightCols<3>() = minus_w_rt * pan.d_direction;
+      j.rightCols<3>() = minus_w_rt * pan.d_direction();
     }
     if (jacobians[1] != nullptr) {
       Jacobian6 j(jacobians[1]);
       j.leftCols<3>() = minus_w * tilt.d_origin();
-      j.rightCols<3>() = minus_w * tilt.d_direction;
+      j.rightCols<3>() = minus_w * tilt.d_direction();
     }
     // The angles enter negated (A(-pan), A(-tilt)).
     if (jacobians[2] != nullptr) Eigen::Vector3d::Map(jacobians[2]) = -(minus_w_rt * pan.d_angle());
@@ -64,33 +64,36 @@ class RigidCornerResidual : public ceres::SizedCostFunction<3, 6, 6, 1, 1, 3> {
   }
 
  private:
-  /// x turned by angle about the line (origin, direction) = line[0..2], line[3..5], and the
-  /// pieces of its derivatives.
+  /// x turned by angle about the line (origin, direction) = line[0..2], line[3..5], and its
+  /// derivatives, computed only when asked for (residual-only evaluations skip them).
   struct Turn {
-    Turn(const double* line, double angle_rad, const Eigen::Vector3d& x) : origin(line), direction(line + 3) {
-      const double c = std::cos(angle_rad);
-      const double s = std::sin(angle_rad);
+    Turn(const double* line, double angle_rad, const Eigen::Vector3d& x)
+        : origin(line), direction(line + 3), c(std::cos(angle_rad)), s(std::sin(angle_rad)), u(x - origin) {
       const Eigen::Vector3d n = direction;
       Eigen::Matrix3d n_cross;
       n_cross << 0, -n.z(), n.y(), n.z(), 0, -n.x(), -n.y(), n.x(), 0;
       rotation = c * Eigen::Matrix3d::Identity() + s * n_cross + (1 - c) * n * n.transpose();
-      const Eigen::Vector3d u = x - origin;
       offset = rotation * u;
       turned = origin + offset;
-      Eigen::Matrix3d u_cross;
-      u_cross << 0, -u.z(), u.y(), u.z(), 0, -u.x(), -u.y(), u.x(), 0;
-      d_direction = (-s * u_cross + (1 - c) * (n.dot(u) * Eigen::Matrix3d::Identity() + n * u.transpose())) *
-                    (Eigen::Matrix3d::Identity() - n * n.transpose());
     }
     Eigen::Matrix3d d_origin() const { return Eigen::Matrix3d::Identity() - rotation; }
     Eigen::Vector3d d_angle() const { return direction.cross(offset); }
+    Eigen::Matrix3d d_direction() const {
+      const Eigen::Vector3d n = direction;
+      Eigen::Matrix3d u_cross;
+      u_cross << 0, -u.z(), u.y(), u.z(), 0, -u.x(), -u.y(), u.x(), 0;
+      return (-s * u_cross + (1 - c) * (n.dot(u) * Eigen::Matrix3d::Identity() + n * u.transpose())) *
+             (Eigen::Matrix3d::Identity() - n * n.transpose());
+    }
 
     Eigen::Map<const Eigen::Vector3d> origin;
     Eigen::Map<const Eigen::Vector3d> direction;
+    double c;
+    double s;
+    Eigen::Vector3d u;  ///< x - o
     Eigen::Matrix3d rotation;
     Eigen::Vector3d offset;  ///< R (x - o)
     Eigen::Vector3d turned;  ///< o + R (x - o)
-    Eigen::Matrix3d d_direction;
   };
 
   const Eigen::Vector3d measured_m_;
