@@ -82,9 +82,12 @@ target_link_libraries(pantilt_report PUBLIC pantilt_core pantilt_calib ${OpenCV_
 # --- pantilt::device: the serial link to the firmware, libserial (pkg-config only) ------------
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBSERIAL REQUIRED IMPORTED_TARGET libserial)
-add_library(pantilt_device src/device/servo_link.cpp)
+# The firmware's protocol code (plain C++) is compiled in: one CRC-8 and one grammar for both
+# ends of the line.
+add_library(pantilt_device src/device/servo_link.cpp firmware/pantilt/protocol.cpp)
 add_library(pantilt::device ALIAS pantilt_device)
 set_target_properties(pantilt_device PROPERTIES EXPORT_NAME device OUTPUT_NAME pantilt_device)
+target_include_directories(pantilt_device PRIVATE ${PROJECT_SOURCE_DIR}/firmware/pantilt)
 target_link_libraries(pantilt_device PUBLIC pantilt_core PRIVATE PkgConfig::LIBSERIAL)
 
 # --- pantilt::pantilt: everything ----------------------------------------------------------

@@ -16,9 +16,9 @@ target_link_libraries(bench_vision PRIVATE pantilt::vision pantilt::render panti
 
 # The firmware's round trips on the simulated board (needs the ELF and libsimavr).
 if(TARGET pantilt_fwsim)
-  add_executable(bench_firmware bench_firmware.cpp ${PROJECT_SOURCE_DIR}/firmware/pantilt/protocol.cpp)
+  add_executable(bench_firmware bench_firmware.cpp)
   target_include_directories(bench_firmware PRIVATE ${PROJECT_SOURCE_DIR}/firmware/pantilt)
-  target_link_libraries(bench_firmware PRIVATE pantilt::fwsim)
+  target_link_libraries(bench_firmware PRIVATE pantilt::fwsim pantilt::device)
   target_compile_definitions(bench_firmware PRIVATE PT_FIRMWARE_ELF="${PANTILT_FIRMWARE_ELF}")
   add_dependencies(bench_firmware pantilt_firmware)
 endif()

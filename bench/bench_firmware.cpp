@@ -11,15 +11,12 @@
 #include <vector>
 
 #include "pantilt/fwsim/sim_board.hpp"
+#include "pantilt/device/servo_link.hpp"
 #include "protocol.h"
 
 namespace {
 
-std::string with_checksum(const std::string& text) {
-  char suffix[4];
-  std::snprintf(suffix, sizeof suffix, "*%02X", pantilt_fw::crc8(reinterpret_cast<const uint8_t*>(text.data()), text.size()));
-  return text + suffix;
-}
+using pantilt::device::with_checksum;  // the host link's: the CRC-8 the firmware checks
 
 }  // namespace
 

@@ -105,7 +105,8 @@ pantilt_add_test(vision_dataset_test
 
 # The firmware's protocol and command logic, compiled for the host from firmware/pantilt.
 pantilt_add_test(firmware_protocol_test
-  SOURCES firmware/protocol_test.cpp ${PROJECT_SOURCE_DIR}/firmware/pantilt/protocol.cpp)
+  SOURCES firmware/protocol_test.cpp
+  LIBRARIES pantilt::device)
 target_include_directories(firmware_protocol_test PRIVATE ${PROJECT_SOURCE_DIR}/firmware/pantilt)
 
 # The same code under libFuzzer (clang), run for a bounded number of inputs as a test.
@@ -127,8 +128,8 @@ endif()
 # The real firmware ELF on a simulated ATmega328P (libsimavr).
 if(TARGET pantilt_fwsim)
   pantilt_add_test(firmware_sim_test
-    SOURCES firmware/firmware_sim_test.cpp ${PROJECT_SOURCE_DIR}/firmware/pantilt/protocol.cpp
-    LIBRARIES pantilt::fwsim)
+    SOURCES firmware/firmware_sim_test.cpp
+    LIBRARIES pantilt::fwsim pantilt::device)
   target_include_directories(firmware_sim_test PRIVATE ${PROJECT_SOURCE_DIR}/firmware/pantilt)
   target_compile_definitions(firmware_sim_test PRIVATE PT_FIRMWARE_ELF="${PANTILT_FIRMWARE_ELF}")
   add_dependencies(firmware_sim_test pantilt_firmware)

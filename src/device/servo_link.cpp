@@ -16,19 +16,11 @@
 #include <thread>
 
 #include "pantilt/core/servo_map.hpp"
+#include "protocol.h"
 
 namespace pantilt::device {
 
 namespace {
-
-std::uint8_t crc8(const std::string& text) {
-  std::uint8_t crc = 0;
-  for (const char c : text) {
-    crc ^= std::uint8_t(c);
-    for (int bit = 0; bit < 8; ++bit) crc = (crc & 0x80) != 0 ? std::uint8_t((crc << 1) ^ 0x07) : std::uint8_t(crc << 1);
-  }
-  return crc;
-}
 
 class OwnedPort {
  public:
@@ -177,7 +169,8 @@ class SerialLink : public ServoLink {
 
 std::string with_checksum(const std::string& text) {
   char suffix[4];
-  std::snprintf(suffix, sizeof suffix, "*%02X", crc8(text));
+  std::snprintf(suffix, sizeof suffix, "*%02X",
+                pantilt_fw::crc8(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
   return text + suffix;
 }
 

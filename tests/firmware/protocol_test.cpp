@@ -2,6 +2,7 @@
 // every command and reply, the checksums, line assembly (CR, LF, CRLF, overflow), the
 // settings' bytes, and over 10,000 random lines (valid and invalid) no pulse leaves the
 // limits.
+#include "pantilt/device/servo_link.hpp"
 #include "protocol.h"
 
 #include <gtest/gtest.h>
@@ -12,12 +13,7 @@
 namespace pantilt_fw {
 namespace {
 
-/// "text*HH" with the line's CRC-8, as the host sends it.
-std::string with_checksum(const std::string& text) {
-  char suffix[4];
-  std::snprintf(suffix, sizeof suffix, "*%02X", crc8(reinterpret_cast<const uint8_t*>(text.data()), text.size()));
-  return text + suffix;
-}
+using pantilt::device::with_checksum;  // the host link's: the CRC-8 the firmware checks
 
 /// The reply's text without its checksum; fails the test when the checksum is wrong.
 std::string run(State& state, const std::string& line) {
