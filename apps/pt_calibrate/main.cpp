@@ -37,7 +37,8 @@ int main(int argc, char** argv) {
                  "detector noise across it), isotropic, or auto (rgbd when frames.csv names depth images); "
                  "for corners.csv (corners from images follow --mode)")
       ->capture_default_str();
-  app.add_option("--pixel-sigma", c.pixel_sigma_px, "rgbd: corner detection noise in px (the lateral part)")
+  app.add_option("--pixel-sigma", c.pixel_sigma_px, "Corner detection noise in px: rgbd, the lateral part of the noise model; rgb (PnP), the "
+                 "scale of each corner's covariance")
       ->capture_default_str();
   app.add_option("--sigma-mm", c.sigma_mm, "isotropic: noise of each coordinate in mm")->capture_default_str();
   app.add_option("--mode", c.mode,
