@@ -79,6 +79,11 @@ add_library(pantilt::report ALIAS pantilt_report)
 set_target_properties(pantilt_report PROPERTIES EXPORT_NAME report OUTPUT_NAME pantilt_report)
 target_link_libraries(pantilt_report PUBLIC pantilt_core pantilt_calib ${OpenCV_LIBS} PRIVATE pantilt_io)
 
+# --- pantilt::eval: the paper's targeting experiment on the synthetic rig (pt_eval), not installed --
+add_library(pantilt_eval STATIC src/eval/targeting.cpp src/eval/chart.cpp)
+add_library(pantilt::eval ALIAS pantilt_eval)
+target_link_libraries(pantilt_eval PUBLIC pantilt_sim pantilt_calib ${OpenCV_LIBS} PRIVATE pantilt_vision pantilt_io)
+
 # --- pantilt::device: the serial link to the firmware, libserial (pkg-config only) ------------
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBSERIAL REQUIRED IMPORTED_TARGET libserial)

@@ -17,6 +17,10 @@ add_executable(pt_calibrate pt_calibrate/main.cpp pt_calibrate/calibrate_command
 target_link_libraries(pt_calibrate PRIVATE pantilt::calib pantilt::vision pantilt::report pantilt::io pantilt_apps_common CLI11::CLI11)
 install(TARGETS pt_calibrate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+add_executable(pt_eval pt_eval/main.cpp pt_eval/eval_command.cpp)
+target_link_libraries(pt_eval PRIVATE pantilt::eval pantilt::io pantilt_apps_common CLI11::CLI11)
+install(TARGETS pt_eval RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
 if(TARGET pantilt_fwsim)
   add_executable(pt_fwsim pt_fwsim/main.cpp pt_fwsim/fwsim_command.cpp)
   target_link_libraries(pt_fwsim PRIVATE pantilt::fwsim pantilt_apps_common CLI11::CLI11)

@@ -49,6 +49,12 @@ if(PANTILT_BUILD_APPS)
     PT_CALIBRATE_PATH="$<TARGET_FILE:pt_calibrate>" PT_AIM_PATH="$<TARGET_FILE:pt_aim>")
   add_dependencies(pt_calibrate_test pt_sim pt_calibrate pt_aim)
 
+  pantilt_add_test(pt_eval_test
+    SOURCES apps/pt_eval_test.cpp
+    LIBRARIES ${OpenCV_LIBS})
+  target_compile_definitions(pt_eval_test PRIVATE PT_EVAL_PATH="$<TARGET_FILE:pt_eval>")
+  add_dependencies(pt_eval_test pt_eval)
+
   pantilt_add_test(pt_calibrate_images_test
     SOURCES apps/pt_calibrate_images_test.cpp
     LIBRARIES pantilt::io pantilt::vision
@@ -70,6 +76,10 @@ add_test(NAME install_and_consume
     -DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}
     -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_consume.cmake)
+
+pantilt_add_test(eval_test
+  SOURCES eval/targeting_test.cpp
+  LIBRARIES pantilt::eval)
 
 pantilt_add_test(sim_test
   SOURCES sim/scenario_test.cpp io/dataset_test.cpp

@@ -65,14 +65,30 @@ void print_text(const AimResult& r, AimSolver solver, std::ostream& out) {
 
 }  // namespace
 
-/// Sends the pulses to the board and waits until its servos settled; the exit code.
-int move_device(const AimCommand& command, double pan_us, double tilt_us, std::ostream& out, std::ostream& err) {
+/// Sends the pulses to the board and waits until its servos settled; the exit code. With a
+/// model whose servos have backlash, a move from above goes through a take-up pulse first, so
+/// that each servo arrives from below, as the aim's pulses assume.
+int move_device(const AimCommand& command, double pan_us, double tilt_us, const PanTiltModeld* model,
+                std::ostream& out, std::ostream& err) {
   const std::string& port = *command.device;
   const double timeout_s = command.settle_timeout_s;
   try {
     device::SerialOptions options;
     options.banner_timeout_s = command.banner_timeout_s;
     const std::unique_ptr<device::ServoLink> link = device::open_serial_link(port, options);
+    if (model != nullptr) {
+      const device::ServoStatus now = link->status();
+      const std::optional<double> pan_take_up =
+          take_up_pulse_us(model->pan_servo, quantise_pulse_us(pan_us), now.target_pan_us);
+      const std::optional<double> tilt_take_up =
+          take_up_pulse_us(model->tilt_servo, quantise_pulse_us(tilt_us), now.target_tilt_us);
+      if (pan_take_up || tilt_take_up) {
+        link->move(pan_take_up.value_or(pan_us), tilt_take_up.value_or(tilt_us));
+        const device::ServoStatus s = link->wait_until_settled(timeout_s);
+        out << "device      " << port << ": took up the backlash at pan " << s.pan_us << " us, tilt " << s.tilt_us
+            << " us\n";
+      }
+    }
     link->move(pan_us, tilt_us);
     const device::ServoStatus s = link->wait_until_settled(timeout_s);
     out << "device      " << port << " (" << link->firmware() << "): moved to pan " << s.pan_us << " us, tilt "
@@ -94,14 +110,16 @@ int run_aim(const AimCommand& command, std::ostream& out, std::ostream& err) {
       err << "pt_aim: " << e.what() << "\n";
       return kExitBadInput;
     }
-    return move_device(command, pulses[0], pulses[1], out, err);
+    return move_device(command, pulses[0], pulses[1], nullptr, out, err);
   }
   AimResult result;
+  std::optional<PanTiltModeld> calibrated;
   try {
     if (command.calibration_path.empty() || command.target.empty()) {
       throw InputError("--calib and --target are needed to aim (or --device with --pulses to move)");
     }
-    const PanTiltModeld model = io::read_calibration(command.calibration_path).model;
+    calibrated = io::read_calibration(command.calibration_path).model;
+    const PanTiltModeld& model = *calibrated;
     const std::vector<double> target = parse_numbers(command.target, 3, "--target");
     AimOptions options;
     options.solver = command.solver;
@@ -142,7 +160,7 @@ int run_aim(const AimCommand& command, std::ostream& out, std::ostream& err) {
     err << "pt_aim: cannot aim at the target (" << to_string(result.status) << "): " << result.message << "\n";
     return kExitUnreachable;
   }
-  if (command.device) return move_device(command, result.pan_us, result.tilt_us, out, err);
+  if (command.device) return move_device(command, result.pan_us, result.tilt_us, &*calibrated, out, err);
   return kExitOk;
 }
 

@@ -136,7 +136,7 @@ std::string summary(const calib::Result& r, const calib::Input& input) {
     std::snprintf(line, sizeof line, "\n      servo %.5f deg/us, %+.2f %% against nominal", rad_to_deg(servo.gain_rad_per_us()), gain_change);
     s << line;
     if (std::isfinite(u.gain_pct)) {
-      std::snprintf(line, sizeof line, " (1-sigma %.3f %%), backlash %.2f us", u.gain_pct, u.backlash_us);
+      std::snprintf(line, sizeof line, " (1-sigma %.3f %%), backlash %.2f us", u.gain_pct, servo.backlash_us());
       s << line;
     } else {
       s << " (not estimated: the " << calib::to_string(r.method) << " method takes the angles as commanded)";
@@ -195,7 +195,7 @@ int run_calibrate(const CalibrateCommand& command, std::ostream& out, std::ostre
     io::Calibration calibration;
     calibration.model = result.model;
     const auto estimate = [](const calib::JointUncertainty& u) {
-      return io::JointEstimate{u.direction_deg, u.point_mm, u.gain_pct, u.backlash_us};
+      return io::JointEstimate{u.direction_deg, u.point_mm, u.gain_pct};
     };
     calibration.pan = estimate(result.pan);
     calibration.tilt = estimate(result.tilt);

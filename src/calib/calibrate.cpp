@@ -250,8 +250,8 @@ Result calibrate_per_sweep(const Input& input, const detail::Sweeps& sweeps, con
   for (const Frame& f : input.frames) commanded.push_back(result.model.angles_from_pulses(f.pan_us, f.tilt_us));
   residual_statistics(input, commanded, result.model, rest_corners(input, sweeps.rest), options, result, nullptr);
   const double not_estimated = std::nan("");
-  result.pan = {not_estimated, not_estimated, not_estimated, 0.0};
-  result.tilt = {not_estimated, not_estimated, not_estimated, 0.0};
+  result.pan = {not_estimated, not_estimated, not_estimated};
+  result.tilt = {not_estimated, not_estimated, not_estimated};
   return result;
 }
 
@@ -443,23 +443,22 @@ Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const O
       fit_servo(pan_moves.moves, input.pan_nominal.rest_us(), covariance, angle_variances, 0, factor);
   const ServoFit tilt_fit =
       fit_servo(tilt_moves.moves, input.tilt_nominal.rest_us(), covariance, angle_variances, first_tilt_angle, factor);
-  const auto servo_map = [](const ServoMapd& nominal, double gain) {
-    return ServoMapd(nominal.rest_us(), gain, nominal.min_us(), nominal.max_us());
+  // A backlash estimate below zero is noise about none (the servo model has no negative play).
+  const auto servo_map = [](const ServoMapd& nominal, double gain, double backlash_us) {
+    return ServoMapd(nominal.rest_us(), gain, nominal.min_us(), nominal.max_us(), std::max(0.0, backlash_us));
   };
   if (prior == nullptr) {
-    result.model.pan_servo = servo_map(input.pan_nominal, pan_fit.gain);
-    result.model.tilt_servo = servo_map(input.tilt_nominal, tilt_fit.gain);
+    result.model.pan_servo = servo_map(input.pan_nominal, pan_fit.gain, pan_fit.backlash_us);
+    result.model.tilt_servo = servo_map(input.tilt_nominal, tilt_fit.gain, tilt_fit.backlash_us);
     result.pan.gain_pct = 100 * pan_fit.gain_sigma / pan_fit.gain;
-    result.pan.backlash_us = pan_fit.backlash_us;
     result.tilt.gain_pct = 100 * tilt_fit.gain_sigma / tilt_fit.gain;
-    result.tilt.backlash_us = tilt_fit.backlash_us;
   } else {
-    result.model.pan_servo = servo_map(input.pan_nominal, servo[0][0]);
-    result.model.tilt_servo = servo_map(input.tilt_nominal, servo[1][0]);
     for (int joint = 0; joint < 2; ++joint) {
+      const ServoMapd& nominal = joint == 0 ? input.pan_nominal : input.tilt_nominal;
+      const double backlash_us = prior->backlash[joint] ? 2 * servo[joint][1] / servo[joint][0] : 0.0;
+      (joint == 0 ? result.model.pan_servo : result.model.tilt_servo) = servo_map(nominal, servo[joint][0], backlash_us);
       JointUncertainty& u = joint == 0 ? result.pan : result.tilt;
       u.gain_pct = 100 * std::sqrt(covariance.kept_block(&servo[joint][0])(0, 0) * factor) / servo[joint][0];
-      u.backlash_us = prior->backlash[joint] ? 2 * servo[joint][1] / servo[joint][0] : 0.0;
     }
   }
   if (prior_out != nullptr) {

@@ -49,7 +49,13 @@ ServoMapd read_servo(const YamlReader& reader, const YAML::Node& joint, const st
     what << rest_us << " is outside the limits [" << min_us << ", " << max_us << "]";
     reader.fail(joint["rest_us"], name + ".rest_us", what.str());
   }
-  return ServoMapd(rest_us, gain, min_us, max_us);
+  const double backlash_us = joint["backlash_us"] ? reader.number(joint, name, "backlash_us") : 0.0;
+  if (!(backlash_us >= 0.0 && backlash_us < (max_us - min_us) / 4)) {
+    std::ostringstream what;
+    what << backlash_us << " must be at least 0 and below a quarter of the range " << (max_us - min_us) << " us";
+    reader.fail(joint["backlash_us"], name + ".backlash_us", what.str());
+  }
+  return ServoMapd(rest_us, gain, min_us, max_us, backlash_us);
 }
 
 void emit_vector(YAML::Emitter& out, const Eigen::Vector3d& v) {
@@ -67,6 +73,7 @@ void emit_joint(YAML::Emitter& out, const char* name, const RotationAxisd& axis,
   out << YAML::Key << "gain_rad_per_us" << YAML::Value << shortest_decimal(servo.gain_rad_per_us());
   out << YAML::Key << "min_us" << YAML::Value << shortest_decimal(servo.min_us());
   out << YAML::Key << "max_us" << YAML::Value << shortest_decimal(servo.max_us());
+  if (servo.backlash_us() > 0.0) out << YAML::Key << "backlash_us" << YAML::Value << shortest_decimal(servo.backlash_us());
   if (estimate) {
     const auto optional_number = [&](const char* key, double value) {
       if (std::isfinite(value)) out << YAML::Key << key << YAML::Value << shortest_decimal(value);
@@ -74,13 +81,12 @@ void emit_joint(YAML::Emitter& out, const char* name, const RotationAxisd& axis,
     optional_number("sigma_direction_deg", estimate->sigma_direction_deg);
     optional_number("sigma_point_mm", estimate->sigma_point_mm);
     optional_number("sigma_gain_pct", estimate->sigma_gain_pct);
-    optional_number("backlash_us", estimate->backlash_us);
   }
   out << YAML::EndMap;
 }
 
 std::optional<JointEstimate> read_estimate(const YamlReader& reader, const YAML::Node& joint, const std::string& name) {
-  if (!joint["sigma_direction_deg"] && !joint["sigma_point_mm"] && !joint["sigma_gain_pct"] && !joint["backlash_us"]) {
+  if (!joint["sigma_direction_deg"] && !joint["sigma_point_mm"] && !joint["sigma_gain_pct"]) {
     return std::nullopt;
   }
   JointEstimate e;
@@ -90,7 +96,6 @@ std::optional<JointEstimate> read_estimate(const YamlReader& reader, const YAML:
   e.sigma_direction_deg = optional_number("sigma_direction_deg");
   e.sigma_point_mm = optional_number("sigma_point_mm");
   e.sigma_gain_pct = optional_number("sigma_gain_pct");
-  e.backlash_us = joint["backlash_us"] ? reader.number(joint, name, "backlash_us") : 0.0;
   return e;
 }
 

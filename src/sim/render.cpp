@@ -23,7 +23,7 @@ constexpr int kLatticeStep = 23;  // coprime with kSamples
 constexpr int kDepthSamples = 16;
 constexpr int kDepthLatticeStep = 5;  // coprime with kDepthSamples
 
-enum Stream : std::uint64_t { kColourNoise = 11, kDepthNoise = 12, kHoles = 13, kDropout = 14, kLateral = 15 };
+enum RenderStream : std::uint64_t { kColourNoise = 11, kDepthNoise = 12, kHoles = 13, kDropout = 14, kLateral = 15 };
 
 /// What one ray sees.
 struct Hit {

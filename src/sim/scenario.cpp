@@ -12,8 +12,6 @@
 namespace pantilt::sim {
 namespace {
 
-/// Stream numbers for the independent random parts of a scenario.
-enum Stream : std::uint64_t { kServoStream = 1, kCornerStream = 2 };
 
 /// A board `distance_m` ahead on the optical axis, centred, turned by small angles (deg) about
 /// the camera's x and y so that it is not exactly fronto-parallel.
@@ -30,32 +28,6 @@ Eigen::Isometry3d board_ahead(const Board& board, double distance_m, double abou
 ServoMapd with_gain(const ServoMapd& map, double gain_rad_per_us) {
   return ServoMapd(map.rest_us(), gain_rad_per_us, map.min_us(), map.max_us());
 }
-
-/// A servo as it really moves: the true affine map, plus backlash, deadband and jitter on each
-/// move; a repeated command does not move it.
-class SimulatedServo {
- public:
-  SimulatedServo(const ServoMapd& true_map, const ServoBehaviour& behaviour)
-      : map_(true_map), behaviour_(behaviour), commanded_us_(true_map.rest_us()) {}
-
-  double move_to(double pulse_us, Rng& rng) {
-    if (pulse_us != commanded_us_) {
-      const double direction = pulse_us > commanded_us_ ? 1.0 : -1.0;
-      commanded_us_ = pulse_us;
-      const double settled_us = pulse_us - direction * behaviour_.backlash_us / 2 +
-                                uniform(rng, -behaviour_.deadband_us / 2, behaviour_.deadband_us / 2) +
-                                normal(rng, behaviour_.jitter_us);
-      angle_rad_ = map_.angle_rad(settled_us);
-    }
-    return angle_rad_;
-  }
-
- private:
-  ServoMapd map_;
-  ServoBehaviour behaviour_;
-  double commanded_us_;
-  double angle_rad_ = 0.0;  // power-on: at rest, the world frame
-};
 
 /// Whether the whole board, its white margin included, is in the image with a `margin`
 /// (fraction of the image size) to spare: a detector needs the outer squares' edges.
@@ -224,54 +196,92 @@ std::vector<std::pair<double, double>> sweep_pulses(const Scenario& s) {
   return pulses;
 }
 
-std::vector<FrameObservation> observe_sweep(const Scenario& s) {
-  SimulatedServo pan(s.truth.pan_servo, s.pan_behaviour);
-  SimulatedServo tilt(s.truth.tilt_servo, s.tilt_behaviour);
-  Rng servo_rng = stream(s.seed, kServoStream);
+SimulatedServo::SimulatedServo(const ServoMapd& true_map, const ServoBehaviour& behaviour)
+    : map_(true_map), behaviour_(behaviour), commanded_us_(true_map.rest_us()) {}
+
+double SimulatedServo::move_to(double pulse_us, Rng& rng) {
+  if (pulse_us != commanded_us_) {
+    const double direction = pulse_us > commanded_us_ ? 1.0 : -1.0;
+    commanded_us_ = pulse_us;
+    const double settled_us = pulse_us - direction * behaviour_.backlash_us / 2 +
+                              uniform(rng, -behaviour_.deadband_us / 2, behaviour_.deadband_us / 2) +
+                              normal(rng, behaviour_.jitter_us);
+    angle_rad_ = map_.angle_rad(settled_us);
+  }
+  return angle_rad_;
+}
+
+SimulatedRig::SimulatedRig(const Scenario& scenario, std::uint64_t part)
+    : pan_(scenario.truth.pan_servo, scenario.pan_behaviour),
+      tilt_(scenario.truth.tilt_servo, scenario.tilt_behaviour),
+      rng_(stream(scenario.seed, part)) {}
+
+JointAngles SimulatedRig::move_to(double pan_us, double tilt_us) {
+  // The tilt servo rides on the pan arm; both are commanded together, pan first.
+  JointAngles angles;
+  angles.pan_rad = pan_.move_to(pan_us, rng_);
+  angles.tilt_rad = tilt_.move_to(tilt_us, rng_);
+  return angles;
+}
+
+FrameObservation observe_frame(const Scenario& s, int frame_index, double pan_us, double tilt_us,
+                               const JointAngles& true_angles, std::uint64_t part) {
+  FrameObservation frame;
+  frame.frame = frame_index;
+  frame.pan_us = pan_us;
+  frame.tilt_us = tilt_us;
+  frame.true_angles = true_angles;
   const PinholeCamerad& camera = s.truth.camera;
+  const Eigen::Isometry3d camera_T_board =
+      s.truth.world_T_camera(true_angles.pan_rad, true_angles.tilt_rad).inverse() * s.world_T_board;
+  const Eigen::Vector3d plane_normal = camera_T_board.linear().col(2);
+  const double plane_offset = plane_normal.dot(camera_T_board.translation());
+  Rng corner_rng = stream(s.seed, part, std::uint64_t(frame_index));
+  for (int row = 0; row < s.board.rows; ++row) {
+    for (int col = 0; col < s.board.cols; ++col) {
+      CornerObservation c;
+      c.row = row;
+      c.col = col;
+      c.true_camera_m = camera_T_board * s.board.corner_m(row, col);
+      c.true_pixel = camera.project(c.true_camera_m);
+      c.pixel = c.true_pixel + Eigen::Vector2d(normal(corner_rng, s.sensor.pixel_sigma_px),
+                                               normal(corner_rng, s.sensor.pixel_sigma_px));
+      c.camera_m = c.true_camera_m;
+      if (s.sensor.has_depth) {
+        // Depth where the (noisy) pixel looks at the board, read at the integer pixel when
+        // the paper's colour-to-depth conversion is simulated.
+        const Eigen::Vector2d lookup = s.sensor.integer_depth_lookup ? c.pixel.array().round().matrix() : c.pixel;
+        const Eigen::Vector3d ray = camera.ray(lookup);
+        const double z = (plane_offset / plane_normal.dot(ray)) * ray.z();
+        const double z_measured = z + (s.sensor.depth_noise ? normal(corner_rng, depth_sigma_m(z)) : 0.0);
+        c.camera_m = camera.unproject(lookup, z_measured);
+        c.has_depth = true;
+      }
+      frame.corners.push_back(c);
+    }
+  }
+  return frame;
+}
+
+std::vector<FrameObservation> observe_sweep(const Scenario& s) {
+  SimulatedRig rig(s, kServoStream);
   std::vector<FrameObservation> frames;
   const std::vector<std::pair<double, double>> pulses = sweep_pulses(s);
   for (std::size_t k = 0; k < pulses.size(); ++k) {
-    FrameObservation frame;
-    frame.frame = int(k);
-    frame.pan_us = pulses[k].first;
-    frame.tilt_us = pulses[k].second;
-    // The tilt servo rides on the pan arm; both are commanded together, pan first.
-    frame.true_angles.pan_rad = pan.move_to(frame.pan_us, servo_rng);
-    frame.true_angles.tilt_rad = tilt.move_to(frame.tilt_us, servo_rng);
-    const Eigen::Isometry3d camera_T_board =
-        s.truth.world_T_camera(frame.true_angles.pan_rad, frame.true_angles.tilt_rad).inverse() * s.world_T_board;
-    const Eigen::Vector3d plane_normal = camera_T_board.linear().col(2);
-    const double plane_offset = plane_normal.dot(camera_T_board.translation());
-    Rng corner_rng = stream(s.seed, kCornerStream, k);
-    for (int row = 0; row < s.board.rows; ++row) {
-      for (int col = 0; col < s.board.cols; ++col) {
-        CornerObservation c;
-        c.row = row;
-        c.col = col;
-        c.true_camera_m = camera_T_board * s.board.corner_m(row, col);
-        c.true_pixel = camera.project(c.true_camera_m);
-        c.pixel = c.true_pixel + Eigen::Vector2d(normal(corner_rng, s.sensor.pixel_sigma_px),
-                                                 normal(corner_rng, s.sensor.pixel_sigma_px));
-        c.camera_m = c.true_camera_m;
-        if (s.sensor.has_depth) {
-          // Depth where the (noisy) pixel looks at the board, read at the integer pixel when
-          // the paper's colour-to-depth conversion is simulated.
-          const Eigen::Vector2d lookup = s.sensor.integer_depth_lookup ? c.pixel.array().round().matrix() : c.pixel;
-          const Eigen::Vector3d ray = camera.ray(lookup);
-          const double z = (plane_offset / plane_normal.dot(ray)) * ray.z();
-          const double z_measured = z + (s.sensor.depth_noise ? normal(corner_rng, depth_sigma_m(z)) : 0.0);
-          c.camera_m = camera.unproject(lookup, z_measured);
-          c.has_depth = true;
-        }
-        frame.corners.push_back(c);
-      }
-    }
-    frames.push_back(std::move(frame));
+    const auto [pan_us, tilt_us] = pulses[k];
+    frames.push_back(observe_frame(s, int(k), pan_us, tilt_us, rig.move_to(pan_us, tilt_us), kCornerStream));
   }
   return frames;
 }
 
-PanTiltModeld true_calibration(const Scenario& scenario) { return scenario.truth; }
+PanTiltModeld true_calibration(const Scenario& scenario) {
+  PanTiltModeld model = scenario.truth;
+  const auto with_backlash = [](const ServoMapd& m, const ServoBehaviour& b) {
+    return ServoMapd(m.rest_us(), m.gain_rad_per_us(), m.min_us(), m.max_us(), b.backlash_us);
+  };
+  model.pan_servo = with_backlash(model.pan_servo, scenario.pan_behaviour);
+  model.tilt_servo = with_backlash(model.tilt_servo, scenario.tilt_behaviour);
+  return model;
+}
 
 }  // namespace pantilt::sim

@@ -79,7 +79,9 @@ TEST_F(PtCalibrate, RecoversTheTruthWithinItsSigmasAndAimsWithIt) {
   std::smatch tilt;
   ASSERT_TRUE(std::regex_search(aim.out, pan, std::regex("\"pan_us\": ([-0-9.e]+)")));
   ASSERT_TRUE(std::regex_search(aim.out, tilt, std::regex("\"tilt_us\": ([-0-9.e]+)")));
-  const JointAngles actual = truth.model.angles_from_pulses(std::stod(pan[1]), std::stod(tilt[1]));
+  // The pulses are for arriving from below: the true servos settle half their backlash short.
+  const JointAngles actual = truth.model.angles_from_pulses(std::stod(pan[1]) - truth.model.pan_servo.backlash_us() / 2,
+                                                            std::stod(tilt[1]) - truth.model.tilt_servo.backlash_us() / 2);
   const Eigen::Vector3d seen = truth.model.camera_from_world(target, actual.pan_rad, actual.tilt_rad);
   EXPECT_LT(std::hypot(seen.x(), seen.y()) * 1e3, 3.0) << "mm off the optical axis";
 }

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "pantilt/sim/presets.hpp"
+#include "pantilt/sim/scenario.hpp"
 
 namespace pantilt {
 namespace {
@@ -21,6 +22,38 @@ TEST(ServoMap, PulseAngleRoundTrip) {
     EXPECT_LT(servo.min_rad(), 0.0);
     EXPECT_GT(servo.max_rad(), 0.0);
   }
+}
+
+// Property: with the model's backlash equal to the servo's, a command arriving from below (after
+// the take-up move when coming from above) lands on the requested angle, to the firmware's
+// step, from wherever the servo was.
+TEST(ServoMap, PulseFromBelowWithTakeUpLandsWhereverTheServoWas) {
+  std::mt19937_64 rng(8);
+  for (int trial = 0; trial < 500; ++trial) {
+    const double backlash_us = sim::uniform(rng, 0.5, 8.0);
+    const ServoMapd truth(sim::uniform(rng, 1400, 1600), deg_to_rad(sim::uniform(rng, 0.07, 0.11)), 600, 2400,
+                          backlash_us);
+    sim::SimulatedServo servo(truth, sim::ServoBehaviour{backlash_us, 0.0, 0.0});
+    double commanded_us = truth.rest_us();
+    for (int move = 0; move < 5; ++move) {
+      const double angle = sim::uniform(rng, truth.min_rad() * 0.9, truth.max_rad() * 0.9);
+      const double pulse_us = quantise_pulse_us(truth.pulse_from_below_us(angle));
+      if (const std::optional<double> take_up = take_up_pulse_us(truth, pulse_us, commanded_us)) {
+        EXPECT_LE(*take_up, pulse_us - 2 * backlash_us);
+        servo.move_to(*take_up, rng);
+      }
+      const double landed = servo.move_to(pulse_us, rng);
+      commanded_us = pulse_us;
+      EXPECT_LE(std::abs(landed - angle), truth.gain_rad_per_us() * kPulseStep_us / 2 + 1e-12);
+    }
+  }
+  const ServoMapd with(1500, deg_to_rad(0.09), 500, 2500, 4.0);
+  EXPECT_FALSE(take_up_pulse_us(with, 1600, 1500));  // from below already
+  EXPECT_DOUBLE_EQ(*take_up_pulse_us(with, 1600, 1700), 1590);  // at least 10 us below
+  EXPECT_DOUBLE_EQ(*take_up_pulse_us(with, 503, 1700), 500);    // within the limits
+  EXPECT_FALSE(take_up_pulse_us(ServoMapd(), 1600, 1700));      // no backlash: no take-up
+  EXPECT_THROW(ServoMapd(1500, 0.001, 500, 2500, -1.0), InputError);
+  EXPECT_THROW(ServoMapd(1500, 0.001, 500, 2500, 600.0), InputError);
 }
 
 TEST(ServoMap, NominalHobbyServo) {

@@ -38,6 +38,17 @@ TEST(CalibrationFile, RoundTripIsExact) {
   }
 }
 
+TEST(CalibrationFile, BacklashRoundTripsAndIsOptional) {
+  PanTiltModeld model = sim::paper_model();
+  const ServoMapd& pan = model.pan_servo;
+  model.pan_servo = ServoMapd(pan.rest_us(), pan.gain_rad_per_us(), pan.min_us(), pan.max_us(), 2.75);
+  const std::string text = format_calibration({model});
+  EXPECT_NE(text.find("  backlash_us: 2.75\n"), std::string::npos);
+  const PanTiltModeld read = parse_calibration(text, "test.yaml").model;
+  EXPECT_EQ(read.pan_servo.backlash_us(), 2.75);
+  EXPECT_EQ(read.tilt_servo.backlash_us(), 0.0);  // absent: none
+}
+
 TEST(CalibrationFile, WritesAtomicallyAndReadsBack) {
   const testing::TempDir dir;
   const std::filesystem::path path = dir.path() / "calib.yaml";
@@ -110,6 +121,8 @@ INSTANTIATE_TEST_SUITE_P(
         Malformed{"min_above_max", "min_us: 500", "min_us: 2600", "calib.yaml:\\d+: pan.min_us: 2600 must be below max_us 2500"},
         Malformed{"rest_outside", "rest_us: 1500", "rest_us: 2600", "calib.yaml:\\d+: pan.rest_us: 2600 is outside the limits"},
         Malformed{"zero_gain", "gain_rad_per_us: [^\\n]*", "gain_rad_per_us: 0", "calib.yaml:\\d+: pan.gain_rad_per_us: is 0; it must be positive"},
+        Malformed{"negative_backlash", "max_us: 2500", "max_us: 2500\n  backlash_us: -1",
+                  "calib.yaml:\\d+: pan.backlash_us: -1 must be at least 0"},
         Malformed{"bad_width", "width: 1920", "width: -3", "calib.yaml:\\d+: camera.width: must be a positive whole number"},
         Malformed{"missing_section", "\ntilt:", "\ntilted:", "calib.yaml:\\d+: missing key 'tilt'"},
         Malformed{"not_yaml", "format:", "format: [", "calib.yaml:\\d+: not valid YAML"}),

@@ -89,7 +89,6 @@ struct JointUncertainty {
   double direction_deg = 0.0;
   double point_mm = 0.0;   ///< of the canonical point
   double gain_pct = 0.0;   ///< of the gain, relative
-  double backlash_us = 0.0;  ///< estimated backlash (0 when the sweep ran one way)
 };
 
 struct FrameResidual {
@@ -100,6 +99,8 @@ struct FrameResidual {
 };
 
 struct Result {
+  /// The servo maps carry the estimated backlash (0 when every move came from one side, and
+  /// for linear and joint).
   PanTiltModeld model;
   JointUncertainty pan;
   JointUncertainty tilt;

@@ -65,7 +65,9 @@ struct AimResult {
   AimStatus status = AimStatus::no_convergence;
   double pan_rad = 0.0;
   double tilt_rad = 0.0;
-  /// The pulses for the angles through the servo maps (not quantised: see quantise_pulse_us).
+  /// The pulses for the angles through the servo maps (not quantised: see quantise_pulse_us);
+  /// with a map's backlash, the pulse that lands there arriving from below (servo_map.hpp:
+  /// take_up_pulse_us says when a move needs a take-up first).
   double pan_us = 0.0;
   double tilt_us = 0.0;
   /// s: the distance from the optical centre to the target along the ray.
@@ -298,8 +300,8 @@ inline double pose_distance(const JointAngles& a, const JointAngles& b) {
 }
 
 inline void fill_pulses(const PanTiltModeld& model, AimResult& result) {
-  result.pan_us = model.pan_servo.pulse_us(result.pan_rad);
-  result.tilt_us = model.tilt_servo.pulse_us(result.tilt_rad);
+  result.pan_us = model.pan_servo.pulse_from_below_us(result.pan_rad);
+  result.tilt_us = model.tilt_servo.pulse_from_below_us(result.tilt_rad);
 }
 
 inline std::string limits_message(const PanTiltModeld& model, double pan_rad, double tilt_rad) {

@@ -4,11 +4,21 @@
 /// with the servo's limits in microseconds (and so in radians), and quantisation to the
 /// firmware's 0.5 us step. rest_us defines angle zero, i.e. the world (rest) frame.
 ///
+/// Backlash (optional, from a calibration that saw moves from both sides): a move settles
+/// backlash_us / 2 short of its pulse, against the direction of approach, and a servo that is
+/// not moved holds; the power-on pose is angle zero at rest_us. So a servo with backlash lands
+/// where the map says when it arrives from below at pulse_us(angle) + backlash_us / 2: the
+/// pulses aiming gives (aim.hpp), after a take-up move when coming from above
+/// (take_up_pulse_us).
+///
 /// Invariants: gain_rad_per_us > 0 (the axis direction carries the sign: a larger pulse turns
-/// positively about it), min_us < max_us, min_us <= rest_us <= max_us.
+/// positively about it), min_us < max_us, min_us <= rest_us <= max_us, 0 <= backlash_us and
+/// below a quarter of the range.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <type_traits>
@@ -33,8 +43,10 @@ class ServoMap {
   ServoMap() : ServoMap(Scalar(1500.0), Scalar(deg_to_rad(0.09)), 500.0, 2500.0) {}
 
   /// Throws InputError when an invariant does not hold.
-  ServoMap(const Scalar& rest_us, const Scalar& gain_rad_per_us, double min_us, double max_us)
-      : rest_us_(rest_us), gain_rad_per_us_(gain_rad_per_us), min_us_(min_us), max_us_(max_us) {
+  ServoMap(const Scalar& rest_us, const Scalar& gain_rad_per_us, double min_us, double max_us,
+           double backlash_us = 0.0)
+      : rest_us_(rest_us), gain_rad_per_us_(gain_rad_per_us), min_us_(min_us), max_us_(max_us),
+        backlash_us_(backlash_us) {
     if constexpr (std::is_floating_point_v<Scalar>) {
       if (const std::string problem = invariant_violation(); !problem.empty()) {
         throw InputError("ServoMap: " + problem);
@@ -46,9 +58,12 @@ class ServoMap {
   const Scalar& gain_rad_per_us() const { return gain_rad_per_us_; }
   double min_us() const { return min_us_; }
   double max_us() const { return max_us_; }
+  double backlash_us() const { return backlash_us_; }
 
   Scalar angle_rad(const Scalar& pulse_us) const { return gain_rad_per_us_ * (pulse_us - rest_us_); }
   Scalar pulse_us(const Scalar& angle_rad) const { return rest_us_ + angle_rad / gain_rad_per_us_; }
+  /// The pulse that settles the servo at `angle_rad` when the move arrives from below.
+  Scalar pulse_from_below_us(const Scalar& angle_rad) const { return pulse_us(angle_rad) + Scalar(backlash_us_ / 2); }
 
   /// The joint angles at the pulse limits (min_rad < 0 < max_rad unless rest sits on a limit).
   Scalar min_rad() const { return angle_rad(Scalar(min_us_)); }
@@ -62,19 +77,22 @@ class ServoMap {
   /// The empty string when the invariants hold, else what is wrong (for error messages).
   std::string invariant_violation() const {
     const bool finite = std::isfinite(rest_us_) && std::isfinite(gain_rad_per_us_) &&
-                        std::isfinite(min_us_) && std::isfinite(max_us_);
-    if (finite && gain_rad_per_us_ > 0.0 && min_us_ < max_us_ && rest_us_ >= min_us_ && rest_us_ <= max_us_) {
+                        std::isfinite(min_us_) && std::isfinite(max_us_) && std::isfinite(backlash_us_);
+    if (finite && gain_rad_per_us_ > 0.0 && min_us_ < max_us_ && rest_us_ >= min_us_ && rest_us_ <= max_us_ &&
+        backlash_us_ >= 0.0 && backlash_us_ < (max_us_ - min_us_) / 4) {
       return {};
     }
     std::ostringstream problem;
     if (!finite) {
-      problem << "rest_us, gain_rad_per_us, min_us and max_us must be finite numbers";
+      problem << "rest_us, gain_rad_per_us, min_us, max_us and backlash_us must be finite numbers";
     } else if (!(gain_rad_per_us_ > 0.0)) {
       problem << "gain_rad_per_us is " << gain_rad_per_us_
               << "; it must be positive (a larger pulse turns positively about the axis "
                  "direction; flip the direction instead)";
     } else if (!(min_us_ < max_us_)) {
       problem << "min_us " << min_us_ << " must be below max_us " << max_us_;
+    } else if (!(backlash_us_ >= 0.0 && backlash_us_ < (max_us_ - min_us_) / 4)) {
+      problem << "backlash_us " << backlash_us_ << " must be at least 0 and below a quarter of the range";
     } else if (rest_us_ < min_us_ || rest_us_ > max_us_) {
       problem << "rest_us " << rest_us_ << " is outside the limits [" << min_us_ << ", " << max_us_
               << "]";
@@ -84,7 +102,7 @@ class ServoMap {
 
   template <typename Other>
   ServoMap<Other> cast() const {
-    return ServoMap<Other>(Other(rest_us_), Other(gain_rad_per_us_), min_us_, max_us_);
+    return ServoMap<Other>(Other(rest_us_), Other(gain_rad_per_us_), min_us_, max_us_, backlash_us_);
   }
 
  private:
@@ -92,8 +110,19 @@ class ServoMap {
   Scalar gain_rad_per_us_;
   double min_us_;
   double max_us_;
+  double backlash_us_ = 0.0;
 };
 
 using ServoMapd = ServoMap<double>;
+
+/// The take-up move before commanding `pulse_us` (a pulse from pulse_from_below_us) when the
+/// servo was last commanded to `from_us`: empty when the move already arrives from below or
+/// the servo has no backlash; else a pulse at least twice the backlash (and 10 us) below,
+/// within the limits, from which the final move arrives from below.
+inline std::optional<double> take_up_pulse_us(const ServoMapd& map, double pulse_us, double from_us) {
+  if (map.backlash_us() == 0.0 || from_us < pulse_us) return std::nullopt;
+  const double below_us = std::max(2.0 * map.backlash_us(), 10.0);
+  return std::max(map.min_us(), std::floor((pulse_us - below_us) / kPulseStep_us) * kPulseStep_us);
+}
 
 }  // namespace pantilt

@@ -15,12 +15,11 @@ namespace pantilt::io {
 
 inline constexpr const char* kCalibrationFormat = "pantilt-calibration/1";
 
-/// One joint's 1-sigma uncertainties and servo extras, as pt_calibrate estimates them.
+/// One joint's 1-sigma uncertainties, as pt_calibrate estimates them.
 struct JointEstimate {
   double sigma_direction_deg = 0.0;
   double sigma_point_mm = 0.0;
   double sigma_gain_pct = 0.0;  ///< NaN when the gain was not estimated (nominal)
-  double backlash_us = 0.0;
 };
 
 /// How the calibration was made (the `fit:` section).

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "pantilt/core/pan_tilt_model.hpp"
+#include "pantilt/sim/random.hpp"
 
 namespace pantilt::sim {
 
@@ -126,6 +127,52 @@ struct FrameObservation {
   std::vector<CornerObservation> corners;  ///< row-major: index row * cols + col
 };
 
+/// Stream numbers of the independent random parts of a scenario (random.hpp's stream): the
+/// calibration sweep's servos and corners, and those of later runs on the same rig (the
+/// targeting experiment, a simulated live camera), so that each run is repeatable on its own.
+enum Stream : std::uint64_t {
+  kServoStream = 1,
+  kCornerStream = 2,
+  kTargetingServoStream = 3,
+  kTargetingCornerStream = 4,
+  kLiveServoStream = 5,
+  kLiveCornerStream = 6,
+};
+
+/// A servo as it really moves: the true affine map, plus backlash, deadband and jitter on each
+/// move; a repeated command does not move it, and it powers on at rest (angle zero).
+class SimulatedServo {
+ public:
+  SimulatedServo(const ServoMapd& true_map, const ServoBehaviour& behaviour);
+  /// Commands `pulse_us`; returns the angle where the servo settles (or holds).
+  double move_to(double pulse_us, Rng& rng);
+  double angle_rad() const { return angle_rad_; }
+
+ private:
+  ServoMapd map_;
+  ServoBehaviour behaviour_;
+  double commanded_us_;
+  double angle_rad_ = 0.0;
+};
+
+/// The scenario's true rig from power-on: both servos, their randomness from stream `part`.
+class SimulatedRig {
+ public:
+  SimulatedRig(const Scenario& scenario, std::uint64_t part);
+  /// Commands both servos (pan first); returns where they settled.
+  JointAngles move_to(double pan_us, double tilt_us);
+
+ private:
+  SimulatedServo pan_;
+  SimulatedServo tilt_;
+  Rng rng_;
+};
+
+/// What the camera observes of the board with the rig at `true_angles` (commanded at the
+/// pulses given), its noise from stream `part` and the frame index. Deterministic.
+FrameObservation observe_frame(const Scenario& scenario, int frame, double pan_us, double tilt_us,
+                               const JointAngles& true_angles, std::uint64_t part);
+
 /// The commanded pulses of the sweep (rest, pan end to end, tilt end to end), ranges chosen so
 /// that the whole board, its white margin included, stays in the image with 1 % to spare.
 std::vector<std::pair<double, double>> sweep_pulses(const Scenario& scenario);
@@ -134,8 +181,8 @@ std::vector<std::pair<double, double>> sweep_pulses(const Scenario& scenario);
 /// observes the board. Deterministic for the scenario's seed.
 std::vector<FrameObservation> observe_sweep(const Scenario& scenario);
 
-/// The calibration a perfect calibrator would return: the true axes, the true affine servo
-/// maps (gain) with the nominal limits, the camera.
+/// The calibration a perfect calibrator would return: the true axes, the true servo maps (gain
+/// and backlash) with the nominal limits, the camera.
 PanTiltModeld true_calibration(const Scenario& scenario);
 
 }  // namespace pantilt::sim

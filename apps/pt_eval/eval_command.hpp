@@ -1,0 +1,24 @@
+// pt_eval's work, apart from its command line: the targeting experiment on presets, its tables,
+// CSV and chart.
+#pragma once
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace pantilt::apps {
+
+struct EvalCommand {
+  std::vector<std::string> presets = {"paper"};
+  int seeds = 5;                    ///< seeds 1..N (with --first-seed)
+  unsigned first_seed = 1;
+  std::string methods = "ideal,paper,pantilt,oracle";
+  std::string pixel;                ///< "U,V"; empty: the principal point
+  std::string out_dir;              ///< optional: PRESET.md, PRESET.csv and PRESET.png written here
+  unsigned threads = 0;
+};
+
+/// Returns the exit code: 0 done; 2 bad input or a failure (nothing is left half-written).
+int run_eval(const EvalCommand& command, std::ostream& out, std::ostream& err);
+
+}  // namespace pantilt::apps

@@ -1,0 +1,37 @@
+// pt_eval's command line (CLI11); the work is in eval_command.cpp.
+#include <iostream>
+
+#include "common/cli.hpp"
+#include "pantilt/version.hpp"
+#include "pt_eval/eval_command.hpp"
+
+int main(int argc, char** argv) {
+  pantilt::apps::EvalCommand c;
+  CLI::App app{
+      "pt_eval: the paper's targeting experiment (Byun et al. 2018, section 4) on the synthetic rig.\n"
+      "For each seed the rig is calibrated from its sweep, then aimed at each of the board's corners\n"
+      "as measured at the rest pose: the aim's pulses (on the firmware's 0.5 us step) move the true\n"
+      "rig, with its servos' gain error, backlash, deadband and jitter; the camera then sees where the\n"
+      "target landed: the pixel error from the requested pixel, and the 3D error of the target in the\n"
+      "new camera frame (from depth, or PnP on an RGB-only rig) against the point the aim predicted.\n"
+      "Methods: ideal (axes through the optical centre, datasheet gains, closed form: the SPCM-style\n"
+      "baseline), paper (the linear estimator with the angles as commanded, Jacobian-transpose aim),\n"
+      "pantilt (the refined estimator, Newton aim), oracle (the true rig's axes and servo maps, Newton:\n"
+      "what a perfect calibration gives with the same servos).\n"
+      "Prints a Markdown table per preset: RMSE of the L2 norms and the mean absolute error per axis,\n"
+      "in px and mm, mean +- sd over the seeds. --out-dir also writes PRESET.md, PRESET.csv (every\n"
+      "run) and PRESET.png (a bar chart like the paper's Figure 4).\n"
+      "Exit codes: 0 done; 2 bad input or a failure (the reason on stderr).",
+      "pt_eval"};
+  app.set_version_flag("--version", std::string("pt_eval (pantilt) ") + pantilt::kVersion);
+  app.add_option("--preset", c.presets, "Synthetic rig(s): paper (RGB-D), desk (RGB only), random; repeat for several")
+      ->capture_default_str();
+  app.add_option("--seeds", c.seeds, "Number of seeds (rigs' noise and servo draws) per preset")->capture_default_str();
+  app.add_option("--first-seed", c.first_seed, "The first seed; the others follow it")->capture_default_str();
+  app.add_option("--methods", c.methods, "Comma-separated methods to compare, in table order")->capture_default_str();
+  app.add_option("--pixel", c.pixel, "U,V: the pixel each target should land on (default: the principal point)");
+  app.add_option("--out-dir", c.out_dir, "Also write PRESET.md, PRESET.csv and PRESET.png here");
+  app.add_option("--threads", c.threads, "Seeds run in parallel (0: one per core)")->capture_default_str();
+  if (const auto exit_code = pantilt::apps::parse_or_exit_code(app, argc, argv)) return *exit_code;
+  return pantilt::apps::run_eval(c, std::cout, std::cerr);
+}

@@ -1,0 +1,142 @@
+/// @file targeting.hpp
+/// The paper's targeting experiment (its section 4.2) on a synthetic rig with known truth, and
+/// the methods it compares. For each target (the board's corners as measured at the rest
+/// pose), a method's model gives the aim; the pulses, rounded to the firmware's 0.5 us step,
+/// move the scenario's *true* rig (its true servo gains, backlash, deadband and jitter); the
+/// camera then observes the board, and the target's landing is measured twice: the pixel where
+/// its corner is detected against the requested pixel (px), and its 3D position in the new
+/// camera frame (from depth, or PnP on an RGB-only rig) against the point the aim predicted,
+/// range times the ray (mm).
+///
+/// Methods (docs/benchmarks.md has their numbers):
+///  - ideal: the SPCM-style baseline (Li et al. 2015): axes through the optical centre along
+///    camera y and x, the servos' datasheet gain, the closed-form aim;
+///  - paper: the paper's own pipeline: the `linear` estimator (angles as commanded with the
+///    datasheet gain) and its Algorithm 1 (Jacobian-transpose) aim;
+///  - pantilt: the `refined` estimator (axes, servo maps with their backlash, and corners
+///    together) and Newton, each pose reached from below (servo_map.hpp);
+///  - oracle: the true axes and servo maps (gain, backlash) with Newton, reached the same way:
+///    what a perfect calibration would give with the same servos (their deadband and jitter
+///    remain).
+///
+/// Measurement is at the fast level (scenario.hpp: detection noise on the corner pixels, depth
+/// noise on the 3D), not from rendered images.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pantilt/calib/calibrate.hpp"
+#include "pantilt/core/aim.hpp"
+#include "pantilt/sim/scenario.hpp"
+
+namespace pantilt::eval {
+
+enum class Method { ideal, paper, pantilt, oracle };
+const char* to_string(Method method);
+Method method_from_string(const std::string& name);  ///< throws InputError
+/// ideal, paper, pantilt, oracle: the order of every table and chart.
+std::vector<Method> all_methods();
+
+/// One target's outcome.
+struct TargetOutcome {
+  int target = 0;  ///< the corner's index, row * cols + col
+  AimStatus status = AimStatus::no_convergence;
+  double pan_us = 0.0;  ///< commanded, on the firmware's step (when status is ok)
+  double tilt_us = 0.0;
+  Eigen::Vector2d pixel_error_px = Eigen::Vector2d::Zero();  ///< detected corner - requested pixel
+  Eigen::Vector3d error_m = Eigen::Vector3d::Zero();         ///< measured target - predicted point
+};
+
+/// The paper's figures of merit over the targets that were aimed (status ok): RMSE of the L2
+/// norms, and the mean absolute error of each component.
+struct Metrics {
+  int targets = 0;  ///< aimed and measured
+  int failed = 0;   ///< targets whose aim did not succeed (not commanded)
+  double rmse_px = 0.0;
+  double mae_x_px = 0.0;
+  double mae_y_px = 0.0;
+  double rmse_mm = 0.0;
+  double mae_x_mm = 0.0;
+  double mae_y_mm = 0.0;
+  double mae_z_mm = 0.0;
+};
+Metrics metrics_of(const std::vector<TargetOutcome>& outcomes);
+
+struct TargetingOptions {
+  AimSolver solver = AimSolver::newton;
+  /// The pixel that should land on each target; the principal point (optical axis) if empty.
+  std::optional<Eigen::Vector2d> pixel;
+};
+
+/// Aims the scenario's true rig, from power-on (servo randomness from kTargetingServoStream),
+/// at each target in turn with `model`; target i is the board's corner i, in the world frame.
+/// Each aim starts from the pose the previous one commanded; a model with backlash (pantilt,
+/// oracle) arrives at each pose from below, after a take-up move when needed.
+std::vector<TargetOutcome> run_targeting(const sim::Scenario& scenario, const PanTiltModeld& model,
+                                         const std::vector<Eigen::Vector3d>& targets_world_m,
+                                         const TargetingOptions& options = {});
+
+/// What the rig's user would have after the calibration sweep: the calibrator's input from the
+/// observed sweep (RGB-D: the measured 3D corners with the time-of-flight noise model; RGB
+/// only: PnP of the noisy corner pixels, each corner with its covariance).
+calib::Input measured_input(const sim::Scenario& scenario, const std::vector<sim::FrameObservation>& sweep);
+
+/// The targets: the rest frame's measured corners (world = rest camera frame), row-major.
+std::vector<Eigen::Vector3d> rest_targets(const calib::Input& input);
+
+/// The model a method aims with, from the sweep's input (calibrating when the method does),
+/// and the solver it aims with.
+struct MethodModel {
+  PanTiltModeld model;
+  AimSolver solver = AimSolver::newton;
+};
+MethodModel method_model(Method method, const sim::Scenario& scenario, const calib::Input& input);
+
+/// The experiment over several seeds of one preset.
+struct ExperimentOptions {
+  std::vector<Method> methods = all_methods();
+  std::vector<std::uint64_t> seeds = {1, 2, 3, 4, 5};
+  std::optional<Eigen::Vector2d> pixel;
+  unsigned threads = 0;  ///< seeds in parallel; 0: one per core
+  std::function<void(int, int)> progress;  ///< (seeds done, seeds)
+};
+
+struct MethodRun {
+  Method method = Method::pantilt;
+  std::uint64_t seed = 0;
+  Metrics metrics;
+};
+
+/// Mean and sample standard deviation over the seeds of each figure of merit.
+struct MethodSummary {
+  Method method = Method::pantilt;
+  int seeds = 0;
+  Metrics mean;
+  Metrics spread;  ///< standard deviation (0 with one seed); its counts are unused
+  int failed = 0;  ///< targets that failed, summed over the seeds
+};
+
+struct Experiment {
+  std::string preset;
+  bool has_depth = true;
+  int targets = 0;  ///< per run
+  std::vector<MethodRun> runs;          ///< seed-major, methods in the options' order
+  std::vector<MethodSummary> summary;   ///< per method, in the options' order
+};
+
+/// Runs the targeting experiment for every method and seed; throws InputError for an unknown
+/// preset or no methods or seeds.
+Experiment run_experiment(const std::string& preset, const ExperimentOptions& options = {});
+
+/// The summary as a Markdown table (mean +- sd over the seeds), with a ratio column of each
+/// method's RMSE in mm against pantilt's (when it was run).
+std::string format_markdown(const Experiment& experiment);
+/// Every run as CSV: preset,method,seed,targets,failed,rmse_px,...,mae_z_mm.
+std::string format_csv(const Experiment& experiment);
+
+}  // namespace pantilt::eval

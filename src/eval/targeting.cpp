@@ -1,0 +1,309 @@
+// The targeting experiment: calibrate with each method, aim the true rig at the rest-pose
+// corners, measure where they land (see targeting.hpp).
+#include "pantilt/eval/targeting.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "pantilt/core/error.hpp"
+#include "pantilt/core/parallel_for.hpp"
+#include "pantilt/vision/corners_3d.hpp"
+
+namespace pantilt::eval {
+namespace {
+
+/// The frame's corners in 3D as the camera measures them: depth, or PnP on an RGB-only rig.
+struct Measured3d {
+  std::vector<Eigen::Vector3d> camera_m;
+  std::vector<Eigen::Matrix3d> covariance_m2;  ///< PnP only
+};
+
+Measured3d measure_3d(const sim::Scenario& s, const sim::FrameObservation& frame) {
+  Measured3d measured;
+  if (s.sensor.has_depth) {
+    for (const sim::CornerObservation& c : frame.corners) measured.camera_m.push_back(c.camera_m);
+    return measured;
+  }
+  std::vector<Eigen::Vector2d> pixels;
+  for (const sim::CornerObservation& c : frame.corners) pixels.push_back(c.pixel);
+  const std::optional<vision::PnpCorners> pnp = vision::corners_from_pnp(
+      pixels, s.board.cols, s.board.rows, s.board.square_m, s.truth.camera, std::max(s.sensor.pixel_sigma_px, 0.01));
+  if (!pnp) throw Error("frame " + std::to_string(frame.frame) + ": PnP of the simulated board failed");
+  measured.camera_m = pnp->camera_m;
+  measured.covariance_m2 = pnp->covariance_m2;
+  return measured;
+}
+
+double mean(const std::vector<double>& values) {
+  double sum = 0.0;
+  for (const double v : values) sum += v;
+  return values.empty() ? 0.0 : sum / double(values.size());
+}
+
+double standard_deviation(const std::vector<double>& values) {
+  if (values.size() < 2) return 0.0;
+  const double m = mean(values);
+  double sum = 0.0;
+  for (const double v : values) sum += (v - m) * (v - m);
+  return std::sqrt(sum / double(values.size() - 1));
+}
+
+/// The figures of merit in table order, for summaries and output.
+std::vector<double Metrics::*> figures() {
+  return {&Metrics::rmse_px,  &Metrics::mae_x_px, &Metrics::mae_y_px, &Metrics::rmse_mm,
+          &Metrics::mae_x_mm, &Metrics::mae_y_mm, &Metrics::mae_z_mm};
+}
+
+}  // namespace
+
+const char* to_string(Method method) {
+  switch (method) {
+    case Method::ideal: return "ideal";
+    case Method::paper: return "paper";
+    case Method::pantilt: return "pantilt";
+    case Method::oracle: return "oracle";
+  }
+  return "?";
+}
+
+Method method_from_string(const std::string& name) {
+  for (const Method m : all_methods()) {
+    if (name == to_string(m)) return m;
+  }
+  throw InputError("unknown method '" + name + "': use ideal, paper, pantilt or oracle");
+}
+
+std::vector<Method> all_methods() { return {Method::ideal, Method::paper, Method::pantilt, Method::oracle}; }
+
+Metrics metrics_of(const std::vector<TargetOutcome>& outcomes) {
+  Metrics m;
+  double sum_px2 = 0.0;
+  double sum_mm2 = 0.0;
+  for (const TargetOutcome& o : outcomes) {
+    if (o.status != AimStatus::ok) {
+      ++m.failed;
+      continue;
+    }
+    ++m.targets;
+    const Eigen::Vector3d error_mm = o.error_m * 1e3;
+    sum_px2 += o.pixel_error_px.squaredNorm();
+    sum_mm2 += error_mm.squaredNorm();
+    m.mae_x_px += std::abs(o.pixel_error_px.x());
+    m.mae_y_px += std::abs(o.pixel_error_px.y());
+    m.mae_x_mm += std::abs(error_mm.x());
+    m.mae_y_mm += std::abs(error_mm.y());
+    m.mae_z_mm += std::abs(error_mm.z());
+  }
+  if (m.targets == 0) return m;
+  const double n = double(m.targets);
+  m.rmse_px = std::sqrt(sum_px2 / n);
+  m.rmse_mm = std::sqrt(sum_mm2 / n);
+  for (double Metrics::*mae : {&Metrics::mae_x_px, &Metrics::mae_y_px, &Metrics::mae_x_mm, &Metrics::mae_y_mm,
+                               &Metrics::mae_z_mm}) {
+    m.*mae /= n;
+  }
+  return m;
+}
+
+std::vector<TargetOutcome> run_targeting(const sim::Scenario& scenario, const PanTiltModeld& model,
+                                         const std::vector<Eigen::Vector3d>& targets_world_m,
+                                         const TargetingOptions& options) {
+  if (int(targets_world_m.size()) != scenario.board.corner_count()) {
+    throw InputError("run_targeting: " + std::to_string(targets_world_m.size()) + " targets for a board of " +
+                     std::to_string(scenario.board.corner_count()) + " corners (target i is corner i)");
+  }
+  sim::SimulatedRig rig(scenario, sim::kTargetingServoStream);
+  const Eigen::Vector2d requested = options.pixel.value_or(scenario.truth.camera.principal_point());
+  const Eigen::Vector3d ray = model.camera.ray(requested);
+  AimOptions aim_options;
+  aim_options.solver = options.solver;
+  aim_options.pixel = options.pixel;
+  double pan_us = model.pan_servo.rest_us();  // power-on: both servos at rest
+  double tilt_us = model.tilt_servo.rest_us();
+  std::vector<TargetOutcome> outcomes;
+  for (std::size_t i = 0; i < targets_world_m.size(); ++i) {
+    TargetOutcome outcome;
+    outcome.target = int(i);
+    aim_options.from = model.angles_from_pulses(pan_us, tilt_us);
+    const AimResult aimed = aim(model, targets_world_m[i], aim_options);
+    outcome.status = aimed.status;
+    if (aimed.status == AimStatus::ok) {
+      const double next_pan_us = quantise_pulse_us(aimed.pan_us);
+      const double next_tilt_us = quantise_pulse_us(aimed.tilt_us);
+      // A model with backlash lands arriving from below: take up the play first when coming
+      // from above (servo_map.hpp).
+      const std::optional<double> pan_take_up = take_up_pulse_us(model.pan_servo, next_pan_us, pan_us);
+      const std::optional<double> tilt_take_up = take_up_pulse_us(model.tilt_servo, next_tilt_us, tilt_us);
+      if (pan_take_up || tilt_take_up) rig.move_to(pan_take_up.value_or(next_pan_us), tilt_take_up.value_or(next_tilt_us));
+      pan_us = next_pan_us;
+      tilt_us = next_tilt_us;
+      outcome.pan_us = pan_us;
+      outcome.tilt_us = tilt_us;
+      const sim::FrameObservation seen = sim::observe_frame(scenario, int(i), pan_us, tilt_us,
+                                                            rig.move_to(pan_us, tilt_us), sim::kTargetingCornerStream);
+      outcome.pixel_error_px = seen.corners[i].pixel - requested;
+      outcome.error_m = measure_3d(scenario, seen).camera_m[i] - aimed.range_m * ray;
+    }
+    outcomes.push_back(outcome);
+  }
+  return outcomes;
+}
+
+calib::Input measured_input(const sim::Scenario& s, const std::vector<sim::FrameObservation>& sweep) {
+  calib::Input input;
+  input.board_cols = s.board.cols;
+  input.board_rows = s.board.rows;
+  input.square_m = s.board.square_m;
+  input.pan_nominal = s.pan_nominal;
+  input.tilt_nominal = s.tilt_nominal;
+  input.camera = s.truth.camera;
+  input.noise.kind = s.sensor.has_depth ? calib::NoiseModel::Kind::rgbd : calib::NoiseModel::Kind::isotropic;
+  input.noise.pixel_sigma_px = std::max(s.sensor.pixel_sigma_px, 0.01);  // > 0: a noise-free sweep still whitens
+  input.noise.fx_px = s.truth.camera.fx;
+  for (const sim::FrameObservation& f : sweep) {
+    const Measured3d measured = measure_3d(s, f);
+    calib::Frame frame{f.frame, f.pan_us, f.tilt_us, {}};
+    for (std::size_t i = 0; i < f.corners.size(); ++i) {
+      frame.corners.push_back({f.corners[i].row, f.corners[i].col, measured.camera_m[i],
+                               measured.covariance_m2.empty() ? Eigen::Matrix3d::Zero().eval()
+                                                              : measured.covariance_m2[i]});
+    }
+    input.frames.push_back(frame);
+  }
+  return input;
+}
+
+std::vector<Eigen::Vector3d> rest_targets(const calib::Input& input) {
+  for (const calib::Frame& f : input.frames) {
+    if (f.pan_us == input.pan_nominal.rest_us() && f.tilt_us == input.tilt_nominal.rest_us()) {
+      std::vector<Eigen::Vector3d> targets;
+      for (const calib::CornerMeasurement& c : f.corners) targets.push_back(c.camera_m);
+      return targets;
+    }
+  }
+  throw InputError("the sweep has no rest frame (both servos at their rest pulse)");
+}
+
+MethodModel method_model(Method method, const sim::Scenario& scenario, const calib::Input& input) {
+  switch (method) {
+    case Method::ideal: {
+      // Only the sense in which each servo turns is taken from the rig (the user knows it).
+      const PanTiltModeld believed{scenario.truth.pan_axis, scenario.truth.tilt_axis, input.pan_nominal,
+                                   input.tilt_nominal, input.camera};
+      return {ideal_counterpart(believed), AimSolver::ideal};
+    }
+    case Method::paper: {
+      calib::Options options;
+      options.method = calib::Method::linear;
+      return {calib::calibrate(input, options).model, AimSolver::jacobian_transpose};
+    }
+    case Method::pantilt: {
+      calib::Options options;
+      options.method = calib::Method::refined;
+      return {calib::calibrate(input, options).model, AimSolver::newton};
+    }
+    case Method::oracle:
+      return {sim::true_calibration(scenario), AimSolver::newton};
+  }
+  throw InputError("unknown method");
+}
+
+Experiment run_experiment(const std::string& preset, const ExperimentOptions& options) {
+  if (options.methods.empty()) throw InputError("the experiment needs at least one method");
+  if (options.seeds.empty()) throw InputError("the experiment needs at least one seed");
+  Experiment experiment;
+  experiment.preset = preset;
+  const sim::Scenario first = sim::scenario_by_name(preset, options.seeds.front());
+  experiment.has_depth = first.sensor.has_depth;
+  std::vector<std::vector<MethodRun>> per_seed(options.seeds.size());
+  parallel_for(
+      options.seeds.size(), options.threads,
+      [&](std::size_t k) {
+        const std::uint64_t seed = options.seeds[k];
+        const sim::Scenario scenario = sim::scenario_by_name(preset, seed);
+        const calib::Input input = measured_input(scenario, sim::observe_sweep(scenario));
+        const std::vector<Eigen::Vector3d> targets = rest_targets(input);
+        for (const Method method : options.methods) {
+          try {
+            const MethodModel m = method_model(method, scenario, input);
+            TargetingOptions targeting;
+            targeting.solver = m.solver;
+            targeting.pixel = options.pixel;
+            per_seed[k].push_back({method, seed, metrics_of(run_targeting(scenario, m.model, targets, targeting))});
+          } catch (const Error& e) {
+            throw Error(preset + " seed " + std::to_string(seed) + ", method " + to_string(method) + ": " + e.what());
+          }
+        }
+      },
+      options.progress);
+  for (const std::vector<MethodRun>& runs : per_seed) {
+    experiment.runs.insert(experiment.runs.end(), runs.begin(), runs.end());
+  }
+  experiment.targets = first.board.corner_count();
+  for (const Method method : options.methods) {
+    MethodSummary summary;
+    summary.method = method;
+    for (double Metrics::*figure : figures()) {
+      std::vector<double> values;
+      for (const MethodRun& run : experiment.runs) {
+        if (run.method == method) values.push_back(run.metrics.*figure);
+      }
+      summary.mean.*figure = mean(values);
+      summary.spread.*figure = standard_deviation(values);
+      summary.seeds = int(values.size());
+    }
+    for (const MethodRun& run : experiment.runs) {
+      if (run.method == method) summary.failed += run.metrics.failed;
+    }
+    experiment.summary.push_back(summary);
+  }
+  return experiment;
+}
+
+std::string format_markdown(const Experiment& experiment) {
+  const MethodSummary* pantilt = nullptr;
+  for (const MethodSummary& s : experiment.summary) {
+    if (s.method == Method::pantilt) pantilt = &s;
+  }
+  std::ostringstream out;
+  const int seeds = experiment.summary.empty() ? 0 : experiment.summary.front().seeds;
+  out << "Targeting on the `" << experiment.preset << "` preset (" << (experiment.has_depth ? "RGB-D" : "RGB only, 3D by PnP")
+      << "): " << experiment.targets << " targets x " << seeds << " seed" << (seeds == 1 ? "" : "s")
+      << ", mean +- sd over the seeds.\n\n";
+  out << "| method | RMSE px | MAE X px | MAE Y px | RMSE mm | MAE X mm | MAE Y mm | MAE Z mm |"
+      << (pantilt ? " RMSE mm / pantilt |" : "") << " failed |\n";
+  out << "|---|---|---|---|---|---|---|---|" << (pantilt ? "---|" : "") << "---|\n";
+  char cell[64];
+  for (const MethodSummary& s : experiment.summary) {
+    out << "| " << to_string(s.method) << " |";
+    for (double Metrics::*figure : figures()) {
+      std::snprintf(cell, sizeof cell, " %.2f +- %.2f |", s.mean.*figure, s.spread.*figure);
+      out << cell;
+    }
+    if (pantilt) {
+      std::snprintf(cell, sizeof cell, " %.2f |", pantilt->mean.rmse_mm > 0 ? s.mean.rmse_mm / pantilt->mean.rmse_mm : 0.0);
+      out << cell;
+    }
+    out << " " << s.failed << " |\n";
+  }
+  return out.str();
+}
+
+std::string format_csv(const Experiment& experiment) {
+  std::ostringstream out;
+  out << "preset,method,seed,targets,failed,rmse_px,mae_x_px,mae_y_px,rmse_mm,mae_x_mm,mae_y_mm,mae_z_mm\n";
+  char cell[32];
+  for (const MethodRun& run : experiment.runs) {
+    out << experiment.preset << "," << to_string(run.method) << "," << run.seed << "," << run.metrics.targets << ","
+        << run.metrics.failed;
+    for (double Metrics::*figure : figures()) {
+      std::snprintf(cell, sizeof cell, ",%.6g", run.metrics.*figure);
+      out << cell;
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace pantilt::eval

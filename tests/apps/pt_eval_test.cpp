@@ -1,0 +1,65 @@
+// pt_eval end to end: run as a user runs it; the table, CSV and chart it writes; bad input
+// exits 2 with a message naming what was wrong.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+#include "support/run_tool.hpp"
+#include "support/temp_dir.hpp"
+
+namespace pantilt {
+namespace {
+
+using testing::run_tool;
+using testing::slurp;
+using testing::ToolRun;
+
+namespace fs = std::filesystem;
+
+class PtEval : public ::testing::Test {
+ protected:
+  ToolRun run(const std::string& arguments) const { return run_tool(PT_EVAL_PATH, arguments, dir_.path()); }
+  testing::TempDir dir_;
+};
+
+TEST_F(PtEval, PrintsTheTableAndWritesCsvAndChart) {
+  const fs::path out = dir_.path() / "eval";
+  const ToolRun r = run("--preset paper --preset desk --seeds 2 --methods ideal,pantilt --out-dir " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("Targeting on the `paper` preset (RGB-D): 70 targets x 2 seeds"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Targeting on the `desk` preset (RGB only, 3D by PnP): 54 targets x 2 seeds"), std::string::npos);
+  EXPECT_NE(r.out.find("| ideal |"), std::string::npos);
+  EXPECT_EQ(r.out.find("| oracle |"), std::string::npos);  // only the methods asked for
+  EXPECT_NE(r.out.find(slurp(out / "paper.md")), std::string::npos);
+  std::istringstream csv(slurp(out / "desk.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "preset,method,seed,targets,failed,rmse_px,mae_x_px,mae_y_px,rmse_mm,mae_x_mm,mae_y_mm,mae_z_mm");
+  int runs = 0;
+  while (std::getline(csv, line)) {
+    EXPECT_EQ(line.rfind("desk,", 0), 0u) << line;
+    ++runs;
+  }
+  EXPECT_EQ(runs, 4);  // 2 seeds x 2 methods
+  const cv::Mat chart = cv::imread((out / "paper.png").string());
+  EXPECT_FALSE(chart.empty());
+}
+
+TEST_F(PtEval, BadInputExitsTwoNamingIt) {
+  const ToolRun method = run("--methods ideal,spcm");
+  EXPECT_EQ(method.exit_code, 2);
+  EXPECT_NE(method.err.find("unknown method 'spcm'"), std::string::npos) << method.err;
+  const ToolRun preset = run("--preset attic");
+  EXPECT_EQ(preset.exit_code, 2);
+  EXPECT_NE(preset.err.find("unknown preset 'attic'"), std::string::npos) << preset.err;
+  const ToolRun seeds = run("--seeds 0");
+  EXPECT_EQ(seeds.exit_code, 2);
+  EXPECT_NE(seeds.err.find("--seeds must be at least 1"), std::string::npos) << seeds.err;
+  const ToolRun pixel = run("--pixel 3");
+  EXPECT_EQ(pixel.exit_code, 2);
+  EXPECT_NE(pixel.err.find("--pixel"), std::string::npos) << pixel.err;
+}
+
+}  // namespace
+}  // namespace pantilt

@@ -1,0 +1,151 @@
+// The targeting experiment (pantilt::eval): its figures of merit, the measurement of where a
+// target lands against known truth, and the accuracy targets of the paper's experiment.
+#include "pantilt/eval/targeting.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <opencv2/core.hpp>
+#include <sstream>
+
+#include "pantilt/core/error.hpp"
+#include "pantilt/eval/chart.hpp"
+
+namespace pantilt::eval {
+namespace {
+
+TEST(Targeting, MetricsAreThePapersRmseAndMae) {
+  std::vector<TargetOutcome> outcomes(3);
+  outcomes[0] = {0, AimStatus::ok, 1500, 1500, Eigen::Vector2d(3, 4), Eigen::Vector3d(1e-3, -2e-3, 2e-3)};
+  outcomes[1] = {1, AimStatus::ok, 1500, 1500, Eigen::Vector2d(0, -1), Eigen::Vector3d(0, 0, -1e-3)};
+  outcomes[2] = {2, AimStatus::out_of_limits, 0, 0, Eigen::Vector2d(100, 100), Eigen::Vector3d(1, 1, 1)};
+  const Metrics m = metrics_of(outcomes);
+  EXPECT_EQ(m.targets, 2);
+  EXPECT_EQ(m.failed, 1);
+  EXPECT_NEAR(m.rmse_px, std::sqrt((25.0 + 1.0) / 2), 1e-12);
+  EXPECT_NEAR(m.mae_x_px, 1.5, 1e-12);
+  EXPECT_NEAR(m.mae_y_px, 2.5, 1e-12);
+  EXPECT_NEAR(m.rmse_mm, std::sqrt((9.0 + 1.0) / 2), 1e-9);
+  EXPECT_NEAR(m.mae_x_mm, 0.5, 1e-9);
+  EXPECT_NEAR(m.mae_y_mm, 1.0, 1e-9);
+  EXPECT_NEAR(m.mae_z_mm, 1.5, 1e-9);
+}
+
+/// A scenario whose servos and sensor are perfect, so that only the firmware's 0.5 us step
+/// stands between the true model's aim and the target.
+sim::Scenario perfect(sim::Scenario s) {
+  s.pan_behaviour = {};
+  s.tilt_behaviour = {};
+  s.sensor.pixel_sigma_px = 0.0;
+  s.sensor.depth_noise = false;
+  return s;
+}
+
+// Property over random rigs: the true model on a perfect rig lands every target on the
+// requested pixel within what the pulse step allows (each joint off by at most 0.25 us), and
+// the measured 3D point on the predicted one within the step's lever arm; the ideal model does
+// not (its error is the rig's skew and offsets).
+TEST(Targeting, OracleOnAPerfectRigLandsWithinThePulseStep) {
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    const sim::Scenario s = perfect(sim::random_scenario(seed));
+    const calib::Input input = measured_input(s, sim::observe_sweep(s));
+    const std::vector<Eigen::Vector3d> targets = rest_targets(input);
+    const double step_rad = std::max(s.truth.pan_servo.gain_rad_per_us(), s.truth.tilt_servo.gain_rad_per_us()) *
+                            kPulseStep_us / 2;
+    const std::optional<Eigen::Vector2d> pixel =
+        seed % 2 == 0 ? std::optional<Eigen::Vector2d>(Eigen::Vector2d(s.truth.camera.width * 0.4, s.truth.camera.height * 0.6))
+                      : std::nullopt;
+    const MethodModel oracle = method_model(Method::oracle, s, input);
+    TargetingOptions options;
+    options.pixel = pixel;
+    const std::vector<TargetOutcome> outcomes = run_targeting(s, oracle.model, targets, options);
+    const double reach_m = 1.5 * (targets.front().norm() + s.truth.pan_axis.point().norm() + s.truth.tilt_axis.point().norm());
+    for (const TargetOutcome& o : outcomes) {
+      ASSERT_EQ(o.status, AimStatus::ok) << "seed " << seed << " target " << o.target;
+      // Up to ~1.4 fx px per radian of angle error near the image centre, for both joints.
+      EXPECT_LT(o.pixel_error_px.norm(), 2 * 1.5 * s.truth.camera.fx * step_rad) << "seed " << seed;
+      EXPECT_LT(o.error_m.norm(), 2 * reach_m * step_rad) << "seed " << seed;
+    }
+    const MethodModel ideal = method_model(Method::ideal, s, input);
+    options.solver = ideal.solver;
+    const Metrics ideal_metrics = metrics_of(run_targeting(s, ideal.model, targets, options));
+    EXPECT_GT(ideal_metrics.rmse_px, 5 * metrics_of(outcomes).rmse_px) << "seed " << seed;
+  }
+}
+
+// A servo's backlash without the take-up strategy: the true rig moved from above lands half
+// the backlash short, so an oracle that ignored it would miss; with it, it lands.
+TEST(Targeting, ArrivingFromBelowRemovesTheBacklash) {
+  sim::Scenario s = perfect(sim::paper_scenario(3));
+  s.pan_behaviour.backlash_us = 6.0;
+  s.tilt_behaviour.backlash_us = 6.0;
+  const calib::Input input = measured_input(s, sim::observe_sweep(s));
+  const std::vector<Eigen::Vector3d> targets = rest_targets(input);
+  const PanTiltModeld with = sim::true_calibration(s);
+  PanTiltModeld without = with;
+  without.pan_servo = ServoMapd(with.pan_servo.rest_us(), with.pan_servo.gain_rad_per_us(), with.pan_servo.min_us(),
+                                with.pan_servo.max_us());
+  without.tilt_servo = ServoMapd(with.tilt_servo.rest_us(), with.tilt_servo.gain_rad_per_us(),
+                                 with.tilt_servo.min_us(), with.tilt_servo.max_us());
+  const Metrics m_with = metrics_of(run_targeting(s, with, targets));
+  const Metrics m_without = metrics_of(run_targeting(s, without, targets));
+  // Half of 6 us at 0.09 deg/us is 4.7 mrad: ~5 px per joint on the Kinect's 1081 px focal length.
+  EXPECT_GT(m_without.rmse_px, 3.0);
+  EXPECT_LT(m_with.rmse_px, 0.6);
+}
+
+// The paper's experiment on its own rig, 5 seeds: the accuracy targets of the issue. The
+// measured ratios (docs/benchmarks.md) are 7x, 3.4x and 1.01x; the margins are wide against
+// the spread over seeds (sd of the RMSE 0.2-0.3 mm).
+TEST(Targeting, PaperPresetMeetsTheTargets) {
+  const Experiment e = run_experiment("paper");
+  ASSERT_EQ(e.summary.size(), 4u);
+  const auto rmse_mm = [&](Method m) {
+    for (const MethodSummary& s : e.summary) {
+      if (s.method == m) {
+        EXPECT_EQ(s.failed, 0) << to_string(m);
+        return s.mean.rmse_mm;
+      }
+    }
+    ADD_FAILURE() << "no " << to_string(m);
+    return 0.0;
+  };
+  const double pantilt = rmse_mm(Method::pantilt);
+  EXPECT_LT(3.0 * pantilt, rmse_mm(Method::ideal));
+  EXPECT_LT(1.5 * pantilt, rmse_mm(Method::paper));
+  EXPECT_LT(pantilt, 1.2 * rmse_mm(Method::oracle));
+  EXPECT_EQ(e.runs.size(), 20u);
+  // The outputs carry every run and every method.
+  std::istringstream csv(format_csv(e));
+  int lines = 0;
+  for (std::string line; std::getline(csv, line);) ++lines;
+  EXPECT_EQ(lines, 21);
+  EXPECT_NE(format_markdown(e).find("| pantilt |"), std::string::npos);
+  const cv::Mat chart = draw_targeting_chart(e);
+  EXPECT_EQ(chart.type(), CV_8UC3);
+  EXPECT_GT(chart.cols, 1000);
+}
+
+TEST(Targeting, DeskPresetRgbOnlyBeatsTheBaselines) {
+  ExperimentOptions options;
+  options.seeds = {1, 2, 3};
+  const Experiment e = run_experiment("desk", options);
+  EXPECT_FALSE(e.has_depth);
+  const double ideal = e.summary[0].mean.rmse_mm;
+  const double paper = e.summary[1].mean.rmse_mm;
+  const double pantilt = e.summary[2].mean.rmse_mm;
+  const double oracle = e.summary[3].mean.rmse_mm;
+  EXPECT_LT(2.0 * pantilt, std::min(ideal, paper));
+  EXPECT_LT(pantilt, 1.2 * oracle);
+}
+
+TEST(Targeting, BadMethodPresetOrSeedsAreErrors) {
+  EXPECT_THROW(method_from_string("spcm"), InputError);
+  EXPECT_THROW(run_experiment("attic"), InputError);
+  ExperimentOptions none;
+  none.seeds.clear();
+  EXPECT_THROW(run_experiment("paper", none), InputError);
+}
+
+}  // namespace
+}  // namespace pantilt::eval
