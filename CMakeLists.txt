@@ -53,7 +53,7 @@ set_target_properties(pantilt_sim PROPERTIES EXPORT_NAME sim OUTPUT_NAME pantilt
 target_link_libraries(pantilt_sim PUBLIC pantilt_core)
 
 # --- pantilt::render: the synthetic rig's images and dataset on disk, OpenCV -----------------
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio)
 add_library(pantilt_render src/sim/render.cpp src/sim/write_dataset.cpp)
 add_library(pantilt::render ALIAS pantilt_render)
 set_target_properties(pantilt_render PROPERTIES EXPORT_NAME render OUTPUT_NAME pantilt_render)
@@ -95,11 +95,27 @@ set_target_properties(pantilt_device PROPERTIES EXPORT_NAME device OUTPUT_NAME p
 target_include_directories(pantilt_device PRIVATE ${PROJECT_SOURCE_DIR}/firmware/pantilt)
 target_link_libraries(pantilt_device PUBLIC pantilt_core PRIVATE PkgConfig::LIBSERIAL)
 
+# --- pantilt::capture: live calibration sessions (cameras, the sweep), OpenCV -----------------
+pkg_check_modules(OPENNI2 IMPORTED_TARGET libopenni2)
+add_library(pantilt_capture src/capture/camera.cpp src/capture/sim_camera.cpp src/capture/openni2_camera.cpp
+                            src/capture/session.cpp)
+add_library(pantilt::capture ALIAS pantilt_capture)
+set_target_properties(pantilt_capture PROPERTIES EXPORT_NAME capture OUTPUT_NAME pantilt_capture)
+target_include_directories(pantilt_capture PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(pantilt_capture PUBLIC pantilt_core pantilt_io pantilt_device ${OpenCV_LIBS}
+                                      PRIVATE pantilt_render pantilt_vision)
+set(PANTILT_HAVE_OPENNI2 FALSE)  # for pantiltConfig.cmake
+if(OPENNI2_FOUND)
+  set(PANTILT_HAVE_OPENNI2 TRUE)
+  target_compile_definitions(pantilt_capture PRIVATE PANTILT_HAVE_OPENNI2)
+  target_link_libraries(pantilt_capture PRIVATE PkgConfig::OPENNI2)
+endif()
+
 # --- pantilt::pantilt: everything ----------------------------------------------------------
 add_library(pantilt_pantilt INTERFACE)
 add_library(pantilt::pantilt ALIAS pantilt_pantilt)
 set_target_properties(pantilt_pantilt PROPERTIES EXPORT_NAME pantilt)
-target_link_libraries(pantilt_pantilt INTERFACE pantilt_core pantilt_io pantilt_sim pantilt_render pantilt_vision pantilt_calib pantilt_report pantilt_device)
+target_link_libraries(pantilt_pantilt INTERFACE pantilt_core pantilt_io pantilt_sim pantilt_render pantilt_vision pantilt_calib pantilt_report pantilt_device pantilt_capture)
 
 # --- the firmware: cross-compiled with avr-gcc when it is present (firmware/CMakeLists.txt) ----
 find_program(PANTILT_AVR_GCC avr-gcc)
@@ -152,7 +168,7 @@ endif()
 
 # --- install and the exported package ------------------------------------------------------
 set(PANTILT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pantilt)
-install(TARGETS pantilt_core pantilt_io pantilt_sim pantilt_render pantilt_vision pantilt_calib pantilt_report pantilt_device pantilt_pantilt EXPORT pantiltTargets
+install(TARGETS pantilt_core pantilt_io pantilt_sim pantilt_render pantilt_vision pantilt_calib pantilt_report pantilt_device pantilt_capture pantilt_pantilt EXPORT pantiltTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

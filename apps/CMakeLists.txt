@@ -13,8 +13,9 @@ add_executable(pt_sim pt_sim/main.cpp pt_sim/sim_command.cpp)
 target_link_libraries(pt_sim PRIVATE pantilt::render pantilt_apps_common CLI11::CLI11)
 install(TARGETS pt_sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-add_executable(pt_calibrate pt_calibrate/main.cpp pt_calibrate/calibrate_command.cpp)
-target_link_libraries(pt_calibrate PRIVATE pantilt::calib pantilt::vision pantilt::report pantilt::io pantilt_apps_common CLI11::CLI11)
+add_executable(pt_calibrate pt_calibrate/main.cpp pt_calibrate/calibrate_command.cpp pt_calibrate/live_session.cpp)
+target_link_libraries(pt_calibrate PRIVATE pantilt::calib pantilt::vision pantilt::report pantilt::capture pantilt::device
+                                           pantilt::io pantilt_apps_common CLI11::CLI11)
 install(TARGETS pt_calibrate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 add_executable(pt_eval pt_eval/main.cpp pt_eval/eval_command.cpp)
@@ -23,6 +24,6 @@ install(TARGETS pt_eval RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(TARGET pantilt_fwsim)
   add_executable(pt_fwsim pt_fwsim/main.cpp pt_fwsim/fwsim_command.cpp)
-  target_link_libraries(pt_fwsim PRIVATE pantilt::fwsim pantilt_apps_common CLI11::CLI11)
+  target_link_libraries(pt_fwsim PRIVATE pantilt::fwsim pantilt::io pantilt_apps_common CLI11::CLI11)
   install(TARGETS pt_fwsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

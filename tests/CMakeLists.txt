@@ -77,6 +77,10 @@ add_test(NAME install_and_consume
     -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_consume.cmake)
 
+pantilt_add_test(capture_test
+  SOURCES capture/session_test.cpp
+  LIBRARIES pantilt::capture pantilt::render)
+
 pantilt_add_test(eval_test
   SOURCES eval/targeting_test.cpp
   LIBRARIES pantilt::eval)
@@ -154,5 +158,10 @@ if(TARGET pantilt_fwsim)
       PANTILT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     target_link_libraries(pt_aim_device_test PRIVATE util)
     add_dependencies(pt_aim_device_test pt_fwsim pt_aim pantilt_firmware)
+    pantilt_add_test(pt_calibrate_live_test SOURCES apps/pt_calibrate_live_test.cpp
+      LIBRARIES pantilt::io pantilt::sim LABELS slow)
+    target_compile_definitions(pt_calibrate_live_test PRIVATE PT_FWSIM_PATH="$<TARGET_FILE:pt_fwsim>"
+      PT_CALIBRATE_PATH="$<TARGET_FILE:pt_calibrate>" PT_FIRMWARE_ELF="${PANTILT_FIRMWARE_ELF}")
+    add_dependencies(pt_calibrate_live_test pt_fwsim pt_calibrate pantilt_firmware)
   endif()
 endif()

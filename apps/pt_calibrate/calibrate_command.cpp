@@ -16,6 +16,7 @@
 #include "common/parse.hpp"
 #include "pantilt/calib/calibrate.hpp"
 #include "pantilt/core/error.hpp"
+#include "pantilt/device/servo_link.hpp"
 #include "pantilt/core/units.hpp"
 #include "pantilt/io/atomic_file.hpp"
 #include "pantilt/io/calibration_file.hpp"
@@ -150,8 +151,19 @@ std::string summary(const calib::Result& r, const calib::Input& input) {
 
 }  // namespace
 
-int run_calibrate(const CalibrateCommand& command, std::ostream& out, std::ostream& err) {
+int run_calibrate(const CalibrateCommand& given, std::ostream& out, std::ostream& err) {
   try {
+    CalibrateCommand command = given;
+    if (!command.device.empty()) {
+      if (!command.dataset.empty()) throw InputError("--dataset and --device exclude each other: a live session writes --save-dataset");
+      if (command.camera.empty() || command.save_dataset.empty()) {
+        throw InputError("a live session (--device) needs --camera and --save-dataset");
+      }
+      run_live_session(command, out, err);
+      command.dataset = command.save_dataset;
+    } else if (command.dataset.empty()) {
+      throw InputError("--dataset is needed (or --device, --camera and --save-dataset for a live session)");
+    }
     calib::Options options;
     options.method = calib::method_from_string(command.method);
     if (!(command.pixel_sigma_px > 0)) throw InputError("--pixel-sigma must be positive");
@@ -218,6 +230,9 @@ int run_calibrate(const CalibrateCommand& command, std::ostream& out, std::ostre
     out << text << "wrote " << command.out << "\n";
     if (!command.report_dir.empty()) out << "wrote " << command.report_dir << "/report.png and report.txt\n";
     return kExitOk;
+  } catch (const device::DeviceError& e) {
+    err << "pt_calibrate: " << e.what() << "\n";
+    return kExitDevice;
   } catch (const std::exception& e) {
     err << "pt_calibrate: " << e.what() << "\n";
     return kExitBadInput;

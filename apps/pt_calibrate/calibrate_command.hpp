@@ -20,9 +20,28 @@ struct CalibrateCommand {
   std::string mode = "auto";   ///< images: rgbd (depth), rgb (PnP) or auto (rgbd when every frame has depth)
   std::string save_corners;    ///< optional: the corners found in the images written here (corners.csv format)
   unsigned threads = 0;        ///< frames processed in parallel; 0: one per core
+
+  // A live session (--device): the rig sweeps itself, the frames go to save_dataset, and that
+  // dataset is calibrated (live_session.cpp).
+  std::string device;          ///< the board's serial port
+  std::string camera;          ///< sim:PRESET[:SEED], openni2[:URI], a device index, a path or URL
+  std::string rig;             ///< rig.yaml describing camera, board and servos (sim cameras know theirs)
+  std::string save_dataset;    ///< the dataset directory the session writes
+  std::string pan_range = "auto";   ///< "MIN_US,MAX_US" or auto (from the rest frame)
+  std::string tilt_range = "auto";
+  int pan_frames = 25;
+  int tilt_frames = 11;
+  double settle_s = 0.5;
+  std::string sim_widths;      ///< sim camera: pt_fwsim's widths file (default DEVICE.widths)
+  double banner_timeout_s = 3.0;
 };
 
-/// Returns the exit code: 0 written; 2 bad input or a failed fit (nothing is written).
+/// Runs the live session of `command` into command.save_dataset (see capture/session.hpp).
+/// Throws InputError, FileError or device::DeviceError.
+void run_live_session(const CalibrateCommand& command, std::ostream& out, std::ostream& err);
+
+/// Returns the exit code: 0 written; 2 bad input or a failed fit (nothing is written); 4 the
+/// board failed during a live session.
 int run_calibrate(const CalibrateCommand& command, std::ostream& out, std::ostream& err);
 
 }  // namespace pantilt::apps

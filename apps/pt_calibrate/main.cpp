@@ -22,10 +22,21 @@ int main(int argc, char** argv) {
       "each move's angle tied to its servo's map by the servo's own scatter), joint (the paper's\n"
       "plane-and-circle model fitted geometrically), linear (the paper's closed form). joint and\n"
       "linear take the servo angles as commanded.\n"
-      "Exit codes: 0 written; 2 bad input or a failed fit (the reason on stderr; nothing written).",
+      "Live session: with --device PORT --camera SOURCE --save-dataset DIR the rig sweeps itself\n"
+      "first: the rest pose (the board must be in view there), pan end to end, tilt end to end, each\n"
+      "sweep's later poses reached from below (backlash), a --settle time after each move, a frame\n"
+      "at each pose, the dataset written as it goes (so the session can be calibrated again\n"
+      "offline); then that dataset is calibrated. Ranges not given are chosen from the rest frame:\n"
+      "the turn an ideal rig could make either way with the whole board in view, times 0.85.\n"
+      "Camera sources: sim:PRESET[:SEED] (the synthetic rig at the pose pt_fwsim's measured pulse\n"
+      "widths imply; with pt_fwsim --link PATH and --device PATH it reads PATH.widths), openni2[:URI]\n"
+      "(an RGB-D device, when built with libopenni2-dev), or an OpenCV VideoCapture index, path or\n"
+      "URL (RGB). Real cameras need --rig rig.yaml: intrinsics, board and nominal servos.\n"
+      "Exit codes: 0 written; 2 bad input or a failed fit (the reason on stderr; no calibration\n"
+      "written); 4 the board failed during a live session.",
       "pt_calibrate"};
   app.set_version_flag("--version", std::string("pt_calibrate (pantilt) ") + pantilt::kVersion);
-  app.add_option("--dataset", c.dataset, "Dataset directory (see docs/dataset-format.md)")->required();
+  app.add_option("--dataset", c.dataset, "Dataset directory (see docs/dataset-format.md); not with --device");
   app.add_option("--out", c.out, "Calibration file to write (atomically)")->required();
   app.add_option("--method", c.method, "rigid, refined, joint or linear")->capture_default_str();
   app.add_option("--report", c.report, "Also write the printed summary to this file");
@@ -52,6 +63,20 @@ int main(int argc, char** argv) {
                  "Also write the calibrated rig as URDF (pan and tilt revolute joints with the calibrated axes, "
                  "origins and limits, and the camera's optical frame) for ROS tools");
   app.add_option("--threads", c.threads, "Frames processed in parallel (0: one per core)")->capture_default_str();
+  CLI::Option_group* live = app.add_option_group("Live session", "The rig sweeps itself, then the dataset is calibrated");
+  live->add_option("--device", c.device, "Serial port of the board (or pt_fwsim's pty): run a live session");
+  live->add_option("--camera", c.camera, "sim:PRESET[:SEED], openni2[:URI], or a VideoCapture index, path or URL");
+  live->add_option("--save-dataset", c.save_dataset, "Dataset directory the session writes (new or empty)");
+  live->add_option("--rig", c.rig, "rig.yaml: camera intrinsics, board, nominal servos (real cameras; sim knows its own)");
+  live->add_option("--pan-range", c.pan_range, "MIN_US,MAX_US of the pan sweep, or auto (from the rest frame)")
+      ->capture_default_str();
+  live->add_option("--tilt-range", c.tilt_range, "MIN_US,MAX_US of the tilt sweep, or auto")->capture_default_str();
+  live->add_option("--pan-frames", c.pan_frames, "Frames of the pan sweep")->capture_default_str();
+  live->add_option("--tilt-frames", c.tilt_frames, "Frames of the tilt sweep")->capture_default_str();
+  live->add_option("--settle", c.settle_s, "Seconds to wait after the board reports a move settled")->capture_default_str();
+  live->add_option("--sim-widths", c.sim_widths, "sim camera: pt_fwsim's widths file (default: DEVICE.widths)");
+  live->add_option("--banner-timeout", c.banner_timeout_s, "Seconds to wait for the board's banner after opening the port")
+      ->capture_default_str();
   if (const auto exit_code = pantilt::apps::parse_or_exit_code(app, argc, argv)) return *exit_code;
   return pantilt::apps::run_calibrate(c, std::cout, std::cerr);
 }

@@ -21,6 +21,7 @@
 
 #include "common/parse.hpp"
 #include "pantilt/fwsim/sim_board.hpp"
+#include "pantilt/io/atomic_file.hpp"
 
 namespace pantilt::apps {
 
@@ -67,6 +68,9 @@ int run_fwsim(const FwsimCommand& command, std::ostream& out, std::ostream& err,
       std::filesystem::remove(command.link);
       std::filesystem::create_symlink(pty.slave_path, command.link);
     }
+    const std::string widths_file =
+        !command.widths_file.empty() ? command.widths_file : command.link.empty() ? "" : command.link + ".widths";
+    if (!widths_file.empty()) std::filesystem::remove(widths_file);  // a previous run's
     out << "pt_fwsim: the board's serial port is " << (command.link.empty() ? pty.slave_path : command.link)
         << (command.link.empty() ? "" : " -> " + pty.slave_path) << std::endl;
     constexpr double kSliceMs = 1.0;
@@ -97,14 +101,21 @@ int run_fwsim(const FwsimCommand& command, std::ostream& out, std::ostream& err,
       if (n > 0) board.send(std::string(buffer, std::size_t(n)));
       board.run_ms(kSliceMs);
       simulated_ms += kSliceMs;
-      if (command.print_widths) {
-        // The widths measured on the pins (edges in CPU cycles), when either changed by more
-        // than the edge timing's resolution.
+      if (command.print_widths || !widths_file.empty()) {
+        // The widths measured on the pins (edges in CPU cycles): published each frame, printed
+        // when either changed by more than the edge timing's resolution.
+        bool measured = false;
         for (int joint = 0; joint < 2; ++joint) {
           const std::vector<double> widths = board.take_widths(joint);
           if (!widths.empty()) latest[joint] = widths.back();
+          measured = measured || !widths.empty();
         }
-        if (std::abs(latest[0] - printed[0]) > 0.3 || std::abs(latest[1] - printed[1]) > 0.3) {
+        if (measured && !widths_file.empty() && latest[0] > 0 && latest[1] > 0) {
+          char line[96];
+          std::snprintf(line, sizeof line, "%.3f %.3f %.4f\n", latest[0], latest[1], board.now_ms() / 1e3);
+          io::write_file_atomically(widths_file, line);
+        }
+        if (command.print_widths && (std::abs(latest[0] - printed[0]) > 0.3 || std::abs(latest[1] - printed[1]) > 0.3)) {
           char line[96];
           std::snprintf(line, sizeof line, "widths pan %.2f us tilt %.2f us at %.3f s", latest[0], latest[1],
                         board.now_ms() / 1e3);
@@ -122,6 +133,7 @@ int run_fwsim(const FwsimCommand& command, std::ostream& out, std::ostream& err,
       }
     }
     if (!command.link.empty()) std::filesystem::remove(command.link);
+    if (!widths_file.empty()) std::filesystem::remove(widths_file);
     return kExitOk;
   } catch (const std::exception& e) {
     err << "pt_fwsim: " << e.what() << "\n";

@@ -15,6 +15,9 @@ struct FwsimCommand {
   double seconds = 0.0;   ///< stop after this much simulated time (0: run until stopped)
   bool quiet = false;     ///< no per-connection messages
   bool print_widths = false;  ///< a line on stdout whenever a measured pulse width changes
+  /// The measured widths written here each PWM frame ("PAN_US TILT_US SIM_TIME_S", atomically),
+  /// for the sim camera of a live session; empty: LINK.widths with --link, else none.
+  std::string widths_file;
 };
 
 /// Returns the exit code: 0 stopped (signal or --seconds); 2 bad input (no ELF, no pty).

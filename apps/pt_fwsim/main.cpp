@@ -29,6 +29,9 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", c.quiet, "No message when a client opens the port");
   app.add_flag("--print-widths", c.print_widths,
                "Print 'widths pan P us tilt T us at S s' on stdout whenever a pulse width measured on D9/D10 changes");
+  app.add_option("--widths-file", c.widths_file,
+                 "Write the widths measured on D9/D10 here each 20 ms frame, as 'PAN_US TILT_US SIM_TIME_S' (atomically), "
+                 "for pt_calibrate's sim camera; default with --link: LINK.widths (removed on exit)");
   if (const auto exit_code = pantilt::apps::parse_or_exit_code(app, argc, argv)) return *exit_code;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

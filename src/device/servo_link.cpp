@@ -109,6 +109,16 @@ class SerialLink : public ServoLink {
     return s;
   }
 
+  ServoLimits limits() override {
+    const std::string reply = command("L");
+    ServoLimits l;
+    if (std::sscanf(reply.c_str(), "ok L %lf %lf %lf %lf", &l.pan_min_us, &l.pan_max_us, &l.tilt_min_us,
+                    &l.tilt_max_us) != 4) {
+      throw DeviceError(name_ + ": a limits reply that does not parse: '" + reply + "'");
+    }
+    return l;
+  }
+
   ServoStatus wait_until_settled(double timeout_s) override {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
     for (;;) {

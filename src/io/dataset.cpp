@@ -3,6 +3,7 @@
 // the width, height, bit depth and colour type are in the first 26 bytes).
 #include "pantilt/io/dataset.hpp"
 
+#include <cstdio>
 #include <yaml-cpp/yaml.h>
 
 #include <array>
@@ -244,6 +245,14 @@ std::vector<DatasetCorner> parse_corners(const std::string& csv_text, const std:
     corners.push_back(corner);
   }
   return corners;
+}
+
+DatasetRig read_rig(const std::filesystem::path& path) { return parse_rig(read_text_file(path), path.string()); }
+
+std::string frame_image_name(const std::string& folder, int frame) {
+  char name[32];
+  std::snprintf(name, sizeof name, "/frame_%03d.png", frame);
+  return folder + name;
 }
 
 int find_rest_frame(const std::vector<DatasetFrame>& frames, const NominalServos& servo) {

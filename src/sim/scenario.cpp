@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "pantilt/core/error.hpp"
+#include "pantilt/core/sweep_plan.hpp"
 #include "pantilt/core/units.hpp"
 #include "pantilt/sim/presets.hpp"
 #include "pantilt/sim/random.hpp"
@@ -70,12 +71,6 @@ double furthest_visible_pulse(const Scenario& s, bool pan, double limit_us) {
     pulse += step;
   }
   return quantise_pulse_us(pulse);
-}
-
-std::vector<double> linspace(double low, double high, int count) {
-  std::vector<double> values;
-  for (int i = 0; i < count; ++i) values.push_back(count == 1 ? low : low + (high - low) * i / (count - 1));
-  return values;
 }
 
 }  // namespace
@@ -176,24 +171,11 @@ Scenario scenario_by_name(const std::string& name, std::uint64_t seed) {
 }
 
 std::vector<std::pair<double, double>> sweep_pulses(const Scenario& s) {
-  const double pan_rest = s.truth.pan_servo.rest_us();
-  const double tilt_rest = s.truth.tilt_servo.rest_us();
-  std::vector<std::pair<double, double>> pulses{{pan_rest, tilt_rest}};
-  const double pan_low = furthest_visible_pulse(s, true, s.truth.pan_servo.min_us());
-  const double pan_high = furthest_visible_pulse(s, true, s.truth.pan_servo.max_us());
-  // Only the first frame has both rest pulses: it is the rest pose, the world frame.
-  const auto off_rest = [](double pulse_us, double rest_us) {
-    return pulse_us == rest_us ? pulse_us + kPulseStep_us : pulse_us;
-  };
-  for (const double pan : linspace(pan_low, pan_high, s.pan_frames)) {
-    pulses.emplace_back(off_rest(quantise_pulse_us(pan), pan_rest), tilt_rest);
-  }
-  const double tilt_low = furthest_visible_pulse(s, false, s.truth.tilt_servo.min_us());
-  const double tilt_high = furthest_visible_pulse(s, false, s.truth.tilt_servo.max_us());
-  for (const double tilt : linspace(tilt_low, tilt_high, s.tilt_frames)) {
-    pulses.emplace_back(pan_rest, off_rest(quantise_pulse_us(tilt), tilt_rest));
-  }
-  return pulses;
+  const SweepRange pan{furthest_visible_pulse(s, true, s.truth.pan_servo.min_us()),
+                       furthest_visible_pulse(s, true, s.truth.pan_servo.max_us()), s.pan_frames};
+  const SweepRange tilt{furthest_visible_pulse(s, false, s.truth.tilt_servo.min_us()),
+                        furthest_visible_pulse(s, false, s.truth.tilt_servo.max_us()), s.tilt_frames};
+  return sweep_plan(s.truth.pan_servo.rest_us(), s.truth.tilt_servo.rest_us(), pan, tilt);
 }
 
 SimulatedServo::SimulatedServo(const ServoMapd& true_map, const ServoBehaviour& behaviour)

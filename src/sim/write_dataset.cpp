@@ -18,11 +18,6 @@
 namespace pantilt::sim {
 namespace {
 
-std::string frame_name(const char* folder, int frame) {
-  char name[64];
-  std::snprintf(name, sizeof name, "%s/frame_%03d.png", folder, frame);
-  return name;
-}
 
 std::string format_truth(const Scenario& s, const std::vector<FrameObservation>& frames) {
   YAML::Emitter out;
@@ -100,6 +95,16 @@ std::vector<Eigen::Vector3d> measured_corners(const Scenario& s, const FrameObse
   return corners;
 }
 
+io::DatasetRig dataset_rig(const Scenario& s) {
+  io::DatasetRig rig;
+  rig.camera = s.truth.camera;
+  rig.depth_scale_m = s.sensor.depth_scale_m;
+  rig.board = {s.board.cols, s.board.rows, s.board.square_m};
+  rig.servo = {s.pan_nominal.rest_us(), s.tilt_nominal.rest_us(), s.pan_nominal.gain_rad_per_us(),
+               s.tilt_nominal.gain_rad_per_us()};
+  return rig;
+}
+
 void write_dataset(const Scenario& s, const std::filesystem::path& directory, const DatasetWriteOptions& options) {
   namespace fs = std::filesystem;
   if (fs::exists(directory) && !(fs::is_directory(directory) && fs::is_empty(directory))) {
@@ -113,17 +118,12 @@ void write_dataset(const Scenario& s, const std::filesystem::path& directory, co
     fs::create_directories(temporary);
     const std::vector<FrameObservation> frames = observe_sweep(s);
 
-    io::DatasetRig rig;
-    rig.camera = s.truth.camera;
-    rig.depth_scale_m = s.sensor.depth_scale_m;
-    rig.board = {s.board.cols, s.board.rows, s.board.square_m};
-    rig.servo = {s.pan_nominal.rest_us(), s.tilt_nominal.rest_us(), s.pan_nominal.gain_rad_per_us(),
-                 s.tilt_nominal.gain_rad_per_us()};
+    const io::DatasetRig rig = dataset_rig(s);
     std::vector<io::DatasetFrame> rows;
     std::vector<io::DatasetCorner> corners;
     for (const FrameObservation& f : frames) {
-      rows.push_back({f.frame, f.pan_us, f.tilt_us, options.images ? frame_name("color", f.frame) : "",
-                      options.images && s.sensor.has_depth ? frame_name("depth", f.frame) : ""});
+      rows.push_back({f.frame, f.pan_us, f.tilt_us, options.images ? io::frame_image_name("color", f.frame) : "",
+                      options.images && s.sensor.has_depth ? io::frame_image_name("depth", f.frame) : ""});
       const std::vector<Eigen::Vector3d> measured = measured_corners(s, f);
       for (std::size_t i = 0; i < f.corners.size(); ++i) {
         corners.push_back({f.frame, f.corners[i].row, f.corners[i].col, measured[i]});
@@ -142,8 +142,8 @@ void write_dataset(const Scenario& s, const std::filesystem::path& directory, co
           frames.size(), options.threads,
           [&](std::size_t k) {
             const RenderedFrame image = render_frame(s, frames[k], rays);
-            write_png(temporary / frame_name("color", frames[k].frame), image.color);
-            if (!image.depth.empty()) write_png(temporary / frame_name("depth", frames[k].frame), image.depth);
+            write_png(temporary / io::frame_image_name("color", frames[k].frame), image.color);
+            if (!image.depth.empty()) write_png(temporary / io::frame_image_name("depth", frames[k].frame), image.depth);
           },
           options.progress);
     }

@@ -20,10 +20,9 @@
 #include <string>
 #include <thread>
 
+#include "support/fwsim_process.hpp"
 #include "support/run_tool.hpp"
 #include "support/temp_dir.hpp"
-
-extern char** environ;
 
 namespace pantilt {
 namespace {
@@ -32,43 +31,10 @@ namespace fs = std::filesystem;
 using testing::run_tool;
 using testing::ToolRun;
 
-/// pt_fwsim in the background with its widths printed to a file; stopped on destruction.
-class Fwsim {
+/// pt_fwsim in the background (tests/support/fwsim_process.hpp).
+class Fwsim : public testing::FwsimProcess {
  public:
-  Fwsim(const fs::path& dir) : link_(dir / "board"), widths_(dir / "widths.txt") {
-    const std::string link = "--link=" + link_.string();
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, widths_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const char* argv[] = {PT_FWSIM_PATH, PT_FIRMWARE_ELF, link.c_str(), "--quiet", "--print-widths", "--seconds=120", nullptr};
-    EXPECT_EQ(posix_spawn(&pid_, PT_FWSIM_PATH, &actions, nullptr, const_cast<char**>(argv), environ), 0);
-    posix_spawn_file_actions_destroy(&actions);
-    for (int i = 0; i < 500 && !fs::exists(link_); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  ~Fwsim() {
-    ::kill(pid_, SIGTERM);
-    int status = 0;
-    ::waitpid(pid_, &status, 0);
-  }
-  const fs::path& port() const { return link_; }
-  /// The last widths pt_fwsim measured (pan, tilt), after `wait_ms` of wall time.
-  std::pair<double, double> last_widths(int wait_ms = 150) const {
-    std::this_thread::sleep_for(std::chrono::milliseconds(wait_ms));
-    std::ifstream file(widths_);
-    std::string line;
-    std::string last;
-    while (std::getline(file, line)) {
-      if (line.rfind("widths ", 0) == 0) last = line;
-    }
-    std::smatch m;
-    if (!std::regex_search(last, m, std::regex("pan ([0-9.]+) us tilt ([0-9.]+) us"))) return {0.0, 0.0};
-    return {std::stod(m[1]), std::stod(m[2])};
-  }
-
- private:
-  fs::path link_;
-  fs::path widths_;
-  pid_t pid_ = 0;
+  explicit Fwsim(const fs::path& dir) : FwsimProcess(dir, PT_FWSIM_PATH, PT_FIRMWARE_ELF) {}
 };
 
 std::pair<double, double> firmware_steps(const std::string& out) {
@@ -102,6 +68,32 @@ TEST(PtAimDevice, TheMeasuredWidthsAreThePulsesPtAimComputed) {
   const auto [pan, tilt] = board.last_widths();
   EXPECT_NEAR(pan, 1234.5, 0.25);
   EXPECT_NEAR(tilt, 1765.0, 0.25);
+}
+
+// A calibration with backlash: a servo that would arrive from above (below its rest pulse,
+// where the board parks after the reset) first goes to a take-up pulse; the widths end at the
+// aim's pulses all the same.
+TEST(PtAimDevice, AServoArrivingFromAboveTakesUpTheBacklashFirst) {
+  testing::TempDir dir;
+  Fwsim board(dir.path());
+  std::string calibration = testing::slurp(fs::path(PANTILT_SOURCE_DIR) / "examples/paper-rig.yaml");
+  calibration = std::regex_replace(calibration, std::regex("max_us: ([0-9]+)\n"), "max_us: $1\n  backlash_us: 3\n");
+  const fs::path calib = dir.path() / "backlash.yaml";
+  std::ofstream(calib) << calibration;
+  int took_up = 0;
+  for (const char* target : {"0.3,-0.2,2.0", "-0.3,0.25,1.5"}) {
+    const ToolRun r = run_tool(PT_AIM_PATH, "--calib " + calib.string() + " --target=" + target + " --device " +
+                                                board.port().string(), dir.path());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto [pan, tilt] = firmware_steps(r.out);
+    const bool from_above = pan < 1500.0 || tilt < 1500.0;
+    EXPECT_EQ(r.out.find("took up the backlash") != std::string::npos, from_above) << r.out;
+    took_up += from_above ? 1 : 0;
+    const auto [measured_pan, measured_tilt] = board.last_widths();
+    EXPECT_NEAR(measured_pan, pan, 0.25) << target;
+    EXPECT_NEAR(measured_tilt, tilt, 0.25) << target;
+  }
+  EXPECT_GE(took_up, 1);  // the two targets lie on opposite sides of the rest pose
 }
 
 TEST(PtAimDevice, DeviceProblemsExitFourWithAClearMessage) {

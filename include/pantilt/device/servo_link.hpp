@@ -30,6 +30,14 @@ struct ServoStatus {
   bool attached = false;
 };
 
+/// The pulse limits the firmware enforces (EEPROM), us.
+struct ServoLimits {
+  double pan_min_us = 0.0;
+  double pan_max_us = 0.0;
+  double tilt_min_us = 0.0;
+  double tilt_max_us = 0.0;
+};
+
 class ServoLink {
  public:
   virtual ~ServoLink() = default;
@@ -37,6 +45,7 @@ class ServoLink {
   /// (outside its limits: the reply's message) or does not answer.
   virtual void move(double pan_us, double tilt_us) = 0;
   virtual ServoStatus status() = 0;
+  virtual ServoLimits limits() = 0;
   /// Polls the status until both servos reached their targets; throws DeviceError after
   /// `timeout_s`.
   virtual ServoStatus wait_until_settled(double timeout_s) = 0;

@@ -78,6 +78,8 @@ struct DatasetReadOptions {
 Dataset read_dataset(const std::filesystem::path& directory, const DatasetReadOptions& options = {});
 
 DatasetRig parse_rig(const std::string& yaml_text, const std::string& source_name);
+/// A rig.yaml on its own (a live session's description of the rig); FileError when unreadable.
+DatasetRig read_rig(const std::filesystem::path& path);
 std::vector<DatasetFrame> parse_frames(const std::string& csv_text, const std::string& source_name);
 std::vector<DatasetCorner> parse_corners(const std::string& csv_text, const std::string& source_name,
                                          const DatasetRig& rig, const std::vector<DatasetFrame>& frames);
@@ -85,6 +87,9 @@ std::vector<DatasetCorner> parse_corners(const std::string& csv_text, const std:
 std::string format_rig(const DatasetRig& rig);
 std::string format_frames(const std::vector<DatasetFrame>& frames);
 std::string format_corners(const std::vector<DatasetCorner>& corners);
+
+/// The conventional relative path of a frame's image: "color/frame_007.png".
+std::string frame_image_name(const std::string& folder, int frame);
 
 /// The index of the first frame whose pulses equal the rest pulses, or -1.
 int find_rest_frame(const std::vector<DatasetFrame>& frames, const NominalServos& servo);

@@ -11,6 +11,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "pantilt/io/dataset.hpp"
 #include "pantilt/sim/scenario.hpp"
 
 namespace pantilt::sim {
@@ -44,6 +45,10 @@ struct DatasetWriteOptions {
   /// Threads that render frames in parallel; 0: the hardware's.
   unsigned threads = 0;
 };
+
+/// What the rig's user knows of it, as a dataset's rig.yaml holds it: the camera, the depth
+/// unit, the board and the nominal servos.
+io::DatasetRig dataset_rig(const Scenario& scenario);
 
 /// Writes the sweep as a dataset in `directory` (created; it must not exist or be empty):
 /// rig.yaml, frames.csv, corners.csv (RGB-D: the observed 3D corners; RGB only: from PnP of

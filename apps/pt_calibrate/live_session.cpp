@@ -1,0 +1,57 @@
+// pt_calibrate --device: the live session. Opens the camera and the board, runs the sweep
+// (pantilt::capture) into --save-dataset, printing each frame; run_calibrate then calibrates
+// that dataset as any other.
+#include <ostream>
+
+#include "common/parse.hpp"
+#include "pantilt/capture/session.hpp"
+#include "pantilt/core/error.hpp"
+#include "pantilt/device/servo_link.hpp"
+#include "pt_calibrate/calibrate_command.hpp"
+
+namespace pantilt::apps {
+namespace {
+
+std::optional<std::pair<double, double>> range_from(const std::string& text, const std::string& option) {
+  if (text == "auto") return std::nullopt;
+  const std::vector<double> range = parse_numbers(text, 2, option);
+  return std::pair{range[0], range[1]};
+}
+
+}  // namespace
+
+void run_live_session(const CalibrateCommand& command, std::ostream& out, std::ostream& /*err*/) {
+  capture::SessionOptions options;
+  options.pan_range_us = range_from(command.pan_range, "--pan-range");
+  options.tilt_range_us = range_from(command.tilt_range, "--tilt-range");
+  options.pan_frames = command.pan_frames;
+  options.tilt_frames = command.tilt_frames;
+  options.settle_s = command.settle_s;
+  options.log = [&out](const std::string& line) { out << "pt_calibrate: " << line << std::endl; };
+
+  std::optional<io::DatasetRig> rig;
+  if (!command.rig.empty()) rig = io::read_rig(command.rig);
+  capture::CameraOptions camera_options;
+  camera_options.widths_file = !command.sim_widths.empty() ? command.sim_widths : command.device + ".widths";
+  if (rig) {
+    camera_options.width = rig->camera.width;
+    camera_options.height = rig->camera.height;
+  }
+  capture::OpenedCamera opened = capture::open_camera(command.camera, camera_options);
+  if (!rig) rig = opened.rig;
+  if (!rig) {
+    throw InputError("--camera " + command.camera +
+                     ": give --rig rig.yaml with the camera's intrinsics, the board and the servos (docs/dataset-format.md)");
+  }
+  device::SerialOptions serial;
+  serial.banner_timeout_s = command.banner_timeout_s;
+  const std::unique_ptr<device::ServoLink> link = device::open_serial_link(command.device, serial);
+  out << "pt_calibrate: live session: " << link->firmware() << " on " << command.device << ", camera "
+      << opened.camera->description() << ", dataset " << command.save_dataset << std::endl;
+  const capture::SessionResult result =
+      capture::run_session(*link, *opened.camera, *rig, command.save_dataset, options);
+  out << "pt_calibrate: captured " << result.frames << " frames, the board seen in " << result.frames_with_board
+      << "; calibrating " << command.save_dataset << std::endl;
+}
+
+}  // namespace pantilt::apps

@@ -1,0 +1,64 @@
+/// @file session.hpp
+/// A live calibration session: the rig sweeps itself through the calibration poses
+/// (core/sweep_plan.hpp: rest, pan end to end, tilt end to end, each sweep's later poses
+/// reached from below) with a settle time after each move, a frame is captured at each pose,
+/// and the dataset is written as it goes (rig.yaml first, then each frame's images and
+/// frames.csv rewritten atomically), so a session that stops part-way leaves a dataset of the
+/// frames so far, and a finished one can be calibrated again offline.
+///
+/// The board must be found at the rest pose before the sweep starts. Sweep ranges not given
+/// are chosen from that rest frame: the board's outline (one and a half squares beyond its
+/// outer corners) and the image's edges give the angle each joint can turn either way with
+/// the whole board in view, as an ideal rig would; a fraction of it, through the nominal gain,
+/// within the board's pulse limits, is the range (a skewed or offset rig may lose the board at
+/// the ends: those frames are skipped by the calibration, with a warning).
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "pantilt/capture/camera.hpp"
+#include "pantilt/core/sweep_plan.hpp"
+#include "pantilt/device/servo_link.hpp"
+#include "pantilt/io/dataset.hpp"
+
+namespace pantilt::capture {
+
+struct SessionOptions {
+  /// Pulse ranges (frames are set from pan_frames/tilt_frames); empty: from the rest frame.
+  std::optional<std::pair<double, double>> pan_range_us;
+  std::optional<std::pair<double, double>> tilt_range_us;
+  int pan_frames = 25;
+  int tilt_frames = 11;
+  /// Time after the board reports a move settled before the frame is taken (the servo's
+  /// mechanics lag the pulse), s.
+  double settle_s = 0.5;
+  /// A move that has not settled by then is an error, s.
+  double move_timeout_s = 10.0;
+  /// The automatic range's share of the turn an ideal rig could make with the board in view.
+  double auto_range_fraction = 0.85;
+  /// Progress lines ("frame 3/37: pan 1412.5 us, tilt 1500 us, board found").
+  std::function<void(const std::string&)> log;
+};
+
+struct SessionResult {
+  SweepRange pan;
+  SweepRange tilt;
+  int frames = 0;
+  int frames_with_board = 0;  ///< as found during the session (the calibration finds them again)
+};
+
+/// Runs the session into `dataset` (created; it must not exist or be empty). Throws
+/// InputError (no board at rest, a bad range), device::DeviceError (the board), FileError.
+SessionResult run_session(device::ServoLink& link, Camera& camera, const io::DatasetRig& rig,
+                          const std::filesystem::path& dataset, const SessionOptions& options = {});
+
+/// The automatic sweep range of one joint from the rest frame's board corners (rows of `cols`
+/// pixels): rest +- fraction * angle / nominal gain, clamped to [min_us, max_us]. Throws
+/// InputError when the board is not wholly inside the image.
+SweepRange automatic_range(const io::DatasetRig& rig, const std::vector<Eigen::Vector2d>& rest_corners, bool pan,
+                           double fraction, double min_us, double max_us, int frames);
+
+}  // namespace pantilt::capture

@@ -1,0 +1,159 @@
+// run_session(): the live calibration sweep (see session.hpp).
+#include "pantilt/capture/session.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <opencv2/imgcodecs.hpp>
+#include <thread>
+
+#include "pantilt/core/error.hpp"
+#include "pantilt/io/atomic_file.hpp"
+#include "pantilt/vision/board_detection.hpp"
+
+namespace pantilt::capture {
+namespace {
+
+namespace fs = std::filesystem;
+
+void write_png(const fs::path& path, const cv::Mat& image) {
+  std::vector<uchar> png;
+  if (!cv::imencode(".png", image, png, {cv::IMWRITE_PNG_COMPRESSION, 1})) {
+    throw FileError(path.string() + ": cannot encode the image as PNG");
+  }
+  io::write_file_atomically(path, std::string(png.begin(), png.end()));
+}
+
+std::string pulses_text(double pan_us, double tilt_us) {
+  char text[64];
+  std::snprintf(text, sizeof text, "pan %.1f us, tilt %.1f us", pan_us, tilt_us);
+  return text;
+}
+
+}  // namespace
+
+SweepRange automatic_range(const io::DatasetRig& rig, const std::vector<Eigen::Vector2d>& corners, bool pan,
+                           double fraction, double min_us, double max_us, int frames) {
+  const int cols = rig.board.cols;
+  const int rows = rig.board.rows;
+  const PinholeCamerad& camera = rig.camera;
+  const auto at = [&](int r, int c) { return corners[std::size_t(r * cols + c)]; };
+  // The board's outer corners pushed out by one and a half squares along both grid directions:
+  // the outer squares and half a square of white margin, which a detector needs to see.
+  double low = HUGE_VAL;
+  double high = -HUGE_VAL;
+  const auto angle_of = [&](const Eigen::Vector2d& pixel) {
+    const Eigen::Vector3d ray = camera.ray(pixel);
+    return pan ? std::atan2(ray.x(), ray.z()) : std::atan2(ray.y(), ray.z());
+  };
+  for (const int r : {0, rows - 1}) {
+    for (const int c : {0, cols - 1}) {
+      const Eigen::Vector2d p = at(r, c);
+      const Eigen::Vector2d out = (p - at(r == 0 ? 1 : rows - 2, c)) + (p - at(r, c == 0 ? 1 : cols - 2));
+      const double a = angle_of(p + 1.5 * out);
+      low = std::min(low, a);
+      high = std::max(high, a);
+    }
+  }
+  const double inset_x = 0.02 * camera.width;
+  const double inset_y = 0.02 * camera.height;
+  const double edge_low = angle_of(pan ? Eigen::Vector2d(inset_x, camera.cy) : Eigen::Vector2d(camera.cx, inset_y));
+  const double edge_high = angle_of(pan ? Eigen::Vector2d(camera.width - 1 - inset_x, camera.cy)
+                                        : Eigen::Vector2d(camera.cx, camera.height - 1 - inset_y));
+  // Which way a larger pulse turns the view is not known before the calibration: the same
+  // turn both ways.
+  const double turn_rad = std::min(low - edge_low, edge_high - high);
+  if (!(turn_rad > 0.0)) {
+    throw InputError(std::string("at the rest pose the board reaches the image's ") +
+                     (pan ? "left or right" : "top or bottom") +
+                     " edge: place it nearer the middle of the view, so that the rig can turn both ways with it in view");
+  }
+  const double gain = pan ? rig.servo.pan_gain_rad_per_us : rig.servo.tilt_gain_rad_per_us;
+  const double rest = pan ? rig.servo.pan_rest_us : rig.servo.tilt_rest_us;
+  const double half_us = fraction * turn_rad / gain;
+  return {quantise_pulse_us(std::max(min_us, rest - half_us)), quantise_pulse_us(std::min(max_us, rest + half_us)), frames};
+}
+
+SessionResult run_session(device::ServoLink& link, Camera& camera, const io::DatasetRig& rig, const fs::path& dataset,
+                          const SessionOptions& options) {
+  if (options.pan_frames < 3 || options.tilt_frames < 3) {
+    throw InputError("--pan-frames and --tilt-frames must be at least 3");
+  }
+  if (!(options.settle_s >= 0.0)) throw InputError("--settle must be at least 0 s");
+  if (fs::exists(dataset) && !(fs::is_directory(dataset) && fs::is_empty(dataset))) {
+    throw FileError(dataset.string() + ": exists and is not an empty directory; choose a new --save-dataset");
+  }
+  const auto log = [&](const std::string& line) {
+    if (options.log) options.log(line);
+  };
+  const bool depth = camera.has_depth();
+  const device::ServoLimits limits = link.limits();
+  const auto check_range = [](const std::pair<double, double>& range, double min_us, double max_us, const char* option) {
+    if (!(range.first < range.second) || range.first < min_us || range.second > max_us) {
+      char message[160];
+      std::snprintf(message, sizeof message, "%s %.1f,%.1f must rise and lie within the board's limits [%.1f, %.1f] us",
+                    option, range.first, range.second, min_us, max_us);
+      throw InputError(message);
+    }
+  };
+  if (options.pan_range_us) check_range(*options.pan_range_us, limits.pan_min_us, limits.pan_max_us, "--pan-range");
+  if (options.tilt_range_us) check_range(*options.tilt_range_us, limits.tilt_min_us, limits.tilt_max_us, "--tilt-range");
+
+  fs::create_directories(dataset / "color");
+  if (depth) fs::create_directories(dataset / "depth");
+  io::write_file_atomically(dataset / "rig.yaml", io::format_rig(rig));
+  std::vector<io::DatasetFrame> rows;
+  SessionResult result;
+
+  // One pose: move, settle, capture, write, detect (for the log and the rest frame's check).
+  const auto capture_at = [&](double pan_us, double tilt_us, int total) {
+    link.move(pan_us, tilt_us);
+    link.wait_until_settled(options.move_timeout_s);
+    std::this_thread::sleep_for(std::chrono::duration<double>(options.settle_s));
+    const CapturedFrame frame = camera.grab();
+    const int index = int(rows.size());
+    io::DatasetFrame row{index, pan_us, tilt_us, io::frame_image_name("color", index),
+                         depth ? io::frame_image_name("depth", index) : ""};
+    write_png(dataset / row.color, frame.color);
+    if (depth) write_png(dataset / row.depth, frame.depth);
+    rows.push_back(row);
+    io::write_file_atomically(dataset / "frames.csv", io::format_frames(rows));
+    const vision::BoardDetection found = vision::detect_board(frame.color, rig.board.cols, rig.board.rows);
+    ++result.frames;
+    if (found.found) ++result.frames_with_board;
+    log("frame " + std::to_string(index + 1) + (total > 0 ? "/" + std::to_string(total) : "") + ": " +
+        pulses_text(pan_us, tilt_us) + ", " + (found.found ? "board found" : "board not found (" + found.reason + ")"));
+    return found;
+  };
+
+  const double pan_rest = quantise_pulse_us(rig.servo.pan_rest_us);
+  const double tilt_rest = quantise_pulse_us(rig.servo.tilt_rest_us);
+  const vision::BoardDetection rest = capture_at(pan_rest, tilt_rest, 0);
+  if (!rest.found) {
+    throw InputError("the board is not in view at the rest pose (" + pulses_text(pan_rest, tilt_rest) + ": " +
+                     rest.reason + "; see " + (dataset / rows.front().color).string() +
+                     "): place the board so that the camera sees all of it, and start again");
+  }
+  const auto range = [&](const std::optional<std::pair<double, double>>& given, bool pan) {
+    const int frames = pan ? options.pan_frames : options.tilt_frames;
+    if (given) return SweepRange{given->first, given->second, frames};
+    return automatic_range(rig, rest.pixels, pan, options.auto_range_fraction,
+                           pan ? limits.pan_min_us : limits.tilt_min_us, pan ? limits.pan_max_us : limits.tilt_max_us,
+                           frames);
+  };
+  result.pan = range(options.pan_range_us, true);
+  result.tilt = range(options.tilt_range_us, false);
+  char line[160];
+  std::snprintf(line, sizeof line, "sweep: pan %.1f..%.1f us in %d frames, tilt %.1f..%.1f us in %d frames%s", result.pan.low_us,
+                result.pan.high_us, result.pan.frames, result.tilt.low_us, result.tilt.high_us, result.tilt.frames,
+                options.pan_range_us && options.tilt_range_us ? "" : " (from the rest frame)");
+  log(line);
+  const std::vector<std::pair<double, double>> plan = sweep_plan(pan_rest, tilt_rest, result.pan, result.tilt);
+  for (std::size_t k = 1; k < plan.size(); ++k) capture_at(plan[k].first, plan[k].second, int(plan.size()));
+  link.move(pan_rest, tilt_rest);
+  link.wait_until_settled(options.move_timeout_s);
+  return result;
+}
+
+}  // namespace pantilt::capture
