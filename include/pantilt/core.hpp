@@ -8,4 +8,5 @@
 #include "pantilt/core/pinhole_camera.hpp"
 #include "pantilt/core/rotation_axis.hpp"
 #include "pantilt/core/servo_map.hpp"
+#include "pantilt/core/sweep_plan.hpp"
 #include "pantilt/core/units.hpp"

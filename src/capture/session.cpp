@@ -119,6 +119,7 @@ SessionResult run_session(device::ServoLink& link, Camera& camera, const io::Dat
     if (depth) write_png(dataset / row.depth, frame.depth);
     rows.push_back(row);
     io::write_file_atomically(dataset / "frames.csv", io::format_frames(rows));
+    if (const std::string truth = camera.truth_yaml(); !truth.empty()) io::write_file_atomically(dataset / "truth.yaml", truth);
     const vision::BoardDetection found = vision::detect_board(frame.color, rig.board.cols, rig.board.rows);
     ++result.frames;
     if (found.found) ++result.frames_with_board;

@@ -52,11 +52,13 @@ class SimCamera : public Camera {
     const sim::FrameObservation seen = sim::observe_frame(scenario_, frames_, pan_us, tilt_us,
                                                           rig_.move_to(pan_us, tilt_us), sim::kLiveCornerStream);
     ++frames_;
+    seen_.push_back(seen);
     const sim::RenderedFrame rendered = sim::render_frame(scenario_, seen, rays_);
     return {rendered.color, rendered.depth};
   }
 
   bool has_depth() const override { return scenario_.sensor.has_depth; }
+  std::string truth_yaml() const override { return sim::format_truth(scenario_, seen_); }
   std::string description() const override {
     return "sim:" + scenario_.name + " (seed " + std::to_string(scenario_.seed) + ", widths from " +
            options_.widths_file + ")";
@@ -85,6 +87,7 @@ class SimCamera : public Camera {
   sim::SimulatedRig rig_;
   sim::RayMap rays_;
   int frames_ = 0;
+  std::vector<sim::FrameObservation> seen_;
 };
 
 }  // namespace

@@ -19,7 +19,7 @@ namespace pantilt::sim {
 namespace {
 
 
-std::string format_truth(const Scenario& s, const std::vector<FrameObservation>& frames) {
+std::string truth_section(const Scenario& s, const std::vector<FrameObservation>& frames) {
   YAML::Emitter out;
   out << YAML::Comment("The synthetic rig's truth, beyond the calibration above: how its servos really move, "
                        "where the board is, and where each frame's servos settled.");
@@ -95,6 +95,10 @@ std::vector<Eigen::Vector3d> measured_corners(const Scenario& s, const FrameObse
   return corners;
 }
 
+std::string format_truth(const Scenario& s, const std::vector<FrameObservation>& frames) {
+  return io::format_calibration({true_calibration(s)}) + truth_section(s, frames);
+}
+
 io::DatasetRig dataset_rig(const Scenario& s) {
   io::DatasetRig rig;
   rig.camera = s.truth.camera;
@@ -132,7 +136,7 @@ void write_dataset(const Scenario& s, const std::filesystem::path& directory, co
     write_text(temporary / "rig.yaml", io::format_rig(rig));
     write_text(temporary / "frames.csv", io::format_frames(rows));
     write_text(temporary / "corners.csv", io::format_corners(corners));
-    write_text(temporary / "truth.yaml", io::format_calibration({true_calibration(s)}) + format_truth(s, frames));
+    write_text(temporary / "truth.yaml", format_truth(s, frames));
 
     if (options.images) {
       fs::create_directory(temporary / "color");

@@ -42,6 +42,8 @@ TEST(PtCalibrateLive, TheSimulatedRigCalibratesItselfThroughTheSimulatedBoard) {
   EXPECT_EQ(saved.rest_frame, 0);
   const io::Calibration result = io::read_calibration(calib);
   const PanTiltModeld truth = sim::true_calibration(sim::paper_scenario(1));
+  // The sim camera's truth is saved with the dataset, as pt_sim saves it.
+  EXPECT_EQ(io::read_calibration(dataset / "truth.yaml").model.pan_axis.point(), truth.pan_axis.point());
   ASSERT_TRUE(result.pan && result.tilt);
   // 4 sigma: a test that fails one run in ~15,000 per quantity by chance.
   for (const auto& [estimated, true_axis, estimate] :

@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <thread>
 
@@ -66,6 +67,17 @@ TEST(PtFwsim, TheBoardBehindThePtyAnswersLikeARealOneAndBootsOnEachOpening) {
     EXPECT_EQ(read_line(fd, 5.0).substr(0, 21), "ok V pantilt-fw 1.0.0");
     ASSERT_EQ(::write(fd, "M 1512.5 1400\n", 14), 14);
     EXPECT_EQ(read_line(fd, 5.0).substr(0, 17), "ok M 1512.5 1400*");
+    // The widths measured on the pins are published beside the link (LINK.widths) each frame,
+    // with the simulated time: the new ones within a frame or two.
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    std::ifstream widths(link.string() + ".widths");
+    double pan_us = 0.0;
+    double tilt_us = 0.0;
+    double time_s = 0.0;
+    ASSERT_TRUE(widths >> pan_us >> tilt_us >> time_s);
+    EXPECT_NEAR(pan_us, 1512.5, 0.25);
+    EXPECT_NEAR(tilt_us, 1400.0, 0.25);
+    EXPECT_GT(time_s, 0.1);
     ::close(fd);
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
@@ -74,6 +86,7 @@ TEST(PtFwsim, TheBoardBehindThePtyAnswersLikeARealOneAndBootsOnEachOpening) {
   ::waitpid(pid, &status, 0);
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
   EXPECT_FALSE(fs::exists(link));  // removed on the way out
+  EXPECT_FALSE(fs::exists(link.string() + ".widths"));
 }
 
 }  // namespace

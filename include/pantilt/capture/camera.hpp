@@ -33,6 +33,9 @@ class Camera {
   virtual bool has_depth() const = 0;
   /// "sim:paper (seed 1)", "VideoCapture 0", ...
   virtual std::string description() const = 0;
+  /// A synthetic camera's truth.yaml for the frames grabbed so far (sim/render.hpp); empty
+  /// for a real camera.
+  virtual std::string truth_yaml() const { return {}; }
 };
 
 struct CameraOptions {

@@ -3,8 +3,9 @@
 /// (core/sweep_plan.hpp: rest, pan end to end, tilt end to end, each sweep's later poses
 /// reached from below) with a settle time after each move, a frame is captured at each pose,
 /// and the dataset is written as it goes (rig.yaml first, then each frame's images and
-/// frames.csv rewritten atomically), so a session that stops part-way leaves a dataset of the
-/// frames so far, and a finished one can be calibrated again offline.
+/// frames.csv rewritten atomically, and a synthetic camera's truth.yaml), so a session that
+/// stops part-way leaves a dataset of the frames so far, and a finished one can be calibrated
+/// again offline.
 ///
 /// The board must be found at the rest pose before the sweep starts. Sweep ranges not given
 /// are chosen from that rest frame: the board's outline (one and a half squares beyond its

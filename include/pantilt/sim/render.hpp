@@ -50,6 +50,10 @@ struct DatasetWriteOptions {
 /// unit, the board and the nominal servos.
 io::DatasetRig dataset_rig(const Scenario& scenario);
 
+/// truth.yaml: the true calibration (a calibration file pt_aim reads), then a `truth:` section
+/// with the preset, seed, the servos' behaviour, the board's pose and each frame's true angles.
+std::string format_truth(const Scenario& scenario, const std::vector<FrameObservation>& frames);
+
 /// Writes the sweep as a dataset in `directory` (created; it must not exist or be empty):
 /// rig.yaml, frames.csv, corners.csv (RGB-D: the observed 3D corners; RGB only: from PnP of
 /// the noisy corner pixels with the known board), truth.yaml, and unless told otherwise
