@@ -54,10 +54,11 @@ target_link_libraries(pantilt_sim PUBLIC pantilt_core)
 
 # --- pantilt::render: the synthetic rig's images and dataset on disk, OpenCV -----------------
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio)
-add_library(pantilt_render src/sim/render.cpp src/sim/write_dataset.cpp)
+add_library(pantilt_render src/sim/render.cpp src/sim/write_dataset.cpp src/sim/read_truth.cpp)
 add_library(pantilt::render ALIAS pantilt_render)
 set_target_properties(pantilt_render PROPERTIES EXPORT_NAME render OUTPUT_NAME pantilt_render)
 target_link_libraries(pantilt_render PUBLIC pantilt_sim pantilt_io ${OpenCV_LIBS} PRIVATE yaml-cpp)
+target_include_directories(pantilt_render PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 # --- pantilt::vision: checkerboard corners in images, in 3D from depth or PnP, OpenCV --------
 add_library(pantilt_vision src/vision/board_detection.cpp src/vision/corner_order.cpp src/vision/corners_3d.cpp
@@ -82,7 +83,7 @@ target_link_libraries(pantilt_report PUBLIC pantilt_core pantilt_calib ${OpenCV_
 # --- pantilt::eval: the paper's targeting experiment on the synthetic rig (pt_eval), not installed --
 add_library(pantilt_eval STATIC src/eval/targeting.cpp src/eval/chart.cpp)
 add_library(pantilt::eval ALIAS pantilt_eval)
-target_link_libraries(pantilt_eval PUBLIC pantilt_sim pantilt_calib ${OpenCV_LIBS} PRIVATE pantilt_vision pantilt_io)
+target_link_libraries(pantilt_eval PUBLIC pantilt_sim pantilt_calib ${OpenCV_LIBS} PRIVATE pantilt_render pantilt_vision pantilt_io)
 
 # --- pantilt::device: the serial link to the firmware, libserial (pkg-config only) ------------
 find_package(PkgConfig REQUIRED)

@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "pantilt/calib/calibrate.hpp"
+#include "pantilt/calib/dataset_input.hpp"
 #include "pantilt/io/dataset.hpp"
 #include "pantilt/sim/render.hpp"
 #include "pantilt/vision/board_detection.hpp"
@@ -38,21 +39,9 @@ double median_ms(int repeats, const std::function<void()>& work) {
   return times[times.size() / 2];
 }
 
+/// The calibrator's input from the corners found (RGB-D: the default noise model).
 calib::Input input_of(const io::Dataset& d, const vision::DatasetCorners& found) {
-  calib::Input input;
-  input.board_cols = d.rig.board.cols;
-  input.board_rows = d.rig.board.rows;
-  input.square_m = d.rig.board.square_m;
-  input.pan_nominal = ServoMapd(d.rig.servo.pan_rest_us, d.rig.servo.pan_gain_rad_per_us, 500, 2500);
-  input.tilt_nominal = ServoMapd(d.rig.servo.tilt_rest_us, d.rig.servo.tilt_gain_rad_per_us, 500, 2500);
-  input.camera = d.rig.camera;
-  input.noise.fx_px = d.rig.camera.fx;
-  for (std::size_t k = 0; k < d.frames.size(); ++k) {
-    calib::Frame f{d.frames[k].frame, d.frames[k].pan_us, d.frames[k].tilt_us, {}};
-    for (const io::DatasetCorner& c : found.frames[k].corners) f.corners.push_back({c.row, c.col, c.camera_m});
-    if (!f.corners.empty()) input.frames.push_back(f);
-  }
-  return input;
+  return calib::input_from_dataset(d, found.all_corners(), {}, calib::NoiseModel{});
 }
 
 }  // namespace

@@ -52,8 +52,8 @@ if(PANTILT_BUILD_APPS)
   pantilt_add_test(pt_eval_test
     SOURCES apps/pt_eval_test.cpp
     LIBRARIES ${OpenCV_LIBS})
-  target_compile_definitions(pt_eval_test PRIVATE PT_EVAL_PATH="$<TARGET_FILE:pt_eval>")
-  add_dependencies(pt_eval_test pt_eval)
+  target_compile_definitions(pt_eval_test PRIVATE PT_EVAL_PATH="$<TARGET_FILE:pt_eval>" PT_SIM_PATH="$<TARGET_FILE:pt_sim>")
+  add_dependencies(pt_eval_test pt_eval pt_sim)
 
   pantilt_add_test(pt_calibrate_images_test
     SOURCES apps/pt_calibrate_images_test.cpp
@@ -83,7 +83,7 @@ pantilt_add_test(capture_test
 
 pantilt_add_test(eval_test
   SOURCES eval/targeting_test.cpp
-  LIBRARIES pantilt::eval)
+  LIBRARIES pantilt::eval pantilt::render)
 
 pantilt_add_test(sim_test
   SOURCES sim/scenario_test.cpp io/dataset_test.cpp

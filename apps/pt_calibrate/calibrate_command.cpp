@@ -9,12 +9,12 @@
 #include <cstdio>
 #include <opencv2/imgcodecs.hpp>
 #include <ctime>
-#include <map>
 #include <ostream>
 #include <sstream>
 
 #include "common/parse.hpp"
 #include "pantilt/calib/calibrate.hpp"
+#include "pantilt/calib/dataset_input.hpp"
 #include "pantilt/core/error.hpp"
 #include "pantilt/device/servo_link.hpp"
 #include "pantilt/core/units.hpp"
@@ -29,38 +29,14 @@
 namespace pantilt::apps {
 namespace {
 
-/// The calibrator's input: the dataset's rig and frames with these corners (each with its own
-/// covariance when `covariances` is not empty); frames without corners are left out.
+/// The calibrator's input from the dataset and these corners, with the command's noise model.
 calib::Input input_from(const io::Dataset& dataset, const CalibrateCommand& command, bool rgbd,
                         const std::vector<io::DatasetCorner>& corners, const std::vector<Eigen::Matrix3d>& covariances) {
-  const io::DatasetRig& rig = dataset.rig;
-  calib::Input input;
-  input.board_cols = rig.board.cols;
-  input.board_rows = rig.board.rows;
-  input.square_m = rig.board.square_m;
-  // The nominal maps over the servos' full hobby range; the limits are the user's to narrow.
-  const auto nominal = [](double rest_us, double gain) { return ServoMapd(rest_us, gain, 500.0, 2500.0); };
-  input.pan_nominal = nominal(rig.servo.pan_rest_us, rig.servo.pan_gain_rad_per_us);
-  input.tilt_nominal = nominal(rig.servo.tilt_rest_us, rig.servo.tilt_gain_rad_per_us);
-  input.camera = rig.camera;
-  input.noise.kind = rgbd ? calib::NoiseModel::Kind::rgbd : calib::NoiseModel::Kind::isotropic;
-  input.noise.pixel_sigma_px = command.pixel_sigma_px;
-  input.noise.sigma_m = command.sigma_mm * 1e-3;
-  input.noise.fx_px = rig.camera.fx;
-  std::map<int, std::size_t> index_of_frame;
-  for (const io::DatasetFrame& f : dataset.frames) {
-    index_of_frame[f.frame] = input.frames.size();
-    input.frames.push_back({f.frame, f.pan_us, f.tilt_us, {}});
-  }
-  for (std::size_t i = 0; i < corners.size(); ++i) {
-    const io::DatasetCorner& c = corners[i];
-    input.frames[index_of_frame.at(c.frame)].corners.push_back(
-        {c.row, c.col, c.camera_m, covariances.empty() ? Eigen::Matrix3d::Zero().eval() : covariances[i]});
-  }
-  input.frames.erase(std::remove_if(input.frames.begin(), input.frames.end(),
-                                    [](const calib::Frame& f) { return f.corners.empty(); }),
-                     input.frames.end());
-  return input;
+  calib::NoiseModel noise;
+  noise.kind = rgbd ? calib::NoiseModel::Kind::rgbd : calib::NoiseModel::Kind::isotropic;
+  noise.pixel_sigma_px = command.pixel_sigma_px;
+  noise.sigma_m = command.sigma_mm * 1e-3;
+  return calib::input_from_dataset(dataset, corners, covariances, noise);
 }
 
 /// The corners found in the dataset's images, with the warnings for the frames skipped.
@@ -91,10 +67,8 @@ ImageCorners corners_from_images(const io::Dataset& dataset, const CalibrateComm
   }
   ImageCorners result{vision::dataset_corners(dataset, options), {}, {}};
   for (const std::string& warning : result.found.warnings) err << "pt_calibrate: warning: " << warning << "\n";
-  for (const vision::FrameCorners& f : result.found.frames) {
-    result.corners.insert(result.corners.end(), f.corners.begin(), f.corners.end());
-    result.covariances.insert(result.covariances.end(), f.covariance_m2.begin(), f.covariance_m2.end());
-  }
+  result.corners = result.found.all_corners();
+  result.covariances = result.found.all_covariances();
   return result;
 }
 

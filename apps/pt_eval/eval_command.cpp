@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <functional>
 #include <ostream>
 #include <sstream>
 
@@ -32,7 +33,6 @@ std::vector<eval::Method> methods_from(const std::string& list) {
 int run_eval(const EvalCommand& command, std::ostream& out, std::ostream& err) {
   try {
     if (command.seeds < 1) throw InputError("--seeds must be at least 1");
-    if (command.presets.empty()) throw InputError("--preset names no preset");
     eval::ExperimentOptions options;
     options.methods = methods_from(command.methods);
     options.seeds.clear();
@@ -42,20 +42,32 @@ int run_eval(const EvalCommand& command, std::ostream& out, std::ostream& err) {
       options.pixel = Eigen::Vector2d(uv[0], uv[1]);
     }
     options.threads = command.threads;
-    for (const std::string& preset : command.presets) sim::scenario_by_name(preset, 1);  // checked before the work
+    std::vector<std::string> presets = command.presets;
+    if (presets.empty() && command.datasets.empty()) presets.push_back("paper");
+    for (const std::string& preset : presets) sim::scenario_by_name(preset, 1);  // checked before the work
     if (!command.out_dir.empty()) std::filesystem::create_directories(command.out_dir);
 
-    for (const std::string& preset : command.presets) {
+    // Each run: its name (for the progress and the files), and how to make it.
+    std::vector<std::pair<std::string, std::function<eval::Experiment()>>> runs;
+    for (const std::string& preset : presets) {
+      runs.emplace_back(preset, [&options, preset] { return eval::run_experiment(preset, options); });
+    }
+    for (const std::string& dataset : command.datasets) {
+      const std::string name = std::filesystem::path(dataset).lexically_normal().filename().string();
+      runs.emplace_back(name.empty() ? "dataset" : name,
+                        [&options, dataset] { return eval::run_experiment_on_dataset(dataset, options); });
+    }
+    for (const auto& [name, run] : runs) {
       if (::isatty(STDERR_FILENO) != 0) {
-        options.progress = [&err, &preset](int done, int total) {
-          err << "\rpt_eval: " << preset << ": seed " << done << "/" << total << (done == total ? "\n" : "") << std::flush;
+        options.progress = [&err, name = name](int done, int total) {
+          err << "\rpt_eval: " << name << ": seed " << done << "/" << total << (done == total ? "\n" : "") << std::flush;
         };
       }
-      const eval::Experiment experiment = eval::run_experiment(preset, options);
+      const eval::Experiment experiment = run();
       const std::string table = eval::format_markdown(experiment);
       out << table << "\n";
       if (!command.out_dir.empty()) {
-        const std::filesystem::path base = std::filesystem::path(command.out_dir) / preset;
+        const std::filesystem::path base = std::filesystem::path(command.out_dir) / name;
         io::write_file_atomically(base.string() + ".md", table);
         io::write_file_atomically(base.string() + ".csv", eval::format_csv(experiment));
         eval::write_targeting_chart(base.string() + ".png", experiment);

@@ -9,12 +9,13 @@
 namespace pantilt::apps {
 
 struct EvalCommand {
-  std::vector<std::string> presets = {"paper"};
+  std::vector<std::string> presets;   ///< empty, and no datasets: paper
+  std::vector<std::string> datasets;  ///< datasets with truth.yaml
   int seeds = 5;                    ///< seeds 1..N (with --first-seed)
   unsigned first_seed = 1;
   std::string methods = "ideal,paper,pantilt,oracle";
   std::string pixel;                ///< "U,V"; empty: the principal point
-  std::string out_dir;              ///< optional: PRESET.md, PRESET.csv and PRESET.png written here
+  std::string out_dir;              ///< optional: NAME.md, NAME.csv and NAME.png written here (NAME: the preset or the dataset's folder)
   unsigned threads = 0;
 };
 

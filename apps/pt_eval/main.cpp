@@ -18,19 +18,23 @@ int main(int argc, char** argv) {
       "baseline), paper (the linear estimator with the angles as commanded, Jacobian-transpose aim),\n"
       "pantilt (the refined estimator, Newton aim), oracle (the true rig's axes and servo maps, Newton:\n"
       "what a perfect calibration gives with the same servos).\n"
-      "Prints a Markdown table per preset: RMSE of the L2 norms and the mean absolute error per axis,\n"
-      "in px and mm, mean +- sd over the seeds. --out-dir also writes PRESET.md, PRESET.csv (every\n"
-      "run) and PRESET.png (a bar chart like the paper's Figure 4).\n"
+      "Prints a Markdown table per preset or dataset: RMSE of the L2 norms and the mean absolute error per axis,\n"
+      "in px and mm, mean +- sd over the seeds. --out-dir also writes NAME.md, NAME.csv (every run)\n"
+      "and NAME.png (a bar chart like the paper's Figure 4), NAME the preset or the dataset's folder.\n"
       "Exit codes: 0 done; 2 bad input or a failure (the reason on stderr).",
       "pt_eval"};
   app.set_version_flag("--version", std::string("pt_eval (pantilt) ") + pantilt::kVersion);
-  app.add_option("--preset", c.presets, "Synthetic rig(s): paper (RGB-D), desk (RGB only), random; repeat for several")
-      ->capture_default_str();
+  app.add_option("--preset", c.presets,
+                 "Synthetic rig(s): paper (RGB-D), desk (RGB only), random; repeat for several (default: paper)");
+  app.add_option("--dataset", c.datasets,
+                 "A dataset with truth.yaml (pt_sim's, or a live session's with a sim: camera): each method calibrates "
+                 "from it (its images, or corners.csv), then the rig truth.yaml describes is aimed; --seeds vary the "
+                 "targeting's draws only. Repeat for several");
   app.add_option("--seeds", c.seeds, "Number of seeds (rigs' noise and servo draws) per preset")->capture_default_str();
   app.add_option("--first-seed", c.first_seed, "The first seed; the others follow it")->capture_default_str();
   app.add_option("--methods", c.methods, "Comma-separated methods to compare, in table order")->capture_default_str();
   app.add_option("--pixel", c.pixel, "U,V: the pixel each target should land on (default: the principal point)");
-  app.add_option("--out-dir", c.out_dir, "Also write PRESET.md, PRESET.csv and PRESET.png here");
+  app.add_option("--out-dir", c.out_dir, "Also write NAME.md, NAME.csv and NAME.png here");
   app.add_option("--threads", c.threads, "Seeds run in parallel (0: one per core)")->capture_default_str();
   if (const auto exit_code = pantilt::apps::parse_or_exit_code(app, argc, argv)) return *exit_code;
   return pantilt::apps::run_eval(c, std::cout, std::cerr);

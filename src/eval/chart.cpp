@@ -110,7 +110,7 @@ cv::Mat draw_targeting_chart(const Experiment& e) {
   cv::Mat canvas(kHeight, kWidth, CV_8UC3, kPaper);
   const int seeds = e.summary.empty() ? 0 : e.summary.front().seeds;
   text(canvas,
-       "Targeting error on the '" + e.preset + "' rig (" + (e.has_depth ? "RGB-D" : "RGB, 3D by PnP") + "): " +
+       "Targeting error on '" + e.preset + "' (" + (e.has_depth ? "RGB-D" : "RGB, 3D by PnP") + "): " +
            std::to_string(e.targets) + " targets x " + std::to_string(seeds) + " seeds, mean and +-1 sd",
        cv::Point(20, 30), 0.65);
   int x = 20;

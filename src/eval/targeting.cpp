@@ -2,13 +2,18 @@
 // corners, measure where they land (see targeting.hpp).
 #include "pantilt/eval/targeting.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
 #include "pantilt/core/error.hpp"
 #include "pantilt/core/parallel_for.hpp"
+#include "pantilt/calib/dataset_input.hpp"
+#include "pantilt/io/dataset.hpp"
+#include "pantilt/sim/render.hpp"
 #include "pantilt/vision/corners_3d.hpp"
+#include "pantilt/vision/dataset_corners.hpp"
 
 namespace pantilt::eval {
 namespace {
@@ -177,8 +182,13 @@ calib::Input measured_input(const sim::Scenario& s, const std::vector<sim::Frame
 std::vector<Eigen::Vector3d> rest_targets(const calib::Input& input) {
   for (const calib::Frame& f : input.frames) {
     if (f.pan_us == input.pan_nominal.rest_us() && f.tilt_us == input.tilt_nominal.rest_us()) {
-      std::vector<Eigen::Vector3d> targets;
-      for (const calib::CornerMeasurement& c : f.corners) targets.push_back(c.camera_m);
+      const std::size_t all = std::size_t(input.board_cols * input.board_rows);
+      std::vector<Eigen::Vector3d> targets(all, Eigen::Vector3d::Constant(std::nan("")));
+      for (const calib::CornerMeasurement& c : f.corners) targets[std::size_t(c.row * input.board_cols + c.col)] = c.camera_m;
+      if (f.corners.size() != all || !std::all_of(targets.begin(), targets.end(), [](const Eigen::Vector3d& t) { return t.allFinite(); })) {
+        throw InputError("frame " + std::to_string(f.frame) + " (the rest frame): " + std::to_string(f.corners.size()) +
+                         " of " + std::to_string(all) + " corners; every corner is a target");
+      }
       return targets;
     }
   }
@@ -209,39 +219,43 @@ MethodModel method_model(Method method, const sim::Scenario& scenario, const cal
   throw InputError("unknown method");
 }
 
-Experiment run_experiment(const std::string& preset, const ExperimentOptions& options) {
+namespace {
+
+void check_options(const ExperimentOptions& options) {
   if (options.methods.empty()) throw InputError("the experiment needs at least one method");
   if (options.seeds.empty()) throw InputError("the experiment needs at least one seed");
-  Experiment experiment;
-  experiment.preset = preset;
-  const sim::Scenario first = sim::scenario_by_name(preset, options.seeds.front());
-  experiment.has_depth = first.sensor.has_depth;
-  std::vector<std::vector<MethodRun>> per_seed(options.seeds.size());
-  parallel_for(
-      options.seeds.size(), options.threads,
-      [&](std::size_t k) {
-        const std::uint64_t seed = options.seeds[k];
-        const sim::Scenario scenario = sim::scenario_by_name(preset, seed);
-        const calib::Input input = measured_input(scenario, sim::observe_sweep(scenario));
-        const std::vector<Eigen::Vector3d> targets = rest_targets(input);
-        for (const Method method : options.methods) {
-          try {
-            const MethodModel m = method_model(method, scenario, input);
-            TargetingOptions targeting;
-            targeting.solver = m.solver;
-            targeting.pixel = options.pixel;
-            per_seed[k].push_back({method, seed, metrics_of(run_targeting(scenario, m.model, targets, targeting))});
-          } catch (const Error& e) {
-            throw Error(preset + " seed " + std::to_string(seed) + ", method " + to_string(method) + ": " + e.what());
-          }
-        }
-      },
-      options.progress);
+}
+
+/// Targets `targets` on `scenario` with a method's model; errors name the run.
+MethodRun run_method(const sim::Scenario& scenario, Method method, const MethodModel& m,
+                     const std::vector<Eigen::Vector3d>& targets, const ExperimentOptions& options,
+                     const std::string& label) {
+  try {
+    TargetingOptions targeting;
+    targeting.solver = m.solver;
+    targeting.pixel = options.pixel;
+    return {method, scenario.seed, metrics_of(run_targeting(scenario, m.model, targets, targeting))};
+  } catch (const Error& e) {
+    throw Error(label + " seed " + std::to_string(scenario.seed) + ", method " + to_string(method) + ": " + e.what());
+  }
+}
+
+MethodModel model_or_error(Method method, const sim::Scenario& scenario, const calib::Input& input,
+                           const std::string& label) {
+  try {
+    return method_model(method, scenario, input);
+  } catch (const Error& e) {
+    throw Error(label + ", method " + to_string(method) + ": " + e.what());
+  }
+}
+
+/// The runs of each seed (seed-major), then the summary per method.
+void summarise(Experiment& experiment, const std::vector<std::vector<MethodRun>>& per_seed,
+               const std::vector<Method>& methods) {
   for (const std::vector<MethodRun>& runs : per_seed) {
     experiment.runs.insert(experiment.runs.end(), runs.begin(), runs.end());
   }
-  experiment.targets = first.board.corner_count();
-  for (const Method method : options.methods) {
+  for (const Method method : methods) {
     MethodSummary summary;
     summary.method = method;
     for (double Metrics::*figure : figures()) {
@@ -258,6 +272,78 @@ Experiment run_experiment(const std::string& preset, const ExperimentOptions& op
     }
     experiment.summary.push_back(summary);
   }
+}
+
+}  // namespace
+
+Experiment run_experiment(const std::string& preset, const ExperimentOptions& options) {
+  check_options(options);
+  Experiment experiment;
+  experiment.preset = preset;
+  const sim::Scenario first = sim::scenario_by_name(preset, options.seeds.front());
+  experiment.has_depth = first.sensor.has_depth;
+  experiment.targets = first.board.corner_count();
+  std::vector<std::vector<MethodRun>> per_seed(options.seeds.size());
+  parallel_for(
+      options.seeds.size(), options.threads,
+      [&](std::size_t k) {
+        const sim::Scenario scenario = sim::scenario_by_name(preset, options.seeds[k]);
+        const calib::Input input = measured_input(scenario, sim::observe_sweep(scenario));
+        const std::vector<Eigen::Vector3d> targets = rest_targets(input);
+        const std::string label = preset + " seed " + std::to_string(scenario.seed);
+        for (const Method method : options.methods) {
+          per_seed[k].push_back(
+              run_method(scenario, method, model_or_error(method, scenario, input, label), targets, options, preset));
+        }
+      },
+      options.progress);
+  summarise(experiment, per_seed, options.methods);
+  return experiment;
+}
+
+Experiment run_experiment_on_dataset(const std::filesystem::path& directory, const ExperimentOptions& options) {
+  check_options(options);
+  const sim::Scenario truth = sim::read_truth(directory);
+  const io::Dataset dataset = io::read_dataset(directory);
+  const bool has_images = !dataset.frames.empty() && std::all_of(dataset.frames.begin(), dataset.frames.end(),
+                                                                 [](const io::DatasetFrame& f) { return !f.color.empty(); });
+  calib::NoiseModel noise;
+  noise.pixel_sigma_px = std::max(truth.sensor.pixel_sigma_px, 0.01);
+  calib::Input input;
+  if (has_images) {
+    vision::CornerOptions corner_options;
+    corner_options.threads = options.threads;
+    corner_options.pixel_sigma_px = noise.pixel_sigma_px;
+    const vision::DatasetCorners found = vision::dataset_corners(dataset, corner_options);
+    noise.kind = found.mode == vision::CornerMode::rgbd ? calib::NoiseModel::Kind::rgbd : calib::NoiseModel::Kind::isotropic;
+    input = calib::input_from_dataset(dataset, found.all_corners(), found.all_covariances(), noise);
+  } else if (dataset.has_corners) {
+    noise.kind = truth.sensor.has_depth ? calib::NoiseModel::Kind::rgbd : calib::NoiseModel::Kind::isotropic;
+    input = calib::input_from_dataset(dataset, dataset.corners, {}, noise);
+  } else {
+    throw InputError(directory.string() + ": frames.csv names no images and there is no corners.csv");
+  }
+  const std::string label = directory.string();
+  std::vector<MethodModel> models;
+  for (const Method method : options.methods) models.push_back(model_or_error(method, truth, input, label));
+  const std::vector<Eigen::Vector3d> targets = rest_targets(input);
+
+  Experiment experiment;
+  experiment.preset = label;
+  experiment.has_depth = truth.sensor.has_depth;
+  experiment.targets = int(targets.size());
+  std::vector<std::vector<MethodRun>> per_seed(options.seeds.size());
+  parallel_for(
+      options.seeds.size(), options.threads,
+      [&](std::size_t k) {
+        sim::Scenario scenario = truth;
+        scenario.seed = options.seeds[k];  // the targeting's draws; the calibration is the dataset's
+        for (std::size_t m = 0; m < options.methods.size(); ++m) {
+          per_seed[k].push_back(run_method(scenario, options.methods[m], models[m], targets, options, label));
+        }
+      },
+      options.progress);
+  summarise(experiment, per_seed, options.methods);
   return experiment;
 }
 
@@ -268,7 +354,7 @@ std::string format_markdown(const Experiment& experiment) {
   }
   std::ostringstream out;
   const int seeds = experiment.summary.empty() ? 0 : experiment.summary.front().seeds;
-  out << "Targeting on the `" << experiment.preset << "` preset (" << (experiment.has_depth ? "RGB-D" : "RGB only, 3D by PnP")
+  out << "Targeting on `" << experiment.preset << "` (" << (experiment.has_depth ? "RGB-D" : "RGB only, 3D by PnP")
       << "): " << experiment.targets << " targets x " << seeds << " seed" << (seeds == 1 ? "" : "s")
       << ", mean +- sd over the seeds.\n\n";
   out << "| method | RMSE px | MAE X px | MAE Y px | RMSE mm | MAE X mm | MAE Y mm | MAE Z mm |"

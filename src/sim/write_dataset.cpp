@@ -36,6 +36,13 @@ std::string truth_section(const Scenario& s, const std::vector<FrameObservation>
   };
   behaviour("pan_servo", s.pan_behaviour, s.pan_nominal);
   behaviour("tilt_servo", s.tilt_behaviour, s.tilt_nominal);
+  // What the fast observation level of a later run on this rig (pt_eval --dataset) needs.
+  out << YAML::Key << "sensor" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "has_depth" << YAML::Value << s.sensor.has_depth;
+  out << YAML::Key << "pixel_sigma_px" << YAML::Value << io::shortest_decimal(s.sensor.pixel_sigma_px);
+  out << YAML::Key << "depth_noise" << YAML::Value << s.sensor.depth_noise;
+  out << YAML::Key << "integer_depth_lookup" << YAML::Value << s.sensor.integer_depth_lookup;
+  out << YAML::EndMap;
   out << YAML::Key << "world_T_board" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "rotation" << YAML::Value << YAML::Flow << YAML::BeginSeq;
   for (int r = 0; r < 3; ++r) {

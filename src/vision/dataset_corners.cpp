@@ -190,4 +190,16 @@ DatasetCorners dataset_corners(const io::Dataset& dataset, const CornerOptions& 
   return out;
 }
 
+std::vector<io::DatasetCorner> DatasetCorners::all_corners() const {
+  std::vector<io::DatasetCorner> corners;
+  for (const FrameCorners& f : frames) corners.insert(corners.end(), f.corners.begin(), f.corners.end());
+  return corners;
+}
+
+std::vector<Eigen::Matrix3d> DatasetCorners::all_covariances() const {
+  std::vector<Eigen::Matrix3d> covariances;
+  for (const FrameCorners& f : frames) covariances.insert(covariances.end(), f.covariance_m2.begin(), f.covariance_m2.end());
+  return covariances;
+}
+
 }  // namespace pantilt::vision

@@ -27,8 +27,8 @@ TEST_F(PtEval, PrintsTheTableAndWritesCsvAndChart) {
   const fs::path out = dir_.path() / "eval";
   const ToolRun r = run("--preset paper --preset desk --seeds 2 --methods ideal,pantilt --out-dir " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("Targeting on the `paper` preset (RGB-D): 70 targets x 2 seeds"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("Targeting on the `desk` preset (RGB only, 3D by PnP): 54 targets x 2 seeds"), std::string::npos);
+  EXPECT_NE(r.out.find("Targeting on `paper` (RGB-D): 70 targets x 2 seeds"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Targeting on `desk` (RGB only, 3D by PnP): 54 targets x 2 seeds"), std::string::npos);
   EXPECT_NE(r.out.find("| ideal |"), std::string::npos);
   EXPECT_EQ(r.out.find("| oracle |"), std::string::npos);  // only the methods asked for
   EXPECT_NE(r.out.find(slurp(out / "paper.md")), std::string::npos);
@@ -44,6 +44,19 @@ TEST_F(PtEval, PrintsTheTableAndWritesCsvAndChart) {
   EXPECT_EQ(runs, 4);  // 2 seeds x 2 methods
   const cv::Mat chart = cv::imread((out / "paper.png").string());
   EXPECT_FALSE(chart.empty());
+}
+
+TEST_F(PtEval, EvaluatesADatasetWithItsTruth) {
+  const fs::path dataset = dir_.path() / "rig7";
+  const ToolRun sim = run_tool(PT_SIM_PATH, "--preset random --seed 7 --no-images --out " + dataset.string(), dir_.path());
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  const ToolRun r = run("--dataset " + dataset.string() + " --seeds 2 --out-dir " + (dir_.path() / "eval").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("Targeting on `" + dataset.string() + "` (RGB-D)"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(dir_.path() / "eval" / "rig7.png"));
+  const ToolRun none = run("--dataset " + (dir_.path() / "nothing").string());
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.err.find("truth.yaml: no such file"), std::string::npos) << none.err;
 }
 
 TEST_F(PtEval, BadInputExitsTwoNamingIt) {

@@ -10,6 +10,8 @@
 
 #include "pantilt/core/error.hpp"
 #include "pantilt/eval/chart.hpp"
+#include "pantilt/sim/render.hpp"
+#include "support/temp_dir.hpp"
 
 namespace pantilt::eval {
 namespace {
@@ -137,6 +139,38 @@ TEST(Targeting, DeskPresetRgbOnlyBeatsTheBaselines) {
   const double oracle = e.summary[3].mean.rmse_mm;
   EXPECT_LT(2.0 * pantilt, std::min(ideal, paper));
   EXPECT_LT(pantilt, 1.2 * oracle);
+}
+
+// A dataset carries its rig in truth.yaml: read back, it is the scenario that made it (here
+// with servos unlike the preset's), so the oracle's targeting on the dataset is the same run
+// as on the scenario itself; every method calibrates from the dataset.
+TEST(Targeting, OnADatasetTheRigComesBackFromTruthYaml) {
+  sim::Scenario s = sim::paper_scenario(4);
+  s.pan_behaviour = {5.0, 0.5, 0.1};
+  s.sensor.pixel_sigma_px = 0.2;
+  const pantilt::testing::TempDir dir;
+  sim::DatasetWriteOptions write;
+  write.images = false;
+  sim::write_dataset(s, dir.path() / "d", write);
+  const sim::Scenario read = sim::read_truth(dir.path() / "d");
+  EXPECT_EQ(read.pan_behaviour.backlash_us, 5.0);
+  EXPECT_EQ(read.pan_behaviour.deadband_us, 0.5);
+  EXPECT_EQ(read.sensor.pixel_sigma_px, 0.2);
+  EXPECT_EQ(read.truth.pan_servo.backlash_us(), 5.0);
+  EXPECT_TRUE(read.world_T_board.isApprox(s.world_T_board, 1e-15));
+
+  ExperimentOptions options;
+  options.seeds = {4};
+  const Experiment on_dataset = run_experiment_on_dataset(dir.path() / "d", options);
+  ASSERT_EQ(on_dataset.summary.size(), 4u);
+  const calib::Input input = measured_input(s, sim::observe_sweep(s));
+  const MethodModel oracle = method_model(Method::oracle, s, input);
+  const Metrics direct = metrics_of(run_targeting(s, oracle.model, rest_targets(input)));
+  // (to the decimals of corners.csv, which holds the targets)
+  EXPECT_NEAR(on_dataset.summary[3].mean.rmse_px, direct.rmse_px, 1e-9);
+  EXPECT_NEAR(on_dataset.summary[3].mean.rmse_mm, direct.rmse_mm, 1e-9);
+  EXPECT_LT(2.0 * on_dataset.summary[2].mean.rmse_mm, on_dataset.summary[1].mean.rmse_mm);  // pantilt vs paper
+  EXPECT_THROW(run_experiment_on_dataset(dir.path() / "nothing"), InputError);
 }
 
 TEST(Targeting, BadMethodPresetOrSeedsAreErrors) {

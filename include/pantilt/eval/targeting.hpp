@@ -25,6 +25,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <string>
@@ -86,7 +87,8 @@ std::vector<TargetOutcome> run_targeting(const sim::Scenario& scenario, const Pa
 /// only: PnP of the noisy corner pixels, each corner with its covariance).
 calib::Input measured_input(const sim::Scenario& scenario, const std::vector<sim::FrameObservation>& sweep);
 
-/// The targets: the rest frame's measured corners (world = rest camera frame), row-major.
+/// The targets: the rest frame's measured corners (world = rest camera frame), row-major;
+/// throws InputError unless the rest frame has every corner.
 std::vector<Eigen::Vector3d> rest_targets(const calib::Input& input);
 
 /// The model a method aims with, from the sweep's input (calibrating when the method does),
@@ -132,6 +134,13 @@ struct Experiment {
 /// Runs the targeting experiment for every method and seed; throws InputError for an unknown
 /// preset or no methods or seeds.
 Experiment run_experiment(const std::string& preset, const ExperimentOptions& options = {});
+
+/// The experiment on a dataset with truth.yaml (pt_sim's, or a live session's with a sim:
+/// camera): every method calibrates from the dataset itself (the corners found in its images
+/// as pt_calibrate finds them, or its corners.csv), and the rig read back from truth.yaml
+/// (sim/render.hpp: read_truth) is aimed. `options.seeds` vary only the targeting's servo and
+/// sensor draws. `experiment.preset` is the dataset's path.
+Experiment run_experiment_on_dataset(const std::filesystem::path& dataset, const ExperimentOptions& options = {});
 
 /// The summary as a Markdown table (mean +- sd over the seeds), with a ratio column of each
 /// method's RMSE in mm against pantilt's (when it was run).

@@ -54,6 +54,12 @@ io::DatasetRig dataset_rig(const Scenario& scenario);
 /// with the preset, seed, the servos' behaviour, the board's pose and each frame's true angles.
 std::string format_truth(const Scenario& scenario, const std::vector<FrameObservation>& frames);
 
+/// The synthetic rig a dataset with truth.yaml was made from (by pt_sim or a sim: camera), as
+/// far as later runs on it need: the preset and seed, then the file's true model (axes, servo
+/// gains and backlash, limits, camera), the servos' behaviour, the board's pose, the sensor,
+/// and rig.yaml's board and nominal servos. Throws InputError naming file, line and key.
+Scenario read_truth(const std::filesystem::path& dataset);
+
 /// Writes the sweep as a dataset in `directory` (created; it must not exist or be empty):
 /// rig.yaml, frames.csv, corners.csv (RGB-D: the observed 3D corners; RGB only: from PnP of
 /// the noisy corner pixels with the known board), truth.yaml, and unless told otherwise

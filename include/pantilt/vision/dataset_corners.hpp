@@ -50,6 +50,11 @@ struct DatasetCorners {
   int frames_used = 0;
   int dropped_corners = 0;
   std::vector<std::string> warnings;   ///< the skipped frames' warnings
+
+  /// Every used frame's corners, in frame order, and their covariances (RGB only; else empty),
+  /// as calib::input_from_dataset takes them.
+  std::vector<io::DatasetCorner> all_corners() const;
+  std::vector<Eigen::Matrix3d> all_covariances() const;
 };
 
 /// Throws InputError (bad or missing images, no board in the rest frame, an undecidable
