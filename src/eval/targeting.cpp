@@ -11,6 +11,7 @@
 #include "pantilt/core/parallel_for.hpp"
 #include "pantilt/calib/dataset_input.hpp"
 #include "pantilt/io/dataset.hpp"
+#include "pantilt/sim/calibration_input.hpp"
 #include "pantilt/sim/render.hpp"
 #include "pantilt/vision/corners_3d.hpp"
 #include "pantilt/vision/dataset_corners.hpp"
@@ -156,16 +157,9 @@ std::vector<TargetOutcome> run_targeting(const sim::Scenario& scenario, const Pa
 }
 
 calib::Input measured_input(const sim::Scenario& s, const std::vector<sim::FrameObservation>& sweep) {
-  calib::Input input;
-  input.board_cols = s.board.cols;
-  input.board_rows = s.board.rows;
-  input.square_m = s.board.square_m;
-  input.pan_nominal = s.pan_nominal;
-  input.tilt_nominal = s.tilt_nominal;
-  input.camera = s.truth.camera;
-  input.noise.kind = s.sensor.has_depth ? calib::NoiseModel::Kind::rgbd : calib::NoiseModel::Kind::isotropic;
-  input.noise.pixel_sigma_px = std::max(s.sensor.pixel_sigma_px, 0.01);  // > 0: a noise-free sweep still whitens
-  input.noise.fx_px = s.truth.camera.fx;
+  calib::Input input = sim::calibration_rig(s);
+  // RGB only: the PnP corners carry their own covariances; the isotropic model is unused.
+  if (!s.sensor.has_depth) input.noise.kind = calib::NoiseModel::Kind::isotropic;
   for (const sim::FrameObservation& f : sweep) {
     const Measured3d measured = measure_3d(s, f);
     calib::Frame frame{f.frame, f.pan_us, f.tilt_us, {}};

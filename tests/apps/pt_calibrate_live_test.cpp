@@ -11,6 +11,7 @@
 #include "pantilt/io/calibration_file.hpp"
 #include "pantilt/io/dataset.hpp"
 #include "pantilt/sim/scenario.hpp"
+#include "support/eigen_near.hpp"
 #include "support/fwsim_process.hpp"
 #include "support/run_tool.hpp"
 #include "support/temp_dir.hpp"
@@ -43,7 +44,8 @@ TEST(PtCalibrateLive, TheSimulatedRigCalibratesItselfThroughTheSimulatedBoard) {
   const io::Calibration result = io::read_calibration(calib);
   const PanTiltModeld truth = sim::true_calibration(sim::paper_scenario(1));
   // The sim camera's truth is saved with the dataset, as pt_sim saves it.
-  EXPECT_EQ(io::read_calibration(dataset / "truth.yaml").model.pan_axis.point(), truth.pan_axis.point());
+  // (to the last bits: the axis is canonicalised again when read)
+  EXPECT_EIGEN_NEAR(io::read_calibration(dataset / "truth.yaml").model.pan_axis.point(), truth.pan_axis.point(), 1e-15);
   ASSERT_TRUE(result.pan && result.tilt);
   // 4 sigma: a test that fails one run in ~15,000 per quantity by chance.
   for (const auto& [estimated, true_axis, estimate] :

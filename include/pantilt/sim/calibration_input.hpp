@@ -12,8 +12,9 @@
 
 namespace pantilt::sim {
 
-inline calib::Input calibration_input(const Scenario& s, const std::vector<FrameObservation>& frames,
-                                      bool measured = true) {
+/// The calibrator's input without its frames: the scenario's board, nominal servos and camera,
+/// and the RGB-D noise model of its sensor.
+inline calib::Input calibration_rig(const Scenario& s) {
   calib::Input input;
   input.board_cols = s.board.cols;
   input.board_rows = s.board.rows;
@@ -24,6 +25,12 @@ inline calib::Input calibration_input(const Scenario& s, const std::vector<Frame
   input.noise.kind = calib::NoiseModel::Kind::rgbd;
   input.noise.pixel_sigma_px = std::max(s.sensor.pixel_sigma_px, 0.01);  // > 0: a noise-free sweep still whitens
   input.noise.fx_px = s.truth.camera.fx;
+  return input;
+}
+
+inline calib::Input calibration_input(const Scenario& s, const std::vector<FrameObservation>& frames,
+                                      bool measured = true) {
+  calib::Input input = calibration_rig(s);
   for (const FrameObservation& f : frames) {
     calib::Frame frame{f.frame, f.pan_us, f.tilt_us, {}};
     for (const CornerObservation& c : f.corners) {
