@@ -48,8 +48,13 @@ void run_live_session(const CalibrateCommand& command, std::ostream& out, std::o
   const std::unique_ptr<device::ServoLink> link = device::open_serial_link(command.device, serial);
   out << "pt_calibrate: live session: " << link->firmware() << " on " << command.device << ", camera "
       << opened.camera->description() << ", dataset " << command.save_dataset << std::endl;
-  const capture::SessionResult result =
-      capture::run_session(*link, *opened.camera, *rig, command.save_dataset, options);
+  capture::SessionResult result;
+  try {
+    result = capture::run_session(*link, *opened.camera, *rig, command.save_dataset, options);
+  } catch (const device::DeviceError& e) {
+    // The board stopped mid-sweep: say what is already on disk (a dataset of the frames so far).
+    throw device::DeviceError(std::string(e.what()) + "; the frames captured before are in " + command.save_dataset);
+  }
   out << "pt_calibrate: captured " << result.frames << " frames, the board seen in " << result.frames_with_board
       << "; calibrating " << command.save_dataset << std::endl;
 }
