@@ -81,6 +81,11 @@ pantilt_add_test(capture_test
   SOURCES capture/session_test.cpp
   LIBRARIES pantilt::capture pantilt::render)
 
+pantilt_add_test(capture_render_test
+  SOURCES capture/session_render_test.cpp
+  LIBRARIES pantilt::capture pantilt::render
+  LABELS slow)
+
 pantilt_add_test(eval_test
   SOURCES eval/targeting_test.cpp
   LIBRARIES pantilt::eval pantilt::render)

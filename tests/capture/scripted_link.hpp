@@ -1,0 +1,32 @@
+// A board for the live session's tests that does what it is told at once, within the
+// firmware's default limits, and records the moves.
+#pragma once
+
+#include <utility>
+#include <vector>
+
+#include "pantilt/core/servo_map.hpp"
+#include "pantilt/device/servo_link.hpp"
+
+namespace pantilt::capture {
+
+class ScriptedLink : public device::ServoLink {
+ public:
+  void move(double pan_us, double tilt_us) override {
+    if (pan_us < 600 || pan_us > 2400 || tilt_us < 600 || tilt_us > 2400) throw device::DeviceError("refused");
+    moves.emplace_back(quantise_pulse_us(pan_us), quantise_pulse_us(tilt_us));
+  }
+  device::ServoStatus status() override {
+    device::ServoStatus s;
+    s.pan_us = s.target_pan_us = moves.empty() ? 1500 : moves.back().first;
+    s.tilt_us = s.target_tilt_us = moves.empty() ? 1500 : moves.back().second;
+    s.settled = s.attached = true;
+    return s;
+  }
+  device::ServoLimits limits() override { return {600, 2400, 600, 2400}; }
+  device::ServoStatus wait_until_settled(double) override { return status(); }
+  std::string firmware() const override { return "scripted"; }
+  std::vector<std::pair<double, double>> moves;
+};
+
+}  // namespace pantilt::capture
