@@ -3,13 +3,24 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# LABELS slow: Monte Carlo and rendering tests, which the asan pass of scripts/test skips.
+# LABELS slow: Monte Carlo, rendering and live-loop tests, which the asan pass of scripts/test
+# skips. With PANTILT_BUILD_SLOW_TESTS off (the asan preset) they are not even built by default:
+# their executables are left out of `all` and their tests are not registered.
+option(PANTILT_BUILD_SLOW_TESTS "Build and register the tests labelled slow" ON)
 function(pantilt_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES;LABELS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES})
+  set(skipped FALSE)
+  if("slow" IN_LIST ARG_LABELS AND NOT PANTILT_BUILD_SLOW_TESTS)
+    set(skipped TRUE)
+    add_executable(${name} EXCLUDE_FROM_ALL ${ARG_SOURCES})
+  else()
+    add_executable(${name} ${ARG_SOURCES})
+  endif()
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${ARG_LIBRARIES} GTest::gtest_main)
-  if(ARG_LABELS)
+  if(skipped)
+    return()
+  elseif(ARG_LABELS)
     gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "${ARG_LABELS}")
   else()
     gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST)
@@ -76,6 +87,8 @@ add_test(NAME install_and_consume
     -DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}
     -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_consume.cmake)
+# Packaging, not memory: the asan pass leaves it to the dev pass.
+set_tests_properties(install_and_consume PROPERTIES LABELS packaging)
 
 pantilt_add_test(capture_test
   SOURCES capture/session_test.cpp
@@ -104,9 +117,11 @@ pantilt_add_test(calib_test
   LIBRARIES pantilt::calib pantilt::sim)
 
 # The internal pieces of pantilt::calib (its cost functions and covariance), built from source.
+# The library's internals (FitCovariance is in pantilt_calib, a static library: linked, not
+# compiled a second time).
 pantilt_add_test(calib_internal_test
-  SOURCES calib/cost_functions_test.cpp ${PROJECT_SOURCE_DIR}/src/calib/covariance.cpp
-  LIBRARIES pantilt::core pantilt::sim Ceres::ceres)
+  SOURCES calib/cost_functions_test.cpp
+  LIBRARIES pantilt::calib pantilt::core pantilt::sim Ceres::ceres)
 
 pantilt_add_test(calib_monte_carlo_test
   SOURCES calib/monte_carlo_test.cpp
@@ -130,7 +145,7 @@ target_include_directories(firmware_protocol_test PRIVATE ${PROJECT_SOURCE_DIR}/
 
 # The same code under libFuzzer (clang), run for a bounded number of inputs as a test.
 find_program(PANTILT_CLANGXX clang++)
-if(PANTILT_CLANGXX)
+if(PANTILT_CLANGXX AND PANTILT_BUILD_SLOW_TESTS)
   set(fuzz_sources ${CMAKE_CURRENT_SOURCE_DIR}/firmware/protocol_fuzz.cpp ${PROJECT_SOURCE_DIR}/firmware/pantilt/protocol.cpp)
   add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/firmware_protocol_fuzzer
     COMMAND ${PANTILT_CLANGXX} -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined
