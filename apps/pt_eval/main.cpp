@@ -16,11 +16,13 @@ int main(int argc, char** argv) {
       "new camera frame (from depth, or PnP on an RGB-only rig) against the point the aim predicted.\n"
       "Methods: ideal (axes through the optical centre, datasheet gains, closed form: the SPCM-style\n"
       "baseline), paper (the linear estimator with the angles as commanded, Jacobian-transpose aim),\n"
-      "pantilt (the refined estimator, Newton aim), oracle (the true rig's axes and servo maps, Newton:\n"
-      "what a perfect calibration gives with the same servos).\n"
-      "Prints a Markdown table per preset or dataset: RMSE of the L2 norms and the mean absolute error per axis,\n"
-      "in px and mm, mean +- sd over the seeds. --out-dir also writes NAME.md, NAME.csv (every run)\n"
-      "and NAME.png (a bar chart like the paper's Figure 4), NAME the preset or the dataset's folder.\n"
+      "pantilt (the refined estimator with the servos' backlash, Newton aim, each pose reached from\n"
+      "below), oracle (the true rig's axes and servo maps, aimed the same way: what a perfect\n"
+      "calibration gives with the same servos).\n"
+      "Prints a Markdown table per preset or dataset: RMSE of the L2 norms and the mean absolute\n"
+      "error per axis, in px and mm, mean +- sd over the seeds. --out-dir also writes NAME.md,\n"
+      "NAME.csv (every run) and NAME.png (a bar chart like the paper's Figure 4), NAME the preset\n"
+      "or the dataset's folder.\n"
       "Exit codes: 0 done; 2 bad input or a failure (the reason on stderr).",
       "pt_eval"};
   app.set_version_flag("--version", std::string("pt_eval (pantilt) ") + pantilt::kVersion);
