@@ -103,7 +103,7 @@ add_library(pantilt_capture src/capture/camera.cpp src/capture/sim_camera.cpp sr
 add_library(pantilt::capture ALIAS pantilt_capture)
 set_target_properties(pantilt_capture PROPERTIES EXPORT_NAME capture OUTPUT_NAME pantilt_capture)
 target_include_directories(pantilt_capture PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(pantilt_capture PUBLIC pantilt_core pantilt_io pantilt_device ${OpenCV_LIBS}
+target_link_libraries(pantilt_capture PUBLIC pantilt_core pantilt_io pantilt_sim pantilt_device ${OpenCV_LIBS}
                                       PRIVATE pantilt_render pantilt_vision)
 set(PANTILT_HAVE_OPENNI2 FALSE)  # for pantiltConfig.cmake
 if(OPENNI2_FOUND)

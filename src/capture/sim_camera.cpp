@@ -1,14 +1,12 @@
-// The "sim:PRESET[:SEED]" camera: renders the synthetic rig at the pose the simulated board's
-// measured pulse widths imply. pt_fwsim writes the widths it measures on the pins to a file
-// ("PAN_US TILT_US SIM_TIME_S", each PWM frame); a grab waits until the simulated clock has
-// run two PWM frames past the moment of the grab, so the widths are those of the settled
-// command, rounds them to the hardware's 0.5 us step (the measurement's resolution is
-// ~0.06 us), moves the preset's true servos there (sim::SimulatedRig: gain, backlash, deadband
-// and jitter), observes and renders the frame.
+// The synthetic rig as a camera: the pose comes from a pulse source, the preset's true servos
+// (sim::SimulatedRig: gain, backlash, deadband and jitter) move there, and the frame is
+// observed and rendered. The "sim:PRESET[:SEED]" source reads the pulses from the file
+// pt_fwsim writes the widths it measures on the pins to ("PAN_US TILT_US SIM_TIME_S", each PWM
+// frame): a grab waits until the simulated clock has run two PWM frames past the moment of the
+// grab, so the widths are those of the settled command, and rounds them to the hardware's
+// 0.5 us step (the measurement's resolution is ~0.06 us).
 #include <chrono>
-#include <cstdio>
 #include <fstream>
-#include <sstream>
 #include <thread>
 
 #include "capture/cameras.hpp"
@@ -31,66 +29,64 @@ Widths read_widths(const std::string& path) {
   return w;
 }
 
+/// The widths in `path` once the simulated clock ran two 20 ms PWM frames past the first
+/// reading, on the firmware's step.
+std::pair<double, double> fresh_widths(const std::string& path, double timeout_s, const std::string& preset) {
+  constexpr double kTwoFrames_s = 0.045;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  Widths first = read_widths(path);
+  for (;;) {
+    const Widths now = read_widths(path);
+    if (first.time_s < 0) first = now;
+    if (first.time_s >= 0 && now.time_s >= first.time_s + kTwoFrames_s) {
+      return {quantise_pulse_us(now.pan_us), quantise_pulse_us(now.tilt_us)};
+    }
+    if (std::chrono::steady_clock::now() > deadline) {
+      throw Error("--camera sim:" + preset + ": no fresh pulse widths in " + path + " for " + std::to_string(timeout_s) +
+                  " s (is pt_fwsim running, and is it the board on --device?)");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
 class SimCamera : public Camera {
  public:
-  SimCamera(sim::Scenario scenario, const CameraOptions& options)
+  SimCamera(sim::Scenario scenario, std::function<std::pair<double, double>()> pulses_us, std::string source)
       : scenario_(std::move(scenario)),
-        options_(options),
+        pulses_us_(std::move(pulses_us)),
+        source_(std::move(source)),
         rig_(scenario_, sim::kLiveServoStream),
-        rays_(scenario_.truth.camera) {
-    if (options_.widths_file.empty()) {
-      throw InputError("--camera sim:" + scenario_.name +
-                       " needs the simulated board's measured widths: run pt_fwsim with --link PATH and pass "
-                       "--device PATH (its widths go to PATH.widths), or give --sim-widths FILE");
-    }
-  }
+        rays_(scenario_.truth.camera) {}
 
   CapturedFrame grab() override {
-    const Widths w = fresh_widths();
-    const double pan_us = quantise_pulse_us(w.pan_us);
-    const double tilt_us = quantise_pulse_us(w.tilt_us);
-    const sim::FrameObservation seen = sim::observe_frame(scenario_, frames_, pan_us, tilt_us,
-                                                          rig_.move_to(pan_us, tilt_us), sim::kLiveCornerStream);
-    ++frames_;
-    seen_.push_back(seen);
-    const sim::RenderedFrame rendered = sim::render_frame(scenario_, seen, rays_);
+    const auto [pan_us, tilt_us] = pulses_us_();
+    seen_.push_back(sim::observe_frame(scenario_, int(seen_.size()), pan_us, tilt_us, rig_.move_to(pan_us, tilt_us),
+                                       sim::kLiveCornerStream));
+    const sim::RenderedFrame rendered = sim::render_frame(scenario_, seen_.back(), rays_);
     return {rendered.color, rendered.depth};
   }
 
   bool has_depth() const override { return scenario_.sensor.has_depth; }
   std::string truth_yaml() const override { return sim::format_truth(scenario_, seen_); }
   std::string description() const override {
-    return "sim:" + scenario_.name + " (seed " + std::to_string(scenario_.seed) + ", widths from " +
-           options_.widths_file + ")";
+    return "sim:" + scenario_.name + " (seed " + std::to_string(scenario_.seed) + ", " + source_ + ")";
   }
 
  private:
-  /// The widths once the simulated clock ran two 20 ms PWM frames past the first reading.
-  Widths fresh_widths() const {
-    constexpr double kTwoFrames_s = 0.045;
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(options_.timeout_s);
-    Widths first = read_widths(options_.widths_file);
-    for (;;) {
-      const Widths now = read_widths(options_.widths_file);
-      if (first.time_s < 0) first = now;
-      if (first.time_s >= 0 && now.time_s >= first.time_s + kTwoFrames_s) return now;
-      if (std::chrono::steady_clock::now() > deadline) {
-        throw Error("--camera sim:" + scenario_.name + ": no fresh pulse widths in " + options_.widths_file +
-                    " for " + std::to_string(options_.timeout_s) + " s (is pt_fwsim running, and is it the board on --device?)");
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-  }
-
   sim::Scenario scenario_;
-  CameraOptions options_;
+  std::function<std::pair<double, double>()> pulses_us_;
+  std::string source_;
   sim::SimulatedRig rig_;
   sim::RayMap rays_;
-  int frames_ = 0;
-  std::vector<sim::FrameObservation> seen_;
+  std::vector<sim::FrameObservation> seen_;  ///< every frame grabbed, for truth.yaml
 };
 
 }  // namespace
+
+std::unique_ptr<Camera> make_sim_camera(const sim::Scenario& scenario, std::function<std::pair<double, double>()> pulses_us,
+                                        const std::string& source) {
+  return std::make_unique<SimCamera>(scenario, std::move(pulses_us), source);
+}
 
 OpenedCamera open_sim_camera(const std::string& spec, const CameraOptions& options) {
   const std::size_t colon = spec.find(':');
@@ -108,9 +104,16 @@ OpenedCamera open_sim_camera(const std::string& spec, const CameraOptions& optio
       throw InputError("--camera sim:" + spec + ": the seed '" + text + "' is not a whole number (sim:PRESET[:SEED])");
     }
   }
-  sim::Scenario scenario = sim::scenario_by_name(preset, seed);
-  io::DatasetRig rig = sim::dataset_rig(scenario);
-  return {std::make_unique<SimCamera>(std::move(scenario), options), rig};
+  const sim::Scenario scenario = sim::scenario_by_name(preset, seed);
+  if (options.widths_file.empty()) {
+    throw InputError("--camera sim:" + preset +
+                     " needs the simulated board's measured widths: run pt_fwsim with --link PATH and pass "
+                     "--device PATH (its widths go to PATH.widths), or give --sim-widths FILE");
+  }
+  auto pulses = [path = options.widths_file, timeout_s = options.timeout_s, preset] {
+    return fresh_widths(path, timeout_s, preset);
+  };
+  return {make_sim_camera(scenario, pulses, "widths from " + options.widths_file), sim::dataset_rig(scenario)};
 }
 
 }  // namespace pantilt::capture

@@ -1,5 +1,5 @@
-// The live session (pantilt::capture) against a scripted board and a camera that renders the
-// synthetic rig at the commanded pulses: the order of the moves, the dataset it writes as it
+// The live session (pantilt::capture) against a scripted board and the sim camera at the
+// commanded pulses: the order of the moves, the dataset it writes as it
 // goes, the automatic ranges against the rig's true visibility; and the VideoCapture camera.
 #include "pantilt/capture/session.hpp"
 
@@ -19,34 +19,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// The synthetic rig seen at the pulses last commanded on `link` (its true servos moving it).
-class RenderingCamera : public Camera {
- public:
-  RenderingCamera(const sim::Scenario& s, const ScriptedLink& link)
-      : scenario_(s), link_(link), rig_(s, sim::kLiveServoStream), rays_(s.truth.camera) {}
-  CapturedFrame grab() override {
-    const auto [pan, tilt] = link_.moves.back();
-    const sim::FrameObservation seen =
-        sim::observe_frame(scenario_, frames_++, pan, tilt, rig_.move_to(pan, tilt), sim::kLiveCornerStream);
-    const sim::RenderedFrame r = sim::render_frame(scenario_, seen, rays_);
-    return {r.color, r.depth};
-  }
-  bool has_depth() const override { return scenario_.sensor.has_depth; }
-  std::string description() const override { return "rendering"; }
-
- private:
-  sim::Scenario scenario_;
-  const ScriptedLink& link_;
-  sim::SimulatedRig rig_;
-  sim::RayMap rays_;
-  int frames_ = 0;
-};
-
 TEST(Session, SweepsInThePlannedOrderAndWritesTheDatasetAsItGoes) {
   const sim::Scenario s = sim::desk_scenario(2);
   const io::DatasetRig rig = sim::dataset_rig(s);
   ScriptedLink link;
-  RenderingCamera camera(s, link);
+  // The library's sim camera, at the pulses last commanded on the scripted board.
+  const std::unique_ptr<Camera> camera = make_sim_camera(s, [&link] { return link.moves.back(); }, "the scripted board");
   testing::TempDir dir;
   SessionOptions options;
   options.settle_s = 0.0;
@@ -54,7 +32,7 @@ TEST(Session, SweepsInThePlannedOrderAndWritesTheDatasetAsItGoes) {
   options.tilt_frames = 5;
   std::vector<std::string> lines;
   options.log = [&lines](const std::string& line) { lines.push_back(line); };
-  const SessionResult result = run_session(link, camera, rig, dir.path() / "live", options);
+  const SessionResult result = run_session(link, *camera, rig, dir.path() / "live", options);
 
   // The moves: the plan for the ranges chosen, then back to rest.
   std::vector<std::pair<double, double>> expected =

@@ -10,12 +10,15 @@
 ///    (RGB only).
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "pantilt/io/dataset.hpp"
+#include "pantilt/sim/scenario.hpp"
 
 namespace pantilt::capture {
 
@@ -59,5 +62,12 @@ struct OpenedCamera {
 
 /// Throws InputError for a source that cannot be opened, naming it and what to do.
 OpenedCamera open_camera(const std::string& source, const CameraOptions& options);
+
+/// The synthetic rig as a camera: each grab takes the pulses `pulses_us()` returns (pan, tilt),
+/// moves the scenario's true servos there (from power-on), and renders the frame; truth_yaml()
+/// holds the truth of every frame grabbed. `source` names the pulses' origin in description().
+/// The "sim:" source is this with pt_fwsim's widths file.
+std::unique_ptr<Camera> make_sim_camera(const sim::Scenario& scenario, std::function<std::pair<double, double>()> pulses_us,
+                                        const std::string& source);
 
 }  // namespace pantilt::capture
