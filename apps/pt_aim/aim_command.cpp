@@ -78,12 +78,9 @@ int move_device(const AimCommand& command, double pan_us, double tilt_us, const 
     const std::unique_ptr<device::ServoLink> link = device::open_serial_link(port, options);
     if (model != nullptr) {
       const device::ServoStatus now = link->status();
-      const std::optional<double> pan_take_up =
-          take_up_pulse_us(model->pan_servo, quantise_pulse_us(pan_us), now.target_pan_us);
-      const std::optional<double> tilt_take_up =
-          take_up_pulse_us(model->tilt_servo, quantise_pulse_us(tilt_us), now.target_tilt_us);
-      if (pan_take_up || tilt_take_up) {
-        link->move(pan_take_up.value_or(pan_us), tilt_take_up.value_or(tilt_us));
+      if (const auto take_up = take_up_pose_us(*model, quantise_pulse_us(pan_us), quantise_pulse_us(tilt_us),
+                                               now.target_pan_us, now.target_tilt_us)) {
+        link->move(take_up->first, take_up->second);
         const device::ServoStatus s = link->wait_until_settled(timeout_s);
         out << "device      " << port << ": took up the backlash at pan " << s.pan_us << " us, tilt " << s.tilt_us
             << " us\n";

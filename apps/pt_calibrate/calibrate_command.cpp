@@ -149,8 +149,7 @@ int run_calibrate(const CalibrateCommand& given, std::ostream& out, std::ostream
     io::DatasetReadOptions read_options;
     read_options.check_images = !command.corners_only;
     const io::Dataset dataset = io::read_dataset(command.dataset, read_options);
-    const bool has_images = !dataset.frames.empty() && std::all_of(dataset.frames.begin(), dataset.frames.end(),
-                                                                   [](const io::DatasetFrame& f) { return !f.color.empty(); });
+    const bool has_images = dataset.has_images();
     const bool from_images = has_images && !command.corners_only;
     if (!from_images && !dataset.has_corners) {
       throw InputError(command.dataset + (has_images ? ": --corners-only, but there is no corners.csv"

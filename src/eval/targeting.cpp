@@ -41,6 +41,12 @@ Measured3d measure_3d(const sim::Scenario& s, const sim::FrameObservation& frame
   return measured;
 }
 
+/// Where the frame's corner `i` is measured in 3D: its depth reading, or (RGB only) its
+/// place in the board's PnP pose, which needs the whole frame.
+Eigen::Vector3d measured_corner(const sim::Scenario& s, const sim::FrameObservation& frame, std::size_t i) {
+  return s.sensor.has_depth ? frame.corners[i].camera_m : measure_3d(s, frame).camera_m[i];
+}
+
 double mean(const std::vector<double>& values) {
   double sum = 0.0;
   for (const double v : values) sum += v;
@@ -138,10 +144,10 @@ std::vector<TargetOutcome> run_targeting(const sim::Scenario& scenario, const Pa
       const double next_pan_us = quantise_pulse_us(aimed.pan_us);
       const double next_tilt_us = quantise_pulse_us(aimed.tilt_us);
       // A model with backlash lands arriving from below: take up the play first when coming
-      // from above (servo_map.hpp).
-      const std::optional<double> pan_take_up = take_up_pulse_us(model.pan_servo, next_pan_us, pan_us);
-      const std::optional<double> tilt_take_up = take_up_pulse_us(model.tilt_servo, next_tilt_us, tilt_us);
-      if (pan_take_up || tilt_take_up) rig.move_to(pan_take_up.value_or(next_pan_us), tilt_take_up.value_or(next_tilt_us));
+      // from above.
+      if (const auto take_up = take_up_pose_us(model, next_pan_us, next_tilt_us, pan_us, tilt_us)) {
+        rig.move_to(take_up->first, take_up->second);
+      }
       pan_us = next_pan_us;
       tilt_us = next_tilt_us;
       outcome.pan_us = pan_us;
@@ -149,7 +155,7 @@ std::vector<TargetOutcome> run_targeting(const sim::Scenario& scenario, const Pa
       const sim::FrameObservation seen = sim::observe_frame(scenario, int(i), pan_us, tilt_us,
                                                             rig.move_to(pan_us, tilt_us), sim::kTargetingCornerStream);
       outcome.pixel_error_px = seen.corners[i].pixel - requested;
-      outcome.error_m = measure_3d(scenario, seen).camera_m[i] - aimed.range_m * ray;
+      outcome.error_m = measured_corner(scenario, seen, i) - aimed.range_m * ray;
     }
     outcomes.push_back(outcome);
   }
@@ -299,8 +305,7 @@ Experiment run_experiment_on_dataset(const std::filesystem::path& directory, con
   check_options(options);
   const sim::Scenario truth = sim::read_truth(directory);
   const io::Dataset dataset = io::read_dataset(directory);
-  const bool has_images = !dataset.frames.empty() && std::all_of(dataset.frames.begin(), dataset.frames.end(),
-                                                                 [](const io::DatasetFrame& f) { return !f.color.empty(); });
+  const bool has_images = dataset.has_images();
   calib::NoiseModel noise;
   noise.pixel_sigma_px = std::max(truth.sensor.pixel_sigma_px, 0.01);
   calib::Input input;

@@ -19,6 +19,7 @@
 #include <array>
 #include <cmath>
 #include <optional>
+#include <utility>
 #include <sstream>
 #include <string>
 
@@ -94,6 +95,19 @@ struct TrackResult {
 };
 TrackResult track(const PanTiltModeld& model, const JointAngles& current,
                   const Eigen::Vector2d& pixel, double z_m, AimOptions options = {});
+
+/// The pose to move to before commanding the aim's pulses (pan_us, tilt_us, on the firmware's
+/// step) when the servos were last commanded to (from_pan_us, from_tilt_us): empty when
+/// neither servo needs a take-up (servo_map.hpp: take_up_pulse_us); else each servo at its
+/// take-up pulse, or at its final pulse when it needs none.
+inline std::optional<std::pair<double, double>> take_up_pose_us(const PanTiltModeld& model, double pan_us,
+                                                                double tilt_us, double from_pan_us,
+                                                                double from_tilt_us) {
+  const std::optional<double> pan = take_up_pulse_us(model.pan_servo, pan_us, from_pan_us);
+  const std::optional<double> tilt = take_up_pulse_us(model.tilt_servo, tilt_us, from_tilt_us);
+  if (!pan && !tilt) return std::nullopt;
+  return std::pair{pan.value_or(pan_us), tilt.value_or(tilt_us)};
+}
 
 /// The ideal counterpart of a model: axes through the optical centre along camera y and x,
 /// with the signs of the model's own directions, and the model's servos and camera.

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -65,6 +66,13 @@ struct Dataset {
   std::vector<DatasetCorner> corners;
   /// Index into `frames` of the first frame with both rest pulses (the world frame), or -1.
   int rest_frame = -1;
+
+  /// Whether frames.csv names a colour image for every frame (then the corners can be found
+  /// in the images).
+  bool has_images() const {
+    return !frames.empty() &&
+           std::all_of(frames.begin(), frames.end(), [](const DatasetFrame& f) { return !f.color.empty(); });
+  }
 };
 
 struct DatasetReadOptions {
