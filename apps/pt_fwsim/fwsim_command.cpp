@@ -80,6 +80,7 @@ int run_fwsim(const FwsimCommand& command, std::ostream& out, std::ostream& err,
     char buffer[256];
     double latest[2] = {0.0, 0.0};
     double printed[2] = {0.0, 0.0};
+    bool fresh[2] = {false, false};  // a width measured since the widths file was written
     // Paced against the wall clock from the first opening (real time unless --fast).
     auto start = std::chrono::steady_clock::now();
     while (!stop && (command.seconds <= 0.0 || simulated_ms < command.seconds * 1e3)) {
@@ -104,13 +105,14 @@ int run_fwsim(const FwsimCommand& command, std::ostream& out, std::ostream& err,
       if (command.print_widths || !widths_file.empty()) {
         // The widths measured on the pins (edges in CPU cycles): published each frame, printed
         // when either changed by more than the edge timing's resolution.
-        bool measured = false;
         for (int joint = 0; joint < 2; ++joint) {
           const std::vector<double> widths = board.take_widths(joint);
           if (!widths.empty()) latest[joint] = widths.back();
-          measured = measured || !widths.empty();
+          fresh[joint] = fresh[joint] || !widths.empty();
         }
-        if (measured && !widths_file.empty() && latest[0] > 0 && latest[1] > 0) {
+        // Once a frame: when both pulses of it have ended.
+        if (fresh[0] && fresh[1] && !widths_file.empty()) {
+          fresh[0] = fresh[1] = false;
           char line[96];
           std::snprintf(line, sizeof line, "%.3f %.3f %.4f\n", latest[0], latest[1], board.now_ms() / 1e3);
           io::write_file_atomically(widths_file, line);
