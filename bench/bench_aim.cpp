@@ -3,6 +3,8 @@
 // solver: how often it succeeds, its iterations and final residual (measured once, untimed),
 // and the time per solve (Google Benchmark), with the speed-up over the paper's
 // Jacobian-transpose baseline measured in the same run. Prints a Markdown table at the end.
+// Besides the three solvers, a row for newton's full three-dimensional search on its own (what
+// newton falls back to where the pan equation gives no answer), and how often that happened.
 //
 //   build/release/bench/bench_aim [--benchmark_min_time=2]
 #include <benchmark/benchmark.h>
@@ -19,6 +21,7 @@
 
 namespace {
 
+using pantilt::AimResult;
 using pantilt::AimSolver;
 
 constexpr int kTargets = 10000;
@@ -54,13 +57,39 @@ struct Accuracy {
   double max_residual_m = 0;
 };
 
-Accuracy measure(AimSolver solver) {
-  Accuracy a;
+/// A row of the table: a solver, or newton's full search alone.
+struct Method {
+  std::string name;
+  AimResult (*solve)(const Eigen::Vector3d& target);
+};
+
+template <AimSolver solver>
+AimResult aim_with(const Eigen::Vector3d& target) {
   pantilt::AimOptions options;
   options.solver = solver;
+  return pantilt::aim(model(), target, options);
+}
+
+AimResult full_search(const Eigen::Vector3d& target) {
+  using namespace pantilt::aim_detail;
+  return aim_newton_search(model(), Eigen::Vector3d::UnitZ(), target, pantilt::AimOptions{}, TurnPair{}, 0);
+}
+
+const std::vector<Method>& methods() {
+  static const std::vector<Method> all{
+      {"newton", aim_with<AimSolver::newton>},
+      {"jacobian-transpose", aim_with<AimSolver::jacobian_transpose>},
+      {"ideal", aim_with<AimSolver::ideal>},
+      {"newton, full 3-D search only", full_search},
+  };
+  return all;
+}
+
+Accuracy measure(const Method& method) {
+  Accuracy a;
   std::vector<double> residuals;
   for (const Eigen::Vector3d& target : targets()) {
-    const pantilt::AimResult r = pantilt::aim(model(), target, options);
+    const AimResult r = method.solve(target);
     a.ok += r.status == pantilt::AimStatus::ok;
     a.below_1nm += r.status == pantilt::AimStatus::ok && r.residual_m < 1e-9;
     a.below_1mm += r.status == pantilt::AimStatus::ok && r.residual_m < 1e-3;
@@ -74,12 +103,10 @@ Accuracy measure(AimSolver solver) {
   return a;
 }
 
-void BM_Aim(benchmark::State& state, AimSolver solver) {
-  pantilt::AimOptions options;
-  options.solver = solver;
+void BM_Aim(benchmark::State& state, const Method& method) {
   std::size_t i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(pantilt::aim(model(), targets()[i], options));
+    benchmark::DoNotOptimize(method.solve(targets()[i]));
     i = (i + 1) % targets().size();
   }
 }
@@ -99,10 +126,8 @@ class RatioReporter : public benchmark::ConsoleReporter {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::vector<AimSolver> solvers{AimSolver::newton, AimSolver::jacobian_transpose, AimSolver::ideal};
-  for (const AimSolver solver : solvers) {
-    benchmark::RegisterBenchmark((std::string("aim/") + pantilt::to_string(solver)).c_str(), BM_Aim, solver)
-        ->Unit(benchmark::kNanosecond);
+  for (const Method& method : methods()) {
+    benchmark::RegisterBenchmark(("aim/" + method.name).c_str(), BM_Aim, method)->Unit(benchmark::kNanosecond);
   }
   benchmark::Initialize(&argc, argv);
   RatioReporter reporter;
@@ -114,13 +139,22 @@ int main(int argc, char** argv) {
   std::printf("| solver | status ok | residual < 1e-9 m | residual < 1 mm | mean iterations | max iterations "
               "| median residual (m) | max residual (m) | ns per solve | speed-up vs jacobian-transpose |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
-  for (const AimSolver solver : solvers) {
-    const Accuracy a = measure(solver);
-    const double ns = reporter.ns_per_solve[std::string("aim/") + pantilt::to_string(solver)];
+  for (const Method& method : methods()) {
+    const Accuracy a = measure(method);
+    const double ns = reporter.ns_per_solve["aim/" + method.name];
     std::printf("| %s | %.2f %% | %.2f %% | %.2f %% | %.2f | %d | %.2g | %.2g | %.0f | %.1fx |\n",
-                pantilt::to_string(solver), 100.0 * a.ok / kTargets, 100.0 * a.below_1nm / kTargets,
+                method.name.c_str(), 100.0 * a.ok / kTargets, 100.0 * a.below_1nm / kTargets,
                 100.0 * a.below_1mm / kTargets, a.mean_iterations, a.max_iterations, a.median_residual_m,
                 a.max_residual_m, ns, baseline_ns / ns);
   }
+  int answered = 0;
+  for (const Eigen::Vector3d& target : targets()) {
+    int iterations = 0;
+    answered += pantilt::aim_detail::aim_pan_equation(model(), Eigen::Vector3d::UnitZ(), target, pantilt::AimOptions{},
+                                                      pantilt::aim_detail::TurnPair{}, iterations)
+                    .has_value();
+  }
+  std::printf("\nnewton answered %d of the %d targets through the pan equation; the rest went to the full search.\n",
+              answered, kTargets);
   return 0;
 }

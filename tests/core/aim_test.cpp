@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <random>
 
 #include "pantilt/sim/presets.hpp"
@@ -75,7 +76,7 @@ TEST(Aim, TwoRotationClosedFormIsExact) {
     const RotationAxisd pan(a, Vector3d::Zero());
     const RotationAxisd tilt(b, Vector3d::Zero());
     const Vector3d v = pan.rotation(alpha) * tilt.rotation(beta) * u;
-    const aim_detail::TwoRotations solutions = aim_detail::solve_two_rotations(a, b, u, v);
+    const aim_detail::TwoRotations solutions = aim_detail::solve_two_rotations(aim_detail::AxisPair(a, b), u, v);
     ASSERT_GE(solutions.count, 1);
     for (int i = 0; i < solutions.count; ++i) {
       const JointAngles s = solutions.solutions[std::size_t(i)].angles();
@@ -107,6 +108,76 @@ TEST(Aim, NewtonHitsEveryReachableTargetOnRandomRigsThroughAnyPixel) {
     }
   }
   EXPECT_EQ(solved, total);
+}
+
+// newton answers most targets through the pan equation (one unknown) and leaves the rest to
+// the full three-dimensional search; both must give the same pose wherever the first answers,
+// and the full search alone must still hit every target, since it is what the hard cases get.
+TEST(Aim, PanEquationAndFullSearchAgreeOnRandomRigs) {
+  std::mt19937_64 rng(18);
+  int answered = 0;
+  int total = 0;
+  for (std::uint64_t seed = 0; seed < 100; ++seed) {
+    const PanTiltModeld model = sim::random_model(seed);
+    for (int trial = 0; trial < 50; ++trial) {
+      const Reachable r = reachable_target(model, rng, /*any_pixel=*/true);
+      AimOptions options;
+      options.pixel = r.pixel;
+      options.from = r.pose;
+      const Vector3d ray = model.camera.ray(r.pixel);
+      const aim_detail::TurnPair from{aim_detail::Turn::of(r.pose.pan_rad), aim_detail::Turn::of(r.pose.tilt_rad)};
+      const AimResult full = aim_detail::aim_newton_search(model, ray, r.target, options, from, 0);
+      ++total;
+      ASSERT_EQ(full.status, AimStatus::ok) << "rig " << seed << " trial " << trial << ": " << full.message;
+      EXPECT_LT(full.residual_m, 1e-9);
+      EXPECT_NEAR(full.pan_rad, r.pose.pan_rad, 1e-6);
+      EXPECT_NEAR(full.tilt_rad, r.pose.tilt_rad, 1e-6);
+      int iterations = 0;
+      const std::optional<AimResult> fast =
+          aim_detail::aim_pan_equation(model, ray, r.target, options, from, iterations);
+      if (!fast) continue;
+      ++answered;
+      EXPECT_EQ(fast->status, AimStatus::ok);
+      EXPECT_LT(fast->residual_m, 1e-9);
+      EXPECT_LT(pixel_error(model, *fast, r), kPixelTolerance);
+      EXPECT_NEAR(fast->pan_rad, full.pan_rad, 1e-6);
+      EXPECT_NEAR(fast->tilt_rad, full.tilt_rad, 1e-6);
+      EXPECT_NEAR(fast->range_m, full.range_m, 1e-6);
+      EXPECT_NEAR(fast->pan_us, full.pan_us, 1e-3);
+    }
+  }
+  // Beyond 0.45 m the far root is the only one in front of the camera (the target is farther
+  // from the tilt axis point than the optical centre is), so the pan equation should answer all.
+  EXPECT_EQ(answered, total);
+}
+
+// Closer than the spec's 0.45 m, down to 2 cm: a ray can pass through the target at two
+// ranges, and the pan equation declines where the near one is in front of the camera. Every
+// answer must still land, and the generating pose is found as often as the full search alone
+// found it (95.9 % of these targets before the pan equation; 97.8 % with it).
+TEST(Aim, NewtonLandsOnTargetsNearerThanTheAxisOffsets) {
+  std::mt19937_64 rng(19);
+  int at_pose = 0;
+  int total = 0;
+  for (std::uint64_t seed = 0; seed < 100; ++seed) {
+    const PanTiltModeld model = sim::random_model(seed);
+    for (int trial = 0; trial < 50; ++trial) {
+      Reachable r = reachable_target(model, rng, /*any_pixel=*/true);
+      const double range = sim::uniform(rng, 0.02, 0.3);
+      r.target = model.world_from_camera(range * model.camera.ray(r.pixel), r.pose.pan_rad, r.pose.tilt_rad);
+      AimOptions options;
+      options.pixel = r.pixel;
+      options.from = r.pose;
+      const AimResult result = aim(model, r.target, options);
+      ++total;
+      if (result.status != AimStatus::ok) continue;
+      EXPECT_LT(result.residual_m, 1e-9);
+      EXPECT_GT(result.range_m, 0.0);
+      EXPECT_LT(pixel_error(model, result, r), 1e-3);  // 1e-9 m at 2 cm, seen at up to 2300 px
+      at_pose += std::abs(result.pan_rad - r.pose.pan_rad) < 1e-6 && std::abs(result.tilt_rad - r.pose.tilt_rad) < 1e-6;
+    }
+  }
+  EXPECT_GT(at_pose, total * 95 / 100);
 }
 
 TEST(Aim, NewtonOnPaperGeometryConvergesWithinEightIterationsFromRest) {

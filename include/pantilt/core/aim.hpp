@@ -5,9 +5,13 @@
 /// Unknowns theta = (pan, tilt, s): the point s * d of the unit camera ray d must land on the
 /// target t, f(theta) = A_pan(pan) A_tilt(tilt) (s d) - t = 0, three equations in three
 /// unknowns, s the range along the ray in metres. Three solvers, kept side by side:
-///  - newton (default): damped Newton (Levenberg-Marquardt steps when a plain Newton step does
-///    not reduce |f|) with the analytic 3x3 Jacobian, started from the closed form of the
-///    model's own axis directions, to |f| below 1e-9 m;
+///  - newton (default): Newton's method on these equations, to |f| below 1e-9 m, in two
+///    stages. First with tilt and s eliminated in closed form, which leaves one equation in
+///    the pan angle (PanEquation: a few scalar operations a step); where that gives no
+///    answer (targets nearer the tilt axis than the optical centre is, targets out of reach),
+///    damped Newton (Levenberg-Marquardt steps when a plain step does not reduce |f|) on all
+///    three unknowns with the analytic 3x3 Jacobian, started from the closed form of the
+///    model's own axis directions, which also tells why there is no answer;
 ///  - jacobian_transpose: the paper's Algorithm 1 exactly, kept as its baseline;
 ///  - ideal: the closed form of the ideal model (axes through the optical centre along the
 ///    camera's y and x), the SPCM-style baseline.
@@ -58,7 +62,7 @@ struct AimOptions {
   JointAngles from;
   /// newton: stop when |f| is below this (metres).
   double tolerance_m = 1e-9;
-  /// newton: Jacobian evaluations allowed from each start.
+  /// newton: Newton steps allowed from each start.
   int max_iterations = 30;
 };
 
@@ -77,7 +81,8 @@ struct AimResult {
   /// the foot of the perpendicular from the target to the model's ray, so this is how far the
   /// ideal answer misses on this rig).
   double residual_m = 0.0;
-  /// Jacobian evaluations (newton, jacobian_transpose; summed over starts); 0 for ideal.
+  /// Newton steps, each with a fresh derivative (newton: of the pan equation, then of the full
+  /// search, summed over starts), or the iterations of jacobian_transpose; 0 for ideal.
   int iterations = 0;
   /// Why, when status is not ok.
   std::string message;
@@ -140,12 +145,16 @@ struct Turn {
   double closeness(const Turn& other) const { return cos * other.cos + sin * other.sin; }
 
   /// This turn followed by `delta`: angle-addition formulas, with sin and cos of a small delta
-  /// from their Taylor series (|delta| < 0.5: the first omitted terms are below 1e-22).
+  /// from their Taylor series, cut where the first omitted term is below 1e-20 (Newton's last
+  /// steps are tiny, and the series is their critical path).
   Turn then(double delta) const {
     double c = 0.0;
     double s = 0.0;
-    if (std::abs(delta) < 0.5) {
-      const double d2 = delta * delta;
+    const double d2 = delta * delta;
+    if (d2 < 1e-6) {  // |delta| < 1e-3: the next terms are delta^5/120 and delta^6/720
+      s = delta * (1.0 + d2 * (-1.0 / 6));
+      c = 1.0 + d2 * (-0.5 + d2 * (1.0 / 24));
+    } else if (d2 < 0.25) {  // |delta| < 0.5: the next terms are below 1e-22
       s = delta * (1.0 + d2 * (-1.0 / 6 + d2 * (1.0 / 120 + d2 * (-1.0 / 5040 + d2 * (1.0 / 362880 +
           d2 * (-1.0 / 39916800 + d2 * (1.0 / 6227020800.0 + d2 * (-1.0 / 1307674368000.0 +
           d2 * (1.0 / 355687428096000.0)))))))));
@@ -214,22 +223,10 @@ inline Evaluation evaluate(const PanTiltModeld& model, const Vector3d& ray, cons
   return evaluate(model, ray, target, Turn::of(theta[0]), Turn::of(theta[1]), theta[2]);
 }
 
-/// The turn about unit `axis` that takes `from` onto `to` (their parts normal to the axis).
-inline Turn turn_about(const Vector3d& axis, const Vector3d& from, const Vector3d& to) {
-  const Vector3d f = from - axis * axis.dot(from);
-  const Vector3d t = to - axis * axis.dot(to);
-  const double x = f.dot(t);
-  const double y = axis.dot(f.cross(t));
-  const double length_squared = x * x + y * y;
-  if (!(length_squared > 0.0)) return Turn{};  // from or to on the axis: any turn will do
-  const double inverse_length = 1.0 / std::sqrt(length_squared);
-  return {x * inverse_length, y * inverse_length};
-}
-
 /// Two turns about intersecting axes (Paden-Kahan subproblem 2): (alpha, beta) with
 /// R_a(alpha) R_b(beta) u = v for unit a, b, u, v. The intermediate z = R_b(beta) u must satisfy
 /// a.z = a.v, b.z = b.u and |z| = 1; write z = x1 a + x2 b + x3 (a x b). The two branches are
-/// the two signs of x3 (`branch` = +1 or -1). False when the direction v cannot be reached.
+/// the two signs of x3 (`branch` = +1 or -1).
 struct TurnPair {
   Turn pan;
   Turn tilt;
@@ -240,24 +237,51 @@ struct TurnPair {
   }
 };
 
-inline bool solve_two_rotations_branch(const Vector3d& a, const Vector3d& b, const Vector3d& u,
-                                       const Vector3d& v, double branch, TurnPair& solution) {
-  const double c = a.dot(b);
-  const Vector3d w = a.cross(b);
-  const double w2 = w.squaredNorm();  // = 1 - c^2
-  if (w2 < 1e-12) return false;       // parallel axes: a one-parameter family, not a rig
-  const double inverse_w2 = 1.0 / w2;
-  const double av = a.dot(v);
-  const double bu = b.dot(u);
-  const double x1 = (av - c * bu) * inverse_w2;
-  const double x2 = (bu - c * av) * inverse_w2;
-  double x3_squared_w2 = 1.0 - (x1 * x1 + x2 * x2 + 2.0 * c * x1 * x2);
+/// What the closed form needs of the two axis directions alone, worked out once per aim.
+struct AxisPair {
+  Vector3d a;
+  Vector3d b;
+  double c = 0.0;  // a . b
+  Vector3d w;      // a x b
+  double inverse_w2 = 0.0;
+  /// Parallel axes: a one-parameter family of solutions, not a rig.
+  bool parallel = true;
+
+  AxisPair(const Vector3d& pan_direction, const Vector3d& tilt_direction)
+      : a(pan_direction), b(tilt_direction), c(a.dot(b)), w(a.cross(b)) {
+    const double w2 = w.squaredNorm();  // = 1 - c^2
+    parallel = w2 < 1e-12;
+    if (!parallel) inverse_w2 = 1.0 / w2;
+  }
+};
+
+/// The turn about a unit axis that takes unit `from` onto `to`, given x = from.to - (n.from)(n.to)
+/// and y = n.(from x to) (the cosine and sine times the product of the two vectors' lengths
+/// normal to the axis) and `normal_length_squared`, that product: the two normal parts are
+/// equally long here, (n.from = n.to), so it is known without a square root.
+inline Turn turn_from(double x, double y, double normal_length_squared) {
+  if (!(normal_length_squared > 1e-300)) return Turn{};  // from on the axis: any turn will do
+  const double inverse = 1.0 / normal_length_squared;
+  return {x * inverse, y * inverse};
+}
+
+/// One branch of the closed form; false when the direction v cannot be reached.
+inline bool solve_two_rotations_branch(const AxisPair& axes, const Vector3d& u, const Vector3d& v,
+                                       double branch, TurnPair& solution) {
+  if (axes.parallel) return false;
+  const double av = axes.a.dot(v);
+  const double bu = axes.b.dot(u);
+  const double x1 = (av - axes.c * bu) * axes.inverse_w2;
+  const double x2 = (bu - axes.c * av) * axes.inverse_w2;
+  double x3_squared_w2 = 1.0 - (x1 * x1 + x2 * x2 + 2.0 * axes.c * x1 * x2);
   if (x3_squared_w2 < 0.0) {
     if (x3_squared_w2 < -1e-12) return false;
     x3_squared_w2 = 0.0;
   }
-  const Vector3d z = x1 * a + x2 * b + branch * std::sqrt(x3_squared_w2 * inverse_w2) * w;
-  solution = {turn_about(a, z, v), turn_about(b, u, z)};
+  const Vector3d z = x1 * axes.a + x2 * axes.b + branch * std::sqrt(x3_squared_w2 * axes.inverse_w2) * axes.w;
+  // Tilt: about b from u to z (b.z = b.u); pan: about a from z to v (a.z = a.v).
+  solution = {turn_from(z.dot(v) - av * av, axes.a.dot(z.cross(v)), 1.0 - av * av),
+              turn_from(u.dot(z) - bu * bu, axes.b.dot(u.cross(z)), 1.0 - bu * bu)};
   return true;
 }
 
@@ -268,11 +292,10 @@ struct TwoRotations {
   int count = 0;
 };
 
-inline TwoRotations solve_two_rotations(const Vector3d& a, const Vector3d& b, const Vector3d& u,
-                                        const Vector3d& v) {
+inline TwoRotations solve_two_rotations(const AxisPair& axes, const Vector3d& u, const Vector3d& v) {
   TwoRotations result;
   for (const double branch : {1.0, -1.0}) {
-    if (solve_two_rotations_branch(a, b, u, v, branch, result.solutions[std::size_t(result.count)])) {
+    if (solve_two_rotations_branch(axes, u, v, branch, result.solutions[std::size_t(result.count)])) {
       result.branches[std::size_t(result.count)] = branch;
       ++result.count;
     }
@@ -282,7 +305,7 @@ inline TwoRotations solve_two_rotations(const Vector3d& a, const Vector3d& b, co
 
 /// The angle + 2 pi k nearest `reference`.
 inline double nearest_turn(double angle_rad, double reference_rad) {
-  return angle_rad - 2.0 * kPi * std::round((angle_rad - reference_rad) / (2.0 * kPi));
+  return angle_rad - 2.0 * kPi * std::round((angle_rad - reference_rad) * (0.5 / kPi));
 }
 
 /// The angle + 2 pi k within [min, max] nearest `reference`, or the one nearest `reference`
@@ -347,14 +370,13 @@ inline Vector3d optical_centre(const PanTiltModeld& model, const Turn& pan, cons
 /// directions, as if both axes passed through the optical centre (`uncorrected`), corrected
 /// once for where the optical centre really is at that pose (the offset the closed form
 /// ignores), with s the distance from there to the target.
-inline AimState corrected_start(const PanTiltModeld& model, const Vector3d& ray, const Vector3d& target,
-                                const TurnPair& uncorrected, double branch) {
+inline AimState corrected_start(const PanTiltModeld& model, const AxisPair& axes, const Vector3d& ray,
+                                const Vector3d& target, const TurnPair& uncorrected, double branch) {
   const Vector3d to_target = target - optical_centre(model, uncorrected.pan, uncorrected.tilt);
   TurnPair start = uncorrected;
   if (to_target.squaredNorm() > 0.0) {
     TurnPair corrected;
-    if (solve_two_rotations_branch(model.pan_axis.direction(), model.tilt_axis.direction(), ray,
-                                   to_target.normalized(), branch, corrected)) {
+    if (solve_two_rotations_branch(axes, ray, to_target.normalized(), branch, corrected)) {
       start = corrected;
     }
   }
@@ -378,9 +400,11 @@ inline NewtonRun newton(const PanTiltModeld& model, const Vector3d& ray, const V
   NewtonRun run;
   run.state = start;
   Evaluation e = evaluate(model, ray, target, start.pan, start.tilt, start.s);
-  run.residual_m = e.residual.norm();
+  // Compared squared: the norm is taken once, at the end.
+  const double tolerance_squared = tolerance_m * tolerance_m;
+  double residual_squared = e.residual.squaredNorm();
   double damping = 0.0;  // 0: a plain Newton step; > 0: Levenberg-Marquardt
-  while (run.residual_m >= tolerance_m && run.iterations < max_iterations) {
+  while (residual_squared >= tolerance_squared && run.iterations < max_iterations) {
     ++run.iterations;
     Vector3d step;
     if (damping == 0.0) {
@@ -397,20 +421,21 @@ inline NewtonRun newton(const PanTiltModeld& model, const Vector3d& ray, const V
     const AimState trial{run.state.pan.then(step[0]), run.state.tilt.then(step[1]), run.state.s + step[2]};
     const RayPoint trial_point = ray_point(model, ray, trial.pan, trial.tilt, trial.s);
     const Vector3d trial_residual = trial_point.w - target;
-    const double trial_norm = trial_residual.norm();
-    if (trial_norm < run.residual_m) {
+    const double trial_squared = trial_residual.squaredNorm();
+    if (trial_squared < residual_squared) {
       run.state = trial;
-      run.residual_m = trial_norm;
+      residual_squared = trial_squared;
       e.residual = trial_residual;
       // The Jacobian only when another step will need it.
-      if (trial_norm >= tolerance_m) e.jacobian = jacobian_at(model, ray, trial.pan, trial.tilt, trial_point);
+      if (trial_squared >= tolerance_squared) e.jacobian = jacobian_at(model, ray, trial.pan, trial.tilt, trial_point);
       damping = damping < 1e-9 ? 0.0 : damping * 0.1;
     } else {
       damping = damping == 0.0 ? 1e-4 : damping * 10.0;
       if (damping > 1e12) break;
     }
   }
-  run.converged = run.residual_m < tolerance_m;
+  run.residual_m = std::sqrt(residual_squared);
+  run.converged = residual_squared < tolerance_squared;
   if (!run.converged) {
     const Vector3d gradient = e.jacobian.transpose() * e.residual;
     // The cosine between the residual and the Jacobian's range: near zero, no direction of
@@ -420,13 +445,184 @@ inline NewtonRun newton(const PanTiltModeld& model, const Vector3d& ray, const V
   return run;
 }
 
-inline AimResult aim_newton(const PanTiltModeld& model, const Vector3d& ray, const Vector3d& target,
-                            const AimOptions& options) {
-  // The branches of the closed form, nearest the current pose first; each is corrected and
-  // polished by Newton only when the ones before it gave no solution within the limits.
-  const TurnPair from{Turn::of(options.from.pan_rad), Turn::of(options.from.tilt_rad)};
-  TwoRotations closed_form =
-      solve_two_rotations(model.pan_axis.direction(), model.tilt_axis.direction(), ray, target.normalized());
+/// The aim of a converged run: the angles wrapped into the limits nearest the current pose;
+/// status ok, or out_of_limits (without its message) when no wrap is within them.
+inline AimResult candidate_from(const PanTiltModeld& model, const NewtonRun& run, const AimOptions& options) {
+  AimResult candidate;
+  candidate.pan_rad = wrap_into_limits(run.state.pan.angle(), options.from.pan_rad, model.pan_servo.min_rad(),
+                                       model.pan_servo.max_rad());
+  candidate.tilt_rad = wrap_into_limits(run.state.tilt.angle(), options.from.tilt_rad,
+                                        model.tilt_servo.min_rad(), model.tilt_servo.max_rad());
+  candidate.range_m = run.state.s;
+  candidate.residual_m = run.residual_m;
+  fill_pulses(model, candidate);
+  candidate.status =
+      within_limits(model, candidate.pan_rad, candidate.tilt_rad) ? AimStatus::ok : AimStatus::out_of_limits;
+  return candidate;
+}
+
+/// The aim reduced to one unknown, the pan angle: Newton in one dimension, the common case's
+/// fast path (aim_newton falls back to the three-dimensional search when it gives no answer).
+///
+/// Turning the target t back by -pan about the pan axis (n_p, p_p) gives
+///   q(pan) = q0 + cos(pan) q1 + sin(pan) q2,   r = t - p_p,
+///   q0 = p_p + (n_p . r) n_p,  q1 = r - (n_p . r) n_p,  q2 = r x n_p,
+/// and the tilt must turn the ray point s d onto q. A turn about the tilt axis (n, p) keeps a
+/// point's distance to p and its coordinate n . x along the axis, so it can exactly when
+///   |s d - p| = |q - p|:  s = delta + sqrt(delta^2 - |p|^2 + rho)   (delta = d . p, rho = |q - p|^2)
+///   n . (s d) = n . q:    F(pan) = h - k s = 0                        (h = n . q, k = n . d).
+/// With q1 . q2 = 0 and |q1| = |q2|, h and rho are both x0 + x1 cos(pan) + x2 sin(pan), so F and
+/// F' cost a few scalar operations, one square root and one division. The square root's
+/// other sign is a point behind the camera whenever rho > |p|^2 (the target farther from p
+/// than the optical centre is); nearer targets are left to the full search, which weighs both.
+/// Once F = 0, the tilt is the turn about n from s d - p to q - p (Paden-Kahan subproblem 1).
+class PanEquation {
+ public:
+  PanEquation(const PanTiltModeld& model, const Vector3d& ray, const Vector3d& target)
+      : ray_(ray), tilt_axis_(model.tilt_axis.direction()), tilt_point_(model.tilt_axis.point()) {
+    const Vector3d& n_pan = model.pan_axis.direction();
+    const Vector3d r = target - model.pan_axis.point();
+    const double along = n_pan.dot(r);
+    q0_ = model.pan_axis.point() + along * n_pan;
+    q1_ = r - along * n_pan;
+    q2_ = r.cross(n_pan);
+    const Vector3d q0_from_p = q0_ - tilt_point_;
+    h_ = {tilt_axis_.dot(q0_), tilt_axis_.dot(q1_), tilt_axis_.dot(q2_)};
+    rho_ = {q0_from_p.squaredNorm() + q1_.squaredNorm(), 2.0 * q0_from_p.dot(q1_), 2.0 * q0_from_p.dot(q2_)};
+    k_ = tilt_axis_.dot(ray);
+    delta_ = ray.dot(tilt_point_);
+    p2_ = tilt_point_.squaredNorm();
+  }
+
+  struct Roots {
+    std::array<Turn, 2> turns;
+    int count = 0;
+  };
+
+  /// The roots of F with s held at its mean over the pan angle, which misses the true s by
+  /// about the axis offsets: starts within a few milliradians. None when F has no root there.
+  Roots starts() const {
+    Roots roots;
+    const double mean_square = delta_ * delta_ - p2_ + rho_[0];
+    const double s = delta_ + std::sqrt(std::max(mean_square, 0.0));
+    const double amplitude_squared = h_[1] * h_[1] + h_[2] * h_[2];
+    if (!(amplitude_squared > 1e-18)) return roots;  // h does not vary with pan
+    const double inverse_amplitude = 1.0 / std::sqrt(amplitude_squared);
+    // h0 + A cos(pan - phase) = k s: pan = phase +- acos((k s - h0) / A).
+    const double c0 = h_[1] * inverse_amplitude;
+    const double s0 = h_[2] * inverse_amplitude;
+    const double cos_half = (k_ * s - h_[0]) * inverse_amplitude;
+    if (!(std::abs(cos_half) <= 1.0)) return roots;
+    const double sin_half = std::sqrt(1.0 - cos_half * cos_half);
+    roots.turns[0] = {c0 * cos_half - s0 * sin_half, s0 * cos_half + c0 * sin_half};
+    roots.turns[1] = {c0 * cos_half + s0 * sin_half, s0 * cos_half - c0 * sin_half};
+    roots.count = sin_half > 0.0 ? 2 : 1;
+    return roots;
+  }
+
+  /// Newton's step on F from `pan`; false where the far root does not apply (rho <= |p|^2).
+  bool step(const Turn& pan, double& step_rad) const {
+    const double h = value(h_, pan);
+    const double rho = value(rho_, pan);
+    if (!(rho > p2_)) return false;
+    const double root = std::sqrt(delta_ * delta_ - p2_ + rho);
+    // F = h - k (delta + root), F' = h' - k rho' / (2 root): one division for -F / F'.
+    const double f = h - k_ * (delta_ + root);
+    const double denominator = 2.0 * root * derivative(h_, pan) - k_ * derivative(rho_, pan);
+    step_rad = -2.0 * root * f / denominator;
+    return std::isfinite(step_rad);
+  }
+
+  /// The whole state at a root's pan angle; false where the far root does not apply. Away from
+  /// a root (at a start) the tilt is approximate and its cosine and sine are not quite unit.
+  bool state_at(const Turn& pan, AimState& state) const {
+    const double rho = value(rho_, pan);
+    if (!(rho > p2_)) return false;
+    state.pan = pan;
+    state.s = delta_ + std::sqrt(delta_ * delta_ - p2_ + rho);
+    const Vector3d from = state.s * ray_ - tilt_point_;
+    const Vector3d to = q0_ + pan.cos * q1_ + pan.sin * q2_ - tilt_point_;
+    const double from_along = k_ * state.s;  // n . (s d - p), n . p = 0
+    // Both normal parts are sqrt(rho - (k s)^2) long at a root of F.
+    state.tilt = turn_from(from.dot(to) - from_along * tilt_axis_.dot(to), tilt_axis_.dot(from.cross(to)),
+                           rho - from_along * from_along);
+    return true;
+  }
+
+ private:
+  static double value(const std::array<double, 3>& x, const Turn& pan) {
+    return x[0] + x[1] * pan.cos + x[2] * pan.sin;
+  }
+  static double derivative(const std::array<double, 3>& x, const Turn& pan) {
+    return x[2] * pan.cos - x[1] * pan.sin;
+  }
+
+  Vector3d ray_;
+  Vector3d tilt_axis_;
+  Vector3d tilt_point_;
+  Vector3d q0_, q1_, q2_;
+  std::array<double, 3> h_{};
+  std::array<double, 3> rho_{};
+  double k_ = 0.0;
+  double delta_ = 0.0;
+  double p2_ = 0.0;
+};
+
+/// The fast path: each root of the pan equation, nearest the current pose first, polished by
+/// one-dimensional Newton and checked on the full model (|f| below the tolerance, s > 0, within
+/// the limits). Empty when that gives no answer; `iterations` counts its Newton steps.
+inline std::optional<AimResult> aim_pan_equation(const PanTiltModeld& model, const Vector3d& ray,
+                                                 const Vector3d& target, const AimOptions& options,
+                                                 const TurnPair& from, int& iterations) {
+  // Newton's error after a step is about the square of the step: below 1e-6 rad, it is below
+  // 1e-12 rad, a picometre per metre of range.
+  constexpr double kLastStep_rad = 1e-6;
+  const PanEquation equation(model, ray, target);
+  const PanEquation::Roots roots = equation.starts();
+  std::array<AimState, 2> states;
+  int usable = 0;
+  for (int i = 0; i < roots.count; ++i) {
+    if (equation.state_at(roots.turns[std::size_t(i)], states[std::size_t(usable)])) ++usable;
+  }
+  if (usable == 2 && TurnPair{states[1].pan, states[1].tilt}.closeness(from) >
+                         TurnPair{states[0].pan, states[0].tilt}.closeness(from)) {
+    std::swap(states[0], states[1]);
+  }
+  for (int i = 0; i < usable; ++i) {
+    Turn pan = states[std::size_t(i)].pan;
+    bool converged = false;
+    for (int n = 0; n < options.max_iterations; ++n) {
+      double step_rad = 0.0;
+      if (!equation.step(pan, step_rad)) break;
+      ++iterations;
+      pan = pan.then(step_rad);
+      if (std::abs(step_rad) < kLastStep_rad) {
+        converged = true;
+        break;
+      }
+    }
+    NewtonRun run;
+    if (!converged || !equation.state_at(pan, run.state)) continue;
+    run.residual_m = (ray_point(model, ray, run.state.pan, run.state.tilt, run.state.s).w - target).norm();
+    if (!(run.residual_m < options.tolerance_m) || !(run.state.s > 0.0)) continue;
+    AimResult candidate = candidate_from(model, run, options);
+    if (candidate.status == AimStatus::ok) {
+      candidate.iterations = iterations;
+      return candidate;
+    }
+  }
+  return std::nullopt;
+}
+
+/// The full search, for what the pan equation leaves: the branches of the closed form, nearest
+/// the current pose first; each is corrected and polished by three-dimensional Newton only
+/// when the ones before it gave no solution within the limits. It tells why there is no
+/// answer: out of the limits, behind the camera, no ray through the target, no convergence.
+/// `iterations` are those already spent, to which it adds its own.
+inline AimResult aim_newton_search(const PanTiltModeld& model, const Vector3d& ray, const Vector3d& target,
+                                   const AimOptions& options, const TurnPair& from, int iterations) {
+  const AxisPair axes(model.pan_axis.direction(), model.tilt_axis.direction());
+  TwoRotations closed_form = solve_two_rotations(axes, ray, target.normalized());
   if (closed_form.count == 2 && closed_form.solutions[1].closeness(from) > closed_form.solutions[0].closeness(from)) {
     std::swap(closed_form.solutions[0], closed_form.solutions[1]);
     std::swap(closed_form.branches[0], closed_form.branches[1]);
@@ -438,11 +634,10 @@ inline AimResult aim_newton(const PanTiltModeld& model, const Vector3d& ray, con
       // current pose; only the offsets could still make it reachable.
       return AimState{from.pan, from.tilt, (target - optical_centre(model, from.pan, from.tilt)).norm()};
     }
-    return corrected_start(model, ray, target, closed_form.solutions[std::size_t(i)],
+    return corrected_start(model, axes, ray, target, closed_form.solutions[std::size_t(i)],
                            closed_form.branches[std::size_t(i)]);
   };
 
-  int iterations = 0;
   std::optional<AimResult> outside_limits;
   bool behind_camera = false;
   bool stationary = true;
@@ -459,21 +654,12 @@ inline AimResult aim_newton(const PanTiltModeld& model, const Vector3d& ray, con
       behind_camera = true;
       continue;
     }
-    AimResult candidate;
-    candidate.pan_rad = wrap_into_limits(run.state.pan.angle(), options.from.pan_rad, model.pan_servo.min_rad(),
-                                         model.pan_servo.max_rad());
-    candidate.tilt_rad = wrap_into_limits(run.state.tilt.angle(), options.from.tilt_rad,
-                                          model.tilt_servo.min_rad(), model.tilt_servo.max_rad());
-    candidate.range_m = run.state.s;
-    candidate.residual_m = run.residual_m;
-    fill_pulses(model, candidate);
-    if (within_limits(model, candidate.pan_rad, candidate.tilt_rad)) {
-      candidate.status = AimStatus::ok;
+    AimResult candidate = candidate_from(model, run, options);
+    if (candidate.status == AimStatus::ok) {
       candidate.iterations = iterations;
       return candidate;
     }
     if (!outside_limits) {
-      candidate.status = AimStatus::out_of_limits;
       candidate.message = limits_message(model, candidate.pan_rad, candidate.tilt_rad);
       outside_limits = candidate;
     }
@@ -507,6 +693,14 @@ inline AimResult aim_newton(const PanTiltModeld& model, const Vector3d& ray, con
   }
   result.message = message.str();
   return result;
+}
+
+inline AimResult aim_newton(const PanTiltModeld& model, const Vector3d& ray, const Vector3d& target,
+                            const AimOptions& options) {
+  const TurnPair from{Turn::of(options.from.pan_rad), Turn::of(options.from.tilt_rad)};
+  int iterations = 0;
+  if (std::optional<AimResult> fast = aim_pan_equation(model, ray, target, options, from, iterations)) return *fast;
+  return aim_newton_search(model, ray, target, options, from, iterations);
 }
 
 /// The paper's Algorithm 1 as written: start at pan = tilt = 0 and s = |t| (the paper writes
@@ -558,7 +752,7 @@ inline AimResult aim_ideal(const PanTiltModeld& model, const Vector3d& ray, cons
                            const AimOptions& options) {
   const PanTiltModeld ideal = ideal_counterpart(model);
   const TwoRotations closed_form = solve_two_rotations(
-      ideal.pan_axis.direction(), ideal.tilt_axis.direction(), ray, target.normalized());
+      AxisPair(ideal.pan_axis.direction(), ideal.tilt_axis.direction()), ray, target.normalized());
   AimResult result;
   if (closed_form.count == 0 || !target.allFinite() || target.norm() == 0.0) {
     result.status = AimStatus::unreachable;
