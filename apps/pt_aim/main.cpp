@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
                                                  {"jacobian-transpose", AimSolver::jacobian_transpose},
                                                  {"ideal", AimSolver::ideal}};
   app.add_option("--solver", command.solver,
-                 "newton (default: damped Newton to 1e-9 m), jacobian-transpose (the paper's "
+                 "newton (default: Newton's method on the full model, to 1e-9 m), jacobian-transpose (the paper's "
                  "Algorithm 1, stops at 1 mm) or ideal (axes through the optical centre, closed form)")
       ->transform(CLI::CheckedTransformer(solvers, CLI::ignore_case));
   app.add_flag("--json", command.json,
