@@ -78,11 +78,15 @@ Moves moves_of(const Input& input, bool pan, int rest) {
   Moves m;
   double commanded = pan ? input.pan_nominal.rest_us() : input.tilt_nominal.rest_us();
   for (std::size_t k = 0; k < input.frames.size(); ++k) {
-    const double pulse = pan ? input.frames[k].pan_us : input.frames[k].tilt_us;
-    if (m.moves.empty() || pulse != commanded) {
+    const Frame& f = input.frames[k];
+    const double pulse = pan ? f.pan_us : f.tilt_us;
+    // A move at a frame left out of the input: it arrived from there.
+    const std::optional<double>& moved_from = pan ? f.pan_from_us : f.tilt_from_us;
+    if (m.moves.empty() || pulse != commanded || moved_from) {
+      const double origin = moved_from.value_or(commanded);
       Move move;
       move.pulse_us = pulse;
-      move.approach = pulse > commanded ? 1.0 : pulse < commanded ? -1.0 : 0.0;
+      move.approach = pulse > origin ? 1.0 : pulse < origin ? -1.0 : 0.0;
       m.moves.push_back(move);
       commanded = pulse;
     }

@@ -168,7 +168,8 @@ calib::Input measured_input(const sim::Scenario& s, const std::vector<sim::Frame
   if (!s.sensor.has_depth) input.noise.kind = calib::NoiseModel::Kind::isotropic;
   for (const sim::FrameObservation& f : sweep) {
     const Measured3d measured = measure_3d(s, f);
-    calib::Frame frame{f.frame, f.pan_us, f.tilt_us, {}};
+    // Every frame of the sweep is kept, so each servo arrives from the frame before.
+    calib::Frame frame{f.frame, f.pan_us, f.tilt_us, {}, std::nullopt, std::nullopt};
     for (std::size_t i = 0; i < f.corners.size(); ++i) {
       frame.corners.push_back({f.corners[i].row, f.corners[i].col, measured.camera_m[i],
                                measured.covariance_m2.empty() ? Eigen::Matrix3d::Zero().eval()

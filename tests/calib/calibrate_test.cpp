@@ -9,7 +9,9 @@
 #include <iostream>
 #include <regex>
 #include <tuple>
+#include <utility>
 
+#include "pantilt/calib/dataset_input.hpp"
 #include "pantilt/core/error.hpp"
 #include "pantilt/core/units.hpp"
 #include "pantilt/sim/random.hpp"
@@ -37,6 +39,71 @@ TEST(Calibrate, NoiseFreeSweepsOfRandomRigsAreRecoveredExactly) {
       }
     }
   }
+}
+
+// Frames where the board is not found are left out of the input, but the servo moves made at
+// them still decide where the next frames arrived from. The first pose of a sweep is reached
+// from above (a take-up) and, at the edge of the range, is the frame most likely to lose the
+// board; without its move, the next pose would count as arriving from above too.
+TEST(Calibrate, AMoveAtALeftOutFrameStillSetsTheApproachForTheBacklash) {
+  sim::Scenario s = sim::paper_scenario(7);
+  s.pan_behaviour = s.tilt_behaviour = {/*backlash_us=*/3.0, 0.0, 0.0};  // so the sweep fits exactly
+  const std::vector<sim::FrameObservation> sweep = sim::observe_sweep(s);
+  io::Dataset dataset;
+  dataset.rig.board = {s.board.cols, s.board.rows, s.board.square_m};
+  dataset.rig.servo = {s.pan_nominal.rest_us(), s.tilt_nominal.rest_us(), s.pan_nominal.gain_rad_per_us(),
+                       s.tilt_nominal.gain_rad_per_us()};
+  dataset.rig.camera = s.truth.camera;
+  // Frame 1 is pan's first pose, the take-up from above; frame 2 arrives from below, from it.
+  ASSERT_NE(sweep[1].pan_us, s.pan_nominal.rest_us());
+  ASSERT_LT(sweep[1].pan_us, sweep[2].pan_us);
+  ASSERT_LT(sweep[2].pan_us, s.pan_nominal.rest_us());
+  std::vector<io::DatasetCorner> corners;
+  for (const sim::FrameObservation& f : sweep) {
+    dataset.frames.push_back({f.frame, f.pan_us, f.tilt_us, "", ""});
+    if (f.frame == sweep[1].frame) continue;  // the board was not found
+    for (const sim::CornerObservation& c : f.corners) corners.push_back({f.frame, c.row, c.col, c.true_camera_m});
+  }
+  Input input = input_from_dataset(dataset, corners, {}, sim::calibration_rig(s).noise);
+  ASSERT_EQ(input.frames.size(), sweep.size() - 1);
+  ASSERT_EQ(input.frames[1].frame, sweep[2].frame);
+  EXPECT_EQ(input.frames[1].pan_from_us, sweep[1].pan_us);
+  for (const Frame& f : input.frames) {
+    EXPECT_EQ(f.tilt_from_us, std::nullopt) << "frame " << f.frame;
+    if (f.frame != sweep[2].frame) {
+      EXPECT_EQ(f.pan_from_us, std::nullopt) << "frame " << f.frame;
+    }
+  }
+
+  Options options;
+  options.method = Method::refined;
+  const Result kept = calibrate(input, options);
+  EXPECT_NEAR(kept.model.pan_servo.backlash_us(), 3.0, 1e-3);
+  EXPECT_NEAR(kept.model.pan_servo.gain_rad_per_us() / s.truth.pan_servo.gain_rad_per_us(), 1.0, 1e-6);
+  // As it was before the input kept the move: frame 2 taken as arriving from above, from rest.
+  // Measured: backlash 2.85 us and the gain 0.11 % high (twice its sigma on this preset).
+  input.frames[1].pan_from_us.reset();
+  const Result lost = calibrate(input, options);
+  EXPECT_GT(std::abs(lost.model.pan_servo.backlash_us() - 3.0), 0.05);
+  EXPECT_GT(std::abs(lost.model.pan_servo.gain_rad_per_us() / s.truth.pan_servo.gain_rad_per_us() - 1.0), 1e-4);
+}
+
+// Away and back at a left-out frame: the pulse is the same as the frame before, but the servo
+// moved, and it arrived from above.
+TEST(Calibrate, AServoThatWentAwayAndBackAtALeftOutFrameArrivesFromThere) {
+  io::Dataset dataset;
+  dataset.rig.servo = {1500.0, 1500.0, 0.0016, 0.0016};
+  for (const auto& [frame, pan_us] : {std::pair{0, 1500.0}, {1, 1600.0}, {2, 1700.0}, {3, 1600.0}}) {
+    dataset.frames.push_back({frame, pan_us, 1500.0, "", ""});
+  }
+  std::vector<io::DatasetCorner> corners;
+  for (const int frame : {0, 1, 3}) corners.push_back({frame, 0, 0, Eigen::Vector3d(0, 0, 1)});
+  const Input input = input_from_dataset(dataset, corners, {}, NoiseModel{});
+  ASSERT_EQ(input.frames.size(), 3u);
+  EXPECT_EQ(input.frames[0].pan_from_us, std::nullopt);
+  EXPECT_EQ(input.frames[1].pan_from_us, std::nullopt);
+  EXPECT_EQ(input.frames[2].pan_from_us, 1700.0);
+  for (const Frame& f : input.frames) EXPECT_EQ(f.tilt_from_us, std::nullopt);
 }
 
 /// The message calibrate() gives for an input, or "(no error)".

@@ -22,6 +22,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <optional>
 #include <vector>
 
 #include "pantilt/core/pan_tilt_model.hpp"
@@ -48,11 +49,19 @@ struct CornerMeasurement {
   Eigen::Matrix3d covariance_m2 = Eigen::Matrix3d::Zero();
 };
 
+/// Frames are in capture order: a servo settles against the direction it arrived from
+/// (backlash), so each frame's approach is read from the pulse commanded before it.
 struct Frame {
   int frame = 0;  ///< the dataset's frame number, for messages
   double pan_us = 0.0;
   double tilt_us = 0.0;
   std::vector<CornerMeasurement> corners;
+  /// When frames left out of the input (no board found) lie between this frame and the one
+  /// before it and moved a servo: the pulse that servo was commanded to just before it moved
+  /// to this frame's pulse. The move then starts here, arriving from that pulse. Empty: the
+  /// servo arrived from the previous frame's pulse, or did not move.
+  std::optional<double> pan_from_us;
+  std::optional<double> tilt_from_us;
 };
 
 struct Input {

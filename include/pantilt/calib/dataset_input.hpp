@@ -3,11 +3,14 @@
 /// nominal servo maps (rig.yaml's rest pulses and gains over the hobby range 500..2500 us; the
 /// limits are the user's to narrow), and its frames in capture order with the 3D corners
 /// given, each with its own covariance when `covariances` is not empty. Frames without corners
-/// are left out. Header-only: needs the headers of pantilt::io and pantilt::calib.
+/// are left out, but not their servo moves: a kept frame whose servo moved at a left-out one
+/// says where it arrived from (Frame::pan_from_us, tilt_from_us), for the backlash.
+/// Header-only: needs the headers of pantilt::io and pantilt::calib.
 #pragma once
 
-#include <algorithm>
+#include <cstddef>
 #include <map>
+#include <optional>
 #include <vector>
 
 #include "pantilt/calib/calibrate.hpp"
@@ -29,18 +32,42 @@ inline Input input_from_dataset(const io::Dataset& dataset, const std::vector<io
   input.noise = noise;
   input.noise.fx_px = rig.camera.fx;
   std::map<int, std::size_t> index_of_frame;
+  std::vector<Frame> all;
   for (const io::DatasetFrame& f : dataset.frames) {
-    index_of_frame[f.frame] = input.frames.size();
-    input.frames.push_back({f.frame, f.pan_us, f.tilt_us, {}});
+    index_of_frame[f.frame] = all.size();
+    Frame frame;
+    frame.frame = f.frame;
+    frame.pan_us = f.pan_us;
+    frame.tilt_us = f.tilt_us;
+    all.push_back(frame);
   }
   for (std::size_t i = 0; i < corners.size(); ++i) {
     const io::DatasetCorner& c = corners[i];
-    input.frames[index_of_frame.at(c.frame)].corners.push_back(
+    all[index_of_frame.at(c.frame)].corners.push_back(
         {c.row, c.col, c.camera_m, covariances.empty() ? Eigen::Matrix3d::Zero().eval() : covariances[i]});
   }
-  input.frames.erase(std::remove_if(input.frames.begin(), input.frames.end(),
-                                    [](const Frame& f) { return f.corners.empty(); }),
-                     input.frames.end());
+  // Per servo: where its current run of equal pulses began (-1: at power-on, at rest) and the
+  // pulse before that run. A kept frame whose run began after a left-out frame gets that pulse.
+  struct Run {
+    double commanded_us;
+    std::ptrdiff_t start = -1;
+    double from_us = 0.0;
+  };
+  Run pan_run{rig.servo.pan_rest_us};
+  Run tilt_run{rig.servo.tilt_rest_us};
+  std::ptrdiff_t last_kept = -1;
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    Frame& f = all[k];
+    const auto follow = [&](Run& run, double pulse_us, std::optional<double>& from_us) {
+      if (pulse_us != run.commanded_us) run = {pulse_us, std::ptrdiff_t(k), run.commanded_us};
+      if (run.start - 1 > last_kept) from_us = run.from_us;
+    };
+    follow(pan_run, f.pan_us, f.pan_from_us);
+    follow(tilt_run, f.tilt_us, f.tilt_from_us);
+    if (f.corners.empty()) continue;
+    last_kept = std::ptrdiff_t(k);
+    input.frames.push_back(std::move(f));
+  }
   return input;
 }
 

@@ -32,7 +32,8 @@ inline calib::Input calibration_input(const Scenario& s, const std::vector<Frame
                                       bool measured = true) {
   calib::Input input = calibration_rig(s);
   for (const FrameObservation& f : frames) {
-    calib::Frame frame{f.frame, f.pan_us, f.tilt_us, {}};
+    // Every frame of the sweep is kept, so each servo arrives from the frame before.
+    calib::Frame frame{f.frame, f.pan_us, f.tilt_us, {}, std::nullopt, std::nullopt};
     for (const CornerObservation& c : f.corners) {
       frame.corners.push_back({c.row, c.col, measured ? c.camera_m : c.true_camera_m});
     }
