@@ -114,12 +114,18 @@ inline std::optional<std::pair<double, double>> take_up_pose_us(const PanTiltMod
   return std::pair{pan.value_or(pan_us), tilt.value_or(tilt_us)};
 }
 
-/// The ideal counterpart of a model: axes through the optical centre along camera y and x,
-/// with the signs of the model's own directions, and the model's servos and camera.
+/// The axis directions of a model's ideal counterpart: camera y for pan and x for tilt, with
+/// the signs of the model's own directions.
+inline std::pair<Eigen::Vector3d, Eigen::Vector3d> ideal_directions(const PanTiltModeld& model) {
+  return {Eigen::Vector3d::UnitY() * (model.pan_axis.direction().y() < 0.0 ? -1.0 : 1.0),
+          Eigen::Vector3d::UnitX() * (model.tilt_axis.direction().x() < 0.0 ? -1.0 : 1.0)};
+}
+
+/// The ideal counterpart of a model: axes through the optical centre along ideal_directions,
+/// and the model's servos and camera.
 inline PanTiltModeld ideal_counterpart(const PanTiltModeld& model) {
-  return PanTiltModeld::ideal(model.camera, model.pan_servo, model.tilt_servo,
-                              model.pan_axis.direction().y() < 0.0 ? -1.0 : 1.0,
-                              model.tilt_axis.direction().x() < 0.0 ? -1.0 : 1.0);
+  const auto [pan, tilt] = ideal_directions(model);
+  return PanTiltModeld::ideal(model.camera, model.pan_servo, model.tilt_servo, pan.y(), tilt.x());
 }
 
 namespace aim_detail {
@@ -750,9 +756,9 @@ inline AimResult aim_jacobian_transpose(const PanTiltModeld& model, const Vector
 
 inline AimResult aim_ideal(const PanTiltModeld& model, const Vector3d& ray, const Vector3d& target,
                            const AimOptions& options) {
-  const PanTiltModeld ideal = ideal_counterpart(model);
-  const TwoRotations closed_form = solve_two_rotations(
-      AxisPair(ideal.pan_axis.direction(), ideal.tilt_axis.direction()), ray, target.normalized());
+  const auto [pan_direction, tilt_direction] = ideal_directions(model);
+  const TwoRotations closed_form =
+      solve_two_rotations(AxisPair(pan_direction, tilt_direction), ray, target.normalized());
   AimResult result;
   if (closed_form.count == 0 || !target.allFinite() || target.norm() == 0.0) {
     result.status = AimStatus::unreachable;
