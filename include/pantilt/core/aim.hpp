@@ -528,10 +528,10 @@ class PanEquation {
 
   /// Newton's step on F from `pan`; false where the far root does not apply (rho <= |p|^2).
   bool step(const Turn& pan, double& step_rad) const {
+    double rho = 0.0;
+    double root = 0.0;
+    if (!far_root(pan, rho, root)) return false;
     const double h = value(h_, pan);
-    const double rho = value(rho_, pan);
-    if (!(rho > p2_)) return false;
-    const double root = std::sqrt(delta_ * delta_ - p2_ + rho);
     // F = h - k (delta + root), F' = h' - k rho' / (2 root): one division for -F / F'.
     const double f = h - k_ * (delta_ + root);
     const double denominator = 2.0 * root * derivative(h_, pan) - k_ * derivative(rho_, pan);
@@ -542,10 +542,11 @@ class PanEquation {
   /// The whole state at a root's pan angle; false where the far root does not apply. Away from
   /// a root (at a start) the tilt is approximate and its cosine and sine are not quite unit.
   bool state_at(const Turn& pan, AimState& state) const {
-    const double rho = value(rho_, pan);
-    if (!(rho > p2_)) return false;
+    double rho = 0.0;
+    double root = 0.0;
+    if (!far_root(pan, rho, root)) return false;
     state.pan = pan;
-    state.s = delta_ + std::sqrt(delta_ * delta_ - p2_ + rho);
+    state.s = delta_ + root;
     const Vector3d from = state.s * ray_ - tilt_point_;
     const Vector3d to = q0_ + pan.cos * q1_ + pan.sin * q2_ - tilt_point_;
     const double from_along = k_ * state.s;  // n . (s d - p), n . p = 0
@@ -556,6 +557,15 @@ class PanEquation {
   }
 
  private:
+  /// rho at `pan` and the far root's square root, sqrt(delta^2 - |p|^2 + rho); false where the
+  /// far root does not apply (rho <= |p|^2).
+  bool far_root(const Turn& pan, double& rho, double& root) const {
+    rho = value(rho_, pan);
+    if (!(rho > p2_)) return false;
+    root = std::sqrt(delta_ * delta_ - p2_ + rho);
+    return true;
+  }
+
   static double value(const std::array<double, 3>& x, const Turn& pan) {
     return x[0] + x[1] * pan.cos + x[2] * pan.sin;
   }
