@@ -24,16 +24,16 @@ find_package(yaml-cpp REQUIRED)
 
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/pantilt/version.hpp @ONLY)
 
-# --- pantilt::core: kinematics, header-only, Eigen only -------------------------------------
-add_library(pantilt_core INTERFACE)
+# --- pantilt::core: kinematics and aiming, Eigen only --------------------------------------
+add_library(pantilt_core src/core/aim.cpp)
 add_library(pantilt::core ALIAS pantilt_core)
-set_target_properties(pantilt_core PROPERTIES EXPORT_NAME core)
-target_include_directories(pantilt_core INTERFACE
+set_target_properties(pantilt_core PROPERTIES EXPORT_NAME core OUTPUT_NAME pantilt_core)
+target_include_directories(pantilt_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(pantilt_core INTERFACE Eigen3::Eigen)
-target_compile_features(pantilt_core INTERFACE cxx_std_17)
+target_link_libraries(pantilt_core PUBLIC Eigen3::Eigen)
+target_compile_features(pantilt_core PUBLIC cxx_std_17)
 
 # --- pantilt::io: calibration file and (later) dataset formats, yaml-cpp --------------------
 add_library(pantilt_io

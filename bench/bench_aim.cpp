@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "pantilt/core/aim.hpp"
+#include "pantilt/core/detail/aim_solvers.hpp"
 #include "pantilt/sim/presets.hpp"
 
 namespace {
@@ -27,8 +28,8 @@ using pantilt::AimSolver;
 constexpr int kTargets = 10000;
 constexpr std::uint64_t kSeed = 2018;
 
-const pantilt::PanTiltModeld& model() {
-  static const pantilt::PanTiltModeld paper = pantilt::sim::paper_model();
+const pantilt::PanTiltModel& model() {
+  static const pantilt::PanTiltModel paper = pantilt::sim::paper_model();
   return paper;
 }
 

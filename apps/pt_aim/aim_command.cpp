@@ -68,7 +68,7 @@ void print_text(const AimResult& r, AimSolver solver, std::ostream& out) {
 /// Sends the pulses to the board and waits until its servos settled; the exit code. With a
 /// model whose servos have backlash, a move from above goes through a take-up pulse first, so
 /// that each servo arrives from below, as the aim's pulses assume.
-int move_device(const AimCommand& command, double pan_us, double tilt_us, const PanTiltModeld* model,
+int move_device(const AimCommand& command, double pan_us, double tilt_us, const PanTiltModel* model,
                 std::ostream& out, std::ostream& err) {
   const std::string& port = *command.device;
   const double timeout_s = command.settle_timeout_s;
@@ -78,7 +78,7 @@ int move_device(const AimCommand& command, double pan_us, double tilt_us, const 
     const std::unique_ptr<device::ServoLink> link = device::open_serial_link(port, options);
     if (model != nullptr) {
       const device::ServoStatus now = link->status();
-      if (const auto take_up = take_up_pose_us(*model, quantise_pulse_us(pan_us), quantise_pulse_us(tilt_us),
+      if (const auto take_up = take_up_pose_us(model->pan_servo, model->tilt_servo, quantise_pulse_us(pan_us), quantise_pulse_us(tilt_us),
                                                now.target_pan_us, now.target_tilt_us)) {
         link->move(take_up->first, take_up->second);
         const device::ServoStatus s = link->wait_until_settled(timeout_s);
@@ -110,13 +110,13 @@ int run_aim(const AimCommand& command, std::ostream& out, std::ostream& err) {
     return move_device(command, pulses[0], pulses[1], nullptr, out, err);
   }
   AimResult result;
-  std::optional<PanTiltModeld> calibrated;
+  std::optional<PanTiltModel> calibrated;
   try {
     if (command.calibration_path.empty() || command.target.empty()) {
       throw InputError("--calib and --target are needed to aim (or --device with --pulses to move)");
     }
     calibrated = io::read_calibration(command.calibration_path).model;
-    const PanTiltModeld& model = *calibrated;
+    const PanTiltModel& model = *calibrated;
     const std::vector<double> target = parse_numbers(command.target, 3, "--target");
     AimOptions options;
     options.solver = command.solver;
@@ -132,7 +132,7 @@ int run_aim(const AimCommand& command, std::ostream& out, std::ostream& err) {
     }
     if (command.from_us) {
       const std::vector<double> from = parse_numbers(*command.from_us, 2, "--from");
-      const auto check = [&](const ServoMapd& servo, double pulse_us, const char* joint) {
+      const auto check = [&](const ServoMap& servo, double pulse_us, const char* joint) {
         if (!servo.pulse_within_limits(pulse_us)) {
           throw InputError("--from: " + std::string(joint) + " " + std::to_string(pulse_us) +
                            " us is outside the calibrated limits [" + std::to_string(servo.min_us()) + ", " +

@@ -88,7 +88,7 @@ std::string summary(const calib::Result& r, const calib::Input& input) {
                 calib::to_string(r.method), r.frames_used, r.corners_used, r.rms_residual_mm, r.outlier_corners,
                 r.outlier_frames);
   s << line;
-  const auto joint = [&](const char* name, const RotationAxisd& axis, const ServoMapd& servo, const ServoMapd& nominal,
+  const auto joint = [&](const char* name, const RotationAxis& axis, const ServoMap& servo, const ServoMap& nominal,
                          const calib::JointUncertainty& u, const Eigen::Vector3d& ideal) {
     const Eigen::Vector3d& n = axis.direction();
     const double from_ideal = rad_to_deg(std::acos(std::min(1.0, std::abs(n.dot(ideal)))));

@@ -58,9 +58,9 @@ void apply_overrides(const SimCommand& c, sim::Scenario& s) {
     check(*c.blur_px >= 0 && *c.blur_px <= 5, "--blur must be 0..5 px");
     s.sensor.blur_sigma_px = *c.blur_px;
   }
-  const auto gain = [](const ServoMapd& nominal, double pct) {
+  const auto gain = [](const ServoMap& nominal, double pct) {
     check(pct > -50 && pct < 50, "gain errors must be within +-50 %");
-    return ServoMapd(nominal.rest_us(), nominal.gain_rad_per_us() * (1 + pct / 100), nominal.min_us(), nominal.max_us());
+    return ServoMap(nominal.rest_us(), nominal.gain_rad_per_us() * (1 + pct / 100), nominal.min_us(), nominal.max_us());
   };
   if (c.pan_gain_error_pct) s.truth.pan_servo = gain(s.pan_nominal, *c.pan_gain_error_pct);
   if (c.tilt_gain_error_pct) s.truth.tilt_servo = gain(s.tilt_nominal, *c.tilt_gain_error_pct);

@@ -180,7 +180,7 @@ Eigen::Matrix3d point_covariance(const double* line, const Eigen::Matrix<double,
 /// the whitened residuals, and the outliers: corners whose whitened residual exceeds the
 /// threshold in units of the residuals' robust scale (their median norm over that of a 3D
 /// unit normal, 1.538), so that gross outliers do not hide themselves by inflating it.
-void residual_statistics(const Input& input, const std::vector<JointAngles>& angles, const PanTiltModeld& model,
+void residual_statistics(const Input& input, const std::vector<JointAngles>& angles, const PanTiltModel& model,
                          const std::map<std::pair<int, int>, Eigen::Vector3d>& world, const Options& options,
                          Result& result, double* chi_square) {
   std::vector<std::vector<double>> whitened(input.frames.size());
@@ -230,9 +230,9 @@ void residual_statistics(const Input& input, const std::vector<JointAngles>& ang
   if (chi_square != nullptr) *chi_square = chi2;
 }
 
-PanTiltModeld model_from(const Input& input, const Line& pan, const Line& tilt, const ServoMapd& pan_servo,
-                         const ServoMapd& tilt_servo) {
-  return PanTiltModeld{RotationAxisd(pan.direction, pan.point), RotationAxisd(tilt.direction, tilt.point), pan_servo,
+PanTiltModel model_from(const Input& input, const Line& pan, const Line& tilt, const ServoMap& pan_servo,
+                         const ServoMap& tilt_servo) {
+  return PanTiltModel{RotationAxis(pan.direction, pan.point), RotationAxis(tilt.direction, tilt.point), pan_servo,
                        tilt_servo, input.camera};
 }
 
@@ -448,8 +448,8 @@ Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const O
   const ServoFit tilt_fit =
       fit_servo(tilt_moves.moves, input.tilt_nominal.rest_us(), covariance, angle_variances, first_tilt_angle, factor);
   // A backlash estimate below zero is noise about none (the servo model has no negative play).
-  const auto servo_map = [](const ServoMapd& nominal, double gain, double backlash_us) {
-    return ServoMapd(nominal.rest_us(), gain, nominal.min_us(), nominal.max_us(), std::max(0.0, backlash_us));
+  const auto servo_map = [](const ServoMap& nominal, double gain, double backlash_us) {
+    return ServoMap(nominal.rest_us(), gain, nominal.min_us(), nominal.max_us(), std::max(0.0, backlash_us));
   };
   if (prior == nullptr) {
     result.model.pan_servo = servo_map(input.pan_nominal, pan_fit.gain, pan_fit.backlash_us);
@@ -458,7 +458,7 @@ Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const O
     result.tilt.gain_pct = 100 * tilt_fit.gain_sigma / tilt_fit.gain;
   } else {
     for (int joint = 0; joint < 2; ++joint) {
-      const ServoMapd& nominal = joint == 0 ? input.pan_nominal : input.tilt_nominal;
+      const ServoMap& nominal = joint == 0 ? input.pan_nominal : input.tilt_nominal;
       const double backlash_us = prior->backlash[joint] ? 2 * servo[joint][1] / servo[joint][0] : 0.0;
       (joint == 0 ? result.model.pan_servo : result.model.tilt_servo) = servo_map(nominal, servo[joint][0], backlash_us);
       JointUncertainty& u = joint == 0 ? result.pan : result.tilt;

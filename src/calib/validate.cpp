@@ -49,7 +49,7 @@ BoardAxes board_axes(const Frame& frame) {
   return axes;
 }
 
-void check_sweep(const Input& input, const std::vector<int>& sweep, const char* name, const ServoMapd& servo, bool pan) {
+void check_sweep(const Input& input, const std::vector<int>& sweep, const char* name, const ServoMap& servo, bool pan) {
   if (sweep.size() < 5) {
     std::ostringstream message;
     message << "the " << name << " sweep has " << sweep.size()

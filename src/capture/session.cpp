@@ -37,7 +37,7 @@ SweepRange automatic_range(const io::DatasetRig& rig, const std::vector<Eigen::V
                            double fraction, double min_us, double max_us, int frames) {
   const int cols = rig.board.cols;
   const int rows = rig.board.rows;
-  const PinholeCamerad& camera = rig.camera;
+  const PinholeCamera& camera = rig.camera;
   const auto at = [&](int r, int c) { return corners[std::size_t(r * cols + c)]; };
   // The board's outer corners pushed out by one and a half squares along both grid directions:
   // the outer squares and half a square of white margin, which a detector needs to see.

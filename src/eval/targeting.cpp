@@ -118,7 +118,7 @@ Metrics metrics_of(const std::vector<TargetOutcome>& outcomes) {
   return m;
 }
 
-std::vector<TargetOutcome> run_targeting(const sim::Scenario& scenario, const PanTiltModeld& model,
+std::vector<TargetOutcome> run_targeting(const sim::Scenario& scenario, const PanTiltModel& model,
                                          const std::vector<Eigen::Vector3d>& targets_world_m,
                                          const TargetingOptions& options) {
   if (int(targets_world_m.size()) != scenario.board.corner_count()) {
@@ -145,7 +145,7 @@ std::vector<TargetOutcome> run_targeting(const sim::Scenario& scenario, const Pa
       const double next_tilt_us = quantise_pulse_us(aimed.tilt_us);
       // A model with backlash lands arriving from below: take up the play first when coming
       // from above.
-      if (const auto take_up = take_up_pose_us(model, next_pan_us, next_tilt_us, pan_us, tilt_us)) {
+      if (const auto take_up = take_up_pose_us(model.pan_servo, model.tilt_servo, next_pan_us, next_tilt_us, pan_us, tilt_us)) {
         rig.move_to(take_up->first, take_up->second);
       }
       pan_us = next_pan_us;
@@ -200,7 +200,7 @@ MethodModel method_model(Method method, const sim::Scenario& scenario, const cal
   switch (method) {
     case Method::ideal: {
       // Only the sense in which each servo turns is taken from the rig (the user knows it).
-      const PanTiltModeld believed{scenario.truth.pan_axis, scenario.truth.tilt_axis, input.pan_nominal,
+      const PanTiltModel believed{scenario.truth.pan_axis, scenario.truth.tilt_axis, input.pan_nominal,
                                    input.tilt_nominal, input.camera};
       return {ideal_counterpart(believed), AimSolver::ideal};
     }

@@ -16,7 +16,7 @@
 namespace pantilt::io {
 namespace {
 
-RotationAxisd read_axis(const YamlReader& reader, const YAML::Node& joint, const std::string& name) {
+RotationAxis read_axis(const YamlReader& reader, const YAML::Node& joint, const std::string& name) {
   const Eigen::Vector3d direction = reader.vector3(joint, name, "direction");
   const double length = direction.norm();
   if (std::abs(length - 1.0) > 1e-3) {
@@ -24,10 +24,10 @@ RotationAxisd read_axis(const YamlReader& reader, const YAML::Node& joint, const
     what << "has length " << length << "; it must be a unit vector (within 1e-3)";
     reader.fail(joint["direction"], name + ".direction", what.str());
   }
-  return RotationAxisd(direction, reader.vector3(joint, name, "point_m"));
+  return RotationAxis(direction, reader.vector3(joint, name, "point_m"));
 }
 
-ServoMapd read_servo(const YamlReader& reader, const YAML::Node& joint, const std::string& name) {
+ServoMap read_servo(const YamlReader& reader, const YAML::Node& joint, const std::string& name) {
   const double rest_us = reader.number(joint, name, "rest_us");
   const double gain = reader.number(joint, name, "gain_rad_per_us");
   const double min_us = reader.number(joint, name, "min_us");
@@ -55,14 +55,14 @@ ServoMapd read_servo(const YamlReader& reader, const YAML::Node& joint, const st
     what << backlash_us << " must be at least 0 and below a quarter of the range " << (max_us - min_us) << " us";
     reader.fail(joint["backlash_us"], name + ".backlash_us", what.str());
   }
-  return ServoMapd(rest_us, gain, min_us, max_us, backlash_us);
+  return ServoMap(rest_us, gain, min_us, max_us, backlash_us);
 }
 
 void emit_vector(YAML::Emitter& out, const Eigen::Vector3d& v) {
   out << YAML::Flow << YAML::BeginSeq << shortest_decimal(v.x()) << shortest_decimal(v.y()) << shortest_decimal(v.z()) << YAML::EndSeq;
 }
 
-void emit_joint(YAML::Emitter& out, const char* name, const RotationAxisd& axis, const ServoMapd& servo,
+void emit_joint(YAML::Emitter& out, const char* name, const RotationAxis& axis, const ServoMap& servo,
                 const std::optional<JointEstimate>& estimate) {
   out << YAML::Key << name << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "direction" << YAML::Value;
@@ -143,7 +143,7 @@ Calibration read_calibration(const std::filesystem::path& path) {
 }
 
 std::string format_calibration(const Calibration& calibration) {
-  const PanTiltModeld& model = calibration.model;
+  const PanTiltModel& model = calibration.model;
   YAML::Emitter out;
   out << YAML::Comment(
       "pantilt calibration. Frames: OpenCV camera axes (x right, y down, z forward); the world "

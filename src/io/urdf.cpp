@@ -14,7 +14,7 @@ std::string triple(const Eigen::Vector3d& v) {
 }
 
 void revolute(std::ostringstream& out, const char* name, const char* parent, const char* child,
-              const Eigen::Vector3d& origin, const Eigen::Vector3d& axis, const ServoMapd& servo) {
+              const Eigen::Vector3d& origin, const Eigen::Vector3d& axis, const ServoMap& servo) {
   out << "  <joint name=\"" << name << "\" type=\"revolute\">\n"
       << "    <parent link=\"" << parent << "\"/>\n"
       << "    <child link=\"" << child << "\"/>\n"
@@ -28,7 +28,7 @@ void revolute(std::ostringstream& out, const char* name, const char* parent, con
 
 }  // namespace
 
-std::string format_urdf(const PanTiltModeld& model, const std::string& robot_name) {
+std::string format_urdf(const PanTiltModel& model, const std::string& robot_name) {
   const Eigen::Vector3d& p_pan = model.pan_axis.point();
   const Eigen::Vector3d& p_tilt = model.tilt_axis.point();
   std::ostringstream out;

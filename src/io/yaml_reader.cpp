@@ -147,9 +147,9 @@ Eigen::Vector3d YamlReader::vector3(const YAML::Node& parent, const std::string&
   return Eigen::Vector3d(v[0], v[1], v[2]);
 }
 
-PinholeCamerad read_camera(const YamlReader& reader, const YAML::Node& root, const std::string& key) {
+PinholeCamera read_camera(const YamlReader& reader, const YAML::Node& root, const std::string& key) {
   const YAML::Node node = reader.map(root, "", key);
-  PinholeCamerad camera;
+  PinholeCamera camera;
   camera.width = reader.positive_integer(node, key, "width");
   camera.height = reader.positive_integer(node, key, "height");
   camera.fx = reader.positive_number(node, key, "fx");
@@ -161,7 +161,7 @@ PinholeCamerad read_camera(const YamlReader& reader, const YAML::Node& root, con
   return camera;
 }
 
-void emit_camera(YAML::Emitter& out, const PinholeCamerad& camera,
+void emit_camera(YAML::Emitter& out, const PinholeCamera& camera,
                  const std::vector<std::pair<std::string, double>>& extra) {
   out << YAML::BeginMap;
   out << YAML::Key << "width" << YAML::Value << camera.width;

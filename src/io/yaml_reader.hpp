@@ -46,10 +46,10 @@ class YamlReader {
 };
 
 /// The camera map (width, height, fx, fy, cx, cy, distortion) under `key` of the root.
-PinholeCamerad read_camera(const YamlReader& reader, const YAML::Node& root, const std::string& key = "camera");
+PinholeCamera read_camera(const YamlReader& reader, const YAML::Node& root, const std::string& key = "camera");
 
 /// Emits that map, followed by `extra` keys (name, value) inside it.
-void emit_camera(YAML::Emitter& out, const PinholeCamerad& camera,
+void emit_camera(YAML::Emitter& out, const PinholeCamera& camera,
                  const std::vector<std::pair<std::string, double>>& extra);
 
 /// The whole content of a text file; FileError naming it when it cannot be read.

@@ -47,7 +47,7 @@ std::vector<std::size_t> sweep_frames(const calib::Input& input, bool pan) {
 /// The left panel: the rest image scaled by `scale` with corners, arcs and axes.
 void draw_image_panel(cv::Mat& canvas, const calib::Input& input, const calib::Result& result, const cv::Mat& rest_image,
                       double scale) {
-  const PinholeCamerad& camera = result.model.camera;
+  const PinholeCamera& camera = result.model.camera;
   cv::Mat image;
   if (rest_image.empty()) {
     image = cv::Mat(camera.height, camera.width, CV_8UC3, cv::Scalar(200, 200, 200));
@@ -87,7 +87,7 @@ void draw_image_panel(cv::Mat& canvas, const calib::Input& input, const calib::R
   for (const bool pan : {true, false}) {
     const std::vector<std::size_t> frames = sweep_frames(input, pan);
     if (frames.empty()) continue;
-    const ServoMapd& servo = pan ? result.model.pan_servo : result.model.tilt_servo;
+    const ServoMap& servo = pan ? result.model.pan_servo : result.model.tilt_servo;
     double low = 0.0;
     double high = 0.0;
     for (const std::size_t k : frames) {
@@ -143,7 +143,7 @@ void draw_axes_views(cv::Mat& canvas, const calib::Result& result, const cv::Rec
     cv::circle(canvas, centre, 3, kInk, cv::FILLED, cv::LINE_AA);
     cv::Mat clip = canvas(box);
     for (const bool pan : {true, false}) {
-      const RotationAxisd& axis = pan ? result.model.pan_axis : result.model.tilt_axis;
+      const RotationAxis& axis = pan ? result.model.pan_axis : result.model.tilt_axis;
       const cv::Point offset(box.x, box.y);
       cv::line(clip, to_box(axis.point() - 2 * kHalfRange * axis.direction()) - offset,
                to_box(axis.point() + 2 * kHalfRange * axis.direction()) - offset, pan ? kPan : kTilt, 2, cv::LINE_AA);
@@ -211,7 +211,7 @@ void draw_residuals(cv::Mat& canvas, const calib::Result& result, const cv::Rect
 
 cv::Mat draw_calibration_report(const calib::Input& input, const calib::Result& result, const cv::Mat& rest_image,
                                 const std::string& summary) {
-  const PinholeCamerad& camera = result.model.camera;
+  const PinholeCamera& camera = result.model.camera;
   const double scale = double(kImageWidth) / std::max(1, camera.width);
   const int image_height = int(std::lround(camera.height * scale));
   std::vector<std::string> lines;

@@ -16,7 +16,7 @@ Scenario read_truth(const std::filesystem::path& dataset) {
     throw InputError(path.string() + ": no such file; only synthetic datasets (pt_sim, a sim: camera) carry their truth");
   }
   const io::DatasetRig rig = io::read_rig(dataset / "rig.yaml");
-  const PanTiltModeld truth = io::read_calibration(path).model;
+  const PanTiltModel truth = io::read_calibration(path).model;
   const io::YamlReader reader(path.string());
   const YAML::Node root = reader.load(io::read_text_file(path));
   const YAML::Node section = reader.map(root, "", "truth");
@@ -25,14 +25,14 @@ Scenario read_truth(const std::filesystem::path& dataset) {
   if (seed < 0 || seed != std::floor(seed)) reader.fail(section["seed"], "truth.seed", "must be a whole number");
   Scenario s = scenario_by_name(preset, std::uint64_t(seed));
   s.truth = truth;
-  const auto servo = [&](const char* name, ServoBehaviour& behaviour, ServoMapd& nominal, const ServoMapd& true_map,
+  const auto servo = [&](const char* name, ServoBehaviour& behaviour, ServoMap& nominal, const ServoMap& true_map,
                          double rest_us) {
     const std::string key = std::string("truth.") + name;
     const YAML::Node node = reader.map(section, "truth", name);
     behaviour.backlash_us = reader.number(node, key, "backlash_us");
     behaviour.deadband_us = reader.number(node, key, "deadband_us");
     behaviour.jitter_us = reader.number(node, key, "jitter_us");
-    nominal = ServoMapd(rest_us, reader.positive_number(node, key, "nominal_gain_rad_per_us"), true_map.min_us(),
+    nominal = ServoMap(rest_us, reader.positive_number(node, key, "nominal_gain_rad_per_us"), true_map.min_us(),
                         true_map.max_us());
   };
   servo("pan_servo", s.pan_behaviour, s.pan_nominal, truth.pan_servo, rig.servo.pan_rest_us);

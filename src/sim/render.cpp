@@ -130,7 +130,7 @@ class Scene {
 
 }  // namespace
 
-RayMap::RayMap(const PinholeCamerad& camera) : width_(camera.width), height_(camera.height) {
+RayMap::RayMap(const PinholeCamera& camera) : width_(camera.width), height_(camera.height) {
   rays_.resize(std::size_t(width_) * std::size_t(height_));
   for (int v = 0; v < height_; ++v) {
     for (int u = 0; u < width_; ++u) {
@@ -152,7 +152,7 @@ Eigen::Vector3d RayMap::ray(double u, double v) const {
 }
 
 RenderedFrame render_frame(const Scenario& s, const FrameObservation& frame, const RayMap& rays) {
-  const PinholeCamerad& camera = s.truth.camera;
+  const PinholeCamera& camera = s.truth.camera;
   const SensorModel& sensor = s.sensor;
   const Scene scene(s, frame);
   const int width = camera.width;

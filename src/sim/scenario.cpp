@@ -26,14 +26,14 @@ Eigen::Isometry3d board_ahead(const Board& board, double distance_m, double abou
   return world_T_board;
 }
 
-ServoMapd with_gain(const ServoMapd& map, double gain_rad_per_us) {
-  return ServoMapd(map.rest_us(), gain_rad_per_us, map.min_us(), map.max_us());
+ServoMap with_gain(const ServoMap& map, double gain_rad_per_us) {
+  return ServoMap(map.rest_us(), gain_rad_per_us, map.min_us(), map.max_us());
 }
 
 /// Whether the whole board, its white margin included, is in the image with a `margin`
 /// (fraction of the image size) to spare: a detector needs the outer squares' edges.
 bool board_visible(const Scenario& s, double pan_rad, double tilt_rad, double margin) {
-  const PinholeCamerad& camera = s.truth.camera;
+  const PinholeCamera& camera = s.truth.camera;
   const double sq = s.board.square_m;
   const double m = s.board.margin_squares * sq;
   const Eigen::Vector2d low(-sq - m, -sq - m);
@@ -62,7 +62,7 @@ bool board_visible(const Scenario& s, double pan_rad, double tilt_rad, double ma
 /// The furthest pulse from rest, in steps of 1 us toward `limit_us`, at which every corner is
 /// still in view with its margin (the other joint at rest), rounded to the firmware's step.
 double furthest_visible_pulse(const Scenario& s, bool pan, double limit_us) {
-  const ServoMapd& servo = pan ? s.truth.pan_servo : s.truth.tilt_servo;
+  const ServoMap& servo = pan ? s.truth.pan_servo : s.truth.tilt_servo;
   const double step = limit_us > servo.rest_us() ? 1.0 : -1.0;
   double pulse = servo.rest_us();
   while ((limit_us - (pulse + step)) * step >= 0.0) {
@@ -99,7 +99,7 @@ Scenario desk_scenario(std::uint64_t seed) {
   Scenario s;
   s.name = "desk";
   s.seed = seed;
-  PinholeCamerad camera;
+  PinholeCamera camera;
   camera.width = 1280;
   camera.height = 720;
   camera.fx = 905.0;
@@ -107,8 +107,8 @@ Scenario desk_scenario(std::uint64_t seed) {
   camera.cx = 641.3;
   camera.cy = 358.2;
   camera.distortion = {-0.08, 0.05, 0.0005, -0.0003, 0.0};
-  const ServoMapd pan_nominal = hobby_servo(90.0);
-  const ServoMapd tilt_nominal = hobby_servo(45.0);
+  const ServoMap pan_nominal = hobby_servo(90.0);
+  const ServoMap tilt_nominal = hobby_servo(45.0);
   s.pan_nominal = pan_nominal;
   s.tilt_nominal = tilt_nominal;
   // Pan about camera -y skewed by ~3 deg, 3-4 cm behind and beside the lens; tilt about +x
@@ -117,8 +117,8 @@ Scenario desk_scenario(std::uint64_t seed) {
                                          Eigen::Vector3d(0, -1, 0));
   const Eigen::Vector3d tilt_direction = (Eigen::AngleAxisd(deg_to_rad(2.2), Eigen::Vector3d(0, 0.5, 1).normalized()) *
                                           Eigen::Vector3d(1, 0, 0));
-  s.truth = PanTiltModeld{RotationAxisd(pan_direction, Eigen::Vector3d(0.021, 0.0, -0.034)),
-                          RotationAxisd(tilt_direction, Eigen::Vector3d(0.0, -0.041, -0.025)),
+  s.truth = PanTiltModel{RotationAxis(pan_direction, Eigen::Vector3d(0.021, 0.0, -0.034)),
+                          RotationAxis(tilt_direction, Eigen::Vector3d(0.0, -0.041, -0.025)),
                           with_gain(pan_nominal, pan_nominal.gain_rad_per_us() * 1.04),
                           with_gain(tilt_nominal, tilt_nominal.gain_rad_per_us() * 0.97), camera};
   s.pan_behaviour = {4.0, 2.0, 0.5};
@@ -178,7 +178,7 @@ std::vector<std::pair<double, double>> sweep_pulses(const Scenario& s) {
   return sweep_plan(s.truth.pan_servo.rest_us(), s.truth.tilt_servo.rest_us(), pan, tilt);
 }
 
-SimulatedServo::SimulatedServo(const ServoMapd& true_map, const ServoBehaviour& behaviour)
+SimulatedServo::SimulatedServo(const ServoMap& true_map, const ServoBehaviour& behaviour)
     : map_(true_map), behaviour_(behaviour), commanded_us_(true_map.rest_us()) {}
 
 double SimulatedServo::move_to(double pulse_us, Rng& rng) {
@@ -213,7 +213,7 @@ FrameObservation observe_frame(const Scenario& s, int frame_index, double pan_us
   frame.pan_us = pan_us;
   frame.tilt_us = tilt_us;
   frame.true_angles = true_angles;
-  const PinholeCamerad& camera = s.truth.camera;
+  const PinholeCamera& camera = s.truth.camera;
   const Eigen::Isometry3d camera_T_board =
       s.truth.world_T_camera(true_angles.pan_rad, true_angles.tilt_rad).inverse() * s.world_T_board;
   const Eigen::Vector3d plane_normal = camera_T_board.linear().col(2);
@@ -256,10 +256,10 @@ std::vector<FrameObservation> observe_sweep(const Scenario& s) {
   return frames;
 }
 
-PanTiltModeld true_calibration(const Scenario& scenario) {
-  PanTiltModeld model = scenario.truth;
-  const auto with_backlash = [](const ServoMapd& m, const ServoBehaviour& b) {
-    return ServoMapd(m.rest_us(), m.gain_rad_per_us(), m.min_us(), m.max_us(), b.backlash_us);
+PanTiltModel true_calibration(const Scenario& scenario) {
+  PanTiltModel model = scenario.truth;
+  const auto with_backlash = [](const ServoMap& m, const ServoBehaviour& b) {
+    return ServoMap(m.rest_us(), m.gain_rad_per_us(), m.min_us(), m.max_us(), b.backlash_us);
   };
   model.pan_servo = with_backlash(model.pan_servo, scenario.pan_behaviour);
   model.tilt_servo = with_backlash(model.tilt_servo, scenario.tilt_behaviour);

@@ -26,7 +26,7 @@ std::string truth_section(const Scenario& s, const std::vector<FrameObservation>
   out << YAML::BeginMap << YAML::Key << "truth" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "preset" << YAML::Value << s.name;
   out << YAML::Key << "seed" << YAML::Value << s.seed;
-  const auto behaviour = [&](const char* name, const ServoBehaviour& b, const ServoMapd& nominal) {
+  const auto behaviour = [&](const char* name, const ServoBehaviour& b, const ServoMap& nominal) {
     out << YAML::Key << name << YAML::Value << YAML::BeginMap;
     out << YAML::Key << "nominal_gain_rad_per_us" << YAML::Value << io::shortest_decimal(nominal.gain_rad_per_us());
     out << YAML::Key << "backlash_us" << YAML::Value << io::shortest_decimal(b.backlash_us);
@@ -85,7 +85,7 @@ std::vector<Eigen::Vector3d> measured_corners(const Scenario& s, const FrameObse
     object.emplace_back(p.x(), p.y(), p.z());
     image.emplace_back(c.pixel.x(), c.pixel.y());
   }
-  const PinholeCamerad& camera = s.truth.camera;
+  const PinholeCamera& camera = s.truth.camera;
   const cv::Matx33d k(camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
   const std::vector<double> distortion(camera.distortion.begin(), camera.distortion.end());
   cv::Vec3d rvec;

@@ -39,7 +39,7 @@ std::optional<Eigen::Vector3d> fit_plane(const std::vector<PlaneSample>& samples
 }  // namespace
 
 std::optional<Eigen::Vector3d> corner_from_depth(const cv::Mat& depth, double depth_scale_m,
-                                                 const PinholeCamerad& camera, const Eigen::Vector2d& pixel,
+                                                 const PinholeCamera& camera, const Eigen::Vector2d& pixel,
                                                  const DepthFitOptions& options) {
   const int h = options.half_window_px;
   const int u0 = int(std::lround(pixel.x()));
@@ -82,7 +82,7 @@ std::optional<Eigen::Vector3d> corner_from_depth(const cv::Mat& depth, double de
 }
 
 std::optional<PnpCorners> corners_from_pnp(const std::vector<Eigen::Vector2d>& pixels, int cols, int rows,
-                                           double square_m, const PinholeCamerad& camera, double pixel_sigma_px) {
+                                           double square_m, const PinholeCamera& camera, double pixel_sigma_px) {
   std::vector<cv::Point3d> object;
   std::vector<cv::Point2d> image;
   for (int r = 0; r < rows; ++r) {

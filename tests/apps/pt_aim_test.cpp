@@ -44,7 +44,7 @@ class PtAim : public ::testing::Test {
   }
 
   testing::TempDir dir_;
-  PanTiltModeld model_ = sim::paper_model();
+  PanTiltModel model_ = sim::paper_model();
   std::filesystem::path calib_ = dir_.path() / "calib.yaml";
 };
 

@@ -30,8 +30,8 @@ struct AxisErrors {
 
 AxisErrors errors(const io::Calibration& result, const io::Calibration& truth) {
   AxisErrors e{};
-  const RotationAxisd* estimated[] = {&result.model.pan_axis, &result.model.tilt_axis};
-  const RotationAxisd* true_axis[] = {&truth.model.pan_axis, &truth.model.tilt_axis};
+  const RotationAxis* estimated[] = {&result.model.pan_axis, &result.model.tilt_axis};
+  const RotationAxis* true_axis[] = {&truth.model.pan_axis, &truth.model.tilt_axis};
   const io::JointEstimate* sigma[] = {&*result.pan, &*result.tilt};
   for (int j = 0; j < 2; ++j) {
     e.direction_deg[j] = rad_to_deg(std::acos(std::min(1.0, estimated[j]->direction().dot(true_axis[j]->direction()))));

@@ -42,7 +42,7 @@ TEST(PtCalibrateLive, TheSimulatedRigCalibratesItselfThroughTheSimulatedBoard) {
   EXPECT_EQ(saved.frames.size(), 37u);
   EXPECT_EQ(saved.rest_frame, 0);
   const io::Calibration result = io::read_calibration(calib);
-  const PanTiltModeld truth = sim::true_calibration(sim::paper_scenario(1));
+  const PanTiltModel truth = sim::true_calibration(sim::paper_scenario(1));
   // The sim camera's truth is saved with the dataset, as pt_sim saves it.
   // (to the last bits: the axis is canonicalised again when read)
   EXPECT_EIGEN_NEAR(io::read_calibration(dataset / "truth.yaml").model.pan_axis.point(), truth.pan_axis.point(), 1e-15);

@@ -96,8 +96,8 @@ TEST_F(PtCalibrate, EveryMethodRunsAndTheDeskRigCalibratesFromPnpCorners) {
   const fs::path desk = simulate("desk", 23);
   const ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + desk.string() + " --out " + (dir_.path() / "desk.yaml").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const PanTiltModeld result = io::read_calibration(dir_.path() / "desk.yaml").model;
-  const PanTiltModeld truth = io::read_calibration(desk / "truth.yaml").model;
+  const PanTiltModel result = io::read_calibration(dir_.path() / "desk.yaml").model;
+  const PanTiltModel truth = io::read_calibration(desk / "truth.yaml").model;
   EXPECT_LT((result.pan_axis.point() - truth.pan_axis.point()).norm() * 1e3, 5.0);
   EXPECT_LT((result.tilt_axis.point() - truth.tilt_axis.point()).norm() * 1e3, 5.0);
 }

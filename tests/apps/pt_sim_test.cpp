@@ -38,7 +38,7 @@ TEST_F(PtSim, WritesAReadableDatasetWithItsTruth) {
   EXPECT_EQ(dataset.corners.size(), 39u * 70u);
   EXPECT_EQ(dataset.rest_frame, 0);
   // truth.yaml is a calibration file: the paper's axes with the true (+3 %) pan gain.
-  const PanTiltModeld truth = io::read_calibration(out / "truth.yaml").model;
+  const PanTiltModel truth = io::read_calibration(out / "truth.yaml").model;
   const sim::Scenario scenario = sim::paper_scenario(3);
   EXPECT_NEAR((truth.pan_axis.direction() - scenario.truth.pan_axis.direction()).norm(), 0.0, 1e-15);
   EXPECT_NEAR(truth.pan_servo.gain_rad_per_us() / dataset.rig.servo.pan_gain_rad_per_us, 1.03, 1e-12);
@@ -59,7 +59,7 @@ TEST_F(PtSim, OverridesReachTheDataset) {
   const io::Dataset dataset = io::read_dataset(out);
   EXPECT_EQ(dataset.frames.size(), 14u);
   EXPECT_TRUE(dataset.frames[1].depth.empty());
-  const PanTiltModeld truth = io::read_calibration(out / "truth.yaml").model;
+  const PanTiltModel truth = io::read_calibration(out / "truth.yaml").model;
   EXPECT_NEAR(truth.pan_servo.gain_rad_per_us() / dataset.rig.servo.pan_gain_rad_per_us, 0.95, 1e-12);
 }
 

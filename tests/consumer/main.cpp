@@ -9,7 +9,7 @@
 int main(int argc, char** argv) {
   if (argc != 2) return 2;
   pantilt::io::write_calibration(argv[1], {pantilt::sim::paper_model()});
-  const pantilt::PanTiltModeld model = pantilt::io::read_calibration(argv[1]).model;
+  const pantilt::PanTiltModel model = pantilt::io::read_calibration(argv[1]).model;
   const Eigen::Vector3d target = model.world_from_camera(Eigen::Vector3d(0, 0, 2), 0.2, 0.1);
   const pantilt::AimResult aim = pantilt::aim(model, target);
   std::printf("pantilt %s: %s pan %.6f tilt %.6f residual %.3g m\n", pantilt::kVersion,

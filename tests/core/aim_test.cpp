@@ -2,6 +2,11 @@
 // paper's geometry; the analytic Jacobian; the choice among solutions; the failure statuses.
 #include "pantilt/core/aim.hpp"
 
+// The solvers' parts, which these tests check one by one (detail headers meant for that).
+#include "pantilt/core/detail/aim_residual.hpp"
+#include "pantilt/core/detail/aim_solvers.hpp"
+#include "pantilt/core/detail/two_rotations.hpp"
+
 #include <gtest/gtest.h>
 
 #include <optional>
@@ -24,7 +29,7 @@ struct Reachable {
 
 /// A target made by forward kinematics from a random pose within the limits (so reachable by
 /// construction) through a random pixel (or the principal point) at 0.45..8 m.
-Reachable reachable_target(const PanTiltModeld& model, std::mt19937_64& rng, bool any_pixel) {
+Reachable reachable_target(const PanTiltModel& model, std::mt19937_64& rng, bool any_pixel) {
   Reachable r;
   r.pose = {sim::uniform(rng, model.pan_servo.min_rad(), model.pan_servo.max_rad()),
             sim::uniform(rng, model.tilt_servo.min_rad(), model.tilt_servo.max_rad())};
@@ -40,7 +45,7 @@ Reachable reachable_target(const PanTiltModeld& model, std::mt19937_64& rng, boo
 constexpr double kPixelTolerance = 1e-5;
 
 /// The target lands on the pixel at the returned pose: its reprojection error in pixels.
-double pixel_error(const PanTiltModeld& model, const AimResult& result, const Reachable& r) {
+double pixel_error(const PanTiltModel& model, const AimResult& result, const Reachable& r) {
   const Vector3d seen = model.camera_from_world(r.target, result.pan_rad, result.tilt_rad);
   return (model.camera.project(seen) - r.pixel).norm();
 }
@@ -48,7 +53,7 @@ double pixel_error(const PanTiltModeld& model, const AimResult& result, const Re
 TEST(Aim, AnalyticJacobianEqualsNumeric) {
   std::mt19937_64 rng(10);
   for (std::uint64_t seed = 0; seed < 200; ++seed) {
-    const PanTiltModeld model = sim::random_model(seed);
+    const PanTiltModel model = sim::random_model(seed);
     const Vector3d ray = model.camera.ray(Vector2d(sim::uniform(rng, 0, 600), sim::uniform(rng, 0, 400)));
     const Vector3d target(0.2, -0.1, 2.0);
     const Vector3d theta(sim::uniform(rng, -1.5, 1.5), sim::uniform(rng, -0.8, 0.8), sim::uniform(rng, 0.4, 8));
@@ -73,8 +78,8 @@ TEST(Aim, TwoRotationClosedFormIsExact) {
     const Vector3d u = sim::skewed(rng, Vector3d::UnitZ(), 0.5);
     const double alpha = sim::uniform(rng, -kPi, kPi);
     const double beta = sim::uniform(rng, -1.0, 1.0);
-    const RotationAxisd pan(a, Vector3d::Zero());
-    const RotationAxisd tilt(b, Vector3d::Zero());
+    const RotationAxis pan(a, Vector3d::Zero());
+    const RotationAxis tilt(b, Vector3d::Zero());
     const Vector3d v = pan.rotation(alpha) * tilt.rotation(beta) * u;
     const aim_detail::TwoRotations solutions = aim_detail::solve_two_rotations(aim_detail::AxisPair(a, b), u, v);
     ASSERT_GE(solutions.count, 1);
@@ -90,7 +95,7 @@ TEST(Aim, NewtonHitsEveryReachableTargetOnRandomRigsThroughAnyPixel) {
   int solved = 0;
   int total = 0;
   for (std::uint64_t seed = 0; seed < 200; ++seed) {
-    const PanTiltModeld model = sim::random_model(seed);
+    const PanTiltModel model = sim::random_model(seed);
     for (int trial = 0; trial < 50; ++trial) {
       const Reachable r = reachable_target(model, rng, /*any_pixel=*/true);
       AimOptions options;
@@ -118,7 +123,7 @@ TEST(Aim, PanEquationAndFullSearchAgreeOnRandomRigs) {
   int answered = 0;
   int total = 0;
   for (std::uint64_t seed = 0; seed < 100; ++seed) {
-    const PanTiltModeld model = sim::random_model(seed);
+    const PanTiltModel model = sim::random_model(seed);
     for (int trial = 0; trial < 50; ++trial) {
       const Reachable r = reachable_target(model, rng, /*any_pixel=*/true);
       AimOptions options;
@@ -160,7 +165,7 @@ TEST(Aim, NewtonLandsOnTargetsNearerThanTheAxisOffsets) {
   int at_pose = 0;
   int total = 0;
   for (std::uint64_t seed = 0; seed < 100; ++seed) {
-    const PanTiltModeld model = sim::random_model(seed);
+    const PanTiltModel model = sim::random_model(seed);
     for (int trial = 0; trial < 50; ++trial) {
       Reachable r = reachable_target(model, rng, /*any_pixel=*/true);
       const double range = sim::uniform(rng, 0.02, 0.3);
@@ -181,7 +186,7 @@ TEST(Aim, NewtonLandsOnTargetsNearerThanTheAxisOffsets) {
 }
 
 TEST(Aim, NewtonOnPaperGeometryConvergesWithinEightIterationsFromRest) {
-  const PanTiltModeld model = sim::paper_model();
+  const PanTiltModel model = sim::paper_model();
   std::mt19937_64 rng(13);
   int max_iterations = 0;
   for (int trial = 0; trial < 5000; ++trial) {
@@ -196,7 +201,7 @@ TEST(Aim, NewtonOnPaperGeometryConvergesWithinEightIterationsFromRest) {
 }
 
 TEST(Aim, JacobianTransposeIsThePapersBaseline) {
-  const PanTiltModeld model = sim::paper_model();
+  const PanTiltModel model = sim::paper_model();
   std::mt19937_64 rng(14);
   int ok = 0;
   const int trials = 1000;
@@ -219,8 +224,8 @@ TEST(Aim, JacobianTransposeIsThePapersBaseline) {
 }
 
 TEST(Aim, IdealSolverIsExactOnAnIdealRigAndMissesOnASkewedOne) {
-  const PanTiltModeld skewed = sim::paper_model();
-  const PanTiltModeld ideal = ideal_counterpart(skewed);
+  const PanTiltModel skewed = sim::paper_model();
+  const PanTiltModel ideal = ideal_counterpart(skewed);
   std::mt19937_64 rng(15);
   AimOptions options;
   options.solver = AimSolver::ideal;
@@ -242,7 +247,7 @@ TEST(Aim, IdealSolverIsExactOnAnIdealRigAndMissesOnASkewedOne) {
 
 TEST(Aim, ChoosesTheSolutionNearestTheCurrentPose) {
   // Wide limits so both branches, (pan, tilt) and about (pan + pi, pi - tilt), are allowed.
-  PanTiltModeld model = sim::random_model(16);
+  PanTiltModel model = sim::random_model(16);
   model.pan_servo = sim::hobby_servo(179.0, 0.2);
   model.tilt_servo = sim::hobby_servo(179.0, 0.2);
   const Vector3d target(0.5, -1.0, 2.0);
@@ -260,7 +265,7 @@ TEST(Aim, ChoosesTheSolutionNearestTheCurrentPose) {
 }
 
 TEST(Aim, TargetBeyondTheServoLimitsIsOutOfLimits) {
-  const PanTiltModeld model = sim::paper_model();
+  const PanTiltModel model = sim::paper_model();
   for (const AimSolver solver : {AimSolver::newton, AimSolver::ideal}) {
     AimOptions options;
     options.solver = solver;
@@ -277,14 +282,14 @@ TEST(Aim, TargetBeyondTheServoLimitsIsOutOfLimits) {
 TEST(Aim, TargetInsideTheAxisOffsetsIsUnreachable) {
   // The optical axis always stays 10 cm to the side of the pan axis (pan axis along y through
   // x = 0.1, tilt about the camera's x): a target on the pan axis can never be on the ray.
-  PinholeCamerad camera;
+  PinholeCamera camera;
   camera.width = 640;
   camera.height = 480;
   camera.fx = camera.fy = 500;
   camera.cx = 319.5;
   camera.cy = 239.5;
-  const PanTiltModeld model{RotationAxisd(Vector3d::UnitY(), Vector3d(0.1, 0, 0)),
-                            RotationAxisd(Vector3d::UnitX(), Vector3d::Zero()), sim::hobby_servo(90),
+  const PanTiltModel model{RotationAxis(Vector3d::UnitY(), Vector3d(0.1, 0, 0)),
+                            RotationAxis(Vector3d::UnitX(), Vector3d::Zero()), sim::hobby_servo(90),
                             sim::hobby_servo(45), camera};
   const AimResult result = aim(model, Vector3d(0.1, 0.3, 0.0));
   EXPECT_EQ(result.status, AimStatus::unreachable) << result.message;
@@ -297,7 +302,7 @@ TEST(Aim, NonFiniteTargetIsNotAimedAt) {
 }
 
 TEST(Aim, TrackingAimsAtWhatThePixelSawAtDepth) {
-  const PanTiltModeld model = sim::random_model(17);
+  const PanTiltModel model = sim::random_model(17);
   const JointAngles current{0.3, -0.2};
   const Vector3d world_point(0.4, 0.1, 1.5);
   const Vector3d seen = model.camera_from_world(world_point, current.pan_rad, current.tilt_rad);

@@ -15,14 +15,14 @@ namespace {
 using Eigen::Vector3d;
 
 TEST(PanTiltModel, RestPoseIsTheWorldFrame) {
-  const PanTiltModeld model = sim::paper_model();
+  const PanTiltModel model = sim::paper_model();
   EXPECT_EIGEN_NEAR(model.world_T_camera(0, 0).matrix(), Eigen::Matrix4d::Identity(), 1e-15);
 }
 
 TEST(PanTiltModel, WorldAndCameraAreInverse) {
   std::mt19937_64 rng(9);
   for (std::uint64_t seed = 0; seed < 100; ++seed) {
-    const PanTiltModeld model = sim::random_model(seed);
+    const PanTiltModel model = sim::random_model(seed);
     const double pan = sim::uniform(rng, -1.5, 1.5);
     const double tilt = sim::uniform(rng, -0.8, 0.8);
     const Vector3d p(sim::uniform(rng, -1, 1), sim::uniform(rng, -1, 1), sim::uniform(rng, 0.5, 5));
@@ -34,10 +34,10 @@ TEST(PanTiltModel, WorldAndCameraAreInverse) {
 }
 
 TEST(PanTiltModel, IdealModelTiltsFirstThenPans) {
-  PinholeCamerad camera;
+  PinholeCamera camera;
   camera.width = 640;
   camera.height = 480;
-  const PanTiltModeld ideal = PanTiltModeld::ideal(camera, ServoMapd(), ServoMapd());
+  const PanTiltModel ideal = PanTiltModel::ideal(camera, ServoMap(), ServoMap());
   const double pan = 0.7;
   const double tilt = 0.3;
   // R_y(pan) R_x(tilt) z: tilting first raises the axis (toward -y), then panning swings it.
@@ -49,9 +49,9 @@ TEST(PanTiltModel, IdealModelTiltsFirstThenPans) {
 }
 
 TEST(PanTiltModel, PanSweepMovesStaticPointsOnCirclesAboutThePanAxis) {
-  const PanTiltModeld model = sim::paper_model();
+  const PanTiltModel model = sim::paper_model();
   const Vector3d corner(0.3, -0.2, 2.0);  // a board corner fixed in the world
-  const RotationAxisd& axis = model.pan_axis;
+  const RotationAxis& axis = model.pan_axis;
   const double radius = (corner - axis.point()).cross(axis.direction()).norm();
   const double height = corner.dot(axis.direction());
   for (double pan = -1.5; pan <= 1.5; pan += 0.1) {
@@ -62,7 +62,7 @@ TEST(PanTiltModel, PanSweepMovesStaticPointsOnCirclesAboutThePanAxis) {
 }
 
 TEST(PanTiltModel, PaperAxesMappedFromKinectToOpenCv) {
-  const PanTiltModeld model = sim::paper_model();
+  const PanTiltModel model = sim::paper_model();
   // Kinect (x left, y up) -> OpenCV (x right, y down): the pan axis points about -y (up).
   EXPECT_NEAR(model.pan_axis.direction().y(), -0.982956803, 1e-6);
   EXPECT_NEAR(model.tilt_axis.direction().x(), -0.998429941, 1e-6);

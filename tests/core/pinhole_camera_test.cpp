@@ -15,7 +15,7 @@ using Eigen::Vector2d;
 using Eigen::Vector3d;
 
 TEST(PinholeCamera, MatchesOpenCvFormulaByHand) {
-  PinholeCamerad camera;
+  PinholeCamera camera;
   camera.width = 640;
   camera.height = 480;
   camera.fx = 500;
@@ -33,7 +33,7 @@ TEST(PinholeCamera, MatchesOpenCvFormulaByHand) {
 TEST(PinholeCamera, UnprojectInvertsProjectOnRandomCameras) {
   std::mt19937_64 rng(6);
   for (std::uint64_t seed = 0; seed < 50; ++seed) {
-    const PinholeCamerad camera = sim::random_model(seed).camera;
+    const PinholeCamera camera = sim::random_model(seed).camera;
     for (int trial = 0; trial < 200; ++trial) {
       const Vector2d pixel(sim::uniform(rng, 0, camera.width - 1), sim::uniform(rng, 0, camera.height - 1));
       const double z = sim::uniform(rng, 0.3, 8.0);
@@ -48,14 +48,14 @@ TEST(PinholeCamera, UnprojectInvertsProjectOnRandomCameras) {
 }
 
 TEST(PinholeCamera, PrincipalPointRayIsTheOpticalAxis) {
-  const PinholeCamerad camera = sim::random_model(7).camera;
+  const PinholeCamera camera = sim::random_model(7).camera;
   EXPECT_EIGEN_NEAR(camera.ray(camera.principal_point()), Vector3d::UnitZ(), 1e-15);
 }
 
 TEST(PinholeCamera, DistortionJacobianEqualsNumeric) {
   std::mt19937_64 rng(8);
   for (std::uint64_t seed = 0; seed < 50; ++seed) {
-    const PinholeCamerad camera = sim::random_model(seed).camera;
+    const PinholeCamera camera = sim::random_model(seed).camera;
     const Vector2d x(sim::uniform(rng, -0.6, 0.6), sim::uniform(rng, -0.4, 0.4));
     Eigen::Matrix2d numeric;
     const double h = 1e-7;

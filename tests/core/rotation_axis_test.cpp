@@ -24,7 +24,7 @@ TEST(RotationAxis, CanonicalPointIsClosestToOriginAndOnTheSameLine) {
   for (int trial = 0; trial < 1000; ++trial) {
     const Vector3d direction = random_vector(rng, 1.0);
     const Vector3d point = random_vector(rng, 0.5);
-    const RotationAxisd axis(direction, point);
+    const RotationAxis axis(direction, point);
     EXPECT_NEAR(axis.direction().norm(), 1.0, 1e-15);
     EXPECT_NEAR(axis.point().dot(axis.direction()), 0.0, 1e-15);
     // Same line: the given point lies on it, and no point on it is closer to the origin.
@@ -37,15 +37,15 @@ TEST(RotationAxis, CanonicalPointIsClosestToOriginAndOnTheSameLine) {
 }
 
 TEST(RotationAxis, RejectsZeroAndNonFiniteDirections) {
-  EXPECT_THROW(RotationAxisd(Vector3d::Zero(), Vector3d::Zero()), InputError);
-  EXPECT_THROW(RotationAxisd(Vector3d(NAN, 0, 1), Vector3d::Zero()), InputError);
-  EXPECT_THROW(RotationAxisd(Vector3d::UnitX(), Vector3d(0, INFINITY, 0)), InputError);
+  EXPECT_THROW(RotationAxis(Vector3d::Zero(), Vector3d::Zero()), InputError);
+  EXPECT_THROW(RotationAxis(Vector3d(NAN, 0, 1), Vector3d::Zero()), InputError);
+  EXPECT_THROW(RotationAxis(Vector3d::UnitX(), Vector3d(0, INFINITY, 0)), InputError);
 }
 
 TEST(RotationAxis, RotationKeepsTheAxisAndTheDistanceToIt) {
   std::mt19937_64 rng(2);
   for (int trial = 0; trial < 1000; ++trial) {
-    const RotationAxisd axis(random_vector(rng, 1.0), random_vector(rng, 0.3));
+    const RotationAxis axis(random_vector(rng, 1.0), random_vector(rng, 0.3));
     const Vector3d x = random_vector(rng, 2.0);
     const double angle = sim::uniform(rng, -kPi, kPi);
     const Vector3d y = axis.rotate(x, angle);
@@ -63,7 +63,7 @@ TEST(RotationAxis, RotationKeepsTheAxisAndTheDistanceToIt) {
 }
 
 TEST(RotationAxis, TurnsByTheRightHandRule) {
-  const RotationAxisd z_axis(Vector3d::UnitZ(), Vector3d(1, 2, 5));
+  const RotationAxis z_axis(Vector3d::UnitZ(), Vector3d(1, 2, 5));
   // Canonical point of the z line through (1, 2, 5) is (1, 2, 0); +90 deg takes +x to +y.
   EXPECT_EIGEN_NEAR(z_axis.point(), Vector3d(1, 2, 0), 1e-15);
   EXPECT_EIGEN_NEAR(z_axis.rotate(Vector3d(2, 2, 0), kPi / 2), Vector3d(1, 3, 0), 1e-15);
@@ -72,7 +72,7 @@ TEST(RotationAxis, TurnsByTheRightHandRule) {
 TEST(RotationAxis, DerivativeEqualsNumericDerivative) {
   std::mt19937_64 rng(3);
   for (int trial = 0; trial < 1000; ++trial) {
-    const RotationAxisd axis(random_vector(rng, 1.0), random_vector(rng, 0.3));
+    const RotationAxis axis(random_vector(rng, 1.0), random_vector(rng, 0.3));
     const Vector3d x = random_vector(rng, 2.0);
     const double angle = sim::uniform(rng, -kPi, kPi);
     const double h = 1e-6;

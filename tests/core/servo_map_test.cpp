@@ -14,7 +14,7 @@ namespace {
 TEST(ServoMap, PulseAngleRoundTrip) {
   std::mt19937_64 rng(4);
   for (int trial = 0; trial < 1000; ++trial) {
-    const ServoMapd servo(sim::uniform(rng, 1000, 2000), deg_to_rad(sim::uniform(rng, 0.05, 0.2)),
+    const ServoMap servo(sim::uniform(rng, 1000, 2000), deg_to_rad(sim::uniform(rng, 0.05, 0.2)),
                           sim::uniform(rng, 400, 1000), sim::uniform(rng, 2000, 2600));
     const double pulse = sim::uniform(rng, servo.min_us(), servo.max_us());
     EXPECT_NEAR(servo.pulse_us(servo.angle_rad(pulse)), pulse, 1e-9);
@@ -31,7 +31,7 @@ TEST(ServoMap, PulseFromBelowWithTakeUpLandsWhereverTheServoWas) {
   std::mt19937_64 rng(8);
   for (int trial = 0; trial < 500; ++trial) {
     const double backlash_us = sim::uniform(rng, 0.5, 8.0);
-    const ServoMapd truth(sim::uniform(rng, 1400, 1600), deg_to_rad(sim::uniform(rng, 0.07, 0.11)), 600, 2400,
+    const ServoMap truth(sim::uniform(rng, 1400, 1600), deg_to_rad(sim::uniform(rng, 0.07, 0.11)), 600, 2400,
                           backlash_us);
     sim::SimulatedServo servo(truth, sim::ServoBehaviour{backlash_us, 0.0, 0.0});
     double commanded_us = truth.rest_us();
@@ -47,17 +47,17 @@ TEST(ServoMap, PulseFromBelowWithTakeUpLandsWhereverTheServoWas) {
       EXPECT_LE(std::abs(landed - angle), truth.gain_rad_per_us() * kPulseStep_us / 2 + 1e-12);
     }
   }
-  const ServoMapd with(1500, deg_to_rad(0.09), 500, 2500, 4.0);
+  const ServoMap with(1500, deg_to_rad(0.09), 500, 2500, 4.0);
   EXPECT_FALSE(take_up_pulse_us(with, 1600, 1500));  // from below already
   EXPECT_DOUBLE_EQ(*take_up_pulse_us(with, 1600, 1700), 1590);  // at least 10 us below
   EXPECT_DOUBLE_EQ(*take_up_pulse_us(with, 503, 1700), 500);    // within the limits
-  EXPECT_FALSE(take_up_pulse_us(ServoMapd(), 1600, 1700));      // no backlash: no take-up
-  EXPECT_THROW(ServoMapd(1500, 0.001, 500, 2500, -1.0), InputError);
-  EXPECT_THROW(ServoMapd(1500, 0.001, 500, 2500, 600.0), InputError);
+  EXPECT_FALSE(take_up_pulse_us(ServoMap(), 1600, 1700));      // no backlash: no take-up
+  EXPECT_THROW(ServoMap(1500, 0.001, 500, 2500, -1.0), InputError);
+  EXPECT_THROW(ServoMap(1500, 0.001, 500, 2500, 600.0), InputError);
 }
 
 TEST(ServoMap, NominalHobbyServo) {
-  const ServoMapd servo;  // 1500 us, 0.09 deg/us, 500..2500 us
+  const ServoMap servo;  // 1500 us, 0.09 deg/us, 500..2500 us
   EXPECT_NEAR(rad_to_deg(servo.angle_rad(2500)), 90.0, 1e-12);
   EXPECT_NEAR(rad_to_deg(servo.min_rad()), -90.0, 1e-12);
   EXPECT_NEAR(servo.pulse_us(deg_to_rad(9.0)), 1600.0, 1e-9);
@@ -71,7 +71,7 @@ TEST(ServoMap, QuantisesToHalfMicroseconds) {
   EXPECT_DOUBLE_EQ(quantise_pulse_us(1512.5), 1512.5);
   EXPECT_DOUBLE_EQ(quantise_pulse_us(1512.76), 1513.0);
   std::mt19937_64 rng(5);
-  const ServoMapd servo;
+  const ServoMap servo;
   for (int trial = 0; trial < 1000; ++trial) {
     const double angle = sim::uniform(rng, servo.min_rad(), servo.max_rad());
     const double quantised = servo.quantised_pulse_us(angle);
@@ -81,11 +81,11 @@ TEST(ServoMap, QuantisesToHalfMicroseconds) {
 }
 
 TEST(ServoMap, RejectsBrokenInvariants) {
-  EXPECT_THROW(ServoMapd(1500, 0.0, 500, 2500), InputError);
-  EXPECT_THROW(ServoMapd(1500, -0.001, 500, 2500), InputError);
-  EXPECT_THROW(ServoMapd(1500, 0.001, 2500, 500), InputError);
-  EXPECT_THROW(ServoMapd(3000, 0.001, 500, 2500), InputError);
-  EXPECT_THROW(ServoMapd(NAN, 0.001, 500, 2500), InputError);
+  EXPECT_THROW(ServoMap(1500, 0.0, 500, 2500), InputError);
+  EXPECT_THROW(ServoMap(1500, -0.001, 500, 2500), InputError);
+  EXPECT_THROW(ServoMap(1500, 0.001, 2500, 500), InputError);
+  EXPECT_THROW(ServoMap(3000, 0.001, 500, 2500), InputError);
+  EXPECT_THROW(ServoMap(NAN, 0.001, 500, 2500), InputError);
 }
 
 }  // namespace

@@ -83,11 +83,11 @@ TEST(Targeting, ArrivingFromBelowRemovesTheBacklash) {
   s.tilt_behaviour.backlash_us = 6.0;
   const calib::Input input = measured_input(s, sim::observe_sweep(s));
   const std::vector<Eigen::Vector3d> targets = rest_targets(input);
-  const PanTiltModeld with = sim::true_calibration(s);
-  PanTiltModeld without = with;
-  without.pan_servo = ServoMapd(with.pan_servo.rest_us(), with.pan_servo.gain_rad_per_us(), with.pan_servo.min_us(),
+  const PanTiltModel with = sim::true_calibration(s);
+  PanTiltModel without = with;
+  without.pan_servo = ServoMap(with.pan_servo.rest_us(), with.pan_servo.gain_rad_per_us(), with.pan_servo.min_us(),
                                 with.pan_servo.max_us());
-  without.tilt_servo = ServoMapd(with.tilt_servo.rest_us(), with.tilt_servo.gain_rad_per_us(),
+  without.tilt_servo = ServoMap(with.tilt_servo.rest_us(), with.tilt_servo.gain_rad_per_us(),
                                  with.tilt_servo.min_us(), with.tilt_servo.max_us());
   const Metrics m_with = metrics_of(run_targeting(s, with, targets));
   const Metrics m_without = metrics_of(run_targeting(s, without, targets));

@@ -21,8 +21,8 @@ std::string paper_text() { return format_calibration(Calibration{sim::paper_mode
 
 TEST(CalibrationFile, RoundTripIsExact) {
   for (std::uint64_t seed = 0; seed < 50; ++seed) {
-    const PanTiltModeld model = sim::random_model(seed);
-    const PanTiltModeld read = parse_calibration(format_calibration({model}), "test.yaml").model;
+    const PanTiltModel model = sim::random_model(seed);
+    const PanTiltModel read = parse_calibration(format_calibration({model}), "test.yaml").model;
     EXPECT_EIGEN_NEAR(read.pan_axis.direction(), model.pan_axis.direction(), 1e-16);
     EXPECT_EIGEN_NEAR(read.pan_axis.point(), model.pan_axis.point(), 1e-16);
     EXPECT_EIGEN_NEAR(read.tilt_axis.direction(), model.tilt_axis.direction(), 1e-16);
@@ -39,12 +39,12 @@ TEST(CalibrationFile, RoundTripIsExact) {
 }
 
 TEST(CalibrationFile, BacklashRoundTripsAndIsOptional) {
-  PanTiltModeld model = sim::paper_model();
-  const ServoMapd& pan = model.pan_servo;
-  model.pan_servo = ServoMapd(pan.rest_us(), pan.gain_rad_per_us(), pan.min_us(), pan.max_us(), 2.75);
+  PanTiltModel model = sim::paper_model();
+  const ServoMap& pan = model.pan_servo;
+  model.pan_servo = ServoMap(pan.rest_us(), pan.gain_rad_per_us(), pan.min_us(), pan.max_us(), 2.75);
   const std::string text = format_calibration({model});
   EXPECT_NE(text.find("  backlash_us: 2.75\n"), std::string::npos);
-  const PanTiltModeld read = parse_calibration(text, "test.yaml").model;
+  const PanTiltModel read = parse_calibration(text, "test.yaml").model;
   EXPECT_EQ(read.pan_servo.backlash_us(), 2.75);
   EXPECT_EQ(read.tilt_servo.backlash_us(), 0.0);  // absent: none
 }
@@ -53,7 +53,7 @@ TEST(CalibrationFile, WritesAtomicallyAndReadsBack) {
   const testing::TempDir dir;
   const std::filesystem::path path = dir.path() / "calib.yaml";
   write_calibration(path, {sim::paper_model()});
-  const PanTiltModeld read = read_calibration(path).model;
+  const PanTiltModel read = read_calibration(path).model;
   EXPECT_EIGEN_NEAR(read.pan_axis.direction(), sim::paper_model().pan_axis.direction(), 1e-16);
   // No temporary file is left beside it.
   int files = 0;

@@ -42,7 +42,7 @@ class DatasetMalformed : public ::testing::Test {
     s.pan_frames = 3;
     s.tilt_frames = 3;
     // A small camera with the same field of view: the reader only looks at the PNG headers.
-    PinholeCamerad& camera = s.truth.camera;
+    PinholeCamera& camera = s.truth.camera;
     camera.width /= 8;
     camera.height /= 8;
     camera.fx /= 8;

@@ -43,7 +43,7 @@ Eigen::Isometry3d transform(const tinyxml2::XMLElement* j, double q) {
 TEST(Urdf, ParsesAndItsChainReproducesWorldTCameraOverRandomRigs) {
   sim::Rng rng(31);
   for (std::uint64_t seed = 0; seed < 20; ++seed) {
-    const PanTiltModeld model = sim::random_scenario(seed).truth;
+    const PanTiltModel model = sim::random_scenario(seed).truth;
     tinyxml2::XMLDocument doc;
     ASSERT_EQ(doc.Parse(format_urdf(model, "rig").c_str()), tinyxml2::XML_SUCCESS) << doc.ErrorStr();
     ASSERT_STREQ(doc.RootElement()->Name(), "robot");

@@ -12,8 +12,8 @@
 namespace pantilt::vision {
 namespace {
 
-PinholeCamerad camera() {
-  PinholeCamerad c;
+PinholeCamera camera() {
+  PinholeCamera c;
   c.width = 1280;
   c.height = 720;
   c.fx = c.fy = 900;
@@ -24,7 +24,7 @@ PinholeCamerad camera() {
 }
 
 /// Depth (mm units) of the plane n.X = d seen through every pixel.
-cv::Mat plane_depth(const PinholeCamerad& cam, const Eigen::Vector3d& n, double d) {
+cv::Mat plane_depth(const PinholeCamera& cam, const Eigen::Vector3d& n, double d) {
   cv::Mat depth(cam.height, cam.width, CV_16UC1);
   for (int v = 0; v < cam.height; ++v) {
     for (int u = 0; u < cam.width; ++u) {
@@ -37,7 +37,7 @@ cv::Mat plane_depth(const PinholeCamerad& cam, const Eigen::Vector3d& n, double 
 }
 
 TEST(CornerFromDepth, APlaneWithHolesAndFlyingPixelsGivesTheCornerWithinADepthStep) {
-  const PinholeCamerad cam = camera();
+  const PinholeCamera cam = camera();
   const Eigen::Vector3d n = Eigen::Vector3d(0.2, -0.1, 1.0).normalized();
   const double d = 1.2;
   cv::Mat depth = plane_depth(cam, n, d);
@@ -66,7 +66,7 @@ TEST(CornerFromDepth, APlaneWithHolesAndFlyingPixelsGivesTheCornerWithinADepthSt
 }
 
 TEST(CornerFromDepth, TooFewValidPixelsGiveNoCorner) {
-  const PinholeCamerad cam = camera();
+  const PinholeCamera cam = camera();
   cv::Mat depth = plane_depth(cam, Eigen::Vector3d::UnitZ(), 1.0);
   depth(cv::Rect(590, 310, 100, 100)).setTo(0);
   depth.at<std::uint16_t>(360, 640) = 1000;  // a lone reading in the hole
@@ -74,7 +74,7 @@ TEST(CornerFromDepth, TooFewValidPixelsGiveNoCorner) {
 }
 
 TEST(CornersFromPnp, TheBoardsCornersComeBackWithinTheirCovariance) {
-  const PinholeCamerad cam = camera();
+  const PinholeCamera cam = camera();
   sim::Rng rng(8);
   int within = 0;
   int total = 0;

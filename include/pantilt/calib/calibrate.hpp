@@ -69,9 +69,9 @@ struct Input {
   int board_rows = 0;
   double square_m = 0.0;
   /// The nominal servo maps (rest pulses define the world; gains are the datasheet's).
-  ServoMapd pan_nominal;
-  ServoMapd tilt_nominal;
-  PinholeCamerad camera;  ///< carried into the calibration file
+  ServoMap pan_nominal;
+  ServoMap tilt_nominal;
+  PinholeCamera camera;  ///< carried into the calibration file
   NoiseModel noise;
   std::vector<Frame> frames;
 };
@@ -110,7 +110,7 @@ struct FrameResidual {
 struct Result {
   /// The servo maps carry the estimated backlash (0 when every move came from one side, and
   /// for linear and joint).
-  PanTiltModeld model;
+  PanTiltModel model;
   JointUncertainty pan;
   JointUncertainty tilt;
   Method method = Method::rigid;

@@ -25,7 +25,7 @@ inline Input input_from_dataset(const io::Dataset& dataset, const std::vector<io
   input.board_cols = rig.board.cols;
   input.board_rows = rig.board.rows;
   input.square_m = rig.board.square_m;
-  const auto nominal = [](double rest_us, double gain) { return ServoMapd(rest_us, gain, 500.0, 2500.0); };
+  const auto nominal = [](double rest_us, double gain) { return ServoMap(rest_us, gain, 500.0, 2500.0); };
   input.pan_nominal = nominal(rig.servo.pan_rest_us, rig.servo.pan_gain_rad_per_us);
   input.tilt_nominal = nominal(rig.servo.tilt_rest_us, rig.servo.tilt_gain_rad_per_us);
   input.camera = rig.camera;

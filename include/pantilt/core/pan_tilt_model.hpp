@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <utility>
 
 #include "pantilt/core/pinhole_camera.hpp"
 #include "pantilt/core/rotation_axis.hpp"
@@ -21,54 +22,59 @@ struct JointAngles {
   double tilt_rad = 0.0;
 };
 
-template <typename Scalar>
 struct PanTiltModel {
-  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
-  using Isometry3 = Eigen::Transform<Scalar, 3, Eigen::Isometry>;
+  using Vector3 = Eigen::Vector3d;
+  using Isometry3 = Eigen::Isometry3d;
 
-  RotationAxis<Scalar> pan_axis;
-  RotationAxis<Scalar> tilt_axis;
-  ServoMap<Scalar> pan_servo;
-  ServoMap<Scalar> tilt_servo;
-  PinholeCamera<Scalar> camera;
+  RotationAxis pan_axis;
+  RotationAxis tilt_axis;
+  ServoMap pan_servo;
+  ServoMap tilt_servo;
+  PinholeCamera camera;
 
   /// The pose of the camera at (pan, tilt): maps points in the camera frame to the world.
-  Isometry3 world_T_camera(const Scalar& pan_rad, const Scalar& tilt_rad) const {
+  Isometry3 world_T_camera(double pan_rad, double tilt_rad) const {
     return pan_axis.isometry(pan_rad) * tilt_axis.isometry(tilt_rad);
   }
 
-  Vector3 world_from_camera(const Vector3& p_camera, const Scalar& pan_rad, const Scalar& tilt_rad) const {
+  Vector3 world_from_camera(const Vector3& p_camera, double pan_rad, double tilt_rad) const {
     return pan_axis.rotate(tilt_axis.rotate(p_camera, tilt_rad), pan_rad);
   }
 
-  Vector3 camera_from_world(const Vector3& p_world, const Scalar& pan_rad, const Scalar& tilt_rad) const {
+  Vector3 camera_from_world(const Vector3& p_world, double pan_rad, double tilt_rad) const {
     return tilt_axis.rotate(pan_axis.rotate(p_world, -pan_rad), -tilt_rad);
   }
 
   /// The joint angles the servo maps give for commanded pulses.
   JointAngles angles_from_pulses(double pan_us, double tilt_us) const {
-    return {double(pan_servo.angle_rad(pan_us)), double(tilt_servo.angle_rad(tilt_us))};
+    return {pan_servo.angle_rad(pan_us), tilt_servo.angle_rad(tilt_us)};
   }
 
   /// The rig the ideal model assumes (SPCM-style, Li et al. 2015): both axes through the
   /// optical centre, pan along the camera's y axis and tilt along its x axis. The signs of
   /// the directions are chosen by the caller (a servo turns one way or the other).
-  static PanTiltModel ideal(const PinholeCamera<Scalar>& camera, const ServoMap<Scalar>& pan_servo,
-                            const ServoMap<Scalar>& tilt_servo, Scalar pan_sign = Scalar(1),
-                            Scalar tilt_sign = Scalar(1)) {
-    return PanTiltModel{RotationAxis<Scalar>(Vector3::UnitY() * pan_sign, Vector3::Zero()),
-                        RotationAxis<Scalar>(Vector3::UnitX() * tilt_sign, Vector3::Zero()),
+  static PanTiltModel ideal(const PinholeCamera& camera, const ServoMap& pan_servo,
+                            const ServoMap& tilt_servo, double pan_sign = 1.0,
+                            double tilt_sign = 1.0) {
+    return PanTiltModel{RotationAxis(Vector3::UnitY() * pan_sign, Vector3::Zero()),
+                        RotationAxis(Vector3::UnitX() * tilt_sign, Vector3::Zero()),
                         pan_servo, tilt_servo, camera};
   }
 
-  template <typename Other>
-  PanTiltModel<Other> cast() const {
-    return PanTiltModel<Other>{pan_axis.template cast<Other>(), tilt_axis.template cast<Other>(),
-                               pan_servo.template cast<Other>(), tilt_servo.template cast<Other>(),
-                               camera.template cast<Other>()};
-  }
 };
 
-using PanTiltModeld = PanTiltModel<double>;
+/// The axis directions of a model's ideal counterpart: camera y for pan and x for tilt, with
+/// the signs of the model's own directions.
+inline std::pair<Eigen::Vector3d, Eigen::Vector3d> ideal_directions(const PanTiltModel& model) {
+  return {Eigen::Vector3d::UnitY() * (model.pan_axis.direction().y() < 0.0 ? -1.0 : 1.0),
+          Eigen::Vector3d::UnitX() * (model.tilt_axis.direction().x() < 0.0 ? -1.0 : 1.0)};
+}
+
+/// The ideal counterpart of a model: axes through the optical centre along ideal_directions,
+/// and the model's servos and camera.
+inline PanTiltModel ideal_counterpart(const PanTiltModel& model) {
+  const auto [pan, tilt] = ideal_directions(model);
+  return PanTiltModel::ideal(model.camera, model.pan_servo, model.tilt_servo, pan.y(), tilt.x());
+}
 
 }  // namespace pantilt

@@ -4,24 +4,23 @@
 /// turn by an angle, and the derivative of a turned point with respect to the angle.
 ///
 /// Invariant: |direction| = 1 and point . direction = 0 (the canonical point).
-/// Templated on the scalar so that ceres::Jet passes through.
+/// Plain doubles: the calibration's cost functions have analytic Jacobians and pass no
+/// ceres::Jet through the kinematics (docs/architecture.md).
 #pragma once
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cmath>
-#include <type_traits>
 
 #include "pantilt/core/error.hpp"
 
 namespace pantilt {
 
-template <typename Scalar>
 class RotationAxis {
  public:
-  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
-  using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
-  using Isometry3 = Eigen::Transform<Scalar, 3, Eigen::Isometry>;
+  using Vector3 = Eigen::Vector3d;
+  using Matrix3 = Eigen::Matrix3d;
+  using Isometry3 = Eigen::Isometry3d;
 
   /// The camera's x axis through the origin.
   RotationAxis() : direction_(Vector3::UnitX()), point_(Vector3::Zero()) {}
@@ -29,13 +28,9 @@ class RotationAxis {
   /// Any direction (normalised here) and any point on the line (moved to the canonical one).
   /// Throws InputError for a zero or non-finite direction.
   RotationAxis(const Vector3& direction, const Vector3& any_point_on_line) {
-    const Scalar norm = direction.norm();
-    // Checked for plain numbers only: Jets are made from axes that passed this check.
-    if constexpr (std::is_floating_point_v<Scalar>) {
-      if (!(norm > Scalar(0)) || !direction.allFinite() || !any_point_on_line.allFinite()) {
-        throw InputError(
-            "RotationAxis: the direction must be finite and non-zero, and the point finite");
-      }
+    const double norm = direction.norm();
+    if (!(norm > 0.0) || !direction.allFinite() || !any_point_on_line.allFinite()) {
+      throw InputError("RotationAxis: the direction must be finite and non-zero, and the point finite");
     }
     direction_ = direction / norm;
     point_ = any_point_on_line - direction_ * direction_.dot(any_point_on_line);
@@ -46,23 +41,21 @@ class RotationAxis {
   const Vector3& point() const { return point_; }
 
   /// The rotation matrix of a turn by angle_rad about the direction (right-hand rule).
-  Matrix3 rotation(const Scalar& angle_rad) const {
-    using std::cos;
-    using std::sin;
-    return rotation_from_cos_sin(cos(angle_rad), sin(angle_rad));
+  Matrix3 rotation(double angle_rad) const {
+    return rotation_from_cos_sin(std::cos(angle_rad), std::sin(angle_rad));
   }
 
   /// Rodrigues' formula, R = c I + s [n]x + (1 - c) n n^T, for a turn whose cosine and sine
   /// are given (c^2 + s^2 = 1): lets a solver that tracks them skip the trigonometry.
-  Matrix3 rotation_from_cos_sin(const Scalar& c, const Scalar& s) const {
+  Matrix3 rotation_from_cos_sin(double c, double s) const {
     const Vector3& n = direction_;
     Matrix3 n_cross;
-    n_cross << Scalar(0), -n.z(), n.y(), n.z(), Scalar(0), -n.x(), -n.y(), n.x(), Scalar(0);
-    return Matrix3::Identity() * c + n_cross * s + (n * n.transpose()) * (Scalar(1) - c);
+    n_cross << 0.0, -n.z(), n.y(), n.z(), 0.0, -n.x(), -n.y(), n.x(), 0.0;
+    return Matrix3::Identity() * c + n_cross * s + (n * n.transpose()) * (1.0 - c);
   }
 
   /// The rigid transform T R(angle) T^-1 of the paper's Eq. 9: turns points about the line.
-  Isometry3 isometry(const Scalar& angle_rad) const {
+  Isometry3 isometry(double angle_rad) const {
     Isometry3 transform = Isometry3::Identity();
     const Matrix3 r = rotation(angle_rad);
     transform.linear() = r;
@@ -72,17 +65,14 @@ class RotationAxis {
 
   /// v turned about the direction (a free vector: the line's position does not matter) by the
   /// turn whose cosine and sine are given: c v + s (n x v) + (1 - c)(n . v) n.
-  Vector3 turn_vector(const Vector3& v, const Scalar& c, const Scalar& s) const {
+  Vector3 turn_vector(const Vector3& v, double c, double s) const {
     const Vector3& n = direction_;
-    return c * v + s * n.cross(v) + ((Scalar(1) - c) * n.dot(v)) * n;
+    return c * v + s * n.cross(v) + ((1.0 - c) * n.dot(v)) * n;
   }
 
-  /// x turned by angle_rad about the line (Rodrigues on the vector: cheaper than the matrix,
-  /// which matters when Scalar is a ceres::Jet).
-  Vector3 rotate(const Vector3& x, const Scalar& angle_rad) const {
-    using std::cos;
-    using std::sin;
-    return point_ + turn_vector(x - point_, cos(angle_rad), sin(angle_rad));
+  /// x turned by angle_rad about the line (Rodrigues on the vector: cheaper than the matrix).
+  Vector3 rotate(const Vector3& x, double angle_rad) const {
+    return point_ + turn_vector(x - point_, std::cos(angle_rad), std::sin(angle_rad));
   }
 
   /// d/d(angle) of rotate(x, angle), given the already turned point y = rotate(x, angle):
@@ -94,16 +84,9 @@ class RotationAxis {
   /// The same axis with the opposite direction (a turn by a is a turn by -a about it).
   RotationAxis reversed() const { return RotationAxis(-direction_, point_); }
 
-  template <typename Other>
-  RotationAxis<Other> cast() const {
-    return RotationAxis<Other>(direction_.template cast<Other>(), point_.template cast<Other>());
-  }
-
  private:
   Vector3 direction_;
   Vector3 point_;
 };
-
-using RotationAxisd = RotationAxis<double>;
 
 }  // namespace pantilt

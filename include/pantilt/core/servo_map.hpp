@@ -21,7 +21,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
-#include <type_traits>
+#include <utility>
 
 #include "pantilt/core/error.hpp"
 #include "pantilt/core/units.hpp"
@@ -36,38 +36,35 @@ inline double quantise_pulse_us(double pulse_us) {
   return std::round(pulse_us / kPulseStep_us) * kPulseStep_us;
 }
 
-template <typename Scalar>
 class ServoMap {
  public:
   /// A 1500 us centred servo of 0.09 deg/us over 500..2500 us (the common hobby servo).
-  ServoMap() : ServoMap(Scalar(1500.0), Scalar(deg_to_rad(0.09)), 500.0, 2500.0) {}
+  ServoMap() : ServoMap(1500.0, deg_to_rad(0.09), 500.0, 2500.0) {}
 
   /// Throws InputError when an invariant does not hold.
-  ServoMap(const Scalar& rest_us, const Scalar& gain_rad_per_us, double min_us, double max_us,
+  ServoMap(double rest_us, double gain_rad_per_us, double min_us, double max_us,
            double backlash_us = 0.0)
       : rest_us_(rest_us), gain_rad_per_us_(gain_rad_per_us), min_us_(min_us), max_us_(max_us),
         backlash_us_(backlash_us) {
-    if constexpr (std::is_floating_point_v<Scalar>) {
-      if (const std::string problem = invariant_violation(); !problem.empty()) {
-        throw InputError("ServoMap: " + problem);
-      }
+    if (const std::string problem = invariant_violation(); !problem.empty()) {
+      throw InputError("ServoMap: " + problem);
     }
   }
 
-  const Scalar& rest_us() const { return rest_us_; }
-  const Scalar& gain_rad_per_us() const { return gain_rad_per_us_; }
+  double rest_us() const { return rest_us_; }
+  double gain_rad_per_us() const { return gain_rad_per_us_; }
   double min_us() const { return min_us_; }
   double max_us() const { return max_us_; }
   double backlash_us() const { return backlash_us_; }
 
-  Scalar angle_rad(const Scalar& pulse_us) const { return gain_rad_per_us_ * (pulse_us - rest_us_); }
-  Scalar pulse_us(const Scalar& angle_rad) const { return rest_us_ + angle_rad / gain_rad_per_us_; }
+  double angle_rad(double pulse_us) const { return gain_rad_per_us_ * (pulse_us - rest_us_); }
+  double pulse_us(double angle_rad) const { return rest_us_ + angle_rad / gain_rad_per_us_; }
   /// The pulse that settles the servo at `angle_rad` when the move arrives from below.
-  Scalar pulse_from_below_us(const Scalar& angle_rad) const { return pulse_us(angle_rad) + Scalar(backlash_us_ / 2); }
+  double pulse_from_below_us(double angle_rad) const { return pulse_us(angle_rad) + backlash_us_ / 2; }
 
   /// The joint angles at the pulse limits (min_rad < 0 < max_rad unless rest sits on a limit).
-  Scalar min_rad() const { return angle_rad(Scalar(min_us_)); }
-  Scalar max_rad() const { return angle_rad(Scalar(max_us_)); }
+  double min_rad() const { return angle_rad(min_us_); }
+  double max_rad() const { return angle_rad(max_us_); }
 
   bool pulse_within_limits(double pulse_us) const { return pulse_us >= min_us_ && pulse_us <= max_us_; }
 
@@ -100,29 +97,36 @@ class ServoMap {
     return problem.str();
   }
 
-  template <typename Other>
-  ServoMap<Other> cast() const {
-    return ServoMap<Other>(Other(rest_us_), Other(gain_rad_per_us_), min_us_, max_us_, backlash_us_);
-  }
 
  private:
-  Scalar rest_us_;
-  Scalar gain_rad_per_us_;
+  double rest_us_;
+  double gain_rad_per_us_;
   double min_us_;
   double max_us_;
   double backlash_us_ = 0.0;
 };
 
-using ServoMapd = ServoMap<double>;
-
 /// The take-up move before commanding `pulse_us` (a pulse from pulse_from_below_us) when the
 /// servo was last commanded to `from_us`: empty when the move already arrives from below or
 /// the servo has no backlash; else a pulse at least twice the backlash (and 10 us) below,
 /// within the limits, from which the final move arrives from below.
-inline std::optional<double> take_up_pulse_us(const ServoMapd& map, double pulse_us, double from_us) {
+inline std::optional<double> take_up_pulse_us(const ServoMap& map, double pulse_us, double from_us) {
   if (map.backlash_us() == 0.0 || from_us < pulse_us) return std::nullopt;
   const double below_us = std::max(2.0 * map.backlash_us(), 10.0);
   return std::max(map.min_us(), std::floor((pulse_us - below_us) / kPulseStep_us) * kPulseStep_us);
+}
+
+/// The pose to move to before commanding the pulses (pan_us, tilt_us, on the firmware's step)
+/// when the servos were last commanded to (from_pan_us, from_tilt_us): empty when neither
+/// servo needs a take-up (take_up_pulse_us); else each servo at its take-up pulse, or at its
+/// final pulse when it needs none.
+inline std::optional<std::pair<double, double>> take_up_pose_us(const ServoMap& pan_servo, const ServoMap& tilt_servo,
+                                                                double pan_us, double tilt_us, double from_pan_us,
+                                                                double from_tilt_us) {
+  const std::optional<double> pan = take_up_pulse_us(pan_servo, pan_us, from_pan_us);
+  const std::optional<double> tilt = take_up_pulse_us(tilt_servo, tilt_us, from_tilt_us);
+  if (!pan && !tilt) return std::nullopt;
+  return std::pair{pan.value_or(pan_us), tilt.value_or(tilt_us)};
 }
 
 }  // namespace pantilt

@@ -78,7 +78,7 @@ struct TargetingOptions {
 /// at each target in turn with `model`; target i is the board's corner i, in the world frame.
 /// Each aim starts from the pose the previous one commanded; a model with backlash (pantilt,
 /// oracle) arrives at each pose from below, after a take-up move when needed.
-std::vector<TargetOutcome> run_targeting(const sim::Scenario& scenario, const PanTiltModeld& model,
+std::vector<TargetOutcome> run_targeting(const sim::Scenario& scenario, const PanTiltModel& model,
                                          const std::vector<Eigen::Vector3d>& targets_world_m,
                                          const TargetingOptions& options = {});
 
@@ -94,7 +94,7 @@ std::vector<Eigen::Vector3d> rest_targets(const calib::Input& input);
 /// The model a method aims with, from the sweep's input (calibrating when the method does),
 /// and the solver it aims with.
 struct MethodModel {
-  PanTiltModeld model;
+  PanTiltModel model;
   AimSolver solver = AimSolver::newton;
 };
 MethodModel method_model(Method method, const sim::Scenario& scenario, const calib::Input& input);

@@ -39,9 +39,9 @@ struct FitSummary {
 /// uncertainties and the fit summary.
 struct Calibration {
   Calibration() = default;
-  Calibration(const PanTiltModeld& calibrated_model) : model(calibrated_model) {}  // NOLINT: implicit on purpose
+  Calibration(const PanTiltModel& calibrated_model) : model(calibrated_model) {}  // NOLINT: implicit on purpose
 
-  PanTiltModeld model;
+  PanTiltModel model;
   std::optional<JointEstimate> pan;
   std::optional<JointEstimate> tilt;
   std::optional<FitSummary> fit;

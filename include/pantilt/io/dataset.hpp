@@ -37,7 +37,7 @@ struct NominalServos {
 };
 
 struct DatasetRig {
-  PinholeCamerad camera;
+  PinholeCamera camera;
   double depth_scale_m = 0.001;
   DatasetBoard board;
   NominalServos servo;

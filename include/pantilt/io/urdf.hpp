@@ -15,6 +15,6 @@
 
 namespace pantilt::io {
 
-std::string format_urdf(const PanTiltModeld& model, const std::string& robot_name = "pantilt");
+std::string format_urdf(const PanTiltModel& model, const std::string& robot_name = "pantilt");
 
 }  // namespace pantilt::io

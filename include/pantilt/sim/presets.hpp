@@ -18,9 +18,9 @@ namespace pantilt::sim {
 
 /// The hobby servo the presets assume: `gain_deg_per_us` around 1500 us, limits at
 /// +-limit_deg.
-inline ServoMapd hobby_servo(double limit_deg, double gain_deg_per_us = 0.09, double rest_us = 1500.0) {
+inline ServoMap hobby_servo(double limit_deg, double gain_deg_per_us = 0.09, double rest_us = 1500.0) {
   const double half_range_us = limit_deg / gain_deg_per_us;
-  return ServoMapd(rest_us, deg_to_rad(gain_deg_per_us), rest_us - half_range_us, rest_us + half_range_us);
+  return ServoMap(rest_us, deg_to_rad(gain_deg_per_us), rest_us - half_range_us, rest_us + half_range_us);
 }
 
 /// The paper's rig (Byun et al. 2018, Table 1), Kinect v2 colour camera, HS-785HB servos of
@@ -31,22 +31,22 @@ inline ServoMapd hobby_servo(double limit_deg, double gain_deg_per_us = 0.09, do
 /// 180 deg about z, (x, y, z) -> (-x, -y, z), applied to the directions and the points alike;
 /// the table's points are in mm. The directions keep the table's signs (mapped); a larger
 /// pulse turns positively about them.
-inline PanTiltModeld paper_model() {
+inline PanTiltModel paper_model() {
   const Eigen::Vector3d kinect_to_opencv(-1.0, -1.0, 1.0);
   const Eigen::Vector3d pan_direction_kinect(0.011783038, 0.982956803, -0.183458670);
   const Eigen::Vector3d pan_point_kinect_mm(-82.414993286, -458.764739990, 108.336227417);
   const Eigen::Vector3d tilt_direction_kinect(0.998429941, -0.007633507, -0.055492186);
   const Eigen::Vector3d tilt_point_kinect_mm(-412.069976807, 153.644714355, 22.413515091);
-  PinholeCamerad camera;
+  PinholeCamera camera;
   camera.width = 1920;
   camera.height = 1080;
   camera.fx = camera.fy = 1081.37;
   camera.cx = 959.5;
   camera.cy = 539.5;
-  return PanTiltModeld{
-      RotationAxisd(pan_direction_kinect.cwiseProduct(kinect_to_opencv),
+  return PanTiltModel{
+      RotationAxis(pan_direction_kinect.cwiseProduct(kinect_to_opencv),
                     pan_point_kinect_mm.cwiseProduct(kinect_to_opencv) * 1e-3),
-      RotationAxisd(tilt_direction_kinect.cwiseProduct(kinect_to_opencv),
+      RotationAxis(tilt_direction_kinect.cwiseProduct(kinect_to_opencv),
                     tilt_point_kinect_mm.cwiseProduct(kinect_to_opencv) * 1e-3),
       hobby_servo(90.0), hobby_servo(45.0), camera};
 }
@@ -63,7 +63,7 @@ inline Eigen::Vector3d skewed(std::mt19937_64& rng, const Eigen::Vector3d& nomin
 /// camera x, each skewed by up to 8 deg; axes passing up to 12 cm from the optical centre;
 /// a camera of 640..1920 px with a 45..80 deg field of view and mild distortion; servos of 0.07..0.11
 /// deg/us around 1400..1600 us, pan +-90 deg, tilt +-45 deg.
-inline PanTiltModeld random_model(std::uint64_t seed) {
+inline PanTiltModel random_model(std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   const double pan_sign = uniform(rng, 0.0, 1.0) < 0.5 ? -1.0 : 1.0;
   const double tilt_sign = uniform(rng, 0.0, 1.0) < 0.5 ? -1.0 : 1.0;
@@ -74,7 +74,7 @@ inline PanTiltModeld random_model(std::uint64_t seed) {
   const Eigen::Vector3d pan_point = offset();
   const Eigen::Vector3d tilt_direction = skewed(rng, tilt_sign * Eigen::Vector3d::UnitX(), deg_to_rad(8.0));
   const Eigen::Vector3d tilt_point = offset();
-  PinholeCamerad camera;
+  PinholeCamera camera;
   camera.width = int(std::round(uniform(rng, 640.0, 1920.0)));
   camera.height = int(std::round(camera.width * uniform(rng, 0.56, 0.75)));
   camera.fx = camera.width * uniform(rng, 0.6, 1.2);  // 45..80 deg horizontal field of view
@@ -90,7 +90,7 @@ inline PanTiltModeld random_model(std::uint64_t seed) {
                        uniform(rng, -0.005, 0.005) / (r2 * r2 * r2)};
   const double pan_gain = uniform(rng, 0.07, 0.11);
   const double tilt_gain = uniform(rng, 0.07, 0.11);
-  return PanTiltModeld{RotationAxisd(pan_direction, pan_point), RotationAxisd(tilt_direction, tilt_point),
+  return PanTiltModel{RotationAxis(pan_direction, pan_point), RotationAxis(tilt_direction, tilt_point),
                        hobby_servo(90.0, pan_gain, uniform(rng, 1400.0, 1600.0)),
                        hobby_servo(45.0, tilt_gain, uniform(rng, 1400.0, 1600.0)), camera};
 }

@@ -24,7 +24,7 @@ struct RenderedFrame {
 /// Unit rays through every pixel centre of a camera (undistorted), computed once per camera.
 class RayMap {
  public:
-  explicit RayMap(const PinholeCamerad& camera);
+  explicit RayMap(const PinholeCamera& camera);
   /// The ray through a sub-pixel position, interpolated between pixel centres.
   Eigen::Vector3d ray(double u, double v) const;
   const Eigen::Vector3f& at(int u, int v) const { return rays_[std::size_t(v) * std::size_t(width_) + std::size_t(u)]; }

@@ -76,12 +76,12 @@ struct Scenario {
   std::string name;
   std::uint64_t seed = 0;
   /// The truth; its servo maps are the true maps (the true gain).
-  PanTiltModeld truth;
+  PanTiltModel truth;
   ServoBehaviour pan_behaviour;
   ServoBehaviour tilt_behaviour;
   /// What the user believes: the nominal servo maps (rest pulse, datasheet gain, limits).
-  ServoMapd pan_nominal;
-  ServoMapd tilt_nominal;
+  ServoMap pan_nominal;
+  ServoMap tilt_nominal;
   Board board;
   Eigen::Isometry3d world_T_board = Eigen::Isometry3d::Identity();
   /// A plane behind the board (distance along the optical axis at rest), for depth and colour.
@@ -143,13 +143,13 @@ enum Stream : std::uint64_t {
 /// move; a repeated command does not move it, and it powers on at rest (angle zero).
 class SimulatedServo {
  public:
-  SimulatedServo(const ServoMapd& true_map, const ServoBehaviour& behaviour);
+  SimulatedServo(const ServoMap& true_map, const ServoBehaviour& behaviour);
   /// Commands `pulse_us`; returns the angle where the servo settles (or holds).
   double move_to(double pulse_us, Rng& rng);
   double angle_rad() const { return angle_rad_; }
 
  private:
-  ServoMapd map_;
+  ServoMap map_;
   ServoBehaviour behaviour_;
   double commanded_us_;
   double angle_rad_ = 0.0;
@@ -183,6 +183,6 @@ std::vector<FrameObservation> observe_sweep(const Scenario& scenario);
 
 /// The calibration a perfect calibrator would return: the true axes, the true servo maps (gain
 /// and backlash) with the nominal limits, the camera.
-PanTiltModeld true_calibration(const Scenario& scenario);
+PanTiltModel true_calibration(const Scenario& scenario);
 
 }  // namespace pantilt::sim

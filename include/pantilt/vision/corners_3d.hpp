@@ -27,7 +27,7 @@ struct DepthFitOptions {
 /// refitted without pixels beyond 3 robust sigmas, evaluated at the corner's ray. Empty when
 /// too few pixels are valid or the fit does not hold.
 std::optional<Eigen::Vector3d> corner_from_depth(const cv::Mat& depth, double depth_scale_m,
-                                                 const PinholeCamerad& camera, const Eigen::Vector2d& pixel,
+                                                 const PinholeCamera& camera, const Eigen::Vector2d& pixel,
                                                  const DepthFitOptions& options = {});
 
 struct PnpCorners {
@@ -40,6 +40,6 @@ struct PnpCorners {
 /// at (c square, r square, 0); the pose's covariance is pixel_sigma^2 (J^T J)^-1 from the
 /// reprojection Jacobian. Empty when PnP fails.
 std::optional<PnpCorners> corners_from_pnp(const std::vector<Eigen::Vector2d>& pixels, int cols, int rows,
-                                           double square_m, const PinholeCamerad& camera, double pixel_sigma_px);
+                                           double square_m, const PinholeCamera& camera, double pixel_sigma_px);
 
 }  // namespace pantilt::vision
