@@ -118,8 +118,8 @@ std::string summary(const calib::Result& r, const calib::Input& input) {
     }
     s << "\n";
   };
-  joint("pan", r.model.pan_axis, r.model.pan_servo, input.pan_nominal, r.pan, Eigen::Vector3d::UnitY());
-  joint("tilt", r.model.tilt_axis, r.model.tilt_servo, input.tilt_nominal, r.tilt, Eigen::Vector3d::UnitX());
+  joint("pan", r.model.pan_axis, r.model.pan_servo, input.rig.pan_servo, r.pan, Eigen::Vector3d::UnitY());
+  joint("tilt", r.model.tilt_axis, r.model.tilt_servo, input.rig.tilt_servo, r.tilt, Eigen::Vector3d::UnitX());
   return s.str();
 }
 

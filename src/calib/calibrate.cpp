@@ -51,12 +51,12 @@ std::vector<int> with_rest(int rest, const std::vector<int>& sweep) {
 
 /// Turns `line` so that a larger pulse turns positively about it (the sign convention), and
 /// returns each sweep frame's turn angle about it, measured from the corners.
-std::vector<double> orient_sweep(const Input& input, const detail::Sweeps& sweeps, bool pan, Line& line) {
+std::vector<double> orient_sweep(const Input& input, const SweepSplit& sweeps, bool pan, Line& line) {
   const std::vector<int>& sweep = pan ? sweeps.pan : sweeps.tilt;
   std::vector<double> angles = detail::turn_angles(input, sweep, sweeps.rest, line);
   std::vector<double> pulses;
   for (const int k : sweep) pulses.push_back(pan ? input.frames[std::size_t(k)].pan_us : input.frames[std::size_t(k)].tilt_us);
-  detail::orient(line, angles, pulses, pan ? input.pan_nominal.rest_us() : input.tilt_nominal.rest_us());
+  detail::orient(line, angles, pulses, pan ? input.rig.pan_servo.rest_us() : input.rig.tilt_servo.rest_us());
   return angles;
 }
 
@@ -76,7 +76,7 @@ struct Moves {
 
 Moves moves_of(const Input& input, bool pan, int rest) {
   Moves m;
-  double commanded = pan ? input.pan_nominal.rest_us() : input.tilt_nominal.rest_us();
+  double commanded = pan ? input.rig.pan_servo.rest_us() : input.rig.tilt_servo.rest_us();
   for (std::size_t k = 0; k < input.frames.size(); ++k) {
     const Frame& f = input.frames[k];
     const double pulse = pan ? f.pan_us : f.tilt_us;
@@ -233,7 +233,7 @@ void residual_statistics(const Input& input, const std::vector<JointAngles>& ang
 PanTiltModel model_from(const Input& input, const Line& pan, const Line& tilt, const ServoMap& pan_servo,
                          const ServoMap& tilt_servo) {
   return PanTiltModel{RotationAxis(pan.direction, pan.point), RotationAxis(tilt.direction, tilt.point), pan_servo,
-                       tilt_servo, input.camera};
+                       tilt_servo, input.rig.camera};
 }
 
 std::map<std::pair<int, int>, Eigen::Vector3d> rest_corners(const Input& input, int rest) {
@@ -244,12 +244,12 @@ std::map<std::pair<int, int>, Eigen::Vector3d> rest_corners(const Input& input, 
 
 /// The closed-form (linear) or per-sweep geometric (joint) axes with the nominal servo maps,
 /// angles as commanded, as the paper does.
-Result calibrate_per_sweep(const Input& input, const detail::Sweeps& sweeps, const Options& options, Line pan, Line tilt) {
+Result calibrate_per_sweep(const Input& input, const SweepSplit& sweeps, const Options& options, Line pan, Line tilt) {
   orient_sweep(input, sweeps, true, pan);
   orient_sweep(input, sweeps, false, tilt);
   Result result;
   result.method = options.method;
-  result.model = model_from(input, pan, tilt, input.pan_nominal, input.tilt_nominal);
+  result.model = model_from(input, pan, tilt, input.rig.pan_servo, input.rig.tilt_servo);
   std::vector<JointAngles> commanded;
   for (const Frame& f : input.frames) commanded.push_back(result.model.angles_from_pulses(f.pan_us, f.tilt_us));
   residual_statistics(input, commanded, result.model, rest_corners(input, sweeps.rest), options, result, nullptr);
@@ -320,7 +320,7 @@ void add_line(ceres::Problem& problem, double* line, const Line& start) {
 /// The rigid fit; with `prior` (the refinement) each move's angle is also tied to its servo's
 /// map (ServoMapResidual) and the maps are fitted with everything else instead of afterwards.
 /// `prior_out`, when given, receives the maps and scatters that a refinement starts from.
-Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const Options& options, Line pan_start,
+Result calibrate_rigid(const Input& input, const SweepSplit& sweeps, const Options& options, Line pan_start,
                        Line tilt_start, const ServoPrior* prior, ServoPrior* prior_out) {
   // Start: the closed-form lines, oriented; each move's angle from the frames' measured turn
   // (pure sweep frames) or the nominal map (mixed frames); the corners where the rest frame
@@ -329,8 +329,8 @@ Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const O
   const std::vector<double> tilt_sweep_angles = orient_sweep(input, sweeps, false, tilt_start);
   Moves pan_moves = moves_of(input, true, sweeps.rest);
   Moves tilt_moves = moves_of(input, false, sweeps.rest);
-  for (Move& m : pan_moves.moves) m.angle_rad = m.fixed ? 0.0 : input.pan_nominal.angle_rad(m.pulse_us);
-  for (Move& m : tilt_moves.moves) m.angle_rad = m.fixed ? 0.0 : input.tilt_nominal.angle_rad(m.pulse_us);
+  for (Move& m : pan_moves.moves) m.angle_rad = m.fixed ? 0.0 : input.rig.pan_servo.angle_rad(m.pulse_us);
+  for (Move& m : tilt_moves.moves) m.angle_rad = m.fixed ? 0.0 : input.rig.tilt_servo.angle_rad(m.pulse_us);
   for (std::size_t i = 0; i < sweeps.pan.size(); ++i) {
     Move& m = pan_moves.moves[std::size_t(pan_moves.of_frame[std::size_t(sweeps.pan[i])])];
     if (!m.fixed) m.angle_rad = pan_sweep_angles[i];
@@ -372,7 +372,7 @@ Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const O
     for (int joint = 0; joint < 2; ++joint) {
       servo[joint][0] = prior->gain[joint];
       servo[joint][1] = prior->h_rad[joint];
-      const double rest_us = joint == 0 ? input.pan_nominal.rest_us() : input.tilt_nominal.rest_us();
+      const double rest_us = joint == 0 ? input.rig.pan_servo.rest_us() : input.rig.tilt_servo.rest_us();
       for (Move& m : (joint == 0 ? pan_moves : tilt_moves).moves) {
         if (m.fixed) continue;
         problem.AddResidualBlock(
@@ -424,13 +424,13 @@ Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const O
       for (Move& m : moves.moves) m.angle_rad = -m.angle_rad;
     }
   };
-  orient_moves(pan, pan_moves, input.pan_nominal.rest_us());
-  orient_moves(tilt, tilt_moves, input.tilt_nominal.rest_us());
+  orient_moves(pan, pan_moves, input.rig.pan_servo.rest_us());
+  orient_moves(tilt, tilt_moves, input.rig.tilt_servo.rest_us());
   Result result;
   result.method = prior != nullptr ? Method::refined : Method::rigid;
   result.iterations = iterations;
   // The servo maps come last (they need the reduced chi-square); the residuals do not use them.
-  result.model = model_from(input, pan, tilt, input.pan_nominal, input.tilt_nominal);
+  result.model = model_from(input, pan, tilt, input.rig.pan_servo, input.rig.tilt_servo);
   std::vector<JointAngles> angles;
   for (std::size_t k = 0; k < input.frames.size(); ++k) {
     angles.push_back({pan_moves.moves[std::size_t(pan_moves.of_frame[k])].angle_rad,
@@ -444,21 +444,21 @@ Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const O
   line_uncertainty(covariance, pan_line, factor, frame_correlated, row_frame, result.pan);
   line_uncertainty(covariance, tilt_line, factor, frame_correlated, row_frame, result.tilt);
   const ServoFit pan_fit =
-      fit_servo(pan_moves.moves, input.pan_nominal.rest_us(), covariance, angle_variances, 0, factor);
+      fit_servo(pan_moves.moves, input.rig.pan_servo.rest_us(), covariance, angle_variances, 0, factor);
   const ServoFit tilt_fit =
-      fit_servo(tilt_moves.moves, input.tilt_nominal.rest_us(), covariance, angle_variances, first_tilt_angle, factor);
+      fit_servo(tilt_moves.moves, input.rig.tilt_servo.rest_us(), covariance, angle_variances, first_tilt_angle, factor);
   // A backlash estimate below zero is noise about none (the servo model has no negative play).
   const auto servo_map = [](const ServoMap& nominal, double gain, double backlash_us) {
     return ServoMap(nominal.rest_us(), gain, nominal.min_us(), nominal.max_us(), std::max(0.0, backlash_us));
   };
   if (prior == nullptr) {
-    result.model.pan_servo = servo_map(input.pan_nominal, pan_fit.gain, pan_fit.backlash_us);
-    result.model.tilt_servo = servo_map(input.tilt_nominal, tilt_fit.gain, tilt_fit.backlash_us);
+    result.model.pan_servo = servo_map(input.rig.pan_servo, pan_fit.gain, pan_fit.backlash_us);
+    result.model.tilt_servo = servo_map(input.rig.tilt_servo, tilt_fit.gain, tilt_fit.backlash_us);
     result.pan.gain_pct = 100 * pan_fit.gain_sigma / pan_fit.gain;
     result.tilt.gain_pct = 100 * tilt_fit.gain_sigma / tilt_fit.gain;
   } else {
     for (int joint = 0; joint < 2; ++joint) {
-      const ServoMap& nominal = joint == 0 ? input.pan_nominal : input.tilt_nominal;
+      const ServoMap& nominal = joint == 0 ? input.rig.pan_servo : input.rig.tilt_servo;
       const double backlash_us = prior->backlash[joint] ? 2 * servo[joint][1] / servo[joint][0] : 0.0;
       (joint == 0 ? result.model.pan_servo : result.model.tilt_servo) = servo_map(nominal, servo[joint][0], backlash_us);
       JointUncertainty& u = joint == 0 ? result.pan : result.tilt;
@@ -480,7 +480,7 @@ Result calibrate_rigid(const Input& input, const detail::Sweeps& sweeps, const O
 }  // namespace
 
 Result calibrate(const Input& input, const Options& options) {
-  const detail::Sweeps sweeps = detail::split_and_validate(input);
+  const SweepSplit sweeps = detail::split_and_validate(input);
   const Line pan = detail::linear_axis(input, with_rest(sweeps.rest, sweeps.pan));
   const Line tilt = detail::linear_axis(input, with_rest(sweeps.rest, sweeps.tilt));
   switch (options.method) {

@@ -5,19 +5,12 @@
 #include <vector>
 
 #include "pantilt/calib/calibrate.hpp"
+#include "pantilt/core/sweeps.hpp"
 
 namespace pantilt::calib::detail {
 
-/// Which frames belong to which sweep (indices into Input::frames), in capture order.
-struct Sweeps {
-  int rest = -1;              ///< the first frame with both rest pulses: the world
-  std::vector<int> pan;       ///< tilt at its rest pulse, pan moved
-  std::vector<int> tilt;      ///< pan at its rest pulse, tilt moved
-  std::vector<int> mixed;     ///< both moved
-};
-
-/// Splits the frames and checks the input; throws InputError naming the frame and the problem.
-Sweeps split_and_validate(const Input& input);
+/// Splits the frames into sweeps (core/sweeps.hpp) and checks the input; throws InputError naming the frame and the problem.
+SweepSplit split_and_validate(const Input& input);
 
 /// An axis as a line; the direction's sign is whatever the estimator found.
 struct Line {

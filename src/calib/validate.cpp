@@ -74,12 +74,17 @@ void check_sweep(const Input& input, const std::vector<int>& sweep, const char* 
 
 }  // namespace
 
-Sweeps split_and_validate(const Input& input) {
-  if (input.board_cols < 3 || input.board_rows < 3 || !(input.square_m > 0.0)) {
+SweepSplit split_and_validate(const Input& input) {
+  const Checkerboard& board = input.rig.board;
+  if (board.cols < 3 || board.rows < 3 || !(board.square_m > 0.0)) {
     throw InputError("the board must have at least 3 x 3 inner corners and a positive square size");
   }
-  const std::size_t all = std::size_t(input.board_cols * input.board_rows);
-  Sweeps sweeps;
+  const std::size_t all = std::size_t(board.corner_count());
+  const SweepSplit sweeps = split_sweeps(input.frames, input.rig.pan_servo.rest_us(), input.rig.tilt_servo.rest_us());
+  std::vector<bool> moved(input.frames.size(), false);
+  for (const std::vector<int>* sweep : {&sweeps.pan, &sweeps.tilt, &sweeps.mixed}) {
+    for (const int k : *sweep) moved[std::size_t(k)] = true;
+  }
   for (std::size_t k = 0; k < input.frames.size(); ++k) {
     const Frame& f = input.frames[k];
     for (const CornerMeasurement& c : f.corners) {
@@ -89,23 +94,17 @@ Sweeps split_and_validate(const Input& input) {
         throw InputError(frame_name(f) + ": corner (" + std::to_string(c.row) + ", " + std::to_string(c.col) +
                          ")'s covariance is not positive definite");
       }
-      if (c.row < 0 || c.row >= input.board_rows || c.col < 0 || c.col >= input.board_cols) {
+      if (!board.contains(c.row, c.col)) {
         throw InputError(frame_name(f) + ": corner (" + std::to_string(c.row) + ", " + std::to_string(c.col) + ") is off the board");
       }
     }
-    const bool pan_rest = f.pan_us == input.pan_nominal.rest_us();
-    const bool tilt_rest = f.tilt_us == input.tilt_nominal.rest_us();
-    if (pan_rest && tilt_rest) {
-      if (sweeps.rest < 0) sweeps.rest = int(k);
-      continue;  // a later return to rest adds nothing the sweeps do not
-    }
-    if (f.corners.size() * 2 < all) {
+    // The rest frame is checked below; a later return to rest adds nothing the sweeps do not.
+    if (moved[k] && f.corners.size() * 2 < all) {
       std::ostringstream message;
       message << frame_name(f) << ": " << f.corners.size() << " of " << all
               << " corners; at least half are needed (drop the frame or fix the detection)";
       throw InputError(message.str());
     }
-    (tilt_rest ? sweeps.pan : pan_rest ? sweeps.tilt : sweeps.mixed).push_back(int(k));
   }
   if (sweeps.rest < 0) {
     throw InputError("no frame has both rest pulses: the rest pose defines the world frame, so a sweep needs one");
@@ -117,16 +116,16 @@ Sweeps split_and_validate(const Input& input) {
             << " corners; the rest frame defines the board in the world and needs every corner";
     throw InputError(message.str());
   }
-  check_sweep(input, sweeps.pan, "pan", input.pan_nominal, true);
-  check_sweep(input, sweeps.tilt, "tilt", input.tilt_nominal, false);
+  check_sweep(input, sweeps.pan, "pan", input.rig.pan_servo, true);
+  check_sweep(input, sweeps.tilt, "tilt", input.rig.tilt_servo, false);
 
   const BoardAxes rest_axes = board_axes(rest);
   for (const Frame& f : input.frames) {
     const BoardAxes axes = board_axes(f);
-    if (std::abs(axes.median_spacing_m - input.square_m) > 0.2 * input.square_m) {
+    if (std::abs(axes.median_spacing_m - input.rig.board.square_m) > 0.2 * input.rig.board.square_m) {
       std::ostringstream message;
       message << frame_name(f) << ": neighbouring corners are " << axes.median_spacing_m * 1e3
-              << " mm apart (median), but the board's squares are " << input.square_m * 1e3
+              << " mm apart (median), but the board's squares are " << input.rig.board.square_m * 1e3
               << " mm: these points are not the board (wrong square size, units, or corners)";
       throw InputError(message.str());
     }

@@ -69,8 +69,9 @@ SweepRange automatic_range(const io::DatasetRig& rig, const std::vector<Eigen::V
                      (pan ? "left or right" : "top or bottom") +
                      " edge: place it nearer the middle of the view, so that the rig can turn both ways with it in view");
   }
-  const double gain = pan ? rig.servo.pan_gain_rad_per_us : rig.servo.tilt_gain_rad_per_us;
-  const double rest = pan ? rig.servo.pan_rest_us : rig.servo.tilt_rest_us;
+  const ServoMap& nominal = pan ? rig.pan_servo : rig.tilt_servo;
+  const double gain = nominal.gain_rad_per_us();
+  const double rest = nominal.rest_us();
   const double half_us = fraction * turn_rad / gain;
   return {quantise_pulse_us(std::max(min_us, rest - half_us)), quantise_pulse_us(std::min(max_us, rest + half_us)), frames};
 }
@@ -128,8 +129,8 @@ SessionResult run_session(device::ServoLink& link, Camera& camera, const io::Dat
     return found;
   };
 
-  const double pan_rest = quantise_pulse_us(rig.servo.pan_rest_us);
-  const double tilt_rest = quantise_pulse_us(rig.servo.tilt_rest_us);
+  const double pan_rest = quantise_pulse_us(rig.pan_servo.rest_us());
+  const double tilt_rest = quantise_pulse_us(rig.tilt_servo.rest_us());
   const vision::BoardDetection rest = capture_at(pan_rest, tilt_rest, 0);
   if (!rest.found) {
     throw InputError("the board is not in view at the rest pose (" + pulses_text(pan_rest, tilt_rest) + ": " +

@@ -9,6 +9,7 @@
 
 #include "pantilt/core/error.hpp"
 #include "pantilt/core/parallel_for.hpp"
+#include "pantilt/core/sweeps.hpp"
 #include "pantilt/calib/dataset_input.hpp"
 #include "pantilt/io/dataset.hpp"
 #include "pantilt/sim/calibration_input.hpp"
@@ -181,27 +182,25 @@ calib::Input measured_input(const sim::Scenario& s, const std::vector<sim::Frame
 }
 
 std::vector<Eigen::Vector3d> rest_targets(const calib::Input& input) {
-  for (const calib::Frame& f : input.frames) {
-    if (f.pan_us == input.pan_nominal.rest_us() && f.tilt_us == input.tilt_nominal.rest_us()) {
-      const std::size_t all = std::size_t(input.board_cols * input.board_rows);
-      std::vector<Eigen::Vector3d> targets(all, Eigen::Vector3d::Constant(std::nan("")));
-      for (const calib::CornerMeasurement& c : f.corners) targets[std::size_t(c.row * input.board_cols + c.col)] = c.camera_m;
-      if (f.corners.size() != all || !std::all_of(targets.begin(), targets.end(), [](const Eigen::Vector3d& t) { return t.allFinite(); })) {
-        throw InputError("frame " + std::to_string(f.frame) + " (the rest frame): " + std::to_string(f.corners.size()) +
-                         " of " + std::to_string(all) + " corners; every corner is a target");
-      }
-      return targets;
-    }
+  const int rest = split_sweeps(input.frames, input.rig.pan_servo.rest_us(), input.rig.tilt_servo.rest_us()).rest;
+  if (rest < 0) throw InputError("the sweep has no rest frame (both servos at their rest pulse)");
+  const calib::Frame& f = input.frames[std::size_t(rest)];
+  const std::size_t all = std::size_t(input.rig.board.corner_count());
+  std::vector<Eigen::Vector3d> targets(all, Eigen::Vector3d::Constant(std::nan("")));
+  for (const calib::CornerMeasurement& c : f.corners) targets[std::size_t(input.rig.board.index(c.row, c.col))] = c.camera_m;
+  if (f.corners.size() != all || !std::all_of(targets.begin(), targets.end(), [](const Eigen::Vector3d& t) { return t.allFinite(); })) {
+    throw InputError("frame " + std::to_string(f.frame) + " (the rest frame): " + std::to_string(f.corners.size()) +
+                     " of " + std::to_string(all) + " corners; every corner is a target");
   }
-  throw InputError("the sweep has no rest frame (both servos at their rest pulse)");
+  return targets;
 }
 
 MethodModel method_model(Method method, const sim::Scenario& scenario, const calib::Input& input) {
   switch (method) {
     case Method::ideal: {
       // Only the sense in which each servo turns is taken from the rig (the user knows it).
-      const PanTiltModel believed{scenario.truth.pan_axis, scenario.truth.tilt_axis, input.pan_nominal,
-                                   input.tilt_nominal, input.camera};
+      const PanTiltModel believed{scenario.truth.pan_axis, scenario.truth.tilt_axis, input.rig.pan_servo,
+                                   input.rig.tilt_servo, input.rig.camera};
       return {ideal_counterpart(believed), AimSolver::ideal};
     }
     case Method::paper: {

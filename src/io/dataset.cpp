@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "pantilt/core/error.hpp"
+#include "pantilt/core/sweeps.hpp"
 #include "pantilt/io/number_format.hpp"
 #include "yaml_reader.hpp"
 
@@ -185,10 +186,16 @@ DatasetRig parse_rig(const std::string& yaml_text, const std::string& source_nam
   rig.board.rows = corners("rows");
   rig.board.square_m = reader.positive_number(board, "board", "square_m");
   const YAML::Node servo = reader.map(root, "", "servo");
-  rig.servo.pan_rest_us = reader.number(servo, "servo", "pan_rest_us");
-  rig.servo.tilt_rest_us = reader.number(servo, "servo", "tilt_rest_us");
-  rig.servo.pan_gain_rad_per_us = reader.positive_number(servo, "servo", "pan_gain_rad_per_us");
-  rig.servo.tilt_gain_rad_per_us = reader.positive_number(servo, "servo", "tilt_gain_rad_per_us");
+  const auto nominal = [&](const char* rest_key, const char* gain_key) {
+    const double rest_us = reader.number(servo, "servo", rest_key);
+    if (!(rest_us >= kHobbyMin_us && rest_us <= kHobbyMax_us)) {
+      reader.fail(servo[rest_key], std::string("servo.") + rest_key,
+                  shortest_decimal(rest_us) + " us is outside the hobby servo range 500..2500 us");
+    }
+    return ServoMap(rest_us, reader.positive_number(servo, "servo", gain_key), kHobbyMin_us, kHobbyMax_us);
+  };
+  rig.pan_servo = nominal("pan_rest_us", "pan_gain_rad_per_us");
+  rig.tilt_servo = nominal("tilt_rest_us", "tilt_gain_rad_per_us");
   return rig;
 }
 
@@ -255,13 +262,6 @@ std::string frame_image_name(const std::string& folder, int frame) {
   return folder + name;
 }
 
-int find_rest_frame(const std::vector<DatasetFrame>& frames, const NominalServos& servo) {
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    if (frames[i].pan_us == servo.pan_rest_us && frames[i].tilt_us == servo.tilt_rest_us) return int(i);
-  }
-  return -1;
-}
-
 Dataset read_dataset(const std::filesystem::path& directory, const DatasetReadOptions& options) {
   if (!std::filesystem::is_directory(directory)) {
     throw FileError(directory.string() + ": not a dataset directory (it does not exist or is not a directory)");
@@ -286,11 +286,11 @@ Dataset read_dataset(const std::filesystem::path& directory, const DatasetReadOp
     if (options.check_images && !frame.color.empty()) check_image(directory, frame.color, dataset.rig, false, where);
     if (options.check_images && !frame.depth.empty()) check_image(directory, frame.depth, dataset.rig, true, where);
   }
-  dataset.rest_frame = find_rest_frame(dataset.frames, dataset.rig.servo);
+  dataset.rest_frame = split_sweeps(dataset.frames, dataset.rig.pan_servo.rest_us(), dataset.rig.tilt_servo.rest_us()).rest;
   if (dataset.rest_frame < 0 && options.require_rest_frame) {
     std::ostringstream message;
-    message << frames_path.string() << ": no frame has the rest pulses (pan " << dataset.rig.servo.pan_rest_us
-            << " us, tilt " << dataset.rig.servo.tilt_rest_us
+    message << frames_path.string() << ": no frame has the rest pulses (pan " << dataset.rig.pan_servo.rest_us()
+            << " us, tilt " << dataset.rig.tilt_servo.rest_us()
             << " us, from rig.yaml); the rest pose defines the world frame, so a dataset needs one";
     throw InputError(message.str());
   }
@@ -310,10 +310,10 @@ std::string format_rig(const DatasetRig& rig) {
   out << YAML::Key << "square_m" << YAML::Value << shortest_decimal(rig.board.square_m);
   out << YAML::EndMap;
   out << YAML::Key << "servo" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "pan_rest_us" << YAML::Value << shortest_decimal(rig.servo.pan_rest_us);
-  out << YAML::Key << "tilt_rest_us" << YAML::Value << shortest_decimal(rig.servo.tilt_rest_us);
-  out << YAML::Key << "pan_gain_rad_per_us" << YAML::Value << shortest_decimal(rig.servo.pan_gain_rad_per_us);
-  out << YAML::Key << "tilt_gain_rad_per_us" << YAML::Value << shortest_decimal(rig.servo.tilt_gain_rad_per_us);
+  out << YAML::Key << "pan_rest_us" << YAML::Value << shortest_decimal(rig.pan_servo.rest_us());
+  out << YAML::Key << "tilt_rest_us" << YAML::Value << shortest_decimal(rig.tilt_servo.rest_us());
+  out << YAML::Key << "pan_gain_rad_per_us" << YAML::Value << shortest_decimal(rig.pan_servo.gain_rad_per_us());
+  out << YAML::Key << "tilt_gain_rad_per_us" << YAML::Value << shortest_decimal(rig.tilt_servo.gain_rad_per_us());
   out << YAML::EndMap << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "pantilt/core/error.hpp"
+#include "pantilt/core/sweeps.hpp"
 #include "pantilt/io/atomic_file.hpp"
 
 namespace pantilt::report {
@@ -30,18 +31,6 @@ constexpr int kTop = 40;
 
 void text(cv::Mat& canvas, const std::string& line, cv::Point at, double scale = 0.5, const cv::Scalar& colour = kInk) {
   cv::putText(canvas, line, at, cv::FONT_HERSHEY_SIMPLEX, scale, colour, 1, cv::LINE_AA);
-}
-
-/// The frames of one sweep: the other servo at its rest pulse and this one moved.
-std::vector<std::size_t> sweep_frames(const calib::Input& input, bool pan) {
-  std::vector<std::size_t> frames;
-  for (std::size_t k = 0; k < input.frames.size(); ++k) {
-    const calib::Frame& f = input.frames[k];
-    const bool pan_moved = f.pan_us != input.pan_nominal.rest_us();
-    const bool tilt_moved = f.tilt_us != input.tilt_nominal.rest_us();
-    if (pan ? (pan_moved && !tilt_moved) : (tilt_moved && !pan_moved)) frames.push_back(k);
-  }
-  return frames;
 }
 
 /// The left panel: the rest image scaled by `scale` with corners, arcs and axes.
@@ -65,15 +54,9 @@ void draw_image_panel(cv::Mat& canvas, const calib::Input& input, const calib::R
     return p.allFinite() && p.x() > -camera.width && p.x() < 2 * camera.width && p.y() > -camera.height &&
            p.y() < 2 * camera.height;
   };
-  // The rest frame's corners (its pulses are the rest pulses).
-  const calib::Frame* rest = nullptr;
-  for (const calib::Frame& f : input.frames) {
-    if (f.pan_us == input.pan_nominal.rest_us() && f.tilt_us == input.tilt_nominal.rest_us()) {
-      rest = &f;
-      break;
-    }
-  }
-  if (rest == nullptr) return;
+  const SweepSplit sweeps = split_sweeps(input.frames, input.rig.pan_servo.rest_us(), input.rig.tilt_servo.rest_us());
+  if (sweeps.rest < 0) return;
+  const calib::Frame* rest = &input.frames[std::size_t(sweeps.rest)];
   std::map<std::pair<int, int>, Eigen::Vector3d> world;
   for (const calib::CornerMeasurement& c : rest->corners) {
     world[{c.row, c.col}] = c.camera_m;
@@ -81,17 +64,18 @@ void draw_image_panel(cv::Mat& canvas, const calib::Input& input, const calib::R
   }
   // Five corners' trajectories: the calibrated model swept over each sweep's angles (line),
   // and where the corner was measured in each frame of the sweep (dots).
-  const int last_row = input.board_rows - 1;
-  const int last_col = input.board_cols - 1;
+  const int last_row = input.rig.board.rows - 1;
+  const int last_col = input.rig.board.cols - 1;
   const std::pair<int, int> chosen[] = {{0, 0}, {0, last_col}, {last_row, 0}, {last_row, last_col}, {last_row / 2, last_col / 2}};
   for (const bool pan : {true, false}) {
-    const std::vector<std::size_t> frames = sweep_frames(input, pan);
+    const std::vector<int>& frames = pan ? sweeps.pan : sweeps.tilt;
     if (frames.empty()) continue;
     const ServoMap& servo = pan ? result.model.pan_servo : result.model.tilt_servo;
     double low = 0.0;
     double high = 0.0;
-    for (const std::size_t k : frames) {
-      const double angle = servo.angle_rad(pan ? input.frames[k].pan_us : input.frames[k].tilt_us);
+    for (const int k : frames) {
+      const calib::Frame& f = input.frames[std::size_t(k)];
+      const double angle = servo.angle_rad(pan ? f.pan_us : f.tilt_us);
       low = std::min(low, angle);
       high = std::max(high, angle);
     }
@@ -108,8 +92,8 @@ void draw_image_panel(cv::Mat& canvas, const calib::Input& input, const calib::R
         if (seen.z() > 0 && inside(pixel)) arc.push_back(to_panel(pixel));
       }
       cv::polylines(panel, arc, false, colour, 2, cv::LINE_AA);
-      for (const std::size_t k : frames) {
-        for (const calib::CornerMeasurement& c : input.frames[k].corners) {
+      for (const int k : frames) {
+        for (const calib::CornerMeasurement& c : input.frames[std::size_t(k)].corners) {
           if (c.row != corner.first || c.col != corner.second) continue;
           cv::circle(panel, to_panel(camera.project(c.camera_m)), 3, kInk, cv::FILLED, cv::LINE_AA);
         }

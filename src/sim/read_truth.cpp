@@ -35,8 +35,8 @@ Scenario read_truth(const std::filesystem::path& dataset) {
     nominal = ServoMap(rest_us, reader.positive_number(node, key, "nominal_gain_rad_per_us"), true_map.min_us(),
                         true_map.max_us());
   };
-  servo("pan_servo", s.pan_behaviour, s.pan_nominal, truth.pan_servo, rig.servo.pan_rest_us);
-  servo("tilt_servo", s.tilt_behaviour, s.tilt_nominal, truth.tilt_servo, rig.servo.tilt_rest_us);
+  servo("pan_servo", s.pan_behaviour, s.pan_nominal, truth.pan_servo, rig.pan_servo.rest_us());
+  servo("tilt_servo", s.tilt_behaviour, s.tilt_nominal, truth.tilt_servo, rig.tilt_servo.rest_us());
   const YAML::Node pose = reader.map(section, "truth", "world_T_board");
   const std::vector<double> rotation = reader.numbers(pose, "truth.world_T_board", "rotation", 9);
   s.world_T_board = Eigen::Isometry3d::Identity();
@@ -59,9 +59,7 @@ Scenario read_truth(const std::filesystem::path& dataset) {
     s.sensor.integer_depth_lookup = flag("integer_depth_lookup");
   }
   s.sensor.depth_scale_m = rig.depth_scale_m;
-  s.board.cols = rig.board.cols;
-  s.board.rows = rig.board.rows;
-  s.board.square_m = rig.board.square_m;
+  s.board = rig.board;
   return s;
 }
 

@@ -48,7 +48,7 @@ class Scene {
     background_normal_ = camera_T_world.linear().col(2);
     background_offset_ = background_normal_.dot(camera_T_world * Eigen::Vector3d(0, 0, s.background_z_m));
     const double sq = board_.square_m;
-    const double margin = board_.margin_squares * sq;
+    const double margin = s.board_margin_squares * sq;
     extent_min_ = Eigen::Vector2d(-sq - margin, -sq - margin);
     extent_max_ = Eigen::Vector2d(board_.cols * sq + margin, board_.rows * sq + margin);
   }
@@ -117,7 +117,7 @@ class Scene {
   }
 
  private:
-  Board board_;
+  Checkerboard board_;
   Eigen::Isometry3d board_T_camera_;
   Eigen::Isometry3d world_T_camera_;
   Eigen::Vector3d board_normal_;

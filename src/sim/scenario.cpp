@@ -16,7 +16,7 @@ namespace {
 
 /// A board `distance_m` ahead on the optical axis, centred, turned by small angles (deg) about
 /// the camera's x and y so that it is not exactly fronto-parallel.
-Eigen::Isometry3d board_ahead(const Board& board, double distance_m, double about_x_deg, double about_y_deg) {
+Eigen::Isometry3d board_ahead(const Checkerboard& board, double distance_m, double about_x_deg, double about_y_deg) {
   Eigen::Isometry3d world_T_board = Eigen::Isometry3d::Identity();
   world_T_board.linear() = (Eigen::AngleAxisd(deg_to_rad(about_y_deg), Eigen::Vector3d::UnitY()) *
                             Eigen::AngleAxisd(deg_to_rad(about_x_deg), Eigen::Vector3d::UnitX()))
@@ -35,7 +35,7 @@ ServoMap with_gain(const ServoMap& map, double gain_rad_per_us) {
 bool board_visible(const Scenario& s, double pan_rad, double tilt_rad, double margin) {
   const PinholeCamera& camera = s.truth.camera;
   const double sq = s.board.square_m;
-  const double m = s.board.margin_squares * sq;
+  const double m = s.board_margin_squares * sq;
   const Eigen::Vector2d low(-sq - m, -sq - m);
   const Eigen::Vector2d high(s.board.cols * sq + m, s.board.rows * sq + m);
   constexpr int kSamples = 8;  // along each side of the outline (distortion bends it)
@@ -86,7 +86,8 @@ Scenario paper_scenario(std::uint64_t seed) {
   s.truth.tilt_servo = with_gain(s.tilt_nominal, s.tilt_nominal.gain_rad_per_us() * 0.98);
   s.pan_behaviour = {3.0, 1.0, 0.3};
   s.tilt_behaviour = {3.0, 1.0, 0.3};
-  s.board = Board{10, 7, 0.1, 0.75};
+  s.board = Checkerboard{10, 7, 0.1};
+  s.board_margin_squares = 0.75;
   s.world_T_board = board_ahead(s.board, 2.0, 3.0, -4.0);
   s.background_z_m = 3.2;
   s.sensor.holes_per_frame = 3;
@@ -123,7 +124,8 @@ Scenario desk_scenario(std::uint64_t seed) {
                           with_gain(tilt_nominal, tilt_nominal.gain_rad_per_us() * 0.97), camera};
   s.pan_behaviour = {4.0, 2.0, 0.5};
   s.tilt_behaviour = {4.0, 2.0, 0.5};
-  s.board = Board{9, 6, 0.025, 0.75};
+  s.board = Checkerboard{9, 6, 0.025};
+  s.board_margin_squares = 0.75;
   s.world_T_board = board_ahead(s.board, 0.7, -2.0, 3.0);
   s.background_z_m = 1.3;
   s.sensor.has_depth = false;
@@ -154,7 +156,8 @@ Scenario random_scenario(std::uint64_t seed) {
   const double margin = 0.75;
   const double across = uniform(rng, 0.2, 0.35) * s.truth.camera.width / s.truth.camera.fx * distance / (cols + 1 + 2 * margin);
   const double down = 0.45 * s.truth.camera.height / s.truth.camera.fy * distance / (rows + 1 + 2 * margin);
-  s.board = Board{cols, rows, std::min(across, down), margin};
+  s.board = Checkerboard{cols, rows, std::min(across, down)};
+  s.board_margin_squares = margin;
   s.world_T_board = board_ahead(s.board, distance, uniform(rng, -5, 5), uniform(rng, -5, 5));
   s.background_z_m = distance * uniform(rng, 1.3, 2.0);
   s.sensor.holes_per_frame = 2;
@@ -254,6 +257,10 @@ std::vector<FrameObservation> observe_sweep(const Scenario& s) {
     frames.push_back(observe_frame(s, int(k), pan_us, tilt_us, rig.move_to(pan_us, tilt_us), kCornerStream));
   }
   return frames;
+}
+
+NominalRig nominal_rig(const Scenario& scenario) {
+  return {scenario.truth.camera, scenario.board, scenario.pan_nominal, scenario.tilt_nominal};
 }
 
 PanTiltModel true_calibration(const Scenario& scenario) {

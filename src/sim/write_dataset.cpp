@@ -107,12 +107,16 @@ std::string format_truth(const Scenario& s, const std::vector<FrameObservation>&
 }
 
 io::DatasetRig dataset_rig(const Scenario& s) {
+  // rig.yaml holds each servo's rest pulse and gain; its maps span the hobby range.
+  const auto as_in_rig_yaml = [](const ServoMap& nominal) {
+    return ServoMap(nominal.rest_us(), nominal.gain_rad_per_us(), kHobbyMin_us, kHobbyMax_us);
+  };
   io::DatasetRig rig;
   rig.camera = s.truth.camera;
+  rig.board = s.board;
+  rig.pan_servo = as_in_rig_yaml(s.pan_nominal);
+  rig.tilt_servo = as_in_rig_yaml(s.tilt_nominal);
   rig.depth_scale_m = s.sensor.depth_scale_m;
-  rig.board = {s.board.cols, s.board.rows, s.board.square_m};
-  rig.servo = {s.pan_nominal.rest_us(), s.tilt_nominal.rest_us(), s.pan_nominal.gain_rad_per_us(),
-               s.tilt_nominal.gain_rad_per_us()};
   return rig;
 }
 

@@ -41,7 +41,7 @@ TEST_F(PtSim, WritesAReadableDatasetWithItsTruth) {
   const PanTiltModel truth = io::read_calibration(out / "truth.yaml").model;
   const sim::Scenario scenario = sim::paper_scenario(3);
   EXPECT_NEAR((truth.pan_axis.direction() - scenario.truth.pan_axis.direction()).norm(), 0.0, 1e-15);
-  EXPECT_NEAR(truth.pan_servo.gain_rad_per_us() / dataset.rig.servo.pan_gain_rad_per_us, 1.03, 1e-12);
+  EXPECT_NEAR(truth.pan_servo.gain_rad_per_us() / dataset.rig.pan_servo.gain_rad_per_us(), 1.03, 1e-12);
 }
 
 TEST_F(PtSim, SameSeedSameBytes) {
@@ -60,7 +60,7 @@ TEST_F(PtSim, OverridesReachTheDataset) {
   EXPECT_EQ(dataset.frames.size(), 14u);
   EXPECT_TRUE(dataset.frames[1].depth.empty());
   const PanTiltModel truth = io::read_calibration(out / "truth.yaml").model;
-  EXPECT_NEAR(truth.pan_servo.gain_rad_per_us() / dataset.rig.servo.pan_gain_rad_per_us, 0.95, 1e-12);
+  EXPECT_NEAR(truth.pan_servo.gain_rad_per_us() / dataset.rig.pan_servo.gain_rad_per_us(), 0.95, 1e-12);
 }
 
 TEST_F(PtSim, BadInputExitsTwoAndWritesNothing) {

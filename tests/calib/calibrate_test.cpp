@@ -50,9 +50,9 @@ TEST(Calibrate, AMoveAtALeftOutFrameStillSetsTheApproachForTheBacklash) {
   s.pan_behaviour = s.tilt_behaviour = {/*backlash_us=*/3.0, 0.0, 0.0};  // so the sweep fits exactly
   const std::vector<sim::FrameObservation> sweep = sim::observe_sweep(s);
   io::Dataset dataset;
-  dataset.rig.board = {s.board.cols, s.board.rows, s.board.square_m};
-  dataset.rig.servo = {s.pan_nominal.rest_us(), s.tilt_nominal.rest_us(), s.pan_nominal.gain_rad_per_us(),
-                       s.tilt_nominal.gain_rad_per_us()};
+  dataset.rig.board = s.board;
+  dataset.rig.pan_servo = ServoMap(s.pan_nominal.rest_us(), s.pan_nominal.gain_rad_per_us(), kHobbyMin_us, kHobbyMax_us);
+  dataset.rig.tilt_servo = ServoMap(s.tilt_nominal.rest_us(), s.tilt_nominal.gain_rad_per_us(), kHobbyMin_us, kHobbyMax_us);
   dataset.rig.camera = s.truth.camera;
   // Frame 1 is pan's first pose, the take-up from above; frame 2 arrives from below, from it.
   ASSERT_NE(sweep[1].pan_us, s.pan_nominal.rest_us());
@@ -92,7 +92,7 @@ TEST(Calibrate, AMoveAtALeftOutFrameStillSetsTheApproachForTheBacklash) {
 // moved, and it arrived from above.
 TEST(Calibrate, AServoThatWentAwayAndBackAtALeftOutFrameArrivesFromThere) {
   io::Dataset dataset;
-  dataset.rig.servo = {1500.0, 1500.0, 0.0016, 0.0016};
+  dataset.rig.pan_servo = dataset.rig.tilt_servo = ServoMap(1500.0, 0.0016, kHobbyMin_us, kHobbyMax_us);
   for (const auto& [frame, pan_us] : {std::pair{0, 1500.0}, {1, 1600.0}, {2, 1700.0}, {3, 1600.0}}) {
     dataset.frames.push_back({frame, pan_us, 1500.0, "", ""});
   }

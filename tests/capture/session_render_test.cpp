@@ -36,8 +36,8 @@ TEST(Session, SweepsInThePlannedOrderAndWritesTheDatasetAsItGoes) {
 
   // The moves: the plan for the ranges chosen, then back to rest.
   std::vector<std::pair<double, double>> expected =
-      sweep_plan(rig.servo.pan_rest_us, rig.servo.tilt_rest_us, result.pan, result.tilt);
-  expected.emplace_back(rig.servo.pan_rest_us, rig.servo.tilt_rest_us);
+      sweep_plan(rig.pan_servo.rest_us(), rig.tilt_servo.rest_us(), result.pan, result.tilt);
+  expected.emplace_back(rig.pan_servo.rest_us(), rig.tilt_servo.rest_us());
   EXPECT_EQ(link.moves, expected);
   EXPECT_EQ(result.frames, 15);
   EXPECT_EQ(result.frames_with_board, 15);

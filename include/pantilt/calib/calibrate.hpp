@@ -25,6 +25,7 @@
 #include <optional>
 #include <vector>
 
+#include "pantilt/core/nominal_rig.hpp"
 #include "pantilt/core/pan_tilt_model.hpp"
 
 namespace pantilt::calib {
@@ -65,13 +66,10 @@ struct Frame {
 };
 
 struct Input {
-  int board_cols = 0;
-  int board_rows = 0;
-  double square_m = 0.0;
-  /// The nominal servo maps (rest pulses define the world; gains are the datasheet's).
-  ServoMap pan_nominal;
-  ServoMap tilt_nominal;
-  PinholeCamera camera;  ///< carried into the calibration file
+  /// The board, the nominal servo maps (rest pulses define the world; gains are the
+  /// datasheet's; their limits are carried into the calibration) and the camera (carried into
+  /// the calibration file).
+  NominalRig rig;
   NoiseModel noise;
   std::vector<Frame> frames;
 };

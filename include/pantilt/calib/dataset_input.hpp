@@ -22,13 +22,7 @@ inline Input input_from_dataset(const io::Dataset& dataset, const std::vector<io
                                 const std::vector<Eigen::Matrix3d>& covariances, const NoiseModel& noise) {
   const io::DatasetRig& rig = dataset.rig;
   Input input;
-  input.board_cols = rig.board.cols;
-  input.board_rows = rig.board.rows;
-  input.square_m = rig.board.square_m;
-  const auto nominal = [](double rest_us, double gain) { return ServoMap(rest_us, gain, 500.0, 2500.0); };
-  input.pan_nominal = nominal(rig.servo.pan_rest_us, rig.servo.pan_gain_rad_per_us);
-  input.tilt_nominal = nominal(rig.servo.tilt_rest_us, rig.servo.tilt_gain_rad_per_us);
-  input.camera = rig.camera;
+  input.rig = rig;
   input.noise = noise;
   input.noise.fx_px = rig.camera.fx;
   std::map<int, std::size_t> index_of_frame;
@@ -53,8 +47,8 @@ inline Input input_from_dataset(const io::Dataset& dataset, const std::vector<io
     std::ptrdiff_t start = -1;
     double from_us = 0.0;
   };
-  Run pan_run{rig.servo.pan_rest_us};
-  Run tilt_run{rig.servo.tilt_rest_us};
+  Run pan_run{rig.pan_servo.rest_us()};
+  Run tilt_run{rig.tilt_servo.rest_us()};
   std::ptrdiff_t last_kept = -1;
   for (std::size_t k = 0; k < all.size(); ++k) {
     Frame& f = all[k];

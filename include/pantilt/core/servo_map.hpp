@@ -31,6 +31,11 @@ namespace pantilt {
 /// The firmware's pulse resolution: Timer1 ticks of 0.5 us (prescaler 8 at 16 MHz).
 inline constexpr double kPulseStep_us = 0.5;
 
+/// The pulse range of hobby servos, which the firmware never leaves (its hard limits): the
+/// limits of a nominal map when the user gives none.
+inline constexpr double kHobbyMin_us = 500.0;
+inline constexpr double kHobbyMax_us = 2500.0;
+
 /// Rounds a pulse width to the nearest step the firmware can make (ties away from zero).
 inline double quantise_pulse_us(double pulse_us) {
   return std::round(pulse_us / kPulseStep_us) * kPulseStep_us;
@@ -39,7 +44,7 @@ inline double quantise_pulse_us(double pulse_us) {
 class ServoMap {
  public:
   /// A 1500 us centred servo of 0.09 deg/us over 500..2500 us (the common hobby servo).
-  ServoMap() : ServoMap(1500.0, deg_to_rad(0.09), 500.0, 2500.0) {}
+  ServoMap() : ServoMap(1500.0, deg_to_rad(0.09), kHobbyMin_us, kHobbyMax_us) {}
 
   /// Throws InputError when an invariant does not hold.
   ServoMap(double rest_us, double gain_rad_per_us, double min_us, double max_us,

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "pantilt/core/pinhole_camera.hpp"
+#include "pantilt/core/nominal_rig.hpp"
 
 namespace pantilt::io {
 
@@ -22,25 +22,11 @@ inline constexpr const char* kDatasetFormat = "pantilt-dataset/1";
 inline constexpr const char* kFramesHeader = "frame,pan_us,tilt_us,color,depth";
 inline constexpr const char* kCornersHeader = "frame,row,col,x_m,y_m,z_m";
 
-struct DatasetBoard {
-  int cols = 0;  ///< inner corners along x
-  int rows = 0;  ///< inner corners along y
-  double square_m = 0.0;
-};
-
-/// The servo maps the user believes in (datasheet gain around the rest pulse).
-struct NominalServos {
-  double pan_rest_us = 1500.0;
-  double tilt_rest_us = 1500.0;
-  double pan_gain_rad_per_us = 0.0;
-  double tilt_gain_rad_per_us = 0.0;
-};
-
-struct DatasetRig {
-  PinholeCamera camera;
+/// rig.yaml: the nominal rig (core/nominal_rig.hpp; its servo maps over the hobby range
+/// kHobbyMin_us..kHobbyMax_us, rig.yaml gives their rest pulses and gains) and the unit of the
+/// depth images.
+struct DatasetRig : NominalRig {
   double depth_scale_m = 0.001;
-  DatasetBoard board;
-  NominalServos servo;
 };
 
 struct DatasetFrame {
@@ -98,9 +84,6 @@ std::string format_corners(const std::vector<DatasetCorner>& corners);
 
 /// The conventional relative path of a frame's image: "color/frame_007.png".
 std::string frame_image_name(const std::string& folder, int frame);
-
-/// The index of the first frame whose pulses equal the rest pulses, or -1.
-int find_rest_frame(const std::vector<DatasetFrame>& frames, const NominalServos& servo);
 
 /// What a PNG file's header says (width, height, bit depth, channels); InputError naming the
 /// file when it is not a PNG, FileError when it cannot be read.

@@ -16,12 +16,7 @@ namespace pantilt::sim {
 /// and the RGB-D noise model of its sensor.
 inline calib::Input calibration_rig(const Scenario& s) {
   calib::Input input;
-  input.board_cols = s.board.cols;
-  input.board_rows = s.board.rows;
-  input.square_m = s.board.square_m;
-  input.pan_nominal = s.pan_nominal;
-  input.tilt_nominal = s.tilt_nominal;
-  input.camera = s.truth.camera;
+  input.rig = nominal_rig(s);
   input.noise.kind = calib::NoiseModel::Kind::rgbd;
   input.noise.pixel_sigma_px = std::max(s.sensor.pixel_sigma_px, 0.01);  // > 0: a noise-free sweep still whitens
   input.noise.fx_px = s.truth.camera.fx;

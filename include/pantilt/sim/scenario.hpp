@@ -24,6 +24,8 @@
 #include <string>
 #include <vector>
 
+#include "pantilt/core/checkerboard.hpp"
+#include "pantilt/core/nominal_rig.hpp"
 #include "pantilt/core/pan_tilt_model.hpp"
 #include "pantilt/sim/random.hpp"
 
@@ -38,20 +40,6 @@ struct ServoBehaviour {
   double deadband_us = 0.0;
   /// Pulse jitter (standard deviation) added to each move.
   double jitter_us = 0.0;
-};
-
-/// A checkerboard: `cols` x `rows` inner corners (x along cols, y along rows) of `square_m`.
-/// Board frame: origin at inner corner (row 0, col 0), x along the columns, y along the
-/// rows, z into the board (away from a camera that sees it), as OpenCV's object points.
-struct Board {
-  int cols = 10;
-  int rows = 7;
-  double square_m = 0.1;
-  /// White margin around the outermost squares, in squares (a detector needs a quiet border).
-  double margin_squares = 0.75;
-
-  Eigen::Vector3d corner_m(int row, int col) const { return Eigen::Vector3d(col * square_m, row * square_m, 0.0); }
-  int corner_count() const { return cols * rows; }
 };
 
 /// The sensor's imperfections; each part switches off on its own.
@@ -82,7 +70,10 @@ struct Scenario {
   /// What the user believes: the nominal servo maps (rest pulse, datasheet gain, limits).
   ServoMap pan_nominal;
   ServoMap tilt_nominal;
-  Board board;
+  Checkerboard board;
+  /// White margin around the board's outermost squares, in squares (a detector needs a quiet
+  /// border; the renderer draws it and the sweep keeps it in view).
+  double board_margin_squares = 0.75;
   Eigen::Isometry3d world_T_board = Eigen::Isometry3d::Identity();
   /// A plane behind the board (distance along the optical axis at rest), for depth and colour.
   double background_z_m = 3.0;
@@ -180,6 +171,10 @@ std::vector<std::pair<double, double>> sweep_pulses(const Scenario& scenario);
 /// Runs the sweep on the true rig: settles the servos (behaviour drawn from the seed) and
 /// observes the board. Deterministic for the scenario's seed.
 std::vector<FrameObservation> observe_sweep(const Scenario& scenario);
+
+/// What the rig's user believes of it: the true camera (the synthetic rig's intrinsics are
+/// known), the board and the nominal servo maps.
+NominalRig nominal_rig(const Scenario& scenario);
 
 /// The calibration a perfect calibrator would return: the true axes, the true servo maps (gain
 /// and backlash) with the nominal limits, the camera.
