@@ -40,6 +40,7 @@ add_library(pantilt_io
   src/io/atomic_file.cpp
   src/io/calibration_file.cpp
   src/io/dataset.cpp
+  src/io/truth_file.cpp
   src/io/urdf.cpp
   src/io/yaml_reader.cpp)
 add_library(pantilt::io ALIAS pantilt_io)
@@ -52,20 +53,19 @@ add_library(pantilt::sim ALIAS pantilt_sim)
 set_target_properties(pantilt_sim PROPERTIES EXPORT_NAME sim OUTPUT_NAME pantilt_sim)
 target_link_libraries(pantilt_sim PUBLIC pantilt_core)
 
-# --- pantilt::render: the synthetic rig's images and dataset on disk, OpenCV -----------------
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio)
-add_library(pantilt_render src/sim/render.cpp src/sim/write_dataset.cpp src/sim/read_truth.cpp)
-add_library(pantilt::render ALIAS pantilt_render)
-set_target_properties(pantilt_render PROPERTIES EXPORT_NAME render OUTPUT_NAME pantilt_render)
-target_link_libraries(pantilt_render PUBLIC pantilt_sim pantilt_io ${OpenCV_LIBS} PRIVATE yaml-cpp)
-target_include_directories(pantilt_render PRIVATE ${PROJECT_SOURCE_DIR}/src)
-
 # --- pantilt::vision: checkerboard corners in images, in 3D from depth or PnP, OpenCV --------
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio)
 add_library(pantilt_vision src/vision/board_detection.cpp src/vision/corner_order.cpp src/vision/corners_3d.cpp
                            src/vision/dataset_corners.cpp)
 add_library(pantilt::vision ALIAS pantilt_vision)
 set_target_properties(pantilt_vision PROPERTIES EXPORT_NAME vision OUTPUT_NAME pantilt_vision)
 target_link_libraries(pantilt_vision PUBLIC pantilt_core pantilt_io ${OpenCV_LIBS})
+
+# --- pantilt::render: the synthetic rig's images, measured corners and datasets on disk, OpenCV --
+add_library(pantilt_render src/sim/render.cpp src/sim/measured_corners.cpp src/sim/write_dataset.cpp src/sim/truth.cpp)
+add_library(pantilt::render ALIAS pantilt_render)
+set_target_properties(pantilt_render PROPERTIES EXPORT_NAME render OUTPUT_NAME pantilt_render)
+target_link_libraries(pantilt_render PUBLIC pantilt_sim pantilt_io pantilt_vision ${OpenCV_LIBS})
 
 # --- pantilt::calib: the axis and servo calibration, Ceres -----------------------------------
 find_package(Ceres 2.1 REQUIRED)
@@ -74,8 +74,15 @@ add_library(pantilt::calib ALIAS pantilt_calib)
 set_target_properties(pantilt_calib PROPERTIES EXPORT_NAME calib OUTPUT_NAME pantilt_calib)
 target_link_libraries(pantilt_calib PUBLIC pantilt_core PRIVATE Ceres::ceres)
 
-# --- pantilt::report: the calibration report picture, OpenCV --------------------------------
-add_library(pantilt_report src/report/calibration_report.cpp)
+# --- pantilt::pipeline: a dataset (or a simulated sweep) to the calibrator's input and on to a
+# calibration, the one way pt_calibrate, pt_eval and the live session go -----------------------
+add_library(pantilt_pipeline src/pipeline/calibration_input.cpp src/pipeline/calibrate_dataset.cpp)
+add_library(pantilt::pipeline ALIAS pantilt_pipeline)
+set_target_properties(pantilt_pipeline PROPERTIES EXPORT_NAME pipeline OUTPUT_NAME pantilt_pipeline)
+target_link_libraries(pantilt_pipeline PUBLIC pantilt_calib pantilt_io pantilt_sim pantilt_vision PRIVATE pantilt_render)
+
+# --- pantilt::report: the calibration's summary and report picture, OpenCV --------------------
+add_library(pantilt_report src/report/calibration_report.cpp src/report/calibration_summary.cpp)
 add_library(pantilt::report ALIAS pantilt_report)
 set_target_properties(pantilt_report PROPERTIES EXPORT_NAME report OUTPUT_NAME pantilt_report)
 target_link_libraries(pantilt_report PUBLIC pantilt_core pantilt_calib ${OpenCV_LIBS} PRIVATE pantilt_io)
@@ -83,7 +90,7 @@ target_link_libraries(pantilt_report PUBLIC pantilt_core pantilt_calib ${OpenCV_
 # --- pantilt::eval: the paper's targeting experiment on the synthetic rig (pt_eval), not installed --
 add_library(pantilt_eval STATIC src/eval/targeting.cpp src/eval/chart.cpp)
 add_library(pantilt::eval ALIAS pantilt_eval)
-target_link_libraries(pantilt_eval PUBLIC pantilt_sim pantilt_calib ${OpenCV_LIBS} PRIVATE pantilt_render pantilt_vision pantilt_io)
+target_link_libraries(pantilt_eval PUBLIC pantilt_sim pantilt_calib ${OpenCV_LIBS} PRIVATE pantilt_pipeline pantilt_render pantilt_io)
 
 # --- pantilt::device: the serial link to the firmware, libserial (pkg-config only) ------------
 find_package(PkgConfig REQUIRED)
@@ -116,7 +123,7 @@ endif()
 add_library(pantilt_pantilt INTERFACE)
 add_library(pantilt::pantilt ALIAS pantilt_pantilt)
 set_target_properties(pantilt_pantilt PROPERTIES EXPORT_NAME pantilt)
-target_link_libraries(pantilt_pantilt INTERFACE pantilt_core pantilt_io pantilt_sim pantilt_render pantilt_vision pantilt_calib pantilt_report pantilt_device pantilt_capture)
+target_link_libraries(pantilt_pantilt INTERFACE pantilt_core pantilt_io pantilt_sim pantilt_render pantilt_vision pantilt_calib pantilt_pipeline pantilt_report pantilt_device pantilt_capture)
 
 # --- the firmware: cross-compiled with avr-gcc when it is present (firmware/CMakeLists.txt) ----
 find_program(PANTILT_AVR_GCC avr-gcc)
@@ -169,7 +176,7 @@ endif()
 
 # --- install and the exported package ------------------------------------------------------
 set(PANTILT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pantilt)
-install(TARGETS pantilt_core pantilt_io pantilt_sim pantilt_render pantilt_vision pantilt_calib pantilt_report pantilt_device pantilt_capture pantilt_pantilt EXPORT pantiltTargets
+install(TARGETS pantilt_core pantilt_io pantilt_sim pantilt_render pantilt_vision pantilt_calib pantilt_pipeline pantilt_report pantilt_device pantilt_capture pantilt_pantilt EXPORT pantiltTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -14,8 +14,8 @@ target_link_libraries(pt_sim PRIVATE pantilt::render pantilt_apps_common CLI11::
 install(TARGETS pt_sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 add_executable(pt_calibrate pt_calibrate/main.cpp pt_calibrate/calibrate_command.cpp pt_calibrate/live_session.cpp)
-target_link_libraries(pt_calibrate PRIVATE pantilt::calib pantilt::vision pantilt::report pantilt::capture pantilt::device
-                                           pantilt::io pantilt_apps_common CLI11::CLI11)
+target_link_libraries(pt_calibrate PRIVATE pantilt::pipeline pantilt::report pantilt::capture pantilt::device pantilt::io
+                                           pantilt_apps_common CLI11::CLI11)
 install(TARGETS pt_calibrate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 add_executable(pt_eval pt_eval/main.cpp pt_eval/eval_command.cpp)

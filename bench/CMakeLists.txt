@@ -9,10 +9,10 @@ add_executable(bench_render bench_render.cpp)
 target_link_libraries(bench_render PRIVATE pantilt::render)
 
 add_executable(bench_calibrate bench_calibrate.cpp)
-target_link_libraries(bench_calibrate PRIVATE pantilt::calib pantilt::sim)
+target_link_libraries(bench_calibrate PRIVATE pantilt::calib pantilt::pipeline pantilt::sim)
 
 add_executable(bench_vision bench_vision.cpp)
-target_link_libraries(bench_vision PRIVATE pantilt::vision pantilt::render pantilt::calib)
+target_link_libraries(bench_vision PRIVATE pantilt::vision pantilt::render pantilt::calib pantilt::pipeline)
 
 # The firmware's round trips on the simulated board (needs the ELF and libsimavr).
 if(TARGET pantilt_fwsim)

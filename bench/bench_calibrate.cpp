@@ -15,14 +15,16 @@
 
 #include "pantilt/calib/calibrate.hpp"
 #include "pantilt/core/units.hpp"
-#include "pantilt/sim/calibration_input.hpp"
+#include "pantilt/pipeline/calibration_input.hpp"
 #include "pantilt/sim/scenario.hpp"
 
 namespace {
 
 using namespace pantilt;
 
-calib::Input input_from(const sim::Scenario& s, bool noisy) { return sim::calibration_input(s, sim::observe_sweep(s), noisy); }
+calib::Input input_from(const sim::Scenario& s, bool noisy) {
+  return pipeline::input_from_sweep(s, sim::observe_sweep(s), noisy ? pipeline::SweepCorners::measured : pipeline::SweepCorners::truth);
+}
 
 struct Errors {
   double direction = 0, point = 0, gain = 0;

@@ -12,7 +12,7 @@
 #include <thread>
 #include <vector>
 
-#include "pantilt/sim/render.hpp"
+#include "pantilt/sim/dataset_writer.hpp"
 
 namespace {
 

@@ -17,8 +17,9 @@
 #include <unistd.h>
 
 #include "pantilt/calib/calibrate.hpp"
-#include "pantilt/calib/dataset_input.hpp"
 #include "pantilt/io/dataset.hpp"
+#include "pantilt/pipeline/calibration_input.hpp"
+#include "pantilt/sim/dataset_writer.hpp"
 #include "pantilt/sim/render.hpp"
 #include "pantilt/vision/board_detection.hpp"
 #include "pantilt/vision/corners_3d.hpp"
@@ -41,7 +42,7 @@ double median_ms(int repeats, const std::function<void()>& work) {
 
 /// The calibrator's input from the corners found (RGB-D: the default noise model).
 calib::Input input_of(const io::Dataset& d, const vision::DatasetCorners& found) {
-  return calib::input_from_dataset(d, found.all_corners(), {}, calib::NoiseModel{});
+  return pipeline::input_from_dataset(d, found.all_corners(), {}, calib::NoiseModel{});
 }
 
 }  // namespace

@@ -101,7 +101,7 @@ pantilt_add_test(capture_render_test
 
 pantilt_add_test(eval_test
   SOURCES eval/targeting_test.cpp
-  LIBRARIES pantilt::eval pantilt::render)
+  LIBRARIES pantilt::eval pantilt::pipeline pantilt::render)
 
 pantilt_add_test(sim_test
   SOURCES sim/scenario_test.cpp io/dataset_test.cpp
@@ -114,7 +114,7 @@ pantilt_add_test(render_test
 
 pantilt_add_test(calib_test
   SOURCES calib/calibrate_test.cpp
-  LIBRARIES pantilt::calib pantilt::sim)
+  LIBRARIES pantilt::calib pantilt::pipeline pantilt::sim)
 
 # The internal pieces of pantilt::calib (its cost functions and covariance), built from source.
 # The library's internals (FitCovariance is in pantilt_calib, a static library: linked, not
@@ -125,7 +125,7 @@ pantilt_add_test(calib_internal_test
 
 pantilt_add_test(calib_monte_carlo_test
   SOURCES calib/monte_carlo_test.cpp
-  LIBRARIES pantilt::calib pantilt::sim
+  LIBRARIES pantilt::calib pantilt::pipeline pantilt::sim
   LABELS slow)
 
 pantilt_add_test(vision_test

@@ -11,7 +11,9 @@
 
 #include "capture/cameras.hpp"
 #include "pantilt/core/error.hpp"
+#include "pantilt/sim/dataset_writer.hpp"
 #include "pantilt/sim/render.hpp"
+#include "pantilt/sim/truth.hpp"
 
 namespace pantilt::capture {
 namespace {

@@ -10,42 +10,18 @@
 #include "pantilt/core/error.hpp"
 #include "pantilt/core/parallel_for.hpp"
 #include "pantilt/core/sweeps.hpp"
-#include "pantilt/calib/dataset_input.hpp"
 #include "pantilt/io/dataset.hpp"
-#include "pantilt/sim/calibration_input.hpp"
-#include "pantilt/sim/render.hpp"
-#include "pantilt/vision/corners_3d.hpp"
-#include "pantilt/vision/dataset_corners.hpp"
+#include "pantilt/pipeline/calibrate_dataset.hpp"
+#include "pantilt/sim/measured_corners.hpp"
+#include "pantilt/sim/truth.hpp"
 
 namespace pantilt::eval {
 namespace {
 
-/// The frame's corners in 3D as the camera measures them: depth, or PnP on an RGB-only rig.
-struct Measured3d {
-  std::vector<Eigen::Vector3d> camera_m;
-  std::vector<Eigen::Matrix3d> covariance_m2;  ///< PnP only
-};
-
-Measured3d measure_3d(const sim::Scenario& s, const sim::FrameObservation& frame) {
-  Measured3d measured;
-  if (s.sensor.has_depth) {
-    for (const sim::CornerObservation& c : frame.corners) measured.camera_m.push_back(c.camera_m);
-    return measured;
-  }
-  std::vector<Eigen::Vector2d> pixels;
-  for (const sim::CornerObservation& c : frame.corners) pixels.push_back(c.pixel);
-  const std::optional<vision::PnpCorners> pnp = vision::corners_from_pnp(
-      pixels, s.board.cols, s.board.rows, s.board.square_m, s.truth.camera, std::max(s.sensor.pixel_sigma_px, 0.01));
-  if (!pnp) throw Error("frame " + std::to_string(frame.frame) + ": PnP of the simulated board failed");
-  measured.camera_m = pnp->camera_m;
-  measured.covariance_m2 = pnp->covariance_m2;
-  return measured;
-}
-
 /// Where the frame's corner `i` is measured in 3D: its depth reading, or (RGB only) its
 /// place in the board's PnP pose, which needs the whole frame.
 Eigen::Vector3d measured_corner(const sim::Scenario& s, const sim::FrameObservation& frame, std::size_t i) {
-  return s.sensor.has_depth ? frame.corners[i].camera_m : measure_3d(s, frame).camera_m[i];
+  return s.sensor.has_depth ? frame.corners[i].camera_m : sim::measured_corners(s, frame).camera_m[i];
 }
 
 double mean(const std::vector<double>& values) {
@@ -163,24 +139,6 @@ std::vector<TargetOutcome> run_targeting(const sim::Scenario& scenario, const Pa
   return outcomes;
 }
 
-calib::Input measured_input(const sim::Scenario& s, const std::vector<sim::FrameObservation>& sweep) {
-  calib::Input input = sim::calibration_rig(s);
-  // RGB only: the PnP corners carry their own covariances; the isotropic model is unused.
-  if (!s.sensor.has_depth) input.noise.kind = calib::NoiseModel::Kind::isotropic;
-  for (const sim::FrameObservation& f : sweep) {
-    const Measured3d measured = measure_3d(s, f);
-    // Every frame of the sweep is kept, so each servo arrives from the frame before.
-    calib::Frame frame{f.frame, f.pan_us, f.tilt_us, {}, std::nullopt, std::nullopt};
-    for (std::size_t i = 0; i < f.corners.size(); ++i) {
-      frame.corners.push_back({f.corners[i].row, f.corners[i].col, measured.camera_m[i],
-                               measured.covariance_m2.empty() ? Eigen::Matrix3d::Zero().eval()
-                                                              : measured.covariance_m2[i]});
-    }
-    input.frames.push_back(frame);
-  }
-  return input;
-}
-
 std::vector<Eigen::Vector3d> rest_targets(const calib::Input& input) {
   const int rest = split_sweeps(input.frames, input.rig.pan_servo.rest_us(), input.rig.tilt_servo.rest_us()).rest;
   if (rest < 0) throw InputError("the sweep has no rest frame (both servos at their rest pulse)");
@@ -288,7 +246,7 @@ Experiment run_experiment(const std::string& preset, const ExperimentOptions& op
       options.seeds.size(), options.threads,
       [&](std::size_t k) {
         const sim::Scenario scenario = sim::scenario_by_name(preset, options.seeds[k]);
-        const calib::Input input = measured_input(scenario, sim::observe_sweep(scenario));
+        const calib::Input input = pipeline::input_from_sweep(scenario, sim::observe_sweep(scenario));
         const std::vector<Eigen::Vector3d> targets = rest_targets(input);
         const std::string label = preset + " seed " + std::to_string(scenario.seed);
         for (const Method method : options.methods) {
@@ -305,23 +263,13 @@ Experiment run_experiment_on_dataset(const std::filesystem::path& directory, con
   check_options(options);
   const sim::Scenario truth = sim::read_truth(directory);
   const io::Dataset dataset = io::read_dataset(directory);
-  const bool has_images = dataset.has_images();
-  calib::NoiseModel noise;
-  noise.pixel_sigma_px = std::max(truth.sensor.pixel_sigma_px, 0.01);
-  calib::Input input;
-  if (has_images) {
-    vision::CornerOptions corner_options;
-    corner_options.threads = options.threads;
-    corner_options.pixel_sigma_px = noise.pixel_sigma_px;
-    const vision::DatasetCorners found = vision::dataset_corners(dataset, corner_options);
-    noise.kind = found.mode == vision::CornerMode::rgbd ? calib::NoiseModel::Kind::rgbd : calib::NoiseModel::Kind::isotropic;
-    input = calib::input_from_dataset(dataset, found.all_corners(), found.all_covariances(), noise);
-  } else if (dataset.has_corners) {
-    noise.kind = truth.sensor.has_depth ? calib::NoiseModel::Kind::rgbd : calib::NoiseModel::Kind::isotropic;
-    input = calib::input_from_dataset(dataset, dataset.corners, {}, noise);
-  } else {
-    throw InputError(directory.string() + ": frames.csv names no images and there is no corners.csv");
-  }
+  // Every method calibrates from the dataset as pt_calibrate does, with the noise model of the
+  // sensor the truth describes.
+  pipeline::DatasetOptions input_options;
+  input_options.noise.choice = truth.sensor.has_depth ? pipeline::NoiseChoice::rgbd : pipeline::NoiseChoice::isotropic;
+  input_options.noise.pixel_sigma_px = std::max(truth.sensor.pixel_sigma_px, 0.01);
+  input_options.threads = options.threads;
+  const calib::Input input = pipeline::dataset_input(dataset, input_options).input;
   const std::string label = directory.string();
   std::vector<MethodModel> models;
   for (const Method method : options.methods) models.push_back(model_or_error(method, truth, input, label));

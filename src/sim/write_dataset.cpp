@@ -1,66 +1,19 @@
 // Writes the synthetic rig's sweep as a dataset directory, with truth.yaml, rendering the
 // frames in parallel. Everything goes into a temporary directory that is renamed into place.
-#include <yaml-cpp/yaml.h>
+#include "pantilt/sim/dataset_writer.hpp"
 
-#include <cstdio>
-#include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <unistd.h>
 
 #include "pantilt/core/error.hpp"
 #include "pantilt/core/parallel_for.hpp"
 #include "pantilt/io/atomic_file.hpp"
-#include "pantilt/io/calibration_file.hpp"
-#include "pantilt/io/dataset.hpp"
-#include "pantilt/io/number_format.hpp"
+#include "pantilt/sim/measured_corners.hpp"
 #include "pantilt/sim/render.hpp"
+#include "pantilt/sim/truth.hpp"
 
 namespace pantilt::sim {
 namespace {
-
-
-std::string truth_section(const Scenario& s, const std::vector<FrameObservation>& frames) {
-  YAML::Emitter out;
-  out << YAML::Comment("The synthetic rig's truth, beyond the calibration above: how its servos really move, "
-                       "where the board is, and where each frame's servos settled.");
-  out << YAML::BeginMap << YAML::Key << "truth" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "preset" << YAML::Value << s.name;
-  out << YAML::Key << "seed" << YAML::Value << s.seed;
-  const auto behaviour = [&](const char* name, const ServoBehaviour& b, const ServoMap& nominal) {
-    out << YAML::Key << name << YAML::Value << YAML::BeginMap;
-    out << YAML::Key << "nominal_gain_rad_per_us" << YAML::Value << io::shortest_decimal(nominal.gain_rad_per_us());
-    out << YAML::Key << "backlash_us" << YAML::Value << io::shortest_decimal(b.backlash_us);
-    out << YAML::Key << "deadband_us" << YAML::Value << io::shortest_decimal(b.deadband_us);
-    out << YAML::Key << "jitter_us" << YAML::Value << io::shortest_decimal(b.jitter_us);
-    out << YAML::EndMap;
-  };
-  behaviour("pan_servo", s.pan_behaviour, s.pan_nominal);
-  behaviour("tilt_servo", s.tilt_behaviour, s.tilt_nominal);
-  // What the fast observation level of a later run on this rig (pt_eval --dataset) needs.
-  out << YAML::Key << "sensor" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "has_depth" << YAML::Value << s.sensor.has_depth;
-  out << YAML::Key << "pixel_sigma_px" << YAML::Value << io::shortest_decimal(s.sensor.pixel_sigma_px);
-  out << YAML::Key << "depth_noise" << YAML::Value << s.sensor.depth_noise;
-  out << YAML::Key << "integer_depth_lookup" << YAML::Value << s.sensor.integer_depth_lookup;
-  out << YAML::EndMap;
-  out << YAML::Key << "world_T_board" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "rotation" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) out << io::shortest_decimal(s.world_T_board.linear()(r, c));
-  }
-  out << YAML::EndSeq;
-  out << YAML::Key << "translation_m" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-  for (int r = 0; r < 3; ++r) out << io::shortest_decimal(s.world_T_board.translation()[r]);
-  out << YAML::EndSeq << YAML::EndMap;
-  out << YAML::Key << "frames" << YAML::Value << YAML::BeginSeq;
-  for (const FrameObservation& f : frames) {
-    out << YAML::Flow << YAML::BeginMap << YAML::Key << "frame" << YAML::Value << f.frame << YAML::Key << "pan_rad"
-        << YAML::Value << io::shortest_decimal(f.true_angles.pan_rad) << YAML::Key << "tilt_rad" << YAML::Value
-        << io::shortest_decimal(f.true_angles.tilt_rad) << YAML::EndMap;
-  }
-  out << YAML::EndSeq << YAML::EndMap << YAML::EndMap;
-  return std::string(out.c_str()) + "\n";
-}
 
 void write_text(const std::filesystem::path& path, const std::string& text) { io::write_file_atomically(path, text); }
 
@@ -71,40 +24,6 @@ void write_png(const std::filesystem::path& path, const cv::Mat& image) {
 }
 
 }  // namespace
-
-std::vector<Eigen::Vector3d> measured_corners(const Scenario& s, const FrameObservation& frame) {
-  std::vector<Eigen::Vector3d> corners;
-  if (s.sensor.has_depth) {
-    for (const CornerObservation& c : frame.corners) corners.push_back(c.camera_m);
-    return corners;
-  }
-  std::vector<cv::Point3d> object;
-  std::vector<cv::Point2d> image;
-  for (const CornerObservation& c : frame.corners) {
-    const Eigen::Vector3d p = s.board.corner_m(c.row, c.col);
-    object.emplace_back(p.x(), p.y(), p.z());
-    image.emplace_back(c.pixel.x(), c.pixel.y());
-  }
-  const PinholeCamera& camera = s.truth.camera;
-  const cv::Matx33d k(camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
-  const std::vector<double> distortion(camera.distortion.begin(), camera.distortion.end());
-  cv::Vec3d rvec;
-  cv::Vec3d tvec;
-  if (!cv::solvePnP(object, image, k, distortion, rvec, tvec, false, cv::SOLVEPNP_ITERATIVE)) {
-    throw Error("PnP failed for frame " + std::to_string(frame.frame));
-  }
-  cv::Matx33d r;
-  cv::Rodrigues(rvec, r);
-  for (const cv::Point3d& p : object) {
-    const cv::Vec3d q = r * cv::Vec3d(p.x, p.y, p.z) + tvec;
-    corners.emplace_back(q[0], q[1], q[2]);
-  }
-  return corners;
-}
-
-std::string format_truth(const Scenario& s, const std::vector<FrameObservation>& frames) {
-  return io::format_calibration({true_calibration(s)}) + truth_section(s, frames);
-}
 
 io::DatasetRig dataset_rig(const Scenario& s) {
   // rig.yaml holds each servo's rest pulse and gain; its maps span the hobby range.
@@ -139,9 +58,9 @@ void write_dataset(const Scenario& s, const std::filesystem::path& directory, co
     for (const FrameObservation& f : frames) {
       rows.push_back({f.frame, f.pan_us, f.tilt_us, options.images ? io::frame_image_name("color", f.frame) : "",
                       options.images && s.sensor.has_depth ? io::frame_image_name("depth", f.frame) : ""});
-      const std::vector<Eigen::Vector3d> measured = measured_corners(s, f);
+      const vision::Corners3d measured = measured_corners(s, f);
       for (std::size_t i = 0; i < f.corners.size(); ++i) {
-        corners.push_back({f.frame, f.corners[i].row, f.corners[i].col, measured[i]});
+        corners.push_back({f.frame, f.corners[i].row, f.corners[i].col, measured.camera_m[i]});
       }
     }
     write_text(temporary / "rig.yaml", io::format_rig(rig));

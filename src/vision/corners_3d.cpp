@@ -81,14 +81,15 @@ std::optional<Eigen::Vector3d> corner_from_depth(const cv::Mat& depth, double de
   return Eigen::Vector3d(xy.x() * z, xy.y() * z, z);
 }
 
-std::optional<PnpCorners> corners_from_pnp(const std::vector<Eigen::Vector2d>& pixels, int cols, int rows,
-                                           double square_m, const PinholeCamera& camera, double pixel_sigma_px) {
+std::optional<Corners3d> corners_from_pnp(const std::vector<Eigen::Vector2d>& pixels, const Checkerboard& board,
+                                          const PinholeCamera& camera, double pixel_sigma_px) {
   std::vector<cv::Point3d> object;
   std::vector<cv::Point2d> image;
-  for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < cols; ++c) {
-      object.emplace_back(c * square_m, r * square_m, 0.0);
-      const Eigen::Vector2d& p = pixels[std::size_t(r * cols + c)];
+  for (int r = 0; r < board.rows; ++r) {
+    for (int c = 0; c < board.cols; ++c) {
+      const Eigen::Vector3d x = board.corner_m(r, c);
+      object.emplace_back(x.x(), x.y(), x.z());
+      const Eigen::Vector2d& p = pixels[std::size_t(board.index(r, c))];
       image.emplace_back(p.x(), p.y());
     }
   }
@@ -107,7 +108,7 @@ std::optional<PnpCorners> corners_from_pnp(const std::vector<Eigen::Vector2d>& p
   }
   const Eigen::Matrix<double, 6, 6> pose_covariance =
       pixel_sigma_px * pixel_sigma_px * (j.transpose() * j).inverse();
-  PnpCorners result;
+  Corners3d result;
   double squares = 0.0;
   for (std::size_t i = 0; i < image.size(); ++i) {
     squares += std::pow(projected[i].x - image[i].x, 2) + std::pow(projected[i].y - image[i].y, 2);

@@ -84,8 +84,7 @@ RawFrame process_frame(const io::Dataset& dataset, std::size_t index, CornerMode
     fit.half_window_px = std::clamp(int(corner_spacing_px(raw.pixels, rig.board.cols, rig.board.rows) / 3), 2, 15);
     for (const Eigen::Vector2d& p : raw.pixels) raw.points.push_back(corner_from_depth(depth, rig.depth_scale_m, rig.camera, p, fit));
   } else {
-    const std::optional<PnpCorners> pnp =
-        corners_from_pnp(raw.pixels, rig.board.cols, rig.board.rows, rig.board.square_m, rig.camera, options.pixel_sigma_px);
+    const std::optional<Corners3d> pnp = corners_from_pnp(raw.pixels, rig.board, rig.camera, options.pixel_sigma_px);
     if (!pnp) {
       raw.result.warning = f.color + ": the board's pose could not be found (PnP failed); frame " +
                            std::to_string(f.frame) + " skipped";

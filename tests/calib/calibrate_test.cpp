@@ -11,9 +11,9 @@
 #include <tuple>
 #include <utility>
 
-#include "pantilt/calib/dataset_input.hpp"
 #include "pantilt/core/error.hpp"
 #include "pantilt/core/units.hpp"
+#include "pantilt/pipeline/calibration_input.hpp"
 #include "pantilt/sim/random.hpp"
 #include "pantilt/sim/scenario.hpp"
 #include "calib/sweep_input.hpp"
@@ -64,7 +64,7 @@ TEST(Calibrate, AMoveAtALeftOutFrameStillSetsTheApproachForTheBacklash) {
     if (f.frame == sweep[1].frame) continue;  // the board was not found
     for (const sim::CornerObservation& c : f.corners) corners.push_back({f.frame, c.row, c.col, c.true_camera_m});
   }
-  Input input = input_from_dataset(dataset, corners, {}, sim::calibration_rig(s).noise);
+  Input input = pipeline::input_from_dataset(dataset, corners, {}, input_from(s, sweep).noise);
   ASSERT_EQ(input.frames.size(), sweep.size() - 1);
   ASSERT_EQ(input.frames[1].frame, sweep[2].frame);
   EXPECT_EQ(input.frames[1].pan_from_us, sweep[1].pan_us);
@@ -98,7 +98,7 @@ TEST(Calibrate, AServoThatWentAwayAndBackAtALeftOutFrameArrivesFromThere) {
   }
   std::vector<io::DatasetCorner> corners;
   for (const int frame : {0, 1, 3}) corners.push_back({frame, 0, 0, Eigen::Vector3d(0, 0, 1)});
-  const Input input = input_from_dataset(dataset, corners, {}, NoiseModel{});
+  const Input input = pipeline::input_from_dataset(dataset, corners, {}, NoiseModel{});
   ASSERT_EQ(input.frames.size(), 3u);
   EXPECT_EQ(input.frames[0].pan_from_us, std::nullopt);
   EXPECT_EQ(input.frames[1].pan_from_us, std::nullopt);

@@ -7,7 +7,7 @@
 
 #include "pantilt/calib/calibrate.hpp"
 #include "pantilt/core/units.hpp"
-#include "pantilt/sim/calibration_input.hpp"
+#include "pantilt/pipeline/calibration_input.hpp"
 #include "pantilt/sim/scenario.hpp"
 
 namespace pantilt::calib {
@@ -15,7 +15,7 @@ namespace pantilt::calib {
 /// The calibrator's input from a simulated sweep: the measured (noisy) 3D corners, or the
 /// true ones.
 inline Input input_from(const sim::Scenario& s, const std::vector<sim::FrameObservation>& frames, bool noisy = true) {
-  return sim::calibration_input(s, frames, noisy);
+  return pipeline::input_from_sweep(s, frames, noisy ? pipeline::SweepCorners::measured : pipeline::SweepCorners::truth);
 }
 
 inline double direction_error_deg(const RotationAxis& a, const RotationAxis& b) {

@@ -10,7 +10,9 @@
 
 #include "pantilt/core/error.hpp"
 #include "pantilt/eval/chart.hpp"
-#include "pantilt/sim/render.hpp"
+#include "pantilt/pipeline/calibration_input.hpp"
+#include "pantilt/sim/dataset_writer.hpp"
+#include "pantilt/sim/truth.hpp"
 #include "support/temp_dir.hpp"
 
 namespace pantilt::eval {
@@ -50,7 +52,7 @@ sim::Scenario perfect(sim::Scenario s) {
 TEST(Targeting, OracleOnAPerfectRigLandsWithinThePulseStep) {
   for (std::uint64_t seed = 1; seed <= 12; ++seed) {
     const sim::Scenario s = perfect(sim::random_scenario(seed));
-    const calib::Input input = measured_input(s, sim::observe_sweep(s));
+    const calib::Input input = pipeline::input_from_sweep(s, sim::observe_sweep(s));
     const std::vector<Eigen::Vector3d> targets = rest_targets(input);
     const double step_rad = std::max(s.truth.pan_servo.gain_rad_per_us(), s.truth.tilt_servo.gain_rad_per_us()) *
                             kPulseStep_us / 2;
@@ -81,7 +83,7 @@ TEST(Targeting, ArrivingFromBelowRemovesTheBacklash) {
   sim::Scenario s = perfect(sim::paper_scenario(3));
   s.pan_behaviour.backlash_us = 6.0;
   s.tilt_behaviour.backlash_us = 6.0;
-  const calib::Input input = measured_input(s, sim::observe_sweep(s));
+  const calib::Input input = pipeline::input_from_sweep(s, sim::observe_sweep(s));
   const std::vector<Eigen::Vector3d> targets = rest_targets(input);
   const PanTiltModel with = sim::true_calibration(s);
   PanTiltModel without = with;
@@ -163,7 +165,7 @@ TEST(Targeting, OnADatasetTheRigComesBackFromTruthYaml) {
   options.seeds = {4};
   const Experiment on_dataset = run_experiment_on_dataset(dir.path() / "d", options);
   ASSERT_EQ(on_dataset.summary.size(), 4u);
-  const calib::Input input = measured_input(s, sim::observe_sweep(s));
+  const calib::Input input = pipeline::input_from_sweep(s, sim::observe_sweep(s));
   const MethodModel oracle = method_model(Method::oracle, s, input);
   const Metrics direct = metrics_of(run_targeting(s, oracle.model, rest_targets(input)));
   // (to the decimals of corners.csv, which holds the targets)

@@ -1,6 +1,8 @@
 // The synthetic rig against OpenCV's own checkerboard detector and against its own truth:
 // corners found where the model projects them, depth where the model puts the board, the
 // observation and image levels in agreement, byte-identical output for a seed.
+#include "pantilt/sim/dataset_writer.hpp"
+#include "pantilt/sim/measured_corners.hpp"
 #include "pantilt/sim/render.hpp"
 
 #include <gtest/gtest.h>
@@ -232,7 +234,7 @@ TEST(WriteDataset, ObservationAndImageLevelsAgree) {
 TEST(WriteDataset, RgbOnlyCornersComeFromPnpCloseToTheTruth) {
   const Scenario s = desk_scenario(10);
   const FrameObservation frame = observe_sweep(s)[3];
-  const std::vector<Eigen::Vector3d> measured = measured_corners(s, frame);
+  const std::vector<Eigen::Vector3d> measured = measured_corners(s, frame).camera_m;
   ASSERT_EQ(measured.size(), frame.corners.size());
   for (std::size_t i = 0; i < measured.size(); ++i) {
     // 0.05 px of noise on a 25 mm board at 0.7 m: PnP is good to well under a millimetre.

@@ -92,7 +92,7 @@ TEST(CornersFromPnp, TheBoardsCornersComeBackWithinTheirCovariance) {
         pixels.push_back(cam.project(truth.back()) + Eigen::Vector2d(sim::normal(rng, kSigma), sim::normal(rng, kSigma)));
       }
     }
-    const std::optional<PnpCorners> pnp = corners_from_pnp(pixels, 9, 6, 0.025, cam, kSigma);
+    const std::optional<Corners3d> pnp = corners_from_pnp(pixels, Checkerboard{9, 6, 0.025}, cam, kSigma);
     ASSERT_TRUE(pnp.has_value());
     EXPECT_LT(pnp->rms_reprojection_px, 3 * kSigma);
     // The corners' Mahalanobis distances: chi-square with 3 degrees of freedom (up to the

@@ -82,11 +82,6 @@ std::vector<TargetOutcome> run_targeting(const sim::Scenario& scenario, const Pa
                                          const std::vector<Eigen::Vector3d>& targets_world_m,
                                          const TargetingOptions& options = {});
 
-/// What the rig's user would have after the calibration sweep: the calibrator's input from the
-/// observed sweep (RGB-D: the measured 3D corners with the time-of-flight noise model; RGB
-/// only: PnP of the noisy corner pixels, each corner with its covariance).
-calib::Input measured_input(const sim::Scenario& scenario, const std::vector<sim::FrameObservation>& sweep);
-
 /// The targets: the rest frame's measured corners (world = rest camera frame), row-major;
 /// throws InputError unless the rest frame has every corner.
 std::vector<Eigen::Vector3d> rest_targets(const calib::Input& input);

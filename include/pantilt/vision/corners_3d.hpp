@@ -10,6 +10,7 @@
 #include <optional>
 #include <vector>
 
+#include "pantilt/core/checkerboard.hpp"
 #include "pantilt/core/pinhole_camera.hpp"
 
 namespace pantilt::vision {
@@ -30,16 +31,21 @@ std::optional<Eigen::Vector3d> corner_from_depth(const cv::Mat& depth, double de
                                                  const PinholeCamera& camera, const Eigen::Vector2d& pixel,
                                                  const DepthFitOptions& options = {});
 
-struct PnpCorners {
-  std::vector<Eigen::Vector3d> camera_m;     ///< per corner, in the detection's order
-  std::vector<Eigen::Matrix3d> covariance_m2;  ///< per corner, from the pose's covariance
-  double rms_reprojection_px = 0.0;
+/// A frame's corners in 3D (camera frame), each with its own covariance where the way they
+/// were measured gives one (PnP; corners from depth have none: the calibrator's noise model
+/// covers them).
+struct Corners3d {
+  std::vector<Eigen::Vector3d> camera_m;       ///< per corner, in the detection's order
+  std::vector<Eigen::Matrix3d> covariance_m2;  ///< per corner, or empty
+  double rms_reprojection_px = 0.0;            ///< PnP: the pose's reprojection RMS
 };
 
-/// PnP (OpenCV, iterative) of a cols x rows board of `square_m` squares whose corner (r, c) is
-/// at (c square, r square, 0); the pose's covariance is pixel_sigma^2 (J^T J)^-1 from the
-/// reprojection Jacobian. Empty when PnP fails.
-std::optional<PnpCorners> corners_from_pnp(const std::vector<Eigen::Vector2d>& pixels, int cols, int rows,
-                                           double square_m, const PinholeCamera& camera, double pixel_sigma_px);
+/// PnP (OpenCV, iterative) of the whole board, `pixels` row-major (corner (r, c) at
+/// board.corner_m(r, c)); the pose's covariance is pixel_sigma^2 (J^T J)^-1 from the
+/// reprojection Jacobian, and each corner's follows from it. Empty when PnP fails. The one PnP
+/// of the library: the images' corners (dataset_corners.hpp) and the synthetic rig's
+/// (sim/measured_corners.hpp) both come from here.
+std::optional<Corners3d> corners_from_pnp(const std::vector<Eigen::Vector2d>& pixels, const Checkerboard& board,
+                                          const PinholeCamera& camera, double pixel_sigma_px);
 
 }  // namespace pantilt::vision

@@ -1,0 +1,67 @@
+/// @file calibrate_dataset.hpp
+/// The way from a dataset directory to a calibration, as one library call: the dataset read
+/// and checked, the corners found in its images (vision: in parallel, in one order, to 3D from
+/// depth or by PnP) or taken from its corners.csv, the calibrator's input by the one noise rule
+/// (calibration_input.hpp), the calibration (calib), and what the calibration file records.
+/// pt_calibrate, pt_eval and the live session go this way; they parse options and print.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "pantilt/calib/calibrate.hpp"
+#include "pantilt/io/calibration_file.hpp"
+#include "pantilt/io/dataset.hpp"
+#include "pantilt/pipeline/calibration_input.hpp"
+#include "pantilt/vision/dataset_corners.hpp"
+
+namespace pantilt::pipeline {
+
+struct DatasetOptions {
+  calib::Options fit;
+  NoiseSettings noise;
+  /// Use corners.csv even when the dataset has images (the images are then not checked).
+  bool corners_only = false;
+  /// Images: rgbd (3D from depth), rgb (PnP) or automatic (rgbd when every frame has depth).
+  vision::CornerMode mode = vision::CornerMode::automatic;
+  unsigned threads = 0;  ///< frames searched in parallel; 0: one per core
+  /// (frames searched, frames in all), from any thread, while the board is searched for.
+  std::function<void(int, int)> progress;
+  /// Each frame left out (no board, cut off), naming its file, as soon as the search is done.
+  std::function<void(const std::string&)> warning;
+};
+
+/// A dataset's corners and the calibrator's input from them.
+struct DatasetInput {
+  bool from_images = false;
+  vision::DatasetCorners found;            ///< from_images: the search's frames and counts
+  std::vector<io::DatasetCorner> corners;  ///< the corners calibrated from (found, or corners.csv)
+  calib::Input input;
+  /// One line: where the corners came from ("corners from the images (rgbd, depth): board
+  /// found in 39 of 39 frames, 2730 corners, 0 dropped for want of depth").
+  std::string source;
+};
+
+/// The corners and the input of a dataset already read. Throws InputError naming the file and
+/// frame (no images and no corners.csv, an image that cannot be used, no board at rest, ...).
+DatasetInput dataset_input(const io::Dataset& dataset, const DatasetOptions& options = {});
+
+struct DatasetCalibration {
+  io::Dataset dataset;
+  DatasetInput input;
+  calib::Result result;
+};
+
+/// Reads the dataset at `directory`, finds or reads its corners and calibrates: throws
+/// InputError for input that cannot give a trustworthy calibration, FileError when the dataset
+/// cannot be read, Error when the fit does not converge.
+DatasetCalibration calibrate_dataset(const std::filesystem::path& directory, const DatasetOptions& options = {});
+
+/// What the calibration file holds of it: the model, each joint's 1-sigma and the fit's
+/// summary, with the tool that made it and the date (ISO 8601, UTC).
+io::Calibration calibration_record(const DatasetCalibration& calibration, const std::string& tool,
+                                   const std::string& date_utc);
+
+}  // namespace pantilt::pipeline

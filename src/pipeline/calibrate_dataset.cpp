@@ -1,0 +1,91 @@
+// calibrate_dataset() and dataset_input() (calibrate_dataset.hpp): a dataset directory in;
+// corners, the calibrator's input, the calibration and its record out.
+#include "pantilt/pipeline/calibrate_dataset.hpp"
+
+#include <algorithm>
+
+#include "pantilt/core/error.hpp"
+
+namespace pantilt::pipeline {
+namespace {
+
+/// " (findChessboardCornersSB in N)" when the fallback detector found the board anywhere.
+std::string fallback_note(const vision::DatasetCorners& found) {
+  const long fallback = std::count_if(found.frames.begin(), found.frames.end(), [](const vision::FrameCorners& f) {
+    return f.detector == "findChessboardCornersSB";
+  });
+  return fallback > 0 ? " (findChessboardCornersSB in " + std::to_string(fallback) + ")" : "";
+}
+
+/// Whether corners.csv's corners came from a depth camera: frames.csv names depth images (its
+/// first frame does).
+bool names_depth(const io::Dataset& dataset) { return !dataset.frames.empty() && !dataset.frames.front().depth.empty(); }
+
+}  // namespace
+
+DatasetInput dataset_input(const io::Dataset& dataset, const DatasetOptions& options) {
+  const bool has_images = dataset.has_images();
+  DatasetInput result;
+  result.from_images = has_images && !options.corners_only;
+  if (!result.from_images && !dataset.has_corners) {
+    throw InputError(dataset.directory.string() + (has_images ? ": --corners-only, but there is no corners.csv"
+                                                              : ": frames.csv names no images and there is no corners.csv"));
+  }
+  if (!result.from_images) {
+    result.corners = dataset.corners;
+    result.input = input_from_dataset(dataset, result.corners, {},
+                                      noise_model(options.noise, names_depth(dataset), dataset.rig.camera.fx));
+    result.source = "corners from corners.csv";
+    return result;
+  }
+  // Checked before the long search.
+  noise_model(options.noise, false, dataset.rig.camera.fx);
+  vision::CornerOptions corner_options;
+  corner_options.mode = options.mode;
+  corner_options.pixel_sigma_px = options.noise.pixel_sigma_px;
+  corner_options.threads = options.threads;
+  corner_options.progress = options.progress;
+  result.found = vision::dataset_corners(dataset, corner_options);
+  if (options.warning) {
+    for (const std::string& warning : result.found.warnings) options.warning(warning);
+  }
+  result.corners = result.found.all_corners();
+  const bool rgbd = result.found.mode == vision::CornerMode::rgbd;
+  result.input = input_from_dataset(dataset, result.corners, result.found.all_covariances(),
+                                    noise_model(options.noise, rgbd, dataset.rig.camera.fx));
+  result.source = "corners from the images (" + std::string(vision::to_string(result.found.mode)) +
+                  (rgbd ? ", depth" : ", PnP") + "): board found in " + std::to_string(result.found.frames_used) +
+                  " of " + std::to_string(dataset.frames.size()) + " frames" + fallback_note(result.found) + ", " +
+                  std::to_string(result.corners.size()) + " corners" +
+                  (rgbd ? ", " + std::to_string(result.found.dropped_corners) + " dropped for want of depth" : "");
+  return result;
+}
+
+DatasetCalibration calibrate_dataset(const std::filesystem::path& directory, const DatasetOptions& options) {
+  noise_model(options.noise, false, 1.0);  // checked before the work
+  io::DatasetReadOptions read_options;
+  read_options.check_images = !options.corners_only;
+  DatasetCalibration calibration;
+  calibration.dataset = io::read_dataset(directory, read_options);
+  calibration.input = dataset_input(calibration.dataset, options);
+  calibration.result = calib::calibrate(calibration.input.input, options.fit);
+  return calibration;
+}
+
+io::Calibration calibration_record(const DatasetCalibration& calibration, const std::string& tool,
+                                   const std::string& date_utc) {
+  const calib::Result& result = calibration.result;
+  io::Calibration record;
+  record.model = result.model;
+  const auto estimate = [](const calib::JointUncertainty& u) {
+    return io::JointEstimate{u.direction_deg, u.point_mm, u.gain_pct};
+  };
+  record.pan = estimate(result.pan);
+  record.tilt = estimate(result.tilt);
+  record.fit = io::FitSummary{calib::to_string(result.method), calibration.dataset.directory.string(), date_utc, tool,
+                              result.frames_used, result.corners_used, result.outlier_corners, result.outlier_frames,
+                              result.rms_residual_mm};
+  return record;
+}
+
+}  // namespace pantilt::pipeline

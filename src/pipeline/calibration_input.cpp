@@ -1,0 +1,115 @@
+// The calibrator's input from a dataset or a simulated sweep, and the one noise-model rule
+// (calibration_input.hpp).
+#include "pantilt/pipeline/calibration_input.hpp"
+
+#include <algorithm>
+#include <cstddef>
+#include <map>
+#include <optional>
+
+#include "pantilt/core/error.hpp"
+#include "pantilt/sim/measured_corners.hpp"
+
+namespace pantilt::pipeline {
+
+const char* to_string(NoiseChoice choice) {
+  switch (choice) {
+    case NoiseChoice::automatic: return "auto";
+    case NoiseChoice::rgbd: return "rgbd";
+    case NoiseChoice::isotropic: return "isotropic";
+  }
+  return "?";
+}
+
+NoiseChoice noise_choice_from_string(const std::string& name) {
+  if (name == "auto") return NoiseChoice::automatic;
+  if (name == "rgbd") return NoiseChoice::rgbd;
+  if (name == "isotropic") return NoiseChoice::isotropic;
+  throw InputError("--noise must be rgbd, isotropic or auto, not '" + name + "'");
+}
+
+calib::NoiseModel noise_model(const NoiseSettings& settings, bool corners_from_depth, double fx_px) {
+  if (!(settings.pixel_sigma_px > 0)) throw InputError("--pixel-sigma must be positive");
+  if (!(settings.sigma_mm > 0)) throw InputError("--sigma-mm must be positive");
+  const bool rgbd = settings.choice == NoiseChoice::rgbd ||
+                    (settings.choice == NoiseChoice::automatic && corners_from_depth);
+  calib::NoiseModel noise;
+  noise.kind = rgbd ? calib::NoiseModel::Kind::rgbd : calib::NoiseModel::Kind::isotropic;
+  noise.pixel_sigma_px = settings.pixel_sigma_px;
+  noise.sigma_m = settings.sigma_mm * 1e-3;
+  noise.fx_px = fx_px;
+  return noise;
+}
+
+calib::Input input_from_dataset(const io::Dataset& dataset, const std::vector<io::DatasetCorner>& corners,
+                                const std::vector<Eigen::Matrix3d>& covariances, const calib::NoiseModel& noise) {
+  const io::DatasetRig& rig = dataset.rig;
+  calib::Input input;
+  input.rig = rig;  // the nominal rig, without the depth unit
+  input.noise = noise;
+  input.noise.fx_px = rig.camera.fx;
+  std::map<int, std::size_t> index_of_frame;
+  std::vector<calib::Frame> all;
+  for (const io::DatasetFrame& f : dataset.frames) {
+    index_of_frame[f.frame] = all.size();
+    calib::Frame frame;
+    frame.frame = f.frame;
+    frame.pan_us = f.pan_us;
+    frame.tilt_us = f.tilt_us;
+    all.push_back(frame);
+  }
+  for (std::size_t i = 0; i < corners.size(); ++i) {
+    const io::DatasetCorner& c = corners[i];
+    all[index_of_frame.at(c.frame)].corners.push_back(
+        {c.row, c.col, c.camera_m, covariances.empty() ? Eigen::Matrix3d::Zero().eval() : covariances[i]});
+  }
+  // Per servo: where its current run of equal pulses began (-1: at power-on, at rest) and the
+  // pulse before that run. A kept frame whose run began after a left-out frame gets that pulse.
+  struct Run {
+    double commanded_us;
+    std::ptrdiff_t start = -1;
+    double from_us = 0.0;
+  };
+  Run pan_run{rig.pan_servo.rest_us()};
+  Run tilt_run{rig.tilt_servo.rest_us()};
+  std::ptrdiff_t last_kept = -1;
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    calib::Frame& f = all[k];
+    const auto follow = [&](Run& run, double pulse_us, std::optional<double>& from_us) {
+      if (pulse_us != run.commanded_us) run = {pulse_us, std::ptrdiff_t(k), run.commanded_us};
+      if (run.start - 1 > last_kept) from_us = run.from_us;
+    };
+    follow(pan_run, f.pan_us, f.pan_from_us);
+    follow(tilt_run, f.tilt_us, f.tilt_from_us);
+    if (f.corners.empty()) continue;
+    last_kept = std::ptrdiff_t(k);
+    input.frames.push_back(std::move(f));
+  }
+  return input;
+}
+
+calib::Input input_from_sweep(const sim::Scenario& s, const std::vector<sim::FrameObservation>& sweep,
+                              SweepCorners which) {
+  NoiseSettings settings;
+  settings.pixel_sigma_px = std::max(s.sensor.pixel_sigma_px, 0.01);
+  calib::Input input;
+  input.rig = sim::nominal_rig(s);
+  input.noise = noise_model(settings, s.sensor.has_depth, s.truth.camera.fx);
+  for (const sim::FrameObservation& f : sweep) {
+    calib::Frame frame{f.frame, f.pan_us, f.tilt_us, {}, std::nullopt, std::nullopt};
+    if (which == SweepCorners::truth) {
+      for (const sim::CornerObservation& c : f.corners) frame.corners.push_back({c.row, c.col, c.true_camera_m});
+    } else {
+      const vision::Corners3d measured = sim::measured_corners(s, f);
+      for (std::size_t i = 0; i < f.corners.size(); ++i) {
+        frame.corners.push_back({f.corners[i].row, f.corners[i].col, measured.camera_m[i],
+                                 measured.covariance_m2.empty() ? Eigen::Matrix3d::Zero().eval()
+                                                                : measured.covariance_m2[i]});
+      }
+    }
+    input.frames.push_back(frame);
+  }
+  return input;
+}
+
+}  // namespace pantilt::pipeline

@@ -1,0 +1,55 @@
+// format_summary() (calibration_summary.hpp).
+#include "pantilt/report/calibration_summary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "pantilt/core/units.hpp"
+
+namespace pantilt::report {
+
+std::string format_summary(const calib::Result& r, const calib::Input& input) {
+  std::ostringstream s;
+  char line[256];
+  std::snprintf(line, sizeof line, "method %s: %d frames, %d corners, RMS residual %.3f mm, %d outlier corners, %d outlier frames\n",
+                calib::to_string(r.method), r.frames_used, r.corners_used, r.rms_residual_mm, r.outlier_corners,
+                r.outlier_frames);
+  s << line;
+  const auto joint = [&](const char* name, const RotationAxis& axis, const ServoMap& servo, const ServoMap& nominal,
+                         const calib::JointUncertainty& u, const Eigen::Vector3d& ideal) {
+    const Eigen::Vector3d& n = axis.direction();
+    const double from_ideal = rad_to_deg(std::acos(std::min(1.0, std::abs(n.dot(ideal)))));
+    const bool estimated = std::isfinite(u.direction_deg);
+    std::snprintf(line, sizeof line, "%-5s direction (%+.5f, %+.5f, %+.5f), %.3f deg from the camera's %s axis", name, n.x(),
+                  n.y(), n.z(), from_ideal, ideal.x() != 0 ? "x" : "y");
+    s << line;
+    if (estimated) {
+      std::snprintf(line, sizeof line, " (1-sigma %.4f deg)", u.direction_deg);
+      s << line;
+    }
+    std::snprintf(line, sizeof line, "\n      passes %.1f mm from the optical centre, closest at (%+.1f, %+.1f, %+.1f) mm", axis.point().norm() * 1e3,
+                  axis.point().x() * 1e3, axis.point().y() * 1e3, axis.point().z() * 1e3);
+    s << line;
+    if (estimated) {
+      std::snprintf(line, sizeof line, " (1-sigma %.2f mm)", u.point_mm);
+      s << line;
+    }
+    const double gain_change = 100.0 * (servo.gain_rad_per_us() / nominal.gain_rad_per_us() - 1.0);
+    std::snprintf(line, sizeof line, "\n      servo %.5f deg/us, %+.2f %% against nominal", rad_to_deg(servo.gain_rad_per_us()), gain_change);
+    s << line;
+    if (std::isfinite(u.gain_pct)) {
+      std::snprintf(line, sizeof line, " (1-sigma %.3f %%), backlash %.2f us", u.gain_pct, servo.backlash_us());
+      s << line;
+    } else {
+      s << " (not estimated: the " << calib::to_string(r.method) << " method takes the angles as commanded)";
+    }
+    s << "\n";
+  };
+  joint("pan", r.model.pan_axis, r.model.pan_servo, input.rig.pan_servo, r.pan, Eigen::Vector3d::UnitY());
+  joint("tilt", r.model.tilt_axis, r.model.tilt_servo, input.rig.tilt_servo, r.tilt, Eigen::Vector3d::UnitX());
+  return s.str();
+}
+
+}  // namespace pantilt::report
