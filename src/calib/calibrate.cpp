@@ -9,9 +9,11 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include "cost_functions.hpp"
 #include "covariance.hpp"
@@ -49,14 +51,27 @@ std::vector<int> with_rest(int rest, const std::vector<int>& sweep) {
   return frames;
 }
 
+/// What tells the two joints apart in the input: each frame's pulse for this servo and where
+/// it arrived from past left-out frames, its nominal map, and the frames of its own sweep.
+struct JointView {
+  double Frame::*pulse_us;
+  std::optional<double> Frame::*from_us;
+  const ServoMap* nominal;
+  const std::vector<int>* sweep;
+};
+
+std::array<JointView, 2> joint_views(const Input& input, const SweepSplit& sweeps) {
+  return {{{&Frame::pan_us, &Frame::pan_from_us, &input.rig.pan_servo, &sweeps.pan},
+           {&Frame::tilt_us, &Frame::tilt_from_us, &input.rig.tilt_servo, &sweeps.tilt}}};
+}
+
 /// Turns `line` so that a larger pulse turns positively about it (the sign convention), and
 /// returns each sweep frame's turn angle about it, measured from the corners.
-std::vector<double> orient_sweep(const Input& input, const SweepSplit& sweeps, bool pan, Line& line) {
-  const std::vector<int>& sweep = pan ? sweeps.pan : sweeps.tilt;
-  std::vector<double> angles = detail::turn_angles(input, sweep, sweeps.rest, line);
+std::vector<double> orient_sweep(const Input& input, const JointView& joint, int rest, Line& line) {
+  std::vector<double> angles = detail::turn_angles(input, *joint.sweep, rest, line);
   std::vector<double> pulses;
-  for (const int k : sweep) pulses.push_back(pan ? input.frames[std::size_t(k)].pan_us : input.frames[std::size_t(k)].tilt_us);
-  detail::orient(line, angles, pulses, pan ? input.rig.pan_servo.rest_us() : input.rig.tilt_servo.rest_us());
+  for (const int k : *joint.sweep) pulses.push_back(input.frames[std::size_t(k)].*joint.pulse_us);
+  detail::orient(line, angles, pulses, joint.nominal->rest_us());
   return angles;
 }
 
@@ -74,14 +89,14 @@ struct Moves {
   std::vector<Move> moves;
 };
 
-Moves moves_of(const Input& input, bool pan, int rest) {
+Moves moves_of(const Input& input, const JointView& joint, int rest) {
   Moves m;
-  double commanded = pan ? input.rig.pan_servo.rest_us() : input.rig.tilt_servo.rest_us();
+  double commanded = joint.nominal->rest_us();
   for (std::size_t k = 0; k < input.frames.size(); ++k) {
     const Frame& f = input.frames[k];
-    const double pulse = pan ? f.pan_us : f.tilt_us;
+    const double pulse = f.*joint.pulse_us;
     // A move at a frame left out of the input: it arrived from there.
-    const std::optional<double>& moved_from = pan ? f.pan_from_us : f.tilt_from_us;
+    const std::optional<double>& moved_from = f.*joint.from_us;
     if (m.moves.empty() || pulse != commanded || moved_from) {
       const double origin = moved_from.value_or(commanded);
       Move move;
@@ -245,8 +260,9 @@ std::map<std::pair<int, int>, Eigen::Vector3d> rest_corners(const Input& input, 
 /// The closed-form (linear) or per-sweep geometric (joint) axes with the nominal servo maps,
 /// angles as commanded, as the paper does.
 Result calibrate_per_sweep(const Input& input, const SweepSplit& sweeps, const Options& options, Line pan, Line tilt) {
-  orient_sweep(input, sweeps, true, pan);
-  orient_sweep(input, sweeps, false, tilt);
+  const std::array<JointView, 2> joints = joint_views(input, sweeps);
+  orient_sweep(input, joints[0], sweeps.rest, pan);
+  orient_sweep(input, joints[1], sweeps.rest, tilt);
   Result result;
   result.method = options.method;
   result.model = model_from(input, pan, tilt, input.rig.pan_servo, input.rig.tilt_servo);
@@ -301,13 +317,13 @@ void line_uncertainty(const detail::FitCovariance& covariance, const double* lin
   uncertainty.point_mm = std::sqrt(point_covariance(line, scaled).trace()) * 1e3;
 }
 
-/// The refinement's servo maps: each servo's start (gain, h with backlash_us = 2 h / gain),
-/// whether its backlash is estimated, and its own angle scatter (sigma of ServoMapResidual).
+/// A servo's map as the refinement starts it: gain and h (backlash_us = 2 h / gain), whether
+/// its backlash is estimated, and its own angle scatter (the sigma of ServoMapResidual).
 struct ServoPrior {
-  double gain[2] = {0.0, 0.0};
-  double h_rad[2] = {0.0, 0.0};
-  bool backlash[2] = {false, false};
-  double sigma_rad[2] = {0.0, 0.0};
+  double gain = 0.0;
+  double h_rad = 0.0;
+  bool backlash = false;
+  double sigma_rad = 0.0;
 };
 
 /// A line's parameter block (origin, unit direction) on ceres::LineManifold<3>.
@@ -317,164 +333,182 @@ void add_line(ceres::Problem& problem, double* line, const Line& start) {
   problem.AddParameterBlock(line, 6, new ceres::LineManifold<3>);
 }
 
-/// The rigid fit; with `prior` (the refinement) each move's angle is also tied to its servo's
-/// map (ServoMapResidual) and the maps are fitted with everything else instead of afterwards.
-/// `prior_out`, when given, receives the maps and scatters that a refinement starts from.
-Result calibrate_rigid(const Input& input, const SweepSplit& sweeps, const Options& options, Line pan_start,
-                       Line tilt_start, const ServoPrior* prior, ServoPrior* prior_out) {
-  // Start: the closed-form lines, oriented; each move's angle from the frames' measured turn
-  // (pure sweep frames) or the nominal map (mixed frames); the corners where the rest frame
-  // saw them.
-  const std::vector<double> pan_sweep_angles = orient_sweep(input, sweeps, true, pan_start);
-  const std::vector<double> tilt_sweep_angles = orient_sweep(input, sweeps, false, tilt_start);
-  Moves pan_moves = moves_of(input, true, sweeps.rest);
-  Moves tilt_moves = moves_of(input, false, sweeps.rest);
-  for (Move& m : pan_moves.moves) m.angle_rad = m.fixed ? 0.0 : input.rig.pan_servo.angle_rad(m.pulse_us);
-  for (Move& m : tilt_moves.moves) m.angle_rad = m.fixed ? 0.0 : input.rig.tilt_servo.angle_rad(m.pulse_us);
-  for (std::size_t i = 0; i < sweeps.pan.size(); ++i) {
-    Move& m = pan_moves.moves[std::size_t(pan_moves.of_frame[std::size_t(sweeps.pan[i])])];
-    if (!m.fixed) m.angle_rad = pan_sweep_angles[i];
+/// One joint's unknowns in the rigid fit: its line, one angle per servo move, and (the
+/// refinement) its map's parameters.
+struct JointFit {
+  JointView view;
+  Moves moves;
+  double line[6] = {};
+  double servo[2] = {0.0, 0.0};  ///< the refinement's map: gain rad/us, h rad
+
+  double& angle_of_frame(std::size_t k) { return moves.moves[std::size_t(moves.of_frame[k])].angle_rad; }
+  double rest_us() const { return view.nominal->rest_us(); }
+  /// The line as solved, normalised.
+  Line solved_line() const {
+    return {Eigen::Map<const Eigen::Vector3d>(line + 3).normalized(), Eigen::Map<const Eigen::Vector3d>(line)};
   }
-  for (std::size_t i = 0; i < sweeps.tilt.size(); ++i) {
-    Move& m = tilt_moves.moves[std::size_t(tilt_moves.of_frame[std::size_t(sweeps.tilt[i])])];
-    if (!m.fixed) m.angle_rad = tilt_sweep_angles[i];
+};
+
+/// The start of a joint: the closed-form line, oriented; each move's angle from the frames'
+/// measured turn (its sweep's frames) or the nominal map (mixed frames).
+void start_joint(const Input& input, int rest, Line start, ceres::Problem& problem, JointFit& joint) {
+  const std::vector<double> sweep_angles = orient_sweep(input, joint.view, rest, start);
+  joint.moves = moves_of(input, joint.view, rest);
+  for (Move& m : joint.moves.moves) m.angle_rad = m.fixed ? 0.0 : joint.view.nominal->angle_rad(m.pulse_us);
+  const std::vector<int>& sweep = *joint.view.sweep;
+  for (std::size_t i = 0; i < sweep.size(); ++i) {
+    Move& m = joint.moves.moves[std::size_t(joint.moves.of_frame[std::size_t(sweep[i])])];
+    if (!m.fixed) m.angle_rad = sweep_angles[i];
   }
-  std::map<std::pair<int, int>, Eigen::Vector3d> world = rest_corners(input, sweeps.rest);
+  add_line(problem, joint.line, start);
+}
+
+/// Ties each free move's angle to the joint's map (ServoMapResidual); returns the map's
+/// blocks that are estimated (the gain, and h when the backlash is).
+std::vector<double*> add_servo_map(ceres::Problem& problem, const ServoPrior& prior, JointFit& joint,
+                                   std::vector<int>& row_frame) {
+  joint.servo[0] = prior.gain;
+  joint.servo[1] = prior.h_rad;
+  for (Move& m : joint.moves.moves) {
+    if (m.fixed) continue;
+    problem.AddResidualBlock(detail::ServoMapResidual::Create(m.pulse_us - joint.rest_us(), m.approach, prior.sigma_rad),
+                             nullptr, &m.angle_rad, &joint.servo[0], &joint.servo[1]);
+    row_frame.push_back(-1);
+  }
+  if (prior.backlash) return {&joint.servo[0], &joint.servo[1]};
+  problem.SetParameterBlockConstant(&joint.servo[1]);
+  return {&joint.servo[0]};
+}
+
+/// The sign convention on the solved angles: a larger pulse turns positively about the line.
+void orient_moves(Line& line, Moves& moves, double rest_us) {
+  double slope = 0.0;
+  for (const Move& m : moves.moves) slope += m.fixed ? 0.0 : m.angle_rad * (m.pulse_us - rest_us);
+  if (slope < 0.0) {
+    line.direction = -line.direction;
+    for (Move& m : moves.moves) m.angle_rad = -m.angle_rad;
+  }
+}
+
+/// A servo's map from its nominal one (rest, limits), a gain and a backlash; an estimate below
+/// zero is noise about none (the servo model has no negative play).
+ServoMap servo_map(const ServoMap& nominal, double gain, double backlash_us) {
+  return ServoMap(nominal.rest_us(), gain, nominal.min_us(), nominal.max_us(), std::max(0.0, backlash_us));
+}
+
+/// The rigid fit and what a refinement would start its servo maps from.
+struct RigidFit {
+  Result result;
+  std::array<ServoPrior, 2> servo_priors;
+};
+
+/// The rigid fit over every frame (both axes, an angle per servo move, the corners' world
+/// positions). With `refine`, the refinement: each move's angle is also tied to its servo's
+/// map, and the maps are fitted with everything else instead of afterwards.
+RigidFit calibrate_rigid(const Input& input, const SweepSplit& sweeps, const Options& options,
+                         const std::array<Line, 2>& starts, const std::optional<std::array<ServoPrior, 2>>& refine) {
   // One robust loss for every corner, owned here (Ceres would otherwise own one per block).
   ceres::CauchyLoss loss(options.robust_scale_sigma > 0 ? options.robust_scale_sigma : 1.0);
   ceres::Problem::Options problem_options;
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
-  double pan_line[6];
-  double tilt_line[6];
-  add_line(problem, pan_line, pan_start);
-  add_line(problem, tilt_line, tilt_start);
+
+  // 1. The unknowns' starts: both lines, the moves' angles, the corners where the rest frame
+  // saw them.
+  const std::array<JointView, 2> views = joint_views(input, sweeps);
+  std::array<JointFit, 2> joints{JointFit{views[0], {}}, JointFit{views[1], {}}};
+  for (std::size_t j = 0; j < 2; ++j) start_joint(input, sweeps.rest, starts[j], problem, joints[j]);
+  std::map<std::pair<int, int>, Eigen::Vector3d> world = rest_corners(input, sweeps.rest);
+
+  // 2. The residuals: every corner of every frame through the full model; the refinement's
+  // servo maps.
   std::vector<int> row_frame;  // each residual row's frame (-1: not a corner's)
   bool frame_correlated = false;
   for (std::size_t k = 0; k < input.frames.size(); ++k) {
-    double* pan_angle = &pan_moves.moves[std::size_t(pan_moves.of_frame[k])].angle_rad;
-    double* tilt_angle = &tilt_moves.moves[std::size_t(tilt_moves.of_frame[k])].angle_rad;
     for (const CornerMeasurement& c : input.frames[k].corners) {
       const auto found = world.find({c.row, c.col});
       if (found == world.end()) continue;
       row_frame.insert(row_frame.end(), 3, int(k));
       frame_correlated = frame_correlated || !c.covariance_m2.isZero();
-      problem.AddResidualBlock(
-          detail::RigidCornerResidual::Create(c.camera_m, detail::whitening(input.noise, c)),
-          options.robust_scale_sigma > 0 ? &loss : nullptr, pan_line,
-          tilt_line, pan_angle, tilt_angle, found->second.data());
+      problem.AddResidualBlock(detail::RigidCornerResidual::Create(c.camera_m, detail::whitening(input.noise, c)),
+                               options.robust_scale_sigma > 0 ? &loss : nullptr, joints[0].line, joints[1].line,
+                               &joints[0].angle_of_frame(k), &joints[1].angle_of_frame(k), found->second.data());
     }
   }
-  // The refinement: the maps' parameters servo[joint] = {gain rad/us, h rad}.
-  double servo[2][2] = {{0.0, 0.0}, {0.0, 0.0}};
   std::vector<double*> servo_blocks;
-  if (prior != nullptr) {
-    for (int joint = 0; joint < 2; ++joint) {
-      servo[joint][0] = prior->gain[joint];
-      servo[joint][1] = prior->h_rad[joint];
-      const double rest_us = joint == 0 ? input.rig.pan_servo.rest_us() : input.rig.tilt_servo.rest_us();
-      for (Move& m : (joint == 0 ? pan_moves : tilt_moves).moves) {
-        if (m.fixed) continue;
-        problem.AddResidualBlock(
-            detail::ServoMapResidual::Create(m.pulse_us - rest_us, m.approach, prior->sigma_rad[joint]), nullptr,
-            &m.angle_rad, &servo[joint][0], &servo[joint][1]);
-        row_frame.push_back(-1);
-      }
-      servo_blocks.push_back(&servo[joint][0]);
-      if (prior->backlash[joint]) {
-        servo_blocks.push_back(&servo[joint][1]);
-      } else {
-        problem.SetParameterBlockConstant(&servo[joint][1]);
-      }
+  if (refine) {
+    for (std::size_t j = 0; j < 2; ++j) {
+      const std::vector<double*> blocks = add_servo_map(problem, (*refine)[j], joints[j], row_frame);
+      servo_blocks.insert(servo_blocks.end(), blocks.begin(), blocks.end());
     }
   }
   // Gauge: the rest frame is the world, so its angles are zero by definition.
-  for (Moves* moves : {&pan_moves, &tilt_moves}) {
-    for (Move& m : moves->moves) {
+  for (JointFit& joint : joints) {
+    for (Move& m : joint.moves.moves) {
       if (m.fixed && problem.HasParameterBlock(&m.angle_rad)) problem.SetParameterBlockConstant(&m.angle_rad);
     }
   }
+
+  // 3. The solution.
   const int iterations = solve(problem, options, "rigid fit");
 
-  // Uncertainty from the Jacobian at the solution (covariance.hpp), later scaled by the
+  // 4. Uncertainty from the Jacobian at the solution (covariance.hpp), later scaled by the
   // reduced chi-square of the whitened residuals, so that a noise model that is right up to a
   // factor still gives honest sigmas.
   std::vector<double*> free_angles;
-  Eigen::Index first_tilt_angle = 0;
-  for (Moves* moves : {&pan_moves, &tilt_moves}) {
-    if (moves == &tilt_moves) first_tilt_angle = Eigen::Index(free_angles.size());
-    for (Move& m : moves->moves) {
+  std::array<Eigen::Index, 2> first_angle{0, 0};
+  for (std::size_t j = 0; j < 2; ++j) {
+    first_angle[j] = Eigen::Index(free_angles.size());
+    for (Move& m : joints[j].moves.moves) {
       if (!m.fixed) free_angles.push_back(&m.angle_rad);
     }
   }
-  std::vector<double*> kept{pan_line, tilt_line};
+  std::vector<double*> kept{joints[0].line, joints[1].line};
   for (auto& [key, corner] : world) kept.push_back(corner.data());
   kept.insert(kept.end(), servo_blocks.begin(), servo_blocks.end());
   const detail::FitCovariance covariance(problem, free_angles, kept);
   const Eigen::VectorXd angle_variances = covariance.eliminated_variances();
 
-  Line pan{Eigen::Map<const Eigen::Vector3d>(pan_line + 3).normalized(), Eigen::Map<const Eigen::Vector3d>(pan_line)};
-  Line tilt{Eigen::Map<const Eigen::Vector3d>(tilt_line + 3).normalized(), Eigen::Map<const Eigen::Vector3d>(tilt_line)};
-  // The sign convention: a larger pulse turns positively about the direction.
-  const auto orient_moves = [](Line& line, Moves& moves, double rest_us) {
-    double slope = 0.0;
-    for (const Move& m : moves.moves) slope += m.fixed ? 0.0 : m.angle_rad * (m.pulse_us - rest_us);
-    if (slope < 0.0) {
-      line.direction = -line.direction;
-      for (Move& m : moves.moves) m.angle_rad = -m.angle_rad;
-    }
-  };
-  orient_moves(pan, pan_moves, input.rig.pan_servo.rest_us());
-  orient_moves(tilt, tilt_moves, input.rig.tilt_servo.rest_us());
-  Result result;
-  result.method = prior != nullptr ? Method::refined : Method::rigid;
+  // 5. The model and its residuals; the servo maps come last (they need the reduced
+  // chi-square), and the residuals do not use them.
+  std::array<Line, 2> lines;
+  for (std::size_t j = 0; j < 2; ++j) {
+    lines[j] = joints[j].solved_line();
+    orient_moves(lines[j], joints[j].moves, joints[j].rest_us());
+  }
+  RigidFit fit;
+  Result& result = fit.result;
+  result.method = refine ? Method::refined : Method::rigid;
   result.iterations = iterations;
-  // The servo maps come last (they need the reduced chi-square); the residuals do not use them.
-  result.model = model_from(input, pan, tilt, input.rig.pan_servo, input.rig.tilt_servo);
+  result.model = model_from(input, lines[0], lines[1], input.rig.pan_servo, input.rig.tilt_servo);
   std::vector<JointAngles> angles;
   for (std::size_t k = 0; k < input.frames.size(); ++k) {
-    angles.push_back({pan_moves.moves[std::size_t(pan_moves.of_frame[k])].angle_rad,
-                      tilt_moves.moves[std::size_t(tilt_moves.of_frame[k])].angle_rad});
+    angles.push_back({joints[0].angle_of_frame(k), joints[1].angle_of_frame(k)});
   }
   double chi_square = 0.0;
   residual_statistics(input, angles, result.model, world, options, result, &chi_square);
-
   const double factor = variance_factor(options, chi_square, 3 * result.corners_used,
                                         8 + 3 * int(world.size()) + int(free_angles.size() + servo_blocks.size()));
-  line_uncertainty(covariance, pan_line, factor, frame_correlated, row_frame, result.pan);
-  line_uncertainty(covariance, tilt_line, factor, frame_correlated, row_frame, result.tilt);
-  const ServoFit pan_fit =
-      fit_servo(pan_moves.moves, input.rig.pan_servo.rest_us(), covariance, angle_variances, 0, factor);
-  const ServoFit tilt_fit =
-      fit_servo(tilt_moves.moves, input.rig.tilt_servo.rest_us(), covariance, angle_variances, first_tilt_angle, factor);
-  // A backlash estimate below zero is noise about none (the servo model has no negative play).
-  const auto servo_map = [](const ServoMap& nominal, double gain, double backlash_us) {
-    return ServoMap(nominal.rest_us(), gain, nominal.min_us(), nominal.max_us(), std::max(0.0, backlash_us));
-  };
-  if (prior == nullptr) {
-    result.model.pan_servo = servo_map(input.rig.pan_servo, pan_fit.gain, pan_fit.backlash_us);
-    result.model.tilt_servo = servo_map(input.rig.tilt_servo, tilt_fit.gain, tilt_fit.backlash_us);
-    result.pan.gain_pct = 100 * pan_fit.gain_sigma / pan_fit.gain;
-    result.tilt.gain_pct = 100 * tilt_fit.gain_sigma / tilt_fit.gain;
-  } else {
-    for (int joint = 0; joint < 2; ++joint) {
-      const ServoMap& nominal = joint == 0 ? input.rig.pan_servo : input.rig.tilt_servo;
-      const double backlash_us = prior->backlash[joint] ? 2 * servo[joint][1] / servo[joint][0] : 0.0;
-      (joint == 0 ? result.model.pan_servo : result.model.tilt_servo) = servo_map(nominal, servo[joint][0], backlash_us);
-      JointUncertainty& u = joint == 0 ? result.pan : result.tilt;
-      u.gain_pct = 100 * std::sqrt(covariance.kept_block(&servo[joint][0])(0, 0) * factor) / servo[joint][0];
+  line_uncertainty(covariance, joints[0].line, factor, frame_correlated, row_frame, result.pan);
+  line_uncertainty(covariance, joints[1].line, factor, frame_correlated, row_frame, result.tilt);
+
+  // 6. The servo maps: fitted to the recovered angles (rigid), or as the refinement solved them.
+  const std::array<ServoMap*, 2> maps{&result.model.pan_servo, &result.model.tilt_servo};
+  const std::array<JointUncertainty*, 2> uncertainties{&result.pan, &result.tilt};
+  for (std::size_t j = 0; j < 2; ++j) {
+    const JointFit& joint = joints[j];
+    const ServoFit servo = fit_servo(joint.moves.moves, joint.rest_us(), covariance, angle_variances, first_angle[j], factor);
+    fit.servo_priors[j] = {servo.gain, servo.h_rad, servo.both_ways, std::sqrt(servo.servo_variance)};
+    if (!refine) {
+      *maps[j] = servo_map(*joint.view.nominal, servo.gain, servo.backlash_us);
+      uncertainties[j]->gain_pct = 100 * servo.gain_sigma / servo.gain;
+    } else {
+      const double gain = joint.servo[0];
+      *maps[j] = servo_map(*joint.view.nominal, gain, (*refine)[j].backlash ? 2 * joint.servo[1] / gain : 0.0);
+      uncertainties[j]->gain_pct = 100 * std::sqrt(covariance.kept_block(&joint.servo[0])(0, 0) * factor) / gain;
     }
   }
-  if (prior_out != nullptr) {
-    for (int joint = 0; joint < 2; ++joint) {
-      const ServoFit& fit = joint == 0 ? pan_fit : tilt_fit;
-      prior_out->gain[joint] = fit.gain;
-      prior_out->h_rad[joint] = fit.h_rad;
-      prior_out->backlash[joint] = fit.both_ways;
-      prior_out->sigma_rad[joint] = std::sqrt(fit.servo_variance);
-    }
-  }
-  return result;
+  return fit;
 }
 
 }  // namespace
@@ -492,14 +526,13 @@ Result calibrate(const Input& input, const Options& options) {
           detail::joint_axis(input, with_rest(sweeps.rest, sweeps.pan), pan, options.robust_scale_sigma),
           detail::joint_axis(input, with_rest(sweeps.rest, sweeps.tilt), tilt, options.robust_scale_sigma));
     case Method::rigid:
-      return calibrate_rigid(input, sweeps, options, pan, tilt, nullptr, nullptr);
+      return calibrate_rigid(input, sweeps, options, {pan, tilt}, std::nullopt).result;
     case Method::refined:
       break;
   }
-  ServoPrior prior;
-  const int rigid_iterations = calibrate_rigid(input, sweeps, options, pan, tilt, nullptr, &prior).iterations;
-  Result refined = calibrate_rigid(input, sweeps, options, pan, tilt, &prior, nullptr);
-  refined.iterations += rigid_iterations;
+  const RigidFit rigid = calibrate_rigid(input, sweeps, options, {pan, tilt}, std::nullopt);
+  Result refined = calibrate_rigid(input, sweeps, options, {pan, tilt}, rigid.servo_priors).result;
+  refined.iterations += rigid.result.iterations;
   return refined;
 }
 
