@@ -1,6 +1,9 @@
 # pantilt: calibrate and aim home-built pan-tilt camera rigs.
-# Targets: pantilt::core (header-only kinematics, Eigen only), pantilt::io (file formats,
-# yaml-cpp), pantilt::sim (synthetic rigs), and the umbrella pantilt::pantilt.
+# Targets, one per folder of include/pantilt/ (docs/architecture.md has the layers): core
+# (kinematics and aiming, Eigen only), io (file formats, yaml-cpp), sim (synthetic rigs), vision
+# and render (OpenCV), calib (Ceres), pipeline (dataset to calibration), report, device
+# (libserial), capture (live sessions); eval and fwsim (not installed: pt_eval and pt_fwsim's);
+# and the umbrella pantilt::pantilt.
 cmake_minimum_required(VERSION 3.21)
 project(pantilt VERSION 0.1.0 DESCRIPTION "Calibrate and aim home-built pan-tilt camera rigs" LANGUAGES CXX)
 
@@ -35,7 +38,7 @@ target_include_directories(pantilt_core PUBLIC
 target_link_libraries(pantilt_core PUBLIC Eigen3::Eigen)
 target_compile_features(pantilt_core PUBLIC cxx_std_17)
 
-# --- pantilt::io: calibration file and (later) dataset formats, yaml-cpp --------------------
+# --- pantilt::io: the calibration file, the dataset, truth.yaml and URDF, yaml-cpp -----------
 add_library(pantilt_io
   src/io/atomic_file.cpp
   src/io/calibration_file.cpp
@@ -62,7 +65,7 @@ set_target_properties(pantilt_vision PROPERTIES EXPORT_NAME vision OUTPUT_NAME p
 target_link_libraries(pantilt_vision PUBLIC pantilt_core pantilt_io ${OpenCV_LIBS})
 
 # --- pantilt::render: the synthetic rig's images, measured corners and datasets on disk, OpenCV --
-add_library(pantilt_render src/sim/render.cpp src/sim/measured_corners.cpp src/sim/write_dataset.cpp src/sim/truth.cpp)
+add_library(pantilt_render src/render/render.cpp src/render/measured_corners.cpp src/render/write_dataset.cpp src/render/truth.cpp)
 add_library(pantilt::render ALIAS pantilt_render)
 set_target_properties(pantilt_render PROPERTIES EXPORT_NAME render OUTPUT_NAME pantilt_render)
 target_link_libraries(pantilt_render PUBLIC pantilt_sim pantilt_io pantilt_vision ${OpenCV_LIBS})
@@ -110,6 +113,7 @@ add_library(pantilt_capture src/capture/camera.cpp src/capture/sim_camera.cpp sr
 add_library(pantilt::capture ALIAS pantilt_capture)
 set_target_properties(pantilt_capture PROPERTIES EXPORT_NAME capture OUTPUT_NAME pantilt_capture)
 target_include_directories(pantilt_capture PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# sim is public for sim_camera.hpp (the synthetic rig as a camera).
 target_link_libraries(pantilt_capture PUBLIC pantilt_core pantilt_io pantilt_sim pantilt_device ${OpenCV_LIBS}
                                       PRIVATE pantilt_render pantilt_vision)
 set(PANTILT_HAVE_OPENNI2 FALSE)  # for pantiltConfig.cmake
@@ -180,7 +184,12 @@ install(TARGETS pantilt_core pantilt_io pantilt_sim pantilt_render pantilt_visio
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/pantilt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# Each installed library's headers (include/pantilt/<module>/ belongs to pantilt_<module>); eval
+# and fwsim, which are not installed, keep theirs.
+install(FILES include/pantilt/core.hpp include/pantilt/pantilt.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pantilt)
+foreach(module core io sim render vision calib pipeline report device capture)
+  install(DIRECTORY include/pantilt/${module} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pantilt)
+endforeach()
 install(FILES ${PROJECT_BINARY_DIR}/include/pantilt/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pantilt)
 install(EXPORT pantiltTargets NAMESPACE pantilt:: DESTINATION ${PANTILT_CMAKE_DIR})
 configure_package_config_file(cmake/pantiltConfig.cmake.in ${PROJECT_BINARY_DIR}/pantiltConfig.cmake

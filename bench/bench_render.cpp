@@ -12,7 +12,7 @@
 #include <thread>
 #include <vector>
 
-#include "pantilt/sim/dataset_writer.hpp"
+#include "pantilt/render/dataset_writer.hpp"
 
 namespace {
 

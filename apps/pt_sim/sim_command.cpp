@@ -7,7 +7,7 @@
 
 #include "common/parse.hpp"
 #include "pantilt/core/error.hpp"
-#include "pantilt/sim/dataset_writer.hpp"
+#include "pantilt/render/dataset_writer.hpp"
 
 namespace pantilt::apps {
 namespace {

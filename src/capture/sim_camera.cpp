@@ -5,15 +5,17 @@
 // frame): a grab waits until the simulated clock has run two PWM frames past the moment of the
 // grab, so the widths are those of the settled command, and rounds them to the hardware's
 // 0.5 us step (the measurement's resolution is ~0.06 us).
+#include "pantilt/capture/sim_camera.hpp"
+
 #include <chrono>
 #include <fstream>
 #include <thread>
 
 #include "capture/cameras.hpp"
 #include "pantilt/core/error.hpp"
-#include "pantilt/sim/dataset_writer.hpp"
-#include "pantilt/sim/render.hpp"
-#include "pantilt/sim/truth.hpp"
+#include "pantilt/render/dataset_writer.hpp"
+#include "pantilt/render/render.hpp"
+#include "pantilt/render/truth.hpp"
 
 namespace pantilt::capture {
 namespace {

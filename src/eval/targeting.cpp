@@ -12,8 +12,8 @@
 #include "pantilt/core/sweeps.hpp"
 #include "pantilt/io/dataset.hpp"
 #include "pantilt/pipeline/calibrate_dataset.hpp"
-#include "pantilt/sim/measured_corners.hpp"
-#include "pantilt/sim/truth.hpp"
+#include "pantilt/render/measured_corners.hpp"
+#include "pantilt/render/truth.hpp"
 
 namespace pantilt::eval {
 namespace {

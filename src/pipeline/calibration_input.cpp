@@ -8,7 +8,7 @@
 #include <optional>
 
 #include "pantilt/core/error.hpp"
-#include "pantilt/sim/measured_corners.hpp"
+#include "pantilt/render/measured_corners.hpp"
 
 namespace pantilt::pipeline {
 

@@ -8,9 +8,10 @@
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 
+#include "pantilt/capture/sim_camera.hpp"
 #include "pantilt/core/error.hpp"
 #include "pantilt/io/dataset.hpp"
-#include "pantilt/sim/dataset_writer.hpp"
+#include "pantilt/render/dataset_writer.hpp"
 #include "capture/scripted_link.hpp"
 #include "support/temp_dir.hpp"
 

@@ -9,7 +9,7 @@
 
 #include "pantilt/core/error.hpp"
 #include "pantilt/io/dataset.hpp"
-#include "pantilt/sim/dataset_writer.hpp"
+#include "pantilt/render/dataset_writer.hpp"
 #include "capture/scripted_link.hpp"
 #include "support/temp_dir.hpp"
 

@@ -11,8 +11,8 @@
 #include "pantilt/core/error.hpp"
 #include "pantilt/eval/chart.hpp"
 #include "pantilt/pipeline/calibration_input.hpp"
-#include "pantilt/sim/dataset_writer.hpp"
-#include "pantilt/sim/truth.hpp"
+#include "pantilt/render/dataset_writer.hpp"
+#include "pantilt/render/truth.hpp"
 #include "support/temp_dir.hpp"
 
 namespace pantilt::eval {

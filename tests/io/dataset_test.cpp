@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "pantilt/core/error.hpp"
-#include "pantilt/sim/dataset_writer.hpp"
+#include "pantilt/render/dataset_writer.hpp"
 #include "support/temp_dir.hpp"
 
 namespace pantilt::io {

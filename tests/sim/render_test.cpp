@@ -1,9 +1,9 @@
 // The synthetic rig against OpenCV's own checkerboard detector and against its own truth:
 // corners found where the model projects them, depth where the model puts the board, the
 // observation and image levels in agreement, byte-identical output for a seed.
-#include "pantilt/sim/dataset_writer.hpp"
-#include "pantilt/sim/measured_corners.hpp"
-#include "pantilt/sim/render.hpp"
+#include "pantilt/render/dataset_writer.hpp"
+#include "pantilt/render/measured_corners.hpp"
+#include "pantilt/render/render.hpp"
 
 #include <gtest/gtest.h>
 

@@ -11,7 +11,7 @@
 
 #include "pantilt/core/error.hpp"
 #include "pantilt/sim/random.hpp"
-#include "pantilt/sim/dataset_writer.hpp"
+#include "pantilt/render/dataset_writer.hpp"
 #include "pantilt/vision/corner_order.hpp"
 #include "support/temp_dir.hpp"
 

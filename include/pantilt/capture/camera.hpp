@@ -10,15 +10,12 @@
 ///    (RGB only).
 #pragma once
 
-#include <functional>
 #include <memory>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string>
-#include <utility>
 
 #include "pantilt/io/dataset.hpp"
-#include "pantilt/sim/scenario.hpp"
 
 namespace pantilt::capture {
 
@@ -36,7 +33,7 @@ class Camera {
   virtual bool has_depth() const = 0;
   /// "sim:paper (seed 1)", "VideoCapture 0", ...
   virtual std::string description() const = 0;
-  /// A synthetic camera's truth.yaml for the frames grabbed so far (sim/render.hpp); empty
+  /// A synthetic camera's truth.yaml for the frames grabbed so far (render/truth.hpp); empty
   /// for a real camera.
   virtual std::string truth_yaml() const { return {}; }
 };
@@ -62,12 +59,5 @@ struct OpenedCamera {
 
 /// Throws InputError for a source that cannot be opened, naming it and what to do.
 OpenedCamera open_camera(const std::string& source, const CameraOptions& options);
-
-/// The synthetic rig as a camera: each grab takes the pulses `pulses_us()` returns (pan, tilt),
-/// moves the scenario's true servos there (from power-on), and renders the frame; truth_yaml()
-/// holds the truth of every frame grabbed. `source` names the pulses' origin in description().
-/// The "sim:" source is this with pt_fwsim's widths file.
-std::unique_ptr<Camera> make_sim_camera(const sim::Scenario& scenario, std::function<std::pair<double, double>()> pulses_us,
-                                        const std::string& source);
 
 }  // namespace pantilt::capture

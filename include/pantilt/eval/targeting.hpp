@@ -133,7 +133,7 @@ Experiment run_experiment(const std::string& preset, const ExperimentOptions& op
 /// The experiment on a dataset with truth.yaml (pt_sim's, or a live session's with a sim:
 /// camera): every method calibrates from the dataset itself (the corners found in its images
 /// as pt_calibrate finds them, or its corners.csv), and the rig read back from truth.yaml
-/// (sim/render.hpp: read_truth) is aimed. `options.seeds` vary only the targeting's servo and
+/// (render/truth.hpp: read_truth) is aimed. `options.seeds` vary only the targeting's servo and
 /// sensor draws. `experiment.preset` is the dataset's path.
 Experiment run_experiment_on_dataset(const std::filesystem::path& dataset, const ExperimentOptions& options = {});
 

@@ -3,7 +3,7 @@
 /// the true calibration, as a calibration file pt_aim reads, then a `truth:` section with what
 /// no calibration holds: the preset and seed the rig was made from, each servo's behaviour
 /// beyond its map, the sensor, the board's pose and each frame's true angles
-/// (docs/dataset-format.md). sim/truth.hpp turns it into the synthetic rig and back.
+/// (docs/dataset-format.md). render/truth.hpp turns it into the synthetic rig and back.
 #pragma once
 
 #include <Eigen/Geometry>

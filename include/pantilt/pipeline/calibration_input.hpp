@@ -43,7 +43,7 @@ calib::NoiseModel noise_model(const NoiseSettings& settings, bool corners_from_d
 calib::Input input_from_dataset(const io::Dataset& dataset, const std::vector<io::DatasetCorner>& corners,
                                 const std::vector<Eigen::Matrix3d>& covariances, const calib::NoiseModel& noise);
 
-/// Which corners of a simulated sweep: what the camera measures (sim/measured_corners.hpp:
+/// Which corners of a simulated sweep: what the camera measures (render/measured_corners.hpp:
 /// RGB-D depth, RGB only PnP), or the noise-free truth.
 enum class SweepCorners { measured, truth };
 

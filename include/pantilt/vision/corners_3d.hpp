@@ -44,7 +44,7 @@ struct Corners3d {
 /// board.corner_m(r, c)); the pose's covariance is pixel_sigma^2 (J^T J)^-1 from the
 /// reprojection Jacobian, and each corner's follows from it. Empty when PnP fails. The one PnP
 /// of the library: the images' corners (dataset_corners.hpp) and the synthetic rig's
-/// (sim/measured_corners.hpp) both come from here.
+/// (render/measured_corners.hpp) both come from here.
 std::optional<Corners3d> corners_from_pnp(const std::vector<Eigen::Vector2d>& pixels, const Checkerboard& board,
                                           const PinholeCamera& camera, double pixel_sigma_px);
 

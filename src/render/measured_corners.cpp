@@ -1,5 +1,5 @@
 // measured_corners() (measured_corners.hpp).
-#include "pantilt/sim/measured_corners.hpp"
+#include "pantilt/render/measured_corners.hpp"
 
 #include <algorithm>
 #include <optional>

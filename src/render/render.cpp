@@ -2,7 +2,7 @@
 // background plane; pixels near an edge (a square's side, the board's outline) are
 // supersampled (32 samples), the rest take one sample at their centre. Then blur and noise (colour),
 // and the time-of-flight sensor's imperfections (depth).
-#include "pantilt/sim/render.hpp"
+#include "pantilt/render/render.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 // The synthetic rig to and from truth.yaml (truth.hpp): the scenario's parts that the file
 // format (io/truth_file.hpp) holds.
-#include "pantilt/sim/truth.hpp"
+#include "pantilt/render/truth.hpp"
 
 #include "pantilt/core/error.hpp"
 #include "pantilt/io/dataset.hpp"

@@ -1,6 +1,6 @@
 // Writes the synthetic rig's sweep as a dataset directory, with truth.yaml, rendering the
 // frames in parallel. Everything goes into a temporary directory that is renamed into place.
-#include "pantilt/sim/dataset_writer.hpp"
+#include "pantilt/render/dataset_writer.hpp"
 
 #include <opencv2/imgcodecs.hpp>
 #include <unistd.h>
@@ -8,9 +8,9 @@
 #include "pantilt/core/error.hpp"
 #include "pantilt/core/parallel_for.hpp"
 #include "pantilt/io/atomic_file.hpp"
-#include "pantilt/sim/measured_corners.hpp"
-#include "pantilt/sim/render.hpp"
-#include "pantilt/sim/truth.hpp"
+#include "pantilt/render/measured_corners.hpp"
+#include "pantilt/render/render.hpp"
+#include "pantilt/render/truth.hpp"
 
 namespace pantilt::sim {
 namespace {
