@@ -168,9 +168,8 @@ pantilt_add_test(calib_test
   SOURCES calib/calibrate_test.cpp
   LIBRARIES pantilt::calib pantilt::pipeline pantilt::sim)
 
-# The internal pieces of pantilt::calib (its cost functions and covariance), built from source.
-# The library's internals (FitCovariance is in pantilt_calib, a static library: linked, not
-# compiled a second time).
+# The internal pieces of pantilt::calib: its cost functions (header-only, from src/calib/) and
+# FitCovariance (in pantilt_calib, a static library: linked, not compiled a second time).
 pantilt_add_test(calib_internal_test
   SOURCES calib/cost_functions_test.cpp
   LIBRARIES pantilt::calib pantilt::core pantilt::sim Ceres::ceres)

@@ -23,7 +23,8 @@ namespace pantilt::calib::detail {
 ///   dA/dx = R,  dA/do = I - R,  dA/da = n x (A x - o),
 ///   dA/dn = (-s [u]x + (1 - c)((n.u) I + n u^T)) (I - n n^T)    (u = x - o; the projection:
 ///           the direction is normalised, so its radial part changes nothing).
-/// calib_test checks it against numeric differentiation (ceres::GradientChecker).
+/// tests/calib/cost_functions_test.cpp (calib_internal_test) checks it against numeric
+/// differentiation (ceres::GradientChecker).
 class RigidCornerResidual : public ceres::SizedCostFunction<3, 6, 6, 1, 1, 3> {
  public:
   RigidCornerResidual(const Eigen::Vector3d& measured_m, const Eigen::Matrix3d& whitening)

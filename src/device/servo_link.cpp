@@ -11,9 +11,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
+#include <cstdlib>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "pantilt/core/servo_map.hpp"
 #include "protocol.h"
@@ -21,6 +22,9 @@
 namespace pantilt::device {
 
 namespace {
+
+/// The firmware's reply to a line that arrived corrupted ("error:4 ...").
+const std::string kChecksumError = "error:" + std::to_string(int(pantilt_fw::kBadChecksum)) + " ";
 
 class OwnedPort {
  public:
@@ -97,26 +101,22 @@ class SerialLink : public ServoLink {
 
   ServoStatus status() override {
     const std::string reply = command("S");
+    const std::vector<std::string> fields = reply_fields(reply, "S", 6, "status");
     ServoStatus s;
-    char moving[16] = {0};
-    char attached[16] = {0};
-    if (std::sscanf(reply.c_str(), "ok S %lf %lf %lf %lf %15s %15s", &s.pan_us, &s.tilt_us, &s.target_pan_us,
-                    &s.target_tilt_us, moving, attached) != 6) {
-      throw DeviceError(name_ + ": a status reply that does not parse: '" + reply + "'");
-    }
-    s.settled = std::strcmp(moving, "settled") == 0;
-    s.attached = std::strcmp(attached, "attached") == 0;
+    s.pan_us = reply_number(fields[0], reply, "status");
+    s.tilt_us = reply_number(fields[1], reply, "status");
+    s.target_pan_us = reply_number(fields[2], reply, "status");
+    s.target_tilt_us = reply_number(fields[3], reply, "status");
+    s.settled = fields[4] == "settled";
+    s.attached = fields[5] == "attached";
     return s;
   }
 
   ServoLimits limits() override {
     const std::string reply = command("L");
-    ServoLimits l;
-    if (std::sscanf(reply.c_str(), "ok L %lf %lf %lf %lf", &l.pan_min_us, &l.pan_max_us, &l.tilt_min_us,
-                    &l.tilt_max_us) != 4) {
-      throw DeviceError(name_ + ": a limits reply that does not parse: '" + reply + "'");
-    }
-    return l;
+    const std::vector<std::string> fields = reply_fields(reply, "L", 4, "limits");
+    return {reply_number(fields[0], reply, "limits"), reply_number(fields[1], reply, "limits"),
+            reply_number(fields[2], reply, "limits"), reply_number(fields[3], reply, "limits")};
   }
 
   ServoStatus wait_until_settled(double timeout_s) override {
@@ -146,8 +146,33 @@ class SerialLink : public ServoLink {
     return true;
   }
 
+  /// The fields after "ok <command>" of a reply; DeviceError unless there are `count`.
+  std::vector<std::string> reply_fields(const std::string& reply, const char* command_name, std::size_t count,
+                                        const char* what) const {
+    std::istringstream words(reply);
+    std::string ok;
+    std::string name;
+    std::vector<std::string> fields;
+    words >> ok >> name;
+    for (std::string field; words >> field;) fields.push_back(field);
+    if (ok != "ok" || name != command_name || fields.size() != count) {
+      throw DeviceError(name_ + ": a " + what + " reply that does not parse: '" + reply + "'");
+    }
+    return fields;
+  }
+
+  double reply_number(const std::string& field, const std::string& reply, const char* what) const {
+    char* end = nullptr;
+    const double value = std::strtod(field.c_str(), &end);
+    if (end == field.c_str() || *end != '\0') {
+      throw DeviceError(name_ + ": a " + what + " reply that does not parse: '" + reply + "'");
+    }
+    return value;
+  }
+
   /// Sends `text` with its checksum and returns the reply's text; resends on a timeout, a
-  /// corrupted reply or the firmware's "error:4" (the command was corrupted on the way).
+  /// corrupted reply or the firmware's kBadChecksum error (the command was corrupted on the
+  /// way).
   std::string command(const std::string& text) {
     const std::string line = with_checksum(text) + "\n";
     for (int attempt = 0; attempt < options_.attempts; ++attempt) {
@@ -162,7 +187,7 @@ class SerialLink : public ServoLink {
       std::string reply_text;
       if (!read_line(reply, int(options_.reply_timeout_s * 1e3))) continue;
       if (!verify_checksum(reply, reply_text)) continue;
-      if (reply_text.rfind("error:4", 0) == 0) continue;
+      if (reply_text.rfind(kChecksumError, 0) == 0) continue;
       return reply_text;
     }
     throw DeviceError(name_ + ": no valid reply to '" + text + "' after " + std::to_string(options_.attempts) +

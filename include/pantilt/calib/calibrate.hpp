@@ -121,8 +121,8 @@ struct Result {
   int iterations = 0;
 };
 
-/// Throws InputError for input that cannot give a trustworthy calibration (see the file
-/// comment of calibrate.cpp for the list), and Error when the fit did not converge.
+/// Throws InputError for input that cannot give a trustworthy calibration (the list is the
+/// file comment of src/calib/validate.cpp), and Error when the fit did not converge.
 Result calibrate(const Input& input, const Options& options = {});
 
 }  // namespace pantilt::calib

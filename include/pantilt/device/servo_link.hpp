@@ -4,7 +4,8 @@
 /// the board's banner (opening resets an Uno through DTR), checks that it is this firmware,
 /// sends every command with its checksum, checks every reply's, resends a command (they are
 /// all absolute, so a resend is safe) on a timeout or a corrupted line, and polls until a
-/// move has settled. Pulses are rounded to the firmware's 0.5 us step here and nowhere else.
+/// move has settled. Pulses go out on the firmware's 0.5 us step (pulse_text, with core's
+/// quantise_pulse_us, which the callers that plan pulses use too).
 #pragma once
 
 #include <memory>
@@ -66,7 +67,7 @@ std::unique_ptr<ServoLink> open_serial_link(const std::string& port, const Seria
 /// The line the host sends for a command: text, '*', the CRC-8 of the text in two hex digits.
 std::string with_checksum(const std::string& text);
 
-/// A reply's text when its checksum holds (empty optional otherwise).
+/// Whether a received line's checksum holds; when it does, its text (without `*HH`) in `text`.
 bool verify_checksum(const std::string& line, std::string& text);
 
 /// The firmware's step: a pulse rounded to 0.5 us, as text ("1512.5", "1500").
