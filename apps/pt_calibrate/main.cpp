@@ -45,8 +45,9 @@ int main(int argc, char** argv) {
                  "the observed ones, both axes; the residuals per frame and their histogram) and report.txt here");
   app.add_option("--noise", c.noise,
                  "Noise model of the 3D corners: rgbd (time-of-flight depth noise along the viewing ray, "
-                 "detector noise across it), isotropic, or auto (rgbd when frames.csv names depth images); "
-                 "for corners.csv (corners from images follow --mode)")
+                 "detector noise across it), isotropic, or auto (rgbd when the corners come from depth: images "
+                 "in rgbd mode, or a corners.csv whose frames.csv names depth images); PnP corners carry their "
+                 "own covariances")
       ->capture_default_str();
   app.add_option("--pixel-sigma", c.pixel_sigma_px, "Corner detection noise in px: rgbd, the lateral part of the noise model; rgb (PnP), the "
                  "scale of each corner's covariance")
