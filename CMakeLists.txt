@@ -42,6 +42,7 @@ target_compile_features(pantilt_core PUBLIC cxx_std_17)
 add_library(pantilt_io
   src/io/atomic_file.cpp
   src/io/calibration_file.cpp
+  src/io/camera_file.cpp
   src/io/dataset.cpp
   src/io/truth_file.cpp
   src/io/urdf.cpp

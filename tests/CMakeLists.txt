@@ -33,8 +33,8 @@ pantilt_add_test(core_test
   LIBRARIES pantilt::core pantilt::sim)
 
 pantilt_add_test(io_test
-  SOURCES io/calibration_file_test.cpp io/urdf_test.cpp
-  LIBRARIES pantilt::io pantilt::sim)
+  SOURCES io/calibration_file_test.cpp io/camera_file_test.cpp io/urdf_test.cpp
+  LIBRARIES pantilt::io pantilt::sim ${OpenCV_LIBS})
 target_compile_definitions(io_test PRIVATE PANTILT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
@@ -55,7 +55,7 @@ if(PANTILT_BUILD_APPS)
 
   pantilt_add_test(pt_calibrate_test
     SOURCES apps/pt_calibrate_test.cpp
-    LIBRARIES pantilt::io)
+    LIBRARIES pantilt::io ${OpenCV_LIBS})
   target_compile_definitions(pt_calibrate_test PRIVATE PT_SIM_PATH="$<TARGET_FILE:pt_sim>"
     PT_CALIBRATE_PATH="$<TARGET_FILE:pt_calibrate>" PT_AIM_PATH="$<TARGET_FILE:pt_aim>")
   add_dependencies(pt_calibrate_test pt_sim pt_calibrate pt_aim)

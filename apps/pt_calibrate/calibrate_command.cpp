@@ -14,6 +14,7 @@
 #include "pantilt/device/servo_link.hpp"
 #include "pantilt/io/atomic_file.hpp"
 #include "pantilt/io/calibration_file.hpp"
+#include "pantilt/io/camera_file.hpp"
 #include "pantilt/io/urdf.hpp"
 #include "pantilt/pipeline/calibrate_dataset.hpp"
 #include "pantilt/report/calibration_report.hpp"
@@ -41,6 +42,7 @@ pipeline::DatasetOptions dataset_options(const CalibrateCommand& command, std::o
   options.corners_only = command.corners_only;
   options.mode = vision::corner_mode_from_string(command.mode);
   options.threads = command.threads;
+  if (!command.camera_file.empty()) options.camera = io::read_camera_file(command.camera_file);
   if (::isatty(STDERR_FILENO) != 0) {
     options.progress = [&err](int done, int total) {
       err << "\rpt_calibrate: finding the board in frame " << done << "/" << total << (done == total ? "\n" : "")
@@ -77,6 +79,7 @@ int run_calibrate(const CalibrateCommand& given, std::ostream& out, std::ostream
     if (!command.report.empty()) io::write_file_atomically(command.report, text);
     if (!command.save_corners.empty()) io::write_file_atomically(command.save_corners, io::format_corners(input.corners));
     if (!command.urdf.empty()) io::write_file_atomically(command.urdf, io::format_urdf(calibrated.result.model));
+    if (!command.export_camera.empty()) io::write_opencv_camera(command.export_camera, calibrated.result.model.camera);
     if (!command.report_dir.empty()) {
       // The rest frame's image when there is one, else the report draws on a grey canvas.
       const io::Dataset& dataset = calibrated.dataset;

@@ -13,6 +13,8 @@ struct CalibrateCommand {
   std::string report;  ///< optional: the summary also written here
   std::string report_dir;  ///< optional: report.png and report.txt written here
   std::string urdf;        ///< optional: the calibrated rig as URDF
+  std::string camera_file;    ///< optional: intrinsics (OpenCV or ROS YAML) instead of rig.yaml's
+  std::string export_camera;  ///< optional: the camera used, in OpenCV's FileStorage YAML
   double pixel_sigma_px = 0.1;
   std::string noise = "auto";  ///< rgbd, isotropic, or auto (rgbd when frames.csv names depth images)
   double sigma_mm = 1.0;       ///< isotropic noise per coordinate

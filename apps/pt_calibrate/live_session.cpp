@@ -7,6 +7,7 @@
 #include "pantilt/capture/session.hpp"
 #include "pantilt/core/error.hpp"
 #include "pantilt/device/servo_link.hpp"
+#include "pantilt/io/camera_file.hpp"
 #include "pt_calibrate/calibrate_command.hpp"
 
 namespace pantilt::apps {
@@ -43,6 +44,9 @@ void run_live_session(const CalibrateCommand& command, std::ostream& out, std::o
     throw InputError("--camera " + command.camera +
                      ": give --rig rig.yaml with the camera's intrinsics, the board and the servos (docs/dataset-format.md)");
   }
+  // Given intrinsics go into the session's rig.yaml (and are checked against the camera's size
+  // when the dataset is calibrated).
+  if (!command.camera_file.empty()) rig->camera = io::read_camera_file(command.camera_file);
   device::SerialOptions serial;
   serial.banner_timeout_s = command.banner_timeout_s;
   const std::unique_ptr<device::ServoLink> link = device::open_serial_link(command.device, serial);

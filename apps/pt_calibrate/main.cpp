@@ -31,7 +31,8 @@ int main(int argc, char** argv) {
       "Camera sources: sim:PRESET[:SEED] (the synthetic rig at the pose pt_fwsim's measured pulse\n"
       "widths imply; with pt_fwsim --link PATH and --device PATH it reads PATH.widths), openni2[:URI]\n"
       "(an RGB-D device, when built with libopenni2-dev), or an OpenCV VideoCapture index, path or\n"
-      "URL (RGB). Real cameras need --rig rig.yaml: intrinsics, board and nominal servos.\n"
+      "URL (RGB). Real cameras need --rig rig.yaml: intrinsics, board and nominal servos; --camera-file\n"
+      "takes the intrinsics from OpenCV's or ROS's calibration file instead.\n"
       "Exit codes: 0 written; 2 bad input or a failed fit (the reason on stderr; no calibration\n"
       "written); 4 the board failed during a live session.",
       "pt_calibrate"};
@@ -63,6 +64,13 @@ int main(int argc, char** argv) {
   app.add_option("--urdf", c.urdf,
                  "Also write the calibrated rig as URDF (pan and tilt revolute joints with the calibrated axes, "
                  "origins and limits, and the camera's optical frame) for ROS tools");
+  app.add_option("--camera-file", c.camera_file,
+                 "The camera's intrinsics instead of rig.yaml's, from the files calibration tools write: OpenCV's "
+                 "(cv::FileStorage YAML, as its calibration sample writes) or ROS camera_info YAML; the image size "
+                 "must be rig.yaml's. A live session writes them into its rig.yaml");
+  app.add_option("--export-camera", c.export_camera,
+                 "Also write the camera the calibration used in OpenCV's FileStorage YAML (%YAML:1.0, !!opencv-matrix), "
+                 "for OpenCV tools and cv2.FileStorage");
   app.add_option("--threads", c.threads, "Frames processed in parallel (0: one per core)")->capture_default_str();
   CLI::Option_group* live = app.add_option_group("Live session", "The rig sweeps itself, then the dataset is calibrated");
   live->add_option("--device", c.device, "Serial port of the board (or pt_fwsim's pty): run a live session");

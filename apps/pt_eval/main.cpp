@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
       "pt_eval"};
   app.set_version_flag("--version", std::string("pt_eval (pantilt) ") + pantilt::kVersion);
   app.add_option("--preset", c.presets,
-                 "Synthetic rig(s): paper (RGB-D), desk (RGB only), random; repeat for several (default: paper)");
+                 "Synthetic rig(s): paper (RGB-D), desk (RGB only), webcam (RGB only, a wide distorting lens), random; repeat for several (default: paper)");
   app.add_option("--dataset", c.datasets,
                  "A dataset with truth.yaml (pt_sim's, or a live session's with a sim: camera): each method calibrates "
                  "from it (its images, or corners.csv), then the rig truth.yaml describes is aimed; --seeds vary the "

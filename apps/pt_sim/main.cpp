@@ -16,12 +16,16 @@ int main(int argc, char** argv) {
       "  paper   the paper's set-up: its Table 1 axes, Kinect v2 1920x1080, 7 x 10 corners of\n"
       "          100 mm at 2 m, 28 pan and 10 tilt frames after the rest frame, RGB-D;\n"
       "  desk    a webcam rig: 1280x720, 9 x 6 corners of 25 mm at 0.7 m, RGB only;\n"
+      "  webcam  desk with a wide lens: about 90 deg across, strong barrel distortion (k1 -0.27),\n"
+      "          9 x 6 corners of 30 mm at 0.6 m, RGB only;\n"
       "  random  a random plausible rig for the seed.\n"
       "Unset options keep the preset's value. Exit codes: 0 written; 2 bad input or a failed write\n"
       "(nothing is left behind).",
       "pt_sim"};
   app.set_version_flag("--version", std::string("pt_sim (pantilt) ") + pantilt::kVersion);
-  app.add_option("--preset", c.preset, "paper, desk or random")->required()->check(CLI::IsMember({"paper", "desk", "random"}));
+  app.add_option("--preset", c.preset, "paper, desk, webcam or random")
+      ->required()
+      ->check(CLI::IsMember({"paper", "desk", "webcam", "random"}));
   app.add_option("--seed", c.seed, "Seed of every random part (same seed, same bytes)")->capture_default_str();
   app.add_option("--out", c.out, "Dataset directory to create (must not exist, or be empty)")->required();
   app.add_flag("--no-images", c.no_images, "Write corners.csv but no images (fast)");

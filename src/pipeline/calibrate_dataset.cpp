@@ -67,6 +67,16 @@ DatasetCalibration calibrate_dataset(const std::filesystem::path& directory, con
   read_options.check_images = !options.corners_only;
   DatasetCalibration calibration;
   calibration.dataset = io::read_dataset(directory, read_options);
+  if (options.camera) {
+    const PinholeCamera& given = *options.camera;
+    const PinholeCamera& rig = calibration.dataset.rig.camera;
+    if (given.width != rig.width || given.height != rig.height) {
+      throw InputError("the camera file's image is " + std::to_string(given.width) + " x " + std::to_string(given.height) +
+                       " pixels, but rig.yaml's camera (and its images) " + std::to_string(rig.width) + " x " +
+                       std::to_string(rig.height) + ": intrinsics hold for one image size only");
+    }
+    calibration.dataset.rig.camera = given;
+  }
   calibration.input = dataset_input(calibration.dataset, options);
   calibration.result = calib::calibrate(calibration.input.input, options.fit);
   return calibration;

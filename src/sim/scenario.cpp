@@ -136,6 +136,22 @@ Scenario desk_scenario(std::uint64_t seed) {
   return s;
 }
 
+Scenario webcam_scenario(std::uint64_t seed) {
+  Scenario s = desk_scenario(seed);
+  s.name = "webcam";
+  // A wide webcam lens (about 90 deg across): strong barrel distortion and a little
+  // decentring, as OpenCV's calibration finds on such lenses.
+  PinholeCamera& camera = s.truth.camera;
+  camera.fx = 642.0;
+  camera.fy = 640.5;
+  camera.cx = 646.2;
+  camera.cy = 361.7;
+  camera.distortion = {-0.27, 0.085, 0.0009, -0.0006, -0.011};
+  s.board = Checkerboard{9, 6, 0.03};
+  s.world_T_board = board_ahead(s.board, 0.6, -2.0, 3.0);
+  return s;
+}
+
 Scenario random_scenario(std::uint64_t seed) {
   Scenario s;
   s.name = "random";
@@ -169,8 +185,9 @@ Scenario random_scenario(std::uint64_t seed) {
 Scenario scenario_by_name(const std::string& name, std::uint64_t seed) {
   if (name == "paper") return paper_scenario(seed);
   if (name == "desk") return desk_scenario(seed);
+  if (name == "webcam") return webcam_scenario(seed);
   if (name == "random") return random_scenario(seed);
-  throw InputError("unknown preset '" + name + "': use paper, desk or random");
+  throw InputError("unknown preset '" + name + "': use paper, desk, webcam or random");
 }
 
 std::vector<std::pair<double, double>> sweep_pulses(const Scenario& s) {

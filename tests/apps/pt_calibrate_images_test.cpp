@@ -1,10 +1,11 @@
 // pt_calibrate on rendered images, as a user with an RGB-D camera (paper preset) or a webcam
-// (desk preset) would run it: images -> corners -> calibration, checked against truth.yaml;
+// (desk preset; webcam, a wide distorting lens) would run it: images -> corners -> calibration, checked against truth.yaml;
 // heavy depth damage at the corners; the report picture; frames without a board skipped with
 // a warning; bad images stop with a message naming the file and write nothing. Labelled slow (rendering).
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <iostream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -136,6 +137,27 @@ TEST_F(PtCalibrateImages, WebcamImagesOfTheDeskRigCalibrateByPnp) {
     EXPECT_LT(e.direction_deg[j], 3 * e.sigma_direction_deg[j]);
     EXPECT_LT(e.point_mm[j], 1.5);
     EXPECT_LT(e.direction_deg[j], 0.02);
+  }
+}
+
+// A wide webcam lens with strong barrel distortion (k1 -0.27): with its intrinsics given, the
+// corners' undistorted PnP poses calibrate the rig as well as the mild desk lens does.
+TEST_F(PtCalibrateImages, AWideDistortingWebcamLensWithItsIntrinsicsCalibratesByPnp) {
+  const fs::path dataset = render("webcam", 42);
+  const fs::path calib = dir_.path() / "calib.yaml";
+  const ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --out " + calib.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("board found in 32 of 32 frames"), std::string::npos) << r.out;
+  const AxisErrors e = errors(io::read_calibration(calib), io::read_calibration(dataset / "truth.yaml"));
+  for (int j = 0; j < 2; ++j) {
+    SCOPED_TRACE(j == 0 ? "pan" : "tilt");
+    // The desk test's bounds (frame-clustered sigmas; its measured errors with a margin).
+    EXPECT_LT(e.point_mm[j], 3 * e.sigma_point_mm[j]);
+    EXPECT_LT(e.direction_deg[j], 3 * e.sigma_direction_deg[j]);
+    EXPECT_LT(e.point_mm[j], 1.5);
+    EXPECT_LT(e.direction_deg[j], 0.02);
+    std::cout << (j == 0 ? "pan" : "tilt") << ": point " << e.point_mm[j] << " mm (sigma " << e.sigma_point_mm[j]
+              << "), direction " << e.direction_deg[j] << " deg (sigma " << e.sigma_direction_deg[j] << ")\n";
   }
 }
 

@@ -5,12 +5,14 @@
 #include <sys/wait.h>
 
 #include <fstream>
+#include <opencv2/core.hpp>
 #include <regex>
 #include <sstream>
 
 #include "pantilt/core/units.hpp"
 #include "pantilt/io/calibration_file.hpp"
 #include "pantilt/io/dataset.hpp"
+#include "pantilt/io/number_format.hpp"
 #include "support/run_tool.hpp"
 #include "support/temp_dir.hpp"
 
@@ -130,6 +132,50 @@ TEST_F(PtCalibrate, BadInputExitsTwoAndWritesNothing) {
   r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --method magic --out " + calib.string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("unknown calibration method 'magic'"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(calib));
+}
+
+// Intrinsics from a calibration tool's file (ROS camera_info here) replace rig.yaml's, go into
+// the calibration file, and come out again in OpenCV's format; a file that does not fit is
+// refused naming the field or the sizes, and nothing is written.
+TEST_F(PtCalibrate, TakesTheCameraFromAnOpenCvOrRosFileAndExportsItForOpenCv) {
+  const fs::path dataset = simulate("desk", 3);
+  const PinholeCamera rig = io::read_dataset(dataset).rig.camera;
+  const fs::path ros = dir_.path() / "camera_info.yaml";
+  const auto write_ros = [&](int width, double fx, const std::string& skew) {
+    std::ofstream(ros) << "image_width: " << width << "\nimage_height: " << rig.height
+                       << "\ncamera_matrix: {rows: 3, cols: 3, data: [" << io::shortest_decimal(fx) << ", " << skew << ", "
+                       << io::shortest_decimal(rig.cx) << ", 0, " << io::shortest_decimal(rig.fy) << ", "
+                       << io::shortest_decimal(rig.cy) << ", 0, 0, 1]}\ndistortion_model: plumb_bob\n"
+                       << "distortion_coefficients: {rows: 1, cols: 5, data: [-0.05, 0.01, 0, 0, 0]}\n";
+  };
+  const fs::path calib = dir_.path() / "calib.yaml";
+  const fs::path exported = dir_.path() / "camera.yaml";
+  write_ros(rig.width, rig.fx * 1.01, "0");
+  ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --camera-file " + ros.string() + " --out " +
+                                         calib.string() + " --export-camera " + exported.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const PinholeCamera used = io::read_calibration(calib).model.camera;
+  EXPECT_EQ(used.fx, rig.fx * 1.01);
+  EXPECT_EQ(used.distortion[0], -0.05);
+  EXPECT_EQ(slurp(exported).rfind("%YAML:1.0\n", 0), 0u);
+  cv::FileStorage fs(exported.string(), cv::FileStorage::READ);
+  cv::Mat k;
+  fs["camera_matrix"] >> k;
+  ASSERT_EQ(k.rows, 3);
+  EXPECT_EQ(k.at<double>(0, 0), used.fx);
+  EXPECT_EQ(k.at<double>(1, 2), used.cy);
+
+  fs::remove(calib);
+  write_ros(rig.width, rig.fx, "0.5");
+  r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --camera-file " + ros.string() + " --out " + calib.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(ros.string() + ":3: camera_matrix.data: the skew"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(calib));
+  write_ros(rig.width * 2, rig.fx, "0");
+  r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --camera-file " + ros.string() + " --out " + calib.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("the camera file's image is " + std::to_string(rig.width * 2)), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(calib));
 }
 

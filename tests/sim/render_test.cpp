@@ -90,7 +90,7 @@ TEST_P(RendererPreset, OpenCvFindsEveryCornerWithinATenthOfAPixelOfTheTruth) {
   std::cout << GetParam() << ": worst detected corner " << worst << " px from the truth\n";
 }
 
-INSTANTIATE_TEST_SUITE_P(Presets, RendererPreset, ::testing::Values("paper", "desk"));
+INSTANTIATE_TEST_SUITE_P(Presets, RendererPreset, ::testing::Values("paper", "desk", "webcam"));
 
 TEST(Renderer, NoisyDepthAtCornersIsWithinFourSigma) {
   Scenario s = paper_scenario(3);

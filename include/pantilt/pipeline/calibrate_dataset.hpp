@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,9 @@ namespace pantilt::pipeline {
 struct DatasetOptions {
   calib::Options fit;
   NoiseSettings noise;
+  /// The camera's intrinsics instead of rig.yaml's (io/camera_file.hpp reads OpenCV's and ROS's
+  /// files); its image size must be rig.yaml's.
+  std::optional<PinholeCamera> camera;
   /// Use corners.csv even when the dataset has images (the images are then not checked).
   bool corners_only = false;
   /// Images: rgbd (3D from depth), rgb (PnP) or automatic (rgbd when every frame has depth).
@@ -54,7 +58,8 @@ struct DatasetCalibration {
   calib::Result result;
 };
 
-/// Reads the dataset at `directory`, finds or reads its corners and calibrates: throws
+/// Reads the dataset at `directory` (with options.camera in place of rig.yaml's), finds or
+/// reads its corners and calibrates: throws
 /// InputError for input that cannot give a trustworthy calibration, FileError when the dataset
 /// cannot be read, Error when the fit does not converge.
 DatasetCalibration calibrate_dataset(const std::filesystem::path& directory, const DatasetOptions& options = {});

@@ -92,10 +92,15 @@ Scenario paper_scenario(std::uint64_t seed = 1);
 /// corners) at 0.7 m, axes skewed by 2-4 deg and offset by 2-5 cm, no depth.
 Scenario desk_scenario(std::uint64_t seed = 1);
 
+/// The desk rig with a wide webcam lens: fx 642 on 1280 x 720 (about 90 deg across), strong
+/// barrel distortion (k1 -0.27, k2 0.085, k3 -0.011) with tangential terms, a board of 9 x 6
+/// inner corners of 30 mm at 0.6 m, no depth.
+Scenario webcam_scenario(std::uint64_t seed = 1);
+
 /// A random plausible rig (random_model), board and servo errors, with depth.
 Scenario random_scenario(std::uint64_t seed);
 
-/// `name` is paper, desk or random; throws InputError otherwise.
+/// `name` is paper, desk, webcam or random; throws InputError otherwise.
 Scenario scenario_by_name(const std::string& name, std::uint64_t seed);
 
 struct CornerObservation {
