@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <iostream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -59,6 +58,30 @@ class PtCalibrateImages : public ::testing::Test {
       EXPECT_EQ(r.exit_code, 0) << r.err;
     }
     return out;
+  }
+  /// Calibrates an RGB-only preset's rendered images (seed 42) and checks the axes against the
+  /// truth; returns the run for further checks.
+  ToolRun calibrates_by_pnp(const std::string& preset) const {
+    const fs::path dataset = render(preset, 42);
+    const fs::path calib = dir_.path() / (preset + "-calib.yaml");
+    const ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --out " + calib.string());
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    if (r.exit_code != 0) return r;
+    EXPECT_NE(r.out.find("corners from the images (rgb, PnP)"), std::string::npos) << r.out;
+    const AxisErrors e = errors(io::read_calibration(calib), io::read_calibration(dataset / "truth.yaml"));
+    for (int j = 0; j < 2; ++j) {
+      SCOPED_TRACE(j == 0 ? "pan" : "tilt");
+      // PnP corners share their frame's pose error: the sigmas are the frame-clustered ones.
+      // desk, this seed: 2.4 and 0.4 sigma (point), 2.1 and 0.2 (direction). Over 10 seeds the
+      // errors' RMS is 1.35x (point) and 1.21x (direction) the reported sigma, the worst of 20
+      // axes 3.5x (docs/benchmarks.md); and the measured errors (0.5 mm, 0.005 deg RMS) with
+      // a margin.
+      EXPECT_LT(e.point_mm[j], 3 * e.sigma_point_mm[j]);
+      EXPECT_LT(e.direction_deg[j], 3 * e.sigma_direction_deg[j]);
+      EXPECT_LT(e.point_mm[j], 1.5);
+      EXPECT_LT(e.direction_deg[j], 0.02);
+    }
+    return r;
   }
   /// A copy of a dataset to damage.
   fs::path copy(const fs::path& dataset) const {
@@ -119,46 +142,14 @@ TEST_F(PtCalibrateImages, HolesAndFlyingPixelsAtTheCornersDoNotMoveTheResultBeyo
   }
 }
 
-TEST_F(PtCalibrateImages, WebcamImagesOfTheDeskRigCalibrateByPnp) {
-  const fs::path dataset = render("desk", 42);
-  const fs::path calib = dir_.path() / "calib.yaml";
-  const ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --out " + calib.string());
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("corners from the images (rgb, PnP)"), std::string::npos) << r.out;
-  const AxisErrors e = errors(io::read_calibration(calib), io::read_calibration(dataset / "truth.yaml"));
-  for (int j = 0; j < 2; ++j) {
-    SCOPED_TRACE(j == 0 ? "pan" : "tilt");
-    // PnP corners share their frame's pose error: the sigmas are the frame-clustered ones.
-    // This seed: 2.4 and 0.4 sigma (point), 2.1 and 0.2 (direction). Over 10 seeds the
-    // errors' RMS is 1.35x (point) and 1.21x (direction) the reported sigma, the worst of 20
-    // axes 3.5x (docs/benchmarks.md); and the measured errors (0.5 mm, 0.005 deg RMS) with
-    // a margin.
-    EXPECT_LT(e.point_mm[j], 3 * e.sigma_point_mm[j]);
-    EXPECT_LT(e.direction_deg[j], 3 * e.sigma_direction_deg[j]);
-    EXPECT_LT(e.point_mm[j], 1.5);
-    EXPECT_LT(e.direction_deg[j], 0.02);
-  }
-}
+TEST_F(PtCalibrateImages, WebcamImagesOfTheDeskRigCalibrateByPnp) { calibrates_by_pnp("desk"); }
 
 // A wide webcam lens with strong barrel distortion (k1 -0.27): with its intrinsics given, the
-// corners' undistorted PnP poses calibrate the rig as well as the mild desk lens does.
+// corners' undistorted PnP poses calibrate the rig within the desk lens's bounds (seed 42: pan
+// point 0.014 mm, tilt 0.10 mm; both within 1.5 of their sigmas).
 TEST_F(PtCalibrateImages, AWideDistortingWebcamLensWithItsIntrinsicsCalibratesByPnp) {
-  const fs::path dataset = render("webcam", 42);
-  const fs::path calib = dir_.path() / "calib.yaml";
-  const ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --out " + calib.string());
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const ToolRun r = calibrates_by_pnp("webcam");
   EXPECT_NE(r.out.find("board found in 32 of 32 frames"), std::string::npos) << r.out;
-  const AxisErrors e = errors(io::read_calibration(calib), io::read_calibration(dataset / "truth.yaml"));
-  for (int j = 0; j < 2; ++j) {
-    SCOPED_TRACE(j == 0 ? "pan" : "tilt");
-    // The desk test's bounds (frame-clustered sigmas; its measured errors with a margin).
-    EXPECT_LT(e.point_mm[j], 3 * e.sigma_point_mm[j]);
-    EXPECT_LT(e.direction_deg[j], 3 * e.sigma_direction_deg[j]);
-    EXPECT_LT(e.point_mm[j], 1.5);
-    EXPECT_LT(e.direction_deg[j], 0.02);
-    std::cout << (j == 0 ? "pan" : "tilt") << ": point " << e.point_mm[j] << " mm (sigma " << e.sigma_point_mm[j]
-              << "), direction " << e.direction_deg[j] << " deg (sigma " << e.sigma_direction_deg[j] << ")\n";
-  }
 }
 
 TEST_F(PtCalibrateImages, AFrameWithoutTheBoardIsSkippedWithAWarningNamingIt) {
