@@ -21,7 +21,9 @@ int main(int argc, char** argv) {
       "backlash), refined (rigid, then the axes, the servo maps and the corners fitted together,\n"
       "each move's angle tied to its servo's map by the servo's own scatter), joint (the paper's\n"
       "plane-and-circle model fitted geometrically), linear (the paper's closed form). joint and\n"
-      "linear take the servo angles as commanded.\n"
+      "linear take the servo angles as commanded. bundle (images only): rigid, then the fit of what the\n"
+      "camera measured, every corner's pixel, through the whole rig and the camera (its intrinsics\n"
+      "held, or refined with --intrinsics refine); the board's corners from its geometry.\n"
       "Live session: with --device PORT --camera SOURCE --save-dataset DIR the rig sweeps itself\n"
       "first: the rest pose (the board must be in view there), pan end to end, tilt end to end, each\n"
       "sweep's later poses reached from below (backlash), a --settle time after each move, a frame\n"
@@ -39,7 +41,11 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("pt_calibrate (pantilt) ") + pantilt::kVersion);
   app.add_option("--dataset", c.dataset, "Dataset directory (see docs/dataset-format.md); not with --device");
   app.add_option("--out", c.out, "Calibration file to write (atomically)")->required();
-  app.add_option("--method", c.method, "rigid, refined, joint or linear")->capture_default_str();
+  app.add_option("--method", c.method, "rigid, refined, bundle, joint or linear")->capture_default_str();
+  app.add_option("--intrinsics", c.intrinsics,
+                 "bundle: fixed (the camera as rig.yaml or --camera-file gives it) or refine (fx, fy, cx, cy, k1, k2, "
+                 "p1, p2 fitted with the rig, each with its 1-sigma)")
+      ->capture_default_str();
   app.add_option("--report", c.report, "Also write the printed summary to this file");
   app.add_option("--report-dir", c.report_dir,
                  "Also write report.png (the rest frame with the corners, the fitted sweeps of five corners over "

@@ -8,6 +8,7 @@
 #include <ceres/line_manifold.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -18,6 +19,7 @@
 #include "cost_functions.hpp"
 #include "covariance.hpp"
 #include "internal.hpp"
+#include "pixel_residual.hpp"
 #include "pantilt/core/error.hpp"
 #include "pantilt/core/units.hpp"
 
@@ -29,6 +31,7 @@ const char* to_string(Method method) {
     case Method::joint: return "joint";
     case Method::rigid: return "rigid";
     case Method::refined: return "refined";
+    case Method::bundle: return "bundle";
   }
   return "?";
 }
@@ -38,7 +41,16 @@ Method method_from_string(const std::string& name) {
   if (name == "joint") return Method::joint;
   if (name == "rigid") return Method::rigid;
   if (name == "refined") return Method::refined;
-  throw InputError("unknown calibration method '" + name + "': use rigid, refined, joint or linear");
+  if (name == "bundle") return Method::bundle;
+  throw InputError("unknown calibration method '" + name + "': use rigid, refined, bundle, joint or linear");
+}
+
+const char* to_string(Intrinsics intrinsics) { return intrinsics == Intrinsics::fixed ? "fixed" : "refine"; }
+
+Intrinsics intrinsics_from_string(const std::string& name) {
+  if (name == "fixed") return Intrinsics::fixed;
+  if (name == "refine") return Intrinsics::refine;
+  throw InputError("--intrinsics must be fixed or refine, not '" + name + "'");
 }
 
 namespace {
@@ -400,6 +412,8 @@ ServoMap servo_map(const ServoMap& nominal, double gain, double backlash_us) {
 struct RigidFit {
   Result result;
   std::array<ServoPrior, 2> servo_priors;
+  /// Each joint's moves with their solved angles, oriented (a bundle fit starts from them).
+  std::array<Moves, 2> moves;
 };
 
 /// The rigid fit over every frame (both axes, an angle per servo move, the corners' world
@@ -507,8 +521,156 @@ RigidFit calibrate_rigid(const Input& input, const SweepSplit& sweeps, const Opt
       *maps[j] = servo_map(*joint.view.nominal, gain, (*refine)[j].backlash ? 2 * joint.servo[1] / gain : 0.0);
       uncertainties[j]->gain_pct = 100 * std::sqrt(covariance.kept_block(&joint.servo[0])(0, 0) * factor) / gain;
     }
+    fit.moves[j] = joint.moves;
   }
   return fit;
+}
+
+/// The board's pose at rest from the rest frame's measured corners: the rigid motion taking
+/// the board's geometry onto them (Umeyama, no scale), as angle-axis and translation.
+std::array<double, 6> board_pose_at_rest(const Input& input, int rest) {
+  const std::vector<CornerMeasurement>& corners = input.frames[std::size_t(rest)].corners;
+  Eigen::Matrix3Xd board(3, Eigen::Index(corners.size()));
+  Eigen::Matrix3Xd measured(3, Eigen::Index(corners.size()));
+  for (std::size_t i = 0; i < corners.size(); ++i) {
+    board.col(Eigen::Index(i)) = input.rig.board.corner_m(corners[i].row, corners[i].col);
+    measured.col(Eigen::Index(i)) = corners[i].camera_m;
+  }
+  const Eigen::Matrix4d world_T_board = Eigen::umeyama(board, measured, false);
+  const Eigen::AngleAxisd rotation(Eigen::Matrix3d(world_T_board.topLeftCorner<3, 3>()));
+  const Eigen::Vector3d w = rotation.angle() * rotation.axis();
+  return {w.x(), w.y(), w.z(), world_T_board(0, 3), world_T_board(1, 3), world_T_board(2, 3)};
+}
+
+/// The bundle fit (calibrate.hpp), started from the rigid fit's lines and angles: every
+/// corner's pixel through the full model and the camera.
+Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Options& options, const RigidFit& rigid) {
+  for (const Frame& f : input.frames) {
+    for (const CornerMeasurement& c : f.corners) {
+      if (!c.pixel.allFinite()) {
+        throw InputError("frame " + std::to_string(f.frame) + ": corner (" + std::to_string(c.row) + ", " +
+                         std::to_string(c.col) +
+                         ") has no pixel; the bundle method fits the corners' pixels, which datasets with images "
+                         "give (corners.csv holds 3D corners only: use rigid or refined)");
+      }
+    }
+  }
+  ceres::CauchyLoss loss(options.robust_scale_sigma > 0 ? options.robust_scale_sigma : 1.0);
+  ceres::Problem::Options problem_options;
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
+
+  // 1. The starts: the rigid fit's lines and angles, the board where the rest frame saw it,
+  // the given camera.
+  const std::array<JointView, 2> views = joint_views(input, sweeps);
+  std::array<JointFit, 2> joints{JointFit{views[0], rigid.moves[0]}, JointFit{views[1], rigid.moves[1]}};
+  const std::array<const RotationAxis*, 2> axes{&rigid.result.model.pan_axis, &rigid.result.model.tilt_axis};
+  for (std::size_t j = 0; j < 2; ++j) add_line(problem, joints[j].line, {axes[j]->direction(), axes[j]->point()});
+  std::array<double, 6> board = board_pose_at_rest(input, sweeps.rest);
+  const PinholeCamera& given = input.rig.camera;
+  std::array<double, 9> camera{given.fx, given.fy, given.cx, given.cy, given.distortion[0], given.distortion[1],
+                               given.distortion[2], given.distortion[3], given.distortion[4]};
+
+  // 2. Every corner's pixel, whitened by the detector's noise.
+  const double sigma_px = input.noise.pixel_sigma_px;
+  int pixels = 0;
+  for (std::size_t k = 0; k < input.frames.size(); ++k) {
+    for (const CornerMeasurement& c : input.frames[k].corners) {
+      problem.AddResidualBlock(detail::PixelResidual::Create(c.pixel, input.rig.board.corner_m(c.row, c.col), sigma_px),
+                               options.robust_scale_sigma > 0 ? &loss : nullptr, joints[0].line, joints[1].line,
+                               &joints[0].angle_of_frame(k), &joints[1].angle_of_frame(k), board.data(), camera.data());
+      ++pixels;
+    }
+  }
+  // Gauge: the rest frame's angles are zero by definition. The board's known squares fix the
+  // scale, so the camera can be refined with the rest.
+  for (JointFit& joint : joints) {
+    for (Move& m : joint.moves.moves) {
+      if (m.fixed && problem.HasParameterBlock(&m.angle_rad)) problem.SetParameterBlockConstant(&m.angle_rad);
+    }
+  }
+  int camera_dof = 0;
+  if (options.intrinsics == Intrinsics::fixed) {
+    problem.SetParameterBlockConstant(camera.data());
+  } else if (options.refine_k3) {
+    camera_dof = 9;
+  } else {
+    problem.SetManifold(camera.data(), new ceres::SubsetManifold(9, {8}));
+    camera_dof = 8;
+  }
+
+  // 3. The solution, and its covariance with the angles eliminated.
+  const int iterations = solve(problem, options, "bundle fit");
+  std::vector<double*> free_angles;
+  std::array<Eigen::Index, 2> first_angle{0, 0};
+  for (std::size_t j = 0; j < 2; ++j) {
+    first_angle[j] = Eigen::Index(free_angles.size());
+    for (Move& m : joints[j].moves.moves) {
+      if (!m.fixed) free_angles.push_back(&m.angle_rad);
+    }
+  }
+  std::vector<double*> kept{joints[0].line, joints[1].line, board.data()};
+  if (camera_dof > 0) kept.push_back(camera.data());
+  const detail::FitCovariance covariance(problem, free_angles, kept);
+  const Eigen::VectorXd angle_variances = covariance.eliminated_variances();
+
+  // 4. The model, its pixel and 3D residuals.
+  std::array<Line, 2> lines;
+  for (std::size_t j = 0; j < 2; ++j) {
+    lines[j] = joints[j].solved_line();
+    orient_moves(lines[j], joints[j].moves, joints[j].rest_us());
+  }
+  Result result;
+  result.method = Method::bundle;
+  result.iterations = rigid.result.iterations + iterations;
+  result.model = model_from(input, lines[0], lines[1], input.rig.pan_servo, input.rig.tilt_servo);
+  PinholeCamera& solved = result.model.camera;
+  solved.fx = camera[0];
+  solved.fy = camera[1];
+  solved.cx = camera[2];
+  solved.cy = camera[3];
+  std::copy(camera.begin() + 4, camera.end(), solved.distortion.begin());
+  const Eigen::Vector3d w(board[0], board[1], board[2]);
+  Eigen::Isometry3d world_T_board = Eigen::Isometry3d::Identity();
+  world_T_board.translation() = Eigen::Vector3d(board[3], board[4], board[5]);
+  if (w.norm() > 0.0) world_T_board.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+  std::map<std::pair<int, int>, Eigen::Vector3d> world;
+  for (int row = 0; row < input.rig.board.rows; ++row) {
+    for (int col = 0; col < input.rig.board.cols; ++col) world[{row, col}] = world_T_board * input.rig.board.corner_m(row, col);
+  }
+  std::vector<JointAngles> angles;
+  double chi_square = 0.0;
+  double squares_px = 0.0;
+  for (std::size_t k = 0; k < input.frames.size(); ++k) {
+    angles.push_back({joints[0].angle_of_frame(k), joints[1].angle_of_frame(k)});
+    for (const CornerMeasurement& c : input.frames[k].corners) {
+      const Eigen::Vector3d seen = result.model.camera_from_world(world.at({c.row, c.col}), angles.back().pan_rad,
+                                                                   angles.back().tilt_rad);
+      const double miss_px2 = (solved.project(seen) - c.pixel).squaredNorm();
+      squares_px += miss_px2;
+      chi_square += miss_px2 / (sigma_px * sigma_px);
+    }
+  }
+  residual_statistics(input, angles, result.model, world, options, result, nullptr);
+  result.rms_residual_px = std::sqrt(squares_px / pixels);
+  const double factor = variance_factor(options, chi_square, 2 * pixels, 8 + 6 + camera_dof + int(free_angles.size()));
+  line_uncertainty(covariance, joints[0].line, factor, false, {}, result.pan);
+  line_uncertainty(covariance, joints[1].line, factor, false, {}, result.tilt);
+
+  // 5. The servo maps from the angles, as the rigid fit's; the camera's sigmas.
+  const std::array<ServoMap*, 2> maps{&result.model.pan_servo, &result.model.tilt_servo};
+  const std::array<JointUncertainty*, 2> uncertainties{&result.pan, &result.tilt};
+  for (std::size_t j = 0; j < 2; ++j) {
+    const ServoFit servo =
+        fit_servo(joints[j].moves.moves, joints[j].rest_us(), covariance, angle_variances, first_angle[j], factor);
+    *maps[j] = servo_map(*joints[j].view.nominal, servo.gain, servo.backlash_us);
+    uncertainties[j]->gain_pct = 100 * servo.gain_sigma / servo.gain;
+  }
+  if (camera_dof > 0) {
+    const Eigen::VectorXd sigma = (covariance.kept_block(camera.data()).diagonal() * factor).cwiseSqrt();
+    result.camera = CameraUncertainty{sigma[0], sigma[1], sigma[2], sigma[3], {sigma[4], sigma[5], sigma[6], sigma[7], sigma[8]}};
+  }
+  return result;
 }
 
 }  // namespace
@@ -527,6 +689,8 @@ Result calibrate(const Input& input, const Options& options) {
           detail::joint_axis(input, with_rest(sweeps.rest, sweeps.tilt), tilt, options.robust_scale_sigma));
     case Method::rigid:
       return calibrate_rigid(input, sweeps, options, {pan, tilt}, std::nullopt).result;
+    case Method::bundle:
+      return calibrate_bundle(input, sweeps, options, calibrate_rigid(input, sweeps, options, {pan, tilt}, std::nullopt));
     case Method::refined:
       break;
   }

@@ -99,6 +99,26 @@ std::optional<JointEstimate> read_estimate(const YamlReader& reader, const YAML:
   return e;
 }
 
+constexpr std::array<const char*, 9> kCameraSigmaKeys{"sigma_fx_px", "sigma_fy_px", "sigma_cx_px", "sigma_cy_px",
+                                                     "sigma_k1",    "sigma_k2",    "sigma_p1",    "sigma_p2",
+                                                     "sigma_k3"};
+
+std::optional<CameraEstimate> read_camera_estimate(const YamlReader& reader, const YAML::Node& root) {
+  const YAML::Node camera = root["camera"];
+  if (!camera["source"]) return std::nullopt;
+  CameraEstimate estimate;
+  estimate.source = reader.string(camera, "camera", "source");
+  if (estimate.source != "given" && estimate.source != "refined") {
+    reader.fail(camera["source"], "camera.source", "'" + estimate.source + "': it is given or refined");
+  }
+  if (estimate.source == "refined") {
+    std::array<double, 9> sigma{};
+    for (std::size_t i = 0; i < sigma.size(); ++i) sigma[i] = reader.number(camera, "camera", kCameraSigmaKeys[i]);
+    estimate.sigma = sigma;
+  }
+  return estimate;
+}
+
 std::optional<FitSummary> read_fit(const YamlReader& reader, const YAML::Node& root) {
   if (!root["fit"]) return std::nullopt;
   const YAML::Node node = reader.map(root, "", "fit");
@@ -112,6 +132,7 @@ std::optional<FitSummary> read_fit(const YamlReader& reader, const YAML::Node& r
   fit.outlier_corners = int(reader.number(node, "fit", "outlier_corners"));
   fit.outlier_frames = int(reader.number(node, "fit", "outlier_frames"));
   fit.rms_residual_mm = reader.number(node, "fit", "rms_residual_mm");
+  if (node["rms_residual_px"]) fit.rms_residual_px = reader.number(node, "fit", "rms_residual_px");
   return fit;
 }
 
@@ -123,6 +144,7 @@ Calibration parse_calibration(const std::string& yaml_text, const std::string& s
   reader.expect_format(root, kCalibrationFormat);
   Calibration calibration;
   calibration.model.camera = read_camera(reader, root);
+  calibration.camera = read_camera_estimate(reader, root);
   const YAML::Node pan = reader.map(root, "", "pan");
   const YAML::Node tilt = reader.map(root, "", "tilt");
   calibration.model.pan_axis = read_axis(reader, pan, "pan");
@@ -152,7 +174,11 @@ std::string format_calibration(const Calibration& calibration) {
   out << YAML::BeginMap;
   out << YAML::Key << "format" << YAML::Value << kCalibrationFormat;
   out << YAML::Key << "camera" << YAML::Value;
-  emit_camera(out, model.camera, {});
+  std::vector<std::pair<std::string, double>> sigmas;
+  if (calibration.camera && calibration.camera->sigma) {
+    for (std::size_t i = 0; i < kCameraSigmaKeys.size(); ++i) sigmas.emplace_back(kCameraSigmaKeys[i], (*calibration.camera->sigma)[i]);
+  }
+  emit_camera(out, model.camera, sigmas, calibration.camera ? calibration.camera->source : "");
   emit_joint(out, "pan", model.pan_axis, model.pan_servo, calibration.pan);
   emit_joint(out, "tilt", model.tilt_axis, model.tilt_servo, calibration.tilt);
   if (calibration.fit) {
@@ -167,6 +193,7 @@ std::string format_calibration(const Calibration& calibration) {
     out << YAML::Key << "outlier_corners" << YAML::Value << fit.outlier_corners;
     out << YAML::Key << "outlier_frames" << YAML::Value << fit.outlier_frames;
     out << YAML::Key << "rms_residual_mm" << YAML::Value << shortest_decimal(fit.rms_residual_mm);
+    if (fit.rms_residual_px) out << YAML::Key << "rms_residual_px" << YAML::Value << shortest_decimal(*fit.rms_residual_px);
     out << YAML::EndMap;
   }
   out << YAML::EndMap;

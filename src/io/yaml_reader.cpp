@@ -162,7 +162,7 @@ PinholeCamera read_camera(const YamlReader& reader, const YAML::Node& root, cons
 }
 
 void emit_camera(YAML::Emitter& out, const PinholeCamera& camera,
-                 const std::vector<std::pair<std::string, double>>& extra) {
+                 const std::vector<std::pair<std::string, double>>& extra, const std::string& source) {
   out << YAML::BeginMap;
   out << YAML::Key << "width" << YAML::Value << camera.width;
   out << YAML::Key << "height" << YAML::Value << camera.height;
@@ -173,6 +173,7 @@ void emit_camera(YAML::Emitter& out, const PinholeCamera& camera,
   out << YAML::Key << "distortion" << YAML::Value << YAML::Flow << YAML::BeginSeq;
   for (const double k : camera.distortion) out << shortest_decimal(k);
   out << YAML::EndSeq;
+  if (!source.empty()) out << YAML::Key << "source" << YAML::Value << source;
   for (const auto& [name, value] : extra) out << YAML::Key << name << YAML::Value << shortest_decimal(value);
   out << YAML::EndMap;
 }

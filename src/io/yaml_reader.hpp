@@ -48,9 +48,10 @@ class YamlReader {
 /// The camera map (width, height, fx, fy, cx, cy, distortion) under `key` of the root.
 PinholeCamera read_camera(const YamlReader& reader, const YAML::Node& root, const std::string& key = "camera");
 
-/// Emits that map, followed by `extra` keys (name, value) inside it.
+/// Emits that map, followed by `source` (when not empty) and the `extra` keys (name, value)
+/// inside it.
 void emit_camera(YAML::Emitter& out, const PinholeCamera& camera,
-                 const std::vector<std::pair<std::string, double>>& extra);
+                 const std::vector<std::pair<std::string, double>>& extra, const std::string& source = "");
 
 /// The whole content of a text file; FileError naming it when it cannot be read.
 std::string read_text_file(const std::filesystem::path& path);

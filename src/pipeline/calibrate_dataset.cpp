@@ -52,7 +52,7 @@ DatasetInput dataset_input(const io::Dataset& dataset, const DatasetOptions& opt
   result.corners = result.found.all_corners();
   const bool rgbd = result.found.mode == vision::CornerMode::rgbd;
   result.input = input_from_dataset(dataset, result.corners, result.found.all_covariances(),
-                                    noise_model(options.noise, rgbd, dataset.rig.camera.fx));
+                                    noise_model(options.noise, rgbd, dataset.rig.camera.fx), result.found.all_pixels());
   result.source = "corners from the images (" + std::string(vision::to_string(result.found.mode)) +
                   (rgbd ? ", depth" : ", PnP") + "): board found in " + std::to_string(result.found.frames_used) +
                   " of " + std::to_string(dataset.frames.size()) + " frames" + fallback_note(result.found) + ", " +
@@ -92,9 +92,18 @@ io::Calibration calibration_record(const DatasetCalibration& calibration, const 
   };
   record.pan = estimate(result.pan);
   record.tilt = estimate(result.tilt);
+  io::CameraEstimate camera;
+  if (result.camera) {
+    const calib::CameraUncertainty& u = *result.camera;
+    camera.source = "refined";
+    camera.sigma = std::array<double, 9>{u.fx_px,         u.fy_px,         u.cx_px,         u.cy_px,        u.distortion[0],
+                                         u.distortion[1], u.distortion[2], u.distortion[3], u.distortion[4]};
+  }
+  record.camera = camera;
   record.fit = io::FitSummary{calib::to_string(result.method), calibration.dataset.directory.string(), date_utc, tool,
                               result.frames_used, result.corners_used, result.outlier_corners, result.outlier_frames,
-                              result.rms_residual_mm};
+                              result.rms_residual_mm, std::nullopt};
+  if (result.method == calib::Method::bundle) record.fit->rms_residual_px = result.rms_residual_px;
   return record;
 }
 

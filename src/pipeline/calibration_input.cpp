@@ -42,7 +42,8 @@ calib::NoiseModel noise_model(const NoiseSettings& settings, bool corners_from_d
 }
 
 calib::Input input_from_dataset(const io::Dataset& dataset, const std::vector<io::DatasetCorner>& corners,
-                                const std::vector<Eigen::Matrix3d>& covariances, const calib::NoiseModel& noise) {
+                                const std::vector<Eigen::Matrix3d>& covariances, const calib::NoiseModel& noise,
+                                const std::vector<Eigen::Vector2d>& pixels) {
   const io::DatasetRig& rig = dataset.rig;
   calib::Input input;
   input.rig = rig;  // the nominal rig, without the depth unit
@@ -60,8 +61,10 @@ calib::Input input_from_dataset(const io::Dataset& dataset, const std::vector<io
   }
   for (std::size_t i = 0; i < corners.size(); ++i) {
     const io::DatasetCorner& c = corners[i];
-    all[index_of_frame.at(c.frame)].corners.push_back(
-        {c.row, c.col, c.camera_m, covariances.empty() ? Eigen::Matrix3d::Zero().eval() : covariances[i]});
+    calib::CornerMeasurement corner{c.row, c.col, c.camera_m,
+                                    covariances.empty() ? Eigen::Matrix3d::Zero().eval() : covariances[i]};
+    if (!pixels.empty()) corner.pixel = pixels[i];
+    all[index_of_frame.at(c.frame)].corners.push_back(corner);
   }
   // Per servo: where its current run of equal pulses began (-1: at power-on, at rest) and the
   // pulse before that run. A kept frame whose run began after a left-out frame gets that pulse.
@@ -98,13 +101,16 @@ calib::Input input_from_sweep(const sim::Scenario& s, const std::vector<sim::Fra
   for (const sim::FrameObservation& f : sweep) {
     calib::Frame frame{f.frame, f.pan_us, f.tilt_us, {}, std::nullopt, std::nullopt};
     if (which == SweepCorners::truth) {
-      for (const sim::CornerObservation& c : f.corners) frame.corners.push_back({c.row, c.col, c.true_camera_m});
+      for (const sim::CornerObservation& c : f.corners) {
+        frame.corners.push_back({c.row, c.col, c.true_camera_m, Eigen::Matrix3d::Zero(), c.true_pixel});
+      }
     } else {
       const vision::Corners3d measured = sim::measured_corners(s, f);
       for (std::size_t i = 0; i < f.corners.size(); ++i) {
         frame.corners.push_back({f.corners[i].row, f.corners[i].col, measured.camera_m[i],
                                  measured.covariance_m2.empty() ? Eigen::Matrix3d::Zero().eval()
-                                                                : measured.covariance_m2[i]});
+                                                                : measured.covariance_m2[i],
+                                 f.corners[i].pixel});
       }
     }
     input.frames.push_back(frame);

@@ -49,6 +49,20 @@ std::string format_summary(const calib::Result& r, const calib::Input& input) {
   };
   joint("pan", r.model.pan_axis, r.model.pan_servo, input.rig.pan_servo, r.pan, Eigen::Vector3d::UnitY());
   joint("tilt", r.model.tilt_axis, r.model.tilt_servo, input.rig.tilt_servo, r.tilt, Eigen::Vector3d::UnitX());
+  if (r.method == calib::Method::bundle) {
+    const PinholeCamera& c = r.model.camera;
+    std::snprintf(line, sizeof line, "pixels RMS residual %.3f px; camera fx %.2f, fy %.2f, cx %.2f, cy %.2f px, k1 %+.4f, k2 %+.4f",
+                  r.rms_residual_px, c.fx, c.fy, c.cx, c.cy, c.distortion[0], c.distortion[1]);
+    s << line;
+    if (r.camera) {
+      std::snprintf(line, sizeof line, " (refined; 1-sigma fx %.2f, fy %.2f, cx %.2f, cy %.2f px)", r.camera->fx_px,
+                    r.camera->fy_px, r.camera->cx_px, r.camera->cy_px);
+      s << line;
+    } else {
+      s << " (as given)";
+    }
+    s << "\n";
+  }
   return s.str();
 }
 

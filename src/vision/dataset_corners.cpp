@@ -177,6 +177,7 @@ DatasetCorners dataset_corners(const io::Dataset& dataset, const CornerOptions& 
           continue;
         }
         result.corners.push_back({result.frame, i / cols, i % cols, *points[std::size_t(i)]});
+        result.corner_pixels.push_back(result.pixels[std::size_t(i)]);
         if (!covariances.empty()) result.covariance_m2.push_back(covariances[std::size_t(i)]);
       }
       ++out.frames_used;
@@ -193,6 +194,12 @@ std::vector<io::DatasetCorner> DatasetCorners::all_corners() const {
   std::vector<io::DatasetCorner> corners;
   for (const FrameCorners& f : frames) corners.insert(corners.end(), f.corners.begin(), f.corners.end());
   return corners;
+}
+
+std::vector<Eigen::Vector2d> DatasetCorners::all_pixels() const {
+  std::vector<Eigen::Vector2d> pixels;
+  for (const FrameCorners& f : frames) pixels.insert(pixels.end(), f.corner_pixels.begin(), f.corner_pixels.end());
+  return pixels;
 }
 
 std::vector<Eigen::Matrix3d> DatasetCorners::all_covariances() const {

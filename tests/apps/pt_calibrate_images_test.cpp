@@ -152,6 +152,37 @@ TEST_F(PtCalibrateImages, AWideDistortingWebcamLensWithItsIntrinsicsCalibratesBy
   EXPECT_NE(r.out.find("board found in 32 of 32 frames"), std::string::npos) << r.out;
 }
 
+// The bundle method on the wide webcam's images, its camera refined from rig.yaml's true
+// intrinsics: every intrinsic within 3 of its sigmas of the truth (seed 42: all within 0.94,
+// fx 642.05 +- 0.25 px), the axes within the PnP bounds, and the calibration file says the
+// camera was refined.
+TEST_F(PtCalibrateImages, TheBundleMethodRefinesAWideLensWithinItsSigmas) {
+  const fs::path dataset = render("webcam", 42);
+  const fs::path calib = dir_.path() / "bundle.yaml";
+  const ToolRun r =
+      run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --method bundle --intrinsics refine --out " + calib.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("(refined; 1-sigma fx"), std::string::npos) << r.out;
+  const io::Calibration result = io::read_calibration(calib);
+  const io::Calibration truth = io::read_calibration(dataset / "truth.yaml");
+  ASSERT_TRUE(result.camera && result.camera->sigma);
+  EXPECT_EQ(result.camera->source, "refined");
+  const std::array<double, 9>& sigma = *result.camera->sigma;
+  const PinholeCamera& c = result.model.camera;
+  const PinholeCamera& t = truth.model.camera;
+  const double estimated[] = {c.fx, c.fy, c.cx, c.cy, c.distortion[0], c.distortion[1], c.distortion[2], c.distortion[3]};
+  const double true_value[] = {t.fx, t.fy, t.cx, t.cy, t.distortion[0], t.distortion[1], t.distortion[2], t.distortion[3]};
+  for (std::size_t i = 0; i < 8; ++i) EXPECT_LT(std::abs(estimated[i] - true_value[i]), 3 * sigma[i]) << "intrinsic " << i;
+  const AxisErrors e = errors(result, truth);
+  for (int j = 0; j < 2; ++j) {
+    SCOPED_TRACE(j == 0 ? "pan" : "tilt");
+    EXPECT_LT(e.point_mm[j], 3 * e.sigma_point_mm[j]);
+    EXPECT_LT(e.direction_deg[j], 3 * e.sigma_direction_deg[j]);
+    EXPECT_LT(e.point_mm[j], 1.5);
+    EXPECT_LT(e.direction_deg[j], 0.03);
+  }
+}
+
 TEST_F(PtCalibrateImages, AFrameWithoutTheBoardIsSkippedWithAWarningNamingIt) {
   const fs::path dataset = copy(render("desk", 42));
   const cv::Mat blank(720, 1280, CV_8UC3, cv::Scalar(128, 128, 128));

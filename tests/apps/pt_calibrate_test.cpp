@@ -133,6 +133,15 @@ TEST_F(PtCalibrate, BadInputExitsTwoAndWritesNothing) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("unknown calibration method 'magic'"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(calib));
+  // The bundle method fits pixels, which corners.csv does not hold; refining the intrinsics
+  // is the bundle method's.
+  r = run(PT_CALIBRATE_PATH, "--dataset " + simulate("paper", 25).string() + " --method bundle --out " + calib.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("has no pixel; the bundle method fits the corners' pixels"), std::string::npos) << r.err;
+  r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --intrinsics refine --out " + calib.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--intrinsics refine needs --method bundle"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(calib));
 }
 
 // Intrinsics from a calibration tool's file (ROS camera_info here) replace rig.yaml's, go into

@@ -41,6 +41,74 @@ TEST(Calibrate, NoiseFreeSweepsOfRandomRigsAreRecoveredExactly) {
   }
 }
 
+// The bundle fit on noise-free pixels of random rigs, its camera started off the truth (fx 2 %
+// long, the principal point 6 px off, k1 0.02 off) and refined with the rest: the axes, the
+// servo maps and the intrinsics come back to the truth.
+TEST(Calibrate, BundleRecoversAxesMapsAndIntrinsicsFromNoiseFreePixels) {
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    const sim::Scenario s = without_servo_errors(sim::random_scenario(seed));
+    Input input = input_from(s, sim::observe_sweep(s), /*noisy=*/false);
+    input.rig.camera.fx *= 1.02;
+    input.rig.camera.cx += 6.0;
+    input.rig.camera.distortion[0] += 0.02;
+    Options options;
+    options.method = Method::bundle;
+    options.intrinsics = Intrinsics::refine;
+    const Result r = calibrate(input, options);
+    const std::string where = "seed " + std::to_string(seed);
+    EXPECT_LT(direction_error_deg(r.model.pan_axis, s.truth.pan_axis), rad_to_deg(1e-6)) << where;
+    EXPECT_LT(direction_error_deg(r.model.tilt_axis, s.truth.tilt_axis), rad_to_deg(1e-6)) << where;
+    EXPECT_LT(point_error_mm(r.model.pan_axis, s.truth.pan_axis), 1e-3) << where;
+    EXPECT_LT(point_error_mm(r.model.tilt_axis, s.truth.tilt_axis), 1e-3) << where;
+    EXPECT_NEAR(r.model.pan_servo.gain_rad_per_us() / s.truth.pan_servo.gain_rad_per_us(), 1.0, 1e-6) << where;
+    EXPECT_NEAR(r.model.tilt_servo.gain_rad_per_us() / s.truth.tilt_servo.gain_rad_per_us(), 1.0, 1e-6) << where;
+    const PinholeCamera& c = r.model.camera;
+    const PinholeCamera& t = s.truth.camera;
+    EXPECT_NEAR(c.fx / t.fx, 1.0, 1e-6) << where;
+    EXPECT_NEAR(c.fy / t.fy, 1.0, 1e-6) << where;
+    EXPECT_NEAR(c.cx, t.cx, 1e-4) << where;
+    EXPECT_NEAR(c.cy, t.cy, 1e-4) << where;
+    for (std::size_t i = 0; i < 4; ++i) EXPECT_NEAR(c.distortion[i], t.distortion[i], 1e-6) << where << " k" << i;
+    EXPECT_LT(r.rms_residual_px, 1e-6) << where;
+    ASSERT_TRUE(r.camera) << where;
+  }
+}
+
+// On the paper rig's noisy sweep (0.1 px corners), the bundle fit with the camera held is
+// within its own sigmas' reach of the truth, as the rigid fit is.
+TEST(Calibrate, BundleOnNoisyPixelsIsWithinItsSigmas) {
+  const sim::Scenario s = sim::paper_scenario(11);
+  const Input input = input_from(s, sim::observe_sweep(s));
+  Options options;
+  options.method = Method::bundle;
+  const Result r = calibrate(input, options);
+  EXPECT_EQ(r.method, Method::bundle);
+  EXPECT_FALSE(r.camera);
+  // 0.1 px of detection noise on each coordinate: the RMS of the residuals' lengths is
+  // sqrt(2) 0.1 px, less the little the fit's ~60 parameters take of 5,460 residuals.
+  EXPECT_NEAR(r.rms_residual_px, std::sqrt(2.0) * 0.1, 0.01);
+  for (const auto& [estimated, truth, sigma] : {std::tuple{&r.model.pan_axis, &s.truth.pan_axis, &r.pan},
+                                               std::tuple{&r.model.tilt_axis, &s.truth.tilt_axis, &r.tilt}}) {
+    EXPECT_LT(direction_error_deg(*estimated, *truth), 4 * sigma->direction_deg);
+    EXPECT_LT(point_error_mm(*estimated, *truth), 4 * sigma->point_mm);
+  }
+}
+
+TEST(Calibrate, BundleRefusesCornersWithoutPixels) {
+  const sim::Scenario s = sim::paper_scenario(3);
+  Input input = input_from(s, sim::observe_sweep(s));
+  input.frames[4].corners[7].pixel = Eigen::Vector2d::Constant(std::nan(""));
+  Options options;
+  options.method = Method::bundle;
+  try {
+    calibrate(input, options);
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("frame 4: corner"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("has no pixel"), std::string::npos) << e.what();
+  }
+}
+
 // Frames where the board is not found are left out of the input, but the servo moves made at
 // them still decide where the next frames arrived from. The first pose of a sweep is reached
 // from above (a take-up) and, at the edge of the range, is the frame most likely to lose the

@@ -38,6 +38,34 @@ TEST(CalibrationFile, RoundTripIsExact) {
   }
 }
 
+// Where the intrinsics came from, and a refining calibration's 1-sigma of them, round-trip;
+// files without them (older ones, or the model alone) still read.
+TEST(CalibrationFile, TheCameraSourceAndItsSigmasRoundTrip) {
+  Calibration calibration{sim::paper_model()};
+  calibration.camera = CameraEstimate{"refined", std::array<double, 9>{0.25, 0.24, 0.09, 0.16, 6.7e-5, 4e-5, 1e-6, 2e-6, 0}};
+  calibration.fit = FitSummary{"bundle", "d", "2026-12-15T00:00:00Z", "t", 32, 1728, 0, 0, 0.28, 0.037};
+  const Calibration read = parse_calibration(format_calibration(calibration), "test.yaml");
+  ASSERT_TRUE(read.camera && read.camera->sigma);
+  EXPECT_EQ(read.camera->source, "refined");
+  EXPECT_EQ(*read.camera->sigma, *calibration.camera->sigma);
+  ASSERT_TRUE(read.fit && read.fit->rms_residual_px);
+  EXPECT_EQ(*read.fit->rms_residual_px, 0.037);
+  calibration.camera = CameraEstimate{};  // given
+  const Calibration given = parse_calibration(format_calibration(calibration), "test.yaml");
+  ASSERT_TRUE(given.camera);
+  EXPECT_EQ(given.camera->source, "given");
+  EXPECT_FALSE(given.camera->sigma);
+  EXPECT_FALSE(parse_calibration(paper_text(), "test.yaml").camera);
+  std::string bad = format_calibration(calibration);
+  bad.replace(bad.find("source: given"), 13, "source: guessed");
+  try {
+    parse_calibration(bad, "test.yaml");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("camera.source: 'guessed': it is given or refined"), std::string::npos) << e.what();
+  }
+}
+
 TEST(CalibrationFile, BacklashRoundTripsAndIsOptional) {
   PanTiltModel model = sim::paper_model();
   const ServoMap& pan = model.pan_servo;

@@ -18,11 +18,18 @@
 ///  - refined: rigid, then the final refinement of both axes and both servo maps (gain;
 ///    backlash when the sweep ran both ways) together with the corners over every frame,
 ///    each angle from its servo's map as aiming uses it, instead of a free angle per move.
+///  - bundle: rigid, then the fit of what the camera measured, the corners' pixels: the
+///    board's pose at rest, both axes, an angle per servo move and (Options::intrinsics) the
+///    camera, the board's corners from its geometry; residuals in pixels whitened by the
+///    detector's noise. Then the servo maps from the angles, as rigid. Needs every corner's
+///    pixel (datasets with images).
 #pragma once
 
 #include <Eigen/Core>
-#include <string>
+#include <array>
+#include <limits>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "pantilt/core/nominal_rig.hpp"
@@ -48,6 +55,9 @@ struct CornerMeasurement {
   Eigen::Vector3d camera_m = Eigen::Vector3d::Zero();
   /// This corner's own covariance (m^2), e.g. from a PnP pose; zero: the input's NoiseModel.
   Eigen::Matrix3d covariance_m2 = Eigen::Matrix3d::Zero();
+  /// Where the detector found the corner in the image (px), which the bundle method fits; NaN
+  /// when only the 3D corner is known (corners.csv).
+  Eigen::Vector2d pixel = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
 };
 
 /// Frames are in capture order: a servo settles against the direction it arrived from
@@ -74,12 +84,20 @@ struct Input {
   std::vector<Frame> frames;
 };
 
-enum class Method { linear, joint, rigid, refined };
+enum class Method { linear, joint, rigid, refined, bundle };
 const char* to_string(Method method);
 Method method_from_string(const std::string& name);  ///< throws InputError
 
+/// The bundle method's camera: held at the input's intrinsics, or refined with everything else
+/// (fx, fy, cx, cy, k1, k2, p1, p2; k3 too with refine_k3).
+enum class Intrinsics { fixed, refine };
+const char* to_string(Intrinsics intrinsics);
+Intrinsics intrinsics_from_string(const std::string& name);  ///< throws InputError
+
 struct Options {
   Method method = Method::rigid;
+  Intrinsics intrinsics = Intrinsics::fixed;
+  bool refine_k3 = false;
   /// Cauchy loss on the whitened residuals (scale 3 sigma); 0 switches it off.
   double robust_scale_sigma = 3.0;
   /// A corner whose whitened residual exceeds this is counted as an outlier.
@@ -96,6 +114,15 @@ struct JointUncertainty {
   double direction_deg = 0.0;
   double point_mm = 0.0;   ///< of the canonical point
   double gain_pct = 0.0;   ///< of the gain, relative
+};
+
+/// 1-sigma uncertainties of the camera's intrinsics (bundle with refined intrinsics).
+struct CameraUncertainty {
+  double fx_px = 0.0;
+  double fy_px = 0.0;
+  double cx_px = 0.0;
+  double cy_px = 0.0;
+  std::array<double, 5> distortion{};  ///< k1, k2, p1, p2, k3 (0 when held)
 };
 
 struct FrameResidual {
@@ -117,6 +144,10 @@ struct Result {
   int outlier_corners = 0;
   int outlier_frames = 0;  ///< frames with more than a quarter of their corners outliers
   double rms_residual_mm = 0.0;
+  /// bundle: the RMS of the corners' pixel residuals (px); 0 for the 3D-corner methods.
+  double rms_residual_px = 0.0;
+  /// bundle with refined intrinsics: their 1-sigma.
+  std::optional<CameraUncertainty> camera;
   std::vector<FrameResidual> frames;
   int iterations = 0;
 };

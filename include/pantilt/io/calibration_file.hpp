@@ -5,6 +5,7 @@
 /// atomic (a temporary file renamed over the target), so a failure never leaves half a file.
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -22,6 +23,14 @@ struct JointEstimate {
   double sigma_gain_pct = 0.0;  ///< NaN when the gain was not estimated (nominal)
 };
 
+/// Where the camera's intrinsics came from (the `camera:` section's `source`), and when the
+/// calibration refined them, their 1-sigma.
+struct CameraEstimate {
+  std::string source = "given";  ///< given (rig.yaml or a camera file) or refined
+  /// refined: 1-sigma of fx, fy, cx, cy (px) and of k1, k2, p1, p2, k3 (0: held).
+  std::optional<std::array<double, 9>> sigma;
+};
+
 /// How the calibration was made (the `fit:` section).
 struct FitSummary {
   std::string method;
@@ -33,6 +42,7 @@ struct FitSummary {
   int outlier_corners = 0;
   int outlier_frames = 0;
   double rms_residual_mm = 0.0;
+  std::optional<double> rms_residual_px;  ///< bundle: the corners' pixel residuals
 };
 
 /// What a calibration file holds: the model, and when a calibration made it, the estimates'
@@ -42,6 +52,7 @@ struct Calibration {
   Calibration(const PanTiltModel& calibrated_model) : model(calibrated_model) {}  // NOLINT: implicit on purpose
 
   PanTiltModel model;
+  std::optional<CameraEstimate> camera;
   std::optional<JointEstimate> pan;
   std::optional<JointEstimate> tilt;
   std::optional<FitSummary> fit;

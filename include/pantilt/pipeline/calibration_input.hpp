@@ -36,15 +36,17 @@ struct NoiseSettings {
 calib::NoiseModel noise_model(const NoiseSettings& settings, bool corners_from_depth, double fx_px);
 
 /// The calibrator's input from a dataset on disk: its nominal rig, and its frames in capture
-/// order with these corners (each with its own covariance when `covariances` is not empty).
+/// order with these corners (each with its pixel when `pixels` is not empty, and its own
+/// covariance when `covariances` is not empty).
 /// Frames without corners are left out, but not their servo moves: a kept frame whose servo
 /// moved at a left-out one says where it arrived from (Frame::pan_from_us, tilt_from_us), for
 /// the backlash.
 calib::Input input_from_dataset(const io::Dataset& dataset, const std::vector<io::DatasetCorner>& corners,
-                                const std::vector<Eigen::Matrix3d>& covariances, const calib::NoiseModel& noise);
+                                const std::vector<Eigen::Matrix3d>& covariances, const calib::NoiseModel& noise,
+                                const std::vector<Eigen::Vector2d>& pixels = {});
 
 /// Which corners of a simulated sweep: what the camera measures (render/measured_corners.hpp:
-/// RGB-D depth, RGB only PnP), or the noise-free truth.
+/// RGB-D depth, RGB only PnP; the noisy pixels), or the noise-free truth (3D and pixels).
 enum class SweepCorners { measured, truth };
 
 /// The calibrator's input from a simulated sweep, for tests, benchmarks and pt_eval: the

@@ -40,6 +40,7 @@ struct FrameCorners {
   /// depth are left out of `corners` (and counted in dropped_corners).
   std::vector<Eigen::Vector2d> pixels;
   std::vector<io::DatasetCorner> corners;
+  std::vector<Eigen::Vector2d> corner_pixels;  ///< each of `corners`' pixel
   std::vector<Eigen::Matrix3d> covariance_m2;  ///< RGB only: per corner, from the PnP pose
   int dropped_corners = 0;
 };
@@ -51,9 +52,10 @@ struct DatasetCorners {
   int dropped_corners = 0;
   std::vector<std::string> warnings;   ///< the skipped frames' warnings
 
-  /// Every used frame's corners, in frame order, and their covariances (RGB only; else empty),
-  /// as calib::input_from_dataset takes them.
+  /// Every used frame's corners, in frame order, their pixels, and their covariances (RGB
+  /// only; else empty), as pipeline::input_from_dataset takes them.
   std::vector<io::DatasetCorner> all_corners() const;
+  std::vector<Eigen::Vector2d> all_pixels() const;
   std::vector<Eigen::Matrix3d> all_covariances() const;
 };
 

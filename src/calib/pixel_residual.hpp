@@ -1,0 +1,79 @@
+// The bundle method's residual (not installed): one board corner's pixel through the whole
+// model and the camera. Its Create() lives in pixel_residual.cpp, the one translation unit that
+// instantiates the automatic differentiation (29 Jet components), so it compiles once.
+#pragma once
+
+#include <ceres/ceres.h>
+#include <ceres/rotation.h>
+
+#include <Eigen/Core>
+
+namespace pantilt::calib::detail {
+
+/// Board corner X_b (board frame, from its geometry) to its pixel at a frame's angles:
+///   X = R(w) X_b + t                                   (the board at rest, in the world)
+///   x = A_tilt(-tilt) A_pan(-pan) X                    (in this frame's camera)
+///   r = (u - project(K, k1 k2 p1 p2 k3; x)) / sigma    (px over px: dimensionless)
+/// Lines as (origin, unit direction) on ceres::LineManifold<3>, A(a) y = o + R(n, a)(y - o);
+/// board pose (w, t): angle-axis and translation (m); intrinsics (fx, fy, cx, cy, k1, k2, p1,
+/// p2, k3), OpenCV's model as core/pinhole_camera.hpp writes it; angles in rad.
+///
+/// Automatic differentiation: 6 + 6 + 1 + 1 + 6 + 9 parameters. The rigid fit's analytic
+/// Jacobian paid because that fit ran on every calibration; this one is to be made analytic
+/// when the bundle method becomes the default for image datasets (issue 14).
+struct PixelResidual {
+  PixelResidual(const Eigen::Vector2d& pixel, const Eigen::Vector3d& corner_board_m, double sigma_px)
+      : pixel_(pixel), corner_board_m_(corner_board_m), sigma_px_(sigma_px) {}
+
+  template <typename T>
+  bool operator()(const T* const pan_line, const T* const tilt_line, const T* const pan, const T* const tilt,
+                  const T* const board_pose, const T* const intrinsics, T* residual) const {
+    using Vector3 = Eigen::Matrix<T, 3, 1>;
+    const T corner[3] = {T(corner_board_m_.x()), T(corner_board_m_.y()), T(corner_board_m_.z())};
+    T world[3];
+    ceres::AngleAxisRotatePoint(board_pose, corner, world);
+    Vector3 x(world[0] + board_pose[3], world[1] + board_pose[4], world[2] + board_pose[5]);
+    x = turn(pan_line, -pan[0], x);
+    x = turn(tilt_line, -tilt[0], x);
+    const T& fx = intrinsics[0];
+    const T& fy = intrinsics[1];
+    const T& cx = intrinsics[2];
+    const T& cy = intrinsics[3];
+    const T& k1 = intrinsics[4];
+    const T& k2 = intrinsics[5];
+    const T& p1 = intrinsics[6];
+    const T& p2 = intrinsics[7];
+    const T& k3 = intrinsics[8];
+    const T xn = x.x() / x.z();
+    const T yn = x.y() / x.z();
+    const T r2 = xn * xn + yn * yn;
+    const T radial = T(1) + r2 * (k1 + r2 * (k2 + r2 * k3));
+    const T xd = xn * radial + T(2) * p1 * xn * yn + p2 * (r2 + T(2) * xn * xn);
+    const T yd = yn * radial + p1 * (r2 + T(2) * yn * yn) + T(2) * p2 * xn * yn;
+    residual[0] = (fx * xd + cx - T(pixel_.x())) / T(sigma_px_);
+    residual[1] = (fy * yd + cy - T(pixel_.y())) / T(sigma_px_);
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const Eigen::Vector2d& pixel, const Eigen::Vector3d& corner_board_m, double sigma_px);
+
+ private:
+  /// y turned by `angle` about the line (origin, unit direction): Rodrigues on the vector.
+  template <typename T>
+  static Eigen::Matrix<T, 3, 1> turn(const T* line, const T& angle, const Eigen::Matrix<T, 3, 1>& y) {
+    using std::cos;
+    using std::sin;
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> o(line);
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> n(line + 3);
+    const Eigen::Matrix<T, 3, 1> u = y - o;
+    const T c = cos(angle);
+    const T s = sin(angle);
+    return o + c * u + s * n.cross(u) + ((T(1) - c) * n.dot(u)) * n;
+  }
+
+  const Eigen::Vector2d pixel_;
+  const Eigen::Vector3d corner_board_m_;
+  const double sigma_px_;
+};
+
+}  // namespace pantilt::calib::detail
