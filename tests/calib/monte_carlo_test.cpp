@@ -8,6 +8,7 @@
 
 #include "calib/sweep_input.hpp"
 #include "pantilt/sim/random.hpp"
+#include "pantilt/sim/scenario.hpp"
 
 namespace pantilt::calib {
 namespace {
@@ -78,6 +79,56 @@ TEST(Calibrate, RigidAndRefinedSigmasMatchTheSpreadOverSeedsAndBeatTheLinearFit)
     EXPECT_GE(e.gains_within_3_sigma, 2 * kSeeds - 1);
   }
   std::cout << "linear: direction rms " << linear_direction.rms() << " deg, point rms " << linear_point.rms() << " mm\n";
+}
+
+// The bundle fit on the wide webcam's pixels (0.05 px), its camera refined from the truth:
+// the reported sigmas of the axes and of fx and cx match their spread over the seeds.
+TEST(Calibrate, BundleSigmasOfAxesAndIntrinsicsMatchTheSpreadOverSeeds) {
+  constexpr int kSeeds = 40;
+  Spread direction, point, fx, cx;
+  Spread rigid_point, fixed_point;
+  double bundle_pan_z_mm = 0.0;
+  double rigid_pan_z_mm = 0.0;
+  double pan_point_sigma_mm = 0.0;
+  for (int seed = 0; seed < kSeeds; ++seed) {
+    const sim::Scenario s = sim::webcam_scenario(std::uint64_t(3000 + seed));
+    const Input input = input_from(s, sim::observe_sweep(s));
+    Options options;
+    options.method = Method::bundle;
+    options.intrinsics = Intrinsics::refine;
+    const Result r = calibrate(input, options);
+    ASSERT_TRUE(r.camera);
+    for (const auto& [axis, truth, sigma] :
+         {std::tuple{&r.model.pan_axis, &s.truth.pan_axis, &r.pan}, std::tuple{&r.model.tilt_axis, &s.truth.tilt_axis, &r.tilt}}) {
+      direction.add(direction_error_deg(*axis, *truth), sigma->direction_deg);
+      point.add(point_error_mm(*axis, *truth), sigma->point_mm);
+    }
+    fx.add(r.model.camera.fx - s.truth.camera.fx, r.camera->fx_px);
+    cx.add(r.model.camera.cx - s.truth.camera.cx, r.camera->cx_px);
+    Options held = options;
+    held.intrinsics = Intrinsics::fixed;
+    const Result fixed = calibrate(input, held);
+    fixed_point.add(point_error_mm(fixed.model.pan_axis, s.truth.pan_axis), fixed.pan.point_mm);
+    fixed_point.add(point_error_mm(fixed.model.tilt_axis, s.truth.tilt_axis), fixed.tilt.point_mm);
+    const Result rigid = calibrate(input);
+    rigid_point.add(point_error_mm(rigid.model.pan_axis, s.truth.pan_axis), rigid.pan.point_mm);
+    rigid_point.add(point_error_mm(rigid.model.tilt_axis, s.truth.tilt_axis), rigid.tilt.point_mm);
+    bundle_pan_z_mm += (r.model.pan_axis.point().z() - s.truth.pan_axis.point().z()) * 1e3 / kSeeds;
+    rigid_pan_z_mm += (rigid.model.pan_axis.point().z() - s.truth.pan_axis.point().z()) * 1e3 / kSeeds;
+    pan_point_sigma_mm += r.pan.point_mm / kSeeds;
+  }
+  std::cout << "bundle: direction rms " << direction.rms() << " deg (reported " << direction.mean_reported()
+            << "), point rms " << point.rms() << " mm (reported " << point.mean_reported() << "), fx rms " << fx.rms()
+            << " px (reported " << fx.mean_reported() << "), cx rms " << cx.rms() << " px (reported " << cx.mean_reported()
+            << ")\nbundle, camera held at the truth: point rms " << fixed_point.rms() << " mm (reported "
+            << fixed_point.mean_reported() << ")\nrigid (PnP corners): point rms " << rigid_point.rms() << " mm (reported " << rigid_point.mean_reported()
+            << "); mean pan point z error: bundle " << bundle_pan_z_mm << " mm, rigid " << rigid_pan_z_mm
+            << " mm (bundle's pan point sigma " << pan_point_sigma_mm << " mm)\n";
+  // 80 axis estimates (40 for fx and cx: to about 11 %): the reported sigma within 30 %.
+  EXPECT_NEAR(direction.rms() / direction.mean_reported(), 1.0, 0.3);
+  EXPECT_NEAR(point.rms() / point.mean_reported(), 1.0, 0.3);
+  EXPECT_NEAR(fx.rms() / fx.mean_reported(), 1.0, 0.3);
+  EXPECT_NEAR(cx.rms() / cx.mean_reported(), 1.0, 0.3);
 }
 
 TEST(Calibrate, RobustLossKeepsGrossOutliersAtBay) {
