@@ -1,7 +1,9 @@
 // calibrate(): the closed form per sweep, then (rigid) the maximum-likelihood fit of both axes,
 // one angle per servo move and the corners' world positions over every frame, the servo maps
-// from the recovered angles, and the uncertainties (ceres::Covariance, scaled by the reduced
-// chi-square of the whitened residuals; covariance.cpp).
+// from the recovered angles, and the uncertainties (FitCovariance with the angles eliminated,
+// scaled by the reduced chi-square of the whitened residuals; covariance.cpp); (refined) the
+// rigid fit again with the maps inside it; (bundle) from the rigid fit, the corners' pixels
+// through the whole rig and the camera (pixel_residual.hpp).
 #include "pantilt/calib/calibrate.hpp"
 
 #include <ceres/ceres.h>
