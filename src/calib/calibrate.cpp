@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <optional>
@@ -313,6 +314,32 @@ int solve(ceres::Problem& problem, const Options& options, const std::string& wh
   return int(summary.iterations.size());
 }
 
+/// A reduced chi-square above this (residuals 5 times their noise model) is a misfit to tell
+/// the user about: well-modelled data give about 1 (1 to 2 on the presets).
+constexpr double kMisfit = 25.0;
+
+double reduced_chi_square(double chi_square, int residuals, int parameters) {
+  return residuals > parameters ? chi_square / (residuals - parameters) : 0.0;
+}
+
+/// A systematic misfit, told to the user: residuals far above their noise model, or many frames
+/// whose corners are outliers against the residuals' own robust scale (which a noise model
+/// that is off by a factor does not fool).
+void warn_of_misfit(Result& result, const char* what, const char* noise, const std::string& advice) {
+  char text[240];
+  if (result.reduced_chi_square > kMisfit) {
+    std::snprintf(text, sizeof text, "the %s miss the calibrated model by %.1f times %s (RMS): ", what,
+                  std::sqrt(result.reduced_chi_square), noise);
+    result.warnings.push_back(text + advice);
+  } else if (result.outlier_frames * 5 > result.frames_used) {
+    std::snprintf(text, sizeof text,
+                  "%d of %d frames have over a quarter of their %s far off the calibrated model (a systematic misfit, "
+                  "not noise): ",
+                  result.outlier_frames, result.frames_used, what);
+    result.warnings.push_back(text + advice);
+  }
+}
+
 /// The reduced chi-square of the whitened residuals (1 when switched off or undetermined).
 double variance_factor(const Options& options, double chi_square, int residuals, int parameters) {
   return options.scale_by_residuals && residuals > parameters ? chi_square / (residuals - parameters) : 1.0;
@@ -503,8 +530,12 @@ RigidFit calibrate_rigid(const Input& input, const SweepSplit& sweeps, const Opt
   }
   double chi_square = 0.0;
   residual_statistics(input, angles, result.model, world, options, result, &chi_square);
-  const double factor = variance_factor(options, chi_square, 3 * result.corners_used,
-                                        8 + 3 * int(world.size()) + int(free_angles.size() + servo_blocks.size()));
+  const int parameters = 8 + 3 * int(world.size()) + int(free_angles.size() + servo_blocks.size());
+  const double factor = variance_factor(options, chi_square, 3 * result.corners_used, parameters);
+  result.reduced_chi_square = reduced_chi_square(chi_square, 3 * result.corners_used, parameters);
+  warn_of_misfit(result, "3D corners", "their noise model",
+                 "the camera's intrinsics (rig.yaml, --camera-file), the board's size or the noise model (--noise, "
+                 "--pixel-sigma) may be wrong; with images, --method bundle --intrinsics refine fits the camera too");
   line_uncertainty(covariance, joints[0].line, factor, frame_correlated, row_frame, result.pan);
   line_uncertainty(covariance, joints[1].line, factor, frame_correlated, row_frame, result.tilt);
 
@@ -602,7 +633,15 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
   }
 
   // 3. The solution, and its covariance with the angles eliminated.
-  const int iterations = solve(problem, options, "bundle fit");
+  int iterations = 0;
+  try {
+    iterations = solve(problem, options, "bundle fit");
+  } catch (const Error& e) {
+    if (camera_dof > 0) throw;
+    throw Error(std::string(e.what()) +
+                "; with the camera held, intrinsics that do not fit the images (rig.yaml's, --camera-file's) keep "
+                "the fit from converging: try --intrinsics refine");
+  }
   std::vector<double*> free_angles;
   std::array<Eigen::Index, 2> first_angle{0, 0};
   for (std::size_t j = 0; j < 2; ++j) {
@@ -655,7 +694,12 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
   }
   residual_statistics(input, angles, result.model, world, options, result, nullptr);
   result.rms_residual_px = std::sqrt(squares_px / pixels);
-  const double factor = variance_factor(options, chi_square, 2 * pixels, 8 + 6 + camera_dof + int(free_angles.size()));
+  const int parameters = 8 + 6 + camera_dof + int(free_angles.size());
+  const double factor = variance_factor(options, chi_square, 2 * pixels, parameters);
+  result.reduced_chi_square = reduced_chi_square(chi_square, 2 * pixels, parameters);
+  warn_of_misfit(result, "corners' pixels", "the detector's noise (--pixel-sigma)",
+                 camera_dof == 0 ? "the camera's intrinsics may not fit these images: try --intrinsics refine"
+                                 : "the board's size, the detection or the noise model may be wrong");
   line_uncertainty(covariance, joints[0].line, factor, false, {}, result.pan);
   line_uncertainty(covariance, joints[1].line, factor, false, {}, result.tilt);
 

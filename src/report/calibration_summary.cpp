@@ -13,10 +13,15 @@ namespace pantilt::report {
 std::string format_summary(const calib::Result& r, const calib::Input& input) {
   std::ostringstream s;
   char line[256];
-  std::snprintf(line, sizeof line, "method %s: %d frames, %d corners, RMS residual %.3f mm, %d outlier corners, %d outlier frames\n",
+  std::snprintf(line, sizeof line, "method %s: %d frames, %d corners, RMS residual %.3f mm, %d outlier corners, %d outlier frames",
                 calib::to_string(r.method), r.frames_used, r.corners_used, r.rms_residual_mm, r.outlier_corners,
                 r.outlier_frames);
   s << line;
+  if (r.reduced_chi_square > 0.0) {
+    std::snprintf(line, sizeof line, ", reduced chi-square %.2f", r.reduced_chi_square);
+    s << line;
+  }
+  s << "\n";
   const auto joint = [&](const char* name, const RotationAxis& axis, const ServoMap& servo, const ServoMap& nominal,
                          const calib::JointUncertainty& u, const Eigen::Vector3d& ideal) {
     const Eigen::Vector3d& n = axis.direction();

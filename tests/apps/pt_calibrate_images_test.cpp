@@ -11,6 +11,7 @@
 #include "pantilt/core/units.hpp"
 #include "pantilt/io/calibration_file.hpp"
 #include "pantilt/io/dataset.hpp"
+#include "pantilt/io/number_format.hpp"
 #include "support/run_tool.hpp"
 #include "support/temp_dir.hpp"
 
@@ -181,6 +182,32 @@ TEST_F(PtCalibrateImages, TheBundleMethodRefinesAWideLensWithinItsSigmas) {
     EXPECT_LT(e.point_mm[j], 1.5);
     EXPECT_LT(e.direction_deg[j], 0.03);
   }
+}
+
+// A rig.yaml whose focal length is 5 % off: the 3D-corner fit says the data do not fit and
+// points at the camera; the bundle fit with the camera held says so too; refining the camera
+// finds the true focal length from the images.
+TEST_F(PtCalibrateImages, AWrongFocalLengthIsToldAndTheBundleFitFindsTheRightOne) {
+  const fs::path dataset = copy(render("webcam", 42));
+  const PinholeCamera truth = io::read_calibration(dataset / "truth.yaml").model.camera;
+  std::string rig = testing::slurp(dataset / "rig.yaml");
+  const std::string fx = "fx: " + io::shortest_decimal(truth.fx);
+  ASSERT_NE(rig.find(fx), std::string::npos) << rig;
+  rig.replace(rig.find(fx), fx.size(), "fx: " + io::shortest_decimal(truth.fx * 1.05));
+  std::ofstream(dataset / "rig.yaml") << rig;
+  const fs::path calib = dir_.path() / "c.yaml";
+  ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --out " + calib.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: 9 of 32 frames have over a quarter of their 3D corners far off"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--method bundle --intrinsics refine fits the camera too"), std::string::npos) << r.err;
+  r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --method bundle --out " + calib.string());
+  EXPECT_NE(r.err.find("try --intrinsics refine"), std::string::npos) << r.err;
+  r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --method bundle --intrinsics refine --out " + calib.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+  const io::Calibration result = io::read_calibration(calib);
+  ASSERT_TRUE(result.camera && result.camera->sigma);
+  EXPECT_LT(std::abs(result.model.camera.fx - truth.fx), 3 * (*result.camera->sigma)[0]);
 }
 
 TEST_F(PtCalibrateImages, AFrameWithoutTheBoardIsSkippedWithAWarningNamingIt) {

@@ -148,6 +148,11 @@ struct Result {
   double rms_residual_px = 0.0;
   /// bundle with refined intrinsics: their 1-sigma.
   std::optional<CameraUncertainty> camera;
+  /// rigid, refined, bundle: the whitened residuals' chi-square over their degrees of freedom
+  /// at the solution; about 1 when the model and the noise model fit the data.
+  double reduced_chi_square = 0.0;
+  /// What the data say against the input, for the user (e.g. intrinsics that do not fit).
+  std::vector<std::string> warnings;
   std::vector<FrameResidual> frames;
   int iterations = 0;
 };
