@@ -36,10 +36,7 @@ std::string now_utc() {
 pipeline::DatasetOptions dataset_options(const CalibrateCommand& command, std::ostream& err) {
   pipeline::DatasetOptions options;
   options.fit.method = calib::method_from_string(command.method);
-  options.fit.intrinsics = calib::intrinsics_from_string(command.intrinsics);
-  if (options.fit.intrinsics != calib::Intrinsics::fixed && options.fit.method != calib::Method::bundle) {
-    throw InputError("--intrinsics " + command.intrinsics + " needs --method bundle (the other methods take the camera as given)");
-  }
+  options.intrinsics = pipeline::intrinsics_choice_from_string(command.intrinsics);
   options.noise.choice = pipeline::noise_choice_from_string(command.noise);
   options.noise.pixel_sigma_px = command.pixel_sigma_px;
   options.noise.sigma_mm = command.sigma_mm;

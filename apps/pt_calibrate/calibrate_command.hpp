@@ -10,7 +10,7 @@ struct CalibrateCommand {
   std::string dataset;
   std::string out;
   std::string method = "rigid";
-  std::string intrinsics = "fixed";  ///< bundle: fixed or refine
+  std::string intrinsics = "auto";  ///< auto, fixed, refine (bundle) or estimate
   std::string report;  ///< optional: the summary also written here
   std::string report_dir;  ///< optional: report.png and report.txt written here
   std::string urdf;        ///< optional: the calibrated rig as URDF

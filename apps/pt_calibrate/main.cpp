@@ -33,8 +33,9 @@ int main(int argc, char** argv) {
       "Camera sources: sim:PRESET[:SEED] (the synthetic rig at the pose pt_fwsim's measured pulse\n"
       "widths imply; with pt_fwsim --link PATH and --device PATH it reads PATH.widths), openni2[:URI]\n"
       "(an RGB-D device, when built with libopenni2-dev), or an OpenCV VideoCapture index, path or\n"
-      "URL (RGB). Real cameras need --rig rig.yaml: intrinsics, board and nominal servos; --camera-file\n"
-      "takes the intrinsics from OpenCV's or ROS's calibration file instead.\n"
+      "URL (RGB). Real cameras need --rig rig.yaml: the image size (and the intrinsics when known), board\n"
+      "and nominal servos; --camera-file takes the intrinsics from OpenCV's or ROS's calibration file, and\n"
+      "without either the sweep's corners estimate them (--intrinsics).\n"
       "Exit codes: 0 written; 2 bad input or a failed fit (the reason on stderr; no calibration\n"
       "written); 4 the board failed during a live session.",
       "pt_calibrate"};
@@ -43,8 +44,10 @@ int main(int argc, char** argv) {
   app.add_option("--out", c.out, "Calibration file to write (atomically)")->required();
   app.add_option("--method", c.method, "rigid, refined, bundle, joint or linear")->capture_default_str();
   app.add_option("--intrinsics", c.intrinsics,
-                 "bundle: fixed (the camera as rig.yaml or --camera-file gives it) or refine (fx, fy, cx, cy, k1, k2, "
-                 "p1, p2 fitted with the rig, each with its 1-sigma)")
+                 "The camera: fixed (as rig.yaml or --camera-file gives it), refine (given, then fx, fy, cx, cy, k1, "
+                 "k2, p1, p2 fitted with the rig by --method bundle, each with its 1-sigma), estimate (from the sweep's "
+                 "corners by OpenCV's calibrateCamera, then refined by bundle, held by the other methods), or auto "
+                 "(fixed when rig.yaml gives fx, fy, cx, cy; estimate when its camera gives only width and height)")
       ->capture_default_str();
   app.add_option("--report", c.report, "Also write the printed summary to this file");
   app.add_option("--report-dir", c.report_dir,

@@ -48,14 +48,6 @@ Method method_from_string(const std::string& name) {
   throw InputError("unknown calibration method '" + name + "': use rigid, refined, bundle, joint or linear");
 }
 
-const char* to_string(Intrinsics intrinsics) { return intrinsics == Intrinsics::fixed ? "fixed" : "refine"; }
-
-Intrinsics intrinsics_from_string(const std::string& name) {
-  if (name == "fixed") return Intrinsics::fixed;
-  if (name == "refine") return Intrinsics::refine;
-  throw InputError("--intrinsics must be fixed or refine, not '" + name + "'");
-}
-
 namespace {
 
 using detail::Line;

@@ -108,10 +108,11 @@ std::optional<CameraEstimate> read_camera_estimate(const YamlReader& reader, con
   if (!camera["source"]) return std::nullopt;
   CameraEstimate estimate;
   estimate.source = reader.string(camera, "camera", "source");
-  if (estimate.source != "given" && estimate.source != "refined") {
-    reader.fail(camera["source"], "camera.source", "'" + estimate.source + "': it is given or refined");
+  if (estimate.source != "given" && estimate.source != "refined" && estimate.source != "estimated" &&
+      estimate.source != "nominal") {
+    reader.fail(camera["source"], "camera.source", "'" + estimate.source + "': it is given, refined, estimated or nominal");
   }
-  if (estimate.source == "refined") {
+  if (camera["sigma_fx_px"]) {
     std::array<double, 9> sigma{};
     for (std::size_t i = 0; i < sigma.size(); ++i) sigma[i] = reader.number(camera, "camera", kCameraSigmaKeys[i]);
     estimate.sigma = sigma;

@@ -166,12 +166,29 @@ PngInfo read_png_info(const std::filesystem::path& path) {
   return info;
 }
 
+PinholeCamera nominal_camera(int width, int height) {
+  PinholeCamera camera;
+  camera.width = width;
+  camera.height = height;
+  camera.fx = camera.fy = double(width);
+  camera.cx = (width - 1) / 2.0;
+  camera.cy = (height - 1) / 2.0;
+  return camera;
+}
+
 DatasetRig parse_rig(const std::string& yaml_text, const std::string& source_name) {
   const YamlReader reader(source_name);
   const YAML::Node root = reader.load(yaml_text);
   reader.expect_format(root, kDatasetFormat);
   DatasetRig rig;
-  rig.camera = read_camera(reader, root);
+  const YAML::Node camera = reader.map(root, "", "camera");
+  rig.intrinsics_given = camera["fx"] || camera["fy"] || camera["cx"] || camera["cy"] || camera["distortion"];
+  if (rig.intrinsics_given) {
+    rig.camera = read_camera(reader, root, "camera", /*distortion_optional=*/true);
+  } else {
+    rig.camera = nominal_camera(reader.positive_integer(camera, "camera", "width"),
+                                reader.positive_integer(camera, "camera", "height"));
+  }
   rig.depth_scale_m = reader.positive_number(root["camera"], "camera", "depth_scale_m");
   const YAML::Node board = reader.map(root, "", "board");
   const auto corners = [&](const char* key) {
@@ -303,7 +320,13 @@ std::string format_rig(const DatasetRig& rig) {
   out << YAML::BeginMap;
   out << YAML::Key << "format" << YAML::Value << kDatasetFormat;
   out << YAML::Key << "camera" << YAML::Value;
-  emit_camera(out, rig.camera, {{"depth_scale_m", rig.depth_scale_m}});
+  if (rig.intrinsics_given) {
+    emit_camera(out, rig.camera, {{"depth_scale_m", rig.depth_scale_m}});
+  } else {
+    out << YAML::BeginMap << YAML::Key << "width" << YAML::Value << rig.camera.width << YAML::Key << "height"
+        << YAML::Value << rig.camera.height << YAML::Key << "depth_scale_m" << YAML::Value
+        << shortest_decimal(rig.depth_scale_m) << YAML::EndMap;
+  }
   out << YAML::Key << "board" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "cols" << YAML::Value << rig.board.cols;
   out << YAML::Key << "rows" << YAML::Value << rig.board.rows;

@@ -147,7 +147,8 @@ Eigen::Vector3d YamlReader::vector3(const YAML::Node& parent, const std::string&
   return Eigen::Vector3d(v[0], v[1], v[2]);
 }
 
-PinholeCamera read_camera(const YamlReader& reader, const YAML::Node& root, const std::string& key) {
+PinholeCamera read_camera(const YamlReader& reader, const YAML::Node& root, const std::string& key,
+                          bool distortion_optional) {
   const YAML::Node node = reader.map(root, "", key);
   PinholeCamera camera;
   camera.width = reader.positive_integer(node, key, "width");
@@ -156,6 +157,7 @@ PinholeCamera read_camera(const YamlReader& reader, const YAML::Node& root, cons
   camera.fy = reader.positive_number(node, key, "fy");
   camera.cx = reader.number(node, key, "cx");
   camera.cy = reader.number(node, key, "cy");
+  if (distortion_optional && !node["distortion"]) return camera;
   const std::vector<double> distortion = reader.numbers(node, key, "distortion", 5);
   std::copy(distortion.begin(), distortion.end(), camera.distortion.begin());
   return camera;

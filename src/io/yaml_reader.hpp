@@ -45,8 +45,10 @@ class YamlReader {
   std::string source_;
 };
 
-/// The camera map (width, height, fx, fy, cx, cy, distortion) under `key` of the root.
-PinholeCamera read_camera(const YamlReader& reader, const YAML::Node& root, const std::string& key = "camera");
+/// The camera map (width, height, fx, fy, cx, cy, distortion) under `key` of the root; with
+/// `distortion_optional`, a missing distortion is zero.
+PinholeCamera read_camera(const YamlReader& reader, const YAML::Node& root, const std::string& key = "camera",
+                          bool distortion_optional = false);
 
 /// Emits that map, followed by `source` (when not empty) and the `extra` keys (name, value)
 /// inside it.

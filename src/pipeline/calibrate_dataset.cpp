@@ -3,6 +3,7 @@
 #include "pantilt/pipeline/calibrate_dataset.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "pantilt/core/error.hpp"
 
@@ -21,7 +22,21 @@ std::string fallback_note(const vision::DatasetCorners& found) {
 /// first frame does).
 bool names_depth(const io::Dataset& dataset) { return !dataset.frames.empty() && !dataset.frames.front().depth.empty(); }
 
+/// Whether the intrinsics are estimated from the sweep: asked for, or not given.
+bool estimates_intrinsics(const io::Dataset& dataset, const DatasetOptions& options) {
+  return options.intrinsics == IntrinsicsChoice::estimate ||
+         (options.intrinsics != IntrinsicsChoice::fixed && !dataset.rig.intrinsics_given);
+}
+
 }  // namespace
+
+IntrinsicsChoice intrinsics_choice_from_string(const std::string& name) {
+  if (name == "auto") return IntrinsicsChoice::automatic;
+  if (name == "fixed") return IntrinsicsChoice::fixed;
+  if (name == "refine") return IntrinsicsChoice::refine;
+  if (name == "estimate") return IntrinsicsChoice::estimate;
+  throw InputError("--intrinsics must be auto, fixed, refine or estimate, not '" + name + "'");
+}
 
 DatasetInput dataset_input(const io::Dataset& dataset, const DatasetOptions& options) {
   const bool has_images = dataset.has_images();
@@ -32,10 +47,20 @@ DatasetInput dataset_input(const io::Dataset& dataset, const DatasetOptions& opt
                                                               : ": frames.csv names no images and there is no corners.csv"));
   }
   if (!result.from_images) {
+    if (options.intrinsics == IntrinsicsChoice::estimate) {
+      throw InputError(dataset.directory.string() + ": --intrinsics estimate needs the images (corners.csv holds 3D corners)");
+    }
     result.corners = dataset.corners;
     result.input = input_from_dataset(dataset, result.corners, {},
                                       noise_model(options.noise, names_depth(dataset), dataset.rig.camera.fx));
     result.source = "corners from corners.csv";
+    if (!dataset.rig.intrinsics_given) {
+      result.camera_source = "nominal";
+      if (options.warning) {
+        options.warning("rig.yaml gives no intrinsics and corners.csv needs none: the calibration records a nominal "
+                        "camera (fx = the image width); aiming at a pixel other than the centre needs the real one");
+      }
+    }
     return result;
   }
   // Checked before the long search.
@@ -45,19 +70,38 @@ DatasetInput dataset_input(const io::Dataset& dataset, const DatasetOptions& opt
   corner_options.pixel_sigma_px = options.noise.pixel_sigma_px;
   corner_options.threads = options.threads;
   corner_options.progress = options.progress;
-  result.found = vision::dataset_corners(dataset, corner_options);
+  // Intrinsics to estimate: the board's pixels from a first search (their 3D from the
+  // nominal camera is not used), Zhang's method on them, then the search with that camera.
+  io::Dataset estimated;
+  const io::Dataset* with_camera = &dataset;
+  if (estimates_intrinsics(dataset, options)) {
+    const vision::DatasetCorners first = vision::dataset_corners(dataset, corner_options);
+    result.estimate = vision::estimate_intrinsics(first, dataset.rig.board, dataset.rig.camera.width, dataset.rig.camera.height);
+    estimated = dataset;
+    estimated.rig.camera = result.estimate->camera;
+    estimated.rig.intrinsics_given = true;
+    with_camera = &estimated;
+    result.camera_source = "estimated";
+  }
+  result.found = vision::dataset_corners(*with_camera, corner_options);
   if (options.warning) {
     for (const std::string& warning : result.found.warnings) options.warning(warning);
   }
   result.corners = result.found.all_corners();
   const bool rgbd = result.found.mode == vision::CornerMode::rgbd;
-  result.input = input_from_dataset(dataset, result.corners, result.found.all_covariances(),
-                                    noise_model(options.noise, rgbd, dataset.rig.camera.fx), result.found.all_pixels());
+  result.input = input_from_dataset(*with_camera, result.corners, result.found.all_covariances(),
+                                    noise_model(options.noise, rgbd, with_camera->rig.camera.fx), result.found.all_pixels());
   result.source = "corners from the images (" + std::string(vision::to_string(result.found.mode)) +
                   (rgbd ? ", depth" : ", PnP") + "): board found in " + std::to_string(result.found.frames_used) +
                   " of " + std::to_string(dataset.frames.size()) + " frames" + fallback_note(result.found) + ", " +
                   std::to_string(result.corners.size()) + " corners" +
                   (rgbd ? ", " + std::to_string(result.found.dropped_corners) + " dropped for want of depth" : "");
+  if (result.estimate) {
+    char text[160];
+    std::snprintf(text, sizeof text, "; intrinsics estimated from %d frames by calibrateCamera (RMS %.3f px)",
+                  result.estimate->frames, result.estimate->rms_reprojection_px);
+    result.source += text;
+  }
   return result;
 }
 
@@ -77,8 +121,23 @@ DatasetCalibration calibrate_dataset(const std::filesystem::path& directory, con
     }
     calibration.dataset.rig.camera = given;
   }
+  const bool given = calibration.dataset.rig.intrinsics_given || options.camera;
+  if (options.intrinsics == IntrinsicsChoice::fixed && !given) {
+    throw InputError(directory.string() + "/rig.yaml: its camera gives only the image size, and --intrinsics fixed needs "
+                     "fx, fy, cx, cy (there, or from --camera-file); or let the sweep estimate them (--intrinsics auto)");
+  }
+  if (options.intrinsics == IntrinsicsChoice::refine && options.fit.method != calib::Method::bundle) {
+    throw InputError("--intrinsics refine needs --method bundle (the other methods take the camera as given)");
+  }
+  if (options.camera) calibration.dataset.rig.intrinsics_given = true;
   calibration.input = dataset_input(calibration.dataset, options);
-  calibration.result = calib::calibrate(calibration.input.input, options.fit);
+  // Refined: when asked for, and estimated intrinsics by the method that can.
+  calib::Options fit = options.fit;
+  const bool estimated = calibration.input.camera_source == "estimated";
+  fit.intrinsics = options.intrinsics == IntrinsicsChoice::refine || (estimated && fit.method == calib::Method::bundle)
+                       ? calib::Intrinsics::refine
+                       : calib::Intrinsics::fixed;
+  calibration.result = calib::calibrate(calibration.input.input, fit);
   return calibration;
 }
 
@@ -93,9 +152,10 @@ io::Calibration calibration_record(const DatasetCalibration& calibration, const 
   record.pan = estimate(result.pan);
   record.tilt = estimate(result.tilt);
   io::CameraEstimate camera;
+  camera.source = calibration.input.camera_source;
   if (result.camera) {
     const calib::CameraUncertainty& u = *result.camera;
-    camera.source = "refined";
+    if (camera.source == "given") camera.source = "refined";
     camera.sigma = std::array<double, 9>{u.fx_px,         u.fy_px,         u.cx_px,         u.cy_px,        u.distortion[0],
                                          u.distortion[1], u.distortion[2], u.distortion[3], u.distortion[4]};
   }

@@ -146,7 +146,7 @@ Scenario webcam_scenario(std::uint64_t seed) {
   camera.fy = 640.5;
   camera.cx = 646.2;
   camera.cy = 361.7;
-  camera.distortion = {-0.27, 0.085, 0.0009, -0.0006, -0.011};
+  camera.distortion = {-0.27, 0.085, 0.0009, -0.0006, 0.0};
   s.board = Checkerboard{9, 6, 0.03};
   s.world_T_board = board_ahead(s.board, 0.6, -2.0, 3.0);
   return s;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <optional>
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "pantilt/core/error.hpp"
@@ -194,6 +195,46 @@ std::vector<io::DatasetCorner> DatasetCorners::all_corners() const {
   std::vector<io::DatasetCorner> corners;
   for (const FrameCorners& f : frames) corners.insert(corners.end(), f.corners.begin(), f.corners.end());
   return corners;
+}
+
+IntrinsicsEstimate estimate_intrinsics(const DatasetCorners& found, const Checkerboard& board, int width, int height) {
+  std::vector<cv::Point3f> object;
+  for (int r = 0; r < board.rows; ++r) {
+    for (int c = 0; c < board.cols; ++c) {
+      const Eigen::Vector3d x = board.corner_m(r, c);
+      object.emplace_back(float(x.x()), float(x.y()), float(x.z()));
+    }
+  }
+  std::vector<std::vector<cv::Point3f>> objects;
+  std::vector<std::vector<cv::Point2f>> images;
+  for (const FrameCorners& f : found.frames) {
+    if (!f.used || f.pixels.size() != object.size()) continue;
+    std::vector<cv::Point2f> image;
+    for (const Eigen::Vector2d& p : f.pixels) image.emplace_back(float(p.x()), float(p.y()));
+    objects.push_back(object);
+    images.push_back(image);
+  }
+  if (images.size() < 3) {
+    throw InputError("the camera's intrinsics cannot be estimated: the whole board was found in " +
+                     std::to_string(images.size()) + " frames, and at least 3 are needed (give them in rig.yaml or "
+                     "--camera-file)");
+  }
+  cv::Mat k;
+  cv::Mat distortion;
+  std::vector<cv::Mat> rvecs;
+  std::vector<cv::Mat> tvecs;
+  IntrinsicsEstimate estimate;
+  estimate.rms_reprojection_px =
+      cv::calibrateCamera(objects, images, cv::Size(width, height), k, distortion, rvecs, tvecs, cv::CALIB_FIX_K3);
+  estimate.frames = int(images.size());
+  estimate.camera.width = width;
+  estimate.camera.height = height;
+  estimate.camera.fx = k.at<double>(0, 0);
+  estimate.camera.fy = k.at<double>(1, 1);
+  estimate.camera.cx = k.at<double>(0, 2);
+  estimate.camera.cy = k.at<double>(1, 2);
+  for (int i = 0; i < 5; ++i) estimate.camera.distortion[std::size_t(i)] = distortion.at<double>(i);
+  return estimate;
 }
 
 std::vector<Eigen::Vector2d> DatasetCorners::all_pixels() const {

@@ -147,16 +147,16 @@ TEST_F(PtCalibrateImages, WebcamImagesOfTheDeskRigCalibrateByPnp) { calibrates_b
 
 // A wide webcam lens with strong barrel distortion (k1 -0.27): with its intrinsics given, the
 // corners' undistorted PnP poses calibrate the rig within the desk lens's bounds (seed 42: pan
-// point 0.014 mm, tilt 0.10 mm; both within 1.5 of their sigmas).
+// point 0.16 mm, 2.4 of its frame-clustered sigma; tilt 0.15 mm, 0.7).
 TEST_F(PtCalibrateImages, AWideDistortingWebcamLensWithItsIntrinsicsCalibratesByPnp) {
   const ToolRun r = calibrates_by_pnp("webcam");
   EXPECT_NE(r.out.find("board found in 32 of 32 frames"), std::string::npos) << r.out;
 }
 
 // The bundle method on the wide webcam's images, its camera refined from rig.yaml's true
-// intrinsics: every intrinsic within 3 of its sigmas of the truth (seed 42: all within 0.94,
-// fx 642.05 +- 0.25 px), the axes within the PnP bounds, and the calibration file says the
-// camera was refined.
+// intrinsics: every intrinsic within 3 of its sigmas of the truth (seed 42: all within 2.3,
+// fx 641.63 +- 0.21 px against 642), the axes within the PnP bounds, and the calibration file
+// says the camera was refined.
 TEST_F(PtCalibrateImages, TheBundleMethodRefinesAWideLensWithinItsSigmas) {
   const fs::path dataset = render("webcam", 42);
   const fs::path calib = dir_.path() / "bundle.yaml";
@@ -198,7 +198,8 @@ TEST_F(PtCalibrateImages, AWrongFocalLengthIsToldAndTheBundleFitFindsTheRightOne
   const fs::path calib = dir_.path() / "c.yaml";
   ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --out " + calib.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("warning: 9 of 32 frames have over a quarter of their 3D corners far off"), std::string::npos) << r.err;
+  // Seed 42: 8.2 times the noise model, and 8 of 32 frames mostly outliers.
+  EXPECT_NE(r.err.find("warning: the 3D corners miss the calibrated model by"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("--method bundle --intrinsics refine fits the camera too"), std::string::npos) << r.err;
   r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --method bundle --out " + calib.string());
   EXPECT_NE(r.err.find("try --intrinsics refine"), std::string::npos) << r.err;
@@ -208,6 +209,40 @@ TEST_F(PtCalibrateImages, AWrongFocalLengthIsToldAndTheBundleFitFindsTheRightOne
   const io::Calibration result = io::read_calibration(calib);
   ASSERT_TRUE(result.camera && result.camera->sigma);
   EXPECT_LT(std::abs(result.model.camera.fx - truth.fx), 3 * (*result.camera->sigma)[0]);
+}
+
+// A webcam nobody calibrated: rig.yaml gives only the image size. The sweep's corners give the
+// intrinsics (calibrateCamera), the bundle fit refines them with the rig: fx, fy, cx, cy within
+// 3 of their sigmas of the truth, the file says they were estimated; fixed intrinsics are
+// refused, naming rig.yaml.
+TEST_F(PtCalibrateImages, AWebcamWithoutIntrinsicsIsCalibratedWithItsCamera) {
+  const fs::path dataset = copy(render("webcam", 42));
+  std::string rig = testing::slurp(dataset / "rig.yaml");
+  for (const char* key : {"fx", "fy", "cx", "cy", "distortion"}) {
+    const std::size_t at = rig.find(std::string("  ") + key + ":");
+    ASSERT_NE(at, std::string::npos) << key;
+    rig.erase(at, rig.find('\n', at) - at + 1);
+  }
+  std::ofstream(dataset / "rig.yaml") << rig;
+  const fs::path calib = dir_.path() / "c.yaml";
+  ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --method bundle --out " + calib.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("intrinsics estimated from 32 frames by calibrateCamera"), std::string::npos) << r.out;
+  const io::Calibration result = io::read_calibration(calib);
+  const PinholeCamera truth = io::read_calibration(dataset / "truth.yaml").model.camera;
+  ASSERT_TRUE(result.camera && result.camera->sigma);
+  EXPECT_EQ(result.camera->source, "estimated");
+  const std::array<double, 9>& sigma = *result.camera->sigma;
+  EXPECT_LT(std::abs(result.model.camera.fx - truth.fx), 3 * sigma[0]);
+  EXPECT_LT(std::abs(result.model.camera.fy - truth.fy), 3 * sigma[1]);
+  EXPECT_LT(std::abs(result.model.camera.cx - truth.cx), 3 * sigma[2]);
+  EXPECT_LT(std::abs(result.model.camera.cy - truth.cy), 3 * sigma[3]);
+  r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --out " + calib.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(io::read_calibration(calib).camera->source, "estimated");
+  r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --intrinsics fixed --out " + (dir_.path() / "f.yaml").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("rig.yaml: its camera gives only the image size"), std::string::npos) << r.err;
 }
 
 TEST_F(PtCalibrateImages, AFrameWithoutTheBoardIsSkippedWithAWarningNamingIt) {

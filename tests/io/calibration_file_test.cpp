@@ -62,7 +62,7 @@ TEST(CalibrationFile, TheCameraSourceAndItsSigmasRoundTrip) {
     parse_calibration(bad, "test.yaml");
     FAIL() << "accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("camera.source: 'guessed': it is given or refined"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("camera.source: 'guessed': it is given, refined, estimated or nominal"), std::string::npos) << e.what();
   }
 }
 

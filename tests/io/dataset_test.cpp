@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <regex>
@@ -80,6 +81,25 @@ TEST_F(DatasetMalformed, TheUntouchedDatasetReads) {
   EXPECT_EQ(d.rest_frame, 0);
   EXPECT_EQ(d.rig.board.cols, 10);
   EXPECT_DOUBLE_EQ(d.rig.depth_scale_m, 0.001);
+}
+
+// The camera section may give only the image size (the intrinsics are then estimated from
+// the sweep) and may leave the distortion out (zero); a partial set of intrinsics is refused.
+TEST_F(DatasetMalformed, ACameraOfOnlyItsImageSizeOrWithoutDistortionReads) {
+  const PinholeCamera full = read_dataset(dir()).rig.camera;
+  replace_in(dir() / "rig.yaml", "  distortion: [^\\n]*\\n", "");
+  const Dataset no_distortion = read_dataset(dir());
+  EXPECT_TRUE(no_distortion.rig.intrinsics_given);
+  EXPECT_EQ(no_distortion.rig.camera.fx, full.fx);
+  EXPECT_EQ(no_distortion.rig.camera.distortion, (std::array<double, 5>{}));
+  for (const char* key : {"fx", "fy", "cx", "cy"}) replace_in(dir() / "rig.yaml", std::string("  ") + key + ": [^\\n]*\\n", "");
+  const Dataset size_only = read_dataset(dir());
+  EXPECT_FALSE(size_only.rig.intrinsics_given);
+  EXPECT_EQ(size_only.rig.camera.width, full.width);
+  EXPECT_EQ(size_only.rig.camera.fx, double(full.width));  // the nominal guess
+  EXPECT_EQ(format_rig(size_only.rig).find("fx:"), std::string::npos);  // written back as it came
+  replace_in(dir() / "rig.yaml", "  height: ", "  fx: 500\n  height: ");
+  EXPECT_ERROR("rig.yaml:\\d+: camera: missing key 'fy'");
 }
 
 TEST_F(DatasetMalformed, MissingRigFile) {

@@ -91,8 +91,6 @@ Method method_from_string(const std::string& name);  ///< throws InputError
 /// The bundle method's camera: held at the input's intrinsics, or refined with everything else
 /// (fx, fy, cx, cy, k1, k2, p1, p2; k3 too with refine_k3).
 enum class Intrinsics { fixed, refine };
-const char* to_string(Intrinsics intrinsics);
-Intrinsics intrinsics_from_string(const std::string& name);  ///< throws InputError
 
 struct Options {
   Method method = Method::rigid;

@@ -26,8 +26,11 @@ struct JointEstimate {
 /// Where the camera's intrinsics came from (the `camera:` section's `source`), and when the
 /// calibration refined them, their 1-sigma.
 struct CameraEstimate {
-  std::string source = "given";  ///< given (rig.yaml or a camera file) or refined
-  /// refined: 1-sigma of fx, fy, cx, cy (px) and of k1, k2, p1, p2, k3 (0: held).
+  /// given (rig.yaml or a camera file), refined (given, then fitted with the rig), estimated
+  /// (from the sweep, no intrinsics given), or nominal (none given nor needed: a guess)
+  std::string source = "given";
+  /// When the calibration fitted them: 1-sigma of fx, fy, cx, cy (px) and of k1, k2, p1, p2,
+  /// k3 (0: held).
   std::optional<std::array<double, 9>> sigma;
 };
 

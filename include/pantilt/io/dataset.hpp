@@ -24,10 +24,17 @@ inline constexpr const char* kCornersHeader = "frame,row,col,x_m,y_m,z_m";
 
 /// rig.yaml: the nominal rig (core/nominal_rig.hpp; its servo maps over the hobby range
 /// kHobbyMin_us..kHobbyMax_us, rig.yaml gives their rest pulses and gains) and the unit of the
-/// depth images.
+/// depth images. Its camera section may give only the image size: then the intrinsics are
+/// unknown (to be estimated from the sweep), and `camera` holds a nominal guess from the size
+/// (nominal_camera).
 struct DatasetRig : NominalRig {
   double depth_scale_m = 0.001;
+  bool intrinsics_given = true;  ///< rig.yaml gave fx, fy, cx, cy (its distortion: zero when left out)
 };
+
+/// A camera of this image size with no distortion, the principal point at the centre and a
+/// focal length of the image width (about 53 deg across): a start, not a calibration.
+PinholeCamera nominal_camera(int width, int height);
 
 struct DatasetFrame {
   int frame = 0;

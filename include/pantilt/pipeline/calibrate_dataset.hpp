@@ -20,8 +20,17 @@
 
 namespace pantilt::pipeline {
 
+/// The camera's intrinsics: automatic (as given, or estimated when rig.yaml gives only the
+/// image size), fixed (as given), refine (given, then refined by the bundle method), estimate
+/// (from the sweep's corners by calibrateCamera even when given). Estimated intrinsics are
+/// refined by the bundle method and held by the others.
+enum class IntrinsicsChoice { automatic, fixed, refine, estimate };
+IntrinsicsChoice intrinsics_choice_from_string(const std::string& name);  ///< auto|fixed|refine|estimate; InputError
+
 struct DatasetOptions {
+  /// The fit; its `intrinsics` follows from `intrinsics` below.
   calib::Options fit;
+  IntrinsicsChoice intrinsics = IntrinsicsChoice::automatic;
   NoiseSettings noise;
   /// The camera's intrinsics instead of rig.yaml's (io/camera_file.hpp reads OpenCV's and ROS's
   /// files); its image size must be rig.yaml's.
@@ -43,13 +52,19 @@ struct DatasetInput {
   vision::DatasetCorners found;            ///< from_images: the search's frames and counts
   std::vector<io::DatasetCorner> corners;  ///< the corners calibrated from (found, or corners.csv)
   calib::Input input;
+  /// given, estimated (vision::estimate_intrinsics, then `input`'s camera), or nominal (rig.yaml
+  /// gives none and corners.csv needs none: a guess from the image size is recorded).
+  std::string camera_source = "given";
+  std::optional<vision::IntrinsicsEstimate> estimate;
   /// One line: where the corners came from ("corners from the images (rgbd, depth): board
   /// found in 39 of 39 frames, 2730 corners, 0 dropped for want of depth").
   std::string source;
 };
 
-/// The corners and the input of a dataset already read. Throws InputError naming the file and
-/// frame (no images and no corners.csv, an image that cannot be used, no board at rest, ...).
+/// The corners and the input of a dataset already read (its camera as options.camera or
+/// rig.yaml give it, or estimated: then the board is searched for twice, before and after).
+/// Throws InputError naming the file and frame (no images and no corners.csv, an image that
+/// cannot be used, no board at rest, ...).
 DatasetInput dataset_input(const io::Dataset& dataset, const DatasetOptions& options = {});
 
 struct DatasetCalibration {

@@ -93,8 +93,8 @@ Scenario paper_scenario(std::uint64_t seed = 1);
 Scenario desk_scenario(std::uint64_t seed = 1);
 
 /// The desk rig with a wide webcam lens: fx 642 on 1280 x 720 (about 90 deg across), strong
-/// barrel distortion (k1 -0.27, k2 0.085, k3 -0.011) with tangential terms, a board of 9 x 6
-/// inner corners of 30 mm at 0.6 m, no depth.
+/// barrel distortion (k1 -0.27, k2 0.085) with tangential terms (k3 0: the model calibrations
+/// fit by default), a board of 9 x 6 inner corners of 30 mm at 0.6 m, no depth.
 Scenario webcam_scenario(std::uint64_t seed = 1);
 
 /// A random plausible rig (random_model), board and servo errors, with depth.

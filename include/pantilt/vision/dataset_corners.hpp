@@ -63,4 +63,16 @@ struct DatasetCorners {
 /// corner order) with a message naming the frame and file.
 DatasetCorners dataset_corners(const io::Dataset& dataset, const CornerOptions& options = {});
 
+/// The camera's intrinsics from the sweep's detected corners alone: OpenCV's calibrateCamera
+/// (Zhang's method, every view its own pose) over the frames where the whole board was
+/// found, fx, fy, cx, cy, k1, k2, p1, p2 (k3 held at 0). A start for the bundle fit, which
+/// ties the views together through the rig.
+struct IntrinsicsEstimate {
+  PinholeCamera camera;
+  double rms_reprojection_px = 0.0;
+  int frames = 0;
+};
+/// Throws InputError when fewer than 3 frames show the whole board.
+IntrinsicsEstimate estimate_intrinsics(const DatasetCorners& found, const Checkerboard& board, int width, int height);
+
 }  // namespace pantilt::vision
