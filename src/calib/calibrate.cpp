@@ -413,6 +413,28 @@ std::vector<double*> add_servo_map(ceres::Problem& problem, const ServoPrior& pr
   return {&joint.servo[0]};
 }
 
+/// Gauge: the rest frame is the world, so its angles are zero by definition.
+void hold_rest_angles(ceres::Problem& problem, std::array<JointFit, 2>& joints) {
+  for (JointFit& joint : joints) {
+    for (Move& m : joint.moves.moves) {
+      if (m.fixed && problem.HasParameterBlock(&m.angle_rad)) problem.SetParameterBlockConstant(&m.angle_rad);
+    }
+  }
+}
+
+/// Every free move angle, pan's then tilt's (the covariance's eliminated blocks), and where
+/// each joint's begin.
+std::vector<double*> free_angles_of(std::array<JointFit, 2>& joints, std::array<Eigen::Index, 2>& first_angle) {
+  std::vector<double*> free_angles;
+  for (std::size_t j = 0; j < 2; ++j) {
+    first_angle[j] = Eigen::Index(free_angles.size());
+    for (Move& m : joints[j].moves.moves) {
+      if (!m.fixed) free_angles.push_back(&m.angle_rad);
+    }
+  }
+  return free_angles;
+}
+
 /// The sign convention on the solved angles: a larger pulse turns positively about the line.
 void orient_moves(Line& line, Moves& moves, double rest_us) {
   double slope = 0.0;
@@ -421,6 +443,16 @@ void orient_moves(Line& line, Moves& moves, double rest_us) {
     line.direction = -line.direction;
     for (Move& m : moves.moves) m.angle_rad = -m.angle_rad;
   }
+}
+
+/// Both solved lines, with their moves' angles, in the sign convention.
+std::array<Line, 2> oriented_lines(std::array<JointFit, 2>& joints) {
+  std::array<Line, 2> lines;
+  for (std::size_t j = 0; j < 2; ++j) {
+    lines[j] = joints[j].solved_line();
+    orient_moves(lines[j], joints[j].moves, joints[j].rest_us());
+  }
+  return lines;
 }
 
 /// A servo's map from its nominal one (rest, limits), a gain and a backlash; an estimate below
@@ -478,11 +510,7 @@ RigidFit calibrate_rigid(const Input& input, const SweepSplit& sweeps, const Opt
     }
   }
   // Gauge: the rest frame is the world, so its angles are zero by definition.
-  for (JointFit& joint : joints) {
-    for (Move& m : joint.moves.moves) {
-      if (m.fixed && problem.HasParameterBlock(&m.angle_rad)) problem.SetParameterBlockConstant(&m.angle_rad);
-    }
-  }
+  hold_rest_angles(problem, joints);
 
   // 3. The solution.
   const int iterations = solve(problem, options, "rigid fit");
@@ -490,14 +518,8 @@ RigidFit calibrate_rigid(const Input& input, const SweepSplit& sweeps, const Opt
   // 4. Uncertainty from the Jacobian at the solution (covariance.hpp), later scaled by the
   // reduced chi-square of the whitened residuals, so that a noise model that is right up to a
   // factor still gives honest sigmas.
-  std::vector<double*> free_angles;
   std::array<Eigen::Index, 2> first_angle{0, 0};
-  for (std::size_t j = 0; j < 2; ++j) {
-    first_angle[j] = Eigen::Index(free_angles.size());
-    for (Move& m : joints[j].moves.moves) {
-      if (!m.fixed) free_angles.push_back(&m.angle_rad);
-    }
-  }
+  const std::vector<double*> free_angles = free_angles_of(joints, first_angle);
   std::vector<double*> kept{joints[0].line, joints[1].line};
   for (auto& [key, corner] : world) kept.push_back(corner.data());
   kept.insert(kept.end(), servo_blocks.begin(), servo_blocks.end());
@@ -506,11 +528,7 @@ RigidFit calibrate_rigid(const Input& input, const SweepSplit& sweeps, const Opt
 
   // 5. The model and its residuals; the servo maps come last (they need the reduced
   // chi-square), and the residuals do not use them.
-  std::array<Line, 2> lines;
-  for (std::size_t j = 0; j < 2; ++j) {
-    lines[j] = joints[j].solved_line();
-    orient_moves(lines[j], joints[j].moves, joints[j].rest_us());
-  }
+  const std::array<Line, 2> lines = oriented_lines(joints);
   RigidFit fit;
   Result& result = fit.result;
   result.method = refine ? Method::refined : Method::rigid;
@@ -609,11 +627,7 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
   }
   // Gauge: the rest frame's angles are zero by definition. The board's known squares fix the
   // scale, so the camera can be refined with the rest.
-  for (JointFit& joint : joints) {
-    for (Move& m : joint.moves.moves) {
-      if (m.fixed && problem.HasParameterBlock(&m.angle_rad)) problem.SetParameterBlockConstant(&m.angle_rad);
-    }
-  }
+  hold_rest_angles(problem, joints);
   int camera_dof = 0;
   if (options.intrinsics == Intrinsics::fixed) {
     problem.SetParameterBlockConstant(camera.data());
@@ -634,25 +648,15 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
                 "; with the camera held, intrinsics that do not fit the images (rig.yaml's, --camera-file's) keep "
                 "the fit from converging: try --intrinsics refine");
   }
-  std::vector<double*> free_angles;
   std::array<Eigen::Index, 2> first_angle{0, 0};
-  for (std::size_t j = 0; j < 2; ++j) {
-    first_angle[j] = Eigen::Index(free_angles.size());
-    for (Move& m : joints[j].moves.moves) {
-      if (!m.fixed) free_angles.push_back(&m.angle_rad);
-    }
-  }
+  const std::vector<double*> free_angles = free_angles_of(joints, first_angle);
   std::vector<double*> kept{joints[0].line, joints[1].line, board.data()};
   if (camera_dof > 0) kept.push_back(camera.data());
   const detail::FitCovariance covariance(problem, free_angles, kept);
   const Eigen::VectorXd angle_variances = covariance.eliminated_variances();
 
   // 4. The model, its pixel and 3D residuals.
-  std::array<Line, 2> lines;
-  for (std::size_t j = 0; j < 2; ++j) {
-    lines[j] = joints[j].solved_line();
-    orient_moves(lines[j], joints[j].moves, joints[j].rest_us());
-  }
+  const std::array<Line, 2> lines = oriented_lines(joints);
   Result result;
   result.method = Method::bundle;
   result.iterations = rigid.result.iterations + iterations;
