@@ -26,15 +26,12 @@ void write_png(const std::filesystem::path& path, const cv::Mat& image) {
 }  // namespace
 
 io::DatasetRig dataset_rig(const Scenario& s) {
-  // rig.yaml holds each servo's rest pulse and gain; its maps span the hobby range.
-  const auto as_in_rig_yaml = [](const ServoMap& nominal) {
-    return ServoMap(nominal.rest_us(), nominal.gain_rad_per_us(), kHobbyMin_us, kHobbyMax_us);
-  };
   io::DatasetRig rig;
-  rig.camera = s.truth.camera;
-  rig.board = s.board;
-  rig.pan_servo = as_in_rig_yaml(s.pan_nominal);
-  rig.tilt_servo = as_in_rig_yaml(s.tilt_nominal);
+  static_cast<NominalRig&>(rig) = nominal_rig(s);
+  // rig.yaml holds each servo's rest pulse and gain; its maps span the hobby range.
+  for (ServoMap* map : {&rig.pan_servo, &rig.tilt_servo}) {
+    *map = ServoMap(map->rest_us(), map->gain_rad_per_us(), kHobbyMin_us, kHobbyMax_us);
+  }
   rig.depth_scale_m = s.sensor.depth_scale_m;
   return rig;
 }
