@@ -35,7 +35,7 @@ std::string now_utc() {
 
 pipeline::DatasetOptions dataset_options(const CalibrateCommand& command, std::ostream& err) {
   pipeline::DatasetOptions options;
-  options.fit.method = calib::method_from_string(command.method);
+  if (command.method != "auto") options.method = calib::method_from_string(command.method);
   options.intrinsics = pipeline::intrinsics_choice_from_string(command.intrinsics);
   options.noise.choice = pipeline::noise_choice_from_string(command.noise);
   options.noise.pixel_sigma_px = command.pixel_sigma_px;

@@ -9,7 +9,7 @@ namespace pantilt::apps {
 struct CalibrateCommand {
   std::string dataset;
   std::string out;
-  std::string method = "rigid";
+  std::string method = "auto";
   std::string intrinsics = "auto";  ///< auto, fixed, refine (bundle) or estimate
   std::string report;  ///< optional: the summary also written here
   std::string report_dir;  ///< optional: report.png and report.txt written here
@@ -34,6 +34,7 @@ struct CalibrateCommand {
   std::string tilt_range = "auto";
   int pan_frames = 25;
   int tilt_frames = 11;
+  int mixed_frames = 8;
   double settle_s = 0.5;
   std::string sim_widths;      ///< sim camera: pt_fwsim's widths file (default DEVICE.widths)
   double banner_timeout_s = 3.0;

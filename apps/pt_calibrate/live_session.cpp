@@ -27,6 +27,7 @@ void run_live_session(const CalibrateCommand& command, std::ostream& out, std::o
   options.tilt_range_us = range_from(command.tilt_range, "--tilt-range");
   options.pan_frames = command.pan_frames;
   options.tilt_frames = command.tilt_frames;
+  options.mixed.frames = command.mixed_frames;
   options.settle_s = command.settle_s;
   options.log = [&out](const std::string& line) { out << "pt_calibrate: " << line << std::endl; };
 

@@ -42,7 +42,11 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("pt_calibrate (pantilt) ") + pantilt::kVersion);
   app.add_option("--dataset", c.dataset, "Dataset directory (see docs/dataset-format.md); not with --device");
   app.add_option("--out", c.out, "Calibration file to write (atomically)")->required();
-  app.add_option("--method", c.method, "rigid, refined, bundle, joint or linear")->capture_default_str();
+  app.add_option("--method", c.method,
+                 "bundle (the whole rig fitted to the corners' pixels), rigid (to their 3D positions), refined "
+                 "(rigid, then the servo maps as aiming uses them), joint or linear (the paper's), or auto (bundle "
+                 "for the images, rigid for a corners.csv)")
+      ->capture_default_str();
   app.add_option("--intrinsics", c.intrinsics,
                  "The camera: fixed (as rig.yaml or --camera-file gives it), refine (given, then fx, fy, cx, cy, k1, "
                  "k2, p1, p2 fitted with the rig by --method bundle, each with its 1-sigma), estimate (from the sweep's "
@@ -91,6 +95,10 @@ int main(int argc, char** argv) {
   live->add_option("--tilt-range", c.tilt_range, "MIN_US,MAX_US of the tilt sweep, or auto")->capture_default_str();
   live->add_option("--pan-frames", c.pan_frames, "Frames of the pan sweep")->capture_default_str();
   live->add_option("--tilt-frames", c.tilt_frames, "Frames of the tilt sweep")->capture_default_str();
+  live->add_option("--mixed-frames", c.mixed_frames,
+                   "Diagonal poses after the cross, both servos moved, so that the board visits the image's corners "
+                   "(what lens distortion needs; 0: none)")
+      ->capture_default_str();
   live->add_option("--settle", c.settle_s, "Seconds to wait after the board reports a move settled")->capture_default_str();
   live->add_option("--sim-widths", c.sim_widths, "sim camera: pt_fwsim's widths file (default: DEVICE.widths)");
   live->add_option("--banner-timeout", c.banner_timeout_s, "Seconds to wait for the board's banner after opening the port")

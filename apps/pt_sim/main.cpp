@@ -9,7 +9,7 @@ int main(int argc, char** argv) {
   pantilt::apps::SimCommand c;
   CLI::App app{
       "pt_sim: a synthetic pan-tilt rig with known truth. Runs a calibration sweep (the rest\n"
-      "frame, pan end to end, tilt end to end) on a rig whose axes are skewed and offset and\n"
+      "frame, pan end to end, tilt end to end, then any diagonal poses) on a rig whose axes are skewed and offset and\n"
       "whose servos have gain errors, backlash, deadband and jitter, and writes what a real rig\n"
       "would record: rig.yaml, frames.csv, corners.csv (3D corners), colour and 16-bit depth\n"
       "PNGs, plus truth.yaml (the true calibration and servo behaviour). Presets:\n"
@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
       "          100 mm at 2 m, 28 pan and 10 tilt frames after the rest frame, RGB-D;\n"
       "  desk    a webcam rig: 1280x720, 9 x 6 corners of 25 mm at 0.7 m, RGB only;\n"
       "  webcam  desk with a wide lens: about 90 deg across, strong barrel distortion (k1 -0.27),\n"
-      "          9 x 6 corners of 30 mm at 0.6 m, RGB only;\n"
+      "          9 x 6 corners of 30 mm at 0.6 m, 8 diagonal poses, RGB only;\n"
       "  random  a random plausible rig for the seed.\n"
       "Unset options keep the preset's value. Exit codes: 0 written; 2 bad input or a failed write\n"
       "(nothing is left behind).",
@@ -33,6 +33,9 @@ int main(int argc, char** argv) {
   auto* frames = app.add_option_group("frames");
   frames->add_option("--pan-frames", c.pan_frames, "Frames in the pan sweep (paper 28, desk 21)");
   frames->add_option("--tilt-frames", c.tilt_frames, "Frames in the tilt sweep (paper 10, desk 10)");
+  frames->add_option("--mixed-frames", c.mixed_frames,
+                     "Diagonal poses after the cross, both servos moved, so that the board visits the\n"
+                     "image's corners (webcam 8, others 0)");
   auto* noise = app.add_option_group("sensor");
   noise->add_flag("--noise-free", c.noise_free,
                   "Switch off every sensor imperfection and servo error except the gain error (for tests)");

@@ -35,6 +35,10 @@ void apply_overrides(const SimCommand& c, sim::Scenario& s) {
     check(*c.tilt_frames >= 2 && *c.tilt_frames <= 10000, "--tilt-frames must be 2..10000");
     s.tilt_frames = *c.tilt_frames;
   }
+  if (c.mixed_frames) {
+    check(*c.mixed_frames >= 0 && *c.mixed_frames <= 10000, "--mixed-frames must be 0..10000");
+    s.mixed_frames = *c.mixed_frames;
+  }
   if (c.pixel_sigma_px) {
     check(*c.pixel_sigma_px >= 0 && *c.pixel_sigma_px < 10, "--pixel-sigma must be in [0, 10) px");
     s.sensor.pixel_sigma_px = *c.pixel_sigma_px;

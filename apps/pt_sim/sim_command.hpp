@@ -17,6 +17,7 @@ struct SimCommand {
   // Overrides of the preset's values (unset: the preset's own).
   std::optional<int> pan_frames;
   std::optional<int> tilt_frames;
+  std::optional<int> mixed_frames;
   std::optional<double> pixel_sigma_px;
   bool no_depth_noise = false;
   bool no_flying_pixels = false;

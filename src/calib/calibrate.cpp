@@ -614,15 +614,24 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
   std::array<double, 9> camera{given.fx, given.fy, given.cx, given.cy, given.distortion[0], given.distortion[1],
                                given.distortion[2], given.distortion[3], given.distortion[4]};
 
-  // 2. Every corner's pixel, whitened by the detector's noise.
+  // 2. Every corner's pixel, whitened by the detector's noise, and its depth where measured.
   const double sigma_px = input.noise.pixel_sigma_px;
   int pixels = 0;
+  int depths = 0;
   for (std::size_t k = 0; k < input.frames.size(); ++k) {
     for (const CornerMeasurement& c : input.frames[k].corners) {
-      problem.AddResidualBlock(detail::PixelResidual::Create(c.pixel, input.rig.board.corner_m(c.row, c.col), sigma_px),
+      const Eigen::Vector3d corner_board_m = input.rig.board.corner_m(c.row, c.col);
+      problem.AddResidualBlock(detail::PixelResidual::Create(c.pixel, corner_board_m, sigma_px),
                                options.robust_scale_sigma > 0 ? &loss : nullptr, joints[0].line, joints[1].line,
                                &joints[0].angle_of_frame(k), &joints[1].angle_of_frame(k), board.data(), camera.data());
       ++pixels;
+      if (std::isfinite(c.depth_m)) {
+        problem.AddResidualBlock(
+            detail::DepthResidual::Create(c.depth_m, corner_board_m, input.noise.depth_sigma_m(c.depth_m)),
+            options.robust_scale_sigma > 0 ? &loss : nullptr, joints[0].line, joints[1].line,
+            &joints[0].angle_of_frame(k), &joints[1].angle_of_frame(k), board.data());
+        ++depths;
+      }
     }
   }
   // Gauge: the rest frame's angles are zero by definition. The board's known squares fix the
@@ -644,9 +653,14 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
     iterations = solve(problem, options, "bundle fit");
   } catch (const Error& e) {
     if (camera_dof > 0) throw;
-    throw Error(std::string(e.what()) +
-                "; with the camera held, intrinsics that do not fit the images (rig.yaml's, --camera-file's) keep "
-                "the fit from converging: try --intrinsics refine");
+    // Intrinsics that do not fit the images keep the pixel fit crawling (a 5 % wrong fx: 100
+    // iterations for 5 % of the cost); the rigid fit it started from converged, and says so.
+    Result fallback = rigid.result;
+    fallback.warnings.push_back(std::string(e.what()) +
+                                "; with the camera held, intrinsics that do not fit the images (rig.yaml's, "
+                                "--camera-file's) keep it from converging, so this is the rigid fit's result (3D "
+                                "corners): try --intrinsics refine");
+    return fallback;
   }
   std::array<Eigen::Index, 2> first_angle{0, 0};
   const std::vector<double*> free_angles = free_angles_of(joints, first_angle);
@@ -686,14 +700,15 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
       const double miss_px2 = (solved.project(seen) - c.pixel).squaredNorm();
       squares_px += miss_px2;
       chi_square += miss_px2 / (sigma_px * sigma_px);
+      if (std::isfinite(c.depth_m)) chi_square += std::pow((seen.z() - c.depth_m) / input.noise.depth_sigma_m(c.depth_m), 2);
     }
   }
   residual_statistics(input, angles, result.model, world, options, result, nullptr);
   result.rms_residual_px = std::sqrt(squares_px / pixels);
   const int parameters = 8 + 6 + camera_dof + int(free_angles.size());
-  const double factor = variance_factor(options, chi_square, 2 * pixels, parameters);
-  result.reduced_chi_square = reduced_chi_square(chi_square, 2 * pixels, parameters);
-  warn_of_misfit(result, "corners' pixels", "the detector's noise (--pixel-sigma)",
+  const double factor = variance_factor(options, chi_square, 2 * pixels + depths, parameters);
+  result.reduced_chi_square = reduced_chi_square(chi_square, 2 * pixels + depths, parameters);
+  warn_of_misfit(result, depths > 0 ? "corners' pixels and depths" : "corners' pixels", "the detector's noise (--pixel-sigma)",
                  camera_dof == 0 ? "the camera's intrinsics may not fit these images: try --intrinsics refine"
                                  : "the board's size, the detection or the noise model may be wrong");
   line_uncertainty(covariance, joints[0].line, factor, false, {}, result.pan);

@@ -1,5 +1,5 @@
-// PixelResidual::Create (pixel_residual.hpp): the only instantiation of its automatic
-// differentiation.
+// PixelResidual::Create and DepthResidual::Create (pixel_residual.hpp): the only
+// instantiations of their automatic differentiation.
 #include "pixel_residual.hpp"
 
 namespace pantilt::calib::detail {
@@ -8,6 +8,11 @@ ceres::CostFunction* PixelResidual::Create(const Eigen::Vector2d& pixel, const E
                                            double sigma_px) {
   return new ceres::AutoDiffCostFunction<PixelResidual, 2, 6, 6, 1, 1, 6, 9>(
       new PixelResidual(pixel, corner_board_m, sigma_px));
+}
+
+ceres::CostFunction* DepthResidual::Create(double depth_m, const Eigen::Vector3d& corner_board_m, double sigma_m) {
+  return new ceres::AutoDiffCostFunction<DepthResidual, 1, 6, 6, 1, 1, 6>(
+      new DepthResidual(depth_m, corner_board_m, sigma_m));
 }
 
 }  // namespace pantilt::calib::detail

@@ -1,6 +1,6 @@
-// The bundle method's residual (not installed): one board corner's pixel through the whole
-// model and the camera. Its Create() lives in pixel_residual.cpp, the one translation unit that
-// instantiates the automatic differentiation (29 Jet components), so it compiles once.
+// The bundle method's residuals (not installed): one board corner's pixel through the whole
+// model and the camera, and on RGB-D its depth. Their Create() live in pixel_residual.cpp, the
+// one translation unit that instantiates the automatic differentiation, so it compiles once.
 #pragma once
 
 #include <ceres/ceres.h>
@@ -9,6 +9,32 @@
 #include <Eigen/Core>
 
 namespace pantilt::calib::detail {
+
+/// y turned by `angle` about the line (origin, unit direction): Rodrigues on the vector.
+template <typename T>
+Eigen::Matrix<T, 3, 1> turn(const T* line, const T& angle, const Eigen::Matrix<T, 3, 1>& y) {
+  using std::cos;
+  using std::sin;
+  const Eigen::Map<const Eigen::Matrix<T, 3, 1>> o(line);
+  const Eigen::Map<const Eigen::Matrix<T, 3, 1>> n(line + 3);
+  const Eigen::Matrix<T, 3, 1> u = y - o;
+  const T c = cos(angle);
+  const T s = sin(angle);
+  return o + c * u + s * n.cross(u) + ((T(1) - c) * n.dot(u)) * n;
+}
+
+/// Board corner X_b in a frame's camera: X = R(w) X_b + t at rest, then x = A_tilt(-tilt)
+/// A_pan(-pan) X (see PixelResidual).
+template <typename T>
+Eigen::Matrix<T, 3, 1> corner_in_camera(const Eigen::Vector3d& corner_board_m, const T* pan_line, const T* tilt_line,
+                                        const T* pan, const T* tilt, const T* board_pose) {
+  const T corner[3] = {T(corner_board_m.x()), T(corner_board_m.y()), T(corner_board_m.z())};
+  T world[3];
+  ceres::AngleAxisRotatePoint(board_pose, corner, world);
+  Eigen::Matrix<T, 3, 1> x(world[0] + board_pose[3], world[1] + board_pose[4], world[2] + board_pose[5]);
+  x = turn(pan_line, -pan[0], x);
+  return turn(tilt_line, -tilt[0], x);
+}
 
 /// Board corner X_b (board frame, from its geometry) to its pixel at a frame's angles:
 ///   X = R(w) X_b + t                                   (the board at rest, in the world)
@@ -28,13 +54,7 @@ struct PixelResidual {
   template <typename T>
   bool operator()(const T* const pan_line, const T* const tilt_line, const T* const pan, const T* const tilt,
                   const T* const board_pose, const T* const intrinsics, T* residual) const {
-    using Vector3 = Eigen::Matrix<T, 3, 1>;
-    const T corner[3] = {T(corner_board_m_.x()), T(corner_board_m_.y()), T(corner_board_m_.z())};
-    T world[3];
-    ceres::AngleAxisRotatePoint(board_pose, corner, world);
-    Vector3 x(world[0] + board_pose[3], world[1] + board_pose[4], world[2] + board_pose[5]);
-    x = turn(pan_line, -pan[0], x);
-    x = turn(tilt_line, -tilt[0], x);
+    const Eigen::Matrix<T, 3, 1> x = corner_in_camera(corner_board_m_, pan_line, tilt_line, pan, tilt, board_pose);
     const T& fx = intrinsics[0];
     const T& fy = intrinsics[1];
     const T& cx = intrinsics[2];
@@ -58,22 +78,31 @@ struct PixelResidual {
   static ceres::CostFunction* Create(const Eigen::Vector2d& pixel, const Eigen::Vector3d& corner_board_m, double sigma_px);
 
  private:
-  /// y turned by `angle` about the line (origin, unit direction): Rodrigues on the vector.
-  template <typename T>
-  static Eigen::Matrix<T, 3, 1> turn(const T* line, const T& angle, const Eigen::Matrix<T, 3, 1>& y) {
-    using std::cos;
-    using std::sin;
-    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> o(line);
-    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> n(line + 3);
-    const Eigen::Matrix<T, 3, 1> u = y - o;
-    const T c = cos(angle);
-    const T s = sin(angle);
-    return o + c * u + s * n.cross(u) + ((T(1) - c) * n.dot(u)) * n;
-  }
-
   const Eigen::Vector2d pixel_;
   const Eigen::Vector3d corner_board_m_;
   const double sigma_px_;
+};
+
+/// On an RGB-D frame, the depth the sensor measured at the corner against the model's:
+///   r = (z(x) - depth) / sigma_z(depth),  x as in PixelResidual (the camera plays no part).
+struct DepthResidual {
+  DepthResidual(double depth_m, const Eigen::Vector3d& corner_board_m, double sigma_m)
+      : depth_m_(depth_m), corner_board_m_(corner_board_m), sigma_m_(sigma_m) {}
+
+  template <typename T>
+  bool operator()(const T* const pan_line, const T* const tilt_line, const T* const pan, const T* const tilt,
+                  const T* const board_pose, T* residual) const {
+    const Eigen::Matrix<T, 3, 1> x = corner_in_camera(corner_board_m_, pan_line, tilt_line, pan, tilt, board_pose);
+    residual[0] = (x.z() - T(depth_m_)) / T(sigma_m_);
+    return true;
+  }
+
+  static ceres::CostFunction* Create(double depth_m, const Eigen::Vector3d& corner_board_m, double sigma_m);
+
+ private:
+  const double depth_m_;
+  const Eigen::Vector3d corner_board_m_;
+  const double sigma_m_;
 };
 
 }  // namespace pantilt::calib::detail

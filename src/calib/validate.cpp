@@ -148,7 +148,7 @@ Eigen::Matrix3d whitening(const NoiseModel& noise, const CornerMeasurement& corn
   const double range = measured_m.norm();
   const Eigen::Vector3d u = measured_m / range;
   // A depth error dz moves the point along its ray by dz * range / z.
-  const double axial = (1.5 - 0.5 * z + 0.3 * z * z) * 1e-3 * range / z;
+  const double axial = noise.depth_sigma_m(z) * range / z;
   const double lateral = noise.pixel_sigma_px * z / noise.fx_px;
   const Eigen::Matrix3d along = u * u.transpose();
   return (Eigen::Matrix3d::Identity() - along) / lateral + along / axial;

@@ -81,6 +81,10 @@ SessionResult run_session(device::ServoLink& link, Camera& camera, const io::Dat
   if (options.pan_frames < 3 || options.tilt_frames < 3) {
     throw InputError("--pan-frames and --tilt-frames must be at least 3");
   }
+  if (options.mixed.frames < 0 || options.mixed.frames > 1000) throw InputError("--mixed-frames must be 0..1000");
+  if (!(options.mixed.fraction > 0.0 && options.mixed.fraction <= 1.0)) {
+    throw InputError("the diagonal poses' fraction of the ranges must be in (0, 1]");
+  }
   if (!(options.settle_s >= 0.0)) throw InputError("--settle must be at least 0 s");
   if (fs::exists(dataset) && !(fs::is_directory(dataset) && fs::is_empty(dataset))) {
     throw FileError(dataset.string() + ": exists and is not an empty directory; choose a new --save-dataset");
@@ -147,11 +151,12 @@ SessionResult run_session(device::ServoLink& link, Camera& camera, const io::Dat
   result.pan = range(options.pan_range_us, true);
   result.tilt = range(options.tilt_range_us, false);
   char line[160];
-  std::snprintf(line, sizeof line, "sweep: pan %.1f..%.1f us in %d frames, tilt %.1f..%.1f us in %d frames%s", result.pan.low_us,
-                result.pan.high_us, result.pan.frames, result.tilt.low_us, result.tilt.high_us, result.tilt.frames,
+  std::snprintf(line, sizeof line, "sweep: pan %.1f..%.1f us in %d frames, tilt %.1f..%.1f us in %d frames, %d diagonal%s",
+                result.pan.low_us, result.pan.high_us, result.pan.frames, result.tilt.low_us, result.tilt.high_us,
+                result.tilt.frames, options.mixed.frames,
                 options.pan_range_us && options.tilt_range_us ? "" : " (from the rest frame)");
   log(line);
-  const std::vector<std::pair<double, double>> plan = sweep_plan(pan_rest, tilt_rest, result.pan, result.tilt);
+  const std::vector<std::pair<double, double>> plan = sweep_plan(pan_rest, tilt_rest, result.pan, result.tilt, options.mixed);
   for (std::size_t k = 1; k < plan.size(); ++k) capture_at(plan[k].first, plan[k].second, int(plan.size()));
   link.move(pan_rest, tilt_rest);
   link.wait_until_settled(options.move_timeout_s);

@@ -90,7 +90,8 @@ DatasetInput dataset_input(const io::Dataset& dataset, const DatasetOptions& opt
   result.corners = result.found.all_corners();
   const bool rgbd = result.found.mode == vision::CornerMode::rgbd;
   result.input = input_from_dataset(*with_camera, result.corners, result.found.all_covariances(),
-                                    noise_model(options.noise, rgbd, with_camera->rig.camera.fx), result.found.all_pixels());
+                                    noise_model(options.noise, rgbd, with_camera->rig.camera.fx), result.found.all_pixels(),
+                                    rgbd);
   result.source = "corners from the images (" + std::string(vision::to_string(result.found.mode)) +
                   (rgbd ? ", depth" : ", PnP") + "): board found in " + std::to_string(result.found.frames_used) +
                   " of " + std::to_string(dataset.frames.size()) + " frames" + fallback_note(result.found) + ", " +
@@ -126,13 +127,18 @@ DatasetCalibration calibrate_dataset(const std::filesystem::path& directory, con
     throw InputError(directory.string() + "/rig.yaml: its camera gives only the image size, and --intrinsics fixed needs "
                      "fx, fy, cx, cy (there, or from --camera-file); or let the sweep estimate them (--intrinsics auto)");
   }
-  if (options.intrinsics == IntrinsicsChoice::refine && options.fit.method != calib::Method::bundle) {
+  if (options.intrinsics == IntrinsicsChoice::refine && options.method && *options.method != calib::Method::bundle) {
     throw InputError("--intrinsics refine needs --method bundle (the other methods take the camera as given)");
   }
   if (options.camera) calibration.dataset.rig.intrinsics_given = true;
   calibration.input = dataset_input(calibration.dataset, options);
-  // Refined: when asked for, and estimated intrinsics by the method that can.
   calib::Options fit = options.fit;
+  fit.method = options.method.value_or(calibration.input.from_images ? calib::Method::bundle : calib::Method::rigid);
+  if (options.intrinsics == IntrinsicsChoice::refine && fit.method != calib::Method::bundle) {
+    throw InputError("--intrinsics refine needs the bundle method, which needs the corners' pixels: the images, not "
+                     "corners.csv");
+  }
+  // Refined: when asked for, and estimated intrinsics by the method that can.
   const bool estimated = calibration.input.camera_source == "estimated";
   fit.intrinsics = options.intrinsics == IntrinsicsChoice::refine || (estimated && fit.method == calib::Method::bundle)
                        ? calib::Intrinsics::refine

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <limits>
 #include <map>
 #include <optional>
 
@@ -43,7 +44,7 @@ calib::NoiseModel noise_model(const NoiseSettings& settings, bool corners_from_d
 
 calib::Input input_from_dataset(const io::Dataset& dataset, const std::vector<io::DatasetCorner>& corners,
                                 const std::vector<Eigen::Matrix3d>& covariances, const calib::NoiseModel& noise,
-                                const std::vector<Eigen::Vector2d>& pixels) {
+                                const std::vector<Eigen::Vector2d>& pixels, bool depth_measured) {
   const io::DatasetRig& rig = dataset.rig;
   calib::Input input;
   input.rig = rig;  // the nominal rig, without the depth unit
@@ -64,6 +65,7 @@ calib::Input input_from_dataset(const io::Dataset& dataset, const std::vector<io
     calib::CornerMeasurement corner{c.row, c.col, c.camera_m,
                                     covariances.empty() ? Eigen::Matrix3d::Zero().eval() : covariances[i]};
     if (!pixels.empty()) corner.pixel = pixels[i];
+    if (depth_measured) corner.depth_m = c.camera_m.z();
     all[index_of_frame.at(c.frame)].corners.push_back(corner);
   }
   // Per servo: where its current run of equal pulses began (-1: at power-on, at rest) and the
@@ -102,7 +104,8 @@ calib::Input input_from_sweep(const sim::Scenario& s, const std::vector<sim::Fra
     calib::Frame frame{f.frame, f.pan_us, f.tilt_us, {}, std::nullopt, std::nullopt};
     if (which == SweepCorners::truth) {
       for (const sim::CornerObservation& c : f.corners) {
-        frame.corners.push_back({c.row, c.col, c.true_camera_m, Eigen::Matrix3d::Zero(), c.true_pixel});
+        frame.corners.push_back({c.row, c.col, c.true_camera_m, Eigen::Matrix3d::Zero(), c.true_pixel,
+                                 c.has_depth ? c.true_camera_m.z() : std::numeric_limits<double>::quiet_NaN()});
       }
     } else {
       const vision::Corners3d measured = sim::measured_corners(s, f);
@@ -110,7 +113,8 @@ calib::Input input_from_sweep(const sim::Scenario& s, const std::vector<sim::Fra
         frame.corners.push_back({f.corners[i].row, f.corners[i].col, measured.camera_m[i],
                                  measured.covariance_m2.empty() ? Eigen::Matrix3d::Zero().eval()
                                                                 : measured.covariance_m2[i],
-                                 f.corners[i].pixel});
+                                 f.corners[i].pixel,
+                                 f.corners[i].has_depth ? measured.camera_m[i].z() : std::numeric_limits<double>::quiet_NaN()});
       }
     }
     input.frames.push_back(frame);

@@ -149,6 +149,7 @@ Scenario webcam_scenario(std::uint64_t seed) {
   camera.distortion = {-0.27, 0.085, 0.0009, -0.0006, 0.0};
   s.board = Checkerboard{9, 6, 0.03};
   s.world_T_board = board_ahead(s.board, 0.6, -2.0, 3.0);
+  s.mixed_frames = 8;  // the distortion needs corners near the image's corners
   return s;
 }
 
@@ -195,7 +196,19 @@ std::vector<std::pair<double, double>> sweep_pulses(const Scenario& s) {
                        furthest_visible_pulse(s, true, s.truth.pan_servo.max_us()), s.pan_frames};
   const SweepRange tilt{furthest_visible_pulse(s, false, s.truth.tilt_servo.min_us()),
                         furthest_visible_pulse(s, false, s.truth.tilt_servo.max_us()), s.tilt_frames};
-  return sweep_plan(s.truth.pan_servo.rest_us(), s.truth.tilt_servo.rest_us(), pan, tilt);
+  const double pan_rest = s.truth.pan_servo.rest_us();
+  const double tilt_rest = s.truth.tilt_servo.rest_us();
+  const std::size_t cross = std::size_t(1 + s.pan_frames + s.tilt_frames);
+  // The ranges end where the board touches the image's edge with the other joint at rest;
+  // at a diagonal pose perspective can push a corner of the board out, so the diagonal poses
+  // come in toward rest until all of them see the whole board.
+  for (MixedPoses mixed{s.mixed_frames, 1.0};; mixed.fraction *= 0.95) {
+    std::vector<std::pair<double, double>> pulses = sweep_plan(pan_rest, tilt_rest, pan, tilt, mixed);
+    const bool all_visible = std::all_of(pulses.begin() + std::ptrdiff_t(cross), pulses.end(), [&](const auto& p) {
+      return board_visible(s, s.truth.pan_servo.angle_rad(p.first), s.truth.tilt_servo.angle_rad(p.second), 0.01);
+    });
+    if (all_visible || mixed.fraction < 0.2) return pulses;
+  }
 }
 
 SimulatedServo::SimulatedServo(const ServoMap& true_map, const ServoBehaviour& behaviour)

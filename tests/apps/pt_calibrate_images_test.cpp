@@ -60,25 +60,24 @@ class PtCalibrateImages : public ::testing::Test {
     }
     return out;
   }
-  /// Calibrates an RGB-only preset's rendered images (seed 42) and checks the axes against the
-  /// truth; returns the run for further checks.
-  ToolRun calibrates_by_pnp(const std::string& preset) const {
+  /// Calibrates an RGB-only preset's rendered images (seed 42) with `method` ("" for the
+  /// default) and checks the axes against the truth, within `sigmas` of their 1-sigma and the
+  /// measured errors with a margin; returns the run for further checks.
+  ToolRun calibrates_rgb_only(const std::string& preset, const std::string& method, double sigmas) const {
     const fs::path dataset = render(preset, 42);
-    const fs::path calib = dir_.path() / (preset + "-calib.yaml");
-    const ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --out " + calib.string());
+    const fs::path calib = dir_.path() / (preset + method + "-calib.yaml");
+    const ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() +
+                                                 (method.empty() ? "" : " --method " + method) + " --out " + calib.string());
     EXPECT_EQ(r.exit_code, 0) << r.err;
     if (r.exit_code != 0) return r;
     EXPECT_NE(r.out.find("corners from the images (rgb, PnP)"), std::string::npos) << r.out;
-    const AxisErrors e = errors(io::read_calibration(calib), io::read_calibration(dataset / "truth.yaml"));
+    const io::Calibration result = io::read_calibration(calib);
+    EXPECT_EQ(result.fit->method, method.empty() ? "bundle" : method);
+    const AxisErrors e = errors(result, io::read_calibration(dataset / "truth.yaml"));
     for (int j = 0; j < 2; ++j) {
       SCOPED_TRACE(j == 0 ? "pan" : "tilt");
-      // PnP corners share their frame's pose error: the sigmas are the frame-clustered ones.
-      // desk, this seed: 2.4 and 0.4 sigma (point), 2.1 and 0.2 (direction). Over 10 seeds the
-      // errors' RMS is 1.35x (point) and 1.21x (direction) the reported sigma, the worst of 20
-      // axes 3.5x (docs/benchmarks.md); and the measured errors (0.5 mm, 0.005 deg RMS) with
-      // a margin.
-      EXPECT_LT(e.point_mm[j], 3 * e.sigma_point_mm[j]);
-      EXPECT_LT(e.direction_deg[j], 3 * e.sigma_direction_deg[j]);
+      EXPECT_LT(e.point_mm[j], sigmas * e.sigma_point_mm[j]);
+      EXPECT_LT(e.direction_deg[j], sigmas * e.sigma_direction_deg[j]);
       EXPECT_LT(e.point_mm[j], 1.5);
       EXPECT_LT(e.direction_deg[j], 0.02);
     }
@@ -143,14 +142,25 @@ TEST_F(PtCalibrateImages, HolesAndFlyingPixelsAtTheCornersDoNotMoveTheResultBeyo
   }
 }
 
-TEST_F(PtCalibrateImages, WebcamImagesOfTheDeskRigCalibrateByPnp) { calibrates_by_pnp("desk"); }
+// The desk webcam's images by default: the bundle fit of their pixels. Over seeds 51-60 its
+// errors are 0.2-1.9 of their sigmas (docs/benchmarks.md).
+TEST_F(PtCalibrateImages, WebcamImagesOfTheDeskRigCalibrateByTheirPixels) { calibrates_rgb_only("desk", "", 3.0); }
 
-// A wide webcam lens with strong barrel distortion (k1 -0.27): with its intrinsics given, the
-// corners' undistorted PnP poses calibrate the rig within the desk lens's bounds (seed 42: pan
-// point 0.16 mm, 2.4 of its frame-clustered sigma; tilt 0.15 mm, 0.7).
-TEST_F(PtCalibrateImages, AWideDistortingWebcamLensWithItsIntrinsicsCalibratesByPnp) {
-  const ToolRun r = calibrates_by_pnp("webcam");
-  EXPECT_NE(r.out.find("board found in 32 of 32 frames"), std::string::npos) << r.out;
+// The same by the 3D corners of PnP poses: those corners share their frame's pose error, so
+// the sigmas are the frame-clustered ones. This seed: 2.4 and 0.4 sigma (point), 2.1 and 0.2
+// (direction). Over 10 seeds the errors' RMS is 1.35x (point) and 1.21x (direction) the
+// reported sigma, the worst of 20 axes 3.5x (docs/benchmarks.md).
+TEST_F(PtCalibrateImages, WebcamImagesOfTheDeskRigCalibrateByPnp) { calibrates_rgb_only("desk", "rigid", 3.0); }
+
+// A wide webcam lens with strong barrel distortion (k1 -0.27), its intrinsics given: the
+// bundle fit calibrates the rig within the desk lens's bounds. Its sigmas hold for independent
+// detector noise; here cornerSubPix's own error at the strongly distorted corners is most of
+// it (0.031 px RMS on noise-free renders) and alike in neighbouring frames, so the pan point's
+// error runs 0.4-3.7 of its sigma over seeds 42 and 51-60 (RMS 2.0; the tilt's 0.1-1.9), both
+// methods alike (docs/benchmarks.md): 5 sigma here.
+TEST_F(PtCalibrateImages, AWideDistortingWebcamLensWithItsIntrinsicsCalibratesByItsPixels) {
+  const ToolRun r = calibrates_rgb_only("webcam", "", 5.0);
+  EXPECT_NE(r.out.find("board found in 40 of 40 frames"), std::string::npos) << r.out;
 }
 
 // The bundle method on the wide webcam's images, its camera refined from rig.yaml's true
@@ -196,13 +206,18 @@ TEST_F(PtCalibrateImages, AWrongFocalLengthIsToldAndTheBundleFitFindsTheRightOne
   rig.replace(rig.find(fx), fx.size(), "fx: " + io::shortest_decimal(truth.fx * 1.05));
   std::ofstream(dataset / "rig.yaml") << rig;
   const fs::path calib = dir_.path() / "c.yaml";
-  ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --out " + calib.string());
+  ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --method rigid --out " + calib.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  // Seed 42: 8.2 times the noise model, and 8 of 32 frames mostly outliers.
+  // Seed 42: 11.6 times the noise model.
   EXPECT_NE(r.err.find("warning: the 3D corners miss the calibrated model by"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("--method bundle --intrinsics refine fits the camera too"), std::string::npos) << r.err;
-  r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --method bundle --out " + calib.string());
-  EXPECT_NE(r.err.find("try --intrinsics refine"), std::string::npos) << r.err;
+  // By default (bundle, the camera held) the pixel fit cannot converge; the rigid fit's result
+  // is written, and both warnings say why.
+  r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --out " + calib.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: the 3D corners miss the calibrated model by"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("this is the rigid fit's result (3D corners): try --intrinsics refine"), std::string::npos) << r.err;
+  EXPECT_EQ(io::read_calibration(calib).fit->method, "rigid");
   r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --method bundle --intrinsics refine --out " + calib.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
@@ -227,7 +242,7 @@ TEST_F(PtCalibrateImages, AWebcamWithoutIntrinsicsIsCalibratedWithItsCamera) {
   const fs::path calib = dir_.path() / "c.yaml";
   ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --method bundle --out " + calib.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("intrinsics estimated from 32 frames by calibrateCamera"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("intrinsics estimated from 40 frames by calibrateCamera"), std::string::npos) << r.out;
   const io::Calibration result = io::read_calibration(calib);
   const PinholeCamera truth = io::read_calibration(dataset / "truth.yaml").model.camera;
   ASSERT_TRUE(result.camera && result.camera->sigma);

@@ -36,10 +36,11 @@ TEST(PtCalibrateLive, TheSimulatedRigCalibratesItselfThroughTheSimulatedBoard) {
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("live session: pantilt-fw"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("(from the rest frame)"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("captured 37 frames, the board seen in 37"), std::string::npos) << r.out;
+  // 1 + 25 + 11 frames of the cross and 8 diagonal poses.
+  EXPECT_NE(r.out.find("captured 45 frames, the board seen in 45"), std::string::npos) << r.out;
 
   const io::Dataset saved = io::read_dataset(dataset);
-  EXPECT_EQ(saved.frames.size(), 37u);
+  EXPECT_EQ(saved.frames.size(), 45u);
   EXPECT_EQ(saved.rest_frame, 0);
   const io::Calibration result = io::read_calibration(calib);
   const PanTiltModel truth = sim::true_calibration(sim::paper_scenario(1));

@@ -140,7 +140,9 @@ TEST_F(PtCalibrate, BadInputExitsTwoAndWritesNothing) {
   EXPECT_NE(r.err.find("has no pixel; the bundle method fits the corners' pixels"), std::string::npos) << r.err;
   r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --intrinsics refine --out " + calib.string());
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("--intrinsics refine needs --method bundle"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--intrinsics refine needs the bundle method, which needs the corners' pixels"),
+            std::string::npos)
+      << r.err;
   EXPECT_FALSE(fs::exists(calib));
 }
 

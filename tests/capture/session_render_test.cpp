@@ -31,18 +31,20 @@ TEST(Session, SweepsInThePlannedOrderAndWritesTheDatasetAsItGoes) {
   options.settle_s = 0.0;
   options.pan_frames = 9;
   options.tilt_frames = 5;
+  options.mixed.frames = 4;
   std::vector<std::string> lines;
   options.log = [&lines](const std::string& line) { lines.push_back(line); };
   const SessionResult result = run_session(link, *camera, rig, dir.path() / "live", options);
 
   // The moves: the plan for the ranges chosen, then back to rest.
   std::vector<std::pair<double, double>> expected =
-      sweep_plan(rig.pan_servo.rest_us(), rig.tilt_servo.rest_us(), result.pan, result.tilt);
+      sweep_plan(rig.pan_servo.rest_us(), rig.tilt_servo.rest_us(), result.pan, result.tilt, options.mixed);
   expected.emplace_back(rig.pan_servo.rest_us(), rig.tilt_servo.rest_us());
   EXPECT_EQ(link.moves, expected);
-  EXPECT_EQ(result.frames, 15);
-  EXPECT_EQ(result.frames_with_board, 15);
-  EXPECT_EQ(lines.size(), 16u);  // a line per frame and the sweep's ranges
+  // The diagonal poses, 85 % of the way to the ranges' corners, keep the whole board in view.
+  EXPECT_EQ(result.frames, 19);
+  EXPECT_EQ(result.frames_with_board, 19);
+  EXPECT_EQ(lines.size(), 20u);  // a line per frame and the sweep's ranges
 
   // The automatic ranges keep the whole board in view (the truth's furthest visible pulses,
   // which the synthetic sweep uses, bound them) without being timid.
@@ -55,7 +57,7 @@ TEST(Session, SweepsInThePlannedOrderAndWritesTheDatasetAsItGoes) {
 
   // The dataset reads back with every image, in the order captured.
   const io::Dataset dataset = io::read_dataset(dir.path() / "live");
-  ASSERT_EQ(dataset.frames.size(), 15u);
+  ASSERT_EQ(dataset.frames.size(), 19u);
   EXPECT_EQ(dataset.rest_frame, 0);
   for (std::size_t k = 0; k < dataset.frames.size(); ++k) {
     EXPECT_EQ(dataset.frames[k].pan_us, expected[k].first);

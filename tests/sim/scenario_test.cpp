@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
+
 #include "pantilt/core/units.hpp"
 #include "support/eigen_near.hpp"
 
@@ -11,9 +14,9 @@ namespace pantilt::sim {
 namespace {
 
 TEST(Scenario, RestFrameIsTheWorldAndOnlyItHasBothRestPulses) {
-  for (const Scenario& s : {paper_scenario(1), desk_scenario(1), random_scenario(5)}) {
+  for (const Scenario& s : {paper_scenario(1), desk_scenario(1), webcam_scenario(1), random_scenario(5)}) {
     const std::vector<FrameObservation> frames = observe_sweep(s);
-    ASSERT_EQ(int(frames.size()), 1 + s.pan_frames + s.tilt_frames) << s.name;
+    ASSERT_EQ(int(frames.size()), 1 + s.pan_frames + s.tilt_frames + s.mixed_frames) << s.name;
     EXPECT_EQ(frames[0].true_angles.pan_rad, 0.0);
     EXPECT_EQ(frames[0].true_angles.tilt_rad, 0.0);
     for (const CornerObservation& c : frames[0].corners) {
@@ -34,6 +37,49 @@ TEST(Scenario, PaperSweepIs28PanAnd10TiltFramesAfterRest) {
   // End to end: about +-20 deg of pan and +-12 deg of tilt keep the 1.25 m board in view.
   EXPECT_GT(rad_to_deg(s.pan_nominal.angle_rad(pulses[28].first) - s.pan_nominal.angle_rad(pulses[1].first)), 35.0);
   EXPECT_GT(rad_to_deg(s.tilt_nominal.angle_rad(pulses[38].second) - s.tilt_nominal.angle_rad(pulses[29].second)), 20.0);
+}
+
+TEST(Scenario, DiagonalPosesTakeTheWholeBoardToEachCornerOfTheImage) {
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    for (Scenario s : {webcam_scenario(seed), desk_scenario(seed), random_scenario(seed)}) {
+      s.mixed_frames = 8;
+      const std::vector<FrameObservation> frames = observe_sweep(s);
+      const PinholeCamera& camera = s.truth.camera;
+      const std::size_t cross = std::size_t(1 + s.pan_frames + s.tilt_frames);
+      ASSERT_EQ(frames.size(), cross + 8);
+      std::array<int, 4> quadrants{};
+      // How near the board's corners come to the image's corners, in image widths, over the
+      // cross and over the diagonal poses.
+      std::array<double, 2> nearest_corner{HUGE_VAL, HUGE_VAL};
+      for (std::size_t k = 0; k < frames.size(); ++k) {
+        const FrameObservation& f = frames[k];
+        if (k >= cross) {
+          EXPECT_NE(f.pan_us, s.truth.pan_servo.rest_us());
+          EXPECT_NE(f.tilt_us, s.truth.tilt_servo.rest_us());
+        }
+        Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+        for (const CornerObservation& c : f.corners) {
+          EXPECT_GT(c.true_pixel.x(), 0.0);
+          EXPECT_LT(c.true_pixel.x(), camera.width);
+          EXPECT_GT(c.true_pixel.y(), 0.0);
+          EXPECT_LT(c.true_pixel.y(), camera.height);
+          centre += c.true_pixel / double(f.corners.size());
+          for (const double x : {0.0, double(camera.width)}) {
+            for (const double y : {0.0, double(camera.height)}) {
+              double& nearest = nearest_corner[k < cross ? 0 : 1];
+              nearest = std::min(nearest, (c.true_pixel - Eigen::Vector2d(x, y)).norm() / camera.width);
+            }
+          }
+        }
+        if (k >= cross) ++quadrants[std::size_t((centre.x() > camera.cx ? 1 : 0) + (centre.y() > camera.cy ? 2 : 0))];
+      }
+      for (const int q : quadrants) EXPECT_GE(q, 1) << s.name << " seed " << seed;
+      // On the presets the board's corners come 35 % nearer the image's corners than the cross
+      // takes them (0.135 against 0.21 image widths on the webcam); a random rig's skew and
+      // offsets can make one diagonal the limit for all of them.
+      if (s.name != "random") EXPECT_LT(nearest_corner[1], 0.7 * nearest_corner[0]) << s.name << " seed " << seed;
+    }
+  }
 }
 
 TEST(Scenario, ServosSettleWithBacklashAgainstTheDirectionOfApproach) {

@@ -21,8 +21,9 @@
 ///  - bundle: rigid, then the fit of what the camera measured, the corners' pixels: the
 ///    board's pose at rest, both axes, an angle per servo move and (Options::intrinsics) the
 ///    camera, the board's corners from its geometry; residuals in pixels whitened by the
-///    detector's noise. Then the servo maps from the angles, as rigid. Needs every corner's
-///    pixel (datasets with images).
+///    detector's noise and, on RGB-D, each corner's measured depth against the model's,
+///    whitened by the depth noise. Then the servo maps from the angles, as rigid. Needs every
+///    corner's pixel (datasets with images).
 #pragma once
 
 #include <Eigen/Core>
@@ -47,6 +48,11 @@ struct NoiseModel {
   /// depth sigma 1.5 - 0.5 z + 0.3 z^2 mm of a time-of-flight camera along the viewing ray.
   double pixel_sigma_px = 0.1;
   double fx_px = 1000.0;
+  /// The sigma of a depth reading at `z_m` along the optical axis: rgbd's axial formula, or
+  /// isotropic's sigma.
+  double depth_sigma_m(double z_m) const {
+    return kind == Kind::isotropic ? sigma_m : (1.5 - 0.5 * z_m + 0.3 * z_m * z_m) * 1e-3;
+  }
 };
 
 struct CornerMeasurement {
@@ -58,6 +64,9 @@ struct CornerMeasurement {
   /// Where the detector found the corner in the image (px), which the bundle method fits; NaN
   /// when only the 3D corner is known (corners.csv).
   Eigen::Vector2d pixel = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
+  /// The depth the sensor measured there (m, along the optical axis), which the bundle method
+  /// fits next to the pixel; NaN without depth (RGB only, PnP).
+  double depth_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Frames are in capture order: a servo settles against the direction it arrived from

@@ -1,7 +1,7 @@
 /// @file session.hpp
 /// A live calibration session: the rig sweeps itself through the calibration poses
 /// (core/sweep_plan.hpp: rest, pan end to end, tilt end to end, each sweep's later poses
-/// reached from below) with a settle time after each move, a frame is captured at each pose,
+/// reached from below, then the diagonal poses toward the image's corners) with a settle time after each move, a frame is captured at each pose,
 /// and the dataset is written as it goes (rig.yaml first, then each frame's images and
 /// frames.csv rewritten atomically, and a synthetic camera's truth.yaml), so a session that
 /// stops part-way leaves a dataset of the frames so far, and a finished one can be calibrated
@@ -33,6 +33,9 @@ struct SessionOptions {
   std::optional<std::pair<double, double>> tilt_range_us;
   int pan_frames = 25;
   int tilt_frames = 11;
+  /// Diagonal poses after the cross (core/sweep_plan.hpp), so that the board visits the
+  /// image's corners and the lens distortion is seen where it is largest.
+  MixedPoses mixed{8, 0.85};
   /// Time after the board reports a move settled before the frame is taken (the servo's
   /// mechanics lag the pulse), s.
   double settle_s = 0.5;

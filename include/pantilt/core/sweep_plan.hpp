@@ -6,6 +6,14 @@
 /// way on all of a sweep's poses but the first, and the return of pan to rest shows it the
 /// other way (the calibration estimates it from both). Only the first frame has both rest
 /// pulses; a sweep pose that falls on rest is moved off it by one step.
+///
+/// Then, when asked for, the diagonal ("mixed") poses that move both servos, so that the board
+/// visits the image's four corners, where lens distortion shows most and a cross-shaped sweep
+/// never looks: two rows, tilt low then tilt high, each `fraction` of the way from rest to the
+/// tilt range's end, and in each row pan from low to high, spread evenly over `fraction` of
+/// its range either side of rest. Pan is reached from below within a row and tilt in the
+/// second row; each row's first pose comes from above in pan (and the first row's from above
+/// in tilt), as the sweeps' first poses do.
 #pragma once
 
 #include <utility>
@@ -21,9 +29,14 @@ struct SweepRange {
   int frames = 0;
 };
 
+struct MixedPoses {
+  int frames = 0;          ///< 0: none; 1: one pose, pan high and tilt high
+  double fraction = 0.85;  ///< of the way from rest to each range's ends
+};
+
 /// (pan_us, tilt_us) per frame, on the firmware's 0.5 us step.
 inline std::vector<std::pair<double, double>> sweep_plan(double pan_rest_us, double tilt_rest_us, const SweepRange& pan,
-                                                         const SweepRange& tilt) {
+                                                         const SweepRange& tilt, const MixedPoses& mixed = {}) {
   std::vector<std::pair<double, double>> pulses{{pan_rest_us, tilt_rest_us}};
   const auto off_rest = [](double pulse_us, double rest_us) {
     return pulse_us == rest_us ? pulse_us + kPulseStep_us : pulse_us;
@@ -36,6 +49,22 @@ inline std::vector<std::pair<double, double>> sweep_plan(double pan_rest_us, dou
   }
   for (int i = 0; i < tilt.frames; ++i) {
     pulses.emplace_back(pan_rest_us, off_rest(quantise_pulse_us(at(tilt, i)), tilt_rest_us));
+  }
+  const auto toward = [&](double rest_us, double end_us) {
+    return rest_us + mixed.fraction * (end_us - rest_us);
+  };
+  const int rows = mixed.frames >= 2 ? 2 : 1;
+  for (int row = 0, done = 0; row < rows && mixed.frames > 0; ++row) {
+    const double tilt_us =
+        off_rest(quantise_pulse_us(rows == 1 || row == 1 ? toward(tilt_rest_us, tilt.high_us) : toward(tilt_rest_us, tilt.low_us)),
+                 tilt_rest_us);
+    const int in_row = (mixed.frames - done) / (rows - row);
+    const SweepRange across{rows == 1 ? toward(pan_rest_us, pan.high_us) : toward(pan_rest_us, pan.low_us),
+                            toward(pan_rest_us, pan.high_us), in_row};
+    for (int i = 0; i < in_row; ++i) {
+      pulses.emplace_back(off_rest(quantise_pulse_us(at(across, i)), pan_rest_us), tilt_us);
+    }
+    done += in_row;
   }
   return pulses;
 }

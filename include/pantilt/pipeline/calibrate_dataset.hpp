@@ -28,8 +28,11 @@ enum class IntrinsicsChoice { automatic, fixed, refine, estimate };
 IntrinsicsChoice intrinsics_choice_from_string(const std::string& name);  ///< auto|fixed|refine|estimate; InputError
 
 struct DatasetOptions {
-  /// The fit; its `intrinsics` follows from `intrinsics` below.
+  /// The fit; its `method` and `intrinsics` follow from `method` and `intrinsics` below.
   calib::Options fit;
+  /// Empty: bundle when the corners come from the images (the fit of what the camera measured,
+  /// their pixels), rigid for a corners.csv (3D corners only).
+  std::optional<calib::Method> method;
   IntrinsicsChoice intrinsics = IntrinsicsChoice::automatic;
   NoiseSettings noise;
   /// The camera's intrinsics instead of rig.yaml's (io/camera_file.hpp reads OpenCV's and ROS's

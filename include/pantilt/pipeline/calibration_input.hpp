@@ -36,22 +36,23 @@ struct NoiseSettings {
 calib::NoiseModel noise_model(const NoiseSettings& settings, bool corners_from_depth, double fx_px);
 
 /// The calibrator's input from a dataset on disk: its nominal rig, and its frames in capture
-/// order with these corners (each with its pixel when `pixels` is not empty, and its own
-/// covariance when `covariances` is not empty).
+/// order with these corners (each with its pixel when `pixels` is not empty, its own
+/// covariance when `covariances` is not empty, and its depth, the z of its 3D position, when
+/// `depth_measured`: the corners were measured from a depth image).
 /// Frames without corners are left out, but not their servo moves: a kept frame whose servo
 /// moved at a left-out one says where it arrived from (Frame::pan_from_us, tilt_from_us), for
 /// the backlash.
 calib::Input input_from_dataset(const io::Dataset& dataset, const std::vector<io::DatasetCorner>& corners,
                                 const std::vector<Eigen::Matrix3d>& covariances, const calib::NoiseModel& noise,
-                                const std::vector<Eigen::Vector2d>& pixels = {});
+                                const std::vector<Eigen::Vector2d>& pixels = {}, bool depth_measured = false);
 
 /// Which corners of a simulated sweep: what the camera measures (render/measured_corners.hpp:
 /// RGB-D depth, RGB only PnP; the noisy pixels), or the noise-free truth (3D and pixels).
 enum class SweepCorners { measured, truth };
 
 /// The calibrator's input from a simulated sweep, for tests, benchmarks and pt_eval: the
-/// scenario's nominal rig, every frame (each servo arrives from the frame before), the noise
-/// model by the rule above with the sensor's detector noise (at least 0.01 px, so that a
+/// scenario's nominal rig, every frame (each servo arrives from the frame before; with depth,
+/// each corner's measured depth), the noise model by the rule above with the sensor's detector noise (at least 0.01 px, so that a
 /// noise-free sweep still whitens).
 calib::Input input_from_sweep(const sim::Scenario& scenario, const std::vector<sim::FrameObservation>& sweep,
                               SweepCorners corners = SweepCorners::measured);

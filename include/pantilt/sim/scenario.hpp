@@ -80,6 +80,9 @@ struct Scenario {
   SensorModel sensor;
   int pan_frames = 28;
   int tilt_frames = 10;
+  /// Diagonal poses after the cross (core/sweep_plan.hpp), brought toward rest as far as the
+  /// whole board needs to stay in view.
+  int mixed_frames = 0;
 };
 
 /// The paper's set-up: its Table 1 axes (see presets.hpp), Kinect v2 colour camera, a board of
@@ -94,7 +97,8 @@ Scenario desk_scenario(std::uint64_t seed = 1);
 
 /// The desk rig with a wide webcam lens: fx 642 on 1280 x 720 (about 90 deg across), strong
 /// barrel distortion (k1 -0.27, k2 0.085) with tangential terms (k3 0: the model calibrations
-/// fit by default), a board of 9 x 6 inner corners of 30 mm at 0.6 m, no depth.
+/// fit by default), a board of 9 x 6 inner corners of 30 mm at 0.6 m, no depth, and 8
+/// diagonal poses after the cross so that the board visits the image's corners.
 Scenario webcam_scenario(std::uint64_t seed = 1);
 
 /// A random plausible rig (random_model), board and servo errors, with depth.
