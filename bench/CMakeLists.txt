@@ -11,6 +11,9 @@ target_link_libraries(bench_render PRIVATE pantilt::render)
 add_executable(bench_calibrate bench_calibrate.cpp)
 target_link_libraries(bench_calibrate PRIVATE pantilt::calib pantilt::pipeline pantilt::sim)
 
+add_executable(bench_bundle bench_bundle.cpp)
+target_link_libraries(bench_bundle PRIVATE pantilt::calib pantilt::pipeline pantilt::sim pantilt::vision)
+
 add_executable(bench_vision bench_vision.cpp)
 target_link_libraries(bench_vision PRIVATE pantilt::vision pantilt::render pantilt::calib pantilt::pipeline)
 

@@ -219,8 +219,11 @@ void residual_statistics(const Input& input, const std::vector<JointAngles>& ang
     for (const CornerMeasurement& c : f.corners) {
       const auto found = world.find({c.row, c.col});
       if (found == world.end()) continue;
-      const Eigen::Vector3d error =
-          c.camera_m - model.camera_from_world(found->second, angles[k].pan_rad, angles[k].tilt_rad);
+      const Eigen::Vector3d predicted = model.camera_from_world(found->second, angles[k].pan_rad, angles[k].tilt_rad);
+      const Eigen::Vector3d error = c.camera_m - predicted;
+      const Eigen::Vector2d seen_px = c.pixel.allFinite() ? c.pixel : model.camera.project(c.camera_m);
+      frame.corner_seen_px.push_back(seen_px);
+      frame.corner_residual_px.push_back(seen_px - model.camera.project(predicted));
       const double norm = (detail::whitening(input.noise, c) * error).norm();
       chi2 += norm * norm;
       whitened[k].push_back(norm);
@@ -282,8 +285,9 @@ Result calibrate_per_sweep(const Input& input, const SweepSplit& sweeps, const O
   return result;
 }
 
-/// Solves a fit over the corners; throws Error naming `what` when it does not converge.
-int solve(ceres::Problem& problem, const Options& options, const std::string& what) {
+/// Solves a fit over the corners; throws Error naming `what` when it does not converge, unless
+/// it is only a start (`must_converge` false: another fit goes on from where it stopped).
+int solve(ceres::Problem& problem, const Options& options, const std::string& what, bool must_converge = true) {
   ceres::Solver::Options solver;
   // Sparse normal Cholesky (Eigen's): J^T J is small (the corners and lines are dense, the
   // angles each touch only them), and on the paper-sized problem it beat Ceres' Schur solvers,
@@ -299,7 +303,8 @@ int solve(ceres::Problem& problem, const Options& options, const std::string& wh
   solver.num_threads = 1;
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &problem, &summary);
-  if (summary.termination_type != ceres::CONVERGENCE) {
+  const bool stopped = summary.termination_type == ceres::NO_CONVERGENCE && !must_converge;
+  if (summary.termination_type != ceres::CONVERGENCE && !stopped) {
     throw Error("the " + what + " did not converge after " + std::to_string(summary.iterations.size()) +
                 " iterations: " + summary.message);
   }
@@ -473,7 +478,8 @@ struct RigidFit {
 /// positions). With `refine`, the refinement: each move's angle is also tied to its servo's
 /// map, and the maps are fitted with everything else instead of afterwards.
 RigidFit calibrate_rigid(const Input& input, const SweepSplit& sweeps, const Options& options,
-                         const std::array<Line, 2>& starts, const std::optional<std::array<ServoPrior, 2>>& refine) {
+                         const std::array<Line, 2>& starts, const std::optional<std::array<ServoPrior, 2>>& refine,
+                         bool as_start = false) {
   // One robust loss for every corner, owned here (Ceres would otherwise own one per block).
   ceres::CauchyLoss loss(options.robust_scale_sigma > 0 ? options.robust_scale_sigma : 1.0);
   ceres::Problem::Options problem_options;
@@ -513,7 +519,7 @@ RigidFit calibrate_rigid(const Input& input, const SweepSplit& sweeps, const Opt
   hold_rest_angles(problem, joints);
 
   // 3. The solution.
-  const int iterations = solve(problem, options, "rigid fit");
+  const int iterations = solve(problem, options, "rigid fit", !as_start);
 
   // 4. Uncertainty from the Jacobian at the solution (covariance.hpp), later scaled by the
   // reduced chi-square of the whitened residuals, so that a noise model that is right up to a
@@ -747,7 +753,11 @@ Result calibrate(const Input& input, const Options& options) {
     case Method::rigid:
       return calibrate_rigid(input, sweeps, options, {pan, tilt}, std::nullopt).result;
     case Method::bundle:
-      return calibrate_bundle(input, sweeps, options, calibrate_rigid(input, sweeps, options, {pan, tilt}, std::nullopt));
+      // The rigid fit is the pixel fit's start: with intrinsics far off (a poor calibrateCamera
+      // estimate to be refined) it may stop short of converging, and the pixel fit goes on.
+      return calibrate_bundle(input, sweeps, options,
+                              calibrate_rigid(input, sweeps, options, {pan, tilt}, std::nullopt,
+                                              options.intrinsics == Intrinsics::refine));
     case Method::refined:
       break;
   }

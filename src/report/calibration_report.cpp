@@ -1,7 +1,8 @@
 // draw_calibration_report(): the rest image (scaled to the left panel) with the corners, the
 // projected sweep arcs of five corners (the board's four outer corners and its centre) over
 // the observed positions, the two axes' projections; on the right the per-frame RMS bars and
-// the residual histogram; below, the summary.
+// the residual histogram; below, the summary and the axes' views; at the bottom the image's
+// coverage by the sweep's corners with their residual vectors, magnified.
 #include "pantilt/report/calibration_report.hpp"
 
 #include <algorithm>
@@ -104,6 +105,59 @@ void draw_image_panel(cv::Mat& canvas, const calib::Input& input, const calib::R
        cv::Point(8, scaled.rows - 10), 0.42, kInk);
 }
 
+/// 1, 2 or 5 times a power of ten, the nearest at or below `x` (> 0).
+double round_down_125(double x) {
+  const double decade = std::pow(10.0, std::floor(std::log10(x)));
+  for (const double step : {5.0, 2.0}) {
+    if (x >= step * decade) return step * decade;
+  }
+  return decade;
+}
+
+/// The image's coverage: every corner of the sweep where it was seen (pan sweep orange, tilt
+/// blue, diagonal poses green, rest black) and its residual against the model as a vector
+/// from there, magnified so that the 99th percentile is 3 % of the image's width: a lens or
+/// intrinsics that do not fit show as a pattern (radial, towards the corners), noise as
+/// scatter.
+void draw_coverage(cv::Mat& canvas, const calib::Input& input, const calib::Result& result, const cv::Point& at,
+                   double scale) {
+  const PinholeCamera& camera = result.model.camera;
+  const cv::Rect area(at.x, at.y, int(std::lround(camera.width * scale)), int(std::lround(camera.height * scale)));
+  cv::rectangle(canvas, area, cv::Scalar(235, 235, 235), cv::FILLED);
+  cv::rectangle(canvas, area, kInk, 1);
+  std::vector<double> lengths;
+  for (const calib::FrameResidual& f : result.frames) {
+    for (const Eigen::Vector2d& r : f.corner_residual_px) lengths.push_back(r.norm());
+  }
+  if (lengths.empty()) return;
+  std::sort(lengths.begin(), lengths.end());
+  const double p99 = lengths[std::min(lengths.size() - 1, std::size_t(0.99 * double(lengths.size())))];
+  const double magnify = p99 > 0 ? round_down_125(0.03 * camera.width / p99) : 1.0;
+  const SweepSplit sweeps = split_sweeps(input.frames, input.rig.pan_servo.rest_us(), input.rig.tilt_servo.rest_us());
+  std::vector<cv::Scalar> colour(input.frames.size(), cv::Scalar(60, 170, 60));  // diagonal (mixed)
+  for (const int k : sweeps.pan) colour[std::size_t(k)] = kPan;
+  for (const int k : sweeps.tilt) colour[std::size_t(k)] = kTilt;
+  if (sweeps.rest >= 0) colour[std::size_t(sweeps.rest)] = kInk;
+  cv::Mat panel = canvas(area);
+  const auto to_panel = [&](const Eigen::Vector2d& pixel) {
+    return cv::Point2d((pixel.x() + 0.5) * scale - 0.5, (pixel.y() + 0.5) * scale - 0.5);
+  };
+  for (std::size_t k = 0; k < result.frames.size() && k < input.frames.size(); ++k) {
+    const calib::FrameResidual& f = result.frames[k];
+    for (std::size_t i = 0; i < f.corner_seen_px.size(); ++i) {
+      const cv::Point2d from = to_panel(f.corner_seen_px[i]);
+      cv::circle(panel, from, 1, colour[k], cv::FILLED, cv::LINE_AA);
+      const Eigen::Vector2d tip = f.corner_seen_px[i] + magnify * f.corner_residual_px[i];
+      cv::line(panel, from, to_panel(tip), kInk, 1, cv::LINE_AA);
+    }
+  }
+  std::ostringstream caption;
+  caption.precision(3);
+  caption << "coverage: every corner seen (pan orange, tilt blue, diagonal green, rest black); residuals x" << magnify
+          << " (99% below " << p99 << " px)";
+  text(canvas, caption.str(), cv::Point(area.x + 8, area.y + area.height - 10), 0.42);
+}
+
 /// Both axes where they pass the camera, in two orthographic views of the rest camera frame
 /// (top: x right, z up the page; side: z right, y down), +-250 mm about the optical centre:
 /// each axis as a line with its point closest to the optical centre, the camera as a wedge.
@@ -201,17 +255,19 @@ cv::Mat draw_calibration_report(const calib::Input& input, const calib::Result& 
   std::vector<std::string> lines;
   std::istringstream stream(summary);
   for (std::string line; std::getline(stream, line);) lines.push_back(line);
-  const int height = kTop + std::max(image_height, 540) + 20 + std::max(22 * int(lines.size()), 240) + 10;
+  const int summary_height = std::max(22 * int(lines.size()), 240);
+  const int height = kTop + std::max(image_height, 540) + 20 + summary_height + 20 + image_height + 10;
   cv::Mat canvas(height, kWidth, CV_8UC3, kPaper);
   text(canvas, std::string("pantilt calibration report: method ") + calib::to_string(result.method), cv::Point(10, 27), 0.7);
   draw_image_panel(canvas, input, result, rest_image, scale);
   draw_residuals(canvas, result, cv::Rect(kImageWidth, kTop, kWidth - kImageWidth, std::max(image_height, 540)));
   int y = kTop + std::max(image_height, 540) + 30;
-  draw_axes_views(canvas, result, cv::Rect(kImageWidth, y - 24, kWidth - kImageWidth, std::max(height - y + 20, 200)));
+  draw_axes_views(canvas, result, cv::Rect(kImageWidth, y - 24, kWidth - kImageWidth, std::max(summary_height + 20, 200)));
   for (const std::string& line : lines) {
     text(canvas, line, cv::Point(10, y), 0.5);
     y += 22;
   }
+  draw_coverage(canvas, input, result, cv::Point(0, kTop + std::max(image_height, 540) + 20 + summary_height + 20), scale);
   return canvas;
 }
 

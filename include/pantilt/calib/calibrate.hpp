@@ -137,6 +137,10 @@ struct FrameResidual {
   double rms_mm = 0.0;
   int outliers = 0;
   std::vector<double> corner_mm;  ///< each corner's residual |measured - model|, mm
+  /// Each corner in the image: where it was seen (its pixel; without one, the projection of
+  /// its 3D position), and that less the model's projection (px).
+  std::vector<Eigen::Vector2d> corner_seen_px;
+  std::vector<Eigen::Vector2d> corner_residual_px;
 };
 
 struct Result {

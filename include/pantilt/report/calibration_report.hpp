@@ -3,7 +3,8 @@
 /// frame with the corners it saw; the fitted trajectories of a few corners through each sweep
 /// (projected arcs of the calibrated model) over where they were observed; both axes where
 /// they pass the camera (top and side views); the per-frame RMS residual and the histogram of corner residuals;
-/// and the summary's key lines.
+/// the summary's key lines; and the image's coverage: every corner of the sweep where it was
+/// seen, with its residual vector against the model, magnified.
 #pragma once
 
 #include <filesystem>

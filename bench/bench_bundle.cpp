@@ -1,0 +1,243 @@
+// The bundle fit (calib::Method::bundle) on the synthetic presets' sweeps, at the corner level
+// (no images), Monte Carlo over seeds:
+//  1. webcam (a ~90 deg lens, k1 -0.27, 8 diagonal poses): the intrinsics it estimates (started
+//     from OpenCV's calibrateCamera on the same corners, as pt_calibrate --intrinsics estimate
+//     does) against calibrateCamera's own (as the pipeline calls it, and started from the true
+//     camera: Zhang's model at its best), as the projection difference over the image (a grid
+//     of pixels unprojected with the true camera and projected with the estimated one) and
+//     the fx, fy errors; the axes with the camera estimated against the camera known.
+//  2. desk (RGB only, PnP): the pan point's mean error along z over seeds, in its sigma, for
+//     the bundle fit and for rigid on the PnP corners.
+//  3. paper (RGB-D): the bundle fit (pixels and depth) against rigid on the 3D corners.
+//  4. Speed: the paper-sized fit, bundle against rigid.
+//
+//   build/release/bench/bench_bundle [seeds=40]
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <opencv2/calib3d.hpp>
+#include <vector>
+
+#include "pantilt/calib/calibrate.hpp"
+#include "pantilt/core/units.hpp"
+#include "pantilt/pipeline/calibration_input.hpp"
+#include "pantilt/sim/scenario.hpp"
+#include "pantilt/vision/dataset_corners.hpp"
+
+namespace {
+
+using namespace pantilt;
+
+struct Rms {
+  double sum = 0.0;
+  int n = 0;
+  void add(double x) {
+    sum += x * x;
+    ++n;
+  }
+  double value() const { return n > 0 ? std::sqrt(sum / n) : 0.0; }
+};
+
+/// Both axes' errors: direction (deg), the point across the optical axis (x, y) and along it
+/// (z), mm.
+struct AxisErrors {
+  Rms direction, lateral, along_z;
+  void add(const PanTiltModel& estimate, const PanTiltModel& truth) {
+    for (const auto& [a, t] : {std::pair{&estimate.pan_axis, &truth.pan_axis}, std::pair{&estimate.tilt_axis, &truth.tilt_axis}}) {
+      direction.add(rad_to_deg(std::acos(std::min(1.0, a->direction().dot(t->direction())))));
+      const Eigen::Vector3d miss_mm = (a->point() - t->point()) * 1e3;
+      lateral.add(miss_mm.head<2>().norm());
+      along_z.add(miss_mm.z());
+    }
+  }
+  double point() const { return std::sqrt(lateral.value() * lateral.value() + along_z.value() * along_z.value()); }
+};
+
+/// The projection difference of an estimated camera (px): a 33 x 19 grid of pixels over the
+/// image, each unprojected with the true camera and projected with the estimated one.
+struct Projection {
+  Rms rms;
+  double max = 0.0;
+  Rms fx_pct, fy_pct;
+  void add(const PinholeCamera& estimate, const PinholeCamera& truth) {
+    for (int i = 0; i <= 32; ++i) {
+      for (int j = 0; j <= 18; ++j) {
+        const Eigen::Vector2d pixel(truth.width * i / 32.0, truth.height * j / 18.0);
+        const double miss = (estimate.project(truth.unproject(pixel, 1.0)) - pixel).norm();
+        rms.add(miss);
+        max = std::max(max, miss);
+      }
+    }
+    fx_pct.add((estimate.fx / truth.fx - 1) * 100);
+    fy_pct.add((estimate.fy / truth.fy - 1) * 100);
+  }
+};
+
+/// The sweep's pixels as the vision module hands them to calibrateCamera.
+vision::DatasetCorners detected(const std::vector<sim::FrameObservation>& sweep) {
+  vision::DatasetCorners found;
+  found.mode = vision::CornerMode::rgb;
+  for (const sim::FrameObservation& f : sweep) {
+    vision::FrameCorners frame;
+    frame.frame = f.frame;
+    frame.used = true;
+    for (const sim::CornerObservation& c : f.corners) frame.pixels.push_back(c.pixel);
+    found.frames.push_back(frame);
+  }
+  found.frames_used = int(sweep.size());
+  return found;
+}
+
+/// calibrateCamera on the sweep's pixels started from `start` (CALIB_USE_INTRINSIC_GUESS, k3
+/// held): Zhang's model at its best, every view with its own pose.
+PinholeCamera calibrate_camera_from(const std::vector<sim::FrameObservation>& sweep, const Checkerboard& board,
+                                    const PinholeCamera& start) {
+  std::vector<cv::Point3f> object;
+  for (int r = 0; r < board.rows; ++r) {
+    for (int c = 0; c < board.cols; ++c) {
+      const Eigen::Vector3d x = board.corner_m(r, c);
+      object.emplace_back(float(x.x()), float(x.y()), float(x.z()));
+    }
+  }
+  std::vector<std::vector<cv::Point3f>> objects;
+  std::vector<std::vector<cv::Point2f>> images;
+  for (const sim::FrameObservation& f : sweep) {
+    std::vector<cv::Point2f> image;
+    for (const sim::CornerObservation& c : f.corners) image.emplace_back(float(c.pixel.x()), float(c.pixel.y()));
+    objects.push_back(object);
+    images.push_back(image);
+  }
+  cv::Mat k = (cv::Mat_<double>(3, 3) << start.fx, 0, start.cx, 0, start.fy, start.cy, 0, 0, 1);
+  cv::Mat distortion(1, 5, CV_64F);
+  for (int i = 0; i < 5; ++i) distortion.at<double>(i) = start.distortion[std::size_t(i)];
+  std::vector<cv::Mat> rvecs;
+  std::vector<cv::Mat> tvecs;
+  cv::calibrateCamera(objects, images, cv::Size(start.width, start.height), k, distortion, rvecs, tvecs,
+                      cv::CALIB_USE_INTRINSIC_GUESS | cv::CALIB_FIX_K3);
+  PinholeCamera camera = start;
+  camera.fx = k.at<double>(0, 0);
+  camera.fy = k.at<double>(1, 1);
+  camera.cx = k.at<double>(0, 2);
+  camera.cy = k.at<double>(1, 2);
+  for (int i = 0; i < 5; ++i) camera.distortion[std::size_t(i)] = distortion.at<double>(i);
+  return camera;
+}
+
+calib::Result fit(const calib::Input& input, calib::Method method, calib::Intrinsics intrinsics = calib::Intrinsics::fixed) {
+  calib::Options options;
+  options.method = method;
+  options.intrinsics = intrinsics;
+  return calib::calibrate(input, options);
+}
+
+double median_ms(const calib::Input& input, calib::Method method, int repeats) {
+  std::vector<double> times;
+  for (int i = 0; i < repeats; ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    fit(input, method);
+    times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  }
+  std::sort(times.begin(), times.end());
+  return times[times.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int seeds = argc > 1 ? std::max(2, std::atoi(argv[1])) : 40;
+
+  // 1. The webcam: intrinsics and axes.
+  Projection opencv, opencv_from_truth, bundle;
+  AxisErrors known, estimated, rigid_known;
+  for (int seed = 0; seed < seeds; ++seed) {
+    const sim::Scenario s = sim::webcam_scenario(std::uint64_t(6000 + seed));
+    const std::vector<sim::FrameObservation> sweep = sim::observe_sweep(s);
+    const vision::IntrinsicsEstimate zhang =
+        vision::estimate_intrinsics(detected(sweep), s.board, s.truth.camera.width, s.truth.camera.height);
+    opencv.add(zhang.camera, s.truth.camera);
+    opencv_from_truth.add(calibrate_camera_from(sweep, s.board, s.truth.camera), s.truth.camera);
+    // As the pipeline does: the PnP corners (the rigid start) from the estimated camera.
+    sim::Scenario believed = s;
+    believed.truth.camera = zhang.camera;
+    const calib::Result from_zhang =
+        fit(pipeline::input_from_sweep(believed, sweep), calib::Method::bundle, calib::Intrinsics::refine);
+    bundle.add(from_zhang.model.camera, s.truth.camera);
+    estimated.add(from_zhang.model, s.truth);
+    const calib::Input input = pipeline::input_from_sweep(s, sweep);
+    known.add(fit(input, calib::Method::bundle).model, s.truth);
+    rigid_known.add(fit(input, calib::Method::rigid).model, s.truth);
+  }
+  std::printf("1. webcam preset, %d seeds (6000-), %zu frames of 9 x 6 corners, 0.05 px:\n\n", seeds,
+              sim::sweep_pulses(sim::webcam_scenario(6000)).size());
+  std::printf("| intrinsics | projection RMS (px) | projection max (px) | fx RMS (%%) | fy RMS (%%) | baseline RMS / RMS |\n");
+  std::printf("|---|---|---|---|---|---|\n");
+  std::printf("| calibrateCamera (baseline) | %.3f | %.3f | %.3f | %.3f | 1.00 |\n", opencv.rms.value(), opencv.max,
+              opencv.fx_pct.value(), opencv.fy_pct.value());
+  std::printf("| calibrateCamera started from the true camera | %.3f | %.3f | %.3f | %.3f | %.2f |\n",
+              opencv_from_truth.rms.value(), opencv_from_truth.max, opencv_from_truth.fx_pct.value(),
+              opencv_from_truth.fy_pct.value(), opencv.rms.value() / opencv_from_truth.rms.value());
+  std::printf("| bundle, estimated | %.3f | %.3f | %.3f | %.3f | %.2f |\n\n", bundle.rms.value(), bundle.max,
+              bundle.fx_pct.value(), bundle.fy_pct.value(), opencv.rms.value() / bundle.rms.value());
+  std::printf("| axes | direction RMS (deg) | point across z RMS (mm) | point along z RMS (mm) | point / camera known |\n");
+  std::printf("|---|---|---|---|---|\n");
+  for (const auto& [name, e] : {std::pair{"bundle, camera known (baseline)", &known},
+                                std::pair{"bundle, camera estimated", &estimated}, std::pair{"rigid (PnP), camera known", &rigid_known}}) {
+    std::printf("| %s | %.5f | %.3f | %.3f | %.2f |\n", name, e->direction.value(), e->lateral.value(), e->along_z.value(),
+                e->point() / known.point());
+  }
+
+  // 2. The desk: the pan point's mean error along z, in its sigma.
+  struct Bias {
+    double error_mm = 0.0;
+    double sigma_mm = 0.0;
+  } bundle_bias, rigid_bias;
+  for (int seed = 0; seed < seeds; ++seed) {
+    const sim::Scenario s = sim::desk_scenario(std::uint64_t(7000 + seed));
+    const calib::Input input = pipeline::input_from_sweep(s, sim::observe_sweep(s));
+    for (const auto& [method, bias] : {std::pair{calib::Method::bundle, &bundle_bias}, std::pair{calib::Method::rigid, &rigid_bias}}) {
+      const calib::Result r = fit(input, method);
+      bias->error_mm += (r.model.pan_axis.point().z() - s.truth.pan_axis.point().z()) * 1e3 / seeds;
+      bias->sigma_mm += r.pan.point_mm / seeds;
+    }
+  }
+  std::printf("\n2. desk preset, %d seeds (7000-): the pan point's mean z error\n\n| fit | mean z error (mm) | mean sigma (mm) | "
+              "in sigmas |\n|---|---|---|---|\n", seeds);
+  for (const auto& [name, b] : {std::pair{"rigid (PnP corners)", &rigid_bias}, std::pair{"bundle", &bundle_bias}}) {
+    std::printf("| %s | %+.4f | %.4f | %+.2f |\n", name, b->error_mm, b->sigma_mm, b->error_mm / b->sigma_mm);
+  }
+
+  // 3. The paper rig, RGB-D.
+  AxisErrors paper_rigid, paper_bundle;
+  Rms rigid_gain, bundle_gain;
+  const int paper_seeds = std::max(2, seeds / 2);
+  for (int seed = 0; seed < paper_seeds; ++seed) {
+    const sim::Scenario s = sim::paper_scenario(std::uint64_t(8000 + seed));
+    const calib::Input input = pipeline::input_from_sweep(s, sim::observe_sweep(s));
+    for (const auto& [method, e, gain] : {std::tuple{calib::Method::rigid, &paper_rigid, &rigid_gain},
+                                          std::tuple{calib::Method::bundle, &paper_bundle, &bundle_gain}}) {
+      const calib::Result r = fit(input, method);
+      e->add(r.model, s.truth);
+      gain->add((r.model.pan_servo.gain_rad_per_us() / s.truth.pan_servo.gain_rad_per_us() - 1) * 100);
+      gain->add((r.model.tilt_servo.gain_rad_per_us() / s.truth.tilt_servo.gain_rad_per_us() - 1) * 100);
+    }
+  }
+  std::printf("\n3. paper preset (RGB-D), %d seeds (8000-):\n\n| fit | direction RMS (deg) | point RMS (mm) | gain RMS (%%) "
+              "| point / rigid |\n|---|---|---|---|---|\n", paper_seeds);
+  for (const auto& [name, e, gain] : {std::tuple{"rigid (baseline)", &paper_rigid, &rigid_gain},
+                                      std::tuple{"bundle (pixels and depth)", &paper_bundle, &bundle_gain}}) {
+    std::printf("| %s | %.5f | %.3f | %.3f | %.2f |\n", name, e->direction.value(), e->point(), gain->value(),
+                e->point() / paper_rigid.point());
+  }
+
+  // 4. Speed.
+  const sim::Scenario paper = sim::paper_scenario(7);
+  const calib::Input input = pipeline::input_from_sweep(paper, sim::observe_sweep(paper));
+  const double rigid_ms = median_ms(input, calib::Method::rigid, 7);
+  const double bundle_ms = median_ms(input, calib::Method::bundle, 7);
+  std::printf("\n4. paper-sized fit (39 frames x 70 corners), median of 7:\n\n| fit | ms | ratio |\n|---|---|---|\n");
+  std::printf("| rigid (baseline) | %.1f | 1.00 |\n| bundle (rigid, then pixels and depth) | %.1f | %.2f |\n", rigid_ms, bundle_ms,
+              bundle_ms / rigid_ms);
+  return 0;
+}
