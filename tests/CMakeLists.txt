@@ -60,6 +60,16 @@ if(PANTILT_BUILD_APPS)
     PT_CALIBRATE_PATH="$<TARGET_FILE:pt_calibrate>" PT_AIM_PATH="$<TARGET_FILE:pt_aim>")
   add_dependencies(pt_calibrate_test pt_sim pt_calibrate pt_aim)
 
+  # The camera files against OpenCV's own Python reader and writer (python3-opencv, which
+  # scripts/setup installs for Debian's python3; another python3 first on PATH may lack it).
+  find_program(PANTILT_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(NOT PANTILT_SYSTEM_PYTHON3)
+    find_program(PANTILT_SYSTEM_PYTHON3 python3)
+  endif()
+  add_test(NAME CameraFile.OpenCvPythonWritesWhatPtCalibrateReadsAndReadsWhatItExports
+    COMMAND ${PANTILT_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/opencv_camera_file_test.py
+      $<TARGET_FILE:pt_sim> $<TARGET_FILE:pt_calibrate> ${CMAKE_CURRENT_BINARY_DIR}/opencv_camera_file)
+
   pantilt_add_test(pt_eval_test
     SOURCES apps/pt_eval_test.cpp
     LIBRARIES ${OpenCV_LIBS})

@@ -189,7 +189,8 @@ DatasetRig parse_rig(const std::string& yaml_text, const std::string& source_nam
     rig.camera = nominal_camera(reader.positive_integer(camera, "camera", "width"),
                                 reader.positive_integer(camera, "camera", "height"));
   }
-  rig.depth_scale_m = reader.positive_number(root["camera"], "camera", "depth_scale_m");
+  // Only depth images need it: an RGB camera's rig.yaml may leave it out (then millimetres).
+  if (camera["depth_scale_m"]) rig.depth_scale_m = reader.positive_number(camera, "camera", "depth_scale_m");
   const YAML::Node board = reader.map(root, "", "board");
   const auto corners = [&](const char* key) {
     const int count = reader.positive_integer(board, "board", key);

@@ -2,10 +2,15 @@
 // pty) and pt_calibrate --device with the sim:paper camera, which renders the paper rig at the
 // pose the board's measured pulse widths imply. The calibration it makes recovers the truth
 // within its sigmas; the dataset it saved calibrates again offline to the same numbers; its
-// errors exit 2 (input) and 4 (the board) with the reason.
+// errors exit 2 (input) and 4 (the board) with the reason. A webcam without intrinsics
+// calibrates its lens in the same session.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <fstream>
+#include <iostream>
+#include <tuple>
 
 #include "pantilt/core/units.hpp"
 #include "pantilt/io/calibration_file.hpp"
@@ -68,6 +73,59 @@ TEST(PtCalibrateLive, TheSimulatedRigCalibratesItselfThroughTheSimulatedBoard) {
   const ToolRun offline = run_tool(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --out " + again.string(), dir.path());
   ASSERT_EQ(offline.exit_code, 0) << offline.err;
   EXPECT_EQ(io::read_calibration(again).model.pan_axis.point(), result.model.pan_axis.point());
+}
+
+// A webcam nobody calibrated: the sim:webcam camera (a ~90 deg lens, k1 -0.27) and a rig.yaml
+// that gives only the image size. The session's diagonal poses take the board towards the
+// image's corners; calibrateCamera on the sweep starts the intrinsics and the bundle fit
+// refines them with the rig: the camera and the axes within 4 of their sigmas of the truth.
+TEST(PtCalibrateLive, AWebcamWithoutIntrinsicsCalibratesItselfAndItsLens) {
+  testing::TempDir dir;
+  const testing::FwsimProcess board(dir.path(), PT_FWSIM_PATH, PT_FIRMWARE_ELF);
+  ASSERT_TRUE(fs::exists(board.port()));
+  const fs::path rig = dir.path() / "rig.yaml";
+  std::ofstream(rig) << "format: pantilt-dataset/1\ncamera: {width: 1280, height: 720}\n"
+                        "board: {cols: 9, rows: 6, square_m: 0.03}\n"
+                        "servo: {pan_rest_us: 1500, tilt_rest_us: 1500, pan_gain_rad_per_us: 0.0015707963267948967, "
+                        "tilt_gain_rad_per_us: 0.0015707963267948967}\n";
+  const fs::path dataset = dir.path() / "session";
+  const fs::path calib = dir.path() / "calib.yaml";
+  const ToolRun r = run_tool(PT_CALIBRATE_PATH,
+                             "--device " + board.port().string() + " --camera sim:webcam --rig " + rig.string() +
+                                 " --save-dataset " + dataset.string() + " --out " + calib.string() +
+                                 " --settle 0 --pan-frames 17 --tilt-frames 9",
+                             dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("9 frames, 8 diagonal"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("captured 35 frames, the board seen in 35"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("intrinsics estimated from 35 frames by calibrateCamera"), std::string::npos) << r.out;
+  const io::Calibration result = io::read_calibration(calib);
+  const PanTiltModel truth = io::read_calibration(dataset / "truth.yaml").model;
+  ASSERT_TRUE(result.camera && result.camera->sigma && result.pan && result.tilt);
+  EXPECT_EQ(result.camera->source, "estimated");
+  EXPECT_EQ(result.fit->method, "bundle");
+  const std::array<double, 9>& sigma = *result.camera->sigma;
+  const PinholeCamera& c = result.model.camera;
+  const double estimated[] = {c.fx, c.fy, c.cx, c.cy, c.distortion[0], c.distortion[1]};
+  const double true_value[] = {truth.camera.fx, truth.camera.fy, truth.camera.cx, truth.camera.cy,
+                               truth.camera.distortion[0], truth.camera.distortion[1]};
+  for (std::size_t i = 0; i < 6; ++i) {
+    std::cout << "intrinsic " << i << ": " << estimated[i] - true_value[i] << " (" << (estimated[i] - true_value[i]) / sigma[i]
+              << " sigma)\n";
+    EXPECT_LT(std::abs(estimated[i] - true_value[i]), 4 * sigma[i]) << "intrinsic " << i;
+  }
+  for (const auto& [estimated_axis, true_axis, estimate] :
+       {std::tuple{&result.model.pan_axis, &truth.pan_axis, &*result.pan},
+        std::tuple{&result.model.tilt_axis, &truth.tilt_axis, &*result.tilt}}) {
+    const double direction_deg =
+        rad_to_deg(std::acos(std::min(1.0, estimated_axis->direction().dot(true_axis->direction()))));
+    const double point_mm = (estimated_axis->point() - true_axis->point()).norm() * 1e3;
+    std::cout << "axis: " << direction_deg / estimate->sigma_direction_deg << " and " << point_mm / estimate->sigma_point_mm
+              << " sigma (direction, point)\n";
+    EXPECT_LT(direction_deg, 4 * estimate->sigma_direction_deg);
+    EXPECT_LT(point_mm, 4 * estimate->sigma_point_mm);
+    EXPECT_LT(point_mm, 1.5);
+  }
 }
 
 TEST(PtCalibrateLive, BadInputExitsTwoAndABoardProblemFour) {

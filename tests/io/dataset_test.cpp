@@ -117,9 +117,15 @@ TEST_F(DatasetMalformed, BoardTooSmall) {
   EXPECT_ERROR("rig.yaml:\\d+: board.rows: 1 inner corners: too small to be a board");
 }
 
-TEST_F(DatasetMalformed, MissingDepthScale) {
+TEST_F(DatasetMalformed, ADepthScaleThatIsNotPositive) {
+  replace_in(dir() / "rig.yaml", "depth_scale_m: [^\\n]*\\n", "depth_scale_m: 0\n");
+  EXPECT_ERROR("rig.yaml:\\d+: camera.depth_scale_m");
+}
+
+// An RGB camera's rig.yaml need not say how depth images are scaled: millimetres then.
+TEST_F(DatasetMalformed, AMissingDepthScaleIsMillimetres) {
   replace_in(dir() / "rig.yaml", "  depth_scale_m: [^\\n]*\\n", "");
-  EXPECT_ERROR("rig.yaml:\\d+: camera: missing key 'depth_scale_m'");
+  EXPECT_DOUBLE_EQ(read_dataset(dir()).rig.depth_scale_m, 0.001);
 }
 
 TEST_F(DatasetMalformed, WrongFramesHeader) {
