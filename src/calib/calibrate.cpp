@@ -52,6 +52,9 @@ namespace {
 
 using detail::Line;
 
+/// The board's corners in the world, by (station, row, col).
+using WorldCorners = std::map<std::array<int, 3>, Eigen::Vector3d>;
+
 std::vector<int> with_rest(int rest, const std::vector<int>& sweep) {
   std::vector<int> frames{rest};
   frames.insert(frames.end(), sweep.begin(), sweep.end());
@@ -87,13 +90,18 @@ struct Move {
   double pulse_us = 0.0;
   double approach = 0.0;  ///< +1 arriving from below, -1 from above, 0 never moved (power-on)
   double angle_rad = 0.0;
-  bool fixed = false;     ///< the rest frame's pose: angle zero by definition
+  /// Held: the rest frame's pose (angle zero by definition), or the gauge of a station seen
+  /// only away from rest (pan: its start, the map then gives the station's offset).
+  bool fixed = false;
+  int station = 0;  ///< of the move's first frame
 };
 
 /// Each frame's move index for one servo, and the moves.
 struct Moves {
   std::vector<int> of_frame;
   std::vector<Move> moves;
+  /// Stations whose angles are known only up to an offset (the map fit estimates it).
+  std::vector<int> offset_stations;
 };
 
 Moves moves_of(const Input& input, const JointView& joint, int rest) {
@@ -108,6 +116,7 @@ Moves moves_of(const Input& input, const JointView& joint, int rest) {
       const double origin = moved_from.value_or(commanded);
       Move move;
       move.pulse_us = pulse;
+      move.station = f.station;
       move.approach = pulse > origin ? 1.0 : pulse < origin ? -1.0 : 0.0;
       m.moves.push_back(move);
       commanded = pulse;
@@ -118,8 +127,9 @@ Moves moves_of(const Input& input, const JointView& joint, int rest) {
   return m;
 }
 
-/// angle = gain (pulse - rest) - h approach, by least squares over the free moves; backlash
-/// = 2 h / gain. The gain's 1-sigma combines the servo's own scatter (deadband, jitter: the
+/// angle = gain (pulse - rest) - h approach - offset(station), by least squares over the free
+/// moves; backlash = 2 h / gain; one offset per station whose angles are known only up to one
+/// (Moves::offset_stations). The gain's 1-sigma combines the servo's own scatter (deadband, jitter: the
 /// residuals) with the angles' estimation covariance from the fit, whose off-diagonal part
 /// (errors shared through the board's corners) the residuals cannot show. The moves' angles
 /// are the fit's eliminated blocks from `first_angle` on; `variance_factor` scales the
@@ -146,21 +156,27 @@ bool ran_both_ways(const std::vector<Move>& moves) {
   return false;
 }
 
-ServoFit fit_servo(const std::vector<Move>& moves, double rest_us, const detail::FitCovariance& covariance,
+ServoFit fit_servo(const Moves& all, double rest_us, const detail::FitCovariance& covariance,
                    const Eigen::VectorXd& angle_variances, Eigen::Index first_angle, double variance_factor) {
+  const std::vector<Move>& moves = all.moves;
   std::vector<const Move*> free;
   for (const Move& m : moves) {
     if (!m.fixed) free.push_back(&m);
   }
   const bool both_ways = ran_both_ways(moves);
-  const int parameters = both_ways ? 2 : 1;
+  const int map_parameters = both_ways ? 2 : 1;
+  const int parameters = map_parameters + int(all.offset_stations.size());
   const Eigen::Index n = Eigen::Index(free.size());
-  Eigen::MatrixXd a(n, parameters);
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, parameters);
   Eigen::VectorXd b(n);
   for (Eigen::Index i = 0; i < n; ++i) {
-    a(i, 0) = free[std::size_t(i)]->pulse_us - rest_us;
-    if (both_ways) a(i, 1) = -free[std::size_t(i)]->approach;
-    b[i] = free[std::size_t(i)]->angle_rad;
+    const Move& m = *free[std::size_t(i)];
+    a(i, 0) = m.pulse_us - rest_us;
+    if (both_ways) a(i, 1) = -m.approach;
+    for (std::size_t s = 0; s < all.offset_stations.size(); ++s) {
+      if (m.station == all.offset_stations[s]) a(i, map_parameters + Eigen::Index(s)) = -1.0;
+    }
+    b[i] = m.angle_rad;
   }
   const Eigen::MatrixXd ata_inverse = (a.transpose() * a).inverse();
   const Eigen::VectorXd x = ata_inverse * (a.transpose() * b);
@@ -203,7 +219,7 @@ Eigen::Matrix3d point_covariance(const double* line, const Eigen::Matrix<double,
 /// threshold in units of the residuals' robust scale (their median norm over that of a 3D
 /// unit normal, 1.538), so that gross outliers do not hide themselves by inflating it.
 void residual_statistics(const Input& input, const std::vector<JointAngles>& angles, const PanTiltModel& model,
-                         const std::map<std::pair<int, int>, Eigen::Vector3d>& world, const Options& options,
+                         const WorldCorners& world, const Options& options,
                          Result& result, double* chi_square) {
   std::vector<std::vector<double>> whitened(input.frames.size());
   std::vector<double> all;
@@ -217,7 +233,7 @@ void residual_statistics(const Input& input, const std::vector<JointAngles>& ang
     frame.frame = f.frame;
     double frame_squares = 0.0;
     for (const CornerMeasurement& c : f.corners) {
-      const auto found = world.find({c.row, c.col});
+      const auto found = world.find({f.station, c.row, c.col});
       if (found == world.end()) continue;
       const Eigen::Vector3d predicted = model.camera_from_world(found->second, angles[k].pan_rad, angles[k].tilt_rad);
       const Eigen::Vector3d error = c.camera_m - predicted;
@@ -261,9 +277,9 @@ PanTiltModel model_from(const Input& input, const Line& pan, const Line& tilt, c
                        tilt_servo, input.rig.camera};
 }
 
-std::map<std::pair<int, int>, Eigen::Vector3d> rest_corners(const Input& input, int rest) {
-  std::map<std::pair<int, int>, Eigen::Vector3d> world;
-  for (const CornerMeasurement& c : input.frames[std::size_t(rest)].corners) world[{c.row, c.col}] = c.camera_m;
+WorldCorners rest_corners(const Input& input, int rest) {
+  WorldCorners world;
+  for (const CornerMeasurement& c : input.frames[std::size_t(rest)].corners) world[{0, c.row, c.col}] = c.camera_m;
   return world;
 }
 
@@ -418,6 +434,40 @@ std::vector<double*> add_servo_map(ceres::Problem& problem, const ServoPrior& pr
   return {&joint.servo[0]};
 }
 
+/// The corners of every station but the rest frame's in the world, where its frames saw them
+/// (each corner from the first frame that has it) turned back through the joints' start: the
+/// start lines and angles.
+void add_station_corners(const Input& input, std::array<JointFit, 2>& joints, WorldCorners& world) {
+  const PanTiltModel start = model_from(input, joints[0].solved_line(), joints[1].solved_line(), input.rig.pan_servo,
+                                        input.rig.tilt_servo);
+  for (std::size_t k = 0; k < input.frames.size(); ++k) {
+    const Frame& f = input.frames[k];
+    if (f.station == 0) continue;
+    const Eigen::Isometry3d world_T_camera = start.world_T_camera(joints[0].angle_of_frame(k), joints[1].angle_of_frame(k));
+    for (const CornerMeasurement& c : f.corners) world.emplace(std::array<int, 3>{f.station, c.row, c.col}, world_T_camera * c.camera_m);
+  }
+}
+
+/// Gauge of a station seen only away from rest: its board turned about the pan axis and all
+/// its pan angles turned back give the same corners, so one of its pan moves is held at its
+/// start, and the map fit estimates the station's offset where its pulses overlap the
+/// others'. A station whose first pan move it shares with another station is tied already.
+void hold_station_gauges(const Input& input, Moves& pan) {
+  std::map<int, std::size_t> first_frame;
+  for (std::size_t k = 0; k < input.frames.size(); ++k) first_frame.emplace(input.frames[k].station, k);
+  for (const auto& [station, k] : first_frame) {
+    if (station == 0) continue;
+    const int move = pan.of_frame[k];
+    bool shared = false;
+    for (std::size_t i = 0; i < input.frames.size(); ++i) {
+      shared = shared || (pan.of_frame[i] == move && input.frames[i].station != station);
+    }
+    if (shared) continue;
+    pan.moves[std::size_t(move)].fixed = true;
+    pan.offset_stations.push_back(station);
+  }
+}
+
 /// Gauge: the rest frame is the world, so its angles are zero by definition.
 void hold_rest_angles(ceres::Problem& problem, std::array<JointFit, 2>& joints) {
   for (JointFit& joint : joints) {
@@ -470,8 +520,10 @@ ServoMap servo_map(const ServoMap& nominal, double gain, double backlash_us) {
 struct RigidFit {
   Result result;
   std::array<ServoPrior, 2> servo_priors;
-  /// Each joint's moves with their solved angles, oriented (a bundle fit starts from them).
+  /// Each joint's moves with their solved angles, oriented (a bundle fit starts from them),
+  /// and the corners' solved world positions.
   std::array<Moves, 2> moves;
+  WorldCorners world;
 };
 
 /// The rigid fit over every frame (both axes, an angle per servo move, the corners' world
@@ -491,7 +543,10 @@ RigidFit calibrate_rigid(const Input& input, const SweepSplit& sweeps, const Opt
   const std::array<JointView, 2> views = joint_views(input, sweeps);
   std::array<JointFit, 2> joints{JointFit{views[0], {}}, JointFit{views[1], {}}};
   for (std::size_t j = 0; j < 2; ++j) start_joint(input, sweeps.rest, starts[j], problem, joints[j]);
-  std::map<std::pair<int, int>, Eigen::Vector3d> world = rest_corners(input, sweeps.rest);
+  WorldCorners world = rest_corners(input, sweeps.rest);
+  add_station_corners(input, joints, world);
+  // The refinement's maps tie every station's angles; the rigid fit holds a gauge per station.
+  if (!refine) hold_station_gauges(input, joints[0].moves);
 
   // 2. The residuals: every corner of every frame through the full model; the refinement's
   // servo maps.
@@ -499,7 +554,7 @@ RigidFit calibrate_rigid(const Input& input, const SweepSplit& sweeps, const Opt
   bool frame_correlated = false;
   for (std::size_t k = 0; k < input.frames.size(); ++k) {
     for (const CornerMeasurement& c : input.frames[k].corners) {
-      const auto found = world.find({c.row, c.col});
+      const auto found = world.find({input.frames[k].station, c.row, c.col});
       if (found == world.end()) continue;
       row_frame.insert(row_frame.end(), 3, int(k));
       frame_correlated = frame_correlated || !c.covariance_m2.isZero();
@@ -560,7 +615,7 @@ RigidFit calibrate_rigid(const Input& input, const SweepSplit& sweeps, const Opt
   const std::array<JointUncertainty*, 2> uncertainties{&result.pan, &result.tilt};
   for (std::size_t j = 0; j < 2; ++j) {
     const JointFit& joint = joints[j];
-    const ServoFit servo = fit_servo(joint.moves.moves, joint.rest_us(), covariance, angle_variances, first_angle[j], factor);
+    const ServoFit servo = fit_servo(joint.moves, joint.rest_us(), covariance, angle_variances, first_angle[j], factor);
     fit.servo_priors[j] = {servo.gain, servo.h_rad, servo.both_ways, std::sqrt(servo.servo_variance)};
     if (!refine) {
       *maps[j] = servo_map(*joint.view.nominal, servo.gain, servo.backlash_us);
@@ -572,11 +627,33 @@ RigidFit calibrate_rigid(const Input& input, const SweepSplit& sweeps, const Opt
     }
     fit.moves[j] = joint.moves;
   }
+  fit.world = world;
   return fit;
 }
 
-/// The board's pose at rest from the rest frame's measured corners: the rigid motion taking
-/// the board's geometry onto them (Umeyama, no scale), as angle-axis and translation.
+/// Each station's board pose in the world from its corners' world positions (the rigid
+/// fit's): the rigid motion taking the board's geometry onto them (Umeyama, no scale), as
+/// angle-axis and translation.
+std::map<int, std::array<double, 6>> board_poses(const Input& input, const WorldCorners& world) {
+  std::map<int, std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>> pairs;  // board, world
+  for (const auto& [key, x] : world) pairs[key[0]].emplace_back(input.rig.board.corner_m(key[1], key[2]), x);
+  std::map<int, std::array<double, 6>> poses;
+  for (const auto& [station, corners] : pairs) {
+    Eigen::Matrix3Xd board(3, Eigen::Index(corners.size()));
+    Eigen::Matrix3Xd measured(3, Eigen::Index(corners.size()));
+    for (std::size_t i = 0; i < corners.size(); ++i) {
+      board.col(Eigen::Index(i)) = corners[i].first;
+      measured.col(Eigen::Index(i)) = corners[i].second;
+    }
+    const Eigen::Matrix4d world_T_board = Eigen::umeyama(board, measured, false);
+    const Eigen::AngleAxisd rotation(Eigen::Matrix3d(world_T_board.topLeftCorner<3, 3>()));
+    const Eigen::Vector3d w = rotation.angle() * rotation.axis();
+    poses[station] = {w.x(), w.y(), w.z(), world_T_board(0, 3), world_T_board(1, 3), world_T_board(2, 3)};
+  }
+  return poses;
+}
+
+/// The board's pose at rest from the rest frame's measured corners (see board_poses).
 std::array<double, 6> board_pose_at_rest(const Input& input, int rest) {
   const std::vector<CornerMeasurement>& corners = input.frames[std::size_t(rest)].corners;
   Eigen::Matrix3Xd board(3, Eigen::Index(corners.size()));
@@ -609,13 +686,14 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
 
-  // 1. The starts: the rigid fit's lines and angles, the board where the rest frame saw it,
-  // the given camera.
+  // 1. The starts: the rigid fit's lines and angles, the board where the rest frame saw it
+  // (another station's where the rigid fit put its corners), the given camera.
   const std::array<JointView, 2> views = joint_views(input, sweeps);
   std::array<JointFit, 2> joints{JointFit{views[0], rigid.moves[0]}, JointFit{views[1], rigid.moves[1]}};
   const std::array<const RotationAxis*, 2> axes{&rigid.result.model.pan_axis, &rigid.result.model.tilt_axis};
   for (std::size_t j = 0; j < 2; ++j) add_line(problem, joints[j].line, {axes[j]->direction(), axes[j]->point()});
-  std::array<double, 6> board = board_pose_at_rest(input, sweeps.rest);
+  std::map<int, std::array<double, 6>> boards = board_poses(input, rigid.world);
+  boards[0] = board_pose_at_rest(input, sweeps.rest);
   const PinholeCamera& given = input.rig.camera;
   std::array<double, 9> camera{given.fx, given.fy, given.cx, given.cy, given.distortion[0], given.distortion[1],
                                given.distortion[2], given.distortion[3], given.distortion[4]};
@@ -629,13 +707,14 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
       const Eigen::Vector3d corner_board_m = input.rig.board.corner_m(c.row, c.col);
       problem.AddResidualBlock(detail::PixelResidual::Create(c.pixel, corner_board_m, sigma_px),
                                options.robust_scale_sigma > 0 ? &loss : nullptr, joints[0].line, joints[1].line,
-                               &joints[0].angle_of_frame(k), &joints[1].angle_of_frame(k), board.data(), camera.data());
+                               &joints[0].angle_of_frame(k), &joints[1].angle_of_frame(k),
+                               boards.at(input.frames[k].station).data(), camera.data());
       ++pixels;
       if (std::isfinite(c.depth_m)) {
         problem.AddResidualBlock(
             detail::DepthResidual::Create(c.depth_m, corner_board_m, input.noise.depth_sigma_m(c.depth_m)),
             options.robust_scale_sigma > 0 ? &loss : nullptr, joints[0].line, joints[1].line,
-            &joints[0].angle_of_frame(k), &joints[1].angle_of_frame(k), board.data());
+            &joints[0].angle_of_frame(k), &joints[1].angle_of_frame(k), boards.at(input.frames[k].station).data());
         ++depths;
       }
     }
@@ -670,7 +749,8 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
   }
   std::array<Eigen::Index, 2> first_angle{0, 0};
   const std::vector<double*> free_angles = free_angles_of(joints, first_angle);
-  std::vector<double*> kept{joints[0].line, joints[1].line, board.data()};
+  std::vector<double*> kept{joints[0].line, joints[1].line};
+  for (auto& [station, board] : boards) kept.push_back(board.data());
   if (camera_dof > 0) kept.push_back(camera.data());
   const detail::FitCovariance covariance(problem, free_angles, kept);
   const Eigen::VectorXd angle_variances = covariance.eliminated_variances();
@@ -687,13 +767,17 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
   solved.cx = camera[2];
   solved.cy = camera[3];
   std::copy(camera.begin() + 4, camera.end(), solved.distortion.begin());
-  const Eigen::Vector3d w(board[0], board[1], board[2]);
-  Eigen::Isometry3d world_T_board = Eigen::Isometry3d::Identity();
-  world_T_board.translation() = Eigen::Vector3d(board[3], board[4], board[5]);
-  if (w.norm() > 0.0) world_T_board.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
-  std::map<std::pair<int, int>, Eigen::Vector3d> world;
-  for (int row = 0; row < input.rig.board.rows; ++row) {
-    for (int col = 0; col < input.rig.board.cols; ++col) world[{row, col}] = world_T_board * input.rig.board.corner_m(row, col);
+  WorldCorners world;
+  for (const auto& [station, board] : boards) {
+    const Eigen::Vector3d w(board[0], board[1], board[2]);
+    Eigen::Isometry3d world_T_board = Eigen::Isometry3d::Identity();
+    world_T_board.translation() = Eigen::Vector3d(board[3], board[4], board[5]);
+    if (w.norm() > 0.0) world_T_board.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+    for (int row = 0; row < input.rig.board.rows; ++row) {
+      for (int col = 0; col < input.rig.board.cols; ++col) {
+        world[{station, row, col}] = world_T_board * input.rig.board.corner_m(row, col);
+      }
+    }
   }
   std::vector<JointAngles> angles;
   double chi_square = 0.0;
@@ -701,7 +785,7 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
   for (std::size_t k = 0; k < input.frames.size(); ++k) {
     angles.push_back({joints[0].angle_of_frame(k), joints[1].angle_of_frame(k)});
     for (const CornerMeasurement& c : input.frames[k].corners) {
-      const Eigen::Vector3d seen = result.model.camera_from_world(world.at({c.row, c.col}), angles.back().pan_rad,
+      const Eigen::Vector3d seen = result.model.camera_from_world(world.at({input.frames[k].station, c.row, c.col}), angles.back().pan_rad,
                                                                    angles.back().tilt_rad);
       const double miss_px2 = (solved.project(seen) - c.pixel).squaredNorm();
       squares_px += miss_px2;
@@ -711,7 +795,7 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
   }
   residual_statistics(input, angles, result.model, world, options, result, nullptr);
   result.rms_residual_px = std::sqrt(squares_px / pixels);
-  const int parameters = 8 + 6 + camera_dof + int(free_angles.size());
+  const int parameters = 8 + 6 * int(boards.size()) + camera_dof + int(free_angles.size());
   const double factor = variance_factor(options, chi_square, 2 * pixels + depths, parameters);
   result.reduced_chi_square = reduced_chi_square(chi_square, 2 * pixels + depths, parameters);
   warn_of_misfit(result, depths > 0 ? "corners' pixels and depths" : "corners' pixels", "the detector's noise (--pixel-sigma)",
@@ -725,7 +809,7 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
   const std::array<JointUncertainty*, 2> uncertainties{&result.pan, &result.tilt};
   for (std::size_t j = 0; j < 2; ++j) {
     const ServoFit servo =
-        fit_servo(joints[j].moves.moves, joints[j].rest_us(), covariance, angle_variances, first_angle[j], factor);
+        fit_servo(joints[j].moves, joints[j].rest_us(), covariance, angle_variances, first_angle[j], factor);
     *maps[j] = servo_map(*joints[j].view.nominal, servo.gain, servo.backlash_us);
     uncertainties[j]->gain_pct = 100 * servo.gain_sigma / servo.gain;
   }
@@ -736,10 +820,30 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
   return result;
 }
 
+/// The sweeps' frames of one station (the rest frame is station 0's).
+SweepSplit of_station(const Input& input, const SweepSplit& sweeps, int station) {
+  const auto keep = [&](const std::vector<int>& frames) {
+    std::vector<int> kept;
+    for (const int k : frames) {
+      if (input.frames[std::size_t(k)].station == station) kept.push_back(k);
+    }
+    return kept;
+  };
+  return {sweeps.rest, keep(sweeps.pan), keep(sweeps.tilt), keep(sweeps.mixed)};
+}
+
 }  // namespace
 
 Result calibrate(const Input& input, const Options& options) {
-  const SweepSplit sweeps = detail::split_and_validate(input);
+  const SweepSplit all = detail::split_and_validate(input);
+  // The closed-form starts and the measured turn angles come from the rest frame's board
+  // (station 0); the fits then take every station.
+  const SweepSplit sweeps = of_station(input, all, 0);
+  const bool stations = std::any_of(input.frames.begin(), input.frames.end(), [](const Frame& f) { return f.station != 0; });
+  if (stations && (options.method == Method::linear || options.method == Method::joint)) {
+    throw InputError(std::string("the ") + to_string(options.method) +
+                     " method fits one board placement; these frames see several stations: use rigid, refined or bundle");
+  }
   const Line pan = detail::linear_axis(input, with_rest(sweeps.rest, sweeps.pan));
   const Line tilt = detail::linear_axis(input, with_rest(sweeps.rest, sweeps.tilt));
   switch (options.method) {

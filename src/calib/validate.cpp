@@ -1,7 +1,9 @@
 // Input checks and the split into sweeps. Refused, each with a message naming the frame:
 // no rest frame; a rest frame without every corner; corners missing (under half) or
 // non-finite; a corner index off the board; a sweep of fewer than 5 frames or under 10 deg;
-// a board whose corner order flips against the rest frame; corners spaced unlike the board.
+// a board whose corner order flips against the rest frame (another station's: against that
+// station's first frame); corners spaced unlike the board; a rest frame not at station 0; a
+// station whose pulses, for either servo, overlap no other station's.
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
@@ -72,6 +74,48 @@ void check_sweep(const Input& input, const std::vector<int>& sweep, const char* 
   }
 }
 
+/// A station seen only away from rest fixes the pan map's shape over its pulses but not its
+/// angle there (its board could be turned about the pan axis instead): the fit ties it to the
+/// others through the map where their pulses overlap. Every station must reach station 0
+/// through stations whose pulse ranges (for this servo) overlap; checked for tilt as well, so
+/// that each servo's map is seen continuously.
+void check_station_overlap(const Input& input, bool pan) {
+  std::map<int, std::pair<double, double>> range;  // station -> (lowest, highest) pulse
+  for (const Frame& f : input.frames) {
+    const double pulse = pan ? f.pan_us : f.tilt_us;
+    const auto [at, inserted] = range.emplace(f.station, std::pair{pulse, pulse});
+    if (!inserted) at->second = {std::min(at->second.first, pulse), std::max(at->second.second, pulse)};
+  }
+  if (range.size() < 2) return;
+  std::map<int, bool> reached{{0, true}};
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (const auto& [station, r] : range) {
+      if (reached[station]) continue;
+      for (const auto& [other, o] : range) {
+        if (reached[other] && std::min(r.second, o.second) > std::max(r.first, o.first)) {
+          reached[station] = grew = true;
+          break;
+        }
+      }
+    }
+  }
+  for (const auto& [station, r] : range) {
+    if (reached[station]) continue;
+    std::ostringstream message;
+    message << "station " << station << " sees " << (pan ? "pan" : "tilt") << " pulses " << r.first << ".." << r.second
+            << " us, which overlap no station joined to station 0 (";
+    bool first = true;
+    for (const auto& [other, o] : range) {
+      if (!reached[other]) continue;
+      message << (first ? "" : ", ") << "station " << other << ": " << o.first << ".." << o.second << " us";
+      first = false;
+    }
+    message << "): its angles cannot be tied to the others; let neighbouring stations share about 10 deg of travel";
+    throw InputError(message.str());
+  }
+}
+
 }  // namespace
 
 SweepSplit split_and_validate(const Input& input) {
@@ -116,12 +160,28 @@ SweepSplit split_and_validate(const Input& input) {
             << " corners; the rest frame defines the board in the world and needs every corner";
     throw InputError(message.str());
   }
-  check_sweep(input, sweeps.pan, "pan", input.rig.pan_servo, true);
-  check_sweep(input, sweeps.tilt, "tilt", input.rig.tilt_servo, false);
+  // The rest frame's station starts the fit (its sweeps' measured turns): they must do.
+  const auto at_rest_station = [&](const std::vector<int>& frames) {
+    std::vector<int> kept;
+    for (const int k : frames) {
+      if (input.frames[std::size_t(k)].station == 0) kept.push_back(k);
+    }
+    return kept;
+  };
+  check_sweep(input, at_rest_station(sweeps.pan), "pan", input.rig.pan_servo, true);
+  check_sweep(input, at_rest_station(sweeps.tilt), "tilt", input.rig.tilt_servo, false);
 
-  const BoardAxes rest_axes = board_axes(rest);
+  if (rest.station != 0) {
+    throw InputError(frame_name(rest) + " (the rest frame) is at station " + std::to_string(rest.station) +
+                     "; the rest frame defines the world and its board is station 0");
+  }
+  check_station_overlap(input, true);
+  check_station_overlap(input, false);
+
+  std::map<int, BoardAxes> first_axes{{0, board_axes(rest)}};  // each station's reference
   for (const Frame& f : input.frames) {
     const BoardAxes axes = board_axes(f);
+    const BoardAxes& rest_axes = first_axes.emplace(f.station, axes).first->second;
     if (std::abs(axes.median_spacing_m - input.rig.board.square_m) > 0.2 * input.rig.board.square_m) {
       std::ostringstream message;
       message << frame_name(f) << ": neighbouring corners are " << axes.median_spacing_m * 1e3
@@ -130,8 +190,9 @@ SweepSplit split_and_validate(const Input& input) {
       throw InputError(message.str());
     }
     if (axes.along_cols.dot(rest_axes.along_cols) < 0.0 || axes.along_rows.dot(rest_axes.along_rows) < 0.0) {
-      throw InputError(frame_name(f) + ": the corner order is flipped against the rest frame (its rows or columns run "
-                       "the other way); every frame must number the corners the same way");
+      throw InputError(frame_name(f) + ": the corner order is flipped against " +
+                       (f.station == 0 ? std::string("the rest frame") : "station " + std::to_string(f.station) + "'s first frame") +
+                       " (its rows or columns run the other way); every frame must number the corners the same way");
     }
   }
   return sweeps;

@@ -26,7 +26,8 @@ namespace {
 /// One CSV file's lines, split into fields, with errors that name file, line and field.
 class CsvReader {
  public:
-  CsvReader(const std::string& text, std::string source, const std::string& header)
+  /// `header`, or `other_header` (a longer form with optional columns) when given.
+  CsvReader(const std::string& text, std::string source, const std::string& header, const std::string& other_header = "")
       : source_(std::move(source)), header_(header) {
     std::istringstream lines(text);
     std::string line;
@@ -35,8 +36,11 @@ class CsvReader {
       ++number;
       if (!line.empty() && line.back() == '\r') line.pop_back();
       if (number == 1) {
-        if (line != header) {
-          throw InputError(source_ + ":1: the header is '" + line + "'; expected '" + header + "'");
+        if (line == other_header && !other_header.empty()) {
+          header_ = other_header;
+        } else if (line != header) {
+          throw InputError(source_ + ":1: the header is '" + line + "'; expected '" + header + "'" +
+                           (other_header.empty() ? "" : " or '" + other_header + "'"));
         }
         continue;
       }
@@ -44,12 +48,12 @@ class CsvReader {
       rows_.push_back({number, split(line)});
     }
     if (number == 0) throw InputError(source_ + ": empty file; expected the header '" + header + "'");
-    const std::size_t fields = split(header).size();
+    const std::size_t fields = split(header_).size();
     for (const Row& row : rows_) {
       if (row.fields.size() != fields) {
         std::ostringstream message;
         message << source_ << ":" << row.line << ": " << row.fields.size() << " fields; expected " << fields
-                << " (" << header << ")";
+                << " (" << header_ << ")";
         throw InputError(message.str());
       }
     }
@@ -60,6 +64,7 @@ class CsvReader {
     std::vector<std::string> fields;
   };
   const std::vector<Row>& rows() const { return rows_; }
+  std::size_t fields() const { return split(header_).size(); }
 
   [[noreturn]] void fail(const Row& row, std::size_t field, const std::string& what) const {
     std::ostringstream message;
@@ -218,7 +223,7 @@ DatasetRig parse_rig(const std::string& yaml_text, const std::string& source_nam
 }
 
 std::vector<DatasetFrame> parse_frames(const std::string& csv_text, const std::string& source_name) {
-  const CsvReader csv(csv_text, source_name, kFramesHeader);
+  const CsvReader csv(csv_text, source_name, kFramesHeader, kFramesStationHeader);
   std::vector<DatasetFrame> frames;
   std::map<int, int> line_of_frame;
   for (const CsvReader::Row& row : csv.rows()) {
@@ -233,6 +238,7 @@ std::vector<DatasetFrame> parse_frames(const std::string& csv_text, const std::s
     frame.color = row.fields[3];
     frame.depth = row.fields[4];
     if (frame.color.empty() && !frame.depth.empty()) csv.fail(row, 3, "empty, but the frame has a depth image");
+    if (csv.fields() > 5) frame.station = csv.whole_number(row, 5, 0);
     frames.push_back(frame);
   }
   if (frames.empty()) throw InputError(source_name + ": no frames (only the header)");
@@ -305,6 +311,12 @@ Dataset read_dataset(const std::filesystem::path& directory, const DatasetReadOp
     if (options.check_images && !frame.depth.empty()) check_image(directory, frame.depth, dataset.rig, true, where);
   }
   dataset.rest_frame = split_sweeps(dataset.frames, dataset.rig.pan_servo.rest_us(), dataset.rig.tilt_servo.rest_us()).rest;
+  if (dataset.rest_frame >= 0 && dataset.frames[std::size_t(dataset.rest_frame)].station != 0) {
+    throw InputError(frames_path.string() + ":" + std::to_string(dataset.rest_frame + 2) + ": station: the rest frame (frame " +
+                     std::to_string(dataset.frames[std::size_t(dataset.rest_frame)].frame) + ") is at station " +
+                     std::to_string(dataset.frames[std::size_t(dataset.rest_frame)].station) +
+                     "; the rest frame defines the world and its board is station 0");
+  }
   if (dataset.rest_frame < 0 && options.require_rest_frame) {
     std::ostringstream message;
     message << frames_path.string() << ": no frame has the rest pulses (pan " << dataset.rig.pan_servo.rest_us()
@@ -343,13 +355,15 @@ std::string format_rig(const DatasetRig& rig) {
 }
 
 std::string format_frames(const std::vector<DatasetFrame>& frames) {
-  std::string text = std::string(kFramesHeader) + "\n";
+  // The station column only when the board moved: one-station datasets stay as they were.
+  const bool stations = std::any_of(frames.begin(), frames.end(), [](const DatasetFrame& f) { return f.station != 0; });
+  std::string text = std::string(stations ? kFramesStationHeader : kFramesHeader) + "\n";
   for (const DatasetFrame& f : frames) {
     if (f.color.find(',') != std::string::npos || f.depth.find(',') != std::string::npos) {
       throw InputError("frames.csv: image paths must not contain commas ('" + f.color + "', '" + f.depth + "')");
     }
     text += std::to_string(f.frame) + "," + shortest_decimal(f.pan_us) + "," + shortest_decimal(f.tilt_us) + "," +
-            f.color + "," + f.depth + "\n";
+            f.color + "," + f.depth + (stations ? "," + std::to_string(f.station) : "") + "\n";
   }
   return text;
 }

@@ -58,6 +58,7 @@ calib::Input input_from_dataset(const io::Dataset& dataset, const std::vector<io
     frame.frame = f.frame;
     frame.pan_us = f.pan_us;
     frame.tilt_us = f.tilt_us;
+    frame.station = f.station;
     all.push_back(frame);
   }
   for (std::size_t i = 0; i < corners.size(); ++i) {
@@ -101,7 +102,7 @@ calib::Input input_from_sweep(const sim::Scenario& s, const std::vector<sim::Fra
   input.rig = sim::nominal_rig(s);
   input.noise = noise_model(settings, s.sensor.has_depth, s.truth.camera.fx);
   for (const sim::FrameObservation& f : sweep) {
-    calib::Frame frame{f.frame, f.pan_us, f.tilt_us, {}, std::nullopt, std::nullopt};
+    calib::Frame frame{f.frame, f.pan_us, f.tilt_us, {}, std::nullopt, std::nullopt, f.station};
     if (which == SweepCorners::truth) {
       for (const sim::CornerObservation& c : f.corners) {
         frame.corners.push_back({c.row, c.col, c.true_camera_m, Eigen::Matrix3d::Zero(), c.true_pixel,

@@ -1,11 +1,13 @@
 // dataset_corners(): detection and 3D per frame in parallel (each in the detector's own
 // order: the 3D of a pixel does not depend on the order, so both are permuted afterwards),
-// then the canonical order frame by frame outwards from the rest frame in pulses.
+// then the canonical order frame by frame outwards from the rest frame in pulses (each board
+// station's frames from that station's first frame, on their own).
 #include "pantilt/vision/dataset_corners.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <optional>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -130,21 +132,32 @@ DatasetCorners dataset_corners(const io::Dataset& dataset, const CornerOptions& 
     throw InputError(dataset.frames[rest].color + ": the rest frame must show the whole board (" +
                      raw[rest].result.warning + ")");
   }
+  // Each station's board is followed on its own: from the rest frame (station 0), or the
+  // station's first frame with the board, put upright.
   std::vector<std::vector<int>> order(raw.size());
   std::vector<std::vector<Eigen::Vector2d>> ordered_pixels(raw.size());
-  order[rest] = order_rest_frame(raw[rest].pixels, cols, rows);
-  ordered_pixels[rest] = reorder(raw[rest].pixels, order[rest]);
+  std::map<int, std::size_t> root{{0, rest}};
+  for (std::size_t k = 0; k < raw.size(); ++k) {
+    if (!raw[k].pixels.empty()) root.emplace(dataset.frames[k].station, k);
+  }
+  for (const auto& [station, first] : root) {
+    order[first] = order_rest_frame(raw[first].pixels, cols, rows);
+    ordered_pixels[first] = reorder(raw[first].pixels, order[first]);
+  }
   std::vector<std::size_t> pending;
   for (std::size_t k = 0; k < raw.size(); ++k) {
-    if (k != rest && !raw[k].pixels.empty()) pending.push_back(k);
+    if (k != root.at(dataset.frames[k].station) && !raw[k].pixels.empty()) pending.push_back(k);
   }
   std::stable_sort(pending.begin(), pending.end(), [&](std::size_t a, std::size_t b) {
-    return pulse_distance(dataset.frames[a], dataset.frames[rest]) < pulse_distance(dataset.frames[b], dataset.frames[rest]);
+    return pulse_distance(dataset.frames[a], dataset.frames[root.at(dataset.frames[a].station)]) <
+           pulse_distance(dataset.frames[b], dataset.frames[root.at(dataset.frames[b].station)]);
   });
-  std::vector<std::size_t> done_frames{rest};
+  std::vector<std::size_t> done_frames;
+  for (const auto& [station, first] : root) done_frames.push_back(first);
   for (const std::size_t k : pending) {
-    std::size_t reference = rest;
+    std::size_t reference = root.at(dataset.frames[k].station);
     for (const std::size_t d : done_frames) {
+      if (dataset.frames[d].station != dataset.frames[k].station) continue;
       if (pulse_distance(dataset.frames[k], dataset.frames[d]) < pulse_distance(dataset.frames[k], dataset.frames[reference])) {
         reference = d;
       }

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <regex>
@@ -39,6 +40,93 @@ TEST(Calibrate, NoiseFreeSweepsOfRandomRigsAreRecoveredExactly) {
       }
     }
   }
+}
+
+/// A second board station: the scenario's board turned about the true pan axis by
+/// `station_deg`, seen by a pan sweep of `half_deg` either side of it (tilt at rest, 13
+/// frames) and a tilt sweep of +-8 deg with pan there (7 frames), appended to `input` as
+/// station 1 (noise-free corners and pixels).
+void add_station(const sim::Scenario& s, double station_deg, double half_deg, Input& input) {
+  sim::Scenario moved = s;
+  const RotationAxis& pan = s.truth.pan_axis;
+  Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
+  turn.linear() = Eigen::AngleAxisd(deg_to_rad(station_deg), pan.direction()).toRotationMatrix();
+  turn.translation() = pan.point() - turn.linear() * pan.point();
+  moved.world_T_board = turn * s.world_T_board;
+  std::vector<sim::FrameObservation> frames;
+  const ServoMap& pan_map = s.truth.pan_servo;
+  const ServoMap& tilt_map = s.truth.tilt_servo;
+  const auto observe = [&](double pan_rad, double tilt_rad) {
+    const double pan_us = pan_map.pulse_us(pan_rad);
+    const double tilt_us = tilt_map.pulse_us(tilt_rad);
+    frames.push_back(sim::observe_frame(moved, int(input.frames.size() + frames.size()), pan_us, tilt_us,
+                                        {pan_map.angle_rad(pan_us), tilt_map.angle_rad(tilt_us)}, sim::kCornerStream));
+  };
+  for (int i = 0; i < 13; ++i) observe(deg_to_rad(station_deg - half_deg + 2 * half_deg * i / 12.0), 0.0);
+  for (int i = 0; i < 7; ++i) observe(deg_to_rad(station_deg), deg_to_rad(-8.0 + 16.0 * i / 6.0));
+  for (Frame f : input_from(moved, frames, /*noisy=*/false).frames) {
+    f.station = 1;
+    input.frames.push_back(f);
+  }
+}
+
+/// The largest true pan angle of a sweep's frames, deg.
+double widest_pan_deg(const std::vector<sim::FrameObservation>& sweep) {
+  double widest = 0.0;
+  for (const sim::FrameObservation& f : sweep) widest = std::max(widest, rad_to_deg(f.true_angles.pan_rad));
+  return widest;
+}
+
+// Two board stations: the rest frame's board and one turned past the end of its pan sweep,
+// whose pan pulses overlap the first's by 4 deg. The second station's board pose is unknown and
+// its pan angles are known only up to the offset the map fit finds where the pulses overlap:
+// axes and maps come back to the truth from noise-free corners by every method that takes
+// stations, on the presets and random rigs.
+TEST(Calibrate, SeveralBoardStationsAreRecoveredExactlyFromNoiseFreeCorners) {
+  for (const sim::Scenario& rig : {sim::paper_scenario(1), sim::desk_scenario(2), sim::random_scenario(3),
+                                   sim::random_scenario(4), sim::random_scenario(5)}) {
+    const sim::Scenario s = without_servo_errors(rig);
+    const std::vector<sim::FrameObservation> sweep = sim::observe_sweep(s);
+    Input input = input_from(s, sweep, /*noisy=*/false);
+    const double widest = widest_pan_deg(sweep);
+    add_station(s, widest + 6.0, 10.0, input);
+    for (const Method method : {Method::rigid, Method::refined, Method::bundle}) {
+      Options options;
+      options.method = method;
+      const Result r = calibrate(input, options);
+      const std::string where = s.name + " seed " + std::to_string(s.seed) + " " + to_string(method);
+      EXPECT_LT(direction_error_deg(r.model.pan_axis, s.truth.pan_axis), rad_to_deg(1e-6)) << where;
+      EXPECT_LT(direction_error_deg(r.model.tilt_axis, s.truth.tilt_axis), rad_to_deg(1e-6)) << where;
+      EXPECT_LT(point_error_mm(r.model.pan_axis, s.truth.pan_axis), 1e-3) << where;
+      EXPECT_LT(point_error_mm(r.model.tilt_axis, s.truth.tilt_axis), 1e-3) << where;
+      EXPECT_NEAR(r.model.pan_servo.gain_rad_per_us() / s.truth.pan_servo.gain_rad_per_us(), 1.0, 1e-6) << where;
+      EXPECT_NEAR(r.model.tilt_servo.gain_rad_per_us() / s.truth.tilt_servo.gain_rad_per_us(), 1.0, 1e-6) << where;
+      EXPECT_EQ(r.frames_used, int(input.frames.size())) << where;
+    }
+  }
+}
+
+// A station whose pan pulses overlap no other station's cannot be tied to them: refused, naming
+// it and the ranges; the methods that fit one placement refuse several.
+TEST(Calibrate, AStationWithoutOverlapIsRefusedNamingIt) {
+  const sim::Scenario s = without_servo_errors(sim::paper_scenario(1));
+  const std::vector<sim::FrameObservation> sweep = sim::observe_sweep(s);
+  Input input = input_from(s, sweep, /*noisy=*/false);
+  add_station(s, widest_pan_deg(sweep) + 14.0, 10.0, input);
+  try {
+    calibrate(input);
+    ADD_FAILURE() << "a station without overlap was calibrated";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(std::regex_search(e.what(), std::regex("station 1 sees pan pulses [0-9.]+\\.\\.[0-9.]+ us, which overlap "
+                                                       "no station joined to station 0 \\(station 0: [0-9.]+\\.\\.[0-9.]+ us\\)")))
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("let neighbouring stations share about 10 deg of travel"), std::string::npos);
+  }
+  Input overlapping = input_from(s, sweep, /*noisy=*/false);
+  add_station(s, widest_pan_deg(sweep) + 6.0, 10.0, overlapping);
+  Options linear;
+  linear.method = Method::linear;
+  EXPECT_THROW(calibrate(overlapping, linear), InputError);
 }
 
 // The bundle fit on noise-free pixels of random rigs, its camera started off the truth (fx 2 %

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include <array>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -126,6 +128,40 @@ TEST_F(DatasetMalformed, ADepthScaleThatIsNotPositive) {
 TEST_F(DatasetMalformed, AMissingDepthScaleIsMillimetres) {
   replace_in(dir() / "rig.yaml", "  depth_scale_m: [^\\n]*\\n", "");
   EXPECT_DOUBLE_EQ(read_dataset(dir()).rig.depth_scale_m, 0.001);
+}
+
+/// frames.csv with a station column: `station_of(row)` for each data row (0-based).
+void add_station_column(const fs::path& frames_csv, const std::function<int(int)>& station_of) {
+  std::istringstream lines(slurp(frames_csv));
+  std::string text;
+  std::string line;
+  for (int row = -1; std::getline(lines, line); ++row) text += line + (row < 0 ? ",station" : "," + std::to_string(station_of(row))) + "\n";
+  std::ofstream(frames_csv, std::ios::binary) << text;
+}
+
+// The optional station column: each frame's board placement, written back only when one is
+// not 0 (a one-station dataset's frames.csv stays as it was).
+TEST_F(DatasetMalformed, AStationColumnSaysWhereEachFramesBoardWas) {
+  EXPECT_EQ(read_dataset(dir()).frames.back().station, 0);  // no column: station 0
+  add_station_column(dir() / "frames.csv", [](int row) { return row < 4 ? 0 : 2; });
+  const Dataset d = read_dataset(dir());
+  ASSERT_EQ(d.frames.size(), 7u);
+  EXPECT_EQ(d.frames[3].station, 0);
+  EXPECT_EQ(d.frames[4].station, 2);
+  EXPECT_EQ(parse_frames(format_frames(d.frames), "again").back().station, 2);
+  EXPECT_EQ(format_frames(d.frames).rfind(std::string(kFramesStationHeader) + "\n", 0), 0u);
+  std::vector<DatasetFrame> one_station = d.frames;
+  for (DatasetFrame& f : one_station) f.station = 0;
+  EXPECT_EQ(format_frames(one_station).rfind(std::string(kFramesHeader) + "\n", 0), 0u);
+}
+
+TEST_F(DatasetMalformed, TheRestFrameAwayFromStationZeroOrABadStation) {
+  add_station_column(dir() / "frames.csv", [](int row) { return row == 0 ? 1 : 0; });
+  EXPECT_ERROR("frames.csv:2: station: the rest frame \\(frame 0\\) is at station 1");
+  fs::remove_all(dir());
+  fs::copy(source_->path() / "dataset", dir(), fs::copy_options::recursive);
+  add_station_column(dir() / "frames.csv", [](int row) { return row == 2 ? -1 : 0; });
+  EXPECT_ERROR("frames.csv:4: station: '-1' is not a whole number of at least 0");
 }
 
 TEST_F(DatasetMalformed, WrongFramesHeader) {

@@ -3,7 +3,11 @@
 /// checkerboard sweep (the paper's section 3.1, and beyond it; docs/calibration.md).
 ///
 /// Input: frames with the commanded pulses and the 3D corners (row, col) in that frame's
-/// camera frame. The first frame with both rest pulses is the world. Methods:
+/// camera frame. The first frame with both rest pulses is the world. The board may have been
+/// placed at several stations (Frame::station; station 0 holds the rest frame): each has its
+/// own unknown pose, and a station seen only away from rest is tied to the others through the
+/// pan servo's map where their pulses overlap (a station whose pulses overlap no other's, for
+/// either servo, is refused; the rigid, refined and bundle methods take stations). Methods:
 ///  - linear: the paper exactly: per sweep the plane fit of its Eq. 6 (|n| = 1, the offsets
 ///    d, d_h, d_w eliminated, n the smallest eigenvector) and the circle fit of Eq. 7
 ///    (linearised, centre constrained to the plane of corner (0, 0)); servo maps nominal.
@@ -82,6 +86,9 @@ struct Frame {
   /// servo arrived from the previous frame's pulse, or did not move.
   std::optional<double> pan_from_us;
   std::optional<double> tilt_from_us;
+  /// Which placement of the board this frame sees (0: the rest frame's). Each station's board
+  /// has its own unknown pose; the axes, the servo maps and the camera are shared.
+  int station = 0;
 };
 
 struct Input {

@@ -2,7 +2,8 @@
 /// The dataset directory (`format: pantilt-dataset/1`; see docs/dataset-format.md), as
 /// written by pt_sim, by a live capture or by hand:
 ///   rig.yaml     camera intrinsics, board, nominal servo maps
-///   frames.csv   frame,pan_us,tilt_us,color,depth   (paths relative to the dataset)
+///   frames.csv   frame,pan_us,tilt_us,color,depth[,station]   (paths relative to the dataset;
+///                station: the board's placement, 0 when the column is absent)
 ///   corners.csv  frame,row,col,x_m,y_m,z_m          (optional: 3D corners, camera frame)
 ///   color/*.png, depth/*.png                         (depth: 16-bit, depth_scale_m units, 0 = none)
 /// Readers stop at the first problem with an InputError naming file, line and field.
@@ -20,6 +21,8 @@ namespace pantilt::io {
 
 inline constexpr const char* kDatasetFormat = "pantilt-dataset/1";
 inline constexpr const char* kFramesHeader = "frame,pan_us,tilt_us,color,depth";
+/// frames.csv with the board at several stations.
+inline constexpr const char* kFramesStationHeader = "frame,pan_us,tilt_us,color,depth,station";
 inline constexpr const char* kCornersHeader = "frame,row,col,x_m,y_m,z_m";
 
 /// rig.yaml: the nominal rig (core/nominal_rig.hpp; its servo maps over the hobby range
@@ -42,6 +45,8 @@ struct DatasetFrame {
   double tilt_us = 0.0;
   std::string color;  ///< relative path; empty when the dataset has no images
   std::string depth;  ///< relative path; empty for RGB only
+  /// Which placement of the board the frame sees; station 0 holds the rest frame.
+  int station = 0;
 };
 
 struct DatasetCorner {
