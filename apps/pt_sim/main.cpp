@@ -36,6 +36,9 @@ int main(int argc, char** argv) {
   frames->add_option("--mixed-frames", c.mixed_frames,
                      "Diagonal poses after the cross, both servos moved, so that the board visits the\n"
                      "image's corners (webcam 8, others 0)");
+  frames->add_option("--stations", c.stations,
+                     "Board placements (default 1): each further one turned about the pan axis past the last one's\n"
+                     "pan range, right then left, sharing 10 deg of it, and swept as the first (frames.csv's station)");
   auto* noise = app.add_option_group("sensor");
   noise->add_flag("--noise-free", c.noise_free,
                   "Switch off every sensor imperfection and servo error except the gain error (for tests)");

@@ -35,6 +35,10 @@ void apply_overrides(const SimCommand& c, sim::Scenario& s) {
     check(*c.tilt_frames >= 2 && *c.tilt_frames <= 10000, "--tilt-frames must be 2..10000");
     s.tilt_frames = *c.tilt_frames;
   }
+  if (c.stations) {
+    check(*c.stations >= 1 && *c.stations <= 9, "--stations must be 1..9");
+    s.stations = *c.stations;
+  }
   if (c.mixed_frames) {
     check(*c.mixed_frames >= 0 && *c.mixed_frames <= 10000, "--mixed-frames must be 0..10000");
     s.mixed_frames = *c.mixed_frames;

@@ -54,7 +54,7 @@ void write_dataset(const Scenario& s, const std::filesystem::path& directory, co
     std::vector<io::DatasetCorner> corners;
     for (const FrameObservation& f : frames) {
       rows.push_back({f.frame, f.pan_us, f.tilt_us, options.images ? io::frame_image_name("color", f.frame) : "",
-                      options.images && s.sensor.has_depth ? io::frame_image_name("depth", f.frame) : ""});
+                      options.images && s.sensor.has_depth ? io::frame_image_name("depth", f.frame) : "", f.station});
       const vision::Corners3d measured = measured_corners(s, f);
       for (std::size_t i = 0; i < f.corners.size(); ++i) {
         corners.push_back({f.frame, f.corners[i].row, f.corners[i].col, measured.camera_m[i]});

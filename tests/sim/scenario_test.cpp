@@ -77,8 +77,40 @@ TEST(Scenario, DiagonalPosesTakeTheWholeBoardToEachCornerOfTheImage) {
       // On the presets the board's corners come 35 % nearer the image's corners than the cross
       // takes them (0.135 against 0.21 image widths on the webcam); a random rig's skew and
       // offsets can make one diagonal the limit for all of them.
-      if (s.name != "random") EXPECT_LT(nearest_corner[1], 0.7 * nearest_corner[0]) << s.name << " seed " << seed;
+      if (s.name != "random") {
+        EXPECT_LT(nearest_corner[1], 0.7 * nearest_corner[0]) << s.name << " seed " << seed;
+      }
     }
+  }
+}
+
+// Further stations: the board turned about the true pan axis, right then left, each swept
+// like station 0 about its own pan pulse; every frame sees the whole board in the image, and
+// neighbouring stations' pan ranges share 10 deg (nominal gain aside, the true map's).
+TEST(Scenario, FurtherStationsTurnTheBoardAboutThePanAxisAndShareTenDegrees) {
+  for (Scenario s : {paper_scenario(1), desk_scenario(2), random_scenario(7)}) {
+    s.stations = 3;
+    const std::vector<FrameObservation> frames = observe_sweep(s);
+    const std::vector<int> stations = sweep_stations(s);
+    ASSERT_EQ(frames.size(), stations.size());
+    const std::size_t per_station = std::size_t(1 + s.pan_frames + s.tilt_frames);
+    ASSERT_EQ(frames.size(), per_station * 3 + std::size_t(s.mixed_frames) * 1) << s.name;
+    std::array<std::pair<double, double>, 3> range{};  // pan angle, deg, per station
+    for (auto& r : range) r = {HUGE_VAL, -HUGE_VAL};
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+      const FrameObservation& f = frames[k];
+      EXPECT_EQ(f.station, stations[k]);
+      const double pan_deg = rad_to_deg(s.truth.pan_servo.angle_rad(f.pan_us));
+      range[std::size_t(f.station)] = {std::min(range[std::size_t(f.station)].first, pan_deg),
+                                       std::max(range[std::size_t(f.station)].second, pan_deg)};
+      for (const CornerObservation& c : f.corners) {
+        EXPECT_GT(c.true_pixel.x(), 0.0) << s.name << " frame " << k;
+        EXPECT_LT(c.true_pixel.x(), s.truth.camera.width) << s.name << " frame " << k;
+      }
+    }
+    EXPECT_NEAR(range[0].second - range[1].first, 10.0, 0.5) << s.name;  // station 1 to the right
+    EXPECT_NEAR(range[2].second - range[0].first, 10.0, 0.5) << s.name;  // station 2 to the left
+    EXPECT_NEAR(rad_to_deg(station_pan_rad(s, 1)), -rad_to_deg(station_pan_rad(s, 2)), 1e-9);
   }
 }
 

@@ -83,6 +83,11 @@ struct Scenario {
   /// Diagonal poses after the cross (core/sweep_plan.hpp), brought toward rest as far as the
   /// whole board needs to stay in view.
   int mixed_frames = 0;
+  /// Board placements (station_board): 1, the board above only; each further one the board
+  /// turned about the true pan axis beyond the last one's pan range, right then left, so that
+  /// neighbouring stations' pan ranges share 10 deg; each further station sweeps pan and tilt
+  /// as station 0 does, about its own pan pulse.
+  int stations = 1;
 };
 
 /// The paper's set-up: its Table 1 axes (see presets.hpp), Kinect v2 colour camera, a board of
@@ -125,6 +130,7 @@ struct FrameObservation {
   double tilt_us = 0.0;
   JointAngles true_angles;  ///< where the servos really settled
   std::vector<CornerObservation> corners;  ///< row-major: index row * cols + col
+  int station = 0;  ///< the board placement it sees (station_board)
 };
 
 /// Stream numbers of the independent random parts of a scenario (random.hpp's stream): the
@@ -174,8 +180,18 @@ FrameObservation observe_frame(const Scenario& scenario, int frame, double pan_u
                                const JointAngles& true_angles, std::uint64_t part);
 
 /// The commanded pulses of the sweep (rest, pan end to end, tilt end to end), ranges chosen so
-/// that the whole board, its white margin included, stays in the image with 1 % to spare.
+/// that the whole board, its white margin included, stays in the image with 1 % to spare;
+/// then each further station's (its pan pulse, its pan sweep, its tilt sweep there).
 std::vector<std::pair<double, double>> sweep_pulses(const Scenario& scenario);
+/// The station of each of sweep_pulses' poses.
+std::vector<int> sweep_stations(const Scenario& scenario);
+
+/// Where the board stands at `station` (0: world_T_board), and the pan angle it is turned by
+/// about the true pan axis (0 for station 0).
+Eigen::Isometry3d station_board(const Scenario& scenario, int station);
+double station_pan_rad(const Scenario& scenario, int station);
+/// The scenario with its board at `station`.
+Scenario at_station(const Scenario& scenario, int station);
 
 /// Runs the sweep on the true rig: settles the servos (behaviour drawn from the seed) and
 /// observes the board. Deterministic for the scenario's seed.
