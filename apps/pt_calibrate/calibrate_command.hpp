@@ -35,6 +35,8 @@ struct CalibrateCommand {
   int pan_frames = 25;
   int tilt_frames = 11;
   int mixed_frames = 8;
+  int stations = 1;            ///< board placements; each further one asked for on the terminal
+  bool yes = false;            ///< do not wait for Enter when asking for a board station
   double settle_s = 0.5;
   std::string sim_widths;      ///< sim camera: pt_fwsim's widths file (default DEVICE.widths)
   double banner_timeout_s = 3.0;

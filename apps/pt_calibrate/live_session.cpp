@@ -1,6 +1,7 @@
 // pt_calibrate --device: the live session. Opens the camera and the board, runs the sweep
 // (pantilt::capture) into --save-dataset, printing each frame; run_calibrate then calibrates
 // that dataset as any other.
+#include <iostream>
 #include <ostream>
 
 #include "common/parse.hpp"
@@ -28,6 +29,17 @@ void run_live_session(const CalibrateCommand& command, std::ostream& out, std::o
   options.pan_frames = command.pan_frames;
   options.tilt_frames = command.tilt_frames;
   options.mixed.frames = command.mixed_frames;
+  options.stations = command.stations;
+  options.place_board = [&command, &out](int station, const std::string& instruction) {
+    out << "pt_calibrate: " << instruction << std::endl;
+    if (command.yes) return;
+    out << "pt_calibrate: press Enter when the board is at station " << station << std::endl;
+    std::string answer;
+    if (!std::getline(std::cin, answer)) {
+      throw InputError("no answer on the terminal for board station " + std::to_string(station) +
+                       " (standard input closed); give --yes when nobody is there to move the board");
+    }
+  };
   options.settle_s = command.settle_s;
   options.log = [&out](const std::string& line) { out << "pt_calibrate: " << line << std::endl; };
 

@@ -99,6 +99,12 @@ int main(int argc, char** argv) {
                    "Diagonal poses after the cross, both servos moved, so that the board visits the image's corners "
                    "(what lens distortion needs; 0: none)")
       ->capture_default_str();
+  live->add_option("--stations", c.stations,
+                   "Board placements: after the first sweep, for each further one the session asks for the board "
+                   "to be placed again (odd stations to the right, even ones to the left), finds it by turning pan "
+                   "outward, and sweeps it; neighbouring stations must share about 10 deg of pan travel")
+      ->capture_default_str();
+  live->add_flag("--yes", c.yes, "Do not wait for Enter before each further station (scripts; sim cameras move their own board)");
   live->add_option("--settle", c.settle_s, "Seconds to wait after the board reports a move settled")->capture_default_str();
   live->add_option("--sim-widths", c.sim_widths, "sim camera: pt_fwsim's widths file (default: DEVICE.widths)");
   live->add_option("--banner-timeout", c.banner_timeout_s, "Seconds to wait for the board's banner after opening the port")

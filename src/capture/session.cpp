@@ -2,6 +2,7 @@
 #include "pantilt/capture/session.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -9,6 +10,7 @@
 #include <thread>
 
 #include "pantilt/core/error.hpp"
+#include "pantilt/core/units.hpp"
 #include "pantilt/io/atomic_file.hpp"
 #include "pantilt/vision/board_detection.hpp"
 
@@ -29,6 +31,39 @@ std::string pulses_text(double pan_us, double tilt_us) {
   char text[64];
   std::snprintf(text, sizeof text, "pan %.1f us, tilt %.1f us", pan_us, tilt_us);
   return text;
+}
+
+/// A further station's pan range: from `edge` (the furthest pan pulse seen so far on this
+/// side), in steps of the nominal search step, inward while the board stays in view (how much
+/// travel it shares with the stations before), then outward until it leaves the view or the
+/// board's limits. Throws InputError when the board is not in view at `edge`.
+template <typename MoveAndSettle, typename Log>
+SweepRange find_station_range(Camera& camera, const io::DatasetRig& rig,
+                              const SessionOptions& options, const device::ServoLimits& limits, double edge, bool right,
+                              const MoveAndSettle& move_and_settle, const Log& log) {
+  const double tilt_rest = quantise_pulse_us(rig.tilt_servo.rest_us());
+  const double step_us = quantise_pulse_us(deg_to_rad(options.station_search_step_deg) / rig.pan_servo.gain_rad_per_us());
+  const double outward = right ? 1.0 : -1.0;
+  const auto seen_at = [&](double pan_us) {
+    move_and_settle(pan_us, tilt_rest);
+    const vision::BoardDetection found = vision::detect_board(camera.look().color, rig.board.cols, rig.board.rows);
+    log("  looking at " + pulses_text(pan_us, tilt_rest) + ": " + (found.found ? "board found" : "no board"));
+    return found.found;
+  };
+  const auto inside = [&](double pan_us) { return pan_us >= limits.pan_min_us && pan_us <= limits.pan_max_us; };
+  if (!seen_at(edge)) {
+    char message[320];
+    std::snprintf(message, sizeof message,
+                  "the board is not in view at pan %.1f us, where the stations before reach: place it so that the "
+                  "camera sees all of it there (neighbouring stations must share about 10 deg of travel), and start again",
+                  edge);
+    throw InputError(message);
+  }
+  double inner = edge;
+  while (inside(inner - outward * step_us) && seen_at(inner - outward * step_us)) inner -= outward * step_us;
+  double outer = edge;
+  while (inside(outer + outward * step_us) && seen_at(outer + outward * step_us)) outer += outward * step_us;
+  return {std::min(inner, outer), std::max(inner, outer), options.pan_frames};
 }
 
 }  // namespace
@@ -82,6 +117,8 @@ SessionResult run_session(device::ServoLink& link, Camera& camera, const io::Dat
     throw InputError("--pan-frames and --tilt-frames must be at least 3");
   }
   if (options.mixed.frames < 0 || options.mixed.frames > 1000) throw InputError("--mixed-frames must be 0..1000");
+  if (options.stations < 1 || options.stations > 9) throw InputError("--stations must be 1..9");
+  if (!(options.station_search_step_deg > 0.0)) throw InputError("the station search step must be positive");
   if (!(options.mixed.fraction > 0.0 && options.mixed.fraction <= 1.0)) {
     throw InputError("the diagonal poses' fraction of the ranges must be in (0, 1]");
   }
@@ -112,14 +149,18 @@ SessionResult run_session(device::ServoLink& link, Camera& camera, const io::Dat
   SessionResult result;
 
   // One pose: move, settle, capture, write, detect (for the log and the rest frame's check).
-  const auto capture_at = [&](double pan_us, double tilt_us, int total) {
+  int station = 0;
+  const auto move_and_settle = [&](double pan_us, double tilt_us) {
     link.move(pan_us, tilt_us);
     link.wait_until_settled(options.move_timeout_s);
     std::this_thread::sleep_for(std::chrono::duration<double>(options.settle_s));
+  };
+  const auto capture_at = [&](double pan_us, double tilt_us, int total) {
+    move_and_settle(pan_us, tilt_us);
     const CapturedFrame frame = camera.grab();
     const int index = int(rows.size());
     io::DatasetFrame row{index, pan_us, tilt_us, io::frame_image_name("color", index),
-                         depth ? io::frame_image_name("depth", index) : ""};
+                         depth ? io::frame_image_name("depth", index) : "", station};
     write_png(dataset / row.color, frame.color);
     if (depth) write_png(dataset / row.depth, frame.depth);
     rows.push_back(row);
@@ -158,6 +199,32 @@ SessionResult run_session(device::ServoLink& link, Camera& camera, const io::Dat
   log(line);
   const std::vector<std::pair<double, double>> plan = sweep_plan(pan_rest, tilt_rest, result.pan, result.tilt, options.mixed);
   for (std::size_t k = 1; k < plan.size(); ++k) capture_at(plan[k].first, plan[k].second, int(plan.size()));
+
+  // Further stations: the board placed again, found by turning pan outward, swept about it.
+  std::array<double, 2> reached{result.pan.low_us, result.pan.high_us};  // the furthest pan seen, each side
+  for (station = 1; station < options.stations; ++station) {
+    const bool right = station % 2 == 1;
+    const double edge = reached[right ? 1 : 0];
+    char instruction[320];
+    std::snprintf(instruction, sizeof instruction,
+                  "place the board for station %d %s of the last, where the camera sees all of it with pan at %.1f us "
+                  "and about 10 deg further %s (neighbouring stations must share that travel)",
+                  station, right ? "to the right" : "to the left", edge, right ? "right" : "left");
+    if (options.place_board) options.place_board(station, instruction);
+    camera.move_board(station);
+    const SweepRange pan = find_station_range(camera, rig, options, limits, edge, right, move_and_settle, log);
+    result.station_pan.push_back(pan);
+    reached[right ? 1 : 0] = right ? pan.high_us : pan.low_us;
+    // Back to the last frame kept, so that the next pose's approach is the one the dataset
+    // implies (the calibration takes each move's direction from the frame before it).
+    move_and_settle(rows.back().pan_us, rows.back().tilt_us);
+    const double centre = quantise_pulse_us((pan.low_us + pan.high_us) / 2);
+    std::snprintf(line, sizeof line, "station %d: pan %.1f..%.1f us in %d frames about %.1f us, tilt as station 0", station,
+                  pan.low_us, pan.high_us, pan.frames, centre);
+    log(line);
+    const std::vector<std::pair<double, double>> station_plan = sweep_plan(centre, tilt_rest, pan, result.tilt);
+    for (const auto& [pan_us, tilt_us] : station_plan) capture_at(pan_us, tilt_us, int(station_plan.size()));
+  }
   link.move(pan_rest, tilt_rest);
   link.wait_until_settled(options.move_timeout_s);
   return result;

@@ -64,13 +64,24 @@ class SimCamera : public Camera {
 
   CapturedFrame grab() override {
     const auto [pan_us, tilt_us] = pulses_us_();
-    seen_.push_back(sim::observe_frame(scenario_, int(seen_.size()), pan_us, tilt_us, rig_.move_to(pan_us, tilt_us),
-                                       sim::kLiveCornerStream));
+    const JointAngles settled = rig_.move_to(pan_us, tilt_us);
+    seen_.push_back(sim::observe_frame(station_ == 0 ? scenario_ : sim::at_station(scenario_, station_), int(seen_.size()),
+                                       pan_us, tilt_us, settled, sim::kLiveCornerStream));
+    seen_.back().station = station_;
     const sim::RenderedFrame rendered = sim::render_frame(scenario_, seen_.back(), rays_);
     return {rendered.color, rendered.depth};
   }
 
   bool has_depth() const override { return scenario_.sensor.has_depth; }
+  CapturedFrame look() override {
+    CapturedFrame frame = grab();
+    seen_.pop_back();
+    return frame;
+  }
+  bool move_board(int station) override {
+    station_ = station;
+    return true;
+  }
   std::string truth_yaml() const override { return sim::format_truth(scenario_, seen_); }
   std::string description() const override {
     return "sim:" + scenario_.name + " (seed " + std::to_string(scenario_.seed) + ", " + source_ + ")";
@@ -83,6 +94,7 @@ class SimCamera : public Camera {
   sim::SimulatedRig rig_;
   sim::RayMap rays_;
   std::vector<sim::FrameObservation> seen_;  ///< every frame grabbed, for truth.yaml
+  int station_ = 0;                          ///< where the board stands (sim::station_board)
 };
 
 }  // namespace

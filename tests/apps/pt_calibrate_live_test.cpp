@@ -6,6 +6,7 @@
 // calibrates its lens in the same session.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <fstream>
@@ -126,6 +127,50 @@ TEST(PtCalibrateLive, AWebcamWithoutIntrinsicsCalibratesItselfAndItsLens) {
     EXPECT_LT(point_mm, 4 * estimate->sigma_point_mm);
     EXPECT_LT(point_mm, 1.5);
   }
+}
+
+// Two board stations in one session: after the first sweep the session asks for the board to
+// the right (--yes: at once; the sim camera moves its own), finds it by turning pan outward,
+// and sweeps it; the dataset's frames.csv says which frame saw which station, the sim
+// camera's truth.yaml holds only the frames kept, and the calibration over both stations
+// recovers the truth within 4 sigma.
+TEST(PtCalibrateLive, ASecondBoardStationIsFoundAndSwept) {
+  testing::TempDir dir;
+  const testing::FwsimProcess board(dir.path(), PT_FWSIM_PATH, PT_FIRMWARE_ELF);
+  ASSERT_TRUE(fs::exists(board.port()));
+  const fs::path dataset = dir.path() / "session";
+  const fs::path calib = dir.path() / "calib.yaml";
+  const ToolRun r = run_tool(PT_CALIBRATE_PATH,
+                             "--device " + board.port().string() + " --camera sim:desk --save-dataset " + dataset.string() +
+                                 " --out " + calib.string() +
+                                 " --settle 0 --pan-frames 7 --tilt-frames 5 --mixed-frames 0 --stations 2 --yes",
+                             dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("place the board for station 1 to the right"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("station 1: pan"), std::string::npos) << r.out;
+  const io::Dataset saved = io::read_dataset(dataset);
+  ASSERT_EQ(saved.frames.size(), 26u);  // two stations of 1 + 7 + 5 frames
+  for (std::size_t k = 0; k < saved.frames.size(); ++k) EXPECT_EQ(saved.frames[k].station, k < 13 ? 0 : 1) << k;
+  // The second station reaches past the first's pan range.
+  std::array<double, 2> highest{0.0, 0.0};
+  for (const io::DatasetFrame& f : saved.frames) highest[std::size_t(f.station)] = std::max(highest[std::size_t(f.station)], f.pan_us);
+  EXPECT_GT(highest[1], highest[0] + 100.0);
+  const std::string truth_text = testing::slurp(dataset / "truth.yaml");
+  std::size_t true_frames = 0;
+  for (std::size_t at = truth_text.find("{frame: "); at != std::string::npos; at = truth_text.find("{frame: ", at + 1)) ++true_frames;
+  EXPECT_EQ(true_frames, saved.frames.size());
+  const io::Calibration result = io::read_calibration(calib);
+  const PanTiltModel truth = io::read_calibration(dataset / "truth.yaml").model;
+  ASSERT_TRUE(result.pan && result.tilt);
+  for (const auto& [estimated_axis, true_axis, estimate] :
+       {std::tuple{&result.model.pan_axis, &truth.pan_axis, &*result.pan},
+        std::tuple{&result.model.tilt_axis, &truth.tilt_axis, &*result.tilt}}) {
+    EXPECT_LT(rad_to_deg(std::acos(std::min(1.0, estimated_axis->direction().dot(true_axis->direction())))),
+              4 * estimate->sigma_direction_deg);
+    EXPECT_LT((estimated_axis->point() - true_axis->point()).norm() * 1e3, 4 * estimate->sigma_point_mm);
+  }
+  EXPECT_LT(std::abs(result.model.pan_servo.gain_rad_per_us() / truth.pan_servo.gain_rad_per_us() - 1) * 100,
+            4 * result.pan->sigma_gain_pct);
 }
 
 TEST(PtCalibrateLive, BadInputExitsTwoAndABoardProblemFour) {

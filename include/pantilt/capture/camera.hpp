@@ -30,12 +30,19 @@ class Camera {
   /// A frame taken now (stale buffered frames are dropped first). Throws Error naming the
   /// source when none comes.
   virtual CapturedFrame grab() = 0;
+  /// A frame taken now that the dataset will not keep (a search for the board): a synthetic
+  /// camera leaves it out of its truth.yaml.
+  virtual CapturedFrame look() { return grab(); }
   virtual bool has_depth() const = 0;
   /// "sim:paper (seed 1)", "VideoCapture 0", ...
   virtual std::string description() const = 0;
   /// A synthetic camera's truth.yaml for the frames grabbed so far (render/truth.hpp); empty
   /// for a real camera.
   virtual std::string truth_yaml() const { return {}; }
+  /// The session asked for the board at another station: a synthetic camera moves its own
+  /// board there (sim::station_board) and returns true; a real camera returns false (a person
+  /// moves it).
+  virtual bool move_board(int /*station*/) { return false; }
 };
 
 struct CameraOptions {

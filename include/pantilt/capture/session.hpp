@@ -43,6 +43,17 @@ struct SessionOptions {
   double move_timeout_s = 10.0;
   /// The automatic range's share of the turn an ideal rig could make with the board in view.
   double auto_range_fraction = 0.85;
+  /// Board stations: 1, the board where the rest frame sees it; each further one is asked for
+  /// (place_board), found by turning pan outward from the furthest pulse seen so far on its
+  /// side (odd stations right, larger pulses; even ones left) and swept as the first, about
+  /// its own pan pulse (no diagonal poses).
+  int stations = 1;
+  /// Called before each further station with its number and what to do; returns when the
+  /// board is there (pt_calibrate: a prompt and Enter, or at once with --yes). A synthetic
+  /// camera then moves its own board (Camera::move_board).
+  std::function<void(int station, const std::string& instruction)> place_board;
+  /// The search's step, deg of nominal pan.
+  double station_search_step_deg = 4.0;
   /// Progress lines ("frame 3/37: pan 1412.5 us, tilt 1500 us, board found").
   std::function<void(const std::string&)> log;
 };
@@ -50,6 +61,8 @@ struct SessionOptions {
 struct SessionResult {
   SweepRange pan;
   SweepRange tilt;
+  /// Each further station's pan range (its tilt range is station 0's).
+  std::vector<SweepRange> station_pan;
   int frames = 0;
   int frames_with_board = 0;  ///< as found during the session (the calibration finds them again)
 };
