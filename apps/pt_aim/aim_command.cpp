@@ -42,7 +42,7 @@ void print_json(const AimResult& r, AimSolver solver, std::ostream& out) {
       << ", \"tilt_us\": " << json_number(r.tilt_us) << ", \"range_m\": " << json_number(r.range_m)
       << ", \"residual_m\": " << json_number(r.residual_m) << ", \"iterations\": " << r.iterations
       << ", \"solver\": " << json_string(to_string(solver)) << ", \"message\": " << json_string(r.message)
-      << "}\n";
+      << ", \"warning\": " << json_string(r.warning) << "}\n";
 }
 
 void print_text(const AimResult& r, AimSolver solver, std::ostream& out) {
@@ -157,6 +157,7 @@ int run_aim(const AimCommand& command, std::ostream& out, std::ostream& err) {
     err << "pt_aim: cannot aim at the target (" << to_string(result.status) << "): " << result.message << "\n";
     return kExitUnreachable;
   }
+  if (!result.warning.empty()) err << "pt_aim: warning: " << result.warning << "\n";
   if (command.device) return move_device(command, result.pan_us, result.tilt_us, &*calibrated, out, err);
   return kExitOk;
 }

@@ -820,6 +820,20 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
   return result;
 }
 
+/// The fitted maps with the pulses they were fitted over (every frame's, each servo).
+Result with_calibrated_ranges(const Input& input, Result result) {
+  for (const auto& [map, pulse] : {std::pair{&result.model.pan_servo, &Frame::pan_us}, std::pair{&result.model.tilt_servo, &Frame::tilt_us}}) {
+    double low = HUGE_VAL;
+    double high = -HUGE_VAL;
+    for (const Frame& f : input.frames) {
+      low = std::min(low, f.*pulse);
+      high = std::max(high, f.*pulse);
+    }
+    *map = map->with_calibrated_range(low, high);
+  }
+  return result;
+}
+
 /// The sweeps' frames of one station (the rest frame is station 0's).
 SweepSplit of_station(const Input& input, const SweepSplit& sweeps, int station) {
   const auto keep = [&](const std::vector<int>& frames) {
@@ -855,20 +869,21 @@ Result calibrate(const Input& input, const Options& options) {
           detail::joint_axis(input, with_rest(sweeps.rest, sweeps.pan), pan, options.robust_scale_sigma),
           detail::joint_axis(input, with_rest(sweeps.rest, sweeps.tilt), tilt, options.robust_scale_sigma));
     case Method::rigid:
-      return calibrate_rigid(input, sweeps, options, {pan, tilt}, std::nullopt).result;
+      return with_calibrated_ranges(input, calibrate_rigid(input, sweeps, options, {pan, tilt}, std::nullopt).result);
     case Method::bundle:
       // The rigid fit is the pixel fit's start: with intrinsics far off (a poor calibrateCamera
       // estimate to be refined) it may stop short of converging, and the pixel fit goes on.
-      return calibrate_bundle(input, sweeps, options,
-                              calibrate_rigid(input, sweeps, options, {pan, tilt}, std::nullopt,
-                                              options.intrinsics == Intrinsics::refine));
+      return with_calibrated_ranges(
+          input, calibrate_bundle(input, sweeps, options,
+                                  calibrate_rigid(input, sweeps, options, {pan, tilt}, std::nullopt,
+                                                  options.intrinsics == Intrinsics::refine)));
     case Method::refined:
       break;
   }
   const RigidFit rigid = calibrate_rigid(input, sweeps, options, {pan, tilt}, std::nullopt);
   Result refined = calibrate_rigid(input, sweeps, options, {pan, tilt}, rigid.servo_priors).result;
   refined.iterations += rigid.result.iterations;
-  return refined;
+  return with_calibrated_ranges(input, std::move(refined));
 }
 
 }  // namespace pantilt::calib

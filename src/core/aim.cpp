@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
+#include <tuple>
 #include <utility>
 
 #include "pantilt/core/detail/aim_residual.hpp"
@@ -366,6 +368,26 @@ AimResult aim_ideal(const PanTiltModel& model, const Vector3d& ray, const Vector
 
 }  // namespace aim_detail
 
+namespace {
+
+/// "pan 2210.5 us lies outside ..." for each servo whose pulse the calibration did not see.
+std::string extrapolation_warning(const PanTiltModel& model, const AimResult& result) {
+  std::string warning;
+  for (const auto& [name, map, pulse_us] :
+       {std::tuple{"pan", &model.pan_servo, result.pan_us}, std::tuple{"tilt", &model.tilt_servo, result.tilt_us}}) {
+    if (map->pulse_calibrated(pulse_us)) continue;
+    char text[240];
+    std::snprintf(text, sizeof text,
+                  "%s%s pulse %.1f us lies outside the pulses the calibration saw (%.1f..%.1f us): its map is "
+                  "extrapolated there; a board station there would calibrate it",
+                  warning.empty() ? "" : "; ", name, pulse_us, map->calibrated_low_us(), map->calibrated_high_us());
+    warning += text;
+  }
+  return warning;
+}
+
+}  // namespace
+
 AimResult aim(const PanTiltModel& model, const Eigen::Vector3d& target_world_m,
               const AimOptions& options) {
   if (!target_world_m.allFinite()) {
@@ -376,15 +398,20 @@ AimResult aim(const PanTiltModel& model, const Eigen::Vector3d& target_world_m,
   }
   const Eigen::Vector3d ray =
       options.pixel ? model.camera.ray(*options.pixel) : Eigen::Vector3d::UnitZ().eval();
+  AimResult result;
   switch (options.solver) {
     case AimSolver::jacobian_transpose:
-      return aim_detail::aim_jacobian_transpose(model, ray, target_world_m);
+      result = aim_detail::aim_jacobian_transpose(model, ray, target_world_m);
+      break;
     case AimSolver::ideal:
-      return aim_detail::aim_ideal(model, ray, target_world_m, options);
+      result = aim_detail::aim_ideal(model, ray, target_world_m, options);
+      break;
     case AimSolver::newton:
+      result = aim_detail::aim_newton(model, ray, target_world_m, options);
       break;
   }
-  return aim_detail::aim_newton(model, ray, target_world_m, options);
+  if (result.status == AimStatus::ok) result.warning = extrapolation_warning(model, result);
+  return result;
 }
 
 TrackResult track(const PanTiltModel& model, const JointAngles& current,

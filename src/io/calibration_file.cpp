@@ -55,7 +55,15 @@ ServoMap read_servo(const YamlReader& reader, const YAML::Node& joint, const std
     what << backlash_us << " must be at least 0 and below a quarter of the range " << (max_us - min_us) << " us";
     reader.fail(joint["backlash_us"], name + ".backlash_us", what.str());
   }
-  return ServoMap(rest_us, gain, min_us, max_us, backlash_us);
+  const ServoMap map(rest_us, gain, min_us, max_us, backlash_us);
+  if (!joint["calibrated_us"]) return map;  // older files, nominal maps
+  const std::vector<double> range = reader.numbers(joint, name, "calibrated_us", 2);
+  if (!(range[0] <= range[1])) {
+    std::ostringstream what;
+    what << range[0] << ".." << range[1] << " must rise (the lowest and highest pulse the calibration saw)";
+    reader.fail(joint["calibrated_us"], name + ".calibrated_us", what.str());
+  }
+  return map.with_calibrated_range(range[0], range[1]);
 }
 
 void emit_vector(YAML::Emitter& out, const Eigen::Vector3d& v) {
@@ -74,6 +82,10 @@ void emit_joint(YAML::Emitter& out, const char* name, const RotationAxis& axis, 
   out << YAML::Key << "min_us" << YAML::Value << shortest_decimal(servo.min_us());
   out << YAML::Key << "max_us" << YAML::Value << shortest_decimal(servo.max_us());
   if (servo.backlash_us() > 0.0) out << YAML::Key << "backlash_us" << YAML::Value << shortest_decimal(servo.backlash_us());
+  if (std::isfinite(servo.calibrated_low_us())) {
+    out << YAML::Key << "calibrated_us" << YAML::Value << YAML::Flow << YAML::BeginSeq
+        << shortest_decimal(servo.calibrated_low_us()) << shortest_decimal(servo.calibrated_high_us()) << YAML::EndSeq;
+  }
   if (estimate) {
     const auto optional_number = [&](const char* key, double value) {
       if (std::isfinite(value)) out << YAML::Key << key << YAML::Value << shortest_decimal(value);

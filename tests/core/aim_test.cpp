@@ -316,3 +316,28 @@ TEST(Aim, TrackingAimsAtWhatThePixelSawAtDepth) {
 
 }  // namespace
 }  // namespace pantilt
+
+namespace pantilt {
+namespace {
+
+// A pulse beyond the pulses the calibration saw: the aim is made (status ok) with a warning
+// naming the servo, its pulse and the range; inside it, or with the range unknown, none.
+TEST(Aim, APulseOutsideTheCalibratedRangeIsAimedWithAWarning) {
+  PanTiltModel model = sim::paper_model();
+  const Eigen::Vector3d far_right(1.8, 0.0, 2.0);  // about 42 deg of pan
+  const AimResult unknown = aim(model, far_right);
+  ASSERT_EQ(unknown.status, AimStatus::ok);
+  EXPECT_TRUE(unknown.warning.empty());
+  model.pan_servo = model.pan_servo.with_calibrated_range(1280.0, 1720.0);
+  model.tilt_servo = model.tilt_servo.with_calibrated_range(1380.0, 1620.0);
+  const AimResult outside = aim(model, far_right);
+  ASSERT_EQ(outside.status, AimStatus::ok);
+  EXPECT_EQ(outside.pan_us, unknown.pan_us);
+  EXPECT_NE(outside.warning.find("pan pulse"), std::string::npos) << outside.warning;
+  EXPECT_NE(outside.warning.find("(1280.0..1720.0 us): its map is extrapolated there"), std::string::npos) << outside.warning;
+  EXPECT_EQ(outside.warning.find("tilt"), std::string::npos) << outside.warning;
+  EXPECT_TRUE(aim(model, Eigen::Vector3d(0.2, 0.1, 2.0)).warning.empty());
+}
+
+}  // namespace
+}  // namespace pantilt

@@ -77,6 +77,28 @@ TEST(CalibrationFile, BacklashRoundTripsAndIsOptional) {
   EXPECT_EQ(read.tilt_servo.backlash_us(), 0.0);  // absent: none
 }
 
+// The pulses each servo was calibrated over: written when known, read back exactly, optional
+// (older files and nominal maps have none); a range that falls is refused naming the field.
+TEST(CalibrationFile, TheCalibratedPulseRangeRoundTripsAndIsOptional) {
+  PanTiltModel model = sim::paper_model();
+  model.pan_servo = model.pan_servo.with_calibrated_range(863.5, 2153);
+  const std::string text = format_calibration({model});
+  EXPECT_NE(text.find("  calibrated_us: [863.5, 2153]\n"), std::string::npos) << text;
+  const PanTiltModel read = parse_calibration(text, "test.yaml").model;
+  EXPECT_EQ(read.pan_servo.calibrated_low_us(), 863.5);
+  EXPECT_EQ(read.pan_servo.calibrated_high_us(), 2153.0);
+  EXPECT_TRUE(std::isnan(read.tilt_servo.calibrated_low_us()));
+  EXPECT_TRUE(read.tilt_servo.pulse_calibrated(2400.0));  // unknown: no warning
+  std::string bad = text;
+  bad.replace(bad.find("[863.5, 2153]"), 13, "[2153, 863.5]");
+  try {
+    parse_calibration(bad, "test.yaml");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(std::regex_search(e.what(), std::regex("test.yaml:\\d+: pan.calibrated_us: 2153..863.5 must rise"))) << e.what();
+  }
+}
+
 TEST(CalibrationFile, WritesAtomicallyAndReadsBack) {
   const testing::TempDir dir;
   const std::filesystem::path path = dir.path() / "calib.yaml";

@@ -82,6 +82,9 @@ struct AimResult {
   int iterations = 0;
   /// Why, when status is not ok.
   std::string message;
+  /// With status ok: a pulse lies outside the pulses the calibration saw that servo at
+  /// (ServoMap::pulse_calibrated), where its map is extrapolated; empty otherwise.
+  std::string warning;
 };
 
 AimResult aim(const PanTiltModel& model, const Eigen::Vector3d& target_world_m,

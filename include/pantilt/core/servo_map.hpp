@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -73,6 +74,27 @@ class ServoMap {
 
   bool pulse_within_limits(double pulse_us) const { return pulse_us >= min_us_ && pulse_us <= max_us_; }
 
+  /// The pulses a calibration saw this servo at (its sweep's lowest and highest): beyond them
+  /// the map is extrapolated. NaN when unknown (a nominal map, an older calibration file).
+  double calibrated_low_us() const { return calibrated_low_us_; }
+  double calibrated_high_us() const { return calibrated_high_us_; }
+  /// A copy that knows its calibrated pulses. Throws InputError unless low <= high, finite.
+  ServoMap with_calibrated_range(double low_us, double high_us) const {
+    if (!(std::isfinite(low_us) && std::isfinite(high_us) && low_us <= high_us)) {
+      std::ostringstream problem;
+      problem << "ServoMap: the calibrated range " << low_us << ".." << high_us << " us must be finite and rise";
+      throw InputError(problem.str());
+    }
+    ServoMap map = *this;
+    map.calibrated_low_us_ = low_us;
+    map.calibrated_high_us_ = high_us;
+    return map;
+  }
+  /// Whether the map was calibrated at `pulse_us` (true when the range is unknown).
+  bool pulse_calibrated(double pulse_us) const {
+    return !(pulse_us < calibrated_low_us_) && !(pulse_us > calibrated_high_us_);
+  }
+
   /// The pulse for an angle, rounded to the firmware's 0.5 us step.
   double quantised_pulse_us(double angle_rad) const { return quantise_pulse_us(pulse_us(angle_rad)); }
 
@@ -109,6 +131,8 @@ class ServoMap {
   double min_us_;
   double max_us_;
   double backlash_us_ = 0.0;
+  double calibrated_low_us_ = std::numeric_limits<double>::quiet_NaN();
+  double calibrated_high_us_ = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// The take-up move before commanding `pulse_us` (a pulse from pulse_from_below_us) when the
