@@ -17,7 +17,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <opencv2/calib3d.hpp>
 #include <vector>
 
 #include "pantilt/calib/calibrate.hpp"
@@ -90,41 +89,6 @@ vision::DatasetCorners detected(const std::vector<sim::FrameObservation>& sweep)
   return found;
 }
 
-/// calibrateCamera on the sweep's pixels started from `start` (CALIB_USE_INTRINSIC_GUESS, k3
-/// held): Zhang's model at its best, every view with its own pose.
-PinholeCamera calibrate_camera_from(const std::vector<sim::FrameObservation>& sweep, const Checkerboard& board,
-                                    const PinholeCamera& start) {
-  std::vector<cv::Point3f> object;
-  for (int r = 0; r < board.rows; ++r) {
-    for (int c = 0; c < board.cols; ++c) {
-      const Eigen::Vector3d x = board.corner_m(r, c);
-      object.emplace_back(float(x.x()), float(x.y()), float(x.z()));
-    }
-  }
-  std::vector<std::vector<cv::Point3f>> objects;
-  std::vector<std::vector<cv::Point2f>> images;
-  for (const sim::FrameObservation& f : sweep) {
-    std::vector<cv::Point2f> image;
-    for (const sim::CornerObservation& c : f.corners) image.emplace_back(float(c.pixel.x()), float(c.pixel.y()));
-    objects.push_back(object);
-    images.push_back(image);
-  }
-  cv::Mat k = (cv::Mat_<double>(3, 3) << start.fx, 0, start.cx, 0, start.fy, start.cy, 0, 0, 1);
-  cv::Mat distortion(1, 5, CV_64F);
-  for (int i = 0; i < 5; ++i) distortion.at<double>(i) = start.distortion[std::size_t(i)];
-  std::vector<cv::Mat> rvecs;
-  std::vector<cv::Mat> tvecs;
-  cv::calibrateCamera(objects, images, cv::Size(start.width, start.height), k, distortion, rvecs, tvecs,
-                      cv::CALIB_USE_INTRINSIC_GUESS | cv::CALIB_FIX_K3);
-  PinholeCamera camera = start;
-  camera.fx = k.at<double>(0, 0);
-  camera.fy = k.at<double>(1, 1);
-  camera.cx = k.at<double>(0, 2);
-  camera.cy = k.at<double>(1, 2);
-  for (int i = 0; i < 5; ++i) camera.distortion[std::size_t(i)] = distortion.at<double>(i);
-  return camera;
-}
-
 calib::Result fit(const calib::Input& input, calib::Method method, calib::Intrinsics intrinsics = calib::Intrinsics::fixed) {
   calib::Options options;
   options.method = method;
@@ -157,7 +121,10 @@ int main(int argc, char** argv) {
     const vision::IntrinsicsEstimate zhang =
         vision::estimate_intrinsics(detected(sweep), s.board, s.truth.camera.width, s.truth.camera.height);
     opencv.add(zhang.camera, s.truth.camera);
-    opencv_from_truth.add(calibrate_camera_from(sweep, s.board, s.truth.camera), s.truth.camera);
+    opencv_from_truth.add(vision::estimate_intrinsics(detected(sweep), s.board, s.truth.camera.width, s.truth.camera.height,
+                                                      &s.truth.camera)
+                              .camera,
+                          s.truth.camera);
     // As the pipeline does: the PnP corners (the rigid start) from the estimated camera.
     sim::Scenario believed = s;
     believed.truth.camera = zhang.camera;

@@ -210,7 +210,8 @@ std::vector<io::DatasetCorner> DatasetCorners::all_corners() const {
   return corners;
 }
 
-IntrinsicsEstimate estimate_intrinsics(const DatasetCorners& found, const Checkerboard& board, int width, int height) {
+IntrinsicsEstimate estimate_intrinsics(const DatasetCorners& found, const Checkerboard& board, int width, int height,
+                                       const PinholeCamera* start) {
   std::vector<cv::Point3f> object;
   for (int r = 0; r < board.rows; ++r) {
     for (int c = 0; c < board.cols; ++c) {
@@ -234,11 +235,18 @@ IntrinsicsEstimate estimate_intrinsics(const DatasetCorners& found, const Checke
   }
   cv::Mat k;
   cv::Mat distortion;
+  int flags = cv::CALIB_FIX_K3;
+  if (start != nullptr) {
+    k = (cv::Mat_<double>(3, 3) << start->fx, 0, start->cx, 0, start->fy, start->cy, 0, 0, 1);
+    distortion = cv::Mat(1, 5, CV_64F);
+    for (int i = 0; i < 5; ++i) distortion.at<double>(i) = start->distortion[std::size_t(i)];
+    flags |= cv::CALIB_USE_INTRINSIC_GUESS;
+  }
   std::vector<cv::Mat> rvecs;
   std::vector<cv::Mat> tvecs;
   IntrinsicsEstimate estimate;
   estimate.rms_reprojection_px =
-      cv::calibrateCamera(objects, images, cv::Size(width, height), k, distortion, rvecs, tvecs, cv::CALIB_FIX_K3);
+      cv::calibrateCamera(objects, images, cv::Size(width, height), k, distortion, rvecs, tvecs, flags);
   estimate.frames = int(images.size());
   estimate.camera.width = width;
   estimate.camera.height = height;

@@ -29,6 +29,30 @@ namespace fs = std::filesystem;
 using testing::run_tool;
 using testing::ToolRun;
 
+/// Each axis within `sigmas` of its reported 1-sigma of the truth (direction and point), and
+/// the pan gain too. Returns the largest point error, mm.
+double expect_axes_within(const io::Calibration& result, const PanTiltModel& truth, double sigmas) {
+  double worst_point_mm = 0.0;
+  if (!result.pan || !result.tilt) {
+    ADD_FAILURE() << "the calibration file has no sigmas";
+    return worst_point_mm;
+  }
+  for (const auto& [estimated, true_axis, estimate] :
+       {std::tuple{&result.model.pan_axis, &truth.pan_axis, &*result.pan},
+        std::tuple{&result.model.tilt_axis, &truth.tilt_axis, &*result.tilt}}) {
+    const double direction_deg = rad_to_deg(std::acos(std::min(1.0, estimated->direction().dot(true_axis->direction()))));
+    const double point_mm = (estimated->point() - true_axis->point()).norm() * 1e3;
+    std::cout << "axis: " << direction_deg / estimate->sigma_direction_deg << " and " << point_mm / estimate->sigma_point_mm
+              << " sigma (direction, point)\n";
+    EXPECT_LT(direction_deg, sigmas * estimate->sigma_direction_deg);
+    EXPECT_LT(point_mm, sigmas * estimate->sigma_point_mm);
+    worst_point_mm = std::max(worst_point_mm, point_mm);
+  }
+  EXPECT_LT(std::abs(result.model.pan_servo.gain_rad_per_us() / truth.pan_servo.gain_rad_per_us() - 1) * 100,
+            sigmas * result.pan->sigma_gain_pct);
+  return worst_point_mm;
+}
+
 TEST(PtCalibrateLive, TheSimulatedRigCalibratesItselfThroughTheSimulatedBoard) {
   testing::TempDir dir;
   const testing::FwsimProcess board(dir.path(), PT_FWSIM_PATH, PT_FIRMWARE_ELF);
@@ -53,17 +77,8 @@ TEST(PtCalibrateLive, TheSimulatedRigCalibratesItselfThroughTheSimulatedBoard) {
   // The sim camera's truth is saved with the dataset, as pt_sim saves it.
   // (to the last bits: the axis is canonicalised again when read)
   EXPECT_EIGEN_NEAR(io::read_calibration(dataset / "truth.yaml").model.pan_axis.point(), truth.pan_axis.point(), 1e-15);
-  ASSERT_TRUE(result.pan && result.tilt);
   // 4 sigma: a test that fails one run in ~15,000 per quantity by chance.
-  for (const auto& [estimated, true_axis, estimate] :
-       {std::tuple{&result.model.pan_axis, &truth.pan_axis, &*result.pan},
-        std::tuple{&result.model.tilt_axis, &truth.tilt_axis, &*result.tilt}}) {
-    const double direction_deg = rad_to_deg(std::acos(std::min(1.0, estimated->direction().dot(true_axis->direction()))));
-    EXPECT_LT(direction_deg, 4 * estimate->sigma_direction_deg);
-    EXPECT_LT((estimated->point() - true_axis->point()).norm() * 1e3, 4 * estimate->sigma_point_mm);
-  }
-  EXPECT_LT(std::abs(result.model.pan_servo.gain_rad_per_us() / truth.pan_servo.gain_rad_per_us() - 1) * 100,
-            4 * result.pan->sigma_gain_pct);
+  expect_axes_within(result, truth, 4.0);
   EXPECT_LT(std::abs(result.model.tilt_servo.gain_rad_per_us() / truth.tilt_servo.gain_rad_per_us() - 1) * 100,
             4 * result.tilt->sigma_gain_pct);
   // The preset's servos have 3 us of backlash; the session's sweep shows it both ways.
@@ -115,18 +130,7 @@ TEST(PtCalibrateLive, AWebcamWithoutIntrinsicsCalibratesItselfAndItsLens) {
               << " sigma)\n";
     EXPECT_LT(std::abs(estimated[i] - true_value[i]), 4 * sigma[i]) << "intrinsic " << i;
   }
-  for (const auto& [estimated_axis, true_axis, estimate] :
-       {std::tuple{&result.model.pan_axis, &truth.pan_axis, &*result.pan},
-        std::tuple{&result.model.tilt_axis, &truth.tilt_axis, &*result.tilt}}) {
-    const double direction_deg =
-        rad_to_deg(std::acos(std::min(1.0, estimated_axis->direction().dot(true_axis->direction()))));
-    const double point_mm = (estimated_axis->point() - true_axis->point()).norm() * 1e3;
-    std::cout << "axis: " << direction_deg / estimate->sigma_direction_deg << " and " << point_mm / estimate->sigma_point_mm
-              << " sigma (direction, point)\n";
-    EXPECT_LT(direction_deg, 4 * estimate->sigma_direction_deg);
-    EXPECT_LT(point_mm, 4 * estimate->sigma_point_mm);
-    EXPECT_LT(point_mm, 1.5);
-  }
+  EXPECT_LT(expect_axes_within(result, truth, 4.0), 1.5);
 }
 
 // Two board stations in one session: after the first sweep the session asks for the board to
@@ -160,17 +164,7 @@ TEST(PtCalibrateLive, ASecondBoardStationIsFoundAndSwept) {
   for (std::size_t at = truth_text.find("{frame: "); at != std::string::npos; at = truth_text.find("{frame: ", at + 1)) ++true_frames;
   EXPECT_EQ(true_frames, saved.frames.size());
   const io::Calibration result = io::read_calibration(calib);
-  const PanTiltModel truth = io::read_calibration(dataset / "truth.yaml").model;
-  ASSERT_TRUE(result.pan && result.tilt);
-  for (const auto& [estimated_axis, true_axis, estimate] :
-       {std::tuple{&result.model.pan_axis, &truth.pan_axis, &*result.pan},
-        std::tuple{&result.model.tilt_axis, &truth.tilt_axis, &*result.tilt}}) {
-    EXPECT_LT(rad_to_deg(std::acos(std::min(1.0, estimated_axis->direction().dot(true_axis->direction())))),
-              4 * estimate->sigma_direction_deg);
-    EXPECT_LT((estimated_axis->point() - true_axis->point()).norm() * 1e3, 4 * estimate->sigma_point_mm);
-  }
-  EXPECT_LT(std::abs(result.model.pan_servo.gain_rad_per_us() / truth.pan_servo.gain_rad_per_us() - 1) * 100,
-            4 * result.pan->sigma_gain_pct);
+  expect_axes_within(result, io::read_calibration(dataset / "truth.yaml").model, 4.0);
 }
 
 TEST(PtCalibrateLive, BadInputExitsTwoAndABoardProblemFour) {

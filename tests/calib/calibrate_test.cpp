@@ -22,6 +22,16 @@
 namespace pantilt::calib {
 namespace {
 
+/// Axes to 1e-6 rad and 1 um, gains to 1e-6: what noise-free input gives back.
+void expect_recovered(const Result& r, const sim::Scenario& s, const std::string& where) {
+  EXPECT_LT(direction_error_deg(r.model.pan_axis, s.truth.pan_axis), rad_to_deg(1e-6)) << where;
+  EXPECT_LT(direction_error_deg(r.model.tilt_axis, s.truth.tilt_axis), rad_to_deg(1e-6)) << where;
+  EXPECT_LT(point_error_mm(r.model.pan_axis, s.truth.pan_axis), 1e-3) << where;
+  EXPECT_LT(point_error_mm(r.model.tilt_axis, s.truth.tilt_axis), 1e-3) << where;
+  EXPECT_NEAR(r.model.pan_servo.gain_rad_per_us() / s.truth.pan_servo.gain_rad_per_us(), 1.0, 1e-6) << where;
+  EXPECT_NEAR(r.model.tilt_servo.gain_rad_per_us() / s.truth.tilt_servo.gain_rad_per_us(), 1.0, 1e-6) << where;
+}
+
 TEST(Calibrate, NoiseFreeSweepsOfRandomRigsAreRecoveredExactly) {
   for (std::uint64_t seed = 0; seed < 20; ++seed) {
     const sim::Scenario s = without_servo_errors(sim::random_scenario(seed));
@@ -95,12 +105,7 @@ TEST(Calibrate, SeveralBoardStationsAreRecoveredExactlyFromNoiseFreeCorners) {
       options.method = method;
       const Result r = calibrate(input, options);
       const std::string where = s.name + " seed " + std::to_string(s.seed) + " " + to_string(method);
-      EXPECT_LT(direction_error_deg(r.model.pan_axis, s.truth.pan_axis), rad_to_deg(1e-6)) << where;
-      EXPECT_LT(direction_error_deg(r.model.tilt_axis, s.truth.tilt_axis), rad_to_deg(1e-6)) << where;
-      EXPECT_LT(point_error_mm(r.model.pan_axis, s.truth.pan_axis), 1e-3) << where;
-      EXPECT_LT(point_error_mm(r.model.tilt_axis, s.truth.tilt_axis), 1e-3) << where;
-      EXPECT_NEAR(r.model.pan_servo.gain_rad_per_us() / s.truth.pan_servo.gain_rad_per_us(), 1.0, 1e-6) << where;
-      EXPECT_NEAR(r.model.tilt_servo.gain_rad_per_us() / s.truth.tilt_servo.gain_rad_per_us(), 1.0, 1e-6) << where;
+      expect_recovered(r, s, where);
       EXPECT_EQ(r.frames_used, int(input.frames.size())) << where;
     }
   }
@@ -144,12 +149,7 @@ TEST(Calibrate, BundleRecoversAxesMapsAndIntrinsicsFromNoiseFreePixels) {
     options.intrinsics = Intrinsics::refine;
     const Result r = calibrate(input, options);
     const std::string where = "seed " + std::to_string(seed);
-    EXPECT_LT(direction_error_deg(r.model.pan_axis, s.truth.pan_axis), rad_to_deg(1e-6)) << where;
-    EXPECT_LT(direction_error_deg(r.model.tilt_axis, s.truth.tilt_axis), rad_to_deg(1e-6)) << where;
-    EXPECT_LT(point_error_mm(r.model.pan_axis, s.truth.pan_axis), 1e-3) << where;
-    EXPECT_LT(point_error_mm(r.model.tilt_axis, s.truth.tilt_axis), 1e-3) << where;
-    EXPECT_NEAR(r.model.pan_servo.gain_rad_per_us() / s.truth.pan_servo.gain_rad_per_us(), 1.0, 1e-6) << where;
-    EXPECT_NEAR(r.model.tilt_servo.gain_rad_per_us() / s.truth.tilt_servo.gain_rad_per_us(), 1.0, 1e-6) << where;
+    expect_recovered(r, s, where);
     const PinholeCamera& c = r.model.camera;
     const PinholeCamera& t = s.truth.camera;
     EXPECT_NEAR(c.fx / t.fx, 1.0, 1e-6) << where;

@@ -72,7 +72,9 @@ struct IntrinsicsEstimate {
   double rms_reprojection_px = 0.0;
   int frames = 0;
 };
-/// Throws InputError when fewer than 3 frames show the whole board.
-IntrinsicsEstimate estimate_intrinsics(const DatasetCorners& found, const Checkerboard& board, int width, int height);
+/// Throws InputError when fewer than 3 frames show the whole board. With `start`, Zhang's
+/// method starts from it (CALIB_USE_INTRINSIC_GUESS) instead of its own closed form.
+IntrinsicsEstimate estimate_intrinsics(const DatasetCorners& found, const Checkerboard& board, int width, int height,
+                                       const PinholeCamera* start = nullptr);
 
 }  // namespace pantilt::vision
