@@ -143,6 +143,7 @@ struct ServoFit {
   /// The servo's own angle variance (the residuals' scatter less the angles' estimation
   /// variance), at least the latter: the refinement's prior is never far firmer than the data.
   double servo_variance = 0.0;
+  std::vector<ServoSample> samples;  ///< the free moves against the fitted map
 };
 
 /// Whether the servo's moves came from both sides (then its backlash is estimated).
@@ -196,6 +197,14 @@ ServoFit fit_servo(const Moves& all, double rest_us, const detail::FitCovariance
   fit.backlash_us = both_ways && x[0] != 0.0 ? 2 * x[1] / x[0] : 0.0;
   fit.h_rad = both_ways ? x[1] : 0.0;
   fit.both_ways = both_ways;
+  const Eigen::VectorXd residuals = b - a * x;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Move& m = *free[std::size_t(i)];
+    // The station's offset (its column's coefficient, with the column's sign) added back.
+    double offset = 0.0;
+    for (Eigen::Index c = map_parameters; c < parameters; ++c) offset += a(i, c) * x[c];
+    fit.samples.push_back({m.pulse_us, m.approach, m.station, m.angle_rad - offset, residuals[i]});
+  }
   // Floored by the angles' variance from the noise model alone (unscaled: noise-free input
   // would otherwise give a zero sigma).
   fit.servo_variance = std::max(servo_variance, angle_variances.segment(first_angle, n).mean());
@@ -616,6 +625,7 @@ RigidFit calibrate_rigid(const Input& input, const SweepSplit& sweeps, const Opt
   for (std::size_t j = 0; j < 2; ++j) {
     const JointFit& joint = joints[j];
     const ServoFit servo = fit_servo(joint.moves, joint.rest_us(), covariance, angle_variances, first_angle[j], factor);
+    result.servo_samples[j] = servo.samples;
     fit.servo_priors[j] = {servo.gain, servo.h_rad, servo.both_ways, std::sqrt(servo.servo_variance)};
     if (!refine) {
       *maps[j] = servo_map(*joint.view.nominal, servo.gain, servo.backlash_us);
@@ -810,6 +820,7 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
   for (std::size_t j = 0; j < 2; ++j) {
     const ServoFit servo =
         fit_servo(joints[j].moves, joints[j].rest_us(), covariance, angle_variances, first_angle[j], factor);
+    result.servo_samples[j] = servo.samples;
     *maps[j] = servo_map(*joints[j].view.nominal, servo.gain, servo.backlash_us);
     uncertainties[j]->gain_pct = 100 * servo.gain_sigma / servo.gain;
   }

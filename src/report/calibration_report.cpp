@@ -2,11 +2,13 @@
 // projected sweep arcs of five corners (the board's four outer corners and its centre) over
 // the observed positions, the two axes' projections; on the right the per-frame RMS bars and
 // the residual histogram; below, the summary and the axes' views; at the bottom the image's
-// coverage by the sweep's corners with their residual vectors, magnified.
+// coverage by the sweep's corners with their residual vectors, magnified, and beside it each
+// servo's recovered angles less its fitted line.
 #include "pantilt/report/calibration_report.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -15,6 +17,7 @@
 
 #include "pantilt/core/error.hpp"
 #include "pantilt/core/sweeps.hpp"
+#include "pantilt/core/units.hpp"
 #include "pantilt/io/atomic_file.hpp"
 
 namespace pantilt::report {
@@ -158,6 +161,48 @@ void draw_coverage(cv::Mat& canvas, const calib::Input& input, const calib::Resu
   text(canvas, caption.str(), cv::Point(area.x + 8, area.y + area.height - 10), 0.42);
 }
 
+/// Each servo's recovered move angles less its fitted straight map, against the pulse: a bow
+/// or ripple the line misses shows as a curve, noise as scatter. One colour per board
+/// station; filled dots arrived from below, rings from above. Pan above, tilt below.
+void draw_servo_maps(cv::Mat& canvas, const calib::Result& result, const cv::Rect& area) {
+  const cv::Scalar station_colour[] = {{170, 110, 30}, {40, 120, 255}, {60, 170, 60}, {160, 60, 160}, {40, 40, 200}};
+  const int half = area.height / 2;
+  for (int j = 0; j < 2; ++j) {
+    const std::vector<calib::ServoSample>& samples = result.servo_samples[std::size_t(j)];
+    const cv::Rect plot(area.x + 60, area.y + j * half + 28, area.width - 80, half - 72);
+    std::ostringstream title;
+    title << (j == 0 ? "pan" : "tilt") << " servo: recovered angle less the fitted line (mdeg) against the pulse";
+    text(canvas, title.str(), cv::Point(plot.x - 50, plot.y - 10), 0.42);
+    cv::rectangle(canvas, plot, kInk, 1);
+    if (samples.empty()) continue;
+    double low = HUGE_VAL;
+    double high = -HUGE_VAL;
+    double spread = 1e-9;
+    for (const calib::ServoSample& s : samples) {
+      low = std::min(low, s.pulse_us);
+      high = std::max(high, s.pulse_us);
+      spread = std::max(spread, std::abs(rad_to_deg(s.residual_rad) * 1e3));
+    }
+    if (!(high > low)) high = low + 1.0;
+    const double top = spread * 1.15;
+    const auto at = [&](double pulse_us, double residual_mdeg) {
+      return cv::Point(plot.x + int((pulse_us - low) / (high - low) * plot.width),
+                       plot.y + int((0.5 - residual_mdeg / (2 * top)) * plot.height));
+    };
+    cv::line(canvas, at(low, 0.0), at(high, 0.0), cv::Scalar(150, 150, 150), 1);
+    for (const calib::ServoSample& s : samples) {
+      const cv::Scalar& colour = station_colour[std::size_t(std::clamp(s.station, 0, 4))];
+      cv::circle(canvas, at(s.pulse_us, rad_to_deg(s.residual_rad) * 1e3), 3, colour, s.approach < 0 ? 1 : cv::FILLED,
+                 cv::LINE_AA);
+    }
+    char scale[96];
+    std::snprintf(scale, sizeof scale, "+-%.3g mdeg; %.1f..%.1f us", top, low, high);
+    text(canvas, scale, cv::Point(plot.x, plot.y + plot.height + 16), 0.42);
+  }
+  text(canvas, "colour: board station (0 blue, 1 orange, 2 green, ...); ring: arrived from above",
+       cv::Point(area.x + 10, area.y + area.height - 4), 0.42);
+}
+
 /// Both axes where they pass the camera, in two orthographic views of the rest camera frame
 /// (top: x right, z up the page; side: z right, y down), +-250 mm about the optical centre:
 /// each axis as a line with its point closest to the optical centre, the camera as a wedge.
@@ -256,7 +301,7 @@ cv::Mat draw_calibration_report(const calib::Input& input, const calib::Result& 
   std::istringstream stream(summary);
   for (std::string line; std::getline(stream, line);) lines.push_back(line);
   const int summary_height = std::max(22 * int(lines.size()), 240);
-  const int height = kTop + std::max(image_height, 540) + 20 + summary_height + 20 + image_height + 10;
+  const int height = kTop + std::max(image_height, 540) + 20 + summary_height + 20 + std::max(image_height, 400) + 10;
   cv::Mat canvas(height, kWidth, CV_8UC3, kPaper);
   text(canvas, std::string("pantilt calibration report: method ") + calib::to_string(result.method), cv::Point(10, 27), 0.7);
   draw_image_panel(canvas, input, result, rest_image, scale);
@@ -267,7 +312,9 @@ cv::Mat draw_calibration_report(const calib::Input& input, const calib::Result& 
     text(canvas, line, cv::Point(10, y), 0.5);
     y += 22;
   }
-  draw_coverage(canvas, input, result, cv::Point(0, kTop + std::max(image_height, 540) + 20 + summary_height + 20), scale);
+  const int bottom = kTop + std::max(image_height, 540) + 20 + summary_height + 20;
+  draw_coverage(canvas, input, result, cv::Point(0, bottom), scale);
+  draw_servo_maps(canvas, result, cv::Rect(kImageWidth, bottom, kWidth - kImageWidth, std::max(image_height, 400)));
   return canvas;
 }
 

@@ -107,6 +107,14 @@ TEST(Calibrate, SeveralBoardStationsAreRecoveredExactlyFromNoiseFreeCorners) {
       const std::string where = s.name + " seed " + std::to_string(s.seed) + " " + to_string(method);
       expect_recovered(r, s, where);
       EXPECT_EQ(r.frames_used, int(input.frames.size())) << where;
+      // Every pan move, both stations', on the one straight map once the offset is added back.
+      bool second_station = false;
+      for (const ServoSample& sample : r.servo_samples[0]) {
+        EXPECT_NEAR(sample.residual_rad, 0.0, 1e-8) << where << " pulse " << sample.pulse_us;
+        EXPECT_NEAR(sample.angle_rad, s.truth.pan_servo.angle_rad(sample.pulse_us), 1e-8) << where;
+        second_station = second_station || sample.station == 1;
+      }
+      EXPECT_TRUE(second_station) << where;
     }
   }
 }

@@ -150,6 +150,16 @@ struct FrameResidual {
   std::vector<Eigen::Vector2d> corner_residual_px;
 };
 
+/// One servo move as the fit recovered it, against the servo's fitted map (rigid, refined,
+/// bundle): for the report's servo plots, and to see whether a straight map fits.
+struct ServoSample {
+  double pulse_us = 0.0;
+  double approach = 0.0;  ///< +1 from below, -1 from above
+  int station = 0;
+  double angle_rad = 0.0;     ///< recovered (a station's pan offset added back)
+  double residual_rad = 0.0;  ///< recovered less the fitted map
+};
+
 struct Result {
   /// The servo maps carry the estimated backlash (0 when every move came from one side, and
   /// for linear and joint).
@@ -172,6 +182,8 @@ struct Result {
   /// What the data say against the input, for the user (e.g. intrinsics that do not fit).
   std::vector<std::string> warnings;
   std::vector<FrameResidual> frames;
+  /// Each servo's moves (pan, tilt), in move order; empty for linear and joint.
+  std::array<std::vector<ServoSample>, 2> servo_samples;
   int iterations = 0;
 };
 
