@@ -641,41 +641,33 @@ RigidFit calibrate_rigid(const Input& input, const SweepSplit& sweeps, const Opt
   return fit;
 }
 
-/// Each station's board pose in the world from its corners' world positions (the rigid
-/// fit's): the rigid motion taking the board's geometry onto them (Umeyama, no scale), as
-/// angle-axis and translation.
-std::map<int, std::array<double, 6>> board_poses(const Input& input, const WorldCorners& world) {
-  std::map<int, std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>> pairs;  // board, world
-  for (const auto& [key, x] : world) pairs[key[0]].emplace_back(input.rig.board.corner_m(key[1], key[2]), x);
-  std::map<int, std::array<double, 6>> poses;
-  for (const auto& [station, corners] : pairs) {
-    Eigen::Matrix3Xd board(3, Eigen::Index(corners.size()));
-    Eigen::Matrix3Xd measured(3, Eigen::Index(corners.size()));
-    for (std::size_t i = 0; i < corners.size(); ++i) {
-      board.col(Eigen::Index(i)) = corners[i].first;
-      measured.col(Eigen::Index(i)) = corners[i].second;
-    }
-    const Eigen::Matrix4d world_T_board = Eigen::umeyama(board, measured, false);
-    const Eigen::AngleAxisd rotation(Eigen::Matrix3d(world_T_board.topLeftCorner<3, 3>()));
-    const Eigen::Vector3d w = rotation.angle() * rotation.axis();
-    poses[station] = {w.x(), w.y(), w.z(), world_T_board(0, 3), world_T_board(1, 3), world_T_board(2, 3)};
-  }
-  return poses;
-}
-
-/// The board's pose at rest from the rest frame's measured corners (see board_poses).
-std::array<double, 6> board_pose_at_rest(const Input& input, int rest) {
-  const std::vector<CornerMeasurement>& corners = input.frames[std::size_t(rest)].corners;
-  Eigen::Matrix3Xd board(3, Eigen::Index(corners.size()));
+/// The rigid motion taking the board's corners (row, col) onto their measured positions
+/// (Umeyama, no scale), as angle-axis and translation.
+std::array<double, 6> board_pose(const Checkerboard& board, const std::vector<std::pair<Eigen::Vector2i, Eigen::Vector3d>>& corners) {
+  Eigen::Matrix3Xd model(3, Eigen::Index(corners.size()));
   Eigen::Matrix3Xd measured(3, Eigen::Index(corners.size()));
   for (std::size_t i = 0; i < corners.size(); ++i) {
-    board.col(Eigen::Index(i)) = input.rig.board.corner_m(corners[i].row, corners[i].col);
-    measured.col(Eigen::Index(i)) = corners[i].camera_m;
+    model.col(Eigen::Index(i)) = board.corner_m(corners[i].first[0], corners[i].first[1]);
+    measured.col(Eigen::Index(i)) = corners[i].second;
   }
-  const Eigen::Matrix4d world_T_board = Eigen::umeyama(board, measured, false);
+  const Eigen::Matrix4d world_T_board = Eigen::umeyama(model, measured, false);
   const Eigen::AngleAxisd rotation(Eigen::Matrix3d(world_T_board.topLeftCorner<3, 3>()));
   const Eigen::Vector3d w = rotation.angle() * rotation.axis();
   return {w.x(), w.y(), w.z(), world_T_board(0, 3), world_T_board(1, 3), world_T_board(2, 3)};
+}
+
+/// Each station's board pose in the world from its corners' world positions (the rigid
+/// fit's), and station 0's from the rest frame's measured corners, which define the world.
+std::map<int, std::array<double, 6>> board_poses(const Input& input, const WorldCorners& world, int rest) {
+  std::map<int, std::vector<std::pair<Eigen::Vector2i, Eigen::Vector3d>>> corners;  // (row, col), world
+  for (const auto& [key, x] : world) corners[key[0]].emplace_back(Eigen::Vector2i(key[1], key[2]), x);
+  corners[0].clear();
+  for (const CornerMeasurement& c : input.frames[std::size_t(rest)].corners) {
+    corners[0].emplace_back(Eigen::Vector2i(c.row, c.col), c.camera_m);
+  }
+  std::map<int, std::array<double, 6>> poses;
+  for (const auto& [station, seen] : corners) poses[station] = board_pose(input.rig.board, seen);
+  return poses;
 }
 
 /// The bundle fit (calibrate.hpp), started from the rigid fit's lines and angles: every
@@ -702,8 +694,7 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
   std::array<JointFit, 2> joints{JointFit{views[0], rigid.moves[0]}, JointFit{views[1], rigid.moves[1]}};
   const std::array<const RotationAxis*, 2> axes{&rigid.result.model.pan_axis, &rigid.result.model.tilt_axis};
   for (std::size_t j = 0; j < 2; ++j) add_line(problem, joints[j].line, {axes[j]->direction(), axes[j]->point()});
-  std::map<int, std::array<double, 6>> boards = board_poses(input, rigid.world);
-  boards[0] = board_pose_at_rest(input, sweeps.rest);
+  std::map<int, std::array<double, 6>> boards = board_poses(input, rigid.world, sweeps.rest);
   const PinholeCamera& given = input.rig.camera;
   std::array<double, 9> camera{given.fx, given.fy, given.cx, given.cy, given.distortion[0], given.distortion[1],
                                given.distortion[2], given.distortion[3], given.distortion[4]};
