@@ -65,7 +65,7 @@ class SimCamera : public Camera {
   CapturedFrame grab() override {
     const auto [pan_us, tilt_us] = pulses_us_();
     const JointAngles settled = rig_.move_to(pan_us, tilt_us);
-    seen_.push_back(sim::observe_frame(station_ == 0 ? scenario_ : sim::at_station(scenario_, station_), int(seen_.size()),
+    seen_.push_back(sim::observe_frame(board_at_, int(seen_.size()),
                                        pan_us, tilt_us, settled, sim::kLiveCornerStream));
     seen_.back().station = station_;
     const sim::RenderedFrame rendered = sim::render_frame(scenario_, seen_.back(), rays_);
@@ -80,6 +80,7 @@ class SimCamera : public Camera {
   }
   bool move_board(int station) override {
     station_ = station;
+    board_at_ = sim::at_station(scenario_, station);
     return true;
   }
   std::string truth_yaml() const override { return sim::format_truth(scenario_, seen_); }
@@ -95,6 +96,7 @@ class SimCamera : public Camera {
   sim::RayMap rays_;
   std::vector<sim::FrameObservation> seen_;  ///< every frame grabbed, for truth.yaml
   int station_ = 0;                          ///< where the board stands (sim::station_board)
+  sim::Scenario board_at_ = scenario_;        ///< the scenario with its board there
 };
 
 }  // namespace

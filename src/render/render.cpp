@@ -40,7 +40,7 @@ class Scene {
   Scene(const Scenario& s, const FrameObservation& frame) : board_(s.board) {
     const Eigen::Isometry3d camera_T_world =
         s.truth.world_T_camera(frame.true_angles.pan_rad, frame.true_angles.tilt_rad).inverse();
-    const Eigen::Isometry3d camera_T_board = camera_T_world * station_board(s, frame.station);
+    const Eigen::Isometry3d camera_T_board = camera_T_world * frame.world_T_board;
     board_T_camera_ = camera_T_board.inverse();
     board_normal_ = camera_T_board.linear().col(2);
     board_offset_ = board_normal_.dot(camera_T_board.translation());

@@ -201,51 +201,26 @@ std::pair<SweepRange, SweepRange> station_zero_ranges(const Scenario& s) {
                      furthest_visible_pulse(s, false, s.truth.tilt_servo.max_us()), s.tilt_frames}};
 }
 
-/// Station 0's plan and each further station's: the board turned by a pan angle sees the same
-/// as station 0's board with pan that much less, so its ranges are station 0's moved by it.
-std::vector<std::pair<std::pair<double, double>, int>> sweep_poses(const Scenario& s);
-
-}  // namespace
-
-double station_pan_rad(const Scenario& s, int station) {
+/// The pan angle of `station`'s board, given station 0's pan range: neighbours share 10 deg.
+double station_pan_rad(const Scenario& s, const SweepRange& pan_range, int station) {
   if (station <= 0) return 0.0;
   const ServoMap& pan = s.truth.pan_servo;
-  const SweepRange range = station_zero_ranges(s).first;
-  const double step = std::max(deg_to_rad(5.0), pan.angle_rad(range.high_us) - pan.angle_rad(range.low_us) - deg_to_rad(10.0));
+  const double step =
+      std::max(deg_to_rad(5.0), pan.angle_rad(pan_range.high_us) - pan.angle_rad(pan_range.low_us) - deg_to_rad(10.0));
   return (station % 2 == 1 ? 1.0 : -1.0) * double((station + 1) / 2) * step;
 }
 
-Eigen::Isometry3d station_board(const Scenario& s, int station) {
-  if (station <= 0) return s.world_T_board;
+/// The board turned by `pan_rad` about the true pan axis.
+Eigen::Isometry3d board_turned(const Scenario& s, double pan_rad) {
   const RotationAxis& axis = s.truth.pan_axis;
   Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
-  turn.linear() = Eigen::AngleAxisd(station_pan_rad(s, station), axis.direction()).toRotationMatrix();
+  turn.linear() = Eigen::AngleAxisd(pan_rad, axis.direction()).toRotationMatrix();
   turn.translation() = axis.point() - turn.linear() * axis.point();
   return turn * s.world_T_board;
 }
 
-Scenario at_station(const Scenario& s, int station) {
-  Scenario moved = s;
-  moved.world_T_board = station_board(s, station);
-  return moved;
-}
-
-std::vector<std::pair<double, double>> sweep_pulses(const Scenario& s) {
-  std::vector<std::pair<double, double>> pulses;
-  for (const auto& pose : sweep_poses(s)) pulses.push_back(pose.first);
-  return pulses;
-}
-
-std::vector<int> sweep_stations(const Scenario& s) {
-  std::vector<int> stations;
-  for (const auto& pose : sweep_poses(s)) stations.push_back(pose.second);
-  return stations;
-}
-
-namespace {
-
-std::vector<std::pair<double, double>> station_zero_plan(const Scenario& s) {
-  const auto [pan, tilt] = station_zero_ranges(s);
+std::vector<std::pair<double, double>> station_zero_plan(const Scenario& s, const SweepRange& pan,
+                                                         const SweepRange& tilt) {
   const double pan_rest = s.truth.pan_servo.rest_us();
   const double tilt_rest = s.truth.tilt_servo.rest_us();
   const std::size_t cross = std::size_t(1 + s.pan_frames + s.tilt_frames);
@@ -261,24 +236,53 @@ std::vector<std::pair<double, double>> station_zero_plan(const Scenario& s) {
   }
 }
 
-std::vector<std::pair<std::pair<double, double>, int>> sweep_poses(const Scenario& s) {
-  std::vector<std::pair<std::pair<double, double>, int>> poses;
-  for (const auto& p : station_zero_plan(s)) poses.push_back({p, 0});
-  const ServoMap& pan = s.truth.pan_servo;
+}  // namespace
+
+std::vector<double> station_pan_rads(const Scenario& s) {
+  std::vector<double> pan_rad{0.0};
+  if (s.stations <= 1) return pan_rad;
+  const SweepRange pan_range = station_zero_ranges(s).first;
+  for (int station = 1; station < s.stations; ++station) pan_rad.push_back(station_pan_rad(s, pan_range, station));
+  return pan_rad;
+}
+
+Eigen::Isometry3d station_board(const Scenario& s, int station) {
+  if (station <= 0) return s.world_T_board;
+  return board_turned(s, station_pan_rad(s, station_zero_ranges(s).first, station));
+}
+
+Scenario at_station(const Scenario& s, int station) {
+  Scenario moved = s;
+  moved.world_T_board = station_board(s, station);
+  return moved;
+}
+
+std::vector<SweepPose> sweep_poses(const Scenario& s) {
+  // Station 0's plan and each further station's: the board turned by a pan angle sees the
+  // same as station 0's board with pan that much less, so its ranges are station 0's moved.
   const auto [pan_range, tilt_range] = station_zero_ranges(s);
+  std::vector<SweepPose> poses;
+  for (const auto& [pan_us, tilt_us] : station_zero_plan(s, pan_range, tilt_range)) poses.push_back({pan_us, tilt_us, 0});
+  const ServoMap& pan = s.truth.pan_servo;
   for (int station = 1; station < s.stations; ++station) {
     // The pan pulse that turns the camera onto this station's board, and its ranges about it,
     // within the servo's limits.
-    const double shift_us = station_pan_rad(s, station) / pan.gain_rad_per_us();
+    const double shift_us = station_pan_rad(s, pan_range, station) / pan.gain_rad_per_us();
     const auto clamp = [&](double pulse_us) { return quantise_pulse_us(std::clamp(pulse_us, pan.min_us(), pan.max_us())); };
     const double centre_us = clamp(pan.rest_us() + shift_us);
     const SweepRange moved{clamp(pan_range.low_us + shift_us), clamp(pan_range.high_us + shift_us), s.pan_frames};
-    for (const auto& p : sweep_plan(centre_us, s.truth.tilt_servo.rest_us(), moved, tilt_range)) poses.push_back({p, station});
+    for (const auto& [pan_us, tilt_us] : sweep_plan(centre_us, s.truth.tilt_servo.rest_us(), moved, tilt_range)) {
+      poses.push_back({pan_us, tilt_us, station});
+    }
   }
   return poses;
 }
 
-}  // namespace
+std::vector<std::pair<double, double>> sweep_pulses(const Scenario& s) {
+  std::vector<std::pair<double, double>> pulses;
+  for (const SweepPose& pose : sweep_poses(s)) pulses.push_back({pose.pan_us, pose.tilt_us});
+  return pulses;
+}
 
 SimulatedServo::SimulatedServo(const ServoMap& true_map, const ServoBehaviour& behaviour)
     : map_(true_map), behaviour_(behaviour), commanded_us_(true_map.rest_us()) {}
@@ -315,6 +319,7 @@ FrameObservation observe_frame(const Scenario& s, int frame_index, double pan_us
   frame.pan_us = pan_us;
   frame.tilt_us = tilt_us;
   frame.true_angles = true_angles;
+  frame.world_T_board = s.world_T_board;
   const PinholeCamera& camera = s.truth.camera;
   const Eigen::Isometry3d camera_T_board =
       s.truth.world_T_camera(true_angles.pan_rad, true_angles.tilt_rad).inverse() * s.world_T_board;
@@ -349,15 +354,17 @@ FrameObservation observe_frame(const Scenario& s, int frame_index, double pan_us
 
 std::vector<FrameObservation> observe_sweep(const Scenario& s) {
   SimulatedRig rig(s, kServoStream);
+  std::vector<Scenario> at;  // the scenario with its board at each station
+  for (const double pan_rad : station_pan_rads(s)) {
+    at.push_back(s);
+    at.back().world_T_board = board_turned(s, pan_rad);
+  }
   std::vector<FrameObservation> frames;
-  const std::vector<std::pair<double, double>> pulses = sweep_pulses(s);
-  const std::vector<int> stations = sweep_stations(s);
-  for (std::size_t k = 0; k < pulses.size(); ++k) {
-    const auto [pan_us, tilt_us] = pulses[k];
-    const JointAngles settled = rig.move_to(pan_us, tilt_us);
-    frames.push_back(observe_frame(stations[k] == 0 ? s : at_station(s, stations[k]), int(k), pan_us, tilt_us, settled,
+  for (const SweepPose& pose : sweep_poses(s)) {
+    const JointAngles settled = rig.move_to(pose.pan_us, pose.tilt_us);
+    frames.push_back(observe_frame(at[std::size_t(pose.station)], int(frames.size()), pose.pan_us, pose.tilt_us, settled,
                                    kCornerStream));
-    frames.back().station = stations[k];
+    frames.back().station = pose.station;
   }
   return frames;
 }

@@ -91,7 +91,8 @@ TEST(Scenario, FurtherStationsTurnTheBoardAboutThePanAxisAndShareTenDegrees) {
   for (Scenario s : {paper_scenario(1), desk_scenario(2), random_scenario(7)}) {
     s.stations = 3;
     const std::vector<FrameObservation> frames = observe_sweep(s);
-    const std::vector<int> stations = sweep_stations(s);
+    std::vector<int> stations;
+    for (const SweepPose& pose : sweep_poses(s)) stations.push_back(pose.station);
     ASSERT_EQ(frames.size(), stations.size());
     const std::size_t per_station = std::size_t(1 + s.pan_frames + s.tilt_frames);
     ASSERT_EQ(frames.size(), per_station * 3 + std::size_t(s.mixed_frames) * 1) << s.name;
@@ -110,7 +111,9 @@ TEST(Scenario, FurtherStationsTurnTheBoardAboutThePanAxisAndShareTenDegrees) {
     }
     EXPECT_NEAR(range[0].second - range[1].first, 10.0, 0.5) << s.name;  // station 1 to the right
     EXPECT_NEAR(range[2].second - range[0].first, 10.0, 0.5) << s.name;  // station 2 to the left
-    EXPECT_NEAR(rad_to_deg(station_pan_rad(s, 1)), -rad_to_deg(station_pan_rad(s, 2)), 1e-9);
+    const std::vector<double> pan_rad = station_pan_rads(s);
+    ASSERT_EQ(pan_rad.size(), 3u);
+    EXPECT_NEAR(rad_to_deg(pan_rad[1]), -rad_to_deg(pan_rad[2]), 1e-9);
   }
 }
 

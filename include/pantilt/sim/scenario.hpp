@@ -131,6 +131,7 @@ struct FrameObservation {
   JointAngles true_angles;  ///< where the servos really settled
   std::vector<CornerObservation> corners;  ///< row-major: index row * cols + col
   int station = 0;  ///< the board placement it sees (station_board)
+  Eigen::Isometry3d world_T_board = Eigen::Isometry3d::Identity();  ///< where that board stood
 };
 
 /// Stream numbers of the independent random parts of a scenario (random.hpp's stream): the
@@ -179,17 +180,25 @@ class SimulatedRig {
 FrameObservation observe_frame(const Scenario& scenario, int frame, double pan_us, double tilt_us,
                                const JointAngles& true_angles, std::uint64_t part);
 
-/// The commanded pulses of the sweep (rest, pan end to end, tilt end to end), ranges chosen so
-/// that the whole board, its white margin included, stays in the image with 1 % to spare;
-/// then each further station's (its pan pulse, its pan sweep, its tilt sweep there).
-std::vector<std::pair<double, double>> sweep_pulses(const Scenario& scenario);
-/// The station of each of sweep_pulses' poses.
-std::vector<int> sweep_stations(const Scenario& scenario);
+/// One pose of the sweep: the commanded pulses and the board station it looks at.
+struct SweepPose {
+  double pan_us = 0.0;
+  double tilt_us = 0.0;
+  int station = 0;
+};
 
-/// Where the board stands at `station` (0: world_T_board), and the pan angle it is turned by
-/// about the true pan axis (0 for station 0).
+/// The sweep (rest, pan end to end, tilt end to end), ranges chosen so that the whole board,
+/// its white margin included, stays in the image with 1 % to spare; then each further
+/// station's (its pan pulse, its pan sweep, its tilt sweep there).
+std::vector<SweepPose> sweep_poses(const Scenario& scenario);
+/// sweep_poses' commanded pulses alone.
+std::vector<std::pair<double, double>> sweep_pulses(const Scenario& scenario);
+
+/// The pan angle each station's board is turned by about the true pan axis (station 0: 0),
+/// one entry per station.
+std::vector<double> station_pan_rads(const Scenario& scenario);
+/// Where the board stands at `station` (0: world_T_board).
 Eigen::Isometry3d station_board(const Scenario& scenario, int station);
-double station_pan_rad(const Scenario& scenario, int station);
 /// The scenario with its board at `station`.
 Scenario at_station(const Scenario& scenario, int station);
 
