@@ -127,19 +127,27 @@ Moves moves_of(const Input& input, const JointView& joint, int rest) {
   return m;
 }
 
-/// angle = gain (pulse - rest) - h approach - offset(station), by least squares over the free
-/// moves; backlash = 2 h / gain; one offset per station whose angles are known only up to one
-/// (Moves::offset_stations). The gain's 1-sigma combines the servo's own scatter (deadband, jitter: the
-/// residuals) with the angles' estimation covariance from the fit, whose off-diagonal part
-/// (errors shared through the board's corners) the residuals cannot show. The moves' angles
-/// are the fit's eliminated blocks from `first_angle` on; `variance_factor` scales the
-/// covariance.
+/// A servo's map as fitted to its moves' angles:
+///   angle = gain y + bend(y) - offset(station),   y = pulse - rest - approach backlash / 2
+/// (ServoMap: the curve bend(y) = sum_k c_k (y / scale)^(k + 2), none for a line; one offset
+/// per station whose angles are known only up to one, Moves::offset_stations), by least
+/// squares over the free moves (Gauss-Newton: the backlash enters through y). The number of
+/// curve terms, 0 (a line) to 4, is the one with the least Bayesian information criterion
+/// n ln(RSS / n) + p ln n over the moves, with at least 6 moves per parameter added. The
+/// sigmas combine the servo's own scatter (deadband, jitter: the residuals) with the angles'
+/// estimation covariance from the fit, whose off-diagonal part (errors shared through the
+/// board's corners) the residuals cannot show. The moves' angles are the fit's eliminated
+/// blocks from `first_angle` on; `variance_factor` scales the covariance.
 struct ServoFit {
   double gain = 0.0;
   double gain_sigma = 0.0;
   double backlash_us = 0.0;
-  double h_rad = 0.0;
   bool both_ways = false;
+  ServoCurve curve;  ///< empty: the data chose a line
+  /// The curve's largest departure from the tangent at rest (ServoMap::bend_extreme) and its
+  /// 1-sigma, rad (0 for a line).
+  double bend_rad = 0.0;
+  double bend_sigma_rad = 0.0;
   /// The servo's own angle variance (the residuals' scatter less the angles' estimation
   /// variance), at least the latter: the refinement's prior is never far firmer than the data.
   double servo_variance = 0.0;
@@ -157,31 +165,124 @@ bool ran_both_ways(const std::vector<Move>& moves) {
   return false;
 }
 
+/// The map's least-squares solution with `terms` curve terms: the parameters (gain, backlash
+/// when estimated, the curve's, the offsets), the Jacobian of the model at it and the residuals.
+struct MapSolution {
+  Eigen::VectorXd x;
+  Eigen::MatrixXd jacobian;
+  Eigen::VectorXd residuals;
+};
+
+class MapModel {
+ public:
+  MapModel(std::vector<const Move*> free, double rest_us, bool both_ways, const std::vector<int>& offset_stations, int terms,
+           double scale_us)
+      : free_(std::move(free)), rest_us_(rest_us), both_ways_(both_ways), offset_stations_(offset_stations),
+        terms_(terms), scale_us_(scale_us) {}
+
+  int parameters() const { return curve_column() + terms_ + int(offset_stations_.size()); }
+  int curve_column() const { return both_ways_ ? 2 : 1; }
+  int offset_column() const { return curve_column() + terms_; }
+
+  ServoCurve curve(const Eigen::VectorXd& x) const {
+    ServoCurve curve;
+    curve.scale_us = scale_us_;
+    for (int k = 0; k < terms_; ++k) curve.coefficients_rad.push_back(x[curve_column() + k]);
+    return curve;
+  }
+  double backlash_us(const Eigen::VectorXd& x) const { return both_ways_ ? x[1] : 0.0; }
+
+  /// Gauss-Newton from the line through rest of slope `gain_start`.
+  MapSolution solve(double gain_start) const {
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(parameters());
+    x[0] = gain_start;
+    MapSolution solution;
+    for (int iteration = 0; iteration < 20; ++iteration) {
+      evaluate(x, solution);
+      const Eigen::VectorXd step = solution.jacobian.colPivHouseholderQr().solve(solution.residuals);
+      x += step;
+      if (step.norm() <= 1e-12 * (1.0 + x.norm())) break;
+    }
+    evaluate(x, solution);
+    solution.x = x;
+    return solution;
+  }
+
+ private:
+  void evaluate(const Eigen::VectorXd& x, MapSolution& out) const {
+    const Eigen::Index n = Eigen::Index(free_.size());
+    out.jacobian = Eigen::MatrixXd::Zero(n, parameters());
+    out.residuals.resize(n);
+    const ServoCurve bend = curve(x);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const Move& m = *free_[std::size_t(i)];
+      const double y = m.pulse_us - rest_us_ - m.approach * backlash_us(x) / 2;
+      double model = x[0] * y + bend.bend_rad(y);
+      out.jacobian(i, 0) = y;
+      if (both_ways_) out.jacobian(i, 1) = -m.approach / 2 * (x[0] + bend.bend_slope_rad_per_us(y));
+      for (int k = 0; k < terms_; ++k) out.jacobian(i, curve_column() + k) = std::pow(y / scale_us_, k + 2);
+      for (std::size_t s = 0; s < offset_stations_.size(); ++s) {
+        if (m.station != offset_stations_[s]) continue;
+        out.jacobian(i, offset_column() + Eigen::Index(s)) = -1.0;
+        model -= x[offset_column() + Eigen::Index(s)];
+      }
+      out.residuals[i] = m.angle_rad - model;
+    }
+  }
+
+  std::vector<const Move*> free_;
+  double rest_us_;
+  bool both_ways_;
+  std::vector<int> offset_stations_;
+  int terms_;
+  double scale_us_;
+};
+
 ServoFit fit_servo(const Moves& all, double rest_us, const detail::FitCovariance& covariance,
                    const Eigen::VectorXd& angle_variances, Eigen::Index first_angle, double variance_factor) {
-  const std::vector<Move>& moves = all.moves;
   std::vector<const Move*> free;
-  for (const Move& m : moves) {
-    if (!m.fixed) free.push_back(&m);
+  double scale_us = 0.0;
+  double slope = 0.0;
+  double spread = 0.0;
+  double low_x = 0.0;  // the free moves' pulses from rest, rest included
+  double high_x = 0.0;
+  for (const Move& m : all.moves) {
+    if (m.fixed) continue;
+    free.push_back(&m);
+    low_x = std::min(low_x, m.pulse_us - rest_us);
+    high_x = std::max(high_x, m.pulse_us - rest_us);
+    scale_us = std::max(scale_us, std::abs(m.pulse_us - rest_us));
+    slope += m.angle_rad * (m.pulse_us - rest_us);
+    spread += (m.pulse_us - rest_us) * (m.pulse_us - rest_us);
   }
-  const bool both_ways = ran_both_ways(moves);
-  const int map_parameters = both_ways ? 2 : 1;
-  const int parameters = map_parameters + int(all.offset_stations.size());
+  const bool both_ways = ran_both_ways(all.moves);
   const Eigen::Index n = Eigen::Index(free.size());
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, parameters);
-  Eigen::VectorXd b(n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const Move& m = *free[std::size_t(i)];
-    a(i, 0) = m.pulse_us - rest_us;
-    if (both_ways) a(i, 1) = -m.approach;
-    for (std::size_t s = 0; s < all.offset_stations.size(); ++s) {
-      if (m.station == all.offset_stations[s]) a(i, map_parameters + Eigen::Index(s)) = -1.0;
+  const double gain_start = spread > 0.0 ? slope / spread : 0.0;
+  // The curve terms the data can carry, each chosen against the others by BIC.
+  const int line_parameters = MapModel(free, rest_us, both_ways, all.offset_stations, 0, 1.0).parameters();
+  const int most_terms = std::clamp(int((n - line_parameters) / 6), 0, 4);
+  std::optional<MapModel> best;
+  MapSolution solution;
+  double best_bic = HUGE_VAL;
+  for (int terms = 0; terms <= most_terms; ++terms) {
+    MapModel model(free, rest_us, both_ways, all.offset_stations, terms, std::max(scale_us, 1.0));
+    MapSolution candidate = model.solve(gain_start);
+    // A curve that turns back within the moves follows their noise, not a servo.
+    if (terms > 0 && !(model.curve(candidate.x).least_slope(candidate.x[0], low_x, high_x).second > 0.0)) continue;
+    const double rss = std::max(candidate.residuals.squaredNorm(), 1e-300);
+    const double bic = double(n) * std::log(rss / double(n)) + model.parameters() * std::log(double(n));
+    if (bic < best_bic) {
+      best_bic = bic;
+      best = model;
+      solution = std::move(candidate);
     }
-    b[i] = m.angle_rad;
   }
+  const MapModel& model = *best;
+  const int parameters = model.parameters();
+  const Eigen::MatrixXd& a = solution.jacobian;
+  const Eigen::VectorXd& x = solution.x;
   const Eigen::MatrixXd ata_inverse = (a.transpose() * a).inverse();
-  const Eigen::VectorXd x = ata_inverse * (a.transpose() * b);
-  const double rss = (a * x - b).squaredNorm();
+  const double rss = solution.residuals.squaredNorm();
   const double scatter = n > parameters ? rss / double(n - parameters) : 0.0;
   const double servo_variance =
       std::max(0.0, scatter - variance_factor * angle_variances.segment(first_angle, n).mean());
@@ -194,16 +295,25 @@ ServoFit fit_servo(const Moves& all, double rest_us, const detail::FitCovariance
   ServoFit fit;
   fit.gain = x[0];
   fit.gain_sigma = std::sqrt(x_covariance(0, 0));
-  fit.backlash_us = both_ways && x[0] != 0.0 ? 2 * x[1] / x[0] : 0.0;
-  fit.h_rad = both_ways ? x[1] : 0.0;
+  fit.backlash_us = model.backlash_us(x);
   fit.both_ways = both_ways;
-  const Eigen::VectorXd residuals = b - a * x;
+  fit.curve = model.curve(x);
+  if (!fit.curve.empty()) {
+    // The bend's sigma where it is largest: its gradient there is the curve terms' columns.
+    const auto [at_x, bend_rad] = fit.curve.extreme(low_x, high_x);
+    Eigen::VectorXd gradient = Eigen::VectorXd::Zero(parameters);
+    for (int k = 0; k < int(fit.curve.coefficients_rad.size()); ++k) {
+      gradient[model.curve_column() + k] = std::pow(at_x / fit.curve.scale_us, k + 2);
+    }
+    fit.bend_rad = bend_rad;
+    fit.bend_sigma_rad = std::sqrt(gradient.dot(x_covariance * gradient));
+  }
   for (Eigen::Index i = 0; i < n; ++i) {
     const Move& m = *free[std::size_t(i)];
     // The station's offset (its column's coefficient, with the column's sign) added back.
     double offset = 0.0;
-    for (Eigen::Index c = map_parameters; c < parameters; ++c) offset += a(i, c) * x[c];
-    fit.samples.push_back({m.pulse_us, m.approach, m.station, m.angle_rad - offset, residuals[i]});
+    for (Eigen::Index c = model.offset_column(); c < parameters; ++c) offset += a(i, c) * x[c];
+    fit.samples.push_back({m.pulse_us, m.approach, m.station, m.angle_rad - offset, solution.residuals[i]});
   }
   // Floored by the angles' variance from the noise model alone (unscaled: noise-free input
   // would otherwise give a zero sigma).
@@ -380,12 +490,14 @@ void line_uncertainty(const detail::FitCovariance& covariance, const double* lin
   uncertainty.point_mm = std::sqrt(point_covariance(line, scaled).trace()) * 1e3;
 }
 
-/// A servo's map as the refinement starts it: gain and h (backlash_us = 2 h / gain), whether
-/// its backlash is estimated, and its own angle scatter (the sigma of ServoMapResidual).
+/// A servo's map as the refinement starts it (the rigid fit's: gain, backlash, the curve the
+/// data chose), whether its backlash is estimated, and its own angle scatter (the sigma of
+/// ServoMapResidual).
 struct ServoPrior {
   double gain = 0.0;
-  double h_rad = 0.0;
+  double backlash_us = 0.0;
   bool backlash = false;
+  ServoCurve curve;
   double sigma_rad = 0.0;
 };
 
@@ -402,7 +514,8 @@ struct JointFit {
   JointView view;
   Moves moves;
   double line[6] = {};
-  double servo[2] = {0.0, 0.0};  ///< the refinement's map: gain rad/us, h rad
+  double servo[2] = {0.0, 0.0};  ///< the refinement's map: gain rad/us, backlash us
+  std::vector<double> curve = {};  ///< and its curve's coefficients (rad)
 
   double& angle_of_frame(std::size_t k) { return moves.moves[std::size_t(moves.of_frame[k])].angle_rad; }
   double rest_us() const { return view.nominal->rest_us(); }
@@ -427,20 +540,30 @@ void start_joint(const Input& input, int rest, Line start, ceres::Problem& probl
 }
 
 /// Ties each free move's angle to the joint's map (ServoMapResidual); returns the map's
-/// blocks that are estimated (the gain, and h when the backlash is).
+/// blocks that are estimated (the gain, the backlash when it is, the curve's).
 std::vector<double*> add_servo_map(ceres::Problem& problem, const ServoPrior& prior, JointFit& joint,
                                    std::vector<int>& row_frame) {
   joint.servo[0] = prior.gain;
-  joint.servo[1] = prior.h_rad;
+  joint.servo[1] = prior.backlash_us;
+  joint.curve = prior.curve.coefficients_rad;
+  const int terms = int(joint.curve.size());
   for (Move& m : joint.moves.moves) {
     if (m.fixed) continue;
-    problem.AddResidualBlock(detail::ServoMapResidual::Create(m.pulse_us - joint.rest_us(), m.approach, prior.sigma_rad),
-                             nullptr, &m.angle_rad, &joint.servo[0], &joint.servo[1]);
+    std::vector<double*> blocks{&m.angle_rad, &joint.servo[0], &joint.servo[1]};
+    if (terms > 0) blocks.push_back(joint.curve.data());
+    problem.AddResidualBlock(detail::ServoMapResidual::Create(m.pulse_us - joint.rest_us(), m.approach, prior.sigma_rad,
+                                                              prior.curve.scale_us, terms),
+                             nullptr, blocks);
     row_frame.push_back(-1);
   }
-  if (prior.backlash) return {&joint.servo[0], &joint.servo[1]};
-  problem.SetParameterBlockConstant(&joint.servo[1]);
-  return {&joint.servo[0]};
+  std::vector<double*> estimated{&joint.servo[0]};
+  if (prior.backlash) {
+    estimated.push_back(&joint.servo[1]);
+  } else {
+    problem.SetParameterBlockConstant(&joint.servo[1]);
+  }
+  if (terms > 0) estimated.push_back(joint.curve.data());
+  return estimated;
 }
 
 /// The corners of every station but the rest frame's in the world, where its frames saw them
@@ -519,10 +642,32 @@ std::array<Line, 2> oriented_lines(std::array<JointFit, 2>& joints) {
   return lines;
 }
 
-/// A servo's map from its nominal one (rest, limits), a gain and a backlash; an estimate below
-/// zero is noise about none (the servo model has no negative play).
-ServoMap servo_map(const ServoMap& nominal, double gain, double backlash_us) {
-  return ServoMap(nominal.rest_us(), gain, nominal.min_us(), nominal.max_us(), std::max(0.0, backlash_us));
+/// The pulses a servo was calibrated over: the lowest and highest of every frame's.
+std::pair<double, double> calibrated_range(const Input& input, double Frame::*pulse_us) {
+  double low = HUGE_VAL;
+  double high = -HUGE_VAL;
+  for (const Frame& f : input.frames) {
+    low = std::min(low, f.*pulse_us);
+    high = std::max(high, f.*pulse_us);
+  }
+  return {low, high};
+}
+
+/// A servo's map from its nominal one (rest, limits), a gain, a backlash and a curve over the
+/// pulses it was calibrated over; a backlash estimate below zero is noise about none (the
+/// servo model has no negative play).
+ServoMap servo_map(const Input& input, const JointView& joint, double gain, double backlash_us, const ServoCurve& curve) {
+  const ServoMap& nominal = *joint.nominal;
+  const auto [low, high] = calibrated_range(input, joint.pulse_us);
+  return ServoMap(nominal.rest_us(), gain, nominal.min_us(), nominal.max_us(), std::max(0.0, backlash_us))
+      .with_calibrated_range(low, high)
+      .with_curve(curve);
+}
+
+/// The map's bend and its 1-sigma (deg) into the joint's uncertainty.
+void bend_uncertainty(const ServoFit& servo, JointUncertainty& uncertainty) {
+  uncertainty.bend_deg = rad_to_deg(servo.bend_rad);
+  uncertainty.bend_sigma_deg = rad_to_deg(servo.bend_sigma_rad);
 }
 
 /// The rigid fit and what a refinement would start its servo maps from.
@@ -610,7 +755,9 @@ RigidFit calibrate_rigid(const Input& input, const SweepSplit& sweeps, const Opt
   }
   double chi_square = 0.0;
   residual_statistics(input, angles, result.model, world, options, result, &chi_square);
-  const int parameters = 8 + 3 * int(world.size()) + int(free_angles.size() + servo_blocks.size());
+  int servo_parameters = 0;
+  for (double* block : servo_blocks) servo_parameters += problem.ParameterBlockSize(block);
+  const int parameters = 8 + 3 * int(world.size()) + int(free_angles.size()) + servo_parameters;
   const double factor = variance_factor(options, chi_square, 3 * result.corners_used, parameters);
   result.reduced_chi_square = reduced_chi_square(chi_square, 3 * result.corners_used, parameters);
   warn_of_misfit(result, "3D corners", "their noise model",
@@ -626,14 +773,28 @@ RigidFit calibrate_rigid(const Input& input, const SweepSplit& sweeps, const Opt
     const JointFit& joint = joints[j];
     const ServoFit servo = fit_servo(joint.moves, joint.rest_us(), covariance, angle_variances, first_angle[j], factor);
     result.servo_samples[j] = servo.samples;
-    fit.servo_priors[j] = {servo.gain, servo.h_rad, servo.both_ways, std::sqrt(servo.servo_variance)};
+    fit.servo_priors[j] = {servo.gain, servo.backlash_us, servo.both_ways, servo.curve, std::sqrt(servo.servo_variance)};
     if (!refine) {
-      *maps[j] = servo_map(*joint.view.nominal, servo.gain, servo.backlash_us);
+      *maps[j] = servo_map(input, joint.view, servo.gain, servo.backlash_us, servo.curve);
       uncertainties[j]->gain_pct = 100 * servo.gain_sigma / servo.gain;
+      bend_uncertainty(servo, *uncertainties[j]);
     } else {
       const double gain = joint.servo[0];
-      *maps[j] = servo_map(*joint.view.nominal, gain, (*refine)[j].backlash ? 2 * joint.servo[1] / gain : 0.0);
+      ServoCurve curve = (*refine)[j].curve;
+      curve.coefficients_rad = joint.curve;
+      *maps[j] = servo_map(input, joint.view, gain, (*refine)[j].backlash ? joint.servo[1] : 0.0, curve);
       uncertainties[j]->gain_pct = 100 * std::sqrt(covariance.kept_block(&joint.servo[0])(0, 0) * factor) / gain;
+      if (!curve.empty()) {
+        // The bend's sigma where it is largest, from the curve's block.
+        const auto [at_us, bend_rad] = maps[j]->bend_extreme();
+        Eigen::VectorXd gradient(Eigen::Index(curve.coefficients_rad.size()));
+        for (Eigen::Index k = 0; k < gradient.size(); ++k) {
+          gradient[k] = std::pow((at_us - joint.rest_us()) / curve.scale_us, double(k + 2));
+        }
+        uncertainties[j]->bend_deg = rad_to_deg(bend_rad);
+        uncertainties[j]->bend_sigma_deg =
+            rad_to_deg(std::sqrt(gradient.dot(covariance.kept_block(joint.curve.data()) * factor * gradient)));
+      }
     }
     fit.moves[j] = joint.moves;
   }
@@ -812,8 +973,9 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
     const ServoFit servo =
         fit_servo(joints[j].moves, joints[j].rest_us(), covariance, angle_variances, first_angle[j], factor);
     result.servo_samples[j] = servo.samples;
-    *maps[j] = servo_map(*joints[j].view.nominal, servo.gain, servo.backlash_us);
+    *maps[j] = servo_map(input, joints[j].view, servo.gain, servo.backlash_us, servo.curve);
     uncertainties[j]->gain_pct = 100 * servo.gain_sigma / servo.gain;
+    bend_uncertainty(servo, *uncertainties[j]);
   }
   if (camera_dof > 0) {
     const Eigen::VectorXd sigma = (covariance.kept_block(camera.data()).diagonal() * factor).cwiseSqrt();
@@ -822,15 +984,11 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
   return result;
 }
 
-/// The fitted maps with the pulses they were fitted over (every frame's, each servo).
+/// The per-sweep methods' maps with the pulses they were fitted over (every frame's, each
+/// servo; the other methods' maps have them from servo_map).
 Result with_calibrated_ranges(const Input& input, Result result) {
   for (const auto& [map, pulse] : {std::pair{&result.model.pan_servo, &Frame::pan_us}, std::pair{&result.model.tilt_servo, &Frame::tilt_us}}) {
-    double low = HUGE_VAL;
-    double high = -HUGE_VAL;
-    for (const Frame& f : input.frames) {
-      low = std::min(low, f.*pulse);
-      high = std::max(high, f.*pulse);
-    }
+    const auto [low, high] = calibrated_range(input, pulse);
     *map = map->with_calibrated_range(low, high);
   }
   return result;
@@ -864,28 +1022,28 @@ Result calibrate(const Input& input, const Options& options) {
   const Line tilt = detail::linear_axis(input, with_rest(sweeps.rest, sweeps.tilt));
   switch (options.method) {
     case Method::linear:
-      return calibrate_per_sweep(input, sweeps, options, pan, tilt);
+      return with_calibrated_ranges(input, calibrate_per_sweep(input, sweeps, options, pan, tilt));
     case Method::joint:
-      return calibrate_per_sweep(
-          input, sweeps, options,
-          detail::joint_axis(input, with_rest(sweeps.rest, sweeps.pan), pan, options.robust_scale_sigma),
-          detail::joint_axis(input, with_rest(sweeps.rest, sweeps.tilt), tilt, options.robust_scale_sigma));
+      return with_calibrated_ranges(
+          input, calibrate_per_sweep(
+                     input, sweeps, options,
+                     detail::joint_axis(input, with_rest(sweeps.rest, sweeps.pan), pan, options.robust_scale_sigma),
+                     detail::joint_axis(input, with_rest(sweeps.rest, sweeps.tilt), tilt, options.robust_scale_sigma)));
     case Method::rigid:
-      return with_calibrated_ranges(input, calibrate_rigid(input, sweeps, options, {pan, tilt}, std::nullopt).result);
+      return calibrate_rigid(input, sweeps, options, {pan, tilt}, std::nullopt).result;
     case Method::bundle:
       // The rigid fit is the pixel fit's start: with intrinsics far off (a poor calibrateCamera
       // estimate to be refined) it may stop short of converging, and the pixel fit goes on.
-      return with_calibrated_ranges(
-          input, calibrate_bundle(input, sweeps, options,
-                                  calibrate_rigid(input, sweeps, options, {pan, tilt}, std::nullopt,
-                                                  options.intrinsics == Intrinsics::refine)));
+      return calibrate_bundle(input, sweeps, options,
+                              calibrate_rigid(input, sweeps, options, {pan, tilt}, std::nullopt,
+                                              options.intrinsics == Intrinsics::refine));
     case Method::refined:
       break;
   }
   const RigidFit rigid = calibrate_rigid(input, sweeps, options, {pan, tilt}, std::nullopt);
   Result refined = calibrate_rigid(input, sweeps, options, {pan, tilt}, rigid.servo_priors).result;
   refined.iterations += rigid.result.iterations;
-  return with_calibrated_ranges(input, std::move(refined));
+  return refined;
 }
 
 }  // namespace pantilt::calib

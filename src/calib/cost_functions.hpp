@@ -103,33 +103,55 @@ class RigidCornerResidual : public ceres::SizedCostFunction<3, 6, 6, 1, 1, 3> {
 
 /// A servo move's angle tied to its servo's map by the servo's own scatter (deadband,
 /// jitter: what the map cannot say), the refinement's prior:
-///   r = (angle - (gain (pulse - rest) - h approach)) / sigma      (dimensionless)
-/// approach +1 arriving from below, -1 from above; angle, h and sigma in rad, gain in rad/us.
-class ServoMapResidual : public ceres::SizedCostFunction<1, 1, 1, 1> {
+///   r = (angle - (gain y + bend(y))) / sigma,   y = (pulse - rest) - approach backlash / 2
+/// (dimensionless; bend as ServoCurve's, of `terms` coefficients on `scale_us`). approach +1
+/// arriving from below, -1 from above; angle and sigma in rad, gain in rad/us, backlash in us.
+/// Parameter blocks: angle, gain, backlash, and the curve's coefficients when terms > 0.
+class ServoMapResidual : public ceres::CostFunction {
  public:
-  ServoMapResidual(double from_rest_us, double approach, double sigma_rad)
-      : from_rest_us_(from_rest_us), approach_(approach), sigma_rad_(sigma_rad) {}
+  ServoMapResidual(double from_rest_us, double approach, double sigma_rad, double scale_us, int terms)
+      : from_rest_us_(from_rest_us), approach_(approach), sigma_rad_(sigma_rad), scale_us_(scale_us), terms_(terms) {
+    set_num_residuals(1);
+    *mutable_parameter_block_sizes() = {1, 1, 1};
+    if (terms > 0) mutable_parameter_block_sizes()->push_back(terms);
+  }
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     const double angle = parameters[0][0];
     const double gain = parameters[1][0];
-    const double h = parameters[2][0];
-    residuals[0] = (angle - (gain * from_rest_us_ - h * approach_)) / sigma_rad_;
+    const double backlash = parameters[2][0];
+    const double y = from_rest_us_ - approach_ * backlash / 2;
+    const double u = y / scale_us_;
+    double bend = 0.0;
+    double bend_slope = 0.0;  // d bend / dy
+    double lower = u;  // u^(k + 1)
+    for (int k = 0; k < terms_; ++k, lower *= u) {
+      bend += parameters[3][k] * lower * u;
+      bend_slope += (k + 2) * parameters[3][k] * lower / scale_us_;
+    }
+    residuals[0] = (angle - (gain * y + bend)) / sigma_rad_;
     if (jacobians == nullptr) return true;
     if (jacobians[0] != nullptr) jacobians[0][0] = 1.0 / sigma_rad_;
-    if (jacobians[1] != nullptr) jacobians[1][0] = -from_rest_us_ / sigma_rad_;
-    if (jacobians[2] != nullptr) jacobians[2][0] = approach_ / sigma_rad_;
+    if (jacobians[1] != nullptr) jacobians[1][0] = -y / sigma_rad_;
+    if (jacobians[2] != nullptr) jacobians[2][0] = (gain + bend_slope) * approach_ / 2 / sigma_rad_;
+    if (terms_ > 0 && jacobians[3] != nullptr) {
+      double p = u * u;
+      for (int k = 0; k < terms_; ++k, p *= u) jacobians[3][k] = -p / sigma_rad_;
+    }
     return true;
   }
 
-  static ceres::CostFunction* Create(double from_rest_us, double approach, double sigma_rad) {
-    return new ServoMapResidual(from_rest_us, approach, sigma_rad);
+  static ceres::CostFunction* Create(double from_rest_us, double approach, double sigma_rad, double scale_us = 1.0,
+                                     int terms = 0) {
+    return new ServoMapResidual(from_rest_us, approach, sigma_rad, scale_us, terms);
   }
 
  private:
   const double from_rest_us_;
   const double approach_;
   const double sigma_rad_;
+  const double scale_us_;
+  const int terms_;
 };
 
 /// The paper's geometric model of one sweep, its residuals made geometric (metres): corner

@@ -63,7 +63,23 @@ ServoMap read_servo(const YamlReader& reader, const YAML::Node& joint, const std
     what << range[0] << ".." << range[1] << " must rise (the lowest and highest pulse the calibration saw)";
     reader.fail(joint["calibrated_us"], name + ".calibrated_us", what.str());
   }
-  return map.with_calibrated_range(range[0], range[1]);
+  const ServoMap calibrated = map.with_calibrated_range(range[0], range[1]);
+  if (!joint["curve"]) return calibrated;  // a straight map
+  const YAML::Node curve_node = reader.map(joint, name, "curve");
+  const std::string curve_name = name + ".curve";
+  ServoCurve curve;
+  curve.scale_us = reader.positive_number(curve_node, curve_name, "scale_us");
+  const YAML::Node coefficients = curve_node["coefficients_rad"];
+  if (!coefficients || !coefficients.IsSequence() || coefficients.size() == 0) {
+    reader.fail(coefficients ? coefficients : curve_node, curve_name + ".coefficients_rad",
+                "must be a list of numbers (the terms of degree 2, 3, ...; docs/calibration-file.md)");
+  }
+  curve.coefficients_rad = reader.numbers(curve_node, curve_name, "coefficients_rad", coefficients.size());
+  try {
+    return calibrated.with_curve(curve);
+  } catch (const InputError& e) {
+    reader.fail(curve_node, curve_name, e.what());
+  }
 }
 
 void emit_vector(YAML::Emitter& out, const Eigen::Vector3d& v) {
@@ -86,6 +102,13 @@ void emit_joint(YAML::Emitter& out, const char* name, const RotationAxis& axis, 
     out << YAML::Key << "calibrated_us" << YAML::Value << YAML::Flow << YAML::BeginSeq
         << shortest_decimal(servo.calibrated_low_us()) << shortest_decimal(servo.calibrated_high_us()) << YAML::EndSeq;
   }
+  if (!servo.curve().empty()) {
+    out << YAML::Key << "curve" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "scale_us" << YAML::Value << shortest_decimal(servo.curve().scale_us);
+    out << YAML::Key << "coefficients_rad" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (const double c : servo.curve().coefficients_rad) out << shortest_decimal(c);
+    out << YAML::EndSeq << YAML::EndMap;
+  }
   if (estimate) {
     const auto optional_number = [&](const char* key, double value) {
       if (std::isfinite(value)) out << YAML::Key << key << YAML::Value << shortest_decimal(value);
@@ -93,6 +116,10 @@ void emit_joint(YAML::Emitter& out, const char* name, const RotationAxis& axis, 
     optional_number("sigma_direction_deg", estimate->sigma_direction_deg);
     optional_number("sigma_point_mm", estimate->sigma_point_mm);
     optional_number("sigma_gain_pct", estimate->sigma_gain_pct);
+    if (!servo.curve().empty()) {
+      optional_number("bend_deg", estimate->bend_deg);
+      optional_number("sigma_bend_deg", estimate->sigma_bend_deg);
+    }
   }
   out << YAML::EndMap;
 }
@@ -108,6 +135,8 @@ std::optional<JointEstimate> read_estimate(const YamlReader& reader, const YAML:
   e.sigma_direction_deg = optional_number("sigma_direction_deg");
   e.sigma_point_mm = optional_number("sigma_point_mm");
   e.sigma_gain_pct = optional_number("sigma_gain_pct");
+  e.bend_deg = optional_number("bend_deg");
+  e.sigma_bend_deg = optional_number("sigma_bend_deg");
   return e;
 }
 

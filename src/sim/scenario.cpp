@@ -376,7 +376,7 @@ NominalRig nominal_rig(const Scenario& scenario) {
 PanTiltModel true_calibration(const Scenario& scenario) {
   PanTiltModel model = scenario.truth;
   const auto with_backlash = [](const ServoMap& m, const ServoBehaviour& b) {
-    return ServoMap(m.rest_us(), m.gain_rad_per_us(), m.min_us(), m.max_us(), b.backlash_us);
+    return m.with_backlash(b.backlash_us);
   };
   model.pan_servo = with_backlash(model.pan_servo, scenario.pan_behaviour);
   model.tilt_servo = with_backlash(model.tilt_servo, scenario.tilt_behaviour);

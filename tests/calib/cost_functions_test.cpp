@@ -54,19 +54,28 @@ TEST(RigidCornerResidual, AnalyticJacobianEqualsNumericOverRandomRigs) {
   }
 }
 
+// Lines and curves of 1 to 4 terms, every approach.
 TEST(ServoMapResidual, AnalyticJacobianEqualsNumeric) {
   sim::Rng rng(3);
-  for (int trial = 0; trial < 50; ++trial) {
+  for (int trial = 0; trial < 100; ++trial) {
+    const int terms = trial % 5;
     double angle = sim::uniform(rng, -1.0, 1.0);
     double gain = sim::uniform(rng, 1e-3, 2e-3);
-    double h = sim::uniform(rng, -1e-3, 1e-3);
-    const std::unique_ptr<ceres::CostFunction> cost(ServoMapResidual::Create(
-        sim::uniform(rng, -800, 800), trial % 3 - 1.0, sim::uniform(rng, 1e-4, 1e-2)));
+    double backlash = sim::uniform(rng, 0, 5);
+    std::vector<double> curve(std::size_t(std::max(terms, 1)));
+    for (double& c : curve) c = sim::uniform(rng, -0.03, 0.03);
+    const double scale = sim::uniform(rng, 200, 900);
+    // Pulses from rest a third of the scale to the whole of it, either side: the curve's
+    // columns then stay well above numeric differentiation's noise.
+    const double from_rest = (trial % 2 ? 1.0 : -1.0) * sim::uniform(rng, 0.3, 1.0) * scale;
+    const std::unique_ptr<ceres::CostFunction> cost(
+        ServoMapResidual::Create(from_rest, trial % 3 - 1.0, sim::uniform(rng, 1e-4, 1e-2), scale, terms));
     const std::vector<const ceres::Manifold*>* no_manifolds = nullptr;
     const ceres::GradientChecker checker(cost.get(), no_manifolds, ceres::NumericDiffOptions{});
-    const std::vector<double*> parameters{&angle, &gain, &h};
+    std::vector<double*> parameters{&angle, &gain, &backlash};
+    if (terms > 0) parameters.push_back(curve.data());
     ceres::GradientChecker::ProbeResults results;
-    EXPECT_TRUE(checker.Probe(parameters.data(), 1e-7, &results)) << results.error_log;
+    EXPECT_TRUE(checker.Probe(parameters.data(), 1e-7, &results)) << "terms " << terms << ": " << results.error_log;
   }
 }
 

@@ -88,5 +88,65 @@ TEST(ServoMap, RejectsBrokenInvariants) {
   EXPECT_THROW(ServoMap(NAN, 0.001, 500, 2500), InputError);
 }
 
+// A bending map over random curves: the curve holds over the calibrated range, the end slopes
+// beyond it (value and slope continuous), gain stays the slope at rest, and pulse_us inverts
+// angle_rad to 1e-9 us over the limits and past them.
+TEST(ServoMap, ACurveBendsOverTheCalibratedRangeAndInvertsExactly) {
+  std::mt19937_64 rng(17);
+  for (int trial = 0; trial < 200; ++trial) {
+    const double gain = deg_to_rad(sim::uniform(rng, 0.07, 0.11));
+    const double rest = sim::uniform(rng, 1400, 1600);
+    const double low = rest - sim::uniform(rng, 100, 900);
+    const double high = rest + sim::uniform(rng, 100, 900);
+    ServoCurve curve;
+    curve.scale_us = std::max(rest - low, high - rest);
+    // Up to ~2 deg of bow and ripple at the range's ends: the slope stays positive.
+    for (int k = 0; k < 1 + trial % 4; ++k) curve.coefficients_rad.push_back(deg_to_rad(sim::uniform(rng, -0.6, 0.6)));
+    const ServoMap map = ServoMap(rest, gain, 500, 2500).with_calibrated_range(low, high).with_curve(curve);
+    const auto bend = [&](double pulse) {
+      double sum = 0.0;
+      for (std::size_t k = 0; k < curve.coefficients_rad.size(); ++k) {
+        sum += curve.coefficients_rad[k] * std::pow((pulse - rest) / curve.scale_us, double(k + 2));
+      }
+      return sum;
+    };
+    for (double pulse = 400; pulse <= 2600; pulse += 7.3) {
+      const double inside = std::clamp(pulse, low, high);
+      const double end_slope = (bend(inside + 1e-3) - bend(inside - 1e-3)) / 2e-3;
+      const double expected = gain * (pulse - rest) + bend(inside) + end_slope * (pulse - inside);
+      ASSERT_NEAR(map.angle_rad(pulse), expected, 1e-9) << trial << " at " << pulse;
+      ASSERT_NEAR(map.slope_rad_per_us(pulse), gain + end_slope, 1e-9);
+      ASSERT_NEAR(map.pulse_us(map.angle_rad(pulse)), pulse, 1e-9) << trial << " at " << pulse;
+    }
+    EXPECT_NEAR(map.slope_rad_per_us(rest), gain, 1e-15);
+    EXPECT_DOUBLE_EQ(map.angle_rad(rest), 0.0);
+    EXPECT_NEAR(map.pulse_from_below_us(map.angle_rad(1700)), 1700, 1e-9);
+    // The copies keep the curve.
+    EXPECT_EQ(map.with_backlash(3).curve().coefficients_rad, curve.coefficients_rad);
+    EXPECT_NEAR(map.with_limits(600, 2400).angle_rad(1800), map.angle_rad(1800), 1e-15);
+  }
+}
+
+TEST(ServoMap, RefusesACurveThatTurnsBackOrHasNoRange) {
+  const ServoMap line(1500, deg_to_rad(0.09), 500, 2500);
+  ServoCurve fold;
+  fold.scale_us = 500;
+  fold.coefficients_rad = {0.0, -deg_to_rad(40.0)};  // slope 0.09 - 0.24 deg/us at +-500 us
+  EXPECT_THROW(line.with_curve(fold), InputError);  // no calibrated range
+  EXPECT_THROW(line.with_calibrated_range(1000, 2000).with_curve(fold), InputError);
+  try {
+    (void)line.with_calibrated_range(1000, 2000).with_curve(fold);
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("must rise"), std::string::npos) << e.what();
+  }
+  // Narrow enough a range, the same curve rises; widening the range refuses it again.
+  const ServoMap narrow = line.with_calibrated_range(1300, 1700).with_curve(fold);
+  EXPECT_THROW(narrow.with_calibrated_range(1000, 2000), InputError);
+  ServoCurve bad_scale = fold;
+  bad_scale.scale_us = 0;
+  EXPECT_THROW(line.with_calibrated_range(1300, 1700).with_curve(bad_scale), InputError);
+  EXPECT_TRUE(line.with_curve({}).curve().empty());
+}
+
 }  // namespace
 }  // namespace pantilt

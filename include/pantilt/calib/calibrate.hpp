@@ -128,6 +128,10 @@ struct JointUncertainty {
   double direction_deg = 0.0;
   double point_mm = 0.0;   ///< of the canonical point
   double gain_pct = 0.0;   ///< of the gain, relative
+  /// A bending map's largest departure from its tangent at rest over the calibrated range
+  /// (ServoMap::bend_extreme), signed, and its 1-sigma; 0 for a straight map.
+  double bend_deg = 0.0;
+  double bend_sigma_deg = 0.0;
 };
 
 /// 1-sigma uncertainties of the camera's intrinsics (bundle with refined intrinsics).

@@ -1,8 +1,13 @@
 /// @file servo_map.hpp
-/// The affine map between a hobby servo's pulse width and the joint angle,
+/// The map between a hobby servo's pulse width and the joint angle: a line,
 ///   angle_rad = gain_rad_per_us * (pulse_us - rest_us),
-/// with the servo's limits in microseconds (and so in radians), and quantisation to the
-/// firmware's 0.5 us step. rest_us defines angle zero, i.e. the world (rest) frame.
+/// or (a calibration that saw the servo bend) that line plus a curve over the calibrated
+/// pulses [calibrated_low_us, calibrated_high_us], extended beyond them by its end slopes:
+///   angle_rad = gain_rad_per_us * x + sum_k c_k (x / scale_us)^(k + 2),   x = pulse_us - rest_us
+/// (ServoCurve; c_k in rad, k from 0), so gain_rad_per_us stays the slope at rest. The map
+/// rises strictly over the limits; pulse_us inverts it to 1e-12 us. With the servo's limits in
+/// microseconds (and so in radians), and quantisation to the firmware's 0.5 us step. rest_us
+/// defines angle zero, i.e. the world (rest) frame.
 ///
 /// Backlash (optional, from a calibration that saw moves from both sides): a move settles
 /// backlash_us / 2 short of its pulse, against the direction of approach, and a servo that is
@@ -13,7 +18,8 @@
 ///
 /// Invariants: gain_rad_per_us > 0 (the axis direction carries the sign: a larger pulse turns
 /// positively about it), min_us < max_us, min_us <= rest_us <= max_us, 0 <= backlash_us and
-/// below a quarter of the range.
+/// below a quarter of the range; a curve needs the calibrated range and keeps the slope
+/// positive over it.
 #pragma once
 
 #include <algorithm>
@@ -23,6 +29,7 @@
 #include <sstream>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "pantilt/core/error.hpp"
 #include "pantilt/core/units.hpp"
@@ -41,6 +48,52 @@ inline constexpr double kHobbyMax_us = 2500.0;
 inline double quantise_pulse_us(double pulse_us) {
   return std::round(pulse_us / kPulseStep_us) * kPulseStep_us;
 }
+
+/// A servo map's bend away from its tangent at rest (see the file comment): the terms of
+/// degree 2, 3, ... of a polynomial in (pulse_us - rest_us) / scale_us.
+struct ServoCurve {
+  double scale_us = 1.0;
+  std::vector<double> coefficients_rad;  ///< of degree 2, 3, ...
+
+  bool empty() const { return coefficients_rad.empty(); }
+  /// The bend (rad) at x = pulse_us - rest_us, and its slope (rad/us).
+  double bend_rad(double x_us) const {
+    const double u = x_us / scale_us;
+    double sum = 0.0;
+    for (std::size_t k = coefficients_rad.size(); k-- > 0;) sum = sum * u + coefficients_rad[k];
+    return sum * u * u;
+  }
+  double bend_slope_rad_per_us(double x_us) const {
+    const double u = x_us / scale_us;
+    double sum = 0.0;
+    for (std::size_t k = coefficients_rad.size(); k-- > 0;) sum = sum * u + double(k + 2) * coefficients_rad[k];
+    return sum * u / scale_us;
+  }
+  /// Over x = pulse_us - rest_us in [low_x_us, high_x_us], sampled finely (512 steps): where
+  /// the bend is largest in size, and its value there (rad).
+  std::pair<double, double> extreme(double low_x_us, double high_x_us) const {
+    std::pair<double, double> best{low_x_us, bend_rad(low_x_us)};
+    for (int i = 1; i <= kSamples; ++i) {
+      const double x = low_x_us + (high_x_us - low_x_us) * i / kSamples;
+      if (std::abs(bend_rad(x)) > std::abs(best.second)) best = {x, bend_rad(x)};
+    }
+    return best;
+  }
+  /// Over the same samples: where the map gain_rad_per_us x + bend(x) rises least, and its
+  /// slope there (rad/us; not positive: the map turns back).
+  std::pair<double, double> least_slope(double gain_rad_per_us, double low_x_us, double high_x_us) const {
+    std::pair<double, double> least{low_x_us, HUGE_VAL};
+    for (int i = 0; i <= kSamples; ++i) {
+      const double x = low_x_us + (high_x_us - low_x_us) * i / kSamples;
+      const double slope = gain_rad_per_us + bend_slope_rad_per_us(x);
+      if (!(slope >= least.second)) least = {x, slope};
+    }
+    return least;
+  }
+
+ private:
+  static constexpr int kSamples = 512;
+};
 
 class ServoMap {
  public:
@@ -63,8 +116,38 @@ class ServoMap {
   double max_us() const { return max_us_; }
   double backlash_us() const { return backlash_us_; }
 
-  double angle_rad(double pulse_us) const { return gain_rad_per_us_ * (pulse_us - rest_us_); }
-  double pulse_us(double angle_rad) const { return rest_us_ + angle_rad / gain_rad_per_us_; }
+  double angle_rad(double pulse_us) const {
+    if (curve_.empty()) return gain_rad_per_us_ * (pulse_us - rest_us_);
+    const double x = pulse_us - rest_us_;
+    const double inside = std::clamp(x, calibrated_low_us_ - rest_us_, calibrated_high_us_ - rest_us_);
+    return gain_rad_per_us_ * x + curve_.bend_rad(inside) + curve_.bend_slope_rad_per_us(inside) * (x - inside);
+  }
+  /// The map's slope at `pulse_us` (rad/us): the gain for a line.
+  double slope_rad_per_us(double pulse_us) const {
+    if (curve_.empty()) return gain_rad_per_us_;
+    const double inside = std::clamp(pulse_us, calibrated_low_us_, calibrated_high_us_) - rest_us_;
+    return gain_rad_per_us_ + curve_.bend_slope_rad_per_us(inside);
+  }
+  /// The pulse at which the map reaches `angle_rad` (Newton's method kept inside a bracket
+  /// for a curve; the map rises strictly, so the root is unique).
+  double pulse_us(double angle_rad) const {
+    double pulse = rest_us_ + angle_rad / gain_rad_per_us_;
+    if (curve_.empty() || !std::isfinite(pulse)) return pulse;
+    double low = pulse - 1.0;
+    double high = pulse + 1.0;
+    for (double step = 1.0; this->angle_rad(low) > angle_rad; step *= 2) low -= step;
+    for (double step = 1.0; this->angle_rad(high) < angle_rad; step *= 2) high += step;
+    for (int i = 0; i < 100; ++i) {
+      const double error = this->angle_rad(pulse) - angle_rad;
+      if (error == 0.0) return pulse;
+      (error > 0 ? high : low) = pulse;
+      double next = pulse - error / slope_rad_per_us(pulse);
+      if (!(next >= low && next <= high)) next = (low + high) / 2;
+      if (std::abs(next - pulse) < 1e-12 * std::max(1.0, std::abs(pulse))) return next;
+      pulse = next;
+    }
+    return pulse;
+  }
   /// The pulse that settles the servo at `angle_rad` when the move arrives from below.
   double pulse_from_below_us(double angle_rad) const { return pulse_us(angle_rad) + backlash_us_ / 2; }
 
@@ -88,8 +171,48 @@ class ServoMap {
     ServoMap map = *this;
     map.calibrated_low_us_ = low_us;
     map.calibrated_high_us_ = high_us;
+    if (const std::string problem = map.curve_violation(); !problem.empty()) throw InputError("ServoMap: " + problem);
     return map;
   }
+  /// The bend over the calibrated range (empty: a line).
+  const ServoCurve& curve() const { return curve_; }
+  /// Where over the calibrated range the map departs furthest from its tangent at rest (us),
+  /// and by how much (rad, signed); {rest_us, 0} for a line.
+  std::pair<double, double> bend_extreme() const {
+    if (curve_.empty()) return {rest_us_, 0.0};
+    const auto [x_us, bend] = curve_.extreme(calibrated_low_us_ - rest_us_, calibrated_high_us_ - rest_us_);
+    return {rest_us_ + x_us, bend};
+  }
+  /// A copy that bends by `curve` over its calibrated range. Throws InputError when the range
+  /// is unknown, the scale is not positive or the map would not rise strictly over the limits.
+  ServoMap with_curve(ServoCurve curve) const {
+    ServoMap map = *this;
+    map.curve_ = std::move(curve);
+    if (map.curve_.empty()) return map;
+    if (!std::isfinite(calibrated_low_us_)) throw InputError("ServoMap: a curve needs the calibrated range it covers");
+    if (!(map.curve_.scale_us > 0.0 && std::isfinite(map.curve_.scale_us))) {
+      throw InputError("ServoMap: the curve's scale_us must be a positive number");
+    }
+    if (const std::string problem = map.invariant_violation(); !problem.empty()) throw InputError("ServoMap: " + problem);
+    return map;
+  }
+  /// A copy with another backlash (the curve and calibrated range kept). Throws InputError
+  /// when an invariant does not hold.
+  ServoMap with_backlash(double backlash_us) const {
+    ServoMap map = *this;
+    map.backlash_us_ = backlash_us;
+    if (const std::string problem = map.invariant_violation(); !problem.empty()) throw InputError("ServoMap: " + problem);
+    return map;
+  }
+  /// A copy with other limits (the curve and calibrated range kept).
+  ServoMap with_limits(double min_us, double max_us) const {
+    ServoMap map = *this;
+    map.min_us_ = min_us;
+    map.max_us_ = max_us;
+    if (const std::string problem = map.invariant_violation(); !problem.empty()) throw InputError("ServoMap: " + problem);
+    return map;
+  }
+
   /// Whether the map was calibrated at `pulse_us` (true when the range is unknown).
   bool pulse_calibrated(double pulse_us) const {
     return !(pulse_us < calibrated_low_us_) && !(pulse_us > calibrated_high_us_);
@@ -104,7 +227,7 @@ class ServoMap {
                         std::isfinite(min_us_) && std::isfinite(max_us_) && std::isfinite(backlash_us_);
     if (finite && gain_rad_per_us_ > 0.0 && min_us_ < max_us_ && rest_us_ >= min_us_ && rest_us_ <= max_us_ &&
         backlash_us_ >= 0.0 && backlash_us_ < (max_us_ - min_us_) / 4) {
-      return {};
+      return curve_violation();
     }
     std::ostringstream problem;
     if (!finite) {
@@ -126,6 +249,19 @@ class ServoMap {
 
 
  private:
+  /// The curve must keep the map rising: its slope, sampled finely over the calibrated range
+  /// (beyond it the end slopes hold), stays positive.
+  std::string curve_violation() const {
+    if (curve_.empty()) return {};
+    const auto [x_us, slope] =
+        curve_.least_slope(gain_rad_per_us_, calibrated_low_us_ - rest_us_, calibrated_high_us_ - rest_us_);
+    if (slope > 0.0 && std::isfinite(slope)) return {};
+    std::ostringstream problem;
+    problem << "the curve's slope is " << slope << " rad/us at " << rest_us_ + x_us
+            << " us; a servo map must rise over its whole calibrated range";
+    return problem.str();
+  }
+
   double rest_us_;
   double gain_rad_per_us_;
   double min_us_;
@@ -133,6 +269,7 @@ class ServoMap {
   double backlash_us_ = 0.0;
   double calibrated_low_us_ = std::numeric_limits<double>::quiet_NaN();
   double calibrated_high_us_ = std::numeric_limits<double>::quiet_NaN();
+  ServoCurve curve_;
 };
 
 /// The take-up move before commanding `pulse_us` (a pulse from pulse_from_below_us) when the

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -21,6 +22,10 @@ struct JointEstimate {
   double sigma_direction_deg = 0.0;
   double sigma_point_mm = 0.0;
   double sigma_gain_pct = 0.0;  ///< NaN when the gain was not estimated (nominal)
+  /// A bending map's largest departure from its tangent at rest over the calibrated range
+  /// (ServoMap::bend_extreme), signed, and its 1-sigma; NaN for a straight map.
+  double bend_deg = std::numeric_limits<double>::quiet_NaN();
+  double sigma_bend_deg = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Where the camera's intrinsics came from (the `camera:` section's `source`), and when the
