@@ -56,7 +56,12 @@ ServoMap read_servo(const YamlReader& reader, const YAML::Node& joint, const std
     reader.fail(joint["backlash_us"], name + ".backlash_us", what.str());
   }
   const ServoMap map(rest_us, gain, min_us, max_us, backlash_us);
-  if (!joint["calibrated_us"]) return map;  // older files, nominal maps
+  if (!joint["calibrated_us"]) {  // older files, nominal maps
+    if (joint["curve"]) {
+      reader.fail(joint["curve"], name + ".curve", "a curve needs the calibrated range it covers (calibrated_us)");
+    }
+    return map;
+  }
   const std::vector<double> range = reader.numbers(joint, name, "calibrated_us", 2);
   if (!(range[0] <= range[1])) {
     std::ostringstream what;
@@ -78,7 +83,9 @@ ServoMap read_servo(const YamlReader& reader, const YAML::Node& joint, const std
   try {
     return calibrated.with_curve(curve);
   } catch (const InputError& e) {
-    reader.fail(curve_node, curve_name, e.what());
+    const std::string what = e.what();
+    const std::string prefix = "ServoMap: ";
+    reader.fail(curve_node, curve_name, what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what);
   }
 }
 

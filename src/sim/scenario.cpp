@@ -30,6 +30,16 @@ ServoMap with_gain(const ServoMap& map, double gain_rad_per_us) {
   return ServoMap(map.rest_us(), gain_rad_per_us, map.min_us(), map.max_us());
 }
 
+/// The map bent over its whole travel by a curve of the given terms (deg, degree 2, 3, ...,
+/// on the larger half of the travel: each term's size at that end): a hobby servo's
+/// potentiometer and gears.
+ServoMap bent(const ServoMap& map, std::vector<double> terms_deg) {
+  ServoCurve curve;
+  curve.scale_us = std::max(map.rest_us() - map.min_us(), map.max_us() - map.rest_us());
+  for (const double term : terms_deg) curve.coefficients_rad.push_back(deg_to_rad(term));
+  return map.with_calibrated_range(map.min_us(), map.max_us()).with_curve(curve);
+}
+
 /// Whether the whole board, its white margin included, is in the image with a `margin`
 /// (fraction of the image size) to spare: a detector needs the outer squares' edges.
 bool board_visible(const Scenario& s, double pan_rad, double tilt_rad, double margin) {
@@ -84,6 +94,9 @@ Scenario paper_scenario(std::uint64_t seed) {
   s.tilt_nominal = s.truth.tilt_servo;
   s.truth.pan_servo = with_gain(s.pan_nominal, s.pan_nominal.gain_rad_per_us() * 1.03);
   s.truth.tilt_servo = with_gain(s.tilt_nominal, s.tilt_nominal.gain_rad_per_us() * 0.98);
+  // Bow and ripple: 1.8 deg (pan) and 0.8 deg (tilt) at the travel's ends.
+  s.truth.pan_servo = bent(s.truth.pan_servo, {0.9, -0.6, 0.0, 0.3});
+  s.truth.tilt_servo = bent(s.truth.tilt_servo, {-0.5, 0.3});
   s.pan_behaviour = {3.0, 1.0, 0.3};
   s.tilt_behaviour = {3.0, 1.0, 0.3};
   s.board = Checkerboard{10, 7, 0.1};
@@ -122,6 +135,9 @@ Scenario desk_scenario(std::uint64_t seed) {
                           RotationAxis(tilt_direction, Eigen::Vector3d(0.0, -0.041, -0.025)),
                           with_gain(pan_nominal, pan_nominal.gain_rad_per_us() * 1.04),
                           with_gain(tilt_nominal, tilt_nominal.gain_rad_per_us() * 0.97), camera};
+  // A cheaper servo: more bow, 2 deg at pan's ends.
+  s.truth.pan_servo = bent(s.truth.pan_servo, {-1.2, 0.5, 0.3});
+  s.truth.tilt_servo = bent(s.truth.tilt_servo, {0.6, -0.4});
   s.pan_behaviour = {4.0, 2.0, 0.5};
   s.tilt_behaviour = {4.0, 2.0, 0.5};
   s.board = Checkerboard{9, 6, 0.025};
@@ -163,6 +179,10 @@ Scenario random_scenario(std::uint64_t seed) {
   s.tilt_nominal = s.truth.tilt_servo;
   s.truth.pan_servo = with_gain(s.pan_nominal, s.pan_nominal.gain_rad_per_us() * (1 + uniform(rng, -0.05, 0.05)));
   s.truth.tilt_servo = with_gain(s.tilt_nominal, s.tilt_nominal.gain_rad_per_us() * (1 + uniform(rng, -0.05, 0.05)));
+  // Bow and ripple of up to ~2 deg at the travel's ends.
+  for (ServoMap* servo : {&s.truth.pan_servo, &s.truth.tilt_servo}) {
+    *servo = bent(*servo, {uniform(rng, -1.0, 1.0), uniform(rng, -0.6, 0.6), uniform(rng, -0.3, 0.3)});
+  }
   s.pan_behaviour = {uniform(rng, 0, 5), uniform(rng, 0, 2), uniform(rng, 0, 0.5)};
   s.tilt_behaviour = {uniform(rng, 0, 5), uniform(rng, 0, 2), uniform(rng, 0, 0.5)};
   const int cols = int(uniform(rng, 5, 12));

@@ -32,9 +32,11 @@ void expect_recovered(const Result& r, const sim::Scenario& s, const std::string
   EXPECT_NEAR(r.model.tilt_servo.gain_rad_per_us() / s.truth.tilt_servo.gain_rad_per_us(), 1.0, 1e-6) << where;
 }
 
+// Straight servos: the linear and joint methods fit lines, and a random rig's tilt sweep of 8
+// to 14 moves carries too few for its curve's three terms (bending servos: below).
 TEST(Calibrate, NoiseFreeSweepsOfRandomRigsAreRecoveredExactly) {
   for (std::uint64_t seed = 0; seed < 20; ++seed) {
-    const sim::Scenario s = without_servo_errors(sim::random_scenario(seed));
+    const sim::Scenario s = with_straight_servos(without_servo_errors(sim::random_scenario(seed)));
     const Input input = input_from(s, sim::observe_sweep(s), /*noisy=*/false);
     for (const Method method : {Method::linear, Method::joint, Method::rigid, Method::refined}) {
       Options options;
@@ -119,6 +121,39 @@ TEST(Calibrate, SeveralBoardStationsAreRecoveredExactlyFromNoiseFreeCorners) {
   }
 }
 
+// Bending servos (the presets' bow and ripple, up to ~2 deg at the travel's ends) swept over
+// three board stations, with tilt sweeps long enough to carry their curves' terms: the maps
+// come back to the truth over every pulse the sweep saw, their curves included, and the axes
+// with them, from noise-free corners by every method that fits curves.
+TEST(Calibrate, BendingServoMapsAreRecoveredExactlyFromNoiseFreeStations) {
+  for (sim::Scenario s : {sim::paper_scenario(1), sim::desk_scenario(2), sim::random_scenario(3), sim::random_scenario(4)}) {
+    s = without_servo_errors(s);
+    s.stations = 3;
+    s.tilt_frames = 24;
+    const Input input = input_from(s, sim::observe_sweep(s), /*noisy=*/false);
+    for (const Method method : {Method::rigid, Method::refined, Method::bundle}) {
+      Options options;
+      options.method = method;
+      const Result r = calibrate(input, options);
+      const std::string where = s.name + " seed " + std::to_string(s.seed) + " " + to_string(method);
+      expect_recovered(r, s, where);
+      for (const auto& [fitted, truth, uncertainty] : {std::tuple{&r.model.pan_servo, &s.truth.pan_servo, &r.pan},
+                                                       std::tuple{&r.model.tilt_servo, &s.truth.tilt_servo, &r.tilt}}) {
+        EXPECT_FALSE(fitted->curve().empty()) << where;
+        for (double pulse = fitted->calibrated_low_us(); pulse <= fitted->calibrated_high_us(); pulse += 5.0) {
+          ASSERT_NEAR(fitted->angle_rad(pulse), truth->angle_rad(pulse), 1e-6) << where << " at " << pulse << " us";
+        }
+        // The bend reported is the true map's over the same pulses.
+        const ServoMap true_over_range =
+            truth->with_calibrated_range(fitted->calibrated_low_us(), fitted->calibrated_high_us());
+        EXPECT_NEAR(fitted->bend_extreme().second, true_over_range.bend_extreme().second, 1e-6) << where;
+        EXPECT_NEAR(uncertainty->bend_deg, rad_to_deg(true_over_range.bend_extreme().second), 1e-4) << where;
+        EXPECT_GT(uncertainty->bend_sigma_deg, 0.0) << where;
+      }
+    }
+  }
+}
+
 // A station whose pan pulses overlap no other station's cannot be tied to them: refused, naming
 // it and the ranges; the methods that fit one placement refuse several.
 TEST(Calibrate, AStationWithoutOverlapIsRefusedNamingIt) {
@@ -144,10 +179,10 @@ TEST(Calibrate, AStationWithoutOverlapIsRefusedNamingIt) {
 
 // The bundle fit on noise-free pixels of random rigs, its camera started off the truth (fx 2 %
 // long, the principal point 6 px off, k1 0.02 off) and refined with the rest: the axes, the
-// servo maps and the intrinsics come back to the truth.
+// servo maps and the intrinsics come back to the truth (straight servos, as above).
 TEST(Calibrate, BundleRecoversAxesMapsAndIntrinsicsFromNoiseFreePixels) {
   for (std::uint64_t seed = 0; seed < 10; ++seed) {
-    const sim::Scenario s = without_servo_errors(sim::random_scenario(seed));
+    const sim::Scenario s = with_straight_servos(without_servo_errors(sim::random_scenario(seed)));
     Input input = input_from(s, sim::observe_sweep(s), /*noisy=*/false);
     input.rig.camera.fx *= 1.02;
     input.rig.camera.cx += 6.0;

@@ -99,6 +99,48 @@ TEST(CalibrationFile, TheCalibratedPulseRangeRoundTripsAndIsOptional) {
   }
 }
 
+// A bending map: the curve and its bend with 1-sigma are written to the last digit and read
+// back to the same map; a curve without its range, or one that turns back, is refused naming
+// the field.
+TEST(CalibrationFile, AServoCurveRoundTripsExactlyAndABadOneIsRefused) {
+  Calibration calibration{sim::paper_model()};
+  ServoCurve curve;
+  curve.scale_us = 612.5;
+  curve.coefficients_rad = {0.0123456789012345, -0.00711, 0.0031};
+  calibration.model.pan_servo = calibration.model.pan_servo.with_calibrated_range(863.5, 2153).with_curve(curve);
+  calibration.pan = JointEstimate{0.01, 0.2, 0.3, 0.734, 0.021};
+  const std::string text = format_calibration(calibration);
+  EXPECT_NE(text.find("  curve:\n    scale_us: 612.5\n    coefficients_rad: [0.0123456789012345, -0.00711, 0.0031]\n"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("  bend_deg: 0.734\n  sigma_bend_deg: 0.021\n"), std::string::npos) << text;
+  const Calibration read = parse_calibration(text, "test.yaml");
+  EXPECT_EQ(read.model.pan_servo.curve().coefficients_rad, curve.coefficients_rad);
+  EXPECT_EQ(read.model.pan_servo.curve().scale_us, 612.5);
+  for (double pulse = 500; pulse <= 2500; pulse += 50) {
+    EXPECT_EQ(read.model.pan_servo.angle_rad(pulse), calibration.model.pan_servo.angle_rad(pulse));
+  }
+  EXPECT_EQ(read.pan->bend_deg, 0.734);
+  EXPECT_EQ(read.pan->sigma_bend_deg, 0.021);
+  EXPECT_TRUE(read.model.tilt_servo.curve().empty());
+  const auto refused = [&](const std::string& from, const std::string& to, const std::string& message) {
+    std::string bad = text;
+    bad.replace(bad.find(from), from.size(), to);
+    try {
+      parse_calibration(bad, "test.yaml");
+      ADD_FAILURE() << "accepted: " << to;
+    } catch (const InputError& e) {
+      EXPECT_TRUE(std::regex_search(e.what(), std::regex(message))) << e.what();
+    }
+  };
+  refused("  calibrated_us: [863.5, 2153]\n", "", "test.yaml:\\d+: pan.curve: .*needs the calibrated range");
+  refused("[0.0123456789012345, -0.00711, 0.0031]", "[0.0123456789012345, -0.9, 0.0031]",
+          "test.yaml:\\d+: pan.curve: .*must rise over its whole calibrated range");
+  refused("scale_us: 612.5", "scale_us: -1", "test.yaml:\\d+: pan.curve.scale_us");
+  refused("[0.0123456789012345, -0.00711, 0.0031]", "[]", "test.yaml:\\d+: pan.curve.coefficients_rad: must be a list");
+  refused("[0.0123456789012345, -0.00711, 0.0031]", "[0.01, x]", "test.yaml:\\d+: pan.curve.coefficients_rad");
+}
+
 TEST(CalibrationFile, WritesAtomicallyAndReadsBack) {
   const testing::TempDir dir;
   const std::filesystem::path path = dir.path() / "calib.yaml";

@@ -2,7 +2,8 @@
 /// A synthetic pan-tilt rig with known truth, and what it observes during a calibration sweep.
 ///
 /// The truth: a PanTiltModel (skewed, offset axes) whose servo maps are the servos' *true*
-/// behaviour, which differs from the nominal map the user believes in (gain error), plus what
+/// behaviour, which differs from the nominal map the user believes in (gain error, and a bend
+/// of bow and ripple over the whole travel, a ServoCurve of up to ~2 deg at its ends), plus what
 /// a hobby servo does that no affine map captures: each move settles somewhere inside a
 /// deadband, offset by backlash against the direction of approach, with pulse jitter; a
 /// servo that is not commanded holds where it settled. The world frame is the camera at
@@ -31,7 +32,7 @@
 
 namespace pantilt::sim {
 
-/// What a hobby servo really does, beyond its true affine map.
+/// What a hobby servo really does, beyond its true map.
 struct ServoBehaviour {
   /// Backlash: a move settles this far short of the commanded pulse, against the direction of
   /// approach (half on each side: +-backlash_us/2).
@@ -92,8 +93,9 @@ struct Scenario {
 
 /// The paper's set-up: its Table 1 axes (see presets.hpp), Kinect v2 colour camera, a board of
 /// 8 x 11 squares of 100 mm (7 x 10 inner corners) 2 m ahead; servos of nominal 0.09 deg/us
-/// around 1500 us whose true gains are 3 % high (pan) and 2 % low (tilt), 3 us of backlash,
-/// 1 us of deadband and 0.3 us of jitter.
+/// around 1500 us whose true gains are 3 % high (pan) and 2 % low (tilt), bending by up to
+/// 1.8 deg (pan) and 0.8 deg (tilt) at their ends, 3 us of backlash, 1 us of deadband and
+/// 0.3 us of jitter.
 Scenario paper_scenario(std::uint64_t seed = 1);
 
 /// A desktop webcam rig: 1280 x 720, fx 900, a board of 10 x 7 squares of 25 mm (9 x 6 inner
@@ -146,7 +148,7 @@ enum Stream : std::uint64_t {
   kLiveCornerStream = 6,
 };
 
-/// A servo as it really moves: the true affine map, plus backlash, deadband and jitter on each
+/// A servo as it really moves: the true map (bent), plus backlash, deadband and jitter on each
 /// move; a repeated command does not move it, and it powers on at rest (angle zero).
 class SimulatedServo {
  public:
