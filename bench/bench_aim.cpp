@@ -4,9 +4,11 @@
 // and the time per solve (Google Benchmark), with the speed-up over the paper's
 // Jacobian-transpose baseline measured in the same run. Prints a Markdown table at the end.
 // Besides the three solvers, a row for newton's full three-dimensional search on its own (what
-// newton falls back to where the pan equation gives no answer), and how often that happened.
+// newton falls back to where the pan equation gives no answer), and how often that happened;
+// and a row for newton on the same rig with the paper preset's bending servo maps (curves over
+// the whole travel: the pulses come from the maps' inverse).
 //
-//   build/release/bench/bench_aim [--benchmark_min_time=2]
+//   build/release/bench/bench_aim [--benchmark_min_time=1 --benchmark_repetitions=5]
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -19,6 +21,7 @@
 #include "pantilt/core/aim.hpp"
 #include "pantilt/core/detail/aim_solvers.hpp"
 #include "pantilt/sim/presets.hpp"
+#include "pantilt/sim/scenario.hpp"
 
 namespace {
 
@@ -33,18 +36,21 @@ const pantilt::PanTiltModel& model() {
   return paper;
 }
 
+/// Targets reachable within `rig`'s limits.
+std::vector<Eigen::Vector3d> make_targets(const pantilt::PanTiltModel& rig) {
+  std::mt19937_64 rng(kSeed);
+  std::vector<Eigen::Vector3d> result;
+  for (int i = 0; i < kTargets; ++i) {
+    const double pan = pantilt::sim::uniform(rng, rig.pan_servo.min_rad(), rig.pan_servo.max_rad());
+    const double tilt = pantilt::sim::uniform(rng, rig.tilt_servo.min_rad(), rig.tilt_servo.max_rad());
+    const double range = pantilt::sim::uniform(rng, 0.45, 8.0);
+    result.push_back(rig.world_from_camera(Eigen::Vector3d(0, 0, range), pan, tilt));
+  }
+  return result;
+}
+
 const std::vector<Eigen::Vector3d>& targets() {
-  static const std::vector<Eigen::Vector3d> made = [] {
-    std::mt19937_64 rng(kSeed);
-    std::vector<Eigen::Vector3d> result;
-    for (int i = 0; i < kTargets; ++i) {
-      const double pan = pantilt::sim::uniform(rng, model().pan_servo.min_rad(), model().pan_servo.max_rad());
-      const double tilt = pantilt::sim::uniform(rng, model().tilt_servo.min_rad(), model().tilt_servo.max_rad());
-      const double range = pantilt::sim::uniform(rng, 0.45, 8.0);
-      result.push_back(model().world_from_camera(Eigen::Vector3d(0, 0, range), pan, tilt));
-    }
-    return result;
-  }();
+  static const std::vector<Eigen::Vector3d> made = make_targets(model());
   return made;
 }
 
@@ -58,10 +64,11 @@ struct Accuracy {
   double max_residual_m = 0;
 };
 
-/// A row of the table: a solver, or newton's full search alone.
+/// A row of the table: a solver, or newton's full search alone, and its targets.
 struct Method {
   std::string name;
   AimResult (*solve)(const Eigen::Vector3d& target);
+  const std::vector<Eigen::Vector3d>& (*targets)() = ::targets;
 };
 
 template <AimSolver solver>
@@ -69,6 +76,26 @@ AimResult aim_with(const Eigen::Vector3d& target) {
   pantilt::AimOptions options;
   options.solver = solver;
   return pantilt::aim(model(), target, options);
+}
+
+/// The paper's rig with the paper preset's true, bending servo maps.
+const pantilt::PanTiltModel& bent_model() {
+  static const pantilt::PanTiltModel bent = [] {
+    pantilt::PanTiltModel m = model();
+    const pantilt::PanTiltModel truth = pantilt::sim::paper_scenario(1).truth;
+    m.pan_servo = truth.pan_servo;
+    m.tilt_servo = truth.tilt_servo;
+    return m;
+  }();
+  return bent;
+}
+
+AimResult newton_through_curves(const Eigen::Vector3d& target) { return pantilt::aim(bent_model(), target); }
+
+/// The bending maps' angle limits differ a little from the straight ones: their own targets.
+const std::vector<Eigen::Vector3d>& bent_targets() {
+  static const std::vector<Eigen::Vector3d> made = make_targets(bent_model());
+  return made;
 }
 
 AimResult full_search(const Eigen::Vector3d& target) {
@@ -82,6 +109,7 @@ const std::vector<Method>& methods() {
       {"jacobian-transpose", aim_with<AimSolver::jacobian_transpose>},
       {"ideal", aim_with<AimSolver::ideal>},
       {"newton, full 3-D search only", full_search},
+      {"newton, bending servo maps", newton_through_curves, bent_targets},
   };
   return all;
 }
@@ -89,7 +117,7 @@ const std::vector<Method>& methods() {
 Accuracy measure(const Method& method) {
   Accuracy a;
   std::vector<double> residuals;
-  for (const Eigen::Vector3d& target : targets()) {
+  for (const Eigen::Vector3d& target : method.targets()) {
     const AimResult r = method.solve(target);
     a.ok += r.status == pantilt::AimStatus::ok;
     a.below_1nm += r.status == pantilt::AimStatus::ok && r.residual_m < 1e-9;
@@ -107,8 +135,8 @@ Accuracy measure(const Method& method) {
 void BM_Aim(benchmark::State& state, const Method& method) {
   std::size_t i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(method.solve(targets()[i]));
-    i = (i + 1) % targets().size();
+    benchmark::DoNotOptimize(method.solve(method.targets()[i]));
+    i = (i + 1) % method.targets().size();
   }
 }
 
@@ -118,7 +146,11 @@ class RatioReporter : public benchmark::ConsoleReporter {
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& run : runs) {
-      if (run.run_type == Run::RT_Iteration) ns_per_solve[run.benchmark_name()] = run.GetAdjustedRealTime();
+      if (run.run_type != Run::RT_Iteration) continue;
+      // With --benchmark_repetitions, the fastest repetition: the least disturbed by the machine.
+      const std::string name = run.run_name.function_name;
+      const double ns = run.GetAdjustedRealTime();
+      ns_per_solve[name] = ns_per_solve.count(name) ? std::min(ns_per_solve[name], ns) : ns;
     }
   }
   std::map<std::string, double> ns_per_solve;

@@ -11,6 +11,7 @@
 
 #include <optional>
 #include <random>
+#include <tuple>
 
 #include "pantilt/sim/presets.hpp"
 #include "support/eigen_near.hpp"
@@ -113,6 +114,48 @@ TEST(Aim, NewtonHitsEveryReachableTargetOnRandomRigsThroughAnyPixel) {
     }
   }
   EXPECT_EQ(solved, total);
+}
+
+/// The model with both servo maps bent by up to ~2 deg over a random calibrated range (the
+/// end slopes beyond it), and backlash.
+PanTiltModel bent_model(std::uint64_t seed, std::mt19937_64& rng) {
+  PanTiltModel model = sim::random_model(seed);
+  for (ServoMap* map : {&model.pan_servo, &model.tilt_servo}) {
+    const double low = sim::uniform(rng, map->min_us(), map->rest_us() - 50);
+    const double high = sim::uniform(rng, map->rest_us() + 50, map->max_us());
+    ServoCurve curve;
+    curve.scale_us = std::max(map->rest_us() - low, high - map->rest_us());
+    for (int k = 0; k < 3; ++k) curve.coefficients_rad.push_back(deg_to_rad(sim::uniform(rng, -0.6, 0.6)));
+    *map = map->with_backlash(sim::uniform(rng, 0, 5)).with_calibrated_range(low, high).with_curve(curve);
+  }
+  return model;
+}
+
+// Through bending maps: the IK works in angles, the pulses come from the maps' inverse, so a
+// servo arriving from below at the pulses settles on the angles to 1e-9 us of pulse, and the
+// target lands on its pixel as on a straight map.
+TEST(Aim, NewtonAimsThroughBendingServoMapsExactly) {
+  std::mt19937_64 rng(21);
+  for (std::uint64_t seed = 0; seed < 100; ++seed) {
+    const PanTiltModel model = bent_model(seed, rng);
+    for (int trial = 0; trial < 20; ++trial) {
+      const Reachable r = reachable_target(model, rng, /*any_pixel=*/true);
+      AimOptions options;
+      options.pixel = r.pixel;
+      options.from = r.pose;
+      const AimResult result = aim(model, r.target, options);
+      ASSERT_EQ(result.status, AimStatus::ok) << "rig " << seed << " trial " << trial << ": " << result.message;
+      EXPECT_LT(result.residual_m, 1e-9);
+      EXPECT_LT(pixel_error(model, result, r), kPixelTolerance);
+      for (const auto& [map, pulse_us, angle_rad] : {std::tuple{&model.pan_servo, result.pan_us, result.pan_rad},
+                                                     std::tuple{&model.tilt_servo, result.tilt_us, result.tilt_rad}}) {
+        const double settled_us = pulse_us - map->backlash_us() / 2;
+        EXPECT_NEAR(map->angle_rad(settled_us), angle_rad, 1e-9 * map->slope_rad_per_us(settled_us));
+        EXPECT_EQ(result.warning.empty(), model.pan_servo.pulse_calibrated(result.pan_us) &&
+                                              model.tilt_servo.pulse_calibrated(result.tilt_us));
+      }
+    }
+  }
 }
 
 // newton answers most targets through the pan equation (one unknown) and leaves the rest to

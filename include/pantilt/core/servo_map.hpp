@@ -5,7 +5,7 @@
 /// pulses [calibrated_low_us, calibrated_high_us], extended beyond them by its end slopes:
 ///   angle_rad = gain_rad_per_us * x + sum_k c_k (x / scale_us)^(k + 2),   x = pulse_us - rest_us
 /// (ServoCurve; c_k in rad, k from 0), so gain_rad_per_us stays the slope at rest. The map
-/// rises strictly over the limits; pulse_us inverts it to 1e-12 us. With the servo's limits in
+/// rises strictly over the limits; pulse_us inverts it to 1e-9 us. With the servo's limits in
 /// microseconds (and so in radians), and quantisation to the firmware's 0.5 us step. rest_us
 /// defines angle zero, i.e. the world (rest) frame.
 ///
@@ -69,6 +69,18 @@ struct ServoCurve {
     for (std::size_t k = coefficients_rad.size(); k-- > 0;) sum = sum * u + double(k + 2) * coefficients_rad[k];
     return sum * u / scale_us;
   }
+  /// The bend and its slope at x in one pass (Horner's scheme for both).
+  void evaluate(double x_us, double& bend, double& slope) const {
+    const double u = x_us / scale_us;
+    double sum = 0.0;
+    double slope_sum = 0.0;
+    for (std::size_t k = coefficients_rad.size(); k-- > 0;) {
+      sum = sum * u + coefficients_rad[k];
+      slope_sum = slope_sum * u + double(k + 2) * coefficients_rad[k];
+    }
+    bend = sum * u * u;
+    slope = slope_sum * u / scale_us;
+  }
   /// Over x = pulse_us - rest_us in [low_x_us, high_x_us], sampled finely (512 steps): where
   /// the bend is largest in size, and its value there (rad).
   std::pair<double, double> extreme(double low_x_us, double high_x_us) const {
@@ -118,33 +130,44 @@ class ServoMap {
 
   double angle_rad(double pulse_us) const {
     if (curve_.empty()) return gain_rad_per_us_ * (pulse_us - rest_us_);
-    const double x = pulse_us - rest_us_;
-    const double inside = std::clamp(x, calibrated_low_us_ - rest_us_, calibrated_high_us_ - rest_us_);
-    return gain_rad_per_us_ * x + curve_.bend_rad(inside) + curve_.bend_slope_rad_per_us(inside) * (x - inside);
+    double slope = 0.0;
+    return angle_and_slope(pulse_us, slope);
   }
   /// The map's slope at `pulse_us` (rad/us): the gain for a line.
   double slope_rad_per_us(double pulse_us) const {
     if (curve_.empty()) return gain_rad_per_us_;
-    const double inside = std::clamp(pulse_us, calibrated_low_us_, calibrated_high_us_) - rest_us_;
-    return gain_rad_per_us_ + curve_.bend_slope_rad_per_us(inside);
+    double slope = 0.0;
+    angle_and_slope(pulse_us, slope);
+    return slope;
   }
-  /// The pulse at which the map reaches `angle_rad` (Newton's method kept inside a bracket
-  /// for a curve; the map rises strictly, so the root is unique).
+  /// The pulse at which the map reaches `angle_rad`: for a curve, Newton's method from the
+  /// tangent at rest (a few steps: the map is nearly straight), kept inside a bracket should it
+  /// wander; the map rises strictly, so the root is unique.
   double pulse_us(double angle_rad) const {
     double pulse = rest_us_ + angle_rad / gain_rad_per_us_;
     if (curve_.empty() || !std::isfinite(pulse)) return pulse;
+    // Newton's error after a step of s is at most C s^2, C = max|f''| / (2 min f') over the
+    // curve (newton_constant_): stop once that is below 1e-10 us.
+    const auto converged = [&](double step) { return std::abs(step) < 1e-9 || newton_constant_ * step * step < 1e-10; };
+    for (int i = 0; i < 8; ++i) {
+      double slope = 0.0;
+      const double step = (angle_and_slope(pulse, slope) - angle_rad) / slope;
+      pulse -= step;
+      if (converged(step)) return pulse;
+    }
     double low = pulse - 1.0;
     double high = pulse + 1.0;
     for (double step = 1.0; this->angle_rad(low) > angle_rad; step *= 2) low -= step;
     for (double step = 1.0; this->angle_rad(high) < angle_rad; step *= 2) high += step;
-    for (int i = 0; i < 100; ++i) {
+    for (int i = 0; i < 200; ++i) {
       const double error = this->angle_rad(pulse) - angle_rad;
       if (error == 0.0) return pulse;
       (error > 0 ? high : low) = pulse;
       double next = pulse - error / slope_rad_per_us(pulse);
       if (!(next >= low && next <= high)) next = (low + high) / 2;
-      if (std::abs(next - pulse) < 1e-12 * std::max(1.0, std::abs(pulse))) return next;
+      const double step = next - pulse;
       pulse = next;
+      if (converged(step)) return pulse;
     }
     return pulse;
   }
@@ -152,8 +175,8 @@ class ServoMap {
   double pulse_from_below_us(double angle_rad) const { return pulse_us(angle_rad) + backlash_us_ / 2; }
 
   /// The joint angles at the pulse limits (min_rad < 0 < max_rad unless rest sits on a limit).
-  double min_rad() const { return angle_rad(min_us_); }
-  double max_rad() const { return angle_rad(max_us_); }
+  double min_rad() const { return curve_.empty() ? angle_rad(min_us_) : min_rad_; }
+  double max_rad() const { return curve_.empty() ? angle_rad(max_us_) : max_rad_; }
 
   bool pulse_within_limits(double pulse_us) const { return pulse_us >= min_us_ && pulse_us <= max_us_; }
 
@@ -171,8 +194,7 @@ class ServoMap {
     ServoMap map = *this;
     map.calibrated_low_us_ = low_us;
     map.calibrated_high_us_ = high_us;
-    if (const std::string problem = map.curve_violation(); !problem.empty()) throw InputError("ServoMap: " + problem);
-    return map;
+    return map.checked();
   }
   /// The bend over the calibrated range (empty: a line).
   const ServoCurve& curve() const { return curve_; }
@@ -188,29 +210,26 @@ class ServoMap {
   ServoMap with_curve(ServoCurve curve) const {
     ServoMap map = *this;
     map.curve_ = std::move(curve);
-    if (map.curve_.empty()) return map;
+    if (map.curve_.empty()) return map.checked();
     if (!std::isfinite(calibrated_low_us_)) throw InputError("ServoMap: a curve needs the calibrated range it covers");
     if (!(map.curve_.scale_us > 0.0 && std::isfinite(map.curve_.scale_us))) {
       throw InputError("ServoMap: the curve's scale_us must be a positive number");
     }
-    if (const std::string problem = map.invariant_violation(); !problem.empty()) throw InputError("ServoMap: " + problem);
-    return map;
+    return map.checked();
   }
   /// A copy with another backlash (the curve and calibrated range kept). Throws InputError
   /// when an invariant does not hold.
   ServoMap with_backlash(double backlash_us) const {
     ServoMap map = *this;
     map.backlash_us_ = backlash_us;
-    if (const std::string problem = map.invariant_violation(); !problem.empty()) throw InputError("ServoMap: " + problem);
-    return map;
+    return map.checked();
   }
   /// A copy with other limits (the curve and calibrated range kept).
   ServoMap with_limits(double min_us, double max_us) const {
     ServoMap map = *this;
     map.min_us_ = min_us;
     map.max_us_ = max_us;
-    if (const std::string problem = map.invariant_violation(); !problem.empty()) throw InputError("ServoMap: " + problem);
-    return map;
+    return map.checked();
   }
 
   /// Whether the map was calibrated at `pulse_us` (true when the range is unknown).
@@ -249,6 +268,42 @@ class ServoMap {
 
 
  private:
+  /// The map, its invariants checked (InputError otherwise) and a curve's angle limits kept.
+  ServoMap checked() const {
+    if (const std::string problem = invariant_violation(); !problem.empty()) throw InputError("ServoMap: " + problem);
+    ServoMap map = *this;
+    if (curve_.empty()) return map;
+    double slope = 0.0;
+    map.min_rad_ = angle_and_slope(min_us_, slope);
+    map.max_rad_ = angle_and_slope(max_us_, slope);
+    // The curve's largest |f''| over its range (finite differences of the exact slope on a
+    // fine grid, widened by half for what the grid misses) and its least slope.
+    const double low = calibrated_low_us_ - rest_us_;
+    const double high = calibrated_high_us_ - rest_us_;
+    constexpr int kSteps = 256;
+    const double h = std::max(high - low, 1.0) / kSteps;
+    double most_curvature = 0.0;
+    for (int i = 0; i < kSteps; ++i) {
+      const double x = low + i * h;
+      most_curvature = std::max(most_curvature, std::abs(curve_.bend_slope_rad_per_us(x + h) - curve_.bend_slope_rad_per_us(x)) / h);
+    }
+    const double least_slope = curve_.least_slope(gain_rad_per_us_, low, high).second;
+    map.newton_constant_ = 1.5 * most_curvature / (2 * least_slope);
+    return map;
+  }
+
+  /// A bending map's angle at `pulse_us`, and its slope there: the curve inside the
+  /// calibrated range, its end slopes beyond.
+  double angle_and_slope(double pulse_us, double& slope) const {
+    const double x = pulse_us - rest_us_;
+    const double inside = std::clamp(x, calibrated_low_us_ - rest_us_, calibrated_high_us_ - rest_us_);
+    double bend = 0.0;
+    double bend_slope = 0.0;
+    curve_.evaluate(inside, bend, bend_slope);
+    slope = gain_rad_per_us_ + bend_slope;
+    return gain_rad_per_us_ * x + bend + bend_slope * (x - inside);
+  }
+
   /// The curve must keep the map rising: its slope, sampled finely over the calibrated range
   /// (beyond it the end slopes hold), stays positive.
   std::string curve_violation() const {
@@ -270,6 +325,9 @@ class ServoMap {
   double calibrated_low_us_ = std::numeric_limits<double>::quiet_NaN();
   double calibrated_high_us_ = std::numeric_limits<double>::quiet_NaN();
   ServoCurve curve_;
+  double min_rad_ = 0.0;  ///< a curve's angles at the limits (checked() keeps them)
+  double max_rad_ = 0.0;
+  double newton_constant_ = 0.0;  ///< pulse_us's bound on Newton's error, 1/us
 };
 
 /// The take-up move before commanding `pulse_us` (a pulse from pulse_from_below_us) when the
