@@ -3,7 +3,7 @@
 // the observed positions, the two axes' projections; on the right the per-frame RMS bars and
 // the residual histogram; below, the summary and the axes' views; at the bottom the image's
 // coverage by the sweep's corners with their residual vectors, magnified, and beside it each
-// servo's recovered angles less its fitted line.
+// servo's recovered angles and fitted map less its tangent at rest.
 #include "pantilt/report/calibration_report.hpp"
 
 #include <algorithm>
@@ -161,45 +161,70 @@ void draw_coverage(cv::Mat& canvas, const calib::Input& input, const calib::Resu
   text(canvas, caption.str(), cv::Point(area.x + 8, area.y + area.height - 10), 0.42);
 }
 
-/// Each servo's recovered move angles less its fitted straight map, against the pulse: a bow
-/// or ripple the line misses shows as a curve, noise as scatter. One colour per board
-/// station; filled dots arrived from below, rings from above. Pan above, tilt below.
+/// Each servo's map against the pulse, less its straight part (the tangent at rest, the grey
+/// zero line): the recovered move angles as dots (one colour per board station; filled
+/// arrived from below, rings from above), each at the pulse it settled at (backlash taken
+/// off), and the fitted curve as a black line (on the zero line when the data chose a line);
+/// the dots' distance from it is the residual. Pan above, tilt below.
 void draw_servo_maps(cv::Mat& canvas, const calib::Result& result, const cv::Rect& area) {
   const cv::Scalar station_colour[] = {{170, 110, 30}, {40, 120, 255}, {60, 170, 60}, {160, 60, 160}, {40, 40, 200}};
   const int half = area.height / 2;
   for (int j = 0; j < 2; ++j) {
     const std::vector<calib::ServoSample>& samples = result.servo_samples[std::size_t(j)];
+    const ServoMap& map = j == 0 ? result.model.pan_servo : result.model.tilt_servo;
+    const calib::JointUncertainty& uncertainty = j == 0 ? result.pan : result.tilt;
     const cv::Rect plot(area.x + 60, area.y + j * half + 28, area.width - 80, half - 72);
     std::ostringstream title;
-    title << (j == 0 ? "pan" : "tilt") << " servo: recovered angle less the fitted line (mdeg) against the pulse";
+    title << (j == 0 ? "pan" : "tilt") << " servo: angle less the tangent at rest (mdeg) against the pulse";
     text(canvas, title.str(), cv::Point(plot.x - 50, plot.y - 10), 0.42);
     cv::rectangle(canvas, plot, kInk, 1);
     if (samples.empty()) continue;
+    // Each move where it settled, and its angle less the tangent there (mdeg).
+    const auto settled_us = [&](const calib::ServoSample& s) { return s.pulse_us - s.approach * map.backlash_us() / 2; };
+    const auto off_tangent_mdeg = [&](double pulse_us, double angle_rad) {
+      return rad_to_deg(angle_rad - map.gain_rad_per_us() * (pulse_us - map.rest_us())) * 1e3;
+    };
     double low = HUGE_VAL;
     double high = -HUGE_VAL;
     double spread = 1e-9;
+    double squares = 0.0;
     for (const calib::ServoSample& s : samples) {
-      low = std::min(low, s.pulse_us);
-      high = std::max(high, s.pulse_us);
-      spread = std::max(spread, std::abs(rad_to_deg(s.residual_rad) * 1e3));
+      low = std::min(low, settled_us(s));
+      high = std::max(high, settled_us(s));
+      spread = std::max(spread, std::abs(off_tangent_mdeg(settled_us(s), s.angle_rad)));
+      squares += s.residual_rad * s.residual_rad;
     }
     if (!(high > low)) high = low + 1.0;
     const double top = spread * 1.15;
-    const auto at = [&](double pulse_us, double residual_mdeg) {
+    const auto at = [&](double pulse_us, double mdeg) {
       return cv::Point(plot.x + int((pulse_us - low) / (high - low) * plot.width),
-                       plot.y + int((0.5 - residual_mdeg / (2 * top)) * plot.height));
+                       plot.y + int((0.5 - mdeg / (2 * top)) * plot.height));
     };
     cv::line(canvas, at(low, 0.0), at(high, 0.0), cv::Scalar(150, 150, 150), 1);
+    std::vector<cv::Point> curve;
+    for (int i = 0; i <= 200; ++i) {
+      const double pulse = low + (high - low) * i / 200;
+      curve.push_back(at(pulse, off_tangent_mdeg(pulse, map.angle_rad(pulse))));
+    }
+    cv::polylines(canvas, curve, false, kInk, 1, cv::LINE_AA);
     for (const calib::ServoSample& s : samples) {
       const cv::Scalar& colour = station_colour[std::size_t(std::clamp(s.station, 0, 4))];
-      cv::circle(canvas, at(s.pulse_us, rad_to_deg(s.residual_rad) * 1e3), 3, colour, s.approach < 0 ? 1 : cv::FILLED,
-                 cv::LINE_AA);
+      cv::circle(canvas, at(settled_us(s), off_tangent_mdeg(settled_us(s), s.angle_rad)), 3, colour,
+                 s.approach < 0 ? 1 : cv::FILLED, cv::LINE_AA);
     }
-    char scale[96];
-    std::snprintf(scale, sizeof scale, "+-%.3g mdeg; %.1f..%.1f us", top, low, high);
+    char scale[200];
+    if (map.curve().empty()) {
+      std::snprintf(scale, sizeof scale, "+-%.3g mdeg, %.0f..%.0f us; a line (no curve chosen); residual RMS %.3g mdeg",
+                    top, low, high, rad_to_deg(std::sqrt(squares / double(samples.size()))) * 1e3);
+    } else {
+      std::snprintf(scale, sizeof scale,
+                    "+-%.3g mdeg, %.0f..%.0f us; %zu-term curve, bend %.3f +- %.3f deg; RMS %.3g mdeg", top, low,
+                    high, map.curve().coefficients_rad.size(), uncertainty.bend_deg, uncertainty.bend_sigma_deg,
+                    rad_to_deg(std::sqrt(squares / double(samples.size()))) * 1e3);
+    }
     text(canvas, scale, cv::Point(plot.x, plot.y + plot.height + 16), 0.42);
   }
-  text(canvas, "colour: board station (0 blue, 1 orange, 2 green, ...); ring: arrived from above",
+  text(canvas, "colour: board station (0 blue, 1 orange, 2 green, ...); ring: arrived from above; line: fitted map",
        cv::Point(area.x + 10, area.y + area.height - 4), 0.42);
 }
 

@@ -42,11 +42,19 @@ std::string format_summary(const calib::Result& r, const calib::Input& input) {
       s << line;
     }
     const double gain_change = 100.0 * (servo.gain_rad_per_us() / nominal.gain_rad_per_us() - 1.0);
-    std::snprintf(line, sizeof line, "\n      servo %.5f deg/us, %+.2f %% against nominal", rad_to_deg(servo.gain_rad_per_us()), gain_change);
+    std::snprintf(line, sizeof line, "\n      servo %.5f deg/us at rest, %+.2f %% against nominal", rad_to_deg(servo.gain_rad_per_us()),
+                  gain_change);
     s << line;
     if (std::isfinite(u.gain_pct)) {
       std::snprintf(line, sizeof line, " (1-sigma %.3f %%), backlash %.2f us", u.gain_pct, servo.backlash_us());
       s << line;
+      if (!servo.curve().empty()) {
+        const double at_us = servo.bend_extreme().first;
+        std::snprintf(line, sizeof line, "\n      bends from a line by %.3f deg (1-sigma %.3f) at %.0f us, a curve of %zu terms over %.0f..%.0f us",
+                      u.bend_deg, u.bend_sigma_deg, at_us, servo.curve().coefficients_rad.size(), servo.calibrated_low_us(),
+                      servo.calibrated_high_us());
+        s << line;
+      }
     } else {
       s << " (not estimated: the " << calib::to_string(r.method) << " method takes the angles as commanded)";
     }
