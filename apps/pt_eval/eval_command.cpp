@@ -42,6 +42,10 @@ int run_eval(const EvalCommand& command, std::ostream& out, std::ostream& err) {
       options.pixel = Eigen::Vector2d(uv[0], uv[1]);
     }
     options.threads = command.threads;
+    options.targets = eval::target_set_from_string(command.targets);
+    if (command.stations < 0) throw InputError("--stations must be at least 1 (0: each preset's own)");
+    if (command.stations > 0) options.stations = command.stations;
+    options.straight_servos = command.straight_servos;
     std::vector<std::string> presets = command.presets;
     if (presets.empty() && command.datasets.empty()) presets.push_back("paper");
     for (const std::string& preset : presets) sim::scenario_by_name(preset, 1);  // checked before the work

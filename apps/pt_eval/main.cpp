@@ -16,9 +16,15 @@ int main(int argc, char** argv) {
       "new camera frame (from depth, or PnP on an RGB-only rig) against the point the aim predicted.\n"
       "Methods: ideal (axes through the optical centre, datasheet gains, closed form: the SPCM-style\n"
       "baseline), paper (the linear estimator with the angles as commanded, Jacobian-transpose aim),\n"
-      "pantilt (the refined estimator with the servos' backlash, Newton aim, each pose reached from\n"
-      "below), oracle (the true rig's axes and servo maps, aimed the same way: what a perfect\n"
-      "calibration gives with the same servos).\n"
+      "pantilt (the refined estimator with the servos' backlash and bending maps, Newton aim, each pose\n"
+      "reached from below), oracle (the true rig's axes and servo maps, aimed the same way: what a\n"
+      "perfect calibration gives with the same servos); and, when asked for, pantilt-line (pantilt\n"
+      "with every servo map held straight).\n"
+      "--targets wide or full aims at points instead of the board's corners: over the pan and tilt the\n"
+      "sweep reached (wide), or over 0.61 of each servo's travel (full: the paper's rig pan +-55 deg,\n"
+      "tilt +-27 deg), 60 of them at 0.6 to 2.25 times the board's distance, each measured as a lone\n"
+      "point is (its pixel, and its 3D from depth; an RGB-only rig's 3D is its true position).\n"
+      "--stations N sweeps N board placements (pt_sim --stations): what covers the full range.\n"
       "Prints a Markdown table per preset or dataset: RMSE of the L2 norms and the mean absolute\n"
       "error per axis, in px and mm, mean +- sd over the seeds. --out-dir also writes NAME.md,\n"
       "NAME.csv (every run) and NAME.png (a bar chart like the paper's Figure 4), NAME the preset\n"
@@ -36,6 +42,13 @@ int main(int argc, char** argv) {
   app.add_option("--first-seed", c.first_seed, "The first seed; the others follow it")->capture_default_str();
   app.add_option("--methods", c.methods, "Comma-separated methods to compare, in table order")->capture_default_str();
   app.add_option("--pixel", c.pixel, "U,V: the pixel each target should land on (default: the principal point)");
+  app.add_option("--targets", c.targets, "What to aim at: board (the paper's targets), wide (points over the swept range) or full (over the working range)")
+      ->capture_default_str();
+  app.add_option("--stations", c.stations,
+                 "Board stations of the presets' sweeps (0: each preset's own, one); a dataset has its own")
+      ->capture_default_str();
+  app.add_flag("--straight-servos", c.straight_servos,
+               "The presets' true servo maps without their bend (straight lines at their gain at rest)");
   app.add_option("--out-dir", c.out_dir, "Also write NAME.md, NAME.csv and NAME.png here");
   app.add_option("--threads", c.threads, "Seeds run in parallel (0: one per core)")->capture_default_str();
   if (const auto exit_code = pantilt::apps::parse_or_exit_code(app, argc, argv)) return *exit_code;

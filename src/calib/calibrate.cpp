@@ -239,7 +239,8 @@ class MapModel {
 };
 
 ServoFit fit_servo(const Moves& all, double rest_us, const detail::FitCovariance& covariance,
-                   const Eigen::VectorXd& angle_variances, Eigen::Index first_angle, double variance_factor) {
+                   const Eigen::VectorXd& angle_variances, Eigen::Index first_angle, double variance_factor,
+                   bool curves) {
   std::vector<const Move*> free;
   double scale_us = 0.0;
   double slope = 0.0;
@@ -260,7 +261,7 @@ ServoFit fit_servo(const Moves& all, double rest_us, const detail::FitCovariance
   const double gain_start = spread > 0.0 ? slope / spread : 0.0;
   // The curve terms the data can carry, each chosen against the others by BIC.
   const int line_parameters = MapModel(free, rest_us, both_ways, all.offset_stations, 0, 1.0).parameters();
-  const int most_terms = std::clamp(int((n - line_parameters) / 6), 0, 4);
+  const int most_terms = curves ? std::clamp(int((n - line_parameters) / 6), 0, 4) : 0;
   std::optional<MapModel> best;
   MapSolution solution;
   double best_bic = HUGE_VAL;
@@ -771,7 +772,8 @@ RigidFit calibrate_rigid(const Input& input, const SweepSplit& sweeps, const Opt
   const std::array<JointUncertainty*, 2> uncertainties{&result.pan, &result.tilt};
   for (std::size_t j = 0; j < 2; ++j) {
     const JointFit& joint = joints[j];
-    const ServoFit servo = fit_servo(joint.moves, joint.rest_us(), covariance, angle_variances, first_angle[j], factor);
+    const ServoFit servo =
+        fit_servo(joint.moves, joint.rest_us(), covariance, angle_variances, first_angle[j], factor, options.servo_curves);
     result.servo_samples[j] = servo.samples;
     fit.servo_priors[j] = {servo.gain, servo.backlash_us, servo.both_ways, servo.curve, std::sqrt(servo.servo_variance)};
     if (!refine) {
@@ -971,7 +973,8 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
   const std::array<JointUncertainty*, 2> uncertainties{&result.pan, &result.tilt};
   for (std::size_t j = 0; j < 2; ++j) {
     const ServoFit servo =
-        fit_servo(joints[j].moves, joints[j].rest_us(), covariance, angle_variances, first_angle[j], factor);
+        fit_servo(joints[j].moves, joints[j].rest_us(), covariance, angle_variances, first_angle[j], factor,
+                  options.servo_curves);
     result.servo_samples[j] = servo.samples;
     *maps[j] = servo_map(input, joints[j].view, servo.gain, servo.backlash_us, servo.curve);
     uncertainties[j]->gain_pct = 100 * servo.gain_sigma / servo.gain;

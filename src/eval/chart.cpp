@@ -24,6 +24,7 @@ cv::Scalar colour_of(Method method) {
   switch (method) {
     case Method::ideal: return {80, 80, 200};     // red
     case Method::paper: return {40, 160, 240};    // orange
+    case Method::pantilt_line: return {200, 170, 110};  // light blue
     case Method::pantilt: return {170, 110, 30};  // blue
     case Method::oracle: return {140, 140, 140};  // grey
   }

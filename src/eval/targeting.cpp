@@ -50,6 +50,7 @@ const char* to_string(Method method) {
   switch (method) {
     case Method::ideal: return "ideal";
     case Method::paper: return "paper";
+    case Method::pantilt_line: return "pantilt-line";
     case Method::pantilt: return "pantilt";
     case Method::oracle: return "oracle";
   }
@@ -57,10 +58,26 @@ const char* to_string(Method method) {
 }
 
 Method method_from_string(const std::string& name) {
-  for (const Method m : all_methods()) {
+  for (const Method m : {Method::ideal, Method::paper, Method::pantilt_line, Method::pantilt, Method::oracle}) {
     if (name == to_string(m)) return m;
   }
-  throw InputError("unknown method '" + name + "': use ideal, paper, pantilt or oracle");
+  throw InputError("unknown method '" + name + "': use ideal, paper, pantilt-line, pantilt or oracle");
+}
+
+const char* to_string(TargetSet set) {
+  switch (set) {
+    case TargetSet::board: return "board";
+    case TargetSet::wide: return "wide";
+    case TargetSet::full: return "full";
+  }
+  return "?";
+}
+
+TargetSet target_set_from_string(const std::string& name) {
+  for (const TargetSet set : {TargetSet::board, TargetSet::wide, TargetSet::full}) {
+    if (name == to_string(set)) return set;
+  }
+  throw InputError("unknown target set '" + name + "': use board, wide or full");
 }
 
 std::vector<Method> all_methods() { return {Method::ideal, Method::paper, Method::pantilt, Method::oracle}; }
@@ -98,7 +115,7 @@ Metrics metrics_of(const std::vector<TargetOutcome>& outcomes) {
 std::vector<TargetOutcome> run_targeting(const sim::Scenario& scenario, const PanTiltModel& model,
                                          const std::vector<Eigen::Vector3d>& targets_world_m,
                                          const TargetingOptions& options) {
-  if (int(targets_world_m.size()) != scenario.board.corner_count()) {
+  if (options.board_corners && int(targets_world_m.size()) != scenario.board.corner_count()) {
     throw InputError("run_targeting: " + std::to_string(targets_world_m.size()) + " targets for a board of " +
                      std::to_string(scenario.board.corner_count()) + " corners (target i is corner i)");
   }
@@ -129,10 +146,18 @@ std::vector<TargetOutcome> run_targeting(const sim::Scenario& scenario, const Pa
       tilt_us = next_tilt_us;
       outcome.pan_us = pan_us;
       outcome.tilt_us = tilt_us;
-      const sim::FrameObservation seen = sim::observe_frame(scenario, int(i), pan_us, tilt_us,
-                                                            rig.move_to(pan_us, tilt_us), sim::kTargetingCornerStream);
-      outcome.pixel_error_px = seen.corners[i].pixel - requested;
-      outcome.error_m = measured_corner(scenario, seen, i) - aimed.range_m * ray;
+      const JointAngles settled = rig.move_to(pan_us, tilt_us);
+      if (options.board_corners) {
+        const sim::FrameObservation seen =
+            sim::observe_frame(scenario, int(i), pan_us, tilt_us, settled, sim::kTargetingCornerStream);
+        outcome.pixel_error_px = seen.corners[i].pixel - requested;
+        outcome.error_m = measured_corner(scenario, seen, i) - aimed.range_m * ray;
+      } else {
+        const sim::CornerObservation seen =
+            sim::observe_point(scenario, targets_world_m[i], settled, sim::kTargetingCornerStream, i);
+        outcome.pixel_error_px = seen.pixel - requested;
+        outcome.error_m = seen.camera_m - aimed.range_m * ray;
+      }
     }
     outcomes.push_back(outcome);
   }
@@ -153,6 +178,39 @@ std::vector<Eigen::Vector3d> rest_targets(const calib::Input& input) {
   return targets;
 }
 
+std::vector<Eigen::Vector3d> targets_of(TargetSet set, const sim::Scenario& s, const calib::Input& input) {
+  if (set == TargetSet::board) return rest_targets(input);
+  const ServoMap& pan = s.truth.pan_servo;
+  const ServoMap& tilt = s.truth.tilt_servo;
+  double pan_low = 0.0, pan_high = 0.0, tilt_low = 0.0, tilt_high = 0.0;
+  if (set == TargetSet::wide) {
+    for (const calib::Frame& f : input.frames) {
+      pan_low = std::min(pan_low, pan.angle_rad(f.pan_us));
+      pan_high = std::max(pan_high, pan.angle_rad(f.pan_us));
+      tilt_low = std::min(tilt_low, tilt.angle_rad(f.tilt_us));
+      tilt_high = std::max(tilt_high, tilt.angle_rad(f.tilt_us));
+    }
+  } else {
+    constexpr double kWorking = 0.61;  // of each joint's travel from rest to its limits
+    pan_low = kWorking * pan.min_rad();
+    pan_high = kWorking * pan.max_rad();
+    tilt_low = kWorking * tilt.min_rad();
+    tilt_high = kWorking * tilt.max_rad();
+  }
+  const Eigen::Vector3d board_centre =
+      s.world_T_board * Eigen::Vector3d((s.board.cols - 1) * s.board.square_m / 2, (s.board.rows - 1) * s.board.square_m / 2, 0);
+  const double distance_m = board_centre.norm();
+  sim::Rng rng = sim::stream(s.seed, sim::kTargetStream);
+  std::vector<Eigen::Vector3d> targets;
+  for (int i = 0; i < kRangeTargets; ++i) {
+    const double pan_rad = sim::uniform(rng, pan_low, pan_high);
+    const double tilt_rad = sim::uniform(rng, tilt_low, tilt_high);
+    const double range_m = sim::uniform(rng, 0.6, 2.25) * distance_m;
+    targets.push_back(s.truth.world_from_camera(Eigen::Vector3d(0, 0, range_m), pan_rad, tilt_rad));
+  }
+  return targets;
+}
+
 MethodModel method_model(Method method, const sim::Scenario& scenario, const calib::Input& input) {
   switch (method) {
     case Method::ideal: {
@@ -162,13 +220,20 @@ MethodModel method_model(Method method, const sim::Scenario& scenario, const cal
       return {ideal_counterpart(believed), AimSolver::ideal};
     }
     case Method::paper: {
+      // The paper's estimator fits one board placement: station 0's frames.
+      calib::Input one_station = input;
+      one_station.frames.erase(std::remove_if(one_station.frames.begin(), one_station.frames.end(),
+                                              [](const calib::Frame& f) { return f.station != 0; }),
+                               one_station.frames.end());
       calib::Options options;
       options.method = calib::Method::linear;
-      return {calib::calibrate(input, options).model, AimSolver::jacobian_transpose};
+      return {calib::calibrate(one_station, options).model, AimSolver::jacobian_transpose};
     }
-    case Method::pantilt: {
+    case Method::pantilt:
+    case Method::pantilt_line: {
       calib::Options options;
       options.method = calib::Method::refined;
+      options.servo_curves = method == Method::pantilt;
       return {calib::calibrate(input, options).model, AimSolver::newton};
     }
     case Method::oracle:
@@ -192,6 +257,7 @@ MethodRun run_method(const sim::Scenario& scenario, Method method, const MethodM
     TargetingOptions targeting;
     targeting.solver = m.solver;
     targeting.pixel = options.pixel;
+    targeting.board_corners = options.targets == TargetSet::board;
     return {method, scenario.seed, metrics_of(run_targeting(scenario, m.model, targets, targeting))};
   } catch (const Error& e) {
     throw Error(label + " seed " + std::to_string(scenario.seed) + ", method " + to_string(method) + ": " + e.what());
@@ -238,16 +304,27 @@ Experiment run_experiment(const std::string& preset, const ExperimentOptions& op
   check_options(options);
   Experiment experiment;
   experiment.preset = preset;
-  const sim::Scenario first = sim::scenario_by_name(preset, options.seeds.front());
+  const auto scenario_of = [&](std::uint64_t seed) {
+    sim::Scenario scenario = sim::scenario_by_name(preset, seed);
+    if (options.stations) {
+      if (*options.stations < 1) throw InputError("the sweep needs at least one board station");
+      scenario.stations = *options.stations;
+    }
+    return options.straight_servos ? sim::with_straight_servos(scenario) : scenario;
+  };
+  const sim::Scenario first = scenario_of(options.seeds.front());
   experiment.has_depth = first.sensor.has_depth;
-  experiment.targets = first.board.corner_count();
+  experiment.targets = options.targets == TargetSet::board ? first.board.corner_count() : kRangeTargets;
+  experiment.target_set = options.targets;
+  experiment.stations = first.stations;
+  experiment.straight_servos = options.straight_servos;
   std::vector<std::vector<MethodRun>> per_seed(options.seeds.size());
   parallel_for(
       options.seeds.size(), options.threads,
       [&](std::size_t k) {
-        const sim::Scenario scenario = sim::scenario_by_name(preset, options.seeds[k]);
+        const sim::Scenario scenario = scenario_of(options.seeds[k]);
         const calib::Input input = pipeline::input_from_sweep(scenario, sim::observe_sweep(scenario));
-        const std::vector<Eigen::Vector3d> targets = rest_targets(input);
+        const std::vector<Eigen::Vector3d> targets = targets_of(options.targets, scenario, input);
         const std::string label = preset + " seed " + std::to_string(scenario.seed);
         for (const Method method : options.methods) {
           per_seed[k].push_back(
@@ -273,12 +350,16 @@ Experiment run_experiment_on_dataset(const std::filesystem::path& directory, con
   const std::string label = directory.string();
   std::vector<MethodModel> models;
   for (const Method method : options.methods) models.push_back(model_or_error(method, truth, input, label));
-  const std::vector<Eigen::Vector3d> targets = rest_targets(input);
+  const std::vector<Eigen::Vector3d> targets = targets_of(options.targets, truth, input);
 
   Experiment experiment;
   experiment.preset = label;
   experiment.has_depth = truth.sensor.has_depth;
   experiment.targets = int(targets.size());
+  experiment.target_set = options.targets;
+  int highest_station = 0;
+  for (const calib::Frame& f : input.frames) highest_station = std::max(highest_station, f.station);
+  experiment.stations = highest_station + 1;
   std::vector<std::vector<MethodRun>> per_seed(options.seeds.size());
   parallel_for(
       options.seeds.size(), options.threads,
@@ -296,17 +377,25 @@ Experiment run_experiment_on_dataset(const std::filesystem::path& directory, con
 
 std::string format_markdown(const Experiment& experiment) {
   const MethodSummary* pantilt = nullptr;
+  const MethodSummary* oracle = nullptr;
   for (const MethodSummary& s : experiment.summary) {
     if (s.method == Method::pantilt) pantilt = &s;
+    if (s.method == Method::oracle) oracle = &s;
   }
   std::ostringstream out;
   const int seeds = experiment.summary.empty() ? 0 : experiment.summary.front().seeds;
-  out << "Targeting on `" << experiment.preset << "` (" << (experiment.has_depth ? "RGB-D" : "RGB only, 3D by PnP")
-      << "): " << experiment.targets << " targets x " << seeds << " seed" << (seeds == 1 ? "" : "s")
-      << ", mean +- sd over the seeds.\n\n";
+  const char* set = experiment.target_set == TargetSet::board  ? "the board's corners at rest"
+                    : experiment.target_set == TargetSet::wide ? "points over the swept range"
+                                                               : "points over the working range";
+  out << "Targeting on `" << experiment.preset << "` ("
+      << (experiment.has_depth ? "RGB-D" : experiment.target_set == TargetSet::board ? "RGB only, 3D by PnP" : "RGB only")
+      << "): " << experiment.targets << " targets x " << seeds << " seed" << (seeds == 1 ? "" : "s") << " (" << set
+      << "; " << experiment.stations << " board station" << (experiment.stations == 1 ? "" : "s")
+      << (experiment.straight_servos ? "; straight servos" : "")
+      << "), mean +- sd over the seeds.\n\n";
   out << "| method | RMSE px | MAE X px | MAE Y px | RMSE mm | MAE X mm | MAE Y mm | MAE Z mm |"
-      << (pantilt ? " RMSE mm / pantilt |" : "") << " failed |\n";
-  out << "|---|---|---|---|---|---|---|---|" << (pantilt ? "---|" : "") << "---|\n";
+      << (pantilt ? " RMSE mm / pantilt |" : "") << (oracle ? " RMSE mm / oracle |" : "") << " failed |\n";
+  out << "|---|---|---|---|---|---|---|---|" << (pantilt ? "---|" : "") << (oracle ? "---|" : "") << "---|\n";
   char cell[64];
   for (const MethodSummary& s : experiment.summary) {
     out << "| " << to_string(s.method) << " |";
@@ -314,8 +403,9 @@ std::string format_markdown(const Experiment& experiment) {
       std::snprintf(cell, sizeof cell, " %.2f +- %.2f |", s.mean.*figure, s.spread.*figure);
       out << cell;
     }
-    if (pantilt) {
-      std::snprintf(cell, sizeof cell, " %.2f |", pantilt->mean.rmse_mm > 0 ? s.mean.rmse_mm / pantilt->mean.rmse_mm : 0.0);
+    for (const MethodSummary* against : {pantilt, oracle}) {
+      if (against == nullptr) continue;
+      std::snprintf(cell, sizeof cell, " %.2f |", against->mean.rmse_mm > 0 ? s.mean.rmse_mm / against->mean.rmse_mm : 0.0);
       out << cell;
     }
     out << " " << s.failed << " |\n";
@@ -325,7 +415,7 @@ std::string format_markdown(const Experiment& experiment) {
 
 std::string format_csv(const Experiment& experiment) {
   std::ostringstream out;
-  out << "preset,method,seed,targets,failed,rmse_px,mae_x_px,mae_y_px,rmse_mm,mae_x_mm,mae_y_mm,mae_z_mm\n";
+  out << "preset,method,seed,targets,failed,rmse_px,mae_x_px,mae_y_px,rmse_mm,mae_x_mm,mae_y_mm,mae_z_mm,target_set,stations\n";
   char cell[32];
   for (const MethodRun& run : experiment.runs) {
     out << experiment.preset << "," << to_string(run.method) << "," << run.seed << "," << run.metrics.targets << ","
@@ -334,6 +424,7 @@ std::string format_csv(const Experiment& experiment) {
       std::snprintf(cell, sizeof cell, ",%.6g", run.metrics.*figure);
       out << cell;
     }
+    out << "," << to_string(experiment.target_set) << "," << experiment.stations;
     out << "\n";
   }
   return out.str();

@@ -203,6 +203,13 @@ Scenario random_scenario(std::uint64_t seed) {
   return s;
 }
 
+Scenario with_straight_servos(Scenario s) {
+  for (ServoMap* map : {&s.truth.pan_servo, &s.truth.tilt_servo}) {
+    *map = ServoMap(map->rest_us(), map->gain_rad_per_us(), map->min_us(), map->max_us(), map->backlash_us());
+  }
+  return s;
+}
+
 Scenario scenario_by_name(const std::string& name, std::uint64_t seed) {
   if (name == "paper") return paper_scenario(seed);
   if (name == "desk") return desk_scenario(seed);
@@ -370,6 +377,23 @@ FrameObservation observe_frame(const Scenario& s, int frame_index, double pan_us
     }
   }
   return frame;
+}
+
+CornerObservation observe_point(const Scenario& s, const Eigen::Vector3d& world_m, const JointAngles& true_angles,
+                                std::uint64_t part, std::uint64_t index) {
+  const PinholeCamera& camera = s.truth.camera;
+  Rng rng = stream(s.seed, part, index);
+  CornerObservation c;
+  c.true_camera_m = s.truth.camera_from_world(world_m, true_angles.pan_rad, true_angles.tilt_rad);
+  c.true_pixel = camera.project(c.true_camera_m);
+  c.pixel = c.true_pixel + Eigen::Vector2d(normal(rng, s.sensor.pixel_sigma_px), normal(rng, s.sensor.pixel_sigma_px));
+  c.camera_m = c.true_camera_m;
+  if (s.sensor.has_depth) {
+    const double z = c.true_camera_m.z();
+    c.camera_m = camera.unproject(c.pixel, z + (s.sensor.depth_noise ? normal(rng, depth_sigma_m(z)) : 0.0));
+    c.has_depth = true;
+  }
+  return c;
 }
 
 std::vector<FrameObservation> observe_sweep(const Scenario& s) {

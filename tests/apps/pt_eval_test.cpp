@@ -35,7 +35,7 @@ TEST_F(PtEval, PrintsTheTableAndWritesCsvAndChart) {
   std::istringstream csv(slurp(out / "desk.csv"));
   std::string line;
   std::getline(csv, line);
-  EXPECT_EQ(line, "preset,method,seed,targets,failed,rmse_px,mae_x_px,mae_y_px,rmse_mm,mae_x_mm,mae_y_mm,mae_z_mm");
+  EXPECT_EQ(line, "preset,method,seed,targets,failed,rmse_px,mae_x_px,mae_y_px,rmse_mm,mae_x_mm,mae_y_mm,mae_z_mm,target_set,stations");
   int runs = 0;
   while (std::getline(csv, line)) {
     EXPECT_EQ(line.rfind("desk,", 0), 0u) << line;
@@ -72,6 +72,23 @@ TEST_F(PtEval, BadInputExitsTwoNamingIt) {
   const ToolRun pixel = run("--pixel 3");
   EXPECT_EQ(pixel.exit_code, 2);
   EXPECT_NE(pixel.err.find("--pixel"), std::string::npos) << pixel.err;
+  const ToolRun targets = run("--targets everywhere");
+  EXPECT_EQ(targets.exit_code, 2);
+  EXPECT_NE(targets.err.find("unknown target set 'everywhere': use board, wide or full"), std::string::npos) << targets.err;
+  const ToolRun stations = run("--stations -2");
+  EXPECT_EQ(stations.exit_code, 2);
+  EXPECT_NE(stations.err.find("--stations must be at least 1"), std::string::npos) << stations.err;
+}
+
+// Points over the working range, several stations, straight servos: the table says which.
+TEST_F(PtEval, AimsAtPointsOverTheWorkingRangeWithStations) {
+  const ToolRun r = run("--preset paper --seeds 1 --targets full --stations 3 --straight-servos --methods pantilt-line,oracle");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("60 targets x 1 seed (points over the working range; 3 board stations; straight servos)"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("| pantilt-line |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("RMSE mm / oracle"), std::string::npos) << r.out;
 }
 
 }  // namespace

@@ -36,7 +36,7 @@ void expect_recovered(const Result& r, const sim::Scenario& s, const std::string
 // to 14 moves carries too few for its curve's three terms (bending servos: below).
 TEST(Calibrate, NoiseFreeSweepsOfRandomRigsAreRecoveredExactly) {
   for (std::uint64_t seed = 0; seed < 20; ++seed) {
-    const sim::Scenario s = with_straight_servos(without_servo_errors(sim::random_scenario(seed)));
+    const sim::Scenario s = sim::with_straight_servos(without_servo_errors(sim::random_scenario(seed)));
     const Input input = input_from(s, sim::observe_sweep(s), /*noisy=*/false);
     for (const Method method : {Method::linear, Method::joint, Method::rigid, Method::refined}) {
       Options options;
@@ -182,7 +182,7 @@ TEST(Calibrate, AStationWithoutOverlapIsRefusedNamingIt) {
 // servo maps and the intrinsics come back to the truth (straight servos, as above).
 TEST(Calibrate, BundleRecoversAxesMapsAndIntrinsicsFromNoiseFreePixels) {
   for (std::uint64_t seed = 0; seed < 10; ++seed) {
-    const sim::Scenario s = with_straight_servos(without_servo_errors(sim::random_scenario(seed)));
+    const sim::Scenario s = sim::with_straight_servos(without_servo_errors(sim::random_scenario(seed)));
     Input input = input_from(s, sim::observe_sweep(s), /*noisy=*/false);
     input.rig.camera.fx *= 1.02;
     input.rig.camera.cx += 6.0;

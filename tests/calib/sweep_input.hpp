@@ -29,13 +29,4 @@ inline sim::Scenario without_servo_errors(sim::Scenario s) {
   return s;
 }
 
-/// The scenario with straight true servo maps (their gain at rest), for the methods that fit
-/// lines and for sweeps too short to carry a curve's terms.
-inline sim::Scenario with_straight_servos(sim::Scenario s) {
-  for (ServoMap* map : {&s.truth.pan_servo, &s.truth.tilt_servo}) {
-    *map = ServoMap(map->rest_us(), map->gain_rad_per_us(), map->min_us(), map->max_us(), map->backlash_us());
-  }
-  return s;
-}
-
 }  // namespace pantilt::calib

@@ -12,15 +12,21 @@
 ///  - ideal: the SPCM-style baseline (Li et al. 2015): axes through the optical centre along
 ///    camera y and x, the servos' datasheet gain, the closed-form aim;
 ///  - paper: the paper's own pipeline: the `linear` estimator (angles as commanded with the
-///    datasheet gain) and its Algorithm 1 (Jacobian-transpose) aim;
-///  - pantilt: the `refined` estimator (axes, servo maps with their backlash, and corners
-///    together) and Newton, each pose reached from below (servo_map.hpp);
+///    datasheet gain; station 0's frames, the one placement it fits) and its Algorithm 1
+///    (Jacobian-transpose) aim;
+///  - pantilt: the `refined` estimator (axes, servo maps with their backlash and curves, and
+///    corners together) and Newton, each pose reached from below (servo_map.hpp);
+///  - pantilt-line: the same with every servo map held straight (calib::Options::servo_curves
+///    off): what the curves are worth (not in the default set);
 ///  - oracle: the true axes and servo maps (gain, backlash) with Newton, reached the same way:
 ///    what a perfect calibration would give with the same servos (their deadband and jitter
 ///    remain).
 ///
 /// Measurement is at the fast level (scenario.hpp: detection noise on the corner pixels, depth
 /// noise on the 3D), not from rendered images.
+///
+/// Target sets (TargetSet): the paper's (the board's corners at rest), or points over the
+/// swept range or over the whole working range, measured as a lone point is (sim::observe_point).
 #pragma once
 
 #include <Eigen/Core>
@@ -37,11 +43,24 @@
 
 namespace pantilt::eval {
 
-enum class Method { ideal, paper, pantilt, oracle };
+enum class Method { ideal, paper, pantilt_line, pantilt, oracle };
 const char* to_string(Method method);
 Method method_from_string(const std::string& name);  ///< throws InputError
-/// ideal, paper, pantilt, oracle: the order of every table and chart.
+/// ideal, paper, pantilt, oracle: the default set, in the order of every table and chart.
 std::vector<Method> all_methods();
+
+/// What the rig is aimed at:
+///  - board: the rest frame's measured corners (the paper's targets);
+///  - wide: points over the swept range: true pan and tilt uniform over the angles the sweep's
+///    commanded pulses reach on the true maps (every station's), range uniform over 0.6 to
+///    2.25 times the board's distance at rest, each on the optical axis at its pose;
+///  - full: the same over the whole working range: 0.61 of each joint's travel from rest to
+///    its limits (the paper's rig: pan +-55 deg, tilt +-27 deg; 1.2 to 4.5 m).
+enum class TargetSet { board, wide, full };
+const char* to_string(TargetSet set);
+TargetSet target_set_from_string(const std::string& name);  ///< throws InputError
+/// The number of targets of the wide and full sets.
+inline constexpr int kRangeTargets = 60;
 
 /// One target's outcome.
 struct TargetOutcome {
@@ -72,10 +91,14 @@ struct TargetingOptions {
   AimSolver solver = AimSolver::newton;
   /// The pixel that should land on each target; the principal point (optical axis) if empty.
   std::optional<Eigen::Vector2d> pixel;
+  /// Target i is the board's corner i, measured as the camera detects it; off, the targets are
+  /// points, each measured by sim::observe_point.
+  bool board_corners = true;
 };
 
 /// Aims the scenario's true rig, from power-on (servo randomness from kTargetingServoStream),
-/// at each target in turn with `model`; target i is the board's corner i, in the world frame.
+/// at each target in turn with `model`; target i is the board's corner i, in the world frame,
+/// or a point (TargetingOptions::board_corners).
 /// Each aim starts from the pose the previous one commanded; a model with backlash (pantilt,
 /// oracle) arrives at each pose from below, after a take-up move when needed.
 std::vector<TargetOutcome> run_targeting(const sim::Scenario& scenario, const PanTiltModel& model,
@@ -85,6 +108,10 @@ std::vector<TargetOutcome> run_targeting(const sim::Scenario& scenario, const Pa
 /// The targets: the rest frame's measured corners (world = rest camera frame), row-major;
 /// throws InputError unless the rest frame has every corner.
 std::vector<Eigen::Vector3d> rest_targets(const calib::Input& input);
+
+/// The targets of `set` (TargetSet) for the scenario whose sweep gave `input` (the swept range
+/// is the input's commanded pulses on the true maps), random from the scenario's seed.
+std::vector<Eigen::Vector3d> targets_of(TargetSet set, const sim::Scenario& scenario, const calib::Input& input);
 
 /// The model a method aims with, from the sweep's input (calibrating when the method does),
 /// and the solver it aims with.
@@ -98,6 +125,12 @@ MethodModel method_model(Method method, const sim::Scenario& scenario, const cal
 struct ExperimentOptions {
   std::vector<Method> methods = all_methods();
   std::vector<std::uint64_t> seeds = {1, 2, 3, 4, 5};
+  TargetSet targets = TargetSet::board;
+  /// Board stations of the presets' sweeps (sim::Scenario::stations); empty: the preset's own.
+  /// A dataset has its own.
+  std::optional<int> stations;
+  /// The presets' servos without their bend (sim::with_straight_servos).
+  bool straight_servos = false;
   std::optional<Eigen::Vector2d> pixel;
   unsigned threads = 0;  ///< seeds in parallel; 0: one per core
   std::function<void(int, int)> progress;  ///< (seeds done, seeds)
@@ -122,6 +155,9 @@ struct Experiment {
   std::string preset;
   bool has_depth = true;
   int targets = 0;  ///< per run
+  TargetSet target_set = TargetSet::board;
+  int stations = 1;  ///< of the sweep the methods calibrated from
+  bool straight_servos = false;
   std::vector<MethodRun> runs;          ///< seed-major, methods in the options' order
   std::vector<MethodSummary> summary;   ///< per method, in the options' order
 };
@@ -137,8 +173,8 @@ Experiment run_experiment(const std::string& preset, const ExperimentOptions& op
 /// sensor draws. `experiment.preset` is the dataset's path.
 Experiment run_experiment_on_dataset(const std::filesystem::path& dataset, const ExperimentOptions& options = {});
 
-/// The summary as a Markdown table (mean +- sd over the seeds), with a ratio column of each
-/// method's RMSE in mm against pantilt's (when it was run).
+/// The summary as a Markdown table (mean +- sd over the seeds), with ratio columns of each
+/// method's RMSE in mm against pantilt's and the oracle's (when they were run).
 std::string format_markdown(const Experiment& experiment);
 /// Every run as CSV: preset,method,seed,targets,failed,rmse_px,...,mae_z_mm.
 std::string format_csv(const Experiment& experiment);

@@ -111,6 +111,10 @@ Scenario webcam_scenario(std::uint64_t seed = 1);
 /// A random plausible rig (random_model), board and servo errors, with depth.
 Scenario random_scenario(std::uint64_t seed);
 
+/// The scenario with straight true servo maps (each its gain at rest): a rig whose servos do
+/// not bend, for the methods that fit lines and for comparing curves against lines.
+Scenario with_straight_servos(Scenario scenario);
+
 /// `name` is paper, desk, webcam or random; throws InputError otherwise.
 Scenario scenario_by_name(const std::string& name, std::uint64_t seed);
 
@@ -146,6 +150,7 @@ enum Stream : std::uint64_t {
   kTargetingCornerStream = 4,
   kLiveServoStream = 5,
   kLiveCornerStream = 6,
+  kTargetStream = 7,  ///< the targeting experiment's point targets
 };
 
 /// A servo as it really moves: the true map (bent), plus backlash, deadband and jitter on each
@@ -181,6 +186,13 @@ class SimulatedRig {
 /// pulses given), its noise from stream `part` and the frame index. Deterministic.
 FrameObservation observe_frame(const Scenario& scenario, int frame, double pan_us, double tilt_us,
                                const JointAngles& true_angles, std::uint64_t part);
+
+/// What the camera measures of a point target (world frame) with the rig at `true_angles`, as
+/// it measures a corner: its pixel with the detector's noise, and (RGB-D) its 3D position
+/// from that pixel and the noisy depth there; without depth its true 3D position (an RGB-only
+/// rig has no measurement of a lone point's depth). Noise from stream `part` and `index`.
+CornerObservation observe_point(const Scenario& scenario, const Eigen::Vector3d& world_m, const JointAngles& true_angles,
+                                std::uint64_t part, std::uint64_t index);
 
 /// One pose of the sweep: the commanded pulses and the board station it looks at.
 struct SweepPose {
