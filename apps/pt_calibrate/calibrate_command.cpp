@@ -37,6 +37,10 @@ pipeline::DatasetOptions dataset_options(const CalibrateCommand& command, std::o
   pipeline::DatasetOptions options;
   if (command.method != "auto") options.method = calib::method_from_string(command.method);
   options.intrinsics = pipeline::intrinsics_choice_from_string(command.intrinsics);
+  if (command.servo_maps != "curve" && command.servo_maps != "line") {
+    throw InputError("--servo-maps " + command.servo_maps + ": use curve or line");
+  }
+  options.fit.servo_curves = command.servo_maps == "curve";
   options.noise.choice = pipeline::noise_choice_from_string(command.noise);
   options.noise.pixel_sigma_px = command.pixel_sigma_px;
   options.noise.sigma_mm = command.sigma_mm;

@@ -11,6 +11,7 @@ struct CalibrateCommand {
   std::string out;
   std::string method = "auto";
   std::string intrinsics = "auto";  ///< auto, fixed, refine (bundle) or estimate
+  std::string servo_maps = "curve";  ///< curve (bend where the moves say so) or line
   std::string report;  ///< optional: the summary also written here
   std::string report_dir;  ///< optional: report.png and report.txt written here
   std::string urdf;        ///< optional: the calibrated rig as URDF

@@ -56,6 +56,10 @@ int main(int argc, char** argv) {
                  "corners by OpenCV's calibrateCamera, then refined by bundle, held by the other methods), or auto "
                  "(fixed when rig.yaml gives fx, fy, cx, cy; estimate when its camera gives only width and height)")
       ->capture_default_str();
+  app.add_option("--servo-maps", c.servo_maps,
+                 "Each servo's pulse-to-angle map: curve (a line, bent by a curve of up to 4 terms where the sweep's "
+                 "moves show a bow or ripple, the terms chosen by BIC; docs/calibration-file.md) or line")
+      ->capture_default_str();
   app.add_option("--report", c.report, "Also write the printed summary to this file");
   app.add_option("--report-dir", c.report_dir,
                  "Also write report.png (the rest frame with the corners, the fitted sweeps of five corners over "

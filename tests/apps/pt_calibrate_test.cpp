@@ -104,6 +104,42 @@ TEST_F(PtCalibrate, EveryMethodRunsAndTheDeskRigCalibratesFromPnpCorners) {
   EXPECT_LT((result.tilt_axis.point() - truth.tilt_axis.point()).norm() * 1e3, 5.0);
 }
 
+// Three board stations of the paper rig, whose pan servo bends by 1.8 deg at its ends: the
+// calibration file carries pan's curve with its bend and 1-sigma, and the curve follows the
+// true map over the calibrated pulses far closer than the line --servo-maps line gives.
+TEST_F(PtCalibrate, SeveralStationsOfABendingServoGiveItsCurve) {
+  const fs::path dataset = dir_.path() / "stations";
+  ASSERT_EQ(run(PT_SIM_PATH, "--preset paper --seed 24 --stations 3 --no-images --out " + dataset.string()).exit_code, 0);
+  const fs::path curve = dir_.path() / "curve.yaml";
+  const fs::path line = dir_.path() / "line.yaml";
+  const ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --noise rgbd --out " + curve.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("bends from a line by"), std::string::npos) << r.out;
+  ASSERT_EQ(run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --noise rgbd --servo-maps line --out " + line.string())
+                .exit_code,
+            0);
+  EXPECT_NE(slurp(curve).find("  curve:\n    scale_us: "), std::string::npos);
+  EXPECT_EQ(slurp(line).find("curve:"), std::string::npos);
+  const io::Calibration bent = io::read_calibration(curve);
+  const ServoMap& truth = io::read_calibration(dataset / "truth.yaml").model.pan_servo;
+  const ServoMap& fitted = bent.model.pan_servo;
+  const ServoMap& straight = io::read_calibration(line).model.pan_servo;
+  ASSERT_FALSE(fitted.curve().empty());
+  ASSERT_TRUE(bent.pan && std::isfinite(bent.pan->sigma_bend_deg));
+  double curve_miss = 0.0;
+  double line_miss = 0.0;
+  for (double pulse = fitted.calibrated_low_us(); pulse <= fitted.calibrated_high_us(); pulse += 10) {
+    curve_miss = std::max(curve_miss, std::abs(fitted.angle_rad(pulse) - truth.angle_rad(pulse)));
+    line_miss = std::max(line_miss, std::abs(straight.angle_rad(pulse) - truth.angle_rad(pulse)));
+  }
+  EXPECT_LT(3 * curve_miss, line_miss) << rad_to_deg(curve_miss) << " against " << rad_to_deg(line_miss) << " deg";
+  const ToolRun bad = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --servo-maps spline --out " +
+                                                 (dir_.path() / "bad.yaml").string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--servo-maps spline: use curve or line"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_.path() / "bad.yaml"));
+}
+
 TEST_F(PtCalibrate, BadInputExitsTwoAndWritesNothing) {
   const fs::path dataset = simulate("paper", 24);
   const fs::path calib = dir_.path() / "calib.yaml";
