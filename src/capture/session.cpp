@@ -155,7 +155,9 @@ SessionResult run_session(device::ServoLink& link, Camera& camera, const io::Dat
     link.wait_until_settled(options.move_timeout_s);
     std::this_thread::sleep_for(std::chrono::duration<double>(options.settle_s));
   };
-  const auto capture_at = [&](double pan_us, double tilt_us, int total) {
+  // `of` and `total`: the pose's place in its station's plan (station 0's plan holds every
+  // frame before the further stations', so its count is the frame's); 0: not counted.
+  const auto capture_at = [&](double pan_us, double tilt_us, int of, int total) {
     move_and_settle(pan_us, tilt_us);
     const CapturedFrame frame = camera.grab();
     const int index = int(rows.size());
@@ -169,14 +171,18 @@ SessionResult run_session(device::ServoLink& link, Camera& camera, const io::Dat
     const vision::BoardDetection found = vision::detect_board(frame.color, rig.board.cols, rig.board.rows);
     ++result.frames;
     if (found.found) ++result.frames_with_board;
-    log("frame " + std::to_string(index + 1) + (total > 0 ? "/" + std::to_string(total) : "") + ": " +
+    const std::string count = total <= 0   ? ""
+                              : station == 0 ? "/" + std::to_string(total)
+                                             : " (station " + std::to_string(station) + ": " + std::to_string(of) + "/" +
+                                                   std::to_string(total) + ")";
+    log("frame " + std::to_string(index + 1) + count + ": " +
         pulses_text(pan_us, tilt_us) + ", " + (found.found ? "board found" : "board not found (" + found.reason + ")"));
     return found;
   };
 
   const double pan_rest = quantise_pulse_us(rig.pan_servo.rest_us());
   const double tilt_rest = quantise_pulse_us(rig.tilt_servo.rest_us());
-  const vision::BoardDetection rest = capture_at(pan_rest, tilt_rest, 0);
+  const vision::BoardDetection rest = capture_at(pan_rest, tilt_rest, 0, 0);
   if (!rest.found) {
     throw InputError("the board is not in view at the rest pose (" + pulses_text(pan_rest, tilt_rest) + ": " +
                      rest.reason + "; see " + (dataset / rows.front().color).string() +
@@ -198,7 +204,7 @@ SessionResult run_session(device::ServoLink& link, Camera& camera, const io::Dat
                 options.pan_range_us && options.tilt_range_us ? "" : " (from the rest frame)");
   log(line);
   const std::vector<std::pair<double, double>> plan = sweep_plan(pan_rest, tilt_rest, result.pan, result.tilt, options.mixed);
-  for (std::size_t k = 1; k < plan.size(); ++k) capture_at(plan[k].first, plan[k].second, int(plan.size()));
+  for (std::size_t k = 1; k < plan.size(); ++k) capture_at(plan[k].first, plan[k].second, int(k + 1), int(plan.size()));
 
   // Further stations: the board placed again, found by turning pan outward, swept about it.
   std::array<double, 2> reached{result.pan.low_us, result.pan.high_us};  // the furthest pan seen, each side
@@ -223,7 +229,9 @@ SessionResult run_session(device::ServoLink& link, Camera& camera, const io::Dat
                   pan.low_us, pan.high_us, pan.frames, centre);
     log(line);
     const std::vector<std::pair<double, double>> station_plan = sweep_plan(centre, tilt_rest, pan, result.tilt);
-    for (const auto& [pan_us, tilt_us] : station_plan) capture_at(pan_us, tilt_us, int(station_plan.size()));
+    for (std::size_t k = 0; k < station_plan.size(); ++k) {
+      capture_at(station_plan[k].first, station_plan[k].second, int(k + 1), int(station_plan.size()));
+    }
   }
   link.move(pan_rest, tilt_rest);
   link.wait_until_settled(options.move_timeout_s);

@@ -50,7 +50,7 @@ std::string format_summary(const calib::Result& r, const calib::Input& input) {
       s << line;
       if (!servo.curve().empty()) {
         const double at_us = servo.bend_extreme().first;
-        std::snprintf(line, sizeof line, "\n      bends from a line by %.3f deg (1-sigma %.3f) at %.0f us, a curve of %zu terms over %.0f..%.0f us",
+        std::snprintf(line, sizeof line, "\n      bends from a line by %.3f deg (1-sigma %.3f) at %.0f us: a %zu-term curve over %.0f..%.0f us",
                       u.bend_deg, u.bend_sigma_deg, at_us, servo.curve().coefficients_rad.size(), servo.calibrated_low_us(),
                       servo.calibrated_high_us());
         s << line;
