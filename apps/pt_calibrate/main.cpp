@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--servo-maps", c.servo_maps,
                  "Each servo's pulse-to-angle map: curve (a line, bent by a curve of up to 4 terms where the sweep's "
-                 "moves show a bow or ripple, the terms chosen by BIC; docs/calibration-file.md) or line")
+                 "moves show a bow or ripple, the terms chosen by AICc; docs/calibration-file.md) or line")
       ->capture_default_str();
   app.add_option("--report", c.report, "Also write the printed summary to this file");
   app.add_option("--report-dir", c.report_dir,

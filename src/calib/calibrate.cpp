@@ -132,8 +132,11 @@ Moves moves_of(const Input& input, const JointView& joint, int rest) {
 /// (ServoMap: the curve bend(y) = sum_k c_k (y / scale)^(k + 2), none for a line; one offset
 /// per station whose angles are known only up to one, Moves::offset_stations), by least
 /// squares over the free moves (Gauss-Newton: the backlash enters through y). The number of
-/// curve terms, 0 (a line) to 4, is the one with the least Bayesian information criterion
-/// n ln(RSS / n) + p ln n over the moves, with at least 6 moves per parameter added. The
+/// curve terms, 0 (a line) to 4, is the one with the least corrected Akaike information
+/// criterion n ln(RSS / n) + 2p + 2p(p + 1) / (n - p - 1) over the moves, with at least 6
+/// moves per parameter added and no curve that turns back within them. (BIC's heavier penalty
+/// chose too few terms for a four-term bend, and its sigmas then ran 30 % short of the spread
+/// over seeds: AICc's match it within 10 %, Calibrate.BendingMapsGainAndBendSigmas...) The
 /// sigmas combine the servo's own scatter (deadband, jitter: the residuals) with the angles'
 /// estimation covariance from the fit, whose off-diagonal part (errors shared through the
 /// board's corners) the residuals cannot show. The moves' angles are the fit's eliminated
@@ -259,21 +262,22 @@ ServoFit fit_servo(const Moves& all, double rest_us, const detail::FitCovariance
   const bool both_ways = ran_both_ways(all.moves);
   const Eigen::Index n = Eigen::Index(free.size());
   const double gain_start = spread > 0.0 ? slope / spread : 0.0;
-  // The curve terms the data can carry, each chosen against the others by BIC.
+  // The curve terms the data can carry, each count weighed against the others by AICc.
   const int line_parameters = MapModel(free, rest_us, both_ways, all.offset_stations, 0, 1.0).parameters();
   const int most_terms = curves ? std::clamp(int((n - line_parameters) / 6), 0, 4) : 0;
   std::optional<MapModel> best;
   MapSolution solution;
-  double best_bic = HUGE_VAL;
+  double best_aicc = HUGE_VAL;
   for (int terms = 0; terms <= most_terms; ++terms) {
     MapModel model(free, rest_us, both_ways, all.offset_stations, terms, std::max(scale_us, 1.0));
     MapSolution candidate = model.solve(gain_start);
     // A curve that turns back within the moves follows their noise, not a servo.
     if (terms > 0 && !(model.curve(candidate.x).least_slope(candidate.x[0], low_x, high_x).second > 0.0)) continue;
     const double rss = std::max(candidate.residuals.squaredNorm(), 1e-300);
-    const double bic = double(n) * std::log(rss / double(n)) + model.parameters() * std::log(double(n));
-    if (bic < best_bic) {
-      best_bic = bic;
+    const double p = model.parameters();
+    const double aicc = double(n) * std::log(rss / double(n)) + 2 * p + 2 * p * (p + 1) / std::max(1.0, double(n) - p - 1);
+    if (aicc < best_aicc) {
+      best_aicc = aicc;
       best = model;
       solution = std::move(candidate);
     }

@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "calib/sweep_input.hpp"
+#include "pantilt/core/units.hpp"
 #include "pantilt/sim/random.hpp"
 #include "pantilt/sim/scenario.hpp"
 
@@ -79,6 +80,36 @@ TEST(Calibrate, RigidAndRefinedSigmasMatchTheSpreadOverSeedsAndBeatTheLinearFit)
     EXPECT_GE(e.gains_within_3_sigma, 2 * kSeeds - 1);
   }
   std::cout << "linear: direction rms " << linear_direction.rms() << " deg, point rms " << linear_point.rms() << " mm\n";
+}
+
+// Bending servos over three board stations of the paper rig: the reported 1-sigma of each
+// map's gain at rest and of its bend (where the fitted curve departs furthest from its
+// tangent) against the spread of their errors over seeds.
+TEST(Calibrate, BendingMapsGainAndBendSigmasMatchTheSpreadOverSeeds) {
+  constexpr int kSeeds = 30;
+  Spread gain, bend;
+  int curves = 0;
+  for (int seed = 0; seed < kSeeds; ++seed) {
+    sim::Scenario s = sim::paper_scenario(std::uint64_t(3000 + seed));
+    s.stations = 3;
+    const Input input = input_from(s, sim::observe_sweep(s));
+    const Result r = calibrate(input);
+    const ServoMap& fitted = r.model.pan_servo;
+    const ServoMap& truth = s.truth.pan_servo;
+    gain.add((fitted.gain_rad_per_us() / truth.gain_rad_per_us() - 1) * 100, r.pan.gain_pct);
+    if (fitted.curve().empty()) continue;
+    ++curves;
+    const double at_us = fitted.bend_extreme().first;
+    const auto off_tangent = [&](const ServoMap& m) { return m.angle_rad(at_us) - m.gain_rad_per_us() * (at_us - m.rest_us()); };
+    bend.add(rad_to_deg(off_tangent(fitted) - off_tangent(truth)), r.pan.bend_sigma_deg);
+  }
+  std::cout << "pan gain at rest: rms error " << gain.rms() << " % (reported " << gain.mean_reported() << " %); bend: rms "
+            << bend.rms() << " deg (reported " << bend.mean_reported() << " deg), curves chosen " << curves << " of "
+            << kSeeds << "\n";
+  EXPECT_EQ(curves, kSeeds);  // a 1.8 deg bow over +-58 deg of pan: always seen
+  // 30 estimates: the RMS estimates the spread to about 13 %; within 30 % of the reported.
+  EXPECT_NEAR(gain.rms() / gain.mean_reported(), 1.0, 0.3);
+  EXPECT_NEAR(bend.rms() / bend.mean_reported(), 1.0, 0.3);
 }
 
 // The bundle fit on the wide webcam's pixels (0.05 px), its camera refined from the truth:

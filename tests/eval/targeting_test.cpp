@@ -141,8 +141,8 @@ double rmse_mm_of(const Experiment& e, Method method) {
 
 // Points over the paper rig's working range (pan +-55 deg, tilt +-27 deg, 1.2 to 4.5 m), its
 // servos bending by up to 1.8 deg: with five board stations covering the pan range, pantilt
-// comes within 1.2x of the oracle (measured over 10 seeds, docs/benchmarks.md: 1.15x, sd of
-// each RMSE 0.3-0.6 mm); straight maps miss by over 2x the oracle there, and one station's
+// comes within 1.2x of the oracle (measured over 10 seeds, docs/benchmarks.md: 1.17x, sd of
+// each RMSE 0.3-0.5 mm); straight maps miss by over 2x the oracle there, and one station's
 // curve, extrapolated, lands between.
 TEST(Targeting, OverTheWorkingRangeStationsAndCurvesComeWithinTheOraclesReach) {
   ExperimentOptions options;
@@ -166,7 +166,7 @@ TEST(Targeting, OverTheWorkingRangeStationsAndCurvesComeWithinTheOraclesReach) {
 }
 
 // On servos that do not bend, within the swept range, the maps the data chose (lines mostly;
-// a curve where noise suggests one) aim as well as lines (10 seeds: 4.48 against 4.46 mm, sd
+// a curve where noise suggests one) aim as well as lines (10 seeds: 4.46 against 4.46 mm, sd
 // 0.32): here within 5 % on three seeds.
 TEST(Targeting, OnStraightServosCurvesAimAsWellAsLines) {
   ExperimentOptions options;

@@ -113,7 +113,7 @@ struct Options {
   Intrinsics intrinsics = Intrinsics::fixed;
   bool refine_k3 = false;
   /// rigid, refined, bundle: let the servo maps bend (a curve of up to 4 terms where the
-  /// moves carry them, chosen by BIC: servo_map.hpp); off, every map is a line.
+  /// moves carry them, chosen by AICc: calibration.md); off, every map is a line.
   bool servo_curves = true;
   /// Cauchy loss on the whitened residuals (scale 3 sigma); 0 switches it off.
   double robust_scale_sigma = 3.0;
