@@ -165,6 +165,11 @@ pantilt_add_test(eval_test
   SOURCES eval/targeting_test.cpp
   LIBRARIES pantilt::eval pantilt::pipeline pantilt::render)
 
+pantilt_add_test(eval_working_range_test
+  SOURCES eval/working_range_test.cpp
+  LIBRARIES pantilt::eval
+  LABELS slow)
+
 pantilt_add_test(sim_test
   SOURCES sim/scenario_test.cpp io/dataset_test.cpp
   LIBRARIES pantilt::render)

@@ -45,6 +45,8 @@ int run_eval(const EvalCommand& command, std::ostream& out, std::ostream& err) {
     options.targets = eval::target_set_from_string(command.targets);
     if (command.stations < 0) throw InputError("--stations must be at least 1 (0: each preset's own)");
     if (command.stations > 0) options.stations = command.stations;
+    if (command.tilt_stations < -1) throw InputError("--tilt-stations must be at least 0");
+    if (command.tilt_stations >= 0) options.tilt_stations = command.tilt_stations;
     options.straight_servos = command.straight_servos;
     std::vector<std::string> presets = command.presets;
     if (presets.empty() && command.datasets.empty()) presets.push_back("paper");

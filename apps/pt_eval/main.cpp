@@ -47,6 +47,9 @@ int main(int argc, char** argv) {
   app.add_option("--stations", c.stations,
                  "Board stations of the presets' sweeps (0: each preset's own, one); a dataset has its own")
       ->capture_default_str();
+  app.add_option("--tilt-stations", c.tilt_stations,
+                 "Further board stations turned about the tilt axis, above then below (pt_sim --tilt-stations): what "
+                 "covers tilt's range");
   app.add_flag("--straight-servos", c.straight_servos,
                "The presets' true servo maps without their bend (straight lines at their gain at rest)");
   app.add_option("--out-dir", c.out_dir, "Also write NAME.md, NAME.csv and NAME.png here");

@@ -39,6 +39,9 @@ int main(int argc, char** argv) {
   frames->add_option("--stations", c.stations,
                      "Board placements (default 1): each further one turned about the pan axis past the last one's\n"
                      "pan range, right then left, sharing 10 deg of it, and swept as the first (frames.csv's station)");
+  frames->add_option("--tilt-stations", c.tilt_stations,
+                     "Further placements after those (default 0): the board turned about the tilt axis past station\n"
+                     "0's tilt range, up then down, sharing 10 deg of it, and swept as the first");
   auto* noise = app.add_option_group("sensor");
   noise->add_flag("--noise-free", c.noise_free,
                   "Switch off every sensor imperfection and servo error except the gain error (for tests)");

@@ -39,6 +39,10 @@ void apply_overrides(const SimCommand& c, sim::Scenario& s) {
     check(*c.stations >= 1 && *c.stations <= 9, "--stations must be 1..9");
     s.stations = *c.stations;
   }
+  if (c.tilt_stations) {
+    check(*c.tilt_stations >= 0 && *c.tilt_stations <= 8, "--tilt-stations must be 0..8");
+    s.tilt_stations = *c.tilt_stations;
+  }
   if (c.mixed_frames) {
     check(*c.mixed_frames >= 0 && *c.mixed_frames <= 10000, "--mixed-frames must be 0..10000");
     s.mixed_frames = *c.mixed_frames;

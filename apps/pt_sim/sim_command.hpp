@@ -19,6 +19,7 @@ struct SimCommand {
   std::optional<int> tilt_frames;
   std::optional<int> mixed_frames;
   std::optional<int> stations;
+  std::optional<int> tilt_stations;
   std::optional<double> pixel_sigma_px;
   bool no_depth_noise = false;
   bool no_flying_pixels = false;

@@ -337,7 +337,6 @@ Eigen::Matrix3d point_covariance(const double* line, const Eigen::Matrix<double,
   return j * covariance * j.transpose();
 }
 
-/// Residual statistics of a model over every frame: per-frame RMS (mm) and outliers.
 /// Residual statistics of a model over every frame: per-frame RMS (mm), the chi-square of
 /// the whitened residuals, and the outliers: corners whose whitened residual exceeds the
 /// threshold in units of the residuals' robust scale (their median norm over that of a 3D

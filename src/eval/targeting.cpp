@@ -310,13 +310,17 @@ Experiment run_experiment(const std::string& preset, const ExperimentOptions& op
       if (*options.stations < 1) throw InputError("the sweep needs at least one board station");
       scenario.stations = *options.stations;
     }
+    if (options.tilt_stations) {
+      if (*options.tilt_stations < 0) throw InputError("the tilt stations cannot be fewer than none");
+      scenario.tilt_stations = *options.tilt_stations;
+    }
     return options.straight_servos ? sim::with_straight_servos(scenario) : scenario;
   };
   const sim::Scenario first = scenario_of(options.seeds.front());
   experiment.has_depth = first.sensor.has_depth;
   experiment.targets = options.targets == TargetSet::board ? first.board.corner_count() : kRangeTargets;
   experiment.target_set = options.targets;
-  experiment.stations = first.stations;
+  experiment.stations = sim::station_count(first);
   experiment.straight_servos = options.straight_servos;
   std::vector<std::vector<MethodRun>> per_seed(options.seeds.size());
   parallel_for(

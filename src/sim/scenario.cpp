@@ -228,22 +228,31 @@ std::pair<SweepRange, SweepRange> station_zero_ranges(const Scenario& s) {
                      furthest_visible_pulse(s, false, s.truth.tilt_servo.max_us()), s.tilt_frames}};
 }
 
-/// The pan angle of `station`'s board, given station 0's pan range: neighbours share 10 deg.
-double station_pan_rad(const Scenario& s, const SweepRange& pan_range, int station) {
-  if (station <= 0) return 0.0;
-  const ServoMap& pan = s.truth.pan_servo;
+/// How `station`'s board is turned from station 0's, given station 0's ranges: the first
+/// `stations` about pan, right then left; the `tilt_stations` after them about tilt, up (a
+/// larger tilt pulse) then down. Neighbours share 10 deg of their joint's travel.
+StationTurn station_turn(const Scenario& s, const SweepRange& pan_range, const SweepRange& tilt_range, int station) {
+  if (station <= 0) return {};
+  const bool about_pan = station < s.stations;
+  const int k = about_pan ? station : station - s.stations + 1;
+  const ServoMap& servo = about_pan ? s.truth.pan_servo : s.truth.tilt_servo;
+  const SweepRange& range = about_pan ? pan_range : tilt_range;
   const double step =
-      std::max(deg_to_rad(5.0), pan.angle_rad(pan_range.high_us) - pan.angle_rad(pan_range.low_us) - deg_to_rad(10.0));
-  return (station % 2 == 1 ? 1.0 : -1.0) * double((station + 1) / 2) * step;
+      std::max(deg_to_rad(5.0), servo.angle_rad(range.high_us) - servo.angle_rad(range.low_us) - deg_to_rad(10.0));
+  const double angle = (k % 2 == 1 ? 1.0 : -1.0) * double((k + 1) / 2) * step;
+  return about_pan ? StationTurn{angle, 0.0} : StationTurn{0.0, angle};
 }
 
-/// The board turned by `pan_rad` about the true pan axis.
-Eigen::Isometry3d board_turned(const Scenario& s, double pan_rad) {
-  const RotationAxis& axis = s.truth.pan_axis;
-  Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
-  turn.linear() = Eigen::AngleAxisd(pan_rad, axis.direction()).toRotationMatrix();
-  turn.translation() = axis.point() - turn.linear() * axis.point();
-  return turn * s.world_T_board;
+/// The board turned about the true pan axis, then about the true tilt axis at rest.
+Eigen::Isometry3d board_turned(const Scenario& s, const StationTurn& by) {
+  Eigen::Isometry3d board = s.world_T_board;
+  for (const auto& [axis, angle] : {std::pair{&s.truth.tilt_axis, by.tilt_rad}, std::pair{&s.truth.pan_axis, by.pan_rad}}) {
+    Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
+    turn.linear() = Eigen::AngleAxisd(angle, axis->direction()).toRotationMatrix();
+    turn.translation() = axis->point() - turn.linear() * axis->point();
+    board = turn * board;
+  }
+  return board;
 }
 
 std::vector<std::pair<double, double>> station_zero_plan(const Scenario& s, const SweepRange& pan,
@@ -265,17 +274,20 @@ std::vector<std::pair<double, double>> station_zero_plan(const Scenario& s, cons
 
 }  // namespace
 
-std::vector<double> station_pan_rads(const Scenario& s) {
-  std::vector<double> pan_rad{0.0};
-  if (s.stations <= 1) return pan_rad;
-  const SweepRange pan_range = station_zero_ranges(s).first;
-  for (int station = 1; station < s.stations; ++station) pan_rad.push_back(station_pan_rad(s, pan_range, station));
-  return pan_rad;
+int station_count(const Scenario& s) { return std::max(1, s.stations) + std::max(0, s.tilt_stations); }
+
+std::vector<StationTurn> station_turns(const Scenario& s) {
+  std::vector<StationTurn> turns{StationTurn{}};
+  if (station_count(s) <= 1) return turns;
+  const auto [pan_range, tilt_range] = station_zero_ranges(s);
+  for (int station = 1; station < station_count(s); ++station) turns.push_back(station_turn(s, pan_range, tilt_range, station));
+  return turns;
 }
 
 Eigen::Isometry3d station_board(const Scenario& s, int station) {
   if (station <= 0) return s.world_T_board;
-  return board_turned(s, station_pan_rad(s, station_zero_ranges(s).first, station));
+  const auto [pan_range, tilt_range] = station_zero_ranges(s);
+  return board_turned(s, station_turn(s, pan_range, tilt_range, station));
 }
 
 Scenario at_station(const Scenario& s, int station) {
@@ -285,20 +297,26 @@ Scenario at_station(const Scenario& s, int station) {
 }
 
 std::vector<SweepPose> sweep_poses(const Scenario& s) {
-  // Station 0's plan and each further station's: the board turned by a pan angle sees the
-  // same as station 0's board with pan that much less, so its ranges are station 0's moved.
+  // Station 0's plan and each further station's: the board turned by a joint's angle sees the
+  // same as station 0's board with that joint that much less, so its ranges are station 0's
+  // moved by it.
   const auto [pan_range, tilt_range] = station_zero_ranges(s);
   std::vector<SweepPose> poses;
   for (const auto& [pan_us, tilt_us] : station_zero_plan(s, pan_range, tilt_range)) poses.push_back({pan_us, tilt_us, 0});
-  const ServoMap& pan = s.truth.pan_servo;
-  for (int station = 1; station < s.stations; ++station) {
-    // The pan pulse that turns the camera onto this station's board, and its ranges about it,
-    // within the servo's limits.
-    const double shift_us = station_pan_rad(s, pan_range, station) / pan.gain_rad_per_us();
-    const auto clamp = [&](double pulse_us) { return quantise_pulse_us(std::clamp(pulse_us, pan.min_us(), pan.max_us())); };
-    const double centre_us = clamp(pan.rest_us() + shift_us);
-    const SweepRange moved{clamp(pan_range.low_us + shift_us), clamp(pan_range.high_us + shift_us), s.pan_frames};
-    for (const auto& [pan_us, tilt_us] : sweep_plan(centre_us, s.truth.tilt_servo.rest_us(), moved, tilt_range)) {
+  for (int station = 1; station < station_count(s); ++station) {
+    const StationTurn turn = station_turn(s, pan_range, tilt_range, station);
+    // The pulses that turn the camera onto this station's board, and its ranges about them,
+    // within the servos' limits.
+    const auto moved = [](const ServoMap& servo, const SweepRange& range, double angle_rad) {
+      // The pulse at the angle `angle_rad` beyond `pulse_us` on the true map, within the limits.
+      const auto turned = [&](double pulse_us) {
+        return quantise_pulse_us(std::clamp(servo.pulse_us(servo.angle_rad(pulse_us) + angle_rad), servo.min_us(), servo.max_us()));
+      };
+      return std::pair{turned(servo.rest_us()), SweepRange{turned(range.low_us), turned(range.high_us), range.frames}};
+    };
+    const auto [pan_centre, pan_moved] = moved(s.truth.pan_servo, pan_range, turn.pan_rad);
+    const auto [tilt_centre, tilt_moved] = moved(s.truth.tilt_servo, tilt_range, turn.tilt_rad);
+    for (const auto& [pan_us, tilt_us] : sweep_plan(pan_centre, tilt_centre, pan_moved, tilt_moved)) {
       poses.push_back({pan_us, tilt_us, station});
     }
   }
@@ -399,9 +417,9 @@ CornerObservation observe_point(const Scenario& s, const Eigen::Vector3d& world_
 std::vector<FrameObservation> observe_sweep(const Scenario& s) {
   SimulatedRig rig(s, kServoStream);
   std::vector<Scenario> at;  // the scenario with its board at each station
-  for (const double pan_rad : station_pan_rads(s)) {
+  for (const StationTurn& turn : station_turns(s)) {
     at.push_back(s);
-    at.back().world_T_board = board_turned(s, pan_rad);
+    at.back().world_T_board = board_turned(s, turn);
   }
   std::vector<FrameObservation> frames;
   for (const SweepPose& pose : sweep_poses(s)) {

@@ -53,16 +53,29 @@ double expect_axes_within(const io::Calibration& result, const PanTiltModel& tru
   return worst_point_mm;
 }
 
-TEST(PtCalibrateLive, TheSimulatedRigCalibratesItselfThroughTheSimulatedBoard) {
-  testing::TempDir dir;
-  const testing::FwsimProcess board(dir.path(), PT_FWSIM_PATH, PT_FIRMWARE_ELF);
-  ASSERT_TRUE(fs::exists(board.port()));
-  const fs::path dataset = dir.path() / "session";
-  const fs::path calib = dir.path() / "calib.yaml";
-  const ToolRun r = run_tool(PT_CALIBRATE_PATH,
-                             "--device " + board.port().string() + " --camera sim:paper --save-dataset " +
-                                 dataset.string() + " --out " + calib.string() + " --settle 0",
-                             dir.path());
+/// A live session's setting: a folder, the simulated board behind its pty, and where the
+/// session's dataset and calibration go.
+class PtCalibrateLive : public ::testing::Test {
+ protected:
+  void SetUp() override { ASSERT_TRUE(fs::exists(board_.port())); }
+  /// pt_calibrate's live session through the board, writing dataset_ and calib_, with
+  /// `arguments` (the camera and the sweep's options).
+  ToolRun session(const std::string& arguments) const {
+    return run_tool(PT_CALIBRATE_PATH,
+                    "--device " + board_.port().string() + " --save-dataset " + dataset_.string() + " --out " +
+                        calib_.string() + " --settle 0 " + arguments,
+                    dir_.path());
+  }
+  testing::TempDir dir_;
+  const testing::FwsimProcess board_{dir_.path(), PT_FWSIM_PATH, PT_FIRMWARE_ELF};
+  const fs::path dataset_ = dir_.path() / "session";
+  const fs::path calib_ = dir_.path() / "calib.yaml";
+};
+
+TEST_F(PtCalibrateLive, TheSimulatedRigCalibratesItselfThroughTheSimulatedBoard) {
+  const fs::path& dataset = dataset_;
+  const fs::path& calib = calib_;
+  const ToolRun r = session("--camera sim:paper");
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("live session: pantilt-fw"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("(from the rest frame)"), std::string::npos) << r.out;
@@ -85,8 +98,8 @@ TEST(PtCalibrateLive, TheSimulatedRigCalibratesItselfThroughTheSimulatedBoard) {
   EXPECT_NEAR(result.model.pan_servo.backlash_us(), 3.0, 1.5);
 
   // Offline again from what the session saved: the same calibration.
-  const fs::path again = dir.path() / "again.yaml";
-  const ToolRun offline = run_tool(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --out " + again.string(), dir.path());
+  const fs::path again = dir_.path() / "again.yaml";
+  const ToolRun offline = run_tool(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --out " + again.string(), dir_.path());
   ASSERT_EQ(offline.exit_code, 0) << offline.err;
   EXPECT_EQ(io::read_calibration(again).model.pan_axis.point(), result.model.pan_axis.point());
 }
@@ -95,22 +108,15 @@ TEST(PtCalibrateLive, TheSimulatedRigCalibratesItselfThroughTheSimulatedBoard) {
 // that gives only the image size. The session's diagonal poses take the board towards the
 // image's corners; calibrateCamera on the sweep starts the intrinsics and the bundle fit
 // refines them with the rig: the camera and the axes within 4 of their sigmas of the truth.
-TEST(PtCalibrateLive, AWebcamWithoutIntrinsicsCalibratesItselfAndItsLens) {
-  testing::TempDir dir;
-  const testing::FwsimProcess board(dir.path(), PT_FWSIM_PATH, PT_FIRMWARE_ELF);
-  ASSERT_TRUE(fs::exists(board.port()));
-  const fs::path rig = dir.path() / "rig.yaml";
+TEST_F(PtCalibrateLive, AWebcamWithoutIntrinsicsCalibratesItselfAndItsLens) {
+  const fs::path rig = dir_.path() / "rig.yaml";
   std::ofstream(rig) << "format: pantilt-dataset/1\ncamera: {width: 1280, height: 720}\n"
                         "board: {cols: 9, rows: 6, square_m: 0.03}\n"
                         "servo: {pan_rest_us: 1500, tilt_rest_us: 1500, pan_gain_rad_per_us: 0.0015707963267948967, "
                         "tilt_gain_rad_per_us: 0.0015707963267948967}\n";
-  const fs::path dataset = dir.path() / "session";
-  const fs::path calib = dir.path() / "calib.yaml";
-  const ToolRun r = run_tool(PT_CALIBRATE_PATH,
-                             "--device " + board.port().string() + " --camera sim:webcam --rig " + rig.string() +
-                                 " --save-dataset " + dataset.string() + " --out " + calib.string() +
-                                 " --settle 0 --pan-frames 17 --tilt-frames 9",
-                             dir.path());
+  const fs::path& dataset = dataset_;
+  const fs::path& calib = calib_;
+  const ToolRun r = session("--camera sim:webcam --rig " + rig.string() + " --pan-frames 17 --tilt-frames 9");
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("9 frames, 8 diagonal"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("captured 35 frames, the board seen in 35"), std::string::npos) << r.out;
@@ -138,17 +144,10 @@ TEST(PtCalibrateLive, AWebcamWithoutIntrinsicsCalibratesItselfAndItsLens) {
 // and sweeps it; the dataset's frames.csv says which frame saw which station, the sim
 // camera's truth.yaml holds only the frames kept, and the calibration over both stations
 // recovers the truth within 4 sigma.
-TEST(PtCalibrateLive, ASecondBoardStationIsFoundAndSwept) {
-  testing::TempDir dir;
-  const testing::FwsimProcess board(dir.path(), PT_FWSIM_PATH, PT_FIRMWARE_ELF);
-  ASSERT_TRUE(fs::exists(board.port()));
-  const fs::path dataset = dir.path() / "session";
-  const fs::path calib = dir.path() / "calib.yaml";
-  const ToolRun r = run_tool(PT_CALIBRATE_PATH,
-                             "--device " + board.port().string() + " --camera sim:desk --save-dataset " + dataset.string() +
-                                 " --out " + calib.string() +
-                                 " --settle 0 --pan-frames 7 --tilt-frames 5 --mixed-frames 0 --stations 2 --yes",
-                             dir.path());
+TEST_F(PtCalibrateLive, ASecondBoardStationIsFoundAndSwept) {
+  const fs::path& dataset = dataset_;
+  const fs::path& calib = calib_;
+  const ToolRun r = session("--camera sim:desk --pan-frames 7 --tilt-frames 5 --mixed-frames 0 --stations 2 --yes");
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("place the board for station 1 to the right"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("station 1: pan"), std::string::npos) << r.out;
@@ -167,7 +166,8 @@ TEST(PtCalibrateLive, ASecondBoardStationIsFoundAndSwept) {
   expect_axes_within(result, io::read_calibration(dataset / "truth.yaml").model, 4.0);
 }
 
-TEST(PtCalibrateLive, BadInputExitsTwoAndABoardProblemFour) {
+// Without a board: refused before one is opened, or (no such port) the board's problem.
+TEST(PtCalibrateLiveInput, BadInputExitsTwoAndABoardProblemFour) {
   testing::TempDir dir;
   const auto calibrate = [&](const std::string& arguments) {
     return run_tool(PT_CALIBRATE_PATH, arguments + " --out " + (dir.path() / "c.yaml").string(), dir.path());

@@ -122,13 +122,15 @@ TEST(Calibrate, SeveralBoardStationsAreRecoveredExactlyFromNoiseFreeCorners) {
 }
 
 // Bending servos (the presets' bow and ripple, up to ~2 deg at the travel's ends) swept over
-// three board stations, with tilt sweeps long enough to carry their curves' terms: the maps
-// come back to the truth over every pulse the sweep saw, their curves included, and the axes
-// with them, from noise-free corners by every method that fits curves.
+// three board stations about pan (and, on the paper rig, two more about tilt), with tilt
+// sweeps long enough to carry their curves' terms: the maps come back to the truth over every
+// pulse the sweep saw, their curves included, and the axes with them, from noise-free corners
+// by every method that fits curves.
 TEST(Calibrate, BendingServoMapsAreRecoveredExactlyFromNoiseFreeStations) {
   for (sim::Scenario s : {sim::paper_scenario(1), sim::desk_scenario(2), sim::random_scenario(3), sim::random_scenario(4)}) {
     s = without_servo_errors(s);
     s.stations = 3;
+    s.tilt_stations = s.name == "paper" ? 2 : 0;
     s.tilt_frames = 24;
     const Input input = input_from(s, sim::observe_sweep(s), /*noisy=*/false);
     for (const Method method : {Method::rigid, Method::refined, Method::bundle}) {

@@ -111,9 +111,48 @@ TEST(Scenario, FurtherStationsTurnTheBoardAboutThePanAxisAndShareTenDegrees) {
     }
     EXPECT_NEAR(range[0].second - range[1].first, 10.0, 0.5) << s.name;  // station 1 to the right
     EXPECT_NEAR(range[2].second - range[0].first, 10.0, 0.5) << s.name;  // station 2 to the left
-    const std::vector<double> pan_rad = station_pan_rads(s);
-    ASSERT_EQ(pan_rad.size(), 3u);
-    EXPECT_NEAR(rad_to_deg(pan_rad[1]), -rad_to_deg(pan_rad[2]), 1e-9);
+    const std::vector<StationTurn> turns = station_turns(s);
+    ASSERT_EQ(turns.size(), 3u);
+    EXPECT_NEAR(rad_to_deg(turns[1].pan_rad), -rad_to_deg(turns[2].pan_rad), 1e-9);
+    EXPECT_EQ(turns[1].tilt_rad, 0.0);
+  }
+}
+
+// Tilt stations: after one pan station, the board turned about the true tilt axis, up then
+// down, each swept like station 0 about its own tilt pulse; neighbouring stations' tilt ranges
+// share 10 deg, and at each tilt station's centre pose the board is where station 0's is at
+// rest (the fast level keeps every corner, in view or not: the pan sweep at a tilt station
+// may take the board's corner to the image's edge).
+TEST(Scenario, TiltStationsTurnTheBoardAboutTheTiltAxisAndShareTenDegrees) {
+  for (Scenario s : {paper_scenario(1), desk_scenario(2), random_scenario(7)}) {
+    s.stations = 2;
+    s.tilt_stations = 2;
+    s.mixed_frames = 0;
+    ASSERT_EQ(station_count(s), 4);
+    const std::vector<FrameObservation> frames = observe_sweep(s);
+    std::array<std::pair<double, double>, 4> range{};  // tilt angle, deg, per station
+    for (auto& r : range) r = {HUGE_VAL, -HUGE_VAL};
+    for (const FrameObservation& f : frames) {
+      const double tilt_deg = rad_to_deg(s.truth.tilt_servo.angle_rad(f.tilt_us));
+      range[std::size_t(f.station)] = {std::min(range[std::size_t(f.station)].first, tilt_deg),
+                                       std::max(range[std::size_t(f.station)].second, tilt_deg)};
+    }
+    EXPECT_NEAR(range[0].second - range[2].first, 10.0, 0.5) << s.name;  // station 2 above
+    EXPECT_NEAR(range[3].second - range[0].first, 10.0, 0.5) << s.name;  // station 3 below
+    const std::vector<StationTurn> turns = station_turns(s);
+    EXPECT_EQ(turns[2].pan_rad, 0.0);
+    EXPECT_NEAR(turns[2].tilt_rad, -turns[3].tilt_rad, 1e-12);
+    // The first frame of station 2 (its centre pose), servos without backlash, deadband or
+    // jitter: the board as station 0's rest frame saw it, to the pulse step (0.25 us at up to
+    // 0.11 deg/us: under 0.5 px at these focal lengths, both joints).
+    Scenario exact = s;
+    exact.pan_behaviour = exact.tilt_behaviour = {};
+    const std::vector<FrameObservation> exact_frames = observe_sweep(exact);
+    for (const FrameObservation& f : exact_frames) {
+      if (f.station != 2) continue;
+      EXPECT_LT((f.corners[0].true_pixel - exact_frames[0].corners[0].true_pixel).norm(), 1.0) << s.name;
+      break;
+    }
   }
 }
 

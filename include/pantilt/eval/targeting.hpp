@@ -129,6 +129,8 @@ struct ExperimentOptions {
   /// Board stations of the presets' sweeps (sim::Scenario::stations); empty: the preset's own.
   /// A dataset has its own.
   std::optional<int> stations;
+  /// Further stations turned about tilt (sim::Scenario::tilt_stations); empty: the preset's.
+  std::optional<int> tilt_stations;
   /// The presets' servos without their bend (sim::with_straight_servos).
   bool straight_servos = false;
   std::optional<Eigen::Vector2d> pixel;
@@ -156,7 +158,7 @@ struct Experiment {
   bool has_depth = true;
   int targets = 0;  ///< per run
   TargetSet target_set = TargetSet::board;
-  int stations = 1;  ///< of the sweep the methods calibrated from
+  int stations = 1;  ///< of the sweep the methods calibrated from (both kinds)
   bool straight_servos = false;
   std::vector<MethodRun> runs;          ///< seed-major, methods in the options' order
   std::vector<MethodSummary> summary;   ///< per method, in the options' order

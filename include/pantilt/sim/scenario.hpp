@@ -89,6 +89,11 @@ struct Scenario {
   /// neighbouring stations' pan ranges share 10 deg; each further station sweeps pan and tilt
   /// as station 0 does, about its own pan pulse.
   int stations = 1;
+  /// Further placements after those: the board turned about the true tilt axis (at rest)
+  /// beyond station 0's tilt range, up then down, so that neighbouring stations' tilt ranges
+  /// share 10 deg; each swept as station 0 is about its own tilt pulse. Stations are numbered
+  /// on from the pan ones.
+  int tilt_stations = 0;
 };
 
 /// The paper's set-up: its Table 1 axes (see presets.hpp), Kinect v2 colour camera, a board of
@@ -208,9 +213,16 @@ std::vector<SweepPose> sweep_poses(const Scenario& scenario);
 /// sweep_poses' commanded pulses alone.
 std::vector<std::pair<double, double>> sweep_pulses(const Scenario& scenario);
 
-/// The pan angle each station's board is turned by about the true pan axis (station 0: 0),
-/// one entry per station.
-std::vector<double> station_pan_rads(const Scenario& scenario);
+/// How a station's board is turned from station 0's: about the true pan axis, or (a tilt
+/// station) about the true tilt axis at rest.
+struct StationTurn {
+  double pan_rad = 0.0;
+  double tilt_rad = 0.0;
+};
+/// The number of stations: `stations` (at least 1) and `tilt_stations`.
+int station_count(const Scenario& scenario);
+/// Each station's turn (station 0: none), one entry per station.
+std::vector<StationTurn> station_turns(const Scenario& scenario);
 /// Where the board stands at `station` (0: world_T_board).
 Eigen::Isometry3d station_board(const Scenario& scenario, int station);
 /// The scenario with its board at `station`.
