@@ -225,10 +225,10 @@ SessionResult run_session(device::ServoLink& link, Camera& camera, const io::Dat
     // implies (the calibration takes each move's direction from the frame before it).
     move_and_settle(rows.back().pan_us, rows.back().tilt_us);
     const double centre = quantise_pulse_us((pan.low_us + pan.high_us) / 2);
-    std::snprintf(line, sizeof line, "station %d: pan %.1f..%.1f us in %d frames about %.1f us, tilt as station 0", station,
+    std::snprintf(line, sizeof line, "station %d: pan %.1f..%.1f us in %d frames about %.1f us, tilt and diagonal poses as station 0", station,
                   pan.low_us, pan.high_us, pan.frames, centre);
     log(line);
-    const std::vector<std::pair<double, double>> station_plan = sweep_plan(centre, tilt_rest, pan, result.tilt);
+    const std::vector<std::pair<double, double>> station_plan = sweep_plan(centre, tilt_rest, pan, result.tilt, options.mixed);
     for (std::size_t k = 0; k < station_plan.size(); ++k) {
       capture_at(station_plan[k].first, station_plan[k].second, int(k + 1), int(station_plan.size()));
     }

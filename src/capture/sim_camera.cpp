@@ -7,6 +7,7 @@
 // 0.5 us step (the measurement's resolution is ~0.06 us).
 #include "pantilt/capture/sim_camera.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <thread>
@@ -79,7 +80,9 @@ class SimCamera : public Camera {
     return frame;
   }
   bool move_board(int station) override {
+    // The session's further stations turn about pan (sim::Scenario::stations counts them).
     station_ = station;
+    scenario_.stations = std::max(scenario_.stations, station + 1);
     board_at_ = sim::at_station(scenario_, station);
     return true;
   }
