@@ -17,10 +17,11 @@
 ///    the board rigid: the axis on ceres::LineManifold, an angle per servo move, the world
 ///    positions of the corners; residuals whitened by each corner's noise model. Both axes
 ///    and all frames (pan-only, tilt-only, mixed) together through the full model, tilt then
-///    pan. Then each servo's map (gain; backlash when the sweep ran both ways) from the
-///    recovered angles against the commanded pulses.
-///  - refined: rigid, then the final refinement of both axes and both servo maps (gain;
-///    backlash when the sweep ran both ways) together with the corners over every frame,
+///    pan. Then each servo's map (gain at rest; backlash when the sweep ran both ways; a
+///    curve where the moves show one, Options::servo_curves) from the recovered angles
+///    against the commanded pulses.
+///  - refined: rigid, then the final refinement of both axes and both servo maps (gain,
+///    backlash and curve as rigid chose them) together with the corners over every frame,
 ///    each angle from its servo's map as aiming uses it, instead of a free angle per move.
 ///  - bundle: rigid, then the fit of what the camera measured, the corners' pixels: the
 ///    board's pose at rest, both axes, an angle per servo move and (Options::intrinsics) the
