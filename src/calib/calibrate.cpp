@@ -147,10 +147,7 @@ struct ServoFit {
   double backlash_us = 0.0;
   bool both_ways = false;
   ServoCurve curve;  ///< empty: the data chose a line
-  /// The curve's largest departure from the tangent at rest (ServoMap::bend_extreme) and its
-  /// 1-sigma, rad (0 for a line).
-  double bend_rad = 0.0;
-  double bend_sigma_rad = 0.0;
+  Eigen::MatrixXd curve_covariance;  ///< the curve's coefficients' (rad^2)
   /// The servo's own angle variance (the residuals' scatter less the angles' estimation
   /// variance), at least the latter: the refinement's prior is never far firmer than the data.
   double servo_variance = 0.0;
@@ -272,7 +269,7 @@ ServoFit fit_servo(const Moves& all, double rest_us, const detail::FitCovariance
     MapModel model(free, rest_us, both_ways, all.offset_stations, terms, std::max(scale_us, 1.0));
     MapSolution candidate = model.solve(gain_start);
     // A curve that turns back within the moves follows their noise, not a servo.
-    if (terms > 0 && !(model.curve(candidate.x).least_slope(candidate.x[0], low_x, high_x).second > 0.0)) continue;
+    if (terms > 0 && !(model.curve(candidate.x).slope_profile(candidate.x[0], low_x, high_x).least_slope > 0.0)) continue;
     const double rss = std::max(candidate.residuals.squaredNorm(), 1e-300);
     const double p = model.parameters();
     const double aicc = double(n) * std::log(rss / double(n)) + 2 * p + 2 * p * (p + 1) / std::max(1.0, double(n) - p - 1);
@@ -303,16 +300,8 @@ ServoFit fit_servo(const Moves& all, double rest_us, const detail::FitCovariance
   fit.backlash_us = model.backlash_us(x);
   fit.both_ways = both_ways;
   fit.curve = model.curve(x);
-  if (!fit.curve.empty()) {
-    // The bend's sigma where it is largest: its gradient there is the curve terms' columns.
-    const auto [at_x, bend_rad] = fit.curve.extreme(low_x, high_x);
-    Eigen::VectorXd gradient = Eigen::VectorXd::Zero(parameters);
-    for (int k = 0; k < int(fit.curve.coefficients_rad.size()); ++k) {
-      gradient[model.curve_column() + k] = std::pow(at_x / fit.curve.scale_us, k + 2);
-    }
-    fit.bend_rad = bend_rad;
-    fit.bend_sigma_rad = std::sqrt(gradient.dot(x_covariance * gradient));
-  }
+  const Eigen::Index terms = Eigen::Index(fit.curve.coefficients_rad.size());
+  fit.curve_covariance = x_covariance.block(model.curve_column(), model.curve_column(), terms, terms);
   for (Eigen::Index i = 0; i < n; ++i) {
     const Move& m = *free[std::size_t(i)];
     // The station's offset (its column's coefficient, with the column's sign) added back.
@@ -668,10 +657,19 @@ ServoMap servo_map(const Input& input, const JointView& joint, double gain, doub
       .with_curve(curve);
 }
 
-/// The map's bend and its 1-sigma (deg) into the joint's uncertainty.
-void bend_uncertainty(const ServoFit& servo, JointUncertainty& uncertainty) {
-  uncertainty.bend_deg = rad_to_deg(servo.bend_rad);
-  uncertainty.bend_sigma_deg = rad_to_deg(servo.bend_sigma_rad);
+/// The map's bend where it is largest (ServoMap::bend_extreme) and its 1-sigma from the
+/// curve coefficients' covariance, deg, into the joint's uncertainty (0 for a line).
+void bend_uncertainty(const ServoMap& map, const Eigen::MatrixXd& curve_covariance, JointUncertainty& uncertainty) {
+  const ServoCurve& curve = map.curve();
+  if (curve.empty()) return;
+  const auto [at_us, bend_rad] = map.bend_extreme();
+  // The bend is linear in the coefficients: its gradient is the curve's terms there.
+  Eigen::VectorXd gradient(Eigen::Index(curve.coefficients_rad.size()));
+  for (Eigen::Index k = 0; k < gradient.size(); ++k) {
+    gradient[k] = std::pow((at_us - map.rest_us()) / curve.scale_us, double(k + 2));
+  }
+  uncertainty.bend_deg = rad_to_deg(bend_rad);
+  uncertainty.bend_sigma_deg = rad_to_deg(std::sqrt(gradient.dot(curve_covariance * gradient)));
 }
 
 /// The rigid fit and what a refinement would start its servo maps from.
@@ -782,24 +780,14 @@ RigidFit calibrate_rigid(const Input& input, const SweepSplit& sweeps, const Opt
     if (!refine) {
       *maps[j] = servo_map(input, joint.view, servo.gain, servo.backlash_us, servo.curve);
       uncertainties[j]->gain_pct = 100 * servo.gain_sigma / servo.gain;
-      bend_uncertainty(servo, *uncertainties[j]);
+      bend_uncertainty(*maps[j], servo.curve_covariance, *uncertainties[j]);
     } else {
       const double gain = joint.servo[0];
       ServoCurve curve = (*refine)[j].curve;
       curve.coefficients_rad = joint.curve;
       *maps[j] = servo_map(input, joint.view, gain, (*refine)[j].backlash ? joint.servo[1] : 0.0, curve);
       uncertainties[j]->gain_pct = 100 * std::sqrt(covariance.kept_block(&joint.servo[0])(0, 0) * factor) / gain;
-      if (!curve.empty()) {
-        // The bend's sigma where it is largest, from the curve's block.
-        const auto [at_us, bend_rad] = maps[j]->bend_extreme();
-        Eigen::VectorXd gradient(Eigen::Index(curve.coefficients_rad.size()));
-        for (Eigen::Index k = 0; k < gradient.size(); ++k) {
-          gradient[k] = std::pow((at_us - joint.rest_us()) / curve.scale_us, double(k + 2));
-        }
-        uncertainties[j]->bend_deg = rad_to_deg(bend_rad);
-        uncertainties[j]->bend_sigma_deg =
-            rad_to_deg(std::sqrt(gradient.dot(covariance.kept_block(joint.curve.data()) * factor * gradient)));
-      }
+      if (!curve.empty()) bend_uncertainty(*maps[j], covariance.kept_block(joint.curve.data()) * factor, *uncertainties[j]);
     }
     fit.moves[j] = joint.moves;
   }
@@ -981,7 +969,7 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
     result.servo_samples[j] = servo.samples;
     *maps[j] = servo_map(input, joints[j].view, servo.gain, servo.backlash_us, servo.curve);
     uncertainties[j]->gain_pct = 100 * servo.gain_sigma / servo.gain;
-    bend_uncertainty(servo, *uncertainties[j]);
+    bend_uncertainty(*maps[j], servo.curve_covariance, *uncertainties[j]);
   }
   if (camera_dof > 0) {
     const Eigen::VectorXd sigma = (covariance.kept_block(camera.data()).diagonal() * factor).cwiseSqrt();
