@@ -91,16 +91,30 @@ struct ServoCurve {
     }
     return best;
   }
-  /// Over the same samples: where the map gain_rad_per_us x + bend(x) rises least, and its
-  /// slope there (rad/us; not positive: the map turns back).
-  std::pair<double, double> least_slope(double gain_rad_per_us, double low_x_us, double high_x_us) const {
-    std::pair<double, double> least{low_x_us, HUGE_VAL};
+  /// The map gain_rad_per_us x + bend(x) over the same samples, its exact slope at each:
+  /// where it rises least and its slope there (rad/us; not positive: the map turns back), and
+  /// its largest curvature |f''| (rad/us^2, from neighbouring slopes' differences).
+  struct SlopeProfile {
+    double least_at_x_us = 0.0;
+    double least_slope = HUGE_VAL;
+    double most_curvature = 0.0;
+  };
+  SlopeProfile slope_profile(double gain_rad_per_us, double low_x_us, double high_x_us) const {
+    SlopeProfile profile;
+    profile.least_at_x_us = low_x_us;
+    const double step = (high_x_us - low_x_us) / kSamples;
+    double previous = 0.0;
     for (int i = 0; i <= kSamples; ++i) {
       const double x = low_x_us + (high_x_us - low_x_us) * i / kSamples;
       const double slope = gain_rad_per_us + bend_slope_rad_per_us(x);
-      if (!(slope >= least.second)) least = {x, slope};
+      if (!(slope >= profile.least_slope)) {
+        profile.least_at_x_us = x;
+        profile.least_slope = slope;
+      }
+      if (i > 0 && step > 0.0) profile.most_curvature = std::max(profile.most_curvature, std::abs(slope - previous) / step);
+      previous = slope;
     }
-    return least;
+    return profile;
   }
 
  private:
@@ -242,11 +256,18 @@ class ServoMap {
 
   /// The empty string when the invariants hold, else what is wrong (for error messages).
   std::string invariant_violation() const {
+    if (std::string problem = line_violation(); !problem.empty() || curve_.empty()) return problem;
+    return curve_violation(curve_profile(), rest_us_);
+  }
+
+ private:
+  /// invariant_violation's part for the line (gain, limits, rest, backlash).
+  std::string line_violation() const {
     const bool finite = std::isfinite(rest_us_) && std::isfinite(gain_rad_per_us_) &&
                         std::isfinite(min_us_) && std::isfinite(max_us_) && std::isfinite(backlash_us_);
     if (finite && gain_rad_per_us_ > 0.0 && min_us_ < max_us_ && rest_us_ >= min_us_ && rest_us_ <= max_us_ &&
         backlash_us_ >= 0.0 && backlash_us_ < (max_us_ - min_us_) / 4) {
-      return curve_violation();
+      return {};
     }
     std::ostringstream problem;
     if (!finite) {
@@ -266,29 +287,20 @@ class ServoMap {
     return problem.str();
   }
 
-
- private:
-  /// The map, its invariants checked (InputError otherwise) and a curve's angle limits kept.
+  /// The map, its invariants checked (InputError otherwise), a curve's angle limits and
+  /// Newton's error bound kept.
   ServoMap checked() const {
-    if (const std::string problem = invariant_violation(); !problem.empty()) throw InputError("ServoMap: " + problem);
+    if (const std::string problem = line_violation(); !problem.empty()) throw InputError("ServoMap: " + problem);
     ServoMap map = *this;
     if (curve_.empty()) return map;
+    const ServoCurve::SlopeProfile profile = curve_profile();
+    if (const std::string problem = curve_violation(profile, rest_us_); !problem.empty()) throw InputError("ServoMap: " + problem);
     double slope = 0.0;
     map.min_rad_ = angle_and_slope(min_us_, slope);
     map.max_rad_ = angle_and_slope(max_us_, slope);
-    // The curve's largest |f''| over its range (finite differences of the exact slope on a
-    // fine grid, widened by half for what the grid misses) and its least slope.
-    const double low = calibrated_low_us_ - rest_us_;
-    const double high = calibrated_high_us_ - rest_us_;
-    constexpr int kSteps = 256;
-    const double h = std::max(high - low, 1.0) / kSteps;
-    double most_curvature = 0.0;
-    for (int i = 0; i < kSteps; ++i) {
-      const double x = low + i * h;
-      most_curvature = std::max(most_curvature, std::abs(curve_.bend_slope_rad_per_us(x + h) - curve_.bend_slope_rad_per_us(x)) / h);
-    }
-    const double least_slope = curve_.least_slope(gain_rad_per_us_, low, high).second;
-    map.newton_constant_ = 1.5 * most_curvature / (2 * least_slope);
+    // Newton's error bound from the curve's largest |f''| (widened by half for what the
+    // samples miss) over its least slope.
+    map.newton_constant_ = 1.5 * profile.most_curvature / (2 * profile.least_slope);
     return map;
   }
 
@@ -304,15 +316,17 @@ class ServoMap {
     return gain_rad_per_us_ * x + bend + bend_slope * (x - inside);
   }
 
+  /// The curve's slope profile over the calibrated range.
+  ServoCurve::SlopeProfile curve_profile() const {
+    return curve_.slope_profile(gain_rad_per_us_, calibrated_low_us_ - rest_us_, calibrated_high_us_ - rest_us_);
+  }
+
   /// The curve must keep the map rising: its slope, sampled finely over the calibrated range
   /// (beyond it the end slopes hold), stays positive.
-  std::string curve_violation() const {
-    if (curve_.empty()) return {};
-    const auto [x_us, slope] =
-        curve_.least_slope(gain_rad_per_us_, calibrated_low_us_ - rest_us_, calibrated_high_us_ - rest_us_);
-    if (slope > 0.0 && std::isfinite(slope)) return {};
+  static std::string curve_violation(const ServoCurve::SlopeProfile& profile, double rest_us) {
+    if (profile.least_slope > 0.0 && std::isfinite(profile.least_slope)) return {};
     std::ostringstream problem;
-    problem << "the curve's slope is " << slope << " rad/us at " << rest_us_ + x_us
+    problem << "the curve's slope is " << profile.least_slope << " rad/us at " << rest_us + profile.least_at_x_us
             << " us; a servo map must rise over its whole calibrated range";
     return problem.str();
   }
