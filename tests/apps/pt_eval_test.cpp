@@ -60,24 +60,19 @@ TEST_F(PtEval, EvaluatesADatasetWithItsTruth) {
 }
 
 TEST_F(PtEval, BadInputExitsTwoNamingIt) {
-  const ToolRun method = run("--methods ideal,spcm");
-  EXPECT_EQ(method.exit_code, 2);
-  EXPECT_NE(method.err.find("unknown method 'spcm'"), std::string::npos) << method.err;
-  const ToolRun preset = run("--preset attic");
-  EXPECT_EQ(preset.exit_code, 2);
-  EXPECT_NE(preset.err.find("unknown preset 'attic'"), std::string::npos) << preset.err;
-  const ToolRun seeds = run("--seeds 0");
-  EXPECT_EQ(seeds.exit_code, 2);
-  EXPECT_NE(seeds.err.find("--seeds must be at least 1"), std::string::npos) << seeds.err;
-  const ToolRun pixel = run("--pixel 3");
-  EXPECT_EQ(pixel.exit_code, 2);
-  EXPECT_NE(pixel.err.find("--pixel"), std::string::npos) << pixel.err;
-  const ToolRun targets = run("--targets everywhere");
-  EXPECT_EQ(targets.exit_code, 2);
-  EXPECT_NE(targets.err.find("unknown target set 'everywhere': use board, wide or full"), std::string::npos) << targets.err;
-  const ToolRun stations = run("--stations -2");
-  EXPECT_EQ(stations.exit_code, 2);
-  EXPECT_NE(stations.err.find("--stations must be at least 1"), std::string::npos) << stations.err;
+  const std::pair<const char*, const char*> cases[] = {
+      {"--methods ideal,spcm", "unknown method 'spcm'"},
+      {"--preset attic", "unknown preset 'attic'"},
+      {"--seeds 0", "--seeds must be at least 1"},
+      {"--pixel 3", "--pixel"},
+      {"--targets everywhere", "unknown target set 'everywhere': use board, wide or full"},
+      {"--stations -2", "--stations must be at least 1"},
+  };
+  for (const auto& [arguments, message] : cases) {
+    const ToolRun r = run(arguments);
+    EXPECT_EQ(r.exit_code, 2) << arguments;
+    EXPECT_NE(r.err.find(message), std::string::npos) << arguments << ": " << r.err;
+  }
 }
 
 // Points over the working range, several stations, straight servos: the table says which.

@@ -22,14 +22,28 @@
 namespace pantilt::calib {
 namespace {
 
-/// Axes to 1e-6 rad and 1 um, gains to 1e-6: what noise-free input gives back.
-void expect_recovered(const Result& r, const sim::Scenario& s, const std::string& where) {
+/// Axes to 1e-6 rad and 1 um, gains to 1e-6 (unless `gains` is false: the per-sweep methods'
+/// lines): what noise-free input gives back.
+void expect_recovered(const Result& r, const sim::Scenario& s, const std::string& where, bool gains = true) {
   EXPECT_LT(direction_error_deg(r.model.pan_axis, s.truth.pan_axis), rad_to_deg(1e-6)) << where;
   EXPECT_LT(direction_error_deg(r.model.tilt_axis, s.truth.tilt_axis), rad_to_deg(1e-6)) << where;
   EXPECT_LT(point_error_mm(r.model.pan_axis, s.truth.pan_axis), 1e-3) << where;
   EXPECT_LT(point_error_mm(r.model.tilt_axis, s.truth.tilt_axis), 1e-3) << where;
+  if (!gains) return;
   EXPECT_NEAR(r.model.pan_servo.gain_rad_per_us() / s.truth.pan_servo.gain_rad_per_us(), 1.0, 1e-6) << where;
   EXPECT_NEAR(r.model.tilt_servo.gain_rad_per_us() / s.truth.tilt_servo.gain_rad_per_us(), 1.0, 1e-6) << where;
+}
+
+/// The input calibrated by `method`, with the other options' defaults.
+Result calibrate_by(const Input& input, Method method) {
+  Options options;
+  options.method = method;
+  return calibrate(input, options);
+}
+
+/// Which rig and method a failure is about.
+std::string where_of(const sim::Scenario& s, Method method) {
+  return s.name + " seed " + std::to_string(s.seed) + " " + to_string(method);
 }
 
 // Straight servos: the linear and joint methods fit lines, and a random rig's tilt sweep of 8
@@ -39,17 +53,7 @@ TEST(Calibrate, NoiseFreeSweepsOfRandomRigsAreRecoveredExactly) {
     const sim::Scenario s = sim::with_straight_servos(without_servo_errors(sim::random_scenario(seed)));
     const Input input = input_from(s, sim::observe_sweep(s), /*noisy=*/false);
     for (const Method method : {Method::linear, Method::joint, Method::rigid, Method::refined}) {
-      Options options;
-      options.method = method;
-      const Result r = calibrate(input, options);
-      EXPECT_LT(direction_error_deg(r.model.pan_axis, s.truth.pan_axis), rad_to_deg(1e-6)) << "seed " << seed << " " << to_string(method);
-      EXPECT_LT(direction_error_deg(r.model.tilt_axis, s.truth.tilt_axis), rad_to_deg(1e-6)) << "seed " << seed << " " << to_string(method);
-      EXPECT_LT(point_error_mm(r.model.pan_axis, s.truth.pan_axis), 1e-3) << "seed " << seed << " " << to_string(method);
-      EXPECT_LT(point_error_mm(r.model.tilt_axis, s.truth.tilt_axis), 1e-3) << "seed " << seed << " " << to_string(method);
-      if (method == Method::rigid || method == Method::refined) {
-        EXPECT_NEAR(r.model.pan_servo.gain_rad_per_us() / s.truth.pan_servo.gain_rad_per_us(), 1.0, 1e-6) << seed;
-        EXPECT_NEAR(r.model.tilt_servo.gain_rad_per_us() / s.truth.tilt_servo.gain_rad_per_us(), 1.0, 1e-6) << seed;
-      }
+      expect_recovered(calibrate_by(input, method), s, where_of(s, method), method == Method::rigid || method == Method::refined);
     }
   }
 }
@@ -103,10 +107,8 @@ TEST(Calibrate, SeveralBoardStationsAreRecoveredExactlyFromNoiseFreeCorners) {
     const double widest = widest_pan_deg(sweep);
     add_station(s, widest + 6.0, 10.0, input);
     for (const Method method : {Method::rigid, Method::refined, Method::bundle}) {
-      Options options;
-      options.method = method;
-      const Result r = calibrate(input, options);
-      const std::string where = s.name + " seed " + std::to_string(s.seed) + " " + to_string(method);
+      const Result r = calibrate_by(input, method);
+      const std::string where = where_of(s, method);
       expect_recovered(r, s, where);
       EXPECT_EQ(r.frames_used, int(input.frames.size())) << where;
       // Every pan move, both stations', on the one straight map once the offset is added back.
@@ -134,10 +136,8 @@ TEST(Calibrate, BendingServoMapsAreRecoveredExactlyFromNoiseFreeStations) {
     s.tilt_frames = 24;
     const Input input = input_from(s, sim::observe_sweep(s), /*noisy=*/false);
     for (const Method method : {Method::rigid, Method::refined, Method::bundle}) {
-      Options options;
-      options.method = method;
-      const Result r = calibrate(input, options);
-      const std::string where = s.name + " seed " + std::to_string(s.seed) + " " + to_string(method);
+      const Result r = calibrate_by(input, method);
+      const std::string where = where_of(s, method);
       expect_recovered(r, s, where);
       for (const auto& [fitted, truth, uncertainty] : {std::tuple{&r.model.pan_servo, &s.truth.pan_servo, &r.pan},
                                                        std::tuple{&r.model.tilt_servo, &s.truth.tilt_servo, &r.tilt}}) {
