@@ -42,7 +42,7 @@ double median_ms(int repeats, const std::function<void()>& work) {
 
 /// The calibrator's input from the corners found (RGB-D: the default noise model).
 calib::Input input_of(const io::Dataset& d, const vision::DatasetCorners& found) {
-  return pipeline::input_from_dataset(d, found.all_corners(), {}, calib::NoiseModel{});
+  return pipeline::input_from_dataset(d, found, calib::NoiseModel{});
 }
 
 }  // namespace

@@ -199,7 +199,7 @@ pantilt_add_test(vision_test
   LIBRARIES pantilt::vision pantilt::sim)
 
 pantilt_add_test(vision_dataset_test
-  SOURCES vision/dataset_corners_test.cpp
+  SOURCES vision/dataset_corners_test.cpp vision/corner_covariance_test.cpp
   LIBRARIES pantilt::vision pantilt::render
   LABELS slow)
 

@@ -824,6 +824,13 @@ std::map<int, std::array<double, 6>> board_poses(const Input& input, const World
   return poses;
 }
 
+/// W with W^T W = C^-1 for a corner's pixel covariance C: its own (CornerMeasurement), or the
+/// detector's noise on each axis.
+Eigen::Matrix2d pixel_whitening(const CornerMeasurement& c, const NoiseModel& noise) {
+  if (c.pixel_covariance_px2.isZero()) return Eigen::Matrix2d::Identity() / noise.pixel_sigma_px;
+  return c.pixel_covariance_px2.llt().matrixL().solve(Eigen::Matrix2d::Identity());
+}
+
 /// The bundle fit (calibrate.hpp), started from the rigid fit's lines and angles: every
 /// corner's pixel through the full model and the camera.
 Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Options& options, const RigidFit& rigid) {
@@ -853,14 +860,14 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
   std::array<double, 9> camera{given.fx, given.fy, given.cx, given.cy, given.distortion[0], given.distortion[1],
                                given.distortion[2], given.distortion[3], given.distortion[4]};
 
-  // 2. Every corner's pixel, whitened by the detector's noise, and its depth where measured.
-  const double sigma_px = input.noise.pixel_sigma_px;
+  // 2. Every corner's pixel, whitened by its own covariance (or the detector's noise), and
+  // its depth where measured.
   int pixels = 0;
   int depths = 0;
   for (std::size_t k = 0; k < input.frames.size(); ++k) {
     for (const CornerMeasurement& c : input.frames[k].corners) {
       const Eigen::Vector3d corner_board_m = input.rig.board.corner_m(c.row, c.col);
-      problem.AddResidualBlock(detail::PixelResidual::Create(c.pixel, corner_board_m, sigma_px),
+      problem.AddResidualBlock(detail::PixelResidual::Create(c.pixel, corner_board_m, pixel_whitening(c, input.noise)),
                                options.robust_scale_sigma > 0 ? &loss : nullptr, joints[0].line, joints[1].line,
                                &joints[0].angle_of_frame(k), &joints[1].angle_of_frame(k),
                                boards.at(input.frames[k].station).data(), camera.data());
@@ -942,9 +949,9 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
     for (const CornerMeasurement& c : input.frames[k].corners) {
       const Eigen::Vector3d seen = result.model.camera_from_world(world.at({input.frames[k].station, c.row, c.col}), angles.back().pan_rad,
                                                                    angles.back().tilt_rad);
-      const double miss_px2 = (solved.project(seen) - c.pixel).squaredNorm();
-      squares_px += miss_px2;
-      chi_square += miss_px2 / (sigma_px * sigma_px);
+      const Eigen::Vector2d miss_px = solved.project(seen) - c.pixel;
+      squares_px += miss_px.squaredNorm();
+      chi_square += (pixel_whitening(c, input.noise) * miss_px).squaredNorm();
       if (std::isfinite(c.depth_m)) chi_square += std::pow((seen.z() - c.depth_m) / input.noise.depth_sigma_m(c.depth_m), 2);
     }
   }

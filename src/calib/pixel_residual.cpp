@@ -5,9 +5,9 @@
 namespace pantilt::calib::detail {
 
 ceres::CostFunction* PixelResidual::Create(const Eigen::Vector2d& pixel, const Eigen::Vector3d& corner_board_m,
-                                           double sigma_px) {
+                                           const Eigen::Matrix2d& whitening) {
   return new ceres::AutoDiffCostFunction<PixelResidual, 2, 6, 6, 1, 1, 6, 9>(
-      new PixelResidual(pixel, corner_board_m, sigma_px));
+      new PixelResidual(pixel, corner_board_m, whitening));
 }
 
 ceres::CostFunction* DepthResidual::Create(double depth_m, const Eigen::Vector3d& corner_board_m, double sigma_m) {

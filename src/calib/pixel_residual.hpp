@@ -39,7 +39,8 @@ Eigen::Matrix<T, 3, 1> corner_in_camera(const Eigen::Vector3d& corner_board_m, c
 /// Board corner X_b (board frame, from its geometry) to its pixel at a frame's angles:
 ///   X = R(w) X_b + t                                   (the board at rest, in the world)
 ///   x = A_tilt(-tilt) A_pan(-pan) X                    (in this frame's camera)
-///   r = (u - project(K, k1 k2 p1 p2 k3; x)) / sigma    (px over px: dimensionless)
+///   r = W (project(K, k1 k2 p1 p2 k3; x) - u)         (W: whitens the pixel's covariance,
+///                                                      W^T W = C^-1; sigma^-1 I for one sigma)
 /// Lines as (origin, unit direction) on ceres::LineManifold<3>, A(a) y = o + R(n, a)(y - o);
 /// board pose (w, t): angle-axis and translation (m); intrinsics (fx, fy, cx, cy, k1, k2, p1,
 /// p2, k3), OpenCV's model as core/pinhole_camera.hpp writes it; angles in rad.
@@ -48,8 +49,8 @@ Eigen::Matrix<T, 3, 1> corner_in_camera(const Eigen::Vector3d& corner_board_m, c
 /// Jacobian paid because that fit ran on every calibration; this one is to be made analytic
 /// when the bundle method becomes the default for image datasets (issue 14).
 struct PixelResidual {
-  PixelResidual(const Eigen::Vector2d& pixel, const Eigen::Vector3d& corner_board_m, double sigma_px)
-      : pixel_(pixel), corner_board_m_(corner_board_m), sigma_px_(sigma_px) {}
+  PixelResidual(const Eigen::Vector2d& pixel, const Eigen::Vector3d& corner_board_m, const Eigen::Matrix2d& whitening)
+      : pixel_(pixel), corner_board_m_(corner_board_m), whitening_(whitening) {}
 
   template <typename T>
   bool operator()(const T* const pan_line, const T* const tilt_line, const T* const pan, const T* const tilt,
@@ -70,17 +71,20 @@ struct PixelResidual {
     const T radial = T(1) + r2 * (k1 + r2 * (k2 + r2 * k3));
     const T xd = xn * radial + T(2) * p1 * xn * yn + p2 * (r2 + T(2) * xn * xn);
     const T yd = yn * radial + p1 * (r2 + T(2) * yn * yn) + T(2) * p2 * xn * yn;
-    residual[0] = (fx * xd + cx - T(pixel_.x())) / T(sigma_px_);
-    residual[1] = (fy * yd + cy - T(pixel_.y())) / T(sigma_px_);
+    const T du = fx * xd + cx - T(pixel_.x());
+    const T dv = fy * yd + cy - T(pixel_.y());
+    residual[0] = T(whitening_(0, 0)) * du + T(whitening_(0, 1)) * dv;
+    residual[1] = T(whitening_(1, 0)) * du + T(whitening_(1, 1)) * dv;
     return true;
   }
 
-  static ceres::CostFunction* Create(const Eigen::Vector2d& pixel, const Eigen::Vector3d& corner_board_m, double sigma_px);
+  static ceres::CostFunction* Create(const Eigen::Vector2d& pixel, const Eigen::Vector3d& corner_board_m,
+                                     const Eigen::Matrix2d& whitening);
 
  private:
   const Eigen::Vector2d pixel_;
   const Eigen::Vector3d corner_board_m_;
-  const double sigma_px_;
+  const Eigen::Matrix2d whitening_;
 };
 
 /// On an RGB-D frame, the depth the sensor measured at the corner against the model's:

@@ -138,6 +138,11 @@ SweepSplit split_and_validate(const Input& input) {
         throw InputError(frame_name(f) + ": corner (" + std::to_string(c.row) + ", " + std::to_string(c.col) +
                          ")'s covariance is not positive definite");
       }
+      if (!c.pixel_covariance_px2.isZero() && (!c.pixel_covariance_px2.allFinite() ||
+                                               Eigen::LLT<Eigen::Matrix2d>(c.pixel_covariance_px2).info() != Eigen::Success)) {
+        throw InputError(frame_name(f) + ": corner (" + std::to_string(c.row) + ", " + std::to_string(c.col) +
+                         ")'s pixel covariance is not positive definite");
+      }
       if (!board.contains(c.row, c.col)) {
         throw InputError(frame_name(f) + ": corner (" + std::to_string(c.row) + ", " + std::to_string(c.col) + ") is off the board");
       }

@@ -51,7 +51,7 @@ DatasetInput dataset_input(const io::Dataset& dataset, const DatasetOptions& opt
       throw InputError(dataset.directory.string() + ": --intrinsics estimate needs the images (corners.csv holds 3D corners)");
     }
     result.corners = dataset.corners;
-    result.input = input_from_dataset(dataset, result.corners, {},
+    result.input = input_from_dataset(dataset, result.corners,
                                       noise_model(options.noise, names_depth(dataset), dataset.rig.camera.fx));
     result.source = "corners from corners.csv";
     if (!dataset.rig.intrinsics_given) {
@@ -89,9 +89,7 @@ DatasetInput dataset_input(const io::Dataset& dataset, const DatasetOptions& opt
   }
   result.corners = result.found.all_corners();
   const bool rgbd = result.found.mode == vision::CornerMode::rgbd;
-  result.input = input_from_dataset(*with_camera, result.corners, result.found.all_covariances(),
-                                    noise_model(options.noise, rgbd, with_camera->rig.camera.fx), result.found.all_pixels(),
-                                    rgbd);
+  result.input = input_from_dataset(*with_camera, result.found, noise_model(options.noise, rgbd, with_camera->rig.camera.fx));
   result.source = "corners from the images (" + std::string(vision::to_string(result.found.mode)) +
                   (rgbd ? ", depth" : ", PnP") + "): board found in " + std::to_string(result.found.frames_used) +
                   " of " + std::to_string(dataset.frames.size()) + " frames" + fallback_note(result.found) + ", " +

@@ -42,9 +42,13 @@ calib::NoiseModel noise_model(const NoiseSettings& settings, bool corners_from_d
   return noise;
 }
 
-calib::Input input_from_dataset(const io::Dataset& dataset, const std::vector<io::DatasetCorner>& corners,
-                                const std::vector<Eigen::Matrix3d>& covariances, const calib::NoiseModel& noise,
-                                const std::vector<Eigen::Vector2d>& pixels, bool depth_measured) {
+namespace {
+
+/// input_from_dataset's frames from corners, each filled in by `measure` (corner index, its
+/// measurement) beyond its 3D position.
+template <typename Measure>
+calib::Input input_from_corners(const io::Dataset& dataset, const std::vector<io::DatasetCorner>& corners,
+                                const calib::NoiseModel& noise, const Measure& measure) {
   const io::DatasetRig& rig = dataset.rig;
   calib::Input input;
   input.rig = rig;  // the nominal rig, without the depth unit
@@ -63,10 +67,11 @@ calib::Input input_from_dataset(const io::Dataset& dataset, const std::vector<io
   }
   for (std::size_t i = 0; i < corners.size(); ++i) {
     const io::DatasetCorner& c = corners[i];
-    calib::CornerMeasurement corner{c.row, c.col, c.camera_m,
-                                    covariances.empty() ? Eigen::Matrix3d::Zero().eval() : covariances[i]};
-    if (!pixels.empty()) corner.pixel = pixels[i];
-    if (depth_measured) corner.depth_m = c.camera_m.z();
+    calib::CornerMeasurement corner;
+    corner.row = c.row;
+    corner.col = c.col;
+    corner.camera_m = c.camera_m;
+    measure(i, corner);
     all[index_of_frame.at(c.frame)].corners.push_back(corner);
   }
   // Per servo: where its current run of equal pulses began (-1: at power-on, at rest) and the
@@ -92,6 +97,28 @@ calib::Input input_from_dataset(const io::Dataset& dataset, const std::vector<io
     input.frames.push_back(std::move(f));
   }
   return input;
+}
+
+}  // namespace
+
+calib::Input input_from_dataset(const io::Dataset& dataset, const std::vector<io::DatasetCorner>& corners,
+                                const calib::NoiseModel& noise) {
+  return input_from_corners(dataset, corners, noise, [](std::size_t, calib::CornerMeasurement&) {});
+}
+
+calib::Input input_from_dataset(const io::Dataset& dataset, const vision::DatasetCorners& found,
+                                const calib::NoiseModel& noise) {
+  const std::vector<io::DatasetCorner> corners = found.all_corners();
+  const std::vector<Eigen::Matrix3d> covariances = found.all_covariances();
+  const std::vector<Eigen::Vector2d> pixels = found.all_pixels();
+  const std::vector<Eigen::Matrix2d> pixel_covariances = found.all_pixel_covariances();
+  const bool depth = found.mode == vision::CornerMode::rgbd;
+  return input_from_corners(dataset, corners, noise, [&](std::size_t i, calib::CornerMeasurement& corner) {
+    if (!covariances.empty()) corner.covariance_m2 = covariances[i];
+    corner.pixel = pixels[i];
+    if (!pixel_covariances.empty()) corner.pixel_covariance_px2 = pixel_covariances[i];
+    if (depth) corner.depth_m = corner.camera_m.z();
+  });
 }
 
 calib::Input input_from_sweep(const sim::Scenario& s, const std::vector<sim::FrameObservation>& sweep,

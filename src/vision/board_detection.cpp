@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <Eigen/LU>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -21,6 +22,66 @@ double corner_spacing_px(const std::vector<Eigen::Vector2d>& pixels, int cols, i
     }
   }
   return spacing;
+}
+
+Eigen::Matrix2d corner_covariance(const cv::Mat& grey, const Eigen::Vector2d& corner, int half_window) {
+  // The window and a pixel's border for the differences, sampled as cornerSubPix samples it
+  // (bilinearly, at the corner's fraction of a pixel).
+  const int side = 2 * half_window + 3;
+  cv::Mat patch;
+  cv::getRectSubPix(grey, cv::Size(side, side), cv::Point2f(float(corner.x()), float(corner.y())), patch, CV_32F);
+  const auto at = [&](int i, int j) { return double(patch.at<float>(i, j)); };
+  // 1. A and each window pixel's dq/dg = -A^-1 w (g (q - p)^T + g^T (q - p) I).
+  const double coefficient = 1.0 / (half_window * half_window);
+  Eigen::Matrix2d a = Eigen::Matrix2d::Zero();
+  std::vector<Eigen::Vector2d> gradients;
+  std::vector<Eigen::Vector2d> offsets;  // q - p
+  std::vector<double> weights;
+  for (int i = 1; i < side - 1; ++i) {
+    for (int j = 1; j < side - 1; ++j) {
+      const Eigen::Vector2d to_corner(half_window + 1 - j, half_window + 1 - i);
+      const double w = std::exp(-to_corner.squaredNorm() * coefficient);
+      const Eigen::Vector2d g(at(i, j + 1) - at(i, j - 1), at(i + 1, j) - at(i - 1, j));
+      a += w * g * g.transpose();
+      gradients.push_back(g);
+      offsets.push_back(to_corner);
+      weights.push_back(w);
+    }
+  }
+  const Eigen::Matrix2d a_inverse = a.inverse();
+  // 2. dq per patch sample: each gradient is a difference of two samples either side.
+  std::vector<Eigen::Vector2d> by_sample(std::size_t(side * side), Eigen::Vector2d::Zero());
+  const auto sample = [&](int i, int j) -> Eigen::Vector2d& { return by_sample[std::size_t(i * side + j)]; };
+  std::size_t k = 0;
+  for (int i = 1; i < side - 1; ++i) {
+    for (int j = 1; j < side - 1; ++j, ++k) {
+      const Eigen::Vector2d& g = gradients[k];
+      const Eigen::Vector2d& d = offsets[k];
+      const Eigen::Matrix2d by_gradient =
+          -a_inverse * weights[k] * (g * d.transpose() + g.dot(d) * Eigen::Matrix2d::Identity());
+      sample(i, j + 1) += by_gradient.col(0);
+      sample(i, j - 1) -= by_gradient.col(0);
+      sample(i + 1, j) += by_gradient.col(1);
+      sample(i - 1, j) -= by_gradient.col(1);
+    }
+  }
+  // 3. dq per image pixel: each sample is the bilinear mix of the four pixels around it.
+  const double left = corner.x() - (side - 1) / 2.0;
+  const double top = corner.y() - (side - 1) / 2.0;
+  const double fx = left - std::floor(left);
+  const double fy = top - std::floor(top);
+  const double mix[2][2] = {{(1 - fx) * (1 - fy), fx * (1 - fy)}, {(1 - fx) * fy, fx * fy}};
+  std::vector<Eigen::Vector2d> by_pixel(std::size_t((side + 1) * (side + 1)), Eigen::Vector2d::Zero());
+  for (int i = 0; i < side; ++i) {
+    for (int j = 0; j < side; ++j) {
+      for (int di = 0; di < 2; ++di) {
+        for (int dj = 0; dj < 2; ++dj) by_pixel[std::size_t((i + di) * (side + 1) + j + dj)] += mix[di][dj] * sample(i, j);
+      }
+    }
+  }
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+  for (const Eigen::Vector2d& j : by_pixel) covariance += j * j.transpose();
+  return covariance;
 }
 
 BoardDetection detect_board(const cv::Mat& image, int cols, int rows) {
@@ -66,7 +127,10 @@ BoardDetection detect_board(const cv::Mat& image, int cols, int rows) {
   }
   cv::cornerSubPix(grey, corners, cv::Size(half, half), cv::Size(-1, -1),
                    cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 100, 1e-4));
-  for (std::size_t i = 0; i < corners.size(); ++i) detection.pixels[i] = Eigen::Vector2d(corners[i].x, corners[i].y);
+  for (std::size_t i = 0; i < corners.size(); ++i) {
+    detection.pixels[i] = Eigen::Vector2d(corners[i].x, corners[i].y);
+    detection.covariances.push_back(corner_covariance(grey, detection.pixels[i], half));
+  }
   detection.found = true;
   return detection;
 }

@@ -42,6 +42,7 @@ namespace {
 struct RawFrame {
   FrameCorners result;
   std::vector<Eigen::Vector2d> pixels;
+  std::vector<Eigen::Matrix2d> pixel_covariances;  ///< per unit image noise; empty: none
   std::vector<std::optional<Eigen::Vector3d>> points;
   std::vector<Eigen::Matrix3d> covariances;
 };
@@ -79,6 +80,9 @@ RawFrame process_frame(const io::Dataset& dataset, std::size_t index, CornerMode
   }
   raw.result.detector = detection.detector;
   raw.pixels = detection.pixels;
+  if (options.corner_covariances && detection.covariances.size() == detection.pixels.size()) {
+    raw.pixel_covariances = detection.covariances;
+  }
   if (mode == CornerMode::rgbd) {
     const std::filesystem::path depth_path = dataset.directory / f.depth;
     const cv::Mat depth = read_image(depth_path, cv::IMREAD_UNCHANGED, CV_16UC1, rig, "depth");
@@ -185,6 +189,8 @@ DatasetCorners dataset_corners(const io::Dataset& dataset, const CornerOptions& 
       const std::vector<std::optional<Eigen::Vector3d>> points = reorder(raw[k].points, order[k]);
       const std::vector<Eigen::Matrix3d> covariances =
           raw[k].covariances.empty() ? std::vector<Eigen::Matrix3d>{} : reorder(raw[k].covariances, order[k]);
+      const std::vector<Eigen::Matrix2d> pixel_covariances =
+          raw[k].pixel_covariances.empty() ? std::vector<Eigen::Matrix2d>{} : reorder(raw[k].pixel_covariances, order[k]);
       for (int i = 0; i < cols * rows; ++i) {
         if (!points[std::size_t(i)]) {
           ++result.dropped_corners;
@@ -193,6 +199,7 @@ DatasetCorners dataset_corners(const io::Dataset& dataset, const CornerOptions& 
         result.corners.push_back({result.frame, i / cols, i % cols, *points[std::size_t(i)]});
         result.corner_pixels.push_back(result.pixels[std::size_t(i)]);
         if (!covariances.empty()) result.covariance_m2.push_back(covariances[std::size_t(i)]);
+        if (!pixel_covariances.empty()) result.pixel_covariance_px2.push_back(pixel_covariances[std::size_t(i)]);
       }
       ++out.frames_used;
       out.dropped_corners += result.dropped_corners;
@@ -200,6 +207,22 @@ DatasetCorners dataset_corners(const io::Dataset& dataset, const CornerOptions& 
       out.warnings.push_back(result.warning);
     }
     out.frames.push_back(std::move(result));
+  }
+
+  // 4. The pixel covariances scaled so that their mean variance per axis is the detector's
+  // noise squared: the detector tells how much better or worse each corner is located, the
+  // user's (or the default) sigma how well corners are located on the whole.
+  double variance_sum = 0.0;
+  std::size_t count = 0;
+  for (const FrameCorners& f : out.frames) {
+    for (const Eigen::Matrix2d& c : f.pixel_covariance_px2) variance_sum += c.trace() / 2;
+    count += f.pixel_covariance_px2.size();
+  }
+  if (count > 0 && variance_sum > 0.0) {
+    const double scale = options.pixel_sigma_px * options.pixel_sigma_px / (variance_sum / double(count));
+    for (FrameCorners& f : out.frames) {
+      for (Eigen::Matrix2d& c : f.pixel_covariance_px2) c *= scale;
+    }
   }
   return out;
 }
@@ -267,6 +290,15 @@ std::vector<Eigen::Vector2d> DatasetCorners::all_pixels() const {
 std::vector<Eigen::Matrix3d> DatasetCorners::all_covariances() const {
   std::vector<Eigen::Matrix3d> covariances;
   for (const FrameCorners& f : frames) covariances.insert(covariances.end(), f.covariance_m2.begin(), f.covariance_m2.end());
+  return covariances;
+}
+
+std::vector<Eigen::Matrix2d> DatasetCorners::all_pixel_covariances() const {
+  std::vector<Eigen::Matrix2d> covariances;
+  for (const FrameCorners& f : frames) {
+    if (f.pixel_covariance_px2.size() != f.corners.size()) return {};
+    covariances.insert(covariances.end(), f.pixel_covariance_px2.begin(), f.pixel_covariance_px2.end());
+  }
   return covariances;
 }
 

@@ -265,7 +265,7 @@ TEST(Calibrate, AMoveAtALeftOutFrameStillSetsTheApproachForTheBacklash) {
     if (f.frame == sweep[1].frame) continue;  // the board was not found
     for (const sim::CornerObservation& c : f.corners) corners.push_back({f.frame, c.row, c.col, c.true_camera_m});
   }
-  Input input = pipeline::input_from_dataset(dataset, corners, {}, input_from(s, sweep).noise);
+  Input input = pipeline::input_from_dataset(dataset, corners, input_from(s, sweep).noise);
   ASSERT_EQ(input.frames.size(), sweep.size() - 1);
   ASSERT_EQ(input.frames[1].frame, sweep[2].frame);
   EXPECT_EQ(input.frames[1].pan_from_us, sweep[1].pan_us);
@@ -299,7 +299,7 @@ TEST(Calibrate, AServoThatWentAwayAndBackAtALeftOutFrameArrivesFromThere) {
   }
   std::vector<io::DatasetCorner> corners;
   for (const int frame : {0, 1, 3}) corners.push_back({frame, 0, 0, Eigen::Vector3d(0, 0, 1)});
-  const Input input = pipeline::input_from_dataset(dataset, corners, {}, NoiseModel{});
+  const Input input = pipeline::input_from_dataset(dataset, corners, NoiseModel{});
   ASSERT_EQ(input.frames.size(), 3u);
   EXPECT_EQ(input.frames[0].pan_from_us, std::nullopt);
   EXPECT_EQ(input.frames[1].pan_from_us, std::nullopt);
@@ -343,6 +343,14 @@ TEST_F(CalibrateBadInput, SweepUnderTenDegrees) {
 TEST_F(CalibrateBadInput, NonFiniteCorner) {
   frame(7).corners[3].camera_m.x() = NAN;
   expect("frame 7: corner \\(0, 3\\) is not finite");
+}
+
+TEST_F(CalibrateBadInput, CovariancesThatAreNotOnes) {
+  frame(6).corners[2].covariance_m2 = -Eigen::Matrix3d::Identity();
+  expect("frame 6: corner \\(0, 2\\)'s covariance is not positive definite");
+  frame(6).corners[2].covariance_m2.setZero();
+  frame(8).corners[4].pixel_covariance_px2 << 1, 2, 2, 1;
+  expect("frame 8: corner \\(0, 4\\)'s pixel covariance is not positive definite");
 }
 
 TEST_F(CalibrateBadInput, CornersMissing) {

@@ -3,6 +3,7 @@
 // and its robust loss holds against gross outliers. Labelled slow: run in the dev pass only.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <iostream>
 #include <tuple>
 
@@ -160,6 +161,52 @@ TEST(Calibrate, BundleSigmasOfAxesAndIntrinsicsMatchTheSpreadOverSeeds) {
   EXPECT_NEAR(point.rms() / point.mean_reported(), 1.0, 0.3);
   EXPECT_NEAR(fx.rms() / fx.mean_reported(), 1.0, 0.3);
   EXPECT_NEAR(cx.rms() / cx.mean_reported(), 1.0, 0.3);
+}
+
+// Corners located unequally well (each its own pixel covariance: sigmas of 0.05 to 0.6 px,
+// stretched up to 3:1 in a random direction, as blur, obliquity and contrast make them), the
+// pixels drawn from them: the bundle fit that weighs each corner by its covariance beats the
+// one that gives all the same sigma (their RMS), and its sigmas still match its spread.
+TEST(Calibrate, BundleFitWeighsEachCornerByItsPixelCovariance) {
+  constexpr int kSeeds = 20;
+  Spread weighed;
+  Spread uniform;
+  for (int seed = 0; seed < kSeeds; ++seed) {
+    const sim::Scenario s = sim::webcam_scenario(std::uint64_t(5000 + seed));
+    Input input = input_from(s, sim::observe_sweep(s), /*noisy=*/false);
+    sim::Rng rng = sim::stream(std::uint64_t(seed), 91);
+    double variance_sum = 0.0;
+    int corners = 0;
+    for (Frame& f : input.frames) {
+      for (CornerMeasurement& c : f.corners) {
+        const double major = 0.05 * std::pow(12.0, sim::uniform(rng, 0.0, 1.0));
+        const double minor = major * sim::uniform(rng, 1.0 / 3.0, 1.0);
+        const Eigen::Matrix2d turn = Eigen::Rotation2Dd(sim::uniform(rng, 0.0, kPi)).toRotationMatrix();
+        c.pixel_covariance_px2 = turn * Eigen::Vector2d(major * major, minor * minor).asDiagonal() * turn.transpose();
+        c.pixel += turn * Eigen::Vector2d(sim::normal(rng, major), sim::normal(rng, minor));
+        variance_sum += (major * major + minor * minor) / 2;
+        ++corners;
+      }
+    }
+    Options options;
+    options.method = Method::bundle;
+    const Result r = calibrate(input, options);
+    for (Frame& f : input.frames) {
+      for (CornerMeasurement& c : f.corners) c.pixel_covariance_px2.setZero();
+    }
+    input.noise.pixel_sigma_px = std::sqrt(variance_sum / corners);
+    const Result same = calibrate(input, options);
+    for (const auto& [result, spread] : {std::pair{&r, &weighed}, std::pair{&same, &uniform}}) {
+      spread->add(point_error_mm(result->model.pan_axis, s.truth.pan_axis), result->pan.point_mm);
+      spread->add(point_error_mm(result->model.tilt_axis, s.truth.tilt_axis), result->tilt.point_mm);
+    }
+  }
+  std::cout << "axis points: weighed by each corner's covariance rms " << weighed.rms() << " mm (reported "
+            << weighed.mean_reported() << "), one sigma for all " << uniform.rms() << " mm (reported "
+            << uniform.mean_reported() << ")\n";
+  EXPECT_LT(weighed.rms(), 0.8 * uniform.rms());
+  // 40 axis estimates: a spread known to about 11 %.
+  EXPECT_NEAR(weighed.rms() / weighed.mean_reported(), 1.0, 0.3);
 }
 
 TEST(Calibrate, RobustLossKeepsGrossOutliersAtBay) {

@@ -72,6 +72,9 @@ struct CornerMeasurement {
   /// The depth the sensor measured there (m, along the optical axis), which the bundle method
   /// fits next to the pixel; NaN without depth (RGB only, PnP).
   double depth_m = std::numeric_limits<double>::quiet_NaN();
+  /// The pixel's own covariance (px^2), e.g. from the detector's structure
+  /// (vision::corner_covariance); zero: the NoiseModel's pixel sigma on each axis.
+  Eigen::Matrix2d pixel_covariance_px2 = Eigen::Matrix2d::Zero();
 };
 
 /// Frames are in capture order: a servo settles against the direction it arrived from

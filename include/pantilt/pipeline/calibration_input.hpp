@@ -11,6 +11,7 @@
 #include "pantilt/calib/calibrate.hpp"
 #include "pantilt/io/dataset.hpp"
 #include "pantilt/sim/scenario.hpp"
+#include "pantilt/vision/dataset_corners.hpp"
 
 namespace pantilt::pipeline {
 
@@ -36,15 +37,18 @@ struct NoiseSettings {
 calib::NoiseModel noise_model(const NoiseSettings& settings, bool corners_from_depth, double fx_px);
 
 /// The calibrator's input from a dataset on disk: its nominal rig, and its frames in capture
-/// order with these corners (each with its pixel when `pixels` is not empty, its own
-/// covariance when `covariances` is not empty, and its depth, the z of its 3D position, when
-/// `depth_measured`: the corners were measured from a depth image).
+/// order with these 3D corners (corners.csv's: no pixels, no covariances).
 /// Frames without corners are left out, but not their servo moves: a kept frame whose servo
 /// moved at a left-out one says where it arrived from (Frame::pan_from_us, tilt_from_us), for
 /// the backlash.
 calib::Input input_from_dataset(const io::Dataset& dataset, const std::vector<io::DatasetCorner>& corners,
-                                const std::vector<Eigen::Matrix3d>& covariances, const calib::NoiseModel& noise,
-                                const std::vector<Eigen::Vector2d>& pixels = {}, bool depth_measured = false);
+                                const calib::NoiseModel& noise);
+
+/// The same from the corners found in the dataset's images: each with its pixel and the
+/// pixel's covariance (when the detector gave them), its PnP covariance (RGB only), and on
+/// RGB-D its depth, the z of its 3D position.
+calib::Input input_from_dataset(const io::Dataset& dataset, const vision::DatasetCorners& found,
+                                const calib::NoiseModel& noise);
 
 /// Which corners of a simulated sweep: what the camera measures (render/measured_corners.hpp:
 /// RGB-D depth, RGB only PnP; the noisy pixels), or the noise-free truth (3D and pixels).

@@ -22,8 +22,12 @@ CornerMode corner_mode_from_string(const std::string& name);  ///< rgbd, rgb or 
 
 struct CornerOptions {
   CornerMode mode = CornerMode::automatic;  ///< automatic: rgbd when every frame has a depth image
-  /// The corner detector's noise (px): the PnP corners' covariance scales with it.
+  /// The corner detector's noise (px): the PnP corners' covariance scales with it, and the
+  /// corners' pixel covariances are scaled to it (their mean variance per axis is its square).
   double pixel_sigma_px = 0.1;
+  /// Each corner's pixel covariance shaped by the detector's own (BoardDetection::covariances,
+  /// cornerSubPix's structure); false, or a detector that gives none: every corner the same.
+  bool corner_covariances = true;
   unsigned threads = 0;                      ///< 0: one per core
   /// Finds the board in one colour image; detect_board when empty. A place for another
   /// detector, and for tests that hand back frames in other orders.
@@ -42,6 +46,9 @@ struct FrameCorners {
   std::vector<io::DatasetCorner> corners;
   std::vector<Eigen::Vector2d> corner_pixels;  ///< each of `corners`' pixel
   std::vector<Eigen::Matrix3d> covariance_m2;  ///< RGB only: per corner, from the PnP pose
+  /// Each of `corners`' pixel covariance, px^2 (the detector's shape, scaled over the whole
+  /// dataset to CornerOptions::pixel_sigma_px); empty without them.
+  std::vector<Eigen::Matrix2d> pixel_covariance_px2;
   int dropped_corners = 0;
 };
 
@@ -57,6 +64,7 @@ struct DatasetCorners {
   std::vector<io::DatasetCorner> all_corners() const;
   std::vector<Eigen::Vector2d> all_pixels() const;
   std::vector<Eigen::Matrix3d> all_covariances() const;
+  std::vector<Eigen::Matrix2d> all_pixel_covariances() const;  ///< empty when any frame has none
 };
 
 /// Throws InputError (bad or missing images, no board in the rest frame, an undecidable
