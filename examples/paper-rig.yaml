@@ -1,3 +1,5 @@
+%YAML 1.0
+---
 # pantilt calibration. Frames: OpenCV camera axes (x right, y down, z forward); the world is the camera at rest. Units: metres, radians, microseconds. A larger pulse turns the camera positively (right-hand rule) about each direction.
 format: pantilt-calibration/1
 camera:

@@ -69,6 +69,10 @@ if(PANTILT_BUILD_APPS)
   add_test(NAME CameraFile.OpenCvPythonWritesWhatPtCalibrateReadsAndReadsWhatItExports
     COMMAND ${PANTILT_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/opencv_camera_file_test.py
       $<TARGET_FILE:pt_sim> $<TARGET_FILE:pt_calibrate> ${CMAKE_CURRENT_BINARY_DIR}/opencv_camera_file)
+  # The calibration file against PyYAML and cv2.FileStorage (python3-yaml, python3-opencv).
+  add_test(NAME CalibrationFile.PyYamlAndOpenCvReadItAlike
+    COMMAND ${PANTILT_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/calibration_file_parsers_test.py
+      $<TARGET_FILE:pt_sim> $<TARGET_FILE:pt_calibrate> ${CMAKE_CURRENT_BINARY_DIR}/calibration_file_parsers)
 
   pantilt_add_test(pt_eval_test
     SOURCES apps/pt_eval_test.cpp

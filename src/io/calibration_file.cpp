@@ -235,7 +235,8 @@ std::string format_calibration(const Calibration& calibration) {
     out << YAML::Key << "fit" << YAML::Value << YAML::BeginMap;
     out << YAML::Key << "method" << YAML::Value << fit.method;
     out << YAML::Key << "dataset" << YAML::Value << fit.dataset;
-    out << YAML::Key << "date" << YAML::Value << fit.date;
+    // Quoted: an ISO 8601 date would read back as a timestamp in YAML 1.1 readers (PyYAML).
+    out << YAML::Key << "date" << YAML::Value << YAML::DoubleQuoted << fit.date;
     out << YAML::Key << "tool" << YAML::Value << fit.tool;
     out << YAML::Key << "frames" << YAML::Value << fit.frames;
     out << YAML::Key << "corners" << YAML::Value << fit.corners;
@@ -246,7 +247,9 @@ std::string format_calibration(const Calibration& calibration) {
     out << YAML::EndMap;
   }
   out << YAML::EndMap;
-  return std::string(out.c_str()) + "\n";
+  // The directive cv2.FileStorage needs to take the file for YAML (it reads the rest as it
+  // is), in the spelling PyYAML and yaml-cpp accept too (OpenCV's own `%YAML:1.0` is not).
+  return "%YAML 1.0\n---\n" + std::string(out.c_str()) + "\n";
 }
 
 void write_calibration(const std::filesystem::path& path, const Calibration& calibration) {
