@@ -8,7 +8,8 @@
 namespace pantilt::apps {
 
 /// "0.1,-0.2,2" -> {0.1, -0.2, 2}. Throws InputError naming `option` unless `text` holds
-/// exactly `count` finite numbers separated by commas.
+/// exactly `count` decimal numbers separated by commas (no hexadecimal, inf or nan; one too
+/// large for a double is refused, one too small to tell from zero reads as written).
 std::vector<double> parse_numbers(const std::string& text, std::size_t count, const std::string& option);
 
 /// Exit codes shared by the tools.

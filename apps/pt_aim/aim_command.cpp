@@ -4,8 +4,13 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <optional>
 #include <ostream>
+#include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "common/parse.hpp"
 #include "pantilt/core/error.hpp"
@@ -36,19 +41,32 @@ std::string json_string(const std::string& text) {
   return quoted + "\"";
 }
 
-void print_json(const AimResult& r, AimSolver solver, std::ostream& out) {
-  out << "{\"status\": " << json_string(to_string(r.status)) << ", \"pan_rad\": " << json_number(r.pan_rad)
-      << ", \"tilt_rad\": " << json_number(r.tilt_rad) << ", \"pan_us\": " << json_number(r.pan_us)
-      << ", \"tilt_us\": " << json_number(r.tilt_us) << ", \"range_m\": " << json_number(r.range_m)
-      << ", \"residual_m\": " << json_number(r.residual_m) << ", \"iterations\": " << r.iterations
-      << ", \"solver\": " << json_string(to_string(solver)) << ", \"message\": " << json_string(r.message)
-      << ", \"warning\": " << json_string(r.warning) << "}\n";
+/// The one JSON object a --json run prints: the aim's fields (the pulses and angles null
+/// unless it succeeded; all null before an aim), its status, or "error" with the message when
+/// the input or the device failed.
+void print_json(const AimResult* r, AimSolver solver, std::ostream& out, const std::string& error = {}) {
+  const bool aimed = r != nullptr && r->status == AimStatus::ok;
+  const auto number = [&](double value, bool known) { return known ? json_number(value) : std::string("null"); };
+  const std::string status = !error.empty() ? "error" : r != nullptr ? to_string(r->status) : "error";
+  out << "{\"status\": " << json_string(status) << ", \"pan_rad\": " << number(aimed ? r->pan_rad : 0, aimed)
+      << ", \"tilt_rad\": " << number(aimed ? r->tilt_rad : 0, aimed) << ", \"pan_us\": " << number(aimed ? r->pan_us : 0, aimed)
+      << ", \"tilt_us\": " << number(aimed ? r->tilt_us : 0, aimed)
+      << ", \"range_m\": " << number(r != nullptr ? r->range_m : 0, r != nullptr)
+      << ", \"residual_m\": " << number(r != nullptr ? r->residual_m : 0, r != nullptr)
+      << ", \"iterations\": " << (r != nullptr ? r->iterations : 0) << ", \"solver\": " << json_string(to_string(solver))
+      << ", \"message\": " << json_string(!error.empty() ? error : r != nullptr ? r->message : "")
+      << ", \"warning\": " << json_string(r != nullptr ? r->warning : "") << "}\n";
 }
 
+/// A failed aim prints its status and why, and no pulses (none would be right).
 void print_text(const AimResult& r, AimSolver solver, std::ostream& out) {
   char line[160];
   std::snprintf(line, sizeof line, "status      %s\n", to_string(r.status));
   out << line;
+  if (r.status != AimStatus::ok) {
+    out << "message     " << r.message << "\n";
+    return;
+  }
   std::snprintf(line, sizeof line, "pan         %10.4f deg  %9.3f us  (firmware step: %.1f us)\n",
                 rad_to_deg(r.pan_rad), r.pan_us, quantise_pulse_us(r.pan_us));
   out << line;
@@ -63,13 +81,12 @@ void print_text(const AimResult& r, AimSolver solver, std::ostream& out) {
   out << line;
 }
 
-}  // namespace
-
-/// Sends the pulses to the board and waits until its servos settled; the exit code. With a
-/// model whose servos have backlash, a move from above goes through a take-up pulse first, so
-/// that each servo arrives from below, as the aim's pulses assume.
-int move_device(const AimCommand& command, double pan_us, double tilt_us, const PanTiltModel* model,
-                std::ostream& out, std::ostream& err) {
+/// Sends the pulses to the board and waits until its servos settled: the empty string, or
+/// what failed. With a model whose servos have backlash, a move from above goes through a
+/// take-up pulse first, so that each servo arrives from below, as the aim's pulses assume.
+/// What it did goes to `out`.
+std::string move_device(const AimCommand& command, double pan_us, double tilt_us, const PanTiltModel* model,
+                        std::ostream& out) {
   const std::string& port = *command.device;
   const double timeout_s = command.settle_timeout_s;
   try {
@@ -90,24 +107,68 @@ int move_device(const AimCommand& command, double pan_us, double tilt_us, const 
     const device::ServoStatus s = link->wait_until_settled(timeout_s);
     out << "device      " << port << " (" << link->firmware() << "): moved to pan " << s.pan_us << " us, tilt "
         << s.tilt_us << " us, settled\n";
-    return kExitOk;
+    return {};
   } catch (const Error& e) {
-    err << "pt_aim: " << e.what() << "\n";
-    return kExitDevice;
+    return e.what();
   }
 }
 
-int run_aim(const AimCommand& command, std::ostream& out, std::ostream& err) {
-  if (command.pulses) {
-    std::vector<double> pulses;
-    try {
-      if (!command.device) throw InputError("--pulses needs --device (it moves the board, nothing else)");
-      pulses = parse_numbers(*command.pulses, 2, "--pulses");
-    } catch (const Error& e) {
-      err << "pt_aim: " << e.what() << "\n";
-      return kExitBadInput;
+/// The option checks that need no file: timeouts, and --pulses (raw pulses within the
+/// firmware's bounds, with nothing that would aim). Throws InputError.
+std::optional<std::pair<double, double>> checked_options(const AimCommand& command) {
+  for (const auto& [value, name] : {std::pair{command.settle_timeout_s, "--settle-timeout"},
+                                    std::pair{command.banner_timeout_s, "--banner-timeout"}}) {
+    if (!(std::isfinite(value) && value > 0.0)) {
+      std::ostringstream problem;
+      problem << name << " " << value << ": must be a positive number of seconds";
+      throw InputError(problem.str());
     }
-    return move_device(command, pulses[0], pulses[1], nullptr, out, err);
+  }
+  if (!command.pulses) return std::nullopt;
+  if (!command.target.empty() || command.pixel || command.from_us) {
+    throw InputError("--pulses moves to raw pulses; it cannot be combined with --target, --pixel or --from");
+  }
+  if (!command.device) throw InputError("--pulses needs --device (it moves the board, nothing else)");
+  const std::vector<double> pulses = parse_numbers(*command.pulses, 2, "--pulses");
+  for (const auto& [pulse, joint] : {std::pair{pulses[0], "pan"}, std::pair{pulses[1], "tilt"}}) {
+    if (pulse < kHobbyMin_us || pulse > kHobbyMax_us) {
+      throw InputError("--pulses: " + std::string(joint) + " " + json_number(pulse) + " us is outside " +
+                       json_number(kHobbyMin_us) + ".." + json_number(kHobbyMax_us) + " us, the firmware's bounds");
+    }
+  }
+  return std::pair{pulses[0], pulses[1]};
+}
+
+}  // namespace
+
+int run_aim(const AimCommand& command, std::ostream& out, std::ostream& err) {
+  // With --json stdout holds exactly one JSON object, errors included; the rest goes to err.
+  std::ostream& progress = command.json ? err : out;
+  const auto failed = [&](int code, const std::string& message, const AimResult* result) {
+    if (command.json) print_json(result, command.solver, out, message);
+    err << "pt_aim: " << message << "\n";
+    return code;
+  };
+  std::optional<std::pair<double, double>> pulses;
+  try {
+    pulses = checked_options(command);
+  } catch (const Error& e) {
+    return failed(kExitBadInput, e.what(), nullptr);
+  }
+  if (pulses) {
+    if (const std::string problem = move_device(command, pulses->first, pulses->second, nullptr, progress); !problem.empty()) {
+      return failed(kExitDevice, problem, nullptr);
+    }
+    if (command.json) {
+      AimResult moved;
+      moved.status = AimStatus::ok;
+      moved.pan_us = pulses->first;
+      moved.tilt_us = pulses->second;
+      // No calibration: the angles and the range are unknown.
+      moved.pan_rad = moved.tilt_rad = moved.range_m = moved.residual_m = std::numeric_limits<double>::quiet_NaN();
+      print_json(&moved, command.solver, out);
+    }
+    return kExitOk;
   }
   AimResult result;
   std::optional<PanTiltModel> calibrated;
@@ -145,20 +206,23 @@ int run_aim(const AimCommand& command, std::ostream& out, std::ostream& err) {
     }
     result = aim(model, Eigen::Vector3d(target[0], target[1], target[2]), options);
   } catch (const Error& e) {
-    err << "pt_aim: " << e.what() << "\n";
-    return kExitBadInput;
-  }
-  if (command.json) {
-    print_json(result, command.solver, out);
-  } else {
-    print_text(result, command.solver, out);
+    return failed(kExitBadInput, e.what(), nullptr);
   }
   if (result.status != AimStatus::ok) {
+    if (command.json) print_json(&result, command.solver, out);
+    if (!command.json) print_text(result, command.solver, out);
     err << "pt_aim: cannot aim at the target (" << to_string(result.status) << "): " << result.message << "\n";
     return kExitUnreachable;
   }
+  if (!command.json) print_text(result, command.solver, out);
   if (!result.warning.empty()) err << "pt_aim: warning: " << result.warning << "\n";
-  if (command.device) return move_device(command, result.pan_us, result.tilt_us, &*calibrated, out, err);
+  if (command.device) {
+    if (const std::string problem = move_device(command, result.pan_us, result.tilt_us, &*calibrated, progress);
+        !problem.empty()) {
+      return failed(kExitDevice, problem, &result);
+    }
+  }
+  if (command.json) print_json(&result, command.solver, out);
   return kExitOk;
 }
 

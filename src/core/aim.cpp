@@ -192,6 +192,29 @@ std::optional<AimResult> aim_pan_equation(const PanTiltModel& model, const Vecto
 /// when the ones before it gave no solution within the limits. It tells why there is no
 /// answer: out of the limits, behind the camera, no ray through the target, no convergence.
 /// `iterations` are those already spent, to which it adds its own.
+/// How near the ray (from the camera centre, along `ray` in the camera) comes to the pan axis
+/// over the tilt limits (sampled, 1/2 deg apart or finer), m. Turning about pan keeps every
+/// distance from the pan axis, so a target nearer the axis than this is out of reach.
+double closest_ray_to_pan_axis_m(const PanTiltModel& model, const Vector3d& ray) {
+  const Vector3d n = model.pan_axis.direction();
+  const Vector3d p = model.pan_axis.point();
+  const double low = model.tilt_servo.min_rad();
+  const double high = model.tilt_servo.max_rad();
+  const int steps = std::max(2, int(std::ceil((high - low) / deg_to_rad(0.5))));
+  double closest = HUGE_VAL;
+  for (int i = 0; i <= steps; ++i) {
+    const Eigen::Isometry3d pose = model.world_T_camera(0.0, low + (high - low) * i / steps);
+    const Vector3d origin = pose.translation() - p;
+    const Vector3d direction = pose.linear() * ray.normalized();
+    // The ray's point nearest the axis line: minimise |(o + s d) x n| over s >= 0.
+    const Vector3d o_across = origin - origin.dot(n) * n;
+    const Vector3d d_across = direction - direction.dot(n) * n;
+    const double s = d_across.squaredNorm() > 0.0 ? std::max(0.0, -o_across.dot(d_across) / d_across.squaredNorm()) : 0.0;
+    closest = std::min(closest, (o_across + s * d_across).norm());
+  }
+  return closest;
+}
+
 AimResult aim_newton_search(const PanTiltModel& model, const Vector3d& ray, const Vector3d& target,
                             const AimOptions& options, const TurnPair& from, int iterations) {
   const AxisPair axes(model.pan_axis.direction(), model.tilt_axis.direction());
@@ -259,6 +282,14 @@ AimResult aim_newton_search(const PanTiltModel& model, const Vector3d& ray, cons
             << best_run.residual_m * 1e3
             << " mm): it is closer to the axes than their offsets from the camera allow, or its "
                "direction is beyond what the two axes can turn to";
+  } else if (const double nearest_m = closest_ray_to_pan_axis_m(model, ray),
+             target_m = (target - model.pan_axis.point()).cross(model.pan_axis.direction()).norm();
+             target_m < nearest_m) {
+    // On or near the pan axis: no pan turns the ray to it (Newton wanders, pan undefined).
+    result.status = AimStatus::unreachable;
+    message << "the target is " << target_m * 1e3 << " mm from the pan axis, and the ray never comes nearer than "
+            << nearest_m * 1e3 << " mm to it at any tilt: it is closer to the axes than their offsets from the "
+               "camera allow";
   } else {
     result.status = AimStatus::no_convergence;
     message << "Newton's method did not converge within " << options.max_iterations

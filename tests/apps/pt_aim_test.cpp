@@ -1,6 +1,8 @@
 // pt_aim end to end: a calibration file written to disk, the binary run as a user runs it,
 // its JSON checked against forward kinematics, and its exit codes.
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <sys/wait.h>
 
 #include <fstream>
@@ -102,7 +104,16 @@ TEST_F(PtAim, BadInputExitsTwoWithAMessage) {
       {"--calib /nonexistent.yaml --target 0,0,1", "/nonexistent.yaml"},
       {"--calib " + (dir_.path() / "broken.yaml").string() + " --target 0,0,1", "broken.yaml:2: camera: missing key 'height'"},
       {calib + "--target 0,1", "--target '0,1': expected 3"},
-      {calib + "--target 0,x,1", "'x' is not a finite number"},
+      {calib + "--target 0,x,1", "'x' is not a decimal number"},
+      {calib + "--target=0x10,0,2", "'0x10' is not a decimal number"},
+      {calib + "--target 0,0,1 --pixel=0x10,5", "'0x10' is not a decimal number"},
+      {calib + "--target inf,0,1", "'inf' is not a decimal number"},
+      {calib + "--target 1e999,0,1", "'1e999' is too large to be a number"},
+      {calib + "--target 0,0,1 --settle-timeout nan", "--settle-timeout nan: must be a positive number"},
+      {calib + "--target 0,0,1 --settle-timeout -1", "--settle-timeout -1: must be a positive number"},
+      {"--device /dev/null --pulses 99999,1500", "--pulses: pan 99999 us is outside 500..2500 us"},
+      {"--device /dev/null --pulses 1500,2600", "--pulses: tilt 2600 us is outside 500..2500 us"},
+      {"--device /dev/null --pulses 1500,1500 " + calib + "--target 0,0,1", "cannot be combined with --target"},
       {calib + "--target 0,0,1 --pixel 5000,10", "outside the 1920 x 1080 image"},
       {calib + "--target 0,0,1 --from 3000,1500", "--from: pan 3000"},
       {calib + "--target 0,0,1 --solver magic", "solver"},
@@ -113,6 +124,41 @@ TEST_F(PtAim, BadInputExitsTwoWithAMessage) {
     const ToolRun r = run(c.arguments);
     EXPECT_EQ(r.exit_code, 2) << c.arguments << "\n" << r.out << r.err;
     EXPECT_NE(r.err.find(c.expected_in_stderr), std::string::npos) << c.arguments << ":\n" << r.err;
+  }
+}
+
+// With --json every run prints one JSON object on stdout, a refused input included.
+TEST_F(PtAim, JsonReportsErrorsAsJson) {
+  for (const std::string& arguments : std::vector<std::string>{"--calib /nonexistent.yaml --target 0,0,1 --json",
+                                      "--calib " + calib_.string() + " --target=0x10,0,2 --json",
+                                      "--device /dev/null --pulses 99999,1500 --json"}) {
+    const ToolRun r = run(arguments);
+    EXPECT_EQ(r.exit_code, 2) << arguments;
+    EXPECT_EQ(r.out.rfind("{\"status\": \"error\", ", 0), 0u) << arguments << ": " << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+    EXPECT_NE(r.out.find("\"pan_us\": null"), std::string::npos) << r.out;
+  }
+}
+
+// A tiny decimal is a number (near zero), not "not a finite number".
+TEST_F(PtAim, DenormalNumbersAreNumbers) {
+  const ToolRun r = run("--calib " + calib_.string() + " --target=1e-320,0,2");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+// A target on the pan axis: no pan turns the ray to it (the axes sit centimetres from the
+// camera). Unreachable, saying why, and no pulse printed for a failed aim.
+TEST_F(PtAim, ATargetOnThePanAxisIsUnreachableAndPrintsNoPulse) {
+  for (const double along : {-2.0, -0.5, 1.0, 2.0}) {
+    const Eigen::Vector3d target = model_.pan_axis.point() + along * model_.pan_axis.direction();
+    const ToolRun text = run("--calib " + calib_.string() + " " + target_arg(target));
+    EXPECT_EQ(text.exit_code, 3) << along << ": " << text.out << text.err;
+    EXPECT_NE(text.out.find("status      unreachable"), std::string::npos) << along << ": " << text.out;
+    EXPECT_NE(text.out.find("from the pan axis"), std::string::npos) << text.out;
+    EXPECT_EQ(text.out.find(" us "), std::string::npos) << text.out;
+    const ToolRun json = run("--calib " + calib_.string() + " " + target_arg(target) + " --json");
+    EXPECT_NE(json.out.find("\"status\": \"unreachable\""), std::string::npos) << json.out;
+    EXPECT_NE(json.out.find("\"pan_us\": null, \"tilt_us\": null"), std::string::npos) << json.out;
   }
 }
 
