@@ -6,6 +6,8 @@
 //     camera: Zhang's model at its best), as the projection difference over the image (a grid
 //     of pixels unprojected with the true camera and projected with the estimated one) and
 //     the fx, fy errors; the axes with the camera estimated against the camera known.
+//     1b: the same with further board placements (nearer, turned), which tell the focal
+//     length from the board's distance.
 //  2. desk (RGB only, PnP): the pan point's mean error along z over seeds, in its sigma, for
 //     the bundle fit and for rigid on the PnP corners.
 //  3. paper (RGB-D): the bundle fit (pixels and depth) against rigid on the 3D corners.
@@ -153,6 +155,36 @@ int main(int argc, char** argv) {
                                 std::pair{"bundle, camera estimated", &estimated}, std::pair{"rigid (PnP), camera known", &rigid_known}}) {
     std::printf("| %s | %.5f | %.3f | %.3f | %.2f |\n", name, e->direction.value(), e->lateral.value(), e->along_z.value(),
                 e->point() / known.point());
+  }
+
+  // 1b. Board placements at another distance and angle (Scenario::placements): how much of
+  // the camera-estimated loss they win back. The camera refined from the truth, to count only
+  // what the frames tell; the reported sigma against the spread.
+  std::printf("\n1b. webcam preset, %d seeds (6000-): further board placements (pt_sim --placements)\n\n", seeds);
+  std::printf("| placements | frames | point RMS, camera refined (mm) | reported (mm) | point RMS, camera known (mm) | "
+              "refined / known |\n|---|---|---|---|---|---|\n");
+  for (const auto& [name, placements] :
+       {std::pair{"none (baseline)", std::vector<BoardPlacement>{}},
+        std::pair{"0.5:0 (nearer)", std::vector<BoardPlacement>{{0.5, 0.0}}},
+        std::pair{"1:45 (turned)", std::vector<BoardPlacement>{{1.0, 45.0}}},
+        std::pair{"0.5:0,1:45", std::vector<BoardPlacement>{{0.5, 0.0}, {1.0, 45.0}}},
+        std::pair{"0.5:0,1:45,1:-45 (standard_placements)", standard_placements()}}) {
+    AxisErrors refined, held;
+    double reported_sum = 0.0;
+    std::size_t frames = 0;
+    for (int seed = 0; seed < seeds; ++seed) {
+      sim::Scenario s = sim::webcam_scenario(std::uint64_t(6000 + seed));
+      s.placements = placements;
+      const std::vector<sim::FrameObservation> sweep = sim::observe_sweep(s);
+      frames = sweep.size();
+      const calib::Input input = pipeline::input_from_sweep(s, sweep);
+      const calib::Result r = fit(input, calib::Method::bundle, calib::Intrinsics::refine);
+      refined.add(r.model, s.truth);
+      reported_sum += r.pan.point_mm * r.pan.point_mm + r.tilt.point_mm * r.tilt.point_mm;
+      held.add(fit(input, calib::Method::bundle).model, s.truth);
+    }
+    std::printf("| %s | %zu | %.3f | %.3f | %.3f | %.2f |\n", name, frames, refined.point(),
+                std::sqrt(reported_sum / (2.0 * seeds)), held.point(), refined.point() / held.point());
   }
 
   // 2. The desk: the pan point's mean error along z, in its sigma.

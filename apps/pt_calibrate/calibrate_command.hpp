@@ -37,6 +37,7 @@ struct CalibrateCommand {
   int tilt_frames = 11;
   int mixed_frames = 8;
   int stations = 1;            ///< board placements; each further one asked for on the terminal
+  int placements = 0;          ///< nearer and turned placements after them (capture::SessionOptions)
   bool yes = false;            ///< do not wait for Enter when asking for a board station
   double settle_s = 0.5;
   std::string sim_widths;      ///< sim camera: pt_fwsim's widths file (default DEVICE.widths)

@@ -30,6 +30,7 @@ void run_live_session(const CalibrateCommand& command, std::ostream& out, std::o
   options.tilt_frames = command.tilt_frames;
   options.mixed.frames = command.mixed_frames;
   options.stations = command.stations;
+  options.placements = command.placements;
   options.place_board = [&command, &out](int station, const std::string& instruction) {
     out << "pt_calibrate: " << instruction << std::endl;
     if (command.yes) return;

@@ -111,6 +111,12 @@ int main(int argc, char** argv) {
                    "to be placed again (odd stations to the right, even ones to the left), finds it by turning pan "
                    "outward, and sweeps it; neighbouring stations must share about 10 deg of pan travel")
       ->capture_default_str();
+  live->add_option("--placements", c.placements,
+                   "Board placements after the stations (0..3), each asked for in turn: nearer (about half the "
+                   "distance), then turned about 45 deg one way and the other, each swept from rest as the "
+                   "first. What --intrinsics estimate needs to tell the focal length from the board's distance: "
+                   "with all three the axes come within 1.2x of their error with the camera known")
+      ->capture_default_str();
   live->add_flag("--yes", c.yes, "Do not wait for Enter before each further station (scripts; sim cameras move their own board)");
   live->add_option("--settle", c.settle_s, "Seconds to wait after the board reports a move settled")->capture_default_str();
   live->add_option("--sim-widths", c.sim_widths, "sim camera: pt_fwsim's widths file (default: DEVICE.widths)");

@@ -42,6 +42,11 @@ int main(int argc, char** argv) {
   frames->add_option("--tilt-stations", c.tilt_stations,
                      "Further placements after those (default 0): the board turned about the tilt axis past station\n"
                      "0's tilt range, up then down, sharing 10 deg of it, and swept as the first");
+  frames->add_option("--placements", c.placements,
+                     "Further placements after those, each DISTANCE_FACTOR:TURN_DEG (e.g. 0.6:0,1:45): the board's\n"
+                     "centre at that factor of its distance, the board turned that much about its own vertical, swept\n"
+                     "as the first from rest. Other distances and angles are what a camera\n"
+                     "calibrated from the sweep (--intrinsics estimate) needs to tell its focal length from distance");
   auto* noise = app.add_option_group("sensor");
   noise->add_flag("--noise-free", c.noise_free,
                   "Switch off every sensor imperfection and servo error except the gain error (for tests)");

@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <ostream>
 
 #include "common/parse.hpp"
@@ -42,6 +43,24 @@ void apply_overrides(const SimCommand& c, sim::Scenario& s) {
   if (c.tilt_stations) {
     check(*c.tilt_stations >= 0 && *c.tilt_stations <= 8, "--tilt-stations must be 0..8");
     s.tilt_stations = *c.tilt_stations;
+  }
+  if (c.placements) {
+    s.placements.clear();
+    std::size_t begin = 0;
+    while (begin <= c.placements->size()) {
+      const std::size_t end = std::min(c.placements->find(',', begin), c.placements->size());
+      std::string field = c.placements->substr(begin, end - begin);
+      const std::size_t colon = field.find(':');
+      check(colon != std::string::npos, "--placements '" + *c.placements + "': '" + field +
+                                            "' must be DISTANCE_FACTOR:TURN_DEG (e.g. 0.6:0 or 1:45)");
+      field[colon] = ',';
+      const std::vector<double> values = parse_numbers(field, 2, "--placements");
+      check(values[0] >= 0.2 && values[0] <= 5.0, "--placements: a distance factor must be 0.2..5");
+      check(std::abs(values[1]) <= 70.0, "--placements: a turn must be within -70..70 deg");
+      s.placements.push_back({values[0], values[1]});
+      begin = end + 1;
+    }
+    check(s.placements.size() <= 8, "--placements: at most 8");
   }
   if (c.mixed_frames) {
     check(*c.mixed_frames >= 0 && *c.mixed_frames <= 10000, "--mixed-frames must be 0..10000");

@@ -20,6 +20,7 @@ struct SimCommand {
   std::optional<int> mixed_frames;
   std::optional<int> stations;
   std::optional<int> tilt_stations;
+  std::optional<std::string> placements;  // "F:D,F:D": distance factor and turn (deg) of each
   std::optional<double> pixel_sigma_px;
   bool no_depth_noise = false;
   bool no_flying_pixels = false;

@@ -118,6 +118,9 @@ SessionResult run_session(device::ServoLink& link, Camera& camera, const io::Dat
   }
   if (options.mixed.frames < 0 || options.mixed.frames > 1000) throw InputError("--mixed-frames must be 0..1000");
   if (options.stations < 1 || options.stations > 9) throw InputError("--stations must be 1..9");
+  if (options.placements < 0 || options.placements > int(standard_placements().size())) {
+    throw InputError("--placements must be 0.." + std::to_string(standard_placements().size()));
+  }
   if (!(options.station_search_step_deg > 0.0)) throw InputError("the station search step must be positive");
   if (!(options.mixed.fraction > 0.0 && options.mixed.fraction <= 1.0)) {
     throw InputError("the diagonal poses' fraction of the ranges must be in (0, 1]");
@@ -231,6 +234,47 @@ SessionResult run_session(device::ServoLink& link, Camera& camera, const io::Dat
     const std::vector<std::pair<double, double>> station_plan = sweep_plan(centre, tilt_rest, pan, result.tilt, options.mixed);
     for (std::size_t k = 0; k < station_plan.size(); ++k) {
       capture_at(station_plan[k].first, station_plan[k].second, int(k + 1), int(station_plan.size()));
+    }
+  }
+  // Placements: the board nearer, then turned, each swept from rest as station 0 is.
+  for (int k = 0; k < options.placements; ++k) {
+    station = options.stations + k;
+    const BoardPlacement& placement = standard_placements()[std::size_t(k)];
+    char instruction[320];
+    if (placement.turn_deg == 0.0) {
+      std::snprintf(instruction, sizeof instruction,
+                    "place the board for station %d nearer, at about %.1f of its first distance, facing the camera "
+                    "where it sees all of it at the rest pose",
+                    station, placement.distance_factor);
+    } else {
+      std::snprintf(instruction, sizeof instruction,
+                    "place the board for station %d back at its first distance, turned about %.0f deg about its "
+                    "vertical (its %s edge nearer the camera), where the camera sees all of it at the rest pose",
+                    station, std::abs(placement.turn_deg), placement.turn_deg > 0 ? "right" : "left");
+    }
+    if (options.place_board) options.place_board(station, instruction);
+    camera.move_board(station, placement);
+    const vision::BoardDetection placed = capture_at(pan_rest, tilt_rest, 1, 0);
+    if (!placed.found) {
+      throw InputError("station " + std::to_string(station) + ": the board is not in view at the rest pose (" +
+                       pulses_text(pan_rest, tilt_rest) + ": " + placed.reason + "; see " +
+                       (dataset / rows.back().color).string() +
+                       "): place it so that the camera sees all of it, and start again (the frames so far are in " +
+                       dataset.string() + ")");
+    }
+    const auto placed_range = [&](bool pan) {
+      return automatic_range(rig, placed.pixels, pan, options.auto_range_fraction, pan ? limits.pan_min_us : limits.tilt_min_us,
+                             pan ? limits.pan_max_us : limits.tilt_max_us, pan ? options.pan_frames : options.tilt_frames);
+    };
+    const SweepRange pan = options.pan_range_us ? result.pan : placed_range(true);
+    const SweepRange tilt = options.tilt_range_us ? result.tilt : placed_range(false);
+    result.placement_ranges.push_back({pan, tilt});
+    std::snprintf(line, sizeof line, "station %d: pan %.1f..%.1f us, tilt %.1f..%.1f us, diagonal poses as station 0",
+                  station, pan.low_us, pan.high_us, tilt.low_us, tilt.high_us);
+    log(line);
+    const std::vector<std::pair<double, double>> placed_plan = sweep_plan(pan_rest, tilt_rest, pan, tilt, options.mixed);
+    for (std::size_t i = 1; i < placed_plan.size(); ++i) {
+      capture_at(placed_plan[i].first, placed_plan[i].second, int(i + 1), int(placed_plan.size()));
     }
   }
   link.move(pan_rest, tilt_rest);

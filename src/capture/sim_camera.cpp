@@ -54,10 +54,19 @@ std::pair<double, double> fresh_widths(const std::string& path, double timeout_s
   }
 }
 
+/// The scenario as a live session starts it: the board at one station; the session adds the
+/// others as it asks for them (move_board).
+sim::Scenario one_station(sim::Scenario scenario) {
+  scenario.stations = 1;
+  scenario.tilt_stations = 0;
+  scenario.placements.clear();
+  return scenario;
+}
+
 class SimCamera : public Camera {
  public:
   SimCamera(sim::Scenario scenario, std::function<std::pair<double, double>()> pulses_us, std::string source)
-      : scenario_(std::move(scenario)),
+      : scenario_(one_station(std::move(scenario))),
         pulses_us_(std::move(pulses_us)),
         source_(std::move(source)),
         rig_(scenario_, sim::kLiveServoStream),
@@ -79,10 +88,19 @@ class SimCamera : public Camera {
     seen_.pop_back();
     return frame;
   }
-  bool move_board(int station) override {
-    // The session's further stations turn about pan (sim::Scenario::stations counts them).
+  bool move_board(int station, const std::optional<BoardPlacement>& placement) override {
+    // The session's stations: first those turned about pan (sim::Scenario::stations counts
+    // them), then the placements (Scenario::placements), numbered on.
     station_ = station;
-    scenario_.stations = std::max(scenario_.stations, station + 1);
+    if (placement) {
+      scenario_.placements.push_back(*placement);
+      if (sim::station_count(scenario_) != station + 1) {
+        throw InputError("sim camera: placement at station " + std::to_string(station) + " follows " +
+                         std::to_string(sim::station_count(scenario_) - 2) + " stations");
+      }
+    } else {
+      scenario_.stations = std::max(scenario_.stations, station + 1);
+    }
     board_at_ = sim::at_station(scenario_, station);
     return true;
   }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "pantilt/core/error.hpp"
 #include "pantilt/core/sweep_plan.hpp"
@@ -272,22 +273,44 @@ std::vector<std::pair<double, double>> station_zero_plan(const Scenario& s, cons
   }
 }
 
+/// The pan and tilt stations with station 0 (the placements come after them).
+int turned_station_count(const Scenario& s) { return std::max(1, s.stations) + std::max(0, s.tilt_stations); }
+
+/// The board of placement `index` (Scenario::placements).
+Eigen::Isometry3d board_placed(const Scenario& s, std::size_t index) {
+  const BoardPlacement& placement = s.placements.at(index);
+  const Checkerboard& b = s.board;
+  const Eigen::Vector3d centre = s.world_T_board * (0.5 * (b.corner_m(0, 0) + b.corner_m(b.rows - 1, b.cols - 1)));
+  Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
+  turn.linear() = Eigen::AngleAxisd(deg_to_rad(placement.turn_deg), s.world_T_board.linear().col(1)).toRotationMatrix();
+  turn.translation() = placement.distance_factor * centre - turn.linear() * centre;
+  return turn * s.world_T_board;
+}
+
+/// Station `station`'s board: station 0's, turned (pan and tilt stations) or placed.
+Eigen::Isometry3d board_of_station(const Scenario& s, const SweepRange& pan_range, const SweepRange& tilt_range,
+                                   int station) {
+  if (station >= turned_station_count(s)) return board_placed(s, std::size_t(station - turned_station_count(s)));
+  return board_turned(s, station_turn(s, pan_range, tilt_range, station));
+}
+
 }  // namespace
 
-int station_count(const Scenario& s) { return std::max(1, s.stations) + std::max(0, s.tilt_stations); }
+int station_count(const Scenario& s) { return turned_station_count(s) + int(s.placements.size()); }
 
 std::vector<StationTurn> station_turns(const Scenario& s) {
   std::vector<StationTurn> turns{StationTurn{}};
   if (station_count(s) <= 1) return turns;
   const auto [pan_range, tilt_range] = station_zero_ranges(s);
-  for (int station = 1; station < station_count(s); ++station) turns.push_back(station_turn(s, pan_range, tilt_range, station));
+  for (int station = 1; station < turned_station_count(s); ++station) turns.push_back(station_turn(s, pan_range, tilt_range, station));
+  turns.resize(std::size_t(station_count(s)));
   return turns;
 }
 
 Eigen::Isometry3d station_board(const Scenario& s, int station) {
   if (station <= 0) return s.world_T_board;
   const auto [pan_range, tilt_range] = station_zero_ranges(s);
-  return board_turned(s, station_turn(s, pan_range, tilt_range, station));
+  return board_of_station(s, pan_range, tilt_range, station);
 }
 
 Scenario at_station(const Scenario& s, int station) {
@@ -303,7 +326,7 @@ std::vector<SweepPose> sweep_poses(const Scenario& s) {
   const auto [pan_range, tilt_range] = station_zero_ranges(s);
   std::vector<SweepPose> poses;
   for (const auto& [pan_us, tilt_us] : station_zero_plan(s, pan_range, tilt_range)) poses.push_back({pan_us, tilt_us, 0});
-  for (int station = 1; station < station_count(s); ++station) {
+  for (int station = 1; station < turned_station_count(s); ++station) {
     const StationTurn turn = station_turn(s, pan_range, tilt_range, station);
     // The pulses that turn the camera onto this station's board, and its ranges about them,
     // within the servos' limits.
@@ -319,6 +342,22 @@ std::vector<SweepPose> sweep_poses(const Scenario& s) {
     for (const auto& [pan_us, tilt_us] : sweep_plan(pan_centre, tilt_centre, pan_moved, tilt_moved)) {
       poses.push_back({pan_us, tilt_us, station});
     }
+  }
+  // Each placement: planned as station 0's for that board (its rest pose a later return to
+  // rest: the rest frame, the world's, is station 0's).
+  for (std::size_t k = 0; k < s.placements.size(); ++k) {
+    const int station = turned_station_count(s) + int(k);
+    Scenario placed = s;
+    placed.world_T_board = board_placed(s, k);
+    if (!board_visible(placed, 0.0, 0.0, 0.01)) {
+      std::ostringstream problem;
+      problem << "board placement " << k + 1 << " (" << s.placements[k].distance_factor << " of the distance, turned "
+              << s.placements[k].turn_deg << " deg): the board is not wholly in view at rest";
+      throw InputError(problem.str());
+    }
+    const auto [placed_pan, placed_tilt] = station_zero_ranges(placed);
+    const std::vector<std::pair<double, double>> plan = station_zero_plan(placed, placed_pan, placed_tilt);
+    for (const auto& [pan_us, tilt_us] : plan) poses.push_back({pan_us, tilt_us, station});
   }
   return poses;
 }
@@ -417,9 +456,10 @@ CornerObservation observe_point(const Scenario& s, const Eigen::Vector3d& world_
 std::vector<FrameObservation> observe_sweep(const Scenario& s) {
   SimulatedRig rig(s, kServoStream);
   std::vector<Scenario> at;  // the scenario with its board at each station
-  for (const StationTurn& turn : station_turns(s)) {
+  const auto [pan_range, tilt_range] = station_zero_ranges(s);
+  for (int station = 0; station < station_count(s); ++station) {
     at.push_back(s);
-    at.back().world_T_board = board_turned(s, turn);
+    at.back().world_T_board = board_of_station(s, pan_range, tilt_range, station);
   }
   std::vector<FrameObservation> frames;
   for (const SweepPose& pose : sweep_poses(s)) {

@@ -141,21 +141,27 @@ TEST_F(PtCalibrateLive, AWebcamWithoutIntrinsicsCalibratesItselfAndItsLens) {
 
 // Two board stations in one session: after the first sweep the session asks for the board to
 // the right (--yes: at once; the sim camera moves its own), finds it by turning pan outward,
-// and sweeps it; the dataset's frames.csv says which frame saw which station, the sim
-// camera's truth.yaml holds only the frames kept, and the calibration over both stations
-// recovers the truth within 4 sigma.
+// and sweeps it; then a placement (--placements 1: the board nearer), swept from rest. The
+// dataset's frames.csv says which frame saw which station, the sim camera's truth.yaml holds
+// only the frames kept, and the calibration over all three stations recovers the truth within
+// 4 sigma.
 TEST_F(PtCalibrateLive, ASecondBoardStationIsFoundAndSwept) {
   const fs::path& dataset = dataset_;
   const fs::path& calib = calib_;
-  const ToolRun r = session("--camera sim:desk --pan-frames 7 --tilt-frames 5 --mixed-frames 0 --stations 2 --yes");
+  const ToolRun r =
+      session("--camera sim:desk --pan-frames 7 --tilt-frames 5 --mixed-frames 0 --stations 2 --placements 1 --yes");
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("place the board for station 1 to the right"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("station 1: pan"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("place the board for station 2 nearer, at about 0.5 of its first distance"), std::string::npos)
+      << r.out;
   const io::Dataset saved = io::read_dataset(dataset);
-  ASSERT_EQ(saved.frames.size(), 26u);  // two stations of 1 + 7 + 5 frames
-  for (std::size_t k = 0; k < saved.frames.size(); ++k) EXPECT_EQ(saved.frames[k].station, k < 13 ? 0 : 1) << k;
+  ASSERT_EQ(saved.frames.size(), 39u);  // three stations of 1 + 7 + 5 frames
+  for (std::size_t k = 0; k < saved.frames.size(); ++k) EXPECT_EQ(saved.frames[k].station, int(k / 13)) << k;
+  EXPECT_EQ(saved.frames[26].pan_us, saved.frames[0].pan_us);  // the placement's sweep starts at rest
+  EXPECT_EQ(saved.frames[26].tilt_us, saved.frames[0].tilt_us);
   // The second station reaches past the first's pan range.
-  std::array<double, 2> highest{0.0, 0.0};
+  std::array<double, 3> highest{0.0, 0.0, 0.0};
   for (const io::DatasetFrame& f : saved.frames) highest[std::size_t(f.station)] = std::max(highest[std::size_t(f.station)], f.pan_us);
   EXPECT_GT(highest[1], highest[0] + 100.0);
   const std::string truth_text = testing::slurp(dataset / "truth.yaml");

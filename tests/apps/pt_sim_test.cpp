@@ -75,13 +75,19 @@ TEST_F(PtSim, BadInputExitsTwoAndWritesNothing) {
       {"--preset paper --dark-dropout 2 --out " + (dir_.path() / "d").string(), "probability"},
       {"--preset paper --out " + (dir_.path() / "no" / "such" / "dir").string(), "no such directory"},
       {"--out " + (dir_.path() / "x").string(), "--preset is required"},
+      {"--preset desk --placements 0.6 --out " + (dir_.path() / "q").string(), "'0.6' must be DISTANCE_FACTOR:TURN_DEG"},
+      {"--preset desk --placements 0.6:x --out " + (dir_.path() / "q").string(), "'x' is not a decimal number"},
+      {"--preset desk --placements 9:0 --out " + (dir_.path() / "q").string(), "a distance factor must be 0.2..5"},
+      {"--preset desk --placements 1:80 --out " + (dir_.path() / "q").string(), "a turn must be within -70..70 deg"},
+      {"--preset desk --placements 0.2:0 --out " + (dir_.path() / "q").string(),
+       "board placement 1 (0.2 of the distance, turned 0 deg): the board is not wholly in view at rest"},
   };
   for (const auto& [arguments, expected] : cases) {
     const ToolRun r = run(arguments);
     EXPECT_EQ(r.exit_code, 2) << arguments;
     EXPECT_NE(r.err.find(expected), std::string::npos) << arguments << ":\n" << r.err;
   }
-  for (const char* name : {"g", "p", "d", "x"}) EXPECT_FALSE(fs::exists(dir_.path() / name)) << name;
+  for (const char* name : {"g", "p", "d", "x", "q"}) EXPECT_FALSE(fs::exists(dir_.path() / name)) << name;
   EXPECT_EQ(slurp(dir_.path() / "full" / "keep"), "x");
 }
 
@@ -90,7 +96,7 @@ TEST_F(PtSim, HelpListsEveryOption) {
   EXPECT_EQ(r.exit_code, 0);
   for (const char* option : {"--preset", "--seed", "--out", "--no-images", "--threads", "--pan-frames", "--tilt-frames",
                              "--noise-free", "--pixel-sigma", "--no-depth-noise", "--no-flying-pixels", "--integer-depth",
-                             "--holes", "--dark-dropout", "--image-noise", "--blur", "--pan-gain-error-pct",
+                             "--holes", "--dark-dropout", "--placements", "--stations", "--image-noise", "--blur", "--pan-gain-error-pct",
                              "--tilt-gain-error-pct", "--backlash-us", "--deadband-us", "--jitter-us"}) {
     EXPECT_NE(r.out.find(option), std::string::npos) << option;
   }

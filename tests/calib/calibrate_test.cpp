@@ -123,6 +123,29 @@ TEST(Calibrate, SeveralBoardStationsAreRecoveredExactlyFromNoiseFreeCorners) {
   }
 }
 
+// Board placements nearer and turned (pt_sim --placements), beside station 0 and a pan
+// station, each swept about rest without a rest frame of its own: noise-free corners give the
+// rig back exactly by every method that takes stations; the bundle fit refines the camera
+// to the truth with them.
+TEST(Calibrate, BoardPlacementsAreRecoveredExactlyFromNoiseFreeCorners) {
+  for (sim::Scenario s : {sim::webcam_scenario(1), sim::random_scenario(6)}) {
+    s = sim::with_straight_servos(without_servo_errors(s));
+    s.stations = 2;
+    s.placements = {{0.6, 0.0}, {1.0, 40.0}};
+    const Input input = input_from(s, sim::observe_sweep(s), /*noisy=*/false);
+    for (const Method method : {Method::rigid, Method::refined, Method::bundle}) {
+      expect_recovered(calibrate_by(input, method), s, where_of(s, method));
+    }
+    Options options;
+    options.method = Method::bundle;
+    options.intrinsics = Intrinsics::refine;
+    const Result r = calibrate(input, options);
+    expect_recovered(r, s, where_of(s, Method::bundle) + " camera refined");
+    EXPECT_NEAR(r.model.camera.fx, s.truth.camera.fx, 1e-6) << s.name;
+    EXPECT_NEAR(r.model.camera.cy, s.truth.camera.cy, 1e-6) << s.name;
+  }
+}
+
 // Bending servos (the presets' bow and ripple, up to ~2 deg at the travel's ends) swept over
 // three board stations about pan (and, on the paper rig, two more about tilt), with tilt
 // sweeps long enough to carry their curves' terms: the maps come back to the truth over every

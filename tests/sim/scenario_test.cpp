@@ -156,6 +156,56 @@ TEST(Scenario, TiltStationsTurnTheBoardAboutTheTiltAxisAndShareTenDegrees) {
   }
 }
 
+// Placements: the board nearer and turned to face the camera obliquely, numbered after the
+// turned stations, each swept from rest as station 0 is (a later return to rest), every
+// corner in the image; its centre at the factor of station 0's distance along the same line,
+// turned about its own vertical by the angle asked for.
+TEST(Scenario, PlacementsMoveAndTurnTheBoardAndAreSweptAboutRest) {
+  for (Scenario s : {webcam_scenario(1), paper_scenario(2), desk_scenario(3)}) {
+    s.stations = 2;
+    s.placements = {{0.6, 0.0}, {1.0, 40.0}};
+    ASSERT_EQ(station_count(s), 4);
+    const Checkerboard& b = s.board;
+    const auto centre_of = [&](const Eigen::Isometry3d& board) {
+      return Eigen::Vector3d(board * (0.5 * (b.corner_m(0, 0) + b.corner_m(b.rows - 1, b.cols - 1))));
+    };
+    const Eigen::Vector3d centre = centre_of(s.world_T_board);
+    EXPECT_LT((centre_of(station_board(s, 2)) - 0.6 * centre).norm(), 1e-12) << s.name;
+    EXPECT_LT((centre_of(station_board(s, 3)) - centre).norm(), 1e-12) << s.name;
+    const double turn = std::acos(station_board(s, 3).linear().col(2).dot(s.world_T_board.linear().col(2)));
+    EXPECT_NEAR(rad_to_deg(turn), 40.0, 1e-9) << s.name;
+    const std::vector<FrameObservation> frames = observe_sweep(s);
+    std::array<int, 4> count{};
+    for (const FrameObservation& f : frames) {
+      if (f.station >= 2 && count[std::size_t(f.station)] == 0) {
+        EXPECT_TRUE(f.pan_us == s.truth.pan_servo.rest_us() && f.tilt_us == s.truth.tilt_servo.rest_us())
+            << s.name << " frame " << f.frame << ": a placement's sweep starts at rest";
+      }
+      ++count[std::size_t(f.station)];
+      if (f.station >= 2) {
+        EXPECT_TRUE(f.world_T_board.isApprox(station_board(s, f.station))) << s.name;
+      }
+      for (const CornerObservation& c : f.corners) {
+        EXPECT_GT(c.true_pixel.x(), 0.0) << s.name << " frame " << f.frame;
+        EXPECT_LT(c.true_pixel.x(), s.truth.camera.width) << s.name << " frame " << f.frame;
+        EXPECT_GT(c.true_pixel.y(), 0.0) << s.name << " frame " << f.frame;
+        EXPECT_LT(c.true_pixel.y(), s.truth.camera.height) << s.name << " frame " << f.frame;
+      }
+    }
+    EXPECT_EQ(count[2], count[0]) << s.name;
+    EXPECT_EQ(count[3], count[0]) << s.name;
+  }
+  // A board that cannot be seen at rest is refused, naming the placement.
+  Scenario far = desk_scenario(1);
+  far.placements = {{0.2, 0.0}};
+  try {
+    observe_sweep(far);
+    ADD_FAILURE() << "a board too near to see was swept";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("board placement 1 (0.2 of the distance, turned 0 deg)"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Scenario, ServosSettleWithBacklashAgainstTheDirectionOfApproach) {
   Scenario s = paper_scenario(2);
   s.pan_behaviour = {4.0, 0.0, 0.0};

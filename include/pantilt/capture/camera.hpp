@@ -15,6 +15,7 @@
 #include <optional>
 #include <string>
 
+#include "pantilt/core/sweep_plan.hpp"
 #include "pantilt/io/dataset.hpp"
 
 namespace pantilt::capture {
@@ -39,10 +40,13 @@ class Camera {
   /// A synthetic camera's truth.yaml for the frames grabbed so far (render/truth.hpp); empty
   /// for a real camera.
   virtual std::string truth_yaml() const { return {}; }
-  /// The session asked for the board at another station: a synthetic camera moves its own
-  /// board there (sim::station_board) and returns true; a real camera returns false (a person
-  /// moves it).
-  virtual bool move_board(int /*station*/) { return false; }
+  /// The session asked for the board at another station: turned about pan past the last one
+  /// (`placement` empty), or placed as `placement` says (BoardPlacement: nearer, turned
+  /// to face the camera obliquely). A synthetic camera moves its own board there
+  /// (sim::station_board) and returns true; a real camera returns false (a person moves it).
+  virtual bool move_board(int /*station*/, const std::optional<BoardPlacement>& /*placement*/ = std::nullopt) {
+    return false;
+  }
 };
 
 struct CameraOptions {

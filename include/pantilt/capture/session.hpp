@@ -48,6 +48,11 @@ struct SessionOptions {
   /// side (odd stations right, larger pulses; even ones left) and swept as the first, about
   /// its own pan pulse (no diagonal poses).
   int stations = 1;
+  /// Board placements after the stations, each asked for in turn from standard_placements()
+  /// (core/sweep_plan.hpp: nearer, then turned one way and the other) and swept as station 0
+  /// is, from rest, its ranges from its own rest frame. What a camera calibrated from the
+  /// sweep needs to tell its focal length from the board's distance. 0..3.
+  int placements = 0;
   /// Called before each further station with its number and what to do; returns when the
   /// board is there (pt_calibrate: a prompt and Enter, or at once with --yes). A synthetic
   /// camera then moves its own board (Camera::move_board).
@@ -63,6 +68,8 @@ struct SessionResult {
   SweepRange tilt;
   /// Each further station's pan range (its tilt range is station 0's).
   std::vector<SweepRange> station_pan;
+  /// Each placement's pan and tilt ranges.
+  std::vector<std::pair<SweepRange, SweepRange>> placement_ranges;
   int frames = 0;
   int frames_with_board = 0;  ///< as found during the session (the calibration finds them again)
 };

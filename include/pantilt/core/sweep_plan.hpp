@@ -29,6 +29,24 @@ struct SweepRange {
   int frames = 0;
 };
 
+/// A placement of the board away from the first one's (the sweep's other stations), for
+/// telling a camera's focal length from the board's distance: its centre at
+/// `distance_factor` of the first board's distance from the camera, along the same line, and
+/// the board turned by `turn_deg` about its own vertical (its y axis) through its centre. Each
+/// is swept as the first is, from rest.
+struct BoardPlacement {
+  double distance_factor = 1.0;
+  double turn_deg = 0.0;
+};
+
+/// The placements a live session asks for, in order: nearer (half the distance), then
+/// turned 45 deg one way and the other. With all three a camera calibrated from the sweep
+/// comes within 1.2x of its axes' error with the camera known (docs/benchmarks.md).
+inline const std::vector<BoardPlacement>& standard_placements() {
+  static const std::vector<BoardPlacement> placements{{0.5, 0.0}, {1.0, 45.0}, {1.0, -45.0}};
+  return placements;
+}
+
 struct MixedPoses {
   int frames = 0;          ///< 0: none; 1: one pose, pan high and tilt high
   double fraction = 0.85;  ///< of the way from rest to each range's ends

@@ -28,6 +28,7 @@
 #include "pantilt/core/checkerboard.hpp"
 #include "pantilt/core/nominal_rig.hpp"
 #include "pantilt/core/pan_tilt_model.hpp"
+#include "pantilt/core/sweep_plan.hpp"
 #include "pantilt/sim/random.hpp"
 
 namespace pantilt::sim {
@@ -94,6 +95,12 @@ struct Scenario {
   /// share 10 deg; each swept as station 0 is about its own tilt pulse. Stations are numbered
   /// on from the pan ones.
   int tilt_stations = 0;
+  /// Further placements after those, numbered on: the board moved toward or away from the
+  /// camera and turned to face it obliquely, each swept as station 0 is, from rest (a later
+  /// return to rest: the rest frame, which defines the world, is station 0's). Distances and angles other than station
+  /// 0's tell the focal length apart from the board's distance, which a camera calibrated from
+  /// the sweep needs (docs/benchmarks.md, the bundle fit).
+  std::vector<BoardPlacement> placements;
 };
 
 /// The paper's set-up: its Table 1 axes (see presets.hpp), Kinect v2 colour camera, a board of
@@ -208,20 +215,22 @@ struct SweepPose {
 
 /// The sweep (rest, pan end to end, tilt end to end), ranges chosen so that the whole board,
 /// its white margin included, stays in the image with 1 % to spare; then each further
-/// station's (its pan pulse, its pan sweep, its tilt sweep there).
+/// station's (its pan pulse, its pan sweep, its tilt sweep there); then each placement's,
+/// planned as station 0's for that board. Throws InputError when a
+/// placement's board is not wholly in view at rest.
 std::vector<SweepPose> sweep_poses(const Scenario& scenario);
 /// sweep_poses' commanded pulses alone.
 std::vector<std::pair<double, double>> sweep_pulses(const Scenario& scenario);
 
 /// How a station's board is turned from station 0's: about the true pan axis, or (a tilt
-/// station) about the true tilt axis at rest.
+/// station) about the true tilt axis at rest; zero for station 0 and the placements.
 struct StationTurn {
   double pan_rad = 0.0;
   double tilt_rad = 0.0;
 };
-/// The number of stations: `stations` (at least 1) and `tilt_stations`.
+/// The number of stations: `stations` (at least 1), `tilt_stations` and `placements`.
 int station_count(const Scenario& scenario);
-/// Each station's turn (station 0: none), one entry per station.
+/// Each station's turn (station 0 and the placements: none), one entry per station.
 std::vector<StationTurn> station_turns(const Scenario& scenario);
 /// Where the board stands at `station` (0: world_T_board).
 Eigen::Isometry3d station_board(const Scenario& scenario, int station);
