@@ -162,7 +162,7 @@ int main(int argc, char** argv) {
   // what the frames tell; the reported sigma against the spread.
   std::printf("\n1b. webcam preset, %d seeds (6000-): further board placements (pt_sim --placements)\n\n", seeds);
   std::printf("| placements | frames | point RMS, camera refined (mm) | reported (mm) | point RMS, camera known (mm) | "
-              "refined / known |\n|---|---|---|---|---|---|\n");
+              "refined / known | gain RMS refined / known (%%) |\n|---|---|---|---|---|---|---|\n");
   for (const auto& [name, placements] :
        {std::pair{"none (baseline)", std::vector<BoardPlacement>{}},
         std::pair{"0.5:0 (nearer)", std::vector<BoardPlacement>{{0.5, 0.0}}},
@@ -170,6 +170,11 @@ int main(int argc, char** argv) {
         std::pair{"0.5:0,1:45", std::vector<BoardPlacement>{{0.5, 0.0}, {1.0, 45.0}}},
         std::pair{"0.5:0,1:45,1:-45 (standard_placements)", standard_placements()}}) {
     AxisErrors refined, held;
+    Rms gain_refined, gain_held;  // both servos' gains at rest, % of the truth's
+    const auto add_gains = [](Rms& rms, const PanTiltModel& m, const PanTiltModel& t) {
+      rms.add(100 * (m.pan_servo.gain_rad_per_us() / t.pan_servo.gain_rad_per_us() - 1));
+      rms.add(100 * (m.tilt_servo.gain_rad_per_us() / t.tilt_servo.gain_rad_per_us() - 1));
+    };
     double reported_sum = 0.0;
     std::size_t frames = 0;
     for (int seed = 0; seed < seeds; ++seed) {
@@ -180,11 +185,15 @@ int main(int argc, char** argv) {
       const calib::Input input = pipeline::input_from_sweep(s, sweep);
       const calib::Result r = fit(input, calib::Method::bundle, calib::Intrinsics::refine);
       refined.add(r.model, s.truth);
+      add_gains(gain_refined, r.model, s.truth);
       reported_sum += r.pan.point_mm * r.pan.point_mm + r.tilt.point_mm * r.tilt.point_mm;
-      held.add(fit(input, calib::Method::bundle).model, s.truth);
+      const calib::Result camera_known = fit(input, calib::Method::bundle);
+      held.add(camera_known.model, s.truth);
+      add_gains(gain_held, camera_known.model, s.truth);
     }
-    std::printf("| %s | %zu | %.3f | %.3f | %.3f | %.2f |\n", name, frames, refined.point(),
-                std::sqrt(reported_sum / (2.0 * seeds)), held.point(), refined.point() / held.point());
+    std::printf("| %s | %zu | %.3f | %.3f | %.3f | %.2f | %.3f / %.3f |\n", name, frames, refined.point(),
+                std::sqrt(reported_sum / (2.0 * seeds)), held.point(), refined.point() / held.point(), gain_refined.value(),
+                gain_held.value());
   }
 
   // 2. The desk: the pan point's mean error along z, in its sigma.

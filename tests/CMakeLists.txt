@@ -187,6 +187,12 @@ pantilt_add_test(calib_test
   SOURCES calib/calibrate_test.cpp
   LIBRARIES pantilt::calib pantilt::pipeline pantilt::sim)
 
+# Noise-free recovery over many rigs: accuracy, many solves; the dev pass only.
+pantilt_add_test(calib_recovery_test
+  SOURCES calib/recovery_test.cpp
+  LIBRARIES pantilt::calib pantilt::pipeline pantilt::sim
+  LABELS slow)
+
 # The internal pieces of pantilt::calib: its cost functions (header-only, from src/calib/) and
 # FitCovariance (in pantilt_calib, a static library: linked, not compiled a second time).
 pantilt_add_test(calib_internal_test

@@ -61,6 +61,14 @@ void run_live_session(const CalibrateCommand& command, std::ostream& out, std::o
   // Given intrinsics go into the session's rig.yaml (and are checked against the camera's size
   // when the dataset is calibrated).
   if (!command.camera_file.empty()) rig->camera = io::read_camera_file(command.camera_file);
+  if (!rig->intrinsics_given && command.placements < int(standard_placements().size())) {
+    // One board distance cannot tell the focal length from the distance (docs/calibration.md).
+    out << "pt_calibrate: note: the camera will be estimated from the sweep; --placements "
+        << standard_placements().size()
+        << " (the board nearer, then turned either way) tells its focal length from the board's distance, "
+           "without them the axes come out about 3x less accurate along the optical axis"
+        << std::endl;
+  }
   device::SerialOptions serial;
   serial.banner_timeout_s = command.banner_timeout_s;
   const std::unique_ptr<device::ServoLink> link = device::open_serial_link(command.device, serial);

@@ -6,18 +6,12 @@ file, see the same numbers pt_calibrate wrote, and read the fit's date as text.
   calibration_file_parsers_test.py PT_SIM PT_CALIBRATE WORK_DIR
 """
 import os
-import subprocess
 import sys
 
 import cv2
 import yaml
 
-
-def run(*arguments):
-    done = subprocess.run(arguments, capture_output=True, text=True)
-    if done.returncode != 0:
-        sys.exit(f"{arguments[0]} exited {done.returncode}: {done.stderr}")
-    return done.stdout
+from tool_run import run
 
 
 def main():

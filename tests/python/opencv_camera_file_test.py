@@ -8,18 +8,12 @@ writer (cv2.FileStorage), not by pantilt's:
   opencv_camera_file_test.py PT_SIM PT_CALIBRATE WORK_DIR
 """
 import os
-import subprocess
 import sys
 
 import cv2
 import numpy as np
 
-
-def run(*arguments):
-    done = subprocess.run(arguments, capture_output=True, text=True)
-    if done.returncode != 0:
-        sys.exit(f"{arguments[0]} exited {done.returncode}: {done.stderr}")
-    return done.stdout
+from tool_run import run
 
 
 def camera_of(calibration_path):
