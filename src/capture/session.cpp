@@ -191,15 +191,17 @@ SessionResult run_session(device::ServoLink& link, Camera& camera, const io::Dat
                      rest.reason + "; see " + (dataset / rows.front().color).string() +
                      "): place the board so that the camera sees all of it, and start again");
   }
-  const auto range = [&](const std::optional<std::pair<double, double>>& given, bool pan) {
+  // A joint's range: the one given, or the automatic one from a rest frame's corners.
+  const auto range = [&](const std::optional<std::pair<double, double>>& given, const std::vector<Eigen::Vector2d>& rest_corners,
+                         bool pan) {
     const int frames = pan ? options.pan_frames : options.tilt_frames;
     if (given) return SweepRange{given->first, given->second, frames};
-    return automatic_range(rig, rest.pixels, pan, options.auto_range_fraction,
+    return automatic_range(rig, rest_corners, pan, options.auto_range_fraction,
                            pan ? limits.pan_min_us : limits.tilt_min_us, pan ? limits.pan_max_us : limits.tilt_max_us,
                            frames);
   };
-  result.pan = range(options.pan_range_us, true);
-  result.tilt = range(options.tilt_range_us, false);
+  result.pan = range(options.pan_range_us, rest.pixels, true);
+  result.tilt = range(options.tilt_range_us, rest.pixels, false);
   char line[160];
   std::snprintf(line, sizeof line, "sweep: pan %.1f..%.1f us in %d frames, tilt %.1f..%.1f us in %d frames, %d diagonal%s",
                 result.pan.low_us, result.pan.high_us, result.pan.frames, result.tilt.low_us, result.tilt.high_us,
@@ -262,12 +264,8 @@ SessionResult run_session(device::ServoLink& link, Camera& camera, const io::Dat
                        "): place it so that the camera sees all of it, and start again (the frames so far are in " +
                        dataset.string() + ")");
     }
-    const auto placed_range = [&](bool pan) {
-      return automatic_range(rig, placed.pixels, pan, options.auto_range_fraction, pan ? limits.pan_min_us : limits.tilt_min_us,
-                             pan ? limits.pan_max_us : limits.tilt_max_us, pan ? options.pan_frames : options.tilt_frames);
-    };
-    const SweepRange pan = options.pan_range_us ? result.pan : placed_range(true);
-    const SweepRange tilt = options.tilt_range_us ? result.tilt : placed_range(false);
+    const SweepRange pan = range(options.pan_range_us, placed.pixels, true);
+    const SweepRange tilt = range(options.tilt_range_us, placed.pixels, false);
     result.placement_ranges.push_back({pan, tilt});
     std::snprintf(line, sizeof line, "station %d: pan %.1f..%.1f us, tilt %.1f..%.1f us, diagonal poses as station 0",
                   station, pan.low_us, pan.high_us, tilt.low_us, tilt.high_us);
