@@ -13,6 +13,7 @@ include(CMakePackageConfigHelpers)
 option(PANTILT_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(PANTILT_BUILD_APPS "Build pt_aim and the other tools" ON)
 option(PANTILT_BUILD_BENCH "Build the benchmarks in bench/" ${PROJECT_IS_TOP_LEVEL})
+option(PANTILT_BUILD_EXAMPLES "Build the examples in examples/" ${PROJECT_IS_TOP_LEVEL})
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -149,8 +150,12 @@ if(PANTILT_BUILD_FIRMWARE)
                -DPANTILT_PORT=${PANTILT_PORT}
     BUILD_ALWAYS ON
     INSTALL_COMMAND ""
-    BUILD_BYPRODUCTS ${PROJECT_BINARY_DIR}/firmware/pantilt.elf)
+    BUILD_BYPRODUCTS ${PROJECT_BINARY_DIR}/firmware/pantilt.elf ${PROJECT_BINARY_DIR}/firmware/pantilt.hex)
   set(PANTILT_FIRMWARE_ELF ${PROJECT_BINARY_DIR}/firmware/pantilt.elf)
+  # Installed so that a user of the package can flash (firmware/README.md has the avrdude line)
+  # and run pt_fwsim, which looks here (../share/pantilt/firmware from its own folder) first.
+  install(FILES ${PROJECT_BINARY_DIR}/firmware/pantilt.elf ${PROJECT_BINARY_DIR}/firmware/pantilt.hex
+    DESTINATION ${CMAKE_INSTALL_DATADIR}/pantilt/firmware)
   # pantilt::fwsim: the firmware ELF on a simulated board (libsimavr), for pt_fwsim and tests.
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(SIMAVR IMPORTED_TARGET simavr)
@@ -171,6 +176,22 @@ if(PANTILT_BUILD_APPS)
   add_subdirectory(apps)
 endif()
 
+# Debian's python3, for which scripts/setup installs python3-dev, numpy, pytest, OpenCV's and
+# PyYAML's modules (another python3 first on PATH may lack them): the Python module is built for
+# it and the Python tests run with it.
+find_program(PANTILT_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT PANTILT_PYTHON3)
+  find_program(PANTILT_PYTHON3 python3)
+endif()
+option(PANTILT_BUILD_PYTHON "Build the Python module (needs pybind11-dev and python3-dev)" ON)
+if(PANTILT_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
+if(PANTILT_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+
 if(PANTILT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
@@ -181,22 +202,58 @@ if(PANTILT_BUILD_BENCH)
 endif()
 
 # --- install and the exported package ------------------------------------------------------
+# One export set per library, so find_package(pantilt COMPONENTS core) loads pantilt::core and
+# finds Eigen alone (cmake/pantiltConfig.cmake.in); the components and what each needs of the
+# others come from the targets themselves. The umbrella pantilt::pantilt comes with no
+# components (everything).
 set(PANTILT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pantilt)
-install(TARGETS pantilt_core pantilt_io pantilt_sim pantilt_render pantilt_vision pantilt_calib pantilt_pipeline pantilt_report pantilt_device pantilt_capture pantilt_pantilt EXPORT pantiltTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-# Each installed library's headers (include/pantilt/<module>/ belongs to pantilt_<module>); eval
-# and fwsim, which are not installed, keep theirs.
-install(FILES include/pantilt/core.hpp include/pantilt/pantilt.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pantilt)
-foreach(module core io sim render vision calib pipeline report device capture)
-  install(DIRECTORY include/pantilt/${module} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pantilt)
+set(pantilt_components core io sim vision render calib pipeline report device capture)  # dependency order
+set(PANTILT_COMPONENT_REQUIRES "")
+foreach(component IN LISTS pantilt_components)
+  install(TARGETS pantilt_${component} EXPORT pantilt_${component}Targets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(EXPORT pantilt_${component}Targets NAMESPACE pantilt:: DESTINATION ${PANTILT_CMAKE_DIR})
+  # Each installed library's headers: include/pantilt/<component>/ belongs to pantilt_<component>
+  # (eval and fwsim, which are not installed, keep theirs).
+  install(DIRECTORY include/pantilt/${component} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pantilt)
+  get_target_property(links pantilt_${component} LINK_LIBRARIES)
+  set(requires "")
+  foreach(link IN LISTS links)
+    if(link MATCHES "^pantilt_(.+)$" AND CMAKE_MATCH_1 IN_LIST pantilt_components)
+      list(APPEND requires ${CMAKE_MATCH_1})
+    endif()
+  endforeach()
+  string(APPEND PANTILT_COMPONENT_REQUIRES "set(_pantilt_requires_${component} \"${requires}\")\n")
 endforeach()
+install(TARGETS pantilt_pantilt EXPORT pantilt_pantiltTargets)
+install(EXPORT pantilt_pantiltTargets NAMESPACE pantilt:: DESTINATION ${PANTILT_CMAKE_DIR})
+install(FILES include/pantilt/core.hpp include/pantilt/pantilt.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pantilt)
 install(FILES ${PROJECT_BINARY_DIR}/include/pantilt/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pantilt)
-install(EXPORT pantiltTargets NAMESPACE pantilt:: DESTINATION ${PANTILT_CMAKE_DIR})
 configure_package_config_file(cmake/pantiltConfig.cmake.in ${PROJECT_BINARY_DIR}/pantiltConfig.cmake
   INSTALL_DESTINATION ${PANTILT_CMAKE_DIR})
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/pantiltConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/pantiltConfig.cmake ${PROJECT_BINARY_DIR}/pantiltConfigVersion.cmake
   DESTINATION ${PANTILT_CMAKE_DIR})
+
+# pkg-config, for Makefile and Meson users: pantilt-core (Eigen only) and pantilt (everything).
+# The libraries are static, so pantilt.pc names every dependency; Ceres has no .pc file and is
+# linked as -lceres (Debian's libceres-dev ships the shared library too).
+set(PANTILT_PC_REQUIRES "eigen3 yaml-cpp opencv4 libserial")
+if(PANTILT_HAVE_OPENNI2)
+  string(APPEND PANTILT_PC_REQUIRES " libopenni2")
+endif()
+set(PANTILT_PC_LIBS "")
+list(REVERSE pantilt_components)
+foreach(component IN LISTS pantilt_components)
+  string(APPEND PANTILT_PC_LIBS " -lpantilt_${component}")
+endforeach()
+list(REVERSE pantilt_components)
+# The prefix is found from the .pc file's own place, so `cmake --install --prefix` anywhere works.
+string(REGEX REPLACE "[^/]+" ".." PANTILT_PC_UP "${CMAKE_INSTALL_LIBDIR}/pkgconfig")
+foreach(pc pantilt pantilt-core)
+  configure_file(cmake/${pc}.pc.in ${PROJECT_BINARY_DIR}/${pc}.pc @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/${pc}.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endforeach()

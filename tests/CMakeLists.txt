@@ -60,18 +60,14 @@ if(PANTILT_BUILD_APPS)
     PT_CALIBRATE_PATH="$<TARGET_FILE:pt_calibrate>" PT_AIM_PATH="$<TARGET_FILE:pt_aim>")
   add_dependencies(pt_calibrate_test pt_sim pt_calibrate pt_aim)
 
-  # The camera files against OpenCV's own Python reader and writer (python3-opencv, which
-  # scripts/setup installs for Debian's python3; another python3 first on PATH may lack it).
-  find_program(PANTILT_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
-  if(NOT PANTILT_SYSTEM_PYTHON3)
-    find_program(PANTILT_SYSTEM_PYTHON3 python3)
-  endif()
+  # The camera files against OpenCV's own Python reader and writer (python3-opencv; Debian's
+  # python3, PANTILT_PYTHON3).
   add_test(NAME CameraFile.OpenCvPythonWritesWhatPtCalibrateReadsAndReadsWhatItExports
-    COMMAND ${PANTILT_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/opencv_camera_file_test.py
+    COMMAND ${PANTILT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/opencv_camera_file_test.py
       $<TARGET_FILE:pt_sim> $<TARGET_FILE:pt_calibrate> ${CMAKE_CURRENT_BINARY_DIR}/opencv_camera_file)
   # The calibration file against PyYAML and cv2.FileStorage (python3-yaml, python3-opencv).
   add_test(NAME CalibrationFile.PyYamlAndOpenCvReadItAlike
-    COMMAND ${PANTILT_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/calibration_file_parsers_test.py
+    COMMAND ${PANTILT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/calibration_file_parsers_test.py
       $<TARGET_FILE:pt_sim> $<TARGET_FILE:pt_calibrate> ${CMAKE_CURRENT_BINARY_DIR}/calibration_file_parsers)
 
   pantilt_add_test(pt_eval_test
@@ -141,12 +137,44 @@ add_test(NAME PublicHeaders.IncludeOnlyWhatTheirTargetsProvide
   COMMAND ${CMAKE_COMMAND} -DRULES=${CMAKE_CURRENT_BINARY_DIR}/header_rules.cmake
     -DINCLUDE_DIR=${PROJECT_SOURCE_DIR}/include -P ${CMAKE_CURRENT_SOURCE_DIR}/check_header_deps.cmake)
 
-# The installed package works for a consumer: install into a temporary prefix, then configure,
-# build and run tests/consumer against it with find_package(pantilt CONFIG REQUIRED).
+# The Python module (pytest, tests/python/module/): the build tree's module against the build
+# tree's tools, one ctest test per file so they run in parallel. Under the sanitizers the
+# module needs their runtimes loaded first into Debian's python3 (LD_PRELOAD), and Python's own
+# allocations at exit are not leaks of ours.
+if(TARGET pantilt_python AND PANTILT_BUILD_APPS)
+  set(python_environment
+    PYTHONPATH=${PROJECT_BINARY_DIR}/python:${CMAKE_CURRENT_SOURCE_DIR}/python/module
+    PANTILT_APPS=${PROJECT_BINARY_DIR}/apps
+    PANTILT_BUILD_DIR=${PROJECT_BINARY_DIR}
+    PANTILT_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+    PANTILT_FIRMWARE_ELF=$<$<TARGET_EXISTS:pt_fwsim>:${PANTILT_FIRMWARE_ELF}>)
+  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=address")
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE ubsan OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND python_environment LD_PRELOAD=${asan}:${ubsan} ASAN_OPTIONS=detect_leaks=0)
+  endif()
+  foreach(suite core io calibrate sim_device examples)
+    add_test(NAME Python.${suite}
+      COMMAND ${PANTILT_PYTHON3} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/module/test_${suite}.py)
+    set_tests_properties(Python.${suite} PROPERTIES ENVIRONMENT "${python_environment}")
+  endforeach()
+  add_dependencies(pantilt_python pt_aim pt_sim pt_calibrate)
+endif()
+
+# The installed package works for its users (install_and_consume.cmake): CMake consumers of
+# everything and of the core component alone (the other packages hidden), pkg-config consumers,
+# the firmware, the Python module.
+set(installed_python "")
+if(TARGET pantilt_python)
+  set(installed_python -DPYTHON_DIR=${PANTILT_PYTHON_INSTALL_DIR} -DPYTHON=${PANTILT_PYTHON3})
+endif()
 add_test(NAME install_and_consume
   COMMAND ${CMAKE_COMMAND}
     -DBUILD_DIR=${PROJECT_BINARY_DIR}
     -DCONSUMER_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    -DCORE_CONSUMER_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer_core
+    -DFIRMWARE=${PANTILT_BUILD_FIRMWARE}
+    ${installed_python}
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_and_consume
     -DGENERATOR=${CMAKE_GENERATOR}
     -DCXX_FLAGS=${CMAKE_CXX_FLAGS}

@@ -34,20 +34,7 @@ std::string now_utc() {
 }
 
 pipeline::DatasetOptions dataset_options(const CalibrateCommand& command, std::ostream& err) {
-  pipeline::DatasetOptions options;
-  if (command.method != "auto") options.method = calib::method_from_string(command.method);
-  options.intrinsics = pipeline::intrinsics_choice_from_string(command.intrinsics);
-  if (command.servo_maps != "curve" && command.servo_maps != "line") {
-    throw InputError("--servo-maps " + command.servo_maps + ": use curve or line");
-  }
-  options.fit.servo_curves = command.servo_maps == "curve";
-  options.noise.choice = pipeline::noise_choice_from_string(command.noise);
-  options.noise.pixel_sigma_px = command.pixel_sigma_px;
-  options.noise.sigma_mm = command.sigma_mm;
-  options.corners_only = command.corners_only;
-  options.mode = vision::corner_mode_from_string(command.mode);
-  options.threads = command.threads;
-  if (!command.camera_file.empty()) options.camera = io::read_camera_file(command.camera_file);
+  pipeline::DatasetOptions options = pipeline::dataset_options(command.choices);
   if (::isatty(STDERR_FILENO) != 0) {
     options.progress = [&err](int done, int total) {
       err << "\rpt_calibrate: finding the board in frame " << done << "/" << total << (done == total ? "\n" : "")
@@ -63,6 +50,7 @@ pipeline::DatasetOptions dataset_options(const CalibrateCommand& command, std::o
 int run_calibrate(const CalibrateCommand& given, std::ostream& out, std::ostream& err) {
   try {
     CalibrateCommand command = given;
+    if (!command.urdf.empty()) io::check_urdf_options(command.urdf_options);
     if (!command.device.empty()) {
       if (!command.dataset.empty()) throw InputError("--dataset and --device exclude each other: a live session writes --save-dataset");
       if (command.camera.empty() || command.save_dataset.empty()) {
@@ -80,11 +68,12 @@ int run_calibrate(const CalibrateCommand& given, std::ostream& out, std::ostream
     if (!input.from_images && !command.save_corners.empty()) throw InputError("--save-corners needs the images (not --corners-only)");
 
     const std::string text = input.source + "\n" + report::format_summary(calibrated.result, input.input);
+    const std::string urdf = command.urdf.empty() ? "" : io::format_urdf(calibrated.result.model, command.urdf_options);
     io::write_calibration(command.out,
                           pipeline::calibration_record(calibrated, std::string("pt_calibrate (pantilt) ") + kVersion, now_utc()));
     if (!command.report.empty()) io::write_file_atomically(command.report, text);
     if (!command.save_corners.empty()) io::write_file_atomically(command.save_corners, io::format_corners(input.corners));
-    if (!command.urdf.empty()) io::write_file_atomically(command.urdf, io::format_urdf(calibrated.result.model));
+    if (!command.urdf.empty()) io::write_file_atomically(command.urdf, urdf);
     if (!command.export_camera.empty()) io::write_opencv_camera(command.export_camera, calibrated.result.model.camera);
     if (!command.report_dir.empty()) {
       // The rest frame's image when there is one, else the report draws on a grey canvas.

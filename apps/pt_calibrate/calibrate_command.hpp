@@ -4,26 +4,21 @@
 #include <iosfwd>
 #include <string>
 
+#include "pantilt/io/urdf.hpp"
+#include "pantilt/pipeline/calibrate_dataset.hpp"
+
 namespace pantilt::apps {
 
 struct CalibrateCommand {
   std::string dataset;
   std::string out;
-  std::string method = "auto";
-  std::string intrinsics = "auto";  ///< auto, fixed, refine (bundle) or estimate
-  std::string servo_maps = "curve";  ///< curve (bend where the moves say so) or line
+  pipeline::DatasetChoices choices;  ///< --method, --intrinsics, --noise and the other fit options
   std::string report;  ///< optional: the summary also written here
   std::string report_dir;  ///< optional: report.png and report.txt written here
   std::string urdf;        ///< optional: the calibrated rig as URDF
-  std::string camera_file;    ///< optional: intrinsics (OpenCV or ROS YAML) instead of rig.yaml's
+  io::UrdfOptions urdf_options;  ///< its names' prefix, effort and velocity limits
   std::string export_camera;  ///< optional: the camera used, in OpenCV's FileStorage YAML
-  double pixel_sigma_px = 0.1;
-  std::string noise = "auto";  ///< rgbd, isotropic, or auto (rgbd when frames.csv names depth images)
-  double sigma_mm = 1.0;       ///< isotropic noise per coordinate
-  bool corners_only = false;   ///< use corners.csv even when the dataset has images
-  std::string mode = "auto";   ///< images: rgbd (depth), rgb (PnP) or auto (rgbd when every frame has depth)
   std::string save_corners;    ///< optional: the corners found in the images written here (corners.csv format)
-  unsigned threads = 0;        ///< frames processed in parallel; 0: one per core
 
   // A live session (--device): the rig sweeps itself, the frames go to save_dataset, and that
   // dataset is calibrated (live_session.cpp).

@@ -60,7 +60,7 @@ void run_live_session(const CalibrateCommand& command, std::ostream& out, std::o
   }
   // Given intrinsics go into the session's rig.yaml (and are checked against the camera's size
   // when the dataset is calibrated).
-  if (!command.camera_file.empty()) rig->camera = io::read_camera_file(command.camera_file);
+  if (!command.choices.camera_file.empty()) rig->camera = io::read_camera_file(command.choices.camera_file);
   if (!rig->intrinsics_given && command.placements < int(standard_placements().size())) {
     // One board distance cannot tell the focal length from the distance (docs/calibration.md).
     out << "pt_calibrate: note: the camera will be estimated from the sweep; --placements "

@@ -45,18 +45,18 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("pt_calibrate (pantilt) ") + pantilt::kVersion);
   app.add_option("--dataset", c.dataset, "Dataset directory (see docs/dataset-format.md); not with --device");
   app.add_option("--out", c.out, "Calibration file to write (atomically)")->required();
-  app.add_option("--method", c.method,
+  app.add_option("--method", c.choices.method,
                  "bundle (the whole rig fitted to the corners' pixels), rigid (to their 3D positions), refined "
                  "(rigid, then the servo maps as aiming uses them), joint or linear (the paper's), or auto (bundle "
                  "for the images, rigid for a corners.csv)")
       ->capture_default_str();
-  app.add_option("--intrinsics", c.intrinsics,
+  app.add_option("--intrinsics", c.choices.intrinsics,
                  "The camera: fixed (as rig.yaml or --camera-file gives it), refine (given, then fx, fy, cx, cy, k1, "
                  "k2, p1, p2 fitted with the rig by --method bundle, each with its 1-sigma), estimate (from the sweep's "
                  "corners by OpenCV's calibrateCamera, then refined by bundle, held by the other methods), or auto "
                  "(fixed when rig.yaml gives fx, fy, cx, cy; estimate when its camera gives only width and height)")
       ->capture_default_str();
-  app.add_option("--servo-maps", c.servo_maps,
+  app.add_option("--servo-maps", c.choices.servo_maps,
                  "Each servo's pulse-to-angle map: curve (a line, bent by a curve of up to 4 terms where the sweep's "
                  "moves show a bow or ripple, the terms chosen by AICc; docs/calibration-file.md) or line")
       ->capture_default_str();
@@ -64,34 +64,43 @@ int main(int argc, char** argv) {
   app.add_option("--report-dir", c.report_dir,
                  "Also write report.png (the rest frame with the corners, the fitted sweeps of five corners over "
                  "the observed ones, both axes; the residuals per frame and their histogram) and report.txt here");
-  app.add_option("--noise", c.noise,
+  app.add_option("--noise", c.choices.noise,
                  "Noise model of the 3D corners: rgbd (time-of-flight depth noise along the viewing ray, "
                  "detector noise across it), isotropic, or auto (rgbd when the corners come from depth: images "
                  "in rgbd mode, or a corners.csv whose frames.csv names depth images); PnP corners carry their "
                  "own covariances")
       ->capture_default_str();
-  app.add_option("--pixel-sigma", c.pixel_sigma_px, "Corner detection noise in px: rgbd, the lateral part of the noise model; rgb (PnP), the "
+  app.add_option("--pixel-sigma", c.choices.pixel_sigma_px, "Corner detection noise in px: rgbd, the lateral part of the noise model; rgb (PnP), the "
                  "scale of each corner's covariance")
       ->capture_default_str();
-  app.add_option("--sigma-mm", c.sigma_mm, "isotropic: noise of each coordinate in mm")->capture_default_str();
-  app.add_option("--mode", c.mode,
+  app.add_option("--sigma-mm", c.choices.sigma_mm, "isotropic: noise of each coordinate in mm")->capture_default_str();
+  app.add_option("--mode", c.choices.mode,
                  "Images: rgbd (3D from the depth images), rgb (PnP with the known board; each corner's "
                  "covariance from the pose's), or auto (rgbd when every frame has a depth image)")
       ->capture_default_str();
-  app.add_flag("--corners-only", c.corners_only, "Calibrate from corners.csv even when the dataset has images");
+  app.add_flag("--corners-only", c.choices.corners_only, "Calibrate from corners.csv even when the dataset has images");
   app.add_option("--save-corners", c.save_corners,
                  "Also write the 3D corners found in the images to this file (corners.csv format)");
   app.add_option("--urdf", c.urdf,
                  "Also write the calibrated rig as URDF (pan and tilt revolute joints with the calibrated axes, "
-                 "origins and limits, and the camera's optical frame) for ROS tools");
-  app.add_option("--camera-file", c.camera_file,
+                 "origins and limits, and the camera's optical frame) for ROS tools, in REP 103 axes: "
+                 "base_link -> pan_link -> tilt_link -> camera_link -> camera_optical_frame");
+  app.add_option("--urdf-prefix", c.urdf_options.prefix,
+                 "Put before every URDF link and joint name (left_ gives left_base_link), for two rigs in one robot");
+  app.add_option("--urdf-effort", c.urdf_options.effort_n_m,
+                 "The URDF joints' effort limit in N m (about 1 for an MG996R-class servo, 0.2 for an SG90)")
+      ->capture_default_str();
+  app.add_option("--urdf-velocity", c.urdf_options.velocity_rad_s,
+                 "The URDF joints' velocity limit in rad/s (a hobby servo: 5-10, from 0.1-0.2 s per 60 deg)")
+      ->capture_default_str();
+  app.add_option("--camera-file", c.choices.camera_file,
                  "The camera's intrinsics instead of rig.yaml's, from the files calibration tools write: OpenCV's "
                  "(cv::FileStorage YAML, as its calibration sample writes) or ROS camera_info YAML; the image size "
                  "must be rig.yaml's. A live session writes them into its rig.yaml");
   app.add_option("--export-camera", c.export_camera,
                  "Also write the camera the calibration used in OpenCV's FileStorage YAML (%YAML:1.0, !!opencv-matrix), "
                  "for OpenCV tools and cv2.FileStorage");
-  app.add_option("--threads", c.threads, "Frames processed in parallel (0: one per core)")->capture_default_str();
+  app.add_option("--threads", c.choices.threads, "Frames processed in parallel (0: one per core)")->capture_default_str();
   CLI::Option_group* live = app.add_option_group("Live session", "The rig sweeps itself, then the dataset is calibrated");
   live->add_option("--device", c.device, "Serial port of the board (or pt_fwsim's pty): run a live session");
   live->add_option("--camera", c.camera, "sim:PRESET[:SEED], openni2[:URI], or a VideoCapture index, path or URL");

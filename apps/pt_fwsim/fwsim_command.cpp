@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <vector>
 #include <filesystem>
+#include <fstream>
 #include <ostream>
 #include <thread>
 
@@ -55,14 +56,46 @@ bool client_connected(int master) {
   return (p.revents & POLLHUP) == 0;
 }
 
+/// Refuses a firmware file that is missing, not a regular file or not an ELF (simavr would
+/// try to run anything).
+void check_firmware(const std::string& path) {
+  if (path.empty()) {
+    throw std::runtime_error("no firmware ELF given and none installed (share/pantilt/firmware/pantilt.elf) or built");
+  }
+  if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": no such firmware ELF");
+  if (!std::filesystem::is_regular_file(path)) throw std::runtime_error(path + ": not a file (a firmware ELF is)");
+  std::ifstream in(path, std::ios::binary);
+  char magic[4] = {};
+  in.read(magic, 4);
+  if (!in || magic[0] != 0x7f || magic[1] != 'E' || magic[2] != 'L' || magic[3] != 'F') {
+    throw std::runtime_error(path + ": not an ELF file (the firmware is pantilt.elf, not the .hex)");
+  }
+}
+
 }  // namespace
+
+std::string default_firmware() {
+  std::error_code error;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (error) return "";
+  for (const char* relative : {"../share/pantilt/firmware/pantilt.elf", "../firmware/pantilt.elf"}) {
+    const std::filesystem::path candidate = exe.parent_path() / relative;
+    if (std::filesystem::is_regular_file(candidate, error)) return candidate.lexically_normal().string();
+  }
+  return "";
+}
 
 int run_fwsim(const FwsimCommand& command, std::ostream& out, std::ostream& err, const std::atomic<bool>& stop) {
   try {
-    if (!std::filesystem::is_regular_file(command.firmware)) {
-      throw std::runtime_error(command.firmware + ": no such firmware ELF");
+    const std::string firmware = command.firmware.empty() ? default_firmware() : command.firmware;
+    check_firmware(firmware);
+    if (!command.link.empty()) {
+      const auto status = std::filesystem::symlink_status(command.link);
+      if (std::filesystem::exists(status) && !std::filesystem::is_symlink(status)) {
+        throw std::runtime_error("--link " + command.link + " exists and is not a symlink: not replaced");
+      }
     }
-    fwsim::SimBoard board(command.firmware);
+    fwsim::SimBoard board(firmware);
     Pty pty = open_pty();
     if (!command.link.empty()) {
       std::filesystem::remove(command.link);

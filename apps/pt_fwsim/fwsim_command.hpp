@@ -9,7 +9,9 @@
 namespace pantilt::apps {
 
 struct FwsimCommand {
-  std::string firmware;   ///< the ELF
+  /// The ELF; empty: the installed one (../share/pantilt/firmware/pantilt.elf from the
+  /// executable's folder), else the build tree's (../firmware/pantilt.elf).
+  std::string firmware;
   std::string link;       ///< optional: a symlink to the pty's path
   bool fast = false;      ///< as fast as the host runs, not in real time
   double seconds = 0.0;   ///< stop after this much simulated time (0: run until stopped)
@@ -20,7 +22,12 @@ struct FwsimCommand {
   std::string widths_file;
 };
 
-/// Returns the exit code: 0 stopped (signal or --seconds); 2 bad input (no ELF, no pty).
+/// The firmware pt_fwsim runs when none is named: the installed ELF, else the build tree's;
+/// empty when neither exists.
+std::string default_firmware();
+
+/// Returns the exit code: 0 stopped (signal or --seconds); 2 bad input (no ELF, not an ELF, no
+/// pty, a --link that exists and is not a symlink).
 /// `stop` ends the run from another thread or a signal handler.
 int run_fwsim(const FwsimCommand& command, std::ostream& out, std::ostream& err, const std::atomic<bool>& stop);
 

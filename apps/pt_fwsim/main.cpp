@@ -19,11 +19,15 @@ int main(int argc, char** argv) {
       "to a real board (115200 baud, docs/protocol.md). The pty's path is printed (or linked with\n"
       "--link). The board starts, as an Uno does, when a client opens the port, and is reset on\n"
       "each new opening. Runs in real time until Ctrl-C (or --seconds of simulated time).\n"
-      "Exit codes: 0 stopped; 2 bad input (no ELF, no pty).",
+      "Exit codes: 0 stopped; 2 bad input (no ELF, not an ELF, no pty, --link not a symlink).",
       "pt_fwsim"};
   app.set_version_flag("--version", std::string("pt_fwsim (pantilt) ") + pantilt::kVersion);
-  app.add_option("firmware", c.firmware, "The firmware ELF (build/<preset>/firmware/pantilt.elf)")->required();
-  app.add_option("--link", c.link, "Also make this symlink to the pty (replaced if it exists)");
+  const std::string found = pantilt::apps::default_firmware();
+  app.add_option("firmware", c.firmware,
+                 "The firmware ELF; default: the installed one (<prefix>/share/pantilt/firmware/pantilt.elf), "
+                 "else the build tree's (build/<preset>/firmware/pantilt.elf); found: " +
+                     (found.empty() ? std::string("none") : found));
+  app.add_option("--link", c.link, "Also make this symlink to the pty (an existing symlink is replaced, any other file refused)");
   app.add_flag("--fast", c.fast, "Run as fast as the host can instead of in real time");
   app.add_option("--seconds", c.seconds, "Stop after this much simulated time (0: until Ctrl-C)")->capture_default_str();
   app.add_flag("--quiet", c.quiet, "No message when a client opens the port");

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "pantilt/core/error.hpp"
+#include "pantilt/io/camera_file.hpp"
 
 namespace pantilt::pipeline {
 namespace {
@@ -36,6 +37,24 @@ IntrinsicsChoice intrinsics_choice_from_string(const std::string& name) {
   if (name == "refine") return IntrinsicsChoice::refine;
   if (name == "estimate") return IntrinsicsChoice::estimate;
   throw InputError("--intrinsics must be auto, fixed, refine or estimate, not '" + name + "'");
+}
+
+DatasetOptions dataset_options(const DatasetChoices& choices) {
+  DatasetOptions options;
+  if (choices.method != "auto") options.method = calib::method_from_string(choices.method);
+  options.intrinsics = intrinsics_choice_from_string(choices.intrinsics);
+  if (choices.servo_maps != "curve" && choices.servo_maps != "line") {
+    throw InputError("--servo-maps must be curve or line, not '" + choices.servo_maps + "'");
+  }
+  options.fit.servo_curves = choices.servo_maps == "curve";
+  options.noise.choice = noise_choice_from_string(choices.noise);
+  options.noise.pixel_sigma_px = choices.pixel_sigma_px;
+  options.noise.sigma_mm = choices.sigma_mm;
+  options.corners_only = choices.corners_only;
+  options.mode = vision::corner_mode_from_string(choices.mode);
+  options.threads = choices.threads;
+  if (!choices.camera_file.empty()) options.camera = io::read_camera_file(choices.camera_file);
+  return options;
 }
 
 DatasetInput dataset_input(const io::Dataset& dataset, const DatasetOptions& options) {

@@ -136,7 +136,7 @@ TEST_F(PtCalibrate, SeveralStationsOfABendingServoGiveItsCurve) {
   const ToolRun bad = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --servo-maps spline --out " +
                                                  (dir_.path() / "bad.yaml").string());
   EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_NE(bad.err.find("--servo-maps spline: use curve or line"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("--servo-maps must be curve or line, not 'spline'"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(dir_.path() / "bad.yaml"));
 }
 

@@ -14,6 +14,7 @@
 #include <string>
 #include <thread>
 
+#include "support/run_tool.hpp"
 #include "support/temp_dir.hpp"
 
 extern char** environ;
@@ -87,6 +88,34 @@ TEST(PtFwsim, TheBoardBehindThePtyAnswersLikeARealOneAndBootsOnEachOpening) {
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
   EXPECT_FALSE(fs::exists(link));  // removed on the way out
   EXPECT_FALSE(fs::exists(link.string() + ".widths"));
+}
+
+// With no firmware named, pt_fwsim runs the build tree's ELF (the installed one: the install
+// test). A firmware that is missing, a directory or not an ELF (the .hex) is bad input (exit
+// 2) named in the message; --link never replaces a file that is not a symlink.
+TEST(PtFwsim, FindsItsFirmwareAndRefusesWhatIsNotOne) {
+  testing::TempDir dir;
+  std::ofstream(dir.path() / "pantilt.hex") << ":100000000C945C000C946E000C946E000C946E00CA\n";
+  const struct {
+    std::string firmware;
+    std::string message;
+  } bad[] = {{(dir.path() / "missing.elf").string(), "no such firmware ELF"},
+             {dir.path().string(), "not a file"},
+             {(dir.path() / "pantilt.hex").string(), "not an ELF file"}};
+  for (const auto& b : bad) {
+    const testing::ToolRun run = testing::run_tool(PT_FWSIM_PATH, b.firmware + " --fast --seconds 0.05", dir.path());
+    EXPECT_EQ(run.exit_code, 2) << b.firmware;
+    EXPECT_NE(run.err.find(b.firmware + ": " + b.message), std::string::npos) << run.err;
+  }
+  const fs::path keep = dir.path() / "notes.txt";
+  std::ofstream(keep) << "mine\n";
+  // No firmware named: the build tree's is found and checked, then the --link is refused.
+  const testing::ToolRun linked = testing::run_tool(PT_FWSIM_PATH, "--fast --link " + keep.string(), dir.path());
+  EXPECT_EQ(linked.exit_code, 2);
+  EXPECT_NE(linked.err.find("--link " + keep.string() + " exists and is not a symlink: not replaced"),
+            std::string::npos)
+      << linked.err;
+  EXPECT_EQ(testing::slurp(keep), "mine\n");
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <limits>
 
 #include "pantilt/core/error.hpp"
 
@@ -32,8 +33,14 @@ class RotationAxis {
     if (!(norm > 0.0) || !direction.allFinite() || !any_point_on_line.allFinite()) {
       throw InputError("RotationAxis: the direction must be finite and non-zero, and the point finite");
     }
-    direction_ = direction / norm;
-    point_ = any_point_on_line - direction_ * direction_.dot(any_point_on_line);
+    // Values already canonical to rounding (a unit direction, the point nearest the origin, as
+    // a calibration file holds them) are kept as they are, so that writing an axis and reading
+    // it back gives the same doubles.
+    constexpr double kRounding = 4.0 * std::numeric_limits<double>::epsilon();
+    direction_ = std::abs(norm - 1.0) <= kRounding ? direction : Vector3(direction / norm);
+    const double along = direction_.dot(any_point_on_line);
+    point_ = std::abs(along) <= kRounding * any_point_on_line.norm() ? any_point_on_line
+                                                                      : Vector3(any_point_on_line - direction_ * along);
   }
 
   const Vector3& direction() const { return direction_; }

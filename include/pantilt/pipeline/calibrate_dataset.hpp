@@ -50,6 +50,25 @@ struct DatasetOptions {
 };
 
 /// A dataset's corners and the calibrator's input from them.
+/// The options by name, as pt_calibrate's command line and the Python module give them (the
+/// same names and defaults): dataset_options() turns them into DatasetOptions.
+struct DatasetChoices {
+  std::string method = "auto";      ///< auto, bundle, rigid, refined, joint or linear
+  std::string intrinsics = "auto";  ///< auto, fixed, refine or estimate
+  std::string servo_maps = "curve";  ///< curve (bent where the moves say so) or line
+  std::string noise = "auto";       ///< auto, rgbd or isotropic
+  double pixel_sigma_px = 0.1;      ///< NoiseSettings::pixel_sigma_px
+  double sigma_mm = 1.0;            ///< isotropic: each coordinate's sigma
+  std::string mode = "auto";        ///< images: auto, rgbd or rgb
+  bool corners_only = false;        ///< corners.csv even when the dataset has images
+  std::string camera_file;          ///< intrinsics from an OpenCV or ROS camera file instead of rig.yaml's
+  unsigned threads = 0;             ///< frames searched in parallel; 0: one per core
+};
+
+/// Throws InputError naming the option (as --method etc.) and its allowed values, or
+/// FileError for an unreadable camera file. No progress or warning callbacks are set.
+DatasetOptions dataset_options(const DatasetChoices& choices);
+
 struct DatasetInput {
   bool from_images = false;
   vision::DatasetCorners found;            ///< from_images: the search's frames and counts

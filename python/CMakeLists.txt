@@ -1,0 +1,34 @@
+# The Python module `pantilt` (pybind11 over the library: bindings.hpp), built when Debian's
+# pybind11-dev and python3-dev are present (scripts/setup installs them). It goes to
+# build/<preset>/python/ (importable from there: the tests set PYTHONPATH) and is installed to
+# PANTILT_PYTHON_INSTALL_DIR, a folder of the prefix that the interpreter searches.
+#
+# The interpreter is PANTILT_PYTHON3 (Debian's, top-level CMakeLists.txt) unless
+# Python3_EXECUTABLE says otherwise.
+if(NOT Python3_EXECUTABLE AND PANTILT_PYTHON3)
+  set(Python3_EXECUTABLE ${PANTILT_PYTHON3})
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module)
+if(Python3_FOUND)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.10 CONFIG QUIET)
+endif()
+if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+  message(STATUS "pantilt: no Python module (needs pybind11-dev and python3-dev)")
+  return()
+endif()
+
+pybind11_add_module(pantilt_python module.cpp core.cpp io.cpp calib.cpp device.cpp sim.cpp)
+set_target_properties(pantilt_python PROPERTIES OUTPUT_NAME pantilt LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
+target_link_libraries(pantilt_python PRIVATE pantilt_core pantilt_io pantilt_calib pantilt_pipeline pantilt_device
+                                             pantilt_sim pantilt_render)
+
+# Debian's python3 searches <prefix>/lib/python3.X/dist-packages for prefix /usr/local; other
+# Pythons <prefix>/lib/python3.X/site-packages.
+set(site site-packages)
+if(Python3_SITEARCH MATCHES "dist-packages")
+  set(site dist-packages)
+endif()
+set(PANTILT_PYTHON_INSTALL_DIR lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/${site}
+    CACHE STRING "Where `cmake --install` puts the Python module, relative to the prefix (or absolute)")
+install(TARGETS pantilt_python LIBRARY DESTINATION ${PANTILT_PYTHON_INSTALL_DIR})

@@ -1,0 +1,177 @@
+// Calibrating in Python: calibrate_dataset() with every option pt_calibrate has (the same names
+// and defaults: pipeline::DatasetChoices), and its result with the 1-sigma uncertainties, the
+// residuals and the servo samples. The fit runs without the GIL.
+#include <pybind11/eigen.h>
+#include <pybind11/functional.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <ctime>
+#include <mutex>
+
+#include "bindings.hpp"
+#include "pantilt/calib/calibrate.hpp"
+#include "pantilt/pipeline/calibrate_dataset.hpp"
+#include "pantilt/version.hpp"
+
+namespace py = pybind11;
+using namespace py::literals;
+
+namespace pantilt::python {
+
+namespace {
+
+std::string now_utc() {
+  const std::time_t t = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&t, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return text;
+}
+
+/// A Python progress callback called from the frame search's threads: each call takes the GIL;
+/// the first exception it raises is kept (later calls are skipped) and raised after the fit.
+struct Progress {
+  py::object callback;
+  std::mutex mutex;
+  std::exception_ptr failure;
+
+  void operator()(int done, int total) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (failure) return;
+    py::gil_scoped_acquire gil;
+    try {
+      callback(done, total);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+  }
+};
+
+}  // namespace
+
+void bind_calib(py::module_& m) {
+  py::class_<calib::JointUncertainty>(m, "JointUncertainty", "One joint's 1-sigma uncertainties.")
+      .def_readonly("direction_deg", &calib::JointUncertainty::direction_deg)
+      .def_readonly("point_mm", &calib::JointUncertainty::point_mm, "Of the axis' point nearest the origin.")
+      .def_readonly("gain_pct", &calib::JointUncertainty::gain_pct, "Of the servo gain, relative (%).")
+      .def_readonly("bend_deg", &calib::JointUncertainty::bend_deg, "The map's largest bend from its tangent at rest.")
+      .def_readonly("bend_sigma_deg", &calib::JointUncertainty::bend_sigma_deg);
+  py::class_<calib::CameraUncertainty>(m, "CameraUncertainty", "The intrinsics' 1-sigma when the fit refined them.")
+      .def_readonly("fx_px", &calib::CameraUncertainty::fx_px)
+      .def_readonly("fy_px", &calib::CameraUncertainty::fy_px)
+      .def_readonly("cx_px", &calib::CameraUncertainty::cx_px)
+      .def_readonly("cy_px", &calib::CameraUncertainty::cy_px)
+      .def_readonly("distortion", &calib::CameraUncertainty::distortion, "k1, k2, p1, p2, k3 (0 when held).");
+  py::class_<calib::FrameResidual>(m, "FrameResidual", "One frame's residuals against the fitted rig.")
+      .def_readonly("frame", &calib::FrameResidual::frame)
+      .def_readonly("rms_mm", &calib::FrameResidual::rms_mm)
+      .def_readonly("outliers", &calib::FrameResidual::outliers)
+      .def_readonly("corner_mm", &calib::FrameResidual::corner_mm, "Each corner's |measured - model| (mm).")
+      .def_readonly("corner_seen_px", &calib::FrameResidual::corner_seen_px)
+      .def_readonly("corner_residual_px", &calib::FrameResidual::corner_residual_px);
+  py::class_<calib::ServoSample>(m, "ServoSample",
+                                 "A servo move as the fit recovered it: its pulse, the angle recovered and its\n"
+                                 "residual from the fitted map.")
+      .def_readonly("pulse_us", &calib::ServoSample::pulse_us)
+      .def_readonly("approach", &calib::ServoSample::approach, "+1 arrived from below, -1 from above.")
+      .def_readonly("station", &calib::ServoSample::station)
+      .def_readonly("angle_rad", &calib::ServoSample::angle_rad)
+      .def_readonly("residual_rad", &calib::ServoSample::residual_rad);
+  py::class_<calib::Result>(m, "CalibrationResult", "The fitted rig, its uncertainties and residuals.")
+      .def_readonly("model", &calib::Result::model)
+      .def_readonly("pan", &calib::Result::pan)
+      .def_readonly("tilt", &calib::Result::tilt)
+      .def_property_readonly("method", [](const calib::Result& r) { return std::string(calib::to_string(r.method)); })
+      .def_readonly("frames_used", &calib::Result::frames_used)
+      .def_readonly("corners_used", &calib::Result::corners_used)
+      .def_readonly("outlier_corners", &calib::Result::outlier_corners)
+      .def_readonly("outlier_frames", &calib::Result::outlier_frames)
+      .def_readonly("rms_residual_mm", &calib::Result::rms_residual_mm)
+      .def_readonly("rms_residual_px", &calib::Result::rms_residual_px, "bundle: the corners' pixel residuals.")
+      .def_readonly("camera", &calib::Result::camera, "CameraUncertainty when the fit refined the intrinsics, else None.")
+      .def_readonly("reduced_chi_square", &calib::Result::reduced_chi_square)
+      .def_readonly("warnings", &calib::Result::warnings)
+      .def_readonly("frames", &calib::Result::frames, "A FrameResidual per frame used.")
+      .def_property_readonly("pan_samples", [](const calib::Result& r) { return r.servo_samples[0]; })
+      .def_property_readonly("tilt_samples", [](const calib::Result& r) { return r.servo_samples[1]; })
+      .def_readonly("iterations", &calib::Result::iterations);
+
+  py::class_<pipeline::DatasetCalibration>(m, "DatasetCalibration",
+                                           "calibrate_dataset(): the dataset read, where its corners came from, and\n"
+                                           "the result.")
+      .def_readonly("dataset", &pipeline::DatasetCalibration::dataset)
+      .def_property_readonly("result", [](const pipeline::DatasetCalibration& c) { return c.result; })
+      .def_property_readonly("model", [](const pipeline::DatasetCalibration& c) { return c.result.model; },
+                             "result.model: the calibrated rig.")
+      .def_property_readonly("source", [](const pipeline::DatasetCalibration& c) { return c.input.source; },
+                             "Where the corners came from, as pt_calibrate prints it.")
+      .def_property_readonly("camera_source", [](const pipeline::DatasetCalibration& c) { return c.input.camera_source; })
+      .def(
+          "calibration",
+          [](const pipeline::DatasetCalibration& c, const std::string& tool, const std::optional<std::string>& date) {
+            return pipeline::calibration_record(c, tool, date ? *date : now_utc());
+          },
+          "tool"_a = std::string("pantilt (Python) ") + kVersion, "date_utc"_a = py::none(),
+          "The calibration file's content (write_calibration() writes it), as pt_calibrate records it;\n"
+          "date_utc defaults to now.");
+
+  const pipeline::DatasetChoices defaults;
+  m.def(
+      "calibrate_dataset",
+      [](const std::filesystem::path& directory, const std::string& method, const std::string& intrinsics,
+         const std::string& servo_maps, const std::string& noise, double pixel_sigma_px, double sigma_mm,
+         const std::string& mode, bool corners_only, const std::optional<std::filesystem::path>& camera_file,
+         unsigned threads, const py::object& progress) {
+        pipeline::DatasetChoices choices;
+        choices.method = method;
+        choices.intrinsics = intrinsics;
+        choices.servo_maps = servo_maps;
+        choices.noise = noise;
+        choices.pixel_sigma_px = pixel_sigma_px;
+        choices.sigma_mm = sigma_mm;
+        choices.mode = mode;
+        choices.corners_only = corners_only;
+        if (camera_file) choices.camera_file = camera_file->string();
+        choices.threads = threads;
+        pipeline::DatasetOptions options = pipeline::dataset_options(choices);
+        auto reporter = std::make_shared<Progress>();
+        if (!progress.is_none()) {
+          reporter->callback = progress;
+          options.progress = [reporter](int done, int total) { (*reporter)(done, total); };
+        }
+        std::vector<std::string> warnings;
+        options.warning = [&warnings](const std::string& warning) { warnings.push_back(warning); };
+        std::optional<pipeline::DatasetCalibration> calibrated;
+        {
+          py::gil_scoped_release release;
+          calibrated = pipeline::calibrate_dataset(directory, options);
+        }
+        if (reporter->failure) std::rethrow_exception(reporter->failure);
+        const py::object warn = py::module_::import("warnings").attr("warn");
+        for (const std::string& warning : warnings) warn(warning, py::handle(PyExc_RuntimeWarning));
+        for (const std::string& warning : calibrated->result.warnings) warn(warning, py::handle(PyExc_RuntimeWarning));
+        return std::move(*calibrated);
+      },
+      "directory"_a, "method"_a = defaults.method, "intrinsics"_a = defaults.intrinsics,
+      "servo_maps"_a = defaults.servo_maps, "noise"_a = defaults.noise, "pixel_sigma_px"_a = defaults.pixel_sigma_px,
+      "sigma_mm"_a = defaults.sigma_mm, "mode"_a = defaults.mode, "corners_only"_a = defaults.corners_only,
+      "camera_file"_a = py::none(), "threads"_a = defaults.threads, "progress"_a = py::none(),
+      "Calibrates both axes and both servo maps from a dataset directory, as pt_calibrate --dataset\n"
+      "does (docs/calibration.md), with the same options:\n"
+      "  method      auto (bundle for images, rigid for corners.csv), bundle, rigid, refined, joint, linear\n"
+      "  intrinsics  auto, fixed, refine (bundle), estimate\n"
+      "  servo_maps  curve (bent where the moves show it) or line\n"
+      "  noise       auto, rgbd or isotropic (pixel_sigma_px, sigma_mm)\n"
+      "  mode        images: auto, rgbd (depth) or rgb (PnP); corners_only: corners.csv even with images\n"
+      "  camera_file intrinsics from an OpenCV or ROS camera file instead of rig.yaml's\n"
+      "  threads     frames searched in parallel (0: one per core)\n"
+      "  progress    called as progress(done, total) while the frames are searched\n"
+      "Warnings (skipped frames, extrapolated maps) are issued as RuntimeWarning. Returns a\n"
+      "DatasetCalibration: .model, .result (uncertainties, residuals), .calibration() for\n"
+      "write_calibration(). Raises InputError or FileError naming the file, line and field.");
+}
+
+}  // namespace pantilt::python

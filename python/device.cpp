@@ -1,0 +1,80 @@
+// The serial link to the board in Python: open_serial_link() and the ServoLink it returns
+// (move, status, limits, wait_until_settled). Every call that talks to the board runs without
+// the GIL; a failure raises DeviceError with the library's message.
+#include <pybind11/pybind11.h>
+
+#include "bindings.hpp"
+#include "pantilt/device/servo_link.hpp"
+#include "pantilt/io/number_format.hpp"
+
+namespace py = pybind11;
+using namespace py::literals;
+
+namespace pantilt::python {
+
+void bind_device(py::module_& m) {
+  using device::ServoLimits;
+  using device::ServoStatus;
+  py::class_<ServoStatus>(m, "ServoStatus", "The board's report (S): where the pulses are and where they are going.")
+      .def_readonly("pan_us", &ServoStatus::pan_us, "The pan pulse now (us); it slews toward target_pan_us.")
+      .def_readonly("tilt_us", &ServoStatus::tilt_us)
+      .def_readonly("target_pan_us", &ServoStatus::target_pan_us)
+      .def_readonly("target_tilt_us", &ServoStatus::target_tilt_us)
+      .def_readonly("settled", &ServoStatus::settled, "Both pulses reached their targets.")
+      .def_readonly("attached", &ServoStatus::attached, "The pulses are output (false after detach).")
+      .def("__repr__", [](const ServoStatus& s) {
+        return "ServoStatus(pan_us=" + io::shortest_decimal(s.pan_us) + ", tilt_us=" + io::shortest_decimal(s.tilt_us) +
+               ", settled=" + (s.settled ? "True" : "False") + ")";
+      });
+  py::class_<ServoLimits>(m, "ServoLimits", "The pulse limits the firmware enforces (its EEPROM), us.")
+      .def_readonly("pan_min_us", &ServoLimits::pan_min_us)
+      .def_readonly("pan_max_us", &ServoLimits::pan_max_us)
+      .def_readonly("tilt_min_us", &ServoLimits::tilt_min_us)
+      .def_readonly("tilt_max_us", &ServoLimits::tilt_max_us);
+  // The link (a unique_ptr) is held for Python: close() releases the port early, and a closed
+  // link refuses further calls.
+  struct Holder {
+    std::unique_ptr<device::ServoLink> link;
+    device::ServoLink& get() {
+      if (!link) throw device::DeviceError("the serial link is closed");
+      return *link;
+    }
+  };
+  py::class_<Holder>(m, "ServoLink",
+                     "The link to the pantilt firmware (docs/protocol.md): checksummed commands, resends on a\n"
+                     "lost or corrupted reply. Open with open_serial_link(); close with close() or `with`.")
+      .def("move", [](Holder& h, double pan, double tilt) { h.get().move(pan, tilt); }, "pan_us"_a, "tilt_us"_a,
+           py::call_guard<py::gil_scoped_release>(),
+           "Commands both servos (rounded to the firmware's 0.5 us step); raises DeviceError when the\n"
+           "board refuses (outside its limits) or does not answer.")
+      .def("status", [](Holder& h) { return h.get().status(); }, py::call_guard<py::gil_scoped_release>(),
+           "The board's ServoStatus.")
+      .def("limits", [](Holder& h) { return h.get().limits(); }, py::call_guard<py::gil_scoped_release>(),
+           "The board's ServoLimits.")
+      .def("wait_until_settled", [](Holder& h, double timeout_s) { return h.get().wait_until_settled(timeout_s); },
+           "timeout_s"_a = 5.0, py::call_guard<py::gil_scoped_release>(),
+           "Polls the status until both servos reached their targets; DeviceError after timeout_s.")
+      .def_property_readonly("firmware", [](Holder& h) { return h.get().firmware(); }, "The firmware's name and version.")
+      .def("close", [](Holder& h) { h.link.reset(); }, py::call_guard<py::gil_scoped_release>(),
+           "Releases the port; later calls raise DeviceError.")
+      .def("__enter__", [](py::object self) { return self; })
+      .def("__exit__", [](Holder& h, const py::args&) { h.link.reset(); });
+
+  m.def(
+      "open_serial_link",
+      [](const std::string& port, double banner_timeout_s, double reply_timeout_s, int attempts) {
+        device::SerialOptions options;
+        options.banner_timeout_s = banner_timeout_s;
+        options.reply_timeout_s = reply_timeout_s;
+        options.attempts = attempts;
+        return Holder{device::open_serial_link(port, options)};
+      },
+      "port"_a, "banner_timeout_s"_a = device::SerialOptions{}.banner_timeout_s,
+      "reply_timeout_s"_a = device::SerialOptions{}.reply_timeout_s, "attempts"_a = device::SerialOptions{}.attempts,
+      py::call_guard<py::gil_scoped_release>(),
+      "Opens the board's serial port (115200 baud; pt_fwsim's pty too), waits for its banner (opening\n"
+      "resets an Uno) and checks it is the pantilt firmware. Raises DeviceError: no such port,\n"
+      "permission denied (with the group to join), not this firmware, no reply.");
+}
+
+}  // namespace pantilt::python

@@ -1,0 +1,87 @@
+"""The model and the aim in Python: the same numbers as the C++ tools, to the last digit."""
+import math
+
+import numpy as np
+import pytest
+
+import pantilt
+from conftest import pt_aim_json
+
+
+def turn(direction, point, angle):
+    """A(q) = T(p) R(n, q) T(-p), written here from Rodrigues' formula, not pantilt's."""
+    n = np.asarray(direction) / np.linalg.norm(direction)
+    k = np.array([[0, -n[2], n[1]], [n[2], 0, -n[0]], [-n[1], n[0], 0]])
+    r = np.eye(3) + math.sin(angle) * k + (1 - math.cos(angle)) * k @ k
+    a = np.eye(4)
+    a[:3, :3] = r
+    a[:3, 3] = point - r @ point
+    return a
+
+
+def test_world_T_camera_is_the_two_turns_over_random_rigs():
+    rng = np.random.default_rng(7)
+    for seed in range(20):
+        model = pantilt.random_model(seed)
+        for _ in range(10):
+            pan = rng.uniform(model.pan_servo.min_rad, model.pan_servo.max_rad)
+            tilt = rng.uniform(model.tilt_servo.min_rad, model.tilt_servo.max_rad)
+            expected = turn(model.pan_axis.direction, model.pan_axis.point, pan) @ turn(
+                model.tilt_axis.direction, model.tilt_axis.point, tilt)
+            got = model.world_T_camera(pan, tilt)
+            assert got.shape == (4, 4)
+            np.testing.assert_allclose(got, expected, rtol=0, atol=1e-12)
+            point = rng.normal(size=3)
+            np.testing.assert_allclose(model.world_from_camera(point, pan, tilt), (got @ np.append(point, 1))[:3],
+                                       rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("arguments", [
+    dict(target=[0.4, -0.3, 2.0]),
+    dict(target=[-0.7, 0.2, 1.5], pixel=[200.0, 900.0]),
+    dict(target=[0.1, 0.1, 3.0], solver="jacobian-transpose"),
+    dict(target=[0.3, -0.1, 2.5], solver="ideal"),
+    dict(target=[20.0, 0.0, 0.1]),  # beyond the pan limits
+    dict(target=[0.0768558473789762, -0.004986653171817401, 0.021781850316754114]),  # on the pan axis: unreachable
+    dict(target=[0.0, 0.0, 0.0]),  # the optical centre at rest
+])
+def test_aim_equals_pt_aim_to_the_last_digit(paper_calibration, arguments):
+    model = pantilt.read_calibration(paper_calibration).model
+    options = ["--target=" + ",".join(repr(v) for v in arguments["target"])]
+    if "pixel" in arguments:
+        options.append("--pixel=" + ",".join(repr(v) for v in arguments["pixel"]))
+    options += ["--solver", arguments.get("solver", "newton")]
+    expected = pt_aim_json(paper_calibration, *options)
+    got = pantilt.aim(model, arguments["target"], pixel=arguments.get("pixel"), solver=arguments.get("solver", "newton"))
+    assert got.status == expected["status"]
+    assert got.message == expected.get("message", "")
+    if expected["status"] == "ok":
+        for field in ("pan_rad", "tilt_rad", "pan_us", "tilt_us", "range_m", "residual_m", "iterations"):
+            assert getattr(got, field) == expected[field], field
+
+
+def test_aim_from_a_pose_chooses_the_nearest_solution_and_takes_pairs_or_joint_angles(paper_calibration):
+    model = pantilt.read_calibration(paper_calibration).model
+    target = [0.4, -0.3, 2.0]
+    by_pair = pantilt.aim(model, target, from_=(0.1, -0.05))
+    by_angles = pantilt.aim(model, target, from_=pantilt.JointAngles(0.1, -0.05))
+    assert (by_pair.pan_rad, by_pair.tilt_rad) == (by_angles.pan_rad, by_angles.tilt_rad)
+    seen = model.camera_from_world(target, by_pair.pan_rad, by_pair.tilt_rad)
+    assert math.hypot(seen[0], seen[1]) < 1e-9
+
+
+def test_bad_input_raises_input_error_with_the_library_message(paper_calibration):
+    model = pantilt.read_calibration(paper_calibration).model
+    with pytest.raises(pantilt.InputError, match="solver must be newton, jacobian-transpose or ideal, not 'fast'"):
+        pantilt.aim(model, [0, 0, 2], solver="fast")
+    with pytest.raises(ValueError, match="ServoMap"):
+        pantilt.ServoMap(1500, -1.0, 500, 2500)
+    with pytest.raises(pantilt.Error, match="RotationAxis: the direction must be finite and non-zero"):
+        pantilt.RotationAxis([0, 0, 0], [0, 0, 0])
+
+
+def test_the_module_documents_itself():
+    assert "solver" in pantilt.aim.__doc__ and "from_" in pantilt.aim.__doc__
+    for name in ("RotationAxis", "ServoMap", "PinholeCamera", "PanTiltModel", "read_calibration",
+                 "calibrate_dataset", "open_serial_link", "write_dataset", "format_urdf"):
+        assert getattr(pantilt, name).__doc__, name
