@@ -18,7 +18,9 @@ if(NOT Python3_FOUND OR NOT pybind11_FOUND)
   return()
 endif()
 
-pybind11_add_module(pantilt_python module.cpp core.cpp io.cpp calib.cpp device.cpp sim.cpp)
+# NO_EXTRAS: no link-time optimisation (a serial link step of the whole module: slower builds
+# for glue code).
+pybind11_add_module(pantilt_python NO_EXTRAS module.cpp core.cpp io.cpp calib.cpp device.cpp sim.cpp)
 set_target_properties(pantilt_python PROPERTIES OUTPUT_NAME pantilt LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
 target_link_libraries(pantilt_python PRIVATE pantilt_core pantilt_io pantilt_calib pantilt_pipeline pantilt_device
                                              pantilt_sim pantilt_render)

@@ -7,7 +7,6 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
-#include <ctime>
 #include <mutex>
 
 #include "bindings.hpp"
@@ -21,15 +20,6 @@ using namespace py::literals;
 namespace pantilt::python {
 
 namespace {
-
-std::string now_utc() {
-  const std::time_t t = std::time(nullptr);
-  std::tm utc{};
-  gmtime_r(&t, &utc);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  return text;
-}
 
 /// A Python progress callback called from the frame search's threads: each call takes the GIL;
 /// the first exception it raises is kept (later calls are skipped) and raised after the fit.
@@ -112,7 +102,7 @@ void bind_calib(py::module_& m) {
       .def(
           "calibration",
           [](const pipeline::DatasetCalibration& c, const std::string& tool, const std::optional<std::string>& date) {
-            return pipeline::calibration_record(c, tool, date ? *date : now_utc());
+            return pipeline::calibration_record(c, tool, date ? *date : io::utc_timestamp());
           },
           "tool"_a = std::string("pantilt (Python) ") + kVersion, "date_utc"_a = py::none(),
           "The calibration file's content (write_calibration() writes it), as pt_calibrate records it;\n"

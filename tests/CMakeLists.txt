@@ -147,17 +147,19 @@ if(TARGET pantilt_python AND PANTILT_BUILD_APPS)
     PANTILT_APPS=${PROJECT_BINARY_DIR}/apps
     PANTILT_BUILD_DIR=${PROJECT_BINARY_DIR}
     PANTILT_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+    PYTHONDONTWRITEBYTECODE=1
     PANTILT_FIRMWARE_ELF=$<$<TARGET_EXISTS:pt_fwsim>:${PANTILT_FIRMWARE_ELF}>)
   if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=address")
     execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan OUTPUT_STRIP_TRAILING_WHITESPACE)
     execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE ubsan OUTPUT_STRIP_TRAILING_WHITESPACE)
     list(APPEND python_environment LD_PRELOAD=${asan}:${ubsan} ASAN_OPTIONS=detect_leaks=0)
   endif()
-  foreach(suite core io calibrate sim_device examples)
+  foreach(suite core io calibrate calibrate_images sim_device examples)
     add_test(NAME Python.${suite}
       COMMAND ${PANTILT_PYTHON3} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/module/test_${suite}.py)
     set_tests_properties(Python.${suite} PROPERTIES ENVIRONMENT "${python_environment}")
   endforeach()
+  set_tests_properties(Python.calibrate_images PROPERTIES LABELS slow)
   add_dependencies(pantilt_python pt_aim pt_sim pt_calibrate)
 endif()
 
@@ -276,7 +278,7 @@ if(TARGET pantilt_fwsim)
     target_compile_definitions(pt_fwsim_test PRIVATE PT_FWSIM_PATH="$<TARGET_FILE:pt_fwsim>"
       PT_FIRMWARE_ELF="${PANTILT_FIRMWARE_ELF}")
     add_dependencies(pt_fwsim_test pt_fwsim pantilt_firmware)
-    pantilt_add_test(pt_aim_device_test SOURCES apps/pt_aim_device_test.cpp)
+    pantilt_add_test(pt_aim_device_test SOURCES apps/pt_aim_device_test.cpp LIBRARIES pantilt::device)
     target_compile_definitions(pt_aim_device_test PRIVATE PT_FWSIM_PATH="$<TARGET_FILE:pt_fwsim>"
       PT_AIM_PATH="$<TARGET_FILE:pt_aim>" PT_FIRMWARE_ELF="${PANTILT_FIRMWARE_ELF}"
       PANTILT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

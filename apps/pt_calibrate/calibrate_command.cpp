@@ -5,7 +5,6 @@
 
 #include <unistd.h>
 
-#include <ctime>
 #include <opencv2/imgcodecs.hpp>
 #include <ostream>
 
@@ -23,15 +22,6 @@
 
 namespace pantilt::apps {
 namespace {
-
-std::string now_utc() {
-  const std::time_t t = std::time(nullptr);
-  std::tm utc{};
-  gmtime_r(&t, &utc);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  return text;
-}
 
 pipeline::DatasetOptions dataset_options(const CalibrateCommand& command, std::ostream& err) {
   pipeline::DatasetOptions options = pipeline::dataset_options(command.choices);
@@ -70,7 +60,7 @@ int run_calibrate(const CalibrateCommand& given, std::ostream& out, std::ostream
     const std::string text = input.source + "\n" + report::format_summary(calibrated.result, input.input);
     const std::string urdf = command.urdf.empty() ? "" : io::format_urdf(calibrated.result.model, command.urdf_options);
     io::write_calibration(command.out,
-                          pipeline::calibration_record(calibrated, std::string("pt_calibrate (pantilt) ") + kVersion, now_utc()));
+                          pipeline::calibration_record(calibrated, std::string("pt_calibrate (pantilt) ") + kVersion, io::utc_timestamp()));
     if (!command.report.empty()) io::write_file_atomically(command.report, text);
     if (!command.save_corners.empty()) io::write_file_atomically(command.save_corners, io::format_corners(input.corners));
     if (!command.urdf.empty()) io::write_file_atomically(command.urdf, urdf);

@@ -18,7 +18,7 @@
 static pantilt_fw::State state;
 static pantilt_fw::LineAssembler assembler;
 static volatile uint8_t frames_elapsed = 0;  // counted by the overflow interrupt, consumed by loop()
-static char reply[96];
+static char reply[pantilt_fw::kReplyMax];
 
 static void send_line(const char* line) {
   Serial.print(line);
@@ -34,7 +34,23 @@ static void write_widths() {
   SREG = sreg;
 }
 
+/// Timer1's count, read with interrupts off (16-bit registers share a temporary byte).
+static uint16_t timer1_count() {
+  const uint8_t sreg = SREG;
+  cli();
+  const uint16_t count = TCNT1;
+  SREG = sreg;
+  return count;
+}
+
+/// Connects or disconnects the outputs only between pulses: a pulse starts at the frame's
+/// BOTTOM and ends at its compare match (2.5 ms at most), so switching mid-pulse would make a
+/// runt pulse, shorter than the limits. Waits at most the 2.5 ms of a pulse.
 static void set_attached(bool attached) {
+  for (;;) {
+    const uint16_t count = timer1_count();
+    if (count > pantilt_fw::kHardMaxHalfUs + 16 && count < 39900) break;
+  }
   if (attached) {
     TCCR1A |= _BV(COM1A1) | _BV(COM1B1);
   } else {
@@ -91,16 +107,27 @@ void setup() {
 }
 
 void loop() {
-  while (Serial.available() > 0) {
+  // At most one line a pass, so that the frames and the watchdog are served however fast the
+  // host writes (a flood of lines must never reset the board).
+  if (Serial.available() >= SERIAL_RX_BUFFER_SIZE - 1) {
+    // The receive buffer is full: characters arriving now are lost (it keeps the oldest).
+    // Drop what it holds and the line under way; the next line end is answered error:8.
+    assembler.mark_gap();
+    while (Serial.available() > 0) Serial.read();
+  }
+  for (uint8_t n = 0; n <= pantilt_fw::kLineMax + 2 && Serial.available() > 0; ++n) {
     const pantilt_fw::LineAssembler::Event event = assembler.feed(char(Serial.read()));
     if (event == pantilt_fw::LineAssembler::kLine) {
       const bool was_attached = state.attached;
       pantilt_fw::handle_line(state, assembler.line(), reply, sizeof reply);
       send_line(reply);
       if (state.attached != was_attached) set_attached(state.attached);
-    } else if (event == pantilt_fw::LineAssembler::kOverflow) {
-      pantilt_fw::overflow_reply(reply, sizeof reply);
+      break;
+    }
+    if (event != pantilt_fw::LineAssembler::kNone) {
+      pantilt_fw::refusal_reply(event, reply, sizeof reply);
       send_line(reply);
+      break;
     }
   }
   uint8_t frames;

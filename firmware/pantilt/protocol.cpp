@@ -194,33 +194,62 @@ void step_frame(State& state) {
 
 LineAssembler::Event LineAssembler::feed(char c) {
   if (c == '\r' || c == '\n') {
-    const bool overflowed = discarding_;
-    const bool empty = length_ == 0;
+    const Event refusal = refusal_;
+    const bool empty = !seen_;
     buffer_[length_] = '\0';
     length_ = 0;
-    discarding_ = false;
-    if (overflowed) return kOverflow;
-    return empty ? kNone : kLine;
+    seen_ = false;
+    // Empty lines are skipped; a gap before one (a CRLF's LF) still refuses the next line.
+    if (empty) return kNone;
+    refusal_ = kNone;
+    return refusal != kNone ? refusal : kLine;
   }
-  if (discarding_) return kNone;
-  if (length_ == kLineMax) {
-    discarding_ = true;  // the rest of this line is dropped; its end reports the overflow
-    return kNone;
+  seen_ = true;
+  if (refusal_ != kNone) return kNone;  // the rest of a refused line is dropped
+  const unsigned char byte = static_cast<unsigned char>(c);
+  if ((byte < 0x20 && c != '\t') || byte > 0x7E) {
+    refusal_ = kBadByte;
+  } else if (length_ == kLineMax) {
+    refusal_ = kOverflow;
+  } else {
+    buffer_[length_++] = c;
   }
-  buffer_[length_++] = c;
   return kNone;
 }
 
-void overflow_reply(char* buffer, size_t size) {
+void refusal_reply(LineAssembler::Event event, char* buffer, size_t size) {
   Reply reply(buffer, size);
-  error(reply, kLineTooLong, "line too long (64 characters at most); nothing done");
+  if (event == LineAssembler::kBadByte) {
+    error(reply, kBadByte, "a byte outside printable ASCII in the line; nothing done");
+  } else if (event == LineAssembler::kInputLost) {
+    error(reply, kInputLost, "input lost (receive buffer full: wait for each reply); line dropped");
+  } else {
+    error(reply, kLineTooLong, "line too long (64 characters at most); nothing done");
+  }
 }
 
 void banner(char* buffer, size_t size) {
   Reply reply(buffer, size);
-  reply.text("pantilt-fw " PANTILT_FW_VERSION " ready");
+  reply.text("pantilt-fw " PANTILT_FW_VERSION " ready (? for help)");
   reply.finish();
 }
+
+namespace {
+
+/// The command word at p (up to a space or the end), upper-cased, is `word`.
+bool is_word(const char* p, const char* word) {
+  for (; *word != '\0'; ++p, ++word) {
+    const char c = (*p >= 'a' && *p <= 'z') ? char(*p - 'a' + 'A') : *p;
+    if (c != *word) return false;
+  }
+  return *p == '\0' || is_space(*p);
+}
+
+const char kHelp[] =
+    "ok ? M PAN TILT (us, 0.5 steps) | S: PAN TILT TARGET_PAN TARGET_TILT settled|moving attached|detached | "
+    "L [PMIN PMAX TMIN TMAX] | R [US_PER_FRAME] | A | D | V | HANG-WATCHDOG";
+
+}  // namespace
 
 void handle_line(State& state, const char* line, char* buffer, size_t size) {
   Reply reply(buffer, size);
@@ -252,10 +281,25 @@ void handle_line(State& state, const char* line, char* buffer, size_t size) {
   command_line[n] = '\0';
   const char* p = command_line;
   while (is_space(*p)) ++p;
+  if (*p == '\0') return error(reply, kUnknownCommand, "empty command");
+  // Words first: help (also `?` and `H`, so a person typing h gets it), and the hang that
+  // tests the watchdog, spelt out so that nobody resets the board by accident.
+  static const char* const kWords[] = {"?", "H", "HELP", "HANG-WATCHDOG"};
+  for (const char* word : kWords) {
+    if (!is_word(p, word)) continue;
+    for (const char* w = word; *w != '\0'; ++w) ++p;
+    if (!at_end(p)) return error(reply, kBadArgument, "help and HANG-WATCHDOG take no arguments");
+    if (word[0] == 'H' && word[1] == 'A') {
+      state.hang_requested = true;
+      reply.text("ok HANG-WATCHDOG (the watchdog resets the board)");
+    } else {
+      reply.text(kHelp);
+    }
+    return reply.finish();
+  }
   const char command = (*p >= 'a' && *p <= 'z') ? char(*p - 'a' + 'A') : *p;
-  if (command == '\0') return error(reply, kUnknownCommand, "empty command");
   ++p;
-  if (*p != '\0' && !is_space(*p)) return error(reply, kUnknownCommand, "unknown command (M S L R A D V H)");
+  if (*p != '\0' && !is_space(*p)) return error(reply, kUnknownCommand, "unknown command (? for help)");
   Settings& settings = state.settings;
   switch (command) {
     case 'M': {
@@ -329,13 +373,8 @@ void handle_line(State& state, const char* line, char* buffer, size_t size) {
       if (!at_end(p)) return error(reply, kBadArgument, "V takes no arguments");
       reply.text("ok V pantilt-fw " PANTILT_FW_VERSION);
       return reply.finish();
-    case 'H':
-      if (!at_end(p)) return error(reply, kBadArgument, "H takes no arguments");
-      state.hang_requested = true;
-      reply.text("ok H (the watchdog resets the board)");
-      return reply.finish();
     default:
-      return error(reply, kUnknownCommand, "unknown command (M S L R A D V H)");
+      return error(reply, kUnknownCommand, "unknown command (? for help)");
   }
 }
 

@@ -9,7 +9,7 @@
 
 namespace pantilt_fw {
 
-#define PANTILT_FW_VERSION "1.0.0"
+#define PANTILT_FW_VERSION "1.1.0"
 
 constexpr uint8_t kLineMax = 64;                   // characters of a line, without its end
 constexpr uint16_t kHardMinHalfUs = 1000;          // 500 us: no hobby servo goes further
@@ -25,6 +25,8 @@ enum Status : uint8_t {
   kBadChecksum = 4,
   kLineTooLong = 5,
   kBadLimits = 6,
+  kBadByte = 7,    // a byte outside printable ASCII (NUL, control, 8-bit) in the line
+  kInputLost = 8,  // the receive buffer overflowed: bytes of this line may be missing
 };
 
 enum Joint : uint8_t { kPan = 0, kTilt = 1 };
@@ -56,7 +58,7 @@ struct State {
   uint16_t current_half_us[2];
   bool attached;
   bool settings_changed;  // the sketch saves them to EEPROM and clears this
-  bool hang_requested;    // `H`: the sketch stops feeding the watchdog
+  bool hang_requested;    // `HANG-WATCHDOG`: the sketch stops feeding the watchdog
 };
 
 /// Parked at the middle of each joint's limits, outputs attached.
@@ -66,17 +68,23 @@ void init_state(State& state, const Settings& settings);
 void step_frame(State& state);
 
 /// Character-at-a-time line assembly with a fixed buffer. CR, LF or CRLF end a line; empty
-/// lines are skipped; a line longer than kLineMax is discarded to its end and reported.
+/// lines are skipped. A line is refused whole (discarded to its end, then reported) when it
+/// is longer than kLineMax (kOverflow), holds a byte outside printable ASCII other than a tab
+/// (kBadByte: a NUL cannot cut it short), or spans a gap in the input (kInputLost).
 class LineAssembler {
  public:
-  enum Event : uint8_t { kNone, kLine, kOverflow };
+  enum Event : uint8_t { kNone, kLine, kOverflow, kBadByte, kInputLost };
   Event feed(char c);
+  /// Bytes may have been lost after the last one fed (the receive buffer was full): the line
+  /// under way, or the next one when none is, is refused.
+  void mark_gap() { refusal_ = kInputLost; }
   const char* line() const { return buffer_; }
 
  private:
   char buffer_[kLineMax + 1] = {0};
   uint8_t length_ = 0;
-  bool discarding_ = false;
+  bool seen_ = false;      // a byte other than a line end came since the last line end
+  Event refusal_ = kNone;  // kNone while the line is good
 };
 
 /// Runs one line and writes its one reply line (without the line end, with its `*HH`
@@ -84,11 +92,15 @@ class LineAssembler {
 /// in two hex digits; when it does, a mismatch is error 4 and nothing runs.
 void handle_line(State& state, const char* line, char* reply, size_t reply_size);
 
-/// The reply to an overlong line (error 5), with its checksum.
-void overflow_reply(char* reply, size_t reply_size);
+/// The reply to a line the assembler refused (its kOverflow, kBadByte or kInputLost: errors
+/// 5, 7 and 8), with its checksum.
+void refusal_reply(LineAssembler::Event event, char* reply, size_t reply_size);
 
-/// The boot banner line, with its checksum: "pantilt-fw 1.0.0 ready".
+/// The boot banner line, with its checksum: "pantilt-fw 1.1.0 ready (? for help)".
 void banner(char* reply, size_t reply_size);
+
+/// Replies fit in this (the help line is the longest).
+constexpr size_t kReplyMax = 192;
 
 }  // namespace pantilt_fw
 

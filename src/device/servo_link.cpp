@@ -95,28 +95,46 @@ class SerialLink : public ServoLink {
   }
 
   void move(double pan_us, double tilt_us) override {
-    const std::string reply = command("M " + pulse_text(pan_us) + " " + pulse_text(tilt_us));
+    const std::string pan = pulse_text(pan_us);
+    const std::string tilt = pulse_text(tilt_us);
+    const std::string reply = command("M " + pan + " " + tilt);
     if (reply.rfind("ok M ", 0) != 0) throw DeviceError(name_ + ": the board refused the move: " + reply);
+    // The board echoes what it will do: anything but the pulses sent is a board gone wrong.
+    const std::vector<std::string> fields = reply_fields(reply, "M", 2, "move");
+    if (fields[0] != pan || fields[1] != tilt) {
+      throw DeviceError(name_ + ": the board acknowledged other pulses than were sent (sent M " + pan + " " + tilt +
+                        ", it answered '" + reply + "')");
+    }
   }
 
   ServoStatus status() override {
     const std::string reply = command("S");
     const std::vector<std::string> fields = reply_fields(reply, "S", 6, "status");
     ServoStatus s;
-    s.pan_us = reply_number(fields[0], reply, "status");
-    s.tilt_us = reply_number(fields[1], reply, "status");
-    s.target_pan_us = reply_number(fields[2], reply, "status");
-    s.target_tilt_us = reply_number(fields[3], reply, "status");
+    s.pan_us = reply_pulse(fields[0], reply, "status");
+    s.tilt_us = reply_pulse(fields[1], reply, "status");
+    s.target_pan_us = reply_pulse(fields[2], reply, "status");
+    s.target_tilt_us = reply_pulse(fields[3], reply, "status");
+    if ((fields[4] != "settled" && fields[4] != "moving") || (fields[5] != "attached" && fields[5] != "detached")) {
+      throw DeviceError(name_ + ": a status reply that does not parse: '" + reply + "'");
+    }
     s.settled = fields[4] == "settled";
     s.attached = fields[5] == "attached";
+    if (s.settled && (s.pan_us != s.target_pan_us || s.tilt_us != s.target_tilt_us)) {
+      throw DeviceError(name_ + ": a status reply that says settled away from its targets: '" + reply + "'");
+    }
     return s;
   }
 
   ServoLimits limits() override {
     const std::string reply = command("L");
     const std::vector<std::string> fields = reply_fields(reply, "L", 4, "limits");
-    return {reply_number(fields[0], reply, "limits"), reply_number(fields[1], reply, "limits"),
-            reply_number(fields[2], reply, "limits"), reply_number(fields[3], reply, "limits")};
+    const ServoLimits limits{reply_pulse(fields[0], reply, "limits"), reply_pulse(fields[1], reply, "limits"),
+                             reply_pulse(fields[2], reply, "limits"), reply_pulse(fields[3], reply, "limits")};
+    if (!(limits.pan_min_us < limits.pan_max_us) || !(limits.tilt_min_us < limits.tilt_max_us)) {
+      throw DeviceError(name_ + ": a limits reply with a minimum not below its maximum: '" + reply + "'");
+    }
+    return limits;
   }
 
   ServoStatus wait_until_settled(double timeout_s) override {
@@ -161,11 +179,17 @@ class SerialLink : public ServoLink {
     return fields;
   }
 
-  double reply_number(const std::string& field, const std::string& reply, const char* what) const {
-    char* end = nullptr;
-    const double value = std::strtod(field.c_str(), &end);
-    if (end == field.c_str() || *end != '\0') {
-      throw DeviceError(name_ + ": a " + what + " reply that does not parse: '" + reply + "'");
+  /// A pulse as the firmware writes one: digits, then ".5" or nothing, within the firmware's
+  /// hard range 500..2500 us. Anything else (nan, inf, 1e3, a sign, a pulse no servo takes)
+  /// is a board gone wrong, not a number to use.
+  double reply_pulse(const std::string& field, const std::string& reply, const char* what) const {
+    const std::size_t end = field.find_first_not_of("0123456789");
+    const std::size_t whole = end == std::string::npos ? field.size() : end;
+    const bool form = whole >= 1 && whole <= 4 && (end == std::string::npos || field.substr(end) == ".5");
+    const double value = form ? std::strtod(field.c_str(), nullptr) : std::nan("");
+    if (!(value >= pantilt_fw::kHardMinHalfUs / 2.0 && value <= pantilt_fw::kHardMaxHalfUs / 2.0)) {
+      throw DeviceError(name_ + ": a " + what + " reply that does not parse: '" + reply + "' ('" + field +
+                        "' is not a pulse of 500..2500 us)");
     }
     return value;
   }

@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <ctime>
 #include <fstream>
 #include <sstream>
 
@@ -207,6 +208,15 @@ Calibration parse_calibration(const std::string& yaml_text, const std::string& s
     reader.fail(tilt["direction"], "tilt.direction", "is parallel to pan.direction; the two axes must differ");
   }
   return calibration;
+}
+
+std::string utc_timestamp() {
+  const std::time_t t = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&t, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return text;
 }
 
 Calibration read_calibration(const std::filesystem::path& path) {

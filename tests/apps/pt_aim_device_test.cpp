@@ -1,7 +1,8 @@
 // pt_aim with a board: pt_aim -> pty -> pt_fwsim (the real firmware ELF on simavr), the pulse
 // widths measured on the simulated pins equal to the pulses pt_aim computed within the 0.5 us
-// step; the clear errors; and through a relay that corrupts or drops 1 % of the bytes each
-// way, no wrong move is ever made and every command ends moved or reported as failed.
+// step; the clear errors; a scripted board whose replies are not what was commanded is a
+// device error; and through a relay that corrupts or drops 1 % of the bytes each way, no wrong
+// move is ever made and every command ends moved or reported as failed.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <pty.h>
@@ -15,11 +16,13 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <random>
 #include <regex>
 #include <string>
 #include <thread>
 
+#include "pantilt/device/servo_link.hpp"
 #include "support/fwsim_process.hpp"
 #include "support/run_tool.hpp"
 #include "support/temp_dir.hpp"
@@ -115,6 +118,103 @@ TEST(PtAimDevice, DeviceProblemsExitFourWithAClearMessage) {
   EXPECT_NE(silent.err.find("no valid reply"), std::string::npos) << silent.err;
   ::close(slave);
   ::close(master);
+}
+
+/// A board that answers as a script says: a pty whose other end prints the banner, answers V
+/// as the firmware does and every other line with `reply(text)` (checksums added and checked).
+class ScriptedBoard {
+ public:
+  explicit ScriptedBoard(std::function<std::string(const std::string&)> reply) : reply_(std::move(reply)) {
+    char name[256];
+    termios raw{};
+    cfmakeraw(&raw);
+    EXPECT_EQ(::openpty(&master_, &slave_, name, &raw, nullptr), 0);
+    path_ = name;
+    ::fcntl(master_, F_SETFL, ::fcntl(master_, F_GETFL) | O_NONBLOCK);
+    thread_ = std::thread([this] { run(); });
+  }
+  ~ScriptedBoard() {
+    stop_ = true;
+    thread_.join();
+    ::close(slave_);
+    ::close(master_);
+  }
+  const std::string& path() const { return path_; }
+
+ private:
+  void send(const std::string& text) {
+    const std::string line = device::with_checksum(text) + "\n";
+    if (::write(master_, line.data(), line.size()) < 0) return;
+  }
+  void run() {
+    send("pantilt-fw 1.1.0 ready (? for help)");
+    std::string pending;
+    while (!stop_) {
+      char c;
+      if (::read(master_, &c, 1) != 1) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        continue;
+      }
+      if (c != '\n') {
+        pending += c;
+        continue;
+      }
+      std::string text;
+      if (device::verify_checksum(pending, text)) send(text == "V" ? "ok V pantilt-fw 1.1.0" : reply_(text));
+      pending.clear();
+    }
+  }
+  std::function<std::string(const std::string&)> reply_;
+  int master_ = -1;
+  int slave_ = -1;
+  std::string path_;
+  std::thread thread_;
+  std::atomic<bool> stop_{false};
+};
+
+// The host checks every reply against what it commanded: a board that acknowledges other
+// pulses, or reports pulses that are not pulses (nan, inf, 1e3, beyond 500..2500 us), or
+// limits upside down, is a device error (exit 4), never "moved to pan nan us".
+TEST(PtAimDevice, RepliesThatAreNotWhatWasCommandedExitFour) {
+  testing::TempDir dir;
+  const struct {
+    const char* case_name;
+    std::function<std::string(const std::string&)> reply;
+    const char* message;
+  } cases[] = {
+      {"other pulses acknowledged",
+       [](const std::string& t) { return t[0] == 'M' ? std::string("ok M 1600 1500") : "ok S 1600 1500 1600 1500 settled attached"; },
+       "acknowledged other pulses than were sent (sent M 1500 1500, it answered 'ok M 1600 1500')"},
+      {"nan and inf", [](const std::string& t) { return t[0] == 'M' ? "ok " + t : "ok S nan inf 1500 1500 settled attached"; },
+       "a status reply that does not parse: 'ok S nan inf 1500 1500 settled attached' ('nan' is not a pulse of 500..2500 us)"},
+      {"no servo pulse", [](const std::string& t) { return t[0] == 'M' ? "ok " + t : "ok S 99999 1500 99999 1500 settled attached"; },
+       "('99999' is not a pulse of 500..2500 us)"},
+      {"exponent", [](const std::string& t) { return t[0] == 'M' ? "ok " + t : "ok S 1.5e3 1500 1500 1500 settled attached"; },
+       "('1.5e3' is not a pulse of 500..2500 us)"},
+      {"settled elsewhere", [](const std::string& t) { return t[0] == 'M' ? "ok " + t : "ok S 1400 1500 1500 1500 settled attached"; },
+       "a status reply that says settled away from its targets"},
+      {"a state that is no state", [](const std::string& t) { return t[0] == 'M' ? "ok " + t : "ok S 1500 1500 1500 1500 done attached"; },
+       "a status reply that does not parse"},
+  };
+  for (const auto& c : cases) {
+    ScriptedBoard board(c.reply);
+    // (The banner went out before pt_aim opened the port: it asks V after a short wait.)
+    const ToolRun run =
+        run_tool(PT_AIM_PATH, "--device " + board.path() + " --banner-timeout 0.2 --pulses 1500,1500", dir.path());
+    EXPECT_EQ(run.exit_code, 4) << c.case_name << ": " << run.out << run.err;
+    EXPECT_NE(run.err.find(c.message), std::string::npos) << c.case_name << ": " << run.err;
+    EXPECT_EQ(run.out.find("moved"), std::string::npos) << c.case_name << ": " << run.out;
+  }
+  ScriptedBoard upside_down([](const std::string&) { return std::string("ok L 2400 600 600 2400"); });
+  try {
+    device::SerialOptions quick;
+    quick.banner_timeout_s = 0.2;
+    device::open_serial_link(upside_down.path(), quick)->limits();
+    ADD_FAILURE() << "limits upside down accepted";
+  } catch (const device::DeviceError& e) {
+    EXPECT_NE(std::string(e.what()).find("a limits reply with a minimum not below its maximum"), std::string::npos)
+        << e.what();
+  }
 }
 
 /// A pty for the host whose bytes go to and from the board's port, each byte corrupted (a bit

@@ -63,9 +63,9 @@ TEST(PtFwsim, TheBoardBehindThePtyAnswersLikeARealOneAndBootsOnEachOpening) {
   for (int opening = 0; opening < 2; ++opening) {
     const int fd = open_port(link);
     ASSERT_GE(fd, 0);
-    EXPECT_EQ(read_line(fd, 5.0).substr(0, 22), "pantilt-fw 1.0.0 ready") << "opening " << opening;
+    EXPECT_EQ(read_line(fd, 5.0).substr(0, 22), "pantilt-fw 1.1.0 ready") << "opening " << opening;
     ASSERT_EQ(::write(fd, "V\n", 2), 2);
-    EXPECT_EQ(read_line(fd, 5.0).substr(0, 21), "ok V pantilt-fw 1.0.0");
+    EXPECT_EQ(read_line(fd, 5.0).substr(0, 21), "ok V pantilt-fw 1.1.0");
     ASSERT_EQ(::write(fd, "M 1512.5 1400\n", 14), 14);
     EXPECT_EQ(read_line(fd, 5.0).substr(0, 17), "ok M 1512.5 1400*");
     // The widths measured on the pins are published beside the link (LINK.widths) each frame,

@@ -1,12 +1,15 @@
 // The real firmware ELF on a simulated ATmega328P (sim_board.hpp): the banner, every command
 // and its reply, pulse widths equal to the command within the 0.5 us step, limits, the slew
 // profile, garbage and bad checksums answered and never run, EEPROM limits across a reset,
-// the watchdog after a hang, and 10,000 random lines without a pulse outside the limits.
+// the watchdog after a hang, and 10,000 random lines without a pulse outside the limits; a
+// flood of lines faster than the replies go out never resets the board, and every line the
+// full receive buffer cut is reported; detach and attach never cut a pulse short.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <random>
+#include <sstream>
 
 #include "pantilt/fwsim/sim_board.hpp"
 #include "pantilt/device/servo_link.hpp"
@@ -46,7 +49,7 @@ class Firmware : public ::testing::Test {
 };
 
 TEST_F(Firmware, BootsWithItsBannerAndParksAtTheMiddle) {
-  EXPECT_EQ(text_of(banner_), "pantilt-fw " PANTILT_FW_VERSION " ready");
+  EXPECT_EQ(text_of(banner_), "pantilt-fw " PANTILT_FW_VERSION " ready (? for help)");
   EXPECT_EQ(run("V"), "ok V pantilt-fw " PANTILT_FW_VERSION);
   EXPECT_NEAR(width_after(0, 3), 1500.0, 0.25);
   EXPECT_NEAR(width_after(1, 1), 1500.0, 0.25);
@@ -103,7 +106,9 @@ TEST_F(Firmware, TheSlewLimitSetsTheProfileFrameByFrame) {
 TEST_F(Firmware, GarbageOverlongLinesAndBadChecksumsAreAnsweredAndNeverRun) {
   EXPECT_EQ(text_of(board_.command("M 1700 1300*00")), "error:4 checksum mismatch; nothing done");
   EXPECT_EQ(text_of(board_.command(std::string(100, 'M'))).substr(0, 8), "error:5 ");
-  EXPECT_EQ(text_of(board_.command("\x01\x02\xff\xfe")).substr(0, 8), "error:1 ");
+  EXPECT_EQ(text_of(board_.command("\x01\x02\xff\xfe")).substr(0, 8), "error:7 ");
+  EXPECT_EQ(text_of(board_.command(std::string("M 1610 1610\0*00", 16))).substr(0, 8), "error:7 ");
+  EXPECT_EQ(text_of(board_.command("#")).substr(0, 8), "error:1 ");
   EXPECT_EQ(text_of(board_.command("M 1700")).substr(0, 8), "error:2 ");
   // CR, LF and CRLF all end a line.
   board_.send(with_checksum("V") + "\r");
@@ -129,15 +134,15 @@ TEST_F(Firmware, LimitsSurviveAResetAndTheBannerComesAgain) {
   EXPECT_EQ(run("L 1000 2000 800 2200"), "ok L 1000 2000 800 2200");
   board_.run_ms(100);  // the EEPROM write
   board_.reset();
-  EXPECT_EQ(text_of(board_.read_line(500)), "pantilt-fw " PANTILT_FW_VERSION " ready");
+  EXPECT_EQ(text_of(board_.read_line(500)), "pantilt-fw " PANTILT_FW_VERSION " ready (? for help)");
   EXPECT_EQ(run("L"), "ok L 1000 2000 800 2200");
   EXPECT_NEAR(width_after(0, 3), 1500.0, 0.25);  // parked at the middle of the new limits
 }
 
 TEST_F(Firmware, TheWatchdogResetsAHungBoard) {
-  EXPECT_EQ(run("H"), "ok H (the watchdog resets the board)");
+  EXPECT_EQ(run("HANG-WATCHDOG"), "ok HANG-WATCHDOG (the watchdog resets the board)");
   const double hung_at = board_.now_ms();
-  EXPECT_EQ(text_of(board_.read_line(1000)), "pantilt-fw " PANTILT_FW_VERSION " ready");
+  EXPECT_EQ(text_of(board_.read_line(1000)), "pantilt-fw " PANTILT_FW_VERSION " ready (? for help)");
   EXPECT_LT(board_.now_ms() - hung_at, 600.0);
   EXPECT_EQ(run("V"), "ok V pantilt-fw " PANTILT_FW_VERSION);
 }
@@ -158,8 +163,6 @@ TEST_F(Firmware, RandomLinesNeverTakeAPulseOutsideTheLimits) {
         for (int k = 0; k < int(rng() % 20); ++k) line += char(32 + rng() % 95);
     }
     if (rng() % 2 == 0) line = with_checksum(line);
-    const std::size_t first = line.find_first_not_of(' ');
-    if (first != std::string::npos && (line[first] == 'H' || line[first] == 'h')) continue;  // its own test
     const std::string reply = board_.command(line, 50);
     // One reply per line (a line of spaces too: error:1); an empty line is skipped.
     if (line.empty()) {
@@ -180,6 +183,97 @@ TEST_F(Firmware, RandomLinesNeverTakeAPulseOutsideTheLimits) {
       EXPECT_GE(w, low - 0.25);
       EXPECT_LE(w, high + 0.25);
     }
+  }
+}
+
+/// The reply lines of `output`, their checksums checked.
+std::vector<std::string> reply_lines(const std::string& output) {
+  std::vector<std::string> lines;
+  std::istringstream in(output);
+  for (std::string line; std::getline(in, line);) lines.push_back(text_of(line));
+  return lines;
+}
+
+// 2,000 S lines in one go: each reply takes 20 times as long to send as its line to arrive, so
+// the receive buffer overflows again and again. The board never resets (the banner does not
+// come again, the pulses do not jump to park) and no pulse leaves the limits; each overflow
+// is answered error:8, so a person pasting lines sees that some were dropped, and no line
+// spliced from two ("SS": error:1) runs.
+TEST_F(Firmware, AFloodOfLinesNeverResetsTheBoardAndTheLinesItLostAreReported) {
+  EXPECT_EQ(run("L 1000 2000 900 2100"), "ok L 1000 2000 900 2100");
+  EXPECT_EQ(run("M 1900 2000"), "ok M 1900 2000");
+  board_.run_ms(100);
+  board_.take_widths(0);
+  board_.take_widths(1);
+  std::string flood;
+  for (int i = 0; i < 2000; ++i) flood += "S\n";
+  board_.send(flood);
+  board_.run_ms(3000);
+  int status = 0;
+  int lost = 0;
+  for (const std::string& line : reply_lines(board_.take_output())) {
+    if (line == "ok S 1900 2000 1900 2000 settled attached") {
+      ++status;
+    } else {
+      EXPECT_EQ(line.rfind("error:8 input lost", 0), 0u) << line;  // a merged "SS" would be error:1
+      ++lost;
+    }
+  }
+  EXPECT_GT(status, 20);
+  EXPECT_GT(lost, 0);
+  for (int joint = 0; joint < 2; ++joint) {
+    const std::vector<double> widths = board_.take_widths(joint);
+    EXPECT_GT(widths.size(), 140u);  // 3 s of 20 ms frames: no reset stopped them
+    for (const double w : widths) EXPECT_NEAR(w, joint == 0 ? 1900.0 : 2000.0, 0.25);
+  }
+  EXPECT_EQ(run("S"), "ok S 1900 2000 1900 2000 settled attached");
+}
+
+// 50 different moves pasted at once: every one that ran is one that was sent (none was spliced
+// from two), and when fewer than 50 ran, the board said that lines were lost.
+TEST_F(Firmware, PastedMovesEitherRunWholeOrAreReportedLost) {
+  std::string paste;
+  for (int i = 0; i < 50; ++i) paste += "M " + std::to_string(1500 + i) + " " + std::to_string(1600 + i) + "\n";
+  board_.send(paste);
+  board_.run_ms(1500);
+  int moved = 0;
+  int lost = 0;
+  std::string last;
+  for (const std::string& line : reply_lines(board_.take_output())) {
+    if (line.rfind("ok M ", 0) == 0) {
+      int pan = 0;
+      int tilt = 0;
+      ASSERT_EQ(std::sscanf(line.c_str(), "ok M %d %d", &pan, &tilt), 2) << line;
+      EXPECT_EQ(tilt - pan, 100) << line;
+      EXPECT_TRUE(pan >= 1500 && pan < 1550) << line;
+      ++moved;
+      last = line.substr(5);
+    } else {
+      EXPECT_EQ(line.rfind("error:8 input lost", 0), 0u) << line;
+      ++lost;
+    }
+  }
+  EXPECT_TRUE(moved == 50 || lost > 0) << moved << " moves ran and no line was reported lost";
+  EXPECT_EQ(run("S").substr(0, 5 + last.size()), "ok S " + last);
+}
+
+// Detaching or attaching mid-pulse would cut it short (a runt below the limits); the board
+// switches only between pulses.
+TEST_F(Firmware, DetachAndAttachNeverCutAPulseShort) {
+  std::mt19937 rng(3);
+  board_.take_widths(0);
+  board_.take_widths(1);
+  for (int i = 0; i < 20; ++i) {
+    board_.run_ms(double(rng() % 2000) / 100.0);
+    EXPECT_EQ(run("D"), "ok D");
+    board_.run_ms(double(rng() % 4000) / 100.0);
+    EXPECT_EQ(run("A"), "ok A");
+  }
+  board_.run_ms(60);
+  for (int joint = 0; joint < 2; ++joint) {
+    const std::vector<double> widths = board_.take_widths(joint);
+    EXPECT_GT(widths.size(), 10u);
+    for (const double w : widths) EXPECT_NEAR(w, 1500.0, 0.25) << "joint " << joint;
   }
 }
 

@@ -33,16 +33,17 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   State state{};
   init_state(state, default_settings());
   LineAssembler assembler;
-  char reply[96];
+  char reply[kReplyMax];
   for (size_t i = 0; i < size; ++i) {
     const LineAssembler::Event event = assembler.feed(char(data[i]));
     if (event == LineAssembler::kLine) {
       handle_line(state, assembler.line(), reply, sizeof reply);
       check_reply(reply);
-    } else if (event == LineAssembler::kOverflow) {
-      overflow_reply(reply, sizeof reply);
+    } else if (event != LineAssembler::kNone) {
+      refusal_reply(event, reply, sizeof reply);
       check_reply(reply);
     }
+    if (data[i] == '*') assembler.mark_gap();  // gaps at places the input chooses
     if (data[i] == '\n') step_frame(state);
     for (int j = 0; j < 2; ++j) {
       check(state.settings.min_half_us[j] >= kHardMinHalfUs && state.settings.max_half_us[j] <= kHardMaxHalfUs, "hard range");

@@ -1,5 +1,6 @@
 // The firmware's protocol and command logic (firmware/pantilt/protocol.cpp) on the host:
-// every command and reply, the checksums, line assembly (CR, LF, CRLF, overflow), the
+// every command and reply, the checksums, line assembly (CR, LF, CRLF, overflow, bytes
+// outside printable ASCII, gaps in the input), help, the
 // settings' bytes, and over 10,000 random lines (valid and invalid) no pulse leaves the
 // limits.
 #include "pantilt/device/servo_link.hpp"
@@ -9,6 +10,7 @@
 
 #include <random>
 #include <string>
+#include <vector>
 
 namespace pantilt_fw {
 namespace {
@@ -17,7 +19,7 @@ using pantilt::device::with_checksum;  // the host link's: the CRC-8 the firmwar
 
 /// The reply's text without its checksum; fails the test when the checksum is wrong.
 std::string run(State& state, const std::string& line) {
-  char reply[96];
+  char reply[kReplyMax];
   handle_line(state, line.c_str(), reply, sizeof reply);
   const std::string r = reply;
   const std::size_t star = r.rfind('*');
@@ -35,7 +37,7 @@ class Protocol : public ::testing::Test {
 TEST_F(Protocol, TheBannerAndVersion) {
   char line[64];
   banner(line, sizeof line);
-  EXPECT_EQ(std::string(line), with_checksum("pantilt-fw " PANTILT_FW_VERSION " ready"));
+  EXPECT_EQ(std::string(line), with_checksum("pantilt-fw " PANTILT_FW_VERSION " ready (? for help)"));
   EXPECT_EQ(run(state_, "V"), "ok V pantilt-fw " PANTILT_FW_VERSION);
 }
 
@@ -61,7 +63,8 @@ TEST_F(Protocol, BadArgumentsAndUnknownCommands) {
                            "M 123456 1500", "S now", "R 1.2", "L 600 2400 600"}) {
     EXPECT_EQ(run(state_, line).rfind("error:2 ", 0), 0u) << line;
   }
-  for (const char* line : {"X", "MOVE 1500 1500", "?", "\x01\x02"}) {
+  // (handle_line gets a line the assembler passed: printable; bytes outside are its test.)
+  for (const char* line : {"X", "MOVE 1500 1500", "?x", "HELPME", "#"}) {
     EXPECT_EQ(run(state_, line).rfind("error:1 ", 0), 0u) << line;
   }
   EXPECT_EQ(state_.target_half_us[kPan], 3000);
@@ -120,33 +123,83 @@ TEST_F(Protocol, TheSlewLimitMovesAtMostItsRatePerFrame) {
   EXPECT_EQ(state_.current_half_us[kTilt], 2960);
 }
 
-TEST_F(Protocol, AttachDetachAndHang) {
+TEST_F(Protocol, AttachDetachHelpAndHang) {
   EXPECT_EQ(run(state_, "D"), "ok D");
   EXPECT_FALSE(state_.attached);
   EXPECT_EQ(run(state_, "S"), "ok S 1500 1500 1500 1500 settled detached");
   EXPECT_EQ(run(state_, "A"), "ok A");
   EXPECT_TRUE(state_.attached);
-  EXPECT_EQ(run(state_, "H"), "ok H (the watchdog resets the board)");
+  // The hang that tests the watchdog is spelt out; h, H, ? and help give the help line.
+  for (const char* help : {"?", "h", "H", "help", "HELP", " ? "}) {
+    EXPECT_EQ(run(state_, help).rfind("ok ? M PAN TILT (us, 0.5 steps) | S: PAN TILT TARGET_PAN TARGET_TILT", 0), 0u)
+        << help;
+  }
+  EXPECT_FALSE(state_.hang_requested);
+  EXPECT_EQ(run(state_, "H 1"), "error:2 help and HANG-WATCHDOG take no arguments");
+  EXPECT_EQ(run(state_, "HANG"), "error:1 unknown command (? for help)");
+  EXPECT_EQ(run(state_, "Hx"), "error:1 unknown command (? for help)");
+  EXPECT_FALSE(state_.hang_requested);
+  EXPECT_EQ(run(state_, "hang-watchdog"), "ok HANG-WATCHDOG (the watchdog resets the board)");
   EXPECT_TRUE(state_.hang_requested);
+}
+
+/// The assembler's events for `bytes` (a '|' marks a gap: mark_gap() after the byte before).
+std::vector<std::string> assemble(LineAssembler& a, const std::string& bytes) {
+  std::vector<std::string> events;
+  for (const char c : bytes) {
+    if (c == '|') {
+      a.mark_gap();
+      continue;
+    }
+    switch (a.feed(c)) {
+      case LineAssembler::kLine: events.push_back(a.line()); break;
+      case LineAssembler::kOverflow: events.push_back("<overflow>"); break;
+      case LineAssembler::kBadByte: events.push_back("<bad byte>"); break;
+      case LineAssembler::kInputLost: events.push_back("<input lost>"); break;
+      case LineAssembler::kNone: break;
+    }
+  }
+  return events;
 }
 
 TEST(LineAssembler, CrLfCrlfAndOverflow) {
   LineAssembler a;
-  const auto feed = [&a](const std::string& bytes) {
-    std::vector<std::string> events;
-    for (const char c : bytes) {
-      const LineAssembler::Event e = a.feed(c);
-      if (e == LineAssembler::kLine) events.push_back(a.line());
-      if (e == LineAssembler::kOverflow) events.push_back("<overflow>");
-    }
-    return events;
-  };
-  EXPECT_EQ(feed("S\rV\nM 1 2\r\n\r\n"), (std::vector<std::string>{"S", "V", "M 1 2"}));
-  EXPECT_EQ(feed(std::string(64, 'x') + "\n"), (std::vector<std::string>{std::string(64, 'x')}));
-  EXPECT_EQ(feed(std::string(65, 'M') + " 1500 1500\nS\n"), (std::vector<std::string>{"<overflow>", "S"}));
-  char reply[96];
-  overflow_reply(reply, sizeof reply);
+  using Lines = std::vector<std::string>;
+  EXPECT_EQ(assemble(a, "S\rV\nM 1 2\r\n\r\n"), (Lines{"S", "V", "M 1 2"}));
+  EXPECT_EQ(assemble(a, std::string(64, 'x') + "\n"), (Lines{std::string(64, 'x')}));
+  EXPECT_EQ(assemble(a, std::string(65, 'M') + " 1500 1500\nS\n"), (Lines{"<overflow>", "S"}));
+  char reply[kReplyMax];
+  refusal_reply(LineAssembler::kOverflow, reply, sizeof reply);
   EXPECT_EQ(std::string(reply).rfind("error:5 ", 0), 0u);
+}
+
+// A NUL (or any byte outside printable ASCII but a tab) refuses its whole line: it cannot end
+// the line early and leave a checksum or garbage behind.
+TEST(LineAssembler, ALineWithAByteOutsidePrintableAsciiIsRefusedWhole) {
+  LineAssembler a;
+  using Lines = std::vector<std::string>;
+  EXPECT_EQ(assemble(a, std::string("M 1610 1610\0*00\nS\n", 18)), (Lines{"<bad byte>", "S"}));
+  EXPECT_EQ(assemble(a, std::string("M 1600 1600\0XYZ\n", 17)), (Lines{"<bad byte>"}));
+  for (const char c : {'\x01', '\x1b', '\x7f', '\x80', '\xff'}) {
+    EXPECT_EQ(assemble(a, std::string("M 1600 ") + c + "1600\n"), (Lines{"<bad byte>"})) << int(c);
+  }
+  EXPECT_EQ(assemble(a, "M\t1600\t1600\n"), (Lines{"M\t1600\t1600"}));
+  char reply[kReplyMax];
+  refusal_reply(LineAssembler::kBadByte, reply, sizeof reply);
+  EXPECT_EQ(std::string(reply).rfind("error:7 a byte outside printable ASCII in the line; nothing done*", 0), 0u);
+}
+
+// A gap (bytes lost after a full receive buffer) refuses the line it falls in, or the next
+// line when it falls between two.
+TEST(LineAssembler, AGapInTheInputRefusesTheLineItFallsIn) {
+  LineAssembler a;
+  using Lines = std::vector<std::string>;
+  EXPECT_EQ(assemble(a, "M 19|00 2000\nS\n"), (Lines{"<input lost>", "S"}));
+  EXPECT_EQ(assemble(a, "S\n|M 1900 2000\nV\n"), (Lines{"S", "<input lost>", "V"}));
+  EXPECT_EQ(assemble(a, "S\r|\nM 1900 2000\r\nV\n"), (Lines{"S", "<input lost>", "V"}));  // CRLF's LF after the gap
+  char reply[kReplyMax];
+  refusal_reply(LineAssembler::kInputLost, reply, sizeof reply);
+  EXPECT_EQ(std::string(reply).rfind("error:8 input lost", 0), 0u);
 }
 
 TEST(Settings, RoundTripAndCorruptionFallsBackToDefaults) {
@@ -204,7 +257,7 @@ TEST(RandomLines, TenThousandNeverTakeAPulseOutsideTheLimits) {
       if (c != '\r' && c != '\n' && c != '\0') clean += c;
     }
     clean = clean.substr(0, kLineMax);
-    char reply[96];
+    char reply[kReplyMax];
     handle_line(state, clean.c_str(), reply, sizeof reply);
     accepted_moves += std::string(reply).rfind("ok M", 0) == 0;
     state.hang_requested = false;

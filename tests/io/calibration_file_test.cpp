@@ -23,10 +23,13 @@ TEST(CalibrationFile, RoundTripIsExact) {
   for (std::uint64_t seed = 0; seed < 50; ++seed) {
     const PanTiltModel model = sim::random_model(seed);
     const PanTiltModel read = parse_calibration(format_calibration({model}), "test.yaml").model;
-    EXPECT_EIGEN_NEAR(read.pan_axis.direction(), model.pan_axis.direction(), 1e-16);
-    EXPECT_EIGEN_NEAR(read.pan_axis.point(), model.pan_axis.point(), 1e-16);
-    EXPECT_EIGEN_NEAR(read.tilt_axis.direction(), model.tilt_axis.direction(), 1e-16);
-    EXPECT_EIGEN_NEAR(read.tilt_axis.point(), model.tilt_axis.point(), 1e-16);
+    // The axes to the last bit: the reader keeps a direction and point that are canonical to
+    // rounding as written, so reading and writing again changes no digit.
+    EXPECT_TRUE(read.pan_axis.direction() == model.pan_axis.direction()) << "seed " << seed;
+    EXPECT_TRUE(read.pan_axis.point() == model.pan_axis.point()) << "seed " << seed;
+    EXPECT_TRUE(read.tilt_axis.direction() == model.tilt_axis.direction()) << "seed " << seed;
+    EXPECT_TRUE(read.tilt_axis.point() == model.tilt_axis.point()) << "seed " << seed;
+    EXPECT_EQ(format_calibration({read}), format_calibration({model})) << "seed " << seed;
     EXPECT_EQ(read.pan_servo.rest_us(), model.pan_servo.rest_us());
     EXPECT_EQ(read.pan_servo.gain_rad_per_us(), model.pan_servo.gain_rad_per_us());
     EXPECT_EQ(read.tilt_servo.min_us(), model.tilt_servo.min_us());

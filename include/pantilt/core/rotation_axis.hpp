@@ -35,8 +35,9 @@ class RotationAxis {
     }
     // Values already canonical to rounding (a unit direction, the point nearest the origin, as
     // a calibration file holds them) are kept as they are, so that writing an axis and reading
-    // it back gives the same doubles.
-    constexpr double kRounding = 4.0 * std::numeric_limits<double>::epsilon();
+    // it back gives the same doubles. One projection leaves |n.p| at a few epsilon |p|; 64
+    // epsilon (1.4e-14 |p|: 1e-15 m along the axis for a point 10 cm out) covers it.
+    constexpr double kRounding = 64.0 * std::numeric_limits<double>::epsilon();
     direction_ = std::abs(norm - 1.0) <= kRounding ? direction : Vector3(direction / norm);
     const double along = direction_.dot(any_point_on_line);
     point_ = std::abs(along) <= kRounding * any_point_on_line.norm() ? any_point_on_line

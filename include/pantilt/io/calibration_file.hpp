@@ -43,7 +43,7 @@ struct CameraEstimate {
 struct FitSummary {
   std::string method;
   std::string dataset;
-  std::string date;  ///< ISO 8601, UTC
+  std::string date;  ///< ISO 8601, UTC (utc_timestamp())
   std::string tool;  ///< "pt_calibrate (pantilt) 0.1.0"
   int frames = 0;
   int corners = 0;
@@ -68,6 +68,9 @@ struct Calibration {
 
 /// Throws FileError when the file cannot be read, InputError when its content is not a valid
 /// calibration ("calib.yaml:7: pan.gain_rad_per_us: must be positive ...").
+/// Now, as FitSummary::date holds it: "2026-12-16T17:45:36Z".
+std::string utc_timestamp();
+
 Calibration read_calibration(const std::filesystem::path& path);
 
 /// Parses calibration YAML text; `source_name` stands for the file in messages.

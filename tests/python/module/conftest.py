@@ -8,6 +8,9 @@ import subprocess
 import time
 
 import pytest
+import yaml
+
+import pantilt
 
 
 def tool(name):
@@ -27,6 +30,19 @@ def pt_aim_json(calibration, *arguments):
     done = subprocess.run([tool("pt_aim"), "--calib", str(calibration), "--json", *arguments],
                           capture_output=True, text=True)
     return json.loads(done.stdout)
+
+
+def pt_calibrate_text(dataset, out, *options):
+    run(tool("pt_calibrate"), "--dataset", dataset, "--out", out, *options)
+    return open(out).read()
+
+
+def python_text(dataset, reference_text, **options):
+    """The calibration file text of calibrate_dataset(dataset, **options), recorded with the
+    tool and date of the pt_calibrate file it is compared with."""
+    fit = yaml.safe_load(reference_text)["fit"]
+    calibrated = pantilt.calibrate_dataset(str(dataset), **options)
+    return pantilt.format_calibration(calibrated.calibration(tool=fit["tool"], date_utc=fit["date"])), calibrated
 
 
 @pytest.fixture(scope="session")

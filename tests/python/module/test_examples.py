@@ -4,8 +4,6 @@ import re
 import subprocess
 import sys
 
-import pytest
-
 import pantilt
 from conftest import run
 

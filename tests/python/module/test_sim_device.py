@@ -1,7 +1,5 @@
 """The synthetic rigs and the board in Python: write_dataset() writes what pt_sim writes, byte
 for byte; the serial link drives the real firmware under pt_fwsim."""
-import math
-
 import pytest
 
 import pantilt
