@@ -14,6 +14,21 @@ option(PANTILT_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(PANTILT_BUILD_APPS "Build pt_aim and the other tools" ON)
 option(PANTILT_BUILD_BENCH "Build the benchmarks in bench/" ${PROJECT_IS_TOP_LEVEL})
 option(PANTILT_BUILD_EXAMPLES "Build the examples in examples/" ${PROJECT_IS_TOP_LEVEL})
+# Glue (the tools' command lines, the Python bindings, the tests that drive the tools or parse
+# files) does no numeric work: in test builds it compiles at -O0, a third faster, while the
+# library and the tests that solve problems stay optimised. Release builds optimise it all.
+option(PANTILT_GLUE_O0 "Compile the command-line, binding and tool-driving test glue at -O0" ${PANTILT_BUILD_TESTS})
+function(pantilt_glue)
+  cmake_parse_arguments(ARG "" "" "TARGETS;SOURCES" ${ARGN})
+  if(PANTILT_GLUE_O0)
+    foreach(target IN LISTS ARG_TARGETS)
+      target_compile_options(${target} PRIVATE -O0)
+    endforeach()
+    if(ARG_SOURCES)
+      set_source_files_properties(${ARG_SOURCES} DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} PROPERTIES COMPILE_OPTIONS -O0)
+    endif()
+  endif()
+endfunction()
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

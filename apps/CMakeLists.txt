@@ -27,3 +27,6 @@ if(TARGET pantilt_fwsim)
   target_link_libraries(pt_fwsim PRIVATE pantilt::fwsim pantilt::io pantilt_apps_common CLI11::CLI11)
   install(TARGETS pt_fwsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
+
+# The command lines (CLI11: ~4 s a file at -O2, the most of each tool's build) are glue.
+pantilt_glue(SOURCES pt_aim/main.cpp pt_sim/main.cpp pt_calibrate/main.cpp pt_eval/main.cpp pt_fwsim/main.cpp)

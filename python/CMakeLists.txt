@@ -22,6 +22,7 @@ endif()
 # for glue code).
 pybind11_add_module(pantilt_python NO_EXTRAS module.cpp core.cpp io.cpp calib.cpp device.cpp sim.cpp)
 set_target_properties(pantilt_python PROPERTIES OUTPUT_NAME pantilt LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
+pantilt_glue(TARGETS pantilt_python)  # conversions only: the library it calls is optimised
 target_link_libraries(pantilt_python PRIVATE pantilt_core pantilt_io pantilt_calib pantilt_pipeline pantilt_device
                                              pantilt_sim pantilt_render)
 

@@ -7,8 +7,9 @@ include(GoogleTest)
 # skips. With PANTILT_BUILD_SLOW_TESTS off (the asan preset) they are not even built by default:
 # their executables are left out of `all` and their tests are not registered.
 option(PANTILT_BUILD_SLOW_TESTS "Build and register the tests labelled slow" ON)
+# GLUE: a test that drives the tools or parses files, no numeric work: -O0 (pantilt_glue).
 function(pantilt_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "GLUE" "" "SOURCES;LIBRARIES;LABELS" ${ARGN})
   set(skipped FALSE)
   if("slow" IN_LIST ARG_LABELS AND NOT PANTILT_BUILD_SLOW_TESTS)
     set(skipped TRUE)
@@ -18,6 +19,9 @@ function(pantilt_add_test name)
   endif()
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${ARG_LIBRARIES} GTest::gtest_main)
+  if(ARG_GLUE)
+    pantilt_glue(TARGETS ${name})
+  endif()
   if(skipped)
     return()
   elseif(ARG_LABELS)
@@ -32,8 +36,8 @@ pantilt_add_test(core_test
           core/pan_tilt_model_test.cpp core/aim_test.cpp
   LIBRARIES pantilt::core pantilt::sim)
 
-pantilt_add_test(io_test
-  SOURCES io/calibration_file_test.cpp io/camera_file_test.cpp io/urdf_test.cpp
+pantilt_add_test(io_test GLUE
+  SOURCES io/atomic_file_test.cpp io/calibration_file_test.cpp io/camera_file_test.cpp io/urdf_test.cpp
   LIBRARIES pantilt::io pantilt::sim ${OpenCV_LIBS})
 target_compile_definitions(io_test PRIVATE PANTILT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 find_package(PkgConfig REQUIRED)
@@ -41,19 +45,19 @@ pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
 target_link_libraries(io_test PRIVATE PkgConfig::TINYXML2)
 
 if(PANTILT_BUILD_APPS)
-  pantilt_add_test(apps_test
+  pantilt_add_test(apps_test GLUE
     SOURCES apps/pt_aim_test.cpp
     LIBRARIES pantilt::io pantilt::sim)
   target_compile_definitions(apps_test PRIVATE PT_AIM_PATH="$<TARGET_FILE:pt_aim>")
   add_dependencies(apps_test pt_aim)
 
-  pantilt_add_test(pt_sim_test
+  pantilt_add_test(pt_sim_test GLUE
     SOURCES apps/pt_sim_test.cpp
     LIBRARIES pantilt::io pantilt::sim)
   target_compile_definitions(pt_sim_test PRIVATE PT_SIM_PATH="$<TARGET_FILE:pt_sim>")
   add_dependencies(pt_sim_test pt_sim)
 
-  pantilt_add_test(pt_calibrate_test
+  pantilt_add_test(pt_calibrate_test GLUE
     SOURCES apps/pt_calibrate_test.cpp
     LIBRARIES pantilt::io ${OpenCV_LIBS})
   target_compile_definitions(pt_calibrate_test PRIVATE PT_SIM_PATH="$<TARGET_FILE:pt_sim>"
@@ -70,13 +74,13 @@ if(PANTILT_BUILD_APPS)
     COMMAND ${PANTILT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/calibration_file_parsers_test.py
       $<TARGET_FILE:pt_sim> $<TARGET_FILE:pt_calibrate> ${CMAKE_CURRENT_BINARY_DIR}/calibration_file_parsers)
 
-  pantilt_add_test(pt_eval_test
+  pantilt_add_test(pt_eval_test GLUE
     SOURCES apps/pt_eval_test.cpp
     LIBRARIES ${OpenCV_LIBS})
   target_compile_definitions(pt_eval_test PRIVATE PT_EVAL_PATH="$<TARGET_FILE:pt_eval>" PT_SIM_PATH="$<TARGET_FILE:pt_sim>")
   add_dependencies(pt_eval_test pt_eval pt_sim)
 
-  pantilt_add_test(pt_calibrate_images_test
+  pantilt_add_test(pt_calibrate_images_test GLUE
     SOURCES apps/pt_calibrate_images_test.cpp
     LIBRARIES pantilt::io pantilt::vision
     LABELS slow)
@@ -263,28 +267,67 @@ if(PANTILT_CLANGXX AND PANTILT_BUILD_SLOW_TESTS)
     COMMAND ${CMAKE_CURRENT_BINARY_DIR}/firmware_protocol_fuzzer -runs=100000 -max_len=256 -seed=1)
   # Already under AddressSanitizer and UBSan: the asan pass of scripts/test skips it.
   set_tests_properties(FirmwareProtocol.Fuzz PROPERTIES LABELS slow)
+
+  # The file readers (tests/io/file_readers_fuzz.cpp), from seeds of each file kind (the first
+  # byte picks the reader): 20,000 inputs a test run; docs/reliability.md has the longer run.
+  set(reader_sources ${CMAKE_CURRENT_SOURCE_DIR}/io/file_readers_fuzz.cpp)
+  foreach(file atomic_file calibration_file camera_file dataset yaml_reader)
+    list(APPEND reader_sources ${PROJECT_SOURCE_DIR}/src/io/${file}.cpp)
+  endforeach()
+  add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/file_readers_fuzzer
+    COMMAND ${PANTILT_CLANGXX} -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -DEIGEN_MALLOC_ALREADY_ALIGNED=1
+            -I${PROJECT_SOURCE_DIR}/include -I${PROJECT_BINARY_DIR}/include -I${PROJECT_SOURCE_DIR}/src/io -I/usr/include/eigen3
+            ${reader_sources} -lyaml-cpp -o ${CMAKE_CURRENT_BINARY_DIR}/file_readers_fuzzer
+    DEPENDS ${reader_sources}
+    COMMENT "libFuzzer target of the file readers")
+  add_custom_target(file_readers_fuzz ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/file_readers_fuzzer)
+  set(corpus ${CMAKE_CURRENT_BINARY_DIR}/file_readers_corpus)
+  file(MAKE_DIRECTORY ${corpus})
+  file(READ ${PROJECT_SOURCE_DIR}/examples/paper-rig.yaml paper_rig)
+  # CMake strings hold no NUL: the calibration reader is byte 5 (5 % 5 = 0).
+  foreach(reader 1 2 3 4 5)
+    string(ASCII ${reader} reader_${reader})
+  endforeach()
+  file(WRITE ${corpus}/calibration "${reader_5}${paper_rig}")
+  file(WRITE ${corpus}/rig "${reader_1}format: pantilt-dataset/1\ncamera:\n  width: 640\n  height: 480\n  fx: 500\n  fy: 500\n"
+       "  cx: 319.5\n  cy: 239.5\nboard:\n  cols: 10\n  rows: 7\n  square_m: 0.1\nservo:\n  pan_rest_us: 1500\n"
+       "  tilt_rest_us: 1500\n  pan_gain_rad_per_us: 0.0015\n  tilt_gain_rad_per_us: 0.0015\n")
+  file(WRITE ${corpus}/frames "${reader_2}frame,pan_us,tilt_us,color,depth,station\n0,1500,1500,color/a.png,,0\n1,1612.5,1500,,,1\n")
+  file(WRITE ${corpus}/corners "${reader_3}frame,row,col,x_m,y_m,z_m\n0,0,0,0.1,-0.2,2\n1,2,3,0.1,0.2,1.5e0\n")
+  file(WRITE ${corpus}/camera "${reader_4}image_width: 640\nimage_height: 480\ncamera_matrix:\n  rows: 3\n  cols: 3\n"
+       "  data: [500, 0, 319.5, 0, 500, 239.5, 0, 0, 1]\ndistortion_coefficients:\n  rows: 1\n  cols: 5\n"
+       "  data: [0.1, -0.01, 0, 0, 0]\n")
+  add_test(NAME FileReaders.Fuzz
+    COMMAND ${CMAKE_CURRENT_BINARY_DIR}/file_readers_fuzzer -runs=20000 -max_len=4096 -seed=1 ${corpus})
+  set_tests_properties(FileReaders.Fuzz PROPERTIES LABELS slow ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1")
 endif()
 
 # The real firmware ELF on a simulated ATmega328P (libsimavr).
 if(TARGET pantilt_fwsim)
+  # Labelled slow: the firmware runs on the simulated AVR, where the sanitizers do not reach.
   pantilt_add_test(firmware_sim_test
     SOURCES firmware/firmware_sim_test.cpp
-    LIBRARIES pantilt::fwsim pantilt::device)
+    LIBRARIES pantilt::fwsim pantilt::device LABELS slow)
   target_include_directories(firmware_sim_test PRIVATE ${PROJECT_SOURCE_DIR}/firmware/pantilt)
   target_compile_definitions(firmware_sim_test PRIVATE PT_FIRMWARE_ELF="${PANTILT_FIRMWARE_ELF}")
   add_dependencies(firmware_sim_test pantilt_firmware)
   if(PANTILT_BUILD_APPS)
-    pantilt_add_test(pt_fwsim_test SOURCES apps/pt_fwsim_test.cpp)
+    pantilt_add_test(pt_fwsim_test GLUE SOURCES apps/pt_fwsim_test.cpp)
     target_compile_definitions(pt_fwsim_test PRIVATE PT_FWSIM_PATH="$<TARGET_FILE:pt_fwsim>"
       PT_FIRMWARE_ELF="${PANTILT_FIRMWARE_ELF}")
     add_dependencies(pt_fwsim_test pt_fwsim pantilt_firmware)
-    pantilt_add_test(pt_aim_device_test SOURCES apps/pt_aim_device_test.cpp LIBRARIES pantilt::device)
+    pantilt_add_test(pt_aim_device_test GLUE SOURCES apps/pt_aim_device_test.cpp LIBRARIES pantilt::device)
     target_compile_definitions(pt_aim_device_test PRIVATE PT_FWSIM_PATH="$<TARGET_FILE:pt_fwsim>"
       PT_AIM_PATH="$<TARGET_FILE:pt_aim>" PT_FIRMWARE_ELF="${PANTILT_FIRMWARE_ELF}"
       PANTILT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     target_link_libraries(pt_aim_device_test PRIVATE util)
     add_dependencies(pt_aim_device_test pt_fwsim pt_aim pantilt_firmware)
-    pantilt_add_test(pt_calibrate_live_test SOURCES apps/pt_calibrate_live_test.cpp
+    pantilt_add_test(pt_aim_noisy_line_test GLUE SOURCES apps/pt_aim_noisy_line_test.cpp LABELS slow)
+    target_compile_definitions(pt_aim_noisy_line_test PRIVATE PT_FWSIM_PATH="$<TARGET_FILE:pt_fwsim>"
+      PT_AIM_PATH="$<TARGET_FILE:pt_aim>" PT_FIRMWARE_ELF="${PANTILT_FIRMWARE_ELF}")
+    target_link_libraries(pt_aim_noisy_line_test PRIVATE util)
+    add_dependencies(pt_aim_noisy_line_test pt_fwsim pt_aim pantilt_firmware)
+    pantilt_add_test(pt_calibrate_live_test GLUE SOURCES apps/pt_calibrate_live_test.cpp
       LIBRARIES pantilt::io pantilt::sim LABELS slow)
     target_compile_definitions(pt_calibrate_live_test PRIVATE PT_FWSIM_PATH="$<TARGET_FILE:pt_fwsim>"
       PT_CALIBRATE_PATH="$<TARGET_FILE:pt_calibrate>" PT_FIRMWARE_ELF="${PANTILT_FIRMWARE_ELF}")

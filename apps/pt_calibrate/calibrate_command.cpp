@@ -40,6 +40,12 @@ pipeline::DatasetOptions dataset_options(const CalibrateCommand& command, std::o
 int run_calibrate(const CalibrateCommand& given, std::ostream& out, std::ostream& err) {
   try {
     CalibrateCommand command = given;
+    if (command.out.empty() && !command.detect_only) {
+      throw InputError("--out is needed: the calibration file to write (or --detect-only to only find the board)");
+    }
+    if (command.detect_only && !command.device.empty()) {
+      throw InputError("--detect-only checks a dataset's images; a live session (--device) calibrates what it records");
+    }
     if (!command.urdf.empty()) io::check_urdf_options(command.urdf_options);
     if (!command.device.empty()) {
       if (!command.dataset.empty()) throw InputError("--dataset and --device exclude each other: a live session writes --save-dataset");
@@ -52,27 +58,40 @@ int run_calibrate(const CalibrateCommand& given, std::ostream& out, std::ostream
       throw InputError("--dataset is needed (or --device, --camera and --save-dataset for a live session)");
     }
     const pipeline::DatasetOptions options = dataset_options(command, err);
+    if (command.detect_only) {
+      const pipeline::DatasetDetection found = pipeline::detect_dataset(command.dataset, options);
+      if (!found.input.from_images) {
+        throw InputError("--detect-only finds the board in the images, and this dataset has none (or --corners-only)");
+      }
+      if (!command.save_corners.empty()) io::write_file_atomically(command.save_corners, io::format_corners(found.input.corners));
+      out << found.input.source << "\n";
+      if (!command.save_corners.empty()) out << "wrote " << command.save_corners << "\n";
+      return kExitOk;
+    }
     const pipeline::DatasetCalibration calibrated = pipeline::calibrate_dataset(command.dataset, options);
     const pipeline::DatasetInput& input = calibrated.input;
     for (const std::string& warning : calibrated.result.warnings) err << "pt_calibrate: warning: " << warning << "\n";
     if (!input.from_images && !command.save_corners.empty()) throw InputError("--save-corners needs the images (not --corners-only)");
 
     const std::string text = input.source + "\n" + report::format_summary(calibrated.result, input.input);
-    const std::string urdf = command.urdf.empty() ? "" : io::format_urdf(calibrated.result.model, command.urdf_options);
-    io::write_calibration(command.out,
-                          pipeline::calibration_record(calibrated, std::string("pt_calibrate (pantilt) ") + kVersion, io::utc_timestamp()));
-    if (!command.report.empty()) io::write_file_atomically(command.report, text);
-    if (!command.save_corners.empty()) io::write_file_atomically(command.save_corners, io::format_corners(input.corners));
-    if (!command.urdf.empty()) io::write_file_atomically(command.urdf, urdf);
-    if (!command.export_camera.empty()) io::write_opencv_camera(command.export_camera, calibrated.result.model.camera);
+    // Every output prepared and staged first, then all renamed into place: a failure leaves
+    // the earlier files as they were, none half-replaced.
+    io::AtomicWrites writes;
+    writes.stage(command.out, io::format_calibration(pipeline::calibration_record(
+                                  calibrated, std::string("pt_calibrate (pantilt) ") + kVersion, io::utc_timestamp())));
+    if (!command.report.empty()) writes.stage(command.report, text);
+    if (!command.save_corners.empty()) writes.stage(command.save_corners, io::format_corners(input.corners));
+    if (!command.urdf.empty()) writes.stage(command.urdf, io::format_urdf(calibrated.result.model, command.urdf_options));
+    if (!command.export_camera.empty()) writes.stage(command.export_camera, io::format_opencv_camera(calibrated.result.model.camera));
     if (!command.report_dir.empty()) {
       // The rest frame's image when there is one, else the report draws on a grey canvas.
       const io::Dataset& dataset = calibrated.dataset;
       const io::DatasetFrame& rest = dataset.frames[std::size_t(std::max(0, dataset.rest_frame))];
       const cv::Mat rest_image = rest.color.empty() ? cv::Mat() : cv::imread((dataset.directory / rest.color).string());
-      report::write_calibration_report(
-          command.report_dir, report::draw_calibration_report(input.input, calibrated.result, rest_image, text), text);
+      report::stage_calibration_report(writes, command.report_dir,
+                                       report::draw_calibration_report(input.input, calibrated.result, rest_image, text), text);
     }
+    writes.commit();
     out << text << "wrote " << command.out << "\n";
     if (!command.report_dir.empty()) out << "wrote " << command.report_dir << "/report.png and report.txt\n";
     return kExitOk;

@@ -12,6 +12,7 @@ namespace pantilt::apps {
 struct CalibrateCommand {
   std::string dataset;
   std::string out;
+  bool detect_only = false;  ///< find the board and write --save-corners, no calibration
   pipeline::DatasetChoices choices;  ///< --method, --intrinsics, --noise and the other fit options
   std::string report;  ///< optional: the summary also written here
   std::string report_dir;  ///< optional: report.png and report.txt written here

@@ -44,6 +44,9 @@ void run_live_session(const CalibrateCommand& command, std::ostream& out, std::o
   options.settle_s = command.settle_s;
   options.log = [&out](const std::string& line) { out << "pt_calibrate: " << line << std::endl; };
 
+  // Everything that can be refused is refused before the camera and the board are opened
+  // (opening the port resets the board).
+  capture::check_session(command.save_dataset, options);
   std::optional<io::DatasetRig> rig;
   if (!command.rig.empty()) rig = io::read_rig(command.rig);
   capture::CameraOptions camera_options;
@@ -75,11 +78,22 @@ void run_live_session(const CalibrateCommand& command, std::ostream& out, std::o
   out << "pt_calibrate: live session: " << link->firmware() << " on " << command.device << ", camera "
       << opened.camera->description() << ", dataset " << command.save_dataset << std::endl;
   capture::SessionResult result;
+  const std::string so_far = "; the frames captured before are in " + command.save_dataset;
   try {
     result = capture::run_session(*link, *opened.camera, *rig, command.save_dataset, options);
   } catch (const device::DeviceError& e) {
     // The board stopped mid-sweep: say what is already on disk (a dataset of the frames so far).
-    throw device::DeviceError(std::string(e.what()) + "; the frames captured before are in " + command.save_dataset);
+    throw device::DeviceError(std::string(e.what()) + so_far);
+  } catch (const std::exception& e) {
+    // Something else stopped the sweep (the camera, or the sim camera no longer seeing pulse
+    // widths because the board is gone): a board that no longer answers is the cause (exit 4).
+    try {
+      link->status();
+    } catch (const device::DeviceError& gone) {
+      throw device::DeviceError(std::string(gone.what()) + " (the sweep stopped: " + e.what() + ")" + so_far);
+    }
+    if (dynamic_cast<const InputError*>(&e) != nullptr) throw InputError(std::string(e.what()) + so_far);
+    throw Error(std::string(e.what()) + so_far);
   }
   out << "pt_calibrate: captured " << result.frames << " frames, the board seen in " << result.frames_with_board
       << "; calibrating " << command.save_dataset << std::endl;

@@ -44,7 +44,10 @@ int main(int argc, char** argv) {
       "pt_calibrate"};
   app.set_version_flag("--version", std::string("pt_calibrate (pantilt) ") + pantilt::kVersion);
   app.add_option("--dataset", c.dataset, "Dataset directory (see docs/dataset-format.md); not with --device");
-  app.add_option("--out", c.out, "Calibration file to write (atomically)")->required();
+  app.add_option("--out", c.out, "Calibration file to write (atomically); needed unless --detect-only");
+  app.add_flag("--detect-only", c.detect_only,
+               "Only find the board in the images and report what was found (and with --save-corners write the "
+               "corners), without calibrating: to check a camera set-up, the board size, the lighting");
   app.add_option("--method", c.choices.method,
                  "bundle (the whole rig fitted to the corners' pixels), rigid (to their 3D positions), refined "
                  "(rigid, then the servo maps as aiming uses them), joint or linear (the paper's), or auto (bundle "

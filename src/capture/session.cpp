@@ -111,10 +111,9 @@ SweepRange automatic_range(const io::DatasetRig& rig, const std::vector<Eigen::V
   return {quantise_pulse_us(std::max(min_us, rest - half_us)), quantise_pulse_us(std::min(max_us, rest + half_us)), frames};
 }
 
-SessionResult run_session(device::ServoLink& link, Camera& camera, const io::DatasetRig& rig, const fs::path& dataset,
-                          const SessionOptions& options) {
-  if (options.pan_frames < 3 || options.tilt_frames < 3) {
-    throw InputError("--pan-frames and --tilt-frames must be at least 3");
+void check_session(const fs::path& dataset, const SessionOptions& options) {
+  if (options.pan_frames < 3 || options.tilt_frames < 3 || options.pan_frames > 1000 || options.tilt_frames > 1000) {
+    throw InputError("--pan-frames and --tilt-frames must be 3..1000");
   }
   if (options.mixed.frames < 0 || options.mixed.frames > 1000) throw InputError("--mixed-frames must be 0..1000");
   if (options.stations < 1 || options.stations > 9) throw InputError("--stations must be 1..9");
@@ -129,6 +128,11 @@ SessionResult run_session(device::ServoLink& link, Camera& camera, const io::Dat
   if (fs::exists(dataset) && !(fs::is_directory(dataset) && fs::is_empty(dataset))) {
     throw FileError(dataset.string() + ": exists and is not an empty directory; choose a new --save-dataset");
   }
+}
+
+SessionResult run_session(device::ServoLink& link, Camera& camera, const io::DatasetRig& rig, const fs::path& dataset,
+                          const SessionOptions& options) {
+  check_session(dataset, options);
   const auto log = [&](const std::string& line) {
     if (options.log) options.log(line);
   };

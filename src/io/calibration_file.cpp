@@ -25,14 +25,20 @@ RotationAxis read_axis(const YamlReader& reader, const YAML::Node& joint, const 
     what << "has length " << length << "; it must be a unit vector (within 1e-3)";
     reader.fail(joint["direction"], name + ".direction", what.str());
   }
-  return RotationAxis(direction, reader.vector3(joint, name, "point_m"));
+  const Eigen::Vector3d point = reader.vector3(joint, name, "point_m");
+  if (!(point.norm() <= 10.0)) {
+    reader.fail(joint["point_m"], name + ".point_m",
+                "is " + std::to_string(point.norm()) + " m from the camera; a rig's axis passes within 10 m of it");
+  }
+  return RotationAxis(direction, point);
 }
 
 ServoMap read_servo(const YamlReader& reader, const YAML::Node& joint, const std::string& name) {
-  const double rest_us = reader.number(joint, name, "rest_us");
+  const std::string pulses = "us: the pulses a file may hold (a hobby servo takes 500..2500)";
+  const double rest_us = reader.number_within(joint, name, "rest_us", kPulseLowest_us, kPulseHighest_us, pulses);
   const double gain = reader.number(joint, name, "gain_rad_per_us");
-  const double min_us = reader.number(joint, name, "min_us");
-  const double max_us = reader.number(joint, name, "max_us");
+  const double min_us = reader.number_within(joint, name, "min_us", kPulseLowest_us, kPulseHighest_us, pulses);
+  const double max_us = reader.number_within(joint, name, "max_us", kPulseLowest_us, kPulseHighest_us, pulses);
   if (!(gain > 0.0)) {
     std::ostringstream what;
     what << "is " << gain
@@ -40,6 +46,7 @@ ServoMap read_servo(const YamlReader& reader, const YAML::Node& joint, const std
             "'direction': flip the direction instead of the gain)";
     reader.fail(joint["gain_rad_per_us"], name + ".gain_rad_per_us", what.str());
   }
+  reader.number_within(joint, name, "gain_rad_per_us", 0.0, kGainMax_rad_per_us, kGainRange);
   if (!(min_us < max_us)) {
     std::ostringstream what;
     what << min_us << " must be below max_us " << max_us;

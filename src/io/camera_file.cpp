@@ -37,8 +37,8 @@ PinholeCamera parse_camera_file(const std::string& yaml_text, const std::string&
   const YAML::Node root = reader.load(yaml_text);
   if (!root.IsMap()) throw InputError(source_name + ": not a camera file (expected image_width, camera_matrix, ...)");
   PinholeCamera camera;
-  camera.width = reader.positive_integer(root, "", "image_width");
-  camera.height = reader.positive_integer(root, "", "image_height");
+  camera.width = reader.positive_integer(root, "", "image_width", kImageSideMax_px);
+  camera.height = reader.positive_integer(root, "", "image_height", kImageSideMax_px);
 
   int rows = 0;
   int cols = 0;

@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "pantilt/core/error.hpp"
+#include "pantilt/core/servo_map.hpp"
 #include "pantilt/core/sweeps.hpp"
 #include "pantilt/io/number_format.hpp"
 #include "yaml_reader.hpp"
@@ -35,6 +36,7 @@ class CsvReader {
     while (std::getline(lines, line)) {
       ++number;
       if (!line.empty() && line.back() == '\r') line.pop_back();
+      if (number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a UTF-8 byte order mark
       if (number == 1) {
         if (line == other_header && !other_header.empty()) {
           header_ = other_header;
@@ -72,8 +74,13 @@ class CsvReader {
     throw InputError(message.str());
   }
 
+  /// A decimal number ("1512.5", "-0.25", "1e-3"): not hexadecimal, inf or nan, which
+  /// strtod would also take.
   double number(const Row& row, std::size_t field) const {
     const std::string& text = row.fields[field];
+    if (text.find_first_not_of("0123456789+-.eE") != std::string::npos) {
+      fail(row, field, "'" + text + "' is not a decimal number");
+    }
     char* end = nullptr;
     errno = 0;
     const double value = std::strtod(text.c_str(), &end);
@@ -81,6 +88,28 @@ class CsvReader {
       fail(row, field, "'" + text + "' is not a finite number");
     }
     return value;
+  }
+
+  /// A servo pulse: a decimal number within the firmware's hard range, 500..2500 us.
+  double pulse(const Row& row, std::size_t field) const {
+    const double value = number(row, field);
+    if (!(value >= kHobbyMin_us && value <= kHobbyMax_us)) {
+      fail(row, field, "'" + row.fields[field] + "' is outside 500..2500 us, the pulses the firmware takes");
+    }
+    return value;
+  }
+
+  /// A relative path inside the dataset directory: not absolute, no way up with "..". (An
+  /// image elsewhere is reached through a symlink inside the directory.)
+  std::string relative_path(const Row& row, std::size_t field) const {
+    const std::string& text = row.fields[field];
+    const std::filesystem::path path(text);
+    const std::filesystem::path normal = path.lexically_normal();
+    if (path.is_absolute() || (!normal.empty() && *normal.begin() == "..")) {
+      fail(row, field, "'" + text + "' leads outside the dataset directory; images are named relative to it "
+                       "(link or copy them in)");
+    }
+    return text;
   }
 
   int whole_number(const Row& row, std::size_t field, int minimum) const {
@@ -116,10 +145,19 @@ class CsvReader {
 void check_image(const std::filesystem::path& directory, const std::string& relative, const DatasetRig& rig,
                  bool depth, const std::string& where) {
   const std::filesystem::path path = directory / relative;
-  if (!std::filesystem::is_regular_file(path)) {
-    throw InputError(where + ": " + (depth ? "depth" : "color") + ": " + path.string() + " does not exist");
+  std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::status(path, error);
+  if (!std::filesystem::is_regular_file(status)) {
+    const std::string what = !std::filesystem::exists(status)       ? "does not exist"
+                             : std::filesystem::is_directory(status) ? "is a directory, not an image"
+                                                                     : "is not a regular file (a device or a pipe), not an image";
+    throw InputError(where + ": " + (depth ? "depth" : "color") + ": " + path.string() + " " + what);
   }
-  const PngInfo info = read_png_info(path);
+  const PngInfo info = read_image_info(path);
+  if (depth && std::string(info.format) != "PNG") {
+    throw InputError(path.string() + ": a " + info.format + " file; a depth image must be a 16-bit single-channel PNG (named at " +
+                     where + ")");
+  }
   if (info.width != rig.camera.width || info.height != rig.camera.height) {
     std::ostringstream message;
     message << path.string() << ": " << info.width << " x " << info.height << " pixels; rig.yaml's camera is "
@@ -134,7 +172,7 @@ void check_image(const std::filesystem::path& directory, const std::string& rela
   }
   if (!depth && info.bit_depth != 8) {
     std::ostringstream message;
-    message << path.string() << ": a " << info.bit_depth << "-bit PNG; a colour image must be 8-bit (named at "
+    message << path.string() << ": a " << info.bit_depth << "-bit " << info.format << "; a colour image must be 8-bit (named at "
             << where << ")";
     throw InputError(message.str());
   }
@@ -171,6 +209,38 @@ PngInfo read_png_info(const std::filesystem::path& path) {
   return info;
 }
 
+PngInfo read_image_info(const std::filesystem::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw FileError(path.string() + ": cannot open for reading");
+  unsigned char magic[2] = {0, 0};
+  file.read(reinterpret_cast<char*>(magic), 2);
+  if (!(magic[0] == 0xFF && magic[1] == 0xD8)) {
+    if (magic[0] == 0x89 && magic[1] == 'P') return read_png_info(path);
+    throw InputError(path.string() + ": not a PNG or JPEG file");
+  }
+  // JPEG: segments of FF <marker> <16-bit length> up to the start of frame (SOF0..SOF15 but
+  // DHT C4, JPG C8 and DAC CC), which holds precision, height, width, components.
+  for (int segments = 0; segments < 1000; ++segments) {
+    unsigned char marker[4];
+    if (!file.read(reinterpret_cast<char*>(marker), 4) || marker[0] != 0xFF) break;
+    const int length = (marker[2] << 8) | marker[3];
+    const unsigned char m = marker[1];
+    if (m >= 0xC0 && m <= 0xCF && m != 0xC4 && m != 0xC8 && m != 0xCC) {
+      unsigned char frame[6];
+      if (length < 8 || !file.read(reinterpret_cast<char*>(frame), 6)) break;
+      PngInfo info;
+      info.format = "JPEG";
+      info.bit_depth = frame[0];
+      info.height = (frame[1] << 8) | frame[2];
+      info.width = (frame[3] << 8) | frame[4];
+      info.channels = frame[5];
+      return info;
+    }
+    if (length < 2 || !file.seekg(length - 2, std::ios::cur)) break;
+  }
+  throw InputError(path.string() + ": a JPEG file without a readable frame header (corrupt?)");
+}
+
 PinholeCamera nominal_camera(int width, int height) {
   PinholeCamera camera;
   camera.width = width;
@@ -191,14 +261,14 @@ DatasetRig parse_rig(const std::string& yaml_text, const std::string& source_nam
   if (rig.intrinsics_given) {
     rig.camera = read_camera(reader, root, "camera", /*distortion_optional=*/true);
   } else {
-    rig.camera = nominal_camera(reader.positive_integer(camera, "camera", "width"),
-                                reader.positive_integer(camera, "camera", "height"));
+    rig.camera = nominal_camera(reader.positive_integer(camera, "camera", "width", kImageSideMax_px),
+                                reader.positive_integer(camera, "camera", "height", kImageSideMax_px));
   }
   // Only depth images need it: an RGB camera's rig.yaml may leave it out (then millimetres).
   if (camera["depth_scale_m"]) rig.depth_scale_m = reader.positive_number(camera, "camera", "depth_scale_m");
   const YAML::Node board = reader.map(root, "", "board");
   const auto corners = [&](const char* key) {
-    const int count = reader.positive_integer(board, "board", key);
+    const int count = reader.positive_integer(board, "board", key, 1000);
     if (count < 3) {
       reader.fail(board[key], std::string("board.") + key,
                   std::to_string(count) + " inner corners: too small to be a board (at least 3 along each side)");
@@ -207,7 +277,7 @@ DatasetRig parse_rig(const std::string& yaml_text, const std::string& source_nam
   };
   rig.board.cols = corners("cols");
   rig.board.rows = corners("rows");
-  rig.board.square_m = reader.positive_number(board, "board", "square_m");
+  rig.board.square_m = reader.number_within(board, "board", "square_m", 1e-4, 10.0, "m: a square of 0.1 mm to 10 m");
   const YAML::Node servo = reader.map(root, "", "servo");
   const auto nominal = [&](const char* rest_key, const char* gain_key) {
     const double rest_us = reader.number(servo, "servo", rest_key);
@@ -215,7 +285,8 @@ DatasetRig parse_rig(const std::string& yaml_text, const std::string& source_nam
       reader.fail(servo[rest_key], std::string("servo.") + rest_key,
                   shortest_decimal(rest_us) + " us is outside the hobby servo range 500..2500 us");
     }
-    return ServoMap(rest_us, reader.positive_number(servo, "servo", gain_key), kHobbyMin_us, kHobbyMax_us);
+    return ServoMap(rest_us, reader.number_within(servo, "servo", gain_key, 1e-6, kGainMax_rad_per_us, kGainRange), kHobbyMin_us,
+                    kHobbyMax_us);
   };
   rig.pan_servo = nominal("pan_rest_us", "pan_gain_rad_per_us");
   rig.tilt_servo = nominal("tilt_rest_us", "tilt_gain_rad_per_us");
@@ -233,10 +304,10 @@ std::vector<DatasetFrame> parse_frames(const std::string& csv_text, const std::s
       csv.fail(row, 0, "frame " + std::to_string(frame.frame) + " appears twice (also on line " +
                            std::to_string(at->second) + ")");
     }
-    frame.pan_us = csv.number(row, 1);
-    frame.tilt_us = csv.number(row, 2);
-    frame.color = row.fields[3];
-    frame.depth = row.fields[4];
+    frame.pan_us = csv.pulse(row, 1);
+    frame.tilt_us = csv.pulse(row, 2);
+    frame.color = csv.relative_path(row, 3);
+    frame.depth = csv.relative_path(row, 4);
     if (frame.color.empty() && !frame.depth.empty()) csv.fail(row, 3, "empty, but the frame has a depth image");
     if (csv.fields() > 5) frame.station = csv.whole_number(row, 5, 0);
     frames.push_back(frame);
@@ -296,10 +367,11 @@ Dataset read_dataset(const std::filesystem::path& directory, const DatasetReadOp
   const std::filesystem::path frames_path = directory / "frames.csv";
   const std::filesystem::path corners_path = directory / "corners.csv";
   dataset.rig = parse_rig(read_text_file(rig_path), rig_path.string());
-  dataset.frames = parse_frames(read_text_file(frames_path), frames_path.string());
+  dataset.frames = parse_frames(read_text_file(frames_path, kCsvFileMaxBytes), frames_path.string());
   dataset.has_corners = std::filesystem::exists(corners_path);
   if (dataset.has_corners) {
-    dataset.corners = parse_corners(read_text_file(corners_path), corners_path.string(), dataset.rig, dataset.frames);
+    dataset.corners =
+        parse_corners(read_text_file(corners_path, kCsvFileMaxBytes), corners_path.string(), dataset.rig, dataset.frames);
   }
   for (std::size_t i = 0; i < dataset.frames.size(); ++i) {
     const DatasetFrame& frame = dataset.frames[i];

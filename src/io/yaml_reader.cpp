@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iomanip>
 #include <sstream>
 
 #include "pantilt/core/error.hpp"
@@ -23,6 +24,28 @@ std::string describe(const YAML::Node& node) {
   return "nothing";
 }
 
+/// Throws InputError for a key that appears twice in a map of `node` or below.
+void check_unique_keys(const YAML::Node& node, const std::string& name, const std::string& source) {
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) check_unique_keys(node[i], name + "[" + std::to_string(i) + "]", source);
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::vector<std::pair<std::string, int>> seen;
+  for (const auto& pair : node) {
+    const std::string key = pair.first.IsScalar() ? pair.first.Scalar() : "?";
+    const int line = pair.first.Mark().line + 1;
+    for (const auto& [other, other_line] : seen) {
+      if (other == key) {
+        throw InputError(source + ":" + std::to_string(line) + ": " + dotted(name, key) + ": appears twice (also on line " +
+                         std::to_string(other_line) + ")");
+      }
+    }
+    seen.emplace_back(key, line);
+    check_unique_keys(pair.second, dotted(name, key), source);
+  }
+}
+
 }  // namespace
 
 YAML::Node YamlReader::load(const std::string& text) const {
@@ -31,6 +54,7 @@ YAML::Node YamlReader::load(const std::string& text) const {
     if (!root.IsMap()) {
       throw InputError(source_ + ": not a YAML map of keys (is this the right file?)");
     }
+    check_unique_keys(root, "", source_);
     return root;
   } catch (const YAML::ParserException& e) {
     throw InputError(source_ + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
@@ -99,8 +123,24 @@ double YamlReader::positive_number(const YAML::Node& parent, const std::string& 
   return value;
 }
 
+double YamlReader::number_within(const YAML::Node& parent, const std::string& parent_name, const std::string& key,
+                                 double low, double high, const std::string& why) const {
+  const double value = number(parent, parent_name, key);
+  if (!(value >= low && value <= high)) {
+    // As a person writes numbers: -100000, 0.01, 1e+308 (shortest_decimal would give -1e+05).
+    const auto text = [](double v) {
+      std::ostringstream out;
+      out << std::setprecision(15) << v;
+      return out.str();
+    };
+    fail(parent[key], dotted(parent_name, key),
+         "is " + text(value) + "; it must lie within " + text(low) + ".." + text(high) + " (" + why + ")");
+  }
+  return value;
+}
+
 int YamlReader::positive_integer(const YAML::Node& parent, const std::string& parent_name,
-                                 const std::string& key) const {
+                                 const std::string& key, int most) const {
   const YAML::Node node = child(parent, parent_name, key);
   int value = 0;
   bool parsed = node.IsScalar();
@@ -114,6 +154,7 @@ int YamlReader::positive_integer(const YAML::Node& parent, const std::string& pa
   if (!parsed || value <= 0) {
     fail(node, dotted(parent_name, key), "must be a positive whole number, got " + describe(node));
   }
+  if (value > most) fail(node, dotted(parent_name, key), "is " + std::to_string(value) + "; at most " + std::to_string(most));
   return value;
 }
 
@@ -151,12 +192,15 @@ PinholeCamera read_camera(const YamlReader& reader, const YAML::Node& root, cons
                           bool distortion_optional) {
   const YAML::Node node = reader.map(root, "", key);
   PinholeCamera camera;
-  camera.width = reader.positive_integer(node, key, "width");
-  camera.height = reader.positive_integer(node, key, "height");
-  camera.fx = reader.positive_number(node, key, "fx");
-  camera.fy = reader.positive_number(node, key, "fy");
-  camera.cx = reader.number(node, key, "cx");
-  camera.cy = reader.number(node, key, "cy");
+  camera.width = reader.positive_integer(node, key, "width", kImageSideMax_px);
+  camera.height = reader.positive_integer(node, key, "height", kImageSideMax_px);
+  // A focal length of 100 image sides is a field of view of 0.6 deg; the principal point lies
+  // in the image or near it.
+  const double side = std::max(camera.width, camera.height);
+  camera.fx = reader.number_within(node, key, "fx", 1e-3, 100 * side, "px: up to 100 image sides");
+  camera.fy = reader.number_within(node, key, "fy", 1e-3, 100 * side, "px: up to 100 image sides");
+  camera.cx = reader.number_within(node, key, "cx", -camera.width, 2.0 * camera.width, "px: within an image width of the image");
+  camera.cy = reader.number_within(node, key, "cy", -camera.height, 2.0 * camera.height, "px: within an image height of the image");
   if (distortion_optional && !node["distortion"]) return camera;
   const std::vector<double> distortion = reader.numbers(node, key, "distortion", 5);
   std::copy(distortion.begin(), distortion.end(), camera.distortion.begin());
@@ -180,7 +224,19 @@ void emit_camera(YAML::Emitter& out, const PinholeCamera& camera,
   out << YAML::EndMap;
 }
 
-std::string read_text_file(const std::filesystem::path& path) {
+std::string read_text_file(const std::filesystem::path& path, std::uintmax_t max_bytes) {
+  std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::status(path, error);
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    throw FileError(path.string() + ": " +
+                    (std::filesystem::is_directory(status) ? "is a directory" : "is not a regular file (a device or a pipe)") +
+                    ", not a file to read");
+  }
+  if (std::filesystem::exists(status) && std::filesystem::file_size(path, error) > max_bytes) {
+    throw FileError(path.string() + ": " + std::to_string(std::filesystem::file_size(path, error)) + " bytes; a " +
+                    (max_bytes == kYamlFileMaxBytes ? "calibration or rig file" : "dataset file") + " is at most " +
+                    std::to_string(max_bytes) + " bytes (is this the right file?)");
+  }
   std::ifstream file(path, std::ios::binary);
   if (!file) throw FileError(path.string() + ": cannot open for reading (does it exist?)");
   std::ostringstream content;

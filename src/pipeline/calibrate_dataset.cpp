@@ -123,11 +123,11 @@ DatasetInput dataset_input(const io::Dataset& dataset, const DatasetOptions& opt
   return result;
 }
 
-DatasetCalibration calibrate_dataset(const std::filesystem::path& directory, const DatasetOptions& options) {
+DatasetDetection detect_dataset(const std::filesystem::path& directory, const DatasetOptions& options) {
   noise_model(options.noise, false, 1.0);  // checked before the work
   io::DatasetReadOptions read_options;
   read_options.check_images = !options.corners_only;
-  DatasetCalibration calibration;
+  DatasetDetection calibration;
   calibration.dataset = io::read_dataset(directory, read_options);
   if (options.camera) {
     const PinholeCamera& given = *options.camera;
@@ -149,6 +149,12 @@ DatasetCalibration calibrate_dataset(const std::filesystem::path& directory, con
   }
   if (options.camera) calibration.dataset.rig.intrinsics_given = true;
   calibration.input = dataset_input(calibration.dataset, options);
+  return calibration;
+}
+
+DatasetCalibration calibrate_dataset(const std::filesystem::path& directory, const DatasetOptions& options) {
+  DatasetCalibration calibration;
+  static_cast<DatasetDetection&>(calibration) = detect_dataset(directory, options);
   calib::Options fit = options.fit;
   fit.method = options.method.value_or(calibration.input.from_images ? calib::Method::bundle : calib::Method::rigid);
   if (options.intrinsics == IntrinsicsChoice::refine && fit.method != calib::Method::bundle) {

@@ -343,14 +343,15 @@ cv::Mat draw_calibration_report(const calib::Input& input, const calib::Result& 
   return canvas;
 }
 
-void write_calibration_report(const std::filesystem::path& directory, const cv::Mat& report, const std::string& summary) {
+void stage_calibration_report(io::AtomicWrites& writes, const std::filesystem::path& directory, const cv::Mat& report,
+                              const std::string& summary) {
   std::error_code error;
   std::filesystem::create_directories(directory, error);
   if (error) throw FileError(directory.string() + ": cannot create the report directory: " + error.message());
   std::vector<unsigned char> png;
   if (!cv::imencode(".png", report, png, {cv::IMWRITE_PNG_COMPRESSION, 9})) throw FileError(directory.string() + "/report.png: cannot encode the PNG");
-  io::write_file_atomically(directory / "report.png", std::string(png.begin(), png.end()));
-  io::write_file_atomically(directory / "report.txt", summary);
+  writes.stage(directory / "report.png", std::string(png.begin(), png.end()));
+  writes.stage(directory / "report.txt", summary);
 }
 
 }  // namespace pantilt::report

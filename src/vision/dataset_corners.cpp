@@ -1,4 +1,5 @@
-// dataset_corners(): detection and 3D per frame in parallel (each in the detector's own
+// dataset_corners(): the rest frame first (no board there ends the search at once), then
+// detection and 3D per frame in parallel (each in the detector's own
 // order: the 3D of a pixel does not depend on the order, so both are permuted afterwards),
 // then the canonical order frame by frame outwards from the rest frame in pulses (each board
 // station's frames from that station's first frame, on their own).
@@ -7,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <optional>
 #include <opencv2/calib3d.hpp>
@@ -51,7 +53,7 @@ cv::Mat read_image(const std::filesystem::path& path, int flags, int expected_ty
                    const char* what) {
   if (!std::filesystem::exists(path)) throw InputError(path.string() + ": no such " + std::string(what) + " image");
   const cv::Mat image = cv::imread(path.string(), flags);
-  if (image.empty()) throw InputError(path.string() + ": cannot be decoded as an image (corrupt or not a PNG)");
+  if (image.empty()) throw InputError(path.string() + ": cannot be decoded as an image (corrupt, or not a PNG or JPEG)");
   if (image.cols != rig.camera.width || image.rows != rig.camera.height) {
     throw InputError(path.string() + ": " + std::to_string(image.cols) + " x " + std::to_string(image.rows) +
                      " pixels; rig.yaml's camera is " + std::to_string(rig.camera.width) + " x " +
@@ -124,18 +126,37 @@ DatasetCorners dataset_corners(const io::Dataset& dataset, const CornerOptions& 
   }
   if (dataset.rest_frame < 0) throw InputError("frames.csv: no rest frame (both servos at their rest pulses)");
 
-  // 1. Every frame, in parallel.
+  // 1. The rest frame first, alone: without the board there (most often a board size in
+  // rig.yaml that is not the board's, for which the detector may search a long time per
+  // frame) nothing can be calibrated, and the user hears so at once, not after every frame.
   std::vector<RawFrame> raw(dataset.frames.size());
-  parallel_for(raw.size(), options.threads,
-               [&](std::size_t k) { raw[k] = process_frame(dataset, k, out.mode, options); }, options.progress);
-
-  // 2. The canonical order: the rest frame's, then outwards in pulses, each frame matched to
-  // the nearest frame already ordered.
   const std::size_t rest = std::size_t(dataset.rest_frame);
+  raw[rest] = process_frame(dataset, rest, out.mode, options);
+  const int total = int(raw.size());
+  if (options.progress) options.progress(1, total);
   if (raw[rest].pixels.empty()) {
     throw InputError(dataset.frames[rest].color + ": the rest frame must show the whole board (" +
-                     raw[rest].result.warning + ")");
+                     raw[rest].result.warning + "); if it does, rig.yaml's board size (" + std::to_string(cols) + " x " +
+                     std::to_string(rows) +
+                     " inner corners) may not be the board's: count the corners where four squares meet, across and down");
   }
+  if (out.mode == CornerMode::rgbd &&
+      std::none_of(raw[rest].points.begin(), raw[rest].points.end(), [](const auto& p) { return p.has_value(); })) {
+    throw InputError(dataset.frames[rest].depth + ": no depth at any of the board's corners in the rest frame (all zero: "
+                     "is the depth stream on and registered to colour?); or calibrate from the colour alone with --mode rgb");
+  }
+  // 2. The other frames, in parallel.
+  std::vector<std::size_t> others;
+  for (std::size_t k = 0; k < raw.size(); ++k) {
+    if (k != rest) others.push_back(k);
+  }
+  std::function<void(int, int)> progress;
+  if (options.progress) progress = [&](int done, int) { options.progress(done + 1, total); };
+  parallel_for(others.size(), options.threads,
+               [&](std::size_t k) { raw[others[k]] = process_frame(dataset, others[k], out.mode, options); }, progress);
+
+  // 3. The canonical order: the rest frame's, then outwards in pulses, each frame matched to
+  // the nearest frame already ordered.
   // Each station's board is followed on its own: from the rest frame (station 0), or the
   // station's first frame with the board, put upright.
   std::vector<std::vector<int>> order(raw.size());
@@ -180,7 +201,7 @@ DatasetCorners dataset_corners(const io::Dataset& dataset, const CornerOptions& 
     done_frames.push_back(k);
   }
 
-  // 3. The corners in canonical order.
+  // 4. The corners in canonical order.
   for (std::size_t k = 0; k < raw.size(); ++k) {
     FrameCorners result = std::move(raw[k].result);
     if (!order[k].empty()) {
@@ -209,7 +230,7 @@ DatasetCorners dataset_corners(const io::Dataset& dataset, const CornerOptions& 
     out.frames.push_back(std::move(result));
   }
 
-  // 4. The pixel covariances scaled so that their mean variance per axis is the detector's
+  // 5. The pixel covariances scaled so that their mean variance per axis is the detector's
   // noise squared: the detector tells how much better or worse each corner is located, the
   // user's (or the default) sigma how well corners are located on the whole.
   double variance_sum = 0.0;

@@ -4,6 +4,7 @@
 // a warning; bad images stop with a message naming the file and write nothing. Labelled slow (rendering).
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <fstream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -270,6 +271,28 @@ TEST_F(PtCalibrateImages, AFrameWithoutTheBoardIsSkippedWithAWarningNamingIt) {
   EXPECT_NE(r.out.find("board found in 31 of 32 frames"), std::string::npos) << r.out;
 }
 
+// --detect-only: the board searched in every frame and the corners written, without a fit
+// (and without --out): a camera set-up checked before a calibration is attempted.
+TEST_F(PtCalibrateImages, DetectOnlyFindsTheBoardAndWritesTheCornersWithoutCalibrating) {
+  const fs::path dataset = copy(render("desk", 42));
+  const cv::Mat blank(720, 1280, CV_8UC3, cv::Scalar(128, 128, 128));
+  cv::imwrite((dataset / "color/frame_005.png").string(), blank);
+  const fs::path corners = dir_.path() / "found.csv";
+  const ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --detect-only --save-corners " + corners.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("board found in 31 of 32 frames"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("warning: color/frame_005.png: no board found"), std::string::npos) << r.err;
+  const io::Dataset read = io::read_dataset(dataset);
+  EXPECT_EQ(io::parse_corners(testing::slurp(corners), corners.string(), read.rig, read.frames).size(),
+            std::size_t(31 * read.rig.board.corner_count()));
+  const ToolRun no_out = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string());
+  EXPECT_EQ(no_out.exit_code, 2);
+  EXPECT_NE(no_out.err.find("--out is needed"), std::string::npos) << no_out.err;
+  const ToolRun corners_only = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --detect-only --corners-only");
+  EXPECT_EQ(corners_only.exit_code, 2);
+  EXPECT_NE(corners_only.err.find("--detect-only finds the board in the images"), std::string::npos) << corners_only.err;
+}
+
 TEST_F(PtCalibrateImages, BadImagesStopWithTheFileNamedAndWriteNothing) {
   const fs::path desk = render("desk", 42);
   const fs::path paper = render("paper", 41);
@@ -284,6 +307,19 @@ TEST_F(PtCalibrateImages, BadImagesStopWithTheFileNamedAndWriteNothing) {
       {"rest frame without the board", desk,
        [&](const fs::path& d) { cv::imwrite((d / "color/frame_000.png").string(), blank); },
        "color/frame_000.png: the rest frame must show the whole board"},
+      // rig.yaml's board one corner smaller each way than the board: the rest frame, searched
+      // first, stops the run saying so, before any other frame is searched.
+      {"board size not the board's", desk,
+       [](const fs::path& d) {
+         std::string rig = testing::slurp(d / "rig.yaml");
+         for (const char* key : {"cols: ", "rows: "}) {
+           const std::size_t at = rig.find(key) + std::strlen(key);
+           const std::size_t end = rig.find('\n', at);
+           rig.replace(at, end - at, std::to_string(std::stoi(rig.substr(at, end - at)) - 1));
+         }
+         std::ofstream(d / "rig.yaml", std::ios::binary) << rig;
+       },
+       "may not be the board's: count the corners where four squares meet"},
       {"corrupt PNG", desk,
        [](const fs::path& d) { fs::resize_file(d / "color/frame_003.png", 200); },
        "color/frame_003.png: cannot be decoded"},
@@ -293,6 +329,11 @@ TEST_F(PtCalibrateImages, BadImagesStopWithTheFileNamedAndWriteNothing) {
          cv::imwrite((d / "depth/frame_002.png").string(), cv::Mat(1080, 1920, CV_8UC1, cv::Scalar(7)));
        },
        "depth/frame_002.png"},
+      {"depth all zero", paper,
+       [](const fs::path& d) {
+         cv::imwrite((d / "depth/frame_000.png").string(), cv::Mat(1080, 1920, CV_16UC1, cv::Scalar(0)));
+       },
+       "depth/frame_000.png: no depth at any of the board's corners in the rest frame"},
       {"depth of the wrong size", paper,
        [](const fs::path& d) {
          cv::imwrite((d / "depth/frame_006.png").string(), cv::Mat(540, 960, CV_16UC1, cv::Scalar(2000)));

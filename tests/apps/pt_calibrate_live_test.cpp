@@ -11,6 +11,8 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <iterator>
+#include <thread>
 #include <tuple>
 
 #include "pantilt/core/units.hpp"
@@ -67,7 +69,7 @@ class PtCalibrateLive : public ::testing::Test {
                     dir_.path());
   }
   testing::TempDir dir_;
-  const testing::FwsimProcess board_{dir_.path(), PT_FWSIM_PATH, PT_FIRMWARE_ELF};
+  testing::FwsimProcess board_{dir_.path(), PT_FWSIM_PATH, PT_FIRMWARE_ELF};
   const fs::path dataset_ = dir_.path() / "session";
   const fs::path calib_ = dir_.path() / "calib.yaml";
 };
@@ -196,6 +198,39 @@ TEST(PtCalibrateLiveInput, BadInputExitsTwoAndABoardProblemFour) {
   EXPECT_NE(absent.err.find("no such port"), std::string::npos) << absent.err;
   EXPECT_FALSE(fs::exists(dir.path() / "c.yaml"));
   EXPECT_FALSE(fs::exists(dir.path() / "d"));
+  // Refused before the board is touched (opening it resets it): a --save-dataset in use, and
+  // counts no session can sweep. The port does not exist: its error would come first otherwise.
+  fs::create_directory(dir.path() / "used");
+  std::ofstream(dir.path() / "used" / "frames.csv") << "frame,pan_us,tilt_us,color,depth\n";
+  const ToolRun used = calibrate("--device " + (dir.path() / "nothing").string() + " --camera sim:paper --save-dataset " +
+                                 (dir.path() / "used").string());
+  EXPECT_EQ(used.exit_code, 2);
+  EXPECT_NE(used.err.find("used: exists and is not an empty directory; choose a new --save-dataset"), std::string::npos)
+      << used.err;
+  const ToolRun counts = calibrate("--device " + (dir.path() / "nothing").string() +
+                                   " --camera sim:paper --tilt-frames 100000000 --save-dataset " + (dir.path() / "d").string());
+  EXPECT_EQ(counts.exit_code, 2);
+  EXPECT_NE(counts.err.find("--pan-frames and --tilt-frames must be 3..1000"), std::string::npos) << counts.err;
+}
+
+// The board unplugged mid-sweep (pt_fwsim killed): a device error (exit 4) however the sweep
+// notices it (the link, or the sim camera's pulse widths going stale), naming where the frames
+// so far are.
+TEST_F(PtCalibrateLive, ABoardThatDiesMidSweepExitsFourAndNamesThePartialDataset) {
+  ToolRun r;
+  std::thread sweep([&] { r = session("--camera sim:paper --yes"); });
+  const fs::path frames = dataset_ / "frames.csv";
+  for (int i = 0; i < 3000; ++i) {
+    std::ifstream file(frames);
+    const std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+    if (std::count(text.begin(), text.end(), '\n') > 4) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  board_.stop();
+  sweep.join();
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_NE(r.err.find("the frames captured before are in " + dataset_.string()), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(calib_));
 }
 
 }  // namespace

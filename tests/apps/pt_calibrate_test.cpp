@@ -39,6 +39,39 @@ class PtCalibrate : public ::testing::Test {
   testing::TempDir dir_;
 };
 
+// Every output is prepared before any is written: an output that cannot be written (a URDF in
+// a missing folder, a report directory that is a file, a camera export over a directory)
+// leaves the earlier calibration and the other outputs as they were, and no temporary behind.
+TEST_F(PtCalibrate, AnOutputThatCannotBeWrittenLeavesEveryEarlierOneAlone) {
+  const fs::path dataset = simulate("paper", 22);
+  const fs::path calib = dir_.path() / "calib.yaml";
+  const fs::path report = dir_.path() / "report.txt";
+  std::ofstream(calib) << "the earlier calibration\n";
+  std::ofstream(report) << "the earlier report\n";
+  std::ofstream(dir_.path() / "a-file") << "not a directory\n";
+  fs::create_directory(dir_.path() / "a-directory");
+  const std::string base = "--dataset " + dataset.string() + " --out " + calib.string() + " --report " + report.string();
+  for (const std::string& bad : {" --urdf " + (dir_.path() / "missing" / "rig.urdf").string(),
+                                 " --report-dir " + (dir_.path() / "a-file").string(),
+                                 " --export-camera " + (dir_.path() / "a-directory").string()}) {
+    const ToolRun r = run(PT_CALIBRATE_PATH, base + bad);
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
+    EXPECT_EQ(slurp(calib), "the earlier calibration\n") << bad;
+    EXPECT_EQ(slurp(report), "the earlier report\n") << bad;
+  }
+  for (const auto& entry : fs::directory_iterator(dir_.path())) {
+    EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos) << entry.path();
+  }
+  // Through a symlink: the calibration lands in the link's target.
+  fs::create_directory(dir_.path() / "kept");
+  fs::create_symlink("kept/calib.yaml", dir_.path() / "link.yaml");
+  ASSERT_EQ(run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --out " + (dir_.path() / "link.yaml").string())
+                .exit_code,
+            0);
+  EXPECT_TRUE(fs::is_symlink(dir_.path() / "link.yaml"));
+  EXPECT_EQ(io::read_calibration(dir_.path() / "kept" / "calib.yaml").fit->method, "rigid");
+}
+
 TEST_F(PtCalibrate, RecoversTheTruthWithinItsSigmasAndAimsWithIt) {
   const fs::path dataset = simulate("paper", 21);
   const fs::path calib = dir_.path() / "calib.yaml";

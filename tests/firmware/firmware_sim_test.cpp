@@ -221,6 +221,7 @@ TEST_F(Firmware, AFloodOfLinesNeverResetsTheBoardAndTheLinesItLostAreReported) {
   }
   EXPECT_GT(status, 20);
   EXPECT_GT(lost, 0);
+  std::printf("2000 S lines at once: %d answered, %d overflows reported (error:8)\n", status, lost);
   for (int joint = 0; joint < 2; ++joint) {
     const std::vector<double> widths = board_.take_widths(joint);
     EXPECT_GT(widths.size(), 140u);  // 3 s of 20 ms frames: no reset stopped them
@@ -254,6 +255,7 @@ TEST_F(Firmware, PastedMovesEitherRunWholeOrAreReportedLost) {
     }
   }
   EXPECT_TRUE(moved == 50 || lost > 0) << moved << " moves ran and no line was reported lost";
+  std::printf("50 pasted moves: %d ran whole, %d overflows reported (error:8)\n", moved, lost);
   EXPECT_EQ(run("S").substr(0, 5 + last.size()), "ok S " + last);
 }
 

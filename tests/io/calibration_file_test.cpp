@@ -163,6 +163,28 @@ TEST(CalibrationFile, FailedWriteLeavesTheOldFileAlone) {
   EXPECT_FALSE(std::filesystem::exists(missing_dir));
 }
 
+// A device, a pipe or a directory is not read (/dev/zero would be read until memory ran out);
+// a file over the size cap is refused saying the cap.
+TEST(CalibrationFile, OnlyARegularFileOfSaneSizeIsRead) {
+  for (const char* path : {"/dev/zero", "/tmp"}) {
+    try {
+      read_calibration(path);
+      ADD_FAILURE() << path << " read";
+    } catch (const FileError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string(path) + ": is"), std::string::npos) << e.what();
+    }
+  }
+  testing::TempDir dir;
+  std::ofstream(dir.path() / "big.yaml") << paper_text() << std::string(2 << 20, '#');
+  try {
+    read_calibration(dir.path() / "big.yaml");
+    ADD_FAILURE() << "a 2 MB calibration file read";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("bytes; a calibration or rig file is at most 1048576 bytes"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(CalibrationFile, MissingFileNamesIt) {
   try {
     read_calibration("/nonexistent/calib.yaml");
@@ -220,7 +242,21 @@ INSTANTIATE_TEST_SUITE_P(
                   "calib.yaml:\\d+: pan.backlash_us: -1 must be at least 0"},
         Malformed{"bad_width", "width: 1920", "width: -3", "calib.yaml:\\d+: camera.width: must be a positive whole number"},
         Malformed{"missing_section", "\ntilt:", "\ntilted:", "calib.yaml:\\d+: missing key 'tilt'"},
-        Malformed{"not_yaml", "format:", "format: [", "calib.yaml:\\d+: not valid YAML"}),
+        Malformed{"not_yaml", "format:", "format: [", "calib.yaml:\\d+: not valid YAML"},
+        // A key twice: YAML would quietly take the first; both lines are named.
+        Malformed{"duplicate_key", "rest_us: 1500", "rest_us: 1500\n  rest_us: 2000",
+                  "calib.yaml:(\\d+): pan.rest_us: appears twice \\(also on line \\d+\\)"},
+        Malformed{"duplicate_format", "format: pantilt-calibration/1", "format: pantilt-calibration/1\nformat: other",
+                  "calib.yaml:\\d+: format: appears twice"},
+        // Values no rig can have.
+        Malformed{"huge_gain", "gain_rad_per_us: [^\\n]*", "gain_rad_per_us: 1e308",
+                  "calib.yaml:\\d+: pan.gain_rad_per_us: is 1e\\+?308; it must lie within 0..0.01 \\(rad/us"},
+        Malformed{"huge_fx", "fx: 1081.37", "fx: 1e308", "calib.yaml:\\d+: camera.fx: is 1e\\+?308; it must lie within"},
+        Malformed{"huge_limits", "min_us: 500", "min_us: -100000",
+                  "calib.yaml:\\d+: pan.min_us: is -100000; it must lie within 0..5000"},
+        Malformed{"far_axis", "point_m: \\[[^\\]]*\\]", "point_m: [0, 1e6, 0]",
+                  "calib.yaml:\\d+: pan.point_m: is 1000000.0* m from the camera; a rig's axis passes within 10 m"},
+        Malformed{"huge_image", "width: 1920", "width: 30000", "calib.yaml:\\d+: camera.width: is 30000; at most 16384"}),
     [](const ::testing::TestParamInfo<Malformed>& param_info) { return std::string(param_info.param.name); });
 
 TEST(CalibrationFile, LineNumbersPointAtTheKey) {

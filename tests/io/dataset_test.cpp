@@ -119,6 +119,20 @@ TEST_F(DatasetMalformed, BoardTooSmall) {
   EXPECT_ERROR("rig.yaml:\\d+: board.rows: 1 inner corners: too small to be a board");
 }
 
+// rig.yaml as the calibration file: a key twice names both lines; a size no camera has is
+// refused before any image is decoded.
+TEST_F(DatasetMalformed, ARigKeyTwiceOrASizeNoCameraHas) {
+  const std::string original = slurp(dir() / "rig.yaml");
+  replace_in(dir() / "rig.yaml", "rows: 7", "rows: 7\n  rows: 6");
+  EXPECT_ERROR("rig.yaml:(\\d+): board.rows: appears twice \\(also on line \\d+\\)");
+  std::ofstream(dir() / "rig.yaml", std::ios::binary) << original;
+  replace_in(dir() / "rig.yaml", "width: \\d+", "width: 30000");
+  EXPECT_ERROR("rig.yaml:\\d+: camera.width: is 30000; at most 16384");
+  std::ofstream(dir() / "rig.yaml", std::ios::binary) << original;
+  replace_in(dir() / "rig.yaml", "square_m: [^\\n]*", "square_m: 1e300");
+  EXPECT_ERROR("rig.yaml:\\d+: board.square_m: is 1e\\+300; it must lie within");
+}
+
 TEST_F(DatasetMalformed, ADepthScaleThatIsNotPositive) {
   replace_in(dir() / "rig.yaml", "depth_scale_m: [^\\n]*\\n", "depth_scale_m: 0\n");
   EXPECT_ERROR("rig.yaml:\\d+: camera.depth_scale_m");
@@ -171,7 +185,55 @@ TEST_F(DatasetMalformed, WrongFramesHeader) {
 
 TEST_F(DatasetMalformed, PulseThatIsNotANumber) {
   replace_in(dir() / "frames.csv", "\\n2,([^,]*),", "\n2,fast,");
-  EXPECT_ERROR("frames.csv:4: pan_us: 'fast' is not a finite number");
+  EXPECT_ERROR("frames.csv:4: pan_us: 'fast' is not a decimal number");
+}
+
+// A mistyped pulse no servo takes is refused naming its line, before it can bend a fit: a
+// sign, a digit too many, a hexadecimal or an exponent out of range.
+TEST_F(DatasetMalformed, PulsesOutsideTheFirmwaresRangeOrNotDecimal) {
+  const struct {
+    const char* pulse;
+    const char* message;
+  } cases[] = {{"-1300", "'-1300' is outside 500..2500 us, the pulses the firmware takes"},
+               {"3000", "'3000' is outside 500..2500 us"},
+               {"99999", "'99999' is outside 500..2500 us"},
+               {"1e308", "'1e308' is outside 500..2500 us"},
+               {"0x51C", "'0x51C' is not a decimal number"},
+               {"inf", "'inf' is not a decimal number"},
+               {"1e999", "'1e999' is not a finite number"}};
+  const std::string original = slurp(dir() / "frames.csv");
+  for (const auto& c : cases) {
+    std::ofstream(dir() / "frames.csv", std::ios::binary) << original;
+    replace_in(dir() / "frames.csv", "\\n2,[^,]*,([^,]*),", std::string("\n2,$1,") + c.pulse + ",");
+    EXPECT_ERROR(std::string("frames.csv:4: tilt_us: ") + c.message);
+  }
+}
+
+// A UTF-8 byte order mark (as some spreadsheets write) is not part of the header.
+TEST_F(DatasetMalformed, AByteOrderMarkBeforeTheHeaderIsAccepted) {
+  const std::string frames = slurp(dir() / "frames.csv");
+  std::ofstream(dir() / "frames.csv", std::ios::binary) << "\xEF\xBB\xBF" << frames;
+  EXPECT_EQ(error(), "(no error)");
+}
+
+// Images are named relative to the dataset directory and stay inside it; a directory or a
+// device named as an image is said to be one.
+TEST_F(DatasetMalformed, ImagePathsStayInsideTheDatasetAndNameWhatTheyAre) {
+  const std::string original = slurp(dir() / "frames.csv");
+  for (const char* outside : {"/etc/shadow", "../outside.png", "color/../../outside.png"}) {
+    std::ofstream(dir() / "frames.csv", std::ios::binary) << original;
+    replace_in(dir() / "frames.csv", "color/frame_002.png", outside);
+    EXPECT_ERROR(std::string("frames.csv:4: color: '") + outside + "' leads outside the dataset directory");
+  }
+  std::ofstream(dir() / "frames.csv", std::ios::binary) << original;
+  replace_in(dir() / "frames.csv", "color/frame_002.png", "color");
+  EXPECT_ERROR("frames.csv:4: color: .*color is a directory, not an image");
+  replace_in(dir() / "frames.csv", "depth/frame_003.png", "../../../../../../dev/null");
+  EXPECT_ERROR("frames.csv:5: depth: '../../../../../../dev/null' leads outside");
+  fs::remove(dir() / "depth" / "frame_003.png");
+  fs::create_symlink("/dev/null", dir() / "depth" / "frame_003.png");
+  std::ofstream(dir() / "frames.csv", std::ios::binary) << original;
+  EXPECT_ERROR("frames.csv:5: depth: .*depth/frame_003.png is not a regular file \\(a device or a pipe\\), not an image");
 }
 
 TEST_F(DatasetMalformed, DuplicateFrameNumber) {
@@ -201,7 +263,27 @@ TEST_F(DatasetMalformed, DepthImageOfTheWrongBitDepth) {
 
 TEST_F(DatasetMalformed, NotAPng) {
   std::ofstream(dir() / "color" / "frame_000.png") << "GIF89a";
-  EXPECT_ERROR("color/frame_000.png: not a PNG file");
+  EXPECT_ERROR("color/frame_000.png: not a PNG or JPEG file");
+}
+
+// Colour images may be JPEG (their size read from the frame header before any decoding);
+// depth stays a 16-bit PNG.
+TEST_F(DatasetMalformed, ColourImagesMayBeJpegDepthStaysPng) {
+  const cv::Mat colour = cv::imread((dir() / "color" / "frame_001.png").string());
+  ASSERT_TRUE(cv::imwrite((dir() / "color" / "frame_001.jpg").string(), colour));
+  replace_in(dir() / "frames.csv", "color/frame_001.png", "color/frame_001.jpg");
+  EXPECT_EQ(error(), "(no error)");
+  const PngInfo info = read_image_info(dir() / "color" / "frame_001.jpg");
+  EXPECT_EQ(std::string(info.format), "JPEG");
+  EXPECT_EQ(info.width, 240);
+  EXPECT_EQ(info.height, 135);
+  EXPECT_EQ(info.channels, 3);
+  cv::imwrite((dir() / "color" / "frame_002.jpg").string(), cv::Mat(100, 64, CV_8UC3, cv::Scalar(0)));
+  replace_in(dir() / "frames.csv", "color/frame_002.png", "color/frame_002.jpg");
+  EXPECT_ERROR("color/frame_002.jpg: 64 x 100 pixels; rig.yaml's camera is 240 x 135");
+  ASSERT_TRUE(cv::imwrite((dir() / "depth" / "frame_000.jpg").string(), colour));
+  replace_in(dir() / "frames.csv", "depth/frame_000.png", "depth/frame_000.jpg");
+  EXPECT_ERROR("depth/frame_000.jpg: a JPEG file; a depth image must be a 16-bit single-channel PNG");
 }
 
 TEST_F(DatasetMalformed, NoRestFrameUnlessAllowed) {
@@ -229,7 +311,7 @@ TEST_F(DatasetMalformed, DuplicateCorner) {
 
 TEST_F(DatasetMalformed, NonFiniteCorner) {
   replace_in(dir() / "corners.csv", "\\n0,0,0,([^,]*),", "\n0,0,0,nan,");
-  EXPECT_ERROR("corners.csv:2: x_m: 'nan' is not a finite number");
+  EXPECT_ERROR("corners.csv:2: x_m: 'nan' is not a decimal number");
 }
 
 TEST_F(DatasetMalformed, MissingDirectory) {

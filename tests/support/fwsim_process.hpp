@@ -37,10 +37,14 @@ class FwsimProcess {
     posix_spawn_file_actions_destroy(&actions);
     for (int i = 0; i < 500 && !fs::exists(link_); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  ~FwsimProcess() {
-    ::kill(pid_, SIGTERM);
+  ~FwsimProcess() { stop(SIGTERM); }
+  /// Ends the board now: SIGKILL, as unplugging it would (the destructor stops it with SIGTERM).
+  void stop(int signal = SIGKILL) {
+    if (pid_ <= 0) return;
+    ::kill(pid_, signal);
     int status = 0;
     ::waitpid(pid_, &status, 0);
+    pid_ = 0;
   }
   const fs::path& port() const { return link_; }
   /// The last widths pt_fwsim measured (pan, tilt), after `wait_ms` of wall time.

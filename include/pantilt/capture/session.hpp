@@ -74,6 +74,12 @@ struct SessionResult {
   int frames_with_board = 0;  ///< as found during the session (the calibration finds them again)
 };
 
+/// Throws InputError for options no session can run (counts out of bounds: --pan-frames and
+/// --tilt-frames 3..1000, --mixed-frames 0..1000, --stations 1..9, ...), FileError for a
+/// `dataset` that exists and is not an empty directory. run_session checks them first; a tool
+/// checks them before it opens the board (opening resets it).
+void check_session(const std::filesystem::path& dataset, const SessionOptions& options);
+
 /// Runs the session into `dataset` (created; it must not exist or be empty). Throws
 /// InputError (no board at rest, a bad range), device::DeviceError (the board), FileError.
 SessionResult run_session(device::ServoLink& link, Camera& camera, const io::DatasetRig& rig,

@@ -97,14 +97,20 @@ std::string format_corners(const std::vector<DatasetCorner>& corners);
 /// The conventional relative path of a frame's image: "color/frame_007.png".
 std::string frame_image_name(const std::string& folder, int frame);
 
-/// What a PNG file's header says (width, height, bit depth, channels); InputError naming the
-/// file when it is not a PNG, FileError when it cannot be read.
+/// What an image file's header says (width, height, bit depth, channels), read before the
+/// image is decoded (a size no camera has is refused without decoding gigabytes).
 struct PngInfo {
   int width = 0;
   int height = 0;
   int bit_depth = 0;
   int channels = 0;
+  const char* format = "PNG";  ///< "PNG" or "JPEG"
 };
+/// A PNG's header; InputError naming the file when it is not a PNG, FileError when it cannot
+/// be read.
 PngInfo read_png_info(const std::filesystem::path& path);
+/// A PNG's or a baseline/progressive JPEG's header (its start-of-frame segment); InputError
+/// naming the file when it is neither.
+PngInfo read_image_info(const std::filesystem::path& path);
 
 }  // namespace pantilt::io

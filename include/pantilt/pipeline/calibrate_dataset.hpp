@@ -89,14 +89,22 @@ struct DatasetInput {
 /// cannot be used, no board at rest, ...).
 DatasetInput dataset_input(const io::Dataset& dataset, const DatasetOptions& options = {});
 
-struct DatasetCalibration {
+/// A dataset read and its corners found (or read from corners.csv), not yet calibrated.
+struct DatasetDetection {
   io::Dataset dataset;
   DatasetInput input;
+};
+
+struct DatasetCalibration : DatasetDetection {
   calib::Result result;
 };
 
-/// Reads the dataset at `directory` (with options.camera in place of rig.yaml's), finds or
-/// reads its corners and calibrates: throws
+/// Reads the dataset at `directory` (with options.camera in place of rig.yaml's) and finds or
+/// reads its corners: calibrate_dataset() without the fit, for checking a camera set-up
+/// (pt_calibrate --detect-only). Throws as calibrate_dataset() does.
+DatasetDetection detect_dataset(const std::filesystem::path& directory, const DatasetOptions& options = {});
+
+/// detect_dataset(), then the calibration: throws
 /// InputError for input that cannot give a trustworthy calibration, FileError when the dataset
 /// cannot be read, Error when the fit does not converge.
 DatasetCalibration calibrate_dataset(const std::filesystem::path& directory, const DatasetOptions& options = {});

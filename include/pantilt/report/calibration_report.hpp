@@ -13,6 +13,10 @@
 
 #include "pantilt/calib/calibrate.hpp"
 
+namespace pantilt::io {
+class AtomicWrites;
+}  // namespace pantilt::io
+
 namespace pantilt::report {
 
 /// `rest_image`: the rest frame's colour image (BGR), or empty for a grey canvas of the
@@ -20,8 +24,9 @@ namespace pantilt::report {
 cv::Mat draw_calibration_report(const calib::Input& input, const calib::Result& result, const cv::Mat& rest_image,
                                 const std::string& summary);
 
-/// Writes `directory`/report.png and `directory`/report.txt (the summary), each atomically;
-/// creates the directory. Throws FileError on failure.
-void write_calibration_report(const std::filesystem::path& directory, const cv::Mat& report, const std::string& summary);
+/// Stages `directory`/report.png and `directory`/report.txt (the summary) in `writes`, which
+/// the caller commits with its other files; creates the directory. Throws FileError on failure.
+void stage_calibration_report(io::AtomicWrites& writes, const std::filesystem::path& directory, const cv::Mat& report,
+                              const std::string& summary);
 
 }  // namespace pantilt::report
