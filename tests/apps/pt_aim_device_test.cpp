@@ -33,11 +33,7 @@ namespace fs = std::filesystem;
 using testing::run_tool;
 using testing::ToolRun;
 
-/// pt_fwsim in the background (tests/support/fwsim_process.hpp).
-class Fwsim : public testing::FwsimProcess {
- public:
-  explicit Fwsim(const fs::path& dir) : FwsimProcess(dir, PT_FWSIM_PATH, PT_FIRMWARE_ELF) {}
-};
+using testing::Fwsim;  // pt_fwsim in the background (tests/support/fwsim_process.hpp)
 
 std::pair<double, double> firmware_steps(const std::string& out) {
   std::smatch pan;

@@ -26,11 +26,7 @@ namespace fs = std::filesystem;
 using testing::run_tool;
 using testing::ToolRun;
 
-/// pt_fwsim in the background (tests/support/fwsim_process.hpp).
-class Fwsim : public testing::FwsimProcess {
- public:
-  explicit Fwsim(const fs::path& dir) : FwsimProcess(dir, PT_FWSIM_PATH, PT_FIRMWARE_ELF) {}
-};
+using testing::Fwsim;  // pt_fwsim in the background (tests/support/fwsim_process.hpp)
 
 /// A pty for the host whose bytes go to and from the board's port, each byte corrupted (a bit
 /// flipped) or dropped with probability `rate`, each way.

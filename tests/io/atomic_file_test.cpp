@@ -10,9 +10,9 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "pantilt/core/error.hpp"
+#include "support/run_tool.hpp"
 #include "support/temp_dir.hpp"
 
 namespace pantilt::io {
@@ -20,12 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
+using testing::slurp;
 
 std::vector<std::string> names_in(const fs::path& directory) {
   std::vector<std::string> names;

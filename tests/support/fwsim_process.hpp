@@ -67,4 +67,12 @@ class FwsimProcess {
   pid_t pid_ = 0;
 };
 
+#if defined(PT_FWSIM_PATH) && defined(PT_FIRMWARE_ELF)
+/// The build's pt_fwsim running the build's firmware, for the tests given their paths.
+class Fwsim : public FwsimProcess {
+ public:
+  explicit Fwsim(const fs::path& dir) : FwsimProcess(dir, PT_FWSIM_PATH, PT_FIRMWARE_ELF) {}
+};
+#endif
+
 }  // namespace pantilt::testing
