@@ -3,7 +3,7 @@ find_package(CLI11 REQUIRED)
 
 add_library(pantilt_apps_common STATIC common/parse.cpp)
 target_include_directories(pantilt_apps_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pantilt_apps_common PUBLIC pantilt::core)
+target_link_libraries(pantilt_apps_common PUBLIC pantilt::core pantilt::io)  # io: the number grammar
 
 add_executable(pt_aim pt_aim/main.cpp pt_aim/aim_command.cpp)
 target_link_libraries(pt_aim PRIVATE pantilt::core pantilt::io pantilt::device pantilt_apps_common CLI11::CLI11)

@@ -74,11 +74,10 @@ class CsvReader {
     throw InputError(message.str());
   }
 
-  /// A decimal number ("1512.5", "-0.25", "1e-3"): not hexadecimal, inf or nan, which
-  /// strtod would also take.
+  /// A decimal number ("1512.5", "-0.25", "1e-3"; is_decimal_number).
   double number(const Row& row, std::size_t field) const {
     const std::string& text = row.fields[field];
-    if (text.find_first_not_of("0123456789+-.eE") != std::string::npos) {
+    if (!is_decimal_number(text)) {
       fail(row, field, "'" + text + "' is not a decimal number");
     }
     char* end = nullptr;
