@@ -1,7 +1,8 @@
 // Corner extraction speed on the synthetic `paper` preset (1920 x 1080, RGB-D):
-//  1. per frame: findChessboardCorners (FAST_CHECK) + cornerSubPix against the SB detector
-//     (the baseline), a frame without a board with and without FAST_CHECK, and the depth plane
-//     fits of the 70 corners;
+//  1. per frame: detect_board against the SB detector at full resolution (the baseline), a
+//     frame without a board with and without FAST_CHECK, a board of another size and a board
+//     half out of view (detect_board, and the classic detector at full resolution as it ran
+//     before), and the depth plane fits of the 70 corners;
 //  2. the whole dataset from images to the calibration (read, detect, 3D, order, calibrate) on
 //     1 and 2 threads.
 //
@@ -63,7 +64,7 @@ int main(int argc, char** argv) {
     std::vector<cv::Point2f> corners;
     cv::findChessboardCornersSB(grey, pattern, corners, 0);
   });
-  std::printf("| detect_board (findChessboardCorners + cornerSubPix) | %.1f | %.3f |\n", classic, classic / sb);
+  std::printf("| detect_board (findChessboardCorners at 960 px + cornerSubPix at full size) | %.1f | %.3f |\n", classic, classic / sb);
   std::printf("| findChessboardCornersSB, full resolution (baseline) | %.1f | 1.000 |\n", sb);
   const double no_board = median_ms(repeats, [&] { vision::detect_board(blank, s.board.cols, s.board.rows); });
   const double no_board_slow = median_ms(std::min(repeats, 3), [&] {
@@ -72,6 +73,37 @@ int main(int argc, char** argv) {
   });
   std::printf("| detect_board on a frame without a board | %.1f | %.3f |\n", no_board, no_board / sb);
   std::printf("| findChessboardCorners without FAST_CHECK, no board | %.1f | %.3f |\n", no_board_slow, no_board_slow / sb);
+  // A board of another size in view (rig.yaml one corner off each way), and a board half out
+  // of view: the classic detector's search is long at full resolution (what detect_board did
+  // before it searched at 960 px), and detect_board's is bounded.
+  const int smaller_cols = s.board.cols - 1;
+  const int smaller_rows = s.board.rows - 1;
+  const double other_size = median_ms(std::min(repeats, 3), [&] { vision::detect_board(frame.color, smaller_cols, smaller_rows); });
+  const double other_size_full = median_ms(1, [&] {
+    std::vector<cv::Point2f> corners;
+    cv::findChessboardCorners(grey, cv::Size(smaller_cols, smaller_rows), corners,
+                              cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_FAST_CHECK);
+  });
+  std::printf("| detect_board, a board of another size in view | %.1f | %.3f |\n", other_size, other_size / sb);
+  std::printf("| findChessboardCorners (FAST_CHECK) at full resolution, another size | %.1f | %.3f |\n", other_size_full,
+              other_size_full / sb);
+  const vision::BoardDetection whole = vision::detect_board(frame.color, s.board.cols, s.board.rows);
+  double board_middle_x = 0.0;
+  for (const Eigen::Vector2d& p : whole.pixels) board_middle_x += p.x() / double(whole.pixels.size());
+  cv::Mat half_out(frame.color.size(), frame.color.type(), cv::Scalar(200, 200, 200));
+  const int shift = int(board_middle_x);
+  frame.color(cv::Rect(shift, 0, frame.color.cols - shift, frame.color.rows)).copyTo(half_out(cv::Rect(0, 0, frame.color.cols - shift, frame.color.rows)));
+  cv::Mat half_out_grey;
+  cv::cvtColor(half_out, half_out_grey, cv::COLOR_BGR2GRAY);
+  const double partial = median_ms(std::min(repeats, 3), [&] { vision::detect_board(half_out, s.board.cols, s.board.rows); });
+  const double partial_full = median_ms(1, [&] {
+    std::vector<cv::Point2f> corners;
+    cv::findChessboardCorners(half_out_grey, pattern, corners,
+                              cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_FAST_CHECK);
+  });
+  std::printf("| detect_board, half the board out of view | %.1f | %.3f |\n", partial, partial / sb);
+  std::printf("| findChessboardCorners (FAST_CHECK) at full resolution, half out of view | %.1f | %.3f |\n", partial_full,
+              partial_full / sb);
   const vision::BoardDetection detection = vision::detect_board(frame.color, s.board.cols, s.board.rows);
   vision::DepthFitOptions fit;
   fit.half_window_px = std::clamp(int(vision::corner_spacing_px(detection.pixels, s.board.cols, s.board.rows) / 3), 2, 15);

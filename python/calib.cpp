@@ -1,6 +1,7 @@
-// Calibrating in Python: calibrate_dataset() with every option pt_calibrate has (the same names
-// and defaults: pipeline::DatasetChoices), and its result with the 1-sigma uncertainties, the
-// residuals and the servo samples. The fit runs without the GIL.
+// Calibrating in Python: calibrate_dataset() and detect_dataset() with every option pt_calibrate
+// has (the same names and defaults: pipeline::DatasetChoices), and what they give: the board
+// search's frames and corners, the result with the 1-sigma uncertainties, the residuals and
+// the servo samples. The search and the fit run without the GIL.
 #include <pybind11/eigen.h>
 #include <pybind11/functional.h>
 #include <pybind11/pybind11.h>
@@ -8,6 +9,8 @@
 #include <pybind11/stl/filesystem.h>
 
 #include <mutex>
+#include <optional>
+#include <type_traits>
 
 #include "bindings.hpp"
 #include "pantilt/calib/calibrate.hpp"
@@ -39,6 +42,47 @@ struct Progress {
     }
   }
 };
+
+/// calibrate_dataset() or detect_dataset() (`work`) with every option pt_calibrate has, under
+/// its names and defaults: the work runs without the GIL; progress is called with it, and the
+/// warnings are issued as RuntimeWarning after.
+template <typename Done, Done (*work)(const std::filesystem::path&, const pipeline::DatasetOptions&)>
+Done with_dataset(const std::filesystem::path& directory, const std::string& method, const std::string& intrinsics,
+                  const std::string& servo_maps, const std::string& noise, double pixel_sigma_px, double sigma_mm,
+                  const std::string& mode, bool corners_only, const std::optional<std::filesystem::path>& camera_file,
+                  unsigned threads, const py::object& progress) {
+  pipeline::DatasetChoices choices;
+  choices.method = method;
+  choices.intrinsics = intrinsics;
+  choices.servo_maps = servo_maps;
+  choices.noise = noise;
+  choices.pixel_sigma_px = pixel_sigma_px;
+  choices.sigma_mm = sigma_mm;
+  choices.mode = mode;
+  choices.corners_only = corners_only;
+  if (camera_file) choices.camera_file = camera_file->string();
+  choices.threads = threads;
+  pipeline::DatasetOptions options = pipeline::dataset_options(choices);
+  auto reporter = std::make_shared<Progress>();
+  if (!progress.is_none()) {
+    reporter->callback = progress;
+    options.progress = [reporter](int done, int total) { (*reporter)(done, total); };
+  }
+  std::vector<std::string> warnings;
+  options.warning = [&warnings](const std::string& warning) { warnings.push_back(warning); };
+  std::optional<Done> done;
+  {
+    py::gil_scoped_release release;
+    done = work(directory, options);
+  }
+  if (reporter->failure) std::rethrow_exception(reporter->failure);
+  if constexpr (std::is_same_v<Done, pipeline::DatasetCalibration>) {
+    warnings.insert(warnings.end(), done->result.warnings.begin(), done->result.warnings.end());
+  }
+  const py::object warn = py::module_::import("warnings").attr("warn");
+  for (const std::string& warning : warnings) warn(warning, py::handle(PyExc_RuntimeWarning));
+  return std::move(*done);
+}
 
 }  // namespace
 
@@ -89,16 +133,35 @@ void bind_calib(py::module_& m) {
       .def_property_readonly("tilt_samples", [](const calib::Result& r) { return r.servo_samples[1]; })
       .def_readonly("iterations", &calib::Result::iterations);
 
-  py::class_<pipeline::DatasetCalibration>(m, "DatasetCalibration",
-                                           "calibrate_dataset(): the dataset read, where its corners came from, and\n"
-                                           "the result.")
-      .def_readonly("dataset", &pipeline::DatasetCalibration::dataset)
+  py::class_<vision::FrameCorners>(m, "FrameCorners", "One frame of a dataset's board search.")
+      .def_readonly("frame", &vision::FrameCorners::frame)
+      .def_readonly("used", &vision::FrameCorners::used, "Whether its corners are in the calibration input.")
+      .def_readonly("warning", &vision::FrameCorners::warning, "Why it was skipped, naming its file.")
+      .def_readonly("detector", &vision::FrameCorners::detector, "The OpenCV detector that found the board.")
+      .def_readonly("pixels", &vision::FrameCorners::pixels, "The board's corners in the image, row * cols + col.")
+      .def_readonly("corners", &vision::FrameCorners::corners, "Its 3D corners (DatasetCorner).")
+      .def_readonly("dropped_corners", &vision::FrameCorners::dropped_corners,
+                    "RGB-D: corners left out for want of depth.");
+
+  py::class_<pipeline::DatasetDetection>(m, "DatasetDetection",
+                                         "detect_dataset(): the dataset read and its corners, found in the images\n"
+                                         "or read from corners.csv, not yet calibrated.")
+      .def_readonly("dataset", &pipeline::DatasetDetection::dataset)
+      .def_property_readonly("from_images", [](const pipeline::DatasetDetection& d) { return d.input.from_images; })
+      .def_property_readonly("corners", [](const pipeline::DatasetDetection& d) { return d.input.corners; },
+                             "The corners calibrated from (DatasetCorner; format_corners() writes corners.csv).")
+      .def_property_readonly("frames", [](const pipeline::DatasetDetection& d) { return d.input.found.frames; },
+                             "from_images: a FrameCorners per dataset frame, in its order.")
+      .def_property_readonly("frames_used", [](const pipeline::DatasetDetection& d) { return d.input.found.frames_used; })
+      .def_property_readonly("source", [](const pipeline::DatasetDetection& d) { return d.input.source; },
+                             "Where the corners came from, as pt_calibrate prints it.")
+      .def_property_readonly("camera_source", [](const pipeline::DatasetDetection& d) { return d.input.camera_source; });
+
+  py::class_<pipeline::DatasetCalibration, pipeline::DatasetDetection>(
+      m, "DatasetCalibration", "calibrate_dataset(): detect_dataset()'s detection and the calibration result.")
       .def_property_readonly("result", [](const pipeline::DatasetCalibration& c) { return c.result; })
       .def_property_readonly("model", [](const pipeline::DatasetCalibration& c) { return c.result.model; },
                              "result.model: the calibrated rig.")
-      .def_property_readonly("source", [](const pipeline::DatasetCalibration& c) { return c.input.source; },
-                             "Where the corners came from, as pt_calibrate prints it.")
-      .def_property_readonly("camera_source", [](const pipeline::DatasetCalibration& c) { return c.input.camera_source; })
       .def(
           "calibration",
           [](const pipeline::DatasetCalibration& c, const std::string& tool, const std::optional<std::string>& date) {
@@ -109,48 +172,13 @@ void bind_calib(py::module_& m) {
           "date_utc defaults to now.");
 
   const pipeline::DatasetChoices defaults;
-  m.def(
-      "calibrate_dataset",
-      [](const std::filesystem::path& directory, const std::string& method, const std::string& intrinsics,
-         const std::string& servo_maps, const std::string& noise, double pixel_sigma_px, double sigma_mm,
-         const std::string& mode, bool corners_only, const std::optional<std::filesystem::path>& camera_file,
-         unsigned threads, const py::object& progress) {
-        pipeline::DatasetChoices choices;
-        choices.method = method;
-        choices.intrinsics = intrinsics;
-        choices.servo_maps = servo_maps;
-        choices.noise = noise;
-        choices.pixel_sigma_px = pixel_sigma_px;
-        choices.sigma_mm = sigma_mm;
-        choices.mode = mode;
-        choices.corners_only = corners_only;
-        if (camera_file) choices.camera_file = camera_file->string();
-        choices.threads = threads;
-        pipeline::DatasetOptions options = pipeline::dataset_options(choices);
-        auto reporter = std::make_shared<Progress>();
-        if (!progress.is_none()) {
-          reporter->callback = progress;
-          options.progress = [reporter](int done, int total) { (*reporter)(done, total); };
-        }
-        std::vector<std::string> warnings;
-        options.warning = [&warnings](const std::string& warning) { warnings.push_back(warning); };
-        std::optional<pipeline::DatasetCalibration> calibrated;
-        {
-          py::gil_scoped_release release;
-          calibrated = pipeline::calibrate_dataset(directory, options);
-        }
-        if (reporter->failure) std::rethrow_exception(reporter->failure);
-        const py::object warn = py::module_::import("warnings").attr("warn");
-        for (const std::string& warning : warnings) warn(warning, py::handle(PyExc_RuntimeWarning));
-        for (const std::string& warning : calibrated->result.warnings) warn(warning, py::handle(PyExc_RuntimeWarning));
-        return std::move(*calibrated);
-      },
-      "directory"_a, "method"_a = defaults.method, "intrinsics"_a = defaults.intrinsics,
-      "servo_maps"_a = defaults.servo_maps, "noise"_a = defaults.noise, "pixel_sigma_px"_a = defaults.pixel_sigma_px,
-      "sigma_mm"_a = defaults.sigma_mm, "mode"_a = defaults.mode, "corners_only"_a = defaults.corners_only,
-      "camera_file"_a = py::none(), "threads"_a = defaults.threads, "progress"_a = py::none(),
-      "Calibrates both axes and both servo maps from a dataset directory, as pt_calibrate --dataset\n"
-      "does (docs/calibration.md), with the same options:\n"
+  const auto def_dataset = [&](const char* name, auto* function, const std::string& doc) {
+    m.def(name, function, "directory"_a, "method"_a = defaults.method, "intrinsics"_a = defaults.intrinsics,
+          "servo_maps"_a = defaults.servo_maps, "noise"_a = defaults.noise, "pixel_sigma_px"_a = defaults.pixel_sigma_px,
+          "sigma_mm"_a = defaults.sigma_mm, "mode"_a = defaults.mode, "corners_only"_a = defaults.corners_only,
+          "camera_file"_a = py::none(), "threads"_a = defaults.threads, "progress"_a = py::none(), doc.c_str());
+  };
+  const std::string options =
       "  method      auto (bundle for images, rigid for corners.csv), bundle, rigid, refined, joint, linear\n"
       "  intrinsics  auto, fixed, refine (bundle), estimate\n"
       "  servo_maps  curve (bent where the moves show it) or line\n"
@@ -158,10 +186,22 @@ void bind_calib(py::module_& m) {
       "  mode        images: auto, rgbd (depth) or rgb (PnP); corners_only: corners.csv even with images\n"
       "  camera_file intrinsics from an OpenCV or ROS camera file instead of rig.yaml's\n"
       "  threads     frames searched in parallel (0: one per core)\n"
-      "  progress    called as progress(done, total) while the frames are searched\n"
-      "Warnings (skipped frames, extrapolated maps) are issued as RuntimeWarning. Returns a\n"
-      "DatasetCalibration: .model, .result (uncertainties, residuals), .calibration() for\n"
-      "write_calibration(). Raises InputError or FileError naming the file, line and field.");
+      "  progress    called as progress(done, total) while the frames are searched\n";
+  def_dataset("calibrate_dataset", &with_dataset<pipeline::DatasetCalibration, pipeline::calibrate_dataset>,
+              "Calibrates both axes and both servo maps from a dataset directory, as pt_calibrate --dataset\n"
+              "does (docs/calibration.md), with the same options:\n" +
+                  options +
+                  "Warnings (skipped frames, extrapolated maps, moves left out of a servo map) are issued as\n"
+                  "RuntimeWarning. Returns a DatasetCalibration: .model, .result (uncertainties, residuals),\n"
+                  ".calibration() for write_calibration(). Raises InputError or FileError naming the file,\n"
+                  "line and field.");
+  def_dataset("detect_dataset", &with_dataset<pipeline::DatasetDetection, pipeline::detect_dataset>,
+              "Reads a dataset directory and finds the board in its images (or reads corners.csv), as\n"
+              "pt_calibrate --detect-only does, without the fit: for checking a camera set-up. The same\n"
+              "options as calibrate_dataset (the fit's are checked, not used):\n" +
+                  options +
+                  "Skipped frames are issued as RuntimeWarning. Returns a DatasetDetection: .frames (a\n"
+                  "FrameCorners each), .corners (format_corners() writes corners.csv), .source.");
 }
 
 }  // namespace pantilt::python

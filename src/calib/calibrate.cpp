@@ -94,6 +94,10 @@ struct Move {
   /// only away from rest (pan: its start, the map then gives the station's offset).
   bool fixed = false;
   int station = 0;  ///< of the move's first frame
+  int frame = 0;    ///< the move's first frame's number (frames.csv)
+  /// Left out of the servo's map: its angle is far from the map the other moves give (a
+  /// mistyped pulse, a servo that did not follow; leave_off_map). It still fits the axes.
+  bool off_map = false;
 };
 
 /// Each frame's move index for one servo, and the moves.
@@ -117,6 +121,7 @@ Moves moves_of(const Input& input, const JointView& joint, int rest) {
       Move move;
       move.pulse_us = pulse;
       move.station = f.station;
+      move.frame = f.frame;
       move.approach = pulse > origin ? 1.0 : pulse < origin ? -1.0 : 0.0;
       m.moves.push_back(move);
       commanded = pulse;
@@ -141,6 +146,17 @@ Moves moves_of(const Input& input, const JointView& joint, int rest) {
 /// estimation covariance from the fit, whose off-diagonal part (errors shared through the
 /// board's corners) the residuals cannot show. The moves' angles are the fit's eliminated
 /// blocks from `first_angle` on; `variance_factor` scales the covariance.
+///
+/// A move far off the map the others give is left out of it and named (leave_off_map,
+/// MoveOffMap): its pulse is not the one the servo turned by (frames.csv mistyped, a servo
+/// that did not follow), and one such move would bend the map by tens of percent.
+struct MoveOffMap {
+  int frame = 0;
+  double pulse_us = 0.0;
+  double miss_rad = 0.0;   ///< its angle less the map's at its pulse
+  double scale_rad = 0.0;  ///< the other moves' robust scatter about the map
+};
+
 struct ServoFit {
   double gain = 0.0;
   double gain_sigma = 0.0;
@@ -152,6 +168,11 @@ struct ServoFit {
   /// variance), at least the latter: the refinement's prior is never far firmer than the data.
   double servo_variance = 0.0;
   std::vector<ServoSample> samples;  ///< the free moves against the fitted map
+  std::vector<MoveOffMap> off_map;   ///< the moves left out of it, in order
+  int moves = 0;                     ///< the moves it was fitted to
+  /// A move still far off the map when a fifth of them was left out already (the map, not
+  /// single pulses, is wrong then).
+  bool still_off_map = false;
 };
 
 /// Whether the servo's moves came from both sides (then its backlash is estimated).
@@ -191,6 +212,13 @@ class MapModel {
     return curve;
   }
   double backlash_us(const Eigen::VectorXd& x) const { return both_ways_ ? x[1] : 0.0; }
+  /// The residuals and the Jacobian at `x`.
+  MapSolution evaluated(const Eigen::VectorXd& x) const {
+    MapSolution at;
+    evaluate(x, at);
+    at.x = x;
+    return at;
+  }
 
   /// Gauss-Newton from the line through rest of slope `gain_start`.
   MapSolution solve(double gain_start) const {
@@ -238,18 +266,49 @@ class MapModel {
   double scale_us_;
 };
 
-ServoFit fit_servo(const Moves& all, double rest_us, const detail::FitCovariance& covariance,
-                   const Eigen::VectorXd& angle_variances, Eigen::Index first_angle, double variance_factor,
-                   bool curves) {
+/// A move this far from the map the other moves give, in units of their robust scatter, is
+/// not a servo's scatter: deadband, jitter and a bend the map leaves out stay within a few
+/// (Gaussian scatter passes 5 once in 3 million moves), a pulse mistyped by 10 us is tens.
+constexpr double kOffMapScatters = 8.0;
+
+/// Leaves move `i` out of the servo's map; the next move's approach, which was taken from
+/// move i's pulse, is taken from the move before it instead (the servo came from where it
+/// truly was, not from the mistyped pulse).
+void leave_off_map(Moves& all, std::size_t i) {
+  all.moves[i].off_map = true;
+  if (i == 0 || i + 1 >= all.moves.size()) return;
+  Move& next = all.moves[i + 1];
+  const double origin = all.moves[i - 1].pulse_us;
+  if (next.approach != 0.0 && next.pulse_us != origin) next.approach = next.pulse_us > origin ? 1.0 : -1.0;
+}
+
+/// The map the free moves carry (its curve terms chosen by AICc), the moves it was fitted to
+/// and each one's row in the fit's eliminated angles (from the joint's first).
+struct MapChoice {
   std::vector<const Move*> free;
+  std::vector<std::size_t> move_index;
+  std::vector<Eigen::Index> angle_row;
+  std::optional<MapModel> model;
+  MapSolution solution;
+  int line_parameters = 0;
+};
+
+MapChoice choose_map(const Moves& all, double rest_us, bool curves) {
+  MapChoice choice;
   double scale_us = 0.0;
   double slope = 0.0;
   double spread = 0.0;
   double low_x = 0.0;  // the free moves' pulses from rest, rest included
   double high_x = 0.0;
-  for (const Move& m : all.moves) {
+  Eigen::Index row = 0;
+  for (std::size_t i = 0; i < all.moves.size(); ++i) {
+    const Move& m = all.moves[i];
     if (m.fixed) continue;
-    free.push_back(&m);
+    ++row;
+    if (m.off_map) continue;
+    choice.free.push_back(&m);
+    choice.move_index.push_back(i);
+    choice.angle_row.push_back(row - 1);
     low_x = std::min(low_x, m.pulse_us - rest_us);
     high_x = std::max(high_x, m.pulse_us - rest_us);
     scale_us = std::max(scale_us, std::abs(m.pulse_us - rest_us));
@@ -257,39 +316,129 @@ ServoFit fit_servo(const Moves& all, double rest_us, const detail::FitCovariance
     spread += (m.pulse_us - rest_us) * (m.pulse_us - rest_us);
   }
   const bool both_ways = ran_both_ways(all.moves);
-  const Eigen::Index n = Eigen::Index(free.size());
+  const auto n = double(choice.free.size());
   const double gain_start = spread > 0.0 ? slope / spread : 0.0;
   // The curve terms the data can carry, each count weighed against the others by AICc.
-  const int line_parameters = MapModel(free, rest_us, both_ways, all.offset_stations, 0, 1.0).parameters();
-  const int most_terms = curves ? std::clamp(int((n - line_parameters) / 6), 0, 4) : 0;
-  std::optional<MapModel> best;
-  MapSolution solution;
+  choice.line_parameters = MapModel(choice.free, rest_us, both_ways, all.offset_stations, 0, 1.0).parameters();
+  const int most_terms = curves ? std::clamp(int((n - choice.line_parameters) / 6), 0, 4) : 0;
   double best_aicc = HUGE_VAL;
   for (int terms = 0; terms <= most_terms; ++terms) {
-    MapModel model(free, rest_us, both_ways, all.offset_stations, terms, std::max(scale_us, 1.0));
+    MapModel model(choice.free, rest_us, both_ways, all.offset_stations, terms, std::max(scale_us, 1.0));
     MapSolution candidate = model.solve(gain_start);
     // A curve that turns back within the moves follows their noise, not a servo.
     if (terms > 0 && !(model.curve(candidate.x).slope_profile(candidate.x[0], low_x, high_x).least_slope > 0.0)) continue;
     const double rss = std::max(candidate.residuals.squaredNorm(), 1e-300);
     const double p = model.parameters();
-    const double aicc = double(n) * std::log(rss / double(n)) + 2 * p + 2 * p * (p + 1) / std::max(1.0, double(n) - p - 1);
+    const double aicc = n * std::log(rss / n) + 2 * p + 2 * p * (p + 1) / std::max(1.0, n - p - 1);
     if (aicc < best_aicc) {
       best_aicc = aicc;
-      best = model;
-      solution = std::move(candidate);
+      choice.model = model;
+      choice.solution = std::move(candidate);
     }
   }
-  const MapModel& model = *best;
+  return choice;
+}
+
+/// The moves' robust scatter about the map: the median absolute residual over that of a unit
+/// normal (0.6745), at least the angles' own estimation sigma (noise-free moves have none).
+double robust_scatter(const MapChoice& choice, const Eigen::VectorXd& angle_variances, Eigen::Index first_angle) {
+  if (choice.free.empty()) return 1e-12;
+  std::vector<double> misses;
+  double variance = 0.0;
+  for (std::size_t i = 0; i < choice.free.size(); ++i) {
+    misses.push_back(std::abs(choice.solution.residuals[Eigen::Index(i)]));
+    variance += angle_variances[first_angle + choice.angle_row[i]];
+  }
+  std::nth_element(misses.begin(), misses.begin() + long(misses.size() / 2), misses.end());
+  return std::max({misses[misses.size() / 2] / 0.6745, std::sqrt(variance / double(misses.size())), 1e-12});
+}
+
+/// A move against a map it is not among: its residual (angle less the map's), and the spread
+/// of the map's prediction there in units of the moves' own scatter, sqrt(1 + a (A^T A)^-1 a^T)
+/// (a: the move's row of the map's Jacobian, A the map's moves').
+struct MoveMiss {
+  double miss_rad = 0.0;
+  double prediction = 1.0;
+};
+
+MoveMiss miss_of(const MapChoice& choice, const Move& move, double rest_us, const Moves& all) {
+  const MapModel& chosen = *choice.model;
+  const ServoCurve curve = chosen.curve(choice.solution.x);
+  const MapModel alone({&move}, rest_us, ran_both_ways(all.moves), all.offset_stations, int(curve.coefficients_rad.size()),
+                       curve.scale_us);
+  const MapSolution at = alone.evaluated(choice.solution.x);
+  const Eigen::MatrixXd& a = choice.solution.jacobian;
+  const Eigen::RowVectorXd row = at.jacobian.row(0);
+  const double leverage = row * (a.transpose() * a).ldlt().solve(row.transpose());
+  return {at.residuals[0], std::sqrt(1.0 + std::max(0.0, leverage))};
+}
+
+/// The move the map fits worst for its weight in it (its residual over sqrt(1 - h), h its
+/// leverage: the leave-one-out measure, so that a move that pulled the map towards itself
+/// is not hidden by it), if the map the other moves give misses it by over kOffMapScatters
+/// of their scatter (and its prediction's spread there). `all` is left as it was.
+std::optional<std::size_t> farthest_off_map(const Moves& all, const MapChoice& choice, double rest_us, bool curves,
+                                            const Eigen::VectorXd& angle_variances, Eigen::Index first_angle) {
+  const Eigen::MatrixXd& a = choice.solution.jacobian;
+  const Eigen::MatrixXd hat_inverse = (a.transpose() * a).ldlt().solve(Eigen::MatrixXd::Identity(a.cols(), a.cols()));
+  Eigen::Index worst = -1;
+  double worst_measure = 0.0;
+  for (Eigen::Index i = 0; i < a.rows(); ++i) {
+    const double leverage = a.row(i) * hat_inverse * a.row(i).transpose();
+    const double measure = std::abs(choice.solution.residuals[i]) / std::sqrt(std::max(1.0 - leverage, 1e-12));
+    if (measure > worst_measure) {
+      worst_measure = measure;
+      worst = i;
+    }
+  }
+  if (worst < 0) return std::nullopt;
+  const std::size_t candidate = choice.move_index[std::size_t(worst)];
+  Moves without = all;
+  leave_off_map(without, candidate);
+  const MapChoice others = choose_map(without, rest_us, curves);
+  const MoveMiss miss = miss_of(others, all.moves[candidate], rest_us, without);
+  const double scatter = robust_scatter(others, angle_variances, first_angle);
+  if (!(std::abs(miss.miss_rad) > kOffMapScatters * scatter * miss.prediction)) return std::nullopt;
+  return candidate;
+}
+
+ServoFit fit_servo(Moves& all, double rest_us, const detail::FitCovariance& covariance,
+                   const Eigen::VectorXd& angle_variances, Eigen::Index first_angle, double variance_factor,
+                   bool curves) {
+  // The map, and again without the move farthest off it while the others' map misses that one
+  // by far: at most a fifth of the moves, and never so many that the line would lose its 4
+  // spare moves.
+  MapChoice choice = choose_map(all, rest_us, curves);
+  const auto free_moves = int(std::count_if(all.moves.begin(), all.moves.end(), [](const Move& m) { return !m.fixed; }));
+  bool still_off_map = false;
+  while (const std::optional<std::size_t> off = farthest_off_map(all, choice, rest_us, curves, angle_variances, first_angle)) {
+    const int left_out = free_moves - int(choice.free.size());
+    if (left_out + 1 > free_moves / 5 || int(choice.free.size()) - 1 < choice.line_parameters + 4) {
+      still_off_map = true;
+      break;
+    }
+    leave_off_map(all, *off);
+    choice = choose_map(all, rest_us, curves);
+  }
+  const bool both_ways = ran_both_ways(all.moves);
+  const MapModel& model = *choice.model;
+  const MapSolution& solution = choice.solution;
+  const std::vector<const Move*>& free = choice.free;
+  const Eigen::Index n = Eigen::Index(free.size());
   const int parameters = model.parameters();
   const Eigen::MatrixXd& a = solution.jacobian;
   const Eigen::VectorXd& x = solution.x;
   const Eigen::MatrixXd ata_inverse = (a.transpose() * a).inverse();
   const double rss = solution.residuals.squaredNorm();
   const double scatter = n > parameters ? rss / double(n - parameters) : 0.0;
-  const double servo_variance =
-      std::max(0.0, scatter - variance_factor * angle_variances.segment(first_angle, n).mean());
   Eigen::MatrixXd a_of_all_angles = Eigen::MatrixXd::Zero(angle_variances.size(), parameters);
-  a_of_all_angles.middleRows(first_angle, n) = a;
+  double angle_variance = 0.0;  // the mean over the map's moves
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Index row = first_angle + choice.angle_row[std::size_t(i)];
+    a_of_all_angles.row(row) = a.row(i);
+    angle_variance += angle_variances[row] / double(n);
+  }
+  const double servo_variance = std::max(0.0, scatter - variance_factor * angle_variance);
   const Eigen::MatrixXd x_covariance =
       ata_inverse *
       (variance_factor * covariance.eliminated_quadratic(a_of_all_angles) + servo_variance * a.transpose() * a) *
@@ -309,10 +458,38 @@ ServoFit fit_servo(const Moves& all, double rest_us, const detail::FitCovariance
     for (Eigen::Index c = model.offset_column(); c < parameters; ++c) offset += a(i, c) * x[c];
     fit.samples.push_back({m.pulse_us, m.approach, m.station, m.angle_rad - offset, solution.residuals[i]});
   }
+  const double off_scatter = robust_scatter(choice, angle_variances, first_angle);
+  for (const Move& m : all.moves) {
+    if (m.off_map) fit.off_map.push_back({m.frame, m.pulse_us, miss_of(choice, m, rest_us, all).miss_rad, off_scatter});
+  }
+  fit.moves = int(n);
+  fit.still_off_map = still_off_map;
   // Floored by the angles' variance from the noise model alone (unscaled: noise-free input
   // would otherwise give a zero sigma).
-  fit.servo_variance = std::max(servo_variance, angle_variances.segment(first_angle, n).mean());
+  fit.servo_variance = std::max(servo_variance, angle_variance);
   return fit;
+}
+
+/// Tells the user of each move left out of a servo's map, and of a map the moves do not fit.
+void warn_of_moves_off_map(Result& result, const char* servo, const ServoFit& fit) {
+  char text[400];
+  for (const MoveOffMap& m : fit.off_map) {
+    std::snprintf(text, sizeof text,
+                  "frame %d: its %s pulse %.6g us disagrees with the turn its corners show, %.3g deg off the map the "
+                  "other %d moves give (%.0f times their scatter): left out of the %s servo's map (it still fits the "
+                  "axes); check frames.csv for a mistyped pulse, or whether the servo followed",
+                  m.frame, servo, m.pulse_us, rad_to_deg(std::abs(m.miss_rad)), fit.moves,
+                  std::abs(m.miss_rad) / m.scale_rad, servo);
+    result.warnings.emplace_back(text);
+  }
+  if (fit.still_off_map) {
+    std::snprintf(text, sizeof text,
+                  "the %s servo's map still misses a move by over %.0f times the others' scatter after %zu were left "
+                  "out: the servo does not follow one map over these pulses (is it slipping, or were pulses recorded "
+                  "wrongly?)",
+                  servo, kOffMapScatters, fit.off_map.size());
+    result.warnings.emplace_back(text);
+  }
 }
 
 /// The canonical point p = o - (o.n) n of a line (o, n) and its covariance from the line's
@@ -484,14 +661,15 @@ void line_uncertainty(const detail::FitCovariance& covariance, const double* lin
 }
 
 /// A servo's map as the refinement starts it (the rigid fit's: gain, backlash, the curve the
-/// data chose), whether its backlash is estimated, and its own angle scatter (the sigma of
-/// ServoMapResidual).
+/// data chose), whether its backlash is estimated, its own angle scatter (the sigma of
+/// ServoMapResidual), and the moves the rigid fit left out of the map (their indices).
 struct ServoPrior {
   double gain = 0.0;
   double backlash_us = 0.0;
   bool backlash = false;
   ServoCurve curve;
   double sigma_rad = 0.0;
+  std::vector<std::size_t> off_map;
 };
 
 /// A line's parameter block (origin, unit direction) on ceres::LineManifold<3>.
@@ -532,16 +710,18 @@ void start_joint(const Input& input, int rest, Line start, ceres::Problem& probl
   add_line(problem, joint.line, start);
 }
 
-/// Ties each free move's angle to the joint's map (ServoMapResidual); returns the map's
-/// blocks that are estimated (the gain, the backlash when it is, the curve's).
+/// Ties each free move's angle to the joint's map (ServoMapResidual), but the moves the rigid
+/// fit left out of it; returns the map's blocks that are estimated (the gain, the backlash
+/// when it is, the curve's).
 std::vector<double*> add_servo_map(ceres::Problem& problem, const ServoPrior& prior, JointFit& joint,
                                    std::vector<int>& row_frame) {
   joint.servo[0] = prior.gain;
   joint.servo[1] = prior.backlash_us;
   joint.curve = prior.curve.coefficients_rad;
+  for (const std::size_t i : prior.off_map) leave_off_map(joint.moves, i);
   const int terms = int(joint.curve.size());
   for (Move& m : joint.moves.moves) {
-    if (m.fixed) continue;
+    if (m.fixed || m.off_map) continue;
     std::vector<double*> blocks{&m.angle_rad, &joint.servo[0], &joint.servo[1]};
     if (terms > 0) blocks.push_back(joint.curve.data());
     problem.AddResidualBlock(detail::ServoMapResidual::Create(m.pulse_us - joint.rest_us(), m.approach, prior.sigma_rad,
@@ -772,11 +952,15 @@ RigidFit calibrate_rigid(const Input& input, const SweepSplit& sweeps, const Opt
   const std::array<ServoMap*, 2> maps{&result.model.pan_servo, &result.model.tilt_servo};
   const std::array<JointUncertainty*, 2> uncertainties{&result.pan, &result.tilt};
   for (std::size_t j = 0; j < 2; ++j) {
-    const JointFit& joint = joints[j];
+    JointFit& joint = joints[j];
     const ServoFit servo =
         fit_servo(joint.moves, joint.rest_us(), covariance, angle_variances, first_angle[j], factor, options.servo_curves);
     result.servo_samples[j] = servo.samples;
-    fit.servo_priors[j] = {servo.gain, servo.backlash_us, servo.both_ways, servo.curve, std::sqrt(servo.servo_variance)};
+    warn_of_moves_off_map(result, j == 0 ? "pan" : "tilt", servo);
+    fit.servo_priors[j] = {servo.gain, servo.backlash_us, servo.both_ways, servo.curve, std::sqrt(servo.servo_variance), {}};
+    for (std::size_t i = 0; i < joint.moves.moves.size(); ++i) {
+      if (joint.moves.moves[i].off_map) fit.servo_priors[j].off_map.push_back(i);
+    }
     if (!refine) {
       *maps[j] = servo_map(input, joint.view, servo.gain, servo.backlash_us, servo.curve);
       uncertainties[j]->gain_pct = 100 * servo.gain_sigma / servo.gain;
@@ -974,6 +1158,7 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
         fit_servo(joints[j].moves, joints[j].rest_us(), covariance, angle_variances, first_angle[j], factor,
                   options.servo_curves);
     result.servo_samples[j] = servo.samples;
+    warn_of_moves_off_map(result, j == 0 ? "pan" : "tilt", servo);
     *maps[j] = servo_map(input, joints[j].view, servo.gain, servo.backlash_us, servo.curve);
     uncertainties[j]->gain_pct = 100 * servo.gain_sigma / servo.gain;
     bend_uncertainty(*maps[j], servo.curve_covariance, *uncertainties[j]);

@@ -191,9 +191,11 @@ SessionResult run_session(device::ServoLink& link, Camera& camera, const io::Dat
   const double tilt_rest = quantise_pulse_us(rig.tilt_servo.rest_us());
   const vision::BoardDetection rest = capture_at(pan_rest, tilt_rest, 0, 0);
   if (!rest.found) {
+    const cv::Mat seen = cv::imread((dataset / rows.front().color).string(), cv::IMREAD_COLOR);
     throw InputError("the board is not in view at the rest pose (" + pulses_text(pan_rest, tilt_rest) + ": " +
                      rest.reason + "; see " + (dataset / rows.front().color).string() +
-                     "): place the board so that the camera sees all of it, and start again");
+                     "): place the board so that the camera sees all of it, and start again; " +
+                     vision::board_size_advice(seen, rig.board.cols, rig.board.rows));
   }
   // A joint's range: the one given, or the automatic one from a rest frame's corners.
   const auto range = [&](const std::optional<std::pair<double, double>>& given, const std::vector<Eigen::Vector2d>& rest_corners,

@@ -1,11 +1,15 @@
-// detect_board(): the classic detector with a fast rejection of frames without a board; the
-// sector-based detector on a reduced image as the fallback; the corners of either refined
-// with a window sized from the corner spacing; corners too near the border for the
-// refinement count as a board cut off.
+// detect_board(): the classic detector with a fast rejection of frames without a board, then
+// the sector-based detector, both on the image reduced to at most 960 px; the corners of
+// either refined at full resolution with a window sized from the corner spacing; corners too
+// near the border for the refinement count as a board cut off. board_in_view(): the
+// sector-based detector's board of any size, for telling the user the size in view.
 #include "pantilt/vision/board_detection.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <string>
+#include <utility>
 #include <Eigen/LU>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -84,34 +88,52 @@ Eigen::Matrix2d corner_covariance(const cv::Mat& grey, const Eigen::Vector2d& co
   return covariance;
 }
 
-BoardDetection detect_board(const cv::Mat& image, int cols, int rows) {
+namespace {
+
+/// The image in grey.
+cv::Mat grey_of(const cv::Mat& image) {
+  if (image.channels() == 1) return image;
   cv::Mat grey;
-  if (image.channels() == 1) {
-    grey = image;
-  } else {
-    cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
-  }
+  cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+  return grey;
+}
+
+/// `grey` scaled to at most 960 px, the detectors' input (`scale`: the factor, at most 1).
+cv::Mat reduced(const cv::Mat& grey, double& scale) {
+  scale = std::min(1.0, 960.0 / double(std::max(grey.cols, grey.rows)));
+  cv::Mat small = grey;
+  if (scale < 1.0) cv::resize(grey, small, cv::Size(), scale, scale, cv::INTER_AREA);
+  return small;
+}
+
+}  // namespace
+
+BoardDetection detect_board(const cv::Mat& image, int cols, int rows) {
+  const cv::Mat grey = grey_of(image);
+  // Both detectors search the image scaled to at most 960 px, and the corners are refined at
+  // full resolution below. The classic detector's search grows with the pixels, and without
+  // bound when the board in view is not the size asked for (or only part of it is in view):
+  // 47 s on a full-HD frame at full size, 1 s at 960 px; where it finds the board, the corners
+  // refined from either start agree to 1e-4 px.
+  double scale = 1.0;
+  const cv::Mat small = reduced(grey, scale);
   const cv::Size pattern(cols, rows);
   BoardDetection detection;
   std::vector<cv::Point2f> corners;
-  if (cv::findChessboardCorners(grey, pattern, corners,
+  if (cv::findChessboardCorners(small, pattern, corners,
                                 cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_FAST_CHECK)) {
     detection.detector = "findChessboardCorners";
   } else {
-    // The sector-based detector finds boards the classic one misses (small squares, blur),
-    // but costs 0.2 s on a full-HD frame without a board (and a second more with its
-    // ACCURACY flag): it runs on the image scaled to at most 960 px, and its corners are
-    // refined at full resolution below, as the classic ones are.
-    const double scale = std::min(1.0, 960.0 / double(std::max(grey.cols, grey.rows)));
-    cv::Mat small = grey;
-    if (scale < 1.0) cv::resize(grey, small, cv::Size(), scale, scale, cv::INTER_AREA);
+    // The sector-based detector finds boards the classic one misses (small squares, blur, a
+    // board near the border), for 0.2 s on a frame without a board (a second more with its
+    // ACCURACY flag, which the refinement below makes needless).
     if (!cv::findChessboardCornersSB(small, pattern, corners, 0)) {
       detection.reason = "no board found (or only part of it in view)";
       return detection;
     }
-    for (cv::Point2f& p : corners) p = (p + cv::Point2f(0.5f, 0.5f)) / float(scale) - cv::Point2f(0.5f, 0.5f);
     detection.detector = "findChessboardCornersSB";
   }
+  for (cv::Point2f& p : corners) p = (p + cv::Point2f(0.5f, 0.5f)) / float(scale) - cv::Point2f(0.5f, 0.5f);
   for (const cv::Point2f& p : corners) detection.pixels.emplace_back(p.x, p.y);
   // The refinement window: a quarter of the corner spacing each side, so it never reaches the
   // next corner; it must fit inside the image.
@@ -133,6 +155,33 @@ BoardDetection detect_board(const cv::Mat& image, int cols, int rows) {
   }
   detection.found = true;
   return detection;
+}
+
+std::optional<std::pair<int, int>> board_in_view(const cv::Mat& image) {
+  if (image.empty()) return std::nullopt;
+  double scale = 1.0;
+  const cv::Mat small = reduced(grey_of(image), scale);
+  std::vector<cv::Point2f> corners;
+  cv::Mat meta;
+  if (!cv::findChessboardCornersSB(small, cv::Size(3, 3), corners, cv::CALIB_CB_LARGER, meta) || meta.empty()) {
+    return std::nullopt;
+  }
+  return std::pair{meta.cols, meta.rows};
+}
+
+std::string board_size_advice(const cv::Mat& image, int cols, int rows) {
+  const std::string asked = std::to_string(cols) + " x " + std::to_string(rows);
+  std::optional<std::pair<int, int>> seen = board_in_view(image);
+  if (seen && *seen != std::pair{cols, rows} && *seen != std::pair{rows, cols}) {
+    // Which side is across depends on how the board is turned: told the way rig.yaml's is.
+    if ((seen->first > seen->second) != (cols > rows)) std::swap(seen->first, seen->second);
+    return "the image shows a board of " + std::to_string(seen->first) + " x " + std::to_string(seen->second) +
+           " inner corners, and rig.yaml's board is " + asked + ": if that is the whole board, set board.cols: " +
+           std::to_string(seen->first) + " and board.rows: " + std::to_string(seen->second) +
+           " (the corners where four squares meet, across and down)";
+  }
+  return "if it does, rig.yaml's board size (" + asked +
+         " inner corners) may not be the board's: count the corners where four squares meet, across and down";
 }
 
 }  // namespace pantilt::vision

@@ -53,7 +53,9 @@ cv::Mat read_image(const std::filesystem::path& path, int flags, int expected_ty
                    const char* what) {
   if (!std::filesystem::exists(path)) throw InputError(path.string() + ": no such " + std::string(what) + " image");
   const cv::Mat image = cv::imread(path.string(), flags);
-  if (image.empty()) throw InputError(path.string() + ": cannot be decoded as an image (corrupt, or not a PNG or JPEG)");
+  if (image.empty()) {
+    throw InputError(path.string() + ": cannot be decoded as an image (corrupt, or not a " + std::string(io::kImageFormats) + " file)");
+  }
   if (image.cols != rig.camera.width || image.rows != rig.camera.height) {
     throw InputError(path.string() + ": " + std::to_string(image.cols) + " x " + std::to_string(image.rows) +
                      " pixels; rig.yaml's camera is " + std::to_string(rig.camera.width) + " x " +
@@ -66,6 +68,12 @@ cv::Mat read_image(const std::filesystem::path& path, int flags, int expected_ty
   return image;
 }
 
+/// A colour image as the sensor took it: an EXIF orientation (a phone held upright) would turn
+/// it away from the camera's intrinsics.
+cv::Mat read_colour(const std::filesystem::path& path, const io::DatasetRig& rig) {
+  return read_image(path, cv::IMREAD_COLOR | cv::IMREAD_IGNORE_ORIENTATION, CV_8UC3, rig, "colour");
+}
+
 RawFrame process_frame(const io::Dataset& dataset, std::size_t index, CornerMode mode, const CornerOptions& options) {
   const io::DatasetFrame& f = dataset.frames[index];
   const io::DatasetRig& rig = dataset.rig;
@@ -73,7 +81,7 @@ RawFrame process_frame(const io::Dataset& dataset, std::size_t index, CornerMode
   raw.result.frame = f.frame;
   if (f.color.empty()) throw InputError("frames.csv: frame " + std::to_string(f.frame) + " names no colour image");
   const std::filesystem::path color_path = dataset.directory / f.color;
-  const cv::Mat color = read_image(color_path, cv::IMREAD_COLOR, CV_8UC3, rig, "colour");
+  const cv::Mat color = read_colour(color_path, rig);
   const BoardDetection detection = options.detector ? options.detector(color, rig.board.cols, rig.board.rows)
                                                     : detect_board(color, rig.board.cols, rig.board.rows);
   if (!detection.found) {
@@ -135,10 +143,9 @@ DatasetCorners dataset_corners(const io::Dataset& dataset, const CornerOptions& 
   const int total = int(raw.size());
   if (options.progress) options.progress(1, total);
   if (raw[rest].pixels.empty()) {
+    const cv::Mat color = read_colour(dataset.directory / dataset.frames[rest].color, rig);
     throw InputError(dataset.frames[rest].color + ": the rest frame must show the whole board (" +
-                     raw[rest].result.warning + "); if it does, rig.yaml's board size (" + std::to_string(cols) + " x " +
-                     std::to_string(rows) +
-                     " inner corners) may not be the board's: count the corners where four squares meet, across and down");
+                     raw[rest].result.warning + "); " + board_size_advice(color, cols, rows));
   }
   if (out.mode == CornerMode::rgbd &&
       std::none_of(raw[rest].points.begin(), raw[rest].points.end(), [](const auto& p) { return p.has_value(); })) {

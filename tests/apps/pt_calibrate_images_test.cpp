@@ -306,10 +306,13 @@ TEST_F(PtCalibrateImages, BadImagesStopWithTheFileNamedAndWriteNothing) {
   const Case cases[] = {
       {"rest frame without the board", desk,
        [&](const fs::path& d) { cv::imwrite((d / "color/frame_000.png").string(), blank); },
-       "color/frame_000.png: the rest frame must show the whole board"},
-      // rig.yaml's board one corner smaller each way than the board: the rest frame, searched
-      // first, stops the run saying so, before any other frame is searched.
-      {"board size not the board's", desk,
+       "color/frame_000.png: the rest frame must show the whole board (color/frame_000.png: no board found (or only "
+       "part of it in view); frame 0 skipped); if it does, rig.yaml's board size (9 x 6 inner corners) may not be the "
+       "board's"},
+      // rig.yaml's board one corner smaller each way than the desk's 9 x 6: the rest frame,
+      // searched first (about a second: the detectors search the image at 960 px), stops the
+      // run saying which board is in view, before any other frame is searched.
+      {"board size one corner off", desk,
        [](const fs::path& d) {
          std::string rig = testing::slurp(d / "rig.yaml");
          for (const char* key : {"cols: ", "rows: "}) {
@@ -318,8 +321,10 @@ TEST_F(PtCalibrateImages, BadImagesStopWithTheFileNamedAndWriteNothing) {
            rig.replace(at, end - at, std::to_string(std::stoi(rig.substr(at, end - at)) - 1));
          }
          std::ofstream(d / "rig.yaml", std::ios::binary) << rig;
+         fs::remove(d / "corners.csv");  // its corners would be refused first, as off the board
        },
-       "may not be the board's: count the corners where four squares meet"},
+       "the image shows a board of 9 x 6 inner corners, and rig.yaml's board is 8 x 5: if that is the whole board, "
+       "set board.cols: 9 and board.rows: 6"},
       {"corrupt PNG", desk,
        [](const fs::path& d) { fs::resize_file(d / "color/frame_003.png", 200); },
        "color/frame_003.png: cannot be decoded"},

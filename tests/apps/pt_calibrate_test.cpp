@@ -82,7 +82,7 @@ TEST_F(PtCalibrate, RecoversTheTruthWithinItsSigmasAndAimsWithIt) {
                                                (dir_.path() / "rig.urdf").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // Without images the report draws on a grey canvas: a PNG all the same.
-  const io::PngInfo picture = io::read_png_info(dir_.path() / "report/report.png");
+  const io::ImageInfo picture = io::read_png_info(dir_.path() / "report/report.png");
   EXPECT_EQ(picture.width, 1600);
   EXPECT_EQ(slurp(dir_.path() / "report/report.txt"), slurp(dir_.path() / "report.txt"));
   EXPECT_NE(slurp(dir_.path() / "rig.urdf").find("<joint name=\"pan\" type=\"revolute\">"), std::string::npos);

@@ -129,6 +129,67 @@ TEST(Calibrate, AMoveAtALeftOutFrameStillSetsTheApproachForTheBacklash) {
   EXPECT_GT(std::abs(lost.model.pan_servo.gain_rad_per_us() / s.truth.pan_servo.gain_rad_per_us() - 1.0), 1e-4);
 }
 
+// A pulse mistyped in frames.csv (within the servo's range, so no reader can tell): the fit
+// finds its move far off the map the other moves give, leaves it out of the map, names the
+// frame, and the gain stays within its sigmas of the truth. Before, one such pulse (1300 us
+// for 1500) moved the pan gain by -89 %. The clean inputs of the same rigs leave no move out.
+TEST(Calibrate, AMistypedPulseIsLeftOutOfTheServoMapNamingItsFrame) {
+  const auto off_map_warnings = [](const Result& r) {
+    std::vector<std::string> named;
+    for (const std::string& w : r.warnings) {
+      if (w.find("disagrees with the turn its corners show") != std::string::npos) named.push_back(w);
+    }
+    return named;
+  };
+  for (int seed = 0; seed < 8; ++seed) {
+    const sim::Scenario s = seed % 2 == 0 ? sim::paper_scenario(std::uint64_t(500 + seed))
+                                          : sim::random_scenario(std::uint64_t(500 + seed));
+    const Input clean = input_from(s, sim::observe_sweep(s));
+    // A frame of one servo's sweep (pan for seeds 0, 1, 4, 5; tilt for the others), moved by 150
+    // to 250 us to a value no neighbour has.
+    const bool pan = seed % 4 < 2;
+    double Frame::*pulse = pan ? &Frame::pan_us : &Frame::tilt_us;
+    double Frame::*other = pan ? &Frame::tilt_us : &Frame::pan_us;
+    const double rest = (pan ? s.pan_nominal : s.tilt_nominal).rest_us();
+    const double other_rest = (pan ? s.tilt_nominal : s.pan_nominal).rest_us();
+    sim::Rng rng = sim::stream(std::uint64_t(seed), 91);
+    std::vector<std::size_t> sweep;
+    for (std::size_t k = 1; k + 1 < clean.frames.size(); ++k) {
+      if (clean.frames[k].*other == other_rest && clean.frames[k].*pulse != rest) sweep.push_back(k);
+    }
+    ASSERT_GE(sweep.size(), 8u);
+    const std::size_t k = sweep[std::size_t(sim::uniform(rng, 0.2, 0.8) * double(sweep.size()))];
+    Input mistyped = clean;
+    const double typed = clean.frames[k].*pulse + (clean.frames[k].*pulse > 1500 ? -1 : 1) * sim::uniform(rng, 150, 250);
+    mistyped.frames[k].*pulse = std::round(typed);
+    const std::string where = "seed " + std::to_string(seed) + (pan ? " pan" : " tilt") + " frame " +
+                              std::to_string(clean.frames[k].frame);
+    const ServoMap& truth = pan ? s.truth.pan_servo : s.truth.tilt_servo;
+    for (const Method method : {Method::rigid, Method::refined, Method::bundle}) {
+      if (method == Method::bundle && seed >= 2) continue;  // the pixel fit: two seeds are enough
+      SCOPED_TRACE(where + " " + to_string(method));
+      Options options;
+      options.method = method;
+      const Result a = calibrate(clean, options);
+      EXPECT_EQ(off_map_warnings(a).size(), 0u) << off_map_warnings(a)[0];
+      const Result b = calibrate(mistyped, options);
+      const std::vector<std::string> named = off_map_warnings(b);
+      ASSERT_EQ(named.size(), 1u);
+      EXPECT_EQ(named[0].rfind("frame " + std::to_string(clean.frames[k].frame) + ": its " + (pan ? "pan" : "tilt") +
+                                   " pulse " + std::to_string(int(mistyped.frames[k].*pulse)) + " us disagrees",
+                               0),
+                0u)
+          << named[0];
+      const ServoMap& fitted = pan ? b.model.pan_servo : b.model.tilt_servo;
+      const double sigma_pct = pan ? b.pan.gain_pct : b.tilt.gain_pct;
+      EXPECT_LT(std::abs(fitted.gain_rad_per_us() / truth.gain_rad_per_us() - 1) * 100, 4 * sigma_pct);
+      // The axes lose one frame's worth of nothing: the move keeps its own angle in their fit.
+      EXPECT_LT(point_error_mm(b.model.pan_axis, s.truth.pan_axis), 4 * b.pan.point_mm);
+      EXPECT_LT(point_error_mm(b.model.tilt_axis, s.truth.tilt_axis), 4 * b.tilt.point_mm);
+    }
+  }
+}
+
 // Away and back at a left-out frame: the pulse is the same as the frame before, but the servo
 // moved, and it arrived from above.
 TEST(Calibrate, AServoThatWentAwayAndBackAtALeftOutFrameArrivesFromThere) {

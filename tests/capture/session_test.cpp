@@ -45,6 +45,44 @@ TEST(Session, NoBoardAtTheRestPoseStopsBeforeTheSweep) {
   EXPECT_EQ(io::read_dataset(dir.path() / "live").frames.size(), 1u);
 }
 
+/// Shows one image, whatever the pose.
+class StillCamera : public Camera {
+ public:
+  explicit StillCamera(cv::Mat image) : image_(std::move(image)) {}
+  CapturedFrame grab() override { return {image_.clone(), cv::Mat()}; }
+  bool has_depth() const override { return false; }
+  std::string description() const override { return "still"; }
+
+ private:
+  cv::Mat image_;
+};
+
+// A rig.yaml whose board is one corner smaller each way than the one in view: the session
+// stops at the rest pose and says which board it sees.
+TEST(Session, ABoardOfAnotherSizeAtTheRestPoseIsNamed) {
+  sim::Scenario s = sim::desk_scenario(1);
+  s.pan_frames = 3;
+  s.tilt_frames = 3;
+  testing::TempDir dir;
+  sim::write_dataset(s, dir.path() / "rendered");
+  StillCamera camera(cv::imread((dir.path() / "rendered" / "color" / "frame_000.png").string()));
+  io::DatasetRig rig = sim::dataset_rig(s);
+  rig.board.cols -= 1;
+  rig.board.rows -= 1;
+  ScriptedLink link;
+  SessionOptions options;
+  options.settle_s = 0.0;
+  try {
+    run_session(link, camera, rig, dir.path() / "live", options);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the image shows a board of 9 x 6 inner corners, and rig.yaml's board is 8 x 5"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(link.moves.size(), 1u);
+}
+
 TEST(Session, BadRangesAndAUsedDirectoryAreErrors) {
   const io::DatasetRig rig = sim::dataset_rig(sim::desk_scenario(1));
   ScriptedLink link;

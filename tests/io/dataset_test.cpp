@@ -8,6 +8,7 @@
 
 #include <array>
 #include <fstream>
+#include <random>
 #include <opencv2/imgcodecs.hpp>
 #include <regex>
 #include <sstream>
@@ -261,29 +262,85 @@ TEST_F(DatasetMalformed, DepthImageOfTheWrongBitDepth) {
   EXPECT_ERROR("depth/frame_003.png: a 8-bit 1-channel PNG; a depth image must be 16-bit single-channel");
 }
 
-TEST_F(DatasetMalformed, NotAPng) {
+TEST_F(DatasetMalformed, NotAnImage) {
   std::ofstream(dir() / "color" / "frame_000.png") << "GIF89a";
-  EXPECT_ERROR("color/frame_000.png: not a PNG or JPEG file");
+  EXPECT_ERROR("color/frame_000.png: not an image pantilt reads \\(PNG, JPEG, BMP, TIFF, WebP or PNM\\)");
+  std::ofstream(dir() / "color" / "frame_000.png") << "II*";
+  EXPECT_ERROR("color/frame_000.png: not an image pantilt reads");
+  std::ofstream(dir() / "color" / "frame_000.png") << std::string("II*\0\xff\xff\xff\x7f", 8);
+  EXPECT_ERROR("color/frame_000.png: a TIFF file whose image directory is missing \\(truncated\\?\\)");
+  std::ofstream(dir() / "color" / "frame_000.png") << "P6 64";
+  EXPECT_ERROR("color/frame_000.png: a PNM file whose header is not width, height and largest value");
 }
 
-// Colour images may be JPEG (their size read from the frame header before any decoding);
-// depth stays a 16-bit PNG.
-TEST_F(DatasetMalformed, ColourImagesMayBeJpegDepthStaysPng) {
+// Colour images may be any of the formats OpenCV reads for 8-bit colour (their sizes read
+// from their headers before any decoding); depth is a 16-bit PNG or TIFF.
+TEST_F(DatasetMalformed, ColourImagesMayBeAnyCommonFormatDepthPngOrTiff) {
   const cv::Mat colour = cv::imread((dir() / "color" / "frame_001.png").string());
-  ASSERT_TRUE(cv::imwrite((dir() / "color" / "frame_001.jpg").string(), colour));
-  replace_in(dir() / "frames.csv", "color/frame_001.png", "color/frame_001.jpg");
+  const std::array<std::pair<const char*, const char*>, 6> formats{
+      {{"jpg", "JPEG"}, {"bmp", "BMP"}, {"tiff", "TIFF"}, {"webp", "WebP"}, {"ppm", "PNM"}, {"png", "PNG"}}};
+  for (const auto& [extension, format] : formats) {
+    SCOPED_TRACE(extension);
+    const std::string name = std::string("color/frame_001.") + extension;
+    ASSERT_TRUE(cv::imwrite((dir() / name).string(), colour));
+    replace_in(dir() / "frames.csv", "color/frame_001\\.[a-z]+", name);
+    EXPECT_EQ(error(), "(no error)");
+    const ImageInfo info = read_image_info(dir() / name);
+    EXPECT_EQ(std::string(info.format), format);
+    EXPECT_EQ(info.width, 240);
+    EXPECT_EQ(info.height, 135);
+    EXPECT_EQ(info.channels, 3);
+    EXPECT_EQ(info.bit_depth, 8);
+    const std::string wrong = std::string("color/frame_002.") + extension;
+    cv::imwrite((dir() / wrong).string(), cv::Mat(100, 64, CV_8UC3, cv::Scalar(0)));
+    const bool png = std::string(extension) == "png";
+    if (!png) replace_in(dir() / "frames.csv", "color/frame_002\\.[a-z]+", wrong);
+    EXPECT_ERROR(wrong + ": 64 x 100 pixels; rig.yaml's camera is 240 x 135");
+    cv::imwrite((dir() / "color" / "frame_002.png").string(), colour);
+    if (!png) replace_in(dir() / "frames.csv", "color/frame_002\\.[a-z]+", "color/frame_002.png");
+  }
+  // Depth: a 16-bit TIFF reads, an 8-bit one and a lossy format do not.
+  const cv::Mat depth = cv::imread((dir() / "depth" / "frame_000.png").string(), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(depth.type(), CV_16UC1);
+  ASSERT_TRUE(cv::imwrite((dir() / "depth" / "frame_000.tiff").string(), depth));
+  replace_in(dir() / "frames.csv", "depth/frame_000.png", "depth/frame_000.tiff");
   EXPECT_EQ(error(), "(no error)");
-  const PngInfo info = read_image_info(dir() / "color" / "frame_001.jpg");
-  EXPECT_EQ(std::string(info.format), "JPEG");
-  EXPECT_EQ(info.width, 240);
-  EXPECT_EQ(info.height, 135);
-  EXPECT_EQ(info.channels, 3);
-  cv::imwrite((dir() / "color" / "frame_002.jpg").string(), cv::Mat(100, 64, CV_8UC3, cv::Scalar(0)));
-  replace_in(dir() / "frames.csv", "color/frame_002.png", "color/frame_002.jpg");
-  EXPECT_ERROR("color/frame_002.jpg: 64 x 100 pixels; rig.yaml's camera is 240 x 135");
+  ASSERT_TRUE(cv::imwrite((dir() / "depth" / "frame_000.tiff").string(), cv::Mat(135, 240, CV_8UC1, cv::Scalar(0))));
+  EXPECT_ERROR("depth/frame_000.tiff: a 8-bit 1-channel TIFF; a depth image must be 16-bit single-channel");
   ASSERT_TRUE(cv::imwrite((dir() / "depth" / "frame_000.jpg").string(), colour));
-  replace_in(dir() / "frames.csv", "depth/frame_000.png", "depth/frame_000.jpg");
-  EXPECT_ERROR("depth/frame_000.jpg: a JPEG file; a depth image must be a 16-bit single-channel PNG");
+  replace_in(dir() / "frames.csv", "depth/frame_000.tiff", "depth/frame_000.jpg");
+  EXPECT_ERROR("depth/frame_000.jpg: a JPEG file; a depth image must be a 16-bit single-channel PNG or TIFF");
+}
+
+// The header readers against OpenCV's decoders: random sizes, grey and colour, in every
+// format, read the size and channels that imread then decodes.
+TEST(ImageInfo, HeadersSayWhatOpenCvDecodes) {
+  std::mt19937 rng(7);
+  testing::TempDir dir;
+  for (int trial = 0; trial < 60; ++trial) {
+    const int width = std::uniform_int_distribution<int>(1, 900)(rng);
+    const int height = std::uniform_int_distribution<int>(1, 900)(rng);
+    const bool grey = trial % 3 == 0;
+    const bool sixteen = trial % 4 == 1 && grey;
+    cv::Mat image(height, width, sixteen ? CV_16UC1 : grey ? CV_8UC1 : CV_8UC3);
+    cv::randu(image, 0, sixteen ? 65535 : 255);
+    for (const char* extension : {"png", "jpg", "bmp", "tiff", "webp", "pgm", "ppm"}) {
+      const std::string e = extension;
+      if (sixteen && e != "png" && e != "tiff" && e != "pgm") continue;
+      if ((e == "pgm" && !grey) || (e == "ppm" && grey)) continue;
+      const fs::path path = dir.path() / ("image." + e);
+      // WebP: lossless (OpenCV's default) and lossy, whose headers differ.
+      const std::vector<int> parameters{cv::IMWRITE_WEBP_QUALITY, trial % 2 == 0 ? 101 : 90};
+      ASSERT_TRUE(cv::imwrite(path.string(), image, parameters)) << path;
+      const cv::Mat decoded = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+      const ImageInfo info = read_image_info(path);
+      SCOPED_TRACE(e + " " + std::to_string(width) + " x " + std::to_string(height));
+      EXPECT_EQ(info.width, decoded.cols);
+      EXPECT_EQ(info.height, decoded.rows);
+      EXPECT_EQ(info.channels, decoded.channels());
+      EXPECT_EQ(info.bit_depth, decoded.depth() == CV_16U ? 16 : 8);
+    }
+  }
 }
 
 TEST_F(DatasetMalformed, NoRestFrameUnlessAllowed) {

@@ -97,20 +97,25 @@ std::string format_corners(const std::vector<DatasetCorner>& corners);
 /// The conventional relative path of a frame's image: "color/frame_007.png".
 std::string frame_image_name(const std::string& folder, int frame);
 
-/// What an image file's header says (width, height, bit depth, channels), read before the
-/// image is decoded (a size no camera has is refused without decoding gigabytes).
-struct PngInfo {
+/// The image files a dataset's colour frames may be (each read by OpenCV): their headers are
+/// read here first. Depth frames are 16-bit single-channel PNG or TIFF.
+inline constexpr const char* kImageFormats = "PNG, JPEG, BMP, TIFF, WebP or PNM";
+
+/// What an image file's header says (width, height, bit depth per channel, channels), read
+/// before the image is decoded (a size no camera has is refused without decoding gigabytes).
+struct ImageInfo {
   int width = 0;
   int height = 0;
   int bit_depth = 0;
   int channels = 0;
-  const char* format = "PNG";  ///< "PNG" or "JPEG"
+  const char* format = "PNG";  ///< "PNG", "JPEG", "BMP", "TIFF", "WebP" or "PNM"
 };
 /// A PNG's header; InputError naming the file when it is not a PNG, FileError when it cannot
 /// be read.
-PngInfo read_png_info(const std::filesystem::path& path);
-/// A PNG's or a baseline/progressive JPEG's header (its start-of-frame segment); InputError
-/// naming the file when it is neither.
-PngInfo read_image_info(const std::filesystem::path& path);
+ImageInfo read_png_info(const std::filesystem::path& path);
+/// The header of an image of any of kImageFormats (a JPEG's start-of-frame segment, a TIFF's
+/// first image directory); InputError naming the file when it is none of them or its header
+/// is cut short, FileError when it cannot be read.
+ImageInfo read_image_info(const std::filesystem::path& path);
 
 }  // namespace pantilt::io

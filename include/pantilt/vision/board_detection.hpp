@@ -1,14 +1,17 @@
 /// @file board_detection.hpp
 /// Finds a checkerboard's inner corners in an image (OpenCV): findChessboardCorners with
 /// CALIB_CB_FAST_CHECK (a frame without a board costs milliseconds), falling back to
-/// findChessboardCornersSB (on the image scaled to at most 960 px) when it fails; the corners
-/// refined by cornerSubPix at full resolution. The corners come in the detector's own order; corner_order.hpp makes it
-/// the same on every frame.
+/// findChessboardCornersSB when it fails, both on the image scaled to at most 960 px (which
+/// bounds a frame's search to about a second at full HD, even with a board of another size in
+/// view); the corners refined by cornerSubPix at full resolution. The corners come in the
+/// detector's own order; corner_order.hpp makes it the same on every frame.
 #pragma once
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pantilt::vision {
@@ -29,6 +32,14 @@ struct BoardDetection {
 
 /// `image`: 8-bit grey or BGR. cols x rows inner corners.
 BoardDetection detect_board(const cv::Mat& image, int cols, int rows);
+
+/// The inner corners (across, down) of the checkerboard in view, whatever its size
+/// (findChessboardCornersSB with CALIB_CB_LARGER); none when no board of at least 3 x 3 is seen.
+std::optional<std::pair<int, int>> board_in_view(const cv::Mat& image);
+
+/// What to tell a user whose image shows no cols x rows board: the size of the board in view
+/// when it is another ("set board.cols: 10 and board.rows: 7"), else to count the corners.
+std::string board_size_advice(const cv::Mat& image, int cols, int rows);
 
 /// The covariance of cornerSubPix's corner at `corner` (its converged estimate) per unit
 /// noise variance of the image's grey levels, px^2, over its window of `half_window` pixels

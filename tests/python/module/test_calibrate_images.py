@@ -1,8 +1,11 @@
-"""calibrate_dataset() in Python on images (labelled slow: the rendering and the bundle fit
-take most of a minute under the sanitizers): the same calibration as pt_calibrate writes,
-progress reported and stoppable, and the fit runs without the GIL."""
+"""calibrate_dataset() and detect_dataset() in Python on images (labelled slow: the rendering
+and the bundle fit take most of a minute under the sanitizers): the same calibration and the
+same corners as pt_calibrate writes, progress reported and stoppable, and the fit runs without
+the GIL."""
+import struct
 import threading
 import time
+import zlib
 
 import pytest
 
@@ -28,6 +31,38 @@ def test_an_image_dataset_with_the_camera_estimated_calibrates_as_pt_calibrate_d
         raise KeyboardInterrupt("stopped by the user")
     with pytest.raises(KeyboardInterrupt, match="stopped by the user"):
         pantilt.calibrate_dataset(dataset, camera_file=camera_file, progress=stop)
+
+
+def test_detect_dataset_finds_the_corners_pt_calibrate_detect_only_saves(tmp_path):
+    dataset = tmp_path / "paper"
+    run(tool("pt_sim"), "--preset", "paper", "--seed", "3", "--pan-frames", "8", "--tilt-frames", "5", "--out", dataset)
+    saved = tmp_path / "corners.csv"
+    printed = run(tool("pt_calibrate"), "--dataset", dataset, "--detect-only", "--save-corners", saved)
+    found = pantilt.detect_dataset(dataset)
+    assert found.from_images
+    assert printed.splitlines()[0] == found.source
+    assert pantilt.format_corners(found.corners) == saved.read_text()
+    assert len(found.frames) == len(found.dataset.frames) and found.frames_used == len(found.frames)
+    rest = found.frames[0]
+    assert rest.used and rest.detector.startswith("findChessboardCorners") and not rest.warning
+    board = found.dataset.rig.board
+    assert len(rest.pixels) == board.cols * board.rows and len(rest.corners) == board.cols * board.rows
+    # A frame without the board is named in a RuntimeWarning and in its FrameCorners.
+    camera = found.dataset.rig.camera
+    (dataset / "color" / "frame_003.png").write_bytes(grey_png(camera.width, camera.height))
+    with pytest.warns(RuntimeWarning, match="frame_003.png: no board found"):
+        blank = pantilt.detect_dataset(dataset)
+    assert not blank.frames[3].used and "frame 3 skipped" in blank.frames[3].warning
+    assert blank.frames_used == len(blank.frames) - 1
+
+
+def grey_png(width, height):
+    """An 8-bit grey PNG of one shade (no board in it), written without an image library."""
+    def chunk(kind, data):
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+    rows = b"".join(b"\0" + bytes([128]) * width for _ in range(height))
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 0, 0, 0, 0)) +
+            chunk(b"IDAT", zlib.compress(rows)) + chunk(b"IEND", b""))
 
 
 def test_the_fit_releases_the_gil(corner_dataset):
