@@ -25,21 +25,26 @@ class BlankCamera : public Camera {
   std::string description() const override { return "blank"; }
 };
 
+/// The InputError a session stops with (settling at once), or "no error".
+std::string rest_pose_error(ScriptedLink& link, Camera& camera, const io::DatasetRig& rig, const fs::path& dataset) {
+  SessionOptions options;
+  options.settle_s = 0.0;
+  try {
+    run_session(link, camera, rig, dataset, options);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
 TEST(Session, NoBoardAtTheRestPoseStopsBeforeTheSweep) {
   const io::DatasetRig rig = sim::dataset_rig(sim::desk_scenario(1));
   ScriptedLink link;
   BlankCamera camera;
   testing::TempDir dir;
-  SessionOptions options;
-  options.settle_s = 0.0;
-  try {
-    run_session(link, camera, rig, dir.path() / "live", options);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("the board is not in view at the rest pose (pan 1500.0 us, tilt 1500.0 us"),
-              std::string::npos)
-        << e.what();
-  }
+  const std::string message = rest_pose_error(link, camera, rig, dir.path() / "live");
+  EXPECT_NE(message.find("the board is not in view at the rest pose (pan 1500.0 us, tilt 1500.0 us"), std::string::npos)
+      << message;
   EXPECT_EQ(link.moves.size(), 1u);  // only to rest
   // What was captured is on disk: the rig and the rest frame.
   EXPECT_EQ(io::read_dataset(dir.path() / "live").frames.size(), 1u);
@@ -70,16 +75,9 @@ TEST(Session, ABoardOfAnotherSizeAtTheRestPoseIsNamed) {
   rig.board.cols -= 1;
   rig.board.rows -= 1;
   ScriptedLink link;
-  SessionOptions options;
-  options.settle_s = 0.0;
-  try {
-    run_session(link, camera, rig, dir.path() / "live", options);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("the image shows a board of 9 x 6 inner corners, and rig.yaml's board is 8 x 5"),
-              std::string::npos)
-        << e.what();
-  }
+  const std::string message = rest_pose_error(link, camera, rig, dir.path() / "live");
+  EXPECT_NE(message.find("the image shows a board of 9 x 6 inner corners, and rig.yaml's board is 8 x 5"), std::string::npos)
+      << message;
   EXPECT_EQ(link.moves.size(), 1u);
 }
 
