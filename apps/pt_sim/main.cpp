@@ -52,6 +52,10 @@ int main(int argc, char** argv) {
                   "Switch off every sensor imperfection and servo error except the gain error (for tests)");
   noise->add_option("--pixel-sigma", c.pixel_sigma_px, "Corner detection noise, px (paper 0.1, desk 0.05)");
   noise->add_flag("--no-depth-noise", c.no_depth_noise, "No axial depth noise (default: 1.5 - 0.5 z + 0.3 z^2 mm)");
+  noise->add_option("--depth-noise", c.depth_noise,
+                    "The corners' depth noise law: kinect (1.5 - 0.5 z + 0.3 z^2 mm, the default), constant (2 mm),\n"
+                    "quadratic (0.6 z^2 mm: twice Kinect's z^2 rate) or isotropic (1 mm on each coordinate of the 3D\n"
+                    "corner instead of depth noise)");
   noise->add_flag("--no-flying-pixels", c.no_flying_pixels, "No mixed depth at depth edges");
   noise->add_flag("--integer-depth", c.integer_depth,
                   "Read corner depth at the integer pixel, as the paper's Kinect SDK conversion did");

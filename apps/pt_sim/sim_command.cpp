@@ -71,6 +71,7 @@ void apply_overrides(const SimCommand& c, sim::Scenario& s) {
     s.sensor.pixel_sigma_px = *c.pixel_sigma_px;
   }
   if (c.no_depth_noise) s.sensor.depth_noise = false;
+  if (!c.depth_noise.empty()) s.sensor.depth_noise_law = sim::depth_noise_from_string(c.depth_noise);
   if (c.no_flying_pixels) s.sensor.flying_pixels = false;
   if (c.integer_depth) s.sensor.integer_depth_lookup = true;
   if (c.holes) {

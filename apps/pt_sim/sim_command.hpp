@@ -25,6 +25,7 @@ struct SimCommand {
   bool no_depth_noise = false;
   bool no_flying_pixels = false;
   bool integer_depth = false;
+  std::string depth_noise;
   std::optional<int> holes;
   std::optional<double> dark_dropout;
   std::optional<double> image_noise;

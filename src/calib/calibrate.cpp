@@ -22,6 +22,7 @@
 #include "cost_functions.hpp"
 #include "covariance.hpp"
 #include "internal.hpp"
+#include "noise_components.hpp"
 #include "pixel_residual.hpp"
 #include "pantilt/core/error.hpp"
 #include "pantilt/core/units.hpp"
@@ -580,6 +581,7 @@ Result calibrate_per_sweep(const Input& input, const SweepSplit& sweeps, const O
   orient_sweep(input, joints[1], sweeps.rest, tilt);
   Result result;
   result.method = options.method;
+  result.noise = input.noise.kind;
   result.model = model_from(input, pan, tilt, input.rig.pan_servo, input.rig.tilt_servo);
   std::vector<JointAngles> commanded;
   for (const Frame& f : input.frames) commanded.push_back(result.model.angles_from_pulses(f.pan_us, f.tilt_us));
@@ -860,6 +862,9 @@ struct RigidFit {
   /// and the corners' solved world positions.
   std::array<Moves, 2> moves;
   WorldCorners world;
+  /// A learned noise model's residual rows (each corner's across, across, along its ray), for
+  /// the next estimate of its components.
+  std::vector<detail::ComponentRow> component_rows;
 };
 
 /// The rigid fit over every frame (both axes, an angle per servo move, the corners' world
@@ -947,6 +952,21 @@ RigidFit calibrate_rigid(const Input& input, const SweepSplit& sweeps, const Opt
                  "--pixel-sigma) may be wrong; with images, --method bundle --intrinsics refine fits the camera too");
   line_uncertainty(covariance, joints[0].line, factor, frame_correlated, row_frame, result.pan);
   line_uncertainty(covariance, joints[1].line, factor, frame_correlated, row_frame, result.tilt);
+  result.noise = input.noise.kind;
+  if (input.noise.kind == NoiseModel::Kind::learned && !frame_correlated) {
+    // The corners' residual rows in the order their blocks were added (before any servo's).
+    const Eigen::VectorXd leverages = covariance.row_leverages();
+    Eigen::Index row = 0;
+    for (std::size_t k = 0; k < input.frames.size(); ++k) {
+      for (const CornerMeasurement& c : input.frames[k].corners) {
+        const auto found = world.find({input.frames[k].station, c.row, c.col});
+        if (found == world.end()) continue;
+        const Eigen::Vector3d error = c.camera_m - result.model.camera_from_world(found->second, angles[k].pan_rad, angles[k].tilt_rad);
+        detail::add_corner_rows(c.camera_m, error, input.noise.fx_px, leverages.data() + row, fit.component_rows);
+        row += 3;
+      }
+    }
+  }
 
   // 6. The servo maps: fitted to the recovered angles (rigid), or as the refinement solved them.
   const std::array<ServoMap*, 2> maps{&result.model.pan_servo, &result.model.tilt_servo};
@@ -1105,6 +1125,7 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
   const std::array<Line, 2> lines = oriented_lines(joints);
   Result result;
   result.method = Method::bundle;
+  result.noise = input.noise.kind;
   result.iterations = rigid.result.iterations + iterations;
   result.model = model_from(input, lines[0], lines[1], input.rig.pan_servo, input.rig.tilt_servo);
   PinholeCamera& solved = result.model.camera;
@@ -1192,7 +1213,59 @@ SweepSplit of_station(const Input& input, const SweepSplit& sweeps, int station)
   return {sweeps.rest, keep(sweeps.pan), keep(sweeps.tilt), keep(sweeps.mixed)};
 }
 
+/// The rigid fit with the noise model learned from its residuals (NoiseModel::Kind::learned):
+/// fit, estimate the components from the fit's residual rows, fit again with them, until the
+/// rows' variances move by under 5 % (twice, as a rule; at most 4 fits). `learned` is the
+/// input with the components as estimated.
+RigidFit rigid_with_learned_noise(const Input& input, const SweepSplit& sweeps, const Options& options,
+                                  const std::array<Line, 2>& starts, bool as_start, Input& learned,
+                                  std::optional<NoiseEstimate>& estimate) {
+  learned = input;
+  RigidFit fit = calibrate_rigid(learned, sweeps, options, starts, std::nullopt, as_start);
+  if (input.noise.kind != NoiseModel::Kind::learned || !options.learn_noise || fit.component_rows.empty()) return fit;
+  // Every component starts above zero, so that the estimate may move each one.
+  NoiseComponents start = input.noise.learned;
+  start.lateral_px = std::max(start.lateral_px, 0.01);
+  start.lateral_m = std::max(start.lateral_m, 1e-5);
+  start.depth_m = std::max(start.depth_m, 1e-5);
+  start.depth_per_m2 = std::max(start.depth_per_m2, 1e-5);
+  detail::Variances current = detail::variances_of(start);
+  // No part below a hundredth of where it started: no sensor is that exact, and noise-free
+  // input (tests) would otherwise weigh by zero sigmas.
+  detail::Variances floor = current;
+  for (double& v : floor) v *= 1e-4;
+  for (int fits = 1;; ++fits) {
+    const detail::ComponentEstimate next = detail::estimate_components(fit.component_rows, current, floor);
+    const double change = detail::largest_variance_change(fit.component_rows, current, next.variances);
+    current = next.variances;
+    learned.noise.learned = detail::components_of(current);
+    estimate = NoiseEstimate{learned.noise.learned, detail::component_sigmas(next), fits};
+    if ((change < 0.05 && fits > 1) || fits == 4) break;
+    fit = calibrate_rigid(learned, sweeps, options, starts, std::nullopt, as_start);
+  }
+  fit.result.learned_noise = estimate;
+  return fit;
+}
+
 }  // namespace
+
+const char* to_string(NoiseModel::Kind kind) {
+  switch (kind) {
+    case NoiseModel::Kind::isotropic: return "isotropic";
+    case NoiseModel::Kind::rgbd: return "rgbd";
+    case NoiseModel::Kind::learned: return "learned";
+  }
+  return "?";
+}
+
+std::string noise_name(const Input& input, const Result& result) {
+  for (const Frame& f : input.frames) {
+    for (const CornerMeasurement& c : f.corners) {
+      if (!c.covariance_m2.isZero()) return "own covariances";
+    }
+  }
+  return to_string(result.noise);
+}
 
 Result calibrate(const Input& input, const Options& options) {
   const SweepSplit all = detail::split_and_validate(input);
@@ -1216,20 +1289,30 @@ Result calibrate(const Input& input, const Options& options) {
                      detail::joint_axis(input, with_rest(sweeps.rest, sweeps.pan), pan, options.robust_scale_sigma),
                      detail::joint_axis(input, with_rest(sweeps.rest, sweeps.tilt), tilt, options.robust_scale_sigma)));
     case Method::rigid:
-      return calibrate_rigid(input, sweeps, options, {pan, tilt}, std::nullopt).result;
     case Method::bundle:
-      // The rigid fit is the pixel fit's start: with intrinsics far off (a poor calibrateCamera
-      // estimate to be refined) it may stop short of converging, and the pixel fit goes on.
-      return calibrate_bundle(input, sweeps, options,
-                              calibrate_rigid(input, sweeps, options, {pan, tilt}, std::nullopt,
-                                              options.intrinsics == Intrinsics::refine));
     case Method::refined:
       break;
   }
-  const RigidFit rigid = calibrate_rigid(input, sweeps, options, {pan, tilt}, std::nullopt);
-  Result refined = calibrate_rigid(input, sweeps, options, {pan, tilt}, rigid.servo_priors).result;
-  refined.iterations += rigid.result.iterations;
-  return refined;
+  Input learned;
+  std::optional<NoiseEstimate> estimate;
+  // The rigid fit is the pixel fit's start: with intrinsics far off (a poor calibrateCamera
+  // estimate to be refined) it may stop short of converging, and the pixel fit goes on.
+  const bool as_start = options.method == Method::bundle && options.intrinsics == Intrinsics::refine;
+  const RigidFit rigid = rigid_with_learned_noise(input, sweeps, options, {pan, tilt}, as_start, learned, estimate);
+  if (options.method == Method::rigid) return rigid.result;
+  if (options.method == Method::refined) {
+    Result refined = calibrate_rigid(learned, sweeps, options, {pan, tilt}, rigid.servo_priors).result;
+    refined.iterations += rigid.result.iterations;
+    refined.learned_noise = estimate;
+    return refined;
+  }
+  // The pixel fit weighs the depths as the input's model does: its own components are not
+  // yet learned (the 3D corners' noise, learned above, is the plane fits' over the depth
+  // image, whose errors the corners of a frame share; weighed by it, the depths took the
+  // sigmas of the axes 3 times below their errors).
+  Result bundle = calibrate_bundle(input, sweeps, options, rigid);
+  bundle.learned_noise = estimate;  // the 3D start's
+  return bundle;
 }
 
 }  // namespace pantilt::calib

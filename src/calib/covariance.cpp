@@ -151,4 +151,40 @@ Eigen::VectorXd FitCovariance::eliminated_variances() const {
   return variances;
 }
 
+Eigen::VectorXd FitCovariance::row_leverages() const {
+  const Eigen::Index n_eliminated = d_inverse_b_.rows();
+  // C = [D^-1 + M (D^-1 B^T)^T, -M; -M^T, S^-1] with M = D^-1 B^T S^-1; a row touches at most
+  // a few eliminated blocks, so only D^-1's entries between those are needed.
+  const Eigen::MatrixXd m = d_inverse_b_ * kept_covariance_;
+  Eigen::MatrixXd d_inverse = eliminated_normal_.solve(Eigen::MatrixXd::Identity(n_eliminated, n_eliminated));
+  Eigen::VectorXd leverages(jacobian_.num_rows);
+  for (int row = 0; row < jacobian_.num_rows; ++row) {
+    double h = 0.0;
+    const int begin = jacobian_.rows[std::size_t(row)];
+    const int end = jacobian_.rows[std::size_t(row) + 1];
+    for (int i = begin; i < end; ++i) {
+      const int ci = jacobian_.cols[std::size_t(i)];
+      const double vi = jacobian_.values[std::size_t(i)];
+      if (vi == 0.0) continue;
+      for (int j = begin; j < end; ++j) {
+        const int cj = jacobian_.cols[std::size_t(j)];
+        const double vj = jacobian_.values[std::size_t(j)];
+        double c = 0.0;
+        if (ci < n_eliminated && cj < n_eliminated) {
+          c = d_inverse(ci, cj) + m.row(ci).dot(d_inverse_b_.row(cj));
+        } else if (ci < n_eliminated) {
+          c = -m(ci, cj - n_eliminated);
+        } else if (cj < n_eliminated) {
+          c = -m(cj, ci - n_eliminated);
+        } else {
+          c = kept_covariance_(ci - n_eliminated, cj - n_eliminated);
+        }
+        h += vi * c * vj;
+      }
+    }
+    leverages[row] = h;
+  }
+  return leverages;
+}
+
 }  // namespace pantilt::calib::detail

@@ -32,6 +32,11 @@ class FitCovariance {
   /// The variances of the eliminated blocks.
   Eigen::VectorXd eliminated_variances() const;
 
+  /// Each residual row's leverage h = j C j^T (j its row of the Jacobian, C the covariance of
+  /// every block): the share of it the fit takes up, so that 1 - h is the row's part of the
+  /// degrees of freedom (they sum to the residuals less the parameters).
+  Eigen::VectorXd row_leverages() const;
+
   /// The cluster-robust ("sandwich") covariance of a kept block, ambient: H^-1 (sum_c g_c
   /// g_c^T) H^-1 with g_c = J_c^T r_c over the residual rows of cluster c (row_cluster[row];
   /// -1: the row is a cluster of its own). Right whatever the correlation of the errors

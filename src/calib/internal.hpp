@@ -33,7 +33,12 @@ std::vector<double> turn_angles(const Input& input, const std::vector<int>& fram
 void orient(Line& line, std::vector<double>& angles, const std::vector<double>& pulses_us, double rest_us);
 
 /// Whitening matrix W (residual -> W residual has unit covariance) for a measured corner: from
-/// its own covariance when it has one (W = L^-1, covariance = L L^T), else the noise model.
+/// its own covariance when it has one (W = L^-1, covariance = L L^T), else the noise model:
+/// rgbd and learned in the corner's ray basis, its rows across, across, along the viewing ray
+/// (so that each whitened residual row is one noise component's).
 Eigen::Matrix3d whitening(const NoiseModel& noise, const CornerMeasurement& corner);
+
+/// Rows: two unit directions across the ray to `measured_m` and the ray's (a rotation).
+Eigen::Matrix3d ray_basis(const Eigen::Vector3d& measured_m);
 
 }  // namespace pantilt::calib::detail

@@ -190,6 +190,24 @@ std::optional<FitSummary> read_fit(const YamlReader& reader, const YAML::Node& r
   fit.outlier_frames = int(reader.number(node, "fit", "outlier_frames"));
   fit.rms_residual_mm = reader.number(node, "fit", "rms_residual_mm");
   if (node["rms_residual_px"]) fit.rms_residual_px = reader.number(node, "fit", "rms_residual_px");
+  if (node["noise"]) fit.noise = reader.string(node, "fit", "noise");
+  if (node["noise_learned"]) {
+    const YAML::Node learned = reader.map(node, "fit", "noise_learned");
+    const auto part = [&](const char* key) {
+      return reader.number_within(learned, "fit.noise_learned", key, 0.0, 1e6, "a noise sigma of 0 to 1e6");
+    };
+    LearnedNoise n;
+    n.lateral_px = part("lateral_px");
+    n.sigma_lateral_px = part("sigma_lateral_px");
+    n.lateral_mm = part("lateral_mm");
+    n.sigma_lateral_mm = part("sigma_lateral_mm");
+    n.depth_mm = part("depth_mm");
+    n.sigma_depth_mm = part("sigma_depth_mm");
+    n.depth_mm_per_m2 = part("depth_mm_per_m2");
+    n.sigma_depth_mm_per_m2 = part("sigma_depth_mm_per_m2");
+    n.fits = reader.positive_integer(learned, "fit.noise_learned", "fits", 100);
+    fit.learned_noise = n;
+  }
   return fit;
 }
 
@@ -261,6 +279,20 @@ std::string format_calibration(const Calibration& calibration) {
     out << YAML::Key << "outlier_frames" << YAML::Value << fit.outlier_frames;
     out << YAML::Key << "rms_residual_mm" << YAML::Value << shortest_decimal(fit.rms_residual_mm);
     if (fit.rms_residual_px) out << YAML::Key << "rms_residual_px" << YAML::Value << shortest_decimal(*fit.rms_residual_px);
+    if (!fit.noise.empty()) out << YAML::Key << "noise" << YAML::Value << fit.noise;
+    if (fit.learned_noise) {
+      const LearnedNoise& n = *fit.learned_noise;
+      out << YAML::Key << "noise_learned" << YAML::Value << YAML::BeginMap;
+      out << YAML::Key << "fits" << YAML::Value << n.fits;
+      for (const auto& [key, value] : {std::pair{"lateral_px", n.lateral_px}, {"sigma_lateral_px", n.sigma_lateral_px},
+                                       {"lateral_mm", n.lateral_mm}, {"sigma_lateral_mm", n.sigma_lateral_mm},
+                                       {"depth_mm", n.depth_mm}, {"sigma_depth_mm", n.sigma_depth_mm},
+                                       {"depth_mm_per_m2", n.depth_mm_per_m2},
+                                       {"sigma_depth_mm_per_m2", n.sigma_depth_mm_per_m2}}) {
+        out << YAML::Key << key << YAML::Value << shortest_decimal(value);
+      }
+      out << YAML::EndMap;
+    }
     out << YAML::EndMap;
   }
   out << YAML::EndMap;

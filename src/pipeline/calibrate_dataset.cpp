@@ -191,7 +191,15 @@ io::Calibration calibration_record(const DatasetCalibration& calibration, const 
   record.camera = camera;
   record.fit = io::FitSummary{calib::to_string(result.method), calibration.dataset.directory.string(), date_utc, tool,
                               result.frames_used, result.corners_used, result.outlier_corners, result.outlier_frames,
-                              result.rms_residual_mm, std::nullopt};
+                              result.rms_residual_mm, std::nullopt, calib::noise_name(calibration.input.input, result),
+                              std::nullopt};
+  if (result.learned_noise) {
+    const calib::NoiseComponents& c = result.learned_noise->components;
+    const calib::NoiseComponents& s = result.learned_noise->sigma;
+    record.fit->learned_noise = io::LearnedNoise{c.lateral_px,         s.lateral_px,        c.lateral_m * 1e3,
+                                                 s.lateral_m * 1e3,    c.depth_m * 1e3,      s.depth_m * 1e3,
+                                                 c.depth_per_m2 * 1e3, s.depth_per_m2 * 1e3, result.learned_noise->fits};
+  }
   if (result.method == calib::Method::bundle) record.fit->rms_residual_px = result.rms_residual_px;
   return record;
 }

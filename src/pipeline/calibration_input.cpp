@@ -32,13 +32,20 @@ NoiseChoice noise_choice_from_string(const std::string& name) {
 calib::NoiseModel noise_model(const NoiseSettings& settings, bool corners_from_depth, double fx_px) {
   if (!(settings.pixel_sigma_px > 0)) throw InputError("--pixel-sigma must be positive");
   if (!(settings.sigma_mm > 0)) throw InputError("--sigma-mm must be positive");
-  const bool rgbd = settings.choice == NoiseChoice::rgbd ||
-                    (settings.choice == NoiseChoice::automatic && corners_from_depth);
   calib::NoiseModel noise;
-  noise.kind = rgbd ? calib::NoiseModel::Kind::rgbd : calib::NoiseModel::Kind::isotropic;
+  switch (settings.choice) {
+    case NoiseChoice::automatic: noise.kind = calib::NoiseModel::Kind::learned; break;
+    case NoiseChoice::rgbd: noise.kind = calib::NoiseModel::Kind::rgbd; break;
+    case NoiseChoice::isotropic: noise.kind = calib::NoiseModel::Kind::isotropic; break;
+  }
   noise.pixel_sigma_px = settings.pixel_sigma_px;
   noise.sigma_m = settings.sigma_mm * 1e-3;
   noise.fx_px = fx_px;
+  // The learned model starts as rgbd's at 2 m with depth, as isotropic's without; the
+  // estimate moves every part.
+  noise.learned.lateral_px = settings.pixel_sigma_px;
+  noise.learned.depth_m = corners_from_depth ? 1.7e-3 : settings.sigma_mm * 1e-3;
+  noise.learned.lateral_m = corners_from_depth ? 0.0 : settings.sigma_mm * 1e-3;
   return noise;
 }
 

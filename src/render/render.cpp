@@ -240,7 +240,7 @@ RenderedFrame render_frame(const Scenario& s, const FrameObservation& frame, con
       float* row = depth_m.ptr<float>(v);
       const float* n = noise.ptr<float>(v);
       for (int u = 0; u < width; ++u) {
-        if (row[u] > 0.0f) row[u] += float(depth_sigma_m(row[u]) * n[u]);
+        if (row[u] > 0.0f) row[u] += float(depth_sigma_m(sensor.depth_noise_law, row[u]) * n[u]);
       }
     }
   }

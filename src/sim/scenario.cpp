@@ -211,6 +211,23 @@ Scenario with_straight_servos(Scenario s) {
   return s;
 }
 
+const char* to_string(DepthNoise law) {
+  switch (law) {
+    case DepthNoise::kinect_v2: return "kinect";
+    case DepthNoise::constant: return "constant";
+    case DepthNoise::quadratic: return "quadratic";
+    case DepthNoise::isotropic: return "isotropic";
+  }
+  return "?";
+}
+
+DepthNoise depth_noise_from_string(const std::string& name) {
+  for (const DepthNoise law : {DepthNoise::kinect_v2, DepthNoise::constant, DepthNoise::quadratic, DepthNoise::isotropic}) {
+    if (name == to_string(law)) return law;
+  }
+  throw InputError("--depth-noise must be kinect, constant, quadratic or isotropic, not '" + name + "'");
+}
+
 Scenario scenario_by_name(const std::string& name, std::uint64_t seed) {
   if (name == "paper") return paper_scenario(seed);
   if (name == "desk") return desk_scenario(seed);
@@ -426,8 +443,14 @@ FrameObservation observe_frame(const Scenario& s, int frame_index, double pan_us
         const Eigen::Vector2d lookup = s.sensor.integer_depth_lookup ? c.pixel.array().round().matrix() : c.pixel;
         const Eigen::Vector3d ray = camera.ray(lookup);
         const double z = (plane_offset / plane_normal.dot(ray)) * ray.z();
-        const double z_measured = z + (s.sensor.depth_noise ? normal(corner_rng, depth_sigma_m(z)) : 0.0);
+        const DepthNoise law = s.sensor.depth_noise_law;
+        const double z_measured = z + (s.sensor.depth_noise ? normal(corner_rng, depth_sigma_m(law, z)) : 0.0);
         c.camera_m = camera.unproject(lookup, z_measured);
+        if (s.sensor.depth_noise && law == DepthNoise::isotropic) {
+          // The noise on the corner itself, not through the pixel.
+          c.camera_m = c.true_camera_m;
+          for (int axis = 0; axis < 3; ++axis) c.camera_m[axis] += normal(corner_rng, kIsotropicCornerSigma_m);
+        }
         c.has_depth = true;
       }
       frame.corners.push_back(c);
@@ -447,7 +470,7 @@ CornerObservation observe_point(const Scenario& s, const Eigen::Vector3d& world_
   c.camera_m = c.true_camera_m;
   if (s.sensor.has_depth) {
     const double z = c.true_camera_m.z();
-    c.camera_m = camera.unproject(c.pixel, z + (s.sensor.depth_noise ? normal(rng, depth_sigma_m(z)) : 0.0));
+    c.camera_m = camera.unproject(c.pixel, z + (s.sensor.depth_noise ? normal(rng, depth_sigma_m(s.sensor.depth_noise_law, z)) : 0.0));
     c.has_depth = true;
   }
   return c;

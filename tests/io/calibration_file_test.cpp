@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -46,7 +48,7 @@ TEST(CalibrationFile, RoundTripIsExact) {
 TEST(CalibrationFile, TheCameraSourceAndItsSigmasRoundTrip) {
   Calibration calibration{sim::paper_model()};
   calibration.camera = CameraEstimate{"refined", std::array<double, 9>{0.25, 0.24, 0.09, 0.16, 6.7e-5, 4e-5, 1e-6, 2e-6, 0}};
-  calibration.fit = FitSummary{"bundle", "d", "2026-12-15T00:00:00Z", "t", 32, 1728, 0, 0, 0.28, 0.037};
+  calibration.fit = FitSummary{"bundle", "d", "2026-12-15T00:00:00Z", "t", 32, 1728, 0, 0, 0.28, 0.037, "rgbd", std::nullopt};
   const Calibration read = parse_calibration(format_calibration(calibration), "test.yaml");
   ASSERT_TRUE(read.camera && read.camera->sigma);
   EXPECT_EQ(read.camera->source, "refined");
@@ -67,6 +69,29 @@ TEST(CalibrationFile, TheCameraSourceAndItsSigmasRoundTrip) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("camera.source: 'guessed': it is given, refined, estimated or nominal"), std::string::npos) << e.what();
   }
+}
+
+// The noise model a fit used, and a learned one's components with their sigmas, round-trip
+// exactly; a file without them reads.
+TEST(CalibrationFile, TheLearnedNoiseModelRoundTrips) {
+  Calibration calibration{sim::paper_model()};
+  calibration.fit = FitSummary{"rigid", "d", "2026-12-16T00:00:00Z", "t", 39, 2730, 0, 0, 1.7, std::nullopt, "learned",
+                               LearnedNoise{0.1013, 0.0021, 0.0, 0.013, 1.52, 0.031, 0.297, 0.0112, 2}};
+  const Calibration read = parse_calibration(format_calibration(calibration), "test.yaml");
+  ASSERT_TRUE(read.fit && read.fit->learned_noise);
+  EXPECT_EQ(read.fit->noise, "learned");
+  const LearnedNoise& a = *calibration.fit->learned_noise;
+  const LearnedNoise& b = *read.fit->learned_noise;
+  EXPECT_EQ(std::tie(a.lateral_px, a.sigma_lateral_px, a.lateral_mm, a.sigma_lateral_mm, a.depth_mm, a.sigma_depth_mm,
+                     a.depth_mm_per_m2, a.sigma_depth_mm_per_m2, a.fits),
+            std::tie(b.lateral_px, b.sigma_lateral_px, b.lateral_mm, b.sigma_lateral_mm, b.depth_mm, b.sigma_depth_mm,
+                     b.depth_mm_per_m2, b.sigma_depth_mm_per_m2, b.fits));
+  calibration.fit->noise.clear();
+  calibration.fit->learned_noise.reset();
+  const Calibration older = parse_calibration(format_calibration(calibration), "test.yaml");
+  ASSERT_TRUE(older.fit);
+  EXPECT_EQ(older.fit->noise, "");
+  EXPECT_FALSE(older.fit->learned_noise);
 }
 
 TEST(CalibrationFile, BacklashRoundTripsAndIsOptional) {

@@ -33,6 +33,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <limits>
 #include <optional>
 #include <string>
@@ -43,9 +44,25 @@
 
 namespace pantilt::calib {
 
+/// The learned noise model's parts, each a standard deviation (the fit estimates their
+/// squares, the variance components): a corner's lateral variance, across its viewing ray,
+/// is (lateral_px z / fx)^2 + lateral_m^2 (the detector's pixel noise, and a metric part), and
+/// its depth variance, along the optical axis, depth_m^2 + (depth_per_m2 z^2)^2 (a constant
+/// part, and one growing as z^2: structured light, stereo). Together they cover a
+/// time-of-flight sensor's curve, a constant axial noise, a z^2 law and isotropic noise.
+struct NoiseComponents {
+  double lateral_px = 0.1;
+  double lateral_m = 0.0;
+  double depth_m = 1.5e-3;
+  double depth_per_m2 = 0.0;
+};
+
 /// How a corner's 3D position is uncertain.
 struct NoiseModel {
-  enum class Kind { isotropic, rgbd };
+  /// isotropic and rgbd are fixed; learned is estimated from the fit's own residuals (variance
+  /// component estimation, started from `learned`'s values), for 3D corners without their
+  /// own covariances.
+  enum class Kind { isotropic, rgbd, learned };
   Kind kind = Kind::rgbd;
   /// isotropic: sigma of each coordinate.
   double sigma_m = 1e-3;
@@ -53,11 +70,35 @@ struct NoiseModel {
   /// depth sigma 1.5 - 0.5 z + 0.3 z^2 mm of a time-of-flight camera along the viewing ray.
   double pixel_sigma_px = 0.1;
   double fx_px = 1000.0;
-  /// The sigma of a depth reading at `z_m` along the optical axis: rgbd's axial formula, or
-  /// isotropic's sigma.
+  NoiseComponents learned;
+  /// The sigma of a depth reading at `z_m` along the optical axis: rgbd's axial formula,
+  /// learned's components, or isotropic's sigma.
   double depth_sigma_m(double z_m) const {
-    return kind == Kind::isotropic ? sigma_m : (1.5 - 0.5 * z_m + 0.3 * z_m * z_m) * 1e-3;
+    switch (kind) {
+      case Kind::isotropic: return sigma_m;
+      case Kind::learned: return std::hypot(learned.depth_m, learned.depth_per_m2 * z_m * z_m);
+      case Kind::rgbd: break;
+    }
+    return (1.5 - 0.5 * z_m + 0.3 * z_m * z_m) * 1e-3;
   }
+  /// The lateral sigma (m) at depth `z_m`, across the viewing ray.
+  double lateral_sigma_m(double z_m) const {
+    switch (kind) {
+      case Kind::isotropic: return sigma_m;
+      case Kind::learned: return std::hypot(learned.lateral_px * z_m / fx_px, learned.lateral_m);
+      case Kind::rgbd: break;
+    }
+    return pixel_sigma_px * z_m / fx_px;
+  }
+};
+const char* to_string(NoiseModel::Kind kind);
+
+/// A learned noise model as the fit ended: the components and their 1-sigma (each the
+/// sigma of the standard deviation), and how many fits it took.
+struct NoiseEstimate {
+  NoiseComponents components;
+  NoiseComponents sigma;
+  int fits = 0;
 };
 
 struct CornerMeasurement {
@@ -128,6 +169,9 @@ struct Options {
   /// noise model that is right up to a factor). Off: the sigmas follow from the noise model
   /// alone; on noise-free input at the truth that is the Cramer-Rao bound.
   bool scale_by_residuals = true;
+  /// NoiseModel::Kind::learned: estimate its components from the residuals; off, the corners
+  /// are weighed by its components as given (a sensor whose noise is known).
+  bool learn_noise = true;
 };
 
 /// 1-sigma uncertainties of one joint.
@@ -190,6 +234,9 @@ struct Result {
   /// rigid, refined, bundle: the whitened residuals' chi-square over their degrees of freedom
   /// at the solution; about 1 when the model and the noise model fit the data.
   double reduced_chi_square = 0.0;
+  /// The noise model the corners were weighed by (the input's kind); learned: as estimated.
+  NoiseModel::Kind noise = NoiseModel::Kind::rgbd;
+  std::optional<NoiseEstimate> learned_noise;
   /// What the data say against the input, for the user (e.g. intrinsics that do not fit).
   std::vector<std::string> warnings;
   std::vector<FrameResidual> frames;
@@ -197,6 +244,10 @@ struct Result {
   std::array<std::vector<ServoSample>, 2> servo_samples;
   int iterations = 0;
 };
+
+/// The noise model the fit weighed the corners by, as the calibration file names it: "own
+/// covariances" when the corners carry theirs (PnP), else the kind's name.
+std::string noise_name(const Input& input, const Result& result);
 
 /// Throws InputError for input that cannot give a trustworthy calibration (the list is the
 /// file comment of src/calib/validate.cpp), and Error when the fit did not converge.

@@ -40,6 +40,20 @@ struct CameraEstimate {
 };
 
 /// How the calibration was made (the `fit:` section).
+/// A learned noise model's components (calib::NoiseComponents, here in mm), each with its
+/// 1-sigma, and the fits it took.
+struct LearnedNoise {
+  double lateral_px = 0.0;
+  double sigma_lateral_px = 0.0;
+  double lateral_mm = 0.0;
+  double sigma_lateral_mm = 0.0;
+  double depth_mm = 0.0;
+  double sigma_depth_mm = 0.0;
+  double depth_mm_per_m2 = 0.0;  ///< the depth sigma's z^2 part: mm per m^2 of depth squared
+  double sigma_depth_mm_per_m2 = 0.0;
+  int fits = 0;
+};
+
 struct FitSummary {
   std::string method;
   std::string dataset;
@@ -51,6 +65,10 @@ struct FitSummary {
   int outlier_frames = 0;
   double rms_residual_mm = 0.0;
   std::optional<double> rms_residual_px;  ///< bundle: the corners' pixel residuals
+  /// The corners' noise model: "learned", "rgbd", "isotropic" or "own covariances" (PnP);
+  /// empty in files written before it was recorded.
+  std::string noise;
+  std::optional<LearnedNoise> learned_noise;
 };
 
 /// What a calibration file holds: the model, and when a calibration made it, the estimates'

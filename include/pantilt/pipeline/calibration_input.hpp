@@ -30,10 +30,11 @@ struct NoiseSettings {
   double sigma_mm = 1.0;
 };
 
-/// The rule: an explicit choice as given; automatic is rgbd when the corners were measured from
-/// depth (time-of-flight noise along the viewing ray, the detector's across it) and isotropic
-/// otherwise (PnP corners carry their own covariances, which take its place). fx_px scales
-/// rgbd's lateral part. Throws InputError for a sigma that is not positive.
+/// The rule: an explicit choice as given; automatic is the learned model (its components
+/// estimated from the fit's residuals: calib::NoiseModel::Kind::learned), started from rgbd's
+/// parts when the corners were measured from depth and from isotropic's otherwise (PnP
+/// corners carry their own covariances, which take its place: their scale is the residuals').
+/// fx_px scales the lateral part. Throws InputError for a sigma that is not positive.
 calib::NoiseModel noise_model(const NoiseSettings& settings, bool corners_from_depth, double fx_px);
 
 /// The calibrator's input from a dataset on disk: its nominal rig, and its frames in capture

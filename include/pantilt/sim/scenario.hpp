@@ -44,12 +44,21 @@ struct ServoBehaviour {
   double jitter_us = 0.0;
 };
 
+/// How a sensor's depth is noisy (its axial sigma_z(z), m, z in m): a time-of-flight camera's
+/// curve (Kinect v2, Fankhauser et al. 2015, 1.5 - 0.5 z + 0.3 z^2 mm), a constant 2 mm, 0.6
+/// z^2 mm (a structured-light or stereo law, growing with z^2 at twice Kinect's rate), or none
+/// along the axis but 1 mm on each coordinate of the 3D corner (isotropic; corners only).
+enum class DepthNoise { kinect_v2, constant, quadratic, isotropic };
+const char* to_string(DepthNoise law);
+DepthNoise depth_noise_from_string(const std::string& name);  ///< throws InputError
+
 /// The sensor's imperfections; each part switches off on its own.
 struct SensorModel {
   bool has_depth = true;
   double depth_scale_m = 0.001;  ///< depth image unit (Kinect v2: mm)
   double pixel_sigma_px = 0.1;   ///< corner detection noise
-  bool depth_noise = true;       ///< axial sigma_z(z) of a time-of-flight sensor
+  bool depth_noise = true;       ///< axial sigma_z(z) of the law below
+  DepthNoise depth_noise_law = DepthNoise::kinect_v2;
   double lateral_sigma_px = 0.5; ///< lateral depth noise: jitter of where depth is sampled (images)
   int holes_per_frame = 0;       ///< blobs of missing depth (0) per depth image
   double dark_square_dropout = 0.0;  ///< probability that a dark square reads no depth
@@ -61,6 +70,20 @@ struct SensorModel {
 
 /// Axial depth noise of the Kinect v2 (Fankhauser et al. 2015), metres, z in metres.
 inline double depth_sigma_m(double z_m) { return (1.5 - 0.5 * z_m + 0.3 * z_m * z_m) * 1e-3; }
+
+/// The law's axial sigma (0 for isotropic, whose noise is on the 3D corner).
+inline double depth_sigma_m(DepthNoise law, double z_m) {
+  switch (law) {
+    case DepthNoise::kinect_v2: break;
+    case DepthNoise::constant: return 2e-3;
+    case DepthNoise::quadratic: return 0.6e-3 * z_m * z_m;
+    case DepthNoise::isotropic: return 0.0;
+  }
+  return depth_sigma_m(z_m);
+}
+
+/// Isotropic's sigma of each 3D corner coordinate (m).
+constexpr double kIsotropicCornerSigma_m = 1e-3;
 
 struct Scenario {
   std::string name;
