@@ -4,9 +4,13 @@
 //     1-sigma from its Fisher information at the truth (noise-free sweep, unscaled covariance).
 //  2. Speed: the paper-sized problem (39 frames x 70 corners) from 3D corners to the result,
 //     and how the solve time grows with the number of frames.
+//  3. Noise models: on corners whose depth noise follows each of four laws, the learned model
+//     (the default) against the sensor's true model and the fixed rgbd and isotropic ones, and
+//     the learned model's time against rgbd's.
 //
 //   build/release/bench/bench_calibrate [seeds=50]
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -41,11 +45,11 @@ struct Errors {
   double rms(double sum) const { return std::sqrt(sum / n); }
 };
 
-double milliseconds(const calib::Input& input, int repeats) {
+double milliseconds(const calib::Input& input, int repeats, const calib::Options& options = {}) {
   std::vector<double> times;
   for (int i = 0; i < repeats; ++i) {
     const auto start = std::chrono::steady_clock::now();
-    calib::calibrate(input);
+    calib::calibrate(input, options);
     times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
   }
   std::sort(times.begin(), times.end());
@@ -72,7 +76,10 @@ int main(int argc, char** argv) {
   calib::Options at_truth;
   at_truth.scale_by_residuals = false;
   at_truth.robust_scale_sigma = 0.0;
-  const calib::Result bound = calib::calibrate(input_from(sim::paper_scenario(5000), false), at_truth);
+  // (Weighed by the sensor's true model: a noise-free sweep has no noise to learn.)
+  calib::Input truth = input_from(sim::paper_scenario(5000), false);
+  truth.noise = pipeline::sensor_noise_model(sim::paper_scenario(5000));
+  const calib::Result bound = calib::calibrate(truth, at_truth);
   const double bound_direction = std::sqrt((std::pow(bound.pan.direction_deg, 2) + std::pow(bound.tilt.direction_deg, 2)) / 2);
   const double bound_point = std::sqrt((std::pow(bound.pan.point_mm, 2) + std::pow(bound.tilt.point_mm, 2)) / 2);
   std::printf("Accuracy over %d seeds of the paper preset (RMSE over both axes):\n\n", seeds);
@@ -85,19 +92,60 @@ int main(int argc, char** argv) {
   std::printf("| Cramer-Rao bound (rigid model) | %.4f | %.3f | | 1.00 | 1.00 |\n\n", bound_direction, bound_point);
 
   // 2. Speed.
-  std::printf("Speed (rigid, median):\n\n| frames | corners | ms | ms per frame |\n|---|---|---|---|\n");
+  std::printf("Speed (rigid, rgbd noise held, median):\n\n| frames | corners | ms | ms per frame |\n|---|---|---|---|\n");
   const std::vector<int> sizes{39, 100, 300, 1000};
   std::vector<double> times;
   for (const int frames : sizes) {
     sim::Scenario s = sim::paper_scenario(7);
     s.pan_frames = int(std::lround((frames - 1) * 28.0 / 38.0));
     s.tilt_frames = frames - 1 - s.pan_frames;
-    const calib::Input input = input_from(s, true);
+    calib::Input input = input_from(s, true);
+    input.noise.kind = calib::NoiseModel::Kind::rgbd;  // one fit; the learned model's cost: part 3
     times.push_back(milliseconds(input, frames <= 100 ? 7 : 3));
     std::printf("| %d | %d | %.1f | %.2f |\n", frames, frames * 70, times.back(), times.back() / frames);
   }
   // Growth: time ~ frames^k between the smallest and the largest size (k = 1: linear).
-  std::printf("\nGrowth exponent from %d to %d frames: %.2f\n", sizes.front(), sizes.back(),
+  std::printf("\nGrowth exponent from %d to %d frames: %.2f\n\n", sizes.front(), sizes.back(),
               std::log(times.back() / times.front()) / std::log(double(sizes.back()) / sizes.front()));
+
+  // 3. Noise models on four depth noise laws (3D corners, no image paths): the rigid fit's
+  // RMS axis-point errors over both axes weighed by the learned model (--noise auto), the
+  // sensor's true model, rgbd and isotropic (what auto chose for corners without depth image
+  // paths before it learned); the learned model's time against rgbd's.
+  std::printf("Noise models, rigid, %d seeds of the paper preset (RMS point error over both axes, mm):\n\n", seeds);
+  std::printf("| depth noise | learned (auto) | true model | rgbd | isotropic | learned / true | spread / learned sigma |\n"
+              "|---|---|---|---|---|---|---|\n");
+  for (const sim::DepthNoise law :
+       {sim::DepthNoise::kinect_v2, sim::DepthNoise::constant, sim::DepthNoise::quadratic, sim::DepthNoise::isotropic}) {
+    std::array<Errors, 4> errors;
+    double reported = 0.0;
+    for (int seed = 0; seed < seeds; ++seed) {
+      sim::Scenario s = sim::paper_scenario(std::uint64_t(6000 + seed));
+      s.sensor.depth_noise_law = law;
+      calib::Input input = input_from(s, true);
+      const calib::Result learned = calib::calibrate(input);
+      errors[0].add(learned, s);
+      reported += (learned.pan.point_mm + learned.tilt.point_mm) / 2;
+      calib::Options held;
+      held.learn_noise = false;
+      input.noise = pipeline::sensor_noise_model(s);
+      errors[1].add(calib::calibrate(input, held), s);
+      input.noise.kind = calib::NoiseModel::Kind::rgbd;
+      errors[2].add(calib::calibrate(input), s);
+      input.noise.kind = calib::NoiseModel::Kind::isotropic;
+      input.noise.sigma_m = 1e-3;
+      errors[3].add(calib::calibrate(input), s);
+    }
+    std::printf("| %s |", sim::to_string(law));
+    for (const Errors& e : errors) std::printf(" %.3f |", e.rms(e.point));
+    std::printf(" %.3f | %.2f |\n", errors[0].rms(errors[0].point) / errors[1].rms(errors[1].point),
+                errors[0].rms(errors[0].point) / (reported / seeds));
+  }
+  calib::Input timed = input_from(sim::paper_scenario(7), true);
+  const double learned_ms = milliseconds(timed, 7);
+  timed.noise.kind = calib::NoiseModel::Kind::rgbd;
+  const double rgbd_ms = milliseconds(timed, 7);
+  std::printf("\nTime, rigid on the paper sweep (39 frames), median of 7: learned %.1f ms, rgbd %.1f ms (%.2fx)\n",
+              learned_ms, rgbd_ms, learned_ms / rgbd_ms);
   return 0;
 }

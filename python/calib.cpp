@@ -114,6 +114,19 @@ void bind_calib(py::module_& m) {
       .def_readonly("station", &calib::ServoSample::station)
       .def_readonly("angle_rad", &calib::ServoSample::angle_rad)
       .def_readonly("residual_rad", &calib::ServoSample::residual_rad);
+  py::class_<calib::NoiseComponents>(m, "NoiseComponents",
+                                     "The learned noise model's parts, each a sigma: lateral (lateral_px z / fx)^2 +\n"
+                                     "lateral_m^2 across the viewing ray, depth depth_m^2 + (depth_per_m2 z^2)^2 along the\n"
+                                     "optical axis.")
+      .def_readonly("lateral_px", &calib::NoiseComponents::lateral_px)
+      .def_readonly("lateral_m", &calib::NoiseComponents::lateral_m)
+      .def_readonly("depth_m", &calib::NoiseComponents::depth_m)
+      .def_readonly("depth_per_m2", &calib::NoiseComponents::depth_per_m2);
+  py::class_<calib::NoiseEstimate>(m, "NoiseEstimate", "The learned noise model as the fit ended.")
+      .def_readonly("components", &calib::NoiseEstimate::components)
+      .def_readonly("sigma", &calib::NoiseEstimate::sigma, "Each component's 1-sigma.")
+      .def_readonly("fits", &calib::NoiseEstimate::fits);
+
   py::class_<calib::Result>(m, "CalibrationResult", "The fitted rig, its uncertainties and residuals.")
       .def_readonly("model", &calib::Result::model)
       .def_readonly("pan", &calib::Result::pan)
@@ -127,6 +140,9 @@ void bind_calib(py::module_& m) {
       .def_readonly("rms_residual_px", &calib::Result::rms_residual_px, "bundle: the corners' pixel residuals.")
       .def_readonly("camera", &calib::Result::camera, "CameraUncertainty when the fit refined the intrinsics, else None.")
       .def_readonly("reduced_chi_square", &calib::Result::reduced_chi_square)
+      .def_property_readonly("noise", [](const calib::Result& r) { return std::string(calib::to_string(r.noise)); },
+                             "The corners' noise model: learned (--noise auto), rgbd or isotropic.")
+      .def_readonly("learned_noise", &calib::Result::learned_noise, "learned: a NoiseEstimate; else None.")
       .def_readonly("warnings", &calib::Result::warnings)
       .def_readonly("frames", &calib::Result::frames, "A FrameResidual per frame used.")
       .def_property_readonly("pan_samples", [](const calib::Result& r) { return r.servo_samples[0]; })

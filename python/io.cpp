@@ -36,6 +36,17 @@ void bind_io(py::module_& m) {
       .def_readwrite("sigma", &io::CameraEstimate::sigma,
                      "1-sigma of fx, fy, cx, cy (px), k1, k2, p1, p2, k3 (0: held), or None.");
 
+  py::class_<io::LearnedNoise>(m, "LearnedNoise", "The learned noise model's components (mm) and their 1-sigma.")
+      .def(py::init<>())
+      .def_readwrite("lateral_px", &io::LearnedNoise::lateral_px)
+      .def_readwrite("sigma_lateral_px", &io::LearnedNoise::sigma_lateral_px)
+      .def_readwrite("lateral_mm", &io::LearnedNoise::lateral_mm)
+      .def_readwrite("sigma_lateral_mm", &io::LearnedNoise::sigma_lateral_mm)
+      .def_readwrite("depth_mm", &io::LearnedNoise::depth_mm)
+      .def_readwrite("sigma_depth_mm", &io::LearnedNoise::sigma_depth_mm)
+      .def_readwrite("depth_mm_per_m2", &io::LearnedNoise::depth_mm_per_m2)
+      .def_readwrite("sigma_depth_mm_per_m2", &io::LearnedNoise::sigma_depth_mm_per_m2)
+      .def_readwrite("fits", &io::LearnedNoise::fits);
   py::class_<io::FitSummary>(m, "FitSummary", "How the calibration was made (the file's fit: section).")
       .def(py::init<>())
       .def_readwrite("method", &io::FitSummary::method)
@@ -47,7 +58,9 @@ void bind_io(py::module_& m) {
       .def_readwrite("outlier_corners", &io::FitSummary::outlier_corners)
       .def_readwrite("outlier_frames", &io::FitSummary::outlier_frames)
       .def_readwrite("rms_residual_mm", &io::FitSummary::rms_residual_mm)
-      .def_readwrite("rms_residual_px", &io::FitSummary::rms_residual_px, "bundle: the corners' pixel residuals; else None.");
+      .def_readwrite("rms_residual_px", &io::FitSummary::rms_residual_px, "bundle: the corners' pixel residuals; else None.")
+      .def_readwrite("noise", &io::FitSummary::noise, "learned, rgbd, isotropic or own covariances")
+      .def_readwrite("noise_learned", &io::FitSummary::learned_noise, "learned: a LearnedNoise; else None.");
 
   py::class_<io::Calibration>(m, "Calibration",
                               "What a calibration file holds: the model, and when a calibration made it, the\n"

@@ -66,12 +66,13 @@ int main(int argc, char** argv) {
   app.add_option("--report", c.report, "Also write the printed summary to this file");
   app.add_option("--report-dir", c.report_dir,
                  "Also write report.png (the rest frame with the corners, the fitted sweeps of five corners over "
-                 "the observed ones, both axes; the residuals per frame and their histogram) and report.txt here");
+                 "the observed ones, both axes; the residuals per frame and their histogram; the residuals across "
+                 "and along the viewing ray against range with the noise model) and report.txt here");
   app.add_option("--noise", c.choices.noise,
-                 "Noise model of the 3D corners: rgbd (time-of-flight depth noise along the viewing ray, "
-                 "detector noise across it), isotropic, or auto (rgbd when the corners come from depth: images "
-                 "in rgbd mode, or a corners.csv whose frames.csv names depth images); PnP corners carry their "
-                 "own covariances")
+                 "Noise model of the 3D corners: auto (learned from the fit's residuals: lateral in px and mm, "
+                 "depth constant and growing with z^2; printed and recorded in the file), rgbd (time-of-flight "
+                 "depth noise 1.5 - 0.5 z + 0.3 z^2 mm along the viewing ray, --pixel-sigma across it) or "
+                 "isotropic (--sigma-mm); PnP corners carry their own covariances")
       ->capture_default_str();
   app.add_option("--pixel-sigma", c.choices.pixel_sigma_px, "Corner detection noise in px: rgbd, the lateral part of the noise model; rgb (PnP), the "
                  "scale of each corner's covariance")

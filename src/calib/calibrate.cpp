@@ -374,33 +374,43 @@ MoveMiss miss_of(const MapChoice& choice, const Move& move, double rest_us, cons
   return {at.residuals[0], std::sqrt(1.0 + std::max(0.0, leverage))};
 }
 
-/// The move the map fits worst for its weight in it (its residual over sqrt(1 - h), h its
-/// leverage: the leave-one-out measure, so that a move that pulled the map towards itself
-/// is not hidden by it), if the map the other moves give misses it by over kOffMapScatters
-/// of their scatter (and its prediction's spread there). `all` is left as it was.
+/// Of the three moves the map fits worst for their weight in it (the residual over sqrt(1 -
+/// h), h the leverage: the leave-one-out measure, so that a move that pulled the map towards
+/// itself is not hidden by it), the first that the map the other moves give misses by over
+/// kOffMapScatters of their scatter and its prediction's spread there (8 times that at an
+/// end pulse). `all` is left as it was.
 std::optional<std::size_t> farthest_off_map(const Moves& all, const MapChoice& choice, double rest_us, bool curves,
                                             const Eigen::VectorXd& angle_variances, Eigen::Index first_angle) {
   const Eigen::MatrixXd& a = choice.solution.jacobian;
   const Eigen::MatrixXd hat_inverse = (a.transpose() * a).ldlt().solve(Eigen::MatrixXd::Identity(a.cols(), a.cols()));
-  Eigen::Index worst = -1;
-  double worst_measure = 0.0;
+  // The moves at the lowest and highest pulse (that no other move shares) are tested against
+  // a threshold 8 times higher: the map the others give reaches them only by extrapolation,
+  // where a servo's real bend departs from it (by 11 scatters on one of 50 paper seeds' tilt
+  // sweeps), while a mistyped pulse misses by hundreds.
+  std::vector<double> pulses;
+  for (const Move* m : choice.free) pulses.push_back(m->pulse_us);
+  std::sort(pulses.begin(), pulses.end());
+  const double lowest = pulses.size() >= 2 && pulses[0] != pulses[1] ? pulses.front() : -HUGE_VAL;
+  const double highest =
+      pulses.size() >= 2 && pulses[pulses.size() - 1] != pulses[pulses.size() - 2] ? pulses.back() : HUGE_VAL;
+  // The three moves worst fitted for their weight, each tried against the map the others give.
+  std::vector<std::pair<double, Eigen::Index>> worst;
   for (Eigen::Index i = 0; i < a.rows(); ++i) {
     const double leverage = a.row(i) * hat_inverse * a.row(i).transpose();
-    const double measure = std::abs(choice.solution.residuals[i]) / std::sqrt(std::max(1.0 - leverage, 1e-12));
-    if (measure > worst_measure) {
-      worst_measure = measure;
-      worst = i;
-    }
+    worst.emplace_back(std::abs(choice.solution.residuals[i]) / std::sqrt(std::max(1.0 - leverage, 1e-12)), i);
   }
-  if (worst < 0) return std::nullopt;
-  const std::size_t candidate = choice.move_index[std::size_t(worst)];
-  Moves without = all;
-  leave_off_map(without, candidate);
-  const MapChoice others = choose_map(without, rest_us, curves);
-  const MoveMiss miss = miss_of(others, all.moves[candidate], rest_us, without);
-  const double scatter = robust_scatter(others, angle_variances, first_angle);
-  if (!(std::abs(miss.miss_rad) > kOffMapScatters * scatter * miss.prediction)) return std::nullopt;
-  return candidate;
+  std::sort(worst.begin(), worst.end(), std::greater<>());
+  for (std::size_t tried = 0; tried < std::min<std::size_t>(3, worst.size()); ++tried) {
+    const std::size_t candidate = choice.move_index[std::size_t(worst[tried].second)];
+    Moves without = all;
+    leave_off_map(without, candidate);
+    const MapChoice others = choose_map(without, rest_us, curves);
+    const MoveMiss miss = miss_of(others, all.moves[candidate], rest_us, without);
+    const double scatter = robust_scatter(others, angle_variances, first_angle);
+    const double limit = kOffMapScatters * (all.moves[candidate].pulse_us == lowest || all.moves[candidate].pulse_us == highest ? 8.0 : 1.0);
+    if (std::abs(miss.miss_rad) > limit * scatter * miss.prediction) return candidate;
+  }
+  return std::nullopt;
 }
 
 ServoFit fit_servo(Moves& all, double rest_us, const detail::FitCovariance& covariance,
@@ -535,6 +545,8 @@ void residual_statistics(const Input& input, const std::vector<JointAngles>& ang
       whitened[k].push_back(norm);
       all.push_back(norm);
       frame.corner_mm.push_back(error.norm() * 1e3);
+      frame.corner_camera_m.push_back(c.camera_m);
+      frame.corner_error_m.push_back(error);
       frame_squares += error.squaredNorm();
       ++count;
     }
@@ -872,7 +884,7 @@ struct RigidFit {
 /// map, and the maps are fitted with everything else instead of afterwards.
 RigidFit calibrate_rigid(const Input& input, const SweepSplit& sweeps, const Options& options,
                          const std::array<Line, 2>& starts, const std::optional<std::array<ServoPrior, 2>>& refine,
-                         bool as_start = false) {
+                         bool as_start = false, const RigidFit* warm = nullptr) {
   // One robust loss for every corner, owned here (Ceres would otherwise own one per block).
   ceres::CauchyLoss loss(options.robust_scale_sigma > 0 ? options.robust_scale_sigma : 1.0);
   ceres::Problem::Options problem_options;
@@ -886,6 +898,18 @@ RigidFit calibrate_rigid(const Input& input, const SweepSplit& sweeps, const Opt
   for (std::size_t j = 0; j < 2; ++j) start_joint(input, sweeps.rest, starts[j], problem, joints[j]);
   WorldCorners world = rest_corners(input, sweeps.rest);
   add_station_corners(input, joints, world);
+  if (warm != nullptr) {
+    // From an earlier fit of the same input (other weights): its lines, angles and corners.
+    const std::array<const RotationAxis*, 2> axes{&warm->result.model.pan_axis, &warm->result.model.tilt_axis};
+    for (std::size_t j = 0; j < 2; ++j) {
+      Eigen::Vector3d::Map(joints[j].line) = axes[j]->point();
+      Eigen::Vector3d::Map(joints[j].line + 3) = axes[j]->direction();
+      for (std::size_t i = 0; i < joints[j].moves.moves.size(); ++i) {
+        joints[j].moves.moves[i].angle_rad = warm->moves[j].moves[i].angle_rad;
+      }
+    }
+    world = warm->world;
+  }
   // The refinement's maps tie every station's angles; the rigid fit holds a gauge per station.
   if (!refine) hold_station_gauges(input, joints[0].moves);
 
@@ -1241,7 +1265,7 @@ RigidFit rigid_with_learned_noise(const Input& input, const SweepSplit& sweeps, 
     learned.noise.learned = detail::components_of(current);
     estimate = NoiseEstimate{learned.noise.learned, detail::component_sigmas(next), fits};
     if ((change < 0.05 && fits > 1) || fits == 4) break;
-    fit = calibrate_rigid(learned, sweeps, options, starts, std::nullopt, as_start);
+    fit = calibrate_rigid(learned, sweeps, options, starts, std::nullopt, as_start, &fit);
   }
   fit.result.learned_noise = estimate;
   return fit;

@@ -58,30 +58,66 @@ ComponentEstimate estimate_components(const std::vector<ComponentRow>& rows, con
   std::nth_element(ratios.begin(), ratios.begin() + long(ratios.size() / 2), ratios.end());
   const double start_scale = std::max(ratios[ratios.size() / 2] / 0.4549, 1e-12);
   for (std::size_t k = 0; k < theta.size(); ++k) theta[k] = std::max(theta[k] * start_scale, floor[k]);
-  for (int iteration = 0; iteration < 2000; ++iteration) {
-    Variances numerator{};
-    Variances denominator{};
+  // Helmert's equations, iterated: sum_l N_kl theta_l = u_k with N_kl = sum_r (1 - h_r) q_rk
+  // q_rl / v_r^2 and u_k = sum_r q_rk e_r^2 / v_r^2 at the current variances v_r (at their
+  // solution, each component's share of the squared residuals is its share of the degrees of
+  // freedom: restricted maximum likelihood). A component the solution takes below its floor
+  // is held there and the others solved again.
+  for (int iteration = 0; iteration < 100; ++iteration) {
+    Eigen::Matrix4d normal = Eigen::Matrix4d::Zero();
+    Eigen::Vector4d right = Eigen::Vector4d::Zero();
     for (const ComponentRow& row : rows) {
       const double v = variance(row, theta);
       // Gross outliers (the robust loss's to hold off) would set the noise by themselves:
       // rows over kTrim^2 times their variance are left out (a normal row, once in 1.7
       // million).
       if (!(v > 0.0) || row.squared > kTrim * kTrim * v) continue;
-      for (std::size_t k = 0; k < theta.size(); ++k) {
-        const double share = theta[k] * row.q[k] / v;
-        numerator[k] += share * row.squared / v;
-        denominator[k] += share * std::max(0.0, 1.0 - row.leverage);
+      const Eigen::Vector4d q(row.q[0], row.q[1], row.q[2], row.q[3]);
+      normal += std::max(0.0, 1.0 - row.leverage) * q * q.transpose() / (v * v);
+      right += q * row.squared / (v * v);
+    }
+    std::array<bool, 4> held{};
+    Variances next = theta;
+    for (int pass = 0; pass < 4; ++pass) {
+      std::vector<int> free;
+      Eigen::Vector4d fixed = Eigen::Vector4d::Zero();
+      for (int k = 0; k < 4; ++k) {
+        if (held[std::size_t(k)] || !(normal(k, k) > 0.0)) {
+          fixed[k] = floor[std::size_t(k)];
+          next[std::size_t(k)] = floor[std::size_t(k)];
+        } else {
+          free.push_back(k);
+        }
       }
+      if (free.empty()) break;
+      const Eigen::Index n = Eigen::Index(free.size());
+      Eigen::MatrixXd a(n, n);
+      Eigen::VectorXd b(n);
+      for (Eigen::Index i = 0; i < n; ++i) {
+        b[i] = right[free[std::size_t(i)]] - normal.row(free[std::size_t(i)]).dot(fixed);
+        for (Eigen::Index j = 0; j < n; ++j) a(i, j) = normal(free[std::size_t(i)], free[std::size_t(j)]);
+      }
+      // Scaled to unit diagonal: the components' units differ by many orders.
+      const Eigen::VectorXd d = a.diagonal().cwiseSqrt().cwiseInverse();
+      const Eigen::VectorXd x = d.asDiagonal() * (d.asDiagonal() * a * d.asDiagonal()).ldlt().solve(d.asDiagonal() * b);
+      bool clamped = false;
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const std::size_t k = std::size_t(free[std::size_t(i)]);
+        if (!(x[i] > floor[k])) {
+          held[k] = true;
+          clamped = true;
+        }
+        next[k] = x[i];
+      }
+      if (!clamped) break;
     }
     double change = 0.0;
     for (std::size_t k = 0; k < theta.size(); ++k) {
-      if (!(denominator[k] > 0.0) || !(numerator[k] > 0.0)) continue;
-      const double factor = numerator[k] / denominator[k];
-      // A variance the rows cannot tell from zero stays at its floor, so that it may grow back.
-      theta[k] = std::max(theta[k] * factor, floor[k]);
-      change = std::max(change, std::abs(factor - 1.0));
+      next[k] = std::max(next[k], floor[k]);
+      change = std::max(change, std::abs(next[k] - theta[k]) / std::max(theta[k], floor[k]));
     }
-    if (change < 1e-7) break;
+    theta = next;
+    if (change < 1e-6) break;
   }
   // The information on the variances: 1/2 sum (1 - h) q q^T / v^2, inverted over the
   // components the rows carry.

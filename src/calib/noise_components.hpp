@@ -36,12 +36,12 @@ struct ComponentEstimate {
   Variances sigma{};  ///< 1-sigma of each variance
 };
 
-/// The components' restricted maximum likelihood on the rows (Foerstner's iteration: each
-/// theta_k times sum_r s_rk e_r^2 / v_r over sum_r s_rk (1 - h_r), s_rk = theta_k q_rk / v_r its
-/// share of row r's variance v_r), from `start` brought to the rows' median scale, the
+/// The components' restricted maximum likelihood on the rows (Helmert's equations iterated:
+/// sum_l N_kl theta_l = u_k, N_kl = sum_r (1 - h_r) q_rk q_rl / v_r^2, u_k = sum_r q_rk e_r^2 /
+/// v_r^2 at the current row variances v_r), from `start` brought to the rows' median scale, the
 /// leverages held, rows beyond 5 of their sigmas left out (gross outliers); their covariance
 /// from the rows' information, (1/2 sum_r (1 - h_r) q_r q_r^T / v_r^2)^-1. No variance goes
-/// below its `floor` (a noise-free input would take them all to zero).
+/// below its `floor` (held there: a noise-free input would take them all to zero).
 ComponentEstimate estimate_components(const std::vector<ComponentRow>& rows, const Variances& start,
                                       const Variances& floor);
 

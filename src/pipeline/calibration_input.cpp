@@ -157,4 +157,30 @@ calib::Input input_from_sweep(const sim::Scenario& s, const std::vector<sim::Fra
   return input;
 }
 
+calib::NoiseModel sensor_noise_model(const sim::Scenario& s) {
+  calib::NoiseModel noise;
+  noise.pixel_sigma_px = std::max(s.sensor.pixel_sigma_px, 0.01);
+  noise.fx_px = s.truth.camera.fx;
+  noise.learned.lateral_px = noise.pixel_sigma_px;
+  noise.learned.lateral_m = 0.0;
+  noise.learned.depth_m = 0.0;
+  noise.learned.depth_per_m2 = 0.0;
+  switch (s.sensor.depth_noise_law) {
+    case sim::DepthNoise::kinect_v2: noise.kind = calib::NoiseModel::Kind::rgbd; break;
+    case sim::DepthNoise::isotropic:
+      noise.kind = calib::NoiseModel::Kind::isotropic;
+      noise.sigma_m = sim::kIsotropicCornerSigma_m;
+      break;
+    case sim::DepthNoise::constant:
+      noise.kind = calib::NoiseModel::Kind::learned;
+      noise.learned.depth_m = sim::depth_sigma_m(sim::DepthNoise::constant, 1.0);
+      break;
+    case sim::DepthNoise::quadratic:
+      noise.kind = calib::NoiseModel::Kind::learned;
+      noise.learned.depth_per_m2 = sim::depth_sigma_m(sim::DepthNoise::quadratic, 1.0);
+      break;
+  }
+  return noise;
+}
+
 }  // namespace pantilt::pipeline

@@ -7,6 +7,7 @@
 #include "pantilt/report/calibration_report.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -32,6 +33,7 @@ const cv::Scalar kPaper(250, 250, 250);
 constexpr int kWidth = 1600;
 constexpr int kImageWidth = 960;
 constexpr int kTop = 40;
+constexpr int kNoiseHeight = 360;  ///< the panel of the residuals along and across the rays
 
 void text(cv::Mat& canvas, const std::string& line, cv::Point at, double scale = 0.5, const cv::Scalar& colour = kInk) {
   cv::putText(canvas, line, at, cv::FONT_HERSHEY_SIMPLEX, scale, colour, 1, cv::LINE_AA);
@@ -315,6 +317,97 @@ void draw_residuals(cv::Mat& canvas, const calib::Result& result, const cv::Rect
   text(canvas, axis_end.str(), cv::Point(histogram.x + histogram.width - 60, histogram.y + histogram.height + 18), 0.45);
 }
 
+/// The corners' residuals across and along their viewing rays against range, on a log scale
+/// (faint dots: each residual's size; filled: the RMS in each of 12 bins of range), with the noise model's
+/// sigma across and along the ray as lines: the weights the fit gave, against what the
+/// residuals show.
+void draw_noise(cv::Mat& canvas, const calib::Input& input, const calib::Result& result, const cv::Rect& area) {
+  const cv::Rect plot(area.x + 70, area.y + 34, area.width - 100, area.height - 80);
+  calib::NoiseModel model = input.noise;
+  if (result.learned_noise) model.learned = result.learned_noise->components;
+  std::string title = "residuals across (blue) and along (orange) the viewing ray against range (mm), noise model: " +
+                      calib::noise_name(input, result);
+  text(canvas, title, cv::Point(plot.x - 60, plot.y - 12), 0.45);
+  cv::rectangle(canvas, plot, kInk, 1);
+  struct Point {
+    double range_m, across_mm, along_mm;
+  };
+  std::vector<Point> points;
+  double near = HUGE_VAL;
+  double far = 0.0;
+  for (const calib::FrameResidual& f : result.frames) {
+    for (std::size_t i = 0; i < f.corner_error_m.size(); ++i) {
+      const Eigen::Vector3d& at = f.corner_camera_m[i];
+      const Eigen::Vector3d u = at.normalized();
+      const Eigen::Vector3d& e = f.corner_error_m[i];
+      points.push_back({at.norm(), (e - e.dot(u) * u).norm() / std::sqrt(2.0) * 1e3, std::abs(e.dot(u)) * 1e3});
+      near = std::min(near, at.norm());
+      far = std::max(far, at.norm());
+    }
+  }
+  if (points.empty()) return;
+  if (!(far > near + 1e-3)) {
+    near -= 0.05;
+    far += 0.05;
+  }
+  // Each corner's sigma along its ray: the depth sigma stretched by range / z; across: per
+  // direction. Curves at the board's direction (z / range as the corners' mean).
+  double z_over_range = 0.0;
+  for (const calib::FrameResidual& f : result.frames) {
+    for (const Eigen::Vector3d& at : f.corner_camera_m) z_over_range += at.z() / at.norm() / double(points.size());
+  }
+  const auto sigma_along_mm = [&](double range) {
+    const double z = range * z_over_range;
+    return model.depth_sigma_m(z) / z_over_range * 1e3;
+  };
+  const auto sigma_across_mm = [&](double range) { return model.lateral_sigma_m(range * z_over_range) * 1e3; };
+  double top = 0.0;
+  constexpr int kBins = 12;
+  std::array<double, kBins> across{}, along{};
+  std::array<int, kBins> count{};
+  for (const Point& p : points) {
+    const int bin = std::clamp(int((p.range_m - near) / (far - near) * kBins), 0, kBins - 1);
+    across[std::size_t(bin)] += p.across_mm * p.across_mm;
+    along[std::size_t(bin)] += p.along_mm * p.along_mm;
+    ++count[std::size_t(bin)];
+  }
+  for (int b = 0; b < kBins; ++b) {
+    if (count[std::size_t(b)] == 0) continue;
+    top = std::max({top, std::sqrt(along[std::size_t(b)] / count[std::size_t(b)]), std::sqrt(across[std::size_t(b)] / count[std::size_t(b)])});
+  }
+  top = std::max({top, sigma_along_mm(far), sigma_along_mm(near), sigma_across_mm(far)}) * 3.0;
+  // A log scale: the sigmas across and along a ray differ by ten times for a depth camera.
+  const double bottom = std::max(std::min(sigma_across_mm(near), sigma_along_mm(near)) / 10.0, top * 1e-4);
+  const auto at = [&](double range, double mm) {
+    const double up = std::clamp(std::log(std::max(mm, bottom) / bottom) / std::log(top / bottom), 0.0, 1.0);
+    return cv::Point(plot.x + int((range - near) / (far - near) * plot.width), plot.y + plot.height - int(up * plot.height));
+  };
+  const cv::Scalar faint_pan(190, 215, 250), faint_tilt(250, 225, 190);
+  for (std::size_t i = 0; i < points.size(); i += std::max<std::size_t>(1, points.size() / 4000)) {
+    cv::circle(canvas, at(points[i].range_m, points[i].along_mm), 1, faint_pan, cv::FILLED);
+    cv::circle(canvas, at(points[i].range_m, points[i].across_mm), 1, faint_tilt, cv::FILLED);
+  }
+  std::vector<cv::Point> along_curve, across_curve;
+  for (int i = 0; i <= 100; ++i) {
+    const double range = near + (far - near) * i / 100;
+    along_curve.push_back(at(range, sigma_along_mm(range)));
+    across_curve.push_back(at(range, sigma_across_mm(range)));
+  }
+  cv::polylines(canvas, along_curve, false, kPan, 2, cv::LINE_AA);
+  cv::polylines(canvas, across_curve, false, kTilt, 2, cv::LINE_AA);
+  for (int b = 0; b < kBins; ++b) {
+    if (count[std::size_t(b)] < 5) continue;
+    const double range = near + (far - near) * (b + 0.5) / kBins;
+    cv::circle(canvas, at(range, std::sqrt(along[std::size_t(b)] / count[std::size_t(b)])), 5, kPan, cv::FILLED, cv::LINE_AA);
+    cv::circle(canvas, at(range, std::sqrt(across[std::size_t(b)] / count[std::size_t(b)])), 5, kTilt, cv::FILLED, cv::LINE_AA);
+  }
+  char scale[200];
+  std::snprintf(scale, sizeof scale,
+                "range %.2f..%.2f m; %.3g..%.3g mm, log scale; lines: the model's sigma; filled dots: the residuals' RMS by range",
+                near, far, bottom, top);
+  text(canvas, scale, cv::Point(plot.x, plot.y + plot.height + 18), 0.42);
+}
+
 }  // namespace
 
 cv::Mat draw_calibration_report(const calib::Input& input, const calib::Result& result, const cv::Mat& rest_image,
@@ -326,7 +419,7 @@ cv::Mat draw_calibration_report(const calib::Input& input, const calib::Result& 
   std::istringstream stream(summary);
   for (std::string line; std::getline(stream, line);) lines.push_back(line);
   const int summary_height = std::max(22 * int(lines.size()), 240);
-  const int height = kTop + std::max(image_height, 540) + 20 + summary_height + 20 + std::max(image_height, 400) + 10;
+  const int height = kTop + std::max(image_height, 540) + 20 + summary_height + 20 + std::max(image_height, 400) + 10 + kNoiseHeight;
   cv::Mat canvas(height, kWidth, CV_8UC3, kPaper);
   text(canvas, std::string("pantilt calibration report: method ") + calib::to_string(result.method), cv::Point(10, 27), 0.7);
   draw_image_panel(canvas, input, result, rest_image, scale);
@@ -340,6 +433,7 @@ cv::Mat draw_calibration_report(const calib::Input& input, const calib::Result& 
   const int bottom = kTop + std::max(image_height, 540) + 20 + summary_height + 20;
   draw_coverage(canvas, input, result, cv::Point(0, bottom), scale);
   draw_servo_maps(canvas, result, cv::Rect(kImageWidth, bottom, kWidth - kImageWidth, std::max(image_height, 400)));
+  draw_noise(canvas, input, result, cv::Rect(0, bottom + std::max(image_height, 400) + 10, kWidth, kNoiseHeight));
   return canvas;
 }
 

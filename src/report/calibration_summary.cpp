@@ -28,8 +28,8 @@ std::string format_summary(const calib::Result& r, const calib::Input& input) {
     const calib::NoiseComponents& c = r.learned_noise->components;
     const calib::NoiseComponents& e = r.learned_noise->sigma;
     std::snprintf(line, sizeof line,
-                  " from the residuals (%d fits): lateral %.3f +- %.3f px and %.3f +- %.3f mm; depth %.3f +- %.3f mm and "
-                  "%.3f +- %.3f mm/m^2 z^2",
+                  " from the residuals (%d fits):\n       lateral %.3f +- %.3f px and %.3f +- %.3f mm, depth %.3f +- %.3f mm "
+                  "and %.3f +- %.3f mm/m^2 z^2",
                   r.learned_noise->fits, c.lateral_px, e.lateral_px, c.lateral_m * 1e3, e.lateral_m * 1e3, c.depth_m * 1e3,
                   e.depth_m * 1e3, c.depth_per_m2 * 1e3, e.depth_per_m2 * 1e3);
     s << line;
@@ -37,7 +37,7 @@ std::string format_summary(const calib::Result& r, const calib::Input& input) {
     s << " (their scale from the residuals)";
   }
   if (r.method == calib::Method::bundle && r.noise == calib::NoiseModel::Kind::learned) {
-    std::snprintf(line, sizeof line, "; the pixel fit weighs the pixels by %.3g px and the depths by %.3g mm, scaled by its residuals",
+    std::snprintf(line, sizeof line, "\n       the pixel fit weighs the pixels by %.3g px and the depths by %.3g mm, scaled by its residuals",
                   input.noise.pixel_sigma_px, input.noise.depth_sigma_m(2.0) * 1e3);
     s << line;
   }

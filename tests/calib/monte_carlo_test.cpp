@@ -8,6 +8,7 @@
 #include <tuple>
 
 #include "calib/sweep_input.hpp"
+#include "pantilt/pipeline/calibration_input.hpp"
 #include "pantilt/core/units.hpp"
 #include "pantilt/sim/random.hpp"
 #include "pantilt/sim/scenario.hpp"
@@ -241,6 +242,64 @@ TEST(Calibrate, RobustLossKeepsGrossOutliersAtBay) {
             << counted << " of " << planted << " planted outliers counted\n";
   EXPECT_LT(dirty_error, 2 * clean_error);
   EXPECT_GE(counted, planted * 95 / 100);
+}
+
+// The learned noise model (--noise auto) on sensors whose depth noise follows each of four
+// laws (Kinect v2's curve, a constant 2 mm, 0.6 z^2 mm, isotropic 1 mm): the spread of the
+// rigid fit's axes over seeds matches its reported sigmas within 30 %, its errors are within
+// 10 % of a fit given the sensor's true noise model, and the learned depth and lateral sigmas
+// at the board are the law's within 15 %.
+TEST(Calibrate, LearnedNoiseSigmasMatchTheSpreadOnFourDepthNoiseLaws) {
+  constexpr int kSeeds = 30;
+  for (const sim::DepthNoise law :
+       {sim::DepthNoise::kinect_v2, sim::DepthNoise::constant, sim::DepthNoise::quadratic, sim::DepthNoise::isotropic}) {
+    SCOPED_TRACE(sim::to_string(law));
+    Spread direction, point, known_point;
+    double depth_ratio = 0.0;
+    double lateral_ratio = 0.0;
+    for (int seed = 0; seed < kSeeds; ++seed) {
+      sim::Scenario s = sim::paper_scenario(std::uint64_t(4000 + seed));
+      s.sensor.depth_noise_law = law;
+      Input input = input_from(s, sim::observe_sweep(s));
+      ASSERT_EQ(input.noise.kind, NoiseModel::Kind::learned);
+      const Result r = calibrate(input);
+      ASSERT_TRUE(r.learned_noise);
+      for (const auto& [axis, truth, sigma] :
+           {std::tuple{&r.model.pan_axis, &s.truth.pan_axis, &r.pan}, std::tuple{&r.model.tilt_axis, &s.truth.tilt_axis, &r.tilt}}) {
+        direction.add(direction_error_deg(*axis, *truth), sigma->direction_deg);
+        point.add(point_error_mm(*axis, *truth), sigma->point_mm);
+      }
+      input.noise = pipeline::sensor_noise_model(s);
+      Options known;
+      known.learn_noise = false;
+      const Result k = calibrate(input, known);
+      known_point.add(point_error_mm(k.model.pan_axis, s.truth.pan_axis), k.pan.point_mm);
+      known_point.add(point_error_mm(k.model.tilt_axis, s.truth.tilt_axis), k.tilt.point_mm);
+      // The board's depth at rest, where most corners are.
+      const double z = (s.truth.camera_from_world(s.world_T_board.translation(), 0.0, 0.0)).z();
+      NoiseModel learned;
+      learned.kind = NoiseModel::Kind::learned;
+      learned.learned = r.learned_noise->components;
+      learned.fx_px = s.truth.camera.fx;
+      if (law == sim::DepthNoise::isotropic) {
+        depth_ratio += learned.depth_sigma_m(z) / sim::kIsotropicCornerSigma_m / kSeeds;
+        lateral_ratio += learned.lateral_sigma_m(z) / sim::kIsotropicCornerSigma_m / kSeeds;
+      } else {
+        depth_ratio += learned.depth_sigma_m(z) / sim::depth_sigma_m(law, z) / kSeeds;
+        lateral_ratio += r.learned_noise->components.lateral_px / s.sensor.pixel_sigma_px / kSeeds;
+      }
+    }
+    std::cout << sim::to_string(law) << ": direction rms " << direction.rms() << " deg (reported "
+              << direction.mean_reported() << "), point rms " << point.rms() << " mm (reported " << point.mean_reported()
+              << "), with the true noise model " << known_point.rms() << " mm; learned depth sigma " << depth_ratio
+              << " and lateral " << lateral_ratio << " of the truth\n";
+    // 60 axis estimates: the RMS of the errors estimates the spread to about 9 %.
+    EXPECT_NEAR(direction.rms() / direction.mean_reported(), 1.0, 0.3);
+    EXPECT_NEAR(point.rms() / point.mean_reported(), 1.0, 0.3);
+    EXPECT_LT(point.rms(), 1.1 * known_point.rms());
+    EXPECT_NEAR(depth_ratio, 1.0, 0.15);
+    EXPECT_NEAR(lateral_ratio, 1.0, 0.15);
+  }
 }
 
 }  // namespace

@@ -199,6 +199,10 @@ struct FrameResidual {
   double rms_mm = 0.0;
   int outliers = 0;
   std::vector<double> corner_mm;  ///< each corner's residual |measured - model|, mm
+  /// Each of those corners where it was measured (camera frame, m) and its residual there
+  /// (measured - model, m): for the report's residuals along and across the viewing ray.
+  std::vector<Eigen::Vector3d> corner_camera_m;
+  std::vector<Eigen::Vector3d> corner_error_m;
   /// Each corner in the image: where it was seen (its pixel; without one, the projection of
   /// its 3D position), and that less the model's projection (px).
   std::vector<Eigen::Vector2d> corner_seen_px;

@@ -62,4 +62,10 @@ enum class SweepCorners { measured, truth };
 calib::Input input_from_sweep(const sim::Scenario& scenario, const std::vector<sim::FrameObservation>& sweep,
                               SweepCorners corners = SweepCorners::measured);
 
+/// The noise model that is the simulated sensor's own (its depth law and detector noise), as
+/// a user who knows the sensor would give it: rgbd for Kinect's curve, isotropic for
+/// isotropic noise, the learned model's components held (calib::Options::learn_noise off)
+/// for the others. For comparing the learned model with the truth.
+calib::NoiseModel sensor_noise_model(const sim::Scenario& scenario);
+
 }  // namespace pantilt::pipeline

@@ -27,6 +27,12 @@ def test_corner_datasets_calibrate_as_pt_calibrate_does(tmp_path, corner_dataset
     if result.method in ("rigid", "refined"):
         assert 0 < result.pan.point_mm < 10 and 0 < result.tilt.direction_deg < 1
         assert len(result.pan_samples) > 10 and len(result.tilt_samples) > 5
+    # The noise model, as the calibration file records it.
+    fit = pantilt.parse_calibration(got, "got").fit
+    assert result.noise == fit.noise.replace("own covariances", "learned")
+    if result.learned_noise is not None:
+        assert result.learned_noise.fits == fit.noise_learned.fits
+        assert result.learned_noise.components.lateral_px == fit.noise_learned.lateral_px
 
 
 def test_bad_options_and_datasets_raise_with_the_library_message(tmp_path, corner_dataset):
