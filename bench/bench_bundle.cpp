@@ -10,7 +10,9 @@
 //     length from the board's distance.
 //  2. desk (RGB only, PnP): the pan point's mean error along z over seeds, in its sigma, for
 //     the bundle fit and for rigid on the PnP corners.
-//  3. paper (RGB-D): the bundle fit (pixels and depth) against rigid on the 3D corners.
+//  3. paper (RGB-D, its detector 3x better than the --pixel-sigma given; two depth noise laws):
+//     the bundle fit (pixels and depth) with its noise learned, by the given rgbd model and by
+//     the true one, against rigid on the 3D corners; the sigmas each reports.
 //  4. Speed: the paper-sized fit, bundle against rigid.
 //
 //   build/release/bench/bench_bundle [seeds=40]
@@ -216,27 +218,68 @@ int main(int argc, char** argv) {
     std::printf("| %s | %+.4f | %.4f | %+.2f |\n", name, b->error_mm, b->sigma_mm, b->error_mm / b->sigma_mm);
   }
 
-  // 3. The paper rig, RGB-D.
-  AxisErrors paper_rigid, paper_bundle;
-  Rms rigid_gain, bundle_gain;
+  // 3. The paper rig, RGB-D, its detector 3 times better (0.03 px) than the --pixel-sigma it
+  // is given (0.1 px), its depths by Kinect v2's curve and by 0.6 z^2 mm: rigid and the bundle
+  // fit with their noise learned; the bundle fit weighed by the given model held (the fixed
+  // rgbd model: what it did before it learned its own) and by the sensor's true noise; the
+  // reported sigmas against the spread.
+  struct PaperFit {
+    const char* name;
+    calib::Method method;
+    int noise;  // 0: learned, 1: rgbd as given, 2: the sensor's true model
+    AxisErrors errors;
+    Rms gain, sigma_direction, sigma_point;
+  };
   const int paper_seeds = std::max(2, seeds / 2);
-  for (int seed = 0; seed < paper_seeds; ++seed) {
-    const sim::Scenario s = sim::paper_scenario(std::uint64_t(8000 + seed));
-    const calib::Input input = pipeline::input_from_sweep(s, sim::observe_sweep(s));
-    for (const auto& [method, e, gain] : {std::tuple{calib::Method::rigid, &paper_rigid, &rigid_gain},
-                                          std::tuple{calib::Method::bundle, &paper_bundle, &bundle_gain}}) {
-      const calib::Result r = fit(input, method);
-      e->add(r.model, s.truth);
-      gain->add((r.model.pan_servo.gain_rad_per_us() / s.truth.pan_servo.gain_rad_per_us() - 1) * 100);
-      gain->add((r.model.tilt_servo.gain_rad_per_us() / s.truth.tilt_servo.gain_rad_per_us() - 1) * 100);
+  for (const sim::DepthNoise law : {sim::DepthNoise::kinect_v2, sim::DepthNoise::quadratic}) {
+    PaperFit paper_fits[] = {{"rigid, learned (baseline)", calib::Method::rigid, 0, {}, {}, {}, {}},
+                             {"bundle, rgbd model as given", calib::Method::bundle, 1, {}, {}, {}, {}},
+                             {"bundle, learned", calib::Method::bundle, 0, {}, {}, {}, {}},
+                             {"bundle, the true model", calib::Method::bundle, 2, {}, {}, {}, {}}};
+    Rms learned_pixel, learned_depth;
+    for (int seed = 0; seed < paper_seeds; ++seed) {
+      sim::Scenario s = sim::paper_scenario(std::uint64_t(8000 + seed));
+      s.sensor.depth_noise_law = law;
+      s.sensor.pixel_sigma_px = 0.03;
+      calib::Input input = pipeline::input_from_sweep(s, sim::observe_sweep(s));
+      input.noise.pixel_sigma_px = 0.1;
+      input.noise.learned.lateral_px = 0.1;
+      for (PaperFit& f : paper_fits) {
+        calib::Input weighed = input;
+        calib::Options options;
+        options.method = f.method;
+        if (f.noise == 1) weighed.noise.kind = calib::NoiseModel::Kind::rgbd;
+        if (f.noise == 2) weighed.noise = pipeline::sensor_noise_model(s);
+        options.learn_noise = f.noise == 0;
+        const calib::Result r = calib::calibrate(weighed, options);
+        f.errors.add(r.model, s.truth);
+        f.gain.add((r.model.pan_servo.gain_rad_per_us() / s.truth.pan_servo.gain_rad_per_us() - 1) * 100);
+        f.gain.add((r.model.tilt_servo.gain_rad_per_us() / s.truth.tilt_servo.gain_rad_per_us() - 1) * 100);
+        for (const calib::JointUncertainty* u : {&r.pan, &r.tilt}) {
+          f.sigma_direction.add(u->direction_deg);
+          f.sigma_point.add(u->point_mm);
+        }
+        if (f.method == calib::Method::bundle && f.noise == 0 && r.learned_noise) {
+          const double z = s.truth.camera_from_world(s.world_T_board.translation(), 0.0, 0.0).z();
+          calib::NoiseModel learned;
+          learned.kind = calib::NoiseModel::Kind::learned;
+          learned.learned = r.learned_noise->components;
+          learned_pixel.add(r.learned_noise->components.lateral_px / 0.03 - 1);
+          learned_depth.add(learned.depth_sigma_m(z) / sim::depth_sigma_m(law, z) - 1);
+        }
+      }
     }
-  }
-  std::printf("\n3. paper preset (RGB-D), %d seeds (8000-):\n\n| fit | direction RMS (deg) | point RMS (mm) | gain RMS (%%) "
-              "| point / rigid |\n|---|---|---|---|---|\n", paper_seeds);
-  for (const auto& [name, e, gain] : {std::tuple{"rigid (baseline)", &paper_rigid, &rigid_gain},
-                                      std::tuple{"bundle (pixels and depth)", &paper_bundle, &bundle_gain}}) {
-    std::printf("| %s | %.5f | %.3f | %.3f | %.2f |\n", name, e->direction.value(), e->point(), gain->value(),
-                e->point() / paper_rigid.point());
+    std::printf("\n3. paper preset (RGB-D), depth noise %s, 0.03 px given as 0.1, %d seeds (8000-):\n\n| fit | direction "
+                "RMS (deg) | its sigma | point RMS (mm) | its sigma | gain RMS (%%) | point / rigid |\n"
+                "|---|---|---|---|---|---|---|\n",
+                sim::to_string(law), paper_seeds);
+    for (const PaperFit& f : paper_fits) {
+      std::printf("| %s | %.5f | %.5f | %.3f | %.3f | %.3f | %.2f |\n", f.name, f.errors.direction.value(),
+                  f.sigma_direction.value(), f.errors.point(), f.sigma_point.value(), f.gain.value(),
+                  f.errors.point() / paper_fits[0].errors.point());
+    }
+    std::printf("\nThe bundle's learned pixel sigma off the truth by %.1f %% RMS, its depth sigma at the board by %.1f %%.\n",
+                learned_pixel.value() * 100, learned_depth.value() * 100);
   }
 
   // 4. Speed.

@@ -1053,15 +1053,31 @@ std::map<int, std::array<double, 6>> board_poses(const Input& input, const World
 }
 
 /// W with W^T W = C^-1 for a corner's pixel covariance C: its own (CornerMeasurement), or the
-/// detector's noise on each axis.
+/// detector's noise on each axis; a learned model's pixel sigma (NoiseComponents::lateral_px)
+/// scales either: the own covariances are shaped to the input's pixel sigma, on average.
 Eigen::Matrix2d pixel_whitening(const CornerMeasurement& c, const NoiseModel& noise) {
-  if (c.pixel_covariance_px2.isZero()) return Eigen::Matrix2d::Identity() / noise.pixel_sigma_px;
-  return c.pixel_covariance_px2.llt().matrixL().solve(Eigen::Matrix2d::Identity());
+  const double scale = noise.kind == NoiseModel::Kind::learned ? noise.pixel_sigma_px / noise.learned.lateral_px : 1.0;
+  if (c.pixel_covariance_px2.isZero()) return scale * Eigen::Matrix2d::Identity() / noise.pixel_sigma_px;
+  return scale * c.pixel_covariance_px2.llt().matrixL().solve(Eigen::Matrix2d::Identity());
 }
 
-/// The bundle fit (calibrate.hpp), started from the rigid fit's lines and angles: every
-/// corner's pixel through the full model and the camera.
-Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Options& options, const RigidFit& rigid) {
+/// The bundle fit and what a refit with other weights starts from.
+struct BundleFit {
+  Result result;
+  std::array<Moves, 2> moves;
+  std::array<std::array<double, 6>, 2> lines{};
+  std::map<int, std::array<double, 6>> boards;
+  std::array<double, 9> camera{};
+  /// A learned noise model's residual rows: each corner's two pixel rows (px, whitened by the
+  /// shape of its own covariance), and its depth's (m).
+  std::vector<detail::ComponentRow> component_rows;
+};
+
+/// The bundle fit (calibrate.hpp), started from the rigid fit's lines and angles (or from an
+/// earlier bundle fit's solution, `warm`): every corner's pixel through the full model and the
+/// camera, weighed by `noise`.
+BundleFit calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Options& options, const RigidFit& rigid,
+                           const NoiseModel& noise, const BundleFit* warm = nullptr) {
   for (const Frame& f : input.frames) {
     for (const CornerMeasurement& c : f.corners) {
       if (!c.pixel.allFinite()) {
@@ -1087,6 +1103,14 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
   const PinholeCamera& given = input.rig.camera;
   std::array<double, 9> camera{given.fx, given.fy, given.cx, given.cy, given.distortion[0], given.distortion[1],
                                given.distortion[2], given.distortion[3], given.distortion[4]};
+  if (warm != nullptr) {
+    for (std::size_t j = 0; j < 2; ++j) {
+      joints[j].moves = warm->moves[j];
+      std::copy(warm->lines[j].begin(), warm->lines[j].end(), joints[j].line);
+    }
+    boards = warm->boards;
+    camera = warm->camera;
+  }
 
   // 2. Every corner's pixel, whitened by its own covariance (or the detector's noise), and
   // its depth where measured.
@@ -1095,14 +1119,14 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
   for (std::size_t k = 0; k < input.frames.size(); ++k) {
     for (const CornerMeasurement& c : input.frames[k].corners) {
       const Eigen::Vector3d corner_board_m = input.rig.board.corner_m(c.row, c.col);
-      problem.AddResidualBlock(detail::PixelResidual::Create(c.pixel, corner_board_m, pixel_whitening(c, input.noise)),
+      problem.AddResidualBlock(detail::PixelResidual::Create(c.pixel, corner_board_m, pixel_whitening(c, noise)),
                                options.robust_scale_sigma > 0 ? &loss : nullptr, joints[0].line, joints[1].line,
                                &joints[0].angle_of_frame(k), &joints[1].angle_of_frame(k),
                                boards.at(input.frames[k].station).data(), camera.data());
       ++pixels;
       if (std::isfinite(c.depth_m)) {
         problem.AddResidualBlock(
-            detail::DepthResidual::Create(c.depth_m, corner_board_m, input.noise.depth_sigma_m(c.depth_m)),
+            detail::DepthResidual::Create(c.depth_m, corner_board_m, noise.depth_sigma_m(c.depth_m)),
             options.robust_scale_sigma > 0 ? &loss : nullptr, joints[0].line, joints[1].line,
             &joints[0].angle_of_frame(k), &joints[1].angle_of_frame(k), boards.at(input.frames[k].station).data());
         ++depths;
@@ -1135,7 +1159,9 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
                                 "; with the camera held, intrinsics that do not fit the images (rig.yaml's, "
                                 "--camera-file's) keep it from converging, so this is the rigid fit's result (3D "
                                 "corners): try --intrinsics refine");
-    return fallback;
+    BundleFit fit;
+    fit.result = fallback;
+    return fit;
   }
   std::array<Eigen::Index, 2> first_angle{0, 0};
   const std::vector<double*> free_angles = free_angles_of(joints, first_angle);
@@ -1147,9 +1173,10 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
 
   // 4. The model, its pixel and 3D residuals.
   const std::array<Line, 2> lines = oriented_lines(joints);
-  Result result;
+  BundleFit fit;
+  Result& result = fit.result;
   result.method = Method::bundle;
-  result.noise = input.noise.kind;
+  result.noise = noise.kind;
   result.iterations = rigid.result.iterations + iterations;
   result.model = model_from(input, lines[0], lines[1], input.rig.pan_servo, input.rig.tilt_servo);
   PinholeCamera& solved = result.model.camera;
@@ -1170,6 +1197,12 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
       }
     }
   }
+  // A learned model's rows, in the order their blocks were added: the pixel's two (their
+  // variance lateral_px^2 once whitened by their covariance's shape), the depth's
+  // (depth_m^2 + z^4 depth_per_m2^2).
+  const bool learning = noise.kind == NoiseModel::Kind::learned && options.learn_noise;
+  const Eigen::VectorXd leverages = learning ? covariance.row_leverages() : Eigen::VectorXd();
+  Eigen::Index row = 0;
   std::vector<JointAngles> angles;
   double chi_square = 0.0;
   double squares_px = 0.0;
@@ -1180,8 +1213,20 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
                                                                    angles.back().tilt_rad);
       const Eigen::Vector2d miss_px = solved.project(seen) - c.pixel;
       squares_px += miss_px.squaredNorm();
-      chi_square += (pixel_whitening(c, input.noise) * miss_px).squaredNorm();
-      if (std::isfinite(c.depth_m)) chi_square += std::pow((seen.z() - c.depth_m) / input.noise.depth_sigma_m(c.depth_m), 2);
+      const Eigen::Vector2d whitened = pixel_whitening(c, noise) * miss_px;
+      chi_square += whitened.squaredNorm();
+      if (learning) {
+        for (int axis = 0; axis < 2; ++axis) {
+          const double squared_px2 = std::pow(whitened[axis] * noise.learned.lateral_px, 2);
+          fit.component_rows.push_back({{1.0, 0.0, 0.0, 0.0}, squared_px2, leverages[row++]});
+        }
+      }
+      if (!std::isfinite(c.depth_m)) continue;
+      const double miss_m = seen.z() - c.depth_m;
+      chi_square += std::pow(miss_m / noise.depth_sigma_m(c.depth_m), 2);
+      if (learning) {
+        fit.component_rows.push_back({{0.0, 0.0, 1.0, std::pow(c.depth_m, 4)}, miss_m * miss_m, leverages[row++]});
+      }
     }
   }
   residual_statistics(input, angles, result.model, world, options, result, nullptr);
@@ -1212,7 +1257,13 @@ Result calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Opti
     const Eigen::VectorXd sigma = (covariance.kept_block(camera.data()).diagonal() * factor).cwiseSqrt();
     result.camera = CameraUncertainty{sigma[0], sigma[1], sigma[2], sigma[3], {sigma[4], sigma[5], sigma[6], sigma[7], sigma[8]}};
   }
-  return result;
+  for (std::size_t j = 0; j < 2; ++j) {
+    fit.moves[j] = joints[j].moves;
+    std::copy(joints[j].line, joints[j].line + 6, fit.lines[j].begin());
+  }
+  fit.boards = boards;
+  fit.camera = camera;
+  return fit;
 }
 
 /// The per-sweep methods' maps with the pulses they were fitted over (every frame's, each
@@ -1237,6 +1288,33 @@ SweepSplit of_station(const Input& input, const SweepSplit& sweeps, int station)
   return {sweeps.rest, keep(sweeps.pan), keep(sweeps.tilt), keep(sweeps.mixed)};
 }
 
+/// The pixel noise of a dataset's PnP corners (own covariances and pixels): the pooled variance
+/// of each frame's reprojection residuals (the corners' pixels against their PnP corner
+/// projected), over 2 N - 6 degrees of freedom a frame of N corners (its pose took 6); none
+/// without PnP corners. Its sigma is lambda / sqrt(2 dof).
+std::optional<NoiseEstimate> pnp_pixel_noise(const Input& input) {
+  double squares = 0.0;
+  int dof = 0;
+  for (const Frame& f : input.frames) {
+    int corners = 0;
+    double frame_squares = 0.0;
+    for (const CornerMeasurement& c : f.corners) {
+      if (c.covariance_m2.isZero() || !c.pixel.allFinite()) continue;
+      frame_squares += (input.rig.camera.project(c.camera_m) - c.pixel).squaredNorm();
+      ++corners;
+    }
+    if (corners <= 3) continue;
+    squares += frame_squares;
+    dof += 2 * corners - 6;
+  }
+  if (dof == 0) return std::nullopt;
+  NoiseEstimate estimate;
+  estimate.components.lateral_px = std::sqrt(squares / dof);
+  estimate.sigma.lateral_px = estimate.components.lateral_px / std::sqrt(2.0 * dof);
+  estimate.fits = 1;
+  return estimate;
+}
+
 /// The rigid fit with the noise model learned from its residuals (NoiseModel::Kind::learned):
 /// fit, estimate the components from the fit's residual rows, fit again with them, until the
 /// rows' variances move by under 5 % (twice, as a rule; at most 4 fits). `learned` is the
@@ -1246,7 +1324,17 @@ RigidFit rigid_with_learned_noise(const Input& input, const SweepSplit& sweeps, 
                                   std::optional<NoiseEstimate>& estimate) {
   learned = input;
   RigidFit fit = calibrate_rigid(learned, sweeps, options, starts, std::nullopt, as_start);
-  if (input.noise.kind != NoiseModel::Kind::learned || !options.learn_noise || fit.component_rows.empty()) return fit;
+  if (input.noise.kind != NoiseModel::Kind::learned || !options.learn_noise) return fit;
+  if (fit.component_rows.empty()) {
+    // PnP corners: their covariances' scale is the detector's pixel noise, which is what the
+    // poses' reprojection residuals show.
+    estimate = pnp_pixel_noise(input);
+    if (estimate) {
+      learned.noise.learned.lateral_px = estimate->components.lateral_px;
+      fit.result.learned_noise = estimate;
+    }
+    return fit;
+  }
   // Every component starts above zero, so that the estimate may move each one.
   NoiseComponents start = input.noise.learned;
   start.lateral_px = std::max(start.lateral_px, 0.01);
@@ -1269,6 +1357,43 @@ RigidFit rigid_with_learned_noise(const Input& input, const SweepSplit& sweeps, 
   }
   fit.result.learned_noise = estimate;
   return fit;
+}
+
+/// The bundle fit with its own components learned (NoiseModel::Kind::learned) from its pixel
+/// and depth rows, as rigid_with_learned_noise learns the 3D corners': from the detector's
+/// given noise and the 3D corners' depth components (`input`'s), fit, estimate, fit again from
+/// the solution. A pixel fit has no lateral noise in metres: the detector's is in pixels.
+Result bundle_with_learned_noise(const Input& input, const SweepSplit& sweeps, const Options& options, const RigidFit& rigid) {
+  NoiseModel noise = input.noise;
+  const bool learning = noise.kind == NoiseModel::Kind::learned && options.learn_noise;
+  // The pixels start from the detector's noise as given (--pixel-sigma): the 3D corners'
+  // lateral part may be at its floor (noise-free 3D corners), and a start far below the
+  // pixels' scatter would make the robust loss take every corner for an outlier.
+  if (learning) noise.learned.lateral_px = input.noise.pixel_sigma_px;
+  BundleFit fit = calibrate_bundle(input, sweeps, options, rigid, noise);
+  if (!learning || fit.component_rows.empty()) {
+    fit.result.learned_noise = rigid.result.learned_noise;
+    return fit.result;
+  }
+  noise.learned.lateral_m = 0.0;
+  detail::Variances current = detail::variances_of(noise.learned);
+  // Floors as the 3D fit's, a hundredth of each sigma it learned.
+  detail::Variances floor = current;
+  for (double& v : floor) v *= 1e-4;
+  std::optional<NoiseEstimate> estimate;
+  for (int fits = 1;; ++fits) {
+    const detail::ComponentEstimate next = detail::estimate_components(fit.component_rows, current, floor);
+    const double change = detail::largest_variance_change(fit.component_rows, current, next.variances);
+    current = next.variances;
+    noise.learned = detail::components_of(current);
+    estimate = NoiseEstimate{noise.learned, detail::component_sigmas(next), fits};
+    if ((change < 0.05 && fits > 1) || fits == 4) break;
+    BundleFit refit = calibrate_bundle(input, sweeps, options, rigid, noise, &fit);
+    if (refit.component_rows.empty()) break;  // it fell back to the rigid fit: keep the last
+    fit = std::move(refit);
+  }
+  fit.result.learned_noise = estimate;
+  return fit.result;
 }
 
 }  // namespace
@@ -1330,13 +1455,7 @@ Result calibrate(const Input& input, const Options& options) {
     refined.learned_noise = estimate;
     return refined;
   }
-  // The pixel fit weighs the depths as the input's model does: its own components are not
-  // yet learned (the 3D corners' noise, learned above, is the plane fits' over the depth
-  // image, whose errors the corners of a frame share; weighed by it, the depths took the
-  // sigmas of the axes 3 times below their errors).
-  Result bundle = calibrate_bundle(input, sweeps, options, rigid);
-  bundle.learned_noise = estimate;  // the 3D start's
-  return bundle;
+  return bundle_with_learned_noise(learned, sweeps, options, rigid);
 }
 
 }  // namespace pantilt::calib

@@ -325,8 +325,10 @@ void draw_noise(cv::Mat& canvas, const calib::Input& input, const calib::Result&
   const cv::Rect plot(area.x + 70, area.y + 34, area.width - 100, area.height - 80);
   calib::NoiseModel model = input.noise;
   if (result.learned_noise) model.learned = result.learned_noise->components;
-  std::string title = "residuals across (blue) and along (orange) the viewing ray against range (mm), noise model: " +
-                      calib::noise_name(input, result);
+  const std::string noise = calib::noise_name(input, result);
+  std::string title = "residuals across (blue) and along (orange) the viewing ray against range (mm), noise model: " + noise;
+  // Corners with their own covariances (PnP) have no model's curve to draw.
+  const bool curves = noise != "own covariances";
   text(canvas, title, cv::Point(plot.x - 60, plot.y - 12), 0.45);
   cv::rectangle(canvas, plot, kInk, 1);
   struct Point {
@@ -375,9 +377,16 @@ void draw_noise(cv::Mat& canvas, const calib::Input& input, const calib::Result&
     if (count[std::size_t(b)] == 0) continue;
     top = std::max({top, std::sqrt(along[std::size_t(b)] / count[std::size_t(b)]), std::sqrt(across[std::size_t(b)] / count[std::size_t(b)])});
   }
-  top = std::max({top, sigma_along_mm(far), sigma_along_mm(near), sigma_across_mm(far)}) * 3.0;
+  double lowest = top;
+  if (curves) {
+    top = std::max({top, sigma_along_mm(far), sigma_along_mm(near), sigma_across_mm(far)});
+    lowest = std::min(sigma_across_mm(near), sigma_along_mm(near));
+  } else {
+    for (const Point& p : points) lowest = std::min({lowest, std::max(p.across_mm, top * 1e-3), std::max(p.along_mm, top * 1e-3)});
+  }
+  top *= 3.0;
   // A log scale: the sigmas across and along a ray differ by ten times for a depth camera.
-  const double bottom = std::max(std::min(sigma_across_mm(near), sigma_along_mm(near)) / 10.0, top * 1e-4);
+  const double bottom = std::max(lowest / 10.0, top * 1e-4);
   const auto at = [&](double range, double mm) {
     const double up = std::clamp(std::log(std::max(mm, bottom) / bottom) / std::log(top / bottom), 0.0, 1.0);
     return cv::Point(plot.x + int((range - near) / (far - near) * plot.width), plot.y + plot.height - int(up * plot.height));
@@ -387,14 +396,16 @@ void draw_noise(cv::Mat& canvas, const calib::Input& input, const calib::Result&
     cv::circle(canvas, at(points[i].range_m, points[i].along_mm), 1, faint_pan, cv::FILLED);
     cv::circle(canvas, at(points[i].range_m, points[i].across_mm), 1, faint_tilt, cv::FILLED);
   }
-  std::vector<cv::Point> along_curve, across_curve;
-  for (int i = 0; i <= 100; ++i) {
-    const double range = near + (far - near) * i / 100;
-    along_curve.push_back(at(range, sigma_along_mm(range)));
-    across_curve.push_back(at(range, sigma_across_mm(range)));
+  if (curves) {
+    std::vector<cv::Point> along_curve, across_curve;
+    for (int i = 0; i <= 100; ++i) {
+      const double range = near + (far - near) * i / 100;
+      along_curve.push_back(at(range, sigma_along_mm(range)));
+      across_curve.push_back(at(range, sigma_across_mm(range)));
+    }
+    cv::polylines(canvas, along_curve, false, kPan, 2, cv::LINE_AA);
+    cv::polylines(canvas, across_curve, false, kTilt, 2, cv::LINE_AA);
   }
-  cv::polylines(canvas, along_curve, false, kPan, 2, cv::LINE_AA);
-  cv::polylines(canvas, across_curve, false, kTilt, 2, cv::LINE_AA);
   for (int b = 0; b < kBins; ++b) {
     if (count[std::size_t(b)] < 5) continue;
     const double range = near + (far - near) * (b + 0.5) / kBins;
@@ -403,8 +414,8 @@ void draw_noise(cv::Mat& canvas, const calib::Input& input, const calib::Result&
   }
   char scale[200];
   std::snprintf(scale, sizeof scale,
-                "range %.2f..%.2f m; %.3g..%.3g mm, log scale; lines: the model's sigma; filled dots: the residuals' RMS by range",
-                near, far, bottom, top);
+                "range %.2f..%.2f m; %.3g..%.3g mm, log scale; %sfilled dots: the residuals' RMS by range", near, far,
+                bottom, top, curves ? "lines: the model's sigma; " : "");
   text(canvas, scale, cv::Point(plot.x, plot.y + plot.height + 18), 0.42);
 }
 

@@ -22,9 +22,28 @@ std::string format_summary(const calib::Result& r, const calib::Input& input) {
     s << line;
   }
   s << "\n";
-  s << "noise: " << calib::noise_name(input, r);
-  if (r.learned_noise) {
-    if (r.method == calib::Method::bundle) s << " for the 3D corners";
+  const std::string noise = calib::noise_name(input, r);
+  s << "noise: " << noise;
+  if (r.learned_noise && noise == "own covariances") {
+    std::snprintf(line, sizeof line, " (PnP), their pixel noise learned from the poses' reprojection: %.4f +- %.4f px",
+                  r.learned_noise->components.lateral_px, r.learned_noise->sigma.lateral_px);
+    s << line;
+  } else if (r.learned_noise && r.method == calib::Method::bundle) {
+    // The pixel fit's own: the detector's noise in pixels, the depths' where measured.
+    const calib::NoiseComponents& c = r.learned_noise->components;
+    const calib::NoiseComponents& e = r.learned_noise->sigma;
+    std::snprintf(line, sizeof line, " from the pixel fit's residuals (%d fits):\n       pixels %.4f +- %.4f px",
+                  r.learned_noise->fits, c.lateral_px, e.lateral_px);
+    s << line;
+    const bool depths = std::any_of(input.frames.begin(), input.frames.end(), [](const calib::Frame& f) {
+      return std::any_of(f.corners.begin(), f.corners.end(), [](const calib::CornerMeasurement& m) { return std::isfinite(m.depth_m); });
+    });
+    if (depths) {
+      std::snprintf(line, sizeof line, ", depth %.3f +- %.3f mm and %.3f +- %.3f mm/m^2 z^2", c.depth_m * 1e3, e.depth_m * 1e3,
+                    c.depth_per_m2 * 1e3, e.depth_per_m2 * 1e3);
+      s << line;
+    }
+  } else if (r.learned_noise) {
     const calib::NoiseComponents& c = r.learned_noise->components;
     const calib::NoiseComponents& e = r.learned_noise->sigma;
     std::snprintf(line, sizeof line,
@@ -35,11 +54,6 @@ std::string format_summary(const calib::Result& r, const calib::Input& input) {
     s << line;
   } else if (r.noise == calib::NoiseModel::Kind::learned) {
     s << " (their scale from the residuals)";
-  }
-  if (r.method == calib::Method::bundle && r.noise == calib::NoiseModel::Kind::learned) {
-    std::snprintf(line, sizeof line, "\n       the pixel fit weighs the pixels by %.3g px and the depths by %.3g mm, scaled by its residuals",
-                  input.noise.pixel_sigma_px, input.noise.depth_sigma_m(2.0) * 1e3);
-    s << line;
   }
   s << "\n";
   const auto joint = [&](const char* name, const RotationAxis& axis, const ServoMap& servo, const ServoMap& nominal,

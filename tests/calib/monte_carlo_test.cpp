@@ -302,5 +302,61 @@ TEST(Calibrate, LearnedNoiseSigmasMatchTheSpreadOnFourDepthNoiseLaws) {
   }
 }
 
+// The bundle fit learns its own noise (--noise auto): a detector 3 times better than the
+// --pixel-sigma it was given (0.03 px against 0.1) and depths that follow Kinect v2's curve
+// or 0.6 z^2 mm. Its learned pixel sigma and depth sigma at the board are the truth's within
+// 15 %, the spread of its axes over seeds matches its reported sigmas within 30 %, and its
+// errors are within 10 % of a bundle fit given the sensor's true noise. (Measured: 1.000 and
+// 1.001 of the truth, the spread 1.16-1.20 of the sigmas, the errors 1.000 of the true model's.)
+TEST(Calibrate, TheBundleFitLearnsItsPixelAndDepthNoise) {
+  constexpr int kSeeds = 20;
+  for (const sim::DepthNoise law : {sim::DepthNoise::kinect_v2, sim::DepthNoise::quadratic}) {
+    SCOPED_TRACE(sim::to_string(law));
+    Spread direction, point, known_point;
+    double pixel_ratio = 0.0;
+    double depth_ratio = 0.0;
+    for (int seed = 0; seed < kSeeds; ++seed) {
+      sim::Scenario s = sim::paper_scenario(std::uint64_t(4100 + seed));
+      s.sensor.depth_noise_law = law;
+      s.sensor.pixel_sigma_px = 0.03;
+      Input input = input_from(s, sim::observe_sweep(s));
+      input.noise.pixel_sigma_px = 0.1;
+      input.noise.learned.lateral_px = 0.1;
+      Options options;
+      options.method = Method::bundle;
+      const Result r = calibrate(input, options);
+      ASSERT_TRUE(r.learned_noise);
+      for (const auto& [axis, truth, sigma] :
+           {std::tuple{&r.model.pan_axis, &s.truth.pan_axis, &r.pan}, std::tuple{&r.model.tilt_axis, &s.truth.tilt_axis, &r.tilt}}) {
+        direction.add(direction_error_deg(*axis, *truth), sigma->direction_deg);
+        point.add(point_error_mm(*axis, *truth), sigma->point_mm);
+      }
+      // The sensor's true noise, held (the given 0.1 px and Kinect v2's curve: 1.31 and 1.50
+      // times the error, bench_bundle part 3).
+      Options held = options;
+      held.learn_noise = false;
+      input.noise = pipeline::sensor_noise_model(s);
+      const Result k = calibrate(input, held);
+      known_point.add(point_error_mm(k.model.pan_axis, s.truth.pan_axis), k.pan.point_mm);
+      known_point.add(point_error_mm(k.model.tilt_axis, s.truth.tilt_axis), k.tilt.point_mm);
+      const double z = (s.truth.camera_from_world(s.world_T_board.translation(), 0.0, 0.0)).z();
+      NoiseModel learned;
+      learned.kind = NoiseModel::Kind::learned;
+      learned.learned = r.learned_noise->components;
+      pixel_ratio += r.learned_noise->components.lateral_px / s.sensor.pixel_sigma_px / kSeeds;
+      depth_ratio += learned.depth_sigma_m(z) / sim::depth_sigma_m(law, z) / kSeeds;
+    }
+    std::cout << sim::to_string(law) << ": direction rms " << direction.rms() << " deg (reported "
+              << direction.mean_reported() << "), point rms " << point.rms() << " mm (reported " << point.mean_reported()
+              << "), with the true noise model " << known_point.rms() << " mm; learned pixel sigma " << pixel_ratio << " and depth " << depth_ratio << " of the truth\n";
+    // 40 axis estimates: the RMS of the errors estimates the spread to about 11 %.
+    EXPECT_NEAR(direction.rms() / direction.mean_reported(), 1.0, 0.3);
+    EXPECT_NEAR(point.rms() / point.mean_reported(), 1.0, 0.3);
+    EXPECT_LT(point.rms(), 1.1 * known_point.rms());
+    EXPECT_NEAR(pixel_ratio, 1.0, 0.15);
+    EXPECT_NEAR(depth_ratio, 1.0, 0.15);
+  }
+}
+
 }  // namespace
 }  // namespace pantilt::calib
