@@ -15,12 +15,13 @@
 //     the true one, against rigid on the 3D corners; the sigmas each reports.
 //  4. Speed: the paper-sized fit, bundle against rigid.
 //
-//   build/release/bench/bench_bundle [seeds=40]
+//   build/release/bench/bench_bundle [seeds=40] [speed: part 4 alone]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 #include <vector>
 
 #include "pantilt/calib/calibrate.hpp"
@@ -111,10 +112,28 @@ double median_ms(const calib::Input& input, calib::Method method, int repeats) {
   return times[times.size() / 2];
 }
 
+/// 4. Speed: the paper-sized fit, rigid and the bundle fit with its noise held and learned.
+void speed() {
+  const sim::Scenario paper = sim::paper_scenario(7);
+  calib::Input input = pipeline::input_from_sweep(paper, sim::observe_sweep(paper));
+  const double rigid_ms = median_ms(input, calib::Method::rigid, 7);
+  const double learned_ms = median_ms(input, calib::Method::bundle, 7);
+  input.noise.kind = calib::NoiseModel::Kind::rgbd;
+  const double fixed_ms = median_ms(input, calib::Method::bundle, 7);
+  std::printf("\n4. paper-sized fit (39 frames x 70 corners), median of 7:\n\n| fit | ms | ratio |\n|---|---|---|\n");
+  std::printf("| rigid, learned (baseline) | %.1f | 1.00 |\n| bundle, rgbd model (rigid, then one pixel and depth fit) | %.1f | "
+              "%.2f |\n| bundle, learned (rigid learned, then pixel and depth fits until the noise settles) | %.1f | %.2f |\n",
+              rigid_ms, fixed_ms, fixed_ms / rigid_ms, learned_ms, learned_ms / rigid_ms);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const int seeds = argc > 1 ? std::max(2, std::atoi(argv[1])) : 40;
+  if (argc > 2 && std::string(argv[2]) == "speed") {
+    speed();
+    return 0;
+  }
 
   // 1. The webcam: intrinsics and axes.
   Projection opencv, opencv_from_truth, bundle;
@@ -282,13 +301,6 @@ int main(int argc, char** argv) {
                 learned_pixel.value() * 100, learned_depth.value() * 100);
   }
 
-  // 4. Speed.
-  const sim::Scenario paper = sim::paper_scenario(7);
-  const calib::Input input = pipeline::input_from_sweep(paper, sim::observe_sweep(paper));
-  const double rigid_ms = median_ms(input, calib::Method::rigid, 7);
-  const double bundle_ms = median_ms(input, calib::Method::bundle, 7);
-  std::printf("\n4. paper-sized fit (39 frames x 70 corners), median of 7:\n\n| fit | ms | ratio |\n|---|---|---|\n");
-  std::printf("| rigid (baseline) | %.1f | 1.00 |\n| bundle (rigid, then pixels and depth) | %.1f | %.2f |\n", rigid_ms, bundle_ms,
-              bundle_ms / rigid_ms);
+  speed();
   return 0;
 }

@@ -1309,8 +1309,8 @@ std::optional<NoiseEstimate> pnp_pixel_noise(const Input& input) {
   }
   if (dof == 0) return std::nullopt;
   NoiseEstimate estimate;
-  estimate.components.lateral_px = std::sqrt(squares / dof);
-  estimate.sigma.lateral_px = estimate.components.lateral_px / std::sqrt(2.0 * dof);
+  estimate.components = {std::sqrt(squares / dof), 0.0, 0.0, 0.0};
+  estimate.sigma = {estimate.components.lateral_px / std::sqrt(2.0 * dof), 0.0, 0.0, 0.0};
   estimate.fits = 1;
   return estimate;
 }
@@ -1380,6 +1380,10 @@ Result bundle_with_learned_noise(const Input& input, const SweepSplit& sweeps, c
   // Floors as the 3D fit's, a hundredth of each sigma it learned.
   detail::Variances floor = current;
   for (double& v : floor) v *= 1e-4;
+  // Without depths (RGB only) the depth components are none of this fit's.
+  if (std::none_of(fit.component_rows.begin(), fit.component_rows.end(), [](const detail::ComponentRow& r) { return r.q[2] > 0.0; })) {
+    current[2] = current[3] = floor[2] = floor[3] = 0.0;
+  }
   std::optional<NoiseEstimate> estimate;
   for (int fits = 1;; ++fits) {
     const detail::ComponentEstimate next = detail::estimate_components(fit.component_rows, current, floor);
@@ -1408,6 +1412,8 @@ const char* to_string(NoiseModel::Kind kind) {
 }
 
 std::string noise_name(const Input& input, const Result& result) {
+  // The pixel fit weighs pixels and depths, never the 3D corners' covariances.
+  if (result.method == Method::bundle) return to_string(result.noise);
   for (const Frame& f : input.frames) {
     for (const CornerMeasurement& c : f.corners) {
       if (!c.covariance_m2.isZero()) return "own covariances";

@@ -377,10 +377,12 @@ void draw_noise(cv::Mat& canvas, const calib::Input& input, const calib::Result&
     if (count[std::size_t(b)] == 0) continue;
     top = std::max({top, std::sqrt(along[std::size_t(b)] / count[std::size_t(b)]), std::sqrt(across[std::size_t(b)] / count[std::size_t(b)])});
   }
+  // A pixel fit without depths (RGB only) has no depth sigma to draw.
+  const bool depth_curve = curves && sigma_along_mm(far) > 0.0;
   double lowest = top;
   if (curves) {
     top = std::max({top, sigma_along_mm(far), sigma_along_mm(near), sigma_across_mm(far)});
-    lowest = std::min(sigma_across_mm(near), sigma_along_mm(near));
+    lowest = depth_curve ? std::min(sigma_across_mm(near), sigma_along_mm(near)) : sigma_across_mm(near);
   } else {
     for (const Point& p : points) lowest = std::min({lowest, std::max(p.across_mm, top * 1e-3), std::max(p.along_mm, top * 1e-3)});
   }
@@ -403,7 +405,7 @@ void draw_noise(cv::Mat& canvas, const calib::Input& input, const calib::Result&
       along_curve.push_back(at(range, sigma_along_mm(range)));
       across_curve.push_back(at(range, sigma_across_mm(range)));
     }
-    cv::polylines(canvas, along_curve, false, kPan, 2, cv::LINE_AA);
+    if (depth_curve) cv::polylines(canvas, along_curve, false, kPan, 2, cv::LINE_AA);
     cv::polylines(canvas, across_curve, false, kTilt, 2, cv::LINE_AA);
   }
   for (int b = 0; b < kBins; ++b) {

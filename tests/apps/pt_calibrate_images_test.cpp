@@ -110,12 +110,24 @@ TEST_F(PtCalibrateImages, RgbdImagesOfThePaperRigCalibrateWithinTheirSigmas) {
   EXPECT_NE(r.out.find("corners from the images (rgbd, depth): board found in 39 of 39 frames, 2730 corners"),
             std::string::npos)
       << r.out;
-  const AxisErrors e = errors(io::read_calibration(calib), io::read_calibration(dataset / "truth.yaml"));
+  // The pixel fit learned its own noise: cornerSubPix's on these renders (0.022 px, below
+  // the 0.1 px --pixel-sigma given) and the plane fits' depths (0.04 mm).
+  EXPECT_NE(r.out.find("noise: learned from the pixel fit's residuals (2 fits)"), std::string::npos) << r.out;
+  const io::Calibration fitted = io::read_calibration(calib);
+  ASSERT_TRUE(fitted.fit && fitted.fit->learned_noise);
+  EXPECT_EQ(fitted.fit->noise, "learned");
+  EXPECT_GT(fitted.fit->learned_noise->lateral_px, 0.01);
+  EXPECT_LT(fitted.fit->learned_noise->lateral_px, 0.05);
+  EXPECT_EQ(fitted.fit->learned_noise->lateral_mm, 0.0);
+  EXPECT_GT(fitted.fit->learned_noise->depth_mm, 0.01);
+  EXPECT_LT(fitted.fit->learned_noise->depth_mm, 0.2);
+  const AxisErrors e = errors(fitted, io::read_calibration(dataset / "truth.yaml"));
   for (int j = 0; j < 2; ++j) {
     SCOPED_TRACE(j == 0 ? "pan" : "tilt");
     EXPECT_LT(e.direction_deg[j], 3 * e.sigma_direction_deg[j]);
     EXPECT_LT(e.point_mm[j], 3 * e.sigma_point_mm[j]);
-    // Measured (docs/benchmarks.md): 0.06 and 0.15 mm, 0.0006 and 0.0015 deg sigma.
+    // Seed 41, the noise learned: the pan point 0.03 mm off, the tilt point 0.31 mm (2.4 of its 0.13 mm
+    // sigma); direction sigmas 0.0006 and 0.0020 deg (docs/benchmarks.md, seeds 41-50).
     EXPECT_LT(e.point_mm[j], 1.0);
     EXPECT_LT(e.direction_deg[j], 0.01);
   }
@@ -151,7 +163,19 @@ TEST_F(PtCalibrateImages, WebcamImagesOfTheDeskRigCalibrateByTheirPixels) { cali
 // the sigmas are the frame-clustered ones, and they run short: over 10 seeds the errors' RMS
 // is 1.35x (point) and 1.21x (direction) the reported sigma, the worst of 20 axes 3.5x
 // (docs/benchmarks.md). This seed's tilt point is off by 3.04 of its sigma: 4 sigma here.
-TEST_F(PtCalibrateImages, WebcamImagesOfTheDeskRigCalibrateByPnp) { calibrates_rgb_only("desk", "rigid", 4.0); }
+TEST_F(PtCalibrateImages, WebcamImagesOfTheDeskRigCalibrateByPnp) {
+  const ToolRun r = calibrates_rgb_only("desk", "rigid", 4.0);
+  // The PnP corners' pixel noise, from the poses' reprojection (seed 42: 0.026 px), their
+  // covariances' scale; no depth.
+  EXPECT_NE(r.out.find("noise: own covariances (PnP), their pixel noise learned from the poses' reprojection: 0.02"),
+            std::string::npos)
+      << r.out;
+  const io::Calibration result = io::read_calibration(dir_.path() / "deskrigid-calib.yaml");
+  ASSERT_TRUE(result.fit && result.fit->learned_noise);
+  EXPECT_EQ(result.fit->noise, "own covariances");
+  EXPECT_GT(result.fit->learned_noise->sigma_lateral_px, 0.0);
+  EXPECT_EQ(result.fit->learned_noise->depth_mm, 0.0);
+}
 
 // A wide webcam lens with strong barrel distortion (k1 -0.27), its intrinsics given: the
 // bundle fit calibrates the rig within the desk lens's bounds. Its sigmas hold for independent

@@ -29,6 +29,21 @@ struct Spread {
   double mean_reported() const { return sum_reported / n; }
 };
 
+/// Both axes' direction (deg) and point (mm) errors against the truth, with their reported
+/// sigmas; `direction` may be null.
+void add_axes(const Result& r, const sim::Scenario& s, Spread* direction, Spread& point) {
+  for (const auto& [axis, truth, sigma] :
+       {std::tuple{&r.model.pan_axis, &s.truth.pan_axis, &r.pan}, std::tuple{&r.model.tilt_axis, &s.truth.tilt_axis, &r.tilt}}) {
+    if (direction != nullptr) direction->add(direction_error_deg(*axis, *truth), sigma->direction_deg);
+    point.add(point_error_mm(*axis, *truth), sigma->point_mm);
+  }
+}
+
+/// The board's depth at rest, where most corners are.
+double board_depth_m(const sim::Scenario& s) {
+  return s.truth.camera_from_world(s.world_T_board.translation(), 0.0, 0.0).z();
+}
+
 /// The direction error about the axis' two perpendicular directions is what sigma_direction_deg
 /// (the root of the trace of the direction's covariance) measures; the point error likewise.
 TEST(Calibrate, RigidAndRefinedSigmasMatchTheSpreadOverSeedsAndBeatTheLinearFit) {
@@ -47,11 +62,7 @@ TEST(Calibrate, RigidAndRefinedSigmasMatchTheSpreadOverSeedsAndBeatTheLinearFit)
       Options options;
       options.method = e.method;
       const Result r = calibrate(input, options);
-      for (const auto& [axis, truth, sigma] :
-           {std::tuple{&r.model.pan_axis, &s.truth.pan_axis, &r.pan}, std::tuple{&r.model.tilt_axis, &s.truth.tilt_axis, &r.tilt}}) {
-        e.direction.add(direction_error_deg(*axis, *truth), sigma->direction_deg);
-        e.point.add(point_error_mm(*axis, *truth), sigma->point_mm);
-      }
+      add_axes(r, s, &e.direction, e.point);
       const auto within = [](double estimate, double truth, double sigma_pct) {
         return std::abs(estimate / truth - 1.0) * 100 <= 3 * sigma_pct;
       };
@@ -131,11 +142,7 @@ TEST(Calibrate, BundleSigmasOfAxesAndIntrinsicsMatchTheSpreadOverSeeds) {
     options.intrinsics = Intrinsics::refine;
     const Result r = calibrate(input, options);
     ASSERT_TRUE(r.camera);
-    for (const auto& [axis, truth, sigma] :
-         {std::tuple{&r.model.pan_axis, &s.truth.pan_axis, &r.pan}, std::tuple{&r.model.tilt_axis, &s.truth.tilt_axis, &r.tilt}}) {
-      direction.add(direction_error_deg(*axis, *truth), sigma->direction_deg);
-      point.add(point_error_mm(*axis, *truth), sigma->point_mm);
-    }
+    add_axes(r, s, &direction, point);
     fx.add(r.model.camera.fx - s.truth.camera.fx, r.camera->fx_px);
     cx.add(r.model.camera.cx - s.truth.camera.cx, r.camera->cx_px);
     Options held = options;
@@ -264,19 +271,13 @@ TEST(Calibrate, LearnedNoiseSigmasMatchTheSpreadOnFourDepthNoiseLaws) {
       ASSERT_EQ(input.noise.kind, NoiseModel::Kind::learned);
       const Result r = calibrate(input);
       ASSERT_TRUE(r.learned_noise);
-      for (const auto& [axis, truth, sigma] :
-           {std::tuple{&r.model.pan_axis, &s.truth.pan_axis, &r.pan}, std::tuple{&r.model.tilt_axis, &s.truth.tilt_axis, &r.tilt}}) {
-        direction.add(direction_error_deg(*axis, *truth), sigma->direction_deg);
-        point.add(point_error_mm(*axis, *truth), sigma->point_mm);
-      }
+      add_axes(r, s, &direction, point);
       input.noise = pipeline::sensor_noise_model(s);
       Options known;
       known.learn_noise = false;
       const Result k = calibrate(input, known);
-      known_point.add(point_error_mm(k.model.pan_axis, s.truth.pan_axis), k.pan.point_mm);
-      known_point.add(point_error_mm(k.model.tilt_axis, s.truth.tilt_axis), k.tilt.point_mm);
-      // The board's depth at rest, where most corners are.
-      const double z = (s.truth.camera_from_world(s.world_T_board.translation(), 0.0, 0.0)).z();
+      add_axes(k, s, nullptr, known_point);
+      const double z = board_depth_m(s);
       NoiseModel learned;
       learned.kind = NoiseModel::Kind::learned;
       learned.learned = r.learned_noise->components;
@@ -326,20 +327,15 @@ TEST(Calibrate, TheBundleFitLearnsItsPixelAndDepthNoise) {
       options.method = Method::bundle;
       const Result r = calibrate(input, options);
       ASSERT_TRUE(r.learned_noise);
-      for (const auto& [axis, truth, sigma] :
-           {std::tuple{&r.model.pan_axis, &s.truth.pan_axis, &r.pan}, std::tuple{&r.model.tilt_axis, &s.truth.tilt_axis, &r.tilt}}) {
-        direction.add(direction_error_deg(*axis, *truth), sigma->direction_deg);
-        point.add(point_error_mm(*axis, *truth), sigma->point_mm);
-      }
+      add_axes(r, s, &direction, point);
       // The sensor's true noise, held (the given 0.1 px and Kinect v2's curve: 1.31 and 1.50
       // times the error, bench_bundle part 3).
       Options held = options;
       held.learn_noise = false;
       input.noise = pipeline::sensor_noise_model(s);
       const Result k = calibrate(input, held);
-      known_point.add(point_error_mm(k.model.pan_axis, s.truth.pan_axis), k.pan.point_mm);
-      known_point.add(point_error_mm(k.model.tilt_axis, s.truth.tilt_axis), k.tilt.point_mm);
-      const double z = (s.truth.camera_from_world(s.world_T_board.translation(), 0.0, 0.0)).z();
+      add_axes(k, s, nullptr, known_point);
+      const double z = board_depth_m(s);
       NoiseModel learned;
       learned.kind = NoiseModel::Kind::learned;
       learned.learned = r.learned_noise->components;

@@ -250,7 +250,8 @@ struct Result {
 };
 
 /// The noise model the fit weighed the corners by, as the calibration file names it: "own
-/// covariances" when the corners carry theirs (PnP), else the kind's name.
+/// covariances" when the corners carry theirs (PnP) and the method fits 3D corners, else the
+/// kind's name (the bundle method fits the pixels and depths).
 std::string noise_name(const Input& input, const Result& result);
 
 /// Throws InputError for input that cannot give a trustworthy calibration (the list is the
