@@ -32,12 +32,14 @@ calib::Input input_from(const sim::Scenario& s, bool noisy) {
 
 struct Errors {
   double direction = 0, point = 0, gain = 0;
+  std::array<double, 2> axis_point{};  ///< pan's, tilt's
   int n = 0;
   void add(const calib::Result& r, const sim::Scenario& s) {
     for (const auto& [a, t, g, tg] : {std::tuple{&r.model.pan_axis, &s.truth.pan_axis, r.model.pan_servo.gain_rad_per_us(), s.truth.pan_servo.gain_rad_per_us()},
                                       std::tuple{&r.model.tilt_axis, &s.truth.tilt_axis, r.model.tilt_servo.gain_rad_per_us(), s.truth.tilt_servo.gain_rad_per_us()}}) {
       direction += std::pow(rad_to_deg(std::acos(std::min(1.0, a->direction().dot(t->direction())))), 2);
       point += std::pow((a->point() - t->point()).norm() * 1e3, 2);
+      axis_point[a == &r.model.pan_axis ? 0 : 1] += std::pow((a->point() - t->point()).norm() * 1e3, 2);
       gain += std::pow((g / tg - 1) * 100, 2);
       ++n;
     }
@@ -115,6 +117,7 @@ int main(int argc, char** argv) {
   std::printf("Noise models, rigid, %d seeds of the paper preset (RMS point error over both axes, mm):\n\n", seeds);
   std::printf("| depth noise | learned (auto) | true model | rgbd | isotropic | learned / true | spread / learned sigma |\n"
               "|---|---|---|---|---|---|---|\n");
+  std::array<Errors, 4> kinect;
   for (const sim::DepthNoise law :
        {sim::DepthNoise::kinect_v2, sim::DepthNoise::constant, sim::DepthNoise::quadratic, sim::DepthNoise::isotropic}) {
     std::array<Errors, 4> errors;
@@ -140,6 +143,13 @@ int main(int argc, char** argv) {
     for (const Errors& e : errors) std::printf(" %.3f |", e.rms(e.point));
     std::printf(" %.3f | %.2f |\n", errors[0].rms(errors[0].point) / errors[1].rms(errors[1].point),
                 errors[0].rms(errors[0].point) / (reported / seeds));
+    if (law == sim::DepthNoise::kinect_v2) kinect = errors;
+  }
+  // The issue's table: each axis' point error on Kinect-like corners, by model.
+  std::printf("\nKinect v2's curve, each axis (RMS point error, mm):\n\n| noise model | pan offset | tilt offset |\n|---|---|---|\n");
+  for (const auto& [name, k] : {std::pair{"isotropic (auto before issue 18)", 3}, std::pair{"rgbd", 2}, std::pair{"learned (auto)", 0}}) {
+    const Errors& e = kinect[std::size_t(k)];
+    std::printf("| %s | %.3f | %.3f |\n", name, std::sqrt(e.axis_point[0] / (e.n / 2)), std::sqrt(e.axis_point[1] / (e.n / 2)));
   }
   calib::Input timed = input_from(sim::paper_scenario(7), true);
   const double learned_ms = milliseconds(timed, 7);

@@ -69,13 +69,14 @@ int main(int argc, char** argv) {
                  "the observed ones, both axes; the residuals per frame and their histogram; the residuals across "
                  "and along the viewing ray against range with the noise model) and report.txt here");
   app.add_option("--noise", c.choices.noise,
-                 "Noise model of the 3D corners: auto (learned from the fit's residuals: lateral in px and mm, "
-                 "depth constant and growing with z^2; printed and recorded in the file), rgbd (time-of-flight "
-                 "depth noise 1.5 - 0.5 z + 0.3 z^2 mm along the viewing ray, --pixel-sigma across it) or "
-                 "isotropic (--sigma-mm); PnP corners carry their own covariances")
+                 "Noise model of the corners: auto (learned from the fit's residuals: lateral in px and mm, "
+                 "depth constant and growing with z^2; the bundle method learns its pixels' and depths' own; PnP "
+                 "corners carry their own covariances, whose scale, the pixel noise, is learned from the poses' "
+                 "reprojection; printed and recorded in the file), rgbd (time-of-flight depth noise 1.5 - 0.5 z + "
+                 "0.3 z^2 mm along the viewing ray, --pixel-sigma across it) or isotropic (--sigma-mm)")
       ->capture_default_str();
   app.add_option("--pixel-sigma", c.choices.pixel_sigma_px, "Corner detection noise in px: rgbd, the lateral part of the noise model; rgb (PnP), the "
-                 "scale of each corner's covariance")
+                 "scale of each corner's covariance; auto, where the learned pixel noise starts")
       ->capture_default_str();
   app.add_option("--sigma-mm", c.choices.sigma_mm, "isotropic: noise of each coordinate in mm")->capture_default_str();
   app.add_option("--mode", c.choices.mode,
