@@ -304,14 +304,15 @@ TEST(Calibrate, LearnedNoiseSigmasMatchTheSpreadOnFourDepthNoiseLaws) {
 }
 
 // The bundle fit learns its own noise (--noise auto): a detector 3 times better than the
-// --pixel-sigma it was given (0.03 px against 0.1) and depths that follow Kinect v2's curve
-// or 0.6 z^2 mm. Its learned pixel sigma and depth sigma at the board are the truth's within
-// 15 %, the spread of its axes over seeds matches its reported sigmas within 30 %, and its
-// errors are within 10 % of a bundle fit given the sensor's true noise. (Measured: 1.000 and
-// 1.001 of the truth, the spread 1.16-1.20 of the sigmas, the errors 1.000 of the true model's.)
+// --pixel-sigma it was given (0.03 px against 0.1) and depths that follow 0.6 z^2 mm, not the
+// Kinect v2 curve the start assumes. Its learned pixel sigma and depth sigma at the board are
+// the truth's within 15 %, the spread of its axes over seeds matches its reported sigmas
+// within 30 %, and its errors are within 10 % of a bundle fit given the sensor's true noise.
+// (Measured: 1.000 and 1.001 of the truth, the spread 1.16-1.20 of the sigmas, the errors 1.000
+// of the true model's; Kinect's curve gave the same, bench_bundle part 3 has both.)
 TEST(Calibrate, TheBundleFitLearnsItsPixelAndDepthNoise) {
   constexpr int kSeeds = 20;
-  for (const sim::DepthNoise law : {sim::DepthNoise::kinect_v2, sim::DepthNoise::quadratic}) {
+  for (const sim::DepthNoise law : {sim::DepthNoise::quadratic}) {
     SCOPED_TRACE(sim::to_string(law));
     Spread direction, point, known_point;
     double pixel_ratio = 0.0;
