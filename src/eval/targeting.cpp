@@ -345,9 +345,11 @@ Experiment run_experiment_on_dataset(const std::filesystem::path& directory, con
   const sim::Scenario truth = sim::read_truth(directory);
   const io::Dataset dataset = io::read_dataset(directory);
   // Every method calibrates from the dataset as pt_calibrate does, with the noise model of the
-  // sensor the truth describes.
+  // sensor the truth describes: rgbd is Kinect v2's curve; another depth noise law is learned.
   pipeline::DatasetOptions input_options;
-  input_options.noise.choice = truth.sensor.has_depth ? pipeline::NoiseChoice::rgbd : pipeline::NoiseChoice::isotropic;
+  input_options.noise.choice = !truth.sensor.has_depth ? pipeline::NoiseChoice::isotropic
+                               : truth.sensor.depth_noise_law == sim::DepthNoise::kinect_v2 ? pipeline::NoiseChoice::rgbd
+                                                                                              : pipeline::NoiseChoice::automatic;
   input_options.noise.pixel_sigma_px = std::max(truth.sensor.pixel_sigma_px, 0.01);
   input_options.threads = options.threads;
   const calib::Input input = pipeline::dataset_input(dataset, input_options).input;

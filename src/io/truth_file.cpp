@@ -4,6 +4,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "pantilt/core/error.hpp"
@@ -38,6 +40,7 @@ std::string truth_section(const Truth& truth) {
     out << YAML::Key << "pixel_sigma_px" << YAML::Value << shortest_decimal(truth.sensor->pixel_sigma_px);
     out << YAML::Key << "depth_noise" << YAML::Value << truth.sensor->depth_noise;
     out << YAML::Key << "integer_depth_lookup" << YAML::Value << truth.sensor->integer_depth_lookup;
+    out << YAML::Key << "depth_noise_law" << YAML::Value << truth.sensor->depth_noise_law;
     out << YAML::EndMap;
   }
   out << YAML::Key << "world_T_board" << YAML::Value << YAML::BeginMap;
@@ -103,6 +106,13 @@ Truth read_truth(const std::filesystem::path& path) {
     sensor.pixel_sigma_px = reader.number(node, "truth.sensor", "pixel_sigma_px");
     sensor.depth_noise = flag("depth_noise");
     sensor.integer_depth_lookup = flag("integer_depth_lookup");
+    if (node["depth_noise_law"]) {
+      sensor.depth_noise_law = reader.string(node, "truth.sensor", "depth_noise_law");
+      const std::array<const char*, 4> laws{"kinect", "constant", "quadratic", "isotropic"};
+      if (std::find(laws.begin(), laws.end(), sensor.depth_noise_law) == laws.end()) {
+        reader.fail(node["depth_noise_law"], "truth.sensor.depth_noise_law", "must be kinect, constant, quadratic or isotropic");
+      }
+    }
     truth.sensor = sensor;
   }
   return truth;

@@ -19,7 +19,7 @@ std::string format_truth(const Scenario& s, const std::vector<FrameObservation>&
   truth.pan_servo = servo(s.pan_behaviour, s.pan_nominal);
   truth.tilt_servo = servo(s.tilt_behaviour, s.tilt_nominal);
   truth.sensor = io::TrueSensor{s.sensor.has_depth, s.sensor.pixel_sigma_px, s.sensor.depth_noise,
-                                s.sensor.integer_depth_lookup};
+                                s.sensor.integer_depth_lookup, to_string(s.sensor.depth_noise_law)};
   truth.world_T_board = s.world_T_board;
   for (const FrameObservation& f : frames) truth.frames.push_back({f.frame, f.true_angles.pan_rad, f.true_angles.tilt_rad});
   return io::format_truth(truth);
@@ -47,6 +47,7 @@ Scenario read_truth(const std::filesystem::path& dataset) {
     s.sensor.pixel_sigma_px = truth.sensor->pixel_sigma_px;
     s.sensor.depth_noise = truth.sensor->depth_noise;
     s.sensor.integer_depth_lookup = truth.sensor->integer_depth_lookup;
+    s.sensor.depth_noise_law = depth_noise_from_string(truth.sensor->depth_noise_law);  // read_truth checked it
   }
   s.sensor.depth_scale_m = rig.depth_scale_m;
   s.board = rig.board;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <opencv2/core.hpp>
 #include <sstream>
 
@@ -13,6 +14,7 @@
 #include "pantilt/pipeline/calibration_input.hpp"
 #include "pantilt/render/dataset_writer.hpp"
 #include "pantilt/render/truth.hpp"
+#include "support/run_tool.hpp"
 #include "support/temp_dir.hpp"
 
 namespace pantilt::eval {
@@ -197,6 +199,35 @@ TEST(Targeting, OnADatasetTheRigComesBackFromTruthYaml) {
   EXPECT_NEAR(on_dataset.summary[3].mean.rmse_mm, direct.rmse_mm, 1e-9);
   EXPECT_LT(2.0 * on_dataset.summary[2].mean.rmse_mm, on_dataset.summary[1].mean.rmse_mm);  // pantilt vs paper
   EXPECT_THROW(run_experiment_on_dataset(dir.path() / "nothing"), InputError);
+}
+
+// The sensor's depth noise law comes back from truth.yaml too (pt_sim --depth-noise); a law
+// the file format does not know is refused, naming the key.
+TEST(Targeting, TruthYamlKeepsTheDepthNoiseLaw) {
+  const pantilt::testing::TempDir dir;
+  for (const sim::DepthNoise law :
+       {sim::DepthNoise::kinect_v2, sim::DepthNoise::constant, sim::DepthNoise::quadratic, sim::DepthNoise::isotropic}) {
+    sim::Scenario s = sim::paper_scenario(5);
+    s.sensor.depth_noise_law = law;
+    sim::DatasetWriteOptions write;
+    write.images = false;
+    const std::filesystem::path out = dir.path() / sim::to_string(law);
+    sim::write_dataset(s, out, write);
+    EXPECT_EQ(sim::read_truth(out).sensor.depth_noise_law, law) << sim::to_string(law);
+  }
+  const std::filesystem::path truth = dir.path() / "quadratic" / "truth.yaml";
+  std::string text = pantilt::testing::slurp(truth);
+  const std::string key = "depth_noise_law: quadratic";
+  ASSERT_NE(text.find(key), std::string::npos) << text;
+  text.replace(text.find(key), key.size(), "depth_noise_law: cubic");
+  std::ofstream(truth) << text;
+  try {
+    sim::read_truth(dir.path() / "quadratic");
+    ADD_FAILURE() << "a bad law was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("truth.sensor.depth_noise_law"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("must be kinect, constant, quadratic or isotropic"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Targeting, BadMethodPresetOrSeedsAreErrors) {

@@ -31,6 +31,8 @@ struct TrueSensor {
   double pixel_sigma_px = 0.1;
   bool depth_noise = true;
   bool integer_depth_lookup = false;
+  /// sim::DepthNoise's name (kinect, constant, quadratic, isotropic); kinect in older files.
+  std::string depth_noise_law = "kinect";
 };
 
 /// Where one frame's servos really settled.
