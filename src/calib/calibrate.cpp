@@ -1288,6 +1288,23 @@ SweepSplit of_station(const Input& input, const SweepSplit& sweeps, int station)
   return {sweeps.rest, keep(sweeps.pan), keep(sweeps.tilt), keep(sweeps.mixed)};
 }
 
+/// Variance component estimation around a fit (a RigidFit or BundleFit, with its
+/// component_rows): estimate the components from the fit's rows from `current` (none below
+/// `floor`), fit again with them (`refit(components, fit)` replaces the fit; false: it could
+/// not, keep the last), until the rows' variances move by under 5 % (twice, as a rule; at
+/// most 4 fits). Returns the last estimate; `fit` is the last fit, weighed by the estimate
+/// before it.
+template <typename Fit, typename Refit>
+NoiseEstimate learn_components(Fit& fit, detail::Variances current, const detail::Variances& floor, Refit refit) {
+  for (int fits = 1;; ++fits) {
+    const detail::ComponentEstimate next = detail::estimate_components(fit.component_rows, current, floor);
+    const double change = detail::largest_variance_change(fit.component_rows, current, next.variances);
+    current = next.variances;
+    const NoiseEstimate estimate{detail::components_of(current), detail::component_sigmas(next), fits};
+    if ((change < 0.05 && fits > 1) || fits == 4 || !refit(estimate.components, fit)) return estimate;
+  }
+}
+
 /// The pixel noise of a dataset's PnP corners (own covariances and pixels): the pooled variance
 /// of each frame's reprojection residuals (the corners' pixels against their PnP corner
 /// projected), over 2 N - 6 degrees of freedom a frame of N corners (its pose took 6); none
@@ -1346,15 +1363,12 @@ RigidFit rigid_with_learned_noise(const Input& input, const SweepSplit& sweeps, 
   // input (tests) would otherwise weigh by zero sigmas.
   detail::Variances floor = current;
   for (double& v : floor) v *= 1e-4;
-  for (int fits = 1;; ++fits) {
-    const detail::ComponentEstimate next = detail::estimate_components(fit.component_rows, current, floor);
-    const double change = detail::largest_variance_change(fit.component_rows, current, next.variances);
-    current = next.variances;
-    learned.noise.learned = detail::components_of(current);
-    estimate = NoiseEstimate{learned.noise.learned, detail::component_sigmas(next), fits};
-    if ((change < 0.05 && fits > 1) || fits == 4) break;
-    fit = calibrate_rigid(learned, sweeps, options, starts, std::nullopt, as_start, &fit);
-  }
+  estimate = learn_components(fit, current, floor, [&](const NoiseComponents& components, RigidFit& last) {
+    learned.noise.learned = components;
+    last = calibrate_rigid(learned, sweeps, options, starts, std::nullopt, as_start, &last);
+    return true;
+  });
+  learned.noise.learned = estimate->components;
   fit.result.learned_noise = estimate;
   return fit;
 }
@@ -1384,19 +1398,13 @@ Result bundle_with_learned_noise(const Input& input, const SweepSplit& sweeps, c
   if (std::none_of(fit.component_rows.begin(), fit.component_rows.end(), [](const detail::ComponentRow& r) { return r.q[2] > 0.0; })) {
     current[2] = current[3] = floor[2] = floor[3] = 0.0;
   }
-  std::optional<NoiseEstimate> estimate;
-  for (int fits = 1;; ++fits) {
-    const detail::ComponentEstimate next = detail::estimate_components(fit.component_rows, current, floor);
-    const double change = detail::largest_variance_change(fit.component_rows, current, next.variances);
-    current = next.variances;
-    noise.learned = detail::components_of(current);
-    estimate = NoiseEstimate{noise.learned, detail::component_sigmas(next), fits};
-    if ((change < 0.05 && fits > 1) || fits == 4) break;
-    BundleFit refit = calibrate_bundle(input, sweeps, options, rigid, noise, &fit);
-    if (refit.component_rows.empty()) break;  // it fell back to the rigid fit: keep the last
-    fit = std::move(refit);
-  }
-  fit.result.learned_noise = estimate;
+  fit.result.learned_noise = learn_components(fit, current, floor, [&](const NoiseComponents& components, BundleFit& last) {
+    noise.learned = components;
+    BundleFit refit = calibrate_bundle(input, sweeps, options, rigid, noise, &last);
+    if (refit.component_rows.empty()) return false;  // it fell back to the rigid fit: keep the last
+    last = std::move(refit);
+    return true;
+  });
   return fit.result;
 }
 
