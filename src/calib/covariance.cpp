@@ -10,6 +10,7 @@
 #include <cstddef>
 
 #include "pantilt/core/error.hpp"
+#include "pantilt/core/units.hpp"
 
 namespace pantilt::calib::detail {
 
@@ -185,6 +186,33 @@ Eigen::VectorXd FitCovariance::row_leverages() const {
     leverages[row] = h;
   }
   return leverages;
+}
+
+AngleCovariance FitCovariance::angle_covariance() const {
+  return {eliminated_variances(), [this](const Eigen::MatrixXd& a) { return eliminated_quadratic(a); }};
+}
+
+namespace {
+
+/// The canonical point p = o - (o.n) n of a line (o, n) and its covariance from the line's
+/// 6 x 6 covariance: J = [I - n n^T, -(n o^T + (o.n) I)].
+Eigen::Matrix3d point_covariance(const double* line, const Eigen::Matrix<double, 6, 6>& covariance) {
+  const Eigen::Map<const Eigen::Vector3d> o(line);
+  const Eigen::Map<const Eigen::Vector3d> n(line + 3);
+  Eigen::Matrix<double, 3, 6> j;
+  j.leftCols<3>() = Eigen::Matrix3d::Identity() - n * n.transpose();
+  j.rightCols<3>() = -(n * o.transpose() + n.dot(o) * Eigen::Matrix3d::Identity());
+  return j * covariance * j.transpose();
+}
+
+}  // namespace
+
+void line_uncertainty(const detail::FitCovariance& covariance, const double* line, double variance_factor,
+                      bool frame_correlated, const std::vector<int>& row_frame, JointUncertainty& uncertainty) {
+  const Eigen::Matrix<double, 6, 6> scaled = frame_correlated ? covariance.kept_block_clustered(line, row_frame)
+                                                              : covariance.kept_block(line) * variance_factor;
+  uncertainty.direction_deg = rad_to_deg(std::sqrt(scaled.bottomRightCorner<3, 3>().trace()));
+  uncertainty.point_mm = std::sqrt(point_covariance(line, scaled).trace()) * 1e3;
 }
 
 }  // namespace pantilt::calib::detail

@@ -14,6 +14,9 @@
 #include <map>
 #include <vector>
 
+#include "pantilt/calib/calibrate.hpp"
+#include "servo_map_fit.hpp"
+
 namespace pantilt::calib::detail {
 
 class FitCovariance {
@@ -31,6 +34,10 @@ class FitCovariance {
 
   /// The variances of the eliminated blocks.
   Eigen::VectorXd eliminated_variances() const;
+
+  /// The eliminated blocks' covariance as the servo-map fit takes it (their variances and the
+  /// quadratic form), valid while this object lives.
+  AngleCovariance angle_covariance() const;
 
   /// Each residual row's leverage h = j C j^T (j its row of the Jacobian, C the covariance of
   /// every block): the share of it the fit takes up, so that 1 - h is the row's part of the
@@ -57,5 +64,13 @@ class FitCovariance {
   Eigen::MatrixXd d_inverse_b_;  ///< D^-1 B^T (eliminated x kept)
   Eigen::MatrixXd kept_covariance_;  ///< (A - B D^-1 B^T)^-1, tangent
 };
+
+/// A line's direction (deg) and canonical point (mm) 1-sigma, from the fit's covariance of its
+/// block (origin, direction). Corners with their own covariances (PnP) share each frame's pose
+/// error, which those covariances leave out: their lines take the frame-clustered sandwich
+/// covariance (`row_frame`: each residual row's frame), which needs no model of that
+/// correlation; otherwise the model-based covariance scaled by the reduced chi-square.
+void line_uncertainty(const FitCovariance& covariance, const double* line, double variance_factor, bool frame_correlated,
+                      const std::vector<int>& row_frame, JointUncertainty& uncertainty);
 
 }  // namespace pantilt::calib::detail

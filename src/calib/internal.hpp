@@ -2,6 +2,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
+#include <map>
 #include <vector>
 
 #include "pantilt/calib/calibrate.hpp"
@@ -18,27 +20,30 @@ struct Line {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
 };
 
+/// The board's corners in the world, by (station, row, col).
+using WorldCorners = std::map<std::array<int, 3>, Eigen::Vector3d>;
+
+/// The rest frame's corners (station 0's board), which define the world.
+WorldCorners rest_corners(const Input& input, int rest);
+
+/// The rig of two solved lines, the given servo maps and the input's camera.
+PanTiltModel model_from(const Input& input, const Line& pan, const Line& tilt, const ServoMap& pan_servo,
+                        const ServoMap& tilt_servo);
+
 /// The paper's closed form (Eq. 6 and 7) over `frames` (the sweep and the rest frame).
 Line linear_axis(const Input& input, const std::vector<int>& frames);
 
-/// The joint geometric fit of the same parameters (Ceres), started from `start`.
-Line joint_axis(const Input& input, const std::vector<int>& frames, const Line& start, double robust_scale_sigma);
+/// The joint geometric fit of the same parameters (Ceres), started from `start`; the robust
+/// loss's scale is Options::robust_scale_sigma times a nominal 1 mm.
+Line joint_axis(const Input& input, const std::vector<int>& frames, const Line& start, const Options& options);
 
 /// The angle by which each frame is turned about `line` relative to the rest frame (p_local =
 /// A(-angle) p_world), from the mean turn of its corners.
 std::vector<double> turn_angles(const Input& input, const std::vector<int>& frames, int rest, const Line& line);
 
-/// Flips the line (and the angles) so that the angles grow with the pulses: the sign
-/// convention (a larger pulse turns positively about the direction).
-void orient(Line& line, std::vector<double>& angles, const std::vector<double>& pulses_us, double rest_us);
-
-/// Whitening matrix W (residual -> W residual has unit covariance) for a measured corner: from
-/// its own covariance when it has one (W = L^-1, covariance = L L^T), else the noise model:
-/// rgbd and learned in the corner's ray basis, its rows across, across, along the viewing ray
-/// (so that each whitened residual row is one noise component's).
-Eigen::Matrix3d whitening(const NoiseModel& noise, const CornerMeasurement& corner);
-
-/// Rows: two unit directions across the ray to `measured_m` and the ray's (a rotation).
-Eigen::Matrix3d ray_basis(const Eigen::Vector3d& measured_m);
+/// The sign convention of an axis (a larger pulse turns positively about its direction), its
+/// one home: flips the line and the angles when the angles fall as the pulses rise (their
+/// products with the pulses from rest sum below zero); returns whether it flipped.
+bool orient(Line& line, std::vector<double>& angles, const std::vector<double>& pulses_us, double rest_us);
 
 }  // namespace pantilt::calib::detail

@@ -6,12 +6,12 @@
 #include <map>
 
 #include "cost_functions.hpp"
+#include "fit_problem.hpp"
 #include "internal.hpp"
-#include "pantilt/core/error.hpp"
 
 namespace pantilt::calib::detail {
 
-Line joint_axis(const Input& input, const std::vector<int>& frames, const Line& start, double robust_scale_sigma) {
+Line joint_axis(const Input& input, const std::vector<int>& frames, const Line& start, const Options& options) {
   double line[6];
   Eigen::Vector3d::Map(line) = start.point;
   Eigen::Vector3d::Map(line + 3) = start.direction.normalized();
@@ -40,28 +40,16 @@ Line joint_axis(const Input& input, const std::vector<int>& frames, const Line& 
   std::map<std::pair<int, int>, double> radii;
   for (const auto& [corner, sum_count] : radius_sum) radii[corner] = sum_count.first / sum_count.second;
 
-  ceres::Problem problem;
   // Residuals are in metres; the loss scale is robust_scale_sigma times a nominal 1 mm.
-  const double loss_scale_m = robust_scale_sigma * 1e-3;
+  FitProblem fit(options.robust_scale_sigma * 1e-3);
   for (const int k : frames) {
     for (const CornerMeasurement& c : input.frames[std::size_t(k)].corners) {
-      problem.AddResidualBlock(CircleResidual::Create(c.camera_m, c.row, c.col),
-                               robust_scale_sigma > 0 ? new ceres::CauchyLoss(loss_scale_m) : nullptr, line, offsets,
-                               &radii[{c.row, c.col}]);
+      fit.problem().AddResidualBlock(CircleResidual::Create(c.camera_m, c.row, c.col), fit.loss(), line, offsets,
+                                     &radii[{c.row, c.col}]);
     }
   }
-  problem.SetManifold(line, new ceres::LineManifold<3>);
-  ceres::Solver::Options options;
-  options.linear_solver_type = ceres::DENSE_QR;
-  options.max_num_iterations = 100;
-  options.function_tolerance = 1e-14;
-  options.gradient_tolerance = 1e-14;
-  options.parameter_tolerance = 1e-14;
-  ceres::Solver::Summary summary;
-  ceres::Solve(options, &problem, &summary);
-  if (summary.termination_type == ceres::FAILURE || !summary.IsSolutionUsable()) {
-    throw Error("the joint axis fit did not converge: " + summary.message);
-  }
+  fit.problem().SetManifold(line, new ceres::LineManifold<3>);
+  solve(fit.problem(), SolveSettings::per_sweep(options), "joint axis fit");
   Line result;
   result.point = Eigen::Map<const Eigen::Vector3d>(line);
   result.direction = Eigen::Map<const Eigen::Vector3d>(line + 3).normalized();

@@ -103,13 +103,13 @@ std::vector<double> turn_angles(const Input& input, const std::vector<int>& fram
   return angles;
 }
 
-void orient(Line& line, std::vector<double>& angles, const std::vector<double>& pulses_us, double rest_us) {
+bool orient(Line& line, std::vector<double>& angles, const std::vector<double>& pulses_us, double rest_us) {
   double slope = 0.0;
   for (std::size_t i = 0; i < angles.size(); ++i) slope += angles[i] * (pulses_us[i] - rest_us);
-  if (slope < 0.0) {
-    line.direction = -line.direction;
-    for (double& a : angles) a = -a;
-  }
+  if (!(slope < 0.0)) return false;
+  line.direction = -line.direction;
+  for (double& a : angles) a = -a;
+  return true;
 }
 
 }  // namespace pantilt::calib::detail

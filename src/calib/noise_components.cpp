@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "internal.hpp"
+#include "whitening.hpp"
 
 namespace pantilt::calib::detail {
 

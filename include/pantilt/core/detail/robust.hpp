@@ -1,0 +1,30 @@
+/// @file robust.hpp
+/// Robust statistics shared by the estimators and the detectors: the median, and the medians of
+/// the distributions that turn a median of residuals into a scale for Gaussian noise (a
+/// residual's median absolute value over kMedianAbsNormal estimates its standard deviation,
+/// whatever a few gross outliers do).
+#pragma once
+
+#include <algorithm>
+#include <vector>
+
+namespace pantilt::detail {
+
+/// The median of |x| for x ~ N(0, 1), Phi^-1(3/4) (rounded as the fits have used it).
+inline constexpr double kMedianAbsNormal = 0.6745;
+/// The median of |x| for x ~ N(0, I_3), the chi distribution of 3 degrees of freedom: a 3D
+/// whitened residual's norm (rounded as the fits have used it).
+inline constexpr double kMedianNorm3 = 1.5382;
+/// The median of a chi-square of 1 degree of freedom, kMedianAbsNormal^2 (rounded as the noise
+/// components' start has used it).
+inline constexpr double kMedianChiSquare1 = 0.4549;
+
+/// The median of `values` as the estimators take it: the element at index n / 2 once sorted
+/// (the upper of the two middle ones for an even count). Reorders `values`; n must be > 0.
+inline double median(std::vector<double>& values) {
+  const auto middle = values.begin() + long(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle;
+}
+
+}  // namespace pantilt::detail

@@ -1,0 +1,278 @@
+// The bundle fit (bundle_fit.hpp), as named steps: the pixels checked, the start from the rigid
+// fit (each station's board pose from its corners), every corner's pixel and depth, the gauge
+// and the camera's freedom, the solution (the rigid fit's result when the camera is held and
+// does not fit), its covariance, the model and its residuals, the servo maps and the camera's
+// sigmas.
+#include "bundle_fit.hpp"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+#include "covariance.hpp"
+#include "fit_problem.hpp"
+#include "fit_statistics.hpp"
+#include "pantilt/core/error.hpp"
+#include "pixel_residual.hpp"
+#include "servo_map_fit.hpp"
+#include "whitening.hpp"
+
+namespace pantilt::calib::detail {
+namespace {
+
+void require_pixels(const Input& input) {
+  for (const Frame& f : input.frames) {
+    for (const CornerMeasurement& c : f.corners) {
+      if (!c.pixel.allFinite()) {
+        throw InputError("frame " + std::to_string(f.frame) + ": corner (" + std::to_string(c.row) + ", " +
+                         std::to_string(c.col) +
+                         ") has no pixel; the bundle method fits the corners' pixels, which datasets with images "
+                         "give (corners.csv holds 3D corners only: use rigid or refined)");
+      }
+    }
+  }
+}
+
+/// The rigid motion taking the board's corners (row, col) onto their measured positions
+/// (Umeyama, no scale), as angle-axis and translation.
+std::array<double, 6> board_pose(const Checkerboard& board, const std::vector<std::pair<Eigen::Vector2i, Eigen::Vector3d>>& corners) {
+  Eigen::Matrix3Xd model(3, Eigen::Index(corners.size()));
+  Eigen::Matrix3Xd measured(3, Eigen::Index(corners.size()));
+  for (std::size_t i = 0; i < corners.size(); ++i) {
+    model.col(Eigen::Index(i)) = board.corner_m(corners[i].first[0], corners[i].first[1]);
+    measured.col(Eigen::Index(i)) = corners[i].second;
+  }
+  const Eigen::Matrix4d world_T_board = Eigen::umeyama(model, measured, false);
+  const Eigen::AngleAxisd rotation(Eigen::Matrix3d(world_T_board.topLeftCorner<3, 3>()));
+  const Eigen::Vector3d w = rotation.angle() * rotation.axis();
+  return {w.x(), w.y(), w.z(), world_T_board(0, 3), world_T_board(1, 3), world_T_board(2, 3)};
+}
+
+/// Each station's board pose in the world from its corners' world positions (the rigid
+/// fit's), and station 0's from the rest frame's measured corners, which define the world.
+std::map<int, std::array<double, 6>> board_poses(const Input& input, const WorldCorners& world, int rest) {
+  std::map<int, std::vector<std::pair<Eigen::Vector2i, Eigen::Vector3d>>> corners;  // (row, col), world
+  for (const auto& [key, x] : world) corners[key[0]].emplace_back(Eigen::Vector2i(key[1], key[2]), x);
+  corners[0].clear();
+  for (const CornerMeasurement& c : input.frames[std::size_t(rest)].corners) {
+    corners[0].emplace_back(Eigen::Vector2i(c.row, c.col), c.camera_m);
+  }
+  std::map<int, std::array<double, 6>> poses;
+  for (const auto& [station, seen] : corners) poses[station] = board_pose(input.rig.board, seen);
+  return poses;
+}
+
+/// Every board corner in the world, from each station's solved pose.
+WorldCorners board_corners(const Input& input, const std::map<int, std::array<double, 6>>& boards) {
+  WorldCorners world;
+  for (const auto& [station, board] : boards) {
+    const Eigen::Vector3d w(board[0], board[1], board[2]);
+    Eigen::Isometry3d world_T_board = Eigen::Isometry3d::Identity();
+    world_T_board.translation() = Eigen::Vector3d(board[3], board[4], board[5]);
+    if (w.norm() > 0.0) world_T_board.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+    for (int row = 0; row < input.rig.board.rows; ++row) {
+      for (int col = 0; col < input.rig.board.cols; ++col) {
+        world[{station, row, col}] = world_T_board * input.rig.board.corner_m(row, col);
+      }
+    }
+  }
+  return world;
+}
+
+/// The unknowns as the fit works on them.
+struct BundleUnknowns {
+  std::array<JointFit, 2> joints;
+  std::map<int, std::array<double, 6>> boards;
+  std::array<double, 9> camera{};
+};
+
+/// The start: the rigid fit's lines and angles, the board where the rest frame saw it (another
+/// station's where the rigid fit put its corners), the given camera; or a warm fit's.
+void start_unknowns(const Input& input, const SweepSplit& sweeps, const RigidFit& rigid, const BundleFit* warm,
+                    ceres::Problem& problem, BundleUnknowns& x) {
+  const std::array<const RotationAxis*, 2> axes{&rigid.result.model.pan_axis, &rigid.result.model.tilt_axis};
+  for (std::size_t j = 0; j < 2; ++j) add_line(problem, x.joints[j].line, {axes[j]->direction(), axes[j]->point()});
+  x.boards = board_poses(input, rigid.world, sweeps.rest);
+  const PinholeCamera& given = input.rig.camera;
+  x.camera = {given.fx, given.fy, given.cx, given.cy, given.distortion[0], given.distortion[1],
+              given.distortion[2], given.distortion[3], given.distortion[4]};
+  if (warm == nullptr) return;
+  for (std::size_t j = 0; j < 2; ++j) {
+    x.joints[j].moves = warm->moves[j];
+    std::copy(warm->lines[j].begin(), warm->lines[j].end(), x.joints[j].line);
+  }
+  x.boards = warm->boards;
+  x.camera = warm->camera;
+}
+
+/// Every corner's pixel, whitened by its own covariance (or the detector's noise), and its
+/// depth where measured. Returns the pixels' and the depths' counts.
+std::pair<int, int> add_residuals(const Input& input, const NoiseModel& noise, FitProblem& fit, BundleUnknowns& x) {
+  int pixels = 0;
+  int depths = 0;
+  std::array<JointFit, 2>& joints = x.joints;
+  for (std::size_t k = 0; k < input.frames.size(); ++k) {
+    double* board = x.boards.at(input.frames[k].station).data();
+    for (const CornerMeasurement& c : input.frames[k].corners) {
+      const Eigen::Vector3d corner_board_m = input.rig.board.corner_m(c.row, c.col);
+      fit.problem().AddResidualBlock(PixelResidual::Create(c.pixel, corner_board_m, pixel_whitening(c, noise)), fit.loss(),
+                                     joints[0].line, joints[1].line, &joints[0].angle_of_frame(k),
+                                     &joints[1].angle_of_frame(k), board, x.camera.data());
+      ++pixels;
+      if (std::isfinite(c.depth_m)) {
+        fit.problem().AddResidualBlock(DepthResidual::Create(c.depth_m, corner_board_m, noise.depth_sigma_m(c.depth_m)),
+                                       fit.loss(), joints[0].line, joints[1].line, &joints[0].angle_of_frame(k),
+                                       &joints[1].angle_of_frame(k), board);
+        ++depths;
+      }
+    }
+  }
+  return {pixels, depths};
+}
+
+/// The camera held (Intrinsics::fixed), or refined with or without k3; its degrees of freedom.
+int free_camera(const Options& options, ceres::Problem& problem, double* camera) {
+  if (options.intrinsics == Intrinsics::fixed) {
+    problem.SetParameterBlockConstant(camera);
+    return 0;
+  }
+  if (options.refine_k3) return 9;
+  problem.SetManifold(camera, new ceres::SubsetManifold(9, {8}));
+  return 8;
+}
+
+/// The pixels' and depths' whitened chi-square and their squared pixel misses at the solution,
+/// and a learned model's rows in the order their blocks were added: the pixel's two (their
+/// variance lateral_px^2 once whitened by their covariance's shape), the depth's (depth_m^2 +
+/// z^4 depth_per_m2^2).
+struct PixelTally {
+  double chi_square = 0.0;
+  double squares_px = 0.0;
+};
+
+PixelTally pixel_tally(const Input& input, const NoiseModel& noise, const Result& result, const WorldCorners& world,
+                       const std::vector<JointAngles>& angles, const Eigen::VectorXd& leverages, bool learning,
+                       std::vector<ComponentRow>& rows) {
+  PixelTally tally;
+  Eigen::Index row = 0;
+  for (std::size_t k = 0; k < input.frames.size(); ++k) {
+    for (const CornerMeasurement& c : input.frames[k].corners) {
+      const Eigen::Vector3d seen = result.model.camera_from_world(world.at({input.frames[k].station, c.row, c.col}),
+                                                                  angles[k].pan_rad, angles[k].tilt_rad);
+      const Eigen::Vector2d miss_px = result.model.camera.project(seen) - c.pixel;
+      tally.squares_px += miss_px.squaredNorm();
+      const Eigen::Vector2d whitened = pixel_whitening(c, noise) * miss_px;
+      tally.chi_square += whitened.squaredNorm();
+      if (learning) {
+        for (int axis = 0; axis < 2; ++axis) {
+          const double squared_px2 = std::pow(whitened[axis] * noise.learned.lateral_px, 2);
+          rows.push_back({{1.0, 0.0, 0.0, 0.0}, squared_px2, leverages[row++]});
+        }
+      }
+      if (!std::isfinite(c.depth_m)) continue;
+      const double miss_m = seen.z() - c.depth_m;
+      tally.chi_square += std::pow(miss_m / noise.depth_sigma_m(c.depth_m), 2);
+      if (learning) rows.push_back({{0.0, 0.0, 1.0, std::pow(c.depth_m, 4)}, miss_m * miss_m, leverages[row++]});
+    }
+  }
+  return tally;
+}
+
+}  // namespace
+
+BundleFit calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Options& options, const RigidFit& rigid,
+                           const NoiseModel& noise, const BundleFit* warm) {
+  require_pixels(input);
+  FitProblem fit_problem(options.robust_scale_sigma);
+  ceres::Problem& problem = fit_problem.problem();
+
+  // 1. The starts.
+  const std::array<JointView, 2> views = joint_views(input, sweeps);
+  BundleUnknowns x{{JointFit{views[0], rigid.moves[0]}, JointFit{views[1], rigid.moves[1]}}, {}, {}};
+  start_unknowns(input, sweeps, rigid, warm, problem, x);
+  std::array<JointFit, 2>& joints = x.joints;
+
+  // 2. The residuals. Gauge: the rest frame's angles are zero by definition. The board's known
+  // squares fix the scale, so the camera can be refined with the rest.
+  const auto [pixels, depths] = add_residuals(input, noise, fit_problem, x);
+  hold_rest_angles(problem, joints);
+  const int camera_dof = free_camera(options, problem, x.camera.data());
+
+  // 3. The solution, and its covariance with the angles eliminated.
+  int iterations = 0;
+  try {
+    iterations = solve(problem, SolveSettings::corner_fit(options), "bundle fit");
+  } catch (const Error& e) {
+    if (camera_dof > 0) throw;
+    // Intrinsics that do not fit the images keep the pixel fit crawling (a 5 % wrong fx: 100
+    // iterations for 5 % of the cost); the rigid fit it started from converged, and says so.
+    Result fallback = rigid.result;
+    fallback.warnings.push_back(std::string(e.what()) +
+                                "; with the camera held, intrinsics that do not fit the images (rig.yaml's, "
+                                "--camera-file's) keep it from converging, so this is the rigid fit's result (3D "
+                                "corners): try --intrinsics refine");
+    BundleFit fit;
+    fit.result = fallback;
+    return fit;
+  }
+  std::array<Eigen::Index, 2> first_angle{0, 0};
+  const std::vector<double*> free_angles = free_angles_of(joints, first_angle);
+  std::vector<double*> kept{joints[0].line, joints[1].line};
+  for (auto& [station, board] : x.boards) kept.push_back(board.data());
+  if (camera_dof > 0) kept.push_back(x.camera.data());
+  const FitCovariance covariance(problem, free_angles, kept);
+
+  // 4. The model, its pixel and 3D residuals.
+  const std::array<Line, 2> lines = oriented_lines(joints);
+  BundleFit fit;
+  Result& result = fit.result;
+  result.method = Method::bundle;
+  result.noise = noise.kind;
+  result.iterations = rigid.result.iterations + iterations;
+  result.model = model_from(input, lines[0], lines[1], input.rig.pan_servo, input.rig.tilt_servo);
+  PinholeCamera& solved = result.model.camera;
+  solved.fx = x.camera[0];
+  solved.fy = x.camera[1];
+  solved.cx = x.camera[2];
+  solved.cy = x.camera[3];
+  std::copy(x.camera.begin() + 4, x.camera.end(), solved.distortion.begin());
+  const WorldCorners world = board_corners(input, x.boards);
+  const bool learning = noise.kind == NoiseModel::Kind::learned && options.learn_noise;
+  const Eigen::VectorXd leverages = learning ? covariance.row_leverages() : Eigen::VectorXd();
+  const std::vector<JointAngles> angles = frame_angles(input, joints);
+  const PixelTally pixel = pixel_tally(input, noise, result, world, angles, leverages, learning, fit.component_rows);
+  FitTally tally;
+  tally.chi_square = pixel.chi_square;
+  tally.rows = 2 * pixels + depths;
+  tally.parameters = 8 + 6 * int(x.boards.size()) + camera_dof + int(free_angles.size());
+  tally.what = depths > 0 ? "corners' pixels and depths" : "corners' pixels";
+  tally.noise = "the detector's noise (--pixel-sigma)";
+  tally.advice = camera_dof == 0 ? "the camera's intrinsics may not fit these images: try --intrinsics refine"
+                                 : "the board's size, the detection or the noise model may be wrong";
+  const double factor = summarise_fit(input, angles, result.model, world, options, tally, result);
+  result.rms_residual_px = std::sqrt(pixel.squares_px / pixels);
+  line_uncertainty(covariance, joints[0].line, factor, false, {}, result.pan);
+  line_uncertainty(covariance, joints[1].line, factor, false, {}, result.tilt);
+
+  // 5. The servo maps from the angles, as the rigid fit's; the camera's sigmas.
+  const AngleCovariance angle_covariance = covariance.angle_covariance();
+  for (std::size_t j = 0; j < 2; ++j) {
+    fit_joint_map(input, joints[j].view, joints[j].moves, j, angle_covariance, first_angle[j], factor, options, true,
+                  result);
+  }
+  if (camera_dof > 0) {
+    const Eigen::VectorXd sigma = (covariance.kept_block(x.camera.data()).diagonal() * factor).cwiseSqrt();
+    result.camera = CameraUncertainty{sigma[0], sigma[1], sigma[2], sigma[3], {sigma[4], sigma[5], sigma[6], sigma[7], sigma[8]}};
+  }
+  for (std::size_t j = 0; j < 2; ++j) {
+    fit.moves[j] = joints[j].moves;
+    std::copy(joints[j].line, joints[j].line + 6, fit.lines[j].begin());
+  }
+  fit.boards = x.boards;
+  fit.camera = x.camera;
+  return fit;
+}
+
+}  // namespace pantilt::calib::detail

@@ -1,0 +1,103 @@
+// Noise learning (noise_learning.hpp).
+#include "noise_learning.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "bundle_fit.hpp"
+
+namespace pantilt::calib::detail {
+
+std::optional<NoiseEstimate> pnp_pixel_noise(const Input& input) {
+  double squares = 0.0;
+  int dof = 0;
+  for (const Frame& f : input.frames) {
+    int corners = 0;
+    double frame_squares = 0.0;
+    for (const CornerMeasurement& c : f.corners) {
+      if (c.covariance_m2.isZero() || !c.pixel.allFinite()) continue;
+      frame_squares += (input.rig.camera.project(c.camera_m) - c.pixel).squaredNorm();
+      ++corners;
+    }
+    if (corners <= 3) continue;
+    squares += frame_squares;
+    dof += 2 * corners - 6;
+  }
+  if (dof == 0) return std::nullopt;
+  NoiseEstimate estimate;
+  estimate.components = {std::sqrt(squares / dof), 0.0, 0.0, 0.0};
+  estimate.sigma = {estimate.components.lateral_px / std::sqrt(2.0 * dof), 0.0, 0.0, 0.0};
+  estimate.fits = 1;
+  return estimate;
+}
+
+RigidFit rigid_with_learned_noise(const Input& input, const SweepSplit& sweeps, const Options& options,
+                                  const RigidStart& start, Input& learned, std::optional<NoiseEstimate>& estimate) {
+  learned = input;
+  RigidFit fit = calibrate_rigid(learned, sweeps, options, start);
+  if (input.noise.kind != NoiseModel::Kind::learned || !options.learn_noise) return fit;
+  if (fit.component_rows.empty()) {
+    // PnP corners: their covariances' scale is the detector's pixel noise, which is what the
+    // poses' reprojection residuals show.
+    estimate = pnp_pixel_noise(input);
+    if (estimate) {
+      learned.noise.learned.lateral_px = estimate->components.lateral_px;
+      fit.result.learned_noise = estimate;
+    }
+    return fit;
+  }
+  // Every component starts above zero, so that the estimate may move each one.
+  NoiseComponents first = input.noise.learned;
+  first.lateral_px = std::max(first.lateral_px, 0.01);
+  first.lateral_m = std::max(first.lateral_m, 1e-5);
+  first.depth_m = std::max(first.depth_m, 1e-5);
+  first.depth_per_m2 = std::max(first.depth_per_m2, 1e-5);
+  Variances current = variances_of(first);
+  // No part below a hundredth of where it started: no sensor is that exact, and noise-free
+  // input (tests) would otherwise weigh by zero sigmas.
+  Variances floor = current;
+  for (double& v : floor) v *= 1e-4;
+  estimate = learn_components(fit, current, floor, [&](const NoiseComponents& components, RigidFit& last) {
+    learned.noise.learned = components;
+    RigidStart again = start;
+    again.warm = &last;
+    last = calibrate_rigid(learned, sweeps, options, again);
+    return true;
+  });
+  learned.noise.learned = estimate->components;
+  fit.result.learned_noise = estimate;
+  return fit;
+}
+
+Result bundle_with_learned_noise(const Input& input, const SweepSplit& sweeps, const Options& options, const RigidFit& rigid) {
+  NoiseModel noise = input.noise;
+  const bool learning = noise.kind == NoiseModel::Kind::learned && options.learn_noise;
+  // The pixels start from the detector's noise as given (--pixel-sigma): the 3D corners'
+  // lateral part may be at its floor (noise-free 3D corners), and a start far below the
+  // pixels' scatter would make the robust loss take every corner for an outlier.
+  if (learning) noise.learned.lateral_px = input.noise.pixel_sigma_px;
+  BundleFit fit = calibrate_bundle(input, sweeps, options, rigid, noise);
+  if (!learning || fit.component_rows.empty()) {
+    fit.result.learned_noise = rigid.result.learned_noise;
+    return fit.result;
+  }
+  noise.learned.lateral_m = 0.0;
+  Variances current = variances_of(noise.learned);
+  // Floors as the 3D fit's, a hundredth of each sigma it learned.
+  Variances floor = current;
+  for (double& v : floor) v *= 1e-4;
+  // Without depths (RGB only) the depth components are none of this fit's.
+  if (std::none_of(fit.component_rows.begin(), fit.component_rows.end(), [](const ComponentRow& r) { return r.q[2] > 0.0; })) {
+    current[2] = current[3] = floor[2] = floor[3] = 0.0;
+  }
+  fit.result.learned_noise = learn_components(fit, current, floor, [&](const NoiseComponents& components, BundleFit& last) {
+    noise.learned = components;
+    BundleFit refit = calibrate_bundle(input, sweeps, options, rigid, noise, &last);
+    if (refit.component_rows.empty()) return false;  // it fell back to the rigid fit: keep the last
+    last = std::move(refit);
+    return true;
+  });
+  return fit.result;
+}
+
+}  // namespace pantilt::calib::detail
