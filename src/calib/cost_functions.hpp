@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <cmath>
 
+#include "pantilt/core/detail/geometry.hpp"
 
 namespace pantilt::calib::detail {
 
@@ -65,16 +66,14 @@ class RigidCornerResidual : public ceres::SizedCostFunction<3, 6, 6, 1, 1, 3> {
   }
 
  private:
-  /// x turned by angle about the line (origin, direction) = line[0..2], line[3..5], and its
-  /// derivatives, computed only when asked for (residual-only evaluations skip them).
+  /// x turned by angle about the line (origin, direction) = line[0..2], line[3..5] (the
+  /// geometry kernel's turn, core/detail/geometry.hpp), and its derivatives, computed only
+  /// when asked for (residual-only evaluations skip them).
   struct Turn {
     Turn(const double* line, double angle_rad, const Eigen::Vector3d& x)
         : origin(line), direction(line + 3), c(std::cos(angle_rad)), s(std::sin(angle_rad)), u(x - origin) {
-      const Eigen::Vector3d n = direction;
-      Eigen::Matrix3d n_cross;
-      n_cross << 0, -n.z(), n.y(), n.z(), 0, -n.x(), -n.y(), n.x(), 0;
-      rotation = c * Eigen::Matrix3d::Identity() + s * n_cross + (1 - c) * n * n.transpose();
-      offset = rotation * u;
+      rotation = pantilt::detail::rotation_matrix(direction, c, s);
+      offset = pantilt::detail::turn_vector(direction, u, c, s);
       turned = origin + offset;
     }
     Eigen::Matrix3d d_origin() const { return Eigen::Matrix3d::Identity() - rotation; }

@@ -8,32 +8,23 @@
 
 #include <Eigen/Core>
 
+#include "pantilt/core/detail/geometry.hpp"
+
 namespace pantilt::calib::detail {
 
-/// y turned by `angle` about the line (origin, unit direction): Rodrigues on the vector.
-template <typename T>
-Eigen::Matrix<T, 3, 1> turn(const T* line, const T& angle, const Eigen::Matrix<T, 3, 1>& y) {
-  using std::cos;
-  using std::sin;
-  const Eigen::Map<const Eigen::Matrix<T, 3, 1>> o(line);
-  const Eigen::Map<const Eigen::Matrix<T, 3, 1>> n(line + 3);
-  const Eigen::Matrix<T, 3, 1> u = y - o;
-  const T c = cos(angle);
-  const T s = sin(angle);
-  return o + c * u + s * n.cross(u) + ((T(1) - c) * n.dot(u)) * n;
-}
-
 /// Board corner X_b in a frame's camera: X = R(w) X_b + t at rest, then x = A_tilt(-tilt)
-/// A_pan(-pan) X (see PixelResidual).
+/// A_pan(-pan) X (see PixelResidual), through the geometry kernel (core/detail/geometry.hpp).
 template <typename T>
 Eigen::Matrix<T, 3, 1> corner_in_camera(const Eigen::Vector3d& corner_board_m, const T* pan_line, const T* tilt_line,
                                         const T* pan, const T* tilt, const T* board_pose) {
+  using Vector3 = Eigen::Matrix<T, 3, 1>;
   const T corner[3] = {T(corner_board_m.x()), T(corner_board_m.y()), T(corner_board_m.z())};
   T world[3];
   ceres::AngleAxisRotatePoint(board_pose, corner, world);
-  Eigen::Matrix<T, 3, 1> x(world[0] + board_pose[3], world[1] + board_pose[4], world[2] + board_pose[5]);
-  x = turn(pan_line, -pan[0], x);
-  return turn(tilt_line, -tilt[0], x);
+  const Vector3 x(world[0] + board_pose[3], world[1] + board_pose[4], world[2] + board_pose[5]);
+  return pantilt::detail::camera_from_world(Eigen::Map<const Vector3>(pan_line), Eigen::Map<const Vector3>(pan_line + 3),
+                                            Eigen::Map<const Vector3>(tilt_line), Eigen::Map<const Vector3>(tilt_line + 3),
+                                            pan[0], tilt[0], x);
 }
 
 /// Board corner X_b (board frame, from its geometry) to its pixel at a frame's angles:
@@ -43,7 +34,7 @@ Eigen::Matrix<T, 3, 1> corner_in_camera(const Eigen::Vector3d& corner_board_m, c
 ///                                                      W^T W = C^-1; sigma^-1 I for one sigma)
 /// Lines as (origin, unit direction) on ceres::LineManifold<3>, A(a) y = o + R(n, a)(y - o);
 /// board pose (w, t): angle-axis and translation (m); intrinsics (fx, fy, cx, cy, k1, k2, p1,
-/// p2, k3), OpenCV's model as core/pinhole_camera.hpp writes it; angles in rad.
+/// p2, k3), OpenCV's model as the geometry kernel writes it; angles in rad.
 ///
 /// Automatic differentiation: 6 + 6 + 1 + 1 + 6 + 9 parameters. The rigid fit's analytic
 /// Jacobian paid because that fit ran on every calibration; this one is to be made analytic
@@ -56,23 +47,10 @@ struct PixelResidual {
   bool operator()(const T* const pan_line, const T* const tilt_line, const T* const pan, const T* const tilt,
                   const T* const board_pose, const T* const intrinsics, T* residual) const {
     const Eigen::Matrix<T, 3, 1> x = corner_in_camera(corner_board_m_, pan_line, tilt_line, pan, tilt, board_pose);
-    const T& fx = intrinsics[0];
-    const T& fy = intrinsics[1];
-    const T& cx = intrinsics[2];
-    const T& cy = intrinsics[3];
-    const T& k1 = intrinsics[4];
-    const T& k2 = intrinsics[5];
-    const T& p1 = intrinsics[6];
-    const T& p2 = intrinsics[7];
-    const T& k3 = intrinsics[8];
-    const T xn = x.x() / x.z();
-    const T yn = x.y() / x.z();
-    const T r2 = xn * xn + yn * yn;
-    const T radial = T(1) + r2 * (k1 + r2 * (k2 + r2 * k3));
-    const T xd = xn * radial + T(2) * p1 * xn * yn + p2 * (r2 + T(2) * xn * xn);
-    const T yd = yn * radial + p1 * (r2 + T(2) * yn * yn) + T(2) * p2 * xn * yn;
-    const T du = fx * xd + cx - T(pixel_.x());
-    const T dv = fy * yd + cy - T(pixel_.y());
+    const Eigen::Matrix<T, 2, 1> projected =
+        pantilt::detail::project(intrinsics[0], intrinsics[1], intrinsics[2], intrinsics[3], intrinsics + 4, x);
+    const T du = projected.x() - T(pixel_.x());
+    const T dv = projected.y() - T(pixel_.y());
     residual[0] = T(whitening_(0, 0)) * du + T(whitening_(0, 1)) * dv;
     residual[1] = T(whitening_(1, 0)) * du + T(whitening_(1, 1)) * dv;
     return true;

@@ -265,10 +265,7 @@ StationTurn station_turn(const Scenario& s, const SweepRange& pan_range, const S
 Eigen::Isometry3d board_turned(const Scenario& s, const StationTurn& by) {
   Eigen::Isometry3d board = s.world_T_board;
   for (const auto& [axis, angle] : {std::pair{&s.truth.tilt_axis, by.tilt_rad}, std::pair{&s.truth.pan_axis, by.pan_rad}}) {
-    Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
-    turn.linear() = Eigen::AngleAxisd(angle, axis->direction()).toRotationMatrix();
-    turn.translation() = axis->point() - turn.linear() * axis->point();
-    board = turn * board;
+    board = axis->isometry(angle) * board;
   }
   return board;
 }
@@ -298,9 +295,9 @@ Eigen::Isometry3d board_placed(const Scenario& s, std::size_t index) {
   const BoardPlacement& placement = s.placements.at(index);
   const Checkerboard& b = s.board;
   const Eigen::Vector3d centre = s.world_T_board * (0.5 * (b.corner_m(0, 0) + b.corner_m(b.rows - 1, b.cols - 1)));
-  Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
-  turn.linear() = Eigen::AngleAxisd(deg_to_rad(placement.turn_deg), s.world_T_board.linear().col(1)).toRotationMatrix();
-  turn.translation() = placement.distance_factor * centre - turn.linear() * centre;
+  // Turned about its own vertical through its centre, then moved along the line to its centre.
+  Eigen::Isometry3d turn = RotationAxis(s.world_T_board.linear().col(1), centre).isometry(deg_to_rad(placement.turn_deg));
+  turn.pretranslate((placement.distance_factor - 1.0) * centre);
   return turn * s.world_T_board;
 }
 

@@ -46,11 +46,7 @@ inline std::string where_of(const sim::Scenario& s, Method method) {
 /// station 1 (noise-free corners and pixels).
 inline void add_station(const sim::Scenario& s, double station_deg, double half_deg, Input& input) {
   sim::Scenario moved = s;
-  const RotationAxis& pan = s.truth.pan_axis;
-  Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
-  turn.linear() = Eigen::AngleAxisd(deg_to_rad(station_deg), pan.direction()).toRotationMatrix();
-  turn.translation() = pan.point() - turn.linear() * pan.point();
-  moved.world_T_board = turn * s.world_T_board;
+  moved.world_T_board = s.truth.pan_axis.isometry(deg_to_rad(station_deg)) * s.world_T_board;
   std::vector<sim::FrameObservation> frames;
   const ServoMap& pan_map = s.truth.pan_servo;
   const ServoMap& tilt_map = s.truth.tilt_servo;

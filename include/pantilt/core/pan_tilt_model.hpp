@@ -3,13 +3,14 @@
 /// servo maps and the camera. Forward kinematics per the paper's Eq. 9, tilt then pan:
 ///   p_world = T_pan R_pan(pan) T_pan^-1 T_tilt R_tilt(tilt) T_tilt^-1 p_camera,
 /// because the tilt servo rides on the pan arm. At pan = tilt = 0 the camera frame is the
-/// world frame.
+/// world frame. The chain itself is the geometry kernel's (core/detail/geometry.hpp).
 #pragma once
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <utility>
 
+#include "pantilt/core/detail/geometry.hpp"
 #include "pantilt/core/pinhole_camera.hpp"
 #include "pantilt/core/rotation_axis.hpp"
 #include "pantilt/core/servo_map.hpp"
@@ -38,11 +39,13 @@ struct PanTiltModel {
   }
 
   Vector3 world_from_camera(const Vector3& p_camera, double pan_rad, double tilt_rad) const {
-    return pan_axis.rotate(tilt_axis.rotate(p_camera, tilt_rad), pan_rad);
+    return detail::world_from_camera(pan_axis.point(), pan_axis.direction(), tilt_axis.point(), tilt_axis.direction(),
+                                     pan_rad, tilt_rad, p_camera);
   }
 
   Vector3 camera_from_world(const Vector3& p_world, double pan_rad, double tilt_rad) const {
-    return tilt_axis.rotate(pan_axis.rotate(p_world, -pan_rad), -tilt_rad);
+    return detail::camera_from_world(pan_axis.point(), pan_axis.direction(), tilt_axis.point(), tilt_axis.direction(),
+                                     pan_rad, tilt_rad, p_world);
   }
 
   /// The joint angles the servo maps give for commanded pulses.

@@ -1,9 +1,7 @@
 /// @file pinhole_camera.hpp
-/// OpenCV's pinhole camera with its 5-coefficient distortion (k1, k2, p1, p2, k3):
-///   x' = X/Z, y' = Y/Z, r^2 = x'^2 + y'^2,
-///   x'' = x' (1 + k1 r^2 + k2 r^4 + k3 r^6) + 2 p1 x'y' + p2 (r^2 + 2 x'^2),
-///   y'' = y' (1 + k1 r^2 + k2 r^4 + k3 r^6) + p1 (r^2 + 2 y'^2) + 2 p2 x'y',
-///   u = fx x'' + cx, v = fy y'' + cy.
+/// OpenCV's pinhole camera with its 5-coefficient distortion (k1, k2, p1, p2, k3), the model
+/// written once in the geometry kernel (core/detail/geometry.hpp, which the bundle fit's cost
+/// functions share): x' = X/Z, y' = Y/Z, x'' = distort(x', y'), u = fx x'' + cx, v = fy y'' + cy.
 /// Camera frame as OpenCV's: x right, y down, z forward; pixel centres at integer coordinates.
 /// Unprojection inverts the distortion by Newton's method on the 2x2 map (to ~1e-14).
 #pragma once
@@ -14,6 +12,8 @@
 #include <cmath>
 #include <sstream>
 #include <string>
+
+#include "pantilt/core/detail/geometry.hpp"
 
 namespace pantilt {
 
@@ -32,20 +32,12 @@ struct PinholeCamera {
 
   /// Normalised undistorted coordinates (x', y') -> distorted (x'', y'').
   Vector2 distort(const Vector2& undistorted) const {
-    const double x = undistorted.x();
-    const double y = undistorted.y();
-    const auto& [k1, k2, p1, p2, k3] = distortion;
-    const double r2 = x * x + y * y;
-    const double radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
-    return Vector2(x * radial + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x),
-                   y * radial + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y);
+    return detail::distort(distortion.data(), undistorted.x(), undistorted.y());
   }
 
   /// A point in the camera frame -> its pixel. Z must be positive for the result to mean much.
   Vector2 project(const Vector3& point_camera) const {
-    const Vector2 distorted = distort(Vector2(point_camera.x() / point_camera.z(),
-                                              point_camera.y() / point_camera.z()));
-    return Vector2(fx * distorted.x() + cx, fy * distorted.y() + cy);
+    return detail::project(fx, fy, cx, cy, distortion.data(), point_camera);
   }
 
   /// A pixel -> normalised undistorted coordinates (x', y'), so the ray is (x', y', 1).

@@ -4,8 +4,8 @@
 /// turn by an angle, and the derivative of a turned point with respect to the angle.
 ///
 /// Invariant: |direction| = 1 and point . direction = 0 (the canonical point).
-/// Plain doubles: the calibration's cost functions have analytic Jacobians and pass no
-/// ceres::Jet through the kinematics (docs/architecture.md).
+/// Plain doubles; the turn itself is the geometry kernel's (core/detail/geometry.hpp), which the
+/// calibration's cost functions share with ceres::Jet.
 #pragma once
 
 #include <Eigen/Core>
@@ -13,6 +13,7 @@
 #include <cmath>
 #include <limits>
 
+#include "pantilt/core/detail/geometry.hpp"
 #include "pantilt/core/error.hpp"
 
 namespace pantilt {
@@ -55,12 +56,7 @@ class RotationAxis {
 
   /// Rodrigues' formula, R = c I + s [n]x + (1 - c) n n^T, for a turn whose cosine and sine
   /// are given (c^2 + s^2 = 1): lets a solver that tracks them skip the trigonometry.
-  Matrix3 rotation_from_cos_sin(double c, double s) const {
-    const Vector3& n = direction_;
-    Matrix3 n_cross;
-    n_cross << 0.0, -n.z(), n.y(), n.z(), 0.0, -n.x(), -n.y(), n.x(), 0.0;
-    return Matrix3::Identity() * c + n_cross * s + (n * n.transpose()) * (1.0 - c);
-  }
+  Matrix3 rotation_from_cos_sin(double c, double s) const { return detail::rotation_matrix(direction_, c, s); }
 
   /// The rigid transform T R(angle) T^-1 of the paper's Eq. 9: turns points about the line.
   Isometry3 isometry(double angle_rad) const {
@@ -73,14 +69,11 @@ class RotationAxis {
 
   /// v turned about the direction (a free vector: the line's position does not matter) by the
   /// turn whose cosine and sine are given: c v + s (n x v) + (1 - c)(n . v) n.
-  Vector3 turn_vector(const Vector3& v, double c, double s) const {
-    const Vector3& n = direction_;
-    return c * v + s * n.cross(v) + ((1.0 - c) * n.dot(v)) * n;
-  }
+  Vector3 turn_vector(const Vector3& v, double c, double s) const { return detail::turn_vector(direction_, v, c, s); }
 
   /// x turned by angle_rad about the line (Rodrigues on the vector: cheaper than the matrix).
   Vector3 rotate(const Vector3& x, double angle_rad) const {
-    return point_ + turn_vector(x - point_, std::cos(angle_rad), std::sin(angle_rad));
+    return detail::turn_about_line(point_, direction_, angle_rad, x);
   }
 
   /// d/d(angle) of rotate(x, angle), given the already turned point y = rotate(x, angle):
