@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pantilt/core/detail/robust.hpp"
 #include "whitening.hpp"
 
 namespace pantilt::calib::detail {
@@ -48,15 +49,14 @@ ComponentEstimate estimate_components(const std::vector<ComponentRow>& rows, con
                                       const Variances& floor) {
   Variances theta = start;
   // The start brought to the rows' scale first (the median of a chi-square of one degree of
-  // freedom is 0.4549), so that the trimming below keeps the rows a scale off would not.
+  // freedom is kMedianChiSquare1, 0.4549), so that the trimming below keeps the rows a scale off would not.
   std::vector<double> ratios;
   for (const ComponentRow& row : rows) {
     const double v = variance(row, theta);
     if (v > 0.0) ratios.push_back(row.squared / v);
   }
   if (ratios.empty()) return {theta, {}};
-  std::nth_element(ratios.begin(), ratios.begin() + long(ratios.size() / 2), ratios.end());
-  const double start_scale = std::max(ratios[ratios.size() / 2] / 0.4549, 1e-12);
+  const double start_scale = std::max(pantilt::detail::median(ratios) / pantilt::detail::kMedianChiSquare1, 1e-12);
   for (std::size_t k = 0; k < theta.size(); ++k) theta[k] = std::max(theta[k] * start_scale, floor[k]);
   // Helmert's equations, iterated: sum_l N_kl theta_l = u_k with N_kl = sum_r (1 - h_r) q_rk
   // q_rl / v_r^2 and u_k = sum_r q_rk e_r^2 / v_r^2 at the current variances v_r (at their

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <optional>
 
+#include "pantilt/core/detail/robust.hpp"
 #include "pantilt/core/units.hpp"
 
 namespace pantilt::calib::detail {
@@ -162,8 +163,8 @@ double robust_scatter(const MapChoice& choice, const Eigen::VectorXd& angle_vari
     misses.push_back(std::abs(choice.solution.residuals[Eigen::Index(i)]));
     variance += angle_variances[first_angle + choice.angle_row[i]];
   }
-  std::nth_element(misses.begin(), misses.begin() + long(misses.size() / 2), misses.end());
-  return std::max({misses[misses.size() / 2] / 0.6745, std::sqrt(variance / double(misses.size())), 1e-12});
+  return std::max({pantilt::detail::median(misses) / pantilt::detail::kMedianAbsNormal,
+                   std::sqrt(variance / double(misses.size())), 1e-12});
 }
 
 /// A move against a map it is not among: its residual (angle less the map's), and the spread

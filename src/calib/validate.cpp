@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "internal.hpp"
+#include "pantilt/core/detail/robust.hpp"
 #include "pantilt/core/error.hpp"
 #include "pantilt/core/units.hpp"
 
@@ -44,10 +45,7 @@ BoardAxes board_axes(const Frame& frame) {
       spacing.push_back((below->second - p).norm());
     }
   }
-  if (!spacing.empty()) {
-    std::nth_element(spacing.begin(), spacing.begin() + long(spacing.size() / 2), spacing.end());
-    axes.median_spacing_m = spacing[spacing.size() / 2];
-  }
+  if (!spacing.empty()) axes.median_spacing_m = pantilt::detail::median(spacing);
   return axes;
 }
 

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <opencv2/calib3d.hpp>
 
+#include "pantilt/core/detail/robust.hpp"
+
 namespace pantilt::vision {
 
 namespace {
@@ -64,10 +66,9 @@ std::optional<Eigen::Vector3d> corner_from_depth(const cv::Mat& depth, double de
       residuals.push_back(std::abs(s.inverse_z - ((*plane)[0] + (*plane)[1] * s.xy.x() + (*plane)[2] * s.xy.y())));
     }
     std::vector<double> sorted = residuals;
-    std::nth_element(sorted.begin(), sorted.begin() + long(sorted.size() / 2), sorted.end());
     const double z = 1.0 / (*plane)[0];
     const double floor = depth_scale_m / (z * z);
-    const double scale = std::max(1.4826 * sorted[sorted.size() / 2], floor);
+    const double scale = std::max(pantilt::detail::median(sorted) / pantilt::detail::kMedianAbsNormal, floor);
     int kept = 0;
     for (std::size_t i = 0; i < samples.size(); ++i) kept += (keep[i] = residuals[i] <= 3 * scale);
     if (double(kept) < options.min_valid_fraction * window) return std::nullopt;
