@@ -59,7 +59,9 @@ add_library(pantilt_io
   src/io/atomic_file.cpp
   src/io/calibration_file.cpp
   src/io/camera_file.cpp
+  src/io/csv_reader.cpp
   src/io/dataset.cpp
+  src/io/image_info.cpp
   src/io/truth_file.cpp
   src/io/urdf.cpp
   src/io/yaml_reader.cpp)
@@ -68,7 +70,7 @@ set_target_properties(pantilt_io PROPERTIES EXPORT_NAME io OUTPUT_NAME pantilt_i
 target_link_libraries(pantilt_io PUBLIC pantilt_core PRIVATE yaml-cpp)
 
 # --- pantilt::sim: synthetic rigs with known truth and their observations, Eigen only -------
-add_library(pantilt_sim src/sim/scenario.cpp)
+add_library(pantilt_sim src/sim/presets.cpp src/sim/stations.cpp src/sim/servo.cpp src/sim/observe.cpp)
 add_library(pantilt::sim ALIAS pantilt_sim)
 set_target_properties(pantilt_sim PROPERTIES EXPORT_NAME sim OUTPUT_NAME pantilt_sim)
 target_link_libraries(pantilt_sim PUBLIC pantilt_core)
@@ -90,7 +92,7 @@ target_link_libraries(pantilt_render PUBLIC pantilt_sim pantilt_io pantilt_visio
 # --- pantilt::calib: the axis and servo calibration, Ceres -----------------------------------
 find_package(Ceres 2.1 REQUIRED)
 add_library(pantilt_calib
-  src/calib/calibrate.cpp src/calib/bundle_fit.cpp src/calib/covariance.cpp src/calib/fit_problem.cpp
+  src/calib/calibrate.cpp src/calib/bundle_fit.cpp src/calib/covariance.cpp src/calib/diagnostics.cpp src/calib/fit_problem.cpp
   src/calib/fit_statistics.cpp src/calib/joint.cpp src/calib/linear.cpp src/calib/moves.cpp src/calib/noise_components.cpp
   src/calib/noise_learning.cpp src/calib/pixel_residual.cpp src/calib/rigid_fit.cpp src/calib/servo_map_fit.cpp
   src/calib/validate.cpp src/calib/whitening.cpp)
@@ -100,7 +102,7 @@ target_link_libraries(pantilt_calib PUBLIC pantilt_core PRIVATE Ceres::ceres)
 
 # --- pantilt::pipeline: a dataset (or a simulated sweep) to the calibrator's input and on to a
 # calibration, the one way pt_calibrate, pt_eval and the live session go -----------------------
-add_library(pantilt_pipeline src/pipeline/calibration_input.cpp src/pipeline/calibrate_dataset.cpp)
+add_library(pantilt_pipeline src/pipeline/calibration_input.cpp src/pipeline/calibrate_dataset.cpp src/pipeline/diagnostics.cpp)
 add_library(pantilt::pipeline ALIAS pantilt_pipeline)
 set_target_properties(pantilt_pipeline PROPERTIES EXPORT_NAME pipeline OUTPUT_NAME pantilt_pipeline)
 target_link_libraries(pantilt_pipeline PUBLIC pantilt_calib pantilt_io pantilt_sim pantilt_vision PRIVATE pantilt_render)

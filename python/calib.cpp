@@ -62,6 +62,7 @@ Done with_dataset(const std::filesystem::path& directory, const std::string& met
   choices.corners_only = corners_only;
   if (camera_file) choices.camera_file = camera_file->string();
   choices.threads = threads;
+  choices.interface = pipeline::Interface::python;
   pipeline::DatasetOptions options = pipeline::dataset_options(choices);
   auto reporter = std::make_shared<Progress>();
   if (!progress.is_none()) {
@@ -77,7 +78,8 @@ Done with_dataset(const std::filesystem::path& directory, const std::string& met
   }
   if (reporter->failure) std::rethrow_exception(reporter->failure);
   if constexpr (std::is_same_v<Done, pipeline::DatasetCalibration>) {
-    warnings.insert(warnings.end(), done->result.warnings.begin(), done->result.warnings.end());
+    const std::vector<std::string> phrased = pipeline::warnings(done->result, pipeline::Interface::python);
+    warnings.insert(warnings.end(), phrased.begin(), phrased.end());
   }
   const py::object warn = py::module_::import("warnings").attr("warn");
   for (const std::string& warning : warnings) warn(warning, py::handle(PyExc_RuntimeWarning));
@@ -171,7 +173,8 @@ void bind_calib(py::module_& m) {
       .def_property_readonly("frames_used", [](const pipeline::DatasetDetection& d) { return d.input.found.frames_used; })
       .def_property_readonly("source", [](const pipeline::DatasetDetection& d) { return d.input.source; },
                              "Where the corners came from, as pt_calibrate prints it.")
-      .def_property_readonly("camera_source", [](const pipeline::DatasetDetection& d) { return d.input.camera_source; });
+      .def_property_readonly("camera_source",
+                             [](const pipeline::DatasetDetection& d) { return std::string(io::to_string(d.input.camera_source)); });
 
   py::class_<pipeline::DatasetCalibration, pipeline::DatasetDetection>(
       m, "DatasetCalibration", "calibrate_dataset(): detect_dataset()'s detection and the calibration result.")

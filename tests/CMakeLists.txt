@@ -272,7 +272,7 @@ if(PANTILT_CLANGXX AND PANTILT_BUILD_SLOW_TESTS)
   # The file readers (tests/io/file_readers_fuzz.cpp), from seeds of each file kind (the first
   # byte picks the reader): 20,000 inputs a test run; docs/reliability.md has the longer run.
   set(reader_sources ${CMAKE_CURRENT_SOURCE_DIR}/io/file_readers_fuzz.cpp)
-  foreach(file atomic_file calibration_file camera_file dataset yaml_reader)
+  foreach(file atomic_file calibration_file camera_file csv_reader dataset image_info yaml_reader)
     list(APPEND reader_sources ${PROJECT_SOURCE_DIR}/src/io/${file}.cpp)
   endforeach()
   add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/file_readers_fuzzer

@@ -70,7 +70,9 @@ int run_calibrate(const CalibrateCommand& given, std::ostream& out, std::ostream
     }
     const pipeline::DatasetCalibration calibrated = pipeline::calibrate_dataset(command.dataset, options);
     const pipeline::DatasetInput& input = calibrated.input;
-    for (const std::string& warning : calibrated.result.warnings) err << "pt_calibrate: warning: " << warning << "\n";
+    for (const std::string& warning : pipeline::warnings(calibrated.result, pipeline::Interface::command_line)) {
+      err << "pt_calibrate: warning: " << warning << "\n";
+    }
     if (!input.from_images && !command.save_corners.empty()) throw InputError("--save-corners needs the images (not --corners-only)");
 
     const std::string text = input.source + "\n" + report::format_summary(calibrated.result, input.input);

@@ -208,13 +208,12 @@ BundleFit calibrate_bundle(const Input& input, const SweepSplit& sweeps, const O
     if (camera_dof > 0) throw;
     // Intrinsics that do not fit the images keep the pixel fit crawling (a 5 % wrong fx: 100
     // iterations for 5 % of the cost); the rigid fit it started from converged, and says so.
-    Result fallback = rigid.result;
-    fallback.warnings.push_back(std::string(e.what()) +
-                                "; with the camera held, intrinsics that do not fit the images (rig.yaml's, "
-                                "--camera-file's) keep it from converging, so this is the rigid fit's result (3D "
-                                "corners): try --intrinsics refine");
     BundleFit fit;
-    fit.result = fallback;
+    fit.result = rigid.result;
+    Diagnostic d;
+    d.code = Diagnostic::Code::held_camera_did_not_converge;
+    d.detail = e.what();
+    add_diagnostic(fit.result, d);
     return fit;
   }
   std::array<Eigen::Index, 2> first_angle{0, 0};
@@ -247,10 +246,8 @@ BundleFit calibrate_bundle(const Input& input, const SweepSplit& sweeps, const O
   tally.chi_square = pixel.chi_square;
   tally.rows = 2 * pixels + depths;
   tally.parameters = 8 + 6 * int(x.boards.size()) + camera_dof + int(free_angles.size());
-  tally.what = depths > 0 ? "corners' pixels and depths" : "corners' pixels";
-  tally.noise = "the detector's noise (--pixel-sigma)";
-  tally.advice = camera_dof == 0 ? "the camera's intrinsics may not fit these images: try --intrinsics refine"
-                                 : "the board's size, the detection or the noise model may be wrong";
+  tally.measured = depths > 0 ? Measured::pixels_and_depths : Measured::pixels;
+  tally.camera_held = camera_dof == 0;
   const double factor = summarise_fit(input, angles, result.model, world, options, tally, result);
   result.rms_residual_px = std::sqrt(pixel.squares_px / pixels);
   line_uncertainty(covariance, joints[0].line, factor, false, {}, result.pan);

@@ -102,18 +102,55 @@ const char* to_string(NoiseModel::Kind kind) {
   return "?";
 }
 
-std::string noise_name(const Input& input, const Result& result) {
-  // The pixel fit weighs pixels and depths, never the 3D corners' covariances.
-  if (result.method == Method::bundle) return to_string(result.noise);
-  for (const Frame& f : input.frames) {
-    for (const CornerMeasurement& c : f.corners) {
-      if (!c.covariance_m2.isZero()) return "own covariances";
-    }
+const char* to_string(NoiseWeighting weighting) {
+  switch (weighting) {
+    case NoiseWeighting::isotropic: return "isotropic";
+    case NoiseWeighting::rgbd: return "rgbd";
+    case NoiseWeighting::learned: return "learned";
+    case NoiseWeighting::own_covariances: return "own covariances";
   }
-  return to_string(result.noise);
+  return "?";
 }
 
+NoiseWeighting weighting_of(NoiseModel::Kind kind) {
+  switch (kind) {
+    case NoiseModel::Kind::isotropic: return NoiseWeighting::isotropic;
+    case NoiseModel::Kind::rgbd: return NoiseWeighting::rgbd;
+    case NoiseModel::Kind::learned: break;
+  }
+  return NoiseWeighting::learned;
+}
+
+NoiseWeighting noise_weighting(const Input& input, const Result& result) {
+  // The pixel fit weighs pixels and depths, never the 3D corners' covariances.
+  if (result.method == Method::bundle) return weighting_of(result.noise);
+  for (const Frame& f : input.frames) {
+    for (const CornerMeasurement& c : f.corners) {
+      if (!c.covariance_m2.isZero()) return NoiseWeighting::own_covariances;
+    }
+  }
+  return weighting_of(result.noise);
+}
+
+std::string noise_name(const Input& input, const Result& result) { return to_string(noise_weighting(input, result)); }
+
+namespace detail {
+
+void check_options(const Options& options) {
+  const auto refuse = [](const std::string& what) { throw InputError("calib::Options: " + what); };
+  if (!(options.robust_scale_sigma >= 0.0 && std::isfinite(options.robust_scale_sigma))) {
+    refuse("robust_scale_sigma must be 0 (no robust loss) or a positive number of sigmas");
+  }
+  if (!(options.outlier_threshold_sigma > 0.0 && std::isfinite(options.outlier_threshold_sigma))) {
+    refuse("outlier_threshold_sigma must be a positive number of sigmas");
+  }
+  if (options.max_iterations < 1) refuse("max_iterations must be at least 1");
+}
+
+}  // namespace detail
+
 Result calibrate(const Input& input, const Options& options) {
+  detail::check_options(options);
   const SweepSplit all = detail::split_and_validate(input);
   // The closed-form starts and the measured turn angles come from the rest frame's board
   // (station 0); the fits then take every station.

@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include "pantilt/core/detail/robust.hpp"
 #include "whitening.hpp"
@@ -89,19 +88,21 @@ double variance_factor(const Options& options, double chi_square, int residuals,
 
 namespace {
 
-void warn_of_misfit(Result& result, const char* what, const char* noise, const std::string& advice) {
-  char text[240];
+void diagnose_misfit(const FitTally& tally, Result& result) {
+  Diagnostic d;
+  d.measured = tally.measured;
+  d.camera_held = tally.camera_held;
   if (result.reduced_chi_square > kMisfit) {
-    std::snprintf(text, sizeof text, "the %s miss the calibrated model by %.1f times %s (RMS): ", what,
-                  std::sqrt(result.reduced_chi_square), noise);
-    result.warnings.push_back(text + advice);
+    d.code = Diagnostic::Code::misfit;
+    d.ratio = std::sqrt(result.reduced_chi_square);
   } else if (result.outlier_frames * 5 > result.frames_used) {
-    std::snprintf(text, sizeof text,
-                  "%d of %d frames have over a quarter of their %s far off the calibrated model (a systematic misfit, "
-                  "not noise): ",
-                  result.outlier_frames, result.frames_used, what);
-    result.warnings.push_back(text + advice);
+    d.code = Diagnostic::Code::misfit_frames;
+    d.count = result.outlier_frames;
+    d.of = result.frames_used;
+  } else {
+    return;
   }
+  add_diagnostic(result, d);
 }
 
 }  // namespace
@@ -114,7 +115,7 @@ double summarise_fit(const Input& input, const std::vector<JointAngles>& angles,
   const int rows = tally.chi_square ? tally.rows : 3 * result.corners_used;
   const double factor = variance_factor(options, chi_square, rows, tally.parameters);
   result.reduced_chi_square = reduced_chi_square(chi_square, rows, tally.parameters);
-  warn_of_misfit(result, tally.what.c_str(), tally.noise.c_str(), tally.advice);
+  diagnose_misfit(tally, result);
   return factor;
 }
 

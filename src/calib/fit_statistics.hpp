@@ -31,19 +31,18 @@ double reduced_chi_square(double chi_square, int residuals, int parameters);
 double variance_factor(const Options& options, double chi_square, int residuals, int parameters);
 
 /// What a fit's chi-square is over: its whitened residuals' chi-square (none: the 3D corners',
-/// residual_statistics's, three rows a corner), its rows and parameters; for the misfit
-/// warning, what was fitted ("3D corners"), what their noise model is called, and what to check.
+/// residual_statistics's, three rows a corner), its rows and parameters; for a misfit's
+/// diagnostic, what was fitted and whether the camera was held.
 struct FitTally {
   std::optional<double> chi_square;
   int rows = 0;
   int parameters = 0;
-  std::string what;
-  std::string noise;
-  std::string advice;
+  Measured measured = Measured::corners_3d;
+  bool camera_held = true;
 };
 
 /// The fit's summary at its solution, into `result`: residual_statistics, the reduced
-/// chi-square and a warning of a misfit (residuals far above their noise model, or many frames
+/// chi-square and a diagnostic of a misfit (residuals far above their noise model, or many frames
 /// whose corners are outliers against the residuals' own robust scale, which a noise model that
 /// is off by a factor does not fool). Returns the covariance's scale (variance_factor).
 double summarise_fit(const Input& input, const std::vector<JointAngles>& angles, const PanTiltModel& model,

@@ -11,6 +11,13 @@
 
 namespace pantilt::calib::detail {
 
+/// Adds a finding to the result: its data, and its description in Result::warnings.
+void add_diagnostic(Result& result, const Diagnostic& diagnostic);
+
+/// Throws InputError naming the option when an Options field cannot be used (checked once,
+/// before anything runs).
+void check_options(const Options& options);
+
 /// Splits the frames into sweeps (core/sweeps.hpp) and checks the input; throws InputError naming the frame and the problem.
 SweepSplit split_and_validate(const Input& input);
 

@@ -72,7 +72,7 @@ RigidFit rigid_with_learned_noise(const Input& input, const SweepSplit& sweeps, 
 Result bundle_with_learned_noise(const Input& input, const SweepSplit& sweeps, const Options& options, const RigidFit& rigid) {
   NoiseModel noise = input.noise;
   const bool learning = noise.kind == NoiseModel::Kind::learned && options.learn_noise;
-  // The pixels start from the detector's noise as given (--pixel-sigma): the 3D corners'
+  // The pixels start from the detector's noise as given (NoiseModel::pixel_sigma_px): the 3D corners'
   // lateral part may be at its floor (noise-free 3D corners), and a start far below the
   // pixels' scatter would make the robust loss take every corner for an outlier.
   if (learning) noise.learned.lateral_px = input.noise.pixel_sigma_px;

@@ -189,11 +189,7 @@ RigidFit calibrate_rigid(const Input& input, const SweepSplit& sweeps, const Opt
   for (double* block : servo_blocks) servo_parameters += problem.ParameterBlockSize(block);
   FitTally tally;
   tally.parameters = 8 + 3 * int(world.size()) + int(free_angles.size()) + servo_parameters;
-  tally.what = "3D corners";
-  tally.noise = "their noise model";
-  tally.advice =
-      "the camera's intrinsics (rig.yaml, --camera-file), the board's size or the noise model (--noise, "
-      "--pixel-sigma) may be wrong; with images, --method bundle --intrinsics refine fits the camera too";
+  tally.measured = Measured::corners_3d;
   const double factor = summarise_fit(input, angles, result.model, world, options, tally, result);
   line_uncertainty(covariance, joints[0].line, factor, frame_correlated, row_frame, result.pan);
   line_uncertainty(covariance, joints[1].line, factor, frame_correlated, row_frame, result.tilt);

@@ -7,7 +7,6 @@
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <optional>
 
 #include "pantilt/core/detail/robust.hpp"
@@ -226,25 +225,26 @@ std::optional<std::size_t> farthest_off_map(const Moves& all, const MapChoice& c
   return std::nullopt;
 }
 
-/// Tells the user of each move left out of a servo's map, and of a map the moves do not fit.
-void warn_of_moves_off_map(Result& result, const char* servo, const ServoFit& fit) {
-  char text[400];
+/// A diagnostic of each move left out of a servo's map, and of a map the moves do not fit.
+void diagnose_moves_off_map(Result& result, Servo servo, const ServoFit& fit) {
   for (const MoveOffMap& m : fit.off_map) {
-    std::snprintf(text, sizeof text,
-                  "frame %d: its %s pulse %.6g us disagrees with the turn its corners show, %.3g deg off the map the "
-                  "other %d moves give (%.0f times their scatter): left out of the %s servo's map (it still fits the "
-                  "axes); check frames.csv for a mistyped pulse, or whether the servo followed",
-                  m.frame, servo, m.pulse_us, rad_to_deg(std::abs(m.miss_rad)), fit.moves,
-                  std::abs(m.miss_rad) / m.scale_rad, servo);
-    result.warnings.emplace_back(text);
+    Diagnostic d;
+    d.code = Diagnostic::Code::move_off_map;
+    d.servo = servo;
+    d.frame = m.frame;
+    d.pulse_us = m.pulse_us;
+    d.miss_rad = m.miss_rad;
+    d.ratio = std::abs(m.miss_rad) / m.scale_rad;
+    d.count = fit.moves;
+    add_diagnostic(result, d);
   }
   if (fit.still_off_map) {
-    std::snprintf(text, sizeof text,
-                  "the %s servo's map still misses a move by over %.0f times the others' scatter after %zu were left "
-                  "out: the servo does not follow one map over these pulses (is it slipping, or were pulses recorded "
-                  "wrongly?)",
-                  servo, kOffMapScatters, fit.off_map.size());
-    result.warnings.emplace_back(text);
+    Diagnostic d;
+    d.code = Diagnostic::Code::map_still_off;
+    d.servo = servo;
+    d.ratio = kOffMapScatters;
+    d.count = int(fit.off_map.size());
+    add_diagnostic(result, d);
   }
 }
 
@@ -324,7 +324,7 @@ ServoFit fit_joint_map(const Input& input, const JointView& view, Moves& moves, 
   const ServoFit fit =
       fit_servo(moves, view.nominal->rest_us(), covariance, first_angle, variance_factor, options.servo_curves);
   result.servo_samples[servo] = fit.samples;
-  warn_of_moves_off_map(result, servo == 0 ? "pan" : "tilt", fit);
+  diagnose_moves_off_map(result, servo == 0 ? Servo::pan : Servo::tilt, fit);
   if (into_model) {
     ServoMap& map = servo == 0 ? result.model.pan_servo : result.model.tilt_servo;
     JointUncertainty& uncertainty = servo == 0 ? result.pan : result.tilt;

@@ -164,8 +164,9 @@ std::optional<CameraEstimate> read_camera_estimate(const YamlReader& reader, con
   if (!camera["source"]) return std::nullopt;
   CameraEstimate estimate;
   estimate.source = reader.string(camera, "camera", "source");
-  if (estimate.source != "given" && estimate.source != "refined" && estimate.source != "estimated" &&
-      estimate.source != "nominal") {
+  try {
+    camera_source_from_string(estimate.source);
+  } catch (const InputError&) {
     reader.fail(camera["source"], "camera.source", "'" + estimate.source + "': it is given, refined, estimated or nominal");
   }
   if (camera["sigma_fx_px"]) {
@@ -233,6 +234,23 @@ Calibration parse_calibration(const std::string& yaml_text, const std::string& s
     reader.fail(tilt["direction"], "tilt.direction", "is parallel to pan.direction; the two axes must differ");
   }
   return calibration;
+}
+
+const char* to_string(CameraSource source) {
+  switch (source) {
+    case CameraSource::given: return "given";
+    case CameraSource::refined: return "refined";
+    case CameraSource::estimated: return "estimated";
+    case CameraSource::nominal: return "nominal";
+  }
+  return "?";
+}
+
+CameraSource camera_source_from_string(const std::string& name) {
+  for (const CameraSource s : {CameraSource::given, CameraSource::refined, CameraSource::estimated, CameraSource::nominal}) {
+    if (name == to_string(s)) return s;
+  }
+  throw InputError("the camera's source '" + name + "': it is given, refined, estimated or nominal");
 }
 
 std::string utc_timestamp() {

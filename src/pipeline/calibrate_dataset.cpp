@@ -3,6 +3,7 @@
 #include "pantilt/pipeline/calibrate_dataset.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "pantilt/core/error.hpp"
@@ -29,6 +30,30 @@ bool estimates_intrinsics(const io::Dataset& dataset, const DatasetOptions& opti
          (options.intrinsics != IntrinsicsChoice::fixed && !dataset.rig.intrinsics_given);
 }
 
+/// A vision call whose setup errors are told with what to do, in the interface's terms.
+template <typename Work>
+auto with_setup_advice(Interface interface, Work work) {
+  try {
+    return work();
+  } catch (const vision::CornerSetupError& e) {
+    switch (e.advice()) {
+      case vision::CornerSetupError::Advice::colour_only:
+        throw InputError(std::string(e.what()) + "; or calibrate from the colour alone (PnP) with " +
+                         option_set(Option::mode, "rgb", interface));
+      case vision::CornerSetupError::Advice::give_intrinsics:
+        throw InputError(std::string(e.what()) + " (give them in rig.yaml or " + option_name(Option::camera_file, interface) +
+                         ")");
+    }
+    throw;
+  }
+}
+
+/// The method that calibrates: as asked for, else bundle when the corners come from the
+/// images (the fit of what the camera measured, their pixels), rigid for a corners.csv.
+calib::Method fit_method(const DatasetOptions& options, bool from_images) {
+  return options.method.value_or(from_images ? calib::Method::bundle : calib::Method::rigid);
+}
+
 }  // namespace
 
 IntrinsicsChoice intrinsics_choice_from_string(const std::string& name) {
@@ -36,45 +61,77 @@ IntrinsicsChoice intrinsics_choice_from_string(const std::string& name) {
   if (name == "fixed") return IntrinsicsChoice::fixed;
   if (name == "refine") return IntrinsicsChoice::refine;
   if (name == "estimate") return IntrinsicsChoice::estimate;
-  throw InputError("--intrinsics must be auto, fixed, refine or estimate, not '" + name + "'");
+  throw InputError("unknown intrinsics choice '" + name + "': use auto, fixed, refine or estimate");
 }
 
+namespace {
+
+/// A choice parsed by `parse`; a value it does not know is told naming the option as the
+/// interface does and the values it takes.
+template <typename Parse>
+auto parsed(Option option, const std::string& value, const char* values, Interface interface, Parse parse) {
+  try {
+    return parse(value);
+  } catch (const InputError&) {
+    throw InputError(option_name(option, interface) + " must be " + values + ", not '" + value + "'");
+  }
+}
+
+}  // namespace
+
 DatasetOptions dataset_options(const DatasetChoices& choices) {
+  const Interface interface = choices.interface;
   DatasetOptions options;
+  options.interface = interface;
   if (choices.method != "auto") options.method = calib::method_from_string(choices.method);
-  options.intrinsics = intrinsics_choice_from_string(choices.intrinsics);
+  options.intrinsics =
+      parsed(Option::intrinsics, choices.intrinsics, "auto, fixed, refine or estimate", interface, intrinsics_choice_from_string);
   if (choices.servo_maps != "curve" && choices.servo_maps != "line") {
-    throw InputError("--servo-maps must be curve or line, not '" + choices.servo_maps + "'");
+    throw InputError(option_name(Option::servo_maps, interface) + " must be curve or line, not '" + choices.servo_maps + "'");
   }
   options.fit.servo_curves = choices.servo_maps == "curve";
-  options.noise.choice = noise_choice_from_string(choices.noise);
+  options.noise.choice = parsed(Option::noise, choices.noise, "rgbd, isotropic or auto", interface, noise_choice_from_string);
   options.noise.pixel_sigma_px = choices.pixel_sigma_px;
   options.noise.sigma_mm = choices.sigma_mm;
   options.corners_only = choices.corners_only;
-  options.mode = vision::corner_mode_from_string(choices.mode);
+  options.mode = parsed(Option::mode, choices.mode, "auto, rgbd or rgb", interface, vision::corner_mode_from_string);
   options.threads = choices.threads;
+  check_options(options);
   if (!choices.camera_file.empty()) options.camera = io::read_camera_file(choices.camera_file);
   return options;
+}
+
+void check_options(const DatasetOptions& options) {
+  const Interface interface = options.interface;
+  if (!(options.noise.pixel_sigma_px > 0) || !std::isfinite(options.noise.pixel_sigma_px)) {
+    throw InputError(option_name(Option::pixel_sigma, interface) + " must be positive (pixels)");
+  }
+  if (!(options.noise.sigma_mm > 0) || !std::isfinite(options.noise.sigma_mm)) {
+    throw InputError(option_name(Option::sigma_mm, interface) + " must be positive (millimetres)");
+  }
 }
 
 DatasetInput dataset_input(const io::Dataset& dataset, const DatasetOptions& options) {
   const bool has_images = dataset.has_images();
   DatasetInput result;
   result.from_images = has_images && !options.corners_only;
+  const Interface interface = options.interface;
   if (!result.from_images && !dataset.has_corners) {
-    throw InputError(dataset.directory.string() + (has_images ? ": --corners-only, but there is no corners.csv"
-                                                              : ": frames.csv names no images and there is no corners.csv"));
+    throw InputError(dataset.directory.string() +
+                     (has_images ? ": " + option_set(Option::corners_only, "", interface) + ", but there is no corners.csv"
+                                 : ": frames.csv names no images and there is no corners.csv"));
   }
   if (!result.from_images) {
     if (options.intrinsics == IntrinsicsChoice::estimate) {
-      throw InputError(dataset.directory.string() + ": --intrinsics estimate needs the images (corners.csv holds 3D corners)");
+      throw InputError(dataset.directory.string() + ": " + option_set(Option::intrinsics, "estimate", interface) +
+                       " needs the images (corners.csv holds 3D corners)");
     }
     result.corners = dataset.corners;
     result.input = input_from_dataset(dataset, result.corners,
                                       noise_model(options.noise, names_depth(dataset), dataset.rig.camera.fx));
     result.source = "corners from corners.csv";
     if (!dataset.rig.intrinsics_given) {
-      result.camera_source = "nominal";
+      result.camera_source = io::CameraSource::nominal;
       if (options.warning) {
         options.warning("rig.yaml gives no intrinsics and corners.csv needs none: the calibration records a nominal "
                         "camera (fx = the image width); aiming at a pixel other than the centre needs the real one");
@@ -82,8 +139,6 @@ DatasetInput dataset_input(const io::Dataset& dataset, const DatasetOptions& opt
     }
     return result;
   }
-  // Checked before the long search.
-  noise_model(options.noise, false, dataset.rig.camera.fx);
   vision::CornerOptions corner_options;
   corner_options.mode = options.mode;
   corner_options.pixel_sigma_px = options.noise.pixel_sigma_px;
@@ -94,15 +149,18 @@ DatasetInput dataset_input(const io::Dataset& dataset, const DatasetOptions& opt
   io::Dataset estimated;
   const io::Dataset* with_camera = &dataset;
   if (estimates_intrinsics(dataset, options)) {
-    const vision::DatasetCorners first = vision::dataset_corners(dataset, corner_options);
-    result.estimate = vision::estimate_intrinsics(first, dataset.rig.board, dataset.rig.camera.width, dataset.rig.camera.height);
+    const vision::DatasetCorners first =
+        with_setup_advice(interface, [&] { return vision::dataset_corners(dataset, corner_options); });
+    result.estimate = with_setup_advice(interface, [&] {
+      return vision::estimate_intrinsics(first, dataset.rig.board, dataset.rig.camera.width, dataset.rig.camera.height);
+    });
     estimated = dataset;
     estimated.rig.camera = result.estimate->camera;
     estimated.rig.intrinsics_given = true;
     with_camera = &estimated;
-    result.camera_source = "estimated";
+    result.camera_source = io::CameraSource::estimated;
   }
-  result.found = vision::dataset_corners(*with_camera, corner_options);
+  result.found = with_setup_advice(interface, [&] { return vision::dataset_corners(*with_camera, corner_options); });
   if (options.warning) {
     for (const std::string& warning : result.found.warnings) options.warning(warning);
   }
@@ -124,7 +182,8 @@ DatasetInput dataset_input(const io::Dataset& dataset, const DatasetOptions& opt
 }
 
 DatasetDetection detect_dataset(const std::filesystem::path& directory, const DatasetOptions& options) {
-  noise_model(options.noise, false, 1.0);  // checked before the work
+  check_options(options);
+  const Interface interface = options.interface;
   io::DatasetReadOptions read_options;
   read_options.check_images = !options.corners_only;
   DatasetDetection calibration;
@@ -141,11 +200,20 @@ DatasetDetection detect_dataset(const std::filesystem::path& directory, const Da
   }
   const bool given = calibration.dataset.rig.intrinsics_given || options.camera;
   if (options.intrinsics == IntrinsicsChoice::fixed && !given) {
-    throw InputError(directory.string() + "/rig.yaml: its camera gives only the image size, and --intrinsics fixed needs "
-                     "fx, fy, cx, cy (there, or from --camera-file); or let the sweep estimate them (--intrinsics auto)");
+    throw InputError(directory.string() + "/rig.yaml: its camera gives only the image size, and " +
+                     option_set(Option::intrinsics, "fixed", interface) + " needs fx, fy, cx, cy (there, or from " +
+                     option_name(Option::camera_file, interface) + "); or let the sweep estimate them (" +
+                     option_set(Option::intrinsics, "auto", interface) + ")");
   }
-  if (options.intrinsics == IntrinsicsChoice::refine && options.method && *options.method != calib::Method::bundle) {
-    throw InputError("--intrinsics refine needs --method bundle (the other methods take the camera as given)");
+  // Refined intrinsics need the bundle method, which needs the corners' pixels: checked here,
+  // once, before the search.
+  const bool from_images = calibration.dataset.has_images() && !options.corners_only;
+  if (options.intrinsics == IntrinsicsChoice::refine && fit_method(options, from_images) != calib::Method::bundle) {
+    throw InputError(option_set(Option::intrinsics, "refine", interface) + " needs " +
+                     (options.method ? option_set(Option::method, "bundle", interface) +
+                                           " (the other methods take the camera as given)"
+                                     : std::string("the bundle method, which needs the corners' pixels: the images, not "
+                                                   "corners.csv")));
   }
   if (options.camera) calibration.dataset.rig.intrinsics_given = true;
   calibration.input = dataset_input(calibration.dataset, options);
@@ -156,13 +224,9 @@ DatasetCalibration calibrate_dataset(const std::filesystem::path& directory, con
   DatasetCalibration calibration;
   static_cast<DatasetDetection&>(calibration) = detect_dataset(directory, options);
   calib::Options fit = options.fit;
-  fit.method = options.method.value_or(calibration.input.from_images ? calib::Method::bundle : calib::Method::rigid);
-  if (options.intrinsics == IntrinsicsChoice::refine && fit.method != calib::Method::bundle) {
-    throw InputError("--intrinsics refine needs the bundle method, which needs the corners' pixels: the images, not "
-                     "corners.csv");
-  }
+  fit.method = fit_method(options, calibration.input.from_images);
   // Refined: when asked for, and estimated intrinsics by the method that can.
-  const bool estimated = calibration.input.camera_source == "estimated";
+  const bool estimated = calibration.input.camera_source == io::CameraSource::estimated;
   fit.intrinsics = options.intrinsics == IntrinsicsChoice::refine || (estimated && fit.method == calib::Method::bundle)
                        ? calib::Intrinsics::refine
                        : calib::Intrinsics::fixed;
@@ -181,10 +245,11 @@ io::Calibration calibration_record(const DatasetCalibration& calibration, const 
   record.pan = estimate(result.pan);
   record.tilt = estimate(result.tilt);
   io::CameraEstimate camera;
-  camera.source = calibration.input.camera_source;
+  io::CameraSource source = calibration.input.camera_source;
+  if (result.camera && source == io::CameraSource::given) source = io::CameraSource::refined;
+  camera.source = io::to_string(source);
   if (result.camera) {
     const calib::CameraUncertainty& u = *result.camera;
-    if (camera.source == "given") camera.source = "refined";
     camera.sigma = std::array<double, 9>{u.fx_px,         u.fy_px,         u.cx_px,         u.cy_px,        u.distortion[0],
                                          u.distortion[1], u.distortion[2], u.distortion[3], u.distortion[4]};
   }

@@ -26,12 +26,12 @@ NoiseChoice noise_choice_from_string(const std::string& name) {
   if (name == "auto") return NoiseChoice::automatic;
   if (name == "rgbd") return NoiseChoice::rgbd;
   if (name == "isotropic") return NoiseChoice::isotropic;
-  throw InputError("--noise must be rgbd, isotropic or auto, not '" + name + "'");
+  throw InputError("unknown noise model '" + name + "': use auto, rgbd or isotropic");
 }
 
 calib::NoiseModel noise_model(const NoiseSettings& settings, bool corners_from_depth, double fx_px) {
-  if (!(settings.pixel_sigma_px > 0)) throw InputError("--pixel-sigma must be positive");
-  if (!(settings.sigma_mm > 0)) throw InputError("--sigma-mm must be positive");
+  if (!(settings.pixel_sigma_px > 0)) throw InputError("NoiseSettings: pixel_sigma_px must be positive");
+  if (!(settings.sigma_mm > 0)) throw InputError("NoiseSettings: sigma_mm must be positive");
   calib::NoiseModel noise;
   switch (settings.choice) {
     case NoiseChoice::automatic: noise.kind = calib::NoiseModel::Kind::learned; break;

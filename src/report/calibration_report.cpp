@@ -325,10 +325,10 @@ void draw_noise(cv::Mat& canvas, const calib::Input& input, const calib::Result&
   const cv::Rect plot(area.x + 70, area.y + 34, area.width - 100, area.height - 80);
   calib::NoiseModel model = input.noise;
   if (result.learned_noise) model.learned = result.learned_noise->components;
-  const std::string noise = calib::noise_name(input, result);
-  std::string title = "residuals across (blue) and along (orange) the viewing ray against range (mm), noise model: " + noise;
+  const calib::NoiseWeighting noise = calib::noise_weighting(input, result);
+  std::string title = "residuals across (blue) and along (orange) the viewing ray against range (mm), noise model: " + std::string(calib::to_string(noise));
   // Corners with their own covariances (PnP) have no model's curve to draw.
-  const bool curves = noise != "own covariances";
+  const bool curves = noise != calib::NoiseWeighting::own_covariances;
   text(canvas, title, cv::Point(plot.x - 60, plot.y - 12), 0.45);
   cv::rectangle(canvas, plot, kInk, 1);
   struct Point {

@@ -22,9 +22,9 @@ std::string format_summary(const calib::Result& r, const calib::Input& input) {
     s << line;
   }
   s << "\n";
-  const std::string noise = calib::noise_name(input, r);
-  s << "noise: " << noise;
-  if (r.learned_noise && noise == "own covariances") {
+  const calib::NoiseWeighting noise = calib::noise_weighting(input, r);
+  s << "noise: " << calib::to_string(noise);
+  if (r.learned_noise && noise == calib::NoiseWeighting::own_covariances) {
     std::snprintf(line, sizeof line, " (PnP), their pixel noise learned from the poses' reprojection: %.4f +- %.4f px",
                   r.learned_noise->components.lateral_px, r.learned_noise->sigma.lateral_px);
     s << line;

@@ -130,7 +130,8 @@ DatasetCorners dataset_corners(const io::Dataset& dataset, const CornerOptions& 
   out.mode = options.mode == CornerMode::automatic ? (every_frame_has_depth ? CornerMode::rgbd : CornerMode::rgb)
                                                    : options.mode;
   if (out.mode == CornerMode::rgbd && !every_frame_has_depth) {
-    throw InputError("frames.csv: --mode rgbd needs a depth image for every frame; use --mode rgb (PnP)");
+    throw CornerSetupError("frames.csv: corners from depth (the rgbd mode) need a depth image for every frame",
+                           CornerSetupError::Advice::colour_only);
   }
   if (dataset.rest_frame < 0) throw InputError("frames.csv: no rest frame (both servos at their rest pulses)");
 
@@ -149,8 +150,9 @@ DatasetCorners dataset_corners(const io::Dataset& dataset, const CornerOptions& 
   }
   if (out.mode == CornerMode::rgbd &&
       std::none_of(raw[rest].points.begin(), raw[rest].points.end(), [](const auto& p) { return p.has_value(); })) {
-    throw InputError(dataset.frames[rest].depth + ": no depth at any of the board's corners in the rest frame (all zero: "
-                     "is the depth stream on and registered to colour?); or calibrate from the colour alone with --mode rgb");
+    throw CornerSetupError(dataset.frames[rest].depth + ": no depth at any of the board's corners in the rest frame (all "
+                           "zero: is the depth stream on and registered to colour?)",
+                           CornerSetupError::Advice::colour_only);
   }
   // 2. The other frames, in parallel.
   std::vector<std::size_t> others;
@@ -280,9 +282,9 @@ IntrinsicsEstimate estimate_intrinsics(const DatasetCorners& found, const Checke
     images.push_back(image);
   }
   if (images.size() < 3) {
-    throw InputError("the camera's intrinsics cannot be estimated: the whole board was found in " +
-                     std::to_string(images.size()) + " frames, and at least 3 are needed (give them in rig.yaml or "
-                     "--camera-file)");
+    throw CornerSetupError("the camera's intrinsics cannot be estimated: the whole board was found in " +
+                               std::to_string(images.size()) + " frames, and at least 3 are needed",
+                           CornerSetupError::Advice::give_intrinsics);
   }
   cv::Mat k;
   cv::Mat distortion;

@@ -28,11 +28,19 @@ struct JointEstimate {
   double sigma_bend_deg = std::numeric_limits<double>::quiet_NaN();
 };
 
+/// Where the camera's intrinsics came from: given (rig.yaml or a camera file), refined (given,
+/// then fitted with the rig), estimated (from the sweep, no intrinsics given), or nominal (none
+/// given nor needed: a guess from the image size).
+enum class CameraSource { given, refined, estimated, nominal };
+/// The calibration file's names: "given", "refined", "estimated", "nominal".
+const char* to_string(CameraSource source);
+/// The source a name stands for; throws InputError for any other name.
+CameraSource camera_source_from_string(const std::string& name);
+
 /// Where the camera's intrinsics came from (the `camera:` section's `source`), and when the
 /// calibration refined them, their 1-sigma.
 struct CameraEstimate {
-  /// given (rig.yaml or a camera file), refined (given, then fitted with the rig), estimated
-  /// (from the sweep, no intrinsics given), or nominal (none given nor needed: a guess)
+  /// to_string of a CameraSource: the file's word for it (read_calibration checks it).
   std::string source = "given";
   /// When the calibration fitted them: 1-sigma of fx, fy, cx, cy (px) and of k1, k2, p1, p2,
   /// k3 (0: held).

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "pantilt/core/nominal_rig.hpp"
+#include "pantilt/io/image_info.hpp"
 
 namespace pantilt::io {
 
@@ -96,26 +97,5 @@ std::string format_corners(const std::vector<DatasetCorner>& corners);
 
 /// The conventional relative path of a frame's image: "color/frame_007.png".
 std::string frame_image_name(const std::string& folder, int frame);
-
-/// The image files a dataset's colour frames may be (each read by OpenCV): their headers are
-/// read here first. Depth frames are 16-bit single-channel PNG or TIFF.
-inline constexpr const char* kImageFormats = "PNG, JPEG, BMP, TIFF, WebP or PNM";
-
-/// What an image file's header says (width, height, bit depth per channel, channels), read
-/// before the image is decoded (a size no camera has is refused without decoding gigabytes).
-struct ImageInfo {
-  int width = 0;
-  int height = 0;
-  int bit_depth = 0;
-  int channels = 0;
-  const char* format = "PNG";  ///< "PNG", "JPEG", "BMP", "TIFF", "WebP" or "PNM"
-};
-/// A PNG's header; InputError naming the file when it is not a PNG, FileError when it cannot
-/// be read.
-ImageInfo read_png_info(const std::filesystem::path& path);
-/// The header of an image of any of kImageFormats (a JPEG's start-of-frame segment, a TIFF's
-/// first image directory); InputError naming the file when it is none of them or its header
-/// is cut short, FileError when it cannot be read.
-ImageInfo read_image_info(const std::filesystem::path& path);
 
 }  // namespace pantilt::io

@@ -16,6 +16,7 @@
 #include "pantilt/io/calibration_file.hpp"
 #include "pantilt/io/dataset.hpp"
 #include "pantilt/pipeline/calibration_input.hpp"
+#include "pantilt/pipeline/diagnostics.hpp"
 #include "pantilt/vision/dataset_corners.hpp"
 
 namespace pantilt::pipeline {
@@ -47,7 +48,15 @@ struct DatasetOptions {
   std::function<void(int, int)> progress;
   /// Each frame left out (no board, cut off), naming its file, as soon as the search is done.
   std::function<void(const std::string&)> warning;
+  /// Whose options the messages name (pt_calibrate's flags, or Python's keywords).
+  Interface interface = Interface::command_line;
 };
+
+/// Throws InputError, naming the option in the interface's terms, for options that cannot work
+/// together or a value that cannot be used (a sigma that is not positive, refined intrinsics
+/// with a method that holds the camera). detect_dataset() and calibrate_dataset() check once,
+/// before any work.
+void check_options(const DatasetOptions& options);
 
 /// A dataset's corners and the calibrator's input from them.
 /// The options by name, as pt_calibrate's command line and the Python module give them (the
@@ -63,9 +72,10 @@ struct DatasetChoices {
   bool corners_only = false;        ///< corners.csv even when the dataset has images
   std::string camera_file;          ///< intrinsics from an OpenCV or ROS camera file instead of rig.yaml's
   unsigned threads = 0;             ///< frames searched in parallel; 0: one per core
+  Interface interface = Interface::command_line;  ///< whose options the messages name
 };
 
-/// Throws InputError naming the option (as --method etc.) and its allowed values, or
+/// Throws InputError naming the option (in the interface's terms) and its allowed values, or
 /// FileError for an unreadable camera file. No progress or warning callbacks are set.
 DatasetOptions dataset_options(const DatasetChoices& choices);
 
@@ -76,7 +86,7 @@ struct DatasetInput {
   calib::Input input;
   /// given, estimated (vision::estimate_intrinsics, then `input`'s camera), or nominal (rig.yaml
   /// gives none and corners.csv needs none: a guess from the image size is recorded).
-  std::string camera_source = "given";
+  io::CameraSource camera_source = io::CameraSource::given;
   std::optional<vision::IntrinsicsEstimate> estimate;
   /// One line: where the corners came from ("corners from the images (rgbd, depth): board
   /// found in 39 of 39 frames, 2730 corners, 0 dropped for want of depth").

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "pantilt/core/checkerboard.hpp"
+#include "pantilt/core/depth_noise.hpp"
 #include "pantilt/core/nominal_rig.hpp"
 #include "pantilt/core/pan_tilt_model.hpp"
 #include "pantilt/core/sweep_plan.hpp"
@@ -69,7 +70,7 @@ struct SensorModel {
 };
 
 /// Axial depth noise of the Kinect v2 (Fankhauser et al. 2015), metres, z in metres.
-inline double depth_sigma_m(double z_m) { return (1.5 - 0.5 * z_m + 0.3 * z_m * z_m) * 1e-3; }
+inline double depth_sigma_m(double z_m) { return kinect_v2_depth_sigma_m(z_m); }
 
 /// The law's axial sigma (0 for isotropic, whose noise is on the 3D corner).
 inline double depth_sigma_m(DepthNoise law, double z_m) {

@@ -11,10 +11,27 @@
 #include <string>
 #include <vector>
 
+#include "pantilt/core/error.hpp"
 #include "pantilt/io/dataset.hpp"
 #include "pantilt/vision/board_detection.hpp"
 
 namespace pantilt::vision {
+
+/// An input error that another choice of the corner search or the camera would avoid: the
+/// message says what was wrong, advice() what would help, for the caller to name in its own
+/// terms (pipeline phrases it with pt_calibrate's options or Python's keywords).
+class CornerSetupError : public InputError {
+ public:
+  enum class Advice {
+    colour_only,      ///< take the corners from the colour image alone (PnP), not from depth
+    give_intrinsics,  ///< give the camera's intrinsics instead of estimating them
+  };
+  CornerSetupError(const std::string& what, Advice advice) : InputError(what), advice_(advice) {}
+  Advice advice() const { return advice_; }
+
+ private:
+  Advice advice_;
+};
 
 enum class CornerMode { rgbd, rgb, automatic };
 const char* to_string(CornerMode mode);

@@ -36,13 +36,15 @@ def test_corner_datasets_calibrate_as_pt_calibrate_does(tmp_path, corner_dataset
 
 
 def test_bad_options_and_datasets_raise_with_the_library_message(tmp_path, corner_dataset):
+    # Named as Python takes them (keywords), never as pt_calibrate's flags.
     for options, message in ((dict(method="best"), "unknown calibration method 'best'"),
-                             (dict(intrinsics="guess"), "--intrinsics must be auto, fixed, refine or estimate"),
-                             (dict(servo_maps="spline"), "--servo-maps must be curve or line, not 'spline'"),
-                             (dict(noise="loud"), "--noise must be rgbd, isotropic or auto, not 'loud'"),
-                             (dict(sigma_mm=-1.0, noise="isotropic"), "--sigma-mm must be positive")):
-        with pytest.raises(pantilt.InputError, match=message):
+                             (dict(intrinsics="guess"), "^intrinsics must be auto, fixed, refine or estimate"),
+                             (dict(servo_maps="spline"), "^servo_maps must be curve or line, not 'spline'"),
+                             (dict(noise="loud"), "^noise must be rgbd, isotropic or auto, not 'loud'"),
+                             (dict(sigma_mm=-1.0, noise="isotropic"), "^sigma_mm must be positive")):
+        with pytest.raises(pantilt.InputError, match=message) as raised:
             pantilt.calibrate_dataset(corner_dataset, **options)
+        assert "--" not in str(raised.value)
     with pytest.raises(pantilt.Error, match=str(tmp_path / "nothing")):
         pantilt.calibrate_dataset(tmp_path / "nothing")
 

@@ -1,0 +1,100 @@
+/// @file result.hpp
+/// What a calibration gives back (calib::Result): the model, each joint's and the camera's
+/// 1-sigma, the residuals per frame and their statistics, the servo moves against their maps,
+/// the noise it weighed by, and its diagnostics; and the names of the methods that make one.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pantilt/calib/diagnostics.hpp"
+#include "pantilt/calib/noise_model.hpp"
+#include "pantilt/core/pan_tilt_model.hpp"
+
+namespace pantilt::calib {
+
+enum class Method { linear, joint, rigid, refined, bundle };
+const char* to_string(Method method);
+Method method_from_string(const std::string& name);  ///< throws InputError
+
+/// 1-sigma uncertainties of one joint.
+struct JointUncertainty {
+  double direction_deg = 0.0;
+  double point_mm = 0.0;   ///< of the canonical point
+  double gain_pct = 0.0;   ///< of the gain, relative
+  /// A bending map's largest departure from its tangent at rest over the calibrated range
+  /// (ServoMap::bend_extreme), signed, and its 1-sigma; 0 for a straight map.
+  double bend_deg = 0.0;
+  double bend_sigma_deg = 0.0;
+};
+
+/// 1-sigma uncertainties of the camera's intrinsics (bundle with refined intrinsics).
+struct CameraUncertainty {
+  double fx_px = 0.0;
+  double fy_px = 0.0;
+  double cx_px = 0.0;
+  double cy_px = 0.0;
+  std::array<double, 5> distortion{};  ///< k1, k2, p1, p2, k3 (0 when held)
+};
+
+struct FrameResidual {
+  int frame = 0;
+  double rms_mm = 0.0;
+  int outliers = 0;
+  std::vector<double> corner_mm;  ///< each corner's residual |measured - model|, mm
+  /// Each of those corners where it was measured (camera frame, m) and its residual there
+  /// (measured - model, m): for the report's residuals along and across the viewing ray.
+  std::vector<Eigen::Vector3d> corner_camera_m;
+  std::vector<Eigen::Vector3d> corner_error_m;
+  /// Each corner in the image: where it was seen (its pixel; without one, the projection of
+  /// its 3D position), and that less the model's projection (px).
+  std::vector<Eigen::Vector2d> corner_seen_px;
+  std::vector<Eigen::Vector2d> corner_residual_px;
+};
+
+/// One servo move as the fit recovered it, against the servo's fitted map (rigid, refined,
+/// bundle): for the report's servo plots, and to see whether a straight map fits.
+struct ServoSample {
+  double pulse_us = 0.0;
+  double approach = 0.0;  ///< +1 from below, -1 from above
+  int station = 0;
+  double angle_rad = 0.0;     ///< recovered (a station's pan offset added back)
+  double residual_rad = 0.0;  ///< recovered less the fitted map
+};
+
+struct Result {
+  /// The servo maps carry the estimated backlash (0 when every move came from one side, and
+  /// for linear and joint).
+  PanTiltModel model;
+  JointUncertainty pan;
+  JointUncertainty tilt;
+  Method method = Method::rigid;
+  int frames_used = 0;
+  int corners_used = 0;
+  int outlier_corners = 0;
+  int outlier_frames = 0;  ///< frames with more than a quarter of their corners outliers
+  double rms_residual_mm = 0.0;
+  /// bundle: the RMS of the corners' pixel residuals (px); 0 for the 3D-corner methods.
+  double rms_residual_px = 0.0;
+  /// bundle with refined intrinsics: their 1-sigma.
+  std::optional<CameraUncertainty> camera;
+  /// rigid, refined, bundle: the whitened residuals' chi-square over their degrees of freedom
+  /// at the solution; about 1 when the model and the noise model fit the data.
+  double reduced_chi_square = 0.0;
+  /// The noise model the corners were weighed by (the input's kind); learned: as estimated.
+  NoiseModel::Kind noise = NoiseModel::Kind::rgbd;
+  std::optional<NoiseEstimate> learned_noise;
+  /// What the data say against the input (e.g. intrinsics that do not fit), as data; and each
+  /// one described (describe()) in `warnings`, in the same order.
+  std::vector<Diagnostic> diagnostics;
+  std::vector<std::string> warnings;
+  std::vector<FrameResidual> frames;
+  /// Each servo's moves (pan, tilt), in move order; empty for linear and joint.
+  std::array<std::vector<ServoSample>, 2> servo_samples;
+  int iterations = 0;
+};
+
+}  // namespace pantilt::calib
