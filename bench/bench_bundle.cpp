@@ -29,35 +29,14 @@
 #include "pantilt/pipeline/calibration_input.hpp"
 #include "pantilt/sim/scenario.hpp"
 #include "pantilt/vision/dataset_corners.hpp"
+#include "bench_support.hpp"
 
 namespace {
 
 using namespace pantilt;
 
-struct Rms {
-  double sum = 0.0;
-  int n = 0;
-  void add(double x) {
-    sum += x * x;
-    ++n;
-  }
-  double value() const { return n > 0 ? std::sqrt(sum / n) : 0.0; }
-};
-
-/// Both axes' errors: direction (deg), the point across the optical axis (x, y) and along it
-/// (z), mm.
-struct AxisErrors {
-  Rms direction, lateral, along_z;
-  void add(const PanTiltModel& estimate, const PanTiltModel& truth) {
-    for (const auto& [a, t] : {std::pair{&estimate.pan_axis, &truth.pan_axis}, std::pair{&estimate.tilt_axis, &truth.tilt_axis}}) {
-      direction.add(rad_to_deg(std::acos(std::min(1.0, a->direction().dot(t->direction())))));
-      const Eigen::Vector3d miss_mm = (a->point() - t->point()) * 1e3;
-      lateral.add(miss_mm.head<2>().norm());
-      along_z.add(miss_mm.z());
-    }
-  }
-  double point() const { return std::sqrt(lateral.value() * lateral.value() + along_z.value() * along_z.value()); }
-};
+using bench::AxisErrors;
+using bench::Rms;
 
 /// The projection difference of an estimated camera (px): a 33 x 19 grid of pixels over the
 /// image, each unprojected with the true camera and projected with the estimated one.
@@ -102,14 +81,7 @@ calib::Result fit(const calib::Input& input, calib::Method method, calib::Intrin
 }
 
 double median_ms(const calib::Input& input, calib::Method method, int repeats) {
-  std::vector<double> times;
-  for (int i = 0; i < repeats; ++i) {
-    const auto start = std::chrono::steady_clock::now();
-    fit(input, method);
-    times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-  }
-  std::sort(times.begin(), times.end());
-  return times[times.size() / 2];
+  return bench::median_ms(repeats, [&] { fit(input, method); });
 }
 
 /// 4. Speed: the paper-sized fit, rigid and the bundle fit with its noise held and learned.

@@ -21,6 +21,7 @@
 #include "pantilt/core/units.hpp"
 #include "pantilt/pipeline/calibration_input.hpp"
 #include "pantilt/sim/scenario.hpp"
+#include "bench_support.hpp"
 
 namespace {
 
@@ -37,7 +38,7 @@ struct Errors {
   void add(const calib::Result& r, const sim::Scenario& s) {
     for (const auto& [a, t, g, tg] : {std::tuple{&r.model.pan_axis, &s.truth.pan_axis, r.model.pan_servo.gain_rad_per_us(), s.truth.pan_servo.gain_rad_per_us()},
                                       std::tuple{&r.model.tilt_axis, &s.truth.tilt_axis, r.model.tilt_servo.gain_rad_per_us(), s.truth.tilt_servo.gain_rad_per_us()}}) {
-      direction += std::pow(rad_to_deg(std::acos(std::min(1.0, a->direction().dot(t->direction())))), 2);
+      direction += std::pow(rad_to_deg(direction_difference_rad(*a, *t)), 2);
       point += std::pow((a->point() - t->point()).norm() * 1e3, 2);
       axis_point[a == &r.model.pan_axis ? 0 : 1] += std::pow((a->point() - t->point()).norm() * 1e3, 2);
       gain += std::pow((g / tg - 1) * 100, 2);
@@ -48,14 +49,7 @@ struct Errors {
 };
 
 double milliseconds(const calib::Input& input, int repeats, const calib::Options& options = {}) {
-  std::vector<double> times;
-  for (int i = 0; i < repeats; ++i) {
-    const auto start = std::chrono::steady_clock::now();
-    calib::calibrate(input, options);
-    times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-  }
-  std::sort(times.begin(), times.end());
-  return times[times.size() / 2];
+  return bench::median_ms(repeats, [&] { calib::calibrate(input, options); });
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "pantilt/render/dataset_writer.hpp"
+#include "bench_support.hpp"
 
 namespace {
 
@@ -20,19 +21,16 @@ double seconds_to_write(const pantilt::sim::Scenario& scenario, unsigned threads
   std::string pattern = (std::filesystem::temp_directory_path() / "pantilt-bench-XXXXXX").string();
   if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
   const std::filesystem::path directory = std::filesystem::path(pattern) / "dataset";
-  pantilt::sim::DatasetWriteOptions options;
+  pantilt::render::DatasetWriteOptions options;
   options.threads = threads;
   const auto start = std::chrono::steady_clock::now();
-  pantilt::sim::write_dataset(scenario, directory, options);
+  pantilt::render::write_dataset(scenario, directory, options);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::filesystem::remove_all(pattern);
   return seconds;
 }
 
-double median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  return values[values.size() / 2];
-}
+using pantilt::bench::median;
 
 }  // namespace
 

@@ -25,21 +25,13 @@
 #include "pantilt/vision/board_detection.hpp"
 #include "pantilt/vision/corners_3d.hpp"
 #include "pantilt/vision/dataset_corners.hpp"
+#include "bench_support.hpp"
 
 namespace {
 
 using namespace pantilt;
 
-double median_ms(int repeats, const std::function<void()>& work) {
-  std::vector<double> times;
-  for (int i = 0; i < repeats; ++i) {
-    const auto start = std::chrono::steady_clock::now();
-    work();
-    times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-  }
-  std::sort(times.begin(), times.end());
-  return times[times.size() / 2];
-}
+using bench::median_ms;
 
 /// The calibrator's input from the corners found (RGB-D: the default noise model).
 calib::Input input_of(const io::Dataset& d, const vision::DatasetCorners& found) {
@@ -52,7 +44,7 @@ int main(int argc, char** argv) {
   const int repeats = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
   const sim::Scenario s = sim::paper_scenario(1);
   const std::vector<sim::FrameObservation> frames = sim::observe_sweep(s);
-  const sim::RenderedFrame frame = sim::render_frame(s, frames[5], sim::RayMap(s.truth.camera));
+  const render::RenderedFrame frame = render::render_frame(s, frames[5], render::RayMap(s.truth.camera));
   cv::Mat grey;
   cv::cvtColor(frame.color, grey, cv::COLOR_BGR2GRAY);
   const cv::Size pattern(s.board.cols, s.board.rows);
@@ -117,7 +109,7 @@ int main(int argc, char** argv) {
   // 2. The whole dataset.
   const std::filesystem::path directory =
       std::filesystem::temp_directory_path() / ("pantilt-bench-vision-" + std::to_string(::getpid()));
-  sim::write_dataset(s, directory);
+  render::write_dataset(s, directory);
   std::printf("The whole paper dataset (%zu frames), images to calibration (median of %d):\n\n"
               "| threads | s | speed-up |\n|---|---|---|\n", frames.size(), std::min(repeats, 3));
   double one = 0.0;

@@ -84,16 +84,16 @@ void bind_sim(py::module_& m) {
   m.def(
       "write_dataset",
       [](const sim::Scenario& scenario, const std::filesystem::path& directory, bool images, unsigned threads) {
-        sim::DatasetWriteOptions options;
+        render::DatasetWriteOptions options;
         options.images = images;
         options.threads = threads;
         py::gil_scoped_release release;
-        sim::write_dataset(scenario, directory, options);
+        render::write_dataset(scenario, directory, options);
       },
       "scenario"_a, "directory"_a, "images"_a = true, "threads"_a = 0,
       "Writes the scenario's sweep as a dataset directory (rig.yaml, frames.csv, corners.csv, the\n"
       "colour and depth images unless images=False, truth.yaml), as pt_sim does.");
-  m.def("dataset_rig", &sim::dataset_rig, "scenario"_a, "The rig.yaml the scenario's dataset has.");
+  m.def("dataset_rig", &render::dataset_rig, "scenario"_a, "The rig.yaml the scenario's dataset has.");
 }
 
 }  // namespace pantilt::python

@@ -228,10 +228,12 @@ pantilt_add_test(calib_recovery_test
   LIBRARIES pantilt::calib pantilt::pipeline pantilt::sim
   LABELS slow)
 
-# The internal pieces of pantilt::calib: its cost functions (header-only, from src/calib/) and
-# FitCovariance (in pantilt_calib, a static library: linked, not compiled a second time).
+# The internal pieces of pantilt::calib, each on its own: its cost functions (header-only, from
+# src/calib/), FitCovariance, the servo-map fit, noise learning's loop and the fit statistics
+# (in pantilt_calib, a static library: linked, not compiled a second time).
 pantilt_add_test(calib_internal_test
-  SOURCES calib/cost_functions_test.cpp
+  SOURCES calib/cost_functions_test.cpp calib/servo_map_fit_test.cpp calib/noise_learning_test.cpp
+          calib/fit_statistics_test.cpp
   LIBRARIES pantilt::calib pantilt::core pantilt::sim Ceres::ceres)
 
 pantilt_add_test(calib_monte_carlo_test

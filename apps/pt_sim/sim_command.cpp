@@ -119,7 +119,7 @@ int run_sim(const SimCommand& command, std::ostream& out, std::ostream& err) {
     sim::Scenario scenario = sim::scenario_by_name(command.preset, command.seed);
     apply_overrides(command, scenario);
     const bool terminal = ::isatty(STDERR_FILENO) != 0;
-    sim::DatasetWriteOptions options;
+    render::DatasetWriteOptions options;
     options.images = !command.no_images;
     options.threads = command.threads;
     if (terminal) {
@@ -127,7 +127,7 @@ int run_sim(const SimCommand& command, std::ostream& out, std::ostream& err) {
         err << "\rpt_sim: rendering frame " << done << "/" << total << (done == total ? "\n" : "") << std::flush;
       };
     }
-    sim::write_dataset(scenario, command.out, options);
+    render::write_dataset(scenario, command.out, options);
     const std::size_t frames = sim::sweep_pulses(scenario).size();
     out << "pt_sim: wrote " << command.out << ": preset " << scenario.name << ", seed " << command.seed << ", "
         << frames << " frames of " << scenario.board.cols << " x " << scenario.board.rows << " corners";

@@ -78,7 +78,7 @@ class SimCamera : public Camera {
     seen_.push_back(sim::observe_frame(board_at_, int(seen_.size()),
                                        pan_us, tilt_us, settled, sim::kLiveCornerStream));
     seen_.back().station = station_;
-    const sim::RenderedFrame rendered = sim::render_frame(scenario_, seen_.back(), rays_);
+    const render::RenderedFrame rendered = render::render_frame(scenario_, seen_.back(), rays_);
     return {rendered.color, rendered.depth};
   }
 
@@ -104,7 +104,7 @@ class SimCamera : public Camera {
     board_at_ = sim::at_station(scenario_, station);
     return true;
   }
-  std::string truth_yaml() const override { return sim::format_truth(scenario_, seen_); }
+  std::string truth_yaml() const override { return render::format_truth(scenario_, seen_); }
   std::string description() const override {
     return "sim:" + scenario_.name + " (seed " + std::to_string(scenario_.seed) + ", " + source_ + ")";
   }
@@ -114,7 +114,7 @@ class SimCamera : public Camera {
   std::function<std::pair<double, double>()> pulses_us_;
   std::string source_;
   sim::SimulatedRig rig_;
-  sim::RayMap rays_;
+  render::RayMap rays_;
   std::vector<sim::FrameObservation> seen_;  ///< every frame grabbed, for truth.yaml
   int station_ = 0;                          ///< where the board stands (sim::station_board)
   sim::Scenario board_at_ = scenario_;        ///< the scenario with its board there
@@ -152,7 +152,7 @@ OpenedCamera open_sim_camera(const std::string& spec, const CameraOptions& optio
   auto pulses = [path = options.widths_file, timeout_s = options.timeout_s, preset] {
     return fresh_widths(path, timeout_s, preset);
   };
-  return {make_sim_camera(scenario, pulses, "widths from " + options.widths_file), sim::dataset_rig(scenario)};
+  return {make_sim_camera(scenario, pulses, "widths from " + options.widths_file), render::dataset_rig(scenario)};
 }
 
 }  // namespace pantilt::capture

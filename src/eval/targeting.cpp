@@ -21,7 +21,7 @@ namespace {
 /// Where the frame's corner `i` is measured in 3D: its depth reading, or (RGB only) its
 /// place in the board's PnP pose, which needs the whole frame.
 Eigen::Vector3d measured_corner(const sim::Scenario& s, const sim::FrameObservation& frame, std::size_t i) {
-  return s.sensor.has_depth ? frame.corners[i].camera_m : sim::measured_corners(s, frame).camera_m[i];
+  return s.sensor.has_depth ? frame.corners[i].camera_m : render::measured_corners(s, frame).camera_m[i];
 }
 
 double mean(const std::vector<double>& values) {
@@ -342,7 +342,7 @@ Experiment run_experiment(const std::string& preset, const ExperimentOptions& op
 
 Experiment run_experiment_on_dataset(const std::filesystem::path& directory, const ExperimentOptions& options) {
   check_options(options);
-  const sim::Scenario truth = sim::read_truth(directory);
+  const sim::Scenario truth = render::read_truth(directory);
   const io::Dataset dataset = io::read_dataset(directory);
   // Every method calibrates from the dataset as pt_calibrate does, with the noise model of the
   // sensor the truth describes: rgbd is Kinect v2's curve; another depth noise law is learned.

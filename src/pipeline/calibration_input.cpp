@@ -143,7 +143,7 @@ calib::Input input_from_sweep(const sim::Scenario& s, const std::vector<sim::Fra
                                  c.has_depth ? c.true_camera_m.z() : std::numeric_limits<double>::quiet_NaN()});
       }
     } else {
-      const vision::Corners3d measured = sim::measured_corners(s, f);
+      const vision::Corners3d measured = render::measured_corners(s, f);
       for (std::size_t i = 0; i < f.corners.size(); ++i) {
         frame.corners.push_back({f.corners[i].row, f.corners[i].col, measured.camera_m[i],
                                  measured.covariance_m2.empty() ? Eigen::Matrix3d::Zero().eval()

@@ -7,7 +7,11 @@
 
 #include "pantilt/core/error.hpp"
 
-namespace pantilt::sim {
+namespace pantilt::render {
+
+// The synthetic rig this module renders and writes.
+using namespace pantilt::sim;
+
 
 vision::Corners3d measured_corners(const Scenario& s, const FrameObservation& frame) {
   vision::Corners3d measured;
@@ -24,4 +28,4 @@ vision::Corners3d measured_corners(const Scenario& s, const FrameObservation& fr
   return std::move(*pnp);
 }
 
-}  // namespace pantilt::sim
+}  // namespace pantilt::render

@@ -10,7 +10,11 @@
 
 #include "pantilt/sim/random.hpp"
 
-namespace pantilt::sim {
+namespace pantilt::render {
+
+// The synthetic rig this module renders and writes.
+using namespace pantilt::sim;
+
 namespace {
 
 constexpr double kWhite = 235.0;
@@ -274,4 +278,4 @@ RenderedFrame render_frame(const Scenario& s, const FrameObservation& frame, con
   return rendered;
 }
 
-}  // namespace pantilt::sim
+}  // namespace pantilt::render

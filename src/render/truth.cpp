@@ -6,7 +6,11 @@
 #include "pantilt/io/dataset.hpp"
 #include "pantilt/io/truth_file.hpp"
 
-namespace pantilt::sim {
+namespace pantilt::render {
+
+// The synthetic rig this module renders and writes.
+using namespace pantilt::sim;
+
 
 std::string format_truth(const Scenario& s, const std::vector<FrameObservation>& frames) {
   io::Truth truth;
@@ -54,4 +58,4 @@ Scenario read_truth(const std::filesystem::path& dataset) {
   return s;
 }
 
-}  // namespace pantilt::sim
+}  // namespace pantilt::render

@@ -12,7 +12,11 @@
 #include "pantilt/render/render.hpp"
 #include "pantilt/render/truth.hpp"
 
-namespace pantilt::sim {
+namespace pantilt::render {
+
+// The synthetic rig this module renders and writes.
+using namespace pantilt::sim;
+
 namespace {
 
 void write_text(const std::filesystem::path& path, const std::string& text) { io::write_file_atomically(path, text); }
@@ -87,4 +91,4 @@ void write_dataset(const Scenario& s, const std::filesystem::path& directory, co
   }
 }
 
-}  // namespace pantilt::sim
+}  // namespace pantilt::render

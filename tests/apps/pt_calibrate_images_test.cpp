@@ -36,7 +36,7 @@ AxisErrors errors(const io::Calibration& result, const io::Calibration& truth) {
   const RotationAxis* true_axis[] = {&truth.model.pan_axis, &truth.model.tilt_axis};
   const io::JointEstimate* sigma[] = {&*result.pan, &*result.tilt};
   for (int j = 0; j < 2; ++j) {
-    e.direction_deg[j] = rad_to_deg(std::acos(std::min(1.0, estimated[j]->direction().dot(true_axis[j]->direction()))));
+    e.direction_deg[j] = rad_to_deg(direction_difference_rad(*estimated[j], *true_axis[j]));
     e.point_mm[j] = (estimated[j]->point() - true_axis[j]->point()).norm() * 1e3;
     e.sigma_direction_deg[j] = sigma[j]->sigma_direction_deg;
     e.sigma_point_mm[j] = sigma[j]->sigma_point_mm;

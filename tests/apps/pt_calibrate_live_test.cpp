@@ -42,7 +42,7 @@ double expect_axes_within(const io::Calibration& result, const PanTiltModel& tru
   for (const auto& [estimated, true_axis, estimate] :
        {std::tuple{&result.model.pan_axis, &truth.pan_axis, &*result.pan},
         std::tuple{&result.model.tilt_axis, &truth.tilt_axis, &*result.tilt}}) {
-    const double direction_deg = rad_to_deg(std::acos(std::min(1.0, estimated->direction().dot(true_axis->direction()))));
+    const double direction_deg = rad_to_deg(direction_difference_rad(*estimated, *true_axis));
     const double point_mm = (estimated->point() - true_axis->point()).norm() * 1e3;
     std::cout << "axis: " << direction_deg / estimate->sigma_direction_deg << " and " << point_mm / estimate->sigma_point_mm
               << " sigma (direction, point)\n";

@@ -99,7 +99,7 @@ TEST_F(PtCalibrate, RecoversTheTruthWithinItsSigmasAndAimsWithIt) {
   for (const auto& [estimated, true_axis, estimate] :
        {std::tuple{&result.model.pan_axis, &truth.model.pan_axis, &*result.pan},
         std::tuple{&result.model.tilt_axis, &truth.model.tilt_axis, &*result.tilt}}) {
-    const double direction_deg = rad_to_deg(std::acos(std::min(1.0, estimated->direction().dot(true_axis->direction()))));
+    const double direction_deg = rad_to_deg(direction_difference_rad(*estimated, *true_axis));
     EXPECT_LT(direction_deg, 4 * estimate->sigma_direction_deg);
     EXPECT_LT((estimated->point() - true_axis->point()).norm() * 1e3, 4 * estimate->sigma_point_mm);
   }

@@ -19,10 +19,10 @@ inline Input input_from(const sim::Scenario& s, const std::vector<sim::FrameObse
 }
 
 inline double direction_error_deg(const RotationAxis& a, const RotationAxis& b) {
-  return rad_to_deg(std::acos(std::min(1.0, a.direction().dot(b.direction()))));
+  return rad_to_deg(direction_difference_rad(a, b));
 }
 
-inline double point_error_mm(const RotationAxis& a, const RotationAxis& b) { return (a.point() - b.point()).norm() * 1e3; }
+inline double point_error_mm(const RotationAxis& a, const RotationAxis& b) { return point_distance_m(a, b) * 1e3; }
 
 inline sim::Scenario without_servo_errors(sim::Scenario s) {
   s.pan_behaviour = s.tilt_behaviour = {};

@@ -22,7 +22,7 @@ namespace fs = std::filesystem;
 
 TEST(Session, SweepsInThePlannedOrderAndWritesTheDatasetAsItGoes) {
   const sim::Scenario s = sim::desk_scenario(2);
-  const io::DatasetRig rig = sim::dataset_rig(s);
+  const io::DatasetRig rig = render::dataset_rig(s);
   ScriptedLink link;
   // The library's sim camera, at the pulses last commanded on the scripted board.
   const std::unique_ptr<Camera> camera = make_sim_camera(s, [&link] { return link.moves.back(); }, "the scripted board");
@@ -74,7 +74,7 @@ TEST(Camera, VideoCaptureReadsAStreamAndChecksItsSize) {
   s.pan_frames = 3;  // 7 frames are enough of a stream
   s.tilt_frames = 3;
   const testing::TempDir dir;
-  sim::write_dataset(s, dir.path() / "d");
+  render::write_dataset(s, dir.path() / "d");
   const std::string pattern = (dir.path() / "d" / "color" / "frame_%03d.png").string();
   CameraOptions options;
   options.width = s.truth.camera.width;

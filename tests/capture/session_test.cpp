@@ -38,7 +38,7 @@ std::string rest_pose_error(ScriptedLink& link, Camera& camera, const io::Datase
 }
 
 TEST(Session, NoBoardAtTheRestPoseStopsBeforeTheSweep) {
-  const io::DatasetRig rig = sim::dataset_rig(sim::desk_scenario(1));
+  const io::DatasetRig rig = render::dataset_rig(sim::desk_scenario(1));
   ScriptedLink link;
   BlankCamera camera;
   testing::TempDir dir;
@@ -69,9 +69,9 @@ TEST(Session, ABoardOfAnotherSizeAtTheRestPoseIsNamed) {
   s.pan_frames = 3;
   s.tilt_frames = 3;
   testing::TempDir dir;
-  sim::write_dataset(s, dir.path() / "rendered");
+  render::write_dataset(s, dir.path() / "rendered");
   StillCamera camera(cv::imread((dir.path() / "rendered" / "color" / "frame_000.png").string()));
-  io::DatasetRig rig = sim::dataset_rig(s);
+  io::DatasetRig rig = render::dataset_rig(s);
   rig.board.cols -= 1;
   rig.board.rows -= 1;
   ScriptedLink link;
@@ -82,7 +82,7 @@ TEST(Session, ABoardOfAnotherSizeAtTheRestPoseIsNamed) {
 }
 
 TEST(Session, BadRangesAndAUsedDirectoryAreErrors) {
-  const io::DatasetRig rig = sim::dataset_rig(sim::desk_scenario(1));
+  const io::DatasetRig rig = render::dataset_rig(sim::desk_scenario(1));
   ScriptedLink link;
   BlankCamera camera;
   testing::TempDir dir;

@@ -177,10 +177,10 @@ TEST(Targeting, OnADatasetTheRigComesBackFromTruthYaml) {
   s.pan_behaviour = {5.0, 0.5, 0.1};
   s.sensor.pixel_sigma_px = 0.2;
   const pantilt::testing::TempDir dir;
-  sim::DatasetWriteOptions write;
+  render::DatasetWriteOptions write;
   write.images = false;
-  sim::write_dataset(s, dir.path() / "d", write);
-  const sim::Scenario read = sim::read_truth(dir.path() / "d");
+  render::write_dataset(s, dir.path() / "d", write);
+  const sim::Scenario read = render::read_truth(dir.path() / "d");
   EXPECT_EQ(read.pan_behaviour.backlash_us, 5.0);
   EXPECT_EQ(read.pan_behaviour.deadband_us, 0.5);
   EXPECT_EQ(read.sensor.pixel_sigma_px, 0.2);
@@ -209,11 +209,11 @@ TEST(Targeting, TruthYamlKeepsTheDepthNoiseLaw) {
        {sim::DepthNoise::kinect_v2, sim::DepthNoise::constant, sim::DepthNoise::quadratic, sim::DepthNoise::isotropic}) {
     sim::Scenario s = sim::paper_scenario(5);
     s.sensor.depth_noise_law = law;
-    sim::DatasetWriteOptions write;
+    render::DatasetWriteOptions write;
     write.images = false;
     const std::filesystem::path out = dir.path() / sim::to_string(law);
-    sim::write_dataset(s, out, write);
-    EXPECT_EQ(sim::read_truth(out).sensor.depth_noise_law, law) << sim::to_string(law);
+    render::write_dataset(s, out, write);
+    EXPECT_EQ(render::read_truth(out).sensor.depth_noise_law, law) << sim::to_string(law);
   }
   const std::filesystem::path truth = dir.path() / "quadratic" / "truth.yaml";
   std::string text = pantilt::testing::slurp(truth);
@@ -222,7 +222,7 @@ TEST(Targeting, TruthYamlKeepsTheDepthNoiseLaw) {
   text.replace(text.find(key), key.size(), "depth_noise_law: cubic");
   std::ofstream(truth) << text;
   try {
-    sim::read_truth(dir.path() / "quadratic");
+    render::read_truth(dir.path() / "quadratic");
     ADD_FAILURE() << "a bad law was read";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("truth.sensor.depth_noise_law"), std::string::npos) << e.what();

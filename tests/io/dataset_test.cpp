@@ -53,7 +53,7 @@ class DatasetMalformed : public ::testing::Test {
     camera.fy /= 8;
     camera.cx = (camera.width - 1) / 2.0;
     camera.cy = (camera.height - 1) / 2.0;
-    sim::write_dataset(s, source_->path() / "dataset");
+    render::write_dataset(s, source_->path() / "dataset");
   }
   static void TearDownTestSuite() { delete source_; }
 

@@ -17,7 +17,10 @@
 #include "pantilt/vision/board_detection.hpp"
 #include "support/temp_dir.hpp"
 
-namespace pantilt::sim {
+namespace pantilt::render {
+
+using namespace pantilt::sim;
+
 namespace {
 
 Scenario noise_free(Scenario s) {
@@ -253,4 +256,4 @@ TEST(WriteDataset, RefusesANonEmptyDirectoryAndLeavesItAlone) {
 }
 
 }  // namespace
-}  // namespace pantilt::sim
+}  // namespace pantilt::render

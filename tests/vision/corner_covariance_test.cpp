@@ -35,7 +35,7 @@ TEST(CornerCovariance, MatchesTheSpreadOfCornerSubPixUnderImageNoise) {
   for (sim::Scenario s : {sim::webcam_scenario(1), sim::paper_scenario(1)}) {
     s.sensor.image_noise_sigma = 0.0;
     const std::vector<sim::FrameObservation> sweep = sim::observe_sweep(s);
-    const sim::RayMap rays(s.truth.camera);
+    const render::RayMap rays(s.truth.camera);
     // Rest, the pan sweep's widest frame, and the last (a diagonal pose on the webcam).
     std::size_t widest = 0;
     for (std::size_t k = 0; k < sweep.size(); ++k) {
@@ -44,7 +44,7 @@ TEST(CornerCovariance, MatchesTheSpreadOfCornerSubPixUnderImageNoise) {
     for (const std::size_t k : {std::size_t(0), widest, sweep.size() - 1}) {
       // The renderer's grey levels (its colour image is grey), noise-free.
       cv::Mat clean;
-      cv::extractChannel(sim::render_frame(s, sweep[k], rays).color, clean, 0);
+      cv::extractChannel(render::render_frame(s, sweep[k], rays).color, clean, 0);
       clean.convertTo(clean, CV_32F);
       cv::RNG rng(std::uint64_t(1000 + k));
       std::vector<CornerSpread> spread;

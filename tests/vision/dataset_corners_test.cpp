@@ -21,7 +21,7 @@ namespace {
 const io::Dataset& desk() {
   static testing::TempDir directory;
   static const io::Dataset dataset = [] {
-    sim::write_dataset(sim::scenario_by_name("desk", 51), directory.path() / "desk");
+    render::write_dataset(sim::scenario_by_name("desk", 51), directory.path() / "desk");
     return io::read_dataset(directory.path() / "desk");
   }();
   return dataset;

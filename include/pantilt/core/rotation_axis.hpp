@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -89,5 +90,14 @@ class RotationAxis {
   Vector3 direction_;
   Vector3 point_;
 };
+
+/// The angle between two axes' directions (rad, 0 to pi): how far an estimated direction is from
+/// the truth's.
+inline double direction_difference_rad(const RotationAxis& a, const RotationAxis& b) {
+  return std::acos(std::clamp(a.direction().dot(b.direction()), -1.0, 1.0));
+}
+
+/// The distance between two axes' canonical points (m).
+inline double point_distance_m(const RotationAxis& a, const RotationAxis& b) { return (a.point() - b.point()).norm(); }
 
 }  // namespace pantilt

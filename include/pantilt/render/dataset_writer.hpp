@@ -9,7 +9,7 @@
 #include "pantilt/io/dataset.hpp"
 #include "pantilt/sim/scenario.hpp"
 
-namespace pantilt::sim {
+namespace pantilt::render {
 
 struct DatasetWriteOptions {
   bool images = true;
@@ -21,14 +21,14 @@ struct DatasetWriteOptions {
 
 /// What the rig's user knows of it, as a dataset's rig.yaml holds it: the nominal rig (its
 /// servo maps over the hobby range, as rig.yaml gives them) and the depth unit.
-io::DatasetRig dataset_rig(const Scenario& scenario);
+io::DatasetRig dataset_rig(const sim::Scenario& scenario);
 
 /// Writes the sweep as a dataset in `directory` (created; it must not exist or be empty):
 /// rig.yaml, frames.csv, corners.csv (measured_corners.hpp: RGB-D the observed 3D corners, RGB
 /// only PnP of the noisy pixels), truth.yaml (truth.hpp), and unless told otherwise
 /// color/*.png and depth/*.png. Written into a temporary directory beside it and renamed into
 /// place, so a failure leaves nothing half-written.
-void write_dataset(const Scenario& scenario, const std::filesystem::path& directory,
+void write_dataset(const sim::Scenario& scenario, const std::filesystem::path& directory,
                    const DatasetWriteOptions& options = {});
 
-}  // namespace pantilt::sim
+}  // namespace pantilt::render

@@ -8,9 +8,9 @@
 #include "pantilt/sim/scenario.hpp"
 #include "pantilt/vision/corners_3d.hpp"
 
-namespace pantilt::sim {
+namespace pantilt::render {
 
 /// Throws Error when PnP fails (it does not on a frame the sweep keeps in view).
-vision::Corners3d measured_corners(const Scenario& scenario, const FrameObservation& frame);
+vision::Corners3d measured_corners(const sim::Scenario& scenario, const sim::FrameObservation& frame);
 
-}  // namespace pantilt::sim
+}  // namespace pantilt::render

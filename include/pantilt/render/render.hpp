@@ -11,7 +11,7 @@
 
 #include "pantilt/sim/scenario.hpp"
 
-namespace pantilt::sim {
+namespace pantilt::render {
 
 struct RenderedFrame {
   cv::Mat color;  ///< CV_8UC3 (BGR)
@@ -33,6 +33,6 @@ class RayMap {
 };
 
 /// Renders one frame of the sweep. Deterministic for the scenario's seed and the frame index.
-RenderedFrame render_frame(const Scenario& scenario, const FrameObservation& frame, const RayMap& rays);
+RenderedFrame render_frame(const sim::Scenario& scenario, const sim::FrameObservation& frame, const RayMap& rays);
 
-}  // namespace pantilt::sim
+}  // namespace pantilt::render

@@ -59,3 +59,14 @@ def test_warnings_are_python_warnings(tmp_path, corner_dataset):
     (copy / "rig.yaml").write_text("\n".join(lines) + "\n")
     with pytest.warns(RuntimeWarning, match="no intrinsics"):
         pantilt.calibrate_dataset(copy)
+
+
+def test_a_misfit_warning_names_python_keywords_not_flags(corner_dataset):
+    # A noise model several times too small: the fit warns of a misfit and says what to try, in
+    # Python's words (pt_calibrate's are its flags: test_errors_name_the_flags in the C++ tests).
+    with pytest.warns(RuntimeWarning) as caught:
+        pantilt.calibrate_dataset(corner_dataset, method="rigid", noise="isotropic", sigma_mm=0.2)
+    texts = [str(w.message) for w in caught if "miss the calibrated model" in str(w.message)]
+    assert texts, [str(w.message) for w in caught]
+    assert "camera_file" in texts[0] and "intrinsics='refine'" in texts[0] and "method='bundle'" in texts[0]
+    assert "--" not in texts[0]
