@@ -143,41 +143,32 @@ int free_camera(const Options& options, ceres::Problem& problem, double* camera)
   return 8;
 }
 
-/// The pixels' and depths' whitened chi-square and their squared pixel misses at the solution,
-/// and a learned model's rows in the order their blocks were added: the pixel's two (their
-/// variance lateral_px^2 once whitened by their covariance's shape), the depth's (depth_m^2 +
-/// z^4 depth_per_m2^2).
-struct PixelTally {
-  double chi_square = 0.0;
+/// The pixels' squared misses at the solution (their sum, px^2), and a learned model's rows in
+/// the order their blocks were added: the pixel's two (their variance lateral_px^2 once whitened
+/// by their covariance's shape), the depth's (depth_m^2 + z^4 depth_per_m2^2).
+double pixel_tally(const Input& input, const NoiseModel& noise, const Result& result, const WorldCorners& world,
+                   const std::vector<JointAngles>& angles, const Eigen::VectorXd& leverages, bool learning,
+                   std::vector<ComponentRow>& rows) {
   double squares_px = 0.0;
-};
-
-PixelTally pixel_tally(const Input& input, const NoiseModel& noise, const Result& result, const WorldCorners& world,
-                       const std::vector<JointAngles>& angles, const Eigen::VectorXd& leverages, bool learning,
-                       std::vector<ComponentRow>& rows) {
-  PixelTally tally;
   Eigen::Index row = 0;
   for (std::size_t k = 0; k < input.frames.size(); ++k) {
     for (const CornerMeasurement& c : input.frames[k].corners) {
       const Eigen::Vector3d seen = result.model.camera_from_world(world.at({input.frames[k].station, c.row, c.col}),
                                                                   angles[k].pan_rad, angles[k].tilt_rad);
       const Eigen::Vector2d miss_px = result.model.camera.project(seen) - c.pixel;
-      tally.squares_px += miss_px.squaredNorm();
+      squares_px += miss_px.squaredNorm();
+      if (!learning) continue;
       const Eigen::Vector2d whitened = pixel_whitening(c, noise) * miss_px;
-      tally.chi_square += whitened.squaredNorm();
-      if (learning) {
-        for (int axis = 0; axis < 2; ++axis) {
-          const double squared_px2 = std::pow(whitened[axis] * noise.learned.lateral_px, 2);
-          rows.push_back({{1.0, 0.0, 0.0, 0.0}, squared_px2, leverages[row++]});
-        }
+      for (int axis = 0; axis < 2; ++axis) {
+        const double squared_px2 = std::pow(whitened[axis] * noise.learned.lateral_px, 2);
+        rows.push_back({{1.0, 0.0, 0.0, 0.0}, squared_px2, leverages[row++]});
       }
       if (!std::isfinite(c.depth_m)) continue;
       const double miss_m = seen.z() - c.depth_m;
-      tally.chi_square += std::pow(miss_m / noise.depth_sigma_m(c.depth_m), 2);
-      if (learning) rows.push_back({{0.0, 0.0, 1.0, std::pow(c.depth_m, 4)}, miss_m * miss_m, leverages[row++]});
+      rows.push_back({{0.0, 0.0, 1.0, std::pow(c.depth_m, 4)}, miss_m * miss_m, leverages[row++]});
     }
   }
-  return tally;
+  return squares_px;
 }
 
 }  // namespace
@@ -241,15 +232,14 @@ BundleFit calibrate_bundle(const Input& input, const SweepSplit& sweeps, const O
   const bool learning = noise.kind == NoiseModel::Kind::learned && options.learn_noise;
   const Eigen::VectorXd leverages = learning ? covariance.row_leverages() : Eigen::VectorXd();
   const std::vector<JointAngles> angles = frame_angles(input, joints);
-  const PixelTally pixel = pixel_tally(input, noise, result, world, angles, leverages, learning, fit.component_rows);
+  const double squares_px = pixel_tally(input, noise, result, world, angles, leverages, learning, fit.component_rows);
   FitTally tally;
-  tally.chi_square = pixel.chi_square;
-  tally.rows = 2 * pixels + depths;
   tally.parameters = 8 + 6 * int(x.boards.size()) + camera_dof + int(free_angles.size());
   tally.measured = depths > 0 ? Measured::pixels_and_depths : Measured::pixels;
   tally.camera_held = camera_dof == 0;
-  const double factor = summarise_fit(input, angles, result.model, world, options, tally, result);
-  result.rms_residual_px = std::sqrt(pixel.squares_px / pixels);
+  const double factor =
+      summarise_fit(input, angles, result.model, world, options, CornerMetricPixels(noise, result.model.camera), tally, result);
+  result.rms_residual_px = std::sqrt(squares_px / pixels);
   line_uncertainty(covariance, joints[0].line, factor, false, {}, result.pan);
   line_uncertainty(covariance, joints[1].line, factor, false, {}, result.tilt);
 

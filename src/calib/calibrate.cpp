@@ -61,8 +61,8 @@ Result calibrate_per_sweep(const Input& input, const SweepSplit& sweeps, const O
   result.model = detail::model_from(input, pan, tilt, input.rig.pan_servo, input.rig.tilt_servo);
   std::vector<JointAngles> commanded;
   for (const Frame& f : input.frames) commanded.push_back(result.model.angles_from_pulses(f.pan_us, f.tilt_us));
-  detail::residual_statistics(input, commanded, result.model, detail::rest_corners(input, sweeps.rest), options, result,
-                              nullptr);
+  detail::residual_statistics(input, commanded, result.model, detail::rest_corners(input, sweeps.rest), options,
+                              detail::CornerMetric3d(input.noise), result);
   const double not_estimated = std::nan("");
   result.pan = {not_estimated, not_estimated, not_estimated};
   result.tilt = {not_estimated, not_estimated, not_estimated};

@@ -4,8 +4,10 @@
 // residual rows, and the servo maps.
 #include "rigid_fit.hpp"
 
+#include <Eigen/Geometry>
 #include <cmath>
 
+#include "pantilt/core/detail/robust.hpp"
 #include "cost_functions.hpp"
 #include "covariance.hpp"
 #include "fit_problem.hpp"
@@ -16,13 +18,43 @@
 namespace pantilt::calib::detail {
 namespace {
 
+/// A rest-frame corner this many robust sigmas off the board's grid fitted to the others starts
+/// on the grid: it is a gross outlier (a depth that missed the board), and the robust loss would
+/// leave a corner started a metre off where it started, its other frames' views all outliers.
+constexpr double kGrossStartSigmas = 10.0;
+
+/// The rest frame's corners as the fit's start (rest_corners), but those far off the board's
+/// grid (its known geometry, placed on the rest frame's corners by Umeyama) start on the grid.
+WorldCorners start_corners(const Input& input, int rest) {
+  WorldCorners world = rest_corners(input, rest);
+  const Checkerboard& board = input.rig.board;
+  Eigen::Matrix3Xd model(3, Eigen::Index(world.size()));
+  Eigen::Matrix3Xd measured(3, Eigen::Index(world.size()));
+  Eigen::Index i = 0;
+  for (const auto& [key, x] : world) {
+    model.col(i) = board.corner_m(key[1], key[2]);
+    measured.col(i++) = x;
+  }
+  const Eigen::Isometry3d rest_T_board(Eigen::umeyama(model, measured, false));
+  std::vector<double> misses;
+  for (Eigen::Index c = 0; c < model.cols(); ++c) misses.push_back((rest_T_board * model.col(c) - measured.col(c)).norm());
+  std::vector<double> sorted = misses;
+  const double scale = pantilt::detail::median(sorted) / pantilt::detail::kMedianNorm3;
+  i = 0;
+  for (auto& [key, x] : world) {
+    if (misses[std::size_t(i)] > kGrossStartSigmas * scale) x = rest_T_board * model.col(i);
+    ++i;
+  }
+  return world;
+}
+
 /// The unknowns' starts: both lines and the moves' angles (start_joint), the corners where the
 /// rest frame saw them and each other station's where its frames did, or an earlier fit's.
 /// The refinement's maps tie every station's angles; the rigid fit holds a gauge per station.
 WorldCorners start_unknowns(const Input& input, const SweepSplit& sweeps, const RigidStart& start, ceres::Problem& problem,
                             std::array<JointFit, 2>& joints) {
   for (std::size_t j = 0; j < 2; ++j) start_joint(input, sweeps.rest, start.lines[j], problem, joints[j]);
-  WorldCorners world = rest_corners(input, sweeps.rest);
+  WorldCorners world = start_corners(input, sweeps.rest);
   add_station_corners(input, joints, world);
   if (const RigidFit* warm = start.warm) {
     const std::array<const RotationAxis*, 2> axes{&warm->result.model.pan_axis, &warm->result.model.tilt_axis};
@@ -190,7 +222,7 @@ RigidFit calibrate_rigid(const Input& input, const SweepSplit& sweeps, const Opt
   FitTally tally;
   tally.parameters = 8 + 3 * int(world.size()) + int(free_angles.size()) + servo_parameters;
   tally.measured = Measured::corners_3d;
-  const double factor = summarise_fit(input, angles, result.model, world, options, tally, result);
+  const double factor = summarise_fit(input, angles, result.model, world, options, CornerMetric3d(input.noise), tally, result);
   line_uncertainty(covariance, joints[0].line, factor, frame_correlated, row_frame, result.pan);
   line_uncertainty(covariance, joints[1].line, factor, frame_correlated, row_frame, result.tilt);
   result.noise = input.noise.kind;

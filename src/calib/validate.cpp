@@ -1,9 +1,12 @@
 // Input checks and the split into sweeps. Refused, each with a message naming the frame:
 // no rest frame; a rest frame without every corner; corners missing (under half) or
 // non-finite; a corner index off the board; a sweep of fewer than 5 frames or under 10 deg;
-// a board whose corner order flips against the rest frame (another station's: against that
-// station's first frame); corners spaced unlike the board; a rest frame not at station 0; a
-// station whose pulses, for either servo, overlap no other station's.
+// a sweep whose frames show the board where the rest frame does (a servo that did not turn
+// the camera, a camera whose image did not change); two frames of different pulses with the
+// very same corners (a repeated image); a board whose corner order flips against the rest
+// frame (another station's: against that station's first frame); corners spaced unlike the
+// board; a rest frame not at station 0; a station whose pulses, for either servo, overlap no
+// other station's. Every method takes these checks.
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
@@ -68,6 +71,70 @@ void check_sweep(const Input& input, const std::vector<int>& sweep, const char* 
     std::ostringstream message;
     message << "the " << name << " sweep covers " << rad_to_deg(high - low)
             << " deg (nominal); at least 10 deg are needed to tell where the axis is";
+    throw InputError(message.str());
+  }
+}
+
+/// The RMS distance between the corners two frames share (m), and how many they share.
+std::pair<double, int> corner_distance(const Frame& a, const Frame& b) {
+  std::map<std::pair<int, int>, Eigen::Vector3d> at;
+  for (const CornerMeasurement& c : a.corners) at[{c.row, c.col}] = c.camera_m;
+  double squares = 0.0;
+  int shared = 0;
+  for (const CornerMeasurement& c : b.corners) {
+    const auto found = at.find({c.row, c.col});
+    if (found == at.end()) continue;
+    squares += (c.camera_m - found->second).squaredNorm();
+    ++shared;
+  }
+  return {shared > 0 ? std::sqrt(squares / shared) : 0.0, shared};
+}
+
+/// A servo that did not turn the camera, or a camera whose image did not change: over its
+/// sweep, the corners stay where the rest frame sees them. Their largest move is compared with
+/// what the nominal turn would give them (the angle times their range: an axis passes near the
+/// camera), and a tenth of that is far more than any noise.
+void check_sweep_moves(const Input& input, const std::vector<int>& sweep, int rest, const char* name,
+                       const ServoMap& servo, bool pan) {
+  const Frame& rest_frame = input.frames[std::size_t(rest)];
+  double range_m = 0.0;
+  for (const CornerMeasurement& c : rest_frame.corners) range_m += c.camera_m.norm() / double(rest_frame.corners.size());
+  double moved_m = 0.0;
+  double expected_m = 0.0;
+  double low_us = HUGE_VAL;
+  double high_us = -HUGE_VAL;
+  for (const int k : sweep) {
+    const Frame& f = input.frames[std::size_t(k)];
+    const double pulse = pan ? f.pan_us : f.tilt_us;
+    low_us = std::min(low_us, pulse);
+    high_us = std::max(high_us, pulse);
+    moved_m = std::max(moved_m, corner_distance(rest_frame, f).first);
+    expected_m = std::max(expected_m, std::abs(servo.angle_rad(pulse)) * range_m);
+  }
+  if (moved_m >= 0.1 * expected_m) return;
+  std::ostringstream message;
+  message.precision(3);
+  message << "the " << name << " servo did not turn the camera: over its sweep's " << sweep.size() << " frames ("
+          << low_us << ".." << high_us << " us) the board's corners stay within " << moved_m * 1e3
+          << " mm of where the rest frame sees them, where the nominal turn would move them about " << expected_m * 1e3
+          << " mm; is the " << name << " servo powered and connected, and did the camera's image change (a frozen "
+          << "stream, or every frame a copy of one)?";
+  throw InputError(message.str());
+}
+
+/// Two frames whose pulses differ but whose corners are the same to the last digit: no servo
+/// settles so exactly, and no detector repeats itself on another view; the image was repeated.
+void check_repeated_frames(const Input& input) {
+  for (std::size_t k = 1; k < input.frames.size(); ++k) {
+    const Frame& a = input.frames[k - 1];
+    const Frame& b = input.frames[k];
+    if (a.pan_us == b.pan_us && a.tilt_us == b.tilt_us) continue;
+    const auto [distance, shared] = corner_distance(a, b);
+    if (shared < 3 || distance != 0.0) continue;
+    std::ostringstream message;
+    message << frame_name(a) << " and " << frame_name(b) << " have the very same corners, though their pulses differ (pan "
+            << a.pan_us << " and " << b.pan_us << " us, tilt " << a.tilt_us << " and " << b.tilt_us
+            << " us): the image was repeated (a camera that stopped updating, or corners copied between frames)";
     throw InputError(message.str());
   }
 }
@@ -173,6 +240,9 @@ SweepSplit split_and_validate(const Input& input) {
   };
   check_sweep(input, at_rest_station(sweeps.pan), "pan", input.rig.pan_servo, true);
   check_sweep(input, at_rest_station(sweeps.tilt), "tilt", input.rig.tilt_servo, false);
+  check_sweep_moves(input, at_rest_station(sweeps.pan), sweeps.rest, "pan", input.rig.pan_servo, true);
+  check_sweep_moves(input, at_rest_station(sweeps.tilt), sweeps.rest, "tilt", input.rig.tilt_servo, false);
+  check_repeated_frames(input);
 
   if (rest.station != 0) {
     throw InputError(frame_name(rest) + " (the rest frame) is at station " + std::to_string(rest.station) +

@@ -140,6 +140,9 @@ std::vector<DatasetFrame> parse_frames(const std::string& csv_text, const std::s
     frames.push_back(frame);
   }
   if (frames.empty()) throw InputError(source_name + ": no frames (only the header)");
+  // Capture order is the frame column's, whatever the rows' order: a servo's backlash is read
+  // from the pulse it was commanded before.
+  std::stable_sort(frames.begin(), frames.end(), [](const DatasetFrame& a, const DatasetFrame& b) { return a.frame < b.frame; });
   return frames;
 }
 

@@ -30,6 +30,13 @@ bool estimates_intrinsics(const io::Dataset& dataset, const DatasetOptions& opti
          (options.intrinsics != IntrinsicsChoice::fixed && !dataset.rig.intrinsics_given);
 }
 
+/// A number as a person would write it ("1e-200", "0.05", "-1").
+std::string number_text(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
+
 /// A vision call whose setup errors are told with what to do, in the interface's terms.
 template <typename Work>
 auto with_setup_advice(Interface interface, Work work) {
@@ -103,11 +110,18 @@ DatasetOptions dataset_options(const DatasetChoices& choices) {
 
 void check_options(const DatasetOptions& options) {
   const Interface interface = options.interface;
-  if (!(options.noise.pixel_sigma_px > 0) || !std::isfinite(options.noise.pixel_sigma_px)) {
-    throw InputError(option_name(Option::pixel_sigma, interface) + " must be positive (pixels)");
+  // A detector's noise: from a thousandth of a pixel (none is better) to 50 px (a board found
+  // that badly calibrates nothing); a corner's 3D noise from a micrometre to a metre. Beyond
+  // them the whitened residuals overflow or vanish and the fit weighs nothing right.
+  const double pixel_sigma = options.noise.pixel_sigma_px;
+  if (!(pixel_sigma >= 1e-3 && pixel_sigma <= 50.0)) {
+    throw InputError(option_name(Option::pixel_sigma, interface) + " is " + number_text(pixel_sigma) +
+                     ": a corner detector's noise is 0.001 to 50 px (0.1 px for a good checkerboard detection)");
   }
-  if (!(options.noise.sigma_mm > 0) || !std::isfinite(options.noise.sigma_mm)) {
-    throw InputError(option_name(Option::sigma_mm, interface) + " must be positive (millimetres)");
+  const double sigma_mm = options.noise.sigma_mm;
+  if (!(sigma_mm >= 1e-3 && sigma_mm <= 1e3)) {
+    throw InputError(option_name(Option::sigma_mm, interface) + " is " + number_text(sigma_mm) +
+                     ": a corner's noise on each coordinate is 0.001 to 1000 mm");
   }
 }
 

@@ -259,5 +259,39 @@ TEST_F(PtCalibrate, TakesTheCameraFromAnOpenCvOrRosFileAndExportsItForOpenCv) {
   EXPECT_FALSE(fs::exists(calib));
 }
 
+// frames.csv's rows in another order than capture (reversed): the frames are taken in the
+// frame column's order, so the calibration is the ordered dataset's, to the last digit; absurd
+// noise sigmas are refused before any work (issue 28).
+TEST_F(PtCalibrate, RowsOutOfOrderGiveTheOrderedCalibrationAndAbsurdSigmasAreRefused) {
+  const fs::path dataset = simulate("paper", 26);
+  const fs::path reversed = dir_.path() / "reversed";
+  fs::copy(dataset, reversed, fs::copy_options::recursive);
+  std::istringstream lines(slurp(dataset / "frames.csv"));
+  std::string header;
+  std::getline(lines, header);
+  std::vector<std::string> rows;
+  for (std::string line; std::getline(lines, line);) rows.push_back(line);
+  std::ofstream out(reversed / "frames.csv");
+  out << header << "\n";
+  for (auto row = rows.rbegin(); row != rows.rend(); ++row) out << *row << "\n";
+  out.close();
+  const auto without_date_and_dataset = [](std::string text) {
+    text = std::regex_replace(text, std::regex("\n  date: [^\n]*"), "");
+    return std::regex_replace(text, std::regex("\n  dataset: [^\n]*"), "");
+  };
+  ASSERT_EQ(run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --out a.yaml").exit_code, 0);
+  const ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + reversed.string() + " --out b.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(without_date_and_dataset(slurp(dir_.path() / "a.yaml")), without_date_and_dataset(slurp(dir_.path() / "b.yaml")));
+  for (const std::string& absurd : {"--noise isotropic --sigma-mm 1e-200", "--pixel-sigma 1e-9", "--pixel-sigma 1e9"}) {
+    const ToolRun bad = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --out c.yaml " + absurd);
+    EXPECT_EQ(bad.exit_code, 2) << absurd;
+    EXPECT_NE(bad.err.find(" is "), std::string::npos) << bad.err;
+    EXPECT_TRUE(bad.err.find("--sigma-mm is 1e-200") != std::string::npos || bad.err.find("--pixel-sigma is") != std::string::npos)
+        << bad.err;
+    EXPECT_FALSE(fs::exists(dir_.path() / "c.yaml"));
+  }
+}
+
 }  // namespace
 }  // namespace pantilt

@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "pantilt/core/error.hpp"
+#include "pantilt/core/sweeps.hpp"
 #include "pantilt/core/units.hpp"
 #include "pantilt/pipeline/calibration_input.hpp"
 #include "pantilt/sim/random.hpp"
@@ -280,6 +281,91 @@ TEST_F(CalibrateBadInput, CornerOrderFlipped) {
 TEST_F(CalibrateBadInput, PointsThatAreNotTheBoard) {
   for (CornerMeasurement& c : frame(15).corners) c.camera_m *= 1.5;  // a board 1.5 times too big
   expect("frame 15: neighbouring corners are [0-9.]+ mm apart \\(median\\), but the board's squares are 100 mm");
+}
+
+/// What every method says of an input: the message each gives, or "(no error)".
+std::vector<std::string> errors_of_every_method(const Input& input) {
+  std::vector<std::string> messages;
+  for (const Method method : {Method::linear, Method::joint, Method::rigid, Method::refined, Method::bundle}) {
+    Options options;
+    options.method = method;
+    try {
+      calibrate(input, options);
+      messages.push_back(std::string(to_string(method)) + ": (no error)");
+    } catch (const Error& e) {
+      messages.push_back(std::string(to_string(method)) + ": " + e.what());
+    }
+  }
+  return messages;
+}
+
+// What no method can calibrate (issue 28): each refuses it, naming the servo or the frames.
+TEST_F(CalibrateBadInput, ADeadServoIsRefusedByEveryMethodNamingIt) {
+  // The tilt servo does not follow: its sweep's frames see the board where the rest frame does
+  // (with the sensor's noise, as a real camera would).
+  const SweepSplit sweeps = split_sweeps(input_.frames, 1500, 1500);
+  sim::Rng rng(7);
+  for (const int k : sweeps.tilt) {
+    frame(k).corners = frame(0).corners;
+    for (CornerMeasurement& c : frame(k).corners) c.camera_m.z() += sim::normal(rng, 2e-3);
+  }
+  for (const std::string& message : errors_of_every_method(input_)) {
+    EXPECT_NE(message.find("the tilt servo did not turn the camera"), std::string::npos) << message;
+  }
+}
+
+TEST_F(CalibrateBadInput, AFrozenCameraIsRefusedByEveryMethod) {
+  // Every frame a copy of the rest frame's corners.
+  for (Frame& f : input_.frames) f.corners = frame(0).corners;
+  for (const std::string& message : errors_of_every_method(input_)) {
+    EXPECT_NE(message.find("servo did not turn the camera"), std::string::npos) << message;
+    EXPECT_NE(message.find("did the camera's image change"), std::string::npos) << message;
+  }
+}
+
+TEST_F(CalibrateBadInput, ARepeatedImageIsRefusedByEveryMethodNamingTheFrames) {
+  // The camera stopped updating for one frame of the pan sweep: frame 9 shows frame 8's view.
+  frame(9).corners = frame(8).corners;
+  for (const std::string& message : errors_of_every_method(input_)) {
+    EXPECT_NE(message.find("frame 8 and frame 9 have the very same corners, though their pulses differ"), std::string::npos)
+        << message;
+  }
+}
+
+// One corner a metre off (a depth that missed the board), in a swept frame or in the rest frame
+// that starts the world's corners: the estimates and their sigmas stay those of the clean input
+// (within 20 %), it alone is an outlier, and no warning blames the camera.
+TEST_F(CalibrateBadInput, OneGrossOutlierChangesNoSigmaAndBlamesNothing) {
+  const Result clean = calibrate(input_);
+  for (const int k : {10, 0}) {
+    Input bad = input_;
+    bad.frames[std::size_t(k)].corners[34].camera_m.z() += 1.0;
+    const Result r = calibrate(bad);
+    SCOPED_TRACE("frame " + std::to_string(k));
+    EXPECT_EQ(r.outlier_corners, clean.outlier_corners + 1);
+    EXPECT_TRUE(r.warnings.empty()) << r.warnings[0];
+    for (const auto& [a, b] : {std::pair{&r.pan, &clean.pan}, std::pair{&r.tilt, &clean.tilt}}) {
+      EXPECT_NEAR(a->direction_deg / b->direction_deg, 1.0, 0.2);
+      EXPECT_NEAR(a->point_mm / b->point_mm, 1.0, 0.2);
+      EXPECT_NEAR(a->gain_pct / b->gain_pct, 1.0, 0.2);
+    }
+    EXPECT_LT(point_error_mm(r.model.pan_axis, clean.model.pan_axis), 0.5 * clean.pan.point_mm);
+    EXPECT_LT(point_error_mm(r.model.tilt_axis, clean.model.tilt_axis), 0.5 * clean.tilt.point_mm);
+  }
+}
+
+// Noise-free input has no outliers and says nothing, whatever the method (its residuals are far
+// below any noise model: numbers, not a misfit).
+TEST(Calibrate, NoiseFreeInputGivesNoWarning) {
+  for (const std::uint64_t seed : {3u, 4u}) {
+    const sim::Scenario s = sim::random_scenario(seed);
+    const Input input = input_from(s, sim::observe_sweep(s), /*noisy=*/false);
+    for (const Method method : {Method::rigid, Method::refined, Method::bundle}) {
+      const Result r = calibrate_by(input, method);
+      EXPECT_EQ(r.outlier_corners, 0) << where_of(s, method);
+      EXPECT_TRUE(r.warnings.empty()) << where_of(s, method) << ": " << r.warnings[0];
+    }
+  }
 }
 
 TEST_F(CalibrateBadInput, UnknownMethodName) {

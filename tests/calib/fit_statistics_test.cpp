@@ -1,7 +1,8 @@
 // Fit statistics on their own (src/calib/fit_statistics.hpp), on corners whose residuals are
-// known: the chi-square of the whitened residuals, the per-frame and overall RMS, outliers
-// against the residuals' robust scale (a noise model off by a factor does not change them),
-// outlier frames, the reduced chi-square and the misfit diagnostics it gives.
+// known: the chi-square of the inliers' whitened residuals, the per-frame and overall RMS,
+// outliers against the residuals' robust scale (a noise model off by a factor does not change
+// them; residuals far below the noise model have none), outlier frames, the reduced chi-square
+// (a gross outlier does not inflate it) and the misfit diagnostics it gives.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -55,8 +56,10 @@ TEST(FitStatistics, ChiSquareRmsAndOutliersOfKnownResiduals) {
   Case c = make_case(1.0, 1.0, 0, rng);
   Result r;
   Options options;
-  double chi_square = 0.0;
-  residual_statistics(c.input, c.angles, c.model, c.world, options, r, &chi_square);
+  const InlierChiSquare inliers =
+      residual_statistics(c.input, c.angles, c.model, c.world, options, CornerMetric3d(c.input.noise), r);
+  const double chi_square = inliers.chi_square;
+  EXPECT_EQ(inliers.rows, 2100);
   EXPECT_EQ(r.corners_used, 700);
   EXPECT_EQ(r.frames_used, 10);
   // 2100 whitened rows of unit variance: chi-square 2100 +- sqrt(2 * 2100), RMS sqrt(3) mm.
@@ -65,7 +68,7 @@ TEST(FitStatistics, ChiSquareRmsAndOutliersOfKnownResiduals) {
   EXPECT_EQ(r.outlier_corners, 0);  // 5 robust sigmas: once in millions of Gaussian corners
   double sum = 0.0;
   for (const FrameResidual& f : r.frames) sum += f.rms_mm * f.rms_mm * 70;
-  EXPECT_NEAR(std::sqrt(sum / 700), r.rms_residual_mm, 1e-9);
+  EXPECT_NEAR(std::sqrt(sum / 700), r.rms_residual_mm, 1e-9);  // no outliers: the same corners
 }
 
 TEST(FitStatistics, OutliersCountAgainstTheRobustScaleWhateverTheNoiseModel) {
@@ -73,10 +76,12 @@ TEST(FitStatistics, OutliersCountAgainstTheRobustScaleWhateverTheNoiseModel) {
     sim::Rng rng(52);
     Case c = make_case(1.0, model_mm, 25, rng);
     Result r;
-    double chi_square = 0.0;
-    residual_statistics(c.input, c.angles, c.model, c.world, Options{}, r, &chi_square);
+    const InlierChiSquare inliers =
+        residual_statistics(c.input, c.angles, c.model, c.world, Options{}, CornerMetric3d(c.input.noise), r);
     // The 25 gross corners are outliers, whatever scale the noise model has; frame 3 has over
-    // a quarter of its 70 corners among them.
+    // a quarter of its 70 corners among them. The chi-square is the other 675 corners'.
+    EXPECT_EQ(inliers.rows, 3 * 675) << model_mm;
+    EXPECT_NEAR(inliers.chi_square * model_mm * model_mm, 3 * 675, 4 * std::sqrt(2 * 3 * 675.0)) << model_mm;
     EXPECT_EQ(r.outlier_corners, 25) << model_mm;
     EXPECT_EQ(r.frames[3].outliers, 25) << model_mm;
     EXPECT_EQ(r.outlier_frames, 1) << model_mm;
@@ -91,14 +96,16 @@ TEST(FitStatistics, TheSummaryTellsAMisfitAndOnlyAMisfit) {
   FitTally tally;
   tally.parameters = 10;
   Result r;
-  const double factor = summarise_fit(good.input, good.angles, good.model, good.world, Options{}, tally, r);
+  const CornerMetric3d metric(good.input.noise);
+  const double factor = summarise_fit(good.input, good.angles, good.model, good.world, Options{}, metric, tally, r);
   EXPECT_NEAR(r.reduced_chi_square, 1.0, 0.1);
   EXPECT_NEAR(factor, r.reduced_chi_square, 1e-12);
   EXPECT_TRUE(r.diagnostics.empty());
   // A noise model 10 times too small: a misfit of about 10 times the noise model.
   Case tight = make_case(1.0, 0.1, 0, rng);
   Result t;
-  summarise_fit(tight.input, tight.angles, tight.model, tight.world, Options{}, tally, t);
+  const CornerMetric3d tight_metric(tight.input.noise);
+  summarise_fit(tight.input, tight.angles, tight.model, tight.world, Options{}, tight_metric, tally, t);
   ASSERT_EQ(t.diagnostics.size(), 1u);
   EXPECT_EQ(t.diagnostics[0].code, Diagnostic::Code::misfit);
   EXPECT_NEAR(t.diagnostics[0].ratio, 10.0, 0.5);
@@ -107,18 +114,31 @@ TEST(FitStatistics, TheSummaryTellsAMisfitAndOnlyAMisfit) {
   Options fixed;
   fixed.scale_by_residuals = false;
   Result u;
-  EXPECT_EQ(summarise_fit(tight.input, tight.angles, tight.model, tight.world, fixed, tally, u), 1.0);
-  // A given chi-square (the bundle's pixels) over its own rows.
-  FitTally pixels;
-  pixels.chi_square = 30.0 * 990.0;
-  pixels.rows = 1000;
-  pixels.parameters = 10;
-  pixels.measured = Measured::pixels;
-  Result p;
-  summarise_fit(good.input, good.angles, good.model, good.world, Options{}, pixels, p);
-  EXPECT_NEAR(p.reduced_chi_square, 30.0, 1e-12);
-  ASSERT_EQ(p.diagnostics.size(), 1u);
-  EXPECT_EQ(p.diagnostics[0].measured, Measured::pixels);
+  EXPECT_EQ(summarise_fit(tight.input, tight.angles, tight.model, tight.world, fixed, tight_metric, tally, u), 1.0);
+  // A gross outlier (one corner 50 noise sigmas off) is left out of the chi-square: no misfit,
+  // the covariance's scale still about 1.
+  Case one_off = make_case(1.0, 1.0, 1, rng);
+  Result o;
+  const double one_off_factor =
+      summarise_fit(one_off.input, one_off.angles, one_off.model, one_off.world, Options{}, metric, tally, o);
+  EXPECT_EQ(o.outlier_corners, 1);
+  EXPECT_NEAR(one_off_factor, 1.0, 0.1);
+  EXPECT_TRUE(o.diagnostics.empty());
+}
+
+TEST(FitStatistics, ResidualsFarBelowTheNoiseModelHaveNoOutliers) {
+  sim::Rng rng(55);
+  // Noise-free corners (a thousandth of the noise model: rounding, a learned model at its floor)
+  // whose tiny residuals still have a structure: none is an outlier, no frame is.
+  Case c = make_case(1e-3, 1.0, 0, rng);
+  for (int i = 0; i < 30; ++i) c.input.frames[2].corners[std::size_t(i)].camera_m.z() += 2e-5;
+  FitTally tally;
+  tally.parameters = 10;
+  Result r;
+  summarise_fit(c.input, c.angles, c.model, c.world, Options{}, CornerMetric3d(c.input.noise), tally, r);
+  EXPECT_EQ(r.outlier_corners, 0);
+  EXPECT_EQ(r.outlier_frames, 0);
+  EXPECT_TRUE(r.diagnostics.empty());
 }
 
 TEST(FitStatistics, ManyFramesOfOutliersAreASystematicMisfit) {
@@ -130,10 +150,8 @@ TEST(FitStatistics, ManyFramesOfOutliersAreASystematicMisfit) {
   }
   FitTally tally;
   tally.parameters = 10;
-  tally.chi_square = 2100.0;  // as if the noise model had taken the misfit up
-  tally.rows = 2100;
   Result r;
-  summarise_fit(c.input, c.angles, c.model, c.world, Options{}, tally, r);
+  summarise_fit(c.input, c.angles, c.model, c.world, Options{}, CornerMetric3d(c.input.noise), tally, r);
   EXPECT_EQ(r.outlier_frames, 3);
   ASSERT_EQ(r.diagnostics.size(), 1u);
   EXPECT_EQ(r.diagnostics[0].code, Diagnostic::Code::misfit_frames);

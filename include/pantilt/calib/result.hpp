@@ -76,6 +76,7 @@ struct Result {
   int corners_used = 0;
   int outlier_corners = 0;
   int outlier_frames = 0;  ///< frames with more than a quarter of their corners outliers
+  /// The RMS of the corners' 3D residuals (mm), outliers left out (they are counted above).
   double rms_residual_mm = 0.0;
   /// bundle: the RMS of the corners' pixel residuals (px); 0 for the 3D-corner methods.
   double rms_residual_px = 0.0;

@@ -87,6 +87,8 @@ Dataset read_dataset(const std::filesystem::path& directory, const DatasetReadOp
 DatasetRig parse_rig(const std::string& yaml_text, const std::string& source_name);
 /// A rig.yaml on its own (a live session's description of the rig); FileError when unreadable.
 DatasetRig read_rig(const std::filesystem::path& path);
+/// frames.csv's frames in capture order: sorted by their frame numbers (which must not repeat),
+/// whatever the rows' order.
 std::vector<DatasetFrame> parse_frames(const std::string& csv_text, const std::string& source_name);
 std::vector<DatasetCorner> parse_corners(const std::string& csv_text, const std::string& source_name,
                                          const DatasetRig& rig, const std::vector<DatasetFrame>& frames);

@@ -41,7 +41,7 @@ def test_bad_options_and_datasets_raise_with_the_library_message(tmp_path, corne
                              (dict(intrinsics="guess"), "^intrinsics must be auto, fixed, refine or estimate"),
                              (dict(servo_maps="spline"), "^servo_maps must be curve or line, not 'spline'"),
                              (dict(noise="loud"), "^noise must be rgbd, isotropic or auto, not 'loud'"),
-                             (dict(sigma_mm=-1.0, noise="isotropic"), "^sigma_mm must be positive")):
+                             (dict(sigma_mm=-1.0, noise="isotropic"), "^sigma_mm is -1: a corner's noise")):
         with pytest.raises(pantilt.InputError, match=message) as raised:
             pantilt.calibrate_dataset(corner_dataset, **options)
         assert "--" not in str(raised.value)
@@ -65,7 +65,7 @@ def test_a_misfit_warning_names_python_keywords_not_flags(corner_dataset):
     # A noise model several times too small: the fit warns of a misfit and says what to try, in
     # Python's words (pt_calibrate's are its flags: test_errors_name_the_flags in the C++ tests).
     with pytest.warns(RuntimeWarning) as caught:
-        pantilt.calibrate_dataset(corner_dataset, method="rigid", noise="isotropic", sigma_mm=0.2)
+        pantilt.calibrate_dataset(corner_dataset, method="rigid", noise="rgbd", pixel_sigma_px=0.01)
     texts = [str(w.message) for w in caught if "miss the calibrated model" in str(w.message)]
     assert texts, [str(w.message) for w in caught]
     assert "camera_file" in texts[0] and "intrinsics='refine'" in texts[0] and "method='bundle'" in texts[0]
