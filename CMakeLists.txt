@@ -92,8 +92,8 @@ target_link_libraries(pantilt_render PUBLIC pantilt_sim pantilt_io pantilt_visio
 # --- pantilt::calib: the axis and servo calibration, Ceres -----------------------------------
 find_package(Ceres 2.1 REQUIRED)
 add_library(pantilt_calib
-  src/calib/calibrate.cpp src/calib/bundle_fit.cpp src/calib/covariance.cpp src/calib/diagnostics.cpp src/calib/fit_problem.cpp
-  src/calib/fit_statistics.cpp src/calib/joint.cpp src/calib/linear.cpp src/calib/moves.cpp src/calib/noise_components.cpp
+  src/calib/calibrate.cpp src/calib/bundle_fit.cpp src/calib/covariance.cpp src/calib/culprit.cpp src/calib/diagnostics.cpp src/calib/fit_problem.cpp
+  src/calib/fit_statistics.cpp src/calib/held_quantities.cpp src/calib/joint.cpp src/calib/linear.cpp src/calib/moves.cpp src/calib/noise_components.cpp
   src/calib/noise_learning.cpp src/calib/pixel_residual.cpp src/calib/rigid_fit.cpp src/calib/servo_map_fit.cpp
   src/calib/validate.cpp src/calib/whitening.cpp)
 add_library(pantilt::calib ALIAS pantilt_calib)

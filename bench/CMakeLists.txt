@@ -14,6 +14,9 @@ target_link_libraries(bench_calibrate PRIVATE pantilt::calib pantilt::pipeline p
 add_executable(bench_bundle bench_bundle.cpp)
 target_link_libraries(bench_bundle PRIVATE pantilt::calib pantilt::pipeline pantilt::sim pantilt::vision)
 
+add_executable(bench_servo_maps bench_servo_maps.cpp)
+target_link_libraries(bench_servo_maps PRIVATE pantilt::calib pantilt::pipeline pantilt::sim pantilt::eval)
+
 add_executable(bench_vision bench_vision.cpp)
 target_link_libraries(bench_vision PRIVATE pantilt::vision pantilt::render pantilt::calib pantilt::pipeline)
 

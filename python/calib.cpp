@@ -50,7 +50,7 @@ template <typename Done, Done (*work)(const std::filesystem::path&, const pipeli
 Done with_dataset(const std::filesystem::path& directory, const std::string& method, const std::string& intrinsics,
                   const std::string& servo_maps, const std::string& noise, double pixel_sigma_px, double sigma_mm,
                   const std::string& mode, bool corners_only, const std::optional<std::filesystem::path>& camera_file,
-                  unsigned threads, const py::object& progress) {
+                  unsigned threads, bool strict, const py::object& progress) {
   pipeline::DatasetChoices choices;
   choices.method = method;
   choices.intrinsics = intrinsics;
@@ -62,6 +62,7 @@ Done with_dataset(const std::filesystem::path& directory, const std::string& met
   choices.corners_only = corners_only;
   if (camera_file) choices.camera_file = camera_file->string();
   choices.threads = threads;
+  choices.strict = strict;
   choices.interface = pipeline::Interface::python;
   pipeline::DatasetOptions options = pipeline::dataset_options(choices);
   auto reporter = std::make_shared<Progress>();
@@ -129,6 +130,18 @@ void bind_calib(py::module_& m) {
       .def_readonly("sigma", &calib::NoiseEstimate::sigma, "Each component's 1-sigma.")
       .def_readonly("fits", &calib::NoiseEstimate::fits);
 
+  py::class_<calib::HeldTest>(m, "HeldTest",
+                              "What freeing a quantity the bundle fit held would do (Rao's score test at the\n"
+                              "solution): statistic is a chi-square of dof when the held value is right.")
+      .def_property_readonly("quantity", [](const calib::HeldTest& t) { return std::string(calib::to_string(t.quantity)); },
+                             "focal length, principal point, radial distortion, tangential distortion, k3, square size.")
+      .def_readonly("dof", &calib::HeldTest::dof)
+      .def_readonly("statistic", &calib::HeldTest::statistic)
+      .def_readonly("explained", &calib::HeldTest::explained, "The share of the residuals freeing it would take up.")
+      .def_readonly("given", &calib::HeldTest::given, "The held values.")
+      .def_readonly("suggested", &calib::HeldTest::suggested, "Where one step of the freed quantity takes them.")
+      .def_readonly("sigma", &calib::HeldTest::sigma, "Their 1-sigma.");
+
   py::class_<calib::Result>(m, "CalibrationResult", "The fitted rig, its uncertainties and residuals.")
       .def_readonly("model", &calib::Result::model)
       .def_readonly("pan", &calib::Result::pan)
@@ -146,6 +159,7 @@ void bind_calib(py::module_& m) {
                              "The corners' noise model: learned (--noise auto), rgbd or isotropic.")
       .def_readonly("learned_noise", &calib::Result::learned_noise, "learned: a NoiseEstimate; else None.")
       .def_readonly("warnings", &calib::Result::warnings)
+      .def_readonly("held_tests", &calib::Result::held_tests, "bundle: a HeldTest per quantity the fit held.")
       .def_readonly("frames", &calib::Result::frames, "A FrameResidual per frame used.")
       .def_property_readonly("pan_samples", [](const calib::Result& r) { return r.servo_samples[0]; })
       .def_property_readonly("tilt_samples", [](const calib::Result& r) { return r.servo_samples[1]; })
@@ -195,7 +209,8 @@ void bind_calib(py::module_& m) {
     m.def(name, function, "directory"_a, "method"_a = defaults.method, "intrinsics"_a = defaults.intrinsics,
           "servo_maps"_a = defaults.servo_maps, "noise"_a = defaults.noise, "pixel_sigma_px"_a = defaults.pixel_sigma_px,
           "sigma_mm"_a = defaults.sigma_mm, "mode"_a = defaults.mode, "corners_only"_a = defaults.corners_only,
-          "camera_file"_a = py::none(), "threads"_a = defaults.threads, "progress"_a = py::none(), doc.c_str());
+          "camera_file"_a = py::none(), "threads"_a = defaults.threads, "strict"_a = defaults.strict,
+          "progress"_a = py::none(), doc.c_str());
   };
   const std::string options =
       "  method      auto (bundle for images, rigid for corners.csv), bundle, rigid, refined, joint, linear\n"
@@ -205,6 +220,7 @@ void bind_calib(py::module_& m) {
       "  mode        images: auto, rgbd (depth) or rgb (PnP); corners_only: corners.csv even with images\n"
       "  camera_file intrinsics from an OpenCV or ROS camera file instead of rig.yaml's\n"
       "  threads     frames searched in parallel (0: one per core)\n"
+      "  strict      any warning is an error: StrictError, listing them, instead of a result\n"
       "  progress    called as progress(done, total) while the frames are searched\n";
   def_dataset("calibrate_dataset", &with_dataset<pipeline::DatasetCalibration, pipeline::calibrate_dataset>,
               "Calibrates both axes and both servo maps from a dataset directory, as pt_calibrate --dataset\n"

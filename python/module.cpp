@@ -5,6 +5,7 @@
 #include "bindings.hpp"
 #include "pantilt/core/error.hpp"
 #include "pantilt/device/servo_link.hpp"
+#include "pantilt/pipeline/calibrate_dataset.hpp"
 #include "pantilt/version.hpp"
 
 namespace py = pybind11;
@@ -19,7 +20,7 @@ PYBIND11_MODULE(pantilt, m) {
       "  if result.status == 'ok': print(result.pan_us, result.tilt_us)\n\n"
       "Errors are pantilt.Error (a RuntimeError) or one of its kinds: InputError (bad input, also a\n"
       "ValueError), FileError (a file that cannot be read or written, also an OSError) and\n"
-      "DeviceError (the board).";
+      "DeviceError (the board), StrictError (strict=True and a warning).";
   m.attr("__version__") = pantilt::kVersion;
   static py::exception<pantilt::Error> error(m, "Error", PyExc_RuntimeError);
   error.doc() = "pantilt's errors; the message says what and where (file, line, field).";
@@ -35,6 +36,8 @@ PYBIND11_MODULE(pantilt, m) {
   static py::object input_error = kind("InputError", PyExc_ValueError, "Bad input: a value, option or file content.");
   static py::object file_error = kind("FileError", PyExc_OSError, "A file that cannot be read or written.");
   static py::object device_error = kind("DeviceError", nullptr, "The board failed or did not answer.");
+  static py::object strict_error =
+      kind("StrictError", nullptr, "A calibration with strict=True gave warnings: the message lists them.");
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
@@ -44,6 +47,8 @@ PYBIND11_MODULE(pantilt, m) {
       PyErr_SetString(file_error.ptr(), e.what());
     } catch (const pantilt::device::DeviceError& e) {
       PyErr_SetString(device_error.ptr(), e.what());
+    } catch (const pantilt::pipeline::StrictError& e) {
+      PyErr_SetString(strict_error.ptr(), e.what());
     } catch (const pantilt::Error& e) {
       PyErr_SetString(error.ptr(), e.what());
     }

@@ -236,6 +236,13 @@ pantilt_add_test(calib_internal_test
           calib/fit_statistics_test.cpp
   LIBRARIES pantilt::calib pantilt::core pantilt::sim Ceres::ceres)
 
+# A calibration that does not fit says why (misfits, the held quantity to blame), and correct
+# sweeps say nothing: a culprit search a case; the dev pass only.
+pantilt_add_test(calib_diagnosis_test
+  SOURCES calib/diagnosis_test.cpp
+  LIBRARIES pantilt::calib pantilt::pipeline pantilt::sim
+  LABELS slow)
+
 pantilt_add_test(calib_monte_carlo_test
   SOURCES calib/monte_carlo_test.cpp
   LIBRARIES pantilt::calib pantilt::pipeline pantilt::sim

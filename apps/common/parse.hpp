@@ -17,5 +17,6 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitUnreachable = 3;
 inline constexpr int kExitDevice = 4;  ///< the board could not be reached or did not do it
+inline constexpr int kExitStrict = 5;  ///< --strict and a warning: nothing written
 
 }  // namespace pantilt::apps

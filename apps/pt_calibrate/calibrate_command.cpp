@@ -100,6 +100,9 @@ int run_calibrate(const CalibrateCommand& given, std::ostream& out, std::ostream
   } catch (const device::DeviceError& e) {
     err << "pt_calibrate: " << e.what() << "\n";
     return kExitDevice;
+  } catch (const pipeline::StrictError& e) {
+    err << "pt_calibrate: " << e.what() << "\npt_calibrate: nothing was written (--strict)\n";
+    return kExitStrict;
   } catch (const std::exception& e) {
     err << "pt_calibrate: " << e.what() << "\n";
     return kExitBadInput;

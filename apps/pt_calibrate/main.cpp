@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
       "and nominal servos; --camera-file takes the intrinsics from OpenCV's or ROS's calibration file, and\n"
       "without either the sweep's corners estimate them (--intrinsics).\n"
       "Exit codes: 0 written; 2 bad input or a failed fit (the reason on stderr; no calibration\n"
-      "written); 4 the board failed during a live session.",
+      "written); 4 the board failed during a live session; 5 --strict and a warning (nothing written).",
       "pt_calibrate"};
   app.set_version_flag("--version", std::string("pt_calibrate (pantilt) ") + pantilt::kVersion);
   app.add_option("--dataset", c.dataset, "Dataset directory (see docs/dataset-format.md); not with --device");
@@ -106,6 +106,9 @@ int main(int argc, char** argv) {
                  "Also write the camera the calibration used in OpenCV's FileStorage YAML (%YAML:1.0, !!opencv-matrix), "
                  "for OpenCV tools and cv2.FileStorage");
   app.add_option("--threads", c.choices.threads, "Frames processed in parallel (0: one per core)")->capture_default_str();
+  app.add_flag("--strict", c.choices.strict,
+               "Any warning is an error: a frame left out, a misfit, a held quantity named, a move left out of a servo "
+               "map; nothing is written and the exit code is 5 (for scripts and CI of your own rig)");
   CLI::Option_group* live = app.add_option_group("Live session", "The rig sweeps itself, then the dataset is calibrated");
   live->add_option("--device", c.device, "Serial port of the board (or pt_fwsim's pty): run a live session");
   live->add_option("--camera", c.camera, "sim:PRESET[:SEED], openni2[:URI], or a VideoCapture index, path or URL");

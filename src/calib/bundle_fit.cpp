@@ -14,6 +14,7 @@
 #include "covariance.hpp"
 #include "fit_problem.hpp"
 #include "fit_statistics.hpp"
+#include "held_quantities.hpp"
 #include "pantilt/core/error.hpp"
 #include "pixel_residual.hpp"
 #include "servo_map_fit.hpp"
@@ -86,6 +87,8 @@ struct BundleUnknowns {
   std::array<JointFit, 2> joints;
   std::map<int, std::array<double, 6>> boards;
   std::array<double, 9> camera{};
+  /// The board's scale against its given squares: held at 1, a parameter only to be tested.
+  double board_scale = 1.0;
 };
 
 /// The start: the rigid fit's lines and angles, the board where the rest frame saw it (another
@@ -105,11 +108,14 @@ void start_unknowns(const Input& input, const SweepSplit& sweeps, const RigidFit
   }
   x.boards = warm->boards;
   x.camera = warm->camera;
+  x.board_scale = warm->board_scale;
 }
 
 /// Every corner's pixel, whitened by its own covariance (or the detector's noise), and its
-/// depth where measured. Returns the pixels' and the depths' counts.
-std::pair<int, int> add_residuals(const Input& input, const NoiseModel& noise, FitProblem& fit, BundleUnknowns& x) {
+/// depth where measured. Returns the pixels' and the depths' counts; `row_frame`: each residual
+/// row's frame, in the problem's order.
+std::pair<int, int> add_residuals(const Input& input, const NoiseModel& noise, FitProblem& fit, BundleUnknowns& x,
+                                  std::vector<int>& row_frame) {
   int pixels = 0;
   int depths = 0;
   std::array<JointFit, 2>& joints = x.joints;
@@ -119,12 +125,14 @@ std::pair<int, int> add_residuals(const Input& input, const NoiseModel& noise, F
       const Eigen::Vector3d corner_board_m = input.rig.board.corner_m(c.row, c.col);
       fit.problem().AddResidualBlock(PixelResidual::Create(c.pixel, corner_board_m, pixel_whitening(c, noise)), fit.loss(),
                                      joints[0].line, joints[1].line, &joints[0].angle_of_frame(k),
-                                     &joints[1].angle_of_frame(k), board, x.camera.data());
+                                     &joints[1].angle_of_frame(k), board, x.camera.data(), &x.board_scale);
+      row_frame.insert(row_frame.end(), 2, int(k));
       ++pixels;
       if (std::isfinite(c.depth_m)) {
         fit.problem().AddResidualBlock(DepthResidual::Create(c.depth_m, corner_board_m, noise.depth_sigma_m(c.depth_m)),
                                        fit.loss(), joints[0].line, joints[1].line, &joints[0].angle_of_frame(k),
-                                       &joints[1].angle_of_frame(k), board);
+                                       &joints[1].angle_of_frame(k), board, &x.board_scale);
+        row_frame.push_back(int(k));
         ++depths;
       }
     }
@@ -132,15 +140,20 @@ std::pair<int, int> add_residuals(const Input& input, const NoiseModel& noise, F
   return {pixels, depths};
 }
 
-/// The camera held (Intrinsics::fixed), or refined with or without k3; its degrees of freedom.
-int free_camera(const Options& options, ceres::Problem& problem, double* camera) {
-  if (options.intrinsics == Intrinsics::fixed) {
+/// The camera's parameters the fit frees: none (Intrinsics::fixed), all but k3 or all
+/// (refined), and those `freed` adds; their count.
+int free_camera(const Options& options, const Freed& freed, ceres::Problem& problem, double* camera) {
+  std::vector<int> held;
+  for (int i = 0; i < 9; ++i) {
+    const bool refined = options.intrinsics == Intrinsics::refine && (i < 8 || options.refine_k3);
+    if (!refined && !freed.camera[std::size_t(i)]) held.push_back(i);
+  }
+  if (held.size() == 9) {
     problem.SetParameterBlockConstant(camera);
     return 0;
   }
-  if (options.refine_k3) return 9;
-  problem.SetManifold(camera, new ceres::SubsetManifold(9, {8}));
-  return 8;
+  if (!held.empty()) problem.SetManifold(camera, new ceres::SubsetManifold(9, held));
+  return 9 - int(held.size());
 }
 
 /// The pixels' squared misses at the solution (their sum, px^2), and a learned model's rows in
@@ -174,7 +187,7 @@ double pixel_tally(const Input& input, const NoiseModel& noise, const Result& re
 }  // namespace
 
 BundleFit calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Options& options, const RigidFit& rigid,
-                           const NoiseModel& noise, const BundleFit* warm) {
+                           const NoiseModel& noise, const BundleFit* warm, const Freed& freed) {
   require_pixels(input);
   FitProblem fit_problem(options.robust_scale_sigma);
   ceres::Problem& problem = fit_problem.problem();
@@ -187,19 +200,25 @@ BundleFit calibrate_bundle(const Input& input, const SweepSplit& sweeps, const O
 
   // 2. The residuals. Gauge: the rest frame's angles are zero by definition. The board's known
   // squares fix the scale, so the camera can be refined with the rest.
-  const auto [pixels, depths] = add_residuals(input, noise, fit_problem, x);
+  std::vector<int> row_frame;
+  const auto [pixels, depths] = add_residuals(input, noise, fit_problem, x, row_frame);
   hold_rest_angles(problem, joints);
-  const int camera_dof = free_camera(options, problem, x.camera.data());
+  if (!freed.board_scale) problem.SetParameterBlockConstant(&x.board_scale);
+  const int camera_dof = free_camera(options, freed, problem, x.camera.data());
 
-  // 3. The solution, and its covariance with the angles eliminated.
-  int iterations = 0;
+  // 3. The solution, and its covariance with the angles eliminated. Intrinsics that do not fit
+  // the images keep a fit with the camera held crawling (a 5 % wrong fx: 100 iterations for 5 %
+  // of the cost): it is taken where it stopped, told so, and its misfit is looked into
+  // (culprit.hpp). Should it fail outright, the rigid fit it started from is the result.
+  SolveSettings settings = SolveSettings::corner_fit(options);
+  settings.must_converge = camera_dof > 0;
+  SolveOutcome outcome;
   try {
-    iterations = solve(problem, SolveSettings::corner_fit(options), "bundle fit");
+    outcome = solve(problem, settings, "bundle fit");
   } catch (const Error& e) {
     if (camera_dof > 0) throw;
-    // Intrinsics that do not fit the images keep the pixel fit crawling (a 5 % wrong fx: 100
-    // iterations for 5 % of the cost); the rigid fit it started from converged, and says so.
     BundleFit fit;
+    fit.fell_back = true;
     fit.result = rigid.result;
     Diagnostic d;
     d.code = Diagnostic::Code::held_camera_did_not_converge;
@@ -207,11 +226,13 @@ BundleFit calibrate_bundle(const Input& input, const SweepSplit& sweeps, const O
     add_diagnostic(fit.result, d);
     return fit;
   }
+  const int iterations = outcome.iterations;
   std::array<Eigen::Index, 2> first_angle{0, 0};
   const std::vector<double*> free_angles = free_angles_of(joints, first_angle);
   std::vector<double*> kept{joints[0].line, joints[1].line};
   for (auto& [station, board] : x.boards) kept.push_back(board.data());
   if (camera_dof > 0) kept.push_back(x.camera.data());
+  if (freed.board_scale) kept.push_back(&x.board_scale);
   const FitCovariance covariance(problem, free_angles, kept);
 
   // 4. The model, its pixel and 3D residuals.
@@ -222,6 +243,12 @@ BundleFit calibrate_bundle(const Input& input, const SweepSplit& sweeps, const O
   result.noise = noise.kind;
   result.iterations = rigid.result.iterations + iterations;
   result.model = model_from(input, lines[0], lines[1], input.rig.pan_servo, input.rig.tilt_servo);
+  if (!outcome.converged) {
+    Diagnostic d;
+    d.code = Diagnostic::Code::held_camera_did_not_converge;
+    d.count = iterations;
+    add_diagnostic(result, d);
+  }
   PinholeCamera& solved = result.model.camera;
   solved.fx = x.camera[0];
   solved.fy = x.camera[1];
@@ -234,7 +261,7 @@ BundleFit calibrate_bundle(const Input& input, const SweepSplit& sweeps, const O
   const std::vector<JointAngles> angles = frame_angles(input, joints);
   const double squares_px = pixel_tally(input, noise, result, world, angles, leverages, learning, fit.component_rows);
   FitTally tally;
-  tally.parameters = 8 + 6 * int(x.boards.size()) + camera_dof + int(free_angles.size());
+  tally.parameters = 8 + 6 * int(x.boards.size()) + camera_dof + int(freed.board_scale) + int(free_angles.size());
   tally.measured = depths > 0 ? Measured::pixels_and_depths : Measured::pixels;
   tally.camera_held = camera_dof == 0;
   const double factor =
@@ -242,6 +269,11 @@ BundleFit calibrate_bundle(const Input& input, const SweepSplit& sweeps, const O
   result.rms_residual_px = std::sqrt(squares_px / pixels);
   line_uncertainty(covariance, joints[0].line, factor, false, {}, result.pan);
   line_uncertainty(covariance, joints[1].line, factor, false, {}, result.tilt);
+  const HeldBlocks held{options.refine_k3 ? nullptr : x.camera.data(), camera_dof,
+                        freed.board_scale ? nullptr : &x.board_scale, input.rig.board.square_m};
+  result.held_tests = test_held_quantities(problem, FitCovariance(problem, free_angles, kept, FitCovariance::Rows::trimmed),
+                                           held, factor, row_frame);
+  fit.cost = Eigen::Map<const Eigen::VectorXd>(covariance.residuals().data(), Eigen::Index(covariance.residuals().size())).squaredNorm();
 
   // 5. The servo maps from the angles, as the rigid fit's; the camera's sigmas.
   const AngleCovariance angle_covariance = covariance.angle_covariance();
@@ -252,13 +284,16 @@ BundleFit calibrate_bundle(const Input& input, const SweepSplit& sweeps, const O
   if (camera_dof > 0) {
     const Eigen::VectorXd sigma = (covariance.kept_block(x.camera.data()).diagonal() * factor).cwiseSqrt();
     result.camera = CameraUncertainty{sigma[0], sigma[1], sigma[2], sigma[3], {sigma[4], sigma[5], sigma[6], sigma[7], sigma[8]}};
+    for (std::size_t i = 0; i < 9; ++i) fit.camera_sigma[i] = sigma[Eigen::Index(i)];
   }
+  if (freed.board_scale) fit.board_scale_sigma = std::sqrt(covariance.kept_block(&x.board_scale)(0, 0) * factor);
   for (std::size_t j = 0; j < 2; ++j) {
     fit.moves[j] = joints[j].moves;
     std::copy(joints[j].line, joints[j].line + 6, fit.lines[j].begin());
   }
   fit.boards = x.boards;
   fit.camera = x.camera;
+  fit.board_scale = x.board_scale;
   return fit;
 }
 

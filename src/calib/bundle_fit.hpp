@@ -15,6 +15,13 @@
 
 namespace pantilt::calib::detail {
 
+/// Held quantities a bundle fit frees besides those its options free, to see whether a misfit
+/// is due to them: camera parameters (fx, fy, cx, cy, k1, k2, p1, p2, k3) and the board's scale.
+struct Freed {
+  std::array<bool, 9> camera{};
+  bool board_scale = false;
+};
+
 /// The bundle fit and what a refit with other weights starts from.
 struct BundleFit {
   Result result;
@@ -22,6 +29,14 @@ struct BundleFit {
   std::array<std::array<double, 6>, 2> lines{};
   std::map<int, std::array<double, 6>> boards;
   std::array<double, 9> camera{};
+  double board_scale = 1.0;
+  /// The whitened residuals' sum of squares at the solution (robust loss applied), and the
+  /// 1-sigma of each camera parameter and of the board's scale (0: held).
+  double cost = 0.0;
+  /// The fit did not converge with the camera held: `result` is the rigid fit's (told so).
+  bool fell_back = false;
+  std::array<double, 9> camera_sigma{};
+  double board_scale_sigma = 0.0;
   /// A learned noise model's residual rows: each corner's two pixel rows (px, whitened by the
   /// shape of its own covariance), and its depth's (m). Empty when the fit fell back to the
   /// rigid fit's result.
@@ -30,8 +45,9 @@ struct BundleFit {
 
 /// The bundle fit, started from the rigid fit's lines and angles (or from an earlier bundle
 /// fit's solution, `warm`): every corner's pixel through the full model and the camera, weighed
-/// by `noise`. Throws InputError when a corner has no pixel.
+/// by `noise`, the quantities `freed` fitted besides the options' own. Throws InputError when a
+/// corner has no pixel.
 BundleFit calibrate_bundle(const Input& input, const SweepSplit& sweeps, const Options& options, const RigidFit& rigid,
-                           const NoiseModel& noise, const BundleFit* warm = nullptr);
+                           const NoiseModel& noise, const BundleFit* warm = nullptr, const Freed& freed = {});
 
 }  // namespace pantilt::calib::detail

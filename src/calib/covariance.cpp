@@ -9,6 +9,7 @@
 #include <Eigen/SparseCore>
 #include <cstddef>
 
+#include "pantilt/core/detail/robust.hpp"
 #include "pantilt/core/error.hpp"
 #include "pantilt/core/units.hpp"
 
@@ -24,14 +25,27 @@ int tangent_size(const ceres::Problem& problem, const double* block) {
 }  // namespace
 
 FitCovariance::FitCovariance(ceres::Problem& problem, const std::vector<double*>& eliminated,
-                             const std::vector<double*>& kept)
+                             const std::vector<double*>& kept, Rows rows)
     : problem_(problem) {
   ceres::Problem::EvaluateOptions options;
   options.parameter_blocks = eliminated;
   options.parameter_blocks.insert(options.parameter_blocks.end(), kept.begin(), kept.end());
   options.num_threads = 2;
+  options.apply_loss_function = rows == Rows::robust;
   ceres::CRSMatrix& crs = jacobian_;
   problem.Evaluate(options, nullptr, &residuals_, nullptr, &crs);
+  rows_kept_.assign(residuals_.size(), true);
+  if (rows == Rows::trimmed) {
+    std::vector<double> sizes;
+    for (const double r : residuals_) sizes.push_back(std::abs(r));
+    const double scale = std::max(pantilt::detail::median(sizes) / pantilt::detail::kMedianAbsNormal, 0.1);
+    for (int row = 0; row < crs.num_rows; ++row) {
+      if (std::abs(residuals_[std::size_t(row)]) <= 5.0 * scale) continue;
+      rows_kept_[std::size_t(row)] = false;
+      residuals_[std::size_t(row)] = 0.0;
+      for (int i = crs.rows[std::size_t(row)]; i < crs.rows[std::size_t(row) + 1]; ++i) crs.values[std::size_t(i)] = 0.0;
+    }
+  }
   const Eigen::Index n_eliminated = Eigen::Index(eliminated.size());
   Eigen::Index n_kept = 0;
   for (const double* block : kept) {
@@ -186,6 +200,77 @@ Eigen::VectorXd FitCovariance::row_leverages() const {
     leverages[row] = h;
   }
   return leverages;
+}
+
+FitCovariance::Score FitCovariance::score(const Eigen::MatrixXd& columns, const std::vector<int>& row_cluster) const {
+  const Eigen::Index n_eliminated = d_inverse_b_.rows();
+  const Eigen::Index n_kept = kept_covariance_.rows();
+  const Eigen::Index k = columns.cols();
+  // J^T C and the free blocks' gradient J^T r (zero at the fit's own optimum; not quite, when
+  // the rows are trimmed instead of weighed by the robust loss), by each row's free columns.
+  Eigen::MatrixXd c_eliminated = Eigen::MatrixXd::Zero(n_eliminated, k);
+  Eigen::MatrixXd c_kept = Eigen::MatrixXd::Zero(n_kept, k);
+  Eigen::VectorXd g_eliminated = Eigen::VectorXd::Zero(n_eliminated);
+  Eigen::VectorXd g_kept = Eigen::VectorXd::Zero(n_kept);
+  for (int row = 0; row < jacobian_.num_rows; ++row) {
+    const double r = residuals_[std::size_t(row)];
+    for (int i = jacobian_.rows[std::size_t(row)]; i < jacobian_.rows[std::size_t(row) + 1]; ++i) {
+      const int col = jacobian_.cols[std::size_t(i)];
+      const double v = jacobian_.values[std::size_t(i)];
+      if (col < n_eliminated) {
+        c_eliminated.row(col) += v * columns.row(row);
+        g_eliminated[col] += v * r;
+      } else {
+        c_kept.row(col - n_eliminated) += v * columns.row(row);
+        g_kept[col - n_eliminated] += v * r;
+      }
+    }
+  }
+  // H^-1 J^T C blockwise: x_kept = S^-1 (c_kept - (D^-1 B^T)^T c_eliminated), x_eliminated =
+  // D^-1 c_eliminated - D^-1 B^T x_kept.
+  const Eigen::MatrixXd x_kept = kept_covariance_ * (c_kept - d_inverse_b_.transpose() * c_eliminated);
+  const Eigen::MatrixXd x_eliminated = eliminated_normal_.solve(c_eliminated) - d_inverse_b_ * x_kept;
+  const Eigen::MatrixXd information =
+      columns.transpose() * columns - c_eliminated.transpose() * x_eliminated - c_kept.transpose() * x_kept;
+  // The held gradient, less what the free parameters' own step would take of it: the decrease
+  // freeing the quantity adds to the free parameters' Gauss-Newton step.
+  const Eigen::VectorXd gradient =
+      columns.transpose() * Eigen::Map<const Eigen::VectorXd>(residuals_.data(), Eigen::Index(residuals_.size())) -
+      x_eliminated.transpose() * g_eliminated - x_kept.transpose() * g_kept;
+  Score score;
+  score.step_covariance = information.ldlt().solve(Eigen::MatrixXd::Identity(k, k));
+  score.step = -score.step_covariance * gradient;
+  score.decrease = gradient.dot(score.step_covariance * gradient);
+  if (row_cluster.empty()) return score;
+  if (row_cluster.size() != std::size_t(jacobian_.num_rows)) {
+    throw Error("the score test's clusters: one for each of the problem's residual rows");
+  }
+  // Each cluster's term of g: sum over its rows of (c_row - j_row H^-1 J^T C) r_row, whose sum
+  // over the clusters is g.
+  std::map<int, Eigen::VectorXd> terms;
+  for (int row = 0; row < jacobian_.num_rows; ++row) {
+    const double r = residuals_[std::size_t(row)];
+    if (r == 0.0) continue;
+    Eigen::VectorXd projected = columns.row(row).transpose();
+    for (int i = jacobian_.rows[std::size_t(row)]; i < jacobian_.rows[std::size_t(row) + 1]; ++i) {
+      const int col = jacobian_.cols[std::size_t(i)];
+      const double v = jacobian_.values[std::size_t(i)];
+      projected -= v * (col < n_eliminated ? x_eliminated.row(col) : x_kept.row(col - n_eliminated)).transpose();
+    }
+    const int cluster = row_cluster[std::size_t(row)];
+    auto [at, added] = terms.try_emplace(cluster < 0 ? -1 - row : cluster, Eigen::VectorXd::Zero(k));
+    at->second += projected * r;
+  }
+  const Eigen::Index clusters = Eigen::Index(terms.size());
+  if (clusters <= k + 1) return score;
+  const Eigen::VectorXd mean = gradient / double(clusters);
+  Eigen::MatrixXd spread = Eigen::MatrixXd::Zero(k, k);
+  for (const auto& [cluster, term] : terms) spread += (term - mean) * (term - mean).transpose();
+  spread *= double(clusters) / double(clusters - 1);
+  const Eigen::LDLT<Eigen::MatrixXd> v(spread);
+  if (v.info() != Eigen::Success || !(v.vectorD().minCoeff() > 0.0)) return score;
+  score.clustered_statistic = gradient.dot(v.solve(gradient));
+  return score;
 }
 
 AngleCovariance FitCovariance::angle_covariance() const {

@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/SparseCholesky>
+#include <limits>
 #include <map>
 #include <vector>
 
@@ -21,9 +22,19 @@ namespace pantilt::calib::detail {
 
 class FitCovariance {
  public:
+  /// How the rows enter: as the fit's robust loss weighs them (the sigmas' covariance), or
+  /// without it and with the rows beyond 5 robust sigmas of all rows left out (trimmed: a score
+  /// test's own consistent linearisation, since the loss' correction of the Jacobian is not the
+  /// derivative of its weighted residuals).
+  enum class Rows { robust, trimmed };
+
   /// `eliminated`: free scalar blocks (the angles); `kept`: the other free blocks. Together
   /// they must be every free block of `problem`. Throws Error when J^T J is singular.
-  FitCovariance(ceres::Problem& problem, const std::vector<double*>& eliminated, const std::vector<double*>& kept);
+  FitCovariance(ceres::Problem& problem, const std::vector<double*>& eliminated, const std::vector<double*>& kept,
+                Rows rows = Rows::robust);
+
+  /// Trimmed: whether each row is kept (the others are zero in the Jacobian and residuals).
+  const std::vector<bool>& rows_kept() const { return rows_kept_; }
 
   /// The covariance of a kept block in its ambient coordinates (through its manifold).
   Eigen::MatrixXd kept_block(const double* block) const;
@@ -34,6 +45,36 @@ class FitCovariance {
 
   /// The variances of the eliminated blocks.
   Eigen::VectorXd eliminated_variances() const;
+
+  /// The residuals at the solution (whitened, the robust loss applied), in the problem's order.
+  const std::vector<double>& residuals() const { return residuals_; }
+
+  /// What freeing a held quantity would do, by Rao's score test at the solution: `columns` are
+  /// its parameters' columns of the residuals' Jacobian (the rows in the problem's order, the
+  /// derivatives of residuals() by each parameter). With g = C^T r - C^T J H^-1 J^T r (the held
+  /// gradient less what the free blocks' own step takes of it; J^T r is zero at the fit's
+  /// optimum) and the information left once the free parameters have taken up what they can,
+  /// S = C^T C - C^T J H^-1 J^T C (H = J^T J over the free blocks), the residuals' sum of squares
+  /// would fall by about g^T S^-1 g more than by the free step alone (a chi-square of the
+  /// columns' count when the held values are right and the residuals have unit variance), by
+  /// the Gauss-Newton step -S^-1 g, whose covariance is S^-1.
+  ///
+  /// With `row_cluster` (each row's cluster, the frame it was seen in; -1: a cluster of its
+  /// own), also the cluster-robust statistic g^T V^-1 g, V = G / (G - 1) sum_c (g_c - g / G)
+  /// (g_c - g / G)^T over the G clusters' terms g_c of g (Hotelling's T^2 of their mean): a
+  /// chi-square of the columns' count when the held values are right whatever the residuals'
+  /// variance and their correlation within a frame, where g^T S^-1 g over the reduced
+  /// chi-square assumes the noise model whitens them exactly (a learned pixel sigma that also
+  /// took up errors shared by a frame's corners makes it half its mean for the focal length).
+  /// Centred, so that a held value off, which moves every frame's term the same way, makes V
+  /// small rather than large. NaN without clusters or with no more clusters than columns + 1.
+  struct Score {
+    double decrease = 0.0;
+    Eigen::VectorXd step;
+    Eigen::MatrixXd step_covariance;
+    double clustered_statistic = std::numeric_limits<double>::quiet_NaN();
+  };
+  Score score(const Eigen::MatrixXd& columns, const std::vector<int>& row_cluster = {}) const;
 
   /// The eliminated blocks' covariance as the servo-map fit takes it (their variances and the
   /// quadratic form), valid while this object lives.
@@ -59,6 +100,7 @@ class FitCovariance {
   ceres::Problem& problem_;
   ceres::CRSMatrix jacobian_;
   std::vector<double> residuals_;
+  std::vector<bool> rows_kept_;
   std::map<const double*, Eigen::Index> kept_offset_;  ///< tangent column among the kept
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> eliminated_normal_;  ///< D
   Eigen::MatrixXd d_inverse_b_;  ///< D^-1 B^T (eliminated x kept)

@@ -12,6 +12,18 @@ namespace pantilt::calib {
 
 const char* to_string(Servo servo) { return servo == Servo::pan ? "pan" : "tilt"; }
 
+const char* to_string(HeldQuantity quantity) {
+  switch (quantity) {
+    case HeldQuantity::focal_length: return "focal length";
+    case HeldQuantity::principal_point: return "principal point";
+    case HeldQuantity::radial_distortion: return "radial distortion";
+    case HeldQuantity::tangential_distortion: return "tangential distortion";
+    case HeldQuantity::k3: return "k3";
+    case HeldQuantity::square_size: return "square size";
+  }
+  return "?";
+}
+
 namespace {
 
 /// What the residuals were of, and what the noise model they were whitened by is called.
@@ -26,6 +38,58 @@ const char* measured_name(Measured measured) {
 
 const char* noise_model_name(Measured measured) {
   return measured == Measured::corners_3d ? "their noise model" : "the detector's noise";
+}
+
+/// A held quantity's finding: how far off it looks, what the data give it and what the fit had.
+std::string held_quantity_off(const Diagnostic& d) {
+  char text[512];
+  const double share = 100 * d.ratio;
+  const auto value = [&](std::size_t i) { return i < d.suggested.size() ? d.suggested[i] : 0.0; };
+  const auto given = [&](std::size_t i) { return i < d.given.size() ? d.given[i] : 0.0; };
+  switch (d.quantity) {
+    case HeldQuantity::focal_length: {
+      const double change = 100 * (given(0) / value(0) - 1);
+      std::snprintf(text, sizeof text,
+                    "the focal length looks %.1f %% %s: the data give fx %.1f, fy %.1f px where the camera has %.1f, %.1f "
+                    "(freed, it takes up %.0f %% of the residuals)",
+                    std::abs(change), change > 0 ? "long" : "short", value(0), value(1), given(0), given(1), share);
+      break;
+    }
+    case HeldQuantity::principal_point:
+      std::snprintf(text, sizeof text,
+                    "the principal point looks %.1f px off: the data give cx %.1f, cy %.1f px where the camera has %.1f, "
+                    "%.1f (freed, it takes up %.0f %% of the residuals)",
+                    std::hypot(value(0) - given(0), value(1) - given(1)), value(0), value(1), given(0), given(1), share);
+      break;
+    case HeldQuantity::radial_distortion:
+      std::snprintf(text, sizeof text,
+                    "the lens' radial distortion looks wrong or left out: the data give k1 %+.4f, k2 %+.4f where the camera "
+                    "has %+.4f, %+.4f (freed, it takes up %.0f %% of the residuals)",
+                    value(0), value(1), given(0), given(1), share);
+      break;
+    case HeldQuantity::tangential_distortion:
+      std::snprintf(text, sizeof text,
+                    "the lens' tangential distortion looks wrong or left out: the data give p1 %+.5f, p2 %+.5f where the "
+                    "camera has %+.5f, %+.5f (freed, it takes up %.0f %% of the residuals)",
+                    value(0), value(1), given(0), given(1), share);
+      break;
+    case HeldQuantity::k3:
+      std::snprintf(text, sizeof text,
+                    "the lens needs k3, the fifth distortion term: the data give k3 %+.4f where the camera has %+.4f "
+                    "(freed, it takes up %.0f %% of the residuals)",
+                    value(0), given(0), share);
+      break;
+    case HeldQuantity::square_size: {
+      const double change = 100 * (value(0) / given(0) - 1);
+      std::snprintf(text, sizeof text,
+                    "the board's squares look %.1f %% %s than the %.1f mm given: the data give %.2f mm%s%s (freed, their "
+                    "size takes up %.0f %% of the residuals)",
+                    std::abs(change), change > 0 ? "larger" : "smaller", given(0) * 1e3, value(0) * 1e3,
+                    d.detail.empty() ? "" : "; ", d.detail.c_str(), share);
+      break;
+    }
+  }
+  return text;
 }
 
 }  // namespace
@@ -59,9 +123,23 @@ std::string describe(const Diagnostic& d) {
                     to_string(d.servo), d.ratio, d.count);
       break;
     case Diagnostic::Code::held_camera_did_not_converge:
-      return d.detail +
-             "; with the camera held, intrinsics that do not fit the images keep it from converging, so this is the "
-             "rigid fit's result (3D corners)";
+      if (!d.detail.empty()) {
+        return d.detail + "; with the camera held, so this is the rigid fit's result (3D corners)";
+      }
+      std::snprintf(text, sizeof text,
+                    "the pixel fit stopped after %d iterations without converging: with the camera held, intrinsics "
+                    "that do not fit the images keep it crawling; the result is where it stopped",
+                    d.count);
+      break;
+    case Diagnostic::Code::noise_beyond_images:
+      std::snprintf(text, sizeof text,
+                    "the corners' pixels miss the calibrated model by %.3g px (RMS a coordinate), %.0f times what the "
+                    "images' own noise predicts for them (%.3g px): a misfit, not noise; something the calibration holds "
+                    "is wrong",
+                    d.learned, d.ratio, d.predicted);
+      break;
+    case Diagnostic::Code::held_quantity_off:
+      return held_quantity_off(d);
   }
   return text;
 }

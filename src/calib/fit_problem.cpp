@@ -36,7 +36,7 @@ SolveSettings SolveSettings::per_sweep(const Options& options) {
   return settings;
 }
 
-int solve(ceres::Problem& problem, const SolveSettings& settings, const std::string& what) {
+SolveOutcome solve(ceres::Problem& problem, const SolveSettings& settings, const std::string& what) {
   ceres::Solver::Options solver;
   solver.linear_solver_type = settings.linear_solver;
   if (settings.linear_solver == ceres::SPARSE_NORMAL_CHOLESKY) {
@@ -54,7 +54,7 @@ int solve(ceres::Problem& problem, const SolveSettings& settings, const std::str
     throw Error("the " + what + " did not converge after " + std::to_string(summary.iterations.size()) +
                 " iterations: " + summary.message);
   }
-  return int(summary.iterations.size());
+  return {int(summary.iterations.size()), summary.termination_type == ceres::CONVERGENCE};
 }
 
 void add_line(ceres::Problem& problem, double* line, const Line& start) {

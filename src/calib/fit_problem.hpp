@@ -52,9 +52,15 @@ struct SolveSettings {
   static SolveSettings per_sweep(const Options& options);
 };
 
+/// How a solve ended: the iterations it took, and whether it converged (false: it stopped at
+/// max_iterations, which the settings accepted).
+struct SolveOutcome {
+  int iterations = 0;
+  bool converged = true;
+};
+
 /// Solves; throws Error naming `what` when it fails (or, when it must, does not converge).
-/// Returns the iterations taken.
-int solve(ceres::Problem& problem, const SolveSettings& settings, const std::string& what);
+SolveOutcome solve(ceres::Problem& problem, const SolveSettings& settings, const std::string& what);
 
 /// A line's parameter block (origin, unit direction) on ceres::LineManifold<3>.
 void add_line(ceres::Problem& problem, double* line, const Line& start);

@@ -5,6 +5,8 @@
 #include <cmath>
 
 #include "bundle_fit.hpp"
+#include "culprit.hpp"
+#include "held_quantities.hpp"
 
 namespace pantilt::calib::detail {
 
@@ -69,6 +71,41 @@ RigidFit rigid_with_learned_noise(const Input& input, const SweepSplit& sweeps, 
   return fit;
 }
 
+namespace {
+
+/// Whether a result tells a misfit already (its residuals far beyond their noise model).
+bool has_misfit(const Result& result) {
+  return std::any_of(result.diagnostics.begin(), result.diagnostics.end(), [](const Diagnostic& d) {
+    return d.code == Diagnostic::Code::misfit || d.code == Diagnostic::Code::misfit_frames ||
+           d.code == Diagnostic::Code::noise_beyond_images || d.code == Diagnostic::Code::held_camera_did_not_converge;
+  });
+}
+
+/// The final bundle fit's misfit, if any (its learned pixel noise beyond the images' own, or its
+/// residuals beyond a given noise model), and the held quantity it is due to, into its result.
+Result diagnosed(const Input& input, const SweepSplit& sweeps, const Options& options, const RigidFit& rigid,
+                 const NoiseModel& noise, const BundleFit& fit) {
+  Result result = fit.result;
+  if (fit.fell_back) return result;  // the rigid fit's result: it told its own
+  if (result.learned_noise) {
+    if (const auto d = noise_beyond_images(result.learned_noise->components.lateral_px, input.image_pixel_sigma_px)) {
+      add_diagnostic(result, *d);
+    }
+  }
+  // A held quantity that would take up much of the residuals is a misfit too, where the noise
+  // learned stays within the images' bound (a focal length 5 % off in an RGB-only sweep at one
+  // distance: the gains and the board's distance take up most of it).
+  const bool held_explains = std::any_of(result.held_tests.begin(), result.held_tests.end(), [](const HeldTest& t) {
+    return t.statistic > chi_square_limit(t.dof) && t.explained >= kHeldShare;
+  });
+  if (has_misfit(result) || held_explains) {
+    if (const auto culprit = find_culprit(input, sweeps, options, rigid, noise, fit)) add_diagnostic(result, *culprit);
+  }
+  return result;
+}
+
+}  // namespace
+
 Result bundle_with_learned_noise(const Input& input, const SweepSplit& sweeps, const Options& options, const RigidFit& rigid) {
   NoiseModel noise = input.noise;
   const bool learning = noise.kind == NoiseModel::Kind::learned && options.learn_noise;
@@ -77,9 +114,9 @@ Result bundle_with_learned_noise(const Input& input, const SweepSplit& sweeps, c
   // pixels' scatter would make the robust loss take every corner for an outlier.
   if (learning) noise.learned.lateral_px = input.noise.pixel_sigma_px;
   BundleFit fit = calibrate_bundle(input, sweeps, options, rigid, noise);
-  if (!learning || fit.component_rows.empty()) {
+  if (!learning || fit.fell_back) {
     fit.result.learned_noise = rigid.result.learned_noise;
-    return fit.result;
+    return diagnosed(input, sweeps, options, rigid, noise, fit);
   }
   noise.learned.lateral_m = 0.0;
   Variances current = variances_of(noise.learned);
@@ -93,11 +130,11 @@ Result bundle_with_learned_noise(const Input& input, const SweepSplit& sweeps, c
   fit.result.learned_noise = learn_components(fit, current, floor, [&](const NoiseComponents& components, BundleFit& last) {
     noise.learned = components;
     BundleFit refit = calibrate_bundle(input, sweeps, options, rigid, noise, &last);
-    if (refit.component_rows.empty()) return false;  // it fell back to the rigid fit: keep the last
+    if (refit.fell_back) return false;  // it fell back to the rigid fit: keep the last
     last = std::move(refit);
     return true;
   });
-  return fit.result;
+  return diagnosed(input, sweeps, options, rigid, noise, fit);
 }
 
 }  // namespace pantilt::calib::detail

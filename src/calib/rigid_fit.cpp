@@ -196,7 +196,7 @@ RigidFit calibrate_rigid(const Input& input, const SweepSplit& sweeps, const Opt
   // 3. The solution.
   SolveSettings settings = SolveSettings::corner_fit(options);
   settings.must_converge = !start.only_a_start;
-  const int iterations = solve(problem, settings, "rigid fit");
+  const int iterations = solve(problem, settings, "rigid fit").iterations;
 
   // 4. Uncertainty from the Jacobian at the solution (covariance.hpp), scaled by the reduced
   // chi-square of the whitened residuals, so that a noise model that is right up to a factor

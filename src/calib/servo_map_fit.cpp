@@ -106,7 +106,7 @@ struct MapChoice {
   int line_parameters = 0;
 };
 
-MapChoice choose_map(const Moves& all, double rest_us, bool curves) {
+MapChoice choose_map(const Moves& all, double rest_us, const CurveRule& rule) {
   MapChoice choice;
   double scale_us = 0.0;
   double slope = 0.0;
@@ -131,10 +131,13 @@ MapChoice choose_map(const Moves& all, double rest_us, bool curves) {
   const bool both_ways = ran_both_ways(all.moves);
   const auto n = double(choice.free.size());
   const double gain_start = spread > 0.0 ? slope / spread : 0.0;
-  // The curve terms the data can carry, each count weighed against the others by AICc.
+  // The curve terms the data can carry, each count weighed against the others by the rule's
+  // criterion.
   choice.line_parameters = MapModel(choice.free, rest_us, both_ways, all.offset_stations, 0, 1.0).parameters();
-  const int most_terms = curves ? std::clamp(int((n - choice.line_parameters) / 6), 0, 4) : 0;
+  const int most_terms = rule.curves ? std::clamp(int((n - choice.line_parameters) / 6), 0, 4) : 0;
   double best_aicc = HUGE_VAL;
+  double line_aicc = HUGE_VAL;
+  MapSolution line_solution;
   for (int terms = 0; terms <= most_terms; ++terms) {
     MapModel model(choice.free, rest_us, both_ways, all.offset_stations, terms, std::max(scale_us, 1.0));
     MapSolution candidate = model.solve(gain_start);
@@ -142,12 +145,26 @@ MapChoice choose_map(const Moves& all, double rest_us, bool curves) {
     if (terms > 0 && !(model.curve(candidate.x).slope_profile(candidate.x[0], low_x, high_x).least_slope > 0.0)) continue;
     const double rss = std::max(candidate.residuals.squaredNorm(), 1e-300);
     const double p = model.parameters();
-    const double aicc = n * std::log(rss / n) + 2 * p + 2 * p * (p + 1) / std::max(1.0, n - p - 1);
+    double penalty = 2 * p + 2 * p * (p + 1) / std::max(1.0, n - p - 1);
+    if (rule.criterion == CurveCriterion::bic) penalty = p * std::log(n);
+    if (rule.criterion == CurveCriterion::penalty) penalty = rule.penalty * p;
+    const double aicc = n * std::log(rss / n) + penalty;
+    if (terms == 0) {
+      line_aicc = aicc;
+      line_solution = candidate;
+    }
     if (aicc < best_aicc) {
       best_aicc = aicc;
       choice.model = model;
       choice.solution = std::move(candidate);
     }
+  }
+  // Gated: AICc's choice of terms, but a curve at all only when it beats the line by the
+  // penalty beyond AICc's own: whether the servo bends is asked strictly, how it bends is AICc's.
+  if (rule.criterion == CurveCriterion::gated && choice.model && !choice.model->curve(choice.solution.x).empty() &&
+      !(line_aicc - best_aicc > rule.penalty)) {
+    choice.model = MapModel(choice.free, rest_us, both_ways, all.offset_stations, 0, std::max(scale_us, 1.0));
+    choice.solution = std::move(line_solution);
   }
   return choice;
 }
@@ -191,7 +208,7 @@ MoveMiss miss_of(const MapChoice& choice, const Move& move, double rest_us, cons
 /// itself is not hidden by it), the first that the map the other moves give misses by over
 /// kOffMapScatters of their scatter and its prediction's spread there (8 times that at an
 /// end pulse). `all` is left as it was.
-std::optional<std::size_t> farthest_off_map(const Moves& all, const MapChoice& choice, double rest_us, bool curves,
+std::optional<std::size_t> farthest_off_map(const Moves& all, const MapChoice& choice, double rest_us, const CurveRule& rule,
                                             const Eigen::VectorXd& angle_variances, Eigen::Index first_angle) {
   const Eigen::MatrixXd& a = choice.solution.jacobian;
   const Eigen::MatrixXd hat_inverse = (a.transpose() * a).ldlt().solve(Eigen::MatrixXd::Identity(a.cols(), a.cols()));
@@ -216,7 +233,7 @@ std::optional<std::size_t> farthest_off_map(const Moves& all, const MapChoice& c
     const std::size_t candidate = choice.move_index[std::size_t(worst[tried].second)];
     Moves without = all;
     leave_off_map(without, candidate);
-    const MapChoice others = choose_map(without, rest_us, curves);
+    const MapChoice others = choose_map(without, rest_us, rule);
     const MoveMiss miss = miss_of(others, all.moves[candidate], rest_us, without);
     const double scatter = robust_scatter(others, angle_variances, first_angle);
     const double limit = kOffMapScatters * (all.moves[candidate].pulse_us == lowest || all.moves[candidate].pulse_us == highest ? 8.0 : 1.0);
@@ -250,23 +267,27 @@ void diagnose_moves_off_map(Result& result, Servo servo, const ServoFit& fit) {
 
 }  // namespace
 
+CurveRule curve_rule(const Options& options) {
+  return {options.servo_curves, options.curve_criterion, options.curve_penalty};
+}
+
 ServoFit fit_servo(Moves& all, double rest_us, const AngleCovariance& covariance, Eigen::Index first_angle,
-                   double variance_factor, bool curves) {
+                   double variance_factor, const CurveRule& rule) {
   const Eigen::VectorXd& angle_variances = covariance.variances;
   // The map, and again without the move farthest off it while the others' map misses that one
   // by far: at most a fifth of the moves, and never so many that the line would lose its 4
   // spare moves.
-  MapChoice choice = choose_map(all, rest_us, curves);
+  MapChoice choice = choose_map(all, rest_us, rule);
   const auto free_moves = int(std::count_if(all.moves.begin(), all.moves.end(), [](const Move& m) { return !m.fixed; }));
   bool still_off_map = false;
-  while (const std::optional<std::size_t> off = farthest_off_map(all, choice, rest_us, curves, angle_variances, first_angle)) {
+  while (const std::optional<std::size_t> off = farthest_off_map(all, choice, rest_us, rule, angle_variances, first_angle)) {
     const int left_out = free_moves - int(choice.free.size());
     if (left_out + 1 > free_moves / 5 || int(choice.free.size()) - 1 < choice.line_parameters + 4) {
       still_off_map = true;
       break;
     }
     leave_off_map(all, *off);
-    choice = choose_map(all, rest_us, curves);
+    choice = choose_map(all, rest_us, rule);
   }
   const bool both_ways = ran_both_ways(all.moves);
   const MapModel& model = *choice.model;
@@ -322,7 +343,7 @@ ServoFit fit_joint_map(const Input& input, const JointView& view, Moves& moves, 
                        const AngleCovariance& covariance, Eigen::Index first_angle, double variance_factor,
                        const Options& options, bool into_model, Result& result) {
   const ServoFit fit =
-      fit_servo(moves, view.nominal->rest_us(), covariance, first_angle, variance_factor, options.servo_curves);
+      fit_servo(moves, view.nominal->rest_us(), covariance, first_angle, variance_factor, curve_rule(options));
   result.servo_samples[servo] = fit.samples;
   diagnose_moves_off_map(result, servo == 0 ? Servo::pan : Servo::tilt, fit);
   if (into_model) {

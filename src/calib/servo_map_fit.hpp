@@ -71,11 +71,20 @@ struct ServoFit {
   bool still_off_map = false;
 };
 
+/// Whether a map may bend, and how its curve terms are chosen (Options' servo_curves,
+/// curve_criterion, curve_penalty).
+struct CurveRule {
+  bool curves = true;
+  CurveCriterion criterion = CurveCriterion::gated;
+  double penalty = 10.83;
+};
+CurveRule curve_rule(const Options& options);
+
 /// The map of one servo from its moves' angles (`all`, whose moves it marks off_map when it
 /// leaves them out), the moves' angles being the covariance's eliminated blocks from
-/// `first_angle` on; `variance_factor` scales that covariance; `curves` off: a line.
+/// `first_angle` on; `variance_factor` scales that covariance; `rule`: its form's choice.
 ServoFit fit_servo(Moves& all, double rest_us, const AngleCovariance& covariance, Eigen::Index first_angle,
-                   double variance_factor, bool curves);
+                   double variance_factor, const CurveRule& rule);
 
 /// The servo map a fit gives one joint (`servo`: 0 pan, 1 tilt): fit_servo over its moves, their
 /// samples and the moves it left out recorded in `result` (each told of in its warnings); with

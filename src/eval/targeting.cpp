@@ -211,7 +211,8 @@ std::vector<Eigen::Vector3d> targets_of(TargetSet set, const sim::Scenario& s, c
   return targets;
 }
 
-MethodModel method_model(Method method, const sim::Scenario& scenario, const calib::Input& input) {
+MethodModel method_model(Method method, const sim::Scenario& scenario, const calib::Input& input,
+                         const calib::Options& fit) {
   switch (method) {
     case Method::ideal: {
       // Only the sense in which each servo turns is taken from the rig (the user knows it).
@@ -231,7 +232,7 @@ MethodModel method_model(Method method, const sim::Scenario& scenario, const cal
     }
     case Method::pantilt:
     case Method::pantilt_line: {
-      calib::Options options;
+      calib::Options options = fit;
       options.method = calib::Method::refined;
       options.servo_curves = method == Method::pantilt;
       return {calib::calibrate(input, options).model, AimSolver::newton};
@@ -265,9 +266,9 @@ MethodRun run_method(const sim::Scenario& scenario, Method method, const MethodM
 }
 
 MethodModel model_or_error(Method method, const sim::Scenario& scenario, const calib::Input& input,
-                           const std::string& label) {
+                           const std::string& label, const calib::Options& fit) {
   try {
-    return method_model(method, scenario, input);
+    return method_model(method, scenario, input, fit);
   } catch (const Error& e) {
     throw Error(label + ", method " + to_string(method) + ": " + e.what());
   }
@@ -332,7 +333,8 @@ Experiment run_experiment(const std::string& preset, const ExperimentOptions& op
         const std::string label = preset + " seed " + std::to_string(scenario.seed);
         for (const Method method : options.methods) {
           per_seed[k].push_back(
-              run_method(scenario, method, model_or_error(method, scenario, input, label), targets, options, preset));
+              run_method(scenario, method, model_or_error(method, scenario, input, label, options.fit), targets, options,
+                         preset));
         }
       },
       options.progress);
@@ -355,7 +357,7 @@ Experiment run_experiment_on_dataset(const std::filesystem::path& directory, con
   const calib::Input input = pipeline::dataset_input(dataset, input_options).input;
   const std::string label = directory.string();
   std::vector<MethodModel> models;
-  for (const Method method : options.methods) models.push_back(model_or_error(method, truth, input, label));
+  for (const Method method : options.methods) models.push_back(model_or_error(method, truth, input, label, options.fit));
   const std::vector<Eigen::Vector3d> targets = targets_of(options.targets, truth, input);
 
   Experiment experiment;

@@ -103,6 +103,7 @@ DatasetOptions dataset_options(const DatasetChoices& choices) {
   options.corners_only = choices.corners_only;
   options.mode = parsed(Option::mode, choices.mode, "auto, rgbd or rgb", interface, vision::corner_mode_from_string);
   options.threads = choices.threads;
+  options.strict = choices.strict;
   check_options(options);
   if (!choices.camera_file.empty()) options.camera = io::read_camera_file(choices.camera_file);
   return options;
@@ -234,7 +235,16 @@ DatasetDetection detect_dataset(const std::filesystem::path& directory, const Da
   return calibration;
 }
 
-DatasetCalibration calibrate_dataset(const std::filesystem::path& directory, const DatasetOptions& options) {
+DatasetCalibration calibrate_dataset(const std::filesystem::path& directory, const DatasetOptions& given) {
+  // With strict, every warning is kept as well as told, and any is an error at the end.
+  DatasetOptions options = given;
+  std::vector<std::string> warnings;
+  if (given.strict) {
+    options.warning = [&warnings, &given](const std::string& warning) {
+      warnings.push_back(warning);
+      if (given.warning) given.warning(warning);
+    };
+  }
   DatasetCalibration calibration;
   static_cast<DatasetDetection&>(calibration) = detect_dataset(directory, options);
   calib::Options fit = options.fit;
@@ -245,6 +255,16 @@ DatasetCalibration calibrate_dataset(const std::filesystem::path& directory, con
                        ? calib::Intrinsics::refine
                        : calib::Intrinsics::fixed;
   calibration.result = calib::calibrate(calibration.input.input, fit);
+  if (given.strict) {
+    const std::vector<std::string> found = pipeline::warnings(calibration.result, given.interface);
+    warnings.insert(warnings.end(), found.begin(), found.end());
+    if (!warnings.empty()) {
+      std::string message = std::to_string(warnings.size()) + " warning" + (warnings.size() > 1 ? "s" : "") + " with " +
+                            (given.interface == Interface::command_line ? "--strict" : "strict=True") + ":";
+      for (const std::string& w : warnings) message += "\n  " + w;
+      throw StrictError(message, warnings);
+    }
+  }
   return calibration;
 }
 

@@ -120,12 +120,14 @@ calib::Input input_from_dataset(const io::Dataset& dataset, const vision::Datase
   const std::vector<Eigen::Vector2d> pixels = found.all_pixels();
   const std::vector<Eigen::Matrix2d> pixel_covariances = found.all_pixel_covariances();
   const bool depth = found.mode == vision::CornerMode::rgbd;
-  return input_from_corners(dataset, corners, noise, [&](std::size_t i, calib::CornerMeasurement& corner) {
+  calib::Input input = input_from_corners(dataset, corners, noise, [&](std::size_t i, calib::CornerMeasurement& corner) {
     if (!covariances.empty()) corner.covariance_m2 = covariances[i];
     corner.pixel = pixels[i];
     if (!pixel_covariances.empty()) corner.pixel_covariance_px2 = pixel_covariances[i];
     if (depth) corner.depth_m = corner.camera_m.z();
   });
+  input.image_pixel_sigma_px = found.image_pixel_sigma_px;
+  return input;
 }
 
 calib::Input input_from_sweep(const sim::Scenario& s, const std::vector<sim::FrameObservation>& sweep,
@@ -154,6 +156,9 @@ calib::Input input_from_sweep(const sim::Scenario& s, const std::vector<sim::Fra
     }
     input.frames.push_back(frame);
   }
+  // The simulated detector's noise is known: it is what the images would predict. Noise-free
+  // corners predict none that a fit could be held to.
+  if (which == SweepCorners::measured && s.sensor.pixel_sigma_px > 0) input.image_pixel_sigma_px = s.sensor.pixel_sigma_px;
   return input;
 }
 

@@ -60,6 +60,15 @@ std::string phrase(const calib::Diagnostic& d, Interface interface) {
     case calib::Diagnostic::Code::held_camera_did_not_converge:
       return finding + ": try " + set(Option::intrinsics, "refine") + " (or check rig.yaml's or " +
              name(Option::camera_file) + "'s intrinsics)";
+    case calib::Diagnostic::Code::noise_beyond_images:
+      return finding + " (the camera's intrinsics, the lens' distortion, the board's squares, or the detection)";
+    case calib::Diagnostic::Code::held_quantity_off:
+      if (d.quantity == calib::HeldQuantity::square_size) {
+        return finding + ": measure the printed squares (a ruler across ten of them) and set board.square_m in rig.yaml";
+      }
+      if (d.quantity == calib::HeldQuantity::k3) return finding + ": the calibration holds k3 at the camera's value";
+      return finding + ": check the camera's intrinsics (rig.yaml, " + name(Option::camera_file) + "), or try " +
+             set(Option::intrinsics, "refine") + " to fit them with the rig";
     case calib::Diagnostic::Code::move_off_map:
     case calib::Diagnostic::Code::map_still_off:
       break;

@@ -32,7 +32,7 @@ const cv::Scalar kInk(30, 30, 30);
 const cv::Scalar kPaper(250, 250, 250);
 constexpr int kWidth = 1600;
 constexpr int kImageWidth = 960;
-constexpr int kTop = 40;
+constexpr int kTop = 56;  // the title and the verdict above the panels
 constexpr int kNoiseHeight = 360;  ///< the panel of the residuals along and across the rays
 
 void text(cv::Mat& canvas, const std::string& line, cv::Point at, double scale = 0.5, const cv::Scalar& colour = kInk) {
@@ -230,11 +230,36 @@ void draw_servo_maps(cv::Mat& canvas, const calib::Result& result, const cv::Rec
        cv::Point(area.x + 10, area.y + area.height - 4), 0.42);
 }
 
+/// The verdict in words beside the title: good, or the finding that says most (a held quantity
+/// named as a misfit's cause, else the first), and how many there are.
+void draw_verdict(cv::Mat& canvas, const calib::Result& result, cv::Point at) {
+  if (result.warnings.empty()) {
+    text(canvas, "verdict: good, nothing found wrong", at, 0.6, cv::Scalar(40, 140, 40));
+    return;
+  }
+  std::size_t shown = 0;
+  for (std::size_t i = 0; i < result.diagnostics.size() && i < result.warnings.size(); ++i) {
+    if (result.diagnostics[i].code == calib::Diagnostic::Code::held_quantity_off) shown = i;
+  }
+  std::string finding = result.warnings[shown];
+  const std::size_t room = std::size_t(std::max(20, (canvas.cols - at.x - 10) / 9));
+  if (finding.size() > room) finding = finding.substr(0, room - 3) + "...";
+  text(canvas, "verdict: look again (" + std::to_string(result.warnings.size()) + " warning" +
+                   (result.warnings.size() > 1 ? "s" : "") + ", report.txt):", at, 0.6, cv::Scalar(30, 30, 200));
+  text(canvas, finding, cv::Point(at.x, at.y + 20), 0.42, cv::Scalar(30, 30, 200));
+}
+
 /// Both axes where they pass the camera, in two orthographic views of the rest camera frame
-/// (top: x right, z up the page; side: z right, y down), +-250 mm about the optical centre:
-/// each axis as a line with its point closest to the optical centre, the camera as a wedge.
+/// (top: x right, z up the page; side: z right, y down), at least +-250 mm about the optical
+/// centre and wide enough that each axis' point closest to the centre is in view (an axis far
+/// from the camera, a calibration gone wrong, shows where it is): each axis as a line with that
+/// point, the camera as a wedge.
 void draw_axes_views(cv::Mat& canvas, const calib::Result& result, const cv::Rect& area) {
-  constexpr double kHalfRange = 0.25;
+  double farthest = 0.0;
+  for (const RotationAxis* axis : {&result.model.pan_axis, &result.model.tilt_axis}) {
+    farthest = std::max(farthest, axis->point().cwiseAbs().maxCoeff());
+  }
+  const double kHalfRange = farthest * 1.2 <= 0.25 ? 0.25 : 0.25 * std::ceil(farthest * 1.2 / 0.25);
   const int size = std::min(area.width / 2 - 20, area.height - 30);
   for (int view = 0; view < 2; ++view) {
     const cv::Rect box(area.x + view * (area.width / 2) + 10, area.y + 22, size, size);
@@ -260,8 +285,10 @@ void draw_axes_views(cv::Mat& canvas, const calib::Result& result, const cv::Rec
       cv::circle(canvas, to_box(axis.point()), 4, pan ? kPan : kTilt, cv::FILLED, cv::LINE_AA);
     }
   }
-  text(canvas, "axes (pan orange, tilt blue), +-250 mm about the optical centre", cv::Point(area.x + 10, area.y + area.height - 2),
-       0.42);
+  std::ostringstream legend;
+  legend << "axes (pan orange, tilt blue), +-" << int(std::lround(kHalfRange * 1e3)) << " mm about the optical centre";
+  if (kHalfRange > 0.25) legend << " (widened: an axis passes far from the camera)";
+  text(canvas, legend.str(), cv::Point(area.x + 10, area.y + area.height - 2), 0.42);
 }
 
 /// A bar chart of the per-frame RMS and a histogram of the corner residuals, in `area`.
@@ -435,6 +462,7 @@ cv::Mat draw_calibration_report(const calib::Input& input, const calib::Result& 
   const int height = kTop + std::max(image_height, 540) + 20 + summary_height + 20 + std::max(image_height, 400) + 10 + kNoiseHeight;
   cv::Mat canvas(height, kWidth, CV_8UC3, kPaper);
   text(canvas, std::string("pantilt calibration report: method ") + calib::to_string(result.method), cv::Point(10, 27), 0.7);
+  draw_verdict(canvas, result, cv::Point(520, 27));
   draw_image_panel(canvas, input, result, rest_image, scale);
   draw_residuals(canvas, result, cv::Rect(kImageWidth, kTop, kWidth - kImageWidth, std::max(image_height, 540)));
   int y = kTop + std::max(image_height, 540) + 30;

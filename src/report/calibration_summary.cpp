@@ -35,6 +35,10 @@ std::string format_summary(const calib::Result& r, const calib::Input& input) {
     std::snprintf(line, sizeof line, " from the pixel fit's residuals (%d fits):\n       pixels %.4f +- %.4f px",
                   r.learned_noise->fits, c.lateral_px, e.lateral_px);
     s << line;
+    if (std::isfinite(input.image_pixel_sigma_px)) {
+      std::snprintf(line, sizeof line, " (the images' noise predicts %.4f px)", input.image_pixel_sigma_px);
+      s << line;
+    }
     const bool depths = std::any_of(input.frames.begin(), input.frames.end(), [](const calib::Frame& f) {
       return std::any_of(f.corners.begin(), f.corners.end(), [](const calib::CornerMeasurement& m) { return std::isfinite(m.depth_m); });
     });

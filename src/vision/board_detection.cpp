@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <utility>
@@ -14,7 +16,45 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "pantilt/core/units.hpp"
+
 namespace pantilt::vision {
+
+double board_image_noise(const cv::Mat& grey, const std::vector<Eigen::Vector2d>& pixels, int cols, int rows) {
+  double sum = 0.0;
+  long count = 0;
+  for (int r = 0; r + 1 < rows; ++r) {
+    for (int c = 0; c + 1 < cols; ++c) {
+      const Eigen::Vector2d& p00 = pixels[std::size_t(r * cols + c)];
+      const Eigen::Vector2d& p01 = pixels[std::size_t(r * cols + c + 1)];
+      const Eigen::Vector2d& p10 = pixels[std::size_t((r + 1) * cols + c)];
+      const Eigen::Vector2d& p11 = pixels[std::size_t((r + 1) * cols + c + 1)];
+      const Eigen::Vector2d centre = (p00 + p01 + p10 + p11) / 4;
+      // The inner half of the square: a quarter of its shortest side either way of its centre.
+      const double side = std::min({(p01 - p00).norm(), (p11 - p10).norm(), (p10 - p00).norm(), (p11 - p01).norm()});
+      const int half = int(std::floor(side / 4));
+      if (half < 1) continue;
+      const int u0 = int(std::lround(centre.x()));
+      const int v0 = int(std::lround(centre.y()));
+      for (int v = std::max(1, v0 - half); v <= std::min(grey.rows - 2, v0 + half); ++v) {
+        for (int u = std::max(1, u0 - half); u <= std::min(grey.cols - 2, u0 + half); ++u) {
+          const auto at = [&](int du, int dv) { return int(grey.at<std::uint8_t>(v + dv, u + du)); };
+          bool saturated = false;
+          for (int dv = -1; dv <= 1; ++dv) {
+            for (int du = -1; du <= 1; ++du) saturated = saturated || at(du, dv) == 0 || at(du, dv) == 255;
+          }
+          if (saturated) continue;
+          const int response = at(-1, -1) - 2 * at(0, -1) + at(1, -1) - 2 * at(-1, 0) + 4 * at(0, 0) - 2 * at(1, 0) +
+                               at(-1, 1) - 2 * at(0, 1) + at(1, 1);
+          sum += std::abs(response);
+          ++count;
+        }
+      }
+    }
+  }
+  if (count == 0) return std::numeric_limits<double>::quiet_NaN();
+  return std::sqrt(kPi / 2) / 6.0 * sum / double(count);
+}
 
 double corner_spacing_px(const std::vector<Eigen::Vector2d>& pixels, int cols, int rows) {
   double spacing = HUGE_VAL;

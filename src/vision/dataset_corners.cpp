@@ -13,6 +13,7 @@
 #include <optional>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "pantilt/core/error.hpp"
 #include "pantilt/core/parallel_for.hpp"
@@ -92,6 +93,9 @@ RawFrame process_frame(const io::Dataset& dataset, std::size_t index, CornerMode
   raw.pixels = detection.pixels;
   if (options.corner_covariances && detection.covariances.size() == detection.pixels.size()) {
     raw.pixel_covariances = detection.covariances;
+    cv::Mat grey;
+    cv::cvtColor(color, grey, cv::COLOR_BGR2GRAY);
+    raw.result.image_noise = board_image_noise(grey, detection.pixels, rig.board.cols, rig.board.rows);
   }
   if (mode == CornerMode::rgbd) {
     const std::filesystem::path depth_path = dataset.directory / f.depth;
@@ -243,11 +247,19 @@ DatasetCorners dataset_corners(const io::Dataset& dataset, const CornerOptions& 
   // noise squared: the detector tells how much better or worse each corner is located, the
   // user's (or the default) sigma how well corners are located on the whole.
   double variance_sum = 0.0;
+  double predicted_sum = 0.0;  // each corner's variance per axis by its image's measured noise
   std::size_t count = 0;
+  std::size_t predicted = 0;
   for (const FrameCorners& f : out.frames) {
-    for (const Eigen::Matrix2d& c : f.pixel_covariance_px2) variance_sum += c.trace() / 2;
+    for (const Eigen::Matrix2d& c : f.pixel_covariance_px2) {
+      variance_sum += c.trace() / 2;
+      if (!std::isfinite(f.image_noise)) continue;
+      predicted_sum += c.trace() / 2 * f.image_noise * f.image_noise;
+      ++predicted;
+    }
     count += f.pixel_covariance_px2.size();
   }
+  if (predicted > 0 && predicted == count) out.image_pixel_sigma_px = std::sqrt(predicted_sum / double(predicted));
   if (count > 0 && variance_sum > 0.0) {
     const double scale = options.pixel_sigma_px * options.pixel_sigma_px / (variance_sum / double(count));
     for (FrameCorners& f : out.frames) {

@@ -220,8 +220,8 @@ TEST_F(PtCalibrateImages, TheBundleMethodRefinesAWideLensWithinItsSigmas) {
 }
 
 // A rig.yaml whose focal length is 5 % off: the 3D-corner fit says the data do not fit and
-// points at the camera; the bundle fit with the camera held says so too; refining the camera
-// finds the true focal length from the images.
+// points at the camera; the bundle fit with the camera held names the focal length and by how
+// much; --strict refuses to write; refining the camera finds the true focal length.
 TEST_F(PtCalibrateImages, AWrongFocalLengthIsToldAndTheBundleFitFindsTheRightOne) {
   const fs::path dataset = copy(render("webcam", 42));
   const PinholeCamera truth = io::read_calibration(dataset / "truth.yaml").model.camera;
@@ -233,16 +233,24 @@ TEST_F(PtCalibrateImages, AWrongFocalLengthIsToldAndTheBundleFitFindsTheRightOne
   const fs::path calib = dir_.path() / "c.yaml";
   ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --method rigid --out " + calib.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  // Seed 42: 11.6 times the noise model.
-  EXPECT_NE(r.err.find("warning: the 3D corners miss the calibrated model by"), std::string::npos) << r.err;
+  // The learned noise takes up most of the misfit; the frames whose corners sit far off the
+  // model give it away.
+  EXPECT_NE(r.err.find("frames have over a quarter of their 3D corners far off the calibrated model"), std::string::npos)
+      << r.err;
   EXPECT_NE(r.err.find("--method bundle --intrinsics refine fits the camera too"), std::string::npos) << r.err;
-  // By default (bundle, the camera held) the pixel fit cannot converge; the rigid fit's result
-  // is written, and both warnings say why.
+  // By default (bundle, the camera held) the pixels miss by far more than the images' own noise,
+  // and freeing the held quantities one at a time names the focal length, by how much.
   r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --out " + calib.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("warning: the 3D corners miss the calibrated model by"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("this is the rigid fit's result (3D corners): try --intrinsics refine"), std::string::npos) << r.err;
-  EXPECT_EQ(io::read_calibration(calib).fit->method, "rigid");
+  EXPECT_NE(r.err.find("times what the images' own noise predicts"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("warning: the focal length looks 5.0 % long"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("try --intrinsics refine"), std::string::npos) << r.err;
+  // --strict writes nothing and says why.
+  fs::remove(calib);
+  r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --strict --out " + calib.string());
+  EXPECT_EQ(r.exit_code, 5) << r.err;
+  EXPECT_NE(r.err.find("nothing was written (--strict)"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(calib));
   r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --method bundle --intrinsics refine --out " + calib.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;

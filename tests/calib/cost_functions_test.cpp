@@ -7,6 +7,7 @@
 #include <ceres/line_manifold.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -138,6 +139,109 @@ TEST(FitCovariance, EqualsCeresCovarianceOnRandomRigidProblems) {
     EXPECT_LT((got - expected).norm(), 1e-8 * expected.norm()) << "trial " << trial;
     EXPECT_LT((ours.eliminated_variances() - expected.diagonal()).norm(), 1e-8 * expected.diagonal().norm());
   }
+}
+
+/// y_i = a x_i + b + c z_i + noise: a is the eliminated block, b the kept one, c held at 0.
+struct LineResidual {
+  LineResidual(double x, double y, double z) : x_(x), y_(y), z_(z) {}
+  template <typename T>
+  bool operator()(const T* const a, const T* const b, const T* const c, T* residual) const {
+    residual[0] = T(y_) - (a[0] * T(x_) + b[0] + c[0] * T(z_));
+    return true;
+  }
+  double x_, y_, z_;
+};
+
+// The score test (FitCovariance::score) of a held parameter in a linear problem, where it is
+// exact: the decrease equals the refit's (freeing the parameter), the step its estimate; and
+// under the null, over many draws, a chi-square of one degree of freedom (mean 1).
+TEST(FitCovariance, TheScoreTestIsTheRefitsDecreaseAndAChiSquareUnderTheNull) {
+  sim::Rng rng(11);
+  double sum = 0.0;
+  constexpr int kTrials = 400;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const double c_true = trial < 10 ? 0.3 : 0.0;
+    std::vector<double> x, y, z;
+    for (int i = 0; i < 40; ++i) {
+      x.push_back(sim::uniform(rng, -1, 1));
+      z.push_back(sim::uniform(rng, -1, 1) + 0.5 * x.back());
+      y.push_back(2.0 * x.back() - 1.0 + c_true * z.back() + sim::normal(rng, 1.0));
+    }
+    double a = 0.0, b = 0.0, c = 0.0;
+    ceres::Problem problem;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<LineResidual, 1, 1, 1, 1>(new LineResidual(x[i], y[i], z[i])),
+                               nullptr, &a, &b, &c);
+    }
+    problem.SetParameterBlockConstant(&c);
+    ceres::Solver::Options options;
+    options.function_tolerance = options.gradient_tolerance = options.parameter_tolerance = 1e-14;
+    ceres::Solver::Summary summary;
+    ceres::Solve(options, &problem, &summary);
+    const double held_cost = summary.final_cost;
+    const FitCovariance covariance(problem, {&a}, {&b});
+    Eigen::VectorXd column(Eigen::Index(x.size()));
+    for (std::size_t i = 0; i < x.size(); ++i) column[Eigen::Index(i)] = -z[i];  // d residual / d c
+    const FitCovariance::Score score = covariance.score(column);
+    problem.SetParameterBlockVariable(&c);
+    ceres::Solve(options, &problem, &summary);
+    // Ceres' cost is half the sum of squares.
+    EXPECT_NEAR(score.decrease, 2 * (held_cost - summary.final_cost), 1e-6 * (1 + score.decrease)) << trial;
+    EXPECT_NEAR(score.step[0], c, 1e-6) << trial;
+    if (trial >= 10) sum += score.decrease;
+  }
+  // The mean of 390 chi-squares of one degree of freedom: 1 +- 0.07.
+  EXPECT_NEAR(sum / (kTrials - 10), 1.0, 0.25);
+}
+
+// The frame-clustered score statistic where errors are shared within clusters (a frame's
+// corners): 20 clusters of 4 points, each cluster's errors sharing an offset (sigma 1, beside
+// 0.5 of their own) and the held column nearly constant within a cluster. The model-based
+// statistic (the decrease over the reduced chi-square, which takes the shared errors for
+// independent ones) runs far beyond its chi-square; the clustered one keeps its mean, that of
+// Hotelling's T^2 over 20 clusters, (G - 1) / (G - 3) = 1.12 (+- 0.1 over 400 draws).
+TEST(FitCovariance, TheClusteredScoreStatisticIsAChiSquareWhateverTheErrorsCorrelationInAFrame) {
+  sim::Rng rng(12);
+  double model_sum = 0.0;
+  double clustered_sum = 0.0;
+  constexpr int kTrials = 400;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    std::vector<double> x, y, z;
+    std::vector<int> cluster;
+    for (int c = 0; c < 20; ++c) {
+      const double centre = sim::uniform(rng, -1, 1);
+      const double shared = sim::normal(rng, 1.0);
+      for (int i = 0; i < 4; ++i) {
+        x.push_back(sim::uniform(rng, -1, 1));
+        z.push_back(centre + sim::normal(rng, 0.05));
+        y.push_back(2.0 * x.back() - 1.0 + shared + sim::normal(rng, 0.5));
+        cluster.push_back(c);
+      }
+    }
+    double a = 0.0, b = 0.0, c = 0.0;
+    ceres::Problem problem;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<LineResidual, 1, 1, 1, 1>(new LineResidual(x[i], y[i], z[i])),
+                               nullptr, &a, &b, &c);
+    }
+    problem.SetParameterBlockConstant(&c);
+    ceres::Solver::Options options;
+    options.function_tolerance = options.gradient_tolerance = options.parameter_tolerance = 1e-14;
+    ceres::Solver::Summary summary;
+    ceres::Solve(options, &problem, &summary);
+    const FitCovariance covariance(problem, {&a}, {&b});
+    Eigen::VectorXd column(Eigen::Index(x.size()));
+    for (std::size_t i = 0; i < x.size(); ++i) column[Eigen::Index(i)] = -z[i];
+    const FitCovariance::Score score = covariance.score(column, cluster);
+    const double reduced_chi_square = 2 * summary.final_cost / double(x.size() - 2);
+    model_sum += score.decrease / reduced_chi_square;
+    ASSERT_TRUE(std::isfinite(score.clustered_statistic)) << trial;
+    clustered_sum += score.clustered_statistic;
+    // Without clusters there is none.
+    EXPECT_TRUE(std::isnan(covariance.score(column).clustered_statistic));
+  }
+  EXPECT_GT(model_sum / kTrials, 2.0);
+  EXPECT_NEAR(clustered_sum / kTrials, 1.12, 0.25);
 }
 
 }  // namespace

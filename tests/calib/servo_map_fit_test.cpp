@@ -61,7 +61,11 @@ Sweep sweep(sim::Rng& rng, double bend_deg, double sigma_rad, double backlash_us
   return s;
 }
 
-ServoFit fit(Sweep& s, bool curves = true) { return fit_servo(s.moves, kRest, s.covariance, 0, 1.0, curves); }
+ServoFit fit(Sweep& s, bool curves = true) {
+  CurveRule rule;
+  rule.curves = curves;
+  return fit_servo(s.moves, kRest, s.covariance, 0, 1.0, rule);
+}
 
 TEST(ServoMapFit, AStraightServoMostlyGetsALineAndItsGainWithinItsSigma) {
   sim::Rng rng(31);

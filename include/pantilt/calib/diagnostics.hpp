@@ -6,6 +6,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace pantilt::calib {
 
@@ -14,6 +15,17 @@ const char* to_string(Servo servo);  ///< "pan", "tilt"
 
 /// What a fit's residuals are of.
 enum class Measured { corners_3d, pixels, pixels_and_depths };
+
+/// A quantity the fit held at its given value, which a misfit may be due to (HeldTest).
+enum class HeldQuantity {
+  focal_length,           ///< fx and fy together (their ratio held)
+  principal_point,        ///< cx, cy
+  radial_distortion,      ///< k1, k2
+  tangential_distortion,  ///< p1, p2
+  k3,
+  square_size,            ///< the board's square (rig.yaml's board.square_m)
+};
+const char* to_string(HeldQuantity quantity);  ///< "focal length", "principal point", ...
 
 struct Diagnostic {
   enum class Code {
@@ -30,9 +42,18 @@ struct Diagnostic {
     /// The servo's map still misses a move by over `ratio` times the others' scatter after
     /// `count` were left out: the servo does not follow one map over these pulses.
     map_still_off,
-    /// The bundle fit did not converge with the camera held (`detail`: the solver's words),
-    /// so the result is the rigid fit's (3D corners).
+    /// The bundle fit with the camera held stopped after `count` iterations without converging
+    /// (the result is where it stopped), or failed (`detail`: the solver's words; the result is
+    /// the rigid fit's).
     held_camera_did_not_converge,
+    /// The noise the fit learned, `learned` px, is `ratio` times what the images' own noise
+    /// predicts for the corners, `predicted` px, and beyond what a detector's systematic error
+    /// adds: the residuals are a misfit, not noise.
+    noise_beyond_images,
+    /// `quantity`, held at `given`, explains `ratio` of the residuals' sum of squares: freed, it
+    /// would move to `suggested` (1-sigma `sigma`, each of its parameters). `detail`, when not
+    /// empty, is what else says so (the squares as the depth images measure them).
+    held_quantity_off,
   };
   Code code = Code::misfit;
   Servo servo = Servo::pan;
@@ -47,6 +68,16 @@ struct Diagnostic {
   int count = 0;
   int of = 0;
   std::string detail;
+  /// noise_beyond_images: the learned and the predicted pixel noise (px).
+  double learned = 0.0;
+  double predicted = 0.0;
+  /// held_quantity_off: which, its given values and those the data suggest, with their sigmas
+  /// (focal length: fx, fy; principal point: cx, cy; radial: k1, k2; tangential: p1, p2; k3;
+  /// square: m).
+  HeldQuantity quantity = HeldQuantity::focal_length;
+  std::vector<double> given;
+  std::vector<double> suggested;
+  std::vector<double> sigma;
 };
 
 /// The finding in words, what was found and where, without what to do about it in any one

@@ -56,6 +56,11 @@ struct Input {
   NominalRig rig;
   NoiseModel noise;
   std::vector<Frame> frames;
+  /// The pixel noise the images themselves predict for the corners (px, RMS over them: their
+  /// grey-level noise through the detector's equations, vision::DatasetCorners'), which the
+  /// noise a fit learns may not far exceed without a misfit; NaN when unknown (corners.csv,
+  /// a detector without covariances).
+  double image_pixel_sigma_px = std::numeric_limits<double>::quiet_NaN();
 };
 
 }  // namespace pantilt::calib

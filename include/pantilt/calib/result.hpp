@@ -65,6 +65,23 @@ struct ServoSample {
   double residual_rad = 0.0;  ///< recovered less the fitted map
 };
 
+/// What freeing a held quantity would do, tested at the fit's solution (Rao's score test):
+/// held quantities a misfit may be due to are named by it (Diagnostic::Code::held_quantity_off).
+struct HeldTest {
+  HeldQuantity quantity = HeldQuantity::focal_length;
+  int dof = 1;
+  /// chi-square(dof) when the held value is right: the residuals' fall freeing it would bring,
+  /// over its variance as the frames' spread measures it (whatever the noise model).
+  double statistic = 0.0;
+  /// The share of the whitened residuals' sum of squares that fall would be (0 to 1).
+  double explained = 0.0;
+  /// The held values, and where one Gauss-Newton step of the freed quantity would take them,
+  /// with its 1-sigma (as Diagnostic's `given`, `suggested`, `sigma`).
+  std::vector<double> given;
+  std::vector<double> suggested;
+  std::vector<double> sigma;
+};
+
 struct Result {
   /// The servo maps carry the estimated backlash (0 when every move came from one side, and
   /// for linear and joint).
@@ -92,6 +109,9 @@ struct Result {
   /// one described (describe()) in `warnings`, in the same order.
   std::vector<Diagnostic> diagnostics;
   std::vector<std::string> warnings;
+  /// bundle: each held quantity's test at the solution (the camera's when held, k3 when not
+  /// refined, the square size).
+  std::vector<HeldTest> held_tests;
   std::vector<FrameResidual> frames;
   /// Each servo's moves (pan, tilt), in move order; empty for linear and joint.
   std::array<std::vector<ServoSample>, 2> servo_samples;

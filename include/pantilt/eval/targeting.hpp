@@ -119,7 +119,10 @@ struct MethodModel {
   PanTiltModel model;
   AimSolver solver = AimSolver::newton;
 };
-MethodModel method_model(Method method, const sim::Scenario& scenario, const calib::Input& input);
+/// `fit`: the options pantilt's methods calibrate with (their method and curves are each
+/// method's own).
+MethodModel method_model(Method method, const sim::Scenario& scenario, const calib::Input& input,
+                         const calib::Options& fit = {});
 
 /// The experiment over several seeds of one preset.
 struct ExperimentOptions {
@@ -134,6 +137,8 @@ struct ExperimentOptions {
   /// The presets' servos without their bend (sim::with_straight_servos).
   bool straight_servos = false;
   std::optional<Eigen::Vector2d> pixel;
+  /// The options pantilt's methods calibrate with (their method and curves are each method's).
+  calib::Options fit;
   unsigned threads = 0;  ///< seeds in parallel; 0: one per core
   std::function<void(int, int)> progress;  ///< (seeds done, seeds)
 };

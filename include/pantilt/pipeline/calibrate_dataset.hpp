@@ -50,6 +50,20 @@ struct DatasetOptions {
   std::function<void(const std::string&)> warning;
   /// Whose options the messages name (pt_calibrate's flags, or Python's keywords).
   Interface interface = Interface::command_line;
+  /// Any warning (a frame left out, a misfit, a held quantity named, a move off its map) is an
+  /// error: calibrate_dataset() throws StrictError instead of returning (for scripts and CI).
+  bool strict = false;
+};
+
+/// A calibration that gave warnings when they were not to be taken (DatasetOptions::strict):
+/// its message lists them; `warnings` holds each, phrased for the interface.
+class StrictError : public Error {
+ public:
+  StrictError(const std::string& what, std::vector<std::string> warnings) : Error(what), warnings_(std::move(warnings)) {}
+  const std::vector<std::string>& warnings() const { return warnings_; }
+
+ private:
+  std::vector<std::string> warnings_;
 };
 
 /// Throws InputError, naming the option in the interface's terms, for options that cannot work
@@ -73,6 +87,7 @@ struct DatasetChoices {
   std::string camera_file;          ///< intrinsics from an OpenCV or ROS camera file instead of rig.yaml's
   unsigned threads = 0;             ///< frames searched in parallel; 0: one per core
   Interface interface = Interface::command_line;  ///< whose options the messages name
+  bool strict = false;              ///< any warning is an error (DatasetOptions::strict)
 };
 
 /// Throws InputError naming the option (in the interface's terms) and its allowed values, or
@@ -116,7 +131,8 @@ DatasetDetection detect_dataset(const std::filesystem::path& directory, const Da
 
 /// detect_dataset(), then the calibration: throws
 /// InputError for input that cannot give a trustworthy calibration, FileError when the dataset
-/// cannot be read, Error when the fit does not converge.
+/// cannot be read, Error when the fit does not converge, StrictError when options.strict and
+/// anything gave a warning.
 DatasetCalibration calibrate_dataset(const std::filesystem::path& directory, const DatasetOptions& options = {});
 
 /// What the calibration file holds of it: the model, each joint's 1-sigma and the fit's

@@ -58,7 +58,8 @@ enum class SweepCorners { measured, truth };
 /// The calibrator's input from a simulated sweep, for tests, benchmarks and pt_eval: the
 /// scenario's nominal rig, every frame (each servo arrives from the frame before; with depth,
 /// each corner's measured depth), the noise model by the rule above with the sensor's detector noise (at least 0.01 px, so that a
-/// noise-free sweep still whitens).
+/// noise-free sweep still whitens), and the pixel noise the images would predict (the
+/// detector's, measured corners only).
 calib::Input input_from_sweep(const sim::Scenario& scenario, const std::vector<sim::FrameObservation>& sweep,
                               SweepCorners corners = SweepCorners::measured);
 

@@ -53,6 +53,14 @@ std::string board_size_advice(const cv::Mat& image, int cols, int rows);
 /// 4 % of cornerSubPix's spread over noise draws). `grey`: 8-bit single channel.
 Eigen::Matrix2d corner_covariance(const cv::Mat& grey, const Eigen::Vector2d& corner, int half_window);
 
+/// The image's grey-level noise (its sigma, grey levels) measured in the board's flat squares:
+/// the mask N = [1 -2 1; -2 4 -2; 1 -2 1] cancels a square's brightness and any linear shading
+/// of it, and turns white noise of sigma into 6 sigma, so sigma = sqrt(pi / 2) / 6 mean|N * I|
+/// (Immerkaer 1996) over the inner half of every square the corners (in rows of `cols`) bound,
+/// saturated pixels left out. NaN when no square gives a sample. `grey`: 8-bit single channel.
+/// Times corner_covariance's per-unit covariance, it gives each corner's own.
+double board_image_noise(const cv::Mat& grey, const std::vector<Eigen::Vector2d>& pixels, int cols, int rows);
+
 /// The smallest distance between neighbouring corners of a detection in rows of `cols`, px.
 double corner_spacing_px(const std::vector<Eigen::Vector2d>& pixels, int cols, int rows);
 

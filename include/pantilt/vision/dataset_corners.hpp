@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -67,6 +68,9 @@ struct FrameCorners {
   /// dataset to CornerOptions::pixel_sigma_px); empty without them.
   std::vector<Eigen::Matrix2d> pixel_covariance_px2;
   int dropped_corners = 0;
+  /// The colour image's grey-level noise in the board's squares (board_image_noise); NaN when
+  /// not measured.
+  double image_noise = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct DatasetCorners {
@@ -75,6 +79,10 @@ struct DatasetCorners {
   int frames_used = 0;
   int dropped_corners = 0;
   std::vector<std::string> warnings;   ///< the skipped frames' warnings
+  /// The pixel noise the images themselves predict for the corners (px, the RMS over them):
+  /// each frame's grey-level noise through its corners' cornerSubPix covariance, before the
+  /// covariances are scaled to the detector's sigma. NaN without covariances.
+  double image_pixel_sigma_px = std::numeric_limits<double>::quiet_NaN();
 
   /// Every used frame's corners, in frame order, their pixels, and their covariances (RGB
   /// only; else empty), as pipeline::input_from_dataset takes them.

@@ -70,3 +70,12 @@ def test_a_misfit_warning_names_python_keywords_not_flags(corner_dataset):
     assert texts, [str(w.message) for w in caught]
     assert "camera_file" in texts[0] and "intrinsics='refine'" in texts[0] and "method='bundle'" in texts[0]
     assert "--" not in texts[0]
+
+
+def test_strict_turns_any_warning_into_strict_error(tmp_path, corner_dataset):
+    # The same misfit with strict=True: StrictError (a pantilt.Error) listing the warning, and no
+    # result; the dataset as it is calibrates without one.
+    with pytest.raises(pantilt.StrictError, match="miss the calibrated model") as raised:
+        pantilt.calibrate_dataset(corner_dataset, method="rigid", noise="rgbd", pixel_sigma_px=0.01, strict=True)
+    assert isinstance(raised.value, pantilt.Error)
+    assert pantilt.calibrate_dataset(corner_dataset, strict=True).result.warnings == []

@@ -1,0 +1,144 @@
+// A calibration that does not fit says so, and says why (issue 28), on the synthetic rigs' sweeps
+// with their measured pixels and depths, the bundle fit with its noise learned (pt_calibrate's
+// default for images): a focal length 5 % off, the lens' distortion left out, the board's squares
+// 2 % and 10 % off in rig.yaml each end in a warning of the misfit and one naming the held
+// quantity with the value the data give it; correct sweeps of every preset give no warning, and
+// the held quantities' score tests are calibrated there (each beyond its 95 % quantile about 5 %
+// of the time). Labelled slow: a bundle fit and a culprit search a case.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <map>
+
+#include "calib/sweep_input.hpp"
+#include "pantilt/calib/calibrate.hpp"
+#include "pantilt/sim/scenario.hpp"
+
+namespace pantilt::calib {
+namespace {
+
+Result bundle_of(const Input& input) {
+  Options options;
+  options.method = Method::bundle;
+  return calibrate(input, options);
+}
+
+/// The input as a user with a wrong rig.yaml or camera file would give it: `camera` in place of
+/// the true one, the 3D corners of RGB-D frames unprojected with it (what the depth path does).
+Input with_camera(Input input, const PinholeCamera& camera) {
+  input.rig.camera = camera;
+  for (Frame& f : input.frames) {
+    for (CornerMeasurement& c : f.corners) {
+      if (std::isfinite(c.depth_m)) c.camera_m = camera.unproject(c.pixel, c.depth_m);
+    }
+  }
+  return input;
+}
+
+/// The diagnostic naming a held quantity, or none.
+const Diagnostic* named(const Result& r) {
+  for (const Diagnostic& d : r.diagnostics) {
+    if (d.code == Diagnostic::Code::held_quantity_off) return &d;
+  }
+  return nullptr;
+}
+
+bool has(const Result& r, Diagnostic::Code code) {
+  for (const Diagnostic& d : r.diagnostics) {
+    if (d.code == code) return true;
+  }
+  return false;
+}
+
+TEST(Diagnosis, AFocalLengthFivePercentLongIsNamedWithTheDataValue) {
+  for (const sim::Scenario& s : {sim::paper_scenario(4), sim::random_scenario(12), sim::desk_scenario(3)}) {
+    SCOPED_TRACE(s.name + " seed " + std::to_string(s.seed));
+    PinholeCamera wrong = s.truth.camera;
+    wrong.fx *= 1.05;
+    wrong.fy *= 1.05;
+    const Result r = bundle_of(with_camera(input_from(s, sim::observe_sweep(s)), wrong));
+    // With depth the pixels cannot follow a wrong focal length: far beyond the images' noise.
+    // Without, the servo gains and the board's distance take up most of it, and the focal
+    // length's own test tells (it would take up three quarters of what is left).
+    if (s.sensor.has_depth) {
+      EXPECT_TRUE(has(r, Diagnostic::Code::noise_beyond_images));
+    }
+    const Diagnostic* d = named(r);
+    ASSERT_NE(d, nullptr) << (r.warnings.empty() ? "no warning" : r.warnings[0]);
+    EXPECT_EQ(d->quantity, HeldQuantity::focal_length) << describe(*d);
+    EXPECT_NEAR(d->suggested[0] / s.truth.camera.fx, 1.0, 0.01) << describe(*d);
+  }
+}
+
+TEST(Diagnosis, DistortionLeftOutIsNamedWithTheDataValue) {
+  for (const sim::Scenario& s : {sim::desk_scenario(4), sim::desk_scenario(9), sim::webcam_scenario(2)}) {
+    SCOPED_TRACE(s.name + " seed " + std::to_string(s.seed));
+    PinholeCamera wrong = s.truth.camera;
+    wrong.distortion = {0, 0, 0, 0, 0};
+    const Result r = bundle_of(with_camera(input_from(s, sim::observe_sweep(s)), wrong));
+    const Diagnostic* d = named(r);
+    ASSERT_NE(d, nullptr) << (r.warnings.empty() ? "no warning" : r.warnings[0]);
+    EXPECT_EQ(d->quantity, HeldQuantity::radial_distortion) << describe(*d);
+    // k1 from the data within a fifth of the true lens' (k2 trades with k1 over the image).
+    EXPECT_NEAR(d->suggested[0] / s.truth.camera.distortion[0], 1.0, 0.2) << describe(*d);
+  }
+}
+
+TEST(Diagnosis, ASquareSizeOffInRigYamlIsNamedOnRgbd) {
+  for (const double factor : {0.98, 0.90}) {
+    for (const sim::Scenario& s : {sim::paper_scenario(4), sim::random_scenario(13)}) {
+      SCOPED_TRACE(s.name + " seed " + std::to_string(s.seed) + " square x" + std::to_string(factor));
+      Input input = input_from(s, sim::observe_sweep(s));
+      input.rig.board.square_m *= factor;
+      const Result r = bundle_of(input);
+      const Diagnostic* d = named(r);
+      ASSERT_NE(d, nullptr) << (r.warnings.empty() ? "no warning" : r.warnings[0]);
+      EXPECT_EQ(d->quantity, HeldQuantity::square_size) << describe(*d);
+      EXPECT_NEAR(d->suggested[0] / s.board.square_m, 1.0, 0.005) << describe(*d);
+      EXPECT_NE(d->detail.find("the depth images measure them at"), std::string::npos) << describe(*d);
+    }
+  }
+}
+
+// Correct sweeps of every preset: no warning at all; and the score tests of the held quantities
+// (reported, not warned of: a culprit is only named for a misfit, by refitting) are calibrated:
+// beyond their 95 % quantile within a factor of two of one time in twenty, their statistic's
+// mean within 30 % of its degrees of freedom (the mean of n tests' chi-square over its dof has
+// a sigma of about sqrt(2 / (dof n)), 0.08 here).
+TEST(Diagnosis, CorrectSweepsGiveNoWarningAndTheScoreTestsAreCalibrated) {
+  int tests = 0;
+  int beyond = 0;
+  double statistic = 0.0;
+  int dof = 0;
+  std::map<HeldQuantity, std::pair<double, int>> by_quantity;  // statistic / dof, tests
+  for (const char* preset : {"paper", "desk", "webcam", "random"}) {
+    for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+      const sim::Scenario s = sim::scenario_by_name(preset, 100 + seed);
+      const Result r = bundle_of(input_from(s, sim::observe_sweep(s)));
+      EXPECT_TRUE(r.warnings.empty()) << preset << " seed " << 100 + seed << ": " << r.warnings[0];
+      for (const HeldTest& t : r.held_tests) {
+        const double quantile = t.dof == 1 ? 3.841 : t.dof == 2 ? 5.991 : 7.815;
+        ++tests;
+        beyond += t.statistic > quantile;
+        statistic += t.statistic;
+        dof += t.dof;
+        by_quantity[t.quantity].first += t.statistic / t.dof;
+        ++by_quantity[t.quantity].second;
+      }
+    }
+  }
+  const double rate = double(beyond) / tests;
+  std::cout << "score tests beyond their 95 % quantile on correct sweeps: " << beyond << " of " << tests
+            << "; statistic over dof " << statistic / dof << "\n";
+  for (const auto& [quantity, sum] : by_quantity) {
+    std::cout << "  " << to_string(quantity) << ": mean statistic over dof " << sum.first / sum.second << " ("
+              << sum.second << " tests)\n";
+  }
+  EXPECT_GE(rate, 0.025);
+  EXPECT_LE(rate, 0.10);
+  EXPECT_NEAR(statistic / dof, 1.0, 0.3);
+}
+
+}  // namespace
+}  // namespace pantilt::calib
