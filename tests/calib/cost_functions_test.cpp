@@ -152,6 +152,30 @@ struct LineResidual {
   double x_, y_, z_;
 };
 
+/// The line y = a x + b + c z fitted with c held at 0: its problem (a and b solved) and c's
+/// column of the residuals' Jacobian.
+struct HeldLineFit {
+  double a = 0.0, b = 0.0, c = 0.0;
+  ceres::Problem problem;
+  ceres::Solver::Options options;
+  double held_cost = 0.0;  ///< Ceres' cost, half the sum of squares
+  Eigen::VectorXd column;
+
+  HeldLineFit(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& z) {
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<LineResidual, 1, 1, 1, 1>(new LineResidual(x[i], y[i], z[i])),
+                               nullptr, &a, &b, &c);
+    }
+    problem.SetParameterBlockConstant(&c);
+    options.function_tolerance = options.gradient_tolerance = options.parameter_tolerance = 1e-14;
+    ceres::Solver::Summary summary;
+    ceres::Solve(options, &problem, &summary);
+    held_cost = summary.final_cost;
+    column.resize(Eigen::Index(x.size()));
+    for (std::size_t i = 0; i < x.size(); ++i) column[Eigen::Index(i)] = -z[i];  // d residual / d c
+  }
+};
+
 // The score test (FitCovariance::score) of a held parameter in a linear problem, where it is
 // exact: the decrease equals the refit's (freeing the parameter), the step its estimate; and
 // under the null, over many draws, a chi-square of one degree of freedom (mean 1).
@@ -167,27 +191,14 @@ TEST(FitCovariance, TheScoreTestIsTheRefitsDecreaseAndAChiSquareUnderTheNull) {
       z.push_back(sim::uniform(rng, -1, 1) + 0.5 * x.back());
       y.push_back(2.0 * x.back() - 1.0 + c_true * z.back() + sim::normal(rng, 1.0));
     }
-    double a = 0.0, b = 0.0, c = 0.0;
-    ceres::Problem problem;
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<LineResidual, 1, 1, 1, 1>(new LineResidual(x[i], y[i], z[i])),
-                               nullptr, &a, &b, &c);
-    }
-    problem.SetParameterBlockConstant(&c);
-    ceres::Solver::Options options;
-    options.function_tolerance = options.gradient_tolerance = options.parameter_tolerance = 1e-14;
+    HeldLineFit fit(x, y, z);
+    const FitCovariance covariance(fit.problem, {&fit.a}, {&fit.b});
+    const FitCovariance::Score score = covariance.score(fit.column);
+    fit.problem.SetParameterBlockVariable(&fit.c);
     ceres::Solver::Summary summary;
-    ceres::Solve(options, &problem, &summary);
-    const double held_cost = summary.final_cost;
-    const FitCovariance covariance(problem, {&a}, {&b});
-    Eigen::VectorXd column(Eigen::Index(x.size()));
-    for (std::size_t i = 0; i < x.size(); ++i) column[Eigen::Index(i)] = -z[i];  // d residual / d c
-    const FitCovariance::Score score = covariance.score(column);
-    problem.SetParameterBlockVariable(&c);
-    ceres::Solve(options, &problem, &summary);
-    // Ceres' cost is half the sum of squares.
-    EXPECT_NEAR(score.decrease, 2 * (held_cost - summary.final_cost), 1e-6 * (1 + score.decrease)) << trial;
-    EXPECT_NEAR(score.step[0], c, 1e-6) << trial;
+    ceres::Solve(fit.options, &fit.problem, &summary);
+    EXPECT_NEAR(score.decrease, 2 * (fit.held_cost - summary.final_cost), 1e-6 * (1 + score.decrease)) << trial;
+    EXPECT_NEAR(score.step[0], fit.c, 1e-6) << trial;
     if (trial >= 10) sum += score.decrease;
   }
   // The mean of 390 chi-squares of one degree of freedom: 1 +- 0.07.
@@ -218,27 +229,15 @@ TEST(FitCovariance, TheClusteredScoreStatisticIsAChiSquareWhateverTheErrorsCorre
         cluster.push_back(c);
       }
     }
-    double a = 0.0, b = 0.0, c = 0.0;
-    ceres::Problem problem;
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<LineResidual, 1, 1, 1, 1>(new LineResidual(x[i], y[i], z[i])),
-                               nullptr, &a, &b, &c);
-    }
-    problem.SetParameterBlockConstant(&c);
-    ceres::Solver::Options options;
-    options.function_tolerance = options.gradient_tolerance = options.parameter_tolerance = 1e-14;
-    ceres::Solver::Summary summary;
-    ceres::Solve(options, &problem, &summary);
-    const FitCovariance covariance(problem, {&a}, {&b});
-    Eigen::VectorXd column(Eigen::Index(x.size()));
-    for (std::size_t i = 0; i < x.size(); ++i) column[Eigen::Index(i)] = -z[i];
-    const FitCovariance::Score score = covariance.score(column, cluster);
-    const double reduced_chi_square = 2 * summary.final_cost / double(x.size() - 2);
+    HeldLineFit fit(x, y, z);
+    const FitCovariance covariance(fit.problem, {&fit.a}, {&fit.b});
+    const FitCovariance::Score score = covariance.score(fit.column, cluster);
+    const double reduced_chi_square = 2 * fit.held_cost / double(x.size() - 2);
     model_sum += score.decrease / reduced_chi_square;
     ASSERT_TRUE(std::isfinite(score.clustered_statistic)) << trial;
     clustered_sum += score.clustered_statistic;
     // Without clusters there is none.
-    EXPECT_TRUE(std::isnan(covariance.score(column).clustered_statistic));
+    EXPECT_TRUE(std::isnan(covariance.score(fit.column).clustered_statistic));
   }
   EXPECT_GT(model_sum / kTrials, 2.0);
   EXPECT_NEAR(clustered_sum / kTrials, 1.12, 0.25);
