@@ -134,7 +134,10 @@ void bind_calib(py::module_& m) {
                               "What freeing a quantity the bundle fit held would do (Rao's score test at the\n"
                               "solution): statistic is a chi-square of dof when the held value is right.")
       .def_property_readonly("quantity", [](const calib::HeldTest& t) { return std::string(calib::to_string(t.quantity)); },
-                             "focal length, principal point, radial distortion, tangential distortion, k3, square size.")
+                             "focal length, principal point, radial distortion, tangential distortion, k3, square size,\n"
+                             "rest pulse.")
+      .def_property_readonly("servo", [](const calib::HeldTest& t) { return std::string(calib::to_string(t.servo)); },
+                             "rest pulse: whose (pan, tilt).")
       .def_readonly("dof", &calib::HeldTest::dof)
       .def_readonly("statistic", &calib::HeldTest::statistic)
       .def_readonly("explained", &calib::HeldTest::explained, "The share of the residuals freeing it would take up.")

@@ -281,6 +281,7 @@ BundleFit calibrate_bundle(const Input& input, const SweepSplit& sweeps, const O
     fit_joint_map(input, joints[j].view, joints[j].moves, j, angle_covariance, first_angle[j], factor, options, true,
                   result);
   }
+  name_rest_pulse(result);
   if (camera_dof > 0) {
     const Eigen::VectorXd sigma = (covariance.kept_block(x.camera.data()).diagonal() * factor).cwiseSqrt();
     result.camera = CameraUncertainty{sigma[0], sigma[1], sigma[2], sigma[3], {sigma[4], sigma[5], sigma[6], sigma[7], sigma[8]}};

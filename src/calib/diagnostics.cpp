@@ -20,6 +20,7 @@ const char* to_string(HeldQuantity quantity) {
     case HeldQuantity::tangential_distortion: return "tangential distortion";
     case HeldQuantity::k3: return "k3";
     case HeldQuantity::square_size: return "square size";
+    case HeldQuantity::rest_pulse: return "rest pulse";
   }
   return "?";
 }
@@ -39,6 +40,8 @@ const char* measured_name(Measured measured) {
 const char* noise_model_name(Measured measured) {
   return measured == Measured::corners_3d ? "their noise model" : "the detector's noise";
 }
+
+double sigma_of(const Diagnostic& d, std::size_t i) { return i < d.sigma.size() ? d.sigma[i] : 0.0; }
 
 /// A held quantity's finding: how far off it looks, what the data give it and what the fit had.
 std::string held_quantity_off(const Diagnostic& d) {
@@ -78,6 +81,12 @@ std::string held_quantity_off(const Diagnostic& d) {
                     "the lens needs k3, the fifth distortion term: the data give k3 %+.4f where the camera has %+.4f "
                     "(freed, it takes up %.0f %% of the residuals)",
                     value(0), given(0), share);
+      break;
+    case HeldQuantity::rest_pulse:
+      std::snprintf(text, sizeof text,
+                    "the %s servo's moves turn from %.1f us (1-sigma %.1f), not from the rest pulse %.1f us: every move's "
+                    "angle is %.3f deg off the map through rest (freed, the rest takes up %.0f %% of the map's residuals)",
+                    to_string(d.servo), value(0), sigma_of(d, 0), given(0), rad_to_deg(d.miss_rad), share);
       break;
     case HeldQuantity::square_size: {
       const double change = 100 * (value(0) / given(0) - 1);

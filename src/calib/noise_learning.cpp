@@ -96,7 +96,7 @@ Result diagnosed(const Input& input, const SweepSplit& sweeps, const Options& op
   // learned stays within the images' bound (a focal length 5 % off in an RGB-only sweep at one
   // distance: the gains and the board's distance take up most of it).
   const bool held_explains = std::any_of(result.held_tests.begin(), result.held_tests.end(), [](const HeldTest& t) {
-    return t.statistic > chi_square_limit(t.dof) && t.explained >= kHeldShare;
+    return t.quantity != HeldQuantity::rest_pulse && t.statistic > chi_square_limit(t.dof) && t.explained >= kHeldShare;
   });
   if (has_misfit(result) || held_explains) {
     if (const auto culprit = find_culprit(input, sweeps, options, rigid, noise, fit)) add_diagnostic(result, *culprit);

@@ -167,6 +167,7 @@ void servo_maps(const Input& input, const RigidStart& start, const FitCovariance
     }
     fit.moves[j] = joint.moves;
   }
+  name_rest_pulse(result);
 }
 
 }  // namespace

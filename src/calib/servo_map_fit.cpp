@@ -41,6 +41,12 @@ class MapModel {
     return curve;
   }
   double backlash_us(const Eigen::VectorXd& x) const { return both_ways_ ? x[1] : 0.0; }
+  /// The same map turning from another rest pulse.
+  MapModel with_rest(double rest_us) const {
+    MapModel moved = *this;
+    moved.rest_us_ = rest_us;
+    return moved;
+  }
   /// The residuals and the Jacobian at `x`.
   MapSolution evaluated(const Eigen::VectorXd& x) const {
     MapSolution at;
@@ -265,6 +271,56 @@ void diagnose_moves_off_map(Result& result, Servo servo, const ServoFit& fit) {
   }
 }
 
+/// The rest pulse's score test (ServoFit's rest_*): the residuals' column for a shift of the
+/// rest pulse by central differences, its part the map's own parameters cannot take (c less
+/// its projection on the map's Jacobian A), the shift c^T r / c^T c that part would make and
+/// the residuals' variance along it, as the map's sigmas take them (the angles' estimation
+/// covariance times the variance factor, and the servo's own scatter about the freed map).
+void test_rest(const MapChoice& choice, double rest_us, const AngleCovariance& covariance, Eigen::Index first_angle,
+               double variance_factor, double angle_variance, ServoFit& fit) {
+  const double scatter_of_angles = variance_factor * angle_variance;
+  const MapSolution& solution = choice.solution;
+  const Eigen::MatrixXd& a = solution.jacobian;
+  const Eigen::Index n = a.rows();
+  if (n <= a.cols() + 1) return;
+  constexpr double kStep_us = 0.01;
+  // The model's derivative (A's convention): the residuals' is its negative.
+  const Eigen::VectorXd column = (choice.model->with_rest(rest_us - kStep_us).evaluated(solution.x).residuals -
+                                  choice.model->with_rest(rest_us + kStep_us).evaluated(solution.x).residuals) /
+                                 (2 * kStep_us);
+  const Eigen::VectorXd part = column - a * (a.transpose() * a).ldlt().solve(a.transpose() * column);
+  const double information = part.squaredNorm();
+  if (!(information > 1e-12 * column.squaredNorm())) return;
+  const double gradient = part.dot(solution.residuals);
+  // The servo's own scatter as the freed map leaves it: a rest that is off inflates the held
+  // map's, and the test would then grow no stronger however far off the rest is.
+  const double rss = solution.residuals.squaredNorm();
+  const double freed_scatter = std::max(0.0, rss - gradient * gradient / information) / double(n - a.cols() - 1);
+  const double freed_servo_variance = std::max(0.0, freed_scatter - (scatter_of_angles));
+  Eigen::MatrixXd of_all_angles = Eigen::MatrixXd::Zero(covariance.variances.size(), 1);
+  for (Eigen::Index i = 0; i < n; ++i) of_all_angles(first_angle + choice.angle_row[std::size_t(i)], 0) = part[i];
+  const double variance = variance_factor * covariance.quadratic(of_all_angles)(0, 0) + freed_servo_variance * information;
+  if (!(variance > 0.0)) return;
+  fit.rest_statistic = gradient * gradient / variance;
+  fit.rest_explained = rss > 0.0 ? std::min(1.0, gradient * gradient / information / rss) : 0.0;
+  fit.rest_shift_us = gradient / information;
+  fit.rest_shift_sigma_us = std::sqrt(variance) / information;
+}
+
+/// The rest pulse's test into the result's held tests.
+void report_rest(Result& result, Servo servo, double rest_us, const ServoFit& fit) {
+  if (!std::isfinite(fit.rest_statistic)) return;
+  HeldTest t;
+  t.quantity = HeldQuantity::rest_pulse;
+  t.servo = servo;
+  t.statistic = fit.rest_statistic;
+  t.explained = fit.rest_explained;
+  t.given = {rest_us};
+  t.suggested = {rest_us + fit.rest_shift_us};
+  t.sigma = {fit.rest_shift_sigma_us};
+  result.held_tests.push_back(t);
+}
+
 }  // namespace
 
 CurveRule curve_rule(const Options& options) {
@@ -336,6 +392,7 @@ ServoFit fit_servo(Moves& all, double rest_us, const AngleCovariance& covariance
   // Floored by the angles' variance from the noise model alone (unscaled: noise-free input
   // would otherwise give a zero sigma).
   fit.servo_variance = std::max(servo_variance, angle_variance);
+  test_rest(choice, rest_us, covariance, first_angle, variance_factor, angle_variance, fit);
   return fit;
 }
 
@@ -346,6 +403,7 @@ ServoFit fit_joint_map(const Input& input, const JointView& view, Moves& moves, 
       fit_servo(moves, view.nominal->rest_us(), covariance, first_angle, variance_factor, curve_rule(options));
   result.servo_samples[servo] = fit.samples;
   diagnose_moves_off_map(result, servo == 0 ? Servo::pan : Servo::tilt, fit);
+  report_rest(result, servo == 0 ? Servo::pan : Servo::tilt, view.nominal->rest_us(), fit);
   if (into_model) {
     ServoMap& map = servo == 0 ? result.model.pan_servo : result.model.tilt_servo;
     JointUncertainty& uncertainty = servo == 0 ? result.pan : result.tilt;
@@ -375,6 +433,29 @@ void bend_uncertainty(const ServoMap& map, const Eigen::MatrixXd& curve_covarian
   }
   uncertainty.bend_deg = rad_to_deg(bend_rad);
   uncertainty.bend_sigma_deg = rad_to_deg(std::sqrt(gradient.dot(curve_covariance * gradient)));
+}
+
+void name_rest_pulse(Result& result) {
+  const HeldTest* strongest = nullptr;
+  for (const HeldTest& t : result.held_tests) {
+    if (t.quantity != HeldQuantity::rest_pulse || !(t.statistic > kRestPulseLimit) ||
+        !(std::abs(t.suggested[0] - t.given[0]) > kRestShiftFloor_us) || t.explained < kRestShare) {
+      continue;
+    }
+    if (strongest == nullptr || t.statistic > strongest->statistic) strongest = &t;
+  }
+  if (strongest == nullptr) return;
+  const ServoMap& map = strongest->servo == Servo::pan ? result.model.pan_servo : result.model.tilt_servo;
+  Diagnostic d;
+  d.code = Diagnostic::Code::held_quantity_off;
+  d.quantity = HeldQuantity::rest_pulse;
+  d.servo = strongest->servo;
+  d.given = strongest->given;
+  d.suggested = strongest->suggested;
+  d.sigma = strongest->sigma;
+  d.ratio = strongest->explained;
+  d.miss_rad = -(strongest->suggested[0] - strongest->given[0]) * map.gain_rad_per_us();
+  add_diagnostic(result, d);
 }
 
 }  // namespace pantilt::calib::detail

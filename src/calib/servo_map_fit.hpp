@@ -24,6 +24,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <limits>
 #include <vector>
 
 #include "moves.hpp"
@@ -69,7 +70,36 @@ struct ServoFit {
   /// A move still far off the map when a fifth of them was left out already (the map, not
   /// single pulses, is wrong then).
   bool still_off_map = false;
+  /// The rest pulse's score test: whether the moves' map turns from another pulse than the
+  /// rest (the map held through it; freed, it would move by `rest_shift_us`, 1-sigma
+  /// `rest_shift_sigma_us`). `rest_statistic`: a
+  /// chi-square of one degree of freedom when the rest is right, the residuals' variance that
+  /// of the angles' estimation and the servo's own scatter; NaN when untestable (no more moves
+  /// than the map's parameters + 1).
+  double rest_statistic = std::numeric_limits<double>::quiet_NaN();
+  double rest_explained = 0.0;  ///< the share of the map's residuals freeing it takes up
+  double rest_shift_us = 0.0;
+  double rest_shift_sigma_us = 0.0;
 };
+
+/// A rest pulse is named when its test is beyond kRestPulseLimit (chi-square(1) at 1 - 1e-4),
+/// its shift beyond kRestShiftFloor_us (six of the firmware's pulse steps, 0.3 deg at a hobby
+/// servo's gain) and it takes up at least half of the map's residuals: a rest frame taken
+/// before the servo settled, or a map that does not turn from rest. The test alone runs hot on
+/// sweeps that are right: a servo's deadband and backlash leave its map through rest up to 1.3
+/// us off (over 24 correct sweeps of the four presets), which a precise sweep sees (a statistic
+/// of hundreds for 0.2 us with a 0.005 us sigma) and no command can tell; and a camera's
+/// misfit leaks into the maps (distortion left out: 1.3 us, a fifth of the residuals). A shift
+/// of the rest trades against the backlash where a sweep runs one way and back: 10 us off on
+/// the paper rig's pan comes out 7.3 +- 0.5 us, the backlash 20.8 us for 3.
+constexpr double kRestPulseLimit = 15.14;
+constexpr double kRestShiftFloor_us = 3.0;
+constexpr double kRestShare = 0.5;
+
+/// The servo whose rest pulse's test (Result::held_tests) is the strongest beyond the limits,
+/// if any, named in a diagnostic (one: a rest far off in one servo's map leaks a little into
+/// the other's through the angles both fits share).
+void name_rest_pulse(Result& result);
 
 /// Whether a map may bend, and how its curve terms are chosen (Options' servo_curves,
 /// curve_criterion, curve_penalty).

@@ -67,6 +67,10 @@ std::string phrase(const calib::Diagnostic& d, Interface interface) {
         return finding + ": measure the printed squares (a ruler across ten of them) and set board.square_m in rig.yaml";
       }
       if (d.quantity == calib::HeldQuantity::k3) return finding + ": the calibration holds k3 at the camera's value";
+      if (d.quantity == calib::HeldQuantity::rest_pulse) {
+        return finding + ": the rest frame (the world) must be taken with the servo settled at its rest pulse; check "
+                         "frames.csv's rest frame and rig.yaml's pan_rest_us and tilt_rest_us, or take the sweep again letting the servo settle";
+      }
       return finding + ": check the camera's intrinsics (rig.yaml, " + name(Option::camera_file) + "), or try " +
              set(Option::intrinsics, "refine") + " to fit them with the rig";
     case calib::Diagnostic::Code::move_off_map:

@@ -101,6 +101,38 @@ TEST(Diagnosis, ASquareSizeOffInRigYamlIsNamedOnRgbd) {
   }
 }
 
+// A servo whose moves turn from 10 us beside its rest pulse (the rest frame taken before the
+// servo settled; here every other frame's pulse written 10 us high): the rest pulse is named,
+// that servo's alone, with the shift the moves give it, by the rigid fit on the 3D corners and
+// by the default bundle fit. (The pan's shift comes out 7.2 to 7.3 us: where a sweep runs one
+// way and back the backlash takes part of it; the tilt's 10.4.)
+TEST(Diagnosis, AServoTurningFromBesideItsRestPulseIsNamed) {
+  for (const sim::Scenario& s : {sim::paper_scenario(4), sim::random_scenario(3), sim::webcam_scenario(2)}) {
+    for (const Servo servo : {Servo::pan, Servo::tilt}) {
+      SCOPED_TRACE(s.name + " seed " + std::to_string(s.seed) + " " + to_string(servo));
+      Input input = input_from(s, sim::observe_sweep(s));
+      const double rest_us = servo == Servo::pan ? input.rig.pan_servo.rest_us() : input.rig.tilt_servo.rest_us();
+      for (Frame& f : input.frames) {
+        double& pulse = servo == Servo::pan ? f.pan_us : f.tilt_us;
+        if (pulse != rest_us) pulse += 10.0;
+      }
+      for (const Method method : {Method::rigid, Method::bundle}) {
+        if (method == Method::rigid && !s.sensor.has_depth) continue;
+        Options options;
+        options.method = method;
+        const Result r = calibrate(input, options);
+        const Diagnostic* d = nullptr;
+        for (const Diagnostic& found : r.diagnostics) {
+          if (found.code == Diagnostic::Code::held_quantity_off && found.quantity == HeldQuantity::rest_pulse) d = &found;
+        }
+        ASSERT_NE(d, nullptr) << to_string(method) << ": " << (r.warnings.empty() ? "no warning" : r.warnings[0]);
+        EXPECT_EQ(d->servo, servo) << describe(*d);
+        EXPECT_NEAR(d->suggested[0] - rest_us, 10.0, 3.5) << describe(*d);
+      }
+    }
+  }
+}
+
 // Correct sweeps of every preset: no warning at all; and the score tests of the held quantities
 // (reported, not warned of: a culprit is only named for a misfit, by refitting) are calibrated:
 // beyond their 95 % quantile within a factor of two of one time in twenty, their statistic's
@@ -118,13 +150,17 @@ TEST(Diagnosis, CorrectSweepsGiveNoWarningAndTheScoreTestsAreCalibrated) {
       const Result r = bundle_of(input_from(s, sim::observe_sweep(s)));
       EXPECT_TRUE(r.warnings.empty()) << preset << " seed " << 100 + seed << ": " << r.warnings[0];
       for (const HeldTest& t : r.held_tests) {
+        ++by_quantity[t.quantity].second;
+        by_quantity[t.quantity].first += t.statistic / t.dof;
+        // The rest pulse's test runs hot by design (servo_map_fit.hpp: a servo's deadband puts its
+        // map a fraction of a microsecond off rest, which a precise sweep sees); the camera's
+        // and the board's are the culprit's.
+        if (t.quantity == HeldQuantity::rest_pulse) continue;
         const double quantile = t.dof == 1 ? 3.841 : t.dof == 2 ? 5.991 : 7.815;
         ++tests;
         beyond += t.statistic > quantile;
         statistic += t.statistic;
         dof += t.dof;
-        by_quantity[t.quantity].first += t.statistic / t.dof;
-        ++by_quantity[t.quantity].second;
       }
     }
   }

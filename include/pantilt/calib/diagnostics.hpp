@@ -24,6 +24,9 @@ enum class HeldQuantity {
   tangential_distortion,  ///< p1, p2
   k3,
   square_size,            ///< the board's square (rig.yaml's board.square_m)
+  /// A servo's rest pulse (rig.yaml's rest_us, where the rest frame was taken): the pulse its
+  /// map turns from, which every move's angle is measured against.
+  rest_pulse,
 };
 const char* to_string(HeldQuantity quantity);  ///< "focal length", "principal point", ...
 
@@ -52,7 +55,9 @@ struct Diagnostic {
     noise_beyond_images,
     /// `quantity`, held at `given`, explains `ratio` of the residuals' sum of squares: freed, it
     /// would move to `suggested` (1-sigma `sigma`, each of its parameters). `detail`, when not
-    /// empty, is what else says so (the squares as the depth images measure them).
+    /// empty, is what else says so (the squares as the depth images measure them). A rest
+    /// pulse: `servo`'s, `ratio` of its map's residuals, `miss_rad` the angle every move is off
+    /// the map through the rest pulse by.
     held_quantity_off,
   };
   Code code = Code::misfit;

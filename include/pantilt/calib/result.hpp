@@ -69,6 +69,7 @@ struct ServoSample {
 /// held quantities a misfit may be due to are named by it (Diagnostic::Code::held_quantity_off).
 struct HeldTest {
   HeldQuantity quantity = HeldQuantity::focal_length;
+  Servo servo = Servo::pan;  ///< rest_pulse: whose
   int dof = 1;
   /// chi-square(dof) when the held value is right: the residuals' fall freeing it would bring,
   /// over its variance as the frames' spread measures it (whatever the noise model).
@@ -109,8 +110,8 @@ struct Result {
   /// one described (describe()) in `warnings`, in the same order.
   std::vector<Diagnostic> diagnostics;
   std::vector<std::string> warnings;
-  /// bundle: each held quantity's test at the solution (the camera's when held, k3 when not
-  /// refined, the square size).
+  /// Each held quantity's test at the solution: bundle, the camera's when held, k3 when not
+  /// refined, the square size; rigid, refined and bundle, each servo's rest pulse.
   std::vector<HeldTest> held_tests;
   std::vector<FrameResidual> frames;
   /// Each servo's moves (pan, tilt), in move order; empty for linear and joint.

@@ -25,11 +25,14 @@ def test_an_image_dataset_with_the_camera_estimated_calibrates_as_pt_calibrate_d
     assert got == expected
     assert calibrated.result.method == "bundle" and calibrated.result.camera is not None
     assert calibrated.result.camera.fx_px > 0 and calibrated.result.rms_residual_px > 0
-    # Refined but for k3, which the fit holds and tests; RGB only, the square's size is not seen.
-    tests = {t.quantity: t for t in calibrated.result.held_tests}
-    assert list(tests) == ["k3"], list(tests)
-    assert tests["k3"].dof == 1 and tests["k3"].statistic >= 0 and 0 <= tests["k3"].explained <= 1
-    assert len(tests["k3"].given) == len(tests["k3"].suggested) == len(tests["k3"].sigma) == 1
+    # Refined but for k3, which the fit holds and tests, and each servo's rest pulse; RGB only,
+    # the square's size is not seen.
+    tests = calibrated.result.held_tests
+    assert [(t.quantity, t.servo) for t in tests] == [("k3", "pan"), ("rest pulse", "pan"), ("rest pulse", "tilt")]
+    for t in tests:
+        assert t.dof == 1 and t.statistic >= 0 and 0 <= t.explained <= 1
+        assert len(t.given) == len(t.suggested) == len(t.sigma) == 1
+    assert tests[1].given[0] == 1500.0
     assert sorted(calls) == [(k, len(calibrated.dataset.frames)) for k in range(1, len(calibrated.dataset.frames) + 1)]
 
     def stop(done, total):
