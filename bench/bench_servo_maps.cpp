@@ -37,7 +37,9 @@ const std::vector<Rule>& rules() {
                                         {"BIC", calib::CurveCriterion::bic, 0.0},
                                         {"penalty 6.6 (1 %)", calib::CurveCriterion::penalty, 6.63},
                                         {"penalty 10.8 (0.1 %)", calib::CurveCriterion::penalty, 10.83},
-                                        {"gated: AICc's terms, a curve only 10.8 better than the line", calib::CurveCriterion::gated, 10.83}};
+                                        {"gated 3.8 (5 %): AICc's terms, a curve only 3.8 better than the line", calib::CurveCriterion::gated, 3.84},
+                                        {"gated 6.6 (1 %)", calib::CurveCriterion::gated, 6.63},
+                                        {"gated 10.8 (0.1 %)", calib::CurveCriterion::gated, 10.83}};
   return all;
 }
 

@@ -106,7 +106,7 @@ void name_rest_pulse(Result& result);
 struct CurveRule {
   bool curves = true;
   CurveCriterion criterion = CurveCriterion::gated;
-  double penalty = 10.83;
+  double penalty = 6.63;
 };
 CurveRule curve_rule(const Options& options);
 

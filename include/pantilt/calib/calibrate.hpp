@@ -45,12 +45,13 @@ namespace pantilt::calib {
 /// How a servo map's curve terms are chosen over its moves: the number of terms (0, a line, to
 /// 4) with the least n ln(RSS / n) + penalty, the penalty being the corrected Akaike
 /// criterion's (2 per parameter and its small-sample correction), the Bayesian one's (ln n per
-/// parameter), or Options::curve_penalty per parameter (the default: a term must take up that
-/// much of the map's log-likelihood; a chi-square of one degree of freedom exceeds 10.8 once in
-/// a thousand). Over 100 straight servos' sweeps AICc chose a curve on 25, BIC on 36, the
-/// penalty of 10.8 on 2, its maps 1.02x the line's error (AICc's 1.11x), and on bending servos
-/// over the whole working range it comes within 1.05x the oracle (AICc 1.03x):
-/// bench_servo_maps, docs/benchmarks.md.
+/// parameter) or Options::curve_penalty per parameter; gated (the default): AICc's terms, but a
+/// curve at all only when the line's AICc exceeds the best curve's by over
+/// Options::curve_penalty (6.63: a chi-square of one degree of freedom exceeds it once in a
+/// hundred). Over 100 straight servos' sweeps AICc chose a curve on 25 (its maps 1.11x the
+/// line's error), BIC on 36, gated on 2 (1.02x); on bending servos over the whole working
+/// range gated comes within 1.03x the oracle as AICc does, and from one board 1.77x where AICc
+/// is 1.90x: bench_servo_maps, docs/benchmarks.md.
 enum class CurveCriterion { aicc, bic, penalty, gated };
 
 /// The bundle method's camera: held at the input's intrinsics, or refined with everything else
@@ -62,10 +63,10 @@ struct Options {
   Intrinsics intrinsics = Intrinsics::fixed;
   bool refine_k3 = false;
   /// rigid, refined, bundle: let the servo maps bend (a curve of up to 4 terms where the
-  /// moves carry them, chosen by AICc: calibration.md); off, every map is a line.
+  /// moves carry them, chosen by curve_criterion: calibration.md); off, every map is a line.
   bool servo_curves = true;
   CurveCriterion curve_criterion = CurveCriterion::gated;
-  double curve_penalty = 10.83;
+  double curve_penalty = 6.63;
   /// Cauchy loss on the whitened residuals (scale 3 sigma); 0 switches it off.
   double robust_scale_sigma = 3.0;
   /// A corner whose whitened residual exceeds this is counted as an outlier.
