@@ -144,10 +144,12 @@ std::pair<int, int> add_residuals(const Input& input, const NoiseModel& noise, F
 /// (refined), and those `freed` adds; their count.
 int free_camera(const Options& options, const Freed& freed, ceres::Problem& problem, double* camera) {
   std::vector<int> held;
-  for (int i = 0; i < 9; ++i) {
-    const bool refined = options.intrinsics == Intrinsics::refine && (i < 8 || options.refine_k3);
-    if (!refined && !freed.camera[std::size_t(i)]) held.push_back(i);
+  for (const HeldQuantity quantity : held_quantities(options)) {
+    for (const int i : camera_parameters(quantity)) {
+      if (!freed.camera[std::size_t(i)]) held.push_back(i);
+    }
   }
+  std::sort(held.begin(), held.end());
   if (held.size() == 9) {
     problem.SetParameterBlockConstant(camera);
     return 0;
@@ -269,10 +271,13 @@ BundleFit calibrate_bundle(const Input& input, const SweepSplit& sweeps, const O
   result.rms_residual_px = std::sqrt(squares_px / pixels);
   line_uncertainty(covariance, joints[0].line, factor, false, {}, result.pan);
   line_uncertainty(covariance, joints[1].line, factor, false, {}, result.tilt);
-  const HeldBlocks held{options.refine_k3 ? nullptr : x.camera.data(), camera_dof,
-                        freed.board_scale ? nullptr : &x.board_scale, input.rig.board.square_m};
-  result.held_tests = test_held_quantities(problem, FitCovariance(problem, free_angles, kept, FitCovariance::Rows::trimmed),
-                                           held, factor, row_frame);
+  // The held quantities' tests, of a fit that frees none (a culprit search's refits are asked
+  // their cost only).
+  if (!freed.any()) {
+    result.held_tests = test_held_quantities(problem, FitCovariance(problem, free_angles, kept, FitCovariance::Rows::trimmed),
+                                             held_quantities(options), {x.camera.data(), &x.board_scale, input.rig.board.square_m},
+                                             factor, row_frame);
+  }
   fit.cost = Eigen::Map<const Eigen::VectorXd>(covariance.residuals().data(), Eigen::Index(covariance.residuals().size())).squaredNorm();
 
   // 5. The servo maps from the angles, as the rigid fit's; the camera's sigmas.

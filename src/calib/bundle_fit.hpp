@@ -4,6 +4,7 @@
 // method overview is calibrate.hpp's).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <map>
 #include <vector>
@@ -20,6 +21,9 @@ namespace pantilt::calib::detail {
 struct Freed {
   std::array<bool, 9> camera{};
   bool board_scale = false;
+  bool any() const {
+    return board_scale || std::any_of(camera.begin(), camera.end(), [](bool freed) { return freed; });
+  }
 };
 
 /// The bundle fit and what a refit with other weights starts from.

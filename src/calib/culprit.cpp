@@ -5,33 +5,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "held_quantities.hpp"
 #include "pantilt/core/detail/robust.hpp"
 #include "pantilt/core/error.hpp"
 
 namespace pantilt::calib::detail {
-namespace {
-
-/// A held quantity as the culprit search frees it: its camera parameters (or the board's
-/// scale), and how a fit's values give its values.
-struct Candidate {
-  HeldQuantity quantity;
-  std::vector<int> camera;  ///< indices into the camera block; empty: the board's scale
-};
-
-std::vector<Candidate> candidates(const Options& options) {
-  std::vector<Candidate> all;
-  if (options.intrinsics == Intrinsics::fixed) {
-    all.push_back({HeldQuantity::focal_length, {0, 1}});
-    all.push_back({HeldQuantity::principal_point, {2, 3}});
-    all.push_back({HeldQuantity::radial_distortion, {4, 5}});
-    all.push_back({HeldQuantity::tangential_distortion, {6, 7}});
-  }
-  if (!options.refine_k3) all.push_back({HeldQuantity::k3, {8}});
-  all.push_back({HeldQuantity::square_size, {}});
-  return all;
-}
-
-}  // namespace
 
 std::optional<Diagnostic> noise_beyond_images(double learned_px, double predicted_px) {
   if (!(std::isfinite(learned_px) && std::isfinite(predicted_px) && predicted_px > 0)) return std::nullopt;
@@ -50,10 +28,11 @@ std::optional<Diagnostic> find_culprit(const Input& input, const SweepSplit& swe
                                        const RigidFit& rigid, const NoiseModel& noise, const BundleFit& final_fit) {
   if (!(final_fit.cost > 0.0)) return std::nullopt;
   std::optional<Diagnostic> best;
-  for (const Candidate& c : candidates(options)) {
+  for (const HeldQuantity quantity : held_quantities(options)) {
+    const std::vector<int> camera = camera_parameters(quantity);
     Freed freed;
-    for (const int i : c.camera) freed.camera[std::size_t(i)] = true;
-    freed.board_scale = c.camera.empty();
+    for (const int i : camera) freed.camera[std::size_t(i)] = true;
+    freed.board_scale = quantity == HeldQuantity::square_size;
     BundleFit refit;
     try {
       refit = calibrate_bundle(input, sweeps, options, rigid, noise, &final_fit, freed);
@@ -65,14 +44,14 @@ std::optional<Diagnostic> find_culprit(const Input& input, const SweepSplit& swe
     if (share < kCulpritShare || (best && share <= best->ratio)) continue;
     Diagnostic d;
     d.code = Diagnostic::Code::held_quantity_off;
-    d.quantity = c.quantity;
+    d.quantity = quantity;
     d.ratio = share;
-    if (c.camera.empty()) {
+    if (freed.board_scale) {
       d.given = {input.rig.board.square_m};
       d.suggested = {input.rig.board.square_m * refit.board_scale};
       d.sigma = {input.rig.board.square_m * refit.board_scale_sigma};
     } else {
-      for (const int i : c.camera) {
+      for (const int i : camera) {
         d.given.push_back(final_fit.camera[std::size_t(i)]);
         d.suggested.push_back(refit.camera[std::size_t(i)]);
         d.sigma.push_back(refit.camera_sigma[std::size_t(i)]);

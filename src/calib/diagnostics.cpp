@@ -41,14 +41,13 @@ const char* noise_model_name(Measured measured) {
   return measured == Measured::corners_3d ? "their noise model" : "the detector's noise";
 }
 
-double sigma_of(const Diagnostic& d, std::size_t i) { return i < d.sigma.size() ? d.sigma[i] : 0.0; }
-
 /// A held quantity's finding: how far off it looks, what the data give it and what the fit had.
 std::string held_quantity_off(const Diagnostic& d) {
   char text[512];
   const double share = 100 * d.ratio;
   const auto value = [&](std::size_t i) { return i < d.suggested.size() ? d.suggested[i] : 0.0; };
   const auto given = [&](std::size_t i) { return i < d.given.size() ? d.given[i] : 0.0; };
+  const auto sigma = [&](std::size_t i) { return i < d.sigma.size() ? d.sigma[i] : 0.0; };
   switch (d.quantity) {
     case HeldQuantity::focal_length: {
       const double change = 100 * (given(0) / value(0) - 1);
@@ -65,17 +64,16 @@ std::string held_quantity_off(const Diagnostic& d) {
                     std::hypot(value(0) - given(0), value(1) - given(1)), value(0), value(1), given(0), given(1), share);
       break;
     case HeldQuantity::radial_distortion:
+    case HeldQuantity::tangential_distortion: {
+      const bool radial = d.quantity == HeldQuantity::radial_distortion;
+      const int digits = radial ? 4 : 5;
       std::snprintf(text, sizeof text,
-                    "the lens' radial distortion looks wrong or left out: the data give k1 %+.4f, k2 %+.4f where the camera "
-                    "has %+.4f, %+.4f (freed, it takes up %.0f %% of the residuals)",
-                    value(0), value(1), given(0), given(1), share);
+                    "the lens' %s distortion looks wrong or left out: the data give %s %+.*f, %s %+.*f where the camera "
+                    "has %+.*f, %+.*f (freed, it takes up %.0f %% of the residuals)",
+                    radial ? "radial" : "tangential", radial ? "k1" : "p1", digits, value(0), radial ? "k2" : "p2", digits,
+                    value(1), digits, given(0), digits, given(1), share);
       break;
-    case HeldQuantity::tangential_distortion:
-      std::snprintf(text, sizeof text,
-                    "the lens' tangential distortion looks wrong or left out: the data give p1 %+.5f, p2 %+.5f where the "
-                    "camera has %+.5f, %+.5f (freed, it takes up %.0f %% of the residuals)",
-                    value(0), value(1), given(0), given(1), share);
-      break;
+    }
     case HeldQuantity::k3:
       std::snprintf(text, sizeof text,
                     "the lens needs k3, the fifth distortion term: the data give k3 %+.4f where the camera has %+.4f "
@@ -86,7 +84,7 @@ std::string held_quantity_off(const Diagnostic& d) {
       std::snprintf(text, sizeof text,
                     "the %s servo's moves turn from %.1f us (1-sigma %.1f), not from the rest pulse %.1f us: every move's "
                     "angle is %.3f deg off the map through rest (freed, the rest takes up %.0f %% of the map's residuals)",
-                    to_string(d.servo), value(0), sigma_of(d, 0), given(0), rad_to_deg(d.miss_rad), share);
+                    to_string(d.servo), value(0), sigma(0), given(0), rad_to_deg(d.miss_rad), share);
       break;
     case HeldQuantity::square_size: {
       const double change = 100 * (value(0) / given(0) - 1);

@@ -44,9 +44,33 @@ double chi_square_limit(int dof) {
   }
 }
 
+std::vector<int> camera_parameters(HeldQuantity quantity) {
+  switch (quantity) {
+    case HeldQuantity::focal_length: return {0, 1};
+    case HeldQuantity::principal_point: return {2, 3};
+    case HeldQuantity::radial_distortion: return {4, 5};
+    case HeldQuantity::tangential_distortion: return {6, 7};
+    case HeldQuantity::k3: return {8};
+    case HeldQuantity::square_size:
+    case HeldQuantity::rest_pulse: break;
+  }
+  return {};
+}
+
+std::vector<HeldQuantity> held_quantities(const Options& options) {
+  std::vector<HeldQuantity> held;
+  if (options.intrinsics == Intrinsics::fixed) {
+    held = {HeldQuantity::focal_length, HeldQuantity::principal_point, HeldQuantity::radial_distortion,
+            HeldQuantity::tangential_distortion};
+  }
+  if (options.intrinsics == Intrinsics::fixed || !options.refine_k3) held.push_back(HeldQuantity::k3);
+  held.push_back(HeldQuantity::square_size);
+  return held;
+}
+
 std::vector<HeldTest> test_held_quantities(ceres::Problem& problem, const FitCovariance& covariance,
-                                           const HeldBlocks& held, double variance_factor,
-                                           const std::vector<int>& row_frame) {
+                                           const std::vector<HeldQuantity>& quantities, const HeldBlocks& held,
+                                           double variance_factor, const std::vector<int>& row_frame) {
   const Eigen::Map<const Eigen::VectorXd> r(covariance.residuals().data(), Eigen::Index(covariance.residuals().size()));
   const double squares = r.squaredNorm();
   std::vector<HeldTest> tests;
@@ -78,39 +102,40 @@ std::vector<HeldTest> test_held_quantities(ceres::Problem& problem, const FitCov
     tests.push_back(t);
   };
   double* k = held.camera;
-  const auto parameter = [&](int i, double h) {
-    const double start = k[i];
-    return column(problem, covariance.rows_kept(), h, [&, start](double t) { k[i] = start + t; });
-  };
-  const auto absolute = [&](const std::vector<int>& indices) {
-    return [&, indices](std::size_t i, double step, double sigma) { return std::pair{k[indices[i]] + step, sigma}; };
-  };
-  if (held.camera != nullptr && held.camera_dof == 0) {
-    // The focal length: fx and fy scaled together (their ratio held), in relative units.
-    const double fx = k[0];
-    const double fy = k[1];
-    const Eigen::VectorXd focal = column(problem, covariance.rows_kept(), 1e-6, [&](double t) {
-      k[0] = fx * (1 + t);
-      k[1] = fy * (1 + t);
-    });
-    test(HeldQuantity::focal_length, {focal}, {fx, fy}, [&](std::size_t i, double step, double sigma) {
-      const double value = i == 0 ? fx : fy;
-      return std::pair{value * (1 + step), value * sigma};
-    });
-    test(HeldQuantity::principal_point, {parameter(2, 1e-3), parameter(3, 1e-3)}, {k[2], k[3]}, absolute({2, 3}));
-    test(HeldQuantity::radial_distortion, {parameter(4, 1e-6), parameter(5, 1e-6)}, {k[4], k[5]}, absolute({4, 5}));
-    test(HeldQuantity::tangential_distortion, {parameter(6, 1e-7), parameter(7, 1e-7)}, {k[6], k[7]}, absolute({6, 7}));
-    test(HeldQuantity::k3, {parameter(8, 1e-6)}, {k[8]}, absolute({8}));
-  } else if (held.camera != nullptr && held.camera_dof == 8) {
-    // Refined but for k3, which its manifold holds: its column by differences all the same.
-    test(HeldQuantity::k3, {parameter(8, 1e-6)}, {k[8]}, absolute({8}));
-  }
-  if (held.board_scale != nullptr) {
-    double* scale = held.board_scale;
-    const Eigen::VectorXd square = column(problem, covariance.rows_kept(), 1e-6, [scale](double t) { *scale = 1.0 + t; });
-    test(HeldQuantity::square_size, {square}, {held.square_m}, [&](std::size_t, double step, double sigma) {
-      return std::pair{held.square_m * (1 + step), held.square_m * sigma};
-    });
+  for (const HeldQuantity quantity : quantities) {
+    if (quantity == HeldQuantity::square_size) {
+      double* scale = held.board_scale;
+      const Eigen::VectorXd square = column(problem, covariance.rows_kept(), 1e-6, [scale](double t) { *scale = 1.0 + t; });
+      test(quantity, {square}, {held.square_m}, [&](std::size_t, double step, double sigma) {
+        return std::pair{held.square_m * (1 + step), held.square_m * sigma};
+      });
+    } else if (quantity == HeldQuantity::focal_length) {
+      // fx and fy scaled together (their ratio held), in relative units.
+      const double fx = k[0];
+      const double fy = k[1];
+      const Eigen::VectorXd focal = column(problem, covariance.rows_kept(), 1e-6, [&](double t) {
+        k[0] = fx * (1 + t);
+        k[1] = fy * (1 + t);
+      });
+      test(quantity, {focal}, {fx, fy}, [&](std::size_t i, double step, double sigma) {
+        const double value = i == 0 ? fx : fy;
+        return std::pair{value * (1 + step), value * sigma};
+      });
+    } else {
+      // Each parameter's own column, by a step to its scale (pixels, distortion terms).
+      const std::vector<int> indices = camera_parameters(quantity);
+      std::vector<Eigen::VectorXd> columns;
+      std::vector<double> given;
+      for (const int i : indices) {
+        const double start = k[i];
+        const double h = i < 4 ? 1e-3 : i == 6 || i == 7 ? 1e-7 : 1e-6;
+        columns.push_back(column(problem, covariance.rows_kept(), h, [&, i, start](double t) { k[i] = start + t; }));
+        given.push_back(start);
+      }
+      test(quantity, columns, given, [&](std::size_t i, double step, double sigma) {
+        return std::pair{k[indices[i]] + step, sigma};
+      });
+    }
   }
   return tests;
 }

@@ -15,21 +15,30 @@
 
 namespace pantilt::calib::detail {
 
-/// The quantities a bundle fit holds: its camera block (fx, fy, cx, cy, k1, k2, p1, p2, k3; held
-/// whole when `camera_dof` is 0, k3 alone when 8) and the board's scale against `square_m`.
+/// The camera block's parameters (fx, fy, cx, cy, k1, k2, p1, p2, k3) a held quantity stands
+/// for; none for the square size and the rest pulse.
+std::vector<int> camera_parameters(HeldQuantity quantity);
+
+/// What a bundle fit with these options holds, in the order they are tested: the camera's
+/// parameters but those Intrinsics::refine frees (all but k3, and k3 with refine_k3), then the
+/// board's square size. The one rule for the fit (which camera parameters it frees), the tests
+/// and the culprit search.
+std::vector<HeldQuantity> held_quantities(const Options& options);
+
+/// The blocks the held quantities live in: the camera's, and the board's scale against
+/// `square_m`.
 struct HeldBlocks {
   double* camera = nullptr;
-  int camera_dof = 0;
   double* board_scale = nullptr;
   double square_m = 0.0;
 };
 
-/// Each held quantity's test: the frame-clustered statistic (FitCovariance::score, each row's
+/// Each of `quantities`' test: the frame-clustered statistic (FitCovariance::score, each row's
 /// frame in `row_frame`), or without enough frames the model-based one over `variance_factor`.
 /// The problem's held blocks are perturbed and restored.
 std::vector<HeldTest> test_held_quantities(ceres::Problem& problem, const FitCovariance& covariance,
-                                           const HeldBlocks& held, double variance_factor,
-                                           const std::vector<int>& row_frame);
+                                           const std::vector<HeldQuantity>& quantities, const HeldBlocks& held,
+                                           double variance_factor, const std::vector<int>& row_frame);
 
 /// A test beyond its degrees of freedom's chi-square quantile at 0.999.
 double chi_square_limit(int dof);
