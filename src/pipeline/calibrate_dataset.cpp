@@ -260,7 +260,7 @@ DatasetCalibration calibrate_dataset(const std::filesystem::path& directory, con
     warnings.insert(warnings.end(), found.begin(), found.end());
     if (!warnings.empty()) {
       std::string message = std::to_string(warnings.size()) + " warning" + (warnings.size() > 1 ? "s" : "") + " with " +
-                            (given.interface == Interface::command_line ? "--strict" : "strict=True") + ":";
+                            option_set(Option::strict, "", given.interface) + ":";
       for (const std::string& w : warnings) message += "\n  " + w;
       throw StrictError(message, warnings);
     }

@@ -23,6 +23,7 @@ Names names_of(Option option) {
     case Option::corners_only: return {"--corners-only", "corners_only", true};
     case Option::camera_file: return {"--camera-file", "camera_file"};
     case Option::threads: return {"--threads", "threads", false, true};
+    case Option::strict: return {"--strict", "strict", true};
   }
   return {"?", "?"};
 }

@@ -193,6 +193,7 @@ BoardDetection detect_board(const cv::Mat& image, int cols, int rows) {
     detection.pixels[i] = Eigen::Vector2d(corners[i].x, corners[i].y);
     detection.covariances.push_back(corner_covariance(grey, detection.pixels[i], half));
   }
+  detection.image_noise = board_image_noise(grey, detection.pixels, cols, rows);
   detection.found = true;
   return detection;
 }

@@ -13,7 +13,6 @@
 #include <optional>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "pantilt/core/error.hpp"
 #include "pantilt/core/parallel_for.hpp"
@@ -93,9 +92,7 @@ RawFrame process_frame(const io::Dataset& dataset, std::size_t index, CornerMode
   raw.pixels = detection.pixels;
   if (options.corner_covariances && detection.covariances.size() == detection.pixels.size()) {
     raw.pixel_covariances = detection.covariances;
-    cv::Mat grey;
-    cv::cvtColor(color, grey, cv::COLOR_BGR2GRAY);
-    raw.result.image_noise = board_image_noise(grey, detection.pixels, rig.board.cols, rig.board.rows);
+    raw.result.image_noise = detection.image_noise;
   }
   if (mode == CornerMode::rgbd) {
     const std::filesystem::path depth_path = dataset.directory / f.depth;

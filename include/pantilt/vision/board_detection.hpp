@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <limits>
 #include <vector>
 
 namespace pantilt::vision {
@@ -24,6 +25,8 @@ struct BoardDetection {
   /// noise variance, it is the corner's), corner_covariance's; empty when the detector gives
   /// none (then every corner weighs the same).
   std::vector<Eigen::Matrix2d> covariances;
+  /// The image's grey-level noise (board_image_noise): times `covariances`, each corner's own.
+  double image_noise = std::numeric_limits<double>::quiet_NaN();
   /// "findChessboardCorners" or "findChessboardCornersSB"; empty when not found.
   std::string detector;
   /// Why not, when not found: "no board" or "cut off at the image border".
