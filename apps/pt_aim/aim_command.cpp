@@ -2,13 +2,16 @@
 // of a calibrated rig.
 #include "pt_aim/aim_command.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <ostream>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -81,36 +84,65 @@ void print_text(const AimResult& r, AimSolver solver, std::ostream& out) {
   out << line;
 }
 
-/// Sends the pulses to the board and waits until its servos settled: the empty string, or
-/// what failed. With a model whose servos have backlash, a move from above goes through a
-/// take-up pulse first, so that each servo arrives from below, as the aim's pulses assume.
-/// What it did goes to `out`.
-std::string move_device(const AimCommand& command, double pan_us, double tilt_us, const PanTiltModel* model,
-                        std::ostream& out) {
+/// The board, opened once for the run: its limits are read before anything is planned.
+std::unique_ptr<device::ServoLink> open_device(const AimCommand& command) {
+  device::SerialOptions options;
+  options.banner_timeout_s = command.banner_timeout_s;
+  return device::open_serial_link(*command.device, options);
+}
+
+/// The model with each servo's limits narrowed to the board's (the firmware refuses pulses
+/// beyond them): the aim is planned, and its backlash taken up, inside what the board takes.
+PanTiltModel within_board_limits(PanTiltModel model, const device::ServoLimits& board) {
+  for (const auto& [name, servo, low_us, high_us] : {std::tuple{"pan", &model.pan_servo, board.pan_min_us, board.pan_max_us},
+                                                     std::tuple{"tilt", &model.tilt_servo, board.tilt_min_us, board.tilt_max_us}}) {
+    const double min_us = std::max(servo->min_us(), low_us);
+    const double max_us = std::min(servo->max_us(), high_us);
+    if (!(min_us <= servo->rest_us() && servo->rest_us() <= max_us && min_us < max_us)) {
+      char message[240];
+      std::snprintf(message, sizeof message,
+                    "the board's %s limits %.1f..%.1f us and the calibration's %.1f..%.1f us leave no range that holds the "
+                    "rest pulse %.1f us: is this the board the rig was calibrated with?",
+                    name, low_us, high_us, servo->min_us(), servo->max_us(), servo->rest_us());
+      throw device::DeviceError(message);
+    }
+    *servo = servo->with_limits(min_us, max_us);
+  }
+  return model;
+}
+
+/// Sends the pulses to the board and waits until its servos settled. With a model whose
+/// servos have backlash, a move from above goes through a take-up pose first (servo_approach,
+/// inside the limits), so that each servo arrives from below, as the aim's pulses assume.
+/// What it did goes to `out`, both pulses of a take-up included.
+void move_device(device::ServoLink& link, const AimCommand& command, double pan_us, double tilt_us,
+                 const PanTiltModel* model, std::ostream& out, std::ostream& err) {
   const std::string& port = *command.device;
   const double timeout_s = command.settle_timeout_s;
-  try {
-    device::SerialOptions options;
-    options.banner_timeout_s = command.banner_timeout_s;
-    const std::unique_ptr<device::ServoLink> link = device::open_serial_link(port, options);
-    if (model != nullptr) {
-      const device::ServoStatus now = link->status();
-      if (const auto take_up = take_up_pose_us(model->pan_servo, model->tilt_servo, quantise_pulse_us(pan_us), quantise_pulse_us(tilt_us),
-                                               now.target_pan_us, now.target_tilt_us)) {
-        link->move(take_up->first, take_up->second);
-        const device::ServoStatus s = link->wait_until_settled(timeout_s);
-        out << "device      " << port << ": took up the backlash at pan " << s.pan_us << " us, tilt " << s.tilt_us
-            << " us\n";
+  if (model != nullptr) {
+    const device::ServoStatus now = link.status();
+    const PoseApproach approach =
+        pose_approach(model->pan_servo, model->tilt_servo, pan_us, tilt_us, now.target_pan_us, now.target_tilt_us);
+    if (approach.needs_take_up()) {
+      const auto [take_up_pan_us, take_up_tilt_us] = approach.take_up_us();
+      link.move(take_up_pan_us, take_up_tilt_us);
+      const device::ServoStatus s = link.wait_until_settled(timeout_s);
+      out << "device      " << port << ": took up the backlash at pan " << s.pan_us << " us, tilt " << s.tilt_us
+          << " us, then to pan " << approach.pan.pulse_us << " us, tilt " << approach.tilt.pulse_us << " us from below\n";
+    }
+    for (const auto& [name, servo] : {std::pair{"pan", &approach.pan}, std::pair{"tilt", &approach.tilt}}) {
+      if (servo->short_us > 0.0) {
+        err << "pt_aim: warning: the " << name << " take-up at " << *servo->take_up_us << " us is the lower limit, less than a "
+            << "backlash below: the servo may stay up to " << servo->short_us << " us above the aimed angle\n";
       }
     }
-    link->move(pan_us, tilt_us);
-    const device::ServoStatus s = link->wait_until_settled(timeout_s);
-    out << "device      " << port << " (" << link->firmware() << "): moved to pan " << s.pan_us << " us, tilt "
-        << s.tilt_us << " us, settled\n";
-    return {};
-  } catch (const Error& e) {
-    return e.what();
+    pan_us = approach.pan.pulse_us;
+    tilt_us = approach.tilt.pulse_us;
   }
+  link.move(pan_us, tilt_us);
+  const device::ServoStatus s = link.wait_until_settled(timeout_s);
+  out << "device      " << port << " (" << link.firmware() << "): moved to pan " << s.pan_us << " us, tilt " << s.tilt_us
+      << " us, settled\n";
 }
 
 /// The option checks that need no file: timeouts, and --pulses (raw pulses within the
@@ -156,8 +188,10 @@ int run_aim(const AimCommand& command, std::ostream& out, std::ostream& err) {
     return failed(kExitBadInput, e.what(), nullptr);
   }
   if (pulses) {
-    if (const std::string problem = move_device(command, pulses->first, pulses->second, nullptr, progress); !problem.empty()) {
-      return failed(kExitDevice, problem, nullptr);
+    try {
+      move_device(*open_device(command), command, pulses->first, pulses->second, nullptr, progress, err);
+    } catch (const Error& e) {
+      return failed(kExitDevice, e.what(), nullptr);
     }
     if (command.json) {
       AimResult moved;
@@ -172,23 +206,27 @@ int run_aim(const AimCommand& command, std::ostream& out, std::ostream& err) {
   }
   AimResult result;
   std::optional<PanTiltModel> calibrated;
+  std::unique_ptr<device::ServoLink> link;
   try {
     if (command.calibration_path.empty() || command.target.empty()) {
       throw InputError("--calib and --target are needed to aim (or --device with --pulses to move)");
     }
     calibrated = io::read_calibration(command.calibration_path).model;
+    if (command.device) {
+      // The board's limits first: the aim is planned inside them.
+      try {
+        link = open_device(command);
+        calibrated = within_board_limits(*calibrated, link->limits());
+      } catch (const Error& e) {
+        return failed(kExitDevice, e.what(), nullptr);
+      }
+    }
     const PanTiltModel& model = *calibrated;
     const std::vector<double> target = parse_numbers(command.target, 3, "--target");
     AimOptions options;
     options.solver = command.solver;
     if (command.pixel) {
       const std::vector<double> pixel = parse_numbers(*command.pixel, 2, "--pixel");
-      if (pixel[0] < -0.5 || pixel[1] < -0.5 || pixel[0] > model.camera.width - 0.5 ||
-          pixel[1] > model.camera.height - 0.5) {
-        throw InputError("--pixel '" + *command.pixel + "' is outside the " +
-                         std::to_string(model.camera.width) + " x " + std::to_string(model.camera.height) +
-                         " image");
-      }
       options.pixel = Eigen::Vector2d(pixel[0], pixel[1]);
     }
     if (command.from_us) {
@@ -216,10 +254,11 @@ int run_aim(const AimCommand& command, std::ostream& out, std::ostream& err) {
   }
   if (!command.json) print_text(result, command.solver, out);
   if (!result.warning.empty()) err << "pt_aim: warning: " << result.warning << "\n";
-  if (command.device) {
-    if (const std::string problem = move_device(command, result.pan_us, result.tilt_us, &*calibrated, progress);
-        !problem.empty()) {
-      return failed(kExitDevice, problem, &result);
+  if (link) {
+    try {
+      move_device(*link, command, result.pan_us, result.tilt_us, &*calibrated, progress, err);
+    } catch (const Error& e) {
+      return failed(kExitDevice, e.what(), &result);
     }
   }
   if (command.json) print_json(&result, command.solver, out);

@@ -5,6 +5,9 @@
 
 #include <unistd.h>
 
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <opencv2/imgcodecs.hpp>
 #include <ostream>
 
@@ -14,6 +17,7 @@
 #include "pantilt/io/atomic_file.hpp"
 #include "pantilt/io/calibration_file.hpp"
 #include "pantilt/io/camera_file.hpp"
+#include "pantilt/io/dataset.hpp"
 #include "pantilt/io/urdf.hpp"
 #include "pantilt/pipeline/calibrate_dataset.hpp"
 #include "pantilt/report/calibration_report.hpp"
@@ -35,6 +39,51 @@ pipeline::DatasetOptions dataset_options(const CalibrateCommand& command, std::o
   return options;
 }
 
+/// Refuses, before any work, outputs that are one file or would replace what the run reads:
+/// the dataset's files and images (a live session's, those it will write), --rig and
+/// --camera-file.
+void check_paths(const CalibrateCommand& command) {
+  namespace fs = std::filesystem;
+  const bool live = !command.device.empty();
+  const fs::path dataset = live ? command.save_dataset : command.dataset;
+  const std::string whose = live ? "the session's dataset's " : "the dataset's ";
+  std::vector<io::NamedPath> inputs{{command.choices.camera_file, "--camera-file"}, {command.rig, "--rig"}};
+  if (!dataset.empty()) {
+    for (const char* name : {"rig.yaml", "frames.csv", "corners.csv", "truth.yaml"}) {
+      inputs.push_back({dataset / name, whose + name});
+    }
+    if (live) {
+      for (const char* tree : {"color", "depth"}) inputs.push_back({dataset / tree, whose + tree + " images", true});
+    } else {
+      // The images frames.csv names; a frames.csv that cannot be read is told by the dataset's reader.
+      try {
+        const fs::path frames_csv = dataset / "frames.csv";
+        std::error_code error;
+        if (!fs::is_regular_file(frames_csv, error) || fs::file_size(frames_csv, error) > (std::uintmax_t(1) << 26)) {
+          throw FileError("not read here");
+        }
+        std::ifstream file(frames_csv);
+        const std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+        for (const io::DatasetFrame& frame : io::parse_frames(text, frames_csv.string())) {
+          for (const std::string* image : {&frame.color, &frame.depth}) {
+            if (!image->empty()) inputs.push_back({dataset / *image, whose + "image " + *image});
+          }
+        }
+      } catch (const Error&) {
+      }
+    }
+  }
+  const fs::path report_dir = command.report_dir;
+  io::check_output_paths({{command.out, "--out"},
+                          {command.report, "--report"},
+                          {report_dir.empty() ? fs::path() : report_dir / "report.png", "--report-dir's report.png"},
+                          {report_dir.empty() ? fs::path() : report_dir / "report.txt", "--report-dir's report.txt"},
+                          {command.save_corners, "--save-corners"},
+                          {command.urdf, "--urdf"},
+                          {command.export_camera, "--export-camera"}},
+                         inputs);
+}
+
 }  // namespace
 
 int run_calibrate(const CalibrateCommand& given, std::ostream& out, std::ostream& err) {
@@ -47,6 +96,7 @@ int run_calibrate(const CalibrateCommand& given, std::ostream& out, std::ostream
       throw InputError("--detect-only checks a dataset's images; a live session (--device) calibrates what it records");
     }
     if (!command.urdf.empty()) io::check_urdf_options(command.urdf_options);
+    check_paths(command);
     if (!command.device.empty()) {
       if (!command.dataset.empty()) throw InputError("--dataset and --device exclude each other: a live session writes --save-dataset");
       if (command.camera.empty() || command.save_dataset.empty()) {
@@ -84,6 +134,10 @@ int run_calibrate(const CalibrateCommand& given, std::ostream& out, std::ostream
     if (!command.report.empty()) writes.stage(command.report, text);
     if (!command.save_corners.empty()) writes.stage(command.save_corners, io::format_corners(input.corners));
     if (!command.urdf.empty()) writes.stage(command.urdf, io::format_urdf(calibrated.result.model, command.urdf_options));
+    if (!command.export_camera.empty() && input.camera_source == io::CameraSource::nominal) {
+      throw InputError("--export-camera: the calibration's camera is nominal (fx = the image width; rig.yaml gives only the "
+                       "image size and corners.csv needs no camera): nothing calibrated it, so there is none to export");
+    }
     if (!command.export_camera.empty()) writes.stage(command.export_camera, io::format_opencv_camera(calibrated.result.model.camera));
     if (!command.report_dir.empty()) {
       // The rest frame's image when there is one, else the report draws on a grey canvas.

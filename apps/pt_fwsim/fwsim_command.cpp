@@ -72,6 +72,38 @@ void check_firmware(const std::string& path) {
   }
 }
 
+/// Whether `path` holds what pt_fwsim writes as a widths file ("PAN_US TILT_US SIM_TIME_S"
+/// on one line): a previous run's, left when it was killed, which may be replaced. Anything
+/// else there is someone else's.
+bool is_widths_file(const std::filesystem::path& path) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(std::filesystem::symlink_status(path, error)) ||
+      std::filesystem::file_size(path, error) > 64) {
+    return false;
+  }
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  double pan = 0.0, tilt = 0.0, time = 0.0;
+  char rest = 0;
+  return std::sscanf(line.c_str(), "%lf %lf %lf %c", &pan, &tilt, &time, &rest) == 3 && in.peek() == EOF;
+}
+
+/// Refuses a --link that another running pt_fwsim holds (a symlink to a pty that is still
+/// open: /dev/pts/N exists while its master is open) or that is not a symlink.
+void check_link(const std::string& link) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  const fs::file_status status = fs::symlink_status(link, error);
+  if (!fs::exists(status)) return;
+  if (!fs::is_symlink(status)) throw std::runtime_error("--link " + link + " exists and is not a symlink: not replaced");
+  const fs::path target = fs::read_symlink(link, error);
+  if (fs::exists(target, error)) {
+    throw std::runtime_error("--link " + link + " leads to " + target.string() +
+                             ", which is still open (another pt_fwsim on this link?): stop it, or choose another --link");
+  }
+}
+
 }  // namespace
 
 std::string default_firmware() {
@@ -89,27 +121,31 @@ int run_fwsim(const FwsimCommand& command, std::ostream& out, std::ostream& err,
   try {
     const std::string firmware = command.firmware.empty() ? default_firmware() : command.firmware;
     check_firmware(firmware);
-    if (!command.link.empty()) {
-      const auto status = std::filesystem::symlink_status(command.link);
-      if (std::filesystem::exists(status) && !std::filesystem::is_symlink(status)) {
-        throw std::runtime_error("--link " + command.link + " exists and is not a symlink: not replaced");
-      }
+    if (!(command.seconds >= 0.0) || !std::isfinite(command.seconds)) {
+      throw std::runtime_error("--seconds must be a finite number of seconds, 0 or more (0: until Ctrl-C)");
+    }
+    if (!command.link.empty()) check_link(command.link);
+    const std::string widths_file =
+        !command.widths_file.empty() ? command.widths_file : command.link.empty() ? "" : command.link + ".widths";
+    std::error_code error;
+    if (!widths_file.empty() && std::filesystem::exists(std::filesystem::symlink_status(widths_file, error)) &&
+        !is_widths_file(widths_file)) {
+      throw std::runtime_error(widths_file + " exists and is not a widths file pt_fwsim left: not replaced (choose another " +
+                               (command.widths_file.empty() ? std::string("--link") : std::string("--widths-file")) + ")");
     }
     fwsim::SimBoard board(firmware);
     Pty pty = open_pty();
     if (!command.link.empty()) {
-      std::filesystem::remove(command.link);
+      std::filesystem::remove(command.link);  // a symlink whose pty is gone (check_link)
       std::filesystem::create_symlink(pty.slave_path, command.link);
     }
-    const std::string widths_file =
-        !command.widths_file.empty() ? command.widths_file : command.link.empty() ? "" : command.link + ".widths";
-    if (!widths_file.empty()) std::filesystem::remove(widths_file);  // a previous run's
     out << "pt_fwsim: the board's serial port is " << (command.link.empty() ? pty.slave_path : command.link)
         << (command.link.empty() ? "" : " -> " + pty.slave_path) << std::endl;
     constexpr double kSliceMs = 1.0;
     double simulated_ms = 0.0;
     bool connected = false;
     bool started = false;
+    bool wrote_widths = false;
     char buffer[256];
     double latest[2] = {0.0, 0.0};
     double printed[2] = {0.0, 0.0};
@@ -127,8 +163,9 @@ int run_fwsim(const FwsimCommand& command, std::ostream& out, std::ostream& err,
       started = started || connected;
       if (!started) {
         // Held in reset until the first client opens the port; from then on it runs, as a
-        // board does whether or not anyone listens.
+        // board does whether or not anyone listens. The wait counts toward --seconds.
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        simulated_ms += 5.0;
         continue;
       }
       const ssize_t n = connected ? ::read(pty.master, buffer, sizeof buffer) : 0;
@@ -149,6 +186,7 @@ int run_fwsim(const FwsimCommand& command, std::ostream& out, std::ostream& err,
           char line[96];
           std::snprintf(line, sizeof line, "%.3f %.3f %.4f\n", latest[0], latest[1], board.now_ms() / 1e3);
           io::write_file_atomically(widths_file, line);
+          wrote_widths = true;
         }
         if (command.print_widths && (std::abs(latest[0] - printed[0]) > 0.3 || std::abs(latest[1] - printed[1]) > 0.3)) {
           char line[96];
@@ -167,8 +205,12 @@ int run_fwsim(const FwsimCommand& command, std::ostream& out, std::ostream& err,
         std::this_thread::sleep_until(start + std::chrono::microseconds(std::int64_t(simulated_ms * 1e3)));
       }
     }
-    if (!command.link.empty()) std::filesystem::remove(command.link);
-    if (!widths_file.empty()) std::filesystem::remove(widths_file);
+    // Only what this run made: the link while it still leads to this pty, the widths file
+    // when this run wrote it.
+    if (!command.link.empty() && std::filesystem::read_symlink(command.link, error) == pty.slave_path) {
+      std::filesystem::remove(command.link, error);
+    }
+    if (wrote_widths && is_widths_file(widths_file)) std::filesystem::remove(widths_file, error);
     return kExitOk;
   } catch (const std::exception& e) {
     err << "pt_fwsim: " << e.what() << "\n";

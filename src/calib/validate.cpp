@@ -53,10 +53,10 @@ BoardAxes board_axes(const Frame& frame) {
 }
 
 void check_sweep(const Input& input, const std::vector<int>& sweep, const char* name, const ServoMap& servo, bool pan) {
-  if (sweep.size() < 5) {
+  if (sweep.size() < std::size_t(kMinSweepFrames)) {
     std::ostringstream message;
     message << "the " << name << " sweep has " << sweep.size()
-            << " frames; at least 5 are needed (frames with the other servo at its rest pulse)";
+            << " frames; at least " << kMinSweepFrames << " are needed (frames with the other servo at its rest pulse)";
     throw InputError(message.str());
   }
   double low = 0.0;
@@ -67,10 +67,10 @@ void check_sweep(const Input& input, const std::vector<int>& sweep, const char* 
     low = std::min(low, angle);
     high = std::max(high, angle);
   }
-  if (rad_to_deg(high - low) < 10.0) {
+  if (rad_to_deg(high - low) < kMinSweepSpan_deg) {
     std::ostringstream message;
     message << "the " << name << " sweep covers " << rad_to_deg(high - low)
-            << " deg (nominal); at least 10 deg are needed to tell where the axis is";
+            << " deg (nominal); at least " << kMinSweepSpan_deg << " deg are needed to tell where the axis is";
     throw InputError(message.str());
   }
 }

@@ -8,7 +8,9 @@
 #include <cstdio>
 #include <opencv2/imgcodecs.hpp>
 #include <thread>
+#include <tuple>
 
+#include "pantilt/calib/input.hpp"
 #include "pantilt/core/error.hpp"
 #include "pantilt/core/units.hpp"
 #include "pantilt/io/atomic_file.hpp"
@@ -112,8 +114,10 @@ SweepRange automatic_range(const io::DatasetRig& rig, const std::vector<Eigen::V
 }
 
 void check_session(const fs::path& dataset, const SessionOptions& options) {
-  if (options.pan_frames < 3 || options.tilt_frames < 3 || options.pan_frames > 1000 || options.tilt_frames > 1000) {
-    throw InputError("--pan-frames and --tilt-frames must be 3..1000");
+  if (options.pan_frames < calib::kMinSweepFrames || options.tilt_frames < calib::kMinSweepFrames ||
+      options.pan_frames > 1000 || options.tilt_frames > 1000) {
+    throw InputError("--pan-frames and --tilt-frames must be " + std::to_string(calib::kMinSweepFrames) +
+                     "..1000: the calibration needs that many a sweep");
   }
   if (options.mixed.frames < 0 || options.mixed.frames > 1000) throw InputError("--mixed-frames must be 0..1000");
   if (options.stations < 1 || options.stations > 9) throw InputError("--stations must be 1..9");
@@ -125,6 +129,17 @@ void check_session(const fs::path& dataset, const SessionOptions& options) {
     throw InputError("the diagonal poses' fraction of the ranges must be in (0, 1]");
   }
   if (!(options.settle_s >= 0.0)) throw InputError("--settle must be at least 0 s");
+  // An axis's covariance, taken over the frames that move its servo (each station's sweep and
+  // diagonal poses), needs 2 frames more than the line's 4 degrees of freedom.
+  constexpr int kMovedFrames = 6;
+  const int sweeps = options.stations + options.placements;
+  for (const auto& [frames, name] : {std::pair{options.pan_frames, "pan"}, std::pair{options.tilt_frames, "tilt"}}) {
+    if ((frames + options.mixed.frames) * sweeps < kMovedFrames) {
+      throw InputError("the session would move " + std::string(name) + " in " + std::to_string((frames + options.mixed.frames) * sweeps) +
+                       " frames; its axis's covariance needs at least " + std::to_string(kMovedFrames) +
+                       " (2 more than the axis's 4 degrees of freedom): more --" + name + "-frames or --mixed-frames");
+    }
+  }
   if (fs::exists(dataset) && !(fs::is_directory(dataset) && fs::is_empty(dataset))) {
     throw FileError(dataset.string() + ": exists and is not an empty directory; choose a new --save-dataset");
   }
@@ -148,10 +163,39 @@ SessionResult run_session(device::ServoLink& link, Camera& camera, const io::Dat
   };
   if (options.pan_range_us) check_range(*options.pan_range_us, limits.pan_min_us, limits.pan_max_us, "--pan-range");
   if (options.tilt_range_us) check_range(*options.tilt_range_us, limits.tilt_min_us, limits.tilt_max_us, "--tilt-range");
+  // What the board's limits allow, before the first move: the rest pose inside them, and a
+  // sweep as wide as the calibration needs (kMinSweepSpan_deg of nominal angle).
+  for (const auto& [name, servo, low_us, high_us, given] :
+       {std::tuple{"pan", &rig.pan_servo, limits.pan_min_us, limits.pan_max_us, &options.pan_range_us},
+        std::tuple{"tilt", &rig.tilt_servo, limits.tilt_min_us, limits.tilt_max_us, &options.tilt_range_us}}) {
+    char message[320];
+    const double rest_us = quantise_pulse_us(servo->rest_us());
+    if (!(rest_us >= low_us && rest_us <= high_us)) {
+      std::snprintf(message, sizeof message,
+                    "the %s rest pulse %.1f us lies outside the board's limits %.1f..%.1f us: set the board's limits "
+                    "(docs/protocol.md) or the rest pulse (rig.yaml) so that they hold it",
+                    name, rest_us, low_us, high_us);
+      throw InputError(message);
+    }
+    const double span_us = *given ? (*given)->second - (*given)->first : high_us - low_us;
+    const double span_deg = rad_to_deg(span_us * servo->gain_rad_per_us());
+    if (span_deg < calib::kMinSweepSpan_deg) {
+      std::snprintf(message, sizeof message,
+                    "the %s sweep can cover at most %.1f us, %.1f deg (nominal)%s; the calibration needs at least %.0f deg: "
+                    "widen %s",
+                    name, span_us, span_deg, *given ? " (its range as given)" : " within the board's limits",
+                    calib::kMinSweepSpan_deg, *given ? "the range" : "the board's limits");
+      throw InputError(message);
+    }
+  }
+  // The board's limits are the calibration's: recorded in the dataset's rig.yaml.
+  io::DatasetRig recorded = rig;
+  recorded.pan_servo = rig.pan_servo.with_limits(limits.pan_min_us, limits.pan_max_us);
+  recorded.tilt_servo = rig.tilt_servo.with_limits(limits.tilt_min_us, limits.tilt_max_us);
 
   fs::create_directories(dataset / "color");
   if (depth) fs::create_directories(dataset / "depth");
-  io::write_file_atomically(dataset / "rig.yaml", io::format_rig(rig));
+  io::write_file_atomically(dataset / "rig.yaml", io::format_rig(recorded));
   std::vector<io::DatasetFrame> rows;
   SessionResult result;
 

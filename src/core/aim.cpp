@@ -16,6 +16,7 @@
 #include "pantilt/core/detail/aim_solvers.hpp"
 #include "pantilt/core/detail/pan_equation.hpp"
 #include "pantilt/core/detail/two_rotations.hpp"
+#include "pantilt/core/error.hpp"
 #include "pantilt/core/units.hpp"
 
 namespace pantilt {
@@ -421,14 +422,27 @@ std::string extrapolation_warning(const PanTiltModel& model, const AimResult& re
 
 AimResult aim(const PanTiltModel& model, const Eigen::Vector3d& target_world_m,
               const AimOptions& options) {
-  if (!target_world_m.allFinite()) {
-    AimResult result;
-    result.status = AimStatus::unreachable;
-    result.message = "the target is not a finite point";
-    return result;
+  const auto text = [](const auto& vector) {
+    std::ostringstream out;
+    out << "(" << vector.transpose().format(Eigen::IOFormat(Eigen::StreamPrecision, 0, ", ")) << ")";
+    return out.str();
+  };
+  if (!target_world_m.allFinite()) throw InputError("the target " + text(target_world_m) + " is not a finite point");
+  Eigen::Vector3d ray = Eigen::Vector3d::UnitZ();
+  if (options.pixel) {
+    const Eigen::Vector2d& pixel = *options.pixel;
+    const PinholeCamera& camera = model.camera;
+    if (!(pixel.x() >= -0.5 && pixel.y() >= -0.5 && pixel.x() <= camera.width - 0.5 && pixel.y() <= camera.height - 0.5)) {
+      throw InputError("the pixel " + text(pixel) + " lies outside the " + std::to_string(camera.width) + " x " +
+                       std::to_string(camera.height) + " image");
+    }
+    const std::optional<Eigen::Vector3d> pixel_ray = camera.try_ray(pixel);
+    if (!pixel_ray) {
+      throw InputError("the pixel " + text(pixel) + " has no ray: the camera's distortion cannot be inverted there "
+                       "(its coefficients fold the lens' map inside the image)");
+    }
+    ray = *pixel_ray;
   }
-  const Eigen::Vector3d ray =
-      options.pixel ? model.camera.ray(*options.pixel) : Eigen::Vector3d::UnitZ().eval();
   AimResult result;
   switch (options.solver) {
     case AimSolver::jacobian_transpose:

@@ -135,15 +135,12 @@ std::vector<TargetOutcome> run_targeting(const sim::Scenario& scenario, const Pa
     const AimResult aimed = aim(model, targets_world_m[i], aim_options);
     outcome.status = aimed.status;
     if (aimed.status == AimStatus::ok) {
-      const double next_pan_us = quantise_pulse_us(aimed.pan_us);
-      const double next_tilt_us = quantise_pulse_us(aimed.tilt_us);
       // A model with backlash lands arriving from below: take up the play first when coming
       // from above.
-      if (const auto take_up = take_up_pose_us(model.pan_servo, model.tilt_servo, next_pan_us, next_tilt_us, pan_us, tilt_us)) {
-        rig.move_to(take_up->first, take_up->second);
-      }
-      pan_us = next_pan_us;
-      tilt_us = next_tilt_us;
+      const PoseApproach approach = pose_approach(model.pan_servo, model.tilt_servo, aimed.pan_us, aimed.tilt_us, pan_us, tilt_us);
+      if (approach.needs_take_up()) rig.move_to(approach.take_up_us().first, approach.take_up_us().second);
+      pan_us = approach.pan.pulse_us;
+      tilt_us = approach.tilt.pulse_us;
       outcome.pan_us = pan_us;
       outcome.tilt_us = tilt_us;
       const JointAngles settled = rig.move_to(pan_us, tilt_us);

@@ -8,11 +8,14 @@
 #include <simavr/sim_elf.h>
 #include <simavr/sim_io.h>
 
+#include <cerrno>
 #include <cstdarg>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
+#include <string>
 
 namespace pantilt::fwsim {
 
@@ -36,9 +39,52 @@ avr_cycle_count_t reconfigure_timer1(avr_t* avr, avr_cycle_count_t, void*) {
   return 0;
 }
 
+/// Refuses a file that is not a whole AVR executable before simavr reads it (it trusts every
+/// offset in the file: a host program or a truncated ELF crashes it): a 32-bit little-endian
+/// ELF for machine 83 (EM_AVR) whose program and section headers, and every section's bytes,
+/// lie within the file, with a non-empty .text.
+void check_avr_elf(const std::string& path) {
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (file == nullptr) throw std::runtime_error(path + ": cannot open the firmware ELF: " + std::strerror(errno));
+  std::string bytes;
+  char chunk[65536];
+  for (std::size_t n; (n = std::fread(chunk, 1, sizeof chunk, file)) > 0 && bytes.size() < (std::size_t(1) << 24);) {
+    bytes.append(chunk, n);
+  }
+  std::fclose(file);
+  const auto fail = [&](const std::string& what) { throw std::runtime_error(path + ": " + what + " (the firmware is pantilt.elf, built for the ATmega328P)"); };
+  const auto read = [&](std::size_t offset, std::size_t size) -> std::uint64_t {
+    if (offset + size > bytes.size()) fail("truncated: the ELF's headers point past its end");
+    std::uint64_t value = 0;
+    for (std::size_t i = 0; i < size; ++i) value |= std::uint64_t(std::uint8_t(bytes[offset + i])) << (8 * i);
+    return value;
+  };
+  if (bytes.size() < 52 || bytes.compare(0, 4, "\x7f" "ELF") != 0) fail("not an ELF file (the .hex is not what simavr runs)");
+  if (bytes[4] != 1 || bytes[5] != 1) fail("a 64-bit or big-endian ELF, a program for another machine");
+  const std::uint64_t machine = read(18, 2);
+  if (machine != 83) fail("an ELF for machine " + std::to_string(machine) + ", not an AVR microcontroller (83)");
+  const std::size_t phoff = read(28, 4), shoff = read(32, 4), phentsize = read(42, 2), phnum = read(44, 2),
+                    shentsize = read(46, 2), shnum = read(48, 2), shstrndx = read(50, 2);
+  if (phnum == 0 || phentsize < 32 || shnum == 0 || shentsize < 40 || shstrndx >= shnum) fail("an ELF without its headers");
+  read(phoff, phentsize * phnum);
+  read(shoff, shentsize * shnum);
+  for (std::size_t i = 0; i < phnum; ++i) read(read(phoff + i * phentsize + 4, 4), read(phoff + i * phentsize + 16, 4));
+  const std::size_t names = read(shoff + shstrndx * shentsize + 16, 4);
+  bool text = false;
+  for (std::size_t i = 0; i < shnum; ++i) {
+    const std::size_t header = shoff + i * shentsize;
+    const std::size_t type = read(header + 4, 4), offset = read(header + 16, 4), size = read(header + 20, 4);
+    if (type != 8) read(offset, size);  // SHT_NOBITS (.bss) has no bytes in the file
+    const std::size_t name = names + read(header, 4);
+    if (name + 6 <= bytes.size() && bytes.compare(name, 6, std::string(".text\0", 6)) == 0 && size > 0) text = true;
+  }
+  if (!text) fail("an ELF without program code (.text)");
+}
+
 }  // namespace
 
 SimBoard::SimBoard(const std::string& elf_path) {
+  check_avr_elf(elf_path);
   avr_global_logger_set(errors_only);
   elf_firmware_t firmware;
   std::memset(&firmware, 0, sizeof firmware);

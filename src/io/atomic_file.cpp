@@ -64,7 +64,55 @@ void remove_stale_temporaries(const fs::path& target) {
   }
 }
 
+/// Where a path leads: its symlinks followed to the file written, then made absolute and
+/// normal through the existing part of it.
+fs::path resolved(const fs::path& path) {
+  std::error_code error;
+  fs::path target = write_target(path);
+  const fs::path canonical = fs::weakly_canonical(fs::absolute(target), error);
+  return error ? fs::absolute(target).lexically_normal() : canonical;
+}
+
+/// Whether two resolved paths are one file: the same name, or hard links of one inode.
+bool same_file(const fs::path& a, const fs::path& b) {
+  if (a == b) return true;
+  std::error_code error;
+  return fs::equivalent(a, b, error) && !error;
+}
+
+/// Whether `path` lies under the directory `tree`.
+bool inside(const fs::path& path, const fs::path& tree) {
+  const fs::path relative = path.lexically_relative(tree);
+  return !relative.empty() && *relative.begin() != "..";
+}
+
 }  // namespace
+
+void check_output_paths(const std::vector<NamedPath>& outputs, const std::vector<NamedPath>& inputs) {
+  std::vector<std::pair<const NamedPath*, fs::path>> seen;
+  for (const NamedPath& output : outputs) {
+    if (output.path.empty()) continue;
+    const fs::path where = resolved(output.path);
+    for (const auto& [other, other_where] : seen) {
+      if (same_file(where, other_where)) {
+        throw InputError((output.path == other->path ? output.path.string() + ": given for " + other->role + " and for " + output.role
+                                                     : other->path.string() + " (" + other->role + ") and " + output.path.string() +
+                                                           " (" + output.role + ") are one file") +
+                         ": two outputs cannot share a file; the later would replace the earlier");
+      }
+    }
+    for (const NamedPath& input : inputs) {
+      if (input.path.empty()) continue;
+      const fs::path input_where = resolved(input.path);
+      if (input.tree ? inside(where, input_where) || where == input_where : same_file(where, input_where)) {
+        throw InputError(output.path.string() + ": " + output.role + " would be written over " + input.role +
+                         (input.tree ? " (" + input.path.string() + ")" : "") +
+                         ", which this run reads: choose another path");
+      }
+    }
+    seen.emplace_back(&output, where);
+  }
+}
 
 void AtomicWrites::stage(const fs::path& path, const std::string& content) {
   static std::atomic<unsigned> counter{0};

@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -87,8 +88,13 @@ PinholeCamera parse_camera_file(const std::string& yaml_text, const std::string&
     }
   }
   for (std::size_t i = 0; i < 5 && i < d.size(); ++i) camera.distortion[i] = d[i];
-  if (const std::string problem = camera.invariant_violation(); !problem.empty()) {
-    throw InputError(source_name + ": " + problem);
+  if (const std::optional<PinholeCamera::Problem> problem = camera.problem()) {
+    // The fields as this format holds them: fx, fy, cx, cy in the camera matrix.
+    const bool in_matrix = problem->field != "distortion" && problem->field != "width" && problem->field != "height";
+    const std::string key = in_matrix ? "camera_matrix.data" : problem->field == "distortion" ? "distortion_coefficients.data"
+                                                                                             : "image_" + problem->field;
+    reader.fail(in_matrix ? k_node : problem->field == "distortion" ? d_node : root[key], key,
+                (in_matrix ? problem->field + " " : std::string()) + problem->what);
   }
   return camera;
 }

@@ -106,17 +106,33 @@ DatasetRig parse_rig(const std::string& yaml_text, const std::string& source_nam
   rig.board.rows = corners("rows");
   rig.board.square_m = reader.number_within(board, "board", "square_m", 1e-4, 10.0, "m: a square of 0.1 mm to 10 m");
   const YAML::Node servo = reader.map(root, "", "servo");
-  const auto nominal = [&](const char* rest_key, const char* gain_key) {
+  // The limits the board enforces, when known (a live session records its board's): the
+  // calibration's limits, so that aiming never plans a pulse the board refuses.
+  const auto nominal = [&](const std::string& joint) {
+    const std::string rest_key = joint + "_rest_us";
     const double rest_us = reader.number(servo, "servo", rest_key);
     if (!(rest_us >= kHobbyMin_us && rest_us <= kHobbyMax_us)) {
-      reader.fail(servo[rest_key], std::string("servo.") + rest_key,
+      reader.fail(servo[rest_key], "servo." + rest_key,
                   shortest_decimal(rest_us) + " us is outside the hobby servo range 500..2500 us");
     }
-    return ServoMap(rest_us, reader.number_within(servo, "servo", gain_key, 1e-6, kGainMax_rad_per_us, kGainRange), kHobbyMin_us,
-                    kHobbyMax_us);
+    const double gain = reader.number_within(servo, "servo", joint + "_gain_rad_per_us", 1e-6, kGainMax_rad_per_us, kGainRange);
+    double limit_us[2] = {kHobbyMin_us, kHobbyMax_us};
+    const char* ends[2] = {"_min_us", "_max_us"};
+    for (int end = 0; end < 2; ++end) {
+      const std::string key = joint + ends[end];
+      if (servo[key]) {
+        limit_us[end] = reader.number_within(servo, "servo", key, kHobbyMin_us, kHobbyMax_us, "us: the firmware's bounds");
+      }
+    }
+    if (!(limit_us[0] <= rest_us && rest_us <= limit_us[1] && limit_us[0] < limit_us[1])) {
+      reader.fail(servo[joint + "_min_us"] ? servo[joint + "_min_us"] : servo[rest_key], "servo." + joint + "_min_us",
+                  "the limits " + shortest_decimal(limit_us[0]) + ".." + shortest_decimal(limit_us[1]) +
+                      " us must hold the rest pulse " + shortest_decimal(rest_us) + " us inside them");
+    }
+    return ServoMap(rest_us, gain, limit_us[0], limit_us[1]);
   };
-  rig.pan_servo = nominal("pan_rest_us", "pan_gain_rad_per_us");
-  rig.tilt_servo = nominal("tilt_rest_us", "tilt_gain_rad_per_us");
+  rig.pan_servo = nominal("pan");
+  rig.tilt_servo = nominal("tilt");
   return rig;
 }
 
@@ -252,6 +268,11 @@ std::string format_rig(const DatasetRig& rig) {
   out << YAML::Key << "tilt_rest_us" << YAML::Value << shortest_decimal(rig.tilt_servo.rest_us());
   out << YAML::Key << "pan_gain_rad_per_us" << YAML::Value << shortest_decimal(rig.pan_servo.gain_rad_per_us());
   out << YAML::Key << "tilt_gain_rad_per_us" << YAML::Value << shortest_decimal(rig.tilt_servo.gain_rad_per_us());
+  for (const auto& [joint, map] : {std::pair{"pan", &rig.pan_servo}, std::pair{"tilt", &rig.tilt_servo}}) {
+    if (map->min_us() == kHobbyMin_us && map->max_us() == kHobbyMax_us) continue;  // the default: as files were
+    out << YAML::Key << std::string(joint) + "_min_us" << YAML::Value << shortest_decimal(map->min_us());
+    out << YAML::Key << std::string(joint) + "_max_us" << YAML::Value << shortest_decimal(map->max_us());
+  }
   out << YAML::EndMap << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }

@@ -7,6 +7,9 @@
 #include <iomanip>
 #include <sstream>
 
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
+
 #include "pantilt/core/error.hpp"
 #include "pantilt/io/number_format.hpp"
 
@@ -46,10 +49,47 @@ void check_unique_keys(const YAML::Node& node, const std::string& name, const st
   }
 }
 
+/// Refuses anchors (&name) and aliases (*name) as the parser meets them, before any node is
+/// built: no pantilt format needs them, and nested aliases expand exponentially (nine levels in
+/// 700 bytes would take hours to walk).
+class NoAliases : public YAML::EventHandler {
+ public:
+  explicit NoAliases(const std::string& source) : source_(source) {}
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override { check(mark, anchor); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { refuse(mark, "an alias (*name)"); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor, const std::string&) override {
+    check(mark, anchor);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor, YAML::EmitterStyle::value) override {
+    check(mark, anchor);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor, YAML::EmitterStyle::value) override {
+    check(mark, anchor);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void check(const YAML::Mark& mark, YAML::anchor_t anchor) const {
+    if (anchor != YAML::NullAnchor) refuse(mark, "an anchor (&name)");
+  }
+  [[noreturn]] void refuse(const YAML::Mark& mark, const char* what) const {
+    throw InputError(source_ + ":" + std::to_string(mark.line + 1) + ": " + what +
+                     ": pantilt's files hold plain values; write each one out instead of referring to another");
+  }
+  const std::string& source_;
+};
+
 }  // namespace
 
 YAML::Node YamlReader::load(const std::string& text) const {
   try {
+    std::istringstream stream(text);
+    YAML::Parser parser(stream);
+    NoAliases no_aliases(source_);
+    parser.HandleNextDocument(no_aliases);
     YAML::Node root = YAML::Load(text);
     if (!root.IsMap()) {
       throw InputError(source_ + ": not a YAML map of keys (is this the right file?)");
@@ -194,16 +234,17 @@ PinholeCamera read_camera(const YamlReader& reader, const YAML::Node& root, cons
   PinholeCamera camera;
   camera.width = reader.positive_integer(node, key, "width", kImageSideMax_px);
   camera.height = reader.positive_integer(node, key, "height", kImageSideMax_px);
-  // A focal length of 100 image sides is a field of view of 0.6 deg; the principal point lies
-  // in the image or near it.
-  const double side = std::max(camera.width, camera.height);
-  camera.fx = reader.number_within(node, key, "fx", 1e-3, 100 * side, "px: up to 100 image sides");
-  camera.fy = reader.number_within(node, key, "fy", 1e-3, 100 * side, "px: up to 100 image sides");
-  camera.cx = reader.number_within(node, key, "cx", -camera.width, 2.0 * camera.width, "px: within an image width of the image");
-  camera.cy = reader.number_within(node, key, "cy", -camera.height, 2.0 * camera.height, "px: within an image height of the image");
-  if (distortion_optional && !node["distortion"]) return camera;
-  const std::vector<double> distortion = reader.numbers(node, key, "distortion", 5);
-  std::copy(distortion.begin(), distortion.end(), camera.distortion.begin());
+  camera.fx = reader.number(node, key, "fx");
+  camera.fy = reader.number(node, key, "fy");
+  camera.cx = reader.number(node, key, "cx");
+  camera.cy = reader.number(node, key, "cy");
+  if (!distortion_optional || node["distortion"]) {
+    const std::vector<double> distortion = reader.numbers(node, key, "distortion", 5);
+    std::copy(distortion.begin(), distortion.end(), camera.distortion.begin());
+  }
+  if (const std::optional<PinholeCamera::Problem> problem = camera.problem()) {
+    reader.fail(node[problem->field], key + "." + problem->field, problem->what);
+  }
   return camera;
 }
 

@@ -105,7 +105,15 @@ DatasetOptions dataset_options(const DatasetChoices& choices) {
   options.threads = choices.threads;
   options.strict = choices.strict;
   check_options(options);
-  if (!choices.camera_file.empty()) options.camera = io::read_camera_file(choices.camera_file);
+  if (!choices.camera_file.empty()) {
+    if (options.intrinsics == IntrinsicsChoice::estimate) {
+      throw InputError(option_set(Option::intrinsics, "estimate", interface) + " estimates the camera from the sweep alone, so " +
+                       option_name(Option::camera_file, interface) + " would be ignored: " +
+                       option_set(Option::intrinsics, "refine", interface) + " starts from the file and fits the camera "
+                       "with the rig, " + option_set(Option::intrinsics, "fixed", interface) + " holds it");
+    }
+    options.camera = io::read_camera_file(choices.camera_file);
+  }
   return options;
 }
 
@@ -255,6 +263,15 @@ DatasetCalibration calibrate_dataset(const std::filesystem::path& directory, con
                        ? calib::Intrinsics::refine
                        : calib::Intrinsics::fixed;
   calibration.result = calib::calibrate(calibration.input.input, fit);
+  if (calibration.result.camera) {
+    // A fitted camera no lens can be (folded, or beyond the pinhole by a factor 3) would be
+    // refused by every reader of the file: the sweep did not tell the camera.
+    if (const std::optional<PinholeCamera::Problem> problem = calibration.result.model.camera.problem()) {
+      throw InputError("the camera fitted with the rig is not a lens (" + problem->field + ": " + problem->what +
+                       "): the sweep's frames do not tell the camera; give its intrinsics (rig.yaml or " +
+                       option_name(Option::camera_file, given.interface) + ") or add diagonal poses and placements");
+    }
+  }
   if (given.strict) {
     const std::vector<std::string> found = pipeline::warnings(calibration.result, given.interface);
     warnings.insert(warnings.end(), found.begin(), found.end());

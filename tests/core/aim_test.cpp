@@ -340,8 +340,29 @@ TEST(Aim, TargetInsideTheAxisOffsetsIsUnreachable) {
   EXPECT_NEAR(result.residual_m, 0.1, 1e-6);  // the closest the ray gets to the target
 }
 
-TEST(Aim, NonFiniteTargetIsNotAimedAt) {
-  EXPECT_EQ(aim(sim::paper_model(), Vector3d(NAN, 0, 1)).status, AimStatus::unreachable);
+TEST(Aim, NonFiniteTargetOrAPixelWithoutARayIsAnInputError) {
+  const PanTiltModel paper = sim::paper_model();
+  EXPECT_THROW(aim(paper, Vector3d(NAN, 0, 1)), InputError);
+  AimOptions outside;
+  outside.pixel = Eigen::Vector2d(-100, -100);
+  EXPECT_THROW(aim(paper, Vector3d(0, 0, 2), outside), InputError);
+  // k1 = -1 folds the lens' map at r = 1/sqrt(3): pixels beyond u = cx + fx * 2 / (3 sqrt(3))
+  // have no ray. Every pixel left of the fold aims; every one right of it is refused, never a
+  // wrong ray answered "ok".
+  PanTiltModel folded = paper;
+  folded.camera.distortion = {-1.0, 0, 0, 0, 0};
+  const double fold_u = folded.camera.cx + folded.camera.fx * 2.0 / (3.0 * std::sqrt(3.0));
+  for (double u = fold_u - 40; u < folded.camera.width; u += 7.3) {
+    AimOptions at;
+    at.pixel = Eigen::Vector2d(u, folded.camera.cy);
+    if (u < fold_u - 0.5) {
+      const AimResult r = aim(folded, Vector3d(0.2, 0.1, 2.5), at);
+      EXPECT_EQ(r.status, AimStatus::ok) << u;
+      EXPECT_LT(r.residual_m, 1e-6) << u;
+    } else if (u > fold_u + 0.5) {
+      EXPECT_THROW(aim(folded, Vector3d(0.2, 0.1, 2.5), at), InputError) << u;
+    }
+  }
 }
 
 TEST(Aim, TrackingAimsAtWhatThePixelSawAtDepth) {

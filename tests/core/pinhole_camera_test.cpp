@@ -3,7 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <optional>
 #include <random>
+#include <string>
 
 #include "pantilt/sim/presets.hpp"
 #include "support/eigen_near.hpp"
@@ -45,6 +48,40 @@ TEST(PinholeCamera, UnprojectInvertsProjectOnRandomCameras) {
       EXPECT_EIGEN_NEAR(camera.project(3.0 * ray), pixel, 1e-9);
     }
   }
+}
+
+// The one check of a camera: every random rig's lens and the strong webcam lenses pass (and
+// every pixel of theirs has a ray); lenses that fold inside the image, scale by more than 3,
+// or numbers no camera has are refused, naming the field.
+TEST(PinholeCamera, ProblemAcceptsRealLensesAndNamesWhatNoLensDoes) {
+  for (std::uint64_t seed = 0; seed < 50; ++seed) {
+    const PinholeCamera camera = sim::random_model(seed).camera;
+    EXPECT_FALSE(camera.problem()) << seed << ": " << camera.invariant_violation();
+    EXPECT_TRUE(camera.try_ray(Vector2d(0, 0)));
+    EXPECT_TRUE(camera.try_ray(Vector2d(camera.width - 1, camera.height - 1)));
+  }
+  PinholeCamera wide;  // about 90 deg across, barrel distortion as strong as webcams have
+  wide.width = 1280;
+  wide.height = 720;
+  wide.fx = wide.fy = 640;
+  wide.cx = 639.5;
+  wide.cy = 359.5;
+  wide.distortion = {-0.27, 0.085, 0.0009, -0.0006, 0.0};
+  EXPECT_FALSE(wide.problem()) << wide.invariant_violation();
+  const auto field = [&](auto change) {
+    PinholeCamera camera = wide;
+    change(camera);
+    const std::optional<PinholeCamera::Problem> problem = camera.problem();
+    return problem ? problem->field : std::string("none");
+  };
+  EXPECT_EQ(field([](PinholeCamera& c) { c.distortion[0] = -1.0; }), "distortion");  // folds at r = 0.577
+  EXPECT_EQ(field([](PinholeCamera& c) { c.distortion[0] = 50.0; }), "distortion");  // scales by 4
+  EXPECT_EQ(field([](PinholeCamera& c) { c.distortion[1] = 1e300; }), "distortion");
+  EXPECT_EQ(field([](PinholeCamera& c) { c.fx = 1e300; }), "fx");
+  EXPECT_EQ(field([](PinholeCamera& c) { c.fy = 0; }), "fy");
+  EXPECT_EQ(field([](PinholeCamera& c) { c.cx = -5000; }), "cx");
+  EXPECT_EQ(field([](PinholeCamera& c) { c.cy = NAN; }), "cy");
+  EXPECT_EQ(field([](PinholeCamera& c) { c.width = 0; }), "width");
 }
 
 TEST(PinholeCamera, PrincipalPointRayIsTheOpticalAxis) {

@@ -38,20 +38,30 @@ TEST(ServoMap, PulseFromBelowWithTakeUpLandsWhereverTheServoWas) {
     for (int move = 0; move < 5; ++move) {
       const double angle = sim::uniform(rng, truth.min_rad() * 0.9, truth.max_rad() * 0.9);
       const double pulse_us = quantise_pulse_us(truth.pulse_from_below_us(angle));
-      if (const std::optional<double> take_up = take_up_pulse_us(truth, pulse_us, commanded_us)) {
-        EXPECT_LE(*take_up, pulse_us - 2 * backlash_us);
-        servo.move_to(*take_up, rng);
+      const ServoApproach approach = servo_approach(truth, pulse_us, commanded_us);
+      if (approach.take_up_us) {
+        EXPECT_LE(*approach.take_up_us, pulse_us - 2 * backlash_us);
+        servo.move_to(*approach.take_up_us, rng);
       }
-      const double landed = servo.move_to(pulse_us, rng);
-      commanded_us = pulse_us;
+      EXPECT_EQ(approach.short_us, 0.0);
+      const double landed = servo.move_to(approach.pulse_us, rng);
+      commanded_us = approach.pulse_us;
       EXPECT_LE(std::abs(landed - angle), truth.gain_rad_per_us() * kPulseStep_us / 2 + 1e-12);
     }
   }
   const ServoMap with(1500, deg_to_rad(0.09), 500, 2500, 4.0);
-  EXPECT_FALSE(take_up_pulse_us(with, 1600, 1500));  // from below already
-  EXPECT_DOUBLE_EQ(*take_up_pulse_us(with, 1600, 1700), 1590);  // at least 10 us below
-  EXPECT_DOUBLE_EQ(*take_up_pulse_us(with, 503, 1700), 500);    // within the limits
-  EXPECT_FALSE(take_up_pulse_us(ServoMap(), 1600, 1700));      // no backlash: no take-up
+  EXPECT_FALSE(servo_approach(with, 1600, 1500).take_up_us);         // from below already
+  EXPECT_DOUBLE_EQ(*servo_approach(with, 1600, 1700).take_up_us, 1590);  // at least 10 us below
+  EXPECT_DOUBLE_EQ(*servo_approach(with, 505, 1700).take_up_us, 500);    // within the limits, a backlash below
+  EXPECT_FALSE(servo_approach(ServoMap(), 1600, 1700).take_up_us);      // no backlash: no take-up
+  // The board's limits bound the take-up: at 1400..1600 a pulse of 1405.5 takes up at 1400.
+  const ServoMap narrow(1500, deg_to_rad(0.09), 1400, 1600, 4.0);
+  EXPECT_DOUBLE_EQ(*servo_approach(narrow, 1405.5, 1500).take_up_us, 1400);
+  EXPECT_EQ(servo_approach(narrow, 1405.5, 1500).short_us, 0.0);
+  // Less than a backlash above the limit the play cannot be taken up: it says by how much.
+  EXPECT_DOUBLE_EQ(servo_approach(narrow, 1402.5, 1500).short_us, 1.5);
+  const ServoApproach up = servo_approach(narrow, 1405.5, 1403);
+  EXPECT_FALSE(up.take_up_us);  // from below already
   EXPECT_THROW(ServoMap(1500, 0.001, 500, 2500, -1.0), InputError);
   EXPECT_THROW(ServoMap(1500, 0.001, 500, 2500, 600.0), InputError);
 }

@@ -14,6 +14,11 @@
 
 namespace pantilt::calib {
 
+/// The least each servo's sweep must hold for its axis to be observable (checked before any
+/// fit): frames with the other servo at rest, and the span of their nominal angles.
+inline constexpr int kMinSweepFrames = 5;
+inline constexpr double kMinSweepSpan_deg = 10.0;
+
 struct CornerMeasurement {
   int row = 0;
   int col = 0;

@@ -68,7 +68,7 @@ struct AimResult {
   double tilt_rad = 0.0;
   /// The pulses for the angles through the servo maps (not quantised: see quantise_pulse_us);
   /// with a map's backlash, the pulse that lands there arriving from below (servo_map.hpp:
-  /// take_up_pulse_us says when a move needs a take-up first).
+  /// servo_approach says how to get there from the last pulse).
   double pan_us = 0.0;
   double tilt_us = 0.0;
   /// s: the distance from the optical centre to the target along the ray.
@@ -87,6 +87,9 @@ struct AimResult {
   std::string warning;
 };
 
+/// Throws InputError for a target that is not a finite point, or a requested pixel outside
+/// the image or where the camera's distortion has no inverse (no ray): those are mistakes in
+/// the request, not targets out of reach.
 AimResult aim(const PanTiltModel& model, const Eigen::Vector3d& target_world_m,
               const AimOptions& options = {});
 

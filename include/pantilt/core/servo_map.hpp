@@ -14,7 +14,7 @@
 /// not moved holds; the power-on pose is angle zero at rest_us. So a servo with backlash lands
 /// where the map says when it arrives from below at pulse_us(angle) + backlash_us / 2: the
 /// pulses aiming gives (aim.hpp), after a take-up move when coming from above
-/// (take_up_pulse_us).
+/// (servo_approach).
 ///
 /// Invariants: gain_rad_per_us > 0 (the axis direction carries the sign: a larger pulse turns
 /// positively about it), min_us < max_us, min_us <= rest_us <= max_us, 0 <= backlash_us and
@@ -344,27 +344,44 @@ class ServoMap {
   double newton_constant_ = 0.0;  ///< pulse_us's bound on Newton's error, 1/us
 };
 
-/// The take-up move before commanding `pulse_us` (a pulse from pulse_from_below_us) when the
-/// servo was last commanded to `from_us`: empty when the move already arrives from below or
-/// the servo has no backlash; else a pulse at least twice the backlash (and 10 us) below,
-/// within the limits, from which the final move arrives from below.
-inline std::optional<double> take_up_pulse_us(const ServoMap& map, double pulse_us, double from_us) {
-  if (map.backlash_us() == 0.0 || from_us < pulse_us) return std::nullopt;
-  const double below_us = std::max(2.0 * map.backlash_us(), 10.0);
-  return std::max(map.min_us(), std::floor((pulse_us - below_us) / kPulseStep_us) * kPulseStep_us);
+/// How a servo reaches the angle a pulse from pulse_from_below_us stands for, within its
+/// limits, when it was last commanded to `from_us`: the move arrives from below, after a
+/// take-up move at least twice the backlash (and 10 us) below when it comes from above, or at
+/// the lower limit when that is nearer. A take-up less than one backlash below leaves the play
+/// where it was (the servo stays at the lower limit plus half the backlash); arriving from
+/// above instead would need the pulse one backlash lower, below the same limit, so nothing
+/// within the limits does better, and `short_us` says by how much the landing falls short.
+/// Pulses on the firmware's step.
+struct ServoApproach {
+  double pulse_us = 0.0;             ///< the final pulse
+  std::optional<double> take_up_us;  ///< the pulse to command first, when one is needed
+  double short_us = 0.0;             ///< how far (in pulse) the servo may stay above the aimed angle
+};
+
+inline ServoApproach servo_approach(const ServoMap& map, double pulse_us, double from_us) {
+  pulse_us = quantise_pulse_us(pulse_us);
+  const double backlash_us = map.backlash_us();
+  if (backlash_us == 0.0 || from_us < pulse_us) return {pulse_us, std::nullopt, 0.0};
+  const double travel_us = std::max(2.0 * backlash_us, 10.0);
+  const double take_up_us = std::max(map.min_us(), std::floor((pulse_us - travel_us) / kPulseStep_us) * kPulseStep_us);
+  return {pulse_us, take_up_us, std::max(0.0, backlash_us - (pulse_us - take_up_us))};
 }
 
-/// The pose to move to before commanding the pulses (pan_us, tilt_us, on the firmware's step)
-/// when the servos were last commanded to (from_pan_us, from_tilt_us): empty when neither
-/// servo needs a take-up (take_up_pulse_us); else each servo at its take-up pulse, or at its
-/// final pulse when it needs none.
-inline std::optional<std::pair<double, double>> take_up_pose_us(const ServoMap& pan_servo, const ServoMap& tilt_servo,
-                                                                double pan_us, double tilt_us, double from_pan_us,
-                                                                double from_tilt_us) {
-  const std::optional<double> pan = take_up_pulse_us(pan_servo, pan_us, from_pan_us);
-  const std::optional<double> tilt = take_up_pulse_us(tilt_servo, tilt_us, from_tilt_us);
-  if (!pan && !tilt) return std::nullopt;
-  return std::pair{pan.value_or(pan_us), tilt.value_or(tilt_us)};
+/// Both servos' approaches (servo_approach) to the pulses (pan_us, tilt_us): the final pose,
+/// and the take-up pose to command first when either servo needs one (the other servo at its
+/// final pulse there).
+struct PoseApproach {
+  ServoApproach pan;
+  ServoApproach tilt;
+  bool needs_take_up() const { return pan.take_up_us.has_value() || tilt.take_up_us.has_value(); }
+  std::pair<double, double> take_up_us() const {
+    return {pan.take_up_us.value_or(pan.pulse_us), tilt.take_up_us.value_or(tilt.pulse_us)};
+  }
+};
+
+inline PoseApproach pose_approach(const ServoMap& pan_servo, const ServoMap& tilt_servo, double pan_us, double tilt_us,
+                                  double from_pan_us, double from_tilt_us) {
+  return {servo_approach(pan_servo, pan_us, from_pan_us), servo_approach(tilt_servo, tilt_us, from_tilt_us)};
 }
 
 }  // namespace pantilt

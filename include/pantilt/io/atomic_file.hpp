@@ -38,6 +38,21 @@ class AtomicWrites {
   std::vector<Staged> staged_;
 };
 
+/// A path a tool reads or writes, with what it is for ("--report", "the dataset's frames.csv").
+/// A `tree` stands for everything under a directory (a dataset's images).
+struct NamedPath {
+  std::filesystem::path path;
+  std::string role;
+  bool tree = false;
+};
+
+/// Throws InputError, naming both roles, when two outputs are one file or an output is one of
+/// the inputs (or lies in an input tree): the tool would write one over the other, or over
+/// what it reads. Paths are compared as the writes would resolve them: through symlinks
+/// (AtomicWrites writes a link's target), "..", and hard links of existing files. Empty paths
+/// (options not given) are skipped. To be called before any work.
+void check_output_paths(const std::vector<NamedPath>& outputs, const std::vector<NamedPath>& inputs);
+
 /// One file, atomically (AtomicWrites with one file): throws FileError and leaves any earlier
 /// file untouched on failure.
 void write_file_atomically(const std::filesystem::path& path, const std::string& content);
