@@ -24,8 +24,13 @@ namespace pantilt::python {
 
 namespace {
 
-/// A Python progress callback called from the frame search's threads: each call takes the GIL;
-/// the first exception it raises is kept (later calls are skipped) and raised after the fit.
+/// Thrown through the frame search to stop it once Python wants to stop (Progress::failure).
+struct Cancelled : std::exception {};
+
+/// Called from the frame search's threads after each frame, with or without a Python progress
+/// callback: each call takes the GIL, calls the callback when there is one and checks for
+/// signals (Ctrl-C), so a KeyboardInterrupt stops the search within a frame. The first
+/// exception is kept and the search stopped (Cancelled); it is raised once the GIL is back.
 struct Progress {
   py::object callback;
   std::mutex mutex;
@@ -33,13 +38,16 @@ struct Progress {
 
   void operator()(int done, int total) {
     const std::lock_guard<std::mutex> lock(mutex);
-    if (failure) return;
-    py::gil_scoped_acquire gil;
-    try {
-      callback(done, total);
-    } catch (...) {
-      failure = std::current_exception();
+    if (!failure) {
+      py::gil_scoped_acquire gil;
+      try {
+        if (callback) callback(done, total);
+        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+      } catch (...) {
+        failure = std::current_exception();
+      }
     }
+    if (failure) throw Cancelled();
   }
 };
 
@@ -66,16 +74,15 @@ Done with_dataset(const std::filesystem::path& directory, const std::string& met
   choices.interface = pipeline::Interface::python;
   pipeline::DatasetOptions options = pipeline::dataset_options(choices);
   auto reporter = std::make_shared<Progress>();
-  if (!progress.is_none()) {
-    reporter->callback = progress;
-    options.progress = [reporter](int done, int total) { (*reporter)(done, total); };
-  }
+  if (!progress.is_none()) reporter->callback = progress;
+  options.progress = [reporter](int done, int total) { (*reporter)(done, total); };
   std::vector<std::string> warnings;
   options.warning = [&warnings](const std::string& warning) { warnings.push_back(warning); };
   std::optional<Done> done;
-  {
+  try {
     py::gil_scoped_release release;
     done = work(directory, options);
+  } catch (const Cancelled&) {
   }
   if (reporter->failure) std::rethrow_exception(reporter->failure);
   if constexpr (std::is_same_v<Done, pipeline::DatasetCalibration>) {

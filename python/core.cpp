@@ -2,6 +2,7 @@
 // kinematics, aim() and track(). Vectors are numpy arrays (pybind11/eigen.h); transforms are
 // 4x4 arrays.
 #include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
@@ -29,11 +30,35 @@ AimSolver solver_from_string(const std::string& name) {
 }
 
 /// `from_`: None (the rest pose), a JointAngles or a (pan_rad, tilt_rad) pair.
-JointAngles joint_angles(const py::object& value) {
+JointAngles joint_angles(const py::object& value, const char* name = "from_") {
   if (value.is_none()) return {};
   if (py::isinstance<JointAngles>(value)) return value.cast<JointAngles>();
-  const auto pair = value.cast<std::pair<double, double>>();
-  return {pair.first, pair.second};
+  try {
+    const auto pair = value.cast<std::pair<double, double>>();
+    return {pair.first, pair.second};
+  } catch (const py::cast_error&) {
+    throw InputError(std::string(name) + " must be a JointAngles or (pan_rad, tilt_rad), not " +
+                     std::string(py::repr(value)));
+  }
+}
+
+/// A vector argument of N numbers (a list, tuple or numpy array), or InputError naming it and
+/// saying what it holds, instead of pybind11's list of every overload's signature.
+template <int N>
+Eigen::Matrix<double, N, 1> numbers_argument(const py::object& value, const char* name, const char* what) {
+  const auto fail = [&] {
+    throw InputError(std::string(name) + " must be " + std::to_string(N) + " numbers (" + what + "), not " +
+                     std::string(py::repr(value)));
+  };
+  if (value.is_none() || py::isinstance<py::str>(value)) fail();
+  py::array_t<double, py::array::c_style | py::array::forcecast> array;
+  try {
+    array = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
+  } catch (const py::error_already_set&) {
+    fail();
+  }
+  if (!array || array.ndim() != 1 || array.size() != N) fail();
+  return Eigen::Map<const Eigen::Matrix<double, N, 1>>(array.data());
 }
 
 AimOptions aim_options(const std::optional<Eigen::Vector2d>& pixel, const std::string& solver, const py::object& from,
@@ -192,9 +217,12 @@ void bind_core(py::module_& m) {
 
   m.def(
       "aim",
-      [](const PanTiltModel& model, const Eigen::Vector3d& target_m, const std::optional<Eigen::Vector2d>& pixel,
-         const std::string& solver, const py::object& from, double tolerance_m, int max_iterations) {
-        return aim(model, target_m, aim_options(pixel, solver, from, tolerance_m, max_iterations));
+      [](const PanTiltModel& model, const py::object& target_m, const py::object& pixel, const std::string& solver,
+         const py::object& from, double tolerance_m, int max_iterations) {
+        const Eigen::Vector3d target = numbers_argument<3>(target_m, "target_m", "x, y, z in metres, world frame");
+        std::optional<Eigen::Vector2d> at;
+        if (!pixel.is_none()) at = numbers_argument<2>(pixel, "pixel", "u, v in pixels");
+        return aim(model, target, aim_options(at, solver, from, tolerance_m, max_iterations));
       },
       "model"_a, "target_m"_a, "pixel"_a = py::none(), "solver"_a = "newton", "from_"_a = py::none(),
       "tolerance_m"_a = AimOptions{}.tolerance_m, "max_iterations"_a = AimOptions{}.max_iterations,
@@ -210,10 +238,13 @@ void bind_core(py::module_& m) {
       .def_readonly("aim", &TrackResult::aim);
   m.def(
       "track",
-      [](const PanTiltModel& model, const py::object& current, const Eigen::Vector2d& pixel, double z_m,
-         const std::optional<Eigen::Vector2d>& aim_pixel, const std::string& solver) {
-        AimOptions options = aim_options(aim_pixel, solver, py::none(), AimOptions{}.tolerance_m, AimOptions{}.max_iterations);
-        return track(model, joint_angles(current), pixel, z_m, options);
+      [](const PanTiltModel& model, const py::object& current, const py::object& pixel, double z_m,
+         const py::object& aim_pixel, const std::string& solver) {
+        std::optional<Eigen::Vector2d> at;
+        if (!aim_pixel.is_none()) at = numbers_argument<2>(aim_pixel, "aim_pixel", "u, v in pixels");
+        AimOptions options = aim_options(at, solver, py::none(), AimOptions{}.tolerance_m, AimOptions{}.max_iterations);
+        return track(model, joint_angles(current, "current"), numbers_argument<2>(pixel, "pixel", "u, v in pixels"), z_m,
+                     options);
       },
       "model"_a, "current"_a, "pixel"_a, "z_m"_a, "aim_pixel"_a = py::none(), "solver"_a = "newton",
       "A point seen at `pixel` with depth z_m while the rig stands at `current` (JointAngles or\n"

@@ -307,6 +307,13 @@ if(PANTILT_CLANGXX AND PANTILT_BUILD_SLOW_TESTS)
   file(WRITE ${corpus}/camera "${reader_4}image_width: 640\nimage_height: 480\ncamera_matrix:\n  rows: 3\n  cols: 3\n"
        "  data: [500, 0, 319.5, 0, 500, 239.5, 0, 0, 1]\ndistortion_coefficients:\n  rows: 1\n  cols: 5\n"
        "  data: [0.1, -0.01, 0, 0, 0]\n")
+  # Issue 29: OpenCV's own camera file (header and tags), and anchors and aliases, which every
+  # reader refuses before building a node (a nested alias bomb would take hours to walk).
+  file(WRITE ${corpus}/camera_opencv "${reader_4}%YAML:1.0\n---\nimage_width: 1280\nimage_height: 720\n"
+       "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 642, 0, 646.2, 0, 640.5, 361.7, 0, 0, 1 ]\n"
+       "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: [ -0.27, 0.085, 0.0009, -0.0006, 0 ]\n")
+  file(WRITE ${corpus}/camera_aliases "${reader_4}a: &a [x, x, x]\nb: &b [*a, *a, *a]\nc: [*b, *b, *b]\nimage_width: 640\n")
+  file(WRITE ${corpus}/calibration_aliases "${reader_5}${paper_rig}a0: &a0 [1, 1]\na1: &a1 [*a0, *a0]\n")
   add_test(NAME FileReaders.Fuzz
     COMMAND ${CMAKE_CURRENT_BINARY_DIR}/file_readers_fuzzer -runs=20000 -max_len=4096 -seed=1 ${corpus})
   set_tests_properties(FileReaders.Fuzz PROPERTIES LABELS slow ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1")

@@ -24,6 +24,9 @@
 namespace pantilt::apps {
 namespace {
 
+/// Beyond this a target is more likely a length in millimetres than a point in metres: warned.
+constexpr double kFarTarget_m = 100.0;
+
 std::string json_number(double value) {
   if (!std::isfinite(value)) return "null";
   char buffer[32];
@@ -222,6 +225,9 @@ int run_aim(const AimCommand& command, std::ostream& out, std::ostream& err) {
       }
     }
     const PanTiltModel& model = *calibrated;
+    if (command.target.rfind("--", 0) == 0) {
+      throw InputError("--target needs X,Y,Z in metres, not the option " + command.target + " (write --target=X,Y,Z)");
+    }
     const std::vector<double> target = parse_numbers(command.target, 3, "--target");
     AimOptions options;
     options.solver = command.solver;
@@ -246,6 +252,13 @@ int run_aim(const AimCommand& command, std::ostream& out, std::ostream& err) {
   } catch (const Error& e) {
     return failed(kExitBadInput, e.what(), nullptr);
   }
+  if (result.status == AimStatus::out_of_limits && link) {
+    char limits[200];
+    std::snprintf(limits, sizeof limits, " (within the board's limits: pan %.1f..%.1f us, tilt %.1f..%.1f us)",
+                  calibrated->pan_servo.min_us(), calibrated->pan_servo.max_us(), calibrated->tilt_servo.min_us(),
+                  calibrated->tilt_servo.max_us());
+    result.message += limits;
+  }
   if (result.status != AimStatus::ok) {
     if (command.json) print_json(&result, command.solver, out);
     if (!command.json) print_text(result, command.solver, out);
@@ -254,6 +267,11 @@ int run_aim(const AimCommand& command, std::ostream& out, std::ostream& err) {
   }
   if (!command.json) print_text(result, command.solver, out);
   if (!result.warning.empty()) err << "pt_aim: warning: " << result.warning << "\n";
+  // Metres, as everywhere in pantilt: a target given in millimetres lands a thousand times too far.
+  if (const double range_m = result.range_m; range_m > kFarTarget_m) {
+    err << "pt_aim: warning: the target is " << std::lround(range_m) << " m away; --target is in metres (were these "
+        << "millimetres? then " << std::lround(range_m) << " mm is " << range_m / 1e3 << " m)\n";
+  }
   if (link) {
     try {
       move_device(*link, command, result.pan_us, result.tilt_us, &*calibrated, progress, err);

@@ -92,6 +92,16 @@ int run_calibrate(const CalibrateCommand& given, std::ostream& out, std::ostream
     if (command.out.empty() && !command.detect_only) {
       throw InputError("--out is needed: the calibration file to write (or --detect-only to only find the board)");
     }
+    if (command.detect_only) {
+      for (const auto& [value, option] : {std::pair{&command.out, "--out"}, std::pair{&command.report, "--report"},
+                                          std::pair{&command.report_dir, "--report-dir"}, std::pair{&command.urdf, "--urdf"},
+                                          std::pair{&command.export_camera, "--export-camera"}}) {
+        if (!value->empty()) {
+          throw InputError(std::string("--detect-only finds the board and calibrates nothing, so it writes no ") + option +
+                           " (only --save-corners): leave out --detect-only to calibrate");
+        }
+      }
+    }
     if (command.detect_only && !command.device.empty()) {
       throw InputError("--detect-only checks a dataset's images; a live session (--device) calibrates what it records");
     }

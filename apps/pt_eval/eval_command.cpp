@@ -2,6 +2,8 @@
 // preset and method over several seeds (pantilt::eval).
 #include "pt_eval/eval_command.hpp"
 
+#include <algorithm>
+
 #include <unistd.h>
 
 #include <filesystem>
@@ -23,7 +25,13 @@ std::vector<eval::Method> methods_from(const std::string& list) {
   std::vector<eval::Method> methods;
   std::istringstream in(list);
   std::string name;
-  while (std::getline(in, name, ',')) methods.push_back(eval::method_from_string(name));
+  while (std::getline(in, name, ',')) {
+    const eval::Method method = eval::method_from_string(name);
+    if (std::find(methods.begin(), methods.end(), method) != methods.end()) {
+      throw InputError("--methods names " + name + " twice: each method is one column of the table");
+    }
+    methods.push_back(method);
+  }
   if (methods.empty()) throw InputError("--methods names no method");
   return methods;
 }
@@ -50,7 +58,14 @@ int run_eval(const EvalCommand& command, std::ostream& out, std::ostream& err) {
     options.straight_servos = command.straight_servos;
     std::vector<std::string> presets = command.presets;
     if (presets.empty() && command.datasets.empty()) presets.push_back("paper");
-    for (const std::string& preset : presets) sim::scenario_by_name(preset, 1);  // checked before the work
+    for (const std::string& preset : presets) {  // checked before the work
+      const PinholeCamera& camera = sim::scenario_by_name(preset, 1).truth.camera;
+      if (options.pixel && !(options.pixel->x() >= 0 && options.pixel->y() >= 0 && options.pixel->x() <= camera.width - 1 &&
+                             options.pixel->y() <= camera.height - 1)) {
+        throw InputError("--pixel " + command.pixel + " lies outside preset " + preset + "'s " + std::to_string(camera.width) +
+                         " x " + std::to_string(camera.height) + " image");
+      }
+    }
     if (!command.out_dir.empty()) std::filesystem::create_directories(command.out_dir);
 
     // Each run: its name (for the progress and the files), and how to make it.

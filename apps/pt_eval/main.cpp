@@ -39,7 +39,9 @@ int main(int argc, char** argv) {
                  "from it (its images, or corners.csv), then the rig truth.yaml describes is aimed; --seeds vary the "
                  "targeting's draws only. Repeat for several");
   app.add_option("--seeds", c.seeds, "Number of seeds (rigs' noise and servo draws) per preset")->capture_default_str();
-  app.add_option("--first-seed", c.first_seed, "The first seed; the others follow it")->capture_default_str();
+  app.add_option("--first-seed", c.first_seed, "The first seed; the others follow it")
+      ->check(pantilt::apps::kNotNegative)
+      ->capture_default_str();
   app.add_option("--methods", c.methods, "Comma-separated methods to compare, in table order")->capture_default_str();
   app.add_option("--pixel", c.pixel, "U,V: the pixel each target should land on (default: the principal point)");
   app.add_option("--targets", c.targets, "What to aim at: board (the paper's targets), wide (points over the swept range) or full (over the working range)")

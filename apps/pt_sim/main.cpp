@@ -26,7 +26,9 @@ int main(int argc, char** argv) {
   app.add_option("--preset", c.preset, "paper, desk, webcam or random")
       ->required()
       ->check(CLI::IsMember({"paper", "desk", "webcam", "random"}));
-  app.add_option("--seed", c.seed, "Seed of every random part (same seed, same bytes)")->capture_default_str();
+  app.add_option("--seed", c.seed, "Seed of every random part (same seed, same bytes): 0 to 2^64-1")
+      ->check(pantilt::apps::kNotNegative)
+      ->capture_default_str();
   app.add_option("--out", c.out, "Dataset directory to create (must not exist, or be empty)")->required();
   app.add_flag("--no-images", c.no_images, "Write corners.csv but no images (fast)");
   app.add_option("--threads", c.threads, "Frames rendered in parallel (0: one per core)")->capture_default_str();

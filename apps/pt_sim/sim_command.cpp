@@ -49,12 +49,14 @@ void apply_overrides(const SimCommand& c, sim::Scenario& s) {
     std::size_t begin = 0;
     while (begin <= c.placements->size()) {
       const std::size_t end = std::min(c.placements->find(',', begin), c.placements->size());
-      std::string field = c.placements->substr(begin, end - begin);
+      const std::string field = c.placements->substr(begin, end - begin);
       const std::size_t colon = field.find(':');
-      check(colon != std::string::npos, "--placements '" + *c.placements + "': '" + field +
-                                            "' must be DISTANCE_FACTOR:TURN_DEG (e.g. 0.6:0 or 1:45)");
-      field[colon] = ',';
-      const std::vector<double> values = parse_numbers(field, 2, "--placements");
+      const std::string form = "--placements '" + *c.placements + "': '" + field +
+                               "' must be DISTANCE_FACTOR:TURN_DEG, two numbers (e.g. 0.6:0 or 1:45)";
+      check(colon != std::string::npos && field.find(':', colon + 1) == std::string::npos, form);
+      std::string pair = field;
+      pair[colon] = ',';
+      const std::vector<double> values = parse_numbers(pair, 2, "--placements");
       check(values[0] >= 0.2 && values[0] <= 5.0, "--placements: a distance factor must be 0.2..5");
       check(std::abs(values[1]) <= 70.0, "--placements: a turn must be within -70..70 deg");
       s.placements.push_back({values[0], values[1]});

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <iomanip>
 #include <sstream>
 
 #include "internal.hpp"
@@ -113,11 +114,10 @@ void check_sweep_moves(const Input& input, const std::vector<int>& sweep, int re
   }
   if (moved_m >= 0.1 * expected_m) return;
   std::ostringstream message;
-  message.precision(3);
-  message << "the " << name << " servo did not turn the camera: over its sweep's " << sweep.size() << " frames ("
-          << low_us << ".." << high_us << " us) the board's corners stay within " << moved_m * 1e3
-          << " mm of where the rest frame sees them, where the nominal turn would move them about " << expected_m * 1e3
-          << " mm; is the " << name << " servo powered and connected, and did the camera's image change (a frozen "
+  message << std::fixed << std::setprecision(1) << "the " << name << " servo did not turn the camera: over its sweep's "
+          << sweep.size() << " frames (" << low_us << ".." << high_us << " us) the board's corners stay within "
+          << moved_m * 1e3 << " mm of where the rest frame sees them, where the nominal turn would move them about "
+          << expected_m * 1e3 << " mm; is the " << name << " servo powered and connected, and did the camera's image change (a frozen "
           << "stream, or every frame a copy of one)?";
   throw InputError(message.str());
 }
@@ -152,7 +152,10 @@ void check_station_overlap(const Input& input, bool pan) {
     if (!inserted) at->second = {std::min(at->second.first, pulse), std::max(at->second.second, pulse)};
   }
   if (range.size() < 2) return;
+  // A station that holds this servo at one pulse is tied already: its angle there is the map's
+  // at that pulse, with no shape of its own for its board to absorb.
   std::map<int, bool> reached{{0, true}};
+  for (const auto& [station, r] : range) reached[station] = reached[station] || r.first == r.second;
   for (bool grew = true; grew;) {
     grew = false;
     for (const auto& [station, r] : range) {

@@ -188,10 +188,14 @@ SessionResult run_session(device::ServoLink& link, Camera& camera, const io::Dat
       throw InputError(message);
     }
   }
-  // The board's limits are the calibration's: recorded in the dataset's rig.yaml.
+  // The board's limits (within rig.yaml's, when it gives narrower ones) are the calibration's:
+  // recorded in the dataset's rig.yaml.
   io::DatasetRig recorded = rig;
-  recorded.pan_servo = rig.pan_servo.with_limits(limits.pan_min_us, limits.pan_max_us);
-  recorded.tilt_servo = rig.tilt_servo.with_limits(limits.tilt_min_us, limits.tilt_max_us);
+  const auto within = [](const ServoMap& map, double low_us, double high_us) {
+    return map.with_limits(std::max(map.min_us(), low_us), std::min(map.max_us(), high_us));
+  };
+  recorded.pan_servo = within(rig.pan_servo, limits.pan_min_us, limits.pan_max_us);
+  recorded.tilt_servo = within(rig.tilt_servo, limits.tilt_min_us, limits.tilt_max_us);
 
   fs::create_directories(dataset / "color");
   if (depth) fs::create_directories(dataset / "depth");

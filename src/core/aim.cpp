@@ -424,7 +424,9 @@ AimResult aim(const PanTiltModel& model, const Eigen::Vector3d& target_world_m,
               const AimOptions& options) {
   const auto text = [](const auto& vector) {
     std::ostringstream out;
-    out << "(" << vector.transpose().format(Eigen::IOFormat(Eigen::StreamPrecision, 0, ", ")) << ")";
+    out << "(";
+    for (Eigen::Index i = 0; i < vector.size(); ++i) out << (i > 0 ? ", " : "") << vector[i];
+    out << ")";
     return out.str();
   };
   if (!target_world_m.allFinite()) throw InputError("the target " + text(target_world_m) + " is not a finite point");

@@ -17,6 +17,10 @@
 #include <vector>
 
 #include "pantilt/core/servo_map.hpp"
+#include <sys/file.h>
+
+#include <cerrno>
+
 #include "protocol.h"
 
 namespace pantilt::device {
@@ -30,6 +34,13 @@ class OwnedPort {
  public:
   explicit OwnedPort(const std::string& name) : port_(new LibSerial::SerialPort) {
     port_->Open(name);
+    // One host at a time: two would interleave their lines and read each other's replies
+    // (an exclusive advisory lock, as pyserial's exclusive=True takes).
+    if (::flock(port_->GetFileDescriptor(), LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK) {
+      port_->Close();
+      delete port_;
+      throw DeviceError("in use by another program (another pt_aim or pt_calibrate on this board?): one at a time");
+    }
     port_->SetBaudRate(LibSerial::BaudRate::BAUD_115200);
     port_->SetCharacterSize(LibSerial::CharacterSize::CHAR_SIZE_8);
     port_->SetParity(LibSerial::Parity::PARITY_NONE);

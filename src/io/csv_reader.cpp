@@ -91,7 +91,7 @@ int CsvReader::whole_number(const Row& row, std::size_t field, int minimum) cons
   errno = 0;
   const long value = std::strtol(text.c_str(), &end, 10);
   if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || value < minimum || value > 1000000000L) {
-    fail(row, field, "'" + text + "' is not a whole number of at least " + std::to_string(minimum));
+    fail(row, field, "'" + text + "' is not a whole number from " + std::to_string(minimum) + " to 1000000000");
   }
   return int(value);
 }

@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <string>
 
 #include "pantilt/core/error.hpp"
 #include "pantilt/render/measured_corners.hpp"
@@ -53,6 +54,23 @@ namespace {
 
 /// input_from_dataset's frames from corners, each filled in by `measure` (corner index, its
 /// measurement) beyond its 3D position.
+/// Frames without corners are left out of the input; the rest frame cannot be, and is named
+/// here (the fit would only see that no frame has both rest pulses). `source`: where the
+/// corners came from.
+void check_rest_corners(const io::Dataset& dataset, const std::vector<io::DatasetCorner>& corners, const std::string& source) {
+  if (corners.empty()) {
+    throw InputError(dataset.directory.string() + ": " + source + " holds no corner" +
+                     (source == "corners.csv" ? " (only its header?)" : "") + ": there is nothing to calibrate from");
+  }
+  if (dataset.rest_frame < 0) return;
+  const int rest = dataset.frames[std::size_t(dataset.rest_frame)].frame;
+  if (std::none_of(corners.begin(), corners.end(), [rest](const io::DatasetCorner& c) { return c.frame == rest; })) {
+    throw InputError(dataset.directory.string() + ": frame " + std::to_string(rest) +
+                     ", the rest frame (both rest pulses, the world frame), has no corners in " + source +
+                     ": the calibration needs the board seen there");
+  }
+}
+
 template <typename Measure>
 calib::Input input_from_corners(const io::Dataset& dataset, const std::vector<io::DatasetCorner>& corners,
                                 const calib::NoiseModel& noise, const Measure& measure) {
@@ -110,6 +128,7 @@ calib::Input input_from_corners(const io::Dataset& dataset, const std::vector<io
 
 calib::Input input_from_dataset(const io::Dataset& dataset, const std::vector<io::DatasetCorner>& corners,
                                 const calib::NoiseModel& noise) {
+  check_rest_corners(dataset, corners, "corners.csv");
   return input_from_corners(dataset, corners, noise, [](std::size_t, calib::CornerMeasurement&) {});
 }
 
@@ -120,6 +139,7 @@ calib::Input input_from_dataset(const io::Dataset& dataset, const vision::Datase
   const std::vector<Eigen::Vector2d> pixels = found.all_pixels();
   const std::vector<Eigen::Matrix2d> pixel_covariances = found.all_pixel_covariances();
   const bool depth = found.mode == vision::CornerMode::rgbd;
+  check_rest_corners(dataset, corners, "the corners found in the images");
   calib::Input input = input_from_corners(dataset, corners, noise, [&](std::size_t i, calib::CornerMeasurement& corner) {
     if (!covariances.empty()) corner.covariance_m2 = covariances[i];
     corner.pixel = pixels[i];

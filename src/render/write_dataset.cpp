@@ -2,8 +2,12 @@
 // frames in parallel. Everything goes into a temporary directory that is renamed into place.
 #include "pantilt/render/dataset_writer.hpp"
 
-#include <opencv2/imgcodecs.hpp>
+#include <signal.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <opencv2/imgcodecs.hpp>
 
 #include "pantilt/core/error.hpp"
 #include "pantilt/core/parallel_for.hpp"
@@ -40,6 +44,30 @@ io::DatasetRig dataset_rig(const Scenario& s) {
   return rig;
 }
 
+namespace {
+
+/// Removes DIR.partial-PID directories beside `directory` whose process is gone (a writer
+/// killed mid-write leaves its directory behind); another running writer's is left alone.
+void remove_stale_partials(const std::filesystem::path& directory) {
+  namespace fs = std::filesystem;
+  const std::string prefix = directory.filename().string() + ".partial-";
+  const fs::path parent = directory.has_parent_path() ? directory.parent_path() : fs::path(".");
+  std::error_code error;
+  for (fs::directory_iterator it(parent, error), end; !error && it != end; it.increment(error)) {
+    const std::string name = it->path().filename().string();
+    if (name.rfind(prefix, 0) != 0 || name.size() == prefix.size() ||
+        name.find_first_not_of("0123456789", prefix.size()) != std::string::npos) {
+      continue;
+    }
+    const long pid = std::strtol(name.c_str() + prefix.size(), nullptr, 10);
+    if (pid <= 0 || pid == ::getpid() || ::kill(pid_t(pid), 0) == 0 || errno != ESRCH) continue;
+    std::error_code ignored;
+    if (fs::is_directory(fs::symlink_status(it->path(), ignored))) fs::remove_all(it->path(), ignored);
+  }
+}
+
+}  // namespace
+
 void write_dataset(const Scenario& s, const std::filesystem::path& directory, const DatasetWriteOptions& options) {
   namespace fs = std::filesystem;
   if (fs::exists(directory) && !(fs::is_directory(directory) && fs::is_empty(directory))) {
@@ -48,6 +76,7 @@ void write_dataset(const Scenario& s, const std::filesystem::path& directory, co
   const fs::path parent = directory.has_parent_path() ? directory.parent_path() : fs::path(".");
   if (!fs::is_directory(parent)) throw FileError(parent.string() + ": no such directory");
   const fs::path temporary = directory.string() + ".partial-" + std::to_string(::getpid());
+  remove_stale_partials(directory);
   fs::remove_all(temporary);
   try {
     fs::create_directories(temporary);

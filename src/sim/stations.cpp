@@ -166,13 +166,27 @@ std::vector<SweepPose> sweep_poses(const Scenario& s) {
   for (int station = 1; station < turned_station_count(s); ++station) {
     const StationTurn turn = station_turn(s, pan_range, tilt_range, station);
     // The pulses that turn the camera onto this station's board, and its ranges about them,
-    // within the servos' limits.
-    const auto moved = [](const ServoMap& servo, const SweepRange& range, double angle_rad) {
+    // within the servo's limits; a station whose sweep the limits would cut to less than half
+    // of station 0's is refused, never swept over a degenerate range.
+    const bool about_pan = station < s.stations;
+    const auto moved = [&](const ServoMap& servo, const SweepRange& range, double angle_rad) {
       // The pulse at the angle `angle_rad` beyond `pulse_us` on the true map, within the limits.
       const auto turned = [&](double pulse_us) {
         return quantise_pulse_us(std::clamp(servo.pulse_us(servo.angle_rad(pulse_us) + angle_rad), servo.min_us(), servo.max_us()));
       };
-      return std::pair{turned(servo.rest_us()), SweepRange{turned(range.low_us), turned(range.high_us), range.frames}};
+      const SweepRange swept{turned(range.low_us), turned(range.high_us), range.frames};
+      if (swept.high_us - swept.low_us < (range.high_us - range.low_us) / 2) {
+        std::ostringstream problem;
+        problem << "station " << station << " (the board turned " << rad_to_deg(angle_rad) << " deg about the "
+                << (about_pan ? "pan" : "tilt") << " axis) would sweep " << (about_pan ? "pan " : "tilt ") << swept.low_us
+                << ".." << swept.high_us << " us, cut by the servo's limits " << servo.min_us() << ".." << servo.max_us()
+                << " us to less than half of station 0's range: "
+                << (about_pan ? "--stations " + std::to_string(station)
+                              : "--tilt-stations " + std::to_string(station - std::max(1, s.stations)))
+                << " at most for this rig";
+        throw InputError(problem.str());
+      }
+      return std::pair{turned(servo.rest_us()), swept};
     };
     const auto [pan_centre, pan_moved] = moved(s.truth.pan_servo, pan_range, turn.pan_rad);
     const auto [tilt_centre, tilt_moved] = moved(s.truth.tilt_servo, tilt_range, turn.tilt_rad);

@@ -115,6 +115,32 @@ TEST(PtAimDevice, DeviceProblemsExitFourWithAClearMessage) {
   ::close(master);
 }
 
+// Issue 29: the board's limits (600..2400 us on pt_fwsim) bound the aim before anything moves:
+// a target the calibration's 500..2500 us would reach at 510 us is out of the board's limits
+// (exit 3, nothing moved), and is aimed without --device; a second program on the port is told
+// the port is in use, not to check the baud rate.
+TEST(PtAimDevice, TheBoardsLimitsBoundTheAimAndThePortIsOneProgramsAtATime) {
+  testing::TempDir dir;
+  Fwsim board(dir.path());
+  const std::string calib = std::string("--calib ") + PANTILT_SOURCE_DIR + "/examples/paper-rig.yaml --target=2,0,0.3";
+  const ToolRun offline = run_tool(PT_AIM_PATH, calib, dir.path());
+  ASSERT_EQ(offline.exit_code, 0) << offline.err;
+  const auto [pan_us, tilt_us] = firmware_steps(offline.out);
+  ASSERT_LT(pan_us, 600.0);
+  const ToolRun limited = run_tool(PT_AIM_PATH, calib + " --device " + board.port().string(), dir.path());
+  EXPECT_EQ(limited.exit_code, 3) << limited.err;
+  EXPECT_NE(limited.err.find("out_of_limits"), std::string::npos) << limited.err;
+  EXPECT_NE(limited.err.find("within the board's limits: pan 600.0..2400.0 us"), std::string::npos) << limited.err;
+  EXPECT_EQ(limited.out.find("moved to"), std::string::npos) << limited.out;
+
+  device::SerialOptions options;
+  const std::unique_ptr<device::ServoLink> holder = device::open_serial_link(board.port().string(), options);
+  const ToolRun second = run_tool(PT_AIM_PATH, "--device " + board.port().string() + " --pulses 1500,1500", dir.path());
+  EXPECT_EQ(second.exit_code, 4);
+  EXPECT_NE(second.err.find("in use by another program"), std::string::npos) << second.err;
+  EXPECT_EQ(second.err.find("baud"), std::string::npos) << second.err;
+}
+
 /// A board that answers as a script says: a pty whose other end prints the banner, answers V
 /// as the firmware does and every other line with `reply(text)` (checksums added and checked).
 class ScriptedBoard {

@@ -162,6 +162,28 @@ TEST_F(PtAim, ATargetOnThePanAxisIsUnreachableAndPrintsNoPulse) {
   }
 }
 
+// Issue 29: a target in millimetres is warned about; an empty --target does not swallow the
+// next option; a pixel where the camera's distortion has no inverse is refused, never aimed.
+TEST_F(PtAim, MillimetresAreWarnedAndAPixelWithoutARayIsRefused) {
+  const std::string calib = "--calib " + calib_.string();
+  ToolRun r = run(calib + " --target=400,-300,2000");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("m away; --target is in metres (were these millimetres?"), std::string::npos) << r.err;
+  r = run(calib + " --target= --json");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--target needs X,Y,Z in metres, not the option --json"), std::string::npos) << r.err;
+  r = run(calib + " --target=0.2,0,2 --pixel -100,-100");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("lies outside the 1920 x 1080 image"), std::string::npos) << r.err;
+  // A calibration file whose lens folds (k1 = -1) is refused as it is read.
+  PanTiltModel folded = model_;
+  folded.camera.distortion = {-1.0, 0, 0, 0, 0};
+  std::ofstream(dir_.path() / "folded.yaml") << io::format_calibration({folded});
+  r = run("--calib " + (dir_.path() / "folded.yaml").string() + " --target=0.2,0,2 --pixel 1500,540");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("camera.distortion: (k1 k2 p1 p2 k3 = -1 0 0 0 0) has no inverse"), std::string::npos) << r.err;
+}
+
 TEST_F(PtAim, HelpExplainsAndExitsZero) {
   const ToolRun r = run("--help");
   EXPECT_EQ(r.exit_code, 0);

@@ -88,6 +88,10 @@ TEST_F(PtCalibrateLive, TheSimulatedRigCalibratesItselfThroughTheSimulatedBoard)
   EXPECT_EQ(saved.frames.size(), 45u);
   EXPECT_EQ(saved.rest_frame, 0);
   const io::Calibration result = io::read_calibration(calib);
+  // The board's limits (pt_fwsim's firmware: 600..2400 us) are the calibration's (issue 29).
+  EXPECT_EQ(saved.rig.pan_servo.min_us(), 600);
+  EXPECT_EQ(result.model.pan_servo.min_us(), 600);
+  EXPECT_EQ(result.model.tilt_servo.max_us(), 2400);
   const PanTiltModel truth = sim::true_calibration(sim::paper_scenario(1));
   // The sim camera's truth is saved with the dataset, as pt_sim saves it.
   // (to the last bits: the axis is canonicalised again when read)

@@ -8,6 +8,8 @@
 #include <opencv2/core.hpp>
 #include <regex>
 #include <sstream>
+#include <tuple>
+#include <vector>
 
 #include "pantilt/core/units.hpp"
 #include "pantilt/io/calibration_file.hpp"
@@ -257,6 +259,111 @@ TEST_F(PtCalibrate, TakesTheCameraFromAnOpenCvOrRosFileAndExportsItForOpenCv) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("the camera file's image is " + std::to_string(rig.width * 2)), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(calib));
+}
+
+// Issue 29: two outputs on one file (by name, through "./", a symlink or a hard link) or an
+// output over the dataset's own input are refused before any work, naming both; --detect-only
+// refuses the outputs it would not write; the rest frame without corners and a header-only
+// corners.csv are named as such.
+TEST_F(PtCalibrate, OutputsThatCollideOrReplaceAnInputAreRefusedBeforeAnyWork) {
+  const fs::path dataset = simulate("paper", 26);
+  const std::string d = "--dataset " + dataset.string();
+  const std::string f = (dir_.path() / "f.yaml").string();
+  fs::create_symlink("f.yaml", dir_.path() / "link.yaml");
+  fs::create_hard_link(dataset / "rig.yaml", dir_.path() / "hard.yaml");
+  const std::string frames = slurp(dataset / "frames.csv");
+  for (const auto& [arguments, expected] : std::vector<std::pair<std::string, std::string>>{
+           {" --out " + f + " --report " + f, "given for --out and for --report"},
+           {" --out " + f + " --export-camera " + f, "given for --out and for --export-camera"},
+           {" --out " + f + " --urdf " + (dir_.path() / "." / "f.yaml").string(), "(--out) and "},
+           {" --out " + f + " --report " + (dir_.path() / "link.yaml").string(), "are one file"},
+           {" --out " + (dataset / "frames.csv").string(), "--out would be written over the dataset's frames.csv"},
+           {" --out " + (dataset / ".." / dataset.filename() / "rig.yaml").string(), "over the dataset's rig.yaml"},
+           {" --out " + (dir_.path() / "hard.yaml").string(), "over the dataset's rig.yaml"},
+           {" --out " + f + " --report-dir " + dir_.path().string() + " --report " + (dir_.path() / "report.txt").string(),
+            "--report-dir's report.txt"},
+           {" --detect-only --out " + f, "--detect-only finds the board and calibrates nothing, so it writes no --out"},
+       }) {
+    const ToolRun r = run(PT_CALIBRATE_PATH, d + arguments);
+    EXPECT_EQ(r.exit_code, 2) << arguments;
+    EXPECT_NE(r.err.find(expected), std::string::npos) << arguments << ": " << r.err;
+    EXPECT_FALSE(fs::exists(f)) << arguments;
+    EXPECT_EQ(slurp(dataset / "frames.csv"), frames);
+  }
+  EXPECT_EQ(io::read_dataset(dataset).rig.board.cols, 10);  // rig.yaml untouched through the hard link
+
+  // The rest frame's corners missing, or none at all.
+  const std::string corners = slurp(dataset / "corners.csv");
+  std::istringstream lines(corners);
+  std::string line;
+  std::string header;
+  std::string without_rest;
+  while (std::getline(lines, line)) {
+    if (header.empty()) header = line + "\n";
+    if (line.rfind("0,", 0) != 0) without_rest += line + "\n";
+  }
+  std::ofstream(dataset / "corners.csv") << without_rest;
+  ToolRun r = run(PT_CALIBRATE_PATH, d + " --out " + f);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("frame 0, the rest frame (both rest pulses, the world frame), has no corners in corners.csv"),
+            std::string::npos)
+      << r.err;
+  std::ofstream(dataset / "corners.csv") << header;
+  r = run(PT_CALIBRATE_PATH, d + " --out " + f);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("corners.csv holds no corner (only its header?)"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(f));
+}
+
+// Issue 29: a camera file is checked as rig.yaml's camera is (one check, PinholeCamera::problem),
+// naming the file, the line and the field: numbers no camera has and lenses that fold or
+// scale beyond any lens; --intrinsics estimate with a camera file, and --export-camera of a
+// nominal camera, are refused instead of ignoring the file or exporting a guess.
+TEST_F(PtCalibrate, ACameraFileIsCheckedAsRigYamlIsAndNothingIsIgnoredOrGuessed) {
+  const fs::path dataset = simulate("paper", 27);
+  const fs::path file = dir_.path() / "camera.yaml";
+  const fs::path calib = dir_.path() / "calib.yaml";
+  const auto write = [&](const std::string& k, const std::string& d) {
+    std::ofstream(file) << "%YAML:1.0\n---\nimage_width: 1920\nimage_height: 1080\ncamera_matrix: !!opencv-matrix\n"
+                        << "   rows: 3\n   cols: 3\n   dt: d\n   data: [ " << k << " ]\n"
+                        << "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: [ " << d
+                        << " ]\n";
+  };
+  const std::string k = "1081, 0, 959.5, 0, 1081, 539.5, 0, 0, 1";
+  for (const auto& [matrix, distortion, expected] : std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"1e300, 0, 959.5, 0, 1081, 539.5, 0, 0, 1", "0, 0, 0, 0, 0", ":9: camera_matrix.data: fx is 1e+300"},
+           {"1081, 0, -5000, 0, 1081, 539.5, 0, 0, 1", "0, 0, 0, 0, 0", ":9: camera_matrix.data: cx is -5000"},
+           {k, "1e300, 0, 0, 0, 0", ":14: distortion_coefficients.data: (k1 k2 p1 p2 k3 = 1e+300 0 0 0 0) has no inverse"},
+           {k, "50, 0, 0, 0, 0", "scales the distance from the centre by 4.09"},
+           {k, "-1, 0, 0, 0, 0", "has no inverse (the lens' map folds over before it)"},
+       }) {
+    write(matrix, distortion);
+    const ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --camera-file " + file.string() +
+                                                 " --out " + calib.string());
+    EXPECT_EQ(r.exit_code, 2) << expected;
+    EXPECT_EQ(r.err.find("pt_calibrate: " + file.string() + ":"), 0u) << r.err;
+    EXPECT_NE(r.err.find(expected), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(calib));
+  }
+  write(k, "-0.1, 0.02, 0, 0, 0");
+  ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --camera-file " + file.string() +
+                                         " --intrinsics estimate --out " + calib.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--intrinsics estimate estimates the camera from the sweep alone, so --camera-file would be ignored"),
+            std::string::npos)
+      << r.err;
+  // corners.csv and a rig.yaml without intrinsics: the camera is nominal, not exported.
+  std::string rig = slurp(dataset / "rig.yaml");
+  const std::size_t fx = rig.find("  fx:");
+  const std::size_t distortion_end = rig.find('\n', rig.find("  distortion:"));
+  rig.erase(fx, distortion_end + 1 - fx);
+  std::ofstream(dataset / "rig.yaml") << rig;
+  r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --out " + calib.string() + " --export-camera " +
+                                 (dir_.path() / "exported.yaml").string());
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--export-camera: the calibration's camera is nominal"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(calib));
+  EXPECT_FALSE(fs::exists(dir_.path() / "exported.yaml"));
 }
 
 // frames.csv's rows in another order than capture (reversed): the frames are taken in the

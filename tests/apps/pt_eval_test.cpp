@@ -67,6 +67,10 @@ TEST_F(PtEval, BadInputExitsTwoNamingIt) {
       {"--pixel 3", "--pixel"},
       {"--targets everywhere", "unknown target set 'everywhere': use board, wide or full"},
       {"--stations -2", "--stations must be at least 1"},
+      {"--methods pantilt,pantilt --seeds 1", "--methods names pantilt twice"},
+      {"--pixel -100,-100 --seeds 1", "--pixel -100,-100 lies outside preset paper's 1920 x 1080 image"},
+      {"--stations 7 --seeds 1", "station 5 (the board turned"},
+      {"--first-seed -1", "must be 0 or more, not -1"},
   };
   for (const auto& [arguments, message] : cases) {
     const ToolRun r = run(arguments);

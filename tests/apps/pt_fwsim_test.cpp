@@ -118,5 +118,55 @@ TEST(PtFwsim, FindsItsFirmwareAndRefusesWhatIsNotOne) {
   EXPECT_EQ(testing::slurp(keep), "mine\n");
 }
 
+// Issue 29: a host program, a library or a truncated firmware is refused before simavr reads
+// it; --widths-file never replaces a file (or removes a directory) pt_fwsim did not write;
+// --seconds must be a finite time and counts while no client connects; a second pt_fwsim on a
+// link whose pty is open is refused and the first keeps its link.
+TEST(PtFwsim, RefusesWhatItCannotRunAndNeverTakesWhatIsNotItsOwn) {
+  testing::TempDir dir;
+  const std::string elf = testing::slurp(PT_FIRMWARE_ELF);
+  std::ofstream(dir.path() / "truncated.elf", std::ios::binary) << elf.substr(0, elf.size() / 2);
+  const struct {
+    std::string arguments;
+    std::string message;
+  } bad[] = {{PT_FWSIM_PATH, "a 64-bit or big-endian ELF, a program for another machine"},
+             {(dir.path() / "truncated.elf").string(), "truncated: the ELF's headers point past its end"},
+             {std::string(PT_FIRMWARE_ELF) + " --seconds nan", "--seconds must be a finite number of seconds"},
+             {std::string(PT_FIRMWARE_ELF) + " --seconds -1", "--seconds must be a finite number of seconds"},
+             {std::string(PT_FIRMWARE_ELF) + " --widths-file " + dir.path().string(), "is not a widths file pt_fwsim left"},
+             {std::string(PT_FIRMWARE_ELF) + " --widths-file " + (dir.path() / "mine.txt").string(),
+              "is not a widths file pt_fwsim left: not replaced"}};
+  std::ofstream(dir.path() / "mine.txt") << "my notes\n";
+  for (const auto& b : bad) {
+    const std::string seconds = b.arguments.find("--seconds") == std::string::npos ? " --seconds 0.05" : "";
+    const testing::ToolRun run = testing::run_tool(PT_FWSIM_PATH, b.arguments + " --fast" + seconds, dir.path());
+    EXPECT_EQ(run.exit_code, 2) << b.arguments;
+    EXPECT_NE(run.err.find(b.message), std::string::npos) << b.arguments << ": " << run.err;
+  }
+  EXPECT_EQ(testing::slurp(dir.path() / "mine.txt"), "my notes\n");
+  EXPECT_TRUE(fs::is_directory(dir.path()));
+  // No client ever connects: --seconds still ends the run.
+  const testing::ToolRun waited = testing::run_tool(PT_FWSIM_PATH, std::string(PT_FIRMWARE_ELF) + " --seconds 0.2", dir.path());
+  EXPECT_EQ(waited.exit_code, 0) << waited.err;
+
+  const fs::path link = dir.path() / "board";
+  const std::string link_arg = "--link=" + link.string();
+  const char* argv[] = {PT_FWSIM_PATH, PT_FIRMWARE_ELF, link_arg.c_str(), "--quiet", "--seconds=30", nullptr};
+  pid_t first = 0;
+  ASSERT_EQ(posix_spawn(&first, PT_FWSIM_PATH, nullptr, nullptr, const_cast<char**>(argv), environ), 0);
+  for (int i = 0; i < 200 && !fs::exists(link); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(fs::exists(link));
+  const fs::path pty = fs::read_symlink(link);
+  const testing::ToolRun second =
+      testing::run_tool(PT_FWSIM_PATH, std::string(PT_FIRMWARE_ELF) + " --link " + link.string() + " --seconds 0.1", dir.path());
+  EXPECT_EQ(second.exit_code, 2);
+  EXPECT_NE(second.err.find("which is still open (another pt_fwsim on this link?)"), std::string::npos) << second.err;
+  EXPECT_EQ(fs::read_symlink(link), pty);
+  ::kill(first, SIGTERM);
+  int status = 0;
+  ::waitpid(first, &status, 0);
+  EXPECT_FALSE(fs::exists(fs::symlink_status(link)));  // the first removed its own link on exit
+}
+
 }  // namespace
 }  // namespace pantilt

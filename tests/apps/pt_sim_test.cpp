@@ -81,6 +81,12 @@ TEST_F(PtSim, BadInputExitsTwoAndWritesNothing) {
       {"--preset desk --placements 1:80 --out " + (dir_.path() / "q").string(), "a turn must be within -70..70 deg"},
       {"--preset desk --placements 0.2:0 --out " + (dir_.path() / "q").string(),
        "board placement 1 (0.2 of the distance, turned 0 deg): the board is not wholly in view at rest"},
+      // Issue 29: echoed as given; stations beyond the servos' travel refused, not clamped.
+      {"--preset desk --placements 1:0:0 --out " + (dir_.path() / "q").string(), "'1:0:0' must be DISTANCE_FACTOR:TURN_DEG"},
+      {"--preset paper --no-images --stations 6 --out " + (dir_.path() / "q").string(),
+       "cut by the servo's limits 500..2500 us to less than half of station 0's range: --stations 5 at most"},
+      {"--preset paper --no-images --tilt-stations 7 --out " + (dir_.path() / "q").string(), "--tilt-stations 6 at most"},
+      {"--preset paper --seed -1 --out " + (dir_.path() / "q").string(), "--seed: must be 0 or more, not -1"},
   };
   for (const auto& [arguments, expected] : cases) {
     const ToolRun r = run(arguments);
@@ -89,6 +95,18 @@ TEST_F(PtSim, BadInputExitsTwoAndWritesNothing) {
   }
   for (const char* name : {"g", "p", "d", "x", "q"}) EXPECT_FALSE(fs::exists(dir_.path() / name)) << name;
   EXPECT_EQ(slurp(dir_.path() / "full" / "keep"), "x");
+}
+
+// Issue 29: a pt_sim killed mid-write leaves DIR.partial-PID; the next write of DIR removes
+// it (its process is gone), and leaves a running writer's alone.
+TEST_F(PtSim, APartialDirectoryOfAKilledRunIsRemovedByTheNext) {
+  const fs::path out = dir_.path() / "data";
+  fs::create_directories(dir_.path() / "data.partial-999999999" / "color");
+  fs::create_directories(dir_.path() / "data.partial-1");  // init: running
+  const ToolRun r = run("--preset paper --no-images --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(dir_.path() / "data.partial-999999999"));
+  EXPECT_TRUE(fs::exists(dir_.path() / "data.partial-1"));
 }
 
 TEST_F(PtSim, HelpListsEveryOption) {

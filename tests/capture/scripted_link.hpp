@@ -13,7 +13,10 @@ namespace pantilt::capture {
 class ScriptedLink : public device::ServoLink {
  public:
   void move(double pan_us, double tilt_us) override {
-    if (pan_us < 600 || pan_us > 2400 || tilt_us < 600 || tilt_us > 2400) throw device::DeviceError("refused");
+    const device::ServoLimits& l = board_limits;
+    if (pan_us < l.pan_min_us || pan_us > l.pan_max_us || tilt_us < l.tilt_min_us || tilt_us > l.tilt_max_us) {
+      throw device::DeviceError("refused");
+    }
     moves.emplace_back(quantise_pulse_us(pan_us), quantise_pulse_us(tilt_us));
   }
   device::ServoStatus status() override {
@@ -23,10 +26,11 @@ class ScriptedLink : public device::ServoLink {
     s.settled = s.attached = true;
     return s;
   }
-  device::ServoLimits limits() override { return {600, 2400, 600, 2400}; }
+  device::ServoLimits limits() override { return board_limits; }
   device::ServoStatus wait_until_settled(double) override { return status(); }
   std::string firmware() const override { return "scripted"; }
   std::vector<std::pair<double, double>> moves;
+  device::ServoLimits board_limits{600, 2400, 600, 2400};
 };
 
 }  // namespace pantilt::capture

@@ -97,5 +97,38 @@ TEST(Session, BadRangesAndAUsedDirectoryAreErrors) {
   EXPECT_THROW(run_session(link, camera, rig, dir.path() / "used", SessionOptions{}), FileError);
 }
 
+// Issue 29: what the board's limits and the frame counts forbid is told before the first move
+// (no frame, no directory): a rest pulse outside the limits, limits too narrow for the sweep
+// the calibration needs, too few frames for a sweep or for an axis's covariance.
+TEST(Session, WhatTheBoardAndTheFrameCountsForbidIsToldBeforeTheFirstMove) {
+  const io::DatasetRig rig = render::dataset_rig(sim::desk_scenario(1));
+  BlankCamera camera;
+  testing::TempDir dir;
+  const auto refusal = [&](const device::ServoLimits& limits, const SessionOptions& options) {
+    ScriptedLink link;
+    link.board_limits = limits;
+    std::string message = "no error";
+    try {
+      run_session(link, camera, rig, dir.path() / "never", options);
+    } catch (const InputError& e) {
+      message = e.what();
+    }
+    EXPECT_TRUE(link.moves.empty()) << message;
+    EXPECT_FALSE(fs::exists(dir.path() / "never")) << message;
+    return message;
+  };
+  SessionOptions options;
+  EXPECT_NE(refusal({1600, 2400, 600, 2400}, options).find("the pan rest pulse 1500.0 us lies outside the board's limits 1600.0..2400.0"),
+            std::string::npos);
+  EXPECT_NE(refusal({600, 2400, 1490, 1510}, options).find("the tilt sweep can cover at most 20.0 us, 1.8 deg"),
+            std::string::npos);
+  options.tilt_frames = 3;
+  EXPECT_NE(refusal({600, 2400, 600, 2400}, options).find("--pan-frames and --tilt-frames must be 5..1000"), std::string::npos);
+  options.tilt_frames = 5;
+  options.mixed.frames = 0;
+  EXPECT_NE(refusal({600, 2400, 600, 2400}, options).find("the session would move tilt in 5 frames; its axis's covariance needs at least 6"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace pantilt::capture

@@ -120,6 +120,32 @@ TEST_F(DatasetMalformed, BoardTooSmall) {
   EXPECT_ERROR("rig.yaml:\\d+: board.rows: 1 inner corners: too small to be a board");
 }
 
+// Issue 29: YAML anchors and aliases are refused where they appear (an alias bomb of nine
+// levels would otherwise take hours); the board's limits, when rig.yaml gives them, are the
+// nominal maps' (and so the calibration's), and must hold the rest pulse.
+TEST_F(DatasetMalformed, AliasesAreRefusedAndTheBoardsLimitsAreReadAndChecked) {
+  std::string bomb = "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int level = 1; level < 10; ++level) {
+    bomb += "a" + std::to_string(level) + ": &a" + std::to_string(level) + " [";
+    for (int i = 0; i < 10; ++i) bomb += (i > 0 ? ", *a" : "*a") + std::to_string(level - 1);
+    bomb += "]\n";
+  }
+  std::ostringstream read;
+  read << std::ifstream(dir() / "rig.yaml").rdbuf();
+  const std::string rig = read.str();
+  std::ofstream(dir() / "rig.yaml") << rig << bomb;
+  EXPECT_ERROR("rig.yaml:\\d+: an anchor \\(&name\\): pantilt's files hold plain values");
+  std::ofstream(dir() / "rig.yaml") << rig << "  pan_min_us: 600\n  pan_max_us: 2400\n";
+  const Dataset limited = read_dataset(dir());
+  EXPECT_EQ(limited.rig.pan_servo.min_us(), 600);
+  EXPECT_EQ(limited.rig.pan_servo.max_us(), 2400);
+  EXPECT_EQ(limited.rig.tilt_servo.min_us(), 500);  // the default where none is given
+  EXPECT_NE(format_rig(limited.rig).find("pan_min_us: 600"), std::string::npos);
+  EXPECT_EQ(format_rig(limited.rig).find("tilt_min_us"), std::string::npos);
+  std::ofstream(dir() / "rig.yaml") << rig << "  tilt_min_us: 1600\n";
+  EXPECT_ERROR("rig.yaml:\\d+: servo.tilt_min_us: the limits 1600..2500 us must hold the rest pulse 1500 us");
+}
+
 // rig.yaml as the calibration file: a key twice names both lines; a size no camera has is
 // refused before any image is decoded.
 TEST_F(DatasetMalformed, ARigKeyTwiceOrASizeNoCameraHas) {
@@ -176,7 +202,7 @@ TEST_F(DatasetMalformed, TheRestFrameAwayFromStationZeroOrABadStation) {
   fs::remove_all(dir());
   fs::copy(source_->path() / "dataset", dir(), fs::copy_options::recursive);
   add_station_column(dir() / "frames.csv", [](int row) { return row == 2 ? -1 : 0; });
-  EXPECT_ERROR("frames.csv:4: station: '-1' is not a whole number of at least 0");
+  EXPECT_ERROR("frames.csv:4: station: '-1' is not a whole number from 0 to 1000000000");
 }
 
 TEST_F(DatasetMalformed, WrongFramesHeader) {

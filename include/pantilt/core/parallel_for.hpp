@@ -1,6 +1,6 @@
 /// @file parallel_for.hpp
 /// Runs work(0) .. work(count - 1) on a few threads (std::thread only): the first exception
-/// stops the rest and is rethrown in the caller; progress(done, count), when given, is called
+/// (of a work item or of progress) stops the rest and is rethrown in the caller; progress(done, count), when given, is called
 /// after each item under a lock, so it may print.
 #pragma once
 
@@ -26,15 +26,15 @@ inline void parallel_for(std::size_t count, unsigned threads, const std::functio
     for (std::size_t k = next++; k < count; k = next++) {
       try {
         work(k);
+        const int finished = ++done;
+        if (progress) {
+          const std::lock_guard<std::mutex> lock(mutex);
+          progress(finished, int(count));  // may throw to stop the rest (a cancelled run)
+        }
       } catch (...) {
         const std::lock_guard<std::mutex> lock(mutex);
         if (!failure) failure = std::current_exception();
         next = count;
-      }
-      const int finished = ++done;
-      if (progress) {
-        const std::lock_guard<std::mutex> lock(mutex);
-        progress(finished, int(count));
       }
     }
   };

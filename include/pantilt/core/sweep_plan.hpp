@@ -56,17 +56,20 @@ struct MixedPoses {
 inline std::vector<std::pair<double, double>> sweep_plan(double pan_rest_us, double tilt_rest_us, const SweepRange& pan,
                                                          const SweepRange& tilt, const MixedPoses& mixed = {}) {
   std::vector<std::pair<double, double>> pulses{{pan_rest_us, tilt_rest_us}};
-  const auto off_rest = [](double pulse_us, double rest_us) {
-    return pulse_us == rest_us ? pulse_us + kPulseStep_us : pulse_us;
+  // Off rest by one step into the range (a rest at the range's top, as a station's can be at
+  // the servo's limit, is left downward).
+  const auto off_rest = [](double pulse_us, double rest_us, const SweepRange& range) {
+    if (pulse_us != rest_us) return pulse_us;
+    return pulse_us + kPulseStep_us > range.high_us ? pulse_us - kPulseStep_us : pulse_us + kPulseStep_us;
   };
   const auto at = [](const SweepRange& r, int i) {
     return r.frames == 1 ? r.low_us : r.low_us + (r.high_us - r.low_us) * i / (r.frames - 1);
   };
   for (int i = 0; i < pan.frames; ++i) {
-    pulses.emplace_back(off_rest(quantise_pulse_us(at(pan, i)), pan_rest_us), tilt_rest_us);
+    pulses.emplace_back(off_rest(quantise_pulse_us(at(pan, i)), pan_rest_us, pan), tilt_rest_us);
   }
   for (int i = 0; i < tilt.frames; ++i) {
-    pulses.emplace_back(pan_rest_us, off_rest(quantise_pulse_us(at(tilt, i)), tilt_rest_us));
+    pulses.emplace_back(pan_rest_us, off_rest(quantise_pulse_us(at(tilt, i)), tilt_rest_us, tilt));
   }
   const auto toward = [&](double rest_us, double end_us) {
     return rest_us + mixed.fraction * (end_us - rest_us);
@@ -75,12 +78,12 @@ inline std::vector<std::pair<double, double>> sweep_plan(double pan_rest_us, dou
   for (int row = 0, done = 0; row < rows && mixed.frames > 0; ++row) {
     const double tilt_us =
         off_rest(quantise_pulse_us(rows == 1 || row == 1 ? toward(tilt_rest_us, tilt.high_us) : toward(tilt_rest_us, tilt.low_us)),
-                 tilt_rest_us);
+                 tilt_rest_us, tilt);
     const int in_row = (mixed.frames - done) / (rows - row);
     const SweepRange across{rows == 1 ? toward(pan_rest_us, pan.high_us) : toward(pan_rest_us, pan.low_us),
                             toward(pan_rest_us, pan.high_us), in_row};
     for (int i = 0; i < in_row; ++i) {
-      pulses.emplace_back(off_rest(quantise_pulse_us(at(across, i)), pan_rest_us), tilt_us);
+      pulses.emplace_back(off_rest(quantise_pulse_us(at(across, i)), pan_rest_us, across), tilt_us);
     }
     done += in_row;
   }

@@ -35,10 +35,15 @@ def test_an_image_dataset_with_the_camera_estimated_calibrates_as_pt_calibrate_d
     assert tests[1].given[0] == 1500.0
     assert sorted(calls) == [(k, len(calibrated.dataset.frames)) for k in range(1, len(calibrated.dataset.frames) + 1)]
 
+    # Stopped within a frame (issue 29): the search ends at the exception, not after every frame.
+    stopped = []
+
     def stop(done, total):
+        stopped.append(done)
         raise KeyboardInterrupt("stopped by the user")
     with pytest.raises(KeyboardInterrupt, match="stopped by the user"):
         pantilt.calibrate_dataset(dataset, camera_file=camera_file, progress=stop)
+    assert len(stopped) == 1
 
 
 def test_detect_dataset_finds_the_corners_pt_calibrate_detect_only_saves(tmp_path):

@@ -80,6 +80,25 @@ def test_bad_input_raises_input_error_with_the_library_message(paper_calibration
         pantilt.RotationAxis([0, 0, 0], [0, 0, 0])
 
 
+def test_arguments_that_cannot_be_aimed_at_raise_input_error_naming_them(paper_calibration):
+    """Issue 29: a non-finite target, a pixel outside the image, a vector of the wrong length or
+    a pose that is neither JointAngles nor a pair raise InputError saying what was expected,
+    not "unreachable" or pybind11's list of signatures."""
+    model = pantilt.read_calibration(paper_calibration).model
+    cases = [
+        (dict(target_m=[math.nan, 0, 2]), "the target \\(nan, 0, 2\\) is not a finite point"),
+        (dict(target_m=[1, 2]), "target_m must be 3 numbers \\(x, y, z in metres, world frame\\), not \\[1, 2\\]"),
+        (dict(target_m="0,0,2"), "target_m must be 3 numbers"),
+        (dict(target_m=[0, 0, 2], from_=1500), "from_ must be a JointAngles or \\(pan_rad, tilt_rad\\), not 1500"),
+        (dict(target_m=[0, 0, 2], pixel=[-100, 5]), "the pixel \\(-100, 5\\) lies outside the 1920 x 1080 image"),
+        (dict(target_m=[0, 0, 2], pixel=[1, 2, 3]), "pixel must be 2 numbers"),
+    ]
+    for arguments, message in cases:
+        with pytest.raises(pantilt.InputError, match=message):
+            pantilt.aim(model, **arguments)
+    assert pantilt.aim(model, np.array([0.1, 0.0, 2.0]), pixel=(960.0, 540.0)).status == "ok"
+
+
 def test_the_module_documents_itself():
     assert "solver" in pantilt.aim.__doc__ and "from_" in pantilt.aim.__doc__
     for name in ("RotationAxis", "ServoMap", "PinholeCamera", "PanTiltModel", "read_calibration",
