@@ -24,30 +24,38 @@ namespace pantilt::python {
 
 namespace {
 
-/// Thrown through the frame search to stop it once Python wants to stop (Progress::failure).
-struct Cancelled : std::exception {};
-
-/// Called from the frame search's threads after each frame, with or without a Python progress
-/// callback: each call takes the GIL, calls the callback when there is one and checks for
-/// signals (Ctrl-C), so a KeyboardInterrupt stops the search within a frame. The first
-/// exception is kept and the search stopped (Cancelled); it is raised once the GIL is back.
+/// Called from the frame search's threads after each frame (with or without a Python progress
+/// callback) and by the fit at each solver iteration (stop_asked): each call takes the GIL,
+/// calls the callback when there is one and checks for signals (Ctrl-C), so a KeyboardInterrupt
+/// stops the search within a frame and the fit within an iteration. The first exception is
+/// kept and the work stopped (pantilt::Cancelled); it is raised once the GIL is back.
 struct Progress {
   py::object callback;
   std::mutex mutex;
   std::exception_ptr failure;
 
   void operator()(int done, int total) {
+    if (ask([&] { callback(done, total); })) throw Cancelled("stopped from Python");
+  }
+  bool stop_asked() {
+    return ask([] {});
+  }
+
+ private:
+  /// Whether to stop: `call` (with the GIL) raised, or a signal is pending, now or before.
+  template <typename Call>
+  bool ask(const Call& call) {
     const std::lock_guard<std::mutex> lock(mutex);
     if (!failure) {
       py::gil_scoped_acquire gil;
       try {
-        if (callback) callback(done, total);
+        if (callback) call();
         if (PyErr_CheckSignals() != 0) throw py::error_already_set();
       } catch (...) {
         failure = std::current_exception();
       }
     }
-    if (failure) throw Cancelled();
+    return bool(failure);
   }
 };
 
@@ -76,6 +84,7 @@ Done with_dataset(const std::filesystem::path& directory, const std::string& met
   auto reporter = std::make_shared<Progress>();
   if (!progress.is_none()) reporter->callback = progress;
   options.progress = [reporter](int done, int total) { (*reporter)(done, total); };
+  options.fit.cancelled = [reporter] { return reporter->stop_asked(); };
   std::vector<std::string> warnings;
   options.warning = [&warnings](const std::string& warning) { warnings.push_back(warning); };
   std::optional<Done> done;
@@ -83,6 +92,7 @@ Done with_dataset(const std::filesystem::path& directory, const std::string& met
     py::gil_scoped_release release;
     done = work(directory, options);
   } catch (const Cancelled&) {
+    if (!reporter->failure) throw;
   }
   if (reporter->failure) std::rethrow_exception(reporter->failure);
   if constexpr (std::is_same_v<Done, pipeline::DatasetCalibration>) {

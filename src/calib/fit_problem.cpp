@@ -24,6 +24,7 @@ SolveSettings SolveSettings::corner_fit(const Options& options) {
   settings.linear_solver = ceres::SPARSE_NORMAL_CHOLESKY;
   settings.tolerance = 1e-10;
   settings.max_iterations = options.max_iterations;
+  settings.cancelled = options.cancelled;
   return settings;
 }
 
@@ -33,6 +34,7 @@ SolveSettings SolveSettings::per_sweep(const Options& options) {
   settings.tolerance = 1e-14;
   settings.max_iterations = options.max_iterations;
   settings.must_converge = false;
+  settings.cancelled = options.cancelled;
   return settings;
 }
 
@@ -47,8 +49,20 @@ SolveOutcome solve(ceres::Problem& problem, const SolveSettings& settings, const
   solver.gradient_tolerance = settings.tolerance;
   solver.parameter_tolerance = settings.tolerance;
   solver.num_threads = 1;
+  // Options::cancelled, asked once an iteration.
+  struct Cancellation : ceres::IterationCallback {
+    explicit Cancellation(const std::function<bool()>& asked) : cancelled(asked) {}
+    ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+      stopped = stopped || cancelled();
+      return stopped ? ceres::SOLVER_ABORT : ceres::SOLVER_CONTINUE;
+    }
+    const std::function<bool()>& cancelled;
+    bool stopped = false;
+  } cancellation(settings.cancelled);
+  if (settings.cancelled) solver.callbacks.push_back(&cancellation);
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &problem, &summary);
+  if (cancellation.stopped) throw Cancelled("the " + what + " was cancelled");
   const bool stopped = summary.termination_type == ceres::NO_CONVERGENCE && !settings.must_converge;
   if (summary.termination_type != ceres::CONVERGENCE && !stopped) {
     throw Error("the " + what + " did not converge after " + std::to_string(summary.iterations.size()) +

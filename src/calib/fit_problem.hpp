@@ -7,6 +7,7 @@
 #include <ceres/ceres.h>
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,8 @@ struct SolveSettings {
   /// False: stopping at max_iterations is accepted (a start that another fit goes on from, or a
   /// fit whose last steps change nothing the user sees); only a failure throws.
   bool must_converge = true;
+  /// Options::cancelled: asked at every iteration; true aborts the solve (pantilt::Cancelled).
+  std::function<bool()> cancelled;
 
   /// The corner fits' (rigid, refined, bundle): sparse normal Cholesky (Eigen's), one thread.
   /// J^T J is small (the corners and lines are dense, the angles each touch only them), and on

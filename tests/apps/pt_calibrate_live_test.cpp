@@ -214,7 +214,7 @@ TEST(PtCalibrateLiveInput, BadInputExitsTwoAndABoardProblemFour) {
   const ToolRun counts = calibrate("--device " + (dir.path() / "nothing").string() +
                                    " --camera sim:paper --tilt-frames 100000000 --save-dataset " + (dir.path() / "d").string());
   EXPECT_EQ(counts.exit_code, 2);
-  EXPECT_NE(counts.err.find("--pan-frames and --tilt-frames must be 3..1000"), std::string::npos) << counts.err;
+  EXPECT_NE(counts.err.find("--pan-frames and --tilt-frames must be 5..1000"), std::string::npos) << counts.err;
 }
 
 // The board unplugged mid-sweep (pt_fwsim killed): a device error (exit 4) however the sweep

@@ -68,6 +68,21 @@ TEST(Calibrate, BundleOnNoisyPixelsIsWithinItsSigmas) {
   }
 }
 
+// Options::cancelled is asked at every solver iteration; once it says so the calibration stops
+// with Cancelled, within the iteration (Python's Ctrl-C during the fit, issue 29).
+TEST(Calibrate, ACancelCheckStopsTheFitWithinAnIteration) {
+  const sim::Scenario s = sim::paper_scenario(12);
+  const Input input = input_from(s, sim::observe_sweep(s));
+  for (const Method method : {Method::rigid, Method::bundle}) {
+    Options options;
+    options.method = method;
+    int asked = 0;
+    options.cancelled = [&asked] { return ++asked >= 3; };
+    EXPECT_THROW(calibrate(input, options), Cancelled);
+    EXPECT_LT(asked, 10);  // a parallel refit may ask once more before it stops
+  }
+}
+
 TEST(Calibrate, BundleRefusesCornersWithoutPixels) {
   const sim::Scenario s = sim::paper_scenario(3);
   Input input = input_from(s, sim::observe_sweep(s));

@@ -33,6 +33,7 @@
 /// which this one includes.
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include "pantilt/calib/diagnostics.hpp"
@@ -72,6 +73,9 @@ struct Options {
   /// A corner whose whitened residual exceeds this is counted as an outlier.
   double outlier_threshold_sigma = 5.0;
   int max_iterations = 100;
+  /// Asked at every solver iteration when set: true stops the calibration with
+  /// pantilt::Cancelled (Python's Ctrl-C; a caller's stop button).
+  std::function<bool()> cancelled;
   /// Scale the covariance by the reduced chi-square of the whitened residuals (robust to a
   /// noise model that is right up to a factor). Off: the sigmas follow from the noise model
   /// alone; on noise-free input at the truth that is the Cramer-Rao bound.

@@ -27,4 +27,11 @@ class FileError : public Error {
   using Error::Error;
 };
 
+/// The work was stopped from outside before it ended (a caller's cancel check said so, as
+/// Python's Ctrl-C does): nothing was computed to use.
+class Cancelled : public Error {
+ public:
+  using Error::Error;
+};
+
 }  // namespace pantilt
