@@ -2,6 +2,8 @@
 // exceptions carrying the library's message) and its parts (bindings.hpp).
 #include <pybind11/pybind11.h>
 
+#include <string>
+
 #include "bindings.hpp"
 #include "pantilt/core/error.hpp"
 #include "pantilt/device/servo_link.hpp"
@@ -11,6 +13,16 @@
 namespace py = pybind11;
 
 PYBIND11_MODULE(pantilt, m) {
+  // Vectors cross as numpy arrays: without numpy the first call that passes one would fail, far
+  // from the cause. Checked here, naming the interpreter that lacks it.
+  try {
+    py::module_::import("numpy");
+  } catch (py::error_already_set& e) {
+    const std::string python = py::str(py::module_::import("sys").attr("executable"));
+    throw py::import_error("pantilt needs numpy, which " + python +
+                           " cannot import (Debian: apt install python3-numpy and use /usr/bin/python3; elsewhere: "
+                           "python3 -m pip install numpy): " + std::string(e.what()));
+  }
   m.doc() =
       "pantilt: calibrate and aim home-built pan-tilt camera rigs.\n\n"
       "Units are SI (metres, radians), pulses in microseconds; frames are OpenCV's (x right, y down,\n"

@@ -212,6 +212,7 @@ pantilt_add_test(eval_working_range_test
 pantilt_add_test(sim_test
   SOURCES sim/scenario_test.cpp io/dataset_test.cpp
   LIBRARIES pantilt::render)
+target_compile_definitions(sim_test PRIVATE PANTILT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 pantilt_add_test(render_test
   SOURCES sim/render_test.cpp

@@ -3,7 +3,13 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <iostream>
 #include <optional>
+#include <string>
+#include <vector>
+
+#include "pantilt/core/detail/nearest_name.hpp"
 
 #include "common/parse.hpp"
 
@@ -23,6 +29,23 @@ inline std::optional<int> parse_or_exit_code(CLI::App& app, int argc, char** arg
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
     return app.exit(e);
+  } catch (const CLI::ExtrasError& e) {
+    // An option CLI11 does not know: the nearest it does, as "did you mean".
+    app.exit(e);
+    std::vector<std::string> names;
+    for (const CLI::Option* option : app.get_options({})) {
+      for (const std::string& name : option->get_lnames()) names.push_back("--" + name);
+    }
+    for (int i = 1; i < argc; ++i) {
+      const std::string given(argv[i]);
+      if (given.rfind("--", 0) != 0) continue;
+      const std::string name = given.substr(0, given.find('='));
+      if (std::find(names.begin(), names.end(), name) != names.end()) continue;
+      const std::string nearest = pantilt::detail::nearest_name(name, names);
+      std::cerr << app.get_name() << ": unknown option " << name
+                << (nearest.empty() ? std::string(" (--help lists them)") : ": did you mean " + nearest + "?") << "\n";
+    }
+    return kExitBadInput;
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return kExitBadInput;

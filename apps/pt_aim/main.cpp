@@ -37,7 +37,8 @@ int main(int argc, char** argv) {
   app.add_option("--solver", command.solver,
                  "newton (default: Newton's method on the full model, to 1e-9 m), jacobian-transpose (the paper's "
                  "Algorithm 1, stops at 1 mm) or ideal (axes through the optical centre, closed form)")
-      ->transform(CLI::CheckedTransformer(solvers, CLI::ignore_case));
+      ->transform(CLI::CheckedTransformer(solvers, CLI::ignore_case).description(""))
+      ->option_text("newton|jacobian-transpose|ideal");
   app.add_flag("--json", command.json,
                "Print one JSON object: status, pan_rad, tilt_rad, pan_us, tilt_us, range_m, residual_m, "
                "iterations, solver, message");

@@ -31,7 +31,7 @@ pipeline::DatasetOptions dataset_options(const CalibrateCommand& command, std::o
   pipeline::DatasetOptions options = pipeline::dataset_options(command.choices);
   if (::isatty(STDERR_FILENO) != 0) {
     options.progress = [&err](int done, int total) {
-      err << "\rpt_calibrate: finding the board in frame " << done << "/" << total << (done == total ? "\n" : "")
+      err << "\rpt_calibrate: finding the board: " << done << "/" << total << " frames" << (done == total ? "\n" : "")
           << std::flush;
     };
   }
@@ -159,6 +159,10 @@ int run_calibrate(const CalibrateCommand& given, std::ostream& out, std::ostream
     }
     writes.commit();
     out << text << "wrote " << command.out << "\n";
+    // Every output announced, as it is named on the command line.
+    for (const std::string* written : {&command.report, &command.save_corners, &command.urdf, &command.export_camera}) {
+      if (!written->empty()) out << "wrote " << *written << "\n";
+    }
     if (!command.report_dir.empty()) out << "wrote " << command.report_dir << "/report.png and report.txt\n";
     return kExitOk;
   } catch (const device::DeviceError& e) {

@@ -59,7 +59,9 @@ void run_live_session(const CalibrateCommand& command, std::ostream& out, std::o
   if (!rig) rig = opened.rig;
   if (!rig) {
     throw InputError("--camera " + command.camera +
-                     ": give --rig rig.yaml with the camera's intrinsics, the board and the servos (docs/dataset-format.md)");
+                     ": a real camera needs --rig rig.yaml: its image size (and its intrinsics when known; else the sweep "
+                     "estimates them), the board and the servos; templates for common hardware are in examples/rigs/ "
+                     "(docs/dataset-format.md)");
   }
   // Given intrinsics go into the session's rig.yaml (and are checked against the camera's size
   // when the dataset is calibrated).

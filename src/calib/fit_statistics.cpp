@@ -100,7 +100,8 @@ InlierChiSquare residual_statistics(const Input& input, const std::vector<JointA
       inlier_squares += w.squared_m2;
     }
     result.outlier_corners += frame.outliers;
-    if (frame.outliers * 4 > int(input.frames[k].corners.size())) ++result.outlier_frames;
+    frame.outlier_frame = frame.outliers * 4 > int(input.frames[k].corners.size());
+    if (frame.outlier_frame) ++result.outlier_frames;
   }
   result.corners_used = count;
   result.frames_used = int(input.frames.size());

@@ -226,11 +226,13 @@ SessionResult run_session(device::ServoLink& link, Camera& camera, const io::Dat
     const vision::BoardDetection found = vision::detect_board(frame.color, rig.board.cols, rig.board.rows);
     ++result.frames;
     if (found.found) ++result.frames_with_board;
+    // The frame's number is its dataset's (frame_000.png is frame 0); the count is its place
+    // in the plan.
     const std::string count = total <= 0   ? ""
-                              : station == 0 ? "/" + std::to_string(total)
+                              : station == 0 ? " (" + std::to_string(index + 1) + "/" + std::to_string(total) + ")"
                                              : " (station " + std::to_string(station) + ": " + std::to_string(of) + "/" +
                                                    std::to_string(total) + ")";
-    log("frame " + std::to_string(index + 1) + count + ": " +
+    log("frame " + std::to_string(index) + count + ": " +
         pulses_text(pan_us, tilt_us) + ", " + (found.found ? "board found" : "board not found (" + found.reason + ")"));
     return found;
   };

@@ -20,6 +20,7 @@
 #include <sstream>
 
 #include "pantilt/core/error.hpp"
+#include "pantilt/core/units.hpp"
 #include "pantilt/core/servo_map.hpp"
 #include "pantilt/core/sweeps.hpp"
 #include "pantilt/io/number_format.hpp"
@@ -115,7 +116,16 @@ DatasetRig parse_rig(const std::string& yaml_text, const std::string& source_nam
       reader.fail(servo[rest_key], "servo." + rest_key,
                   shortest_decimal(rest_us) + " us is outside the hobby servo range 500..2500 us");
     }
-    const double gain = reader.number_within(servo, "servo", joint + "_gain_rad_per_us", 1e-6, kGainMax_rad_per_us, kGainRange);
+    // The gain in SI, or in the datasheet's deg/us (converted here, recorded in rad/us).
+    const std::string rad_key = joint + "_gain_rad_per_us";
+    const std::string deg_key = joint + "_gain_deg_per_us";
+    if (servo[rad_key] && servo[deg_key]) {
+      reader.fail(servo[deg_key], "servo." + deg_key, "and servo." + rad_key + " both given: give the gain once");
+    }
+    const double gain = servo[deg_key] ? deg_to_rad(reader.number_within(servo, "servo", deg_key, rad_to_deg(1e-6),
+                                                                          rad_to_deg(kGainMax_rad_per_us),
+                                                                          "deg/us: a hobby servo turns about 0.09 deg per us"))
+                                       : reader.number_within(servo, "servo", rad_key, 1e-6, kGainMax_rad_per_us, kGainRange);
     double limit_us[2] = {kHobbyMin_us, kHobbyMax_us};
     const char* ends[2] = {"_min_us", "_max_us"};
     for (int end = 0; end < 2; ++end) {

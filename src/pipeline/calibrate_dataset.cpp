@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "pantilt/core/detail/nearest_name.hpp"
 #include "pantilt/core/error.hpp"
 #include "pantilt/io/camera_file.hpp"
 
@@ -80,7 +81,17 @@ auto parsed(Option option, const std::string& value, const char* values, Interfa
   try {
     return parse(value);
   } catch (const InputError&) {
-    throw InputError(option_name(option, interface) + " must be " + values + ", not '" + value + "'");
+    // "auto, fixed, refine or estimate" -> the names, for the nearest to a misspelt value.
+    std::vector<std::string> names;
+    std::string list = values;
+    for (std::size_t at; (at = list.find(" or ")) != std::string::npos;) list.replace(at, 4, ", ");
+    for (std::size_t begin = 0; begin < list.size();) {
+      const std::size_t end = std::min(list.find(", ", begin), list.size());
+      names.push_back(list.substr(begin, end - begin));
+      begin = end + 2;
+    }
+    throw InputError(option_name(option, interface) + " must be " + values + ", not '" + value + "'" +
+                     detail::did_you_mean(value, names));
   }
 }
 
@@ -90,7 +101,10 @@ DatasetOptions dataset_options(const DatasetChoices& choices) {
   const Interface interface = choices.interface;
   DatasetOptions options;
   options.interface = interface;
-  if (choices.method != "auto") options.method = calib::method_from_string(choices.method);
+  if (choices.method != "auto") {
+    options.method = parsed(Option::method, choices.method, "auto, bundle, rigid, refined, joint or linear", interface,
+                            calib::method_from_string);
+  }
   options.intrinsics =
       parsed(Option::intrinsics, choices.intrinsics, "auto, fixed, refine or estimate", interface, intrinsics_choice_from_string);
   if (choices.servo_maps != "curve" && choices.servo_maps != "line") {

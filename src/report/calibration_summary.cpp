@@ -22,6 +22,20 @@ std::string format_summary(const calib::Result& r, const calib::Input& input) {
     s << line;
   }
   s << "\n";
+  if (r.outlier_frames > 0) {
+    // Named, with their outliers: which frames to look at (the first ten).
+    s << "outlier frames (more than a quarter of their corners):";
+    int named = 0;
+    for (std::size_t k = 0; k < r.frames.size() && k < input.frames.size(); ++k) {
+      if (!r.frames[k].outlier_frame) continue;
+      if (named++ == 10) {
+        s << " ...";
+        break;
+      }
+      s << " " << r.frames[k].frame << " (" << r.frames[k].outliers << " of " << input.frames[k].corners.size() << ")";
+    }
+    s << "\n";
+  }
   const calib::NoiseWeighting noise = calib::noise_weighting(input, r);
   s << "noise: " << calib::to_string(noise);
   if (r.learned_noise && noise == calib::NoiseWeighting::own_covariances) {

@@ -190,6 +190,9 @@ TEST_F(PtAim, HelpExplainsAndExitsZero) {
   for (const char* word : {"--calib", "--target", "--pixel", "--from", "--solver", "--json", "Exit codes"}) {
     EXPECT_NE(r.out.find(word), std::string::npos) << word;
   }
+  // The solver's names, not CLI11's enum mapping (issue 30).
+  EXPECT_NE(r.out.find("--solver newton|jacobian-transpose|ideal"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("ENUM"), std::string::npos) << r.out;
 }
 
 }  // namespace

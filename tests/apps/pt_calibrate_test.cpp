@@ -89,8 +89,10 @@ TEST_F(PtCalibrate, RecoversTheTruthWithinItsSigmasAndAimsWithIt) {
   EXPECT_EQ(slurp(dir_.path() / "report/report.txt"), slurp(dir_.path() / "report.txt"));
   EXPECT_NE(slurp(dir_.path() / "rig.urdf").find("<joint name=\"pan\" type=\"revolute\">"), std::string::npos);
   EXPECT_NE(r.out.find("method rigid: 39 frames, 2730 corners"), std::string::npos) << r.out;
-  EXPECT_EQ(slurp(dir_.path() / "report.txt") + "wrote " + calib.string() + "\nwrote " +
-                (dir_.path() / "report").string() + "/report.png and report.txt\n",
+  // Every output announced (issue 30).
+  EXPECT_EQ(slurp(dir_.path() / "report.txt") + "wrote " + calib.string() + "\nwrote " + (dir_.path() / "report.txt").string() +
+                "\nwrote " + (dir_.path() / "rig.urdf").string() + "\nwrote " + (dir_.path() / "report").string() +
+                "/report.png and report.txt\n",
             r.out);
   const io::Calibration result = io::read_calibration(calib);
   const io::Calibration truth = io::read_calibration(dataset / "truth.yaml");
@@ -202,7 +204,15 @@ TEST_F(PtCalibrate, BadInputExitsTwoAndWritesNothing) {
   EXPECT_NE(r.err.find("not a dataset directory"), std::string::npos) << r.err;
   r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --method magic --out " + calib.string());
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("unknown calibration method 'magic'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--method must be auto, bundle, rigid, refined, joint or linear, not 'magic'"), std::string::npos)
+      << r.err;
+  // Misspelt (issue 30): the nearest value, and the nearest option, as "did you mean".
+  r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --method rigd --out " + calib.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("not 'rigd' (did you mean 'rigid'?)"), std::string::npos) << r.err;
+  r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --methd rigid --out " + calib.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("pt_calibrate: unknown option --methd: did you mean --method?"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(calib));
   // The bundle method fits pixels, which corners.csv does not hold; refining the intrinsics
   // is the bundle method's.
@@ -364,6 +374,30 @@ TEST_F(PtCalibrate, ACameraFileIsCheckedAsRigYamlIsAndNothingIsIgnoredOrGuessed)
   EXPECT_NE(r.err.find("--export-camera: the calibration's camera is nominal"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(calib));
   EXPECT_FALSE(fs::exists(dir_.path() / "exported.yaml"));
+}
+
+// Issue 30: the summary names the outlier frames, with their outlier corners.
+TEST_F(PtCalibrate, TheSummaryNamesTheOutlierFrames) {
+  const fs::path dataset = simulate("paper", 28);
+  std::istringstream lines(slurp(dataset / "corners.csv"));
+  std::string line;
+  std::string corners;
+  while (std::getline(lines, line)) {
+    // Frame 5's first four rows of corners 50 mm to the right: more than half its corners off.
+    if (line.rfind("5,", 0) == 0 && std::stoi(line.substr(2)) < 4) {
+      std::vector<std::string> fields;
+      std::istringstream in(line);
+      for (std::string field; std::getline(in, field, ',');) fields.push_back(field);
+      fields[3] = io::shortest_decimal(std::stod(fields[3]) + 0.05);
+      line = fields[0] + "," + fields[1] + "," + fields[2] + "," + fields[3] + "," + fields[4] + "," + fields[5];
+    }
+    corners += line + "\n";
+  }
+  std::ofstream(dataset / "corners.csv") << corners;
+  const ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --out " + (dir_.path() / "c.yaml").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("outlier frames \\(more than a quarter of their corners\\): 5 \\([0-9]+ of 70\\)\n")))
+      << r.out;
 }
 
 // frames.csv's rows in another order than capture (reversed): the frames are taken in the

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "pantilt/core/error.hpp"
+#include "pantilt/core/units.hpp"
 #include "pantilt/render/dataset_writer.hpp"
 #include "support/temp_dir.hpp"
 
@@ -144,6 +145,33 @@ TEST_F(DatasetMalformed, AliasesAreRefusedAndTheBoardsLimitsAreReadAndChecked) {
   EXPECT_EQ(format_rig(limited.rig).find("tilt_min_us"), std::string::npos);
   std::ofstream(dir() / "rig.yaml") << rig << "  tilt_min_us: 1600\n";
   EXPECT_ERROR("rig.yaml:\\d+: servo.tilt_min_us: the limits 1600..2500 us must hold the rest pulse 1500 us");
+}
+
+// Issue 30: the templates in examples/rigs/ read, their datasheet gains in deg/us converted
+// (written back in rad/us); the gain given twice is refused.
+TEST(RigTemplates, EveryTemplateReadsWithItsGainInSi) {
+  int read = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(PANTILT_SOURCE_DIR) / "examples" / "rigs")) {
+    const DatasetRig rig = read_rig(entry.path());
+    EXPECT_GT(rig.pan_servo.gain_rad_per_us(), deg_to_rad(0.05)) << entry.path();
+    EXPECT_LT(rig.pan_servo.gain_rad_per_us(), deg_to_rad(0.15)) << entry.path();
+    const DatasetRig again = parse_rig(format_rig(rig), "again.yaml");
+    EXPECT_EQ(again.pan_servo.gain_rad_per_us(), rig.pan_servo.gain_rad_per_us());
+    ++read;
+  }
+  EXPECT_EQ(read, 3);
+  const DatasetRig sg90 = read_rig(fs::path(PANTILT_SOURCE_DIR) / "examples/rigs/webcam-640x480-sg90.yaml");
+  EXPECT_EQ(sg90.tilt_servo.gain_rad_per_us(), deg_to_rad(0.095));
+  EXPECT_FALSE(sg90.intrinsics_given);
+  try {
+    parse_rig(format_rig(sg90) + "\n", "x.yaml");
+    std::string twice = format_rig(sg90);
+    twice.insert(twice.find("  pan_gain_rad_per_us"), "  pan_gain_deg_per_us: 0.09\n");
+    parse_rig(twice, "twice.yaml");
+    ADD_FAILURE() << "the gain given twice was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("both given: give the gain once"), std::string::npos) << e.what();
+  }
 }
 
 // rig.yaml as the calibration file: a key twice names both lines; a size no camera has is

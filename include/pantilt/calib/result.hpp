@@ -44,6 +44,8 @@ struct FrameResidual {
   int frame = 0;
   double rms_mm = 0.0;
   int outliers = 0;
+  /// An outlier frame: more than a quarter of its corners outliers (Result::outlier_frames).
+  bool outlier_frame = false;
   std::vector<double> corner_mm;  ///< each corner's residual |measured - model|, mm
   /// Each of those corners where it was measured (camera frame, m) and its residual there
   /// (measured - model, m): for the report's residuals along and across the viewing ray.

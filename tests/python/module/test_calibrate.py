@@ -37,7 +37,8 @@ def test_corner_datasets_calibrate_as_pt_calibrate_does(tmp_path, corner_dataset
 
 def test_bad_options_and_datasets_raise_with_the_library_message(tmp_path, corner_dataset):
     # Named as Python takes them (keywords), never as pt_calibrate's flags.
-    for options, message in ((dict(method="best"), "unknown calibration method 'best'"),
+    for options, message in ((dict(method="best"), "^method must be auto, bundle, rigid, refined, joint or linear, not 'best'"),
+                             (dict(method="rigd"), "not 'rigd' \\(did you mean 'rigid'\\?\\)"),
                              (dict(intrinsics="guess"), "^intrinsics must be auto, fixed, refine or estimate"),
                              (dict(servo_maps="spline"), "^servo_maps must be curve or line, not 'spline'"),
                              (dict(noise="loud"), "^noise must be rgbd, isotropic or auto, not 'loud'"),

@@ -99,6 +99,16 @@ def test_arguments_that_cannot_be_aimed_at_raise_input_error_naming_them(paper_c
     assert pantilt.aim(model, np.array([0.1, 0.0, 2.0]), pixel=(960.0, 540.0)).status == "ok"
 
 
+def test_without_numpy_the_import_says_so():
+    """Issue 30: an interpreter without numpy fails at the import, naming numpy and itself."""
+    import subprocess
+    import sys
+    result = subprocess.run([sys.executable, "-c", "import sys; sys.modules['numpy'] = None; import pantilt"],
+                            capture_output=True, text=True)
+    assert result.returncode != 0
+    assert "pantilt needs numpy, which " + sys.executable + " cannot import" in result.stderr, result.stderr
+
+
 def test_the_module_documents_itself():
     assert "solver" in pantilt.aim.__doc__ and "from_" in pantilt.aim.__doc__
     for name in ("RotationAxis", "ServoMap", "PinholeCamera", "PanTiltModel", "read_calibration",
