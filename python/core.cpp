@@ -76,6 +76,14 @@ std::string vector_text(const Eigen::Vector3d& v) {
   return "[" + io::shortest_decimal(v.x()) + ", " + io::shortest_decimal(v.y()) + ", " + io::shortest_decimal(v.z()) + "]";
 }
 
+std::string camera_text(const PinholeCamera& c) {
+  std::string distortion;
+  for (const double k : c.distortion) distortion += (distortion.empty() ? "" : ", ") + io::shortest_decimal(k);
+  return "PinholeCamera(width=" + std::to_string(c.width) + ", height=" + std::to_string(c.height) +
+         ", fx=" + io::shortest_decimal(c.fx) + ", fy=" + io::shortest_decimal(c.fy) + ", cx=" + io::shortest_decimal(c.cx) +
+         ", cy=" + io::shortest_decimal(c.cy) + ", distortion=[" + distortion + "])";
+}
+
 }  // namespace
 
 void bind_core(py::module_& m) {
@@ -157,7 +165,10 @@ void bind_core(py::module_& m) {
       .def("undistort_pixel", &PinholeCamera::undistort_pixel, "pixel"_a,
            "The normalised undistorted image point (x/z, y/z) of a pixel.")
       .def("check", [](const PinholeCamera& c) { return c.invariant_violation(); },
-           "What makes this camera invalid; empty when it is valid.");
+           "What makes this camera invalid; empty when it is valid.")
+      .def("try_ray", &PinholeCamera::try_ray, "pixel"_a,
+           "The unit ray through a pixel, or None where the distortion has no inverse there.")
+      .def("__repr__", [](const PinholeCamera& c) { return camera_text(c); });
 
   py::class_<Checkerboard>(m, "Checkerboard", "The calibration board: inner corners and square size (m).")
       .def(py::init<>())
@@ -165,7 +176,11 @@ void bind_core(py::module_& m) {
            "rows"_a, "square_m"_a)
       .def_readwrite("cols", &Checkerboard::cols)
       .def_readwrite("rows", &Checkerboard::rows)
-      .def_readwrite("square_m", &Checkerboard::square_m);
+      .def_readwrite("square_m", &Checkerboard::square_m)
+      .def("__repr__", [](const Checkerboard& b) {
+        return "Checkerboard(cols=" + std::to_string(b.cols) + ", rows=" + std::to_string(b.rows) +
+               ", square_m=" + io::shortest_decimal(b.square_m) + ")";
+      });
 
   py::class_<NominalRig>(m, "NominalRig", "What is known before calibration: camera, board, datasheet servos.")
       .def(py::init<>())
@@ -196,7 +211,19 @@ void bind_core(py::module_& m) {
       .def("world_from_camera", &PanTiltModel::world_from_camera, "point_camera_m"_a, "pan_rad"_a, "tilt_rad"_a)
       .def("camera_from_world", &PanTiltModel::camera_from_world, "point_world_m"_a, "pan_rad"_a, "tilt_rad"_a)
       .def("angles_from_pulses", &PanTiltModel::angles_from_pulses, "pan_us"_a, "tilt_us"_a,
-           "The servo angles the pulses give, through the maps.");
+           "The servo angles the pulses give, through the maps.")
+      .def("__repr__", [](const PanTiltModel& model) {
+        // The axes, the servos' rest and gain, the camera: what tells two rigs apart.
+        const auto servo = [](const ServoMap& s) {
+          return "ServoMap(rest_us=" + io::shortest_decimal(s.rest_us()) + ", gain_rad_per_us=" +
+                 io::shortest_decimal(s.gain_rad_per_us()) + ", ...)";
+        };
+        return "PanTiltModel(pan_axis=RotationAxis(direction=" + vector_text(model.pan_axis.direction()) + ", point=" +
+               vector_text(model.pan_axis.point()) + "), tilt_axis=RotationAxis(direction=" +
+               vector_text(model.tilt_axis.direction()) + ", point=" + vector_text(model.tilt_axis.point()) +
+               "), pan_servo=" + servo(model.pan_servo) + ", tilt_servo=" + servo(model.tilt_servo) +
+               ", camera=" + camera_text(model.camera) + ")";
+      });
 
   py::class_<AimResult>(m, "AimResult", "What aim() found; `status` is 'ok' or why not, `message` says more.")
       .def_property_readonly("status", [](const AimResult& r) { return std::string(to_string(r.status)); },

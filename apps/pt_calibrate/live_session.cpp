@@ -22,7 +22,9 @@ std::optional<std::pair<double, double>> range_from(const std::string& text, con
 
 }  // namespace
 
-void run_live_session(const CalibrateCommand& command, std::ostream& out, std::ostream& /*err*/) {
+void run_live_session(const CalibrateCommand& command, std::ostream& /*out*/, std::ostream& err) {
+  // The session's progress and prompts go to stderr, always: stdout holds the summary only.
+  std::ostream& out = err;
   capture::SessionOptions options;
   options.pan_range_us = range_from(command.pan_range, "--pan-range");
   options.tilt_range_us = range_from(command.tilt_range, "--tilt-range");

@@ -21,6 +21,8 @@ int main(int argc, char** argv) try {
     std::cerr << pantilt::to_string(aim.status) << ": " << aim.message << "\n";
     return 3;
   }
+  // A pulse beyond what the calibration saw: said, as pt_aim says it.
+  if (!aim.warning.empty()) std::cerr << "warning: " << aim.warning << "\n";
   // Pulses that land arriving from below (docs/aiming.md), in the board's 0.5 us steps.
   std::cout << "pan " << pantilt::quantise_pulse_us(aim.pan_us) << " us, tilt "
             << pantilt::quantise_pulse_us(aim.tilt_us) << " us\n";

@@ -18,6 +18,9 @@ def main(argv):
     if aim.status != "ok":
         print(f"{aim.status}: {aim.message}", file=sys.stderr)
         return 3
+    # A pulse beyond what the calibration saw: said, as pt_aim says it.
+    if aim.warning:
+        print(f"warning: {aim.warning}", file=sys.stderr)
     # Pulses that land arriving from below (docs/aiming.md), in the board's 0.5 us steps.
     print(f"pan {pantilt.quantise_pulse_us(aim.pan_us):g} us, tilt {pantilt.quantise_pulse_us(aim.tilt_us):g} us")
     return 0

@@ -79,10 +79,10 @@ TEST_F(PtCalibrateLive, TheSimulatedRigCalibratesItselfThroughTheSimulatedBoard)
   const fs::path& calib = calib_;
   const ToolRun r = session("--camera sim:paper");
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  EXPECT_NE(r.out.find("live session: pantilt-fw"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("(from the rest frame)"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("live session: pantilt-fw"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(from the rest frame)"), std::string::npos) << r.err;
   // 1 + 25 + 11 frames of the cross and 8 diagonal poses.
-  EXPECT_NE(r.out.find("captured 45 frames, the board seen in 45"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("captured 45 frames, the board seen in 45"), std::string::npos) << r.err;
 
   const io::Dataset saved = io::read_dataset(dataset);
   EXPECT_EQ(saved.frames.size(), 45u);
@@ -124,8 +124,8 @@ TEST_F(PtCalibrateLive, AWebcamWithoutIntrinsicsCalibratesItselfAndItsLens) {
   const fs::path& calib = calib_;
   const ToolRun r = session("--camera sim:webcam --rig " + rig.string() + " --pan-frames 17 --tilt-frames 9");
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  EXPECT_NE(r.out.find("9 frames, 8 diagonal"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("captured 35 frames, the board seen in 35"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("9 frames, 8 diagonal"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("captured 35 frames, the board seen in 35"), std::string::npos) << r.err;
   EXPECT_NE(r.out.find("intrinsics estimated from 35 frames by calibrateCamera"), std::string::npos) << r.out;
   const io::Calibration result = io::read_calibration(calib);
   const PanTiltModel truth = io::read_calibration(dataset / "truth.yaml").model;
@@ -157,10 +157,12 @@ TEST_F(PtCalibrateLive, ASecondBoardStationIsFoundAndSwept) {
   const ToolRun r =
       session("--camera sim:desk --pan-frames 7 --tilt-frames 5 --mixed-frames 0 --stations 2 --placements 1 --yes");
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  EXPECT_NE(r.out.find("place the board for station 1 to the right"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("station 1: pan"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("place the board for station 2 nearer, at about 0.5 of its first distance"), std::string::npos)
-      << r.out;
+  EXPECT_NE(r.err.find("place the board for station 1 to the right"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("station 1: pan"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("place the board for station 2 nearer, at about 0.5 of its first distance"), std::string::npos)
+      << r.err;
+  // Progress and prompts on stderr, the summary alone on stdout (issue 30).
+  EXPECT_EQ(r.out.find("pt_calibrate: frame "), std::string::npos) << r.out;
   const io::Dataset saved = io::read_dataset(dataset);
   ASSERT_EQ(saved.frames.size(), 39u);  // three stations of 1 + 7 + 5 frames
   for (std::size_t k = 0; k < saved.frames.size(); ++k) EXPECT_EQ(saved.frames[k].station, int(k / 13)) << k;

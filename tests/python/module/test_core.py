@@ -109,6 +109,16 @@ def test_without_numpy_the_import_says_so():
     assert "pantilt needs numpy, which " + sys.executable + " cannot import" in result.stderr, result.stderr
 
 
+def test_objects_print_their_values(paper_calibration):
+    """Issue 30: reprs show the values, not an address."""
+    model = pantilt.read_calibration(paper_calibration).model
+    text = repr(model)
+    assert text.startswith("PanTiltModel(pan_axis=RotationAxis(direction=[") and "camera=PinholeCamera(width=1920" in text
+    assert "0x" not in text
+    assert repr(pantilt.Checkerboard(10, 7, 0.1)) == "Checkerboard(cols=10, rows=7, square_m=0.1)"
+    assert model.camera.try_ray([960.0, 540.0]) is not None
+
+
 def test_the_module_documents_itself():
     assert "solver" in pantilt.aim.__doc__ and "from_" in pantilt.aim.__doc__
     for name in ("RotationAxis", "ServoMap", "PinholeCamera", "PanTiltModel", "read_calibration",
