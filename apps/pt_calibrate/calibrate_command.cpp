@@ -84,13 +84,48 @@ void check_paths(const CalibrateCommand& command) {
                          inputs);
 }
 
+/// --calib: the URDF and the camera of an existing calibration, written without calibrating.
+int export_from_calibration(const CalibrateCommand& command, std::ostream& out) {
+  for (const auto& [value, option] : {std::pair{&command.dataset, "--dataset"}, std::pair{&command.device, "--device"},
+                                      std::pair{&command.out, "--out"}, std::pair{&command.report, "--report"},
+                                      std::pair{&command.report_dir, "--report-dir"},
+                                      std::pair{&command.save_corners, "--save-corners"}}) {
+    if (!value->empty()) {
+      throw InputError(std::string("--calib exports from an existing calibration and calibrates nothing: ") + option +
+                       " belongs to a calibration (leave out --calib to calibrate)");
+    }
+  }
+  if (command.detect_only) throw InputError("--calib and --detect-only exclude each other");
+  if (command.urdf.empty() && command.export_camera.empty()) {
+    throw InputError("--calib needs --urdf and/or --export-camera: what to export from " + command.calibration);
+  }
+  if (!command.urdf.empty()) io::check_urdf_options(command.urdf_options);
+  io::check_output_paths({{command.urdf, "--urdf"}, {command.export_camera, "--export-camera"}},
+                         {{command.calibration, "--calib"}});
+  const io::Calibration calibration = io::read_calibration(command.calibration);
+  if (!command.export_camera.empty() && calibration.camera && calibration.camera->source == "nominal") {
+    throw InputError("--export-camera: " + command.calibration +
+                     "'s camera is nominal (fx = the image width): nothing calibrated it, so there is none to export");
+  }
+  io::AtomicWrites writes;
+  if (!command.urdf.empty()) writes.stage(command.urdf, io::format_urdf(calibration.model, command.urdf_options));
+  if (!command.export_camera.empty()) writes.stage(command.export_camera, io::format_opencv_camera(calibration.model.camera));
+  writes.commit();
+  for (const std::string* written : {&command.urdf, &command.export_camera}) {
+    if (!written->empty()) out << "wrote " << *written << "\n";
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 int run_calibrate(const CalibrateCommand& given, std::ostream& out, std::ostream& err) {
   try {
     CalibrateCommand command = given;
+    if (!command.calibration.empty()) return export_from_calibration(command, out);
     if (command.out.empty() && !command.detect_only) {
-      throw InputError("--out is needed: the calibration file to write (or --detect-only to only find the board)");
+      throw InputError("--out is needed: the calibration file to write (or --detect-only to only find the board, or "
+                       "--calib FILE to export from an existing calibration)");
     }
     if (command.detect_only) {
       for (const auto& [value, option] : {std::pair{&command.out, "--out"}, std::pair{&command.report, "--report"},

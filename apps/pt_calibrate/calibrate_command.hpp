@@ -11,6 +11,7 @@ namespace pantilt::apps {
 
 struct CalibrateCommand {
   std::string dataset;
+  std::string calibration;  ///< --calib: export --urdf / --export-camera from this file, no calibration
   std::string out;
   bool detect_only = false;  ///< find the board and write --save-corners, no calibration
   pipeline::DatasetChoices choices;  ///< --method, --intrinsics, --noise and the other fit options

@@ -44,7 +44,10 @@ int main(int argc, char** argv) {
       "pt_calibrate"};
   app.set_version_flag("--version", std::string("pt_calibrate (pantilt) ") + pantilt::kVersion);
   app.add_option("--dataset", c.dataset, "Dataset directory (see docs/dataset-format.md); not with --device");
-  app.add_option("--out", c.out, "Calibration file to write (atomically); needed unless --detect-only");
+  app.add_option("--out", c.out, "Calibration file to write (atomically); needed unless --detect-only or --calib");
+  app.add_option("--calib", c.calibration,
+                 "An existing calibration file to export from, without calibrating again: with --urdf and/or "
+                 "--export-camera (and --urdf-prefix, --urdf-effort, --urdf-velocity)");
   app.add_flag("--detect-only", c.detect_only,
                "Only find the board in the images and report what was found (and with --save-corners write the "
                "corners), without calibrating: to check a camera set-up, the board size, the lighting");

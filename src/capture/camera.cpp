@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "capture/cameras.hpp"
@@ -16,7 +17,17 @@ class VideoCaptureCamera : public Camera {
  public:
   VideoCaptureCamera(const std::string& source, const CameraOptions& options) : source_(source), options_(options) {
     const bool index = !source.empty() && std::all_of(source.begin(), source.end(), [](char c) { return std::isdigit(c); });
-    const bool opened = index ? capture_.open(std::stoi(source)) : capture_.open(source);
+    // OpenCV's backends log each failed attempt (GStreamer, V4L2, FFmpeg) before pantilt can
+    // say what failed: quiet while opening, the reason told below.
+    const cv::utils::logging::LogLevel level = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+    bool opened = false;
+    try {
+      opened = index ? capture_.open(std::stoi(source)) : capture_.open(source);
+    } catch (...) {
+      cv::utils::logging::setLogLevel(level);
+      throw;
+    }
+    cv::utils::logging::setLogLevel(level);
     if (!opened) {
       throw InputError("--camera " + source + ": OpenCV cannot open it as a video device index, file or URL" +
                        (index ? " (is the camera plugged in, and are you in the 'video' group?)" : ""));

@@ -198,6 +198,9 @@ TEST(PtCalibrateLiveInput, BadInputExitsTwoAndABoardProblemFour) {
   const ToolRun webcam = calibrate("--device /dev/null --camera 7 --save-dataset " + (dir.path() / "d").string());
   EXPECT_EQ(webcam.exit_code, 2);
   EXPECT_NE(webcam.err.find("--camera 7"), std::string::npos) << webcam.err;
+  // pantilt's message alone: OpenCV's backends are quiet while it opens (issue 30).
+  EXPECT_EQ(webcam.err.find("WARN"), std::string::npos) << webcam.err;
+  EXPECT_EQ(std::count(webcam.err.begin(), webcam.err.end(), '\n'), 1) << webcam.err;
   const ToolRun absent = calibrate("--device " + (dir.path() / "nothing").string() + " --camera sim:paper --save-dataset " +
                                    (dir.path() / "d").string());
   EXPECT_EQ(absent.exit_code, 4);

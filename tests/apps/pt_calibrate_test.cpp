@@ -400,6 +400,34 @@ TEST_F(PtCalibrate, TheSummaryNamesTheOutlierFrames) {
       << r.out;
 }
 
+// Issue 30: the URDF and the camera of an existing calibration, exported without calibrating
+// again, byte for byte what the calibration run wrote; what would calibrate is refused.
+TEST_F(PtCalibrate, ExportsTheUrdfAndTheCameraFromAnExistingCalibration) {
+  const fs::path dataset = simulate("desk", 5);
+  const fs::path calib = dir_.path() / "calib.yaml";
+  ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --out " + calib.string() + " --urdf " +
+                                         (dir_.path() / "first.urdf").string() + " --export-camera " +
+                                         (dir_.path() / "first-camera.yaml").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = run(PT_CALIBRATE_PATH, "--calib " + calib.string() + " --urdf " + (dir_.path() / "again.urdf").string() +
+                                 " --export-camera " + (dir_.path() / "again-camera.yaml").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "wrote " + (dir_.path() / "again.urdf").string() + "\nwrote " +
+                       (dir_.path() / "again-camera.yaml").string() + "\n");
+  EXPECT_EQ(slurp(dir_.path() / "again.urdf"), slurp(dir_.path() / "first.urdf"));
+  EXPECT_EQ(slurp(dir_.path() / "again-camera.yaml"), slurp(dir_.path() / "first-camera.yaml"));
+  for (const auto& [arguments, expected] : std::vector<std::pair<std::string, std::string>>{
+           {" --urdf " + (dir_.path() / "x.urdf").string() + " --out x.yaml", "--out belongs to a calibration"},
+           {"", "--calib needs --urdf and/or --export-camera"},
+           {" --urdf " + calib.string(), "--urdf would be written over --calib"},
+       }) {
+    r = run(PT_CALIBRATE_PATH, "--calib " + calib.string() + arguments);
+    EXPECT_EQ(r.exit_code, 2) << arguments;
+    EXPECT_NE(r.err.find(expected), std::string::npos) << arguments << ": " << r.err;
+  }
+  EXPECT_EQ(io::read_calibration(calib).fit->method, "rigid");
+}
+
 // frames.csv's rows in another order than capture (reversed): the frames are taken in the
 // frame column's order, so the calibration is the ordered dataset's, to the last digit; absurd
 // noise sigmas are refused before any work (issue 28).
