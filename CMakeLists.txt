@@ -258,7 +258,8 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/pantiltConfigVersion.cmak
 install(FILES ${PROJECT_BINARY_DIR}/pantiltConfig.cmake ${PROJECT_BINARY_DIR}/pantiltConfigVersion.cmake
   DESTINATION ${PANTILT_CMAKE_DIR})
 
-# pkg-config, for Makefile and Meson users: pantilt-core (Eigen only) and pantilt (everything).
+# pkg-config, for Makefile and Meson users: pantilt-core (Eigen only), pantilt-io (the core and
+# pantilt's files: reading a calibration to aim with it) and pantilt (everything).
 # The libraries are static, so pantilt.pc names every dependency; Ceres has no .pc file and is
 # linked as -lceres (Debian's libceres-dev ships the shared library too).
 set(PANTILT_PC_REQUIRES "eigen3 yaml-cpp opencv4 libserial")
@@ -273,7 +274,7 @@ endforeach()
 list(REVERSE pantilt_components)
 # The prefix is found from the .pc file's own place, so `cmake --install --prefix` anywhere works.
 string(REGEX REPLACE "[^/]+" ".." PANTILT_PC_UP "${CMAKE_INSTALL_LIBDIR}/pkgconfig")
-foreach(pc pantilt pantilt-core)
+foreach(pc pantilt pantilt-core pantilt-io)
   configure_file(cmake/${pc}.pc.in ${PROJECT_BINARY_DIR}/${pc}.pc @ONLY)
   install(FILES ${PROJECT_BINARY_DIR}/${pc}.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 endforeach()

@@ -180,6 +180,7 @@ add_test(NAME install_and_consume
     -DBUILD_DIR=${PROJECT_BINARY_DIR}
     -DCONSUMER_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
     -DCORE_CONSUMER_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer_core
+    -DEXAMPLE_SOURCE=${PROJECT_SOURCE_DIR}/examples/cpp/aim_from_file.cpp
     -DFIRMWARE=${PANTILT_BUILD_FIRMWARE}
     ${installed_python}
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_and_consume

@@ -66,6 +66,17 @@ foreach(pc pantilt-core pantilt)
   endif()
 endforeach()
 
+# The README's example (it reads a calibration file) with pantilt-io alone, issue 30.
+run_step("pkg-config pantilt-io" ${PKG_CONFIG} --cflags --libs pantilt-io)
+string(STRIP "${step_output}" flags)
+separate_arguments(flags UNIX_COMMAND "${flags}")
+run_step("build the README's example with pkg-config pantilt-io" ${CXX} -std=c++17 ${EXAMPLE_SOURCE} ${flags}
+         -o ${WORK_DIR}/pc-example)
+run_step("run the README's example" ${WORK_DIR}/pc-example ${WORK_DIR}/pc-calib.yaml 0.4 -0.3 2.0)
+if(NOT step_output MATCHES "pan [0-9.]+ us, tilt [0-9.]+ us")
+  message(FATAL_ERROR "the README's example printed: ${step_output}")
+endif()
+
 # Installed headers and libraries match: include/pantilt/<module>/ and libpantilt_<module>.a.
 file(GLOB header_dirs LIST_DIRECTORIES true RELATIVE ${prefix}/include/pantilt ${prefix}/include/pantilt/*)
 file(GLOB_RECURSE libraries ${prefix}/lib*/libpantilt_*.a)
