@@ -27,6 +27,10 @@ run_step("install" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
 run_step("configure full consumer" ${CMAKE_COMMAND} -S ${CONSUMER_SOURCE} -B ${WORK_DIR}/full -G ${GENERATOR}
   -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=${BUILD_TYPE}
   "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${LINKER_FLAGS}")
+# No stray messages from finding the dependencies (issue 30: Ceres said "Could NOT find METIS").
+if(step_output MATCHES "Could NOT find")
+  message(FATAL_ERROR "find_package(pantilt) printed a dependency's search:\n${step_output}")
+endif()
 run_step("build full consumer" ${CMAKE_COMMAND} --build ${WORK_DIR}/full)
 run_step("run full consumer" ${WORK_DIR}/full/consumer ${WORK_DIR}/calib.yaml)
 set(hidden "")
