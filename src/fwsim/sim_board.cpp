@@ -53,8 +53,13 @@ void check_avr_elf(const std::string& path) {
   }
   std::fclose(file);
   const auto fail = [&](const std::string& what) { throw std::runtime_error(path + ": " + what + " (the firmware is pantilt.elf, built for the ATmega328P)"); };
-  const auto read = [&](std::size_t offset, std::size_t size) -> std::uint64_t {
-    if (offset + size > bytes.size()) fail("truncated: the ELF's headers point past its end");
+  // Whether [offset, offset + size) lies within the file (no overflow), else refused.
+  const auto within = [&](std::uint64_t offset, std::uint64_t size) {
+    if (offset > bytes.size() || size > bytes.size() - offset) fail("truncated: the ELF's headers point past its end");
+  };
+  // A little-endian field of `size` bytes (at most 4) at `offset`.
+  const auto read = [&](std::uint64_t offset, std::size_t size) -> std::uint64_t {
+    within(offset, size);
     std::uint64_t value = 0;
     for (std::size_t i = 0; i < size; ++i) value |= std::uint64_t(std::uint8_t(bytes[offset + i])) << (8 * i);
     return value;
@@ -66,15 +71,15 @@ void check_avr_elf(const std::string& path) {
   const std::size_t phoff = read(28, 4), shoff = read(32, 4), phentsize = read(42, 2), phnum = read(44, 2),
                     shentsize = read(46, 2), shnum = read(48, 2), shstrndx = read(50, 2);
   if (phnum == 0 || phentsize < 32 || shnum == 0 || shentsize < 40 || shstrndx >= shnum) fail("an ELF without its headers");
-  read(phoff, phentsize * phnum);
-  read(shoff, shentsize * shnum);
-  for (std::size_t i = 0; i < phnum; ++i) read(read(phoff + i * phentsize + 4, 4), read(phoff + i * phentsize + 16, 4));
+  within(phoff, phentsize * phnum);
+  within(shoff, shentsize * shnum);
+  for (std::size_t i = 0; i < phnum; ++i) within(read(phoff + i * phentsize + 4, 4), read(phoff + i * phentsize + 16, 4));
   const std::size_t names = read(shoff + shstrndx * shentsize + 16, 4);
   bool text = false;
   for (std::size_t i = 0; i < shnum; ++i) {
     const std::size_t header = shoff + i * shentsize;
     const std::size_t type = read(header + 4, 4), offset = read(header + 16, 4), size = read(header + 20, 4);
-    if (type != 8) read(offset, size);  // SHT_NOBITS (.bss) has no bytes in the file
+    if (type != 8) within(offset, size);  // SHT_NOBITS (.bss) has no bytes in the file
     const std::size_t name = names + read(header, 4);
     if (name + 6 <= bytes.size() && bytes.compare(name, 6, std::string(".text\0", 6)) == 0 && size > 0) text = true;
   }

@@ -108,7 +108,8 @@ DatasetOptions dataset_options(const DatasetChoices& choices) {
   options.intrinsics =
       parsed(Option::intrinsics, choices.intrinsics, "auto, fixed, refine or estimate", interface, intrinsics_choice_from_string);
   if (choices.servo_maps != "curve" && choices.servo_maps != "line") {
-    throw InputError(option_name(Option::servo_maps, interface) + " must be curve or line, not '" + choices.servo_maps + "'");
+    throw InputError(option_name(Option::servo_maps, interface) + " must be curve or line, not '" + choices.servo_maps + "'" +
+                     detail::did_you_mean(choices.servo_maps, {"curve", "line"}));
   }
   options.fit.servo_curves = choices.servo_maps == "curve";
   options.noise.choice = parsed(Option::noise, choices.noise, "rgbd, isotropic or auto", interface, noise_choice_from_string);
