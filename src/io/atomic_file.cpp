@@ -89,6 +89,11 @@ bool inside(const fs::path& path, const fs::path& tree) {
 }  // namespace
 
 void check_output_paths(const std::vector<NamedPath>& outputs, const std::vector<NamedPath>& inputs) {
+  // Each path resolved once: a dataset's inputs are every image it names.
+  std::vector<std::pair<const NamedPath*, fs::path>> read;
+  for (const NamedPath& input : inputs) {
+    if (!input.path.empty()) read.emplace_back(&input, resolved(input.path));
+  }
   std::vector<std::pair<const NamedPath*, fs::path>> seen;
   for (const NamedPath& output : outputs) {
     if (output.path.empty()) continue;
@@ -101,12 +106,10 @@ void check_output_paths(const std::vector<NamedPath>& outputs, const std::vector
                          ": two outputs cannot share a file; the later would replace the earlier");
       }
     }
-    for (const NamedPath& input : inputs) {
-      if (input.path.empty()) continue;
-      const fs::path input_where = resolved(input.path);
-      if (input.tree ? inside(where, input_where) || where == input_where : same_file(where, input_where)) {
-        throw InputError(output.path.string() + ": " + output.role + " would be written over " + input.role +
-                         (input.tree ? " (" + input.path.string() + ")" : "") +
+    for (const auto& [input, input_where] : read) {
+      if (input->tree ? inside(where, input_where) || where == input_where : same_file(where, input_where)) {
+        throw InputError(output.path.string() + ": " + output.role + " would be written over " + input->role +
+                         (input->tree ? " (" + input->path.string() + ")" : "") +
                          ", which this run reads: choose another path");
       }
     }
