@@ -123,7 +123,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBSERIAL REQUIRED IMPORTED_TARGET libserial)
 # The firmware's protocol code (plain C++) is compiled in: one CRC-8 and one grammar for both
 # ends of the line.
-add_library(pantilt_device src/device/servo_link.cpp firmware/pantilt/protocol.cpp)
+add_library(pantilt_device src/device/servo_link.cpp src/device/approach.cpp firmware/pantilt/protocol.cpp)
 add_library(pantilt::device ALIAS pantilt_device)
 set_target_properties(pantilt_device PROPERTIES EXPORT_NAME device OUTPUT_NAME pantilt_device)
 target_include_directories(pantilt_device PRIVATE ${PROJECT_SOURCE_DIR}/firmware/pantilt)

@@ -1,7 +1,8 @@
 // The serial link to the board in Python: open_serial_link() and the ServoLink it returns
-// (move, status, limits, wait_until_settled). Every call that talks to the board runs without
+// (move, move_to, status, limits, wait_until_settled). Every call that talks to the board runs without
 // the GIL; a failure raises DeviceError with the library's message.
 #include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
 
 #include "bindings.hpp"
 #include "pantilt/device/servo_link.hpp"
@@ -31,6 +32,23 @@ void bind_device(py::module_& m) {
       .def_readonly("pan_max_us", &ServoLimits::pan_max_us)
       .def_readonly("tilt_min_us", &ServoLimits::tilt_min_us)
       .def_readonly("tilt_max_us", &ServoLimits::tilt_max_us);
+  py::class_<device::ApproachedMove>(m, "ApproachedMove",
+                                     "ServoLink.move_to()'s move: the take-up pose's status when one was needed, the\n"
+                                     "final one, and warnings (a take-up cut short by a lower limit).")
+      .def_property_readonly("take_up", [](const device::ApproachedMove& a) { return a.take_up; },
+                             "The ServoStatus where the take-up pose settled, or None when the move came from below.")
+      .def_readonly("settled", &device::ApproachedMove::settled, "The ServoStatus where the final pose settled.")
+      .def_property_readonly("pan_us", [](const device::ApproachedMove& a) { return a.approach.pan.pulse_us; },
+                             "The final pan pulse commanded (on the firmware's step).")
+      .def_property_readonly("tilt_us", [](const device::ApproachedMove& a) { return a.approach.tilt.pulse_us; })
+      .def_property_readonly("warnings", &device::ApproachedMove::warnings)
+      .def("__repr__", [](const device::ApproachedMove& a) {
+        std::string text = "ApproachedMove(pan_us=" + io::shortest_decimal(a.approach.pan.pulse_us) +
+                           ", tilt_us=" + io::shortest_decimal(a.approach.tilt.pulse_us) + ", take_up=";
+        text += a.take_up ? "(" + io::shortest_decimal(a.take_up->pan_us) + ", " + io::shortest_decimal(a.take_up->tilt_us) + ")"
+                          : std::string("None");
+        return text + ")";
+      });
   // The link (a unique_ptr) is held for Python: close() releases the port early, and a closed
   // link refuses further calls.
   struct Holder {
@@ -47,6 +65,23 @@ void bind_device(py::module_& m) {
            py::call_guard<py::gil_scoped_release>(),
            "Commands both servos (rounded to the firmware's 0.5 us step); raises DeviceError when the\n"
            "board refuses (outside its limits) or does not answer.")
+      .def(
+          "move_to",
+          [](Holder& h, const PanTiltModel& model, double pan_us, double tilt_us, double settle_timeout_s) {
+            device::ServoLink& link = h.get();
+            return device::move_approaching(link, device::within_board_limits(model, link.limits()), pan_us, tilt_us,
+                                            settle_timeout_s);
+          },
+          "model"_a, "pan_us"_a, "tilt_us"_a, "settle_timeout_s"_a = 5.0, py::call_guard<py::gil_scoped_release>(),
+          "Moves to aim()'s pulses as pt_aim --device does: each servo arrives from below, as the\n"
+          "calibrated maps assume, through a take-up pose first when the board's last targets are above\n"
+          "(the model's backlash; within its limits and the board's); waits until each pose settled. Returns an\n"
+          "ApproachedMove (its .warnings say when a lower limit cut the take-up short).")
+      .def("within_limits", [](Holder& h, const PanTiltModel& model) { return device::within_board_limits(model, h.get().limits()); },
+           "model"_a, py::call_guard<py::gil_scoped_release>(),
+           "The model with its servo limits narrowed to the board's, as pt_aim --device plans within:\n"
+           "aim() with it returns out_of_limits for what the board would refuse. DeviceError when they\n"
+           "leave no range holding the rest pulse.")
       .def("status", [](Holder& h) { return h.get().status(); }, py::call_guard<py::gil_scoped_release>(),
            "The board's ServoStatus.")
       .def("limits", [](Holder& h) { return h.get().limits(); }, py::call_guard<py::gil_scoped_release>(),

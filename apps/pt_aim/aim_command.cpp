@@ -94,56 +94,28 @@ std::unique_ptr<device::ServoLink> open_device(const AimCommand& command) {
   return device::open_serial_link(*command.device, options);
 }
 
-/// The model with each servo's limits narrowed to the board's (the firmware refuses pulses
-/// beyond them): the aim is planned, and its backlash taken up, inside what the board takes.
-PanTiltModel within_board_limits(PanTiltModel model, const device::ServoLimits& board) {
-  for (const auto& [name, servo, low_us, high_us] : {std::tuple{"pan", &model.pan_servo, board.pan_min_us, board.pan_max_us},
-                                                     std::tuple{"tilt", &model.tilt_servo, board.tilt_min_us, board.tilt_max_us}}) {
-    const double min_us = std::max(servo->min_us(), low_us);
-    const double max_us = std::min(servo->max_us(), high_us);
-    if (!(min_us <= servo->rest_us() && servo->rest_us() <= max_us && min_us < max_us)) {
-      char message[240];
-      std::snprintf(message, sizeof message,
-                    "the board's %s limits %.1f..%.1f us and the calibration's %.1f..%.1f us leave no range that holds the "
-                    "rest pulse %.1f us: is this the board the rig was calibrated with?",
-                    name, low_us, high_us, servo->min_us(), servo->max_us(), servo->rest_us());
-      throw device::DeviceError(message);
-    }
-    *servo = servo->with_limits(min_us, max_us);
-  }
-  return model;
-}
-
 /// Sends the pulses to the board and waits until its servos settled. With a model whose
-/// servos have backlash, a move from above goes through a take-up pose first (servo_approach,
-/// inside the limits), so that each servo arrives from below, as the aim's pulses assume.
-/// What it did goes to `out`, both pulses of a take-up included.
+/// servos have backlash, a move from above goes through a take-up pose first
+/// (device::move_approaching), so that each servo arrives from below, as the aim's pulses
+/// assume. What it did goes to `out`, both pulses of a take-up included.
 void move_device(device::ServoLink& link, const AimCommand& command, double pan_us, double tilt_us,
                  const PanTiltModel* model, std::ostream& out, std::ostream& err) {
   const std::string& port = *command.device;
   const double timeout_s = command.settle_timeout_s;
+  device::ServoStatus s;
   if (model != nullptr) {
-    const device::ServoStatus now = link.status();
-    const PoseApproach approach =
-        pose_approach(model->pan_servo, model->tilt_servo, pan_us, tilt_us, now.target_pan_us, now.target_tilt_us);
-    if (approach.needs_take_up()) {
-      const auto [take_up_pan_us, take_up_tilt_us] = approach.take_up_us();
-      link.move(take_up_pan_us, take_up_tilt_us);
-      const device::ServoStatus s = link.wait_until_settled(timeout_s);
-      out << "device      " << port << ": took up the backlash at pan " << s.pan_us << " us, tilt " << s.tilt_us
-          << " us, then to pan " << approach.pan.pulse_us << " us, tilt " << approach.tilt.pulse_us << " us from below\n";
+    const device::ApproachedMove move = device::move_approaching(link, *model, pan_us, tilt_us, timeout_s);
+    if (move.take_up) {
+      out << "device      " << port << ": took up the backlash at pan " << move.take_up->pan_us << " us, tilt "
+          << move.take_up->tilt_us << " us, then to pan " << move.approach.pan.pulse_us << " us, tilt "
+          << move.approach.tilt.pulse_us << " us from below\n";
     }
-    for (const auto& [name, servo] : {std::pair{"pan", &approach.pan}, std::pair{"tilt", &approach.tilt}}) {
-      if (servo->short_us > 0.0) {
-        err << "pt_aim: warning: the " << name << " take-up at " << *servo->take_up_us << " us is the lower limit, less than a "
-            << "backlash below: the servo may stay up to " << servo->short_us << " us above the aimed angle\n";
-      }
-    }
-    pan_us = approach.pan.pulse_us;
-    tilt_us = approach.tilt.pulse_us;
+    for (const std::string& warning : move.warnings()) err << "pt_aim: warning: " << warning << "\n";
+    s = move.settled;
+  } else {
+    link.move(pan_us, tilt_us);
+    s = link.wait_until_settled(timeout_s);
   }
-  link.move(pan_us, tilt_us);
-  const device::ServoStatus s = link.wait_until_settled(timeout_s);
   out << "device      " << port << " (" << link.firmware() << "): moved to pan " << s.pan_us << " us, tilt " << s.tilt_us
       << " us, settled\n";
 }
@@ -219,7 +191,7 @@ int run_aim(const AimCommand& command, std::ostream& out, std::ostream& err) {
       // The board's limits first: the aim is planned inside them.
       try {
         link = open_device(command);
-        calibrated = within_board_limits(*calibrated, link->limits());
+        calibrated = device::within_board_limits(*calibrated, link->limits());
       } catch (const Error& e) {
         return failed(kExitDevice, e.what(), nullptr);
       }

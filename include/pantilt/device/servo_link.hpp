@@ -9,9 +9,12 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "pantilt/core/error.hpp"
+#include "pantilt/core/pan_tilt_model.hpp"
 
 namespace pantilt::device {
 
@@ -63,6 +66,31 @@ struct SerialOptions {
 /// Opens `port` at 115200 baud. Throws DeviceError: no such port; permission denied (with
 /// the group to join); not this firmware; no reply.
 std::unique_ptr<ServoLink> open_serial_link(const std::string& port, const SerialOptions& options = {});
+
+/// The model with each servo's limits narrowed to the board's (the firmware refuses pulses
+/// beyond them), so that an aim is planned, and its backlash taken up, inside what the board
+/// takes. Throws DeviceError when they leave no range holding a rest pulse (another board?).
+PanTiltModel within_board_limits(PanTiltModel model, const ServoLimits& board);
+
+/// A move made as the aim's pulses assume (ApproachedMove): where the take-up pose settled
+/// when one was needed, and where the final pose settled.
+struct ApproachedMove {
+  PoseApproach approach;
+  std::optional<ServoStatus> take_up;
+  ServoStatus settled;
+  /// One sentence per servo whose take-up was cut short by its lower limit (servo_approach's
+  /// short_us): it may stay that far above the aimed angle.
+  std::vector<std::string> warnings() const;
+};
+
+/// Moves to (pan_us, tilt_us) arriving from below, as aim()'s pulses assume: with a model
+/// whose servos have backlash, a move from above goes through a take-up pose first
+/// (pose_approach, from the board's last targets, inside the model's limits: within_board_limits
+/// narrows them to the board's), each pose waited
+/// for until settled (DeviceError after `settle_timeout_s`). pt_aim --device and the Python
+/// ServoLink.move_to move this way.
+ApproachedMove move_approaching(ServoLink& link, const PanTiltModel& model, double pan_us, double tilt_us,
+                                double settle_timeout_s);
 
 /// The line the host sends for a command: text, '*', the CRC-8 of the text in two hex digits.
 std::string with_checksum(const std::string& text);

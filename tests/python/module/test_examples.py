@@ -52,7 +52,9 @@ def test_drive_board_against_pt_fwsim(fwsim_port, source_dir, paper_calibration)
     first = pantilt.aim(model, [0.4, -0.3, 2.0])
     assert lines[1] == f"target 0.4,-0.3,2.0: pan {pantilt.quantise_pulse_us(first.pan_us):g} us, " \
                        f"tilt {pantilt.quantise_pulse_us(first.tilt_us):g} us, settled True", out
-    assert lines[2].startswith("target -0.2,0.1,1.5: pan ") and lines[2].endswith("settled True"), out
+    second = pantilt.aim(model, [-0.2, 0.1, 1.5])
+    assert lines[2] == f"target -0.2,0.1,1.5: pan {pantilt.quantise_pulse_us(second.pan_us):g} us, " \
+                       f"tilt {pantilt.quantise_pulse_us(second.tilt_us):g} us, settled True", out
     assert lines[3].startswith(f"target {targets[2]}: unreachable: "), out
 
 

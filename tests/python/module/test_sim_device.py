@@ -45,3 +45,26 @@ def test_the_serial_link_drives_the_firmware(fwsim_port):
         board.status()
     with pytest.raises(pantilt.DeviceError):
         pantilt.open_serial_link(fwsim_port + ".none", banner_timeout_s=0.5)
+
+
+def test_move_to_takes_up_the_backlash_as_pt_aim_does(fwsim_port, paper_calibration):
+    model = pantilt.read_calibration(paper_calibration).model
+    model.pan_servo = model.pan_servo.with_backlash(4.0)
+    model.tilt_servo = model.tilt_servo.with_backlash(3.0)
+    with pantilt.open_serial_link(fwsim_port) as board:
+        up = board.move_to(model, 1600.2, 1550)
+        # From the rest (1500) upward: no take-up; the pulses on the firmware's step.
+        assert up.take_up is None and (up.pan_us, up.tilt_us) == (1600, 1550), up
+        assert (up.settled.pan_us, up.settled.tilt_us) == (1600, 1550) and up.warnings == []
+        down = board.move_to(model, 1580, 1560)
+        # Pan comes from above: taken up twice the backlash, at least 10 us, below; tilt at its final pulse there.
+        assert down.take_up is not None and (down.take_up.pan_us, down.take_up.tilt_us) == (1570, 1560), down
+        assert (down.settled.pan_us, down.settled.tilt_us) == (1580, 1560) and down.settled.settled
+        # At the lower limit (the board's, narrower than the calibration's) the take-up falls
+        # short, and says so.
+        low = board.limits().pan_min_us
+        assert low > model.pan_servo.min_us and board.within_limits(model).pan_servo.min_us == low
+        board.move_to(model, low + 20, 1500)
+        short = board.move_to(model, low + 2, 1500)
+        assert short.take_up is not None and short.take_up.pan_us == low, short
+        assert len(short.warnings) == 1 and "pan take-up" in short.warnings[0] and "2 us" in short.warnings[0], short.warnings
