@@ -108,10 +108,10 @@ set_target_properties(pantilt_pipeline PROPERTIES EXPORT_NAME pipeline OUTPUT_NA
 target_link_libraries(pantilt_pipeline PUBLIC pantilt_calib pantilt_io pantilt_sim pantilt_vision PRIVATE pantilt_render)
 
 # --- pantilt::report: the calibration's summary and report picture, OpenCV --------------------
-add_library(pantilt_report src/report/calibration_report.cpp src/report/calibration_summary.cpp)
+add_library(pantilt_report src/report/calibration_report.cpp src/report/calibration_summary.cpp src/report/dataset_report.cpp)
 add_library(pantilt::report ALIAS pantilt_report)
 set_target_properties(pantilt_report PROPERTIES EXPORT_NAME report OUTPUT_NAME pantilt_report)
-target_link_libraries(pantilt_report PUBLIC pantilt_core pantilt_calib ${OpenCV_LIBS} PRIVATE pantilt_io)
+target_link_libraries(pantilt_report PUBLIC pantilt_core pantilt_calib pantilt_pipeline ${OpenCV_LIBS} PRIVATE pantilt_io)
 
 # --- pantilt::eval: the paper's targeting experiment on the synthetic rig (pt_eval), not installed --
 add_library(pantilt_eval STATIC src/eval/targeting.cpp src/eval/chart.cpp)

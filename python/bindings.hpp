@@ -5,6 +5,9 @@
 
 #include <pybind11/pybind11.h>
 
+#include <Eigen/Core>
+#include <vector>
+
 namespace pantilt::python {
 
 void bind_core(pybind11::module_& m);    ///< core.cpp: the model, aim(), track()
@@ -12,5 +15,14 @@ void bind_io(pybind11::module_& m);      ///< io.cpp: calibration files, dataset
 void bind_calib(pybind11::module_& m);   ///< calib.cpp: calibrate_dataset() and its result
 void bind_device(pybind11::module_& m);  ///< device.cpp: the serial link to the board
 void bind_sim(pybind11::module_& m);     ///< sim.cpp: the synthetic rigs and their datasets
+
+/// Points as the rows of one array (N x 2 or N x 3, numpy with pybind11/eigen.h), not a list
+/// of small arrays.
+template <int N>
+Eigen::Matrix<double, Eigen::Dynamic, N, Eigen::RowMajor> rows(const std::vector<Eigen::Matrix<double, N, 1>>& points) {
+  Eigen::Matrix<double, Eigen::Dynamic, N, Eigen::RowMajor> out(Eigen::Index(points.size()), N);
+  for (std::size_t i = 0; i < points.size(); ++i) out.row(Eigen::Index(i)) = points[i].transpose();
+  return out;
+}
 
 }  // namespace pantilt::python

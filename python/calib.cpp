@@ -8,13 +8,18 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <algorithm>
+#include <cmath>
 #include <mutex>
 #include <optional>
+#include <string>
 #include <type_traits>
 
 #include "bindings.hpp"
 #include "pantilt/calib/calibrate.hpp"
+#include "pantilt/io/atomic_file.hpp"
 #include "pantilt/pipeline/calibrate_dataset.hpp"
+#include "pantilt/report/dataset_report.hpp"
 #include "pantilt/version.hpp"
 
 namespace py = pybind11;
@@ -26,19 +31,22 @@ namespace {
 
 /// Called from the frame search's threads after each frame (with or without a Python progress
 /// callback) and by the fit at each solver iteration (stop_asked): each call takes the GIL,
-/// calls the callback when there is one and checks for signals (Ctrl-C), so a KeyboardInterrupt
-/// stops the search within a frame and the fit within an iteration. The first exception is
-/// kept and the work stopped (pantilt::Cancelled); it is raised once the GIL is back.
+/// calls the callback when there is one (progress(done, total) for the search,
+/// progress(iterations, 0) for the fit) and checks for signals (Ctrl-C), so a
+/// KeyboardInterrupt stops the search within a frame and the fit within an iteration. The
+/// first exception is kept and the work stopped (pantilt::Cancelled); it is raised once the
+/// GIL is back.
 struct Progress {
   py::object callback;
   std::mutex mutex;
   std::exception_ptr failure;
+  int iterations = 0;  ///< the fit's, so far
 
   void operator()(int done, int total) {
     if (ask([&] { callback(done, total); })) throw Cancelled("stopped from Python");
   }
   bool stop_asked() {
-    return ask([] {});
+    return ask([&] { callback(++iterations, 0); });
   }
 
  private:
@@ -57,6 +65,52 @@ struct Progress {
     }
     return bool(failure);
   }
+};
+
+/// pantilt.ProgressBar: a one-line bar on a stream (sys.stderr by default) for
+/// progress(done, total): "searching the frames 12/45 [######....]", then "fitting:
+/// iteration 37"; close() ends the line. Silent when the stream is not a terminal.
+class ProgressBar {
+ public:
+  explicit ProgressBar(py::object stream) : stream_(stream.is_none() ? py::module_::import("sys").attr("stderr") : stream) {
+    const py::object isatty = py::getattr(stream_, "isatty", py::none());
+    try {
+      on_ = !isatty.is_none() && py::bool_(isatty());
+    } catch (const py::error_already_set&) {
+      on_ = false;  // a closed or odd stream: no bar rather than a failed calibration
+    }
+  }
+  void operator()(int done, int total) {
+    if (!on_) return;
+    std::string line;
+    if (total > 0) {
+      constexpr int kWidth = 30;
+      const int filled = int(std::lround(double(kWidth) * std::clamp(done, 0, total) / total));
+      line = "searching the frames " + std::to_string(done) + "/" + std::to_string(total) + " [" +
+             std::string(std::size_t(filled), '#') + std::string(std::size_t(kWidth - filled), '.') + "]";
+    } else {
+      line = "fitting: iteration " + std::to_string(done);
+    }
+    // Padded over a longer line before it.
+    const std::size_t width = std::max(line.size(), shown_);
+    shown_ = line.size();
+    line.resize(width, ' ');
+    write("\r" + line);
+  }
+  void close() {
+    if (on_ && shown_ > 0) write("\n");
+    shown_ = 0;
+  }
+  bool on() const { return on_; }
+
+ private:
+  void write(const std::string& text) {
+    stream_.attr("write")(text);
+    stream_.attr("flush")();
+  }
+  py::object stream_;
+  bool on_ = false;
+  std::size_t shown_ = 0;
 };
 
 /// calibrate_dataset() or detect_dataset() (`work`) with every option pt_calibrate has, under
@@ -82,7 +136,28 @@ Done with_dataset(const std::filesystem::path& directory, const std::string& met
   choices.interface = pipeline::Interface::python;
   pipeline::DatasetOptions options = pipeline::dataset_options(choices);
   auto reporter = std::make_shared<Progress>();
-  if (!progress.is_none()) reporter->callback = progress;
+  // "bar" (the default): a ProgressBar on stderr, silent when it is not a terminal.
+  py::object callback = progress;
+  if (py::isinstance<py::str>(progress)) {
+    if (progress.cast<std::string>() != "bar") {
+      throw InputError("progress='" + progress.cast<std::string>() + "': 'bar', None or a callable progress(done, total)");
+    }
+    callback = py::module_::import("pantilt").attr("ProgressBar")();
+    if (!callback.attr("on").cast<bool>()) callback = py::none();
+  }
+  if (!callback.is_none()) reporter->callback = callback;
+  // The bar's line ends however the work ends.
+  struct CloseBar {
+    py::object bar;
+    ~CloseBar() {
+      if (bar && py::hasattr(bar, "close")) {
+        try {
+          bar.attr("close")();
+        } catch (const py::error_already_set&) {
+        }
+      }
+    }
+  } close_bar{callback.is_none() ? py::object() : callback};
   options.progress = [reporter](int done, int total) { (*reporter)(done, total); };
   options.fit.cancelled = [reporter] { return reporter->stop_asked(); };
   std::vector<std::string> warnings;
@@ -107,6 +182,14 @@ Done with_dataset(const std::filesystem::path& directory, const std::string& met
 }  // namespace
 
 void bind_calib(py::module_& m) {
+  py::class_<ProgressBar>(m, "ProgressBar",
+                          "A one-line progress bar for calibrate_dataset(progress=...): the frames searched, then\n"
+                          "the fit's iterations, on `stream` (sys.stderr by default); silent when the stream is not\n"
+                          "a terminal. progress='bar', the default, is ProgressBar().")
+      .def(py::init<py::object>(), "stream"_a = py::none())
+      .def("__call__", &ProgressBar::operator(), "done"_a, "total"_a)
+      .def("close", &ProgressBar::close, "Ends the bar's line.")
+      .def_property_readonly("on", &ProgressBar::on, "Whether it draws (the stream is a terminal).");
   py::class_<calib::JointUncertainty>(m, "JointUncertainty", "One joint's 1-sigma uncertainties.")
       .def_readonly("direction_deg", &calib::JointUncertainty::direction_deg)
       .def_readonly("point_mm", &calib::JointUncertainty::point_mm, "Of the axis' point nearest the origin.")
@@ -124,8 +207,10 @@ void bind_calib(py::module_& m) {
       .def_readonly("rms_mm", &calib::FrameResidual::rms_mm)
       .def_readonly("outliers", &calib::FrameResidual::outliers)
       .def_readonly("corner_mm", &calib::FrameResidual::corner_mm, "Each corner's |measured - model| (mm).")
-      .def_readonly("corner_seen_px", &calib::FrameResidual::corner_seen_px)
-      .def_readonly("corner_residual_px", &calib::FrameResidual::corner_residual_px);
+      .def_property_readonly("corner_seen_px", [](const calib::FrameResidual& r) { return rows(r.corner_seen_px); },
+                             "Where each corner was seen, an N x 2 array (px).")
+      .def_property_readonly("corner_residual_px", [](const calib::FrameResidual& r) { return rows(r.corner_residual_px); },
+                             "Each corner's seen - model, an N x 2 array (px).");
   py::class_<calib::ServoSample>(m, "ServoSample",
                                  "A servo move as the fit recovered it: its pulse, the angle recovered and its\n"
                                  "residual from the fitted map.")
@@ -190,7 +275,8 @@ void bind_calib(py::module_& m) {
       .def_readonly("used", &vision::FrameCorners::used, "Whether its corners are in the calibration input.")
       .def_readonly("warning", &vision::FrameCorners::warning, "Why it was skipped, naming its file.")
       .def_readonly("detector", &vision::FrameCorners::detector, "The OpenCV detector that found the board.")
-      .def_readonly("pixels", &vision::FrameCorners::pixels, "The board's corners in the image, row * cols + col.")
+      .def_property_readonly("pixels", [](const vision::FrameCorners& f) { return rows(f.pixels); },
+                             "The board's corners in the image, an N x 2 array (u, v in px), row * cols + col.")
       .def_readonly("corners", &vision::FrameCorners::corners, "Its 3D corners (DatasetCorner).")
       .def_readonly("dropped_corners", &vision::FrameCorners::dropped_corners,
                     "RGB-D: corners left out for want of depth.");
@@ -222,7 +308,19 @@ void bind_calib(py::module_& m) {
           },
           "tool"_a = std::string("pantilt (Python) ") + kVersion, "date_utc"_a = py::none(),
           "The calibration file's content (write_calibration() writes it), as pt_calibrate records it;\n"
-          "date_utc defaults to now.");
+          "date_utc defaults to now.")
+      .def("__str__", &report::dataset_summary, "The summary pt_calibrate prints: the corners' source, then the fit.");
+  m.def(
+      "report",
+      [](const pipeline::DatasetCalibration& calibrated, const std::filesystem::path& directory) {
+        io::AtomicWrites writes;
+        report::stage_dataset_report(writes, directory, calibrated, report::dataset_summary(calibrated));
+        writes.commit();
+      },
+      "calibration"_a, "directory"_a, py::call_guard<py::gil_scoped_release>(),
+      "Writes directory/report.png and directory/report.txt of a calibrate_dataset() result, as\n"
+      "pt_calibrate --report-dir does (docs/calibration.md: what each panel shows); report.txt is\n"
+      "str(calibration). Creates the directory; FileError when it cannot write (nothing half-written).");
 
   const pipeline::DatasetChoices defaults;
   const auto def_dataset = [&](const char* name, auto* function, const std::string& doc) {
@@ -230,7 +328,7 @@ void bind_calib(py::module_& m) {
           "servo_maps"_a = defaults.servo_maps, "noise"_a = defaults.noise, "pixel_sigma_px"_a = defaults.pixel_sigma_px,
           "sigma_mm"_a = defaults.sigma_mm, "mode"_a = defaults.mode, "corners_only"_a = defaults.corners_only,
           "camera_file"_a = py::none(), "threads"_a = defaults.threads, "strict"_a = defaults.strict,
-          "progress"_a = py::none(), doc.c_str());
+          "progress"_a = "bar", doc.c_str());
   };
   const std::string options =
       "  method      auto (bundle for images, rigid for corners.csv), bundle, rigid, refined, joint, linear\n"
@@ -241,7 +339,9 @@ void bind_calib(py::module_& m) {
       "  camera_file intrinsics from an OpenCV or ROS camera file instead of rig.yaml's\n"
       "  threads     frames searched in parallel (0: one per core)\n"
       "  strict      any warning is an error: StrictError, listing them, instead of a result\n"
-      "  progress    called as progress(done, total) while the frames are searched\n";
+      "  progress    'bar' (a ProgressBar on stderr when it is a terminal), None, or a callable:\n"
+      "              progress(done, total) while the frames are searched, progress(iterations, 0)\n"
+      "              at each of the fit's solver iterations\n";
   def_dataset("calibrate_dataset", &with_dataset<pipeline::DatasetCalibration, pipeline::calibrate_dataset>,
               "Calibrates both axes and both servo maps from a dataset directory, as pt_calibrate --dataset\n"
               "does (docs/calibration.md), with the same options:\n" +

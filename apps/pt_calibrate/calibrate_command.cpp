@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <opencv2/imgcodecs.hpp>
 #include <ostream>
 
 #include "common/parse.hpp"
@@ -20,8 +19,7 @@
 #include "pantilt/io/dataset.hpp"
 #include "pantilt/io/urdf.hpp"
 #include "pantilt/pipeline/calibrate_dataset.hpp"
-#include "pantilt/report/calibration_report.hpp"
-#include "pantilt/report/calibration_summary.hpp"
+#include "pantilt/report/dataset_report.hpp"
 #include "pantilt/version.hpp"
 
 namespace pantilt::apps {
@@ -170,7 +168,7 @@ int run_calibrate(const CalibrateCommand& given, std::ostream& out, std::ostream
     }
     if (!input.from_images && !command.save_corners.empty()) throw InputError("--save-corners needs the images (not --corners-only)");
 
-    const std::string text = input.source + "\n" + report::format_summary(calibrated.result, input.input);
+    const std::string text = report::dataset_summary(calibrated);
     // Every output prepared and staged first, then all renamed into place: a failure leaves
     // the earlier files as they were, none half-replaced.
     io::AtomicWrites writes;
@@ -184,14 +182,7 @@ int run_calibrate(const CalibrateCommand& given, std::ostream& out, std::ostream
                        "image size and corners.csv needs no camera): nothing calibrated it, so there is none to export");
     }
     if (!command.export_camera.empty()) writes.stage(command.export_camera, io::format_opencv_camera(calibrated.result.model.camera));
-    if (!command.report_dir.empty()) {
-      // The rest frame's image when there is one, else the report draws on a grey canvas.
-      const io::Dataset& dataset = calibrated.dataset;
-      const io::DatasetFrame& rest = dataset.frames[std::size_t(std::max(0, dataset.rest_frame))];
-      const cv::Mat rest_image = rest.color.empty() ? cv::Mat() : cv::imread((dataset.directory / rest.color).string());
-      report::stage_calibration_report(writes, command.report_dir,
-                                       report::draw_calibration_report(input.input, calibrated.result, rest_image, text), text);
-    }
+    if (!command.report_dir.empty()) report::stage_dataset_report(writes, command.report_dir, calibrated, text);
     writes.commit();
     out << text << "wrote " << command.out << "\n";
     // Every output announced, as it is named on the command line.

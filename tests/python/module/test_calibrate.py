@@ -80,3 +80,47 @@ def test_strict_turns_any_warning_into_strict_error(tmp_path, corner_dataset):
         pantilt.calibrate_dataset(corner_dataset, method="rigid", noise="rgbd", pixel_sigma_px=0.01, strict=True)
     assert isinstance(raised.value, pantilt.Error)
     assert pantilt.calibrate_dataset(corner_dataset, strict=True).result.warnings == []
+
+
+def test_str_and_report_say_what_pt_calibrate_prints_and_draws(tmp_path, corner_dataset):
+    from conftest import run, tool
+    printed = run(tool("pt_calibrate"), "--dataset", corner_dataset, "--out", tmp_path / "calib.yaml",
+                  "--report-dir", tmp_path / "cli")
+    calibrated = pantilt.calibrate_dataset(corner_dataset, progress=None)
+    summary = str(calibrated)
+    assert printed.startswith(summary) and "rigid" in summary
+    pantilt.report(calibrated, tmp_path / "python")
+    assert (tmp_path / "python" / "report.txt").read_text() == (tmp_path / "cli" / "report.txt").read_text() == summary
+    assert (tmp_path / "python" / "report.png").read_bytes() == (tmp_path / "cli" / "report.png").read_bytes()
+    with pytest.raises(pantilt.FileError):
+        pantilt.report(calibrated, tmp_path / "python" / "report.png" / "below")
+
+
+def test_progress_covers_the_search_and_the_fit_and_the_bar_draws_only_on_a_terminal(corner_dataset):
+    import io
+
+    calls = []
+    pantilt.calibrate_dataset(corner_dataset, method="refined", progress=lambda done, total: calls.append((done, total)))
+    # corners.csv: no search; the fit calls once an iteration, counting.
+    iterations = [done for done, total in calls if total == 0]
+    assert iterations == list(range(1, len(iterations) + 1)) and len(iterations) > 3, calls
+
+    class Terminal(io.StringIO):
+        def isatty(self):
+            return True
+    terminal, pipe = Terminal(), io.StringIO()
+    for stream in (terminal, pipe):
+        bar = pantilt.ProgressBar(stream)
+        bar(3, 10)
+        bar(10, 10)
+        bar(1, 0)
+        bar(12, 0)
+        bar.close()
+    assert pipe.getvalue() == "" and not pantilt.ProgressBar(pipe).on
+    lines = terminal.getvalue().split("\r")
+    assert lines[1].rstrip() == "searching the frames 3/10 [#########.....................]"
+    assert lines[2].rstrip() == "searching the frames 10/10 [##############################]"
+    assert lines[3].rstrip() == "fitting: iteration 1" and len(lines[3]) == len(lines[2])  # padded over the longer line
+    assert lines[4] == "fitting: iteration 12\n"  # covers the shorter line before it; close() ends the line
+    with pytest.raises(pantilt.InputError, match="progress='bars'"):
+        pantilt.calibrate_dataset(corner_dataset, progress="bars")

@@ -33,7 +33,11 @@ def test_an_image_dataset_with_the_camera_estimated_calibrates_as_pt_calibrate_d
         assert t.dof == 1 and t.statistic >= 0 and 0 <= t.explained <= 1
         assert len(t.given) == len(t.suggested) == len(t.sigma) == 1
     assert tests[1].given[0] == 1500.0
-    assert sorted(calls) == [(k, len(calibrated.dataset.frames)) for k in range(1, len(calibrated.dataset.frames) + 1)]
+    frames = len(calibrated.dataset.frames)
+    assert sorted(c for c in calls if c[1] != 0) == [(k, frames) for k in range(1, frames + 1)]
+    # Then the fit's iterations (total 0), counted.
+    fit = [done for done, total in calls if total == 0]
+    assert fit == list(range(1, len(fit) + 1)) and len(fit) > 3 and calls[-1][1] == 0
 
     # Stopped within a frame (issue 29): the search ends at the exception, not after every frame.
     stopped = []
@@ -59,7 +63,7 @@ def test_detect_dataset_finds_the_corners_pt_calibrate_detect_only_saves(tmp_pat
     rest = found.frames[0]
     assert rest.used and rest.detector.startswith("findChessboardCorners") and not rest.warning
     board = found.dataset.rig.board
-    assert len(rest.pixels) == board.cols * board.rows and len(rest.corners) == board.cols * board.rows
+    assert rest.pixels.shape == (board.cols * board.rows, 2) and len(rest.corners) == board.cols * board.rows
     # A frame without the board is named in a RuntimeWarning and in its FrameCorners.
     camera = found.dataset.rig.camera
     (dataset / "color" / "frame_003.png").write_bytes(grey_png(camera.width, camera.height))
