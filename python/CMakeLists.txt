@@ -35,3 +35,8 @@ endif()
 set(PANTILT_PYTHON_INSTALL_DIR lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/${site}
     CACHE STRING "Where `cmake --install` puts the Python module, relative to the prefix (or absolute)")
 install(TARGETS pantilt_python LIBRARY DESTINATION ${PANTILT_PYTHON_INSTALL_DIR})
+# The type stub (generated from the module by generate_stub.py and checked by the test
+# Python.stub): beside the module in the build tree, where editors look, and installed as the
+# stub-only package pantilt-stubs (PEP 561), where mypy looks.
+configure_file(pantilt.pyi ${PROJECT_BINARY_DIR}/python/pantilt.pyi COPYONLY)
+install(FILES pantilt.pyi DESTINATION ${PANTILT_PYTHON_INSTALL_DIR}/pantilt-stubs RENAME __init__.pyi)

@@ -92,7 +92,7 @@ void bind_device(py::module_& m) {
       .def_property_readonly("firmware", [](Holder& h) { return h.get().firmware(); }, "The firmware's name and version.")
       .def("close", [](Holder& h) { h.link.reset(); }, py::call_guard<py::gil_scoped_release>(),
            "Releases the port; later calls raise DeviceError.")
-      .def("__enter__", [](py::object self) { return self; })
+      .def("__enter__", [](Holder& h) -> Holder& { return h; }, py::return_value_policy::reference)
       .def("__exit__", [](Holder& h, const py::args&) { h.link.reset(); });
 
   m.def(

@@ -7,7 +7,8 @@
 #    pantilt.pc and pantilt-core.pc;
 #  - every installed header folder has its installed library, and every library its headers;
 #  - the firmware ELF and HEX under share/pantilt/firmware, and the installed pt_fwsim finds it;
-#  - `import pantilt` from the installed Python module (PYTHON_DIR, when built).
+#  - `import pantilt` from the installed Python module (PYTHON_DIR, when built), and its type
+#    stub beside it (pantilt-stubs).
 cmake_minimum_required(VERSION 3.21)
 file(REMOVE_RECURSE ${WORK_DIR})
 set(prefix ${WORK_DIR}/prefix)
@@ -126,5 +127,8 @@ if(PYTHON_DIR)
   string(FIND "${step_output}" "${prefix}/${PYTHON_DIR}/pantilt" at)
   if(NOT at EQUAL 0)
     message(FATAL_ERROR "import pantilt found another module: ${step_output}")
+  endif()
+  if(NOT EXISTS ${prefix}/${PYTHON_DIR}/pantilt-stubs/__init__.pyi)
+    message(FATAL_ERROR "the type stub is not installed as ${PYTHON_DIR}/pantilt-stubs/__init__.pyi")
   endif()
 endif()
