@@ -278,3 +278,32 @@ foreach(pc pantilt pantilt-core pantilt-io)
   configure_file(cmake/${pc}.pc.in ${PROJECT_BINARY_DIR}/${pc}.pc @ONLY)
   install(FILES ${PROJECT_BINARY_DIR}/${pc}.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 endforeach()
+
+# The documentation and the rig.yaml templates, for a user of the installed tools.
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs DESTINATION ${CMAKE_INSTALL_DOCDIR} FILES_MATCHING PATTERN "*.md" PATTERN "*.png")
+install(DIRECTORY examples/rigs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/pantilt/rigs)
+
+# --- the Debian package: `cpack` in a build directory (docs/building.md) ----------------------
+# One package, pantilt_<version>_<arch>.deb, of everything `cmake --install` puts in place, under
+# /usr: the tools on the PATH, the libraries, headers, CMake and pkg-config files, the Python
+# module (and its stub) where Debian's python3 finds it, the firmware. apt install ./pantilt_*.deb
+# installs it with what it needs (dpkg-shlibdeps reads the tools' and the module's libraries);
+# the -dev packages that building against it needs are recommended; apt remove takes it all away.
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME pantilt)
+set(CPACK_PACKAGE_VENDOR "pantilt")
+set(CPACK_PACKAGE_CONTACT "pantilt developers <pantilt@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
+set(CPACK_PACKAGE_DESCRIPTION "Calibrates both axes of a home-built pan-tilt rig in 3D and its servos' \
+pulse-to-angle maps from a checkerboard sweep, and solves the inverse kinematics that puts any 3D target on \
+any pixel: the tools pt_calibrate, pt_aim, pt_sim, pt_eval and pt_fwsim, the C++ libraries (CMake and \
+pkg-config), the Python module and the Arduino firmware.")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_COMPRESSION_TYPE gzip)  # xz takes minutes over the static libraries, for little
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "${PANTILT_PYTHON_DEPENDS}")  # with the module: its interpreter, numpy
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libeigen3-dev, libyaml-cpp-dev, libopencv-dev, libceres-dev, libserial-dev, pkg-config")
+include(CPack)

@@ -32,6 +32,10 @@ set(site site-packages)
 if(Python3_SITEARCH MATCHES "dist-packages")
   set(site dist-packages)
 endif()
+# For the Debian package's dependency on the interpreter the module is built for.
+math(EXPR next_minor "${Python3_VERSION_MINOR} + 1")
+set(PANTILT_PYTHON_DEPENDS "python3 (>= ${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}), python3 (<< ${Python3_VERSION_MAJOR}.${next_minor}), python3-numpy"
+    PARENT_SCOPE)
 set(PANTILT_PYTHON_INSTALL_DIR lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/${site}
     CACHE STRING "Where `cmake --install` puts the Python module, relative to the prefix (or absolute)")
 install(TARGETS pantilt_python LIBRARY DESTINATION ${PANTILT_PYTHON_INSTALL_DIR})

@@ -193,6 +193,13 @@ add_test(NAME install_and_consume
 # Packaging, not memory: the asan pass leaves it to the dev pass.
 set_tests_properties(install_and_consume PROPERTIES LABELS packaging)
 
+# The Debian package (package_deb.sh): cpack makes it, apt resolves it and, where the test may
+# install packages, installs, uses and removes it. Alone: it changes /usr for a minute.
+add_test(NAME Package.DebInstallsWithAptAndRemovesCleanly
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package_deb.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/package_deb
+          ${PROJECT_SOURCE_DIR} $<IF:$<TARGET_EXISTS:pt_fwsim>,ON,OFF>)
+set_tests_properties(Package.DebInstallsWithAptAndRemovesCleanly PROPERTIES LABELS packaging RUN_SERIAL ON)
+
 pantilt_add_test(capture_test
   SOURCES capture/session_test.cpp
   LIBRARIES pantilt::capture pantilt::render)
