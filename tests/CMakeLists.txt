@@ -200,6 +200,11 @@ add_test(NAME Package.DebInstallsWithAptAndRemovesCleanly
           ${PROJECT_SOURCE_DIR} $<IF:$<TARGET_EXISTS:pt_fwsim>,ON,OFF>)
 set_tests_properties(Package.DebInstallsWithAptAndRemovesCleanly PROPERTIES LABELS packaging RUN_SERIAL ON)
 
+# The report's layout over every preset and image size (report/report_layout_test.cpp).
+pantilt_add_test(report_test
+  SOURCES report/report_layout_test.cpp
+  LIBRARIES pantilt::report pantilt::pipeline pantilt::sim)
+
 pantilt_add_test(capture_test
   SOURCES capture/session_test.cpp
   LIBRARIES pantilt::capture pantilt::render)

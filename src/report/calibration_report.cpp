@@ -10,6 +10,8 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <limits>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -35,12 +37,105 @@ constexpr int kImageWidth = 960;
 constexpr int kTop = 56;  // the title and the verdict above the panels
 constexpr int kNoiseHeight = 360;  ///< the panel of the residuals along and across the rays
 
-void text(cv::Mat& canvas, const std::string& line, cv::Point at, double scale = 0.5, const cv::Scalar& colour = kInk) {
-  cv::putText(canvas, line, at, cv::FONT_HERSHEY_SIMPLEX, scale, colour, 1, cv::LINE_AA);
+constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
+constexpr double kSmallest = 0.32;  ///< the smallest scale a line is shrunk to before it is cut
+
+/// The ink box of `line` drawn at `scale` with its baseline's left end at `at`.
+cv::Rect text_box(const std::string& line, cv::Point at, double scale) {
+  int baseline = 0;
+  const cv::Size size = cv::getTextSize(line, kFont, scale, 1, &baseline);
+  return {at.x, at.y - size.height, size.width, size.height + baseline};
+}
+
+/// The canvas and where everything on it went (ReportLayout): every text is drawn through
+/// text(), which keeps it inside its region.
+struct Page {
+  cv::Mat canvas;
+  ReportLayout layout;
+
+  int region(const std::string& name, const cv::Rect& box) {
+    layout.regions.push_back({name, box});
+    return int(layout.regions.size()) - 1;
+  }
+  void plot(const cv::Rect& box) {
+    cv::rectangle(canvas, box, kInk, 1);
+    layout.plots.push_back(box);
+  }
+  /// Draws `line` in region `r` with its baseline at `at`, `anchor` of its width there (0 its
+  /// left end, 0.5 its middle, 1 its right end): moved inside the region when it would
+  /// start before it, shrunk (down to kSmallest) and then cut with "..." when it would run
+  /// past its right edge.
+  void text(int r, std::string line, cv::Point at, double scale = 0.5, const cv::Scalar& colour = kInk,
+            double anchor = 0.0) {
+    const cv::Rect& room = layout.regions[std::size_t(r)].box;
+    const auto placed = [&](double s) {
+      const cv::Rect box = text_box(line, at, s);
+      cv::Point p(at.x - int(std::lround(anchor * box.width)), at.y);
+      p.x = std::max(p.x, room.x + 2);
+      return p;
+    };
+    cv::Point p = placed(scale);
+    while (text_box(line, p, scale).br().x > room.br().x - 2 && scale > kSmallest) {
+      scale = std::max(kSmallest, scale - 0.02);
+      p = placed(scale);
+    }
+    while (text_box(line, p, scale).br().x > room.br().x - 2 && line.size() > 4) {
+      line = line.substr(0, line.size() - (line.size() > 3 && line.compare(line.size() - 3, 3, "...") == 0 ? 4 : 1)) + "...";
+      p = placed(scale);
+    }
+    cv::putText(canvas, line, p, kFont, scale, colour, 1, cv::LINE_AA);
+    layout.texts.push_back({line, text_box(line, p, scale), r});
+  }
+};
+
+/// Ticks every 1, 2 or 5 times a power of ten over lo..hi, at least about `count` of them.
+std::vector<double> nice_ticks(double lo, double hi, int count) {
+  std::vector<double> ticks;
+  if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi)) return ticks;
+  const double raw = (hi - lo) / std::max(1, count);
+  const double decade = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = decade;
+  for (const double m : {1.0, 2.0, 5.0, 10.0}) {
+    step = m * decade;
+    if (step >= raw) break;
+  }
+  for (double t = std::ceil(lo / step - 1e-9) * step; t <= hi + step * 1e-9; t += step) ticks.push_back(std::abs(t) < step * 1e-9 ? 0.0 : t);
+  return ticks;
+}
+
+std::string tick_label(double value) {
+  char label[32];
+  std::snprintf(label, sizeof label, "%g", value);
+  return label;
+}
+
+/// Ticks and their labels on a chart's left side (`vertical`) or bottom: `position` maps a
+/// value to the pixel along the axis; labels that would crowd the one before are left out.
+void axis_ticks(Page& page, int r, const cv::Rect& plot, bool vertical, const std::vector<double>& ticks,
+                const std::function<int(double)>& position, const std::function<std::string(double)>& label = tick_label) {
+  int last = std::numeric_limits<int>::min();
+  for (const double t : ticks) {
+    const int at = position(t);
+    if (vertical) {
+      if (at < plot.y - 1 || at > plot.br().y + 1) continue;
+      cv::line(page.canvas, cv::Point(plot.x - 4, at), cv::Point(plot.x, at), kInk, 1);
+      if (last != std::numeric_limits<int>::min() && std::abs(last - at) < 16) continue;
+      page.text(r, label(t), cv::Point(plot.x - 6, at + 4), 0.38, kInk, 1.0);
+      last = at;
+    } else {
+      if (at < plot.x - 1 || at > plot.br().x + 1) continue;
+      cv::line(page.canvas, cv::Point(at, plot.br().y), cv::Point(at, plot.br().y + 4), kInk, 1);
+      const std::string text = label(t);
+      const int half = text_box(text, {0, 0}, 0.38).width / 2 + 4;
+      if (at - half < last) continue;
+      page.text(r, text, cv::Point(at, plot.br().y + 16), 0.38, kInk, 0.5);
+      last = at + half;
+    }
+  }
 }
 
 /// The left panel: the rest image scaled by `scale` with corners, arcs and axes.
-void draw_image_panel(cv::Mat& canvas, const calib::Input& input, const calib::Result& result, const cv::Mat& rest_image,
+void draw_image_panel(Page& page, int r, const calib::Input& input, const calib::Result& result, const cv::Mat& rest_image,
                       double scale) {
   const PinholeCamera& camera = result.model.camera;
   cv::Mat image;
@@ -51,7 +146,7 @@ void draw_image_panel(cv::Mat& canvas, const calib::Input& input, const calib::R
   }
   cv::Mat scaled;
   cv::resize(image, scaled, cv::Size(), scale, scale, cv::INTER_AREA);
-  cv::Mat panel = canvas(cv::Rect(0, kTop, scaled.cols, scaled.rows));
+  cv::Mat panel = page.canvas(cv::Rect(0, kTop, scaled.cols, scaled.rows));
   scaled.copyTo(panel);
   const auto to_panel = [&](const Eigen::Vector2d& pixel) {
     return cv::Point2d((pixel.x() + 0.5) * scale - 0.5, (pixel.y() + 0.5) * scale - 0.5);
@@ -106,8 +201,8 @@ void draw_image_panel(cv::Mat& canvas, const calib::Input& input, const calib::R
       }
     }
   }
-  text(panel, "rest frame: corners (green); fitted sweeps of five corners (pan orange, tilt blue) over the observed (dots)",
-       cv::Point(8, scaled.rows - 10), 0.42, kInk);
+  page.text(r, "rest frame: corners (green); fitted sweeps of five corners (pan orange, tilt blue) over the observed (dots)",
+            cv::Point(8, kTop + scaled.rows - 10), 0.42, kInk);
 }
 
 /// 1, 2 or 5 times a power of ten, the nearest at or below `x` (> 0).
@@ -124,15 +219,17 @@ double round_down_125(double x) {
 /// from there, magnified so that the 99th percentile is 3 % of the image's width: a lens or
 /// intrinsics that do not fit show as a pattern (radial, towards the corners), noise as
 /// scatter.
-void draw_coverage(cv::Mat& canvas, const calib::Input& input, const calib::Result& result, const cv::Point& at,
+void draw_coverage(Page& page, const calib::Input& input, const calib::Result& result, const cv::Point& at,
                    double scale) {
   const PinholeCamera& camera = result.model.camera;
   const cv::Rect area(at.x, at.y, int(std::lround(camera.width * scale)), int(std::lround(camera.height * scale)));
+  const int r = page.region("coverage", area);
+  cv::Mat& canvas = page.canvas;
   cv::rectangle(canvas, area, cv::Scalar(235, 235, 235), cv::FILLED);
   cv::rectangle(canvas, area, kInk, 1);
   std::vector<double> lengths;
   for (const calib::FrameResidual& f : result.frames) {
-    for (const Eigen::Vector2d& r : f.corner_residual_px) lengths.push_back(r.norm());
+    for (const Eigen::Vector2d& residual : f.corner_residual_px) lengths.push_back(residual.norm());
   }
   if (lengths.empty()) return;
   std::sort(lengths.begin(), lengths.end());
@@ -160,7 +257,7 @@ void draw_coverage(cv::Mat& canvas, const calib::Input& input, const calib::Resu
   caption.precision(3);
   caption << "coverage: every corner seen (pan orange, tilt blue, diagonal green, rest black); residuals x" << magnify
           << " (99% below " << p99 << " px)";
-  text(canvas, caption.str(), cv::Point(area.x + 8, area.y + area.height - 10), 0.42);
+  page.text(r, caption.str(), cv::Point(area.x + 8, area.y + area.height - 10), 0.42);
 }
 
 /// Each servo's map against the pulse, less its straight part (the tangent at rest, the grey
@@ -168,18 +265,20 @@ void draw_coverage(cv::Mat& canvas, const calib::Input& input, const calib::Resu
 /// arrived from below, rings from above), each at the pulse it settled at (backlash taken
 /// off), and the fitted curve as a black line (on the zero line when the data chose a line);
 /// the dots' distance from it is the residual. Pan above, tilt below.
-void draw_servo_maps(cv::Mat& canvas, const calib::Result& result, const cv::Rect& area) {
+void draw_servo_maps(Page& page, const calib::Result& result, const cv::Rect& area) {
+  const int r = page.region("servo maps", area);
+  cv::Mat& canvas = page.canvas;
   const cv::Scalar station_colour[] = {{170, 110, 30}, {40, 120, 255}, {60, 170, 60}, {160, 60, 160}, {40, 40, 200}};
   const int half = area.height / 2;
   for (int j = 0; j < 2; ++j) {
     const std::vector<calib::ServoSample>& samples = result.servo_samples[std::size_t(j)];
     const ServoMap& map = j == 0 ? result.model.pan_servo : result.model.tilt_servo;
     const calib::JointUncertainty& uncertainty = j == 0 ? result.pan : result.tilt;
-    const cv::Rect plot(area.x + 60, area.y + j * half + 28, area.width - 80, half - 72);
+    const cv::Rect plot(area.x + 60, area.y + j * half + 28, area.width - 80, half - 82);
     std::ostringstream title;
     title << (j == 0 ? "pan" : "tilt") << " servo: angle less the tangent at rest (mdeg) against the pulse";
-    text(canvas, title.str(), cv::Point(plot.x - 50, plot.y - 10), 0.42);
-    cv::rectangle(canvas, plot, kInk, 1);
+    page.text(r, title.str(), cv::Point(plot.x - 50, plot.y - 10), 0.42);
+    page.plot(plot);
     if (samples.empty()) continue;
     // Each move where it settled, and its angle less the tangent there (mdeg).
     const auto settled_us = [&](const calib::ServoSample& s) { return s.pulse_us - s.approach * map.backlash_us() / 2; };
@@ -203,6 +302,8 @@ void draw_servo_maps(cv::Mat& canvas, const calib::Result& result, const cv::Rec
                        plot.y + int((0.5 - mdeg / (2 * top)) * plot.height));
     };
     cv::line(canvas, at(low, 0.0), at(high, 0.0), cv::Scalar(150, 150, 150), 1);
+    axis_ticks(page, r, plot, true, nice_ticks(-top, top, 4), [&](double mdeg) { return at(low, mdeg).y; });
+    axis_ticks(page, r, plot, false, nice_ticks(low, high, 6), [&](double pulse) { return at(pulse, 0.0).x; });
     std::vector<cv::Point> curve;
     for (int i = 0; i <= 200; ++i) {
       const double pulse = low + (high - low) * i / 200;
@@ -224,29 +325,27 @@ void draw_servo_maps(cv::Mat& canvas, const calib::Result& result, const cv::Rec
                     high, map.curve().coefficients_rad.size(), uncertainty.bend_deg, uncertainty.bend_sigma_deg,
                     rad_to_deg(std::sqrt(squares / double(samples.size()))) * 1e3);
     }
-    text(canvas, scale, cv::Point(plot.x, plot.y + plot.height + 16), 0.42);
+    page.text(r, scale, cv::Point(plot.x - 50, plot.y + plot.height + 34), 0.42);
   }
-  text(canvas, "colour: board station (0 blue, 1 orange, 2 green, ...); ring: arrived from above; line: fitted map",
-       cv::Point(area.x + 10, area.y + area.height - 4), 0.42);
+  page.text(r, "colour: board station (0 blue, 1 orange, 2 green, ...); ring: arrived from above; line: fitted map",
+            cv::Point(area.x + 10, area.y + area.height - 4), 0.42);
 }
 
 /// The verdict in words beside the title: good, or the finding that says most (a held quantity
 /// named as a misfit's cause, else the first), and how many there are.
-void draw_verdict(cv::Mat& canvas, const calib::Result& result, cv::Point at) {
+void draw_verdict(Page& page, int r, const calib::Result& result, cv::Point at) {
   if (result.warnings.empty()) {
-    text(canvas, "verdict: good, nothing found wrong", at, 0.6, cv::Scalar(40, 140, 40));
+    page.text(r, "verdict: good, nothing found wrong", at, 0.6, cv::Scalar(40, 140, 40));
     return;
   }
   std::size_t shown = 0;
   for (std::size_t i = 0; i < result.diagnostics.size() && i < result.warnings.size(); ++i) {
     if (result.diagnostics[i].code == calib::Diagnostic::Code::held_quantity_off) shown = i;
   }
-  std::string finding = result.warnings[shown];
-  const std::size_t room = std::size_t(std::max(20, (canvas.cols - at.x - 10) / 9));
-  if (finding.size() > room) finding = finding.substr(0, room - 3) + "...";
-  text(canvas, "verdict: look again (" + std::to_string(result.warnings.size()) + " warning" +
+  // Cut to the page's width by text(): report.txt has it whole.
+  page.text(r, "verdict: look again (" + std::to_string(result.warnings.size()) + " warning" +
                    (result.warnings.size() > 1 ? "s" : "") + ", report.txt):", at, 0.6, cv::Scalar(30, 30, 200));
-  text(canvas, finding, cv::Point(at.x, at.y + 20), 0.42, cv::Scalar(30, 30, 200));
+  page.text(r, result.warnings[shown], cv::Point(at.x, at.y + 20), 0.42, cv::Scalar(30, 30, 200));
 }
 
 /// Both axes where they pass the camera, in two orthographic views of the rest camera frame
@@ -254,24 +353,32 @@ void draw_verdict(cv::Mat& canvas, const calib::Result& result, cv::Point at) {
 /// centre and wide enough that each axis' point closest to the centre is in view (an axis far
 /// from the camera, a calibration gone wrong, shows where it is): each axis as a line with that
 /// point, the camera as a wedge.
-void draw_axes_views(cv::Mat& canvas, const calib::Result& result, const cv::Rect& area) {
+void draw_axes_views(Page& page, const calib::Result& result, const cv::Rect& area) {
+  const int r = page.region("axes", area);
+  cv::Mat& canvas = page.canvas;
   double farthest = 0.0;
   for (const RotationAxis* axis : {&result.model.pan_axis, &result.model.tilt_axis}) {
     farthest = std::max(farthest, axis->point().cwiseAbs().maxCoeff());
   }
   const double kHalfRange = farthest * 1.2 <= 0.25 ? 0.25 : 0.25 * std::ceil(farthest * 1.2 / 0.25);
-  const int size = std::min(area.width / 2 - 20, area.height - 30);
+  const int size = std::max(40, std::min(area.width / 2 - 60, area.height - 64));
   for (int view = 0; view < 2; ++view) {
-    const cv::Rect box(area.x + view * (area.width / 2) + 10, area.y + 22, size, size);
-    cv::rectangle(canvas, box, kInk, 1);
-    text(canvas, view == 0 ? "top view (x right, z forward)" : "side view (z right, y down)", cv::Point(box.x, box.y - 6),
-         0.42);
+    const cv::Rect box(area.x + view * (area.width / 2) + 46, area.y + 22, size, size);
+    page.plot(box);
+    page.text(r, view == 0 ? "top view (x right, z forward)" : "side view (z right, y down)", cv::Point(box.x, box.y - 6),
+              0.42);
     // (horizontal, vertical) of a point in this view, in pixels of the box.
     const auto to_box = [&](const Eigen::Vector3d& p) {
       const double h = view == 0 ? p.x() : p.z();
       const double v = view == 0 ? -p.z() : p.y();
       return cv::Point(box.x + int((h / kHalfRange + 1) * size / 2), box.y + int((v / kHalfRange + 1) * size / 2));
     };
+    // Ticks in mm: across, x (top view) or z (side view); up the page, z (top) or y down (side).
+    const std::vector<double> ticks_mm = nice_ticks(-kHalfRange * 1e3, kHalfRange * 1e3, 4);
+    axis_ticks(page, r, box, false, ticks_mm, [&](double mm) { return box.x + int((mm / 1e3 / kHalfRange + 1) * size / 2); });
+    axis_ticks(page, r, box, true, ticks_mm, [&](double mm) {
+      return box.y + int(((view == 0 ? -mm : mm) / 1e3 / kHalfRange + 1) * size / 2);
+    });
     const cv::Point centre = to_box(Eigen::Vector3d::Zero());
     const cv::Point forward = to_box(Eigen::Vector3d(0, 0, 0.04));
     cv::line(canvas, centre, forward, kInk, 2, cv::LINE_AA);
@@ -286,27 +393,33 @@ void draw_axes_views(cv::Mat& canvas, const calib::Result& result, const cv::Rec
     }
   }
   std::ostringstream legend;
-  legend << "axes (pan orange, tilt blue), +-" << int(std::lround(kHalfRange * 1e3)) << " mm about the optical centre";
+  legend << "axes (pan orange, tilt blue), mm about the optical centre";
   if (kHalfRange > 0.25) legend << " (widened: an axis passes far from the camera)";
-  text(canvas, legend.str(), cv::Point(area.x + 10, area.y + area.height - 2), 0.42);
+  page.text(r, legend.str(), cv::Point(area.x + 10, area.y + area.height - 4), 0.42);
 }
 
-/// A bar chart of the per-frame RMS and a histogram of the corner residuals, in `area`.
-void draw_residuals(cv::Mat& canvas, const calib::Result& result, const cv::Rect& area) {
+/// A bar chart of the per-frame RMS (each bar under its dataset frame number; red: a frame
+/// with outlier corners; the outlier frames named) and a histogram of the corner residuals,
+/// in `area`.
+void draw_residuals(Page& page, const calib::Result& result, const cv::Rect& area) {
+  const int r = page.region("residuals", area);
+  cv::Mat& canvas = page.canvas;
   const int half = area.height / 2;
-  const cv::Rect bars(area.x + 50, area.y + 30, area.width - 70, half - 70);
-  const cv::Rect histogram(area.x + 50, area.y + half + 30, area.width - 70, half - 70);
+  const cv::Rect bars(area.x + 50, area.y + 30, area.width - 70, half - 76);
+  const cv::Rect histogram(area.x + 50, area.y + half + 30, area.width - 70, half - 80);
   double worst = 0.0;
   std::vector<double> corners;
+  std::string outlier_frames;
   for (const calib::FrameResidual& f : result.frames) {
     worst = std::max(worst, f.rms_mm);
     corners.insert(corners.end(), f.corner_mm.begin(), f.corner_mm.end());
+    if (f.outlier_frame) outlier_frames += (outlier_frames.empty() ? "" : ", ") + std::to_string(f.frame);
   }
   std::ostringstream title;
   title.precision(3);
   title << "RMS residual per frame (mm), max " << worst;
-  text(canvas, title.str(), cv::Point(bars.x, bars.y - 10));
-  cv::rectangle(canvas, bars, kInk, 1);
+  page.text(r, title.str(), cv::Point(bars.x, bars.y - 10));
+  page.plot(bars);
   const double top = worst > 0 ? worst * 1.1 : 1.0;
   const double width = double(bars.width) / double(std::max<std::size_t>(1, result.frames.size()));
   for (std::size_t k = 0; k < result.frames.size(); ++k) {
@@ -315,7 +428,16 @@ void draw_residuals(cv::Mat& canvas, const calib::Result& result, const cv::Rect
     cv::rectangle(canvas, cv::Point(bars.x + int(double(k) * width) + 1, bars.y + bars.height - h),
                   cv::Point(bars.x + int(double(k + 1) * width) - 1, bars.y + bars.height), colour, cv::FILLED);
   }
-  text(canvas, "frame", cv::Point(bars.x + bars.width - 40, bars.y + bars.height + 18), 0.45);
+  axis_ticks(page, r, bars, true, nice_ticks(0.0, top, 4), [&](double mm) { return bars.y + bars.height - int(bars.height * mm / top); });
+  std::vector<double> bar_index(result.frames.size());
+  for (std::size_t k = 0; k < bar_index.size(); ++k) bar_index[k] = double(k);
+  axis_ticks(
+      page, r, bars, false, bar_index, [&](double k) { return bars.x + int((k + 0.5) * width); },
+      [&](double k) { return std::to_string(result.frames[std::size_t(k)].frame); });
+  page.text(r,
+            "frame (the dataset's number; red: with outlier corners)" +
+                (outlier_frames.empty() ? std::string() : "; outlier frames: " + outlier_frames),
+            cv::Point(bars.x, bars.y + bars.height + 34), 0.42);
 
   if (corners.empty()) return;
   std::sort(corners.begin(), corners.end());
@@ -323,41 +445,43 @@ void draw_residuals(cv::Mat& canvas, const calib::Result& result, const cv::Rect
   const double range = p99 > 0 ? p99 * 1.05 : 1.0;
   constexpr int kBins = 40;
   std::vector<int> counts(kBins, 0);
-  for (const double r : corners) counts[std::size_t(std::min(kBins - 1, int(r / range * kBins)))]++;
+  for (const double c : corners) counts[std::size_t(std::min(kBins - 1, int(c / range * kBins)))]++;
   const int tallest = *std::max_element(counts.begin(), counts.end());
   std::ostringstream label;
   label.precision(3);
   label << "corner residuals (mm): " << corners.size() << " corners, median " << corners[corners.size() / 2]
         << ", 99% below " << p99;
-  text(canvas, label.str(), cv::Point(histogram.x, histogram.y - 10));
-  cv::rectangle(canvas, histogram, kInk, 1);
+  page.text(r, label.str(), cv::Point(histogram.x, histogram.y - 10));
+  page.plot(histogram);
   for (int b = 0; b < kBins; ++b) {
     const int h = int(histogram.height * double(counts[std::size_t(b)]) / std::max(1, tallest));
     cv::rectangle(canvas, cv::Point(histogram.x + b * histogram.width / kBins + 1, histogram.y + histogram.height - h),
                   cv::Point(histogram.x + (b + 1) * histogram.width / kBins - 1, histogram.y + histogram.height),
                   cv::Scalar(120, 120, 120), cv::FILLED);
   }
-  std::ostringstream axis_end;
-  axis_end.precision(3);
-  axis_end << range << " mm";
-  text(canvas, "0", cv::Point(histogram.x - 4, histogram.y + histogram.height + 18), 0.45);
-  text(canvas, axis_end.str(), cv::Point(histogram.x + histogram.width - 60, histogram.y + histogram.height + 18), 0.45);
+  axis_ticks(page, r, histogram, true, nice_ticks(0.0, double(std::max(1, tallest)), 4),
+             [&](double n) { return histogram.y + histogram.height - int(histogram.height * n / std::max(1, tallest)); });
+  axis_ticks(page, r, histogram, false, nice_ticks(0.0, range, 5),
+             [&](double mm) { return histogram.x + int(histogram.width * mm / range); });
+  page.text(r, "corners per bin against the residual (mm)", cv::Point(histogram.x, histogram.y + histogram.height + 34), 0.42);
 }
 
 /// The corners' residuals across and along their viewing rays against range, on a log scale
 /// (faint dots: each residual's size; filled: the RMS in each of 12 bins of range), with the noise model's
 /// sigma across and along the ray as lines: the weights the fit gave, against what the
 /// residuals show.
-void draw_noise(cv::Mat& canvas, const calib::Input& input, const calib::Result& result, const cv::Rect& area) {
-  const cv::Rect plot(area.x + 70, area.y + 34, area.width - 100, area.height - 80);
+void draw_noise(Page& page, const calib::Input& input, const calib::Result& result, const cv::Rect& area) {
+  const int r = page.region("noise", area);
+  cv::Mat& canvas = page.canvas;
+  const cv::Rect plot(area.x + 70, area.y + 34, area.width - 100, area.height - 90);
   calib::NoiseModel model = input.noise;
   if (result.learned_noise) model.learned = result.learned_noise->components;
   const calib::NoiseWeighting noise = calib::noise_weighting(input, result);
   std::string title = "residuals across (blue) and along (orange) the viewing ray against range (mm), noise model: " + std::string(calib::to_string(noise));
   // Corners with their own covariances (PnP) have no model's curve to draw.
   const bool curves = noise != calib::NoiseWeighting::own_covariances;
-  text(canvas, title, cv::Point(plot.x - 60, plot.y - 12), 0.45);
-  cv::rectangle(canvas, plot, kInk, 1);
+  page.text(r, title, cv::Point(plot.x - 60, plot.y - 12), 0.45);
+  page.plot(plot);
   struct Point {
     double range_m, across_mm, along_mm;
   };
@@ -420,6 +544,16 @@ void draw_noise(cv::Mat& canvas, const calib::Input& input, const calib::Result&
     const double up = std::clamp(std::log(std::max(mm, bottom) / bottom) / std::log(top / bottom), 0.0, 1.0);
     return cv::Point(plot.x + int((range - near) / (far - near) * plot.width), plot.y + plot.height - int(up * plot.height));
   };
+  // Ticks: decades (and 2 and 5 times them when few decades show) up the log scale, range in m.
+  std::vector<double> levels;
+  const bool few = std::log10(top / bottom) < 2.5;
+  for (double decade = std::pow(10.0, std::floor(std::log10(bottom))); decade <= top; decade *= 10.0) {
+    for (const double m : {1.0, 2.0, 5.0}) {
+      if ((m == 1.0 || few) && decade * m >= bottom && decade * m <= top) levels.push_back(decade * m);
+    }
+  }
+  axis_ticks(page, r, plot, true, levels, [&](double mm) { return at(near, mm).y; });
+  axis_ticks(page, r, plot, false, nice_ticks(near, far, 8), [&](double range) { return at(range, bottom).x; });
   const cv::Scalar faint_pan(190, 215, 250), faint_tilt(250, 225, 190);
   for (std::size_t i = 0; i < points.size(); i += std::max<std::size_t>(1, points.size() / 4000)) {
     cv::circle(canvas, at(points[i].range_m, points[i].along_mm), 1, faint_pan, cv::FILLED);
@@ -445,37 +579,108 @@ void draw_noise(cv::Mat& canvas, const calib::Input& input, const calib::Result&
   std::snprintf(scale, sizeof scale,
                 "range %.2f..%.2f m; %.3g..%.3g mm, log scale; %sfilled dots: the residuals' RMS by range", near, far,
                 bottom, top, curves ? "lines: the model's sigma; " : "");
-  text(canvas, scale, cv::Point(plot.x, plot.y + plot.height + 18), 0.42);
+  page.text(r, scale, cv::Point(plot.x, plot.y + plot.height + 34), 0.42);
+}
+
+
+/// The summary's lines wrapped at spaces to `width` pixels at `scale`, a wrapped line's rest
+/// indented under its start.
+std::vector<std::string> wrapped(const std::string& summary, int width, double scale) {
+  std::vector<std::string> lines;
+  std::istringstream stream(summary);
+  for (std::string line; std::getline(stream, line);) {
+    const std::size_t indent = std::min(line.find_first_not_of(' '), line.size()) + 2;
+    std::string rest = line;
+    while (text_box(rest, {0, 0}, scale).width > width) {
+      // The last space that leaves the head within the width (past the indent), else the first.
+      std::size_t cut = std::string::npos;
+      for (std::size_t at = rest.find(' ', indent); at != std::string::npos; at = rest.find(' ', at + 1)) {
+        if (text_box(rest.substr(0, at), {0, 0}, scale).width > width) break;
+        cut = at;
+      }
+      if (cut == std::string::npos) cut = rest.find(' ', indent);
+      if (cut == std::string::npos) break;
+      lines.push_back(rest.substr(0, cut));
+      rest = std::string(indent, ' ') + rest.substr(rest.find_first_not_of(' ', cut));
+    }
+    lines.push_back(rest);
+  }
+  return lines;
 }
 
 }  // namespace
 
+std::vector<std::string> layout_problems(const ReportLayout& layout) {
+  std::vector<std::string> problems;
+  const cv::Rect page(0, 0, layout.size.width, layout.size.height);
+  const auto describe = [](const cv::Rect& r) {
+    return "(" + std::to_string(r.x) + ", " + std::to_string(r.y) + ", " + std::to_string(r.width) + " x " +
+           std::to_string(r.height) + ")";
+  };
+  for (std::size_t i = 0; i < layout.regions.size(); ++i) {
+    const ReportLayout::Region& a = layout.regions[i];
+    if ((a.box & page) != a.box) problems.push_back("panel '" + a.name + "' " + describe(a.box) + " runs off the page");
+    for (std::size_t j = i + 1; j < layout.regions.size(); ++j) {
+      if ((a.box & layout.regions[j].box).area() > 0) {
+        problems.push_back("panels '" + a.name + "' and '" + layout.regions[j].name + "' overlap");
+      }
+    }
+  }
+  for (std::size_t i = 0; i < layout.texts.size(); ++i) {
+    const ReportLayout::Text& t = layout.texts[i];
+    const ReportLayout::Region& own = layout.regions[std::size_t(t.region)];
+    if ((t.box & page) != t.box) problems.push_back("'" + t.text + "' " + describe(t.box) + " runs off the page");
+    if ((t.box & own.box) != t.box) {
+      problems.push_back("'" + t.text + "' " + describe(t.box) + " runs out of its panel '" + own.name + "' " + describe(own.box));
+    }
+    for (std::size_t j = i + 1; j < layout.texts.size(); ++j) {
+      if ((t.box & layout.texts[j].box).area() > 0) {
+        problems.push_back("'" + t.text + "' " + describe(t.box) + " and '" + layout.texts[j].text + "' " +
+                           describe(layout.texts[j].box) + " overlap");
+      }
+    }
+    for (const cv::Rect& plot : layout.plots) {
+      const cv::Rect common = t.box & plot;
+      if (common.area() > 0 && common != t.box) problems.push_back("'" + t.text + "' " + describe(t.box) + " crosses a chart's frame " + describe(plot));
+    }
+  }
+  return problems;
+}
+
 cv::Mat draw_calibration_report(const calib::Input& input, const calib::Result& result, const cv::Mat& rest_image,
-                                const std::string& summary) {
+                                const std::string& summary, ReportLayout* layout) {
   const PinholeCamera& camera = result.model.camera;
   const double scale = double(kImageWidth) / std::max(1, camera.width);
   const int image_height = int(std::lround(camera.height * scale));
-  std::vector<std::string> lines;
-  std::istringstream stream(summary);
-  for (std::string line; std::getline(stream, line);) lines.push_back(line);
-  const int summary_height = std::max(22 * int(lines.size()), 240);
-  const int height = kTop + std::max(image_height, 540) + 20 + summary_height + 20 + std::max(image_height, 400) + 10 + kNoiseHeight;
-  cv::Mat canvas(height, kWidth, CV_8UC3, kPaper);
-  text(canvas, std::string("pantilt calibration report: method ") + calib::to_string(result.method), cv::Point(10, 27), 0.7);
-  draw_verdict(canvas, result, cv::Point(520, 27));
-  draw_image_panel(canvas, input, result, rest_image, scale);
-  draw_residuals(canvas, result, cv::Rect(kImageWidth, kTop, kWidth - kImageWidth, std::max(image_height, 540)));
-  int y = kTop + std::max(image_height, 540) + 30;
-  draw_axes_views(canvas, result, cv::Rect(kImageWidth, y - 24, kWidth - kImageWidth, std::max(summary_height + 20, 200)));
+  constexpr int kLine = 22;
+  const std::vector<std::string> lines = wrapped(summary, kImageWidth - 24, 0.5);
+  const int summary_height = std::max(kLine * int(lines.size()) + 10, 240);
+  const int upper = std::max(image_height, 540);  // the image and the residuals
+  const int lower = std::max(image_height, 400);  // the coverage and the servo maps
+  const int height = kTop + upper + 10 + summary_height + 10 + lower + 10 + kNoiseHeight;
+  Page page;
+  page.canvas = cv::Mat(height, kWidth, CV_8UC3, kPaper);
+  page.layout.size = page.canvas.size();
+  const int title = page.region("title", cv::Rect(0, 0, kWidth, kTop));
+  page.text(title, std::string("pantilt calibration report: method ") + calib::to_string(result.method), cv::Point(10, 27), 0.7);
+  draw_verdict(page, title, result, cv::Point(520, 27));
+  const int image = page.region("image", cv::Rect(0, kTop, kImageWidth, image_height));
+  draw_image_panel(page, image, input, result, rest_image, scale);
+  draw_residuals(page, result, cv::Rect(kImageWidth, kTop, kWidth - kImageWidth, upper));
+  const int summary_top = kTop + upper + 10;
+  draw_axes_views(page, result, cv::Rect(kImageWidth, summary_top, kWidth - kImageWidth, std::max(summary_height, 200)));
+  const int text = page.region("summary", cv::Rect(0, summary_top, kImageWidth, summary_height));
+  int y = summary_top + 20;
   for (const std::string& line : lines) {
-    text(canvas, line, cv::Point(10, y), 0.5);
-    y += 22;
+    page.text(text, line, cv::Point(10, y), 0.5);
+    y += kLine;
   }
-  const int bottom = kTop + std::max(image_height, 540) + 20 + summary_height + 20;
-  draw_coverage(canvas, input, result, cv::Point(0, bottom), scale);
-  draw_servo_maps(canvas, result, cv::Rect(kImageWidth, bottom, kWidth - kImageWidth, std::max(image_height, 400)));
-  draw_noise(canvas, input, result, cv::Rect(0, bottom + std::max(image_height, 400) + 10, kWidth, kNoiseHeight));
-  return canvas;
+  const int bottom = summary_top + std::max(summary_height, 200) + 10;
+  draw_coverage(page, input, result, cv::Point(0, bottom), scale);
+  draw_servo_maps(page, result, cv::Rect(kImageWidth, bottom, kWidth - kImageWidth, lower));
+  draw_noise(page, input, result, cv::Rect(0, bottom + lower + 10, kWidth, kNoiseHeight));
+  if (layout != nullptr) *layout = std::move(page.layout);
+  return page.canvas;
 }
 
 void stage_calibration_report(io::AtomicWrites& writes, const std::filesystem::path& directory, const cv::Mat& report,

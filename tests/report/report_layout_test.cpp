@@ -1,0 +1,126 @@
+// The report's layout: for every preset (and random rigs), and at image sizes from 320x240 to
+// 4000x3000, portrait and wide, with a long summary and a long verdict, no text runs off the
+// page, out of its panel, over another text or across a chart's frame; every chart has ticks
+// on both axes, the per-frame chart the dataset's frame numbers and the outlier frames.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "pantilt/calib/calibrate.hpp"
+#include "pantilt/pipeline/calibration_input.hpp"
+#include "pantilt/report/calibration_report.hpp"
+#include "pantilt/report/calibration_summary.hpp"
+#include "pantilt/sim/scenario.hpp"
+
+namespace pantilt {
+namespace {
+
+std::string joined(const std::vector<std::string>& problems) {
+  std::string text;
+  for (const std::string& p : problems) text += "  " + p + "\n";
+  return text;
+}
+
+struct Calibrated {
+  calib::Input input;
+  calib::Result result;
+};
+
+Calibrated calibrated(const sim::Scenario& scenario) {
+  Calibrated c{pipeline::input_from_sweep(scenario, sim::observe_sweep(scenario)), {}};
+  c.result = calib::calibrate(c.input);
+  return c;
+}
+
+bool has_text(const report::ReportLayout& layout, const std::string& region, const std::string& text) {
+  for (const report::ReportLayout::Text& t : layout.texts) {
+    if (layout.regions[std::size_t(t.region)].name == region && t.text == text) return true;
+  }
+  return false;
+}
+
+TEST(ReportLayout, NoTextOverlapsOrIsCutForEveryPresetAndImageSize) {
+  int reports = 0;
+  for (const std::string preset : {"paper", "desk", "webcam", "random"}) {
+    for (const std::uint64_t seed : {1u, 2u}) {
+      const Calibrated c = calibrated(sim::scenario_by_name(preset, seed));
+      const std::string summary = report::format_summary(c.result, c.input);
+      report::ReportLayout layout;
+      const cv::Mat page = report::draw_calibration_report(c.input, c.result, cv::Mat(), summary, &layout);
+      EXPECT_EQ(layout.size, page.size());
+      EXPECT_TRUE(layout_problems(layout).empty()) << preset << " " << seed << ":\n" << joined(layout_problems(layout));
+      // The per-frame chart numbers its bars with the dataset's frame numbers.
+      EXPECT_TRUE(has_text(layout, "residuals", std::to_string(c.result.frames.front().frame))) << preset;
+      ++reports;
+      // The same at other image sizes, with a summary line far wider than its column, many
+      // lines, and a long warning as the verdict.
+      for (const auto& [width, height] : {std::pair{320, 240}, std::pair{480, 640}, std::pair{1920, 480},
+                                          std::pair{4000, 3000}, std::pair{640, 480}}) {
+        calib::Result resized = c.result;
+        resized.model.camera.width = width;
+        resized.model.camera.height = height;
+        resized.warnings.push_back("a warning far longer than the page is wide, " + std::string(400, 'x'));
+        std::string long_summary = summary + "a line of many words, " ;
+        for (int i = 0; i < 40; ++i) long_summary += "and another word ";
+        long_summary += "\n" + std::string(300, 'y') + "\n";
+        for (int i = 0; i < 30; ++i) long_summary += "  line " + std::to_string(i) + "\n";
+        report::ReportLayout other;
+        report::draw_calibration_report(c.input, resized, cv::Mat(), long_summary, &other);
+        EXPECT_TRUE(layout_problems(other).empty())
+            << preset << " " << seed << " at " << width << "x" << height << ":\n" << joined(layout_problems(other));
+        ++reports;
+      }
+    }
+  }
+  EXPECT_EQ(reports, 48);
+}
+
+TEST(ReportLayout, EveryChartHasTicksOnBothAxes) {
+  const Calibrated c = calibrated(sim::scenario_by_name("paper", 1));
+  report::ReportLayout layout;
+  report::draw_calibration_report(c.input, c.result, cv::Mat(), report::format_summary(c.result, c.input), &layout);
+  // Each chart frame: labels left of it (y ticks) and below it (x ticks).
+  ASSERT_EQ(layout.plots.size(), 7u);  // per-frame, histogram, top, side, pan map, tilt map, noise
+  for (const cv::Rect& plot : layout.plots) {
+    int left = 0;
+    int below = 0;
+    for (const report::ReportLayout::Text& t : layout.texts) {
+      const cv::Point mid = (t.box.tl() + t.box.br()) / 2;
+      if (t.box.br().x <= plot.x && mid.y >= plot.y - 6 && mid.y <= plot.br().y + 6 && plot.x - t.box.br().x < 12) ++left;
+      if (t.box.y >= plot.br().y && t.box.y - plot.br().y < 12 && mid.x >= plot.x - 6 && mid.x <= plot.br().x + 6) ++below;
+    }
+    EXPECT_GE(left, 2) << "chart at " << plot.x << "," << plot.y;
+    EXPECT_GE(below, 2) << "chart at " << plot.x << "," << plot.y;
+  }
+}
+
+TEST(ReportLayout, OutlierFramesAreNamedOnThePerFrameChart) {
+  Calibrated c = calibrated(sim::scenario_by_name("paper", 3));
+  c.result.frames[2].outlier_frame = true;
+  c.result.frames[2].outliers = 20;
+  report::ReportLayout layout;
+  report::draw_calibration_report(c.input, c.result, cv::Mat(), "summary", &layout);
+  const std::string expected = "frame (the dataset's number; red: with outlier corners); outlier frames: " +
+                               std::to_string(c.result.frames[2].frame);
+  EXPECT_TRUE(has_text(layout, "residuals", expected));
+}
+
+TEST(ReportLayout, TheCheckFindsWhatIsWrong) {
+  report::ReportLayout layout;
+  layout.size = cv::Size(100, 100);
+  layout.regions = {{"a", cv::Rect(0, 0, 50, 100)}, {"b", cv::Rect(40, 0, 60, 100)}, {"c", cv::Rect(90, 90, 20, 20)}};
+  layout.plots = {cv::Rect(10, 10, 20, 20)};
+  layout.texts = {{"over b", cv::Rect(30, 50, 30, 10), 0}, {"under", cv::Rect(35, 52, 10, 10), 0},
+                  {"across", cv::Rect(5, 15, 10, 5), 0}, {"inside", cv::Rect(20, 20, 5, 5), 0}};
+  const std::vector<std::string> problems = layout_problems(layout);
+  const std::string all = joined(problems);
+  EXPECT_NE(all.find("panels 'a' and 'b' overlap"), std::string::npos) << all;
+  EXPECT_NE(all.find("panel 'c'"), std::string::npos) << all;
+  EXPECT_NE(all.find("'over b'"), std::string::npos) << all;
+  EXPECT_NE(all.find("'over b' (30, 50, 30 x 10) and 'under'"), std::string::npos) << all;
+  EXPECT_NE(all.find("'across' (5, 15, 10 x 5) crosses a chart's frame"), std::string::npos) << all;
+  EXPECT_EQ(all.find("'inside'"), std::string::npos) << all;
+}
+
+}  // namespace
+}  // namespace pantilt
