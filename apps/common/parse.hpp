@@ -18,5 +18,6 @@ inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitUnreachable = 3;
 inline constexpr int kExitDevice = 4;  ///< the board could not be reached or did not do it
 inline constexpr int kExitStrict = 5;  ///< --strict and a warning: nothing written
+inline constexpr int kExitInterrupted = 130;  ///< Ctrl-C (128 + SIGINT, as a shell reports it)
 
 }  // namespace pantilt::apps

@@ -23,6 +23,8 @@
 #include "pantilt/version.hpp"
 
 namespace pantilt::apps {
+
+std::atomic<bool> interrupted{false};
 namespace {
 
 pipeline::DatasetOptions dataset_options(const CalibrateCommand& command, std::ostream& err) {
@@ -34,6 +36,13 @@ pipeline::DatasetOptions dataset_options(const CalibrateCommand& command, std::o
     };
   }
   options.warning = [&err](const std::string& warning) { err << "pt_calibrate: warning: " << warning << "\n"; };
+  // Ctrl-C stops the board search within a frame and the fit within an iteration.
+  const auto progress = options.progress;
+  options.progress = [progress](int done, int total) {
+    if (interrupted) throw Cancelled("stopped while finding the board");
+    if (progress) progress(done, total);
+  };
+  options.fit.cancelled = [] { return interrupted.load(); };
   return options;
 }
 
@@ -194,6 +203,14 @@ int run_calibrate(const CalibrateCommand& given, std::ostream& out, std::ostream
   } catch (const device::DeviceError& e) {
     err << "pt_calibrate: " << e.what() << "\n";
     return kExitDevice;
+  } catch (const Cancelled& e) {
+    err << "pt_calibrate: interrupted: " << e.what() << "\n";
+    if (!given.device.empty()) {
+      err << "pt_calibrate: run the same command with --resume to continue the session (the frames kept are not "
+             "captured again), or calibrate what there is with --dataset " << given.save_dataset << "\n";
+    }
+    err << "pt_calibrate: nothing was calibrated or written (--out)\n";
+    return kExitInterrupted;
   } catch (const pipeline::StrictError& e) {
     err << "pt_calibrate: " << e.what() << "\npt_calibrate: nothing was written (--strict)\n";
     return kExitStrict;

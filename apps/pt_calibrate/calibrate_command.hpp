@@ -1,6 +1,8 @@
 // pt_calibrate's work, apart from its command line: read the dataset, calibrate, write.
 #pragma once
 
+#include <atomic>
+
 #include <iosfwd>
 #include <string>
 
@@ -28,6 +30,8 @@ struct CalibrateCommand {
   std::string camera;          ///< sim:PRESET[:SEED], openni2[:URI], a device index, a path or URL
   std::string rig;             ///< rig.yaml describing camera, board and servos (sim cameras know theirs)
   std::string save_dataset;    ///< the dataset directory the session writes
+  bool overwrite = false;      ///< replace the dataset in save_dataset
+  bool resume = false;         ///< continue the interrupted session that wrote save_dataset
   std::string pan_range = "auto";   ///< "MIN_US,MAX_US" or auto (from the rest frame)
   std::string tilt_range = "auto";
   int pan_frames = 25;
@@ -45,8 +49,12 @@ struct CalibrateCommand {
 /// Throws InputError, FileError or device::DeviceError.
 void run_live_session(const CalibrateCommand& command, std::ostream& out, std::ostream& err);
 
+/// Set by pt_calibrate's SIGINT handler (Ctrl-C): the session stops before its next move and
+/// the fit within an iteration, saying what was kept.
+extern std::atomic<bool> interrupted;
+
 /// Returns the exit code: 0 written; 2 bad input or a failed fit (nothing is written); 4 the
-/// board failed during a live session.
+/// board failed during a live session; 130 interrupted (Ctrl-C).
 int run_calibrate(const CalibrateCommand& command, std::ostream& out, std::ostream& err);
 
 }  // namespace pantilt::apps

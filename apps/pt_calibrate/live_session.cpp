@@ -39,12 +39,18 @@ void run_live_session(const CalibrateCommand& command, std::ostream& /*out*/, st
     out << "pt_calibrate: press Enter when the board is at station " << station << std::endl;
     std::string answer;
     if (!std::getline(std::cin, answer)) {
+      if (interrupted) throw Cancelled("the session was stopped at the prompt for board station " + std::to_string(station));
       throw InputError("no answer on the terminal for board station " + std::to_string(station) +
                        " (standard input closed); give --yes when nobody is there to move the board");
     }
   };
   options.settle_s = command.settle_s;
   options.log = [&out](const std::string& line) { out << "pt_calibrate: " << line << std::endl; };
+  if (command.overwrite && command.resume) throw InputError("--overwrite and --resume exclude each other");
+  options.existing = command.overwrite ? capture::ExistingDataset::overwrite
+                     : command.resume  ? capture::ExistingDataset::resume
+                                       : capture::ExistingDataset::refuse;
+  options.cancelled = [] { return interrupted.load(); };
 
   // Everything that can be refused is refused before the camera and the board are opened
   // (opening the port resets the board).
@@ -85,6 +91,8 @@ void run_live_session(const CalibrateCommand& command, std::ostream& /*out*/, st
   const std::string so_far = "; the frames captured before are in " + command.save_dataset;
   try {
     result = capture::run_session(*link, *opened.camera, *rig, command.save_dataset, options);
+  } catch (const Cancelled&) {
+    throw;  // says what the dataset keeps
   } catch (const device::DeviceError& e) {
     // The board stopped mid-sweep: say what is already on disk (a dataset of the frames so far).
     throw device::DeviceError(std::string(e.what()) + so_far);
@@ -99,8 +107,9 @@ void run_live_session(const CalibrateCommand& command, std::ostream& /*out*/, st
     if (dynamic_cast<const InputError*>(&e) != nullptr) throw InputError(std::string(e.what()) + so_far);
     throw Error(std::string(e.what()) + so_far);
   }
-  out << "pt_calibrate: captured " << result.frames << " frames, the board seen in " << result.frames_with_board
-      << "; calibrating " << command.save_dataset << std::endl;
+  out << "pt_calibrate: captured " << result.frames - result.kept << " frames"
+      << (result.kept > 0 ? " and kept " + std::to_string(result.kept) + " from the interrupted session" : "")
+      << ", the board seen in " << result.frames_with_board << "; calibrating " << command.save_dataset << std::endl;
 }
 
 }  // namespace pantilt::apps

@@ -1,9 +1,17 @@
 // pt_calibrate's command line (CLI11); the work is in calibrate_command.cpp.
+#include <signal.h>
+
 #include <iostream>
 
 #include "common/cli.hpp"
 #include "pantilt/version.hpp"
 #include "pt_calibrate/calibrate_command.hpp"
+
+namespace {
+
+void on_interrupt(int) { pantilt::apps::interrupted = true; }
+
+}  // namespace
 
 int main(int argc, char** argv) {
   pantilt::apps::CalibrateCommand c;
@@ -115,7 +123,14 @@ int main(int argc, char** argv) {
   CLI::Option_group* live = app.add_option_group("Live session", "The rig sweeps itself, then the dataset is calibrated");
   live->add_option("--device", c.device, "Serial port of the board (or pt_fwsim's pty): run a live session");
   live->add_option("--camera", c.camera, "sim:PRESET[:SEED], openni2[:URI], or a VideoCapture index, path or URL");
-  live->add_option("--save-dataset", c.save_dataset, "Dataset directory the session writes (new or empty)");
+  live->add_option("--save-dataset", c.save_dataset,
+                   "Dataset directory the session writes (new or empty; see --overwrite and --resume)");
+  live->add_flag("--overwrite", c.overwrite,
+                 "Replace the dataset in --save-dataset (only a dataset's files: a directory holding anything else "
+                 "is refused)");
+  live->add_flag("--resume", c.resume,
+                 "Continue the interrupted session that wrote --save-dataset, with the same options: its frames are "
+                 "kept, the rest captured (the board where it was at the station in progress)");
   live->add_option("--rig", c.rig, "rig.yaml: camera intrinsics, board, nominal servos (real cameras; sim knows its own)");
   live->add_option("--pan-range", c.pan_range, "MIN_US,MAX_US of the pan sweep, or auto (from the rest frame)")
       ->capture_default_str();
@@ -143,5 +158,13 @@ int main(int argc, char** argv) {
   live->add_option("--banner-timeout", c.banner_timeout_s, "Seconds to wait for the board's banner after opening the port")
       ->capture_default_str();
   if (const auto exit_code = pantilt::apps::parse_or_exit_code(app, argc, argv)) return *exit_code;
+  // Ctrl-C stops the work where it can say what was kept (no SA_RESTART: a prompt's read
+  // returns). A second Ctrl-C kills at once.
+  struct sigaction action {};
+  action.sa_handler = on_interrupt;
+  action.sa_flags = SA_RESETHAND;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
   return pantilt::apps::run_calibrate(c, std::cout, std::cerr);
 }

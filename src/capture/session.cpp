@@ -6,7 +6,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <opencv2/imgcodecs.hpp>
+#include <optional>
 #include <thread>
 #include <tuple>
 
@@ -20,6 +23,32 @@ namespace pantilt::capture {
 namespace {
 
 namespace fs = std::filesystem;
+
+/// Whether `name` is one of a dataset's files (or an atomic write's leftover of one:
+/// NAME.tmp-PID-N) in `folder` ("" for the dataset's own folder, "color" or "depth").
+bool dataset_file(const std::string& folder, const std::string& name) {
+  const std::string base = name.substr(0, name.find(".tmp-"));
+  if (folder.empty()) {
+    return base == "rig.yaml" || base == "frames.csv" || base == "corners.csv" || base == "truth.yaml";
+  }
+  return base.size() > 10 && base.rfind("frame_", 0) == 0 && base.compare(base.size() - 4, 4, ".png") == 0 &&
+         base.find_first_not_of("0123456789", 6) == base.size() - 4;
+}
+
+/// The first file or folder in `dataset` that is not a dataset's, if any.
+std::optional<fs::path> foreign_file(const fs::path& dataset) {
+  for (const fs::directory_entry& entry : fs::directory_iterator(dataset)) {
+    const std::string name = entry.path().filename().string();
+    if ((name == "color" || name == "depth") && entry.is_directory() && !entry.is_symlink()) {
+      for (const fs::directory_entry& image : fs::directory_iterator(entry.path())) {
+        if (!image.is_regular_file() || !dataset_file(name, image.path().filename().string())) return image.path();
+      }
+    } else if (!entry.is_regular_file() || !dataset_file("", name)) {
+      return entry.path();
+    }
+  }
+  return std::nullopt;
+}
 
 void write_png(const fs::path& path, const cv::Mat& image) {
   std::vector<uchar> png;
@@ -140,8 +169,27 @@ void check_session(const fs::path& dataset, const SessionOptions& options) {
                        " (2 more than the axis's 4 degrees of freedom): more --" + name + "-frames or --mixed-frames");
     }
   }
-  if (fs::exists(dataset) && !(fs::is_directory(dataset) && fs::is_empty(dataset))) {
-    throw FileError(dataset.string() + ": exists and is not an empty directory; choose a new --save-dataset");
+  const bool empty = !fs::exists(dataset) || (fs::is_directory(dataset) && fs::is_empty(dataset));
+  if (empty) return;
+  switch (options.existing) {
+    case ExistingDataset::refuse:
+      throw FileError(dataset.string() + ": exists and is not an empty directory; choose a new --save-dataset, or "
+                      "--overwrite to replace the dataset in it, or --resume to continue the session that wrote it");
+    case ExistingDataset::overwrite:
+      if (!fs::is_directory(dataset)) throw FileError(dataset.string() + ": --overwrite: not a directory; nothing replaced");
+      if (const std::optional<fs::path> foreign = foreign_file(dataset)) {
+        throw FileError(dataset.string() + ": --overwrite replaces a dataset, and " + foreign->string() +
+                        " is not a dataset's file: nothing replaced (choose another --save-dataset)");
+      }
+      return;
+    case ExistingDataset::resume:
+      for (const char* name : {"rig.yaml", "frames.csv"}) {
+        if (!fs::is_regular_file(dataset / name)) {
+          throw FileError(dataset.string() + ": --resume continues a session's dataset, and it has no " + name +
+                          " (give --overwrite to start again in it, or a new --save-dataset)");
+        }
+      }
+      return;
   }
 }
 
@@ -197,33 +245,90 @@ SessionResult run_session(device::ServoLink& link, Camera& camera, const io::Dat
   recorded.pan_servo = within(rig.pan_servo, limits.pan_min_us, limits.pan_max_us);
   recorded.tilt_servo = within(rig.tilt_servo, limits.tilt_min_us, limits.tilt_max_us);
 
+  // An existing dataset: resumed (its frames read, its rig.yaml this session's) or replaced.
+  std::vector<io::DatasetFrame> saved;
+  const std::string rig_text = io::format_rig(recorded);
+  if (options.existing == ExistingDataset::resume && fs::exists(dataset / "frames.csv")) {
+    std::ifstream in(dataset / "rig.yaml", std::ios::binary);
+    const std::string was((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (was != rig_text) {
+      throw InputError((dataset / "rig.yaml").string() +
+                       ": --resume: not the rig.yaml this session records (another --rig, --camera-file, camera or board "
+                       "limits than the interrupted session's): give the same, or --overwrite to start again");
+    }
+    io::DatasetReadOptions read;
+    read.require_rest_frame = false;
+    saved = io::read_dataset(dataset, read).frames;
+  } else if (options.existing == ExistingDataset::overwrite && fs::exists(dataset)) {
+    for (const char* folder : {"color", "depth"}) {
+      if (fs::is_directory(dataset / folder)) fs::remove_all(dataset / folder);
+    }
+    for (const fs::directory_entry& entry : fs::directory_iterator(dataset)) fs::remove(entry.path());
+  }
   fs::create_directories(dataset / "color");
   if (depth) fs::create_directories(dataset / "depth");
-  io::write_file_atomically(dataset / "rig.yaml", io::format_rig(recorded));
+  io::write_file_atomically(dataset / "rig.yaml", rig_text);
   std::vector<io::DatasetFrame> rows;
   SessionResult result;
+  if (!saved.empty()) log("resuming: " + std::to_string(saved.size()) + " frames saved in " + dataset.string() +
+                          " are kept where they are this session's poses");
 
   // One pose: move, settle, capture, write, detect (for the log and the rest frame's check).
   int station = 0;
   const auto move_and_settle = [&](double pan_us, double tilt_us) {
+    if (options.cancelled && options.cancelled()) {
+      throw Cancelled("the session was stopped; " + dataset.string() + " keeps the " + std::to_string(rows.size()) +
+                      " frames captured (frames.csv)");
+    }
     link.move(pan_us, tilt_us);
     link.wait_until_settled(options.move_timeout_s);
     std::this_thread::sleep_for(std::chrono::duration<double>(options.settle_s));
   };
   // `of` and `total`: the pose's place in its station's plan (station 0's plan holds every
   // frame before the further stations', so its count is the frame's); 0: not counted.
+  bool reapproached = false;  // resuming: moved to the last kept frame before the first new one
   const auto capture_at = [&](double pan_us, double tilt_us, int of, int total) {
-    move_and_settle(pan_us, tilt_us);
-    const CapturedFrame frame = camera.grab();
     const int index = int(rows.size());
     io::DatasetFrame row{index, pan_us, tilt_us, io::frame_image_name("color", index),
                          depth ? io::frame_image_name("depth", index) : "", station};
-    write_png(dataset / row.color, frame.color);
-    if (depth) write_png(dataset / row.depth, frame.depth);
+    cv::Mat color;
+    const bool kept = std::size_t(index) < saved.size();
+    if (kept) {
+      // A saved frame is kept when it is this pose: found again in its image, not moved to.
+      const io::DatasetFrame& was = saved[std::size_t(index)];
+      if (was.pan_us != pan_us || was.tilt_us != tilt_us || was.station != station) {
+        char message[400];
+        std::snprintf(message, sizeof message,
+                      "%s: --resume: its frame %d is %s at station %d, where this session's plan has %s at station %d: "
+                      "the options (ranges, frames, stations) or the board's place differ from the interrupted "
+                      "session's; give the same, or --overwrite to start again",
+                      (dataset / "frames.csv").string().c_str(), index, pulses_text(was.pan_us, was.tilt_us).c_str(),
+                      was.station, pulses_text(pan_us, tilt_us).c_str(), station);
+        throw InputError(message);
+      }
+      row = was;
+      camera.replay(pan_us, tilt_us);
+      color = cv::imread((dataset / was.color).string(), cv::IMREAD_COLOR);
+      if (color.empty()) throw FileError((dataset / was.color).string() + ": cannot read the saved frame's image");
+      ++result.kept;
+    } else {
+      if (!saved.empty() && !reapproached) {
+        // The next pose's approach must be the one the dataset implies: from the last kept frame.
+        move_and_settle(saved.back().pan_us, saved.back().tilt_us);
+        reapproached = true;
+      }
+      move_and_settle(pan_us, tilt_us);
+      const CapturedFrame frame = camera.grab();
+      write_png(dataset / row.color, frame.color);
+      if (depth) write_png(dataset / row.depth, frame.depth);
+      color = frame.color;
+    }
     rows.push_back(row);
-    io::write_file_atomically(dataset / "frames.csv", io::format_frames(rows));
-    if (const std::string truth = camera.truth_yaml(); !truth.empty()) io::write_file_atomically(dataset / "truth.yaml", truth);
-    const vision::BoardDetection found = vision::detect_board(frame.color, rig.board.cols, rig.board.rows);
+    if (!kept) {
+      io::write_file_atomically(dataset / "frames.csv", io::format_frames(rows));
+      if (const std::string truth = camera.truth_yaml(); !truth.empty()) io::write_file_atomically(dataset / "truth.yaml", truth);
+    }
+    const vision::BoardDetection found = vision::detect_board(color, rig.board.cols, rig.board.rows);
     ++result.frames;
     if (found.found) ++result.frames_with_board;
     // The frame's number is its dataset's (frame_000.png is frame 0); the count is its place
@@ -232,8 +337,8 @@ SessionResult run_session(device::ServoLink& link, Camera& camera, const io::Dat
                               : station == 0 ? " (" + std::to_string(index + 1) + "/" + std::to_string(total) + ")"
                                              : " (station " + std::to_string(station) + ": " + std::to_string(of) + "/" +
                                                    std::to_string(total) + ")";
-    log("frame " + std::to_string(index) + count + ": " +
-        pulses_text(pan_us, tilt_us) + ", " + (found.found ? "board found" : "board not found (" + found.reason + ")"));
+    log("frame " + std::to_string(index) + count + ": " + pulses_text(pan_us, tilt_us) + ", " +
+        (found.found ? "board found" : "board not found (" + found.reason + ")") + (kept ? ", kept" : ""));
     return found;
   };
 
@@ -269,8 +374,29 @@ SessionResult run_session(device::ServoLink& link, Camera& camera, const io::Dat
 
   // Further stations: the board placed again, found by turning pan outward, swept about it.
   std::array<double, 2> reached{result.pan.low_us, result.pan.high_us};  // the furthest pan seen, each side
+  // Resuming: a station whose sweep is complete (the saved frames go on past it) is kept as it
+  // is, not asked for or searched again; true when it was.
+  const auto keep_complete_station = [&]() {
+    const bool later = std::any_of(saved.begin() + std::ptrdiff_t(std::min(rows.size(), saved.size())), saved.end(),
+                                   [&](const io::DatasetFrame& f) { return f.station > station; });
+    if (!later) return false;
+    int of = 0;
+    while (rows.size() < saved.size() && saved[rows.size()].station == station) {
+      const io::DatasetFrame& next = saved[rows.size()];
+      capture_at(next.pan_us, next.tilt_us, ++of, 0);
+    }
+    log("station " + std::to_string(station) + ": kept as the interrupted session swept it");
+    return true;
+  };
   for (station = 1; station < options.stations; ++station) {
     const bool right = station % 2 == 1;
+    const std::size_t first = rows.size();
+    if (keep_complete_station()) {
+      for (std::size_t k = first; k < rows.size(); ++k) {
+        reached[right ? 1 : 0] = right ? std::max(reached[1], rows[k].pan_us) : std::min(reached[0], rows[k].pan_us);
+      }
+      continue;
+    }
     const double edge = reached[right ? 1 : 0];
     char instruction[320];
     std::snprintf(instruction, sizeof instruction,
@@ -297,6 +423,7 @@ SessionResult run_session(device::ServoLink& link, Camera& camera, const io::Dat
   // Placements: the board nearer, then turned, each swept from rest as station 0 is.
   for (int k = 0; k < options.placements; ++k) {
     station = options.stations + k;
+    if (keep_complete_station()) continue;
     const BoardPlacement& placement = standard_placements()[std::size_t(k)];
     char instruction[320];
     if (placement.turn_deg == 0.0) {
@@ -331,6 +458,13 @@ SessionResult run_session(device::ServoLink& link, Camera& camera, const io::Dat
       capture_at(placed_plan[i].first, placed_plan[i].second, int(i + 1), int(placed_plan.size()));
     }
   }
+  if (rows.size() < saved.size()) {
+    throw InputError((dataset / "frames.csv").string() + ": --resume: it holds " + std::to_string(saved.size()) +
+                     " frames, more than the " + std::to_string(rows.size()) +
+                     " this session plans: the options differ from the interrupted session's; give the same, or "
+                     "--overwrite to start again");
+  }
+  if (result.kept > 0 && rows.size() == saved.size()) log("the interrupted session had captured every frame: nothing new");
   link.move(pan_rest, tilt_rest);
   link.wait_until_settled(options.move_timeout_s);
   return result;

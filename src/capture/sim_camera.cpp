@@ -82,6 +82,11 @@ class SimCamera : public Camera {
     return {rendered.color, rendered.depth};
   }
 
+  void replay(double pan_us, double tilt_us) override {
+    const JointAngles settled = rig_.move_to(pan_us, tilt_us);
+    seen_.push_back(sim::observe_frame(board_at_, int(seen_.size()), pan_us, tilt_us, settled, sim::kLiveCornerStream));
+    seen_.back().station = station_;
+  }
   bool has_depth() const override { return scenario_.sensor.has_depth; }
   CapturedFrame look() override {
     CapturedFrame frame = grab();

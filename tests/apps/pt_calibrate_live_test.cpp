@@ -180,6 +180,50 @@ TEST_F(PtCalibrateLive, ASecondBoardStationIsFoundAndSwept) {
   expect_axes_within(result, io::read_calibration(dataset / "truth.yaml").model, 4.0);
 }
 
+// Ctrl-C in a session: pt_calibrate stops before its next move, says what the dataset keeps and
+// how to go on, exits 130 and writes no calibration; the same command with --resume keeps
+// those frames, captures the rest and calibrates; a used --save-dataset is refused without
+// --resume or --overwrite, and --overwrite starts again.
+TEST_F(PtCalibrateLive, CtrlCKeepsTheFramesSoFarAndResumeFinishesTheSession) {
+  const std::string options = "--camera sim:desk --pan-frames 7 --tilt-frames 6 --mixed-frames 0";
+  const fs::path out = dir_.path() / "stopped-stdout.txt";
+  const fs::path err = dir_.path() / "stopped-stderr.txt";
+  const fs::path code = dir_.path() / "stopped-code.txt";
+  // In the background (a shell ignores SIGINT there, which pt_calibrate's own handler
+  // overrides); interrupted once frames.csv holds 4 frames.
+  const std::string command = "(" + std::string(PT_CALIBRATE_PATH) + " --device " + board_.port().string() +
+                              " --save-dataset " + dataset_.string() + " --out " + calib_.string() + " --settle 0 " +
+                              options + " >" + out.string() + " 2>" + err.string() + " </dev/null & pid=$!; n=0; " +
+                              "while [ \"$n\" -lt 5 ] && kill -0 $pid 2>/dev/null; do n=$(cat " +
+                              (dataset_ / "frames.csv").string() + " 2>/dev/null | wc -l); sleep 0.02; done; " +
+                              "kill -INT $pid; wait $pid; echo $? >" + code.string() + ")";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  const std::string stderr_text = testing::slurp(err);
+  EXPECT_EQ(testing::slurp(code), "130\n") << stderr_text;
+  EXPECT_NE(stderr_text.find("pt_calibrate: interrupted: the session was stopped; " + dataset_.string() + " keeps the "),
+            std::string::npos)
+      << stderr_text;
+  EXPECT_NE(stderr_text.find("--resume to continue the session"), std::string::npos) << stderr_text;
+  EXPECT_FALSE(fs::exists(calib_));
+  const std::size_t kept = io::read_dataset(dataset_, {false, true}).frames.size();
+  ASSERT_GE(kept, 4u);
+  ASSERT_LT(kept, 14u);
+
+  const ToolRun again = session(options);
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_NE(again.err.find("--overwrite to replace the dataset in it, or --resume"), std::string::npos) << again.err;
+  const ToolRun resumed = session(options + " --resume");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("and kept " + std::to_string(kept) + " from the interrupted session"), std::string::npos)
+      << resumed.err;
+  EXPECT_EQ(io::read_dataset(dataset_).frames.size(), 14u);
+  EXPECT_TRUE(fs::exists(calib_));
+  const ToolRun replaced = session(options + " --overwrite");
+  ASSERT_EQ(replaced.exit_code, 0) << replaced.err;
+  EXPECT_EQ(replaced.err.find("kept"), std::string::npos) << replaced.err;
+  EXPECT_EQ(io::read_dataset(dataset_).frames.size(), 14u);
+}
+
 // Without a board: refused before one is opened, or (no such port) the board's problem.
 TEST(PtCalibrateLiveInput, BadInputExitsTwoAndABoardProblemFour) {
   testing::TempDir dir;

@@ -35,6 +35,11 @@ class Camera {
   /// camera leaves it out of its truth.yaml.
   virtual CapturedFrame look() { return grab(); }
   virtual bool has_depth() const = 0;
+  /// A frame a resumed session keeps from the interrupted one, at these pulses, in place of a
+  /// grab: a synthetic camera accounts for it as if it had grabbed it (its servos' and noise's
+  /// streams, its truth.yaml), so that the resumed dataset is the uninterrupted one's; a real
+  /// camera has nothing to do.
+  virtual void replay(double /*pan_us*/, double /*tilt_us*/) {}
   /// "sim:paper (seed 1)", "VideoCapture 0", ...
   virtual std::string description() const = 0;
   /// A synthetic camera's truth.yaml for the frames grabbed so far (render/truth.hpp); empty

@@ -27,6 +27,15 @@
 
 namespace pantilt::capture {
 
+/// What a session does with a --save-dataset directory that holds a dataset already.
+enum class ExistingDataset {
+  refuse,     ///< FileError: only a new or empty directory is written
+  overwrite,  ///< its dataset files (rig.yaml, frames.csv, corners.csv, truth.yaml, color/ and
+              ///< depth/ frame images) are removed first; a directory holding anything else is refused
+  resume,     ///< continues an interrupted session: the saved frames are kept where they are the
+              ///< poses this session plans (the same options), the rest captured (see run_session)
+};
+
 struct SessionOptions {
   /// Pulse ranges (frames are set from pan_frames/tilt_frames); empty: from the rest frame.
   std::optional<std::pair<double, double>> pan_range_us;
@@ -61,6 +70,10 @@ struct SessionOptions {
   double station_search_step_deg = 4.0;
   /// Progress lines ("frame 3/37: pan 1412.5 us, tilt 1500 us, board found").
   std::function<void(const std::string&)> log;
+  ExistingDataset existing = ExistingDataset::refuse;
+  /// Asked before each move: true stops the session with pantilt::Cancelled, whose message
+  /// says how many frames the dataset keeps (pt_calibrate: Ctrl-C).
+  std::function<bool()> cancelled;
 };
 
 struct SessionResult {
@@ -72,16 +85,24 @@ struct SessionResult {
   std::vector<std::pair<SweepRange, SweepRange>> placement_ranges;
   int frames = 0;
   int frames_with_board = 0;  ///< as found during the session (the calibration finds them again)
+  int kept = 0;               ///< resume: the frames kept from the interrupted session (counted in `frames`)
 };
 
 /// Throws InputError for options no session can run (counts out of bounds: --pan-frames and
 /// --tilt-frames 3..1000, --mixed-frames 0..1000, --stations 1..9, ...), FileError for a
-/// `dataset` that exists and is not an empty directory. run_session checks them first; a tool
-/// checks them before it opens the board (opening resets it).
+/// `dataset` that exists and is not an empty directory (ExistingDataset::refuse), that holds
+/// files no dataset has (overwrite), or that holds no readable session dataset (resume, unless
+/// empty). run_session checks them first; a tool checks them before it opens the board
+/// (opening resets it).
 void check_session(const std::filesystem::path& dataset, const SessionOptions& options);
 
-/// Runs the session into `dataset` (created; it must not exist or be empty). Throws
-/// InputError (no board at rest, a bad range), device::DeviceError (the board), FileError.
+/// Runs the session into `dataset` (created; it must not exist or be empty, unless
+/// options.existing says otherwise). Resuming, the session plans as the interrupted one did
+/// (the rest frames' board found again in their saved images) and keeps each saved frame whose
+/// pose is the plan's (an InputError when one is not: other options, or another rig.yaml);
+/// a board station whose sweep is complete is not asked for again; the station in progress
+/// is asked for (and searched) again, so the board must be where it was. Throws InputError (no
+/// board at rest, a bad range), device::DeviceError (the board), FileError, Cancelled.
 SessionResult run_session(device::ServoLink& link, Camera& camera, const io::DatasetRig& rig,
                           const std::filesystem::path& dataset, const SessionOptions& options = {});
 
