@@ -22,32 +22,52 @@ inline const CLI::Validator kNotNegative(
     },
     "0 or more", "not negative");
 
+/// For options with a fixed set of values: "must be paper, desk, ... not 'dsk' (did you mean
+/// 'desk'?)".
+inline CLI::Validator one_of(const std::vector<std::string>& names) {
+  std::string listed;
+  for (std::size_t i = 0; i < names.size(); ++i) listed += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+  return CLI::Validator(
+      [names, listed](const std::string& value) {
+        if (std::find(names.begin(), names.end(), value) != names.end()) return std::string();
+        return "must be " + listed + ", not '" + value + "'" + pantilt::detail::did_you_mean(value, names);
+      },
+      listed, "one of");
+}
+
+/// Says, for each option on the command line that `app` does not know, the nearest it does
+/// ("did you mean"). Returns how many there were.
+inline int name_unknown_options(const CLI::App& app, int argc, char** argv) {
+  std::vector<std::string> names;
+  for (const CLI::Option* option : app.get_options({})) {
+    for (const std::string& name : option->get_lnames()) names.push_back("--" + name);
+  }
+  int unknown = 0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string given(argv[i]);
+    if (given.rfind("--", 0) != 0 || given == "--") continue;
+    const std::string name = given.substr(0, given.find('='));
+    if (std::find(names.begin(), names.end(), name) != names.end()) continue;
+    const std::string nearest = pantilt::detail::nearest_name(name, names);
+    std::cerr << app.get_name() << ": unknown option " << name
+              << (nearest.empty() ? std::string(" (--help lists them)") : ": did you mean " + nearest + "?") << "\n";
+    ++unknown;
+  }
+  return unknown;
+}
+
 /// Parses the command line. Returns the exit code when the tool should stop now: 0 after
-/// --help or --version, 2 (bad input, with CLI11's message on stderr) for a parse error.
+/// --help or --version, 2 (bad input, with CLI11's message on stderr) for a parse error, and
+/// for an option it does not know the nearest it does (a misspelt --out also reads as a
+/// missing one: both are said).
 inline std::optional<int> parse_or_exit_code(CLI::App& app, int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
     return app.exit(e);
-  } catch (const CLI::ExtrasError& e) {
-    // An option CLI11 does not know: the nearest it does, as "did you mean".
-    app.exit(e);
-    std::vector<std::string> names;
-    for (const CLI::Option* option : app.get_options({})) {
-      for (const std::string& name : option->get_lnames()) names.push_back("--" + name);
-    }
-    for (int i = 1; i < argc; ++i) {
-      const std::string given(argv[i]);
-      if (given.rfind("--", 0) != 0) continue;
-      const std::string name = given.substr(0, given.find('='));
-      if (std::find(names.begin(), names.end(), name) != names.end()) continue;
-      const std::string nearest = pantilt::detail::nearest_name(name, names);
-      std::cerr << app.get_name() << ": unknown option " << name
-                << (nearest.empty() ? std::string(" (--help lists them)") : ": did you mean " + nearest + "?") << "\n";
-    }
-    return kExitBadInput;
   } catch (const CLI::ParseError& e) {
     app.exit(e);
+    name_unknown_options(app, argc, argv);
     return kExitBadInput;
   }
   return std::nullopt;

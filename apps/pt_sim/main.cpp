@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("pt_sim (pantilt) ") + pantilt::kVersion);
   app.add_option("--preset", c.preset, "paper, desk, webcam or random")
       ->required()
-      ->check(CLI::IsMember({"paper", "desk", "webcam", "random"}));
+      ->check(pantilt::apps::one_of({"paper", "desk", "webcam", "random"}));
   app.add_option("--seed", c.seed, "Seed of every random part (same seed, same bytes): 0 to 2^64-1")
       ->check(pantilt::apps::kNotNegative)
       ->capture_default_str();

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "pantilt/core/detail/nearest_name.hpp"
 #include "pantilt/core/error.hpp"
 #include "pantilt/core/parallel_for.hpp"
 #include "pantilt/core/sweeps.hpp"
@@ -61,7 +62,9 @@ Method method_from_string(const std::string& name) {
   for (const Method m : {Method::ideal, Method::paper, Method::pantilt_line, Method::pantilt, Method::oracle}) {
     if (name == to_string(m)) return m;
   }
-  throw InputError("unknown method '" + name + "': use ideal, paper, pantilt-line, pantilt or oracle");
+  throw InputError("unknown method '" + name + "'" +
+                   detail::did_you_mean(name, {"ideal", "paper", "pantilt-line", "pantilt", "oracle"}) +
+                   ": use ideal, paper, pantilt-line, pantilt or oracle");
 }
 
 const char* to_string(TargetSet set) {
@@ -77,7 +80,8 @@ TargetSet target_set_from_string(const std::string& name) {
   for (const TargetSet set : {TargetSet::board, TargetSet::wide, TargetSet::full}) {
     if (name == to_string(set)) return set;
   }
-  throw InputError("unknown target set '" + name + "': use board, wide or full");
+  throw InputError("unknown target set '" + name + "'" + detail::did_you_mean(name, {"board", "wide", "full"}) +
+                   ": use board, wide or full");
 }
 
 std::vector<Method> all_methods() { return {Method::ideal, Method::paper, Method::pantilt, Method::oracle}; }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pantilt/core/detail/nearest_name.hpp"
 #include "pantilt/core/error.hpp"
 #include "pantilt/core/units.hpp"
 #include "pantilt/sim/presets.hpp"
@@ -179,7 +180,8 @@ DepthNoise depth_noise_from_string(const std::string& name) {
   for (const DepthNoise law : {DepthNoise::kinect_v2, DepthNoise::constant, DepthNoise::quadratic, DepthNoise::isotropic}) {
     if (name == to_string(law)) return law;
   }
-  throw InputError("--depth-noise must be kinect, constant, quadratic or isotropic, not '" + name + "'");
+  throw InputError("--depth-noise must be kinect, constant, quadratic or isotropic, not '" + name + "'" +
+                   detail::did_you_mean(name, {"kinect", "constant", "quadratic", "isotropic"}));
 }
 
 Scenario scenario_by_name(const std::string& name, std::uint64_t seed) {
@@ -187,7 +189,8 @@ Scenario scenario_by_name(const std::string& name, std::uint64_t seed) {
   if (name == "desk") return desk_scenario(seed);
   if (name == "webcam") return webcam_scenario(seed);
   if (name == "random") return random_scenario(seed);
-  throw InputError("unknown preset '" + name + "': use paper, desk, webcam or random");
+  throw InputError("unknown preset '" + name + "'" + detail::did_you_mean(name, {"paper", "desk", "webcam", "random"}) +
+                   ": use paper, desk, webcam or random");
 }
 
 }  // namespace pantilt::sim

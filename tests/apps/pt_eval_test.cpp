@@ -71,6 +71,11 @@ TEST_F(PtEval, BadInputExitsTwoNamingIt) {
       {"--pixel -100,-100 --seeds 1", "--pixel -100,-100 lies outside preset paper's 1920 x 1080 image"},
       {"--stations 7 --seeds 1", "station 5 (the board turned"},
       {"--first-seed -1", "must be 0 or more, not -1"},
+      // Issue 30: misspelt values and options get "did you mean".
+      {"--methods ideal,pantlit", "unknown method 'pantlit' (did you mean 'pantilt'?)"},
+      {"--preset papr", "unknown preset 'papr' (did you mean 'paper'?)"},
+      {"--targets ful", "unknown target set 'ful' (did you mean 'full'?)"},
+      {"--seds 1", "unknown option --seds: did you mean --seeds?"},
   };
   for (const auto& [arguments, message] : cases) {
     const ToolRun r = run(arguments);

@@ -87,6 +87,11 @@ TEST_F(PtSim, BadInputExitsTwoAndWritesNothing) {
        "cut by the servo's limits 500..2500 us to less than half of station 0's range: --stations 5 at most"},
       {"--preset paper --no-images --tilt-stations 7 --out " + (dir_.path() / "q").string(), "--tilt-stations 6 at most"},
       {"--preset paper --seed -1 --out " + (dir_.path() / "q").string(), "--seed: must be 0 or more, not -1"},
+      // Issue 30: misspelt values get "did you mean".
+      {"--preset dsk --out " + (dir_.path() / "q").string(),
+       "--preset: must be paper, desk, webcam or random, not 'dsk' (did you mean 'desk'?)"},
+      {"--preset desk --depth-noise knect --out " + (dir_.path() / "q").string(), "not 'knect' (did you mean 'kinect'?)"},
+      {"--preset desk --ot " + (dir_.path() / "q").string(), "unknown option --ot: did you mean --out?"},
   };
   for (const auto& [arguments, expected] : cases) {
     const ToolRun r = run(arguments);
