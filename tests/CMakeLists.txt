@@ -193,6 +193,14 @@ add_test(NAME install_and_consume
 # Packaging, not memory: the asan pass leaves it to the dev pass.
 set_tests_properties(install_and_consume PROPERTIES LABELS packaging)
 
+# The figures README.md and docs/ print are the tools' own (scripts/figures: each marked table
+# rerun and compared within its noise; the slow ones are left to `scripts/figures --check --slow`).
+if(PANTILT_BUILD_APPS AND PANTILT_PYTHON3)
+  add_test(NAME Docs.DocumentedFiguresAreTheToolsOwn
+    COMMAND ${PANTILT_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/figures --check --tools ${PROJECT_BINARY_DIR}/apps)
+  set_tests_properties(Docs.DocumentedFiguresAreTheToolsOwn PROPERTIES LABELS docs)
+endif()
+
 # The Debian package (package_deb.sh): cpack makes it, apt resolves it and, where the test may
 # install packages, installs, uses and removes it. Alone: it changes /usr for a minute.
 add_test(NAME Package.DebInstallsWithAptAndRemovesCleanly
