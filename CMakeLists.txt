@@ -258,8 +258,9 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/pantiltConfigVersion.cmak
 install(FILES ${PROJECT_BINARY_DIR}/pantiltConfig.cmake ${PROJECT_BINARY_DIR}/pantiltConfigVersion.cmake
   DESTINATION ${PANTILT_CMAKE_DIR})
 
-# pkg-config, for Makefile and Meson users: pantilt-core (Eigen only), pantilt-io (the core and
-# pantilt's files: reading a calibration to aim with it) and pantilt (everything).
+# pkg-config, for Makefile and Meson users: pantilt-<component> for each library (pantilt-core:
+# Eigen only; pantilt-io: the core and pantilt's files, reading a calibration to aim with it)
+# and pantilt (everything).
 # The libraries are static, so pantilt.pc names every dependency; Ceres has no .pc file and is
 # linked as -lceres (Debian's libceres-dev ships the shared library too).
 set(PANTILT_PC_REQUIRES "eigen3 yaml-cpp opencv4 libserial")
@@ -274,9 +275,50 @@ endforeach()
 list(REVERSE pantilt_components)
 # The prefix is found from the .pc file's own place, so `cmake --install --prefix` anywhere works.
 string(REGEX REPLACE "[^/]+" ".." PANTILT_PC_UP "${CMAKE_INSTALL_LIBDIR}/pkgconfig")
-foreach(pc pantilt pantilt-core pantilt-io)
-  configure_file(cmake/${pc}.pc.in ${PROJECT_BINARY_DIR}/${pc}.pc @ONLY)
-  install(FILES ${PROJECT_BINARY_DIR}/${pc}.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+configure_file(cmake/pantilt.pc.in ${PROJECT_BINARY_DIR}/pantilt.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/pantilt.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+# pantilt-<component>.pc, one per installed library, from what its target links (static
+# libraries: the private links too): the pantilt libraries as pantilt-<component>, the packages
+# by their .pc names, Ceres (no .pc) as -lceres.
+set(pc_description_core "the kinematics and aiming (Eigen only)")
+set(pc_description_io "the kinematics, aiming and pantilt's files (Eigen, yaml-cpp)")
+set(pc_description_sim "synthetic rigs and their observations")
+set(pc_description_vision "the checkerboard's corners in images (OpenCV)")
+set(pc_description_render "the synthetic rig's images and datasets (OpenCV)")
+set(pc_description_calib "the axis and servo calibration (Ceres)")
+set(pc_description_pipeline "a dataset to a calibration")
+set(pc_description_report "the calibration's summary and report picture (OpenCV)")
+set(pc_description_device "the serial link to the firmware (libserial)")
+set(pc_description_capture "live calibration sessions (cameras, the sweep)")
+foreach(component IN LISTS pantilt_components)
+  get_target_property(links pantilt_${component} LINK_LIBRARIES)
+  set(PC_COMPONENT ${component})
+  set(PC_DESCRIPTION "${pc_description_${component}}")
+  set(requires "")
+  set(PC_EXTRA_LIBS "")
+  foreach(link IN LISTS links)
+    if(link MATCHES "^pantilt_(.+)$" AND CMAKE_MATCH_1 IN_LIST pantilt_components)
+      list(APPEND requires pantilt-${CMAKE_MATCH_1})
+    elseif(link STREQUAL "Eigen3::Eigen")
+      list(APPEND requires eigen3)
+    elseif(link STREQUAL "yaml-cpp" OR link STREQUAL "yaml-cpp::yaml-cpp")
+      list(APPEND requires yaml-cpp)
+    elseif(link MATCHES "^opencv_")
+      list(APPEND requires opencv4)
+    elseif(link STREQUAL "PkgConfig::LIBSERIAL")
+      list(APPEND requires libserial)
+    elseif(link STREQUAL "PkgConfig::OPENNI2")
+      list(APPEND requires libopenni2)
+    elseif(link STREQUAL "Ceres::ceres")
+      string(APPEND PC_EXTRA_LIBS " -lceres")
+    else()
+      message(FATAL_ERROR "pantilt-${component}.pc: no pkg-config name for ${link} (CMakeLists.txt)")
+    endif()
+  endforeach()
+  list(REMOVE_DUPLICATES requires)
+  list(JOIN requires " " PC_REQUIRES)
+  configure_file(cmake/pantilt-component.pc.in ${PROJECT_BINARY_DIR}/pantilt-${component}.pc @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/pantilt-${component}.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 endforeach()
 
 # The documentation and the rig.yaml templates, for a user of the installed tools.

@@ -71,6 +71,14 @@ foreach(pc pantilt-core pantilt)
   endif()
 endforeach()
 
+# A .pc per installed library, each resolving (its pantilt libraries and packages found).
+foreach(component core io sim vision render calib pipeline report device capture)
+  if(NOT EXISTS ${pc_dir}/pantilt-${component}.pc)
+    message(FATAL_ERROR "pantilt-${component}.pc is not installed in ${pc_dir}")
+  endif()
+  run_step("pkg-config pantilt-${component}" ${PKG_CONFIG} --print-errors --cflags --libs pantilt-${component})
+endforeach()
+
 # The README's example (it reads a calibration file) with pantilt-io alone, issue 30.
 run_step("pkg-config pantilt-io" ${PKG_CONFIG} --cflags --libs pantilt-io)
 string(STRIP "${step_output}" flags)
