@@ -1,5 +1,6 @@
 // `import pantilt`: the module, its exceptions (pantilt::Error and its kinds as Python
 // exceptions carrying the library's message) and its parts (bindings.hpp).
+#include <pybind11/eval.h>
 #include <pybind11/pybind11.h>
 
 #include <string>
@@ -70,4 +71,35 @@ PYBIND11_MODULE(pantilt, m) {
   pantilt::python::bind_calib(m);
   pantilt::python::bind_device(m);
   pantilt::python::bind_sim(m);
+  // Every class without a repr of its own shows its values: numbers, strings and None as they
+  // are, arrays by their shape, lists by their length ("FrameResidual(frame=3, rms_mm=0.41,
+  // corner_mm=[54 items], ...)"), not "<pantilt.FrameResidual object at 0x...>".
+  py::dict scope;
+  scope["module"] = m;
+  py::exec(R"py(
+def _values_repr(self):
+    cls = type(self)
+    parts = []
+    for name in sorted(dir(cls)):
+        if name.startswith("_") or not isinstance(getattr(cls, name, None), property):
+            continue
+        try:
+            value = getattr(self, name)
+        except Exception:
+            continue
+        if value is None or isinstance(value, (bool, int, float, str)):
+            parts.append(f"{name}={value!r}")
+        elif hasattr(value, "shape"):
+            parts.append(f"{name}=array{tuple(value.shape)}")
+        elif isinstance(value, (list, tuple)):
+            parts.append(f"{name}=[{len(value)} items]")
+        else:
+            parts.append(f"{name}={type(value).__name__}(...)")
+    return f"{cls.__name__}({', '.join(parts)})"
+
+for _name in dir(module):
+    _cls = getattr(module, _name)
+    if isinstance(_cls, type) and not issubclass(_cls, BaseException) and "__repr__" not in vars(_cls):
+        _cls.__repr__ = _values_repr
+)py", scope);
 }

@@ -117,6 +117,17 @@ def test_objects_print_their_values(paper_calibration):
     assert "0x" not in text
     assert repr(pantilt.Checkerboard(10, 7, 0.1)) == "Checkerboard(cols=10, rows=7, square_m=0.1)"
     assert model.camera.try_ray([960.0, 540.0]) is not None
+    # Every other class shows its values too: numbers as they are, arrays by shape, lists by length.
+    assert repr(pantilt.BoardPlacement(1.0, 45.0)) == "BoardPlacement(distance_factor=1.0, turn_deg=45.0)"
+    assert repr(pantilt.JointAngles(0.1, 0.2)) == "JointAngles(pan_rad=0.1, tilt_rad=0.2)"
+    scenario = repr(pantilt.scenario_by_name("paper", 1))
+    assert "name='paper'" in scenario and "world_T_board=array(4, 4)" in scenario and "placements=[0 items]" in scenario
+    calibration = repr(pantilt.read_calibration(paper_calibration))
+    assert calibration.startswith("Calibration(") and "0x" not in calibration
+    for name in dir(pantilt):
+        cls = getattr(pantilt, name)
+        if isinstance(cls, type) and not issubclass(cls, BaseException):
+            assert cls.__repr__ is not object.__repr__, name
 
 
 def test_the_module_documents_itself():
