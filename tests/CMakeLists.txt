@@ -197,7 +197,7 @@ set_tests_properties(install_and_consume PROPERTIES LABELS packaging)
 # rerun and compared within its noise; the slow ones are left to `scripts/figures --check --slow`).
 if(PANTILT_BUILD_APPS AND PANTILT_PYTHON3)
   add_test(NAME Docs.DocumentedFiguresAreTheToolsOwn
-    COMMAND ${PANTILT_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/figures --check --tools ${PROJECT_BINARY_DIR}/apps)
+    COMMAND ${PANTILT_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/figures --check --build ${PROJECT_BINARY_DIR})
   set_tests_properties(Docs.DocumentedFiguresAreTheToolsOwn PROPERTIES LABELS docs)
 endif()
 
