@@ -90,6 +90,9 @@ void bind_device(py::module_& m) {
            "timeout_s"_a = 5.0, py::call_guard<py::gil_scoped_release>(),
            "Polls the status until both servos reached their targets; DeviceError after timeout_s.")
       .def_property_readonly("firmware", [](Holder& h) { return h.get().firmware(); }, "The firmware's name and version.")
+      .def("now_s", [](Holder& h) { return h.get().now_s(); }, "The board's clock (s): the host's steady clock.")
+      .def("wait_s", [](Holder& h, double seconds) { h.get().wait_s(seconds); }, "seconds"_a,
+           py::call_guard<py::gil_scoped_release>(), "Waits on the board's clock.")
       .def("close", [](Holder& h) { h.link.reset(); }, py::call_guard<py::gil_scoped_release>(),
            "Releases the port; later calls raise DeviceError.")
       .def("__enter__", [](Holder& h) -> Holder& { return h; }, py::return_value_policy::reference)

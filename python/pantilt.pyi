@@ -692,8 +692,14 @@ class ServoLink:
         (the model's backlash; within its limits and the board's); waits until each pose settled. Returns an
         ApproachedMove (its .warnings say when a lower limit cut the take-up short).
         """
+    def now_s(self) -> float:
+        """The board's clock (s): the host's steady clock.
+        """
     def status(self) -> ServoStatus:
         """The board's ServoStatus.
+        """
+    def wait_s(self, seconds: float) -> None:
+        """Waits on the board's clock.
         """
     def wait_until_settled(self, timeout_s: float = ...) -> ServoStatus:
         """Polls the status until both servos reached their targets; DeviceError after timeout_s.

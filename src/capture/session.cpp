@@ -3,14 +3,12 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
-#include <thread>
 #include <tuple>
 
 #include "pantilt/calib/input.hpp"
@@ -282,7 +280,7 @@ SessionResult run_session(device::ServoLink& link, Camera& camera, const io::Dat
     }
     link.move(pan_us, tilt_us);
     link.wait_until_settled(options.move_timeout_s);
-    std::this_thread::sleep_for(std::chrono::duration<double>(options.settle_s));
+    link.wait_s(options.settle_s);  // on the board's clock: a simulated board's takes no real time
   };
   // `of` and `total`: the pose's place in its station's plan (station 0's plan holds every
   // frame before the further stations', so its count is the frame's); 0: not counted.

@@ -162,6 +162,13 @@ class SerialLink : public ServoLink {
 
   std::string firmware() const override { return firmware_; }
 
+  double now_s() override {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  }
+  void wait_s(double seconds) override {
+    if (seconds > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  }
+
  private:
   bool read_line(std::string& line, int timeout_ms) {
     try {

@@ -1,5 +1,5 @@
 // A board for the live session's tests that does what it is told at once, within the
-// firmware's default limits, and records the moves.
+// firmware's default limits, records the moves and keeps a simulated clock.
 #pragma once
 
 #include <utility>
@@ -29,6 +29,12 @@ class ScriptedLink : public device::ServoLink {
   device::ServoLimits limits() override { return board_limits; }
   device::ServoStatus wait_until_settled(double) override { return status(); }
   std::string firmware() const override { return "scripted"; }
+  /// A simulated clock: waiting takes no real time.
+  double now_s() override { return clock_s; }
+  void wait_s(double seconds) override {
+    if (seconds > 0.0) clock_s += seconds;
+  }
+  double clock_s = 0.0;
   std::vector<std::pair<double, double>> moves;
   device::ServoLimits board_limits{600, 2400, 600, 2400};
 };

@@ -29,7 +29,7 @@ TEST(Session, SweepsInThePlannedOrderAndWritesTheDatasetAsItGoes) {
   const std::unique_ptr<Camera> camera = make_sim_camera(s, [&link] { return link.moves.back(); }, "the scripted board");
   testing::TempDir dir;
   SessionOptions options;
-  options.settle_s = 0.0;
+  options.settle_s = 0.25;  // waited on the board's clock (the scripted board's takes no real time)
   options.pan_frames = 9;
   options.tilt_frames = 5;
   options.mixed.frames = 4;
@@ -46,6 +46,7 @@ TEST(Session, SweepsInThePlannedOrderAndWritesTheDatasetAsItGoes) {
   EXPECT_EQ(result.frames, 19);
   EXPECT_EQ(result.frames_with_board, 19);
   EXPECT_EQ(lines.size(), 20u);  // a line per frame and the sweep's ranges
+  EXPECT_DOUBLE_EQ(link.clock_s, 19 * 0.25);  // the settle time after each frame's move, through the board
 
   // The automatic ranges keep the whole board in view (the truth's furthest visible pulses,
   // which the synthetic sweep uses, bound them) without being timid.

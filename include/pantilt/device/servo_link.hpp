@@ -55,6 +55,13 @@ class ServoLink {
   virtual ServoStatus wait_until_settled(double timeout_s) = 0;
   /// "pantilt-fw 1.0.0"
   virtual std::string firmware() const = 0;
+  /// The board's clock, s: what the loops that drive it (a session's settle time) wait on. The
+  /// serial link's is the host's steady clock; a simulated board's is its own, so that tests
+  /// run those loops faster than real time.
+  virtual double now_s() = 0;
+  /// Waits `seconds` on the board's clock (the serial link sleeps; a simulated board advances
+  /// its time). Loops that drive hardware wait through this, never on a wall-clock sleep.
+  virtual void wait_s(double seconds) = 0;
 };
 
 struct SerialOptions {
