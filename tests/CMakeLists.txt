@@ -202,11 +202,13 @@ if(PANTILT_BUILD_APPS AND PANTILT_PYTHON3)
 endif()
 
 # The Debian package (package_deb.sh): cpack makes it, apt resolves it and, where the test may
-# install packages, installs, uses and removes it. Alone: it changes /usr for a minute.
+# install packages, installs, uses and removes it. It may run beside the others: they use the
+# build tree's tools, module and packages (PATH, PYTHONPATH, CMAKE_PREFIX_PATH and
+# PKG_CONFIG_PATH point there first), never /usr's.
 add_test(NAME Package.DebInstallsWithAptAndRemovesCleanly
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package_deb.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/package_deb
           ${PROJECT_SOURCE_DIR} $<IF:$<TARGET_EXISTS:pt_fwsim>,ON,OFF>)
-set_tests_properties(Package.DebInstallsWithAptAndRemovesCleanly PROPERTIES LABELS packaging RUN_SERIAL ON)
+set_tests_properties(Package.DebInstallsWithAptAndRemovesCleanly PROPERTIES LABELS packaging)
 
 # The report's layout over every preset and image size (report/report_layout_test.cpp).
 pantilt_add_test(report_test

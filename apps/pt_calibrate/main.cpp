@@ -48,7 +48,8 @@ int main(int argc, char** argv) {
       "and nominal servos; --camera-file takes the intrinsics from OpenCV's or ROS's calibration file, and\n"
       "without either the sweep's corners estimate them (--intrinsics).\n"
       "Exit codes: 0 written; 2 bad input or a failed fit (the reason on stderr; no calibration\n"
-      "written); 4 the board failed during a live session; 5 --strict and a warning (nothing written).",
+      "written); 4 the board failed during a live session; 5 --strict and a warning (nothing written);\n"
+      "130 interrupted (Ctrl-C: it says what a session's dataset keeps; --resume continues it).",
       "pt_calibrate"};
   app.set_version_flag("--version", std::string("pt_calibrate (pantilt) ") + pantilt::kVersion);
   app.add_option("--dataset", c.dataset, "Dataset directory (see docs/dataset-format.md); not with --device");
