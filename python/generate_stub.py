@@ -129,7 +129,7 @@ def property_stub(name, prop, indent):
     return out
 
 
-def class_stub(cls, module):
+def class_stub(cls):
     bases = [b.__name__ for b in cls.__bases__ if b.__name__ not in (PYBIND_BASE, "object")]
     out = [f"class {cls.__name__}" + (f"({', '.join(bases)})" if bases else "") + ":"]
     out += docstring_block(cls.__doc__, "    ")
@@ -177,7 +177,7 @@ def generate(module):
     for cls in sorted(exceptions, key=lambda c: (c.__name__ != "Error", c.__name__)):
         out += exception_stub(cls) + [""]
     for cls in classes:
-        out += class_stub(cls, module) + [""]
+        out += class_stub(cls) + [""]
     for name, function in functions:
         out += callable_stub(name, function, False, "") + [""]
     return "\n".join(out).rstrip("\n") + "\n"

@@ -74,14 +74,13 @@ class SimCamera : public Camera {
 
   CapturedFrame grab() override {
     const auto [pan_us, tilt_us] = pulses_us_();
-    const JointAngles settled = rig_.move_to(pan_us, tilt_us);
-    seen_.push_back(sim::observe_frame(board_at_, int(seen_.size()),
-                                       pan_us, tilt_us, settled, sim::kLiveCornerStream));
-    seen_.back().station = station_;
+    replay(pan_us, tilt_us);
     const render::RenderedFrame rendered = render::render_frame(scenario_, seen_.back(), rays_);
     return {rendered.color, rendered.depth};
   }
 
+  /// The servos moved to the pulses and the frame observed there (truth.yaml's record), without
+  /// its image: a kept frame's account, and the first half of a grab.
   void replay(double pan_us, double tilt_us) override {
     const JointAngles settled = rig_.move_to(pan_us, tilt_us);
     seen_.push_back(sim::observe_frame(board_at_, int(seen_.size()), pan_us, tilt_us, settled, sim::kLiveCornerStream));
