@@ -149,6 +149,10 @@ int run_calibrate(const CalibrateCommand& given, std::ostream& out, std::ostream
     }
     if (!command.urdf.empty()) io::check_urdf_options(command.urdf_options);
     check_paths(command);
+    if ((command.overwrite || command.resume) && command.device.empty()) {
+      throw InputError(std::string(command.overwrite ? "--overwrite" : "--resume") +
+                       " is for a live session's --save-dataset (with --device and --camera); --dataset only reads");
+    }
     if (!command.device.empty()) {
       if (!command.dataset.empty()) throw InputError("--dataset and --device exclude each other: a live session writes --save-dataset");
       if (command.camera.empty() || command.save_dataset.empty()) {

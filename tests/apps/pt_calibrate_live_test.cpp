@@ -233,6 +233,9 @@ TEST(PtCalibrateLiveInput, BadInputExitsTwoAndABoardProblemFour) {
   const ToolRun no_camera = calibrate("--device /dev/null --save-dataset " + (dir.path() / "d").string());
   EXPECT_EQ(no_camera.exit_code, 2);
   EXPECT_NE(no_camera.err.find("needs --camera and --save-dataset"), std::string::npos) << no_camera.err;
+  const ToolRun stray = calibrate("--dataset x --resume");
+  EXPECT_EQ(stray.exit_code, 2);
+  EXPECT_NE(stray.err.find("--resume is for a live session's --save-dataset"), std::string::npos) << stray.err;
   const ToolRun both = calibrate("--dataset x --device /dev/null --camera sim:paper --save-dataset y");
   EXPECT_EQ(both.exit_code, 2);
   EXPECT_NE(both.err.find("exclude each other"), std::string::npos) << both.err;
