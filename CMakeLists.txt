@@ -113,11 +113,6 @@ add_library(pantilt::report ALIAS pantilt_report)
 set_target_properties(pantilt_report PROPERTIES EXPORT_NAME report OUTPUT_NAME pantilt_report)
 target_link_libraries(pantilt_report PUBLIC pantilt_core pantilt_calib pantilt_pipeline ${OpenCV_LIBS} PRIVATE pantilt_io)
 
-# --- pantilt::eval: the paper's targeting experiment on the synthetic rig (pt_eval), not installed --
-add_library(pantilt_eval STATIC src/eval/targeting.cpp src/eval/chart.cpp)
-add_library(pantilt::eval ALIAS pantilt_eval)
-target_link_libraries(pantilt_eval PUBLIC pantilt_sim pantilt_calib ${OpenCV_LIBS} PRIVATE pantilt_pipeline pantilt_render pantilt_io)
-
 # --- pantilt::device: the serial link to the firmware, libserial (pkg-config only) ------------
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBSERIAL REQUIRED IMPORTED_TARGET libserial)
@@ -145,6 +140,12 @@ if(OPENNI2_FOUND)
   target_compile_definitions(pantilt_capture PRIVATE PANTILT_HAVE_OPENNI2)
   target_link_libraries(pantilt_capture PRIVATE PkgConfig::OPENNI2)
 endif()
+
+# --- pantilt::eval: the paper's targeting experiment on the synthetic rig (pt_eval) and on a live one (pt_check), not installed --
+add_library(pantilt_eval STATIC src/eval/targeting.cpp src/eval/chart.cpp src/eval/check.cpp)
+add_library(pantilt::eval ALIAS pantilt_eval)
+target_link_libraries(pantilt_eval PUBLIC pantilt_sim pantilt_calib pantilt_capture pantilt_device pantilt_io ${OpenCV_LIBS}
+                                    PRIVATE pantilt_pipeline pantilt_render pantilt_vision)
 
 # --- pantilt::pantilt: everything ----------------------------------------------------------
 add_library(pantilt_pantilt INTERFACE)

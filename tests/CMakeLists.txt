@@ -228,6 +228,10 @@ pantilt_add_test(eval_test
   SOURCES eval/targeting_test.cpp
   LIBRARIES pantilt::eval pantilt::pipeline pantilt::render)
 
+pantilt_add_test(eval_check_test
+  SOURCES eval/check_test.cpp
+  LIBRARIES pantilt::eval pantilt::pipeline pantilt::render pantilt::capture)
+
 pantilt_add_test(eval_working_range_test
   SOURCES eval/working_range_test.cpp
   LIBRARIES pantilt::eval
@@ -372,7 +376,8 @@ if(TARGET pantilt_fwsim)
     pantilt_add_test(pt_calibrate_live_test GLUE SOURCES apps/pt_calibrate_live_test.cpp
       LIBRARIES pantilt::io pantilt::sim LABELS slow)
     target_compile_definitions(pt_calibrate_live_test PRIVATE PT_FWSIM_PATH="$<TARGET_FILE:pt_fwsim>"
-      PT_CALIBRATE_PATH="$<TARGET_FILE:pt_calibrate>" PT_FIRMWARE_ELF="${PANTILT_FIRMWARE_ELF}")
-    add_dependencies(pt_calibrate_live_test pt_fwsim pt_calibrate pantilt_firmware)
+      PT_CALIBRATE_PATH="$<TARGET_FILE:pt_calibrate>" PT_CHECK_PATH="$<TARGET_FILE:pt_check>"
+      PT_EVAL_PATH="$<TARGET_FILE:pt_eval>" PT_FIRMWARE_ELF="${PANTILT_FIRMWARE_ELF}")
+    add_dependencies(pt_calibrate_live_test pt_fwsim pt_calibrate pt_check pt_eval pantilt_firmware)
   endif()
 endif()

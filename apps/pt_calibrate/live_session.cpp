@@ -4,11 +4,11 @@
 #include <iostream>
 #include <ostream>
 
+#include "common/live_rig.hpp"
 #include "common/parse.hpp"
 #include "pantilt/capture/session.hpp"
 #include "pantilt/core/error.hpp"
 #include "pantilt/device/servo_link.hpp"
-#include "pantilt/io/camera_file.hpp"
 #include "pt_calibrate/calibrate_command.hpp"
 
 namespace pantilt::apps {
@@ -55,25 +55,16 @@ void run_live_session(const CalibrateCommand& command, std::ostream& /*out*/, st
   // Everything that can be refused is refused before the camera and the board are opened
   // (opening the port resets the board).
   capture::check_session(command.save_dataset, options);
-  std::optional<io::DatasetRig> rig;
-  if (!command.rig.empty()) rig = io::read_rig(command.rig);
-  capture::CameraOptions camera_options;
-  camera_options.widths_file = !command.sim_widths.empty() ? command.sim_widths : command.device + ".widths";
-  if (rig) {
-    camera_options.width = rig->camera.width;
-    camera_options.height = rig->camera.height;
-  }
-  capture::OpenedCamera opened = capture::open_camera(command.camera, camera_options);
-  if (!rig) rig = opened.rig;
-  if (!rig) {
-    throw InputError("--camera " + command.camera +
-                     ": a real camera needs --rig rig.yaml: its image size (and its intrinsics when known; else the sweep "
-                     "estimates them), the board and the servos; templates for common hardware are in examples/rigs/ "
-                     "(docs/dataset-format.md)");
-  }
-  // Given intrinsics go into the session's rig.yaml (and are checked against the camera's size
-  // when the dataset is calibrated).
-  if (!command.choices.camera_file.empty()) rig->camera = io::read_camera_file(command.choices.camera_file);
+  LiveRigOptions live_options;
+  live_options.camera = command.camera;
+  live_options.rig = command.rig;
+  live_options.device = command.device;
+  live_options.sim_widths = command.sim_widths;
+  live_options.camera_file = command.choices.camera_file;  // given intrinsics go into the session's rig.yaml
+  live_options.banner_timeout_s = command.banner_timeout_s;
+  LiveRig live = open_camera_and_rig(live_options);
+  capture::OpenedCamera& opened = live.opened;
+  io::DatasetRig* rig = &live.rig;
   if (!rig->intrinsics_given && command.placements < int(standard_placements().size())) {
     // One board distance cannot tell the focal length from the distance (docs/calibration.md).
     out << "pt_calibrate: note: the camera will be estimated from the sweep; --placements "
@@ -82,9 +73,7 @@ void run_live_session(const CalibrateCommand& command, std::ostream& /*out*/, st
            "without them the axes come out about 3x less accurate along the optical axis"
         << std::endl;
   }
-  device::SerialOptions serial;
-  serial.banner_timeout_s = command.banner_timeout_s;
-  const std::unique_ptr<device::ServoLink> link = device::open_serial_link(command.device, serial);
+  const std::unique_ptr<device::ServoLink> link = open_board(live_options);
   out << "pt_calibrate: live session: " << link->firmware() << " on " << command.device << ", camera "
       << opened.camera->description() << ", dataset " << command.save_dataset << std::endl;
   capture::SessionResult result;

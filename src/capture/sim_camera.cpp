@@ -86,6 +86,7 @@ class SimCamera : public Camera {
     seen_.push_back(sim::observe_frame(board_at_, int(seen_.size()), pan_us, tilt_us, settled, sim::kLiveCornerStream));
     seen_.back().station = station_;
   }
+  void passed_through(double pan_us, double tilt_us) override { rig_.move_to(pan_us, tilt_us); }
   bool has_depth() const override { return scenario_.sensor.has_depth; }
   CapturedFrame look() override {
     CapturedFrame frame = grab();

@@ -80,38 +80,22 @@ RawFrame process_frame(const io::Dataset& dataset, std::size_t index, CornerMode
   RawFrame raw;
   raw.result.frame = f.frame;
   if (f.color.empty()) throw InputError("frames.csv: frame " + std::to_string(f.frame) + " names no colour image");
-  const std::filesystem::path color_path = dataset.directory / f.color;
-  const cv::Mat color = read_colour(color_path, rig);
-  const BoardDetection detection = options.detector ? options.detector(color, rig.board.cols, rig.board.rows)
-                                                    : detect_board(color, rig.board.cols, rig.board.rows);
-  if (!detection.found) {
-    raw.result.warning = f.color + ": " + detection.reason + "; frame " + std::to_string(f.frame) + " skipped";
+  const cv::Mat color = read_colour(dataset.directory / f.color, rig);
+  cv::Mat depth;
+  if (mode == CornerMode::rgbd) depth = read_image(dataset.directory / f.depth, cv::IMREAD_UNCHANGED, CV_16UC1, rig, "depth");
+  ImageCorners found = image_corners(color, depth, rig, options);
+  if (!found.found()) {
+    raw.result.warning = f.color + ": " + found.failure + "; frame " + std::to_string(f.frame) + " skipped";
     return raw;
   }
-  raw.result.detector = detection.detector;
-  raw.pixels = detection.pixels;
-  if (options.corner_covariances && detection.covariances.size() == detection.pixels.size()) {
-    raw.pixel_covariances = detection.covariances;
-    raw.result.image_noise = detection.image_noise;
+  raw.result.detector = found.detection.detector;
+  raw.pixels = std::move(found.detection.pixels);
+  if (options.corner_covariances && found.detection.covariances.size() == raw.pixels.size()) {
+    raw.pixel_covariances = std::move(found.detection.covariances);
+    raw.result.image_noise = found.detection.image_noise;
   }
-  if (mode == CornerMode::rgbd) {
-    const std::filesystem::path depth_path = dataset.directory / f.depth;
-    const cv::Mat depth = read_image(depth_path, cv::IMREAD_UNCHANGED, CV_16UC1, rig, "depth");
-    DepthFitOptions fit;
-    // A third of the spacing each side: the window stays on the four squares at the corner.
-    fit.half_window_px = std::clamp(int(corner_spacing_px(raw.pixels, rig.board.cols, rig.board.rows) / 3), 2, 15);
-    for (const Eigen::Vector2d& p : raw.pixels) raw.points.push_back(corner_from_depth(depth, rig.depth_scale_m, rig.camera, p, fit));
-  } else {
-    const std::optional<Corners3d> pnp = corners_from_pnp(raw.pixels, rig.board, rig.camera, options.pixel_sigma_px);
-    if (!pnp) {
-      raw.result.warning = f.color + ": the board's pose could not be found (PnP failed); frame " +
-                           std::to_string(f.frame) + " skipped";
-      raw.pixels.clear();
-      return raw;
-    }
-    for (const Eigen::Vector3d& p : pnp->camera_m) raw.points.emplace_back(p);
-    raw.covariances = pnp->covariance_m2;
-  }
+  raw.points = std::move(found.points);
+  raw.covariances = std::move(found.covariances);
   return raw;
 }
 
@@ -120,6 +104,34 @@ double pulse_distance(const io::DatasetFrame& a, const io::DatasetFrame& b) {
 }
 
 }  // namespace
+
+ImageCorners image_corners(const cv::Mat& color, const cv::Mat& depth, const io::DatasetRig& rig,
+                           const CornerOptions& options) {
+  ImageCorners out;
+  out.detection = options.detector ? options.detector(color, rig.board.cols, rig.board.rows)
+                                   : detect_board(color, rig.board.cols, rig.board.rows);
+  if (!out.detection.found) {
+    out.failure = out.detection.reason;
+    return out;
+  }
+  const std::vector<Eigen::Vector2d>& pixels = out.detection.pixels;
+  if (!depth.empty()) {
+    DepthFitOptions fit;
+    // A third of the spacing each side: the window stays on the four squares at the corner.
+    fit.half_window_px = std::clamp(int(corner_spacing_px(pixels, rig.board.cols, rig.board.rows) / 3), 2, 15);
+    for (const Eigen::Vector2d& p : pixels) out.points.push_back(corner_from_depth(depth, rig.depth_scale_m, rig.camera, p, fit));
+    return out;
+  }
+  const std::optional<Corners3d> pnp = corners_from_pnp(pixels, rig.board, rig.camera, options.pixel_sigma_px);
+  if (!pnp) {
+    out.failure = "the board's pose could not be found (PnP failed)";
+    out.detection.found = false;
+    return out;
+  }
+  for (const Eigen::Vector3d& p : pnp->camera_m) out.points.emplace_back(p);
+  out.covariances = pnp->covariance_m2;
+  return out;
+}
 
 DatasetCorners dataset_corners(const io::Dataset& dataset, const CornerOptions& options) {
   const io::DatasetRig& rig = dataset.rig;

@@ -108,6 +108,34 @@ TEST_F(PtCalibrateLive, TheSimulatedRigCalibratesItselfThroughTheSimulatedBoard)
   const ToolRun offline = run_tool(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --out " + again.string(), dir_.path());
   ASSERT_EQ(offline.exit_code, 0) << offline.err;
   EXPECT_EQ(io::read_calibration(again).model.pan_axis.point(), result.model.pan_axis.point());
+
+  // The user's acceptance test: pt_check aims corners of the board through the same board and
+  // measures them with the same camera; its RMSE is pt_eval's (truth-based, on the dataset's
+  // calibration) within what 20 targets and a few seeds scatter.
+  const fs::path checked = dir_.path() / "check";
+  const ToolRun check = run_tool(PT_CHECK_PATH,
+                                 "--calib " + calib.string() + " --device " + board_.port().string() +
+                                     " --camera sim:paper --settle 0 --rest-looks 4 --targets 20 --out " + checked.string(),
+                                 dir_.path());
+  ASSERT_EQ(check.exit_code, 0) << check.out << check.err;
+  EXPECT_NE(check.err.find("target 20/20"), std::string::npos) << check.err;
+  EXPECT_NE(check.out.find("wrote " + (checked / "check").string() + ".md, .csv (per target) and .png"), std::string::npos)
+      << check.out;
+  for (const char* file : {"check.md", "check.csv", "check.png"}) EXPECT_TRUE(fs::exists(checked / file)) << file;
+  std::ifstream csv(checked / "check.csv");
+  const std::size_t rows = std::size_t(std::count(std::istreambuf_iterator<char>(csv), std::istreambuf_iterator<char>(), '\n'));
+  EXPECT_EQ(rows, 21u);  // the header and one row per target
+  const auto rmse_px = [](const std::string& table) {
+    const std::size_t row = table.find("| pantilt |");
+    return row == std::string::npos ? -1.0 : std::stod(table.substr(row + 11));
+  };
+  const ToolRun truth_run = run_tool(PT_EVAL_PATH, "--dataset " + dataset.string() + " --methods pantilt --seeds 3", dir_.path());
+  ASSERT_EQ(truth_run.exit_code, 0) << truth_run.err;
+  const double check_px = rmse_px(check.out);
+  const double eval_px = rmse_px(truth_run.out);
+  std::cout << "pt_check " << check_px << " px, pt_eval " << eval_px << " px\n";
+  EXPECT_GT(check_px, 0.5 * eval_px) << check.out << truth_run.out;
+  EXPECT_LT(check_px, 1.6 * eval_px) << check.out << truth_run.out;
 }
 
 // A webcam nobody calibrated: the sim:webcam camera (a ~90 deg lens, k1 -0.27) and a rig.yaml

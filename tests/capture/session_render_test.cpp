@@ -82,13 +82,7 @@ struct StoppableSession {
   SessionOptions options;
   /// The desk rig's camera at half its size (a quarter of the pixels to render).
   static sim::Scenario half_size(sim::Scenario scenario) {
-    PinholeCamera& c = scenario.truth.camera;
-    c.width /= 2;
-    c.height /= 2;
-    c.fx /= 2;
-    c.fy /= 2;
-    c.cx = (c.cx + 0.5) / 2 - 0.5;
-    c.cy = (c.cy + 0.5) / 2 - 0.5;
+    scenario.truth.camera = scenario.truth.camera.resized(0.5);
     return scenario;
   }
   StoppableSession(int stations, int placements) {

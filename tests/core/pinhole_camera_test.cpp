@@ -104,5 +104,27 @@ TEST(PinholeCamera, DistortionJacobianEqualsNumeric) {
   }
 }
 
+// A resized camera sees every point where the image scaled about the grid's corner puts it:
+// (u' + 0.5) = factor (u + 0.5), with pixel centres at integers.
+TEST(PinholeCamera, ResizedProjectsWhereTheScaledImageHasThePoint) {
+  PinholeCamera camera;
+  camera.width = 1281;
+  camera.height = 721;
+  camera.fx = 900;
+  camera.fy = 905;
+  camera.cx = 641.3;
+  camera.cy = 358.8;
+  camera.distortion = {-0.22, 0.05, 0.001, -0.002, 0.0};
+  for (const double factor : {0.5, 0.25, 2.0}) {
+    const PinholeCamera scaled = camera.resized(factor);
+    EXPECT_EQ(scaled.width, int(1281 * factor));
+    EXPECT_EQ(scaled.height, int(721 * factor));
+    for (const Vector3d& p : {Vector3d(0.3, -0.2, 1.5), Vector3d(-0.4, 0.25, 1.0), Vector3d(0, 0, 2)}) {
+      const Vector2d expected = factor * (camera.project(p) + Vector2d::Constant(0.5)) - Vector2d::Constant(0.5);
+      EXPECT_EIGEN_NEAR(scaled.project(p), expected, 1e-9);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace pantilt

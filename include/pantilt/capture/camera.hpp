@@ -10,6 +10,7 @@
 ///    (RGB only).
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <opencv2/core.hpp>
 #include <optional>
@@ -23,6 +24,9 @@ namespace pantilt::capture {
 struct CapturedFrame {
   cv::Mat color;  ///< CV_8UC3, BGR
   cv::Mat depth;  ///< CV_16UC1 in the rig's depth_scale_m, 0 = no reading; empty without depth
+  /// When the image was exposed, on the board's clock (ServoLink::now_s), s; NaN when the
+  /// camera does not say.
+  double time_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 class Camera {
@@ -40,6 +44,11 @@ class Camera {
   /// streams, its truth.yaml), so that the resumed dataset is the uninterrupted one's; a real
   /// camera has nothing to do.
   virtual void replay(double /*pan_us*/, double /*tilt_us*/) {}
+  /// The board settled at these pulses on its way to the next frame, no frame taken there (a
+  /// take-up pose below the aimed one): a synthetic camera's servos go there too, so that they
+  /// arrive at the next frame's pulses from the side the real ones do; a real camera has
+  /// nothing to do.
+  virtual void passed_through(double /*pan_us*/, double /*tilt_us*/) {}
   /// "sim:paper (seed 1)", "VideoCapture 0", ...
   virtual std::string description() const = 0;
   /// A synthetic camera's truth.yaml for the frames grabbed so far (render/truth.hpp); empty

@@ -87,6 +87,20 @@ struct PinholeCamera {
 
   Vector2 principal_point() const { return Vector2(cx, cy); }
 
+  /// The same lens with its image scaled by `factor` (a sensor read out binned, or a test
+  /// rendering fewer pixels): sizes rounded down, focal lengths scaled, the principal point
+  /// scaled about the pixel grid's corner (pixel centres at integers), distortion unchanged.
+  PinholeCamera resized(double factor) const {
+    PinholeCamera c = *this;
+    c.width = int(width * factor);
+    c.height = int(height * factor);
+    c.fx = fx * factor;
+    c.fy = fy * factor;
+    c.cx = (cx + 0.5) * factor - 0.5;
+    c.cy = (cy + 0.5) * factor - 0.5;
+    return c;
+  }
+
   /// d(distorted)/d(undistorted) at a normalised point.
   Eigen::Matrix2d distortion_jacobian(const Vector2& undistorted) const {
     const double x = undistorted.x();

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -91,6 +92,20 @@ struct DatasetCorners {
   std::vector<Eigen::Matrix3d> all_covariances() const;
   std::vector<Eigen::Matrix2d> all_pixel_covariances() const;  ///< empty when any frame has none
 };
+
+/// One image's board corners in the detector's order (corner_order.hpp puts them in a frame's
+/// canonical one), each in 3D in the camera frame: from `depth` (16-bit, registered, the rig's
+/// depth_scale_m) when it is not empty, else from the board's PnP pose with the rig's camera.
+/// What dataset_corners does for each frame, and what a live check does with a frame it grabbed.
+struct ImageCorners {
+  BoardDetection detection;  ///< found is false when the board was not found or PnP failed
+  std::vector<std::optional<Eigen::Vector3d>> points;  ///< per pixel; depth: empty where too few readings
+  std::vector<Eigen::Matrix3d> covariances;            ///< PnP: per corner, from the pose; else empty
+  std::string failure;                                 ///< why not found ("no board", "PnP failed", ...)
+  bool found() const { return detection.found; }
+};
+ImageCorners image_corners(const cv::Mat& color, const cv::Mat& depth, const io::DatasetRig& rig,
+                           const CornerOptions& options = {});
 
 /// Throws InputError (bad or missing images, no board in the rest frame, an undecidable
 /// corner order) with a message naming the frame and file.

@@ -1,0 +1,239 @@
+// check_aim(): the targeting experiment on a live rig, measured by its own camera (check.hpp).
+#include "pantilt/eval/check.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "pantilt/core/error.hpp"
+#include "pantilt/vision/corner_order.hpp"
+#include "pantilt/vision/dataset_corners.hpp"
+
+namespace pantilt::eval {
+namespace {
+
+/// A frame's corners in the rest frame's canonical order: pixels, and 3D (NaN where unknown).
+struct SeenCorners {
+  std::vector<Eigen::Vector2d> pixels;
+  std::vector<Eigen::Vector3d> points_m;
+};
+
+Eigen::Vector3d known_or_nan(const std::optional<Eigen::Vector3d>& point) {
+  return point.value_or(Eigen::Vector3d::Constant(std::nan("")));
+}
+
+/// The grabbed frame's board, ordered as `reference` (the corners' predicted pixels at this
+/// pose) orders it, or (no reference) as the rest frame is; empty with `why` when not found.
+std::optional<SeenCorners> seen_corners(const capture::CapturedFrame& frame, const io::DatasetRig& rig,
+                                        const std::vector<Eigen::Vector2d>* reference, std::string& why) {
+  const vision::ImageCorners found = vision::image_corners(frame.color, frame.depth, rig);
+  if (!found.found()) {
+    why = found.failure;
+    return std::nullopt;
+  }
+  const int cols = rig.board.cols;
+  const int rows = rig.board.rows;
+  std::vector<int> order;
+  if (reference == nullptr) {
+    order = vision::order_rest_frame(found.detection.pixels, cols, rows);
+  } else {
+    const vision::OrderMatch match = vision::order_like(found.detection.pixels, *reference, cols, rows);
+    if (!match.decided) {
+      char text[200];
+      std::snprintf(text, sizeof text,
+                    "the board's corners match no order clearly (%.1f px from the predicted ones, the next order %.1f px)",
+                    match.best_px, match.second_px);
+      why = text;
+      return std::nullopt;
+    }
+    order = match.map;
+  }
+  SeenCorners seen;
+  seen.pixels = vision::reorder(found.detection.pixels, order);
+  std::vector<Eigen::Vector3d> points;
+  for (const std::optional<Eigen::Vector3d>& p : found.points) points.push_back(known_or_nan(p));
+  seen.points_m = vision::reorder(points, order);
+  return seen;
+}
+
+/// The targets' row-major indices: every corner, or `max_targets` spread evenly over them.
+std::vector<int> chosen_targets(int corners, int max_targets) {
+  std::vector<int> chosen;
+  const int n = max_targets > 0 && max_targets < corners ? max_targets : corners;
+  for (int k = 0; k < n; ++k) chosen.push_back(int(std::floor((double(k) + 0.5) * corners / n)));
+  return chosen;
+}
+
+std::string pulses_text(double pan_us, double tilt_us) {
+  char text[64];
+  std::snprintf(text, sizeof text, "pan %.1f us, tilt %.1f us", pan_us, tilt_us);
+  return text;
+}
+
+}  // namespace
+
+CheckResult check_aim(device::ServoLink& link, capture::Camera& camera, const PanTiltModel& calibrated,
+                      const io::DatasetRig& given_rig, const CheckOptions& options) {
+  if (!(options.settle_s >= 0.0)) throw InputError("check: the settle time must be at least 0 s");
+  if (!(options.move_timeout_s > 0.0)) throw InputError("check: the move timeout must be positive");
+  const PanTiltModel model = device::within_board_limits(calibrated, link.limits());
+  io::DatasetRig rig = given_rig;
+  rig.camera = model.camera;  // the 3D (depth's rays, PnP) as the calibration sees it
+  const auto log = [&](const std::string& line) {
+    if (options.log) options.log(line);
+  };
+  const auto move_and_look = [&](double pan_us, double tilt_us) {
+    if (options.cancelled && options.cancelled()) throw Cancelled("the check was stopped");
+    const device::ApproachedMove move = device::move_approaching(link, model, pan_us, tilt_us, options.move_timeout_s);
+    if (move.take_up) camera.passed_through(move.take_up->target_pan_us, move.take_up->target_tilt_us);
+    link.wait_s(options.settle_s);  // on the board's clock
+    return camera.grab();
+  };
+
+  CheckResult result;
+  result.has_depth = camera.has_depth();
+  result.board_cols = rig.board.cols;
+  result.pixel_px = options.pixel.value_or(model.camera.principal_point());
+  const Eigen::Vector3d ray = model.camera.ray(result.pixel_px);
+
+  // The targets: the board's corners in the rest frame (the world frame).
+  double pan_us = model.pan_servo.rest_us();
+  double tilt_us = model.tilt_servo.rest_us();
+  // The rest pose is reached from below, as every aim's is: with backlash it settles short of
+  // angle zero (the power-on pose, the world frame), where the model says it lands. Each arrival
+  // settles elsewhere in the deadband, an error every target measured there would share: the
+  // targets are the mean over several arrivals.
+  const JointAngles rest_angles{model.pan_servo.angle_rad(pan_us - model.pan_servo.backlash_us() / 2),
+                                model.tilt_servo.angle_rad(tilt_us - model.tilt_servo.backlash_us() / 2)};
+  std::string why;
+  std::vector<Eigen::Vector3d> sum;
+  std::vector<int> looks;
+  std::vector<Eigen::Vector2d> rest_pixels;
+  for (int look = 0; look < std::max(options.rest_looks, 1); ++look) {
+    const capture::CapturedFrame rest_frame = move_and_look(pan_us, tilt_us);
+    if (result.has_depth && rest_frame.depth.empty()) {
+      throw InputError(camera.description() + ": the camera has depth but its frame at rest came without it");
+    }
+    // The first look fixes the corners' order, the later ones follow it.
+    const std::optional<SeenCorners> rest = seen_corners(rest_frame, rig, look == 0 ? nullptr : &rest_pixels, why);
+    if (!rest) {
+      throw InputError("the check needs the whole board in view at rest (" + pulses_text(pan_us, tilt_us) +
+                       "): " + why + "; place it where the calibration's rest frame saw it");
+    }
+    if (look == 0) {
+      sum.assign(rest->points_m.size(), Eigen::Vector3d::Zero());
+      looks.assign(rest->points_m.size(), 0);
+      rest_pixels = rest->pixels;
+    }
+    for (std::size_t i = 0; i < sum.size(); ++i) {
+      if (!rest->points_m[i].allFinite()) continue;
+      sum[i] += model.world_from_camera(rest->points_m[i], rest_angles.pan_rad, rest_angles.tilt_rad);
+      ++looks[i];
+    }
+  }
+  std::vector<Eigen::Vector3d> targets;
+  for (std::size_t i = 0; i < sum.size(); ++i) {
+    targets.push_back(looks[i] > 0 ? Eigen::Vector3d(sum[i] / looks[i]) : Eigen::Vector3d::Constant(std::nan("")));
+  }
+  log("the board at rest: " + std::to_string(targets.size()) + " corners, the targets (the mean of " +
+      std::to_string(std::max(options.rest_looks, 1)) + " looks)");
+
+  AimOptions aim_options;
+  aim_options.solver = options.solver;
+  aim_options.pixel = options.pixel;
+  const std::vector<int> chosen = chosen_targets(int(targets.size()), options.max_targets);
+  int done = 0;
+  for (const int i : chosen) {
+    ++done;
+    char name[64];
+    std::snprintf(name, sizeof name, "target %d/%zu (row %d, col %d)", done, chosen.size(), i / rig.board.cols,
+                  i % rig.board.cols);
+    if (!targets[std::size_t(i)].allFinite()) {
+      result.unseen.push_back({i, "no depth at the corner in the rest frame"});
+      log(std::string(name) + ": not aimed: " + result.unseen.back().reason);
+      continue;
+    }
+    TargetOutcome outcome;
+    outcome.target = i;
+    aim_options.from = model.angles_from_pulses(pan_us, tilt_us);
+    const AimResult aimed = aim(model, targets[std::size_t(i)], aim_options);
+    outcome.status = aimed.status;
+    if (aimed.status != AimStatus::ok) {
+      log(std::string(name) + ": cannot aim (" + to_string(aimed.status) + "): " + aimed.message);
+      result.outcomes.push_back(outcome);
+      continue;
+    }
+    const capture::CapturedFrame frame = move_and_look(aimed.pan_us, aimed.tilt_us);
+    const device::ServoStatus now = link.status();
+    pan_us = outcome.pan_us = now.target_pan_us;
+    tilt_us = outcome.tilt_us = now.target_tilt_us;
+    // The corners where the calibration puts them at this pose order the detection.
+    std::vector<Eigen::Vector2d> predicted;
+    for (const Eigen::Vector3d& t : targets) {
+      predicted.push_back(t.allFinite() ? model.camera.project(model.camera_from_world(t, aimed.pan_rad, aimed.tilt_rad))
+                                        : Eigen::Vector2d::Zero());
+    }
+    const std::optional<SeenCorners> seen = seen_corners(frame, rig, &predicted, why);
+    if (!seen || !seen->points_m[std::size_t(i)].allFinite()) {
+      result.unseen.push_back({i, seen ? "no depth at the corner" : why});
+      log(std::string(name) + ": " + pulses_text(pan_us, tilt_us) + ": not measured: " + result.unseen.back().reason);
+      continue;
+    }
+    outcome.pixel_error_px = seen->pixels[std::size_t(i)] - result.pixel_px;
+    outcome.error_m = seen->points_m[std::size_t(i)] - aimed.range_m * ray;
+    char line[160];
+    std::snprintf(line, sizeof line, ": %s: landed %.2f px, %.2f mm off", pulses_text(pan_us, tilt_us).c_str(),
+                  outcome.pixel_error_px.norm(), outcome.error_m.norm() * 1e3);
+    log(name + std::string(line));
+    result.outcomes.push_back(outcome);
+  }
+  link.move(model.pan_servo.rest_us(), model.tilt_servo.rest_us());
+  link.wait_until_settled(options.move_timeout_s);
+  result.metrics = metrics_of(result.outcomes);
+  return result;
+}
+
+Experiment CheckResult::experiment(const std::string& name) const {
+  Experiment e;
+  e.preset = name;
+  e.has_depth = has_depth;
+  e.targets = metrics.targets + metrics.failed + int(unseen.size());
+  e.target_set = TargetSet::board;
+  MethodRun run;
+  run.method = Method::pantilt;
+  run.metrics = metrics;
+  e.runs.push_back(run);
+  MethodSummary summary;
+  summary.method = Method::pantilt;
+  summary.seeds = 1;
+  summary.mean = metrics;
+  summary.failed = metrics.failed;
+  e.summary.push_back(summary);
+  return e;
+}
+
+std::string format_check_csv(const CheckResult& result) {
+  std::ostringstream out;
+  out << "target,row,col,status,pan_us,tilt_us,error_x_px,error_y_px,error_x_mm,error_y_mm,error_z_mm\n";
+  const int cols = result.board_cols;
+  char line[256];
+  for (const TargetOutcome& o : result.outcomes) {
+    if (o.status != AimStatus::ok) {
+      std::snprintf(line, sizeof line, "%d,%d,%d,%s,,,,,,,\n", o.target, o.target / cols, o.target % cols, to_string(o.status));
+    } else {
+      std::snprintf(line, sizeof line, "%d,%d,%d,ok,%.1f,%.1f,%.4f,%.4f,%.4f,%.4f,%.4f\n", o.target, o.target / cols,
+                    o.target % cols, o.pan_us, o.tilt_us, o.pixel_error_px.x(), o.pixel_error_px.y(), o.error_m.x() * 1e3,
+                    o.error_m.y() * 1e3, o.error_m.z() * 1e3);
+    }
+    out << line;
+  }
+  for (const UnseenTarget& u : result.unseen) {
+    // The reason in quotes (it holds commas), its own quotes doubled.
+    std::string reason;
+    for (const char c : u.reason) reason += c == '"' ? std::string("\"\"") : std::string(1, c);
+    out << u.target << "," << u.target / cols << "," << u.target % cols << ",\"unseen: " << reason << "\",,,,,,,\n";
+  }
+  return out.str();
+}
+
+}  // namespace pantilt::eval
