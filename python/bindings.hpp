@@ -6,7 +6,10 @@
 #include <pybind11/pybind11.h>
 
 #include <Eigen/Core>
+#include <memory>
 #include <vector>
+
+#include "pantilt/device/servo_link.hpp"
 
 namespace pantilt::python {
 
@@ -15,6 +18,17 @@ void bind_io(pybind11::module_& m);      ///< io.cpp: calibration files, dataset
 void bind_calib(pybind11::module_& m);   ///< calib.cpp: calibrate_dataset() and its result
 void bind_device(pybind11::module_& m);  ///< device.cpp: the serial link to the board
 void bind_sim(pybind11::module_& m);     ///< sim.cpp: the synthetic rigs and their datasets
+void bind_capture(pybind11::module_& m);  ///< capture.cpp: cameras and boards of Python's own, live work
+
+/// Python's ServoLink: the serial link (a unique_ptr) held so that close() releases the port
+/// early; a closed link refuses further calls.
+struct SerialLinkHolder {
+  std::unique_ptr<device::ServoLink> link;
+  device::ServoLink& get() {
+    if (!link) throw device::DeviceError("the serial link is closed");
+    return *link;
+  }
+};
 
 /// Points as the rows of one array (N x 2 or N x 3, numpy with pybind11/eigen.h), not a list
 /// of small arrays.

@@ -49,25 +49,16 @@ void bind_device(py::module_& m) {
                           : std::string("None");
         return text + ")";
       });
-  // The link (a unique_ptr) is held for Python: close() releases the port early, and a closed
-  // link refuses further calls.
-  struct Holder {
-    std::unique_ptr<device::ServoLink> link;
-    device::ServoLink& get() {
-      if (!link) throw device::DeviceError("the serial link is closed");
-      return *link;
-    }
-  };
-  py::class_<Holder>(m, "ServoLink",
+  py::class_<SerialLinkHolder>(m, "ServoLink",
                      "The link to the pantilt firmware (docs/protocol.md): checksummed commands, resends on a\n"
                      "lost or corrupted reply. Open with open_serial_link(); close with close() or `with`.")
-      .def("move", [](Holder& h, double pan, double tilt) { h.get().move(pan, tilt); }, "pan_us"_a, "tilt_us"_a,
+      .def("move", [](SerialLinkHolder& h, double pan, double tilt) { h.get().move(pan, tilt); }, "pan_us"_a, "tilt_us"_a,
            py::call_guard<py::gil_scoped_release>(),
            "Commands both servos (rounded to the firmware's 0.5 us step); raises DeviceError when the\n"
            "board refuses (outside its limits) or does not answer.")
       .def(
           "move_to",
-          [](Holder& h, const PanTiltModel& model, double pan_us, double tilt_us, double settle_timeout_s) {
+          [](SerialLinkHolder& h, const PanTiltModel& model, double pan_us, double tilt_us, double settle_timeout_s) {
             device::ServoLink& link = h.get();
             return device::move_approaching(link, device::within_board_limits(model, link.limits()), pan_us, tilt_us,
                                             settle_timeout_s);
@@ -77,26 +68,26 @@ void bind_device(py::module_& m) {
           "calibrated maps assume, through a take-up pose first when the board's last targets are above\n"
           "(the model's backlash; within its limits and the board's); waits until each pose settled. Returns an\n"
           "ApproachedMove (its .warnings say when a lower limit cut the take-up short).")
-      .def("within_limits", [](Holder& h, const PanTiltModel& model) { return device::within_board_limits(model, h.get().limits()); },
+      .def("within_limits", [](SerialLinkHolder& h, const PanTiltModel& model) { return device::within_board_limits(model, h.get().limits()); },
            "model"_a, py::call_guard<py::gil_scoped_release>(),
            "The model with its servo limits narrowed to the board's, as pt_aim --device plans within:\n"
            "aim() with it returns out_of_limits for what the board would refuse. DeviceError when they\n"
            "leave no range holding the rest pulse.")
-      .def("status", [](Holder& h) { return h.get().status(); }, py::call_guard<py::gil_scoped_release>(),
+      .def("status", [](SerialLinkHolder& h) { return h.get().status(); }, py::call_guard<py::gil_scoped_release>(),
            "The board's ServoStatus.")
-      .def("limits", [](Holder& h) { return h.get().limits(); }, py::call_guard<py::gil_scoped_release>(),
+      .def("limits", [](SerialLinkHolder& h) { return h.get().limits(); }, py::call_guard<py::gil_scoped_release>(),
            "The board's ServoLimits.")
-      .def("wait_until_settled", [](Holder& h, double timeout_s) { return h.get().wait_until_settled(timeout_s); },
+      .def("wait_until_settled", [](SerialLinkHolder& h, double timeout_s) { return h.get().wait_until_settled(timeout_s); },
            "timeout_s"_a = 5.0, py::call_guard<py::gil_scoped_release>(),
            "Polls the status until both servos reached their targets; DeviceError after timeout_s.")
-      .def_property_readonly("firmware", [](Holder& h) { return h.get().firmware(); }, "The firmware's name and version.")
-      .def("now_s", [](Holder& h) { return h.get().now_s(); }, "The board's clock (s): the host's steady clock.")
-      .def("wait_s", [](Holder& h, double seconds) { h.get().wait_s(seconds); }, "seconds"_a,
+      .def_property_readonly("firmware", [](SerialLinkHolder& h) { return h.get().firmware(); }, "The firmware's name and version.")
+      .def("now_s", [](SerialLinkHolder& h) { return h.get().now_s(); }, "The board's clock (s): the host's steady clock.")
+      .def("wait_s", [](SerialLinkHolder& h, double seconds) { h.get().wait_s(seconds); }, "seconds"_a,
            py::call_guard<py::gil_scoped_release>(), "Waits on the board's clock.")
-      .def("close", [](Holder& h) { h.link.reset(); }, py::call_guard<py::gil_scoped_release>(),
+      .def("close", [](SerialLinkHolder& h) { h.link.reset(); }, py::call_guard<py::gil_scoped_release>(),
            "Releases the port; later calls raise DeviceError.")
-      .def("__enter__", [](Holder& h) -> Holder& { return h; }, py::return_value_policy::reference)
-      .def("__exit__", [](Holder& h, const py::args&) { h.link.reset(); });
+      .def("__enter__", [](SerialLinkHolder& h) -> SerialLinkHolder& { return h; }, py::return_value_policy::reference)
+      .def("__exit__", [](SerialLinkHolder& h, const py::args&) { h.link.reset(); });
 
   m.def(
       "open_serial_link",
@@ -105,7 +96,7 @@ void bind_device(py::module_& m) {
         options.banner_timeout_s = banner_timeout_s;
         options.reply_timeout_s = reply_timeout_s;
         options.attempts = attempts;
-        return Holder{device::open_serial_link(port, options)};
+        return SerialLinkHolder{device::open_serial_link(port, options)};
       },
       "port"_a, "banner_timeout_s"_a = device::SerialOptions{}.banner_timeout_s,
       "reply_timeout_s"_a = device::SerialOptions{}.reply_timeout_s, "attempts"_a = device::SerialOptions{}.attempts,

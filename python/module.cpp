@@ -71,6 +71,7 @@ PYBIND11_MODULE(pantilt, m) {
   pantilt::python::bind_calib(m);
   pantilt::python::bind_device(m);
   pantilt::python::bind_sim(m);
+  pantilt::python::bind_capture(m);
   // Every class without a repr of its own shows its values: numbers, strings and None as they
   // are, arrays by their shape, lists by their length ("FrameResidual(frame=3, rms_mm=0.41,
   // corner_mm=[54 items], ...)"), not "<pantilt.FrameResidual object at 0x...>".

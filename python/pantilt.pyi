@@ -89,6 +89,23 @@ class ApproachedMove:
     @property
     def warnings(self) -> List[str]: ...
 
+class Board:
+    """A servo board of your own (a PCA9685 HAT, an ESP32, Dynamixels): derive from it and define
+    move(pan_us, tilt_us) (start a move, return at once), wait_settled(timeout_s) (return when
+    both servos are there; raise on timeout), limits_us() -> (pan_min, pan_max, tilt_min, tilt_max)
+    and now_s() (its clock, the one frames' time_s are on); wait_s(seconds) waits on that clock
+    (default: sleeps; a simulated board advances its time instead, so loops run faster than real
+    time). Pulses reach move() on the firmware's 0.5 us step and inside limits_us(); before the
+    first move the servos are taken to be at the middle of the limits.
+    """
+    def __init__(self) -> None: ...
+    def move_to(self, model: PanTiltModel, pan_us: float, tilt_us: float, settle_timeout_s: float = ...) -> ApproachedMove:
+        """Moves to aim()'s pulses arriving from below, as ServoLink.move_to does.
+        """
+    def status(self) -> ServoStatus:
+        """The last commanded pulses (ServoStatus).
+        """
+
 class BoardPlacement:
     """A further board placement: the board at distance_factor times station 0's distance,
     turned turn_deg about its vertical to face the camera obliquely.
@@ -167,6 +184,25 @@ class CalibrationResult:
     @property
     def warnings(self) -> List[str]: ...
 
+class Camera:
+    """A camera of your own (RealSense, a Pi camera, anything): derive from it and define grab(),
+    returning a pantilt.Frame taken now (drop stale buffered frames first); has_depth() (default
+    False), description() and passed_through(pan_us, tilt_us) may be defined too. Every live call takes one: calibrate_live,
+    check_aim. Depth is kept in steps of depth_scale_m (rig.yaml's). sim_camera() makes one of the
+    synthetic rig.
+    """
+    def __init__(self, depth_scale_m: float = ...) -> None: ...
+    def description(self) -> str: ...
+    def grab(self, depth_scale_m: float = ...) -> Frame:
+        """A frame taken now, as a pantilt.Frame; depth_scale_m: the steps the camera's depth comes in
+        (rig.yaml's; a sim camera's is its scenario's sensor.depth_scale_m).
+        """
+    def has_depth(self) -> bool: ...
+    def passed_through(self, pan_us: float, tilt_us: float) -> None:
+        """Called when the board settled at these pulses without a frame (a take-up pose below an
+        aim): a synthetic camera's servos go there too; a real camera need not define it.
+        """
+
 class CameraEstimate:
     """Where the intrinsics came from, and their 1-sigma when fitted.
     """
@@ -193,6 +229,26 @@ class CameraUncertainty:
     def fx_px(self) -> float: ...
     @property
     def fy_px(self) -> float: ...
+
+class CheckResult:
+    """check_aim()'s outcome: each target, and the figures over them.
+    """
+    def __str__(self) -> str:
+        """pt_check's table.
+        """
+    def csv(self) -> str:
+        """pt_check's check.csv: every target's pulses and errors.
+        """
+    @property
+    def has_depth(self) -> bool: ...
+    @property
+    def metrics(self) -> TargetingMetrics: ...
+    @property
+    def outcomes(self) -> List[TargetOutcome]: ...
+    @property
+    def pixel_px(self) -> numpy.typing.NDArray[numpy.float64]: ...
+    @property
+    def unseen(self) -> List[UnseenTarget]: ...
 
 class Checkerboard:
     """The calibration board: inner corners and square size (m).
@@ -320,6 +376,16 @@ class FitSummary:
     """bundle: the corners' pixel residuals; else None.
     """
     tool: str
+
+class Frame:
+    """What a pantilt.Camera's grab() returns: color (H x W x 3 uint8, BGR as OpenCV's), depth_m
+    (H x W metres registered to colour; 0 or NaN: no reading) or None, and time_s, when it was
+    exposed on the board's clock (Board.now_s()); NaN when unknown.
+    """
+    def __init__(self, color: numpy.typing.NDArray[numpy.uint8], depth_m: Optional[numpy.typing.NDArray[numpy.float64]] = ..., time_s: float = ...) -> None: ...
+    color: numpy.typing.NDArray[numpy.uint8]
+    depth_m: Optional[numpy.typing.NDArray[numpy.float64]]
+    time_s: float
 
 class FrameCorners:
     """One frame of a dataset's board search.
@@ -805,6 +871,50 @@ class ServoStatus:
     @property
     def tilt_us(self) -> float: ...
 
+class TargetOutcome:
+    """One target of the check: where its corner landed.
+    """
+    @property
+    def error_m(self) -> numpy.typing.NDArray[numpy.float64]:
+        """Its 3D position minus the point the aim predicted (camera frame).
+        """
+    @property
+    def pan_us(self) -> float: ...
+    @property
+    def pixel_error_px(self) -> numpy.typing.NDArray[numpy.float64]:
+        """Where the corner was found minus the pixel aimed at.
+        """
+    @property
+    def status(self) -> str: ...
+    @property
+    def target(self) -> int:
+        """The corner's index, row * cols + col.
+        """
+    @property
+    def tilt_us(self) -> float: ...
+
+class TargetingMetrics:
+    """The paper's figures of merit over the targets measured.
+    """
+    @property
+    def failed(self) -> int: ...
+    @property
+    def mae_x_mm(self) -> float: ...
+    @property
+    def mae_x_px(self) -> float: ...
+    @property
+    def mae_y_mm(self) -> float: ...
+    @property
+    def mae_y_px(self) -> float: ...
+    @property
+    def mae_z_mm(self) -> float: ...
+    @property
+    def rmse_mm(self) -> float: ...
+    @property
+    def rmse_px(self) -> float: ...
+    @property
+    def targets(self) -> int: ...
+
 class TrackResult:
     """track(): the world point seen, and the aim at it.
     """
@@ -812,6 +922,14 @@ class TrackResult:
     def aim(self) -> AimResult: ...
     @property
     def target_world_m(self) -> numpy.typing.NDArray[numpy.float64]: ...
+
+class UnseenTarget:
+    """A target aimed but not measured, and why.
+    """
+    @property
+    def reason(self) -> str: ...
+    @property
+    def target(self) -> int: ...
 
 def aim(model: PanTiltModel, target_m: object, pixel: object = ..., solver: str = ..., from_: object = ..., tolerance_m: float = ..., max_iterations: int = ...) -> AimResult:
     """The servo angles and pulses that put target_m (world, m) on `pixel` (default: the principal
@@ -841,6 +959,25 @@ def calibrate_dataset(directory: os.PathLike[str], method: str = ..., intrinsics
     RuntimeWarning. Returns a DatasetCalibration: .model, .result (uncertainties, residuals),
     .calibration() for write_calibration(). Raises InputError or FileError naming the file,
     line and field.
+    """
+
+def calibrate_live(camera: Camera, board: object, rig: DatasetRig, save_dataset: os.PathLike[str], pan_frames: int = ..., tilt_frames: int = ..., mixed_frames: int = ..., stations: int = ..., placements: int = ..., settle_s: float = ..., existing: str = ..., place_board: object = ..., log: object = ..., **kwargs: Any) -> object:
+    """A live calibration session, as pt_calibrate --device --camera runs it: the rig sweeps itself
+    through the board (a pantilt.Board or ServoLink), a frame from the camera (a pantilt.Camera) at
+    each pose, the dataset written to save_dataset as it goes; then that dataset is calibrated by
+    calibrate_dataset(save_dataset, **kwargs) (method=, intrinsics=, ... as its own). existing:
+    'refuse', 'overwrite' or 'resume' (pt_calibrate's --overwrite, --resume). place_board(station,
+    instruction) is called before each further station; log(line) gets the session's lines.
+    Waits are on the board's clock. Ctrl-C raises KeyboardInterrupt at the next move (the dataset
+    keeps the frames so far). Returns calibrate_dataset's DatasetCalibration.
+    """
+
+def check_aim(camera: Camera, board: object, model: PanTiltModel, rig: DatasetRig, pixel: Optional[numpy.typing.NDArray[numpy.float64]] = ..., settle_s: float = ..., rest_looks: int = ..., max_targets: int = ..., log: object = ...) -> CheckResult:
+    """How well the calibrated model aims, measured by the camera (pt_check; docs/aiming.md): the
+    board's corners measured at rest (the mean of rest_looks arrivals), each aimed in turn at
+    pixel (default: the principal point) through the board, found again, its landing measured in
+    px and mm as pt_eval measures it. rig: the board and depth scale (rig.yaml). Returns a
+    CheckResult (str() is pt_check's table).
     """
 
 def dataset_rig(scenario: Scenario) -> DatasetRig:
@@ -950,6 +1087,11 @@ def report(calibration: DatasetCalibration, directory: os.PathLike[str]) -> None
 def scenario_by_name(preset: str, seed: int = ...) -> Scenario:
     """A preset: 'paper' (the paper's Table 1 rig, RGB-D), 'desk' (RGB-D), 'webcam' (a wide, strongly
     distorting lens, RGB only) or 'random' (a random rig of the seed). Raises InputError otherwise.
+    """
+
+def sim_camera(scenario: Scenario, board: object) -> Camera:
+    """The synthetic rig as a camera: each grab renders the scenario with its true servos at the
+    board's last commanded pulses (the camera pt_calibrate's sim: source is, without pt_fwsim).
     """
 
 def standard_placements() -> List[BoardPlacement]:

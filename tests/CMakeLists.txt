@@ -159,14 +159,14 @@ if(TARGET pantilt_python AND PANTILT_BUILD_APPS)
     execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE ubsan OUTPUT_STRIP_TRAILING_WHITESPACE)
     list(APPEND python_environment LD_PRELOAD=${asan}:${ubsan} ASAN_OPTIONS=detect_leaks=0)
   endif()
-  foreach(suite core io calibrate calibrate_images sim_device examples stub)
+  foreach(suite core io calibrate calibrate_images sim_device live examples stub)
     add_test(NAME Python.${suite}
       COMMAND ${PANTILT_PYTHON3} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/module/test_${suite}.py)
     set_tests_properties(Python.${suite} PROPERTIES ENVIRONMENT "${python_environment}")
   endforeach()
-  set_tests_properties(Python.calibrate_images PROPERTIES LABELS slow)
+  set_tests_properties(Python.calibrate_images Python.live PROPERTIES LABELS slow)
   set_tests_properties(Python.stub PROPERTIES LABELS packaging)
-  add_dependencies(pantilt_python pt_aim pt_sim pt_calibrate)
+  add_dependencies(pantilt_python pt_aim pt_sim pt_calibrate pt_check)
 endif()
 
 # The installed package works for its users (install_and_consume.cmake): CMake consumers of
@@ -230,7 +230,8 @@ pantilt_add_test(eval_test
 
 pantilt_add_test(eval_check_test
   SOURCES eval/check_test.cpp
-  LIBRARIES pantilt::eval pantilt::pipeline pantilt::render pantilt::capture)
+  LIBRARIES pantilt::eval pantilt::pipeline pantilt::render pantilt::capture
+  LABELS slow)
 
 pantilt_add_test(eval_working_range_test
   SOURCES eval/working_range_test.cpp

@@ -152,11 +152,15 @@ int run_fwsim(const FwsimCommand& command, std::ostream& out, std::ostream& err,
     bool fresh[2] = {false, false};  // a width measured since the widths file was written
     // Paced against the wall clock from the first opening (real time unless --fast).
     auto start = std::chrono::steady_clock::now();
+    double paced_from_ms = 0.0;
     while (!stop && (command.seconds <= 0.0 || simulated_ms < command.seconds * 1e3)) {
       const bool now_connected = client_connected(pty.master);
       if (now_connected && !connected) {
         board.reset();  // as DTR resets an Uno when the port is opened
-        if (!started) start = std::chrono::steady_clock::now();
+        if (!started) {
+          start = std::chrono::steady_clock::now();
+          paced_from_ms = simulated_ms;  // the wait for the client is not run again
+        }
         if (!command.quiet) err << "pt_fwsim: a client opened the port; the board reset" << std::endl;
       }
       connected = now_connected;
@@ -202,7 +206,7 @@ int run_fwsim(const FwsimCommand& command, std::ostream& out, std::ostream& err,
         // The client went away mid-write: what the board sent is lost, as on a real line.
       }
       if (!command.fast) {
-        std::this_thread::sleep_until(start + std::chrono::microseconds(std::int64_t(simulated_ms * 1e3)));
+        std::this_thread::sleep_until(start + std::chrono::microseconds(std::int64_t((simulated_ms - paced_from_ms) * 1e3)));
       }
     }
     // Only what this run made: the link while it still leads to this pty, the widths file

@@ -4,6 +4,8 @@ import re
 import subprocess
 import sys
 
+import numpy as np
+
 import pantilt
 from conftest import run
 
@@ -64,3 +66,84 @@ def test_readme_quotes_the_examples_as_they_are(source_dir):
     for path in ("cpp/aim_from_file.cpp", "python/aim_from_file.py"):
         text = open(example(source_dir, *path.split("/"))).read()
         assert text in blocks, f"README.md does not quote examples/{path} as it is"
+
+
+class FakeI2c:
+    """smbus2.SMBus's two calls, recording the PCA9685's registers."""
+
+    def __init__(self):
+        self.registers = {}
+
+    def write_byte_data(self, address, register, value):
+        assert address == 0x40
+        self.registers[register] = value
+
+    def write_i2c_block_data(self, address, register, data):
+        assert address == 0x40 and len(data) == 4
+        for k, value in enumerate(data):
+            self.registers[register + k] = value
+
+    def pulse_us(self, channel):
+        base = 0x06 + 4 * channel
+        return (self.registers[base + 2] | self.registers[base + 3] << 8) * 20000 / 4096
+
+
+class FakeRealSense:
+    """pyrealsense2's pipeline and align objects over the synthetic rig: the frames of the sim
+    camera at the board's pulses, depth as z16 in 1 mm units."""
+
+    def __init__(self, camera):
+        self.camera = camera
+
+    def poll_for_frames(self):
+        return None
+
+    def wait_for_frames(self):
+        frame = self.camera.grab()
+        depth_mm = np.round(frame.depth_m / 0.001).astype(np.uint16)
+        data = lambda array: type("Frame", (), {"get_data": lambda self: array})()
+        return type("Frameset", (), {"get_color_frame": lambda self: data(frame.color),
+                                     "get_depth_frame": lambda self: data(depth_mm)})()
+
+    def process(self, frames):  # rs.align: depth already registered to colour
+        return frames
+
+
+def test_own_hardware_classes_drive_the_check_as_the_built_in_ones(source_dir):
+    sys.path.insert(0, example(source_dir, "python"))
+    import own_hardware
+    scenario = pantilt.scenario_by_name("paper", 4)
+    rig = pantilt.dataset_rig(scenario)
+    model = pantilt.paper_model()
+    clock = [0.0]
+    bus = FakeI2c()
+
+    class Observed(own_hardware.PCA9685Board):
+        """The synthetic rig's servos follow every move (a real rig's do by themselves)."""
+
+        def move(self, pan_us, tilt_us):
+            super().move(pan_us, tilt_us)
+            self.sim.passed_through(pan_us, tilt_us)
+
+    board = Observed(bus, clock=lambda: clock[0], sleep=lambda s: clock.__setitem__(0, clock[0] + s))
+    assert bus.registers[0xFE] == 121  # 50 Hz
+    board.sim = pantilt.sim_camera(scenario, board)
+    fake = FakeRealSense(board.sim)
+    camera = own_hardware.RealSenseCamera(fake, fake, 0.001, clock=lambda: clock[0])
+    options = dict(settle_s=0.1, rest_looks=2, max_targets=4)
+    ours = pantilt.check_aim(camera, board, model, rig, **options)
+    # The HAT got the last pulses, to its 4.9 us ticks; every wait was on the simulated clock.
+    status = board.status()
+    assert abs(bus.pulse_us(0) - status.target_pan_us) < 2.5 and abs(bus.pulse_us(1) - status.target_tilt_us) < 2.5
+    assert clock[0] > 6 * 0.1
+
+    class Scripted(pantilt.Board):
+        def move(self, pan_us, tilt_us): pass
+        def wait_settled(self, timeout_s): pass
+        def limits_us(self): return (600.0, 2400.0, 600.0, 2400.0)
+        def now_s(self): return 0.0
+        def wait_s(self, seconds): pass
+
+    reference = Scripted()
+    built_in = pantilt.check_aim(pantilt.sim_camera(scenario, reference), reference, model, rig, **options)
+    assert ours.csv() == built_in.csv() and ours.metrics.targets == 4

@@ -1,0 +1,391 @@
+// Cameras and boards of Python's own, and the live work that drives them: pantilt.Frame,
+// pantilt.Camera and pantilt.Board (base classes a user's class derives from: pybind11
+// trampolines onto capture::Camera and device::ServoLink), sim_camera() (the synthetic rig at a
+// board's pulses), calibrate_live() (pt_calibrate --device) and check_aim() (pt_check). The live
+// calls keep the GIL: every step calls back into the user's Python.
+#include <pybind11/eigen.h>
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <thread>
+
+#include "bindings.hpp"
+#include "pantilt/capture/session.hpp"
+#include "pantilt/capture/sim_camera.hpp"
+#include "pantilt/core/error.hpp"
+#include "pantilt/core/servo_map.hpp"
+#include "pantilt/eval/check.hpp"
+
+namespace py = pybind11;
+using namespace py::literals;
+
+namespace pantilt::python {
+namespace {
+
+/// What a Python camera's grab() returns: the colour image (H x W x 3, uint8, BGR as OpenCV's),
+/// the depth in metres registered to it (H x W, float; 0 or NaN: no reading) or None, and when it
+/// was exposed on the board's clock.
+struct Frame {
+  py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast> color;
+  std::optional<py::array_t<double, py::array::c_style | py::array::forcecast>> depth_m;
+  double time_s = std::nan("");
+};
+
+/// pantilt.Camera: a user's camera. grab() (required) returns a Frame; has_depth() and
+/// description() may be overridden; depth is stored in steps of depth_scale_m, as rig.yaml's.
+class PythonCamera : public capture::Camera {
+ public:
+  explicit PythonCamera(double depth_scale_m) : depth_scale_m_(depth_scale_m) {
+    if (!(depth_scale_m > 0.0)) throw InputError("Camera(depth_scale_m=" + std::to_string(depth_scale_m) + "): must be positive");
+  }
+  capture::CapturedFrame grab() override {
+    py::gil_scoped_acquire gil;
+    const py::function grab = py::get_override(static_cast<const capture::Camera*>(this), "grab");
+    if (!grab) throw InputError(description() + ": a pantilt.Camera must define grab(), returning a pantilt.Frame");
+    const py::object returned = grab();
+    if (!py::isinstance<Frame>(returned)) {
+      throw InputError(description() + ".grab() returned " + std::string(py::str(py::type::of(returned).attr("__name__"))) +
+                       ", not a pantilt.Frame");
+    }
+    return converted(returned.cast<const Frame&>());
+  }
+  bool has_depth() const override {
+    py::gil_scoped_acquire gil;
+    if (const py::function f = py::get_override(static_cast<const capture::Camera*>(this), "has_depth")) return f().cast<bool>();
+    return false;
+  }
+  std::string description() const override {
+    py::gil_scoped_acquire gil;
+    if (const py::function f = py::get_override(static_cast<const capture::Camera*>(this), "description")) {
+      return f().cast<std::string>();
+    }
+    const py::object self = py::cast(static_cast<const capture::Camera*>(this));
+    return "Python camera " + std::string(py::str(py::type::of(self).attr("__name__")));
+  }
+  void passed_through(double pan_us, double tilt_us) override {
+    py::gil_scoped_acquire gil;
+    if (const py::function f = py::get_override(static_cast<const capture::Camera*>(this), "passed_through")) f(pan_us, tilt_us);
+  }
+  double depth_scale_m() const { return depth_scale_m_; }
+
+ private:
+  capture::CapturedFrame converted(const Frame& frame) const {
+    const py::buffer_info c = frame.color.request();
+    if (c.ndim != 3 || c.shape[2] != 3) {
+      throw InputError(description() + ": Frame.color must be H x W x 3 (BGR, uint8), not of " + std::to_string(c.ndim) +
+                       " dimensions");
+    }
+    capture::CapturedFrame out;
+    out.time_s = frame.time_s;
+    const int rows = int(c.shape[0]);
+    const int cols = int(c.shape[1]);
+    out.color = cv::Mat(rows, cols, CV_8UC3, c.ptr).clone();
+    if (frame.depth_m) {
+      const py::buffer_info d = frame.depth_m->request();
+      if (d.ndim != 2 || d.shape[0] != rows || d.shape[1] != cols) {
+        throw InputError(description() + ": Frame.depth_m must be H x W, the colour image's size");
+      }
+      out.depth = cv::Mat(rows, cols, CV_16UC1);
+      const double* metres = static_cast<const double*>(d.ptr);
+      for (int r = 0; r < rows; ++r) {
+        for (int k = 0; k < cols; ++k) {
+          const double z = metres[std::size_t(r) * std::size_t(cols) + std::size_t(k)] / depth_scale_m_;
+          out.depth.at<std::uint16_t>(r, k) = std::isfinite(z) && z > 0.5 && z < 65535.5 ? std::uint16_t(std::lround(z)) : 0;
+        }
+      }
+    }
+    return out;
+  }
+  double depth_scale_m_;
+};
+
+/// pantilt.Board: a user's servo board. move(pan_us, tilt_us) starts a move and returns at
+/// once, wait_settled(timeout_s) returns when both servos are there, limits_us() gives
+/// (pan_min, pan_max, tilt_min, tilt_max), now_s() its clock; wait_s(seconds) waits on that
+/// clock (default: sleeps, for a real board; a simulated one advances its time). The rest of
+/// the board interface (status, the pulses' step, the limits' check) is the library's.
+class PythonBoard : public device::ServoLink {
+ public:
+  void move(double pan_us, double tilt_us) override {
+    const device::ServoLimits l = limits();
+    if (pan_us < l.pan_min_us || pan_us > l.pan_max_us || tilt_us < l.tilt_min_us || tilt_us > l.tilt_max_us) {
+      char text[200];
+      std::snprintf(text, sizeof text, "%s: pan %.1f us, tilt %.1f us is outside its limits (pan %.1f..%.1f, tilt %.1f..%.1f us)",
+                    firmware().c_str(), pan_us, tilt_us, l.pan_min_us, l.pan_max_us, l.tilt_min_us, l.tilt_max_us);
+      throw device::DeviceError(text);
+    }
+    target_pan_us_ = quantise_pulse_us(pan_us);
+    target_tilt_us_ = quantise_pulse_us(tilt_us);
+    settled_ = false;
+    call("move", target_pan_us_, target_tilt_us_);
+  }
+  device::ServoStatus status() override {
+    if (std::isnan(target_pan_us_)) {
+      // Before the first move: the middle of the limits (a hobby servo's centre).
+      const device::ServoLimits l = limits();
+      target_pan_us_ = quantise_pulse_us((l.pan_min_us + l.pan_max_us) / 2);
+      target_tilt_us_ = quantise_pulse_us((l.tilt_min_us + l.tilt_max_us) / 2);
+      settled_ = true;
+    }
+    device::ServoStatus s;
+    s.pan_us = s.target_pan_us = target_pan_us_;
+    s.tilt_us = s.target_tilt_us = target_tilt_us_;
+    s.settled = settled_;
+    s.attached = true;
+    return s;
+  }
+  device::ServoLimits limits() override {
+    const py::object got = call("limits_us");
+    const auto l = got.cast<std::tuple<double, double, double, double>>();
+    return {std::get<0>(l), std::get<1>(l), std::get<2>(l), std::get<3>(l)};
+  }
+  device::ServoStatus wait_until_settled(double timeout_s) override {
+    call("wait_settled", timeout_s);
+    status();
+    settled_ = true;
+    return status();
+  }
+  std::string firmware() const override {
+    py::gil_scoped_acquire gil;
+    if (const py::function f = py::get_override(static_cast<const device::ServoLink*>(this), "firmware")) {
+      return f().cast<std::string>();
+    }
+    const py::object self = py::cast(static_cast<const device::ServoLink*>(this));
+    return "Python board " + std::string(py::str(py::type::of(self).attr("__name__")));
+  }
+  double now_s() override { return call("now_s").cast<double>(); }
+  void wait_s(double seconds) override {
+    {
+      py::gil_scoped_acquire gil;
+      if (const py::function f = py::get_override(static_cast<const device::ServoLink*>(this), "wait_s")) {
+        f(seconds);
+        return;
+      }
+    }
+    py::gil_scoped_release released;
+    if (seconds > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  }
+
+ private:
+  template <typename... Args>
+  py::object call(const char* name, Args... args) const {
+    py::gil_scoped_acquire gil;
+    const py::function f = py::get_override(static_cast<const device::ServoLink*>(this), name);
+    if (!f) throw InputError(firmware() + ": a pantilt.Board must define " + name + "()");
+    return f(args...);
+  }
+  double target_pan_us_ = std::nan("");
+  double target_tilt_us_ = std::nan("");
+  bool settled_ = true;
+};
+
+/// The board behind a Python object: pantilt.ServoLink (the serial link) or a pantilt.Board.
+device::ServoLink& board_of(const py::object& board) {
+  if (py::isinstance<SerialLinkHolder>(board)) return board.cast<SerialLinkHolder&>().get();
+  if (py::isinstance<PythonBoard>(board)) return board.cast<PythonBoard&>();
+  throw InputError(std::string("board: a pantilt.ServoLink (open_serial_link) or a pantilt.Board, not ") +
+                   std::string(py::str(py::type::of(board).attr("__name__"))));
+}
+
+/// Ctrl-C in a live loop: Python's KeyboardInterrupt, raised at the next move.
+bool interrupted() {
+  py::gil_scoped_acquire gil;
+  if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  return false;
+}
+
+std::function<void(const std::string&)> log_of(const py::object& log) {
+  if (log.is_none()) return {};
+  return [log](const std::string& line) {
+    py::gil_scoped_acquire gil;
+    log(line);
+  };
+}
+
+}  // namespace
+
+void bind_capture(py::module_& m) {
+  py::class_<Frame>(m, "Frame",
+                    "What a pantilt.Camera's grab() returns: color (H x W x 3 uint8, BGR as OpenCV's), depth_m\n"
+                    "(H x W metres registered to colour; 0 or NaN: no reading) or None, and time_s, when it was\n"
+                    "exposed on the board's clock (Board.now_s()); NaN when unknown.")
+      .def(py::init([](py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast> color,
+                       std::optional<py::array_t<double, py::array::c_style | py::array::forcecast>> depth_m, double time_s) {
+             return Frame{std::move(color), std::move(depth_m), time_s};
+           }),
+           "color"_a, "depth_m"_a = py::none(), "time_s"_a = std::nan(""))
+      .def_readwrite("color", &Frame::color)
+      .def_readwrite("depth_m", &Frame::depth_m)
+      .def_readwrite("time_s", &Frame::time_s);
+
+  py::class_<capture::Camera, PythonCamera>(
+      m, "Camera",
+      "A camera of your own (RealSense, a Pi camera, anything): derive from it and define grab(),\n"
+      "returning a pantilt.Frame taken now (drop stale buffered frames first); has_depth() (default\n"
+      "False), description() and passed_through(pan_us, tilt_us) may be defined too. Every live call takes one: calibrate_live,\n"
+      "check_aim. Depth is kept in steps of depth_scale_m (rig.yaml's). sim_camera() makes one of the\n"
+      "synthetic rig.")
+      .def(py::init<double>(), "depth_scale_m"_a = 0.001)
+      .def(
+          "grab",
+          [](capture::Camera& c, double depth_scale_m) {
+            const capture::CapturedFrame f = c.grab();
+            py::array_t<std::uint8_t> color({f.color.rows, f.color.cols, 3});
+            std::memcpy(color.mutable_data(), f.color.data, std::size_t(f.color.total() * f.color.elemSize()));
+            Frame frame{color, std::nullopt, f.time_s};
+            if (!f.depth.empty()) {
+              py::array_t<double> depth({f.depth.rows, f.depth.cols});
+              double* out = depth.mutable_data();
+              for (int r = 0; r < f.depth.rows; ++r) {
+                for (int k = 0; k < f.depth.cols; ++k) *out++ = f.depth.at<std::uint16_t>(r, k) * depth_scale_m;
+              }
+              frame.depth_m = depth;
+            }
+            return frame;
+          },
+          "depth_scale_m"_a = 0.001,
+          "A frame taken now, as a pantilt.Frame; depth_scale_m: the steps the camera's depth comes in\n"
+          "(rig.yaml's; a sim camera's is its scenario's sensor.depth_scale_m).")
+      .def("has_depth", &capture::Camera::has_depth)
+      .def("description", &capture::Camera::description)
+      .def("passed_through", &capture::Camera::passed_through, "pan_us"_a, "tilt_us"_a,
+           "Called when the board settled at these pulses without a frame (a take-up pose below an\n"
+           "aim): a synthetic camera's servos go there too; a real camera need not define it.");
+
+  py::class_<device::ServoLink, PythonBoard>(
+      m, "Board",
+      "A servo board of your own (a PCA9685 HAT, an ESP32, Dynamixels): derive from it and define\n"
+      "move(pan_us, tilt_us) (start a move, return at once), wait_settled(timeout_s) (return when\n"
+      "both servos are there; raise on timeout), limits_us() -> (pan_min, pan_max, tilt_min, tilt_max)\n"
+      "and now_s() (its clock, the one frames' time_s are on); wait_s(seconds) waits on that clock\n"
+      "(default: sleeps; a simulated board advances its time instead, so loops run faster than real\n"
+      "time). Pulses reach move() on the firmware's 0.5 us step and inside limits_us(); before the\n"
+      "first move the servos are taken to be at the middle of the limits.")
+      .def(py::init<>())
+      .def("status", &device::ServoLink::status, "The last commanded pulses (ServoStatus).")
+      .def("move_to",
+           [](device::ServoLink& link, const PanTiltModel& model, double pan_us, double tilt_us, double settle_timeout_s) {
+             return device::move_approaching(link, device::within_board_limits(model, link.limits()), pan_us, tilt_us,
+                                             settle_timeout_s);
+           },
+           "model"_a, "pan_us"_a, "tilt_us"_a, "settle_timeout_s"_a = 5.0,
+           "Moves to aim()'s pulses arriving from below, as ServoLink.move_to does.");
+
+  m.def(
+      "sim_camera",
+      [](const sim::Scenario& scenario, const py::object& board) {
+        device::ServoLink* link = &board_of(board);
+        return std::unique_ptr<capture::Camera>(capture::make_sim_camera(
+            scenario,
+            [link] {
+              const device::ServoStatus s = link->status();
+              return std::pair{s.target_pan_us, s.target_tilt_us};
+            },
+            "pulses from " + link->firmware()));
+      },
+      "scenario"_a, "board"_a, py::keep_alive<0, 2>(),
+      "The synthetic rig as a camera: each grab renders the scenario with its true servos at the\n"
+      "board's last commanded pulses (the camera pt_calibrate's sim: source is, without pt_fwsim).");
+
+  const capture::SessionOptions session;
+  m.def(
+      "calibrate_live",
+      [](capture::Camera& camera, const py::object& board, const io::DatasetRig& rig, const std::filesystem::path& dataset,
+         int pan_frames, int tilt_frames, int mixed_frames, int stations, int placements, double settle_s,
+         const std::string& existing, const py::object& place_board, const py::object& log, const py::kwargs& calibrate) {
+        capture::SessionOptions options;
+        options.pan_frames = pan_frames;
+        options.tilt_frames = tilt_frames;
+        options.mixed.frames = mixed_frames;
+        options.stations = stations;
+        options.placements = placements;
+        options.settle_s = settle_s;
+        options.existing = existing == "refuse"      ? capture::ExistingDataset::refuse
+                           : existing == "overwrite" ? capture::ExistingDataset::overwrite
+                           : existing == "resume"    ? capture::ExistingDataset::resume
+                                                     : throw InputError("existing='" + existing +
+                                                                        "': 'refuse', 'overwrite' or 'resume'");
+        if (!place_board.is_none()) {
+          options.place_board = [place_board](int station, const std::string& instruction) {
+            py::gil_scoped_acquire gil;
+            place_board(station, instruction);
+          };
+        }
+        options.log = log_of(log);
+        options.cancelled = interrupted;
+        capture::run_session(board_of(board), camera, rig, dataset, options);
+        return py::module_::import("pantilt").attr("calibrate_dataset")(dataset, **calibrate);
+      },
+      "camera"_a, "board"_a, "rig"_a, "save_dataset"_a, "pan_frames"_a = session.pan_frames,
+      "tilt_frames"_a = session.tilt_frames, "mixed_frames"_a = session.mixed.frames, "stations"_a = session.stations,
+      "placements"_a = session.placements, "settle_s"_a = session.settle_s, "existing"_a = "refuse",
+      "place_board"_a = py::none(), "log"_a = py::none(),
+      "A live calibration session, as pt_calibrate --device --camera runs it: the rig sweeps itself\n"
+      "through the board (a pantilt.Board or ServoLink), a frame from the camera (a pantilt.Camera) at\n"
+      "each pose, the dataset written to save_dataset as it goes; then that dataset is calibrated by\n"
+      "calibrate_dataset(save_dataset, **kwargs) (method=, intrinsics=, ... as its own). existing:\n"
+      "'refuse', 'overwrite' or 'resume' (pt_calibrate's --overwrite, --resume). place_board(station,\n"
+      "instruction) is called before each further station; log(line) gets the session's lines.\n"
+      "Waits are on the board's clock. Ctrl-C raises KeyboardInterrupt at the next move (the dataset\n"
+      "keeps the frames so far). Returns calibrate_dataset's DatasetCalibration.");
+
+  py::class_<eval::UnseenTarget>(m, "UnseenTarget", "A target aimed but not measured, and why.")
+      .def_readonly("target", &eval::UnseenTarget::target)
+      .def_readonly("reason", &eval::UnseenTarget::reason);
+  py::class_<eval::TargetOutcome>(m, "TargetOutcome", "One target of the check: where its corner landed.")
+      .def_readonly("target", &eval::TargetOutcome::target, "The corner's index, row * cols + col.")
+      .def_property_readonly("status", [](const eval::TargetOutcome& o) { return std::string(to_string(o.status)); })
+      .def_readonly("pan_us", &eval::TargetOutcome::pan_us)
+      .def_readonly("tilt_us", &eval::TargetOutcome::tilt_us)
+      .def_readonly("pixel_error_px", &eval::TargetOutcome::pixel_error_px, "Where the corner was found minus the pixel aimed at.")
+      .def_readonly("error_m", &eval::TargetOutcome::error_m, "Its 3D position minus the point the aim predicted (camera frame).");
+  py::class_<eval::Metrics>(m, "TargetingMetrics", "The paper's figures of merit over the targets measured.")
+      .def_readonly("targets", &eval::Metrics::targets)
+      .def_readonly("failed", &eval::Metrics::failed)
+      .def_readonly("rmse_px", &eval::Metrics::rmse_px)
+      .def_readonly("mae_x_px", &eval::Metrics::mae_x_px)
+      .def_readonly("mae_y_px", &eval::Metrics::mae_y_px)
+      .def_readonly("rmse_mm", &eval::Metrics::rmse_mm)
+      .def_readonly("mae_x_mm", &eval::Metrics::mae_x_mm)
+      .def_readonly("mae_y_mm", &eval::Metrics::mae_y_mm)
+      .def_readonly("mae_z_mm", &eval::Metrics::mae_z_mm);
+  py::class_<eval::CheckResult>(m, "CheckResult", "check_aim()'s outcome: each target, and the figures over them.")
+      .def_readonly("outcomes", &eval::CheckResult::outcomes)
+      .def_readonly("unseen", &eval::CheckResult::unseen)
+      .def_readonly("metrics", &eval::CheckResult::metrics)
+      .def_readonly("has_depth", &eval::CheckResult::has_depth)
+      .def_readonly("pixel_px", &eval::CheckResult::pixel_px)
+      .def("__str__", [](const eval::CheckResult& r) { return eval::format_markdown(r.experiment("the live rig")); },
+           "pt_check's table.")
+      .def("csv", &eval::format_check_csv, "pt_check's check.csv: every target's pulses and errors.");
+
+  const eval::CheckOptions check;
+  m.def(
+      "check_aim",
+      [](capture::Camera& camera, const py::object& board, const PanTiltModel& model, const io::DatasetRig& rig,
+         const std::optional<Eigen::Vector2d>& pixel, double settle_s, int rest_looks, int max_targets, const py::object& log) {
+        eval::CheckOptions options;
+        options.pixel = pixel;
+        options.settle_s = settle_s;
+        options.rest_looks = rest_looks;
+        options.max_targets = max_targets;
+        options.log = log_of(log);
+        options.cancelled = interrupted;
+        return eval::check_aim(board_of(board), camera, model, rig, options);
+      },
+      "camera"_a, "board"_a, "model"_a, "rig"_a, "pixel"_a = py::none(), "settle_s"_a = check.settle_s,
+      "rest_looks"_a = check.rest_looks, "max_targets"_a = check.max_targets, "log"_a = py::none(),
+      "How well the calibrated model aims, measured by the camera (pt_check; docs/aiming.md): the\n"
+      "board's corners measured at rest (the mean of rest_looks arrivals), each aimed in turn at\n"
+      "pixel (default: the principal point) through the board, found again, its landing measured in\n"
+      "px and mm as pt_eval measures it. rig: the board and depth scale (rig.yaml). Returns a\n"
+      "CheckResult (str() is pt_check's table).");
+}
+
+}  // namespace pantilt::python

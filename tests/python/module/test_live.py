@@ -1,0 +1,127 @@
+"""Cameras and boards of Python's own: a user's pantilt.Camera and pantilt.Board (here the
+tests' fakes over the synthetic rig, a simulated clock) run a live calibration and the check,
+and give what the built-in sim camera and the real firmware under pt_fwsim give."""
+import os
+
+import numpy as np
+import pytest
+
+import pantilt
+from conftest import run, tool
+
+
+class SimulatedBoard(pantilt.Board):
+    """A board that does each move at once and keeps its own clock: waiting takes no real time."""
+
+    def __init__(self):
+        super().__init__()
+        self.clock_s = 0.0
+        self.moves = []
+
+    def move(self, pan_us, tilt_us):
+        self.moves.append((pan_us, tilt_us))
+
+    def wait_settled(self, timeout_s):
+        pass
+
+    def limits_us(self):
+        return (600.0, 2400.0, 600.0, 2400.0)
+
+    def now_s(self):
+        return self.clock_s
+
+    def wait_s(self, seconds):
+        self.clock_s += seconds
+
+
+class WrappedCamera(pantilt.Camera):
+    """A user's camera class whose 'hardware' is the synthetic rig: each grab is the sim
+    camera's frame, handed over as numpy arrays in a pantilt.Frame stamped with the board's clock."""
+
+    def __init__(self, scenario, board):
+        super().__init__()
+        self.inner = pantilt.sim_camera(scenario, board)
+        self.board = board
+        self.grabs = 0
+
+    def grab(self):
+        frame = self.inner.grab()
+        self.grabs += 1
+        assert frame.color.dtype == np.uint8 and frame.color.ndim == 3
+        return pantilt.Frame(frame.color, frame.depth_m, time_s=self.board.now_s())
+
+    def has_depth(self):
+        return self.inner.has_depth()
+
+    def passed_through(self, pan_us, tilt_us):
+        # The synthetic rig's servos move through a take-up pose too (a real camera has nothing to do).
+        self.inner.passed_through(pan_us, tilt_us)
+
+
+SESSION = dict(pan_frames=9, tilt_frames=5, mixed_frames=4, settle_s=0.25, progress=None)
+
+
+def test_a_python_camera_and_board_calibrate_live_as_the_built_in_sim_camera(tmp_path):
+    scenario = pantilt.scenario_by_name("desk", 2)
+    rig = pantilt.dataset_rig(scenario)
+    board = SimulatedBoard()
+    camera = WrappedCamera(scenario, board)
+    lines = []
+    ours = pantilt.calibrate_live(camera, board, rig, tmp_path / "python", log=lines.append, **SESSION)
+    # 1 + 9 + 5 poses of the cross, 4 diagonal ones; the settle time waited on the board's clock.
+    assert camera.grabs == 19 and board.clock_s == pytest.approx(19 * 0.25)
+    assert any("(19/19)" in line for line in lines), lines
+    assert board.moves[-1] == (1500.0, 1500.0)  # back to rest
+
+    reference_board = SimulatedBoard()
+    built_in = pantilt.calibrate_live(pantilt.sim_camera(scenario, reference_board), reference_board, rig,
+                                      tmp_path / "built-in", **SESSION)
+    assert reference_board.moves == board.moves
+    # (the built-in sim camera also writes its truth.yaml; a user's camera has none)
+    for name in ("frames.csv", "rig.yaml", "color/frame_007.png"):
+        assert (tmp_path / "python" / name).read_bytes() == (tmp_path / "built-in" / name).read_bytes(), name
+    assert np.array_equal(ours.model.pan_axis.point, built_in.model.pan_axis.point)
+    assert ours.model.tilt_servo.gain_rad_per_us == built_in.model.tilt_servo.gain_rad_per_us
+
+
+def test_check_aim_with_python_hardware_gives_pt_checks_numbers_through_the_firmware(tmp_path, fwsim_port):
+    scenario = pantilt.scenario_by_name("desk", 2)
+    rig = pantilt.dataset_rig(scenario)
+    board = SimulatedBoard()
+    calibrated = pantilt.calibrate_live(WrappedCamera(scenario, board), board, rig, tmp_path / "session", **SESSION)
+    calibration = tmp_path / "calib.yaml"
+    pantilt.write_calibration(calibration, calibrated.calibration())
+
+    # The check as a user runs it: pt_check, the real firmware under pt_fwsim, the sim camera at
+    # the pulse widths it measures on the pins.
+    run(tool("pt_check"), "--calib", calibration, "--device", fwsim_port, "--camera", "sim:desk:2", "--settle", "0",
+        "--rest-looks", "2", "--targets", "6", "--out", tmp_path / "check")
+    # The same with the Python board and camera: the same moves, so the same frames and figures.
+    board = SimulatedBoard()
+    result = pantilt.check_aim(WrappedCamera(scenario, board), board, calibrated.model, rig, settle_s=0, rest_looks=2,
+                               max_targets=6)
+    assert result.metrics.targets == 6 and not result.unseen
+    assert 0 < result.metrics.rmse_px < 20, str(result)
+    assert "| pantilt |" in str(result)
+    assert (tmp_path / "check" / "check.csv").read_text() == result.csv()
+
+
+def test_a_camera_or_board_without_its_methods_is_told(tmp_path):
+    class Blind(pantilt.Camera):
+        pass
+
+    class Mute(pantilt.Board):
+        def limits_us(self):
+            return (600.0, 2400.0, 600.0, 2400.0)
+
+    scenario = pantilt.scenario_by_name("desk", 1)
+    pantilt.write_dataset(scenario, tmp_path, images=False)
+    truth = pantilt.read_calibration(tmp_path / "truth.yaml").model
+    with pytest.raises(pantilt.InputError, match="must define move"):
+        pantilt.check_aim(pantilt.sim_camera(scenario, SimulatedBoard()), Mute(), truth,
+                          pantilt.dataset_rig(scenario))
+    board = SimulatedBoard()
+    with pytest.raises(pantilt.InputError, match="must define grab"):
+        pantilt.check_aim(Blind(), board, truth, pantilt.dataset_rig(scenario))
+    with pytest.raises(pantilt.InputError, match="pantilt.Board, not str"):
+        pantilt.check_aim(Blind(), "COM3", truth, pantilt.dataset_rig(scenario))
