@@ -17,6 +17,9 @@ target_link_libraries(bench_bundle PRIVATE pantilt::calib pantilt::pipeline pant
 add_executable(bench_servo_maps bench_servo_maps.cpp)
 target_link_libraries(bench_servo_maps PRIVATE pantilt::calib pantilt::pipeline pantilt::sim pantilt::eval)
 
+add_executable(bench_closed_loop bench_closed_loop.cpp)
+target_link_libraries(bench_closed_loop PRIVATE pantilt::eval pantilt::capture pantilt::pipeline pantilt::render)
+
 add_executable(bench_vision bench_vision.cpp)
 target_link_libraries(bench_vision PRIVATE pantilt::vision pantilt::render pantilt::calib pantilt::pipeline)
 

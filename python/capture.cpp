@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "bindings.hpp"
+#include "pantilt/capture/closed_loop.hpp"
 #include "pantilt/capture/session.hpp"
 #include "pantilt/capture/sim_camera.hpp"
 #include "pantilt/core/error.hpp"
@@ -36,6 +37,22 @@ struct Frame {
   std::optional<py::array_t<double, py::array::c_style | py::array::forcecast>> depth_m;
   double time_s = std::nan("");
 };
+
+/// A library frame for Python: the colour image copied, depth in metres (steps of depth_scale_m).
+Frame frame_of(const capture::CapturedFrame& f, double depth_scale_m) {
+  py::array_t<std::uint8_t> color({f.color.rows, f.color.cols, 3});
+  std::memcpy(color.mutable_data(), f.color.data, std::size_t(f.color.total() * f.color.elemSize()));
+  Frame frame{color, std::nullopt, f.time_s};
+  if (!f.depth.empty()) {
+    py::array_t<double> depth({f.depth.rows, f.depth.cols});
+    double* out = depth.mutable_data();
+    for (int r = 0; r < f.depth.rows; ++r) {
+      for (int k = 0; k < f.depth.cols; ++k) *out++ = f.depth.at<std::uint16_t>(r, k) * depth_scale_m;
+    }
+    frame.depth_m = depth;
+  }
+  return frame;
+}
 
 /// pantilt.Camera: a user's camera. grab() (required) returns a Frame; has_depth() and
 /// description() may be overridden; depth is stored in steps of depth_scale_m, as rig.yaml's.
@@ -234,21 +251,7 @@ void bind_capture(py::module_& m) {
       .def(py::init<double>(), "depth_scale_m"_a = 0.001)
       .def(
           "grab",
-          [](capture::Camera& c, double depth_scale_m) {
-            const capture::CapturedFrame f = c.grab();
-            py::array_t<std::uint8_t> color({f.color.rows, f.color.cols, 3});
-            std::memcpy(color.mutable_data(), f.color.data, std::size_t(f.color.total() * f.color.elemSize()));
-            Frame frame{color, std::nullopt, f.time_s};
-            if (!f.depth.empty()) {
-              py::array_t<double> depth({f.depth.rows, f.depth.cols});
-              double* out = depth.mutable_data();
-              for (int r = 0; r < f.depth.rows; ++r) {
-                for (int k = 0; k < f.depth.cols; ++k) *out++ = f.depth.at<std::uint16_t>(r, k) * depth_scale_m;
-              }
-              frame.depth_m = depth;
-            }
-            return frame;
-          },
+          [](capture::Camera& c, double depth_scale_m) { return frame_of(c.grab(), depth_scale_m); },
           "depth_scale_m"_a = 0.001,
           "A frame taken now, as a pantilt.Frame; depth_scale_m: the steps the camera's depth comes in\n"
           "(rig.yaml's; a sim camera's is its scenario's sensor.depth_scale_m).")
@@ -335,6 +338,42 @@ void bind_capture(py::module_& m) {
       "Waits are on the board's clock. Ctrl-C raises KeyboardInterrupt at the next move (the dataset\n"
       "keeps the frames so far). Returns calibrate_dataset's DatasetCalibration.");
 
+  py::class_<capture::Look>(m, "Look", "One frame of a closed-loop aim: the pulses, and where the target was found.")
+      .def_readonly("pan_us", &capture::Look::pan_us)
+      .def_readonly("tilt_us", &capture::Look::tilt_us)
+      .def_readonly("error_px", &capture::Look::error_px, "Found minus the chosen pixel; None when not found.");
+  py::class_<capture::ClosedLoopAim>(m, "ClosedLoopAim", "aim_closed_loop()'s outcome.")
+      .def_readonly("open_loop", &capture::ClosedLoopAim::open_loop, "The model's aim (an AimResult).")
+      .def_readonly("looks", &capture::ClosedLoopAim::looks)
+      .def_readonly("within_tolerance", &capture::ClosedLoopAim::within_tolerance)
+      .def_readonly("stopped", &capture::ClosedLoopAim::stopped, "Why the loop stopped.")
+      .def_readonly("elapsed_s", &capture::ClosedLoopAim::elapsed_s, "The board's time from the first move, s.");
+  const capture::ClosedLoopOptions loop;
+  m.def(
+      "aim_closed_loop",
+      [](capture::Camera& camera, const py::object& board, const PanTiltModel& model, const Eigen::Vector3d& target_world_m,
+         const py::function& find, const std::optional<Eigen::Vector2d>& pixel, double tolerance_px, int looks,
+         double settle_s, double depth_scale_m) {
+        device::ServoLink& link = board_of(board);
+        AimOptions aim_options;
+        aim_options.pixel = pixel;
+        const capture::ClosedLoopOptions options{tolerance_px, looks, settle_s};
+        const capture::TargetFinder finder = [&](const capture::CapturedFrame& frame, double pan_us, double tilt_us) {
+          const py::object found = find(frame_of(frame, depth_scale_m), pan_us, tilt_us);
+          return found.is_none() ? std::optional<Eigen::Vector2d>() : std::optional<Eigen::Vector2d>(found.cast<Eigen::Vector2d>());
+        };
+        return capture::aim_closed_loop(link, camera, device::within_board_limits(model, link.limits()), target_world_m,
+                                        finder, aim_options, options);
+      },
+      "camera"_a, "board"_a, "model"_a, "target_world_m"_a, "find"_a, "pixel"_a = py::none(),
+      "tolerance_px"_a = loop.tolerance_px, "looks"_a = loop.max_looks, "settle_s"_a = loop.settle_s,
+      "depth_scale_m"_a = 0.001,
+      "Aims at a world target and corrects by looking (docs/aiming.md): find(frame, pan_us, tilt_us)\n"
+      "returns the target's pixel in a pantilt.Frame (a marker's centre, a corner) or None; the loop\n"
+      "stops within tolerance_px of pixel (default: the principal point) or after `looks` frames.\n"
+      "Each servo arrives from below; one whose share of the miss is within half the tolerance is\n"
+      "held. Returns a ClosedLoopAim.");
+
   py::class_<eval::UnseenTarget>(m, "UnseenTarget", "A target aimed but not measured, and why.")
       .def_readonly("target", &eval::UnseenTarget::target)
       .def_readonly("reason", &eval::UnseenTarget::reason);
@@ -361,6 +400,8 @@ void bind_capture(py::module_& m) {
       .def_readonly("metrics", &eval::CheckResult::metrics)
       .def_readonly("has_depth", &eval::CheckResult::has_depth)
       .def_readonly("pixel_px", &eval::CheckResult::pixel_px)
+      .def_readonly("looks", &eval::CheckResult::looks, "Per measured target: the frames taken.")
+      .def_readonly("looks_s", &eval::CheckResult::looks_s, "Per measured target: the board's time, s.")
       .def("__str__", [](const eval::CheckResult& r) { return eval::format_markdown(r.experiment("the live rig")); },
            "pt_check's table.")
       .def("csv", &eval::format_check_csv, "pt_check's check.csv: every target's pulses and errors.");
@@ -369,8 +410,10 @@ void bind_capture(py::module_& m) {
   m.def(
       "check_aim",
       [](capture::Camera& camera, const py::object& board, const PanTiltModel& model, const io::DatasetRig& rig,
-         const std::optional<Eigen::Vector2d>& pixel, double settle_s, int rest_looks, int max_targets, const py::object& log) {
+         const std::optional<Eigen::Vector2d>& pixel, double settle_s, int rest_looks, int max_targets, bool correct,
+         double tolerance_px, int looks, const py::object& log) {
         eval::CheckOptions options;
+        if (correct) options.closed_loop = capture::ClosedLoopOptions{tolerance_px, looks};
         options.pixel = pixel;
         options.settle_s = settle_s;
         options.rest_looks = rest_looks;
@@ -380,12 +423,16 @@ void bind_capture(py::module_& m) {
         return eval::check_aim(board_of(board), camera, model, rig, options);
       },
       "camera"_a, "board"_a, "model"_a, "rig"_a, "pixel"_a = py::none(), "settle_s"_a = check.settle_s,
-      "rest_looks"_a = check.rest_looks, "max_targets"_a = check.max_targets, "log"_a = py::none(),
+      "rest_looks"_a = check.rest_looks, "max_targets"_a = check.max_targets, "correct"_a = false,
+      "tolerance_px"_a = capture::ClosedLoopOptions{}.tolerance_px, "looks"_a = capture::ClosedLoopOptions{}.max_looks,
+      "log"_a = py::none(),
       "How well the calibrated model aims, measured by the camera (pt_check; docs/aiming.md): the\n"
       "board's corners measured at rest (the mean of rest_looks arrivals), each aimed in turn at\n"
       "pixel (default: the principal point) through the board, found again, its landing measured in\n"
-      "px and mm as pt_eval measures it. rig: the board and depth scale (rig.yaml). Returns a\n"
-      "CheckResult (str() is pt_check's table).");
+      "px and mm as pt_eval measures it. rig: the board and depth scale (rig.yaml). correct=True:\n"
+      "closed loop (pt_check --correct): each aim looked at again and corrected until the corner is\n"
+      "within tolerance_px or `looks` frames were taken. Returns a CheckResult (str() is pt_check's\n"
+      "table; looks and looks_s per measured target).");
 }
 
 }  // namespace pantilt::python

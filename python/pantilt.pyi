@@ -242,6 +242,14 @@ class CheckResult:
     @property
     def has_depth(self) -> bool: ...
     @property
+    def looks(self) -> List[int]:
+        """Per measured target: the frames taken.
+        """
+    @property
+    def looks_s(self) -> List[float]:
+        """Per measured target: the board's time, s.
+        """
+    @property
     def metrics(self) -> TargetingMetrics: ...
     @property
     def outcomes(self) -> List[TargetOutcome]: ...
@@ -261,6 +269,26 @@ class Checkerboard:
     cols: int
     rows: int
     square_m: float
+
+class ClosedLoopAim:
+    """aim_closed_loop()'s outcome.
+    """
+    @property
+    def elapsed_s(self) -> float:
+        """The board's time from the first move, s.
+        """
+    @property
+    def looks(self) -> List[Look]: ...
+    @property
+    def open_loop(self) -> AimResult:
+        """The model's aim (an AimResult).
+        """
+    @property
+    def stopped(self) -> str:
+        """Why the loop stopped.
+        """
+    @property
+    def within_tolerance(self) -> bool: ...
 
 class Dataset:
     """A dataset directory (docs/dataset-format.md).
@@ -531,6 +559,18 @@ class LearnedNoise:
     sigma_depth_mm_per_m2: float
     sigma_lateral_mm: float
     sigma_lateral_px: float
+
+class Look:
+    """One frame of a closed-loop aim: the pulses, and where the target was found.
+    """
+    @property
+    def error_px(self) -> Optional[numpy.typing.NDArray[numpy.float64]]:
+        """Found minus the chosen pixel; None when not found.
+        """
+    @property
+    def pan_us(self) -> float: ...
+    @property
+    def tilt_us(self) -> float: ...
 
 class NoiseComponents:
     """The learned noise model's parts, each a sigma: lateral (lateral_px z / fx)^2 +
@@ -941,6 +981,14 @@ def aim(model: PanTiltModel, target_m: object, pixel: object = ..., solver: str 
     reached is a status, not an exception (docs/aiming.md).
     """
 
+def aim_closed_loop(camera: Camera, board: object, model: PanTiltModel, target_world_m: numpy.typing.NDArray[numpy.float64], find: function, pixel: Optional[numpy.typing.NDArray[numpy.float64]] = ..., tolerance_px: float = ..., looks: int = ..., settle_s: float = ..., depth_scale_m: float = ...) -> ClosedLoopAim:
+    """Aims at a world target and corrects by looking (docs/aiming.md): find(frame, pan_us, tilt_us)
+    returns the target's pixel in a pantilt.Frame (a marker's centre, a corner) or None; the loop
+    stops within tolerance_px of pixel (default: the principal point) or after `looks` frames.
+    Each servo arrives from below; one whose share of the miss is within half the tolerance is
+    held. Returns a ClosedLoopAim.
+    """
+
 def calibrate_dataset(directory: os.PathLike[str], method: str = ..., intrinsics: str = ..., servo_maps: str = ..., noise: str = ..., pixel_sigma_px: float = ..., sigma_mm: float = ..., mode: str = ..., corners_only: bool = ..., camera_file: Optional[os.PathLike[str]] = ..., threads: int = ..., strict: bool = ..., progress: object = ...) -> DatasetCalibration:
     """Calibrates both axes and both servo maps from a dataset directory, as pt_calibrate --dataset
     does (docs/calibration.md), with the same options:
@@ -972,12 +1020,14 @@ def calibrate_live(camera: Camera, board: object, rig: DatasetRig, save_dataset:
     keeps the frames so far). Returns calibrate_dataset's DatasetCalibration.
     """
 
-def check_aim(camera: Camera, board: object, model: PanTiltModel, rig: DatasetRig, pixel: Optional[numpy.typing.NDArray[numpy.float64]] = ..., settle_s: float = ..., rest_looks: int = ..., max_targets: int = ..., log: object = ...) -> CheckResult:
+def check_aim(camera: Camera, board: object, model: PanTiltModel, rig: DatasetRig, pixel: Optional[numpy.typing.NDArray[numpy.float64]] = ..., settle_s: float = ..., rest_looks: int = ..., max_targets: int = ..., correct: bool = ..., tolerance_px: float = ..., looks: int = ..., log: object = ...) -> CheckResult:
     """How well the calibrated model aims, measured by the camera (pt_check; docs/aiming.md): the
     board's corners measured at rest (the mean of rest_looks arrivals), each aimed in turn at
     pixel (default: the principal point) through the board, found again, its landing measured in
-    px and mm as pt_eval measures it. rig: the board and depth scale (rig.yaml). Returns a
-    CheckResult (str() is pt_check's table).
+    px and mm as pt_eval measures it. rig: the board and depth scale (rig.yaml). correct=True:
+    closed loop (pt_check --correct): each aim looked at again and corrected until the corner is
+    within tolerance_px or `looks` frames were taken. Returns a CheckResult (str() is pt_check's
+    table; looks and looks_s per measured target).
     """
 
 def dataset_rig(scenario: Scenario) -> DatasetRig:

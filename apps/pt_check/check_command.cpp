@@ -2,7 +2,9 @@
 // (pantilt::eval::check_aim), printed as pt_eval prints its tables.
 #include "pt_check/check_command.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <ostream>
 
@@ -28,6 +30,8 @@ void check_options(const CheckCommand& command) {
   if (!(std::isfinite(command.settle_s) && command.settle_s >= 0.0)) throw InputError("--settle must be at least 0 s");
   if (command.rest_looks < 1 || command.rest_looks > 100) throw InputError("--rest-looks must be 1..100");
   if (command.targets < 0) throw InputError("--targets must be at least 0 (0: every corner)");
+  if (!(std::isfinite(command.tolerance_px) && command.tolerance_px >= 0.0)) throw InputError("--tolerance must be at least 0 px");
+  if (command.looks < 1 || command.looks > 100) throw InputError("--looks must be 1..100");
 }
 
 }  // namespace
@@ -49,6 +53,7 @@ int run_check(const CheckCommand& command, std::ostream& out, std::ostream& err)
     options.settle_s = command.settle_s;
     options.rest_looks = command.rest_looks;
     options.max_targets = command.targets;
+    if (command.correct) options.closed_loop = capture::ClosedLoopOptions{command.tolerance_px, command.looks};
     options.log = [&err](const std::string& line) { err << "pt_check: " << line << std::endl; };
     options.cancelled = [] { return check_interrupted.load(); };
 
@@ -73,6 +78,18 @@ int run_check(const CheckCommand& command, std::ostream& out, std::ostream& err)
     const eval::Experiment experiment = result.experiment(command.calibration + ", checked live");
     const std::string table = eval::format_markdown(experiment);
     out << table;
+    if (command.correct) {
+      double looks = 0.0, seconds = 0.0;
+      for (std::size_t k = 0; k < result.looks.size(); ++k) {
+        looks += result.looks[k];
+        seconds += result.looks_s[k];
+      }
+      const double n = double(std::max<std::size_t>(result.looks.size(), 1));
+      char line[200];
+      std::snprintf(line, sizeof line, "\nClosed loop (--tolerance %g px, --looks %d): %.2f looks and %.2f s a target.\n",
+                    command.tolerance_px, command.looks, looks / n, seconds / n);
+      out << line;
+    }
     for (const eval::UnseenTarget& u : result.unseen) {
       err << "pt_check: warning: target " << u.target << " (row " << u.target / live.rig.board.cols << ", col "
           << u.target % live.rig.board.cols << ") was not measured: " << u.reason << "\n";

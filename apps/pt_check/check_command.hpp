@@ -18,6 +18,9 @@ struct CheckCommand {
   double settle_s = 0.5;
   int rest_looks = 8;
   int targets = 0;          ///< at most this many; 0: every corner
+  bool correct = false;     ///< closed loop: look again and correct each aim
+  double tolerance_px = 0.5;
+  int looks = 5;
   std::string out_dir;      ///< check.md, check.csv (per target) and check.png written here
   double banner_timeout_s = 3.0;
 };

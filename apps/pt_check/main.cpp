@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
       "with --out DIR writes check.md, check.csv (every target) and check.png (the paper's Figure 4).\n"
       "A corner the camera cannot find at its pose (the board cut off by the image edge) is named and\n"
       "left out. The errors include the servos' settling scatter at each aim (a few us of deadband).\n"
+      "With --correct each aim is closed-loop: the camera looks again and the pulses are corrected\n"
+      "until the corner lies within --tolerance px (the figures are then the corrected landings).\n"
       "Camera sources as pt_calibrate's: sim:PRESET[:SEED] (with pt_fwsim), openni2[:URI], or an OpenCV\n"
       "VideoCapture index, path or URL; a real camera needs --rig rig.yaml for the board.\n\n"
       "Exit codes: 0 checked; 2 bad input (no board at rest, a bad option; nothing written); 4 the\n"
@@ -46,6 +48,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--targets", c.targets, "At most this many corners, spread over the board (0: every corner)")
       ->capture_default_str();
+  app.add_flag("--correct", c.correct,
+               "Closed loop: after each aim look again and correct the pulses through the calibration's Jacobian "
+               "until the corner is within --tolerance of the pixel or --looks frames were taken (docs/aiming.md)");
+  app.add_option("--tolerance", c.tolerance_px, "With --correct: px")->capture_default_str();
+  app.add_option("--looks", c.looks, "With --correct: frames at most per target, the first included")->capture_default_str();
   app.add_option("--out", c.out_dir, "Directory for check.md, check.csv and check.png");
   app.add_option("--sim-widths", c.sim_widths, "sim camera: pt_fwsim's widths file (default: DEVICE.widths)");
   app.add_option("--banner-timeout", c.banner_timeout_s, "Seconds to wait for the board's banner after opening the port")

@@ -45,8 +45,13 @@ std::vector<std::string> ApproachedMove::warnings() const {
 ApproachedMove move_approaching(ServoLink& link, const PanTiltModel& model, double pan_us, double tilt_us,
                                 double settle_timeout_s) {
   const ServoStatus now = link.status();
+  return move_through(link, pose_approach(model.pan_servo, model.tilt_servo, pan_us, tilt_us, now.target_pan_us, now.target_tilt_us),
+                      settle_timeout_s);
+}
+
+ApproachedMove move_through(ServoLink& link, const PoseApproach& approach, double settle_timeout_s) {
   ApproachedMove move;
-  move.approach = pose_approach(model.pan_servo, model.tilt_servo, pan_us, tilt_us, now.target_pan_us, now.target_tilt_us);
+  move.approach = approach;
   if (move.approach.needs_take_up()) {
     const auto [take_up_pan_us, take_up_tilt_us] = move.approach.take_up_us();
     link.move(take_up_pan_us, take_up_tilt_us);

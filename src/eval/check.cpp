@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "pantilt/capture/closed_loop.hpp"
 #include "pantilt/core/error.hpp"
 #include "pantilt/vision/corner_order.hpp"
 #include "pantilt/vision/dataset_corners.hpp"
@@ -142,8 +143,13 @@ CheckResult check_aim(device::ServoLink& link, capture::Camera& camera, const Pa
   aim_options.solver = options.solver;
   aim_options.pixel = options.pixel;
   const std::vector<int> chosen = chosen_targets(int(targets.size()), options.max_targets);
+  // Open loop: one look at the aimed pose; closed: looks until the corner is on the pixel.
+  capture::ClosedLoopOptions loop = options.closed_loop.value_or(capture::ClosedLoopOptions{0.0, 1});
+  loop.settle_s = options.settle_s;
+  loop.move_timeout_s = options.move_timeout_s;
   int done = 0;
   for (const int i : chosen) {
+    if (options.cancelled && options.cancelled()) throw Cancelled("the check was stopped");
     ++done;
     char name[64];
     std::snprintf(name, sizeof name, "target %d/%zu (row %d, col %d)", done, chosen.size(), i / rig.board.cols,
@@ -156,36 +162,46 @@ CheckResult check_aim(device::ServoLink& link, capture::Camera& camera, const Pa
     TargetOutcome outcome;
     outcome.target = i;
     aim_options.from = model.angles_from_pulses(pan_us, tilt_us);
-    const AimResult aimed = aim(model, targets[std::size_t(i)], aim_options);
-    outcome.status = aimed.status;
-    if (aimed.status != AimStatus::ok) {
-      log(std::string(name) + ": cannot aim (" + to_string(aimed.status) + "): " + aimed.message);
+    // The board seen in each look's frame, ordered by where the calibration puts its corners at
+    // the pulses (arriving from below); the aimed corner's pixel is the target's.
+    std::optional<SeenCorners> seen;
+    const capture::TargetFinder find_corner = [&](const capture::CapturedFrame& frame, double at_pan_us, double at_tilt_us) {
+      const double pan_rad = model.pan_servo.angle_rad(at_pan_us - model.pan_servo.backlash_us() / 2);
+      const double tilt_rad = model.tilt_servo.angle_rad(at_tilt_us - model.tilt_servo.backlash_us() / 2);
+      std::vector<Eigen::Vector2d> predicted;
+      for (const Eigen::Vector3d& t : targets) {
+        predicted.push_back(t.allFinite() ? model.camera.project(model.camera_from_world(t, pan_rad, tilt_rad))
+                                          : Eigen::Vector2d::Zero());
+      }
+      seen = seen_corners(frame, rig, &predicted, why);
+      return seen ? std::optional<Eigen::Vector2d>(seen->pixels[std::size_t(i)]) : std::nullopt;
+    };
+    const capture::ClosedLoopAim aimed =
+        capture::aim_closed_loop(link, camera, model, targets[std::size_t(i)], find_corner, aim_options, loop);
+    outcome.status = aimed.open_loop.status;
+    if (aimed.open_loop.status != AimStatus::ok) {
+      log(std::string(name) + ": cannot aim (" + to_string(aimed.open_loop.status) + "): " + aimed.open_loop.message);
       result.outcomes.push_back(outcome);
       continue;
     }
-    const capture::CapturedFrame frame = move_and_look(aimed.pan_us, aimed.tilt_us);
-    const device::ServoStatus now = link.status();
-    pan_us = outcome.pan_us = now.target_pan_us;
-    tilt_us = outcome.tilt_us = now.target_tilt_us;
-    // The corners where the calibration puts them at this pose order the detection.
-    std::vector<Eigen::Vector2d> predicted;
-    for (const Eigen::Vector3d& t : targets) {
-      predicted.push_back(t.allFinite() ? model.camera.project(model.camera_from_world(t, aimed.pan_rad, aimed.tilt_rad))
-                                        : Eigen::Vector2d::Zero());
-    }
-    const std::optional<SeenCorners> seen = seen_corners(frame, rig, &predicted, why);
+    pan_us = outcome.pan_us = aimed.looks.back().pan_us;
+    tilt_us = outcome.tilt_us = aimed.looks.back().tilt_us;
     if (!seen || !seen->points_m[std::size_t(i)].allFinite()) {
       result.unseen.push_back({i, seen ? "no depth at the corner" : why});
       log(std::string(name) + ": " + pulses_text(pan_us, tilt_us) + ": not measured: " + result.unseen.back().reason);
       continue;
     }
     outcome.pixel_error_px = seen->pixels[std::size_t(i)] - result.pixel_px;
-    outcome.error_m = seen->points_m[std::size_t(i)] - aimed.range_m * ray;
-    char line[160];
+    outcome.error_m = seen->points_m[std::size_t(i)] - aimed.open_loop.range_m * ray;
+    char line[200];
     std::snprintf(line, sizeof line, ": %s: landed %.2f px, %.2f mm off", pulses_text(pan_us, tilt_us).c_str(),
                   outcome.pixel_error_px.norm(), outcome.error_m.norm() * 1e3);
-    log(name + std::string(line));
+    std::string text = name + std::string(line);
+    if (options.closed_loop) text += " (" + std::to_string(aimed.looks.size()) + " looks: " + aimed.stopped + ")";
+    log(text);
     result.outcomes.push_back(outcome);
+    result.looks.push_back(int(aimed.looks.size()));
+    result.looks_s.push_back(aimed.elapsed_s);
   }
   link.move(model.pan_servo.rest_us(), model.tilt_servo.rest_us());
   link.wait_until_settled(options.move_timeout_s);

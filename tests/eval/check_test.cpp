@@ -115,5 +115,48 @@ TEST(Check, AgreesWithTheTruthOnTheRgbDeskRig) {
   expect_agree(f, &Metrics::mae_z_mm, 0.15, "MAE Z mm");
 }
 
+/// One check of `model` on the scenario through the sim camera and a scripted board.
+CheckResult checked(const sim::Scenario& s, const PanTiltModel& model, CheckOptions options) {
+  capture::ScriptedLink link;
+  const std::unique_ptr<capture::Camera> camera =
+      capture::make_sim_camera(s, [&link] { return link.moves.back(); }, "the scripted board");
+  return check_aim(link, *camera, model, render::dataset_rig(s), options);
+}
+
+// Looking again beats knowing the rig: over seeds, pantilt's calibration corrected by the camera
+// lands the corners nearer the pixel than the true model aimed open-loop (whose floor is the
+// servos' settling scatter), on the same corners; most targets within the tolerance.
+TEST(Check, ClosedLoopLandsBelowTheOpenLoopOracle) {
+  double closed_sum = 0.0, oracle_sum = 0.0, open_sum = 0.0;
+  int looks = 0, within = 0, targets = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    sim::Scenario s = sim::scenario_by_name("paper", seed);
+    s.truth.camera = s.truth.camera.resized(0.5);
+    const calib::Input input = pipeline::input_from_sweep(s, sim::observe_sweep(s));
+    CheckOptions options;
+    options.max_targets = 20;
+    const Metrics oracle = checked(s, method_model(Method::oracle, s, input).model, options).metrics;
+    const PanTiltModel model = method_model(Method::pantilt, s, input).model;
+    const Metrics open = checked(s, model, options).metrics;
+    options.closed_loop = capture::ClosedLoopOptions{};
+    const CheckResult closed = checked(s, model, options);
+    ASSERT_EQ(closed.metrics.targets, 20);
+    for (std::size_t k = 0; k < closed.outcomes.size(); ++k) {
+      looks += closed.looks[k];
+      within += closed.outcomes[k].pixel_error_px.norm() <= options.closed_loop->tolerance_px ? 1 : 0;
+    }
+    targets += closed.metrics.targets;
+    std::printf("seed %d: closed %.3f px (%.3f mm), oracle open-loop %.3f px, pantilt open-loop %.3f px\n", int(seed),
+                closed.metrics.rmse_px, closed.metrics.rmse_mm, oracle.rmse_px, open.rmse_px);
+    closed_sum += closed.metrics.rmse_px;
+    oracle_sum += oracle.rmse_px;
+    open_sum += open.rmse_px;
+  }
+  std::printf("mean looks %.2f, within tolerance %d of %d\n", double(looks) / targets, within, targets);
+  EXPECT_LT(closed_sum, 0.8 * oracle_sum);
+  EXPECT_LT(closed_sum, open_sum);
+  EXPECT_GT(within, targets * 3 / 4);
+}
+
 }  // namespace
 }  // namespace pantilt::eval

@@ -99,6 +99,11 @@ struct ApproachedMove {
 ApproachedMove move_approaching(ServoLink& link, const PanTiltModel& model, double pan_us, double tilt_us,
                                 double settle_timeout_s);
 
+/// The moves of an approach planned already (a servo held where it is: its final pulse the
+/// one it has, no take-up): the take-up pose when one is needed, then the final one, each
+/// waited for until settled.
+ApproachedMove move_through(ServoLink& link, const PoseApproach& approach, double settle_timeout_s);
+
 /// The line the host sends for a command: text, '*', the CRC-8 of the text in two hex digits.
 std::string with_checksum(const std::string& text);
 

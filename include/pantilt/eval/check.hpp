@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "pantilt/capture/camera.hpp"
+#include "pantilt/capture/closed_loop.hpp"
 #include "pantilt/core/aim.hpp"
 #include "pantilt/device/servo_link.hpp"
 #include "pantilt/eval/targeting.hpp"
@@ -49,6 +50,10 @@ struct CheckOptions {
   int rest_looks = 8;
   /// At most this many targets, spread evenly over the board's corners (row-major); 0: every one.
   int max_targets = 0;
+  /// Closed loop (capture/closed_loop.hpp): each target looked at again and corrected until its
+  /// corner lies within the tolerance of the pixel; empty: open loop, one look at the aim (the
+  /// paper's experiment). Its settle and timeout are the check's.
+  std::optional<capture::ClosedLoopOptions> closed_loop;
   /// A line per target ("target 3/70 (row 0, col 2): ... landed 0.42 px, 1.10 mm off").
   std::function<void(const std::string&)> log;
   /// Asked before each move: true stops the check with pantilt::Cancelled.
@@ -67,6 +72,10 @@ struct CheckResult {
   std::vector<TargetOutcome> outcomes;
   std::vector<UnseenTarget> unseen;
   Metrics metrics;  ///< over `outcomes`
+  /// Per measured target (the outcomes with status ok, in order): the frames taken, and the
+  /// board's clock from its first move to its last frame, s.
+  std::vector<int> looks;
+  std::vector<double> looks_s;
   bool has_depth = false;  ///< 3D from depth; else from the board's PnP pose
   Eigen::Vector2d pixel_px = Eigen::Vector2d::Zero();  ///< the pixel aimed at
   int board_cols = 0;                                   ///< for naming a target's row and column

@@ -125,3 +125,39 @@ def test_a_camera_or_board_without_its_methods_is_told(tmp_path):
         pantilt.check_aim(Blind(), board, truth, pantilt.dataset_rig(scenario))
     with pytest.raises(pantilt.InputError, match="pantilt.Board, not str"):
         pantilt.check_aim(Blind(), "COM3", truth, pantilt.dataset_rig(scenario))
+
+
+def test_aim_closed_loop_puts_a_seen_corner_on_the_pixel(tmp_path):
+    import cv2
+    scenario = pantilt.scenario_by_name("paper", 3)
+    pantilt.write_dataset(scenario, tmp_path, images=False)
+    truth = pantilt.read_calibration(tmp_path / "truth.yaml").model
+    board = SimulatedBoard()
+    camera = WrappedCamera(scenario, board)
+    centre = np.array([truth.camera.cx, truth.camera.cy])
+
+    def corners(frame):
+        grey = cv2.cvtColor(frame.color, cv2.COLOR_BGR2GRAY)
+        found, points = cv2.findChessboardCorners(grey, (scenario.board.cols, scenario.board.rows))
+        assert found
+        points = cv2.cornerSubPix(grey, points, (5, 5), (-1, -1),
+                                  (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_MAX_ITER, 50, 1e-3))
+        return points.reshape(-1, 2)
+
+    # The target: the corner nearest a pixel off the centre at rest, in 3D from the depth there.
+    rest = camera.grab()
+    off_centre = centre + np.array([60.0, -40.0])
+    seen = corners(rest)
+    pixel = seen[np.argmin(np.linalg.norm(seen - off_centre, axis=1))]
+    depth = rest.depth_m[int(round(pixel[1])), int(round(pixel[0]))]
+    target = truth.camera.unproject(pixel, depth)
+
+    def find(frame, pan_us, tilt_us):
+        points = corners(frame)
+        return points[np.argmin(np.linalg.norm(points - centre, axis=1))]
+
+    result = pantilt.aim_closed_loop(camera, board, truth, target, find, tolerance_px=0.3, looks=6, settle_s=0.2)
+    assert result.open_loop.status == "ok"
+    assert result.within_tolerance, [look.error_px for look in result.looks]
+    assert np.linalg.norm(result.looks[-1].error_px) <= 0.3 and 1 <= len(result.looks) <= 6
+    assert result.elapsed_s == pytest.approx(0.2 * len(result.looks))  # the settle, on the board's clock
