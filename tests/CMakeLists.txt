@@ -78,8 +78,9 @@ if(PANTILT_BUILD_APPS)
   pantilt_add_test(pt_eval_test GLUE
     SOURCES apps/pt_eval_test.cpp
     LIBRARIES ${OpenCV_LIBS})
-  target_compile_definitions(pt_eval_test PRIVATE PT_EVAL_PATH="$<TARGET_FILE:pt_eval>" PT_SIM_PATH="$<TARGET_FILE:pt_sim>")
-  add_dependencies(pt_eval_test pt_eval pt_sim)
+  target_compile_definitions(pt_eval_test PRIVATE PT_EVAL_PATH="$<TARGET_FILE:pt_eval>" PT_SIM_PATH="$<TARGET_FILE:pt_sim>"
+                                                PT_CHECK_PATH="$<TARGET_FILE:pt_check>")
+  add_dependencies(pt_eval_test pt_eval pt_sim pt_check)
 
   pantilt_add_test(pt_calibrate_images_test GLUE
     SOURCES apps/pt_calibrate_images_test.cpp

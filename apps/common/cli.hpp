@@ -2,6 +2,8 @@
 // costs seconds of compile time per file that includes it.
 #pragma once
 
+#include <signal.h>
+
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <iostream>
@@ -71,6 +73,18 @@ inline std::optional<int> parse_or_exit_code(CLI::App& app, int argc, char** arg
     return kExitBadInput;
   }
   return std::nullopt;
+}
+
+/// Ctrl-C and SIGTERM call `handler` (which sets the tool's flag), so that the work stops where
+/// it can say what was kept: no SA_RESTART (a prompt's read returns), and a second Ctrl-C kills
+/// at once (SA_RESETHAND).
+inline void on_interrupt(void (*handler)(int)) {
+  struct sigaction action {};
+  action.sa_handler = handler;
+  action.sa_flags = SA_RESETHAND;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
 }
 
 }  // namespace pantilt::apps

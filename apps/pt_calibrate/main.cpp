@@ -1,6 +1,4 @@
 // pt_calibrate's command line (CLI11); the work is in calibrate_command.cpp.
-#include <signal.h>
-
 #include <iostream>
 
 #include "common/cli.hpp"
@@ -9,7 +7,7 @@
 
 namespace {
 
-void on_interrupt(int) { pantilt::apps::interrupted = true; }
+void set_interrupted(int) { pantilt::apps::interrupted = true; }
 
 }  // namespace
 
@@ -159,13 +157,6 @@ int main(int argc, char** argv) {
   live->add_option("--banner-timeout", c.banner_timeout_s, "Seconds to wait for the board's banner after opening the port")
       ->capture_default_str();
   if (const auto exit_code = pantilt::apps::parse_or_exit_code(app, argc, argv)) return *exit_code;
-  // Ctrl-C stops the work where it can say what was kept (no SA_RESTART: a prompt's read
-  // returns). A second Ctrl-C kills at once.
-  struct sigaction action {};
-  action.sa_handler = on_interrupt;
-  action.sa_flags = SA_RESETHAND;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
+  pantilt::apps::on_interrupt(set_interrupted);
   return pantilt::apps::run_calibrate(c, std::cout, std::cerr);
 }

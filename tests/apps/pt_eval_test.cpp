@@ -97,3 +97,34 @@ TEST_F(PtEval, AimsAtPointsOverTheWorkingRangeWithStations) {
 
 }  // namespace
 }  // namespace pantilt
+
+namespace pantilt {
+namespace {
+
+// pt_check's refusals, before and at the board: exit 2 for what the user typed or named, 4 for a
+// board that is not there; nothing written.
+TEST(PtCheck, BadInputExitsTwoAndAMissingBoardFour) {
+  testing::TempDir dir;
+  const auto check = [&](const std::string& arguments) { return testing::run_tool(PT_CHECK_PATH, arguments, dir.path()); };
+  testing::ToolRun r = check("--calib c.yaml --camera sim:paper");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--device is required"), std::string::npos) << r.err;
+  r = check("--calib " + (dir.path() / "none.yaml").string() + " --device /dev/null --camera sim:paper");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("none.yaml"), std::string::npos) << r.err;
+  ASSERT_EQ(testing::run_tool(PT_SIM_PATH, "--preset paper --no-images --out " + (dir.path() / "ds").string(), dir.path()).exit_code, 0);
+  const std::string calib = (dir.path() / "ds" / "truth.yaml").string();
+  r = check("--calib " + calib + " --device /dev/null --camera sim:paper --looks 0 --correct");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--looks must be 1..100"), std::string::npos) << r.err;
+  r = check("--calib " + calib + " --device /dev/null --camera sim:desk");
+  EXPECT_EQ(r.exit_code, 2);  // the desk camera's images are not the paper calibration's
+  EXPECT_NE(r.err.find("is this the camera it calibrated?"), std::string::npos) << r.err;
+  r = check("--calib " + calib + " --device " + (dir.path() / "no-board").string() + " --camera sim:paper --out " +
+            (dir.path() / "out").string());
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_FALSE(fs::exists(dir.path() / "out"));
+}
+
+}  // namespace
+}  // namespace pantilt
