@@ -31,6 +31,13 @@ add_executable(pt_check pt_check/main.cpp pt_check/check_command.cpp)
 target_link_libraries(pt_check PRIVATE pantilt::eval pantilt_apps_common pantilt_apps_live CLI11::CLI11)
 install(TARGETS pt_check RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+# pt_view alone needs OpenCV's highgui (a window).
+find_package(OpenCV 4 REQUIRED COMPONENTS highgui)
+add_executable(pt_view pt_view/main.cpp pt_view/view_command.cpp)
+target_link_libraries(pt_view PRIVATE pantilt::capture pantilt::vision pantilt_apps_common pantilt_apps_live CLI11::CLI11
+                                      opencv_highgui)
+install(TARGETS pt_view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
 if(TARGET pantilt_fwsim)
   add_executable(pt_fwsim pt_fwsim/main.cpp pt_fwsim/fwsim_command.cpp)
   target_link_libraries(pt_fwsim PRIVATE pantilt::fwsim pantilt::io pantilt_apps_common CLI11::CLI11)
@@ -38,4 +45,4 @@ if(TARGET pantilt_fwsim)
 endif()
 
 # The command lines (CLI11: ~4 s a file at -O2, the most of each tool's build) are glue.
-pantilt_glue(SOURCES pt_aim/main.cpp pt_sim/main.cpp pt_calibrate/main.cpp pt_eval/main.cpp pt_check/main.cpp pt_fwsim/main.cpp)
+pantilt_glue(SOURCES pt_aim/main.cpp pt_sim/main.cpp pt_calibrate/main.cpp pt_eval/main.cpp pt_check/main.cpp pt_view/main.cpp pt_fwsim/main.cpp)

@@ -381,5 +381,16 @@ if(TARGET pantilt_fwsim)
       PT_CALIBRATE_PATH="$<TARGET_FILE:pt_calibrate>" PT_CHECK_PATH="$<TARGET_FILE:pt_check>"
       PT_EVAL_PATH="$<TARGET_FILE:pt_eval>" PT_FIRMWARE_ELF="${PANTILT_FIRMWARE_ELF}")
     add_dependencies(pt_calibrate_live_test pt_fwsim pt_calibrate pt_check pt_eval pantilt_firmware)
+    # pt_view's window under a virtual X server, driven by xdotool (scripts/setup installs both).
+    find_program(PANTILT_XVFB_RUN xvfb-run)
+    find_program(PANTILT_XDOTOOL xdotool)
+    if(PANTILT_XVFB_RUN AND PANTILT_XDOTOOL AND TARGET pt_view)
+      add_test(NAME PtView.AClickOnABoardCornerPutsItOnTheChosenPixel
+        COMMAND ${PANTILT_XVFB_RUN} -a -s "-screen 0 2200x1300x24"
+                ${PANTILT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/apps/pt_view_test.py ${PROJECT_BINARY_DIR}/apps
+                ${PANTILT_FIRMWARE_ELF})
+      set_tests_properties(PtView.AClickOnABoardCornerPutsItOnTheChosenPixel PROPERTIES LABELS slow TIMEOUT 300)
+      add_dependencies(pt_calibrate_live_test pt_view)
+    endif()
   endif()
 endif()

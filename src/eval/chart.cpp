@@ -112,7 +112,8 @@ cv::Mat draw_targeting_chart(const Experiment& e) {
   const int seeds = e.summary.empty() ? 0 : e.summary.front().seeds;
   text(canvas,
        "Targeting error on '" + e.preset + "' (" + (e.has_depth ? "RGB-D" : "RGB, 3D by PnP") + "): " +
-           std::to_string(e.targets) + " targets x " + std::to_string(seeds) + " seeds, mean and +-1 sd",
+           std::to_string(e.targets) + " targets" +
+           (seeds == 1 ? std::string(" (one run)") : " x " + std::to_string(seeds) + " seeds, mean and +-1 sd"),
        cv::Point(20, 30), 0.65);
   int x = 20;
   for (const MethodSummary& s : e.summary) {

@@ -401,7 +401,7 @@ std::string format_markdown(const Experiment& experiment) {
       << "): " << experiment.targets << " targets x " << seeds << " seed" << (seeds == 1 ? "" : "s") << " (" << set
       << "; " << experiment.stations << " board station" << (experiment.stations == 1 ? "" : "s")
       << (experiment.straight_servos ? "; straight servos" : "")
-      << "), mean +- sd over the seeds.\n\n";
+      << (seeds == 1 ? ").\n\n" : "), mean +- sd over the seeds.\n\n");
   out << "| method | RMSE px | MAE X px | MAE Y px | RMSE mm | MAE X mm | MAE Y mm | MAE Z mm |"
       << (pantilt ? " RMSE mm / pantilt |" : "") << (oracle ? " RMSE mm / oracle |" : "") << " failed |\n";
   out << "|---|---|---|---|---|---|---|---|" << (pantilt ? "---|" : "") << (oracle ? "---|" : "") << "---|\n";
