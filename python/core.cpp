@@ -162,6 +162,9 @@ void bind_core(py::module_& m) {
       .def("unproject", &PinholeCamera::unproject, "pixel"_a, "z_m"_a,
            "The camera-frame point at depth z_m (along the optical axis) seen at a pixel.")
       .def("ray", &PinholeCamera::ray, "pixel"_a, "The unit ray through a pixel, in the camera frame.")
+      .def("resized", &PinholeCamera::resized, "factor"_a,
+           "The same lens with its image scaled by factor (sizes rounded down, focal lengths and the\n"
+           "principal point scaled, distortion unchanged).")
       .def("undistort_pixel", &PinholeCamera::undistort_pixel, "pixel"_a,
            "The normalised undistorted image point (x/z, y/z) of a pixel.")
       .def("check", [](const PinholeCamera& c) { return c.invariant_violation(); },

@@ -653,6 +653,10 @@ class PinholeCamera:
     def ray(self, pixel: numpy.typing.NDArray[numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
         """The unit ray through a pixel, in the camera frame.
         """
+    def resized(self, factor: float) -> PinholeCamera:
+        """The same lens with its image scaled by factor (sizes rounded down, focal lengths and the
+        principal point scaled, distortion unchanged).
+        """
     def try_ray(self, pixel: numpy.typing.NDArray[numpy.float64]) -> Optional[numpy.typing.NDArray[numpy.float64]]:
         """The unit ray through a pixel, or None where the distortion has no inverse there.
         """

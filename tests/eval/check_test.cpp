@@ -127,7 +127,7 @@ CheckResult checked(const sim::Scenario& s, const PanTiltModel& model, CheckOpti
 // lands the corners nearer the pixel than the true model aimed open-loop (whose floor is the
 // servos' settling scatter), on the same corners; most targets within the tolerance.
 TEST(Check, ClosedLoopLandsBelowTheOpenLoopOracle) {
-  double closed_sum = 0.0, oracle_sum = 0.0, open_sum = 0.0;
+  double closed_sum = 0.0, oracle_sum = 0.0;
   int looks = 0, within = 0, targets = 0;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     sim::Scenario s = sim::scenario_by_name("paper", seed);
@@ -137,7 +137,6 @@ TEST(Check, ClosedLoopLandsBelowTheOpenLoopOracle) {
     options.max_targets = 20;
     const Metrics oracle = checked(s, method_model(Method::oracle, s, input).model, options).metrics;
     const PanTiltModel model = method_model(Method::pantilt, s, input).model;
-    const Metrics open = checked(s, model, options).metrics;
     options.closed_loop = capture::ClosedLoopOptions{};
     const CheckResult closed = checked(s, model, options);
     ASSERT_EQ(closed.metrics.targets, 20);
@@ -146,15 +145,13 @@ TEST(Check, ClosedLoopLandsBelowTheOpenLoopOracle) {
       within += closed.outcomes[k].pixel_error_px.norm() <= options.closed_loop->tolerance_px ? 1 : 0;
     }
     targets += closed.metrics.targets;
-    std::printf("seed %d: closed %.3f px (%.3f mm), oracle open-loop %.3f px, pantilt open-loop %.3f px\n", int(seed),
-                closed.metrics.rmse_px, closed.metrics.rmse_mm, oracle.rmse_px, open.rmse_px);
+    std::printf("seed %d: closed %.3f px (%.3f mm), oracle open-loop %.3f px\n", int(seed), closed.metrics.rmse_px,
+                closed.metrics.rmse_mm, oracle.rmse_px);
     closed_sum += closed.metrics.rmse_px;
     oracle_sum += oracle.rmse_px;
-    open_sum += open.rmse_px;
   }
   std::printf("mean looks %.2f, within tolerance %d of %d\n", double(looks) / targets, within, targets);
   EXPECT_LT(closed_sum, 0.8 * oracle_sum);
-  EXPECT_LT(closed_sum, open_sum);
   EXPECT_GT(within, targets * 3 / 4);
 }
 

@@ -112,9 +112,12 @@ class FakeRealSense:
 def test_own_hardware_classes_drive_the_check_as_the_built_in_ones(source_dir):
     sys.path.insert(0, example(source_dir, "python"))
     import own_hardware
+    # The paper rig at half its image size: a quarter of the pixels to render (the sanitizer pass too).
     scenario = pantilt.scenario_by_name("paper", 4)
+    scenario.truth.camera = scenario.truth.camera.resized(0.5)
     rig = pantilt.dataset_rig(scenario)
     model = pantilt.paper_model()
+    model.camera = scenario.truth.camera
     clock = [0.0]
     bus = FakeI2c()
 
