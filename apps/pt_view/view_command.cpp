@@ -27,12 +27,6 @@ namespace {
 
 constexpr const char* kWindow = "pt_view";
 
-/// The angles a pose lands at, arriving from below (as every move pt_view makes does).
-JointAngles landed(const PanTiltModel& model, double pan_us, double tilt_us) {
-  return {model.pan_servo.angle_rad(pan_us - model.pan_servo.backlash_us() / 2),
-          model.tilt_servo.angle_rad(tilt_us - model.tilt_servo.backlash_us() / 2)};
-}
-
 /// The median of the valid depth readings (m) in a 5 x 5 window at the pixel; empty: none.
 std::optional<double> depth_at(const cv::Mat& depth, double scale_m, const Eigen::Vector2d& pixel) {
   std::vector<double> z;
@@ -149,7 +143,7 @@ int run_view(const ViewCommand& command, std::ostream& out, std::ostream& err) {
       const capture::CapturedFrame captured = camera.grab();
       const vision::ImageCorners found = vision::image_corners(captured.color, captured.depth, live.rig);
       const device::ServoStatus now = link->status();
-      const JointAngles at = landed(model, now.target_pan_us, now.target_tilt_us);
+      const JointAngles at = model.angles_from_below(now.target_pan_us, now.target_tilt_us);
       cv::imshow(kWindow, overlaid(captured.color, found, model, at, pixel, status, overlay));
       const int key = cv::waitKeyEx(30);
       if (frame == 0) out << "showing " << captured.color.cols << " x " << captured.color.rows << " frames" << std::endl;
@@ -195,7 +189,7 @@ int run_view(const ViewCommand& command, std::ostream& out, std::ostream& err) {
           const capture::TargetFinder find = [&](const capture::CapturedFrame& f, double pan_us, double tilt_us) {
             const vision::ImageCorners again = vision::image_corners(f.color, f.depth, live.rig);
             if (!again.found()) return std::optional<Eigen::Vector2d>();
-            const JointAngles a = landed(model, pan_us, tilt_us);
+            const JointAngles a = model.angles_from_below(pan_us, tilt_us);
             const Eigen::Vector2d predicted = model.camera.project(model.camera_from_world(target, a.pan_rad, a.tilt_rad));
             std::optional<Eigen::Vector2d> best;
             for (const Eigen::Vector2d& p : again.detection.pixels) {

@@ -11,13 +11,11 @@
 namespace pantilt::capture {
 namespace {
 
-/// Where the model puts the target in the image with the servos at the pulses, arriving from
-/// below (the angle a pulse lands at is its map's, half the backlash short).
+/// Where the model puts the target in the image with the servos at the pulses, arriving from below.
 Eigen::Vector2d predicted_pixel(const PanTiltModel& model, const Eigen::Vector3d& target_world_m, double pan_us,
                                 double tilt_us) {
-  const double pan_rad = model.pan_servo.angle_rad(pan_us - model.pan_servo.backlash_us() / 2);
-  const double tilt_rad = model.tilt_servo.angle_rad(tilt_us - model.tilt_servo.backlash_us() / 2);
-  return model.camera.project(model.camera_from_world(target_world_m, pan_rad, tilt_rad));
+  const JointAngles at = model.angles_from_below(pan_us, tilt_us);
+  return model.camera.project(model.camera_from_world(target_world_m, at.pan_rad, at.tilt_rad));
 }
 
 /// The pulses clamped into the model's limits, on the firmware's step.

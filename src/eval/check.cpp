@@ -104,8 +104,7 @@ CheckResult check_aim(device::ServoLink& link, capture::Camera& camera, const Pa
   // angle zero (the power-on pose, the world frame), where the model says it lands. Each arrival
   // settles elsewhere in the deadband, an error every target measured there would share: the
   // targets are the mean over several arrivals.
-  const JointAngles rest_angles{model.pan_servo.angle_rad(pan_us - model.pan_servo.backlash_us() / 2),
-                                model.tilt_servo.angle_rad(tilt_us - model.tilt_servo.backlash_us() / 2)};
+  const JointAngles rest_angles = model.angles_from_below(pan_us, tilt_us);
   std::string why;
   std::vector<Eigen::Vector3d> sum;
   std::vector<int> looks;
@@ -166,11 +165,10 @@ CheckResult check_aim(device::ServoLink& link, capture::Camera& camera, const Pa
     // the pulses (arriving from below); the aimed corner's pixel is the target's.
     std::optional<SeenCorners> seen;
     const capture::TargetFinder find_corner = [&](const capture::CapturedFrame& frame, double at_pan_us, double at_tilt_us) {
-      const double pan_rad = model.pan_servo.angle_rad(at_pan_us - model.pan_servo.backlash_us() / 2);
-      const double tilt_rad = model.tilt_servo.angle_rad(at_tilt_us - model.tilt_servo.backlash_us() / 2);
+      const JointAngles at = model.angles_from_below(at_pan_us, at_tilt_us);
       std::vector<Eigen::Vector2d> predicted;
       for (const Eigen::Vector3d& t : targets) {
-        predicted.push_back(t.allFinite() ? model.camera.project(model.camera_from_world(t, pan_rad, tilt_rad))
+        predicted.push_back(t.allFinite() ? model.camera.project(model.camera_from_world(t, at.pan_rad, at.tilt_rad))
                                           : Eigen::Vector2d::Zero());
       }
       seen = seen_corners(frame, rig, &predicted, why);

@@ -72,5 +72,18 @@ TEST(PanTiltModel, PaperAxesMappedFromKinectToOpenCv) {
               1e-9);
 }
 
+// angles_from_below is the inverse of the pulses an aim commands (pulse_from_below_us).
+TEST(PanTiltModel, AnglesFromBelowInvertThePulsesFromBelow) {
+  PanTiltModel model = sim::paper_model();
+  model.pan_servo = model.pan_servo.with_backlash(4.0);
+  model.tilt_servo = model.tilt_servo.with_backlash(2.5);
+  for (const double angle : {-0.3, -0.05, 0.0, 0.12, 0.4}) {
+    const JointAngles at =
+        model.angles_from_below(model.pan_servo.pulse_from_below_us(angle), model.tilt_servo.pulse_from_below_us(angle / 2));
+    EXPECT_NEAR(at.pan_rad, angle, 1e-12);
+    EXPECT_NEAR(at.tilt_rad, angle / 2, 1e-12);
+  }
+}
+
 }  // namespace
 }  // namespace pantilt

@@ -53,6 +53,13 @@ struct PanTiltModel {
     return {pan_servo.angle_rad(pan_us), tilt_servo.angle_rad(tilt_us)};
   }
 
+  /// The joint angles the servos settle at when they arrive at the pulses from below (half
+  /// their backlash short: the inverse of ServoMap::pulse_from_below_us), as every aimed move does.
+  JointAngles angles_from_below(double pan_us, double tilt_us) const {
+    return {pan_servo.angle_rad(pan_us - pan_servo.backlash_us() / 2),
+            tilt_servo.angle_rad(tilt_us - tilt_servo.backlash_us() / 2)};
+  }
+
   /// The rig the ideal model assumes (SPCM-style, Li et al. 2015): both axes through the
   /// optical centre, pan along the camera's y axis and tilt along its x axis. The signs of
   /// the directions are chosen by the caller (a servo turns one way or the other).
