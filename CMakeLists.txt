@@ -147,6 +147,15 @@ add_library(pantilt::eval ALIAS pantilt_eval)
 target_link_libraries(pantilt_eval PUBLIC pantilt_sim pantilt_calib pantilt_capture pantilt_device pantilt_io ${OpenCV_LIBS}
                                     PRIVATE pantilt_pipeline pantilt_render pantilt_vision)
 
+# --- pantilt::view: click to aim (pt_view, Python's pantilt.view), OpenCV's highgui, not installed --
+# (OpenCV's package imports every module's target; OpenCV_LIBS stays the libraries' five.)
+if(NOT TARGET opencv_highgui)
+  message(FATAL_ERROR "pantilt: OpenCV's highgui module is missing (libopencv-highgui-dev)")
+endif()
+add_library(pantilt_view STATIC src/view/view.cpp)
+add_library(pantilt::view ALIAS pantilt_view)
+target_link_libraries(pantilt_view PUBLIC pantilt_capture pantilt_device pantilt_io opencv_highgui PRIVATE pantilt_vision)
+
 # --- pantilt::pantilt: everything ----------------------------------------------------------
 add_library(pantilt_pantilt INTERFACE)
 add_library(pantilt::pantilt ALIAS pantilt_pantilt)

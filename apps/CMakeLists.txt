@@ -31,11 +31,9 @@ add_executable(pt_check pt_check/main.cpp pt_check/check_command.cpp)
 target_link_libraries(pt_check PRIVATE pantilt::eval pantilt_apps_common pantilt_apps_live CLI11::CLI11)
 install(TARGETS pt_check RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-# pt_view alone needs OpenCV's highgui (a window).
-find_package(OpenCV 4 REQUIRED COMPONENTS highgui)
+# pt_view alone needs OpenCV's highgui (a window: pantilt::view).
 add_executable(pt_view pt_view/main.cpp pt_view/view_command.cpp)
-target_link_libraries(pt_view PRIVATE pantilt::capture pantilt::vision pantilt_apps_common pantilt_apps_live CLI11::CLI11
-                                      opencv_highgui)
+target_link_libraries(pt_view PRIVATE pantilt::view pantilt_apps_common pantilt_apps_live CLI11::CLI11)
 install(TARGETS pt_view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(TARGET pantilt_fwsim)

@@ -24,7 +24,7 @@ pybind11_add_module(pantilt_python NO_EXTRAS module.cpp core.cpp io.cpp calib.cp
 set_target_properties(pantilt_python PROPERTIES OUTPUT_NAME pantilt LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
 pantilt_glue(TARGETS pantilt_python)  # conversions only: the library it calls is optimised
 target_link_libraries(pantilt_python PRIVATE pantilt_core pantilt_io pantilt_calib pantilt_pipeline pantilt_report
-                                             pantilt_device pantilt_sim pantilt_render pantilt_capture pantilt_eval)
+                                             pantilt_device pantilt_sim pantilt_render pantilt_capture pantilt_eval pantilt_view)
 
 # Debian's python3 searches <prefix>/lib/python3.X/dist-packages for prefix /usr/local; other
 # Pythons <prefix>/lib/python3.X/site-packages.

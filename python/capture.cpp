@@ -1,7 +1,8 @@
 // Cameras and boards of Python's own, and the live work that drives them: pantilt.Frame,
 // pantilt.Camera and pantilt.Board (base classes a user's class derives from: pybind11
 // trampolines onto capture::Camera and device::ServoLink), sim_camera() (the synthetic rig at a
-// board's pulses), calibrate_live() (pt_calibrate --device) and check_aim() (pt_check). The live
+// board's pulses), calibrate_live() (pt_calibrate --device), check_aim() (pt_check) and view()
+// (pt_view). The live
 // calls keep the GIL: every step calls back into the user's Python.
 #include <pybind11/eigen.h>
 #include <pybind11/functional.h>
@@ -22,6 +23,7 @@
 #include "pantilt/core/error.hpp"
 #include "pantilt/core/servo_map.hpp"
 #include "pantilt/eval/check.hpp"
+#include "pantilt/view/view.hpp"
 
 namespace py = pybind11;
 using namespace py::literals;
@@ -397,6 +399,9 @@ void bind_capture(py::module_& m) {
   py::class_<eval::CheckResult>(m, "CheckResult", "check_aim()'s outcome: each target, and the figures over them.")
       .def_readonly("outcomes", &eval::CheckResult::outcomes)
       .def_readonly("unseen", &eval::CheckResult::unseen)
+      .def_readonly("warnings", &eval::CheckResult::warnings,
+                    "What the landings say is wrong beyond their errors (a servo not moving, another rig's\n"
+                    "calibration); empty on a working rig.")
       .def_readonly("metrics", &eval::CheckResult::metrics)
       .def_readonly("has_depth", &eval::CheckResult::has_depth)
       .def_readonly("pixel_px", &eval::CheckResult::pixel_px)
@@ -433,6 +438,41 @@ void bind_capture(py::module_& m) {
       "closed loop (pt_check --correct): each aim looked at again and corrected until the corner is\n"
       "within tolerance_px or `looks` frames were taken. Returns a CheckResult (str() is pt_check's\n"
       "table; looks and looks_s per measured target).");
+
+  py::class_<view::ViewResult>(m, "ViewResult", "view()'s outcome.")
+      .def_readonly("frames", &view::ViewResult::frames, "Frames shown.")
+      .def_readonly("aims", &view::ViewResult::aims, "Clicks aimed at.")
+      .def_readonly("saved", &view::ViewResult::saved, "The frames saved ('s'), in order.");
+  const view::ViewOptions shown;
+  m.def(
+      "view",
+      [](capture::Camera& camera, const py::object& board, const PanTiltModel& model, const io::DatasetRig& rig,
+         const std::optional<Eigen::Vector2d>& pixel, double range_m, bool correct, double jog_us, double settle_s,
+         const std::filesystem::path& save_dir, int frames, const py::object& log, const py::object& warn) {
+        view::ViewOptions options;
+        options.pixel = pixel;
+        options.range_m = range_m;
+        options.correct = correct;
+        options.jog_us = jog_us;
+        options.settle_s = settle_s;
+        options.save_dir = save_dir;
+        options.frames = frames;
+        options.log = log_of(log);
+        options.warn = log_of(warn);
+        options.cancelled = interrupted;
+        return view::run_view(board_of(board), camera, model, rig, options);
+      },
+      "camera"_a, "board"_a, "model"_a, "rig"_a, "pixel"_a = py::none(), "range_m"_a = shown.range_m,
+      "correct"_a = shown.correct, "jog_us"_a = shown.jog_us, "settle_s"_a = shown.settle_s, "save_dir"_a = shown.save_dir,
+      "frames"_a = shown.frames, "log"_a = py::none(), "warn"_a = py::none(),
+      "Click to aim (pt_view; docs/aiming.md): a window with the camera's image, the board's corners,\n"
+      "the calibrated axes and the chosen pixel (default: the principal point). A click puts the\n"
+      "clicked point (a board corner; else its depth, else the board's plane, else range_m along\n"
+      "its ray) on the pixel, arriving from below; correct=True aims at a clicked corner\n"
+      "closed-loop. Keys: arrows or h/l/k/j jog by jog_us, o the overlay, s saves view_NNN.png in\n"
+      "save_dir, q or Esc quits; frames > 0 stops after that many. log(line) gets each action\n"
+      "(\"click at U,V\", \"aimed at ...\", \"saved PATH\"), warn(line) what a click could not do.\n"
+      "Needs a display (X11, or Xvfb). Returns a ViewResult.");
 }
 
 }  // namespace pantilt::python

@@ -257,6 +257,11 @@ class CheckResult:
     def pixel_px(self) -> numpy.typing.NDArray[numpy.float64]: ...
     @property
     def unseen(self) -> List[UnseenTarget]: ...
+    @property
+    def warnings(self) -> List[str]:
+        """What the landings say is wrong beyond their errors (a servo not moving, another rig's
+        calibration); empty on a working rig.
+        """
 
 class Checkerboard:
     """The calibration board: inner corners and square size (m).
@@ -975,6 +980,22 @@ class UnseenTarget:
     @property
     def target(self) -> int: ...
 
+class ViewResult:
+    """view()'s outcome.
+    """
+    @property
+    def aims(self) -> int:
+        """Clicks aimed at.
+        """
+    @property
+    def frames(self) -> int:
+        """Frames shown.
+        """
+    @property
+    def saved(self) -> List[os.PathLike[str]]:
+        """The frames saved ('s'), in order.
+        """
+
 def aim(model: PanTiltModel, target_m: object, pixel: object = ..., solver: str = ..., from_: object = ..., tolerance_m: float = ..., max_iterations: int = ...) -> AimResult:
     """The servo angles and pulses that put target_m (world, m) on `pixel` (default: the principal
     point, the optical axis).
@@ -1155,6 +1176,17 @@ def standard_placements() -> List[BoardPlacement]:
 def track(model: PanTiltModel, current: object, pixel: object, z_m: float, aim_pixel: object = ..., solver: str = ...) -> TrackResult:
     """A point seen at `pixel` with depth z_m while the rig stands at `current` (JointAngles or
     (pan_rad, tilt_rad)): the world point, and the aim that puts it on aim_pixel.
+    """
+
+def view(camera: Camera, board: object, model: PanTiltModel, rig: DatasetRig, pixel: Optional[numpy.typing.NDArray[numpy.float64]] = ..., range_m: float = ..., correct: bool = ..., jog_us: float = ..., settle_s: float = ..., save_dir: os.PathLike[str] = ..., frames: int = ..., log: object = ..., warn: object = ...) -> ViewResult:
+    """Click to aim (pt_view; docs/aiming.md): a window with the camera's image, the board's corners,
+    the calibrated axes and the chosen pixel (default: the principal point). A click puts the
+    clicked point (a board corner; else its depth, else the board's plane, else range_m along
+    its ray) on the pixel, arriving from below; correct=True aims at a clicked corner
+    closed-loop. Keys: arrows or h/l/k/j jog by jog_us, o the overlay, s saves view_NNN.png in
+    save_dir, q or Esc quits; frames > 0 stops after that many. log(line) gets each action
+    ("click at U,V", "aimed at ...", "saved PATH"), warn(line) what a click could not do.
+    Needs a display (X11, or Xvfb). Returns a ViewResult.
     """
 
 def with_straight_servos(scenario: Scenario) -> Scenario:

@@ -76,7 +76,12 @@ int run_check(const CheckCommand& command, std::ostream& out, std::ostream& err)
 
     const eval::CheckResult result = eval::check_aim(*link, *live.opened.camera, calibration.model, live.rig, options);
     const eval::Experiment experiment = result.experiment(command.calibration + ", checked live");
-    const std::string table = eval::format_markdown(experiment);
+    std::string table = eval::format_markdown(experiment);
+    // (the log printed the warnings as they were found; check.md keeps them beside the figures)
+    if (!result.warnings.empty()) {
+      table += "\nWarnings (the figures above may not be the calibration's):\n";
+      for (const std::string& w : result.warnings) table += "- " + w + "\n";
+    }
     out << table;
     if (command.correct) {
       double looks = 0.0, seconds = 0.0;

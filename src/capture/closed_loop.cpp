@@ -26,6 +26,22 @@ std::pair<double, double> within_limits(const PanTiltModel& model, double pan_us
 
 }  // namespace
 
+device::ApproachedMove move_and_settle(device::ServoLink& link, Camera& camera, const PoseApproach& approach,
+                                       double settle_s, double move_timeout_s) {
+  const device::ApproachedMove move = device::move_through(link, approach, move_timeout_s);
+  if (move.take_up) camera.passed_through(move.take_up->target_pan_us, move.take_up->target_tilt_us);
+  link.wait_s(settle_s);  // on the board's clock: a simulated board's takes no real time
+  return move;
+}
+
+device::ApproachedMove move_and_settle(device::ServoLink& link, Camera& camera, const PanTiltModel& model, double pan_us,
+                                       double tilt_us, double settle_s, double move_timeout_s) {
+  const device::ServoStatus now = link.status();
+  return move_and_settle(link, camera,
+                         pose_approach(model.pan_servo, model.tilt_servo, pan_us, tilt_us, now.target_pan_us, now.target_tilt_us),
+                         settle_s, move_timeout_s);
+}
+
 Eigen::Matrix2d pixel_per_pulse(const PanTiltModel& model, const Eigen::Vector3d& target_world_m, double pan_us,
                                 double tilt_us) {
   constexpr double kStep_us = 0.5;
@@ -59,9 +75,7 @@ ClosedLoopAim aim_closed_loop(device::ServoLink& link, Camera& camera, const Pan
     PoseApproach approach = pose_approach(model.pan_servo, model.tilt_servo, pan_us, tilt_us, now.target_pan_us, now.target_tilt_us);
     if (hold[0]) approach.pan = ServoApproach{now.target_pan_us, std::nullopt, 0.0};
     if (hold[1]) approach.tilt = ServoApproach{now.target_tilt_us, std::nullopt, 0.0};
-    const device::ApproachedMove move = device::move_through(link, approach, options.move_timeout_s);
-    if (move.take_up) camera.passed_through(move.take_up->target_pan_us, move.take_up->target_tilt_us);
-    link.wait_s(options.settle_s);
+    const device::ApproachedMove move = move_and_settle(link, camera, approach, options.settle_s, options.move_timeout_s);
     result.last_frame = camera.grab();
     Look seen{move.settled.target_pan_us, move.settled.target_tilt_us, std::nullopt};
     if (const std::optional<Eigen::Vector2d> found = find_target(result.last_frame, seen.pan_us, seen.tilt_us)) {

@@ -7,6 +7,7 @@
 
 #include "pantilt/capture/closed_loop.hpp"
 #include "pantilt/core/error.hpp"
+#include "pantilt/vision/board_detection.hpp"
 #include "pantilt/vision/corner_order.hpp"
 #include "pantilt/vision/dataset_corners.hpp"
 
@@ -71,6 +72,69 @@ std::string pulses_text(double pan_us, double tilt_us) {
   return text;
 }
 
+/// What the landings say about the rig beyond their errors: a servo that does not move (dead,
+/// unpowered, stalled; a wire off mid-check) or a calibration of another rig shows as corners
+/// that moved a different distance than the aims asked. Each measured target's asked image
+/// motion from the rest pose is split by servo (pan alone to its aim, then tilt) and the motion
+/// seen is fitted as s_pan x the pan's part + s_tilt x the tilt's: a working rig has both scales
+/// 1 within the errors over the motion (~1 px in hundreds: 0.01), a dead servo 0. Targets that
+/// missed by more than a quarter of their motion (and 10 px) are named too: a servo that died
+/// late moves the scales little.
+std::vector<std::string> motion_warnings(const PanTiltModel& model, const std::vector<Eigen::Vector3d>& targets,
+                                         const JointAngles& rest, const CheckResult& result) {
+  std::vector<std::string> warnings;
+  Eigen::Matrix2d normal = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d moment = Eigen::Vector2d::Zero();
+  int n = 0, missed = 0;
+  std::string first_missed;
+  char text[320];
+  for (const TargetOutcome& o : result.outcomes) {
+    if (o.status != AimStatus::ok) continue;
+    const Eigen::Vector3d& target = targets[std::size_t(o.target)];
+    const JointAngles at = model.angles_from_below(o.pan_us, o.tilt_us);
+    const Eigen::Vector2d from = model.camera.project(model.camera_from_world(target, rest.pan_rad, rest.tilt_rad));
+    const Eigen::Vector2d pan_moved = model.camera.project(model.camera_from_world(target, at.pan_rad, rest.tilt_rad));
+    Eigen::Matrix<double, 2, 2> parts;
+    parts.col(0) = pan_moved - from;
+    parts.col(1) = result.pixel_px - pan_moved;
+    const Eigen::Vector2d seen = result.pixel_px + o.pixel_error_px - from;
+    normal += parts.transpose() * parts;
+    moment += parts.transpose() * seen;
+    ++n;
+    const double asked = (result.pixel_px - from).norm();
+    if (o.pixel_error_px.norm() > std::max(10.0, 0.25 * asked)) {
+      if (missed++ == 0) {
+        std::snprintf(text, sizeof text, "target %d (row %d, col %d) landed %.0f px off after a move of %.0f px", o.target,
+                      o.target / result.board_cols, o.target % result.board_cols, o.pixel_error_px.norm(), asked);
+        first_missed = text;
+      }
+    }
+  }
+  if (missed > 0) {
+    std::snprintf(text, sizeof text,
+                  "%d of %d targets missed by more than a quarter of the move that aimed them (first: %s): a servo "
+                  "stopped moving, the board was moved, or the calibration is not this rig's",
+                  missed, n, first_missed.c_str());
+    warnings.emplace_back(text);
+  }
+  const char* names[2] = {"pan", "tilt"};
+  for (int axis = 0; axis < 2; ++axis) {
+    // A scale is observed when the targets asked that servo for some motion: 5 px rms at least.
+    if (n == 0 || normal(axis, axis) < 25.0 * n || std::abs(normal.determinant()) < 1e-9 * normal.squaredNorm()) continue;
+    const Eigen::Vector2d scale = normal.ldlt().solve(moment);
+    if (std::abs(scale[axis] - 1.0) > 0.1) {
+      std::snprintf(text, sizeof text,
+                    "the corners moved %.2f x as far as the aims asked of the %s servo (1 expected, over %d targets): "
+                    "%s",
+                    scale[axis], names[axis], n,
+                    scale[axis] < 0.5 ? "is it moving (powered, attached, not stalled)?"
+                                      : "is the calibration this rig's (its servos, lens, mounting)?");
+      warnings.emplace_back(text);
+    }
+  }
+  return warnings;
+}
+
 }  // namespace
 
 CheckResult check_aim(device::ServoLink& link, capture::Camera& camera, const PanTiltModel& calibrated,
@@ -85,9 +149,7 @@ CheckResult check_aim(device::ServoLink& link, capture::Camera& camera, const Pa
   };
   const auto move_and_look = [&](double pan_us, double tilt_us) {
     if (options.cancelled && options.cancelled()) throw Cancelled("the check was stopped");
-    const device::ApproachedMove move = device::move_approaching(link, model, pan_us, tilt_us, options.move_timeout_s);
-    if (move.take_up) camera.passed_through(move.take_up->target_pan_us, move.take_up->target_tilt_us);
-    link.wait_s(options.settle_s);  // on the board's clock
+    capture::move_and_settle(link, camera, model, pan_us, tilt_us, options.settle_s, options.move_timeout_s);
     return camera.grab();
   };
 
@@ -117,8 +179,10 @@ CheckResult check_aim(device::ServoLink& link, capture::Camera& camera, const Pa
     // The first look fixes the corners' order, the later ones follow it.
     const std::optional<SeenCorners> rest = seen_corners(rest_frame, rig, look == 0 ? nullptr : &rest_pixels, why);
     if (!rest) {
+      // A board of another size than the rig's says so (the first look: later ones follow its order).
+      const std::string advice = look == 0 ? "; " + vision::board_size_advice(rest_frame.color, rig.board.cols, rig.board.rows) : "";
       throw InputError("the check needs the whole board in view at rest (" + pulses_text(pan_us, tilt_us) +
-                       "): " + why + "; place it where the calibration's rest frame saw it");
+                       "): " + why + "; place it where the calibration's rest frame saw it" + advice);
     }
     if (look == 0) {
       sum.assign(rest->points_m.size(), Eigen::Vector3d::Zero());
@@ -204,6 +268,8 @@ CheckResult check_aim(device::ServoLink& link, capture::Camera& camera, const Pa
   link.move(model.pan_servo.rest_us(), model.tilt_servo.rest_us());
   link.wait_until_settled(options.move_timeout_s);
   result.metrics = metrics_of(result.outcomes);
+  result.warnings = motion_warnings(model, targets, rest_angles, result);
+  for (const std::string& w : result.warnings) log("warning: " + w);
   return result;
 }
 

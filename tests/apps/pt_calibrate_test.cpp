@@ -452,8 +452,8 @@ TEST_F(PtCalibrate, RowsOutOfOrderGiveTheOrderedCalibrationAndAbsurdSigmasAreRef
   const ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + reversed.string() + " --out b.yaml");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(without_date_and_dataset(slurp(dir_.path() / "a.yaml")), without_date_and_dataset(slurp(dir_.path() / "b.yaml")));
-  for (const std::string& absurd : {"--noise isotropic --sigma-mm 1e-200", "--pixel-sigma 1e-9", "--pixel-sigma 1e9"}) {
-    const ToolRun bad = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --out c.yaml " + absurd);
+  for (const char* absurd : {"--noise isotropic --sigma-mm 1e-200", "--pixel-sigma 1e-9", "--pixel-sigma 1e9"}) {
+    const ToolRun bad = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --out c.yaml " + std::string(absurd));
     EXPECT_EQ(bad.exit_code, 2) << absurd;
     EXPECT_NE(bad.err.find(" is "), std::string::npos) << bad.err;
     EXPECT_TRUE(bad.err.find("--sigma-mm is 1e-200") != std::string::npos || bad.err.find("--pixel-sigma is") != std::string::npos)

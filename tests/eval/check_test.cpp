@@ -61,6 +61,8 @@ Figures check_against_eval(const std::string& preset, int seeds, int max_targets
     EXPECT_TRUE(checked.unseen.empty()) << preset << " seed " << seed << ": " << checked.unseen.size() << " unseen, first "
                                         << (checked.unseen.empty() ? "" : checked.unseen.front().reason);
     EXPECT_EQ(checked.metrics.failed, 0);
+    // A working rig and its own calibration: nothing to warn of (no false alarm over 8 rigs).
+    EXPECT_TRUE(checked.warnings.empty()) << preset << " seed " << seed << ": " << checked.warnings.front();
     // The settle time after each move, on the board's clock: no real time passed.
     EXPECT_GE(link.clock_s, options.settle_s * (checked.metrics.targets + 1));
     f.check.push_back(checked.metrics);
@@ -153,6 +155,60 @@ TEST(Check, ClosedLoopLandsBelowTheOpenLoopOracle) {
   std::printf("mean looks %.2f, within tolerance %d of %d\n", double(looks) / targets, within, targets);
   EXPECT_LT(closed_sum, 0.8 * oracle_sum);
   EXPECT_GT(within, targets * 3 / 4);
+}
+
+// A servo that stops moving mid-check (a wire off, a stalled gear) is told, not averaged into the
+// figures as a poor calibration: the camera's corners stop following the pan aims.
+TEST(Check, AServoThatStopsMovingMidCheckIsTold) {
+  sim::Scenario s = sim::scenario_by_name("paper", 2);
+  s.truth.camera = s.truth.camera.resized(0.5);
+  const calib::Input input = pipeline::input_from_sweep(s, sim::observe_sweep(s));
+  const PanTiltModel model = method_model(Method::pantilt, s, input).model;
+  CheckOptions options;
+  options.max_targets = 16;
+  options.rest_looks = 2;
+  for (const std::size_t dies_after : {std::size_t(12), std::size_t(1000)}) {
+    capture::ScriptedLink link;
+    // The sim camera's pan servo stays where its last move before `dies_after` left it.
+    const std::unique_ptr<capture::Camera> camera = capture::make_sim_camera(
+        s,
+        [&] {
+          std::pair<double, double> at = link.moves.back();
+          if (link.moves.size() > dies_after) at.first = link.moves[dies_after - 1].first;
+          return at;
+        },
+        "the scripted board");
+    const CheckResult result = check_aim(link, *camera, model, render::dataset_rig(s), options);
+    for (const std::string& w : result.warnings) std::printf("dies after move %zu: %s\n", dies_after, w.c_str());
+    if (dies_after > link.moves.size()) {
+      EXPECT_TRUE(result.warnings.empty());  // the same check with the servo alive
+      continue;
+    }
+    ASSERT_GE(result.warnings.size(), 1u);
+    bool named = false;
+    for (const std::string& w : result.warnings) named = named || w.find("pan servo") != std::string::npos;
+    EXPECT_TRUE(named) << "no warning names the pan servo";
+  }
+}
+
+// rig.yaml's board of another size than the one in view: the check says which size it sees.
+TEST(Check, ABoardOfAnotherSizeThanTheRigsIsNamed) {
+  sim::Scenario s = sim::scenario_by_name("desk", 1);
+  s.truth.camera = s.truth.camera.resized(0.5);
+  io::DatasetRig rig = render::dataset_rig(s);
+  const int cols = rig.board.cols, rows = rig.board.rows;
+  rig.board.cols = cols - 1;
+  capture::ScriptedLink link;
+  const std::unique_ptr<capture::Camera> camera =
+      capture::make_sim_camera(s, [&link] { return link.moves.back(); }, "the scripted board");
+  try {
+    check_aim(link, *camera, s.truth, rig);
+    ADD_FAILURE() << "a board of the wrong size was checked";
+  } catch (const InputError& e) {
+    const std::string told = e.what();
+    EXPECT_NE(told.find("set board.cols: " + std::to_string(cols) + " and board.rows: " + std::to_string(rows)), std::string::npos)
+        << told;
+  }
 }
 
 }  // namespace

@@ -68,6 +68,16 @@ ClosedLoopAim aim_closed_loop(device::ServoLink& link, Camera& camera, const Pan
                               const Eigen::Vector3d& target_world_m, const TargetFinder& find_target,
                               const AimOptions& aim_options = {}, const ClosedLoopOptions& options = {});
 
+/// One move as the live aims make it (the check, the closed loop, pt_view): through `approach`
+/// (device::move_through: a take-up pose first when one is needed, which the camera is told of:
+/// Camera::passed_through), then `settle_s` more on the board's clock.
+device::ApproachedMove move_and_settle(device::ServoLink& link, Camera& camera, const PoseApproach& approach,
+                                       double settle_s, double move_timeout_s);
+/// The same to (pan_us, tilt_us) arriving from below as `model`'s pulses assume, from the pose
+/// the board has now (device::move_approaching).
+device::ApproachedMove move_and_settle(device::ServoLink& link, Camera& camera, const PanTiltModel& model, double pan_us,
+                                       double tilt_us, double settle_s, double move_timeout_s);
+
 /// The pixel-per-pulse Jacobian of where `target_world_m` appears, at the pose the pulses land
 /// at arriving from below (columns: pan, tilt; px/us), by central differences of 0.5 us.
 Eigen::Matrix2d pixel_per_pulse(const PanTiltModel& model, const Eigen::Vector3d& target_world_m, double pan_us,

@@ -79,6 +79,10 @@ struct CheckResult {
   bool has_depth = false;  ///< 3D from depth; else from the board's PnP pose
   Eigen::Vector2d pixel_px = Eigen::Vector2d::Zero();  ///< the pixel aimed at
   int board_cols = 0;                                   ///< for naming a target's row and column
+  /// What the landings say is wrong beyond their errors: corners that moved another distance
+  /// than the aims asked of a servo (a servo not moving, a calibration of another rig), targets
+  /// missed by more than a quarter of their move. Empty on a working rig.
+  std::vector<std::string> warnings;
   /// The check as an experiment of one run (method pantilt: the calibration checked; seed 0),
   /// for format_markdown and the Figure-4 chart (chart.hpp). `name` is its title's.
   Experiment experiment(const std::string& name) const;
