@@ -77,7 +77,7 @@ target_link_libraries(pantilt_sim PUBLIC pantilt_core)
 
 # --- pantilt::vision: checkerboard corners in images, in 3D from depth or PnP, OpenCV --------
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio)
-add_library(pantilt_vision src/vision/board_detection.cpp src/vision/corner_order.cpp src/vision/corners_3d.cpp
+add_library(pantilt_vision src/vision/blob.cpp src/vision/board_detection.cpp src/vision/corner_order.cpp src/vision/corners_3d.cpp
                            src/vision/dataset_corners.cpp)
 add_library(pantilt::vision ALIAS pantilt_vision)
 set_target_properties(pantilt_vision PROPERTIES EXPORT_NAME vision OUTPUT_NAME pantilt_vision)
@@ -127,7 +127,8 @@ target_link_libraries(pantilt_device PUBLIC pantilt_core PRIVATE PkgConfig::LIBS
 # --- pantilt::capture: live calibration sessions (cameras, the sweep), OpenCV -----------------
 pkg_check_modules(OPENNI2 IMPORTED_TARGET libopenni2)
 add_library(pantilt_capture src/capture/camera.cpp src/capture/sim_camera.cpp src/capture/openni2_camera.cpp
-                            src/capture/session.cpp src/capture/closed_loop.cpp)
+                            src/capture/session.cpp src/capture/closed_loop.cpp
+                            src/capture/tracking.cpp src/capture/sim_tracking.cpp)
 add_library(pantilt::capture ALIAS pantilt_capture)
 set_target_properties(pantilt_capture PROPERTIES EXPORT_NAME capture OUTPUT_NAME pantilt_capture)
 target_include_directories(pantilt_capture PRIVATE ${PROJECT_SOURCE_DIR}/src)

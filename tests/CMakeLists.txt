@@ -225,6 +225,10 @@ pantilt_add_test(capture_render_test
   LIBRARIES pantilt::capture pantilt::render
   LABELS slow)
 
+pantilt_add_test(capture_tracking_test
+  SOURCES capture/tracking_test.cpp
+  LIBRARIES pantilt::capture pantilt::sim)
+
 pantilt_add_test(eval_test
   SOURCES eval/targeting_test.cpp
   LIBRARIES pantilt::eval pantilt::pipeline pantilt::render)
