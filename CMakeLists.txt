@@ -128,7 +128,7 @@ target_link_libraries(pantilt_device PUBLIC pantilt_core PRIVATE PkgConfig::LIBS
 pkg_check_modules(OPENNI2 IMPORTED_TARGET libopenni2)
 add_library(pantilt_capture src/capture/camera.cpp src/capture/sim_camera.cpp src/capture/openni2_camera.cpp
                             src/capture/session.cpp src/capture/closed_loop.cpp
-                            src/capture/tracking.cpp src/capture/sim_tracking.cpp)
+                            src/capture/tracking.cpp src/capture/sim_tracking.cpp src/capture/targets.cpp)
 add_library(pantilt::capture ALIAS pantilt_capture)
 set_target_properties(pantilt_capture PROPERTIES EXPORT_NAME capture OUTPUT_NAME pantilt_capture)
 target_include_directories(pantilt_capture PRIVATE ${PROJECT_SOURCE_DIR}/src)

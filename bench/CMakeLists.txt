@@ -31,3 +31,6 @@ if(TARGET pantilt_fwsim)
   target_compile_definitions(bench_firmware PRIVATE PT_FIRMWARE_ELF="${PANTILT_FIRMWARE_ELF}")
   add_dependencies(bench_firmware pantilt_firmware)
 endif()
+
+add_executable(bench_tracking bench_tracking.cpp)
+target_link_libraries(bench_tracking PRIVATE pantilt::capture pantilt::eval pantilt::pipeline)

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "capture/cameras.hpp"
+#include "pantilt/capture/sim_tracking.hpp"
 #include "pantilt/core/error.hpp"
 #include "pantilt/render/dataset_writer.hpp"
 #include "pantilt/render/render.hpp"
@@ -130,6 +131,40 @@ class SimCamera : public Camera {
 std::unique_ptr<Camera> make_sim_camera(const sim::Scenario& scenario, std::function<std::pair<double, double>()> pulses_us,
                                         const std::string& source) {
   return std::make_unique<SimCamera>(scenario, std::move(pulses_us), source);
+}
+
+namespace {
+
+class WidthsPoses : public TruePoseSource {
+ public:
+  WidthsPoses(const sim::Scenario& scenario, std::string path)
+      : rig_(scenario, sim::kLiveServoStream), path_(std::move(path)), name_(scenario.name) {}
+  double now_s() override {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  }
+  void wait_s(double seconds) override {
+    if (seconds > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  }
+  JointAngles true_angles_at(double /*t_s*/) override {
+    // The widths now: pt_fwsim publishes them every PWM frame (20 ms), the firmware slewing.
+    const Widths w = read_widths(path_);
+    if (w.time_s < 0) {
+      throw Error("sim target camera (" + name_ + "): no pulse widths in " + path_ +
+                  " (is pt_fwsim running, and is it the board on --device?)");
+    }
+    return rig_.move_to(quantise_pulse_us(w.pan_us), quantise_pulse_us(w.tilt_us));
+  }
+
+ private:
+  sim::SimulatedRig rig_;
+  std::string path_;
+  std::string name_;
+};
+
+}  // namespace
+
+std::unique_ptr<TruePoseSource> widths_pose_source(const sim::Scenario& scenario, const std::string& widths_file) {
+  return std::make_unique<WidthsPoses>(scenario, widths_file);
 }
 
 OpenedCamera open_sim_camera(const std::string& spec, const CameraOptions& options) {

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "pantilt/capture/targets.hpp"
 #include "pantilt/core/error.hpp"
 #include "pantilt/core/servo_map.hpp"
 #include "pantilt/io/number_format.hpp"
-#include "pantilt/vision/blob.hpp"
 
 namespace pantilt::capture {
 namespace {
@@ -90,7 +90,7 @@ double SimSlewingBoard::true_angle(const ServoMap& map, const SlewingServo& serv
   return map.angle_rad(servo.pulse_at(t_s) - servo.direction_at(t_s) * backlash_us / 2 + offset_us);
 }
 
-JointAngles SimSlewingBoard::true_angles_at(double t_s) const {
+JointAngles SimSlewingBoard::true_angles_at(double t_s) {
   return JointAngles{true_angle(scenario_.truth.pan_servo, pan_, pan_settles_, t_s),
                      true_angle(scenario_.truth.tilt_servo, tilt_, tilt_settles_, t_s)};
 }
@@ -168,9 +168,14 @@ TargetMotion target_motion(const std::string& spec) {
 
 // --- the camera ----------------------------------------------------------------------------
 
-SimTargetCamera::SimTargetCamera(const sim::Scenario& scenario, SimSlewingBoard& board, const TargetMotion& motion,
+SimTargetCamera::SimTargetCamera(const sim::Scenario& scenario, TruePoseSource& poses, const TargetMotion& motion,
                                  const SimTargetOptions& options)
-    : scenario_(scenario), board_(board), motion_(motion), options_(options), rng_(sim::stream(scenario.seed, options.part)) {
+    : scenario_(scenario),
+      poses_(poses),
+      start_s_(poses.now_s()),
+      motion_(motion),
+      options_(options),
+      rng_(sim::stream(scenario.seed, options.part)) {
   if (!(options.fps > 0.0)) throw InputError("the simulated camera's frame rate must be positive");
   if (!(options.latency_s >= 0.0)) throw InputError("the simulated camera's latency must be at least 0 s");
 }
@@ -182,20 +187,21 @@ std::string SimTargetCamera::description() const {
 
 CapturedFrame SimTargetCamera::grab() {
   const double period_s = 1.0 / options_.fps;
-  const double now_s = board_.now_s();
+  const double now_s = poses_.now_s();
   // The newest frame not yet handed over, waited for if it has not arrived.
-  frame_ = std::max(frame_ + 1, long(std::ceil((now_s - options_.latency_s) / period_s - 1e-9)));
-  const double exposed_s = double(frame_) * period_s;
-  board_.wait_s(exposed_s + options_.latency_s - now_s);
+  frame_ = std::max(frame_ + 1, long(std::ceil((now_s - start_s_ - options_.latency_s) / period_s - 1e-9)));
+  const double exposed_s = start_s_ + double(frame_) * period_s;
+  poses_.wait_s(exposed_s + options_.latency_s - now_s);
 
   const PinholeCamera& camera = scenario_.truth.camera;
   TargetTruth truth;
   truth.exposed_s = exposed_s;
-  truth.pose = board_.true_angles_at(exposed_s);
+  truth.pose = poses_.true_angles_at(exposed_s);
   CapturedFrame frame;
   frame.time_s = exposed_s;
   frame.color = cv::Mat(camera.height, camera.width, CV_8UC3, cv::Scalar(128, 128, 128));
-  const Eigen::Vector3d p = scenario_.truth.camera_from_world(motion_.position_at(exposed_s), truth.pose.pan_rad, truth.pose.tilt_rad);
+  const Eigen::Vector3d p =
+      scenario_.truth.camera_from_world(motion_.position_at(exposed_s - start_s_), truth.pose.pan_rad, truth.pose.tilt_rad);
   const Eigen::Vector2d noise(sim::normal(rng_, options_.detection_sigma_px), sim::normal(rng_, options_.detection_sigma_px));
   if (p.z() > 0.05) {
     const Eigen::Vector2d uv = camera.project(p);
@@ -212,16 +218,8 @@ CapturedFrame SimTargetCamera::grab() {
   return frame;
 }
 
-Detector SimTargetCamera::detector(double focal_px) const {
-  const double diameter_m = options_.diameter_m;
-  return [diameter_m, focal_px](const CapturedFrame& frame) -> std::optional<Detection> {
-    const std::optional<vision::Blob> blob = vision::find_blob(frame.color, cv::Scalar(0, 0, 150), cv::Scalar(90, 90, 255));
-    if (!blob) return std::nullopt;
-    Detection d;
-    d.pixel_px = blob->centre_px;
-    d.range_m = vision::range_from_diameter(diameter_m, blob->diameter_px, focal_px);
-    return d;
-  };
+Detector SimTargetCamera::detector(const PinholeCamera& camera) const {
+  return blob_detector(cv::Scalar(0, 0, 150), cv::Scalar(90, 90, 255), options_.diameter_m, camera);
 }
 
 double pointing_error_rad(const PanTiltModel& truth, const JointAngles& pose, const Eigen::Vector2d& pixel,
@@ -235,17 +233,18 @@ double pointing_error_rad(const PanTiltModel& truth, const JointAngles& pose, co
 // --- a run and its figures -------------------------------------------------------------------
 
 SimTrackingRun run_sim_tracking(const sim::Scenario& scenario, const TargetMotion& motion, TrackController& controller,
-                                double focal_px, const SimTrackingOptions& options) {
+                                const PinholeCamera& camera_model, const SimTrackingOptions& options) {
   SimSlewingBoard board(scenario, options.slew_us_per_s, options.command_latency_s);
   SimTargetCamera camera(scenario, board, motion, options.camera);
   SimTrackingRun run;
   TrackLoopOptions loop;
   loop.duration_s = options.duration_s;
   loop.on_sample = [&run](const TrackSample& sample) { run.samples.push_back(sample); };
-  run_tracking(board, camera, camera.detector(focal_px), controller, loop);
+  run_tracking(board, camera, camera.detector(camera_model), controller, loop);
   run.truth = camera.truth();
   run.moves = board.moves();
   run.pixel_px = controller.pixel_px();
+  run.start_s = camera.start_s();
   run.motion = motion;
   run.true_model = scenario.truth;
   return run;
@@ -273,7 +272,7 @@ double SimTrackingRun::rms_px(double from_s, double to_s) const {
 
 double SimTrackingRun::rms_deg(double from_s, double to_s) const {
   return rms_over(truth, from_s, to_s, [&](const TargetTruth& t) {
-    return pointing_error_rad(true_model, t.pose, pixel_px, motion.position_at(t.exposed_s)) * 180.0 / kPi;
+    return pointing_error_rad(true_model, t.pose, pixel_px, motion.position_at(t.exposed_s - start_s)) * 180.0 / kPi;
   });
 }
 
@@ -301,7 +300,7 @@ double SimTrackingRun::overshoot_deg() const {
     if (t.exposed_s < motion.at_s) continue;
     // Beyond the target in the step's direction (+azimuth): the target left of the pixel.
     const bool beyond = t.pixel_px && t.pixel_px->x() < pixel_px.x();
-    if (beyond) worst = std::max(worst, pointing_error_rad(true_model, t.pose, pixel_px, motion.position_at(t.exposed_s)) * 180.0 / kPi);
+    if (beyond) worst = std::max(worst, pointing_error_rad(true_model, t.pose, pixel_px, motion.position_at(t.exposed_s - start_s)) * 180.0 / kPi);
   }
   return worst;
 }
@@ -310,7 +309,7 @@ double SimTrackingRun::settling_s() const {
   std::optional<double> settled_s;
   for (const TargetTruth& t : truth) {
     if (t.exposed_s < motion.at_s) continue;
-    const double e = pointing_error_rad(true_model, t.pose, pixel_px, motion.position_at(t.exposed_s)) * 180.0 / kPi;
+    const double e = pointing_error_rad(true_model, t.pose, pixel_px, motion.position_at(t.exposed_s - start_s)) * 180.0 / kPi;
     if (e > 0.02 * std::abs(motion.step_deg)) {
       settled_s.reset();
     } else if (!settled_s) {

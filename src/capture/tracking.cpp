@@ -188,7 +188,8 @@ TrackCommand Tracker::aim_at(double now_s, const std::string& state) {
   // across the line of sight (beyond 2 sigma), else the target is taken as still (a still
   // target's velocity estimate is noise, and leading by it would hunt). The dead zone is the
   // options' (the servos' settling, the pulse step) or 2 sigma of the position across the line
-  // of sight, as an angle, whichever is larger.
+  // of sight, as an angle, whichever is larger (each move redraws the servo's settling: moves
+  // below the dead zone would only add commands, even for a moving target).
   const Eigen::Vector3d eye = model_.world_from_camera(Eigen::Vector3d::Zero(), aim_options.from.pan_rad, aim_options.from.tilt_rad);
   const Eigen::Vector3d sight = filter_.position_at(filter_.last_update_s()) - eye;
   const Eigen::Matrix3d across = Eigen::Matrix3d::Identity() - sight.normalized() * sight.normalized().transpose();

@@ -67,7 +67,7 @@ sim::Scenario half_size(const std::string& preset, std::uint64_t seed) {
 SimTrackingRun track(const sim::Scenario& s, const TargetMotion& motion, double duration_s,
                      const std::optional<PidGains>& pid = {}, SimTrackingOptions options = {},
                      TrackerOptions tracker = {}) {
-  const PanTiltModel model = sim::true_calibration(s);
+  const PanTiltModel model = device::within_board_limits(sim::true_calibration(s), device::ServoLimits{600, 2400, 600, 2400});
   const double rest_pan = model.pan_servo.rest_us(), rest_tilt = model.tilt_servo.rest_us();
   options.duration_s = duration_s;
   std::unique_ptr<TrackController> controller;
@@ -79,7 +79,7 @@ SimTrackingRun track(const sim::Scenario& s, const TargetMotion& motion, double 
     tracker.detection_sigma_px = std::max(0.05, options.camera.detection_sigma_px);
     controller = std::make_unique<Tracker>(model, tracker, rest_pan, rest_tilt, 0.0);
   }
-  return run_sim_tracking(s, motion, *controller, model.camera.fx, options);
+  return run_sim_tracking(s, motion, *controller, model.camera, options);
 }
 
 // A still target: aimed at once, then left alone (the dead zone holds the servos: no hunting),

@@ -22,8 +22,20 @@
 
 namespace pantilt::capture {
 
+/// Where the synthetic rig's true servos are over time, and the clock a simulated camera's
+/// frames wait on: the simulated board (SimSlewingBoard), or pt_fwsim's measured widths in real
+/// time (widths_pose_source).
+class TruePoseSource {
+ public:
+  virtual ~TruePoseSource() = default;
+  virtual double now_s() = 0;
+  virtual void wait_s(double seconds) = 0;
+  /// The true joint angles at `t_s` (at most now).
+  virtual JointAngles true_angles_at(double t_s) = 0;
+};
+
 /// The simulated board: ServoLink's calls on the scenario's true servos, slewing.
-class SimSlewingBoard : public device::ServoLink {
+class SimSlewingBoard : public device::ServoLink, public TruePoseSource {
  public:
   /// slew_us_per_s: the servos' speed; command_latency_s: a command to the servo starting.
   /// The servos start at power-on: rest, angle zero. `part`: the settling draws' random stream.
@@ -36,7 +48,7 @@ class SimSlewingBoard : public device::ServoLink {
   double now_s() override { return clock_s_; }
   void wait_s(double seconds) override;
   /// The true joint angles at `t_s` (the past included).
-  JointAngles true_angles_at(double t_s) const;
+  JointAngles true_angles_at(double t_s) override;
   /// Commands that moved a servo.
   int moves() const { return moves_; }
 
@@ -111,32 +123,41 @@ struct TargetTruth {
   JointAngles pose;  ///< the true pose at the exposure
 };
 
-/// The camera: each grab waits on the board's clock until the next frame arrives (exposed at
-/// multiples of 1/fps, `latency_s` before it arrives), and renders the target at the true pose of
-/// its exposure. Frames are stamped with their exposure time (time_s).
+/// The camera: each grab waits on the pose source's clock until the next frame arrives (exposed
+/// at multiples of 1/fps from the camera's start, `latency_s` before it arrives), and renders the
+/// target at the true pose of its exposure; the target's motion runs from the camera's start.
+/// Frames are stamped with their exposure time (time_s).
 class SimTargetCamera : public Camera {
  public:
-  SimTargetCamera(const sim::Scenario& scenario, SimSlewingBoard& board, const TargetMotion& motion,
+  SimTargetCamera(const sim::Scenario& scenario, TruePoseSource& poses, const TargetMotion& motion,
                   const SimTargetOptions& options = {});
   CapturedFrame grab() override;
   bool has_depth() const override { return false; }
   std::string description() const override;
+  /// When the camera started (the motion's time zero, the first frame's exposure).
+  double start_s() const { return start_s_; }
   /// Every grabbed frame's truth, in order.
   const std::vector<TargetTruth>& truth() const { return truth_; }
   const TargetMotion& motion() const { return motion_; }
-  /// The detector for its frames (vision::find_blob): the red disc's centre, its range from
-  /// its size with the focal length the user's calibration has.
-  Detector detector(double focal_px) const;
+  /// The detector for its frames (targets.hpp's blob_detector): the red disc's centre, its
+  /// range from its size with the user's calibrated camera.
+  Detector detector(const PinholeCamera& camera) const;
 
  private:
   sim::Scenario scenario_;
-  SimSlewingBoard& board_;
+  TruePoseSource& poses_;
+  double start_s_;
   TargetMotion motion_;
   SimTargetOptions options_;
   sim::Rng rng_;
   long frame_ = -1;
   std::vector<TargetTruth> truth_;
 };
+
+/// The true servos of `scenario` (from power-on: backlash, deadband, jitter) at the widths
+/// pt_fwsim measures on the firmware's pins (its widths file), on the host's steady clock (the
+/// serial link's): a SimTargetCamera on it runs in real time beside pt_track --device.
+std::unique_ptr<TruePoseSource> widths_pose_source(const sim::Scenario& scenario, const std::string& widths_file);
 
 /// The angle (rad) between the ray through `pixel` at the true pose and the target: how far the
 /// rig points from it.
@@ -157,6 +178,7 @@ struct SimTrackingRun {
   int moves = 0;                    ///< commands that moved a servo
   Eigen::Vector2d pixel_px = Eigen::Vector2d::Zero();  ///< where the target should be
   TargetMotion motion;
+  double start_s = 0.0;  ///< the motion's time zero on the board's clock
   PanTiltModel true_model;
   /// Over the frames exposed in [from_s, to_s): the RMS of where the target really was from the
   /// pixel (px; a frame without it in view counts as the image's half-diagonal), the RMS pointing
@@ -173,8 +195,8 @@ struct SimTrackingRun {
 };
 
 /// Runs `controller` (built for the scenario's rest pulses at time 0) on the synthetic rig:
-/// SimSlewingBoard, SimTargetCamera and its blob detector with `focal_px`.
+/// SimSlewingBoard, SimTargetCamera and its blob detector with `camera` (the calibration's).
 SimTrackingRun run_sim_tracking(const sim::Scenario& scenario, const TargetMotion& motion, TrackController& controller,
-                                double focal_px, const SimTrackingOptions& options = {});
+                                const PinholeCamera& camera, const SimTrackingOptions& options = {});
 
 }  // namespace pantilt::capture

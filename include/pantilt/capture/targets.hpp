@@ -1,0 +1,34 @@
+/// @file targets.hpp
+/// What a tracker can follow (tracking.hpp's Detector): a coloured blob of known size (a ball, a
+/// disc: its image size gives its range), or the detections a user's own detector writes, one
+/// JSON line a frame (pt_track --target json reads them on stdin).
+#pragma once
+
+#include <limits>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <string>
+
+#include "pantilt/capture/tracking.hpp"
+#include "pantilt/core/pinhole_camera.hpp"
+
+namespace pantilt::capture {
+
+/// The largest blob whose pixels lie within [low, high] per BGR channel (vision/blob.hpp); its
+/// range along the ray from its diameter (m) and the camera's focal length; with depth in the
+/// frame, the depth at its centre instead.
+Detector blob_detector(const cv::Scalar& low_bgr, const cv::Scalar& high_bgr, double diameter_m, const PinholeCamera& camera,
+                       double depth_scale_m = 0.001);
+
+/// One line of a user's detector: {"u": U, "v": V} with optional "depth_m" (along the optical
+/// axis), "range_m" (along the ray) and "time_s" (the exposure, on the board's clock); `{}`,
+/// `null` or an empty line: not seen in that frame.
+struct DetectionLine {
+  std::optional<Detection> seen;
+  double time_s = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// Parses one line; throws InputError naming `where` ("stdin:12") and the field.
+DetectionLine parse_detection_line(const std::string& line, const std::string& where);
+
+}  // namespace pantilt::capture

@@ -1,0 +1,118 @@
+// Tracking targets (targets.hpp): a coloured blob, and a user's detections as JSON lines.
+#include "pantilt/capture/targets.hpp"
+
+#include <cctype>
+#include <cmath>
+#include <map>
+
+#include "pantilt/core/error.hpp"
+#include "pantilt/io/number_format.hpp"
+#include "pantilt/vision/blob.hpp"
+
+namespace pantilt::capture {
+
+Detector blob_detector(const cv::Scalar& low_bgr, const cv::Scalar& high_bgr, double diameter_m, const PinholeCamera& camera,
+                       double depth_scale_m) {
+  if (!(diameter_m > 0.0)) throw InputError("blob target: the diameter must be positive (m)");
+  const double focal_px = 0.5 * (camera.fx + camera.fy);
+  return [=](const CapturedFrame& frame) -> std::optional<Detection> {
+    const std::optional<vision::Blob> blob = vision::find_blob(frame.color, low_bgr, high_bgr);
+    if (!blob) return std::nullopt;
+    Detection d;
+    d.pixel_px = blob->centre_px;
+    const int u = int(std::lround(blob->centre_px.x())), v = int(std::lround(blob->centre_px.y()));
+    if (!frame.depth.empty() && u >= 0 && v >= 0 && u < frame.depth.cols && v < frame.depth.rows &&
+        frame.depth.at<std::uint16_t>(v, u) > 0) {
+      d.depth_m = frame.depth.at<std::uint16_t>(v, u) * depth_scale_m;
+    } else {
+      d.range_m = vision::range_from_diameter(diameter_m, blob->diameter_px, focal_px);
+    }
+    return d;
+  };
+}
+
+namespace {
+
+/// A flat JSON object of numbers (or null), as a key -> value map; throws with `where`.
+std::map<std::string, std::optional<double>> flat_object(const std::string& text, const std::string& where) {
+  std::map<std::string, std::optional<double>> out;
+  std::size_t i = 0;
+  const auto skip = [&] {
+    while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+  };
+  const auto fail = [&](const std::string& what) -> void {
+    throw InputError(where + ": " + what + " (a line is {\"u\": U, \"v\": V} with optional \"depth_m\", \"range_m\", "
+                     "\"time_s\"; {} or null when not seen)");
+  };
+  skip();
+  if (i == text.size() || text.compare(i, 4, "null") == 0) return out;
+  if (text[i] != '{') fail("not a JSON object");
+  ++i;
+  skip();
+  if (i < text.size() && text[i] == '}') return out;
+  for (;;) {
+    skip();
+    if (i >= text.size() || text[i] != '"') fail("a key must be a quoted name");
+    const std::size_t end = text.find('"', i + 1);
+    if (end == std::string::npos) fail("a key is not closed");
+    const std::string key = text.substr(i + 1, end - i - 1);
+    i = end + 1;
+    skip();
+    if (i >= text.size() || text[i] != ':') fail("no ':' after \"" + key + "\"");
+    ++i;
+    skip();
+    std::size_t value_end = i;
+    while (value_end < text.size() && text[value_end] != ',' && text[value_end] != '}') ++value_end;
+    std::string value = text.substr(i, value_end - i);
+    while (!value.empty() && std::isspace(static_cast<unsigned char>(value.back()))) value.pop_back();
+    if (value == "null") {
+      out[key] = std::nullopt;
+    } else if (io::is_decimal_number(value)) {
+      out[key] = std::stod(value);
+    } else {
+      fail("\"" + key + "\": '" + value + "' is not a number");
+    }
+    i = value_end;
+    if (i >= text.size()) fail("the object is not closed");
+    if (text[i] == '}') break;
+    ++i;
+  }
+  ++i;
+  skip();
+  if (i != text.size()) fail("text after the object");
+  return out;
+}
+
+}  // namespace
+
+DetectionLine parse_detection_line(const std::string& line, const std::string& where) {
+  const std::map<std::string, std::optional<double>> fields = flat_object(line, where);
+  DetectionLine out;
+  const auto field = [&](const char* key) -> std::optional<double> {
+    const auto f = fields.find(key);
+    return f == fields.end() ? std::nullopt : f->second;
+  };
+  for (const auto& [key, value] : fields) {
+    if (key != "u" && key != "v" && key != "depth_m" && key != "range_m" && key != "time_s") {
+      throw InputError(where + ": unknown field \"" + key + "\" (u, v, depth_m, range_m, time_s)");
+    }
+  }
+  if (const std::optional<double> t = field("time_s")) out.time_s = *t;
+  const std::optional<double> u = field("u"), v = field("v");
+  if (!u && !v) return out;
+  if (!u || !v) throw InputError(where + ": \"u\" and \"v\" come together");
+  Detection d;
+  d.pixel_px = Eigen::Vector2d(*u, *v);
+  if (const std::optional<double> z = field("depth_m")) {
+    if (!(*z > 0.0)) throw InputError(where + ": \"depth_m\" must be positive");
+    d.depth_m = *z;
+  }
+  if (const std::optional<double> r = field("range_m")) {
+    if (!(*r > 0.0)) throw InputError(where + ": \"range_m\" must be positive");
+    d.range_m = *r;
+  }
+  out.seen = d;
+  return out;
+}
+
+}  // namespace pantilt::capture
