@@ -31,6 +31,10 @@ add_executable(pt_check pt_check/main.cpp pt_check/check_command.cpp)
 target_link_libraries(pt_check PRIVATE pantilt::eval pantilt_apps_common pantilt_apps_live CLI11::CLI11)
 install(TARGETS pt_check RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+add_executable(pt_track pt_track/main.cpp pt_track/track_command.cpp)
+target_link_libraries(pt_track PRIVATE pantilt::capture pantilt::device pantilt::io pantilt_apps_common CLI11::CLI11)
+install(TARGETS pt_track RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
 # pt_view alone needs OpenCV's highgui (a window: pantilt::view).
 add_executable(pt_view pt_view/main.cpp pt_view/view_command.cpp)
 target_link_libraries(pt_view PRIVATE pantilt::view pantilt_apps_common pantilt_apps_live CLI11::CLI11)
@@ -43,4 +47,4 @@ if(TARGET pantilt_fwsim)
 endif()
 
 # The command lines (CLI11: ~4 s a file at -O2, the most of each tool's build) are glue.
-pantilt_glue(SOURCES pt_aim/main.cpp pt_sim/main.cpp pt_calibrate/main.cpp pt_eval/main.cpp pt_check/main.cpp pt_view/main.cpp pt_fwsim/main.cpp)
+pantilt_glue(SOURCES pt_aim/main.cpp pt_sim/main.cpp pt_calibrate/main.cpp pt_eval/main.cpp pt_check/main.cpp pt_track/main.cpp pt_view/main.cpp pt_fwsim/main.cpp)

@@ -385,6 +385,10 @@ if(TARGET pantilt_fwsim)
       PT_CALIBRATE_PATH="$<TARGET_FILE:pt_calibrate>" PT_CHECK_PATH="$<TARGET_FILE:pt_check>"
       PT_EVAL_PATH="$<TARGET_FILE:pt_eval>" PT_FIRMWARE_ELF="${PANTILT_FIRMWARE_ELF}")
     add_dependencies(pt_calibrate_live_test pt_fwsim pt_calibrate pt_check pt_eval pantilt_firmware)
+    pantilt_add_test(pt_track_test GLUE SOURCES apps/pt_track_test.cpp LABELS slow)
+    target_compile_definitions(pt_track_test PRIVATE PT_FWSIM_PATH="$<TARGET_FILE:pt_fwsim>" PT_SIM_PATH="$<TARGET_FILE:pt_sim>"
+      PT_TRACK_PATH="$<TARGET_FILE:pt_track>" PT_FIRMWARE_ELF="${PANTILT_FIRMWARE_ELF}")
+    add_dependencies(pt_track_test pt_fwsim pt_sim pt_track pantilt_firmware)
     # pt_view's window under a virtual X server, driven by xdotool (scripts/setup installs both).
     find_program(PANTILT_XVFB_RUN xvfb-run)
     find_program(PANTILT_XDOTOOL xdotool)

@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 #include "pantilt/capture/closed_loop.hpp"
 #include "pantilt/core/error.hpp"
@@ -51,6 +52,11 @@ double SlewingServo::direction_at(double t_s) const { return move_at(t_s).direct
 double SlewingServo::arrival_s() const {
   const Move& m = moves_.back();
   return m.start_s + std::abs(m.to_us - m.from_us) / slew_us_per_s_;
+}
+
+double SlewingServo::pulse_spread_us(double t_s, double sigma_s) const {
+  const double at = pulse_at(t_s);
+  return std::max(std::abs(pulse_at(t_s - sigma_s) - at), std::abs(pulse_at(t_s + sigma_s) - at));
 }
 
 JointAngles angles_moving(const PanTiltModel& model, double pan_us, double pan_direction, double tilt_us,
@@ -146,7 +152,11 @@ std::pair<Eigen::Vector3d, Eigen::Matrix3d> Tracker::world_point(const Detection
   // Across the ray: the detector's noise and the pose's own (the settling scatter), in metres at the range.
   const double focal_px = 0.5 * (model_.camera.fx + model_.camera.fy);
   const double gain = 0.5 * (model_.pan_servo.gain_rad_per_us() + model_.tilt_servo.gain_rad_per_us());
-  const double across_rad = std::hypot(options_.detection_sigma_px / focal_px, options_.settle_sigma_us * gain);
+  // The pose's own: the settling scatter, and while a servo moves, how far it moves within the
+  // latency's uncertainty.
+  const double pose_us = std::hypot(options_.settle_sigma_us, std::hypot(pan_.pulse_spread_us(t_s, options_.latency_sigma_s),
+                                                                         tilt_.pulse_spread_us(t_s, options_.latency_sigma_s)));
+  const double across_rad = std::hypot(options_.detection_sigma_px / focal_px, pose_us * gain);
   const double across_sigma_m = range_m * across_rad;
   const Eigen::Matrix3d on_ray = along * along.transpose();
   const Eigen::Matrix3d camera_covariance = across_sigma_m * across_sigma_m * (Eigen::Matrix3d::Identity() - on_ray) +
@@ -297,6 +307,58 @@ int run_tracking(device::ServoLink& link, Camera& camera, const Detector& detect
     if (options.on_sample) options.on_sample(sample);
   }
   return frames;
+}
+
+// --- the latency ---------------------------------------------------------------------------
+
+namespace {
+/// How much two frames differ where they differ most: the largest mean absolute difference of
+/// grey level over 16 x 16 pixel blocks (a small thing moving shows; noise spread evenly does not).
+double image_change(const cv::Mat& a, const cv::Mat& b) {
+  cv::Mat difference, grey, blocks;
+  cv::absdiff(a, b, difference);
+  cv::cvtColor(difference, grey, cv::COLOR_BGR2GRAY);
+  cv::resize(grey, blocks, cv::Size(std::max(1, grey.cols / 16), std::max(1, grey.rows / 16)), 0, 0, cv::INTER_AREA);
+  double largest = 0.0;
+  cv::minMaxLoc(blocks, nullptr, &largest);
+  return largest;
+}
+}  // namespace
+
+LatencyMeasurement measure_latency(device::ServoLink& link, Camera& camera, double step_us, double timeout_s) {
+  if (!(std::abs(step_us) >= 1.0)) throw InputError("latency: the step must be at least 1 us");
+  LatencyMeasurement out;
+  const device::ServoStatus rest = link.wait_until_settled(10.0);
+  // At rest: the image's own change from frame to frame (noise, flicker), and the frame rate.
+  CapturedFrame last = camera.grab();
+  double noise = 0.0, first_s = std::isfinite(last.time_s) ? last.time_s : link.now_s(), last_s = first_s;
+  constexpr int kRestFrames = 8;
+  for (int k = 0; k < kRestFrames; ++k) {
+    CapturedFrame frame = camera.grab();
+    noise = std::max(noise, image_change(frame.color, last.color));
+    last_s = std::isfinite(frame.time_s) ? frame.time_s : link.now_s();
+    last = std::move(frame);
+  }
+  out.frame_period_s = (last_s - first_s) / kRestFrames;
+  out.stamped = std::isfinite(last.time_s);
+  const double threshold = std::max(3.0 * noise, 1.0);
+  const double pan_us = std::clamp(rest.target_pan_us + step_us, link.limits().pan_min_us, link.limits().pan_max_us);
+  const double command_s = link.now_s();
+  link.move(pan_us, rest.target_tilt_us);
+  std::optional<double> moved_s;
+  while (!moved_s && link.now_s() - command_s < timeout_s) {
+    const CapturedFrame frame = camera.grab();
+    ++out.frames;
+    if (image_change(frame.color, last.color) > threshold) moved_s = out.stamped ? frame.time_s : link.now_s();
+  }
+  link.move(rest.target_pan_us, rest.target_tilt_us);
+  link.wait_until_settled(10.0);
+  if (!moved_s) {
+    throw Error("latency: no frame changed within " + std::to_string(timeout_s) + " s of moving the pan servo " +
+                std::to_string(step_us) + " us: is it moving, and does the camera see something that is not uniform?");
+  }
+  out.command_to_motion_s = *moved_s - command_s;
+  return out;
 }
 
 }  // namespace pantilt::capture

@@ -213,5 +213,21 @@ TEST(Tracker, TheCamerasOwnMotionIsNotTheTargets) {
   }
 }
 
+// The latency tool on the simulated board: a command starts the servo 20 ms later; the first
+// frame exposed after that shows it, so the measurement lies within one frame after 20 ms.
+TEST(Tracker, MeasuresTheCommandLatencyToWithinAFrame) {
+  const sim::Scenario s = half_size("paper", 1);
+  SimSlewingBoard board(s, 4400.0, 0.02);
+  TargetMotion still;
+  still.azimuth_deg = 3.0;
+  SimTargetCamera camera(s, board, still);
+  const LatencyMeasurement m = measure_latency(board, camera);
+  std::printf("latency: %.1f ms (frames %.1f ms apart, %d frames)\n", m.command_to_motion_s * 1e3, m.frame_period_s * 1e3, m.frames);
+  EXPECT_TRUE(m.stamped);
+  EXPECT_NEAR(m.frame_period_s, 1.0 / 30, 1e-9);
+  EXPECT_GE(m.command_to_motion_s, 0.02);
+  EXPECT_LE(m.command_to_motion_s, 0.02 + m.frame_period_s + 1e-9);
+}
+
 }  // namespace
 }  // namespace pantilt::capture

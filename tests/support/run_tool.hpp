@@ -25,11 +25,13 @@ inline std::string slurp(const std::filesystem::path& path) {
   return text.str();
 }
 
-/// `tool arguments`, with its output kept in `scratch` (a directory the caller owns).
-inline ToolRun run_tool(const std::string& tool, const std::string& arguments, const std::filesystem::path& scratch) {
+/// `tool arguments`, with its output kept in `scratch` (a directory the caller owns), its
+/// standard input `stdin_file` (none: /dev/null).
+inline ToolRun run_tool(const std::string& tool, const std::string& arguments, const std::filesystem::path& scratch,
+                        const std::filesystem::path& stdin_file = "/dev/null") {
   const std::filesystem::path out = scratch / "tool-stdout.txt";
   const std::filesystem::path err = scratch / "tool-stderr.txt";
-  const std::string command = tool + " " + arguments + " >" + out.string() + " 2>" + err.string() + " </dev/null";
+  const std::string command = tool + " " + arguments + " >" + out.string() + " 2>" + err.string() + " <" + stdin_file.string();
   const int status = std::system(command.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
 }

@@ -45,6 +45,9 @@ class SlewingServo {
   double direction_at(double t_s) const;
   /// When the last command is reached.
   double arrival_s() const;
+  /// How far the pulse may be from pulse_at(t_s) when the time is known only to +-`sigma_s`
+  /// (a latency that varies): the larger of its moves over that time before and after.
+  double pulse_spread_us(double t_s, double sigma_s) const;
   double commanded_us() const { return moves_.back().to_us; }
   double slew_us_per_s() const { return slew_us_per_s_; }
   double latency_s() const { return latency_s_; }
@@ -147,6 +150,9 @@ struct TrackerOptions {
   double slew_us_per_s = 4400.0;
   /// For frames without a time stamp (time_s NaN): exposure to arrival, s.
   double camera_latency_s = 0.05;
+  /// How much the latencies vary, 1 sigma, s: a frame exposed while a servo moves has its pose
+  /// known only that well (the pulse's spread over it joins the detection's noise).
+  double latency_sigma_s = 0.0;
   /// The detector's noise, 1 sigma per image axis, px.
   double detection_sigma_px = 0.3;
   /// Where each move settles around its pulse, 1 sigma, us (deadband / sqrt(12) and jitter):
@@ -238,5 +244,22 @@ struct TrackLoopOptions {
 /// Throws device::DeviceError (the board).
 int run_tracking(device::ServoLink& link, Camera& camera, const Detector& detect, TrackController& controller,
                  const TrackLoopOptions& options);
+
+/// The latency from a command to the image moving (docs/tracking.md: what TrackerOptions'
+/// command_latency_s should be): frames at rest give the image's own frame-to-frame change, then
+/// the pan servo is moved by `step_us` and the frames are watched for the first that differs from
+/// the last one at rest by more than three times that (and one grey level), where they differ
+/// most (the mean over 16 x 16 pixel blocks). Measured from the
+/// command to that frame's exposure (CapturedFrame::time_s; its arrival when unstamped, which
+/// adds the camera's latency); one frame is its resolution. The servo is moved back after.
+struct LatencyMeasurement {
+  double command_to_motion_s = 0.0;  ///< to the exposure (or arrival) of the first frame that moved
+  double frame_period_s = 0.0;       ///< between the frames at rest: the measurement's resolution
+  bool stamped = false;              ///< the frames carried their exposure time
+  int frames = 0;                    ///< frames taken after the command
+};
+/// Throws Error when no frame moves within `timeout_s` (the servo did not move, or the camera
+/// does not see it), device::DeviceError (the board).
+LatencyMeasurement measure_latency(device::ServoLink& link, Camera& camera, double step_us = 40.0, double timeout_s = 2.0);
 
 }  // namespace pantilt::capture
