@@ -1,8 +1,8 @@
 // Cameras and boards of Python's own, and the live work that drives them: pantilt.Frame,
 // pantilt.Camera and pantilt.Board (base classes a user's class derives from: pybind11
 // trampolines onto capture::Camera and device::ServoLink), sim_camera() (the synthetic rig at a
-// board's pulses), calibrate_live() (pt_calibrate --device), check_aim() (pt_check) and view()
-// (pt_view). The live
+// board's pulses), calibrate_live() (pt_calibrate --device), check_aim() (pt_check), view()
+// (pt_view) and track() (pt_track) with its simulated board and target camera. The live
 // calls keep the GIL: every step calls back into the user's Python.
 #include <pybind11/eigen.h>
 #include <pybind11/functional.h>
@@ -20,6 +20,9 @@
 #include "pantilt/capture/closed_loop.hpp"
 #include "pantilt/capture/session.hpp"
 #include "pantilt/capture/sim_camera.hpp"
+#include "pantilt/capture/sim_tracking.hpp"
+#include "pantilt/capture/targets.hpp"
+#include "pantilt/capture/tracking.hpp"
 #include "pantilt/core/error.hpp"
 #include "pantilt/core/servo_map.hpp"
 #include "pantilt/eval/check.hpp"
@@ -38,6 +41,12 @@ struct Frame {
   py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast> color;
   std::optional<py::array_t<double, py::array::c_style | py::array::forcecast>> depth_m;
   double time_s = std::nan("");
+};
+
+/// A built-in detector for Python (blob_detector()): held in a class of its own, so that
+/// pybind11 does not turn the std::function into a Python function of a library frame.
+struct BuiltinDetector {
+  capture::Detector detect;
 };
 
 /// A library frame for Python: the colour image copied, depth in metres (steps of depth_scale_m).
@@ -207,7 +216,7 @@ class PythonBoard : public device::ServoLink {
 /// The board behind a Python object: pantilt.ServoLink (the serial link) or a pantilt.Board.
 device::ServoLink& board_of(const py::object& board) {
   if (py::isinstance<SerialLinkHolder>(board)) return board.cast<SerialLinkHolder&>().get();
-  if (py::isinstance<PythonBoard>(board)) return board.cast<PythonBoard&>();
+  if (py::isinstance<device::ServoLink>(board)) return board.cast<device::ServoLink&>();  // a Board, SimSlewingBoard
   throw InputError(std::string("board: a pantilt.ServoLink (open_serial_link) or a pantilt.Board, not ") +
                    std::string(py::str(py::type::of(board).attr("__name__"))));
 }
@@ -438,6 +447,165 @@ void bind_capture(py::module_& m) {
       "closed loop (pt_check --correct): each aim looked at again and corrected until the corner is\n"
       "within tolerance_px or `looks` frames were taken. Returns a CheckResult (str() is pt_check's\n"
       "table; looks and looks_s per measured target).");
+
+  // --- tracking (pt_track; docs/tracking.md) ---
+  py::class_<capture::Detection>(m, "Detection",
+                                 "A target found in a frame: its pixel, and its depth (along the optical axis) or range\n"
+                                 "(along the ray) when known, m.")
+      .def(py::init([](const Eigen::Vector2d& pixel_px, std::optional<double> depth_m, std::optional<double> range_m) {
+             return capture::Detection{pixel_px, depth_m, range_m};
+           }),
+           "pixel_px"_a, "depth_m"_a = py::none(), "range_m"_a = py::none())
+      .def_readwrite("pixel_px", &capture::Detection::pixel_px)
+      .def_readwrite("depth_m", &capture::Detection::depth_m)
+      .def_readwrite("range_m", &capture::Detection::range_m);
+  py::class_<BuiltinDetector>(m, "Detector", "A built-in detector (blob_detector()); track() takes it or a callable.")
+      .def("__call__", [](const BuiltinDetector& d, const Frame& frame) {
+        capture::CapturedFrame f;
+        f.time_s = frame.time_s;
+        const py::buffer_info c = frame.color.request();
+        f.color = cv::Mat(int(c.shape[0]), int(c.shape[1]), CV_8UC3, c.ptr).clone();
+        return d.detect(f);
+      });
+  m.def(
+      "blob_detector",
+      [](const std::tuple<double, double, double>& low_bgr, const std::tuple<double, double, double>& high_bgr, double diameter_m,
+         const PinholeCamera& camera) {
+        return BuiltinDetector{capture::blob_detector(cv::Scalar(std::get<0>(low_bgr), std::get<1>(low_bgr), std::get<2>(low_bgr)),
+                                                      cv::Scalar(std::get<0>(high_bgr), std::get<1>(high_bgr), std::get<2>(high_bgr)),
+                                                      diameter_m, camera)};
+      },
+      "low_bgr"_a = std::tuple{0.0, 0.0, 150.0}, "high_bgr"_a = std::tuple{90.0, 90.0, 255.0}, "diameter_m"_a = 0.1,
+      "camera"_a, "The largest blob within [low_bgr, high_bgr] per channel, its range from its diameter (pt_track --target blob).");
+  py::class_<capture::TrackCommand>(m, "TrackCommand", "What a controller asked of the board after a frame.")
+      .def_readonly("move", &capture::TrackCommand::move)
+      .def_readonly("pan_us", &capture::TrackCommand::pan_us)
+      .def_readonly("tilt_us", &capture::TrackCommand::tilt_us)
+      .def_readonly("state", &capture::TrackCommand::state,
+                    "tracking, still, coasting, lost, waiting, restarted or out of reach.")
+      .def("__eq__", [](const capture::TrackCommand& a, const capture::TrackCommand& b) {
+        return a.move == b.move && a.pan_us == b.pan_us && a.tilt_us == b.tilt_us && a.state == b.state;
+      });
+  py::class_<capture::TrackSample>(m, "TrackSample", "One frame of a tracking run.")
+      .def_readonly("exposed_s", &capture::TrackSample::exposed_s)
+      .def_readonly("now_s", &capture::TrackSample::now_s)
+      .def_readonly("seen", &capture::TrackSample::seen)
+      .def_readonly("command", &capture::TrackSample::command);
+  py::class_<capture::LatencyMeasurement>(m, "LatencyMeasurement", "measure_latency()'s outcome.")
+      .def_readonly("command_to_motion_s", &capture::LatencyMeasurement::command_to_motion_s)
+      .def_readonly("frame_period_s", &capture::LatencyMeasurement::frame_period_s)
+      .def_readonly("stamped", &capture::LatencyMeasurement::stamped)
+      .def_readonly("frames", &capture::LatencyMeasurement::frames);
+  m.def(
+      "measure_latency",
+      [](capture::Camera& camera, const py::object& board, double step_us, double timeout_s) {
+        return capture::measure_latency(board_of(board), camera, step_us, timeout_s);
+      },
+      "camera"_a, "board"_a, "step_us"_a = 40.0, "timeout_s"_a = 2.0,
+      "From a command to the image moving (pt_track --measure-latency): the command latency to give\n"
+      "track(); the scene must be still.");
+  py::class_<capture::SimSlewingBoard, device::ServoLink>(
+      m, "SimSlewingBoard",
+      "The synthetic rig's board for tracking: servos slewing at slew_us_per_s, starting\n"
+      "command_latency_s after a command, settling as the scenario's true servos do; its own clock.")
+      .def(py::init<const sim::Scenario&, double, double>(), "scenario"_a, "slew_us_per_s"_a = 4400.0,
+           "command_latency_s"_a = 0.02)
+      .def("move", &capture::SimSlewingBoard::move, "pan_us"_a, "tilt_us"_a)
+      .def("wait_settled", &capture::SimSlewingBoard::wait_until_settled, "timeout_s"_a)
+      .def("limits_us",
+           [](capture::SimSlewingBoard& b) {
+             const device::ServoLimits l = b.limits();
+             return std::tuple{l.pan_min_us, l.pan_max_us, l.tilt_min_us, l.tilt_max_us};
+           })
+      .def("wait_s", &capture::SimSlewingBoard::wait_s, "seconds"_a)
+      .def("now_s", [](capture::SimSlewingBoard& b) { return b.now_s(); })
+      .def("true_angles_at", &capture::SimSlewingBoard::true_angles_at, "t_s"_a)
+      .def_property_readonly("moves", &capture::SimSlewingBoard::moves);
+  py::class_<capture::SimTargetCamera, capture::Camera>(
+      m, "SimTargetCamera",
+      "The synthetic rig's camera for tracking: a red disc of diameter_m moving as `motion` says\n"
+      "(still, step[:DEG], constant[:DEG_PER_S], stops, sinusoid[:DEG], random[:DEG]), rendered at\n"
+      "the board's true pose when each frame is exposed (fps), delivered latency_s later.")
+      .def(py::init([](const sim::Scenario& scenario, capture::SimSlewingBoard& board, const std::string& motion, double fps,
+                       double latency_s, double diameter_m, double detection_sigma_px) {
+             capture::SimTargetOptions options;
+             options.fps = fps;
+             options.latency_s = latency_s;
+             options.diameter_m = diameter_m;
+             options.detection_sigma_px = detection_sigma_px;
+             return std::make_unique<capture::SimTargetCamera>(scenario, board, capture::target_motion(motion), options);
+           }),
+           "scenario"_a, "board"_a, "motion"_a = "random", "fps"_a = 30.0, "latency_s"_a = 0.05, "diameter_m"_a = 0.1,
+           "detection_sigma_px"_a = 0.2, py::keep_alive<1, 3>())
+      .def(
+          "detector", [](const capture::SimTargetCamera& c, const PinholeCamera& camera) { return BuiltinDetector{c.detector(camera)}; },
+          "camera"_a, "Its disc's blob_detector with the calibrated camera.")
+      .def(
+          "true_pixels",
+          [](const capture::SimTargetCamera& c) {
+            std::vector<std::optional<Eigen::Vector2d>> out;
+            for (const capture::TargetTruth& t : c.truth()) out.push_back(t.pixel_px);
+            return out;
+          },
+          "Where the target really was in each frame grabbed (None: out of view).");
+
+  const capture::TrackerOptions tracking;
+  m.def(
+      "track",
+      [](capture::Camera& camera, const py::object& board, const PanTiltModel& calibrated, const py::object& detect,
+         const std::string& controller, double seconds, const std::optional<Eigen::Vector2d>& pixel, double slew_us_per_s,
+         double command_latency_s, double camera_latency_s, double latency_sigma_s, double dead_zone_us,
+         const std::tuple<double, double, double>& pid, double depth_scale_m, const py::object& on_sample) {
+        device::ServoLink& link = board_of(board);
+        const PanTiltModel model = device::within_board_limits(calibrated, link.limits());
+        capture::Detector detector;
+        if (py::isinstance<BuiltinDetector>(detect)) {
+          detector = detect.cast<BuiltinDetector>().detect;
+        } else {
+          detector = [detect, depth_scale_m](const capture::CapturedFrame& frame) {
+            const py::object found = detect(frame_of(frame, depth_scale_m));
+            return found.is_none() ? std::optional<capture::Detection>() : found.cast<capture::Detection>();
+          };
+        }
+        link.move(model.pan_servo.rest_us(), model.tilt_servo.rest_us());
+        link.wait_until_settled(10.0);
+        std::unique_ptr<capture::TrackController> c;
+        if (controller == "pid") {
+          const capture::PidGains g{std::get<0>(pid), std::get<1>(pid), std::get<2>(pid)};
+          c = std::make_unique<capture::PixelPid>(model, g, g, pixel, model.pan_servo.rest_us(), model.tilt_servo.rest_us());
+        } else if (controller == "pantilt") {
+          capture::TrackerOptions options;
+          options.pixel = pixel;
+          options.slew_us_per_s = slew_us_per_s;
+          options.command_latency_s = command_latency_s;
+          options.camera_latency_s = camera_latency_s;
+          options.latency_sigma_s = latency_sigma_s;
+          options.dead_zone_us = dead_zone_us;
+          c = std::make_unique<capture::Tracker>(model, options, model.pan_servo.rest_us(), model.tilt_servo.rest_us(), link.now_s());
+        } else {
+          throw InputError("track: controller must be 'pantilt' or 'pid', not '" + controller + "'");
+        }
+        std::vector<capture::TrackSample> samples;
+        capture::TrackLoopOptions loop;
+        loop.duration_s = seconds;
+        loop.cancelled = interrupted;
+        loop.on_sample = [&](const capture::TrackSample& sample) {
+          samples.push_back(sample);
+          if (!on_sample.is_none()) on_sample(sample);
+        };
+        capture::run_tracking(link, camera, detector, *c, loop);
+        return samples;
+      },
+      "camera"_a, "board"_a, "model"_a, "detect"_a, "controller"_a = "pantilt", "seconds"_a = 10.0, "pixel"_a = py::none(),
+      "slew_us_per_s"_a = tracking.slew_us_per_s, "command_latency_s"_a = tracking.command_latency_s,
+      "camera_latency_s"_a = tracking.camera_latency_s, "latency_sigma_s"_a = tracking.latency_sigma_s,
+      "dead_zone_us"_a = tracking.dead_zone_us, "pid"_a = std::tuple{0.15, 0.75, 0.005}, "depth_scale_m"_a = 0.001,
+      "on_sample"_a = py::none(),
+      "Keeps a target on pixel (default: the principal point) for `seconds` of the board's clock\n"
+      "(pt_track; docs/tracking.md): from rest, each frame's detection (detect(frame) -> Detection or\n"
+      "None, or a built-in Detector) becomes a world point with the pose at its exposure, is filtered,\n"
+      "and the rig is aimed where it will be; controller='pid' runs the hobby baseline (pid: kp, ki,\n"
+      "kd). Returns every frame's TrackSample; on_sample(sample) is called after each.");
 
   py::class_<view::ViewResult>(m, "ViewResult", "view()'s outcome.")
       .def_readonly("frames", &view::ViewResult::frames, "Frames shown.")

@@ -385,6 +385,20 @@ class DatasetRig(NominalRig):
     """rig.yaml gave fx, fy, cx, cy (else the calibration estimates them).
     """
 
+class Detection:
+    """A target found in a frame: its pixel, and its depth (along the optical axis) or range
+    (along the ray) when known, m.
+    """
+    def __init__(self, pixel_px: numpy.typing.NDArray[numpy.float64], depth_m: Optional[float] = ..., range_m: Optional[float] = ...) -> None: ...
+    depth_m: Optional[float]
+    pixel_px: numpy.typing.NDArray[numpy.float64]
+    range_m: Optional[float]
+
+class Detector:
+    """A built-in detector (blob_detector()); track() takes it or a callable.
+    """
+    def __call__(self, arg0: Frame) -> Optional[Detection]: ...
+
 class FitSummary:
     """How the calibration was made (the file's fit: section).
     """
@@ -550,6 +564,18 @@ class JointUncertainty:
     def point_mm(self) -> float:
         """Of the axis' point nearest the origin.
         """
+
+class LatencyMeasurement:
+    """measure_latency()'s outcome.
+    """
+    @property
+    def command_to_motion_s(self) -> float: ...
+    @property
+    def frame_period_s(self) -> float: ...
+    @property
+    def frames(self) -> int: ...
+    @property
+    def stamped(self) -> bool: ...
 
 class LearnedNoise:
     """The learned noise model's components (mm) and their 1-sigma.
@@ -920,6 +946,33 @@ class ServoStatus:
     @property
     def tilt_us(self) -> float: ...
 
+class SimSlewingBoard(Board):
+    """The synthetic rig's board for tracking: servos slewing at slew_us_per_s, starting
+    command_latency_s after a command, settling as the scenario's true servos do; its own clock.
+    """
+    def __init__(self, scenario: Scenario, slew_us_per_s: float = ..., command_latency_s: float = ...) -> None: ...
+    def limits_us(self) -> Tuple[float, float, float, float]: ...
+    def move(self, pan_us: float, tilt_us: float) -> None: ...
+    @property
+    def moves(self) -> int: ...
+    def now_s(self) -> float: ...
+    def true_angles_at(self, t_s: float) -> JointAngles: ...
+    def wait_s(self, seconds: float) -> None: ...
+    def wait_settled(self, timeout_s: float) -> ServoStatus: ...
+
+class SimTargetCamera(Camera):
+    """The synthetic rig's camera for tracking: a red disc of diameter_m moving as `motion` says
+    (still, step[:DEG], constant[:DEG_PER_S], stops, sinusoid[:DEG], random[:DEG]), rendered at
+    the board's true pose when each frame is exposed (fps), delivered latency_s later.
+    """
+    def __init__(self, scenario: Scenario, board: SimSlewingBoard, motion: str = ..., fps: float = ..., latency_s: float = ..., diameter_m: float = ..., detection_sigma_px: float = ...) -> None: ...
+    def detector(self, camera: PinholeCamera) -> Detector:
+        """Its disc's blob_detector with the calibrated camera.
+        """
+    def true_pixels(self) -> List[Optional[numpy.typing.NDArray[numpy.float64]]]:
+        """Where the target really was in each frame grabbed (None: out of view).
+        """
+
 class TargetOutcome:
     """One target of the check: where its corner landed.
     """
@@ -964,6 +1017,21 @@ class TargetingMetrics:
     @property
     def targets(self) -> int: ...
 
+class TrackCommand:
+    """What a controller asked of the board after a frame.
+    """
+    def __eq__(self, arg0: TrackCommand) -> bool: ...
+    @property
+    def move(self) -> bool: ...
+    @property
+    def pan_us(self) -> float: ...
+    @property
+    def state(self) -> str:
+        """tracking, still, coasting, lost, waiting, restarted or out of reach.
+        """
+    @property
+    def tilt_us(self) -> float: ...
+
 class TrackResult:
     """track(): the world point seen, and the aim at it.
     """
@@ -971,6 +1039,18 @@ class TrackResult:
     def aim(self) -> AimResult: ...
     @property
     def target_world_m(self) -> numpy.typing.NDArray[numpy.float64]: ...
+
+class TrackSample:
+    """One frame of a tracking run.
+    """
+    @property
+    def command(self) -> TrackCommand: ...
+    @property
+    def exposed_s(self) -> float: ...
+    @property
+    def now_s(self) -> float: ...
+    @property
+    def seen(self) -> Optional[Detection]: ...
 
 class UnseenTarget:
     """A target aimed but not measured, and why.
@@ -1012,6 +1092,10 @@ def aim_closed_loop(camera: Camera, board: object, model: PanTiltModel, target_w
     stops within tolerance_px of pixel (default: the principal point) or after `looks` frames.
     Each servo arrives from below; one whose share of the miss is within half the tolerance is
     held. Returns a ClosedLoopAim.
+    """
+
+def blob_detector(low_bgr: Tuple[float, float, float] = ..., high_bgr: Tuple[float, float, float] = ..., diameter_m: float = ..., camera: PinholeCamera) -> Detector:
+    """The largest blob within [low_bgr, high_bgr] per channel, its range from its diameter (pt_track --target blob).
     """
 
 def calibrate_dataset(directory: os.PathLike[str], method: str = ..., intrinsics: str = ..., servo_maps: str = ..., noise: str = ..., pixel_sigma_px: float = ..., sigma_mm: float = ..., mode: str = ..., corners_only: bool = ..., camera_file: Optional[os.PathLike[str]] = ..., threads: int = ..., strict: bool = ..., progress: object = ...) -> DatasetCalibration:
@@ -1109,6 +1193,11 @@ def frame_image_name(folder: str, frame: int) -> str:
     """The conventional relative path of a frame's image: 'color/frame_007.png'.
     """
 
+def measure_latency(camera: Camera, board: object, step_us: float = ..., timeout_s: float = ...) -> LatencyMeasurement:
+    """From a command to the image moving (pt_track --measure-latency): the command latency to give
+    track(); the scene must be still.
+    """
+
 def open_serial_link(port: str, banner_timeout_s: float = ..., reply_timeout_s: float = ..., attempts: int = ...) -> ServoLink:
     """Opens the board's serial port (115200 baud; pt_fwsim's pty too), waits for its banner (opening
     resets an Uno) and checks it is the pantilt firmware. Raises DeviceError: no such port,
@@ -1173,9 +1262,18 @@ def standard_placements() -> List[BoardPlacement]:
     """The placements a live session asks for: half the distance, then turned 45 deg either way.
     """
 
+@overload
 def track(model: PanTiltModel, current: object, pixel: object, z_m: float, aim_pixel: object = ..., solver: str = ...) -> TrackResult:
     """A point seen at `pixel` with depth z_m while the rig stands at `current` (JointAngles or
     (pan_rad, tilt_rad)): the world point, and the aim that puts it on aim_pixel.
+    """
+@overload
+def track(camera: Camera, board: object, model: PanTiltModel, detect: object, controller: str = ..., seconds: float = ..., pixel: Optional[numpy.typing.NDArray[numpy.float64]] = ..., slew_us_per_s: float = ..., command_latency_s: float = ..., camera_latency_s: float = ..., latency_sigma_s: float = ..., dead_zone_us: float = ..., pid: Tuple[float, float, float] = ..., depth_scale_m: float = ..., on_sample: object = ...) -> List[TrackSample]:
+    """Keeps a target on pixel (default: the principal point) for `seconds` of the board's clock
+    (pt_track; docs/tracking.md): from rest, each frame's detection (detect(frame) -> Detection or
+    None, or a built-in Detector) becomes a world point with the pose at its exposure, is filtered,
+    and the rig is aimed where it will be; controller='pid' runs the hobby baseline (pid: kp, ki,
+    kd). Returns every frame's TrackSample; on_sample(sample) is called after each.
     """
 
 def view(camera: Camera, board: object, model: PanTiltModel, rig: DatasetRig, pixel: Optional[numpy.typing.NDArray[numpy.float64]] = ..., range_m: float = ..., correct: bool = ..., jog_us: float = ..., settle_s: float = ..., save_dir: os.PathLike[str] = ..., frames: int = ..., log: object = ..., warn: object = ...) -> ViewResult:

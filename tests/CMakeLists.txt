@@ -160,7 +160,7 @@ if(TARGET pantilt_python AND PANTILT_BUILD_APPS)
     execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE ubsan OUTPUT_STRIP_TRAILING_WHITESPACE)
     list(APPEND python_environment LD_PRELOAD=${asan}:${ubsan} ASAN_OPTIONS=detect_leaks=0)
   endif()
-  foreach(suite core io calibrate calibrate_images sim_device live examples stub)
+  foreach(suite core io calibrate calibrate_images sim_device live track examples stub)
     add_test(NAME Python.${suite}
       COMMAND ${PANTILT_PYTHON3} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/module/test_${suite}.py)
     set_tests_properties(Python.${suite} PROPERTIES ENVIRONMENT "${python_environment}")
