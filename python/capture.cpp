@@ -469,14 +469,14 @@ void bind_capture(py::module_& m) {
       });
   m.def(
       "blob_detector",
-      [](const std::tuple<double, double, double>& low_bgr, const std::tuple<double, double, double>& high_bgr, double diameter_m,
-         const PinholeCamera& camera) {
+      [](const PinholeCamera& camera, const std::tuple<double, double, double>& low_bgr,
+         const std::tuple<double, double, double>& high_bgr, double diameter_m) {
         return BuiltinDetector{capture::blob_detector(cv::Scalar(std::get<0>(low_bgr), std::get<1>(low_bgr), std::get<2>(low_bgr)),
                                                       cv::Scalar(std::get<0>(high_bgr), std::get<1>(high_bgr), std::get<2>(high_bgr)),
                                                       diameter_m, camera)};
       },
-      "low_bgr"_a = std::tuple{0.0, 0.0, 150.0}, "high_bgr"_a = std::tuple{90.0, 90.0, 255.0}, "diameter_m"_a = 0.1,
-      "camera"_a, "The largest blob within [low_bgr, high_bgr] per channel, its range from its diameter (pt_track --target blob).");
+      "camera"_a, "low_bgr"_a = std::tuple{0.0, 0.0, 150.0}, "high_bgr"_a = std::tuple{90.0, 90.0, 255.0}, "diameter_m"_a = 0.1,
+      "The largest blob within [low_bgr, high_bgr] per channel, its range from its diameter (pt_track --target blob).");
   py::class_<capture::TrackCommand>(m, "TrackCommand", "What a controller asked of the board after a frame.")
       .def_readonly("move", &capture::TrackCommand::move)
       .def_readonly("pan_us", &capture::TrackCommand::pan_us)

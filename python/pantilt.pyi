@@ -1094,7 +1094,7 @@ def aim_closed_loop(camera: Camera, board: object, model: PanTiltModel, target_w
     held. Returns a ClosedLoopAim.
     """
 
-def blob_detector(low_bgr: Tuple[float, float, float] = ..., high_bgr: Tuple[float, float, float] = ..., diameter_m: float = ..., camera: PinholeCamera) -> Detector:
+def blob_detector(camera: PinholeCamera, low_bgr: Tuple[float, float, float] = ..., high_bgr: Tuple[float, float, float] = ..., diameter_m: float = ...) -> Detector:
     """The largest blob within [low_bgr, high_bgr] per channel, its range from its diameter (pt_track --target blob).
     """
 
