@@ -483,7 +483,9 @@ void bind_capture(py::module_& m) {
       .def_readonly("tilt_us", &capture::TrackCommand::tilt_us)
       .def_readonly("state", &capture::TrackCommand::state,
                     "tracking, still, coasting, lost, waiting, restarted or out of reach.")
-      .def("__eq__", [](const capture::TrackCommand& a, const capture::TrackCommand& b) {
+      .def("__eq__", [](const capture::TrackCommand& a, const py::object& other) {
+        if (!py::isinstance<capture::TrackCommand>(other)) return false;
+        const auto& b = other.cast<const capture::TrackCommand&>();
         return a.move == b.move && a.pan_us == b.pan_us && a.tilt_us == b.tilt_us && a.state == b.state;
       });
   py::class_<capture::TrackSample>(m, "TrackSample", "One frame of a tracking run.")
