@@ -477,6 +477,14 @@ void bind_capture(py::module_& m) {
       },
       "camera"_a, "low_bgr"_a = std::tuple{0.0, 0.0, 150.0}, "high_bgr"_a = std::tuple{90.0, 90.0, 255.0}, "diameter_m"_a = 0.1,
       "The largest blob within [low_bgr, high_bgr] per channel, its range from its diameter (pt_track --target blob).");
+  m.def(
+      "aruco_detector",
+      [](const PinholeCamera& camera, const std::string& dictionary, int id, double side_m) {
+        return BuiltinDetector{capture::aruco_detector(dictionary, id, side_m, camera)};
+      },
+      "camera"_a, "dictionary"_a = "4X4_50", "id"_a = -1, "side_m"_a = 0.1,
+      "An ArUco marker (OpenCV's aruco module; id -1: the first found): its centre, its range from its\n"
+      "pose (pt_track --target aruco). As aim_closed_loop's find: lambda frame, pan, tilt: d(frame).pixel_px.");
   py::class_<capture::TrackCommand>(m, "TrackCommand", "What a controller asked of the board after a frame.")
       .def_readonly("move", &capture::TrackCommand::move)
       .def_readonly("pan_us", &capture::TrackCommand::pan_us)
@@ -525,20 +533,22 @@ void bind_capture(py::module_& m) {
       .def_property_readonly("moves", &capture::SimSlewingBoard::moves);
   py::class_<capture::SimTargetCamera, capture::Camera>(
       m, "SimTargetCamera",
-      "The synthetic rig's camera for tracking: a red disc of diameter_m moving as `motion` says\n"
+      "The synthetic rig's camera for tracking: a red disc of diameter_m (marker_id >= 0: that ArUco\n"
+      "marker of 4X4_50, diameter_m a side) moving as `motion` says\n"
       "(still, step[:DEG], constant[:DEG_PER_S], stops, sinusoid[:DEG], random[:DEG]), rendered at\n"
       "the board's true pose when each frame is exposed (fps), delivered latency_s later.")
       .def(py::init([](const sim::Scenario& scenario, capture::SimSlewingBoard& board, const std::string& motion, double fps,
-                       double latency_s, double diameter_m, double detection_sigma_px) {
+                       double latency_s, double diameter_m, double detection_sigma_px, int marker_id) {
              capture::SimTargetOptions options;
              options.fps = fps;
              options.latency_s = latency_s;
              options.diameter_m = diameter_m;
              options.detection_sigma_px = detection_sigma_px;
+             options.marker_id = marker_id;
              return std::make_unique<capture::SimTargetCamera>(scenario, board, capture::target_motion(motion), options);
            }),
            "scenario"_a, "board"_a, "motion"_a = "random", "fps"_a = 30.0, "latency_s"_a = 0.05, "diameter_m"_a = 0.1,
-           "detection_sigma_px"_a = 0.2, py::keep_alive<1, 3>())
+           "detection_sigma_px"_a = 0.2, "marker_id"_a = -1, py::keep_alive<1, 3>())
       .def(
           "detector", [](const capture::SimTargetCamera& c, const PinholeCamera& camera) { return BuiltinDetector{c.detector(camera)}; },
           "camera"_a, "Its disc's blob_detector with the calibrated camera.")

@@ -961,11 +961,12 @@ class SimSlewingBoard(Board):
     def wait_settled(self, timeout_s: float) -> ServoStatus: ...
 
 class SimTargetCamera(Camera):
-    """The synthetic rig's camera for tracking: a red disc of diameter_m moving as `motion` says
+    """The synthetic rig's camera for tracking: a red disc of diameter_m (marker_id >= 0: that ArUco
+    marker of 4X4_50, diameter_m a side) moving as `motion` says
     (still, step[:DEG], constant[:DEG_PER_S], stops, sinusoid[:DEG], random[:DEG]), rendered at
     the board's true pose when each frame is exposed (fps), delivered latency_s later.
     """
-    def __init__(self, scenario: Scenario, board: SimSlewingBoard, motion: str = ..., fps: float = ..., latency_s: float = ..., diameter_m: float = ..., detection_sigma_px: float = ...) -> None: ...
+    def __init__(self, scenario: Scenario, board: SimSlewingBoard, motion: str = ..., fps: float = ..., latency_s: float = ..., diameter_m: float = ..., detection_sigma_px: float = ..., marker_id: int = ...) -> None: ...
     def detector(self, camera: PinholeCamera) -> Detector:
         """Its disc's blob_detector with the calibrated camera.
         """
@@ -1092,6 +1093,11 @@ def aim_closed_loop(camera: Camera, board: object, model: PanTiltModel, target_w
     stops within tolerance_px of pixel (default: the principal point) or after `looks` frames.
     Each servo arrives from below; one whose share of the miss is within half the tolerance is
     held. Returns a ClosedLoopAim.
+    """
+
+def aruco_detector(camera: PinholeCamera, dictionary: str = ..., id: int = ..., side_m: float = ...) -> Detector:
+    """An ArUco marker (OpenCV's aruco module; id -1: the first found): its centre, its range from its
+    pose (pt_track --target aruco). As aim_closed_loop's find: lambda frame, pan, tilt: d(frame).pixel_px.
     """
 
 def blob_detector(camera: PinholeCamera, low_bgr: Tuple[float, float, float] = ..., high_bgr: Tuple[float, float, float] = ..., diameter_m: float = ...) -> Detector:

@@ -22,8 +22,10 @@ int main(int argc, char** argv) {
       "(--dead-zone), a lost one is coasted half a second, then held (docs/tracking.md).\n"
       "--controller pid runs the hobby baseline instead: a PID per axis on the pixel error (--pid).\n\n"
       "Hardware: --device PORT (the board, or pt_fwsim's --link) and --camera SOURCE: a VideoCapture\n"
-      "index/path/URL or openni2 with --target blob (a coloured disc or ball of --diameter m), or\n"
-      "simtarget:PRESET[:SEED] beside pt_fwsim (a rendered disc moving as --motion says, in real time);\n"
+      "index/path/URL or openni2 with --target blob (a coloured disc or ball of --diameter m) or\n"
+      "--target aruco[:ID] (an ArUco marker of --dictionary, --diameter m a side), or\n"
+      "simtarget:PRESET[:SEED] beside pt_fwsim (a rendered disc, or the marker, moving as --motion says,\n"
+      "in real time);\n"
       "--target json reads your own detector's lines on stdin instead of a camera: {\"u\": U, \"v\": V}\n"
       "with optional \"depth_m\", \"range_m\", \"time_s\" (exposure, on the host's steady clock), {} when\n"
       "not seen. No hardware: --sim PRESET[:SEED] (a simulated slewing board and camera on a simulated\n"
@@ -39,11 +41,13 @@ int main(int argc, char** argv) {
   app.add_option("--sim", c.sim, "No hardware: the synthetic rig PRESET[:SEED] on a simulated clock");
   app.add_option("--sim-widths", c.sim_widths, "simtarget camera: pt_fwsim's widths file (default: DEVICE.widths)");
   app.add_option("--motion", c.motion, "Simulated target's path")->capture_default_str();
-  app.add_option("--target", c.target, "What to follow: blob (in the camera's images) or json (lines on stdin)")
+  app.add_option("--target", c.target, "What to follow: blob or aruco[:ID] (in the camera's images), or json (lines on stdin)")
       ->capture_default_str();
+  app.add_option("--dictionary", c.dictionary, "aruco: 4X4_50, 5X5_100, 6X6_250 or ARUCO_ORIGINAL")->capture_default_str();
   app.add_option("--blob-low", c.blob_low, "The blob's colour range, lower B,G,R")->capture_default_str();
   app.add_option("--blob-high", c.blob_high, "The blob's colour range, upper B,G,R")->capture_default_str();
-  app.add_option("--diameter", c.diameter_m, "The blob's diameter, m (its range from its size)")->capture_default_str();
+  app.add_option("--diameter", c.diameter_m, "The blob's diameter or the marker's side, m (its range from its size)")
+      ->capture_default_str();
   app.add_option("--controller", c.controller, "pantilt, pid, or both (--sim)")->capture_default_str();
   app.add_option("--pid", c.pid, "The PID's gains KP,KI,KD: us per px, us per px s, us s per px")->capture_default_str();
   app.add_option("--pixel", c.pixel, "Pixel U,V the target is kept on (default: the principal point)");

@@ -126,6 +126,16 @@ void write_plot(const std::string& path, const std::vector<Series>& series, cons
   io::write_file_atomically(path, std::string(png.begin(), png.end()));
 }
 
+/// --target aruco[:ID] -> the marker id (-1: any); empty for other targets.
+std::optional<int> marker_of(const std::string& target) {
+  if (target.rfind("aruco", 0) != 0) return std::nullopt;
+  if (target == "aruco") return -1;
+  if (target.size() < 7 || target[5] != ':') throw InputError("--target " + target + ": write aruco or aruco:ID");
+  const std::vector<double> id = parse_numbers(target.substr(6), 1, "--target");
+  if (!(id[0] >= 0 && id[0] < 1000 && id[0] == std::floor(id[0]))) throw InputError("--target " + target + ": the id is a whole number");
+  return int(id[0]);
+}
+
 /// The option checks that need no file or hardware. Throws InputError.
 void check_options(const TrackCommand& c) {
   if (c.calibration.empty()) throw InputError("--calib is needed: the calibration of the rig that tracks");
@@ -134,7 +144,9 @@ void check_options(const TrackCommand& c) {
                                    : "--sim runs on a simulated board: leave out --device");
   }
   if (!c.sim.empty() && !c.camera.empty()) throw InputError("--sim renders its own camera: leave out --camera");
-  if (c.target != "blob" && c.target != "json") throw InputError("--target must be blob or json, not '" + c.target + "'");
+  if (c.target != "blob" && c.target != "json" && c.target.rfind("aruco", 0) != 0) {
+    throw InputError("--target must be blob, aruco[:ID] or json, not '" + c.target + "'");
+  }
   if (!c.device.empty() && c.camera.empty() && c.target != "json") {
     throw InputError("--device needs --camera SOURCE (or --target json: the detections on stdin)");
   }
@@ -171,12 +183,13 @@ int run_track(const TrackCommand& command, std::istream& in, std::ostream& out, 
     }();
     const capture::TargetMotion motion = capture::target_motion(command.motion);
     const cv::Scalar low = colour_of(command.blob_low, "--blob-low"), high = colour_of(command.blob_high, "--blob-high");
+    const std::optional<int> marker = marker_of(command.target);
 
     std::vector<std::string> controllers = {command.controller};
     if (command.controller == "both") controllers = {"pantilt", "pid"};
     std::vector<Series> series;
     std::ostringstream log;
-    const bool simulated = !command.sim.empty() || (command.target == "blob" && command.camera.rfind("simtarget:", 0) == 0);
+    const bool simulated = !command.sim.empty() || (command.target != "json" && command.camera.rfind("simtarget:", 0) == 0);
     log << "controller,now_s,exposed_s,seen,u_px,v_px,state,moved,pan_us,tilt_us" << (simulated ? ",true_error_px" : "") << "\n";
     bool interrupted = false;
     for (const std::string& name : controllers) {
@@ -191,6 +204,8 @@ int run_track(const TrackCommand& command, std::istream& in, std::ostream& out, 
       target_options.fps = command.fps;
       target_options.latency_s = command.camera_latency_s;
       target_options.diameter_m = command.diameter_m;
+      // A marker target: the simulated cameras render that marker (any: 0) in place of the disc.
+      if (marker) target_options.marker_id = std::max(*marker, 0);
       const PinholeCamera& calibrated = calibration.model.camera;
       const auto check_size = [&](const sim::Scenario& s, const std::string& option) {
         if (s.truth.camera.width != calibrated.width || s.truth.camera.height != calibrated.height) {
@@ -232,6 +247,7 @@ int run_track(const TrackCommand& command, std::istream& in, std::ostream& out, 
           link = device::open_serial_link(command.device, serial);
         }
       }
+      if (!detect && marker) detect = capture::aruco_detector(command.dictionary, *marker, command.diameter_m, calibrated);
       if (!detect) detect = capture::blob_detector(low, high, command.diameter_m, calibrated);
       const PanTiltModel model = device::within_board_limits(calibration.model, link->limits());
       err << "pt_track: " << link->firmware() << (command.device.empty() ? "" : " on " + command.device) << ", camera "

@@ -16,10 +16,11 @@ struct TrackCommand {
   std::string sim;           ///< --sim PRESET[:SEED]: the synthetic rig, a simulated board and clock, no hardware
   std::string sim_widths;    ///< simtarget: pt_fwsim's widths file (default DEVICE.widths)
   std::string motion = "random";  ///< sim targets: the target's path (capture::target_motion)
-  std::string target = "blob";    ///< blob or json (the user's detector on stdin)
+  std::string target = "blob";    ///< blob, aruco[:ID] or json (the user's detector on stdin)
+  std::string dictionary = "4X4_50";  ///< aruco targets
   std::string blob_low = "0,0,150";     ///< B,G,R
   std::string blob_high = "90,90,255";  ///< B,G,R
-  double diameter_m = 0.10;  ///< the blob's size, for its range
+  double diameter_m = 0.10;  ///< the blob's diameter or the marker's side, for its range
   std::string controller = "pantilt";  ///< pantilt, pid, or (with --sim) both
   std::string pid = "0.15,0.75,0.005";  ///< KP,KI,KD (us per px, per px s, s per px): bench_tracking's grid at half size, halved for full-size px
   std::string pixel;         ///< "U,V"; empty: the principal point

@@ -6,6 +6,10 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#ifdef PANTILT_HAVE_ARUCO
+#include <opencv2/aruco.hpp>
+#endif
+
 #include "pantilt/capture/targets.hpp"
 #include "pantilt/core/error.hpp"
 #include "pantilt/core/servo_map.hpp"
@@ -203,7 +207,13 @@ CapturedFrame SimTargetCamera::grab() {
   const Eigen::Vector3d p =
       scenario_.truth.camera_from_world(motion_.position_at(exposed_s - start_s_), truth.pose.pan_rad, truth.pose.tilt_rad);
   const Eigen::Vector2d noise(sim::normal(rng_, options_.detection_sigma_px), sim::normal(rng_, options_.detection_sigma_px));
-  if (p.z() > 0.05) {
+  if (options_.marker_id >= 0) {
+    if (p.z() > 0.05) {
+      const Eigen::Vector2d uv = camera.project(p);
+      if (uv.x() >= 0 && uv.y() >= 0 && uv.x() <= camera.width - 1 && uv.y() <= camera.height - 1) truth.pixel_px = uv;
+    }
+    draw_marker(frame.color, motion_.position_at(exposed_s - start_s_), truth.pose, noise);
+  } else if (p.z() > 0.05) {
     const Eigen::Vector2d uv = camera.project(p);
     const double radius_px = camera.fx * options_.diameter_m / 2 / p.norm();
     if (uv.x() > -radius_px && uv.y() > -radius_px && uv.x() < camera.width + radius_px && uv.y() < camera.height + radius_px) {
@@ -219,7 +229,48 @@ CapturedFrame SimTargetCamera::grab() {
 }
 
 Detector SimTargetCamera::detector(const PinholeCamera& camera) const {
+  if (options_.marker_id >= 0) return aruco_detector("4X4_50", options_.marker_id, options_.diameter_m, camera);
   return blob_detector(cv::Scalar(0, 0, 150), cv::Scalar(90, 90, 255), options_.diameter_m, camera);
+}
+
+void SimTargetCamera::draw_marker(cv::Mat& image, const Eigen::Vector3d& centre_world, const JointAngles& pose,
+                                  const Eigen::Vector2d& noise_px) const {
+#ifdef PANTILT_HAVE_ARUCO
+  // The marker (4 x 4 bits and a black border: 6 modules of 20 px) in a white margin of one module.
+  cv::Mat bits, marker;
+  cv::aruco::drawMarker(cv::aruco::getPredefinedDictionary(cv::aruco::DICT_4X4_50), options_.marker_id, 120, bits, 1);
+  cv::copyMakeBorder(bits, marker, 20, 20, 20, 20, cv::BORDER_CONSTANT, cv::Scalar(255));
+  cv::cvtColor(marker, marker, cv::COLOR_GRAY2BGR);
+  // Facing the camera: its plane across the line of sight, upright in the world.
+  const PanTiltModel& truth = scenario_.truth;
+  const Eigen::Vector3d eye = truth.world_from_camera(Eigen::Vector3d::Zero(), pose.pan_rad, pose.tilt_rad);
+  const Eigen::Vector3d n = (centre_world - eye).normalized();
+  const Eigen::Vector3d right = Eigen::Vector3d::UnitY().cross(n).normalized();
+  const Eigen::Vector3d down = n.cross(right);
+  const double h = options_.diameter_m / 2 * 8.0 / 6.0;  // the margin's half side
+  const Eigen::Vector3d corners[4] = {centre_world - h * right - h * down, centre_world + h * right - h * down,
+                                      centre_world + h * right + h * down, centre_world - h * right + h * down};
+  std::vector<cv::Point2f> to;
+  for (const Eigen::Vector3d& c : corners) {
+    const Eigen::Vector3d in_camera = truth.camera_from_world(c, pose.pan_rad, pose.tilt_rad);
+    if (in_camera.z() < 0.05) return;
+    const Eigen::Vector2d uv = truth.camera.project(in_camera) + noise_px;
+    to.emplace_back(float(uv.x()), float(uv.y()));
+  }
+  const cv::Rect box = cv::boundingRect(to) & cv::Rect(0, 0, image.cols, image.rows);
+  if (box.area() == 0) return;
+  const float last = float(marker.cols) - 0.5f;
+  const std::vector<cv::Point2f> from = {{-0.5f, -0.5f}, {last, -0.5f}, {last, last}, {-0.5f, last}};
+  for (cv::Point2f& p : to) p -= cv::Point2f(float(box.x), float(box.y));
+  cv::Mat roi = image(box);
+  cv::warpPerspective(marker, roi, cv::getPerspectiveTransform(from, to), box.size(), cv::INTER_LINEAR, cv::BORDER_TRANSPARENT);
+#else
+  (void)image;
+  (void)centre_world;
+  (void)pose;
+  (void)noise_px;
+  throw InputError("the simulated marker needs OpenCV's aruco module (libopencv-contrib-dev): this pantilt was built without it");
+#endif
 }
 
 double pointing_error_rad(const PanTiltModel& truth, const JointAngles& pose, const Eigen::Vector2d& pixel,

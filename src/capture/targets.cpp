@@ -1,6 +1,7 @@
 // Tracking targets (targets.hpp): a coloured blob, and a user's detections as JSON lines.
 #include "pantilt/capture/targets.hpp"
 
+#include <Eigen/Dense>
 #include <cctype>
 #include <cmath>
 #include <map>
@@ -8,6 +9,11 @@
 #include "pantilt/core/error.hpp"
 #include "pantilt/io/number_format.hpp"
 #include "pantilt/vision/blob.hpp"
+
+#ifdef PANTILT_HAVE_ARUCO
+#include <opencv2/aruco.hpp>
+#include <opencv2/calib3d.hpp>
+#endif
 
 namespace pantilt::capture {
 
@@ -29,6 +35,62 @@ Detector blob_detector(const cv::Scalar& low_bgr, const cv::Scalar& high_bgr, do
     }
     return d;
   };
+}
+
+bool have_aruco() {
+#ifdef PANTILT_HAVE_ARUCO
+  return true;
+#else
+  return false;
+#endif
+}
+
+Detector aruco_detector(const std::string& dictionary, int id, double side_m, const PinholeCamera& camera) {
+  if (!(side_m > 0.0)) throw InputError("marker target: the side must be positive (m)");
+#ifdef PANTILT_HAVE_ARUCO
+  const std::pair<const char*, cv::aruco::PREDEFINED_DICTIONARY_NAME> names[] = {
+      {"4X4_50", cv::aruco::DICT_4X4_50}, {"5X5_100", cv::aruco::DICT_5X5_100}, {"6X6_250", cv::aruco::DICT_6X6_250},
+      {"ARUCO_ORIGINAL", cv::aruco::DICT_ARUCO_ORIGINAL}};
+  std::optional<cv::aruco::PREDEFINED_DICTIONARY_NAME> chosen;
+  for (const auto& [name, value] : names) {
+    if (dictionary == name) chosen = value;
+  }
+  if (!chosen) throw InputError("marker dictionary '" + dictionary + "': use 4X4_50, 5X5_100, 6X6_250 or ARUCO_ORIGINAL");
+  const cv::Ptr<cv::aruco::Dictionary> dict = cv::aruco::getPredefinedDictionary(*chosen);
+  cv::Ptr<cv::aruco::DetectorParameters> parameters = cv::aruco::DetectorParameters::create();
+  parameters->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
+  const cv::Matx33d k(camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
+  const std::vector<double> distortion(camera.distortion.begin(), camera.distortion.end());
+  return [=](const CapturedFrame& frame) -> std::optional<Detection> {
+    std::vector<std::vector<cv::Point2f>> corners;
+    std::vector<int> ids;
+    cv::aruco::detectMarkers(frame.color, dict, corners, ids, parameters);
+    for (std::size_t k_marker = 0; k_marker < ids.size(); ++k_marker) {
+      if (id >= 0 && ids[k_marker] != id) continue;
+      const std::vector<cv::Point2f>& c = corners[k_marker];
+      // The centre: where the diagonals (corner 0 to 2, 1 to 3) cross.
+      const Eigen::Vector2d a(c[0].x, c[0].y), b(c[2].x, c[2].y), p(c[1].x, c[1].y), q(c[3].x, c[3].y);
+      Eigen::Matrix2d m;
+      m << b - a, p - q;
+      if (std::abs(m.determinant()) < 1e-9) continue;
+      const Eigen::Vector2d st = m.colPivHouseholderQr().solve(p - a);
+      Detection d;
+      d.pixel_px = a + st[0] * (b - a);
+      const double h = side_m / 2;
+      // (the order SOLVEPNP_IPPE_SQUARE asks for: the marker's corners clockwise from its top left)
+      const std::vector<cv::Point3d> object = {{-h, h, 0}, {h, h, 0}, {h, -h, 0}, {-h, -h, 0}};
+      cv::Vec3d rvec, tvec;
+      if (cv::solvePnP(object, c, k, distortion, rvec, tvec, false, cv::SOLVEPNP_IPPE_SQUARE)) d.range_m = cv::norm(tvec);
+      return d;
+    }
+    return std::nullopt;
+  };
+#else
+  (void)dictionary;
+  (void)id;
+  (void)camera;
+  throw InputError("marker targets need OpenCV's aruco module (libopencv-contrib-dev): this pantilt was built without it");
+#endif
 }
 
 namespace {

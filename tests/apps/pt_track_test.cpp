@@ -83,6 +83,15 @@ TEST_F(PtTrack, OnTheSyntheticRigTheTrackerFollowsCloserThanThePid) {
   EXPECT_EQ(png.substr(1, 3), "PNG");
 }
 
+// An ArUco marker on the synthetic rig (OpenCV's aruco module: Debian's libopencv-dev has it).
+TEST_F(PtTrack, FollowsAnArucoMarkerOnTheSyntheticRig) {
+  const fs::path log = dir_.path() / "marker.csv";
+  const ToolRun r = track("--sim desk --target aruco:3 --diameter 0.2 --motion constant:10 --seconds 3 --log " + log.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("target seen in 90 (100 %)"), std::string::npos) << r.out;
+  EXPECT_LT(rms_after(read_log(log).at("pantilt"), "true_error_px", 2.0), 6.0);
+}
+
 TEST_F(PtTrack, BadInputExitsTwoAndSaysWhy) {
   ToolRun r = track("--seconds 1");
   EXPECT_EQ(r.exit_code, 2);
@@ -96,6 +105,12 @@ TEST_F(PtTrack, BadInputExitsTwoAndSaysWhy) {
   r = track("--sim desk --motion zigzag");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("choose still, step"), std::string::npos) << r.err;
+  r = track("--sim desk --target aruco:x");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--target"), std::string::npos) << r.err;
+  r = track("--sim desk --target aruco --dictionary 7X7");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("use 4X4_50"), std::string::npos) << r.err;
   r = track("--sim desk --pid 1,2");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--pid"), std::string::npos) << r.err;

@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "pantilt/capture/sim_tracking.hpp"
+#include "pantilt/capture/targets.hpp"
 #include "pantilt/core/error.hpp"
 #include "pantilt/sim/presets.hpp"
 
@@ -150,6 +151,35 @@ TEST(Tracker, KnownLatencyDoesNotGrowTheError) {
   EXPECT_LT(std::abs(lags[0]), 1.0);
   EXPECT_LT(std::abs(lags[1]), 1.5);  // 20 deg/s x 200 ms would be 37 px of lag unled
   EXPECT_LT(errors[1], 3.0 * errors[0]);
+}
+
+// An ArUco marker (OpenCV's aruco module) as the target: found in the rendered frames with its
+// range from its pose, and followed as the disc is.
+TEST(Tracker, FollowsAnArucoMarker) {
+  if (!have_aruco()) GTEST_SKIP() << "built without OpenCV's aruco module";
+  const sim::Scenario s = half_size("paper", 2);
+  SimTrackingOptions options;
+  options.camera.marker_id = 7;
+  options.camera.diameter_m = 0.2;
+  {
+    SimSlewingBoard board(s, 4400.0, 0.02);
+    TargetMotion still;
+    still.azimuth_deg = 4.0;
+    still.range_m = 2.5;
+    SimTargetCamera camera(s, board, still, options.camera);
+    const CapturedFrame frame = camera.grab();
+    const std::optional<Detection> found = camera.detector(s.truth.camera)(frame);
+    ASSERT_TRUE(found.has_value());
+    ASSERT_TRUE(camera.truth().back().pixel_px.has_value());
+    EXPECT_LT((found->pixel_px - *camera.truth().back().pixel_px).norm(), 1.0);  // 0.2 px of drawn noise
+    ASSERT_TRUE(found->range_m.has_value());
+    EXPECT_NEAR(*found->range_m, 2.5, 0.05 * 2.5);
+  }
+  const TargetMotion moving = target_motion("constant:10");
+  const SimTrackingRun run = track(s, moving, moving.stop_s, {}, options);
+  std::printf("ArUco marker at 10 deg/s: %.2f px rms, mean u %.2f px\n", run.rms_px(moving.at_s + 0.5, moving.stop_s),
+              run.mean_u_px(moving.at_s + 0.5, moving.stop_s));
+  EXPECT_LT(run.rms_px(moving.at_s + 0.5, moving.stop_s), 3.0);
 }
 
 // Out of view for a while: the pose is held (no commands once the coasting ends), and tracking

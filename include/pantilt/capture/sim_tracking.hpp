@@ -2,7 +2,7 @@
 /// The synthetic rig for tracking, on a simulated clock: a board whose servos slew at a hobby
 /// servo's speed and settle as the scenario's true servos do (backlash, deadband, jitter: a fresh
 /// draw each move), a target moving on a trajectory in the world, and a camera that renders it
-/// (a red disc of known size on grey) at a frame rate, delivering each frame a latency after its
+/// (a red disc or an ArUco marker of known size on grey) at a frame rate, delivering each frame a latency after its
 /// exposure. The camera's grab waits on the board's clock, so a tracking loop over them runs
 /// faster than real time; the truth (the target's pixel at each exposure) is kept for tests and
 /// benchmarks.
@@ -108,8 +108,11 @@ struct SimTargetOptions {
   double fps = 30.0;
   /// From the exposure to the frame reaching the host, s.
   double latency_s = 0.05;
-  /// The disc's diameter, m (its image size gives its range).
+  /// The disc's diameter, or the marker's side, m (its image size gives its range).
   double diameter_m = 0.10;
+  /// -1: a red disc; 0 or more: that ArUco marker of the 4X4_50 dictionary (a white margin of
+  /// one module around it), facing the camera (needs OpenCV's aruco module).
+  int marker_id = -1;
   /// The detector's noise: the disc is drawn this far off (1 sigma per axis), px.
   double detection_sigma_px = 0.2;
   std::uint64_t part = 72;
@@ -139,11 +142,12 @@ class SimTargetCamera : public Camera {
   /// Every grabbed frame's truth, in order.
   const std::vector<TargetTruth>& truth() const { return truth_; }
   const TargetMotion& motion() const { return motion_; }
-  /// The detector for its frames (targets.hpp's blob_detector): the red disc's centre, its
-  /// range from its size with the user's calibrated camera.
+  /// The detector for its frames (targets.hpp's blob_detector or aruco_detector): the target's
+  /// centre, its range from its size with the user's calibrated camera.
   Detector detector(const PinholeCamera& camera) const;
 
  private:
+  void draw_marker(cv::Mat& image, const Eigen::Vector3d& centre_world, const JointAngles& pose, const Eigen::Vector2d& noise_px) const;
   sim::Scenario scenario_;
   TruePoseSource& poses_;
   double start_s_;

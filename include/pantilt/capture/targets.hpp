@@ -20,6 +20,16 @@ namespace pantilt::capture {
 Detector blob_detector(const cv::Scalar& low_bgr, const cv::Scalar& high_bgr, double diameter_m, const PinholeCamera& camera,
                        double depth_scale_m = 0.001);
 
+/// An ArUco marker (OpenCV's aruco module) of side `side_m`: dictionary "4X4_50", "5X5_100",
+/// "6X6_250" or "ARUCO_ORIGINAL"; `id` the one to follow (-1: the first found). Its centre (where
+/// its diagonals cross) and its range from its pose (solvePnP on its corners with the camera's
+/// intrinsics and distortion). Throws InputError for an unknown dictionary, or when pantilt was
+/// built without the aruco module.
+Detector aruco_detector(const std::string& dictionary, int id, double side_m, const PinholeCamera& camera);
+
+/// Whether this build has OpenCV's aruco module (libopencv-contrib-dev).
+bool have_aruco();
+
 /// One line of a user's detector: {"u": U, "v": V} with optional "depth_m" (along the optical
 /// axis), "range_m" (along the ray) and "time_s" (the exposure, on the board's clock); `{}`,
 /// `null` or an empty line: not seen in that frame.

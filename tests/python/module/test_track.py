@@ -109,3 +109,14 @@ def test_measure_latency_through_a_users_board_and_camera(rig):
     assert 0.03 <= m.command_to_motion_s <= 0.03 + m.frame_period_s + 1e-9
     with pytest.raises(pantilt.InputError, match="controller must be 'pantilt' or 'pid'"):
         pantilt.track(inner_camera, inner_board, model, inner_camera.detector(model.camera), controller="kalman")
+
+
+def test_an_aruco_marker_as_the_target(rig):
+    scenario, model = rig
+    board = pantilt.SimSlewingBoard(scenario)
+    camera = pantilt.SimTargetCamera(scenario, board, "sinusoid:6", diameter_m=0.2, marker_id=5)
+    samples = pantilt.track(camera, board, model, pantilt.aruco_detector(model.camera, id=5, side_m=0.2), seconds=2.5)
+    assert all(s.seen is not None for s in samples)
+    assert 1.5 < samples[-1].seen.range_m < 2.5  # the marker 2 m away
+    centre = np.array([model.camera.cx, model.camera.cy])
+    assert np.sqrt(np.mean([np.linalg.norm(p - centre) ** 2 for p in camera.true_pixels()[30:]])) < 4.0
