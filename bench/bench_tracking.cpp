@@ -73,6 +73,7 @@ struct Figures {
   double overshoot_deg = 0, settling_s = 0, rms10 = 0, rms30 = 0, sinusoid = 0, random = 0, lag30 = 0, rest = 0;
   double latency[3] = {0, 0, 0};
 };
+// (a mean over seeds is NaN when one seed's step never settles: printed as "never")
 
 Figures figures(const sim::Scenario& s, const PanTiltModel& model, const std::optional<capture::PidGains>& pan = {},
                 const std::optional<capture::PidGains>& tilt = {}) {
@@ -177,7 +178,15 @@ int main(int argc, char** argv) {
     const double px_per_us = m.camera.fx * m.pan_servo.gain_rad_per_us();
     std::printf("| figure | pantilt | PID | ratio | goal |\n|---|---|---|---|---|\n");
     const auto row = [](const char* name, double a, double b, const char* goal) {
-      std::printf("| %s | %.3f | %.3f | %.2fx | %s |\n", name, a, b, b != 0.0 ? a / b : 0.0, goal);
+      // NaN: a step that never stays within 2 % (it oscillates).
+      const auto text = [](double v) {
+        char t[32];
+        std::snprintf(t, sizeof t, "%.3f", v);
+        return std::isfinite(v) ? std::string(t) : std::string("never");
+      };
+      char ratio[32] = "-";
+      if (std::isfinite(a) && std::isfinite(b) && b != 0.0) std::snprintf(ratio, sizeof ratio, "%.2fx", a / b);
+      std::printf("| %s | %s | %s | %s | %s |\n", name, text(a).c_str(), text(b).c_str(), ratio, goal);
     };
     row("step 20 deg: overshoot, deg", ours.overshoot_deg, pid.overshoot_deg, "< 0.5");
     row("step 20 deg: settling (2 %), s", ours.settling_s, pid.settling_s, "<= slew 0.05 + latencies 0.07 + 2 frames 0.067");

@@ -562,8 +562,38 @@ void bind_capture(py::module_& m) {
           "Where the target really was in each frame grabbed (None: out of view).");
 
   const capture::TrackerOptions tracking;
+  py::class_<capture::Tracker>(
+      m, "Tracker",
+      "pantilt's tracker on its own (run_tracking() drives it): step(seen, exposed_s, now_s) takes one\n"
+      "frame's Detection (or None), when it was exposed and now (board clock), and returns the\n"
+      "TrackCommand to send; the servos start at (pan_us, tilt_us), settled (docs/tracking.md).")
+      .def(py::init([](const PanTiltModel& model, double pan_us, double tilt_us, double now_s,
+                       const std::optional<Eigen::Vector2d>& pixel, double slew_us_per_s, double command_latency_s,
+                       double camera_latency_s, double latency_sigma_s, double dead_zone_us, double detection_sigma_px) {
+             capture::TrackerOptions options;
+             options.pixel = pixel;
+             options.slew_us_per_s = slew_us_per_s;
+             options.command_latency_s = command_latency_s;
+             options.camera_latency_s = camera_latency_s;
+             options.latency_sigma_s = latency_sigma_s;
+             options.dead_zone_us = dead_zone_us;
+             options.detection_sigma_px = detection_sigma_px;
+             return capture::Tracker(model, options, pan_us, tilt_us, now_s);
+           }),
+           "model"_a, "pan_us"_a, "tilt_us"_a, "now_s"_a = 0.0, "pixel"_a = py::none(),
+           "slew_us_per_s"_a = tracking.slew_us_per_s, "command_latency_s"_a = tracking.command_latency_s,
+           "camera_latency_s"_a = tracking.camera_latency_s, "latency_sigma_s"_a = tracking.latency_sigma_s,
+           "dead_zone_us"_a = tracking.dead_zone_us, "detection_sigma_px"_a = tracking.detection_sigma_px)
+      .def("step", &capture::Tracker::step, "seen"_a, "exposed_s"_a, "now_s"_a)
+      .def("pose_at", &capture::Tracker::pose_at, "t_s"_a, "The pose it believes the rig had at t_s.")
+      .def(
+          "world_point", [](const capture::Tracker& t, const capture::Detection& seen, double t_s) { return t.world_point(seen, t_s).first; },
+          "seen"_a, "t_s"_a, "The world point (m) a detection in a frame exposed at t_s is.")
+      .def("target_at", [](const capture::Tracker& t, double t_s) { return t.filter().position_at(t_s); }, "t_s"_a,
+           "The filter's predicted target position (world, m).");
+
   m.def(
-      "track",
+      "run_tracking",
       [](capture::Camera& camera, const py::object& board, const PanTiltModel& calibrated, const py::object& detect,
          const std::string& controller, double seconds, const std::optional<Eigen::Vector2d>& pixel, double slew_us_per_s,
          double command_latency_s, double camera_latency_s, double latency_sigma_s, double dead_zone_us,

@@ -1053,6 +1053,23 @@ class TrackSample:
     @property
     def seen(self) -> Optional[Detection]: ...
 
+class Tracker:
+    """pantilt's tracker on its own (run_tracking() drives it): step(seen, exposed_s, now_s) takes one
+    frame's Detection (or None), when it was exposed and now (board clock), and returns the
+    TrackCommand to send; the servos start at (pan_us, tilt_us), settled (docs/tracking.md).
+    """
+    def __init__(self, model: PanTiltModel, pan_us: float, tilt_us: float, now_s: float = ..., pixel: Optional[numpy.typing.NDArray[numpy.float64]] = ..., slew_us_per_s: float = ..., command_latency_s: float = ..., camera_latency_s: float = ..., latency_sigma_s: float = ..., dead_zone_us: float = ..., detection_sigma_px: float = ...) -> None: ...
+    def pose_at(self, t_s: float) -> JointAngles:
+        """The pose it believes the rig had at t_s.
+        """
+    def step(self, seen: Optional[Detection], exposed_s: float, now_s: float) -> TrackCommand: ...
+    def target_at(self, t_s: float) -> numpy.typing.NDArray[numpy.float64]:
+        """The filter's predicted target position (world, m).
+        """
+    def world_point(self, seen: Detection, t_s: float) -> numpy.typing.NDArray[numpy.float64]:
+        """The world point (m) a detection in a frame exposed at t_s is.
+        """
+
 class UnseenTarget:
     """A target aimed but not measured, and why.
     """
@@ -1254,6 +1271,14 @@ def report(calibration: DatasetCalibration, directory: os.PathLike[str]) -> None
     str(calibration). Creates the directory; FileError when it cannot write (nothing half-written).
     """
 
+def run_tracking(camera: Camera, board: object, model: PanTiltModel, detect: object, controller: str = ..., seconds: float = ..., pixel: Optional[numpy.typing.NDArray[numpy.float64]] = ..., slew_us_per_s: float = ..., command_latency_s: float = ..., camera_latency_s: float = ..., latency_sigma_s: float = ..., dead_zone_us: float = ..., pid: Tuple[float, float, float] = ..., depth_scale_m: float = ..., on_sample: object = ...) -> List[TrackSample]:
+    """Keeps a target on pixel (default: the principal point) for `seconds` of the board's clock
+    (pt_track; docs/tracking.md): from rest, each frame's detection (detect(frame) -> Detection or
+    None, or a built-in Detector) becomes a world point with the pose at its exposure, is filtered,
+    and the rig is aimed where it will be; controller='pid' runs the hobby baseline (pid: kp, ki,
+    kd). Returns every frame's TrackSample; on_sample(sample) is called after each.
+    """
+
 def scenario_by_name(preset: str, seed: int = ...) -> Scenario:
     """A preset: 'paper' (the paper's Table 1 rig, RGB-D), 'desk' (RGB-D), 'webcam' (a wide, strongly
     distorting lens, RGB only) or 'random' (a random rig of the seed). Raises InputError otherwise.
@@ -1268,18 +1293,9 @@ def standard_placements() -> List[BoardPlacement]:
     """The placements a live session asks for: half the distance, then turned 45 deg either way.
     """
 
-@overload
 def track(model: PanTiltModel, current: object, pixel: object, z_m: float, aim_pixel: object = ..., solver: str = ...) -> TrackResult:
     """A point seen at `pixel` with depth z_m while the rig stands at `current` (JointAngles or
     (pan_rad, tilt_rad)): the world point, and the aim that puts it on aim_pixel.
-    """
-@overload
-def track(camera: Camera, board: object, model: PanTiltModel, detect: object, controller: str = ..., seconds: float = ..., pixel: Optional[numpy.typing.NDArray[numpy.float64]] = ..., slew_us_per_s: float = ..., command_latency_s: float = ..., camera_latency_s: float = ..., latency_sigma_s: float = ..., dead_zone_us: float = ..., pid: Tuple[float, float, float] = ..., depth_scale_m: float = ..., on_sample: object = ...) -> List[TrackSample]:
-    """Keeps a target on pixel (default: the principal point) for `seconds` of the board's clock
-    (pt_track; docs/tracking.md): from rest, each frame's detection (detect(frame) -> Detection or
-    None, or a built-in Detector) becomes a world point with the pose at its exposure, is filtered,
-    and the rig is aimed where it will be; controller='pid' runs the hobby baseline (pid: kp, ki,
-    kd). Returns every frame's TrackSample; on_sample(sample) is called after each.
     """
 
 def view(camera: Camera, board: object, model: PanTiltModel, rig: DatasetRig, pixel: Optional[numpy.typing.NDArray[numpy.float64]] = ..., range_m: float = ..., correct: bool = ..., jog_us: float = ..., settle_s: float = ..., save_dir: os.PathLike[str] = ..., frames: int = ..., log: object = ..., warn: object = ...) -> ViewResult:

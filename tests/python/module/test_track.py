@@ -1,4 +1,4 @@
-"""Tracking from Python (pantilt.track, pt_track's loop): a user's own camera, board and detector
+"""Tracking from Python (pantilt.run_tracking, pt_track's loop; pantilt.Tracker): a user's own camera, board and detector
 (here Python classes over the synthetic rig's slewing board and rendered target, on its simulated
 clock) track as the built-in ones do, to the last digit; the baseline PID and the latency tool."""
 import numpy as np
@@ -59,7 +59,7 @@ def test_a_users_camera_board_and_detector_track_as_the_built_in_ones(rig):
     scenario, model = rig
     board = pantilt.SimSlewingBoard(scenario)
     camera = pantilt.SimTargetCamera(scenario, board, "sinusoid:8")
-    built_in = pantilt.track(camera, board, model, camera.detector(model.camera), seconds=3)
+    built_in = pantilt.run_tracking(camera, board, model, camera.detector(model.camera), seconds=3)
 
     inner_board = pantilt.SimSlewingBoard(scenario)
     inner_camera = pantilt.SimTargetCamera(scenario, inner_board, "sinusoid:8")
@@ -73,7 +73,7 @@ def test_a_users_camera_board_and_detector_track_as_the_built_in_ones(rig):
         seen.append(found is not None)
         return None if found is None else pantilt.Detection(found.pixel_px, range_m=found.range_m)
 
-    ours = pantilt.track(UsersCamera(inner_camera), UsersBoard(inner_board), model, users_detector, seconds=3)
+    ours = pantilt.run_tracking(UsersCamera(inner_camera), UsersBoard(inner_board), model, users_detector, seconds=3)
     assert len(ours) == len(built_in) == 90
     assert all(seen)
     assert [s.command for s in ours] == [s.command for s in built_in]
@@ -91,7 +91,7 @@ def test_the_pid_baseline_lags_a_moving_target_the_tracker_follows(rig):
     for controller in ("pantilt", "pid"):
         board = pantilt.SimSlewingBoard(scenario)
         camera = pantilt.SimTargetCamera(scenario, board, "constant:20")
-        samples = pantilt.track(camera, board, model, camera.detector(model.camera), controller=controller, seconds=2.5,
+        samples = pantilt.run_tracking(camera, board, model, camera.detector(model.camera), controller=controller, seconds=2.5,
                                 pid=(0.3, 0.0, 0.0))
         assert samples[-1].command.state in ("tracking", "still")
         centre = np.array([model.camera.cx, model.camera.cy])
@@ -108,15 +108,29 @@ def test_measure_latency_through_a_users_board_and_camera(rig):
     assert m.stamped and m.frame_period_s == pytest.approx(1 / 30)
     assert 0.03 <= m.command_to_motion_s <= 0.03 + m.frame_period_s + 1e-9
     with pytest.raises(pantilt.InputError, match="controller must be 'pantilt' or 'pid'"):
-        pantilt.track(inner_camera, inner_board, model, inner_camera.detector(model.camera), controller="kalman")
+        pantilt.run_tracking(inner_camera, inner_board, model, inner_camera.detector(model.camera), controller="kalman")
 
 
 def test_an_aruco_marker_as_the_target(rig):
     scenario, model = rig
     board = pantilt.SimSlewingBoard(scenario)
     camera = pantilt.SimTargetCamera(scenario, board, "sinusoid:6", diameter_m=0.2, marker_id=5)
-    samples = pantilt.track(camera, board, model, pantilt.aruco_detector(model.camera, id=5, side_m=0.2), seconds=2.5)
+    samples = pantilt.run_tracking(camera, board, model, pantilt.aruco_detector(model.camera, id=5, side_m=0.2), seconds=2.5)
     assert all(s.seen is not None for s in samples)
     assert 1.5 < samples[-1].seen.range_m < 2.5  # the marker 2 m away
     centre = np.array([model.camera.cx, model.camera.cy])
     assert np.sqrt(np.mean([np.linalg.norm(p - centre) ** 2 for p in camera.true_pixels()[30:]])) < 4.0
+
+
+def test_the_tracker_on_its_own_puts_a_seen_point_in_the_world(rig):
+    scenario, model = rig
+    tracker = pantilt.Tracker(model, model.pan_servo.rest_us, model.tilt_servo.rest_us)
+    target = np.array([0.3, -0.1, 2.0])
+    # Seen from the pose the tracker believes the servos stand at (rest, settled from below).
+    pose = tracker.pose_at(0.0)
+    in_camera = model.camera_from_world(target, pose.pan_rad, pose.tilt_rad)
+    seen = pantilt.Detection(model.camera.project(in_camera), range_m=float(np.linalg.norm(in_camera)))
+    assert np.allclose(tracker.world_point(seen, 0.0), target, atol=1e-9)
+    command = tracker.step(seen, 0.0, 0.05)
+    assert command.move and command.state == "restarted"
+    assert np.allclose(tracker.target_at(0.0), target, atol=1e-9)
