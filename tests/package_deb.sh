@@ -31,7 +31,7 @@ done
 
 echo "== contents"
 dpkg-deb -c "$deb" | awk '{print $6}' | sed 's|^\./|/|' >"$work/contents.txt"
-expected=(/usr/bin/pt_calibrate /usr/bin/pt_aim /usr/bin/pt_sim /usr/bin/pt_eval /usr/bin/pt_check /usr/bin/pt_view
+expected=(/usr/bin/pt_calibrate /usr/bin/pt_aim /usr/bin/pt_sim /usr/bin/pt_eval /usr/bin/pt_check /usr/bin/pt_track /usr/bin/pt_view
   /usr/include/pantilt/core.hpp /usr/include/pantilt/io/calibration_file.hpp /usr/lib/libpantilt_core.a
   /usr/lib/cmake/pantilt/pantiltConfig.cmake /usr/lib/pkgconfig/pantilt-io.pc /usr/lib/pkgconfig/pantilt-core.pc
   /usr/share/doc/pantilt/README.md /usr/share/doc/pantilt/docs/python.md
@@ -70,7 +70,7 @@ export DEBIAN_FRONTEND=noninteractive
 "${sudo[@]}" apt-get install -y -q --no-install-recommends "$deb" >"$work/install.log" 2>&1 || { cat "$work/install.log"; fail "apt-get install failed"; }
 installed=1
 dpkg -L pantilt >"$work/installed.txt"
-for tool in pt_calibrate pt_aim pt_sim pt_eval pt_check pt_view; do
+for tool in pt_calibrate pt_aim pt_sim pt_eval pt_check pt_track pt_view; do
   [ "$(PATH=/usr/local/bin:/usr/bin:/bin type -P "$tool")" = "/usr/bin/$tool" ] || fail "$tool is not on the PATH"
   env PATH=/usr/bin:/bin "$tool" --help >"$work/help.txt" || fail "$tool --help failed"
   grep -q "Usage" "$work/help.txt" || fail "$tool --help printed no usage"
