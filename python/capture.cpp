@@ -236,6 +236,20 @@ std::function<void(const std::string&)> log_of(const py::object& log) {
   };
 }
 
+/// The tracker's options from Python's keyword arguments (Tracker and run_tracking share them).
+capture::TrackerOptions tracker_options(const std::optional<Eigen::Vector2d>& pixel, double slew_us_per_s,
+                                        double command_latency_s, double camera_latency_s, double latency_sigma_s,
+                                        double dead_zone_us) {
+  capture::TrackerOptions options;
+  options.pixel = pixel;
+  options.slew_us_per_s = slew_us_per_s;
+  options.command_latency_s = command_latency_s;
+  options.camera_latency_s = camera_latency_s;
+  options.latency_sigma_s = latency_sigma_s;
+  options.dead_zone_us = dead_zone_us;
+  return options;
+}
+
 }  // namespace
 
 void bind_capture(py::module_& m) {
@@ -570,13 +584,8 @@ void bind_capture(py::module_& m) {
       .def(py::init([](const PanTiltModel& model, double pan_us, double tilt_us, double now_s,
                        const std::optional<Eigen::Vector2d>& pixel, double slew_us_per_s, double command_latency_s,
                        double camera_latency_s, double latency_sigma_s, double dead_zone_us, double detection_sigma_px) {
-             capture::TrackerOptions options;
-             options.pixel = pixel;
-             options.slew_us_per_s = slew_us_per_s;
-             options.command_latency_s = command_latency_s;
-             options.camera_latency_s = camera_latency_s;
-             options.latency_sigma_s = latency_sigma_s;
-             options.dead_zone_us = dead_zone_us;
+             capture::TrackerOptions options = tracker_options(pixel, slew_us_per_s, command_latency_s, camera_latency_s,
+                                                               latency_sigma_s, dead_zone_us);
              options.detection_sigma_px = detection_sigma_px;
              return capture::Tracker(model, options, pan_us, tilt_us, now_s);
            }),
@@ -616,16 +625,11 @@ void bind_capture(py::module_& m) {
           const capture::PidGains g{std::get<0>(pid), std::get<1>(pid), std::get<2>(pid)};
           c = std::make_unique<capture::PixelPid>(model, g, g, pixel, model.pan_servo.rest_us(), model.tilt_servo.rest_us());
         } else if (controller == "pantilt") {
-          capture::TrackerOptions options;
-          options.pixel = pixel;
-          options.slew_us_per_s = slew_us_per_s;
-          options.command_latency_s = command_latency_s;
-          options.camera_latency_s = camera_latency_s;
-          options.latency_sigma_s = latency_sigma_s;
-          options.dead_zone_us = dead_zone_us;
+          const capture::TrackerOptions options = tracker_options(pixel, slew_us_per_s, command_latency_s, camera_latency_s,
+                                                                  latency_sigma_s, dead_zone_us);
           c = std::make_unique<capture::Tracker>(model, options, model.pan_servo.rest_us(), model.tilt_servo.rest_us(), link.now_s());
         } else {
-          throw InputError("track: controller must be 'pantilt' or 'pid', not '" + controller + "'");
+          throw InputError("run_tracking: controller must be 'pantilt' or 'pid', not '" + controller + "'");
         }
         std::vector<capture::TrackSample> samples;
         capture::TrackLoopOptions loop;
