@@ -239,8 +239,9 @@ std::function<void(const std::string&)> log_of(const py::object& log) {
 /// The tracker's options from Python's keyword arguments (Tracker and run_tracking share them).
 capture::TrackerOptions tracker_options(const std::optional<Eigen::Vector2d>& pixel, double slew_us_per_s,
                                         double command_latency_s, double camera_latency_s, double latency_sigma_s,
-                                        double dead_zone_us) {
+                                        double dead_zone_us, double exposure_s) {
   capture::TrackerOptions options;
+  options.exposure_s = exposure_s;
   options.pixel = pixel;
   options.slew_us_per_s = slew_us_per_s;
   options.command_latency_s = command_latency_s;
@@ -552,8 +553,9 @@ void bind_capture(py::module_& m) {
       "(still, step[:DEG], constant[:DEG_PER_S], stops, sinusoid[:DEG], random[:DEG]), rendered at\n"
       "the board's true pose when each frame is exposed (fps), delivered latency_s later.")
       .def(py::init([](const sim::Scenario& scenario, capture::SimSlewingBoard& board, const std::string& motion, double fps,
-                       double latency_s, double diameter_m, double detection_sigma_px, int marker_id) {
+                       double latency_s, double diameter_m, double detection_sigma_px, int marker_id, double exposure_s) {
              capture::SimTargetOptions options;
+             options.exposure_s = exposure_s;
              options.fps = fps;
              options.latency_s = latency_s;
              options.diameter_m = diameter_m;
@@ -562,7 +564,7 @@ void bind_capture(py::module_& m) {
              return std::make_unique<capture::SimTargetCamera>(scenario, board, capture::target_motion(motion), options);
            }),
            "scenario"_a, "board"_a, "motion"_a = "random", "fps"_a = 30.0, "latency_s"_a = 0.05, "diameter_m"_a = 0.1,
-           "detection_sigma_px"_a = 0.2, "marker_id"_a = -1, py::keep_alive<1, 3>())
+           "detection_sigma_px"_a = 0.2, "marker_id"_a = -1, "exposure_s"_a = 0.0, py::keep_alive<1, 3>())
       .def(
           "detector", [](const capture::SimTargetCamera& c, const PinholeCamera& camera) { return BuiltinDetector{c.detector(camera)}; },
           "camera"_a, "Its disc's blob_detector with the calibrated camera.")
@@ -583,16 +585,18 @@ void bind_capture(py::module_& m) {
       "TrackCommand to send; the servos start at (pan_us, tilt_us), settled (docs/tracking.md).")
       .def(py::init([](const PanTiltModel& model, double pan_us, double tilt_us, double now_s,
                        const std::optional<Eigen::Vector2d>& pixel, double slew_us_per_s, double command_latency_s,
-                       double camera_latency_s, double latency_sigma_s, double dead_zone_us, double detection_sigma_px) {
+                       double camera_latency_s, double latency_sigma_s, double dead_zone_us, double detection_sigma_px,
+                       double exposure_s) {
              capture::TrackerOptions options = tracker_options(pixel, slew_us_per_s, command_latency_s, camera_latency_s,
-                                                               latency_sigma_s, dead_zone_us);
+                                                               latency_sigma_s, dead_zone_us, exposure_s);
              options.detection_sigma_px = detection_sigma_px;
              return capture::Tracker(model, options, pan_us, tilt_us, now_s);
            }),
            "model"_a, "pan_us"_a, "tilt_us"_a, "now_s"_a = 0.0, "pixel"_a = py::none(),
            "slew_us_per_s"_a = tracking.slew_us_per_s, "command_latency_s"_a = tracking.command_latency_s,
            "camera_latency_s"_a = tracking.camera_latency_s, "latency_sigma_s"_a = tracking.latency_sigma_s,
-           "dead_zone_us"_a = tracking.dead_zone_us, "detection_sigma_px"_a = tracking.detection_sigma_px)
+           "dead_zone_us"_a = tracking.dead_zone_us, "detection_sigma_px"_a = tracking.detection_sigma_px,
+           "exposure_s"_a = tracking.exposure_s)
       .def("step", &capture::Tracker::step, "seen"_a, "exposed_s"_a, "now_s"_a)
       .def("pose_at", &capture::Tracker::pose_at, "t_s"_a, "The pose it believes the rig had at t_s.")
       .def(
@@ -605,7 +609,7 @@ void bind_capture(py::module_& m) {
       "run_tracking",
       [](capture::Camera& camera, const py::object& board, const PanTiltModel& calibrated, const py::object& detect,
          const std::string& controller, double seconds, const std::optional<Eigen::Vector2d>& pixel, double slew_us_per_s,
-         double command_latency_s, double camera_latency_s, double latency_sigma_s, double dead_zone_us,
+         double command_latency_s, double camera_latency_s, double latency_sigma_s, double dead_zone_us, double exposure_s,
          const std::tuple<double, double, double>& pid, double depth_scale_m, const py::object& on_sample) {
         device::ServoLink& link = board_of(board);
         const PanTiltModel model = device::within_board_limits(calibrated, link.limits());
@@ -626,26 +630,27 @@ void bind_capture(py::module_& m) {
           c = std::make_unique<capture::PixelPid>(model, g, g, pixel, model.pan_servo.rest_us(), model.tilt_servo.rest_us());
         } else if (controller == "pantilt") {
           const capture::TrackerOptions options = tracker_options(pixel, slew_us_per_s, command_latency_s, camera_latency_s,
-                                                                  latency_sigma_s, dead_zone_us);
+                                                                  latency_sigma_s, dead_zone_us, exposure_s);
           c = std::make_unique<capture::Tracker>(model, options, model.pan_servo.rest_us(), model.tilt_servo.rest_us(), link.now_s());
         } else {
           throw InputError("run_tracking: controller must be 'pantilt' or 'pid', not '" + controller + "'");
         }
         std::vector<capture::TrackSample> samples;
-        capture::TrackLoopOptions loop;
-        loop.duration_s = seconds;
-        loop.cancelled = interrupted;
-        loop.on_sample = [&](const capture::TrackSample& sample) {
+        capture::TrackLoopOptions run;
+        run.duration_s = seconds;
+        run.cancelled = interrupted;
+        run.on_sample = [&](const capture::TrackSample& sample) {
           samples.push_back(sample);
           if (!on_sample.is_none()) on_sample(sample);
         };
-        capture::run_tracking(link, camera, detector, *c, loop);
+        capture::run_tracking(link, camera, detector, *c, run);
         return samples;
       },
       "camera"_a, "board"_a, "model"_a, "detect"_a, "controller"_a = "pantilt", "seconds"_a = 10.0, "pixel"_a = py::none(),
       "slew_us_per_s"_a = tracking.slew_us_per_s, "command_latency_s"_a = tracking.command_latency_s,
       "camera_latency_s"_a = tracking.camera_latency_s, "latency_sigma_s"_a = tracking.latency_sigma_s,
-      "dead_zone_us"_a = tracking.dead_zone_us, "pid"_a = std::tuple{0.15, 0.75, 0.005}, "depth_scale_m"_a = 0.001,
+      "dead_zone_us"_a = tracking.dead_zone_us, "exposure_s"_a = tracking.exposure_s, "pid"_a = std::tuple{0.15, 0.75, 0.005},
+      "depth_scale_m"_a = 0.001,
       "on_sample"_a = py::none(),
       "Keeps a target on pixel (default: the principal point) for `seconds` of the board's clock\n"
       "(pt_track; docs/tracking.md): from rest, each frame's detection (detect(frame) -> Detection or\n"

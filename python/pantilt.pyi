@@ -966,7 +966,7 @@ class SimTargetCamera(Camera):
     (still, step[:DEG], constant[:DEG_PER_S], stops, sinusoid[:DEG], random[:DEG]), rendered at
     the board's true pose when each frame is exposed (fps), delivered latency_s later.
     """
-    def __init__(self, scenario: Scenario, board: SimSlewingBoard, motion: str = ..., fps: float = ..., latency_s: float = ..., diameter_m: float = ..., detection_sigma_px: float = ..., marker_id: int = ...) -> None: ...
+    def __init__(self, scenario: Scenario, board: SimSlewingBoard, motion: str = ..., fps: float = ..., latency_s: float = ..., diameter_m: float = ..., detection_sigma_px: float = ..., marker_id: int = ..., exposure_s: float = ...) -> None: ...
     def detector(self, camera: PinholeCamera) -> Detector:
         """Its disc's blob_detector with the calibrated camera.
         """
@@ -1058,7 +1058,7 @@ class Tracker:
     frame's Detection (or None), when it was exposed and now (board clock), and returns the
     TrackCommand to send; the servos start at (pan_us, tilt_us), settled (docs/tracking.md).
     """
-    def __init__(self, model: PanTiltModel, pan_us: float, tilt_us: float, now_s: float = ..., pixel: Optional[numpy.typing.NDArray[numpy.float64]] = ..., slew_us_per_s: float = ..., command_latency_s: float = ..., camera_latency_s: float = ..., latency_sigma_s: float = ..., dead_zone_us: float = ..., detection_sigma_px: float = ...) -> None: ...
+    def __init__(self, model: PanTiltModel, pan_us: float, tilt_us: float, now_s: float = ..., pixel: Optional[numpy.typing.NDArray[numpy.float64]] = ..., slew_us_per_s: float = ..., command_latency_s: float = ..., camera_latency_s: float = ..., latency_sigma_s: float = ..., dead_zone_us: float = ..., detection_sigma_px: float = ..., exposure_s: float = ...) -> None: ...
     def pose_at(self, t_s: float) -> JointAngles:
         """The pose it believes the rig had at t_s.
         """
@@ -1271,7 +1271,7 @@ def report(calibration: DatasetCalibration, directory: os.PathLike[str]) -> None
     str(calibration). Creates the directory; FileError when it cannot write (nothing half-written).
     """
 
-def run_tracking(camera: Camera, board: object, model: PanTiltModel, detect: object, controller: str = ..., seconds: float = ..., pixel: Optional[numpy.typing.NDArray[numpy.float64]] = ..., slew_us_per_s: float = ..., command_latency_s: float = ..., camera_latency_s: float = ..., latency_sigma_s: float = ..., dead_zone_us: float = ..., pid: Tuple[float, float, float] = ..., depth_scale_m: float = ..., on_sample: object = ...) -> List[TrackSample]:
+def run_tracking(camera: Camera, board: object, model: PanTiltModel, detect: object, controller: str = ..., seconds: float = ..., pixel: Optional[numpy.typing.NDArray[numpy.float64]] = ..., slew_us_per_s: float = ..., command_latency_s: float = ..., camera_latency_s: float = ..., latency_sigma_s: float = ..., dead_zone_us: float = ..., exposure_s: float = ..., pid: Tuple[float, float, float] = ..., depth_scale_m: float = ..., on_sample: object = ...) -> List[TrackSample]:
     """Keeps a target on pixel (default: the principal point) for `seconds` of the board's clock
     (pt_track; docs/tracking.md): from rest, each frame's detection (detect(frame) -> Detection or
     None, or a built-in Detector) becomes a world point with the pose at its exposure, is filtered,

@@ -60,6 +60,9 @@ int main(int argc, char** argv) {
   app.add_option("--latency-sigma", c.latency_sigma_s,
                  "How much the latencies vary, 1 sigma, s: frames taken while a servo moves count for less")
       ->capture_default_str();
+  app.add_option("--exposure", c.exposure_s,
+                 "Each frame's exposure, s: the pose of a detection is the mean over it (and --sim's camera blurs over it)")
+      ->capture_default_str();
   app.add_option("--dead-zone", c.dead_zone_us, "A servo within this many us of its aim is not moved")->capture_default_str();
   app.add_option("--fps", c.fps, "Simulated cameras' frame rate")->capture_default_str();
   app.add_option("--log", c.log, "Per-frame CSV: controller, times, detection, state, command (and the sim's true error)");

@@ -163,6 +163,7 @@ void check_options(const TrackCommand& c) {
   if (!(c.dead_zone_us >= 0.0)) throw InputError("--dead-zone must be at least 0 us");
   if (!(c.diameter_m > 0.0)) throw InputError("--diameter must be positive (m)");
   if (!(c.fps > 0.0)) throw InputError("--fps must be positive");
+  if (!(c.exposure_s >= 0.0 && c.exposure_s < 1.0 / c.fps)) throw InputError("--exposure must be 0 or more and shorter than a frame");
   if (c.measure_latency && c.target == "json") throw InputError("--measure-latency needs a camera's images, not --target json");
 }
 
@@ -204,6 +205,7 @@ int run_track(const TrackCommand& command, std::istream& in, std::ostream& out, 
       target_options.fps = command.fps;
       target_options.latency_s = command.camera_latency_s;
       target_options.diameter_m = command.diameter_m;
+      target_options.exposure_s = command.exposure_s;
       // A marker target: the simulated cameras render that marker (any: 0) in place of the disc.
       if (marker) target_options.marker_id = std::max(*marker, 0);
       const PinholeCamera& calibrated = calibration.model.camera;
@@ -235,7 +237,7 @@ int run_track(const TrackCommand& command, std::istream& in, std::ostream& out, 
           check_size(*scenario, "--camera " + command.camera);
           link = device::open_serial_link(command.device, serial);
           poses = capture::widths_pose_source(*scenario, command.sim_widths.empty() ? command.device + ".widths" : command.sim_widths);
-          target_options.latency_s = 0.0;  // rendered when exposed, from the widths then
+          target_options.latency_s = command.exposure_s / 2;  // rendered as exposed, from the widths then
           auto target = std::make_unique<capture::SimTargetCamera>(*scenario, *poses, motion, target_options);
           sim_camera = target.get();
           camera = std::move(target);
@@ -278,6 +280,7 @@ int run_track(const TrackCommand& command, std::istream& in, std::ostream& out, 
         options.camera_latency_s = command.camera_latency_s;
         options.dead_zone_us = command.dead_zone_us;
         options.latency_sigma_s = command.latency_sigma_s;
+        options.exposure_s = command.exposure_s;
         controller = std::make_unique<capture::Tracker>(model, options, model.pan_servo.rest_us(), model.tilt_servo.rest_us(),
                                                         link->now_s());
       }

@@ -29,6 +29,7 @@ struct TrackCommand {
   double command_latency_s = 0.02;
   double camera_latency_s = 0.05;  ///< unstamped frames, and the sim camera's
   double latency_sigma_s = 0.0;    ///< how much the latencies vary (1 sigma)
+  double exposure_s = 0.0;         ///< each frame's exposure (the tracker's, and the sim camera's)
   double dead_zone_us = 2.0;
   double fps = 30.0;               ///< sim cameras
   std::string log;                 ///< --log FILE.csv

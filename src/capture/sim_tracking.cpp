@@ -182,6 +182,10 @@ SimTargetCamera::SimTargetCamera(const sim::Scenario& scenario, TruePoseSource& 
       rng_(sim::stream(scenario.seed, options.part)) {
   if (!(options.fps > 0.0)) throw InputError("the simulated camera's frame rate must be positive");
   if (!(options.latency_s >= 0.0)) throw InputError("the simulated camera's latency must be at least 0 s");
+  if (!(options.exposure_s >= 0.0 && options.exposure_s <= 2.0 * options.latency_s + 1e-12 && options.exposure_s < 1.0 / options.fps)) {
+    throw InputError("the simulated camera's exposure must be 0 or more, at most twice its latency (a frame arrives after its "
+                     "exposure ends) and shorter than a frame");
+  }
 }
 
 std::string SimTargetCamera::description() const {
@@ -201,28 +205,31 @@ CapturedFrame SimTargetCamera::grab() {
   TargetTruth truth;
   truth.exposed_s = exposed_s;
   truth.pose = poses_.true_angles_at(exposed_s);
-  CapturedFrame frame;
-  frame.time_s = exposed_s;
-  frame.color = cv::Mat(camera.height, camera.width, CV_8UC3, cv::Scalar(128, 128, 128));
   const Eigen::Vector3d p =
       scenario_.truth.camera_from_world(motion_.position_at(exposed_s - start_s_), truth.pose.pan_rad, truth.pose.tilt_rad);
-  const Eigen::Vector2d noise(sim::normal(rng_, options_.detection_sigma_px), sim::normal(rng_, options_.detection_sigma_px));
-  if (options_.marker_id >= 0) {
-    if (p.z() > 0.05) {
-      const Eigen::Vector2d uv = camera.project(p);
-      if (uv.x() >= 0 && uv.y() >= 0 && uv.x() <= camera.width - 1 && uv.y() <= camera.height - 1) truth.pixel_px = uv;
-    }
-    draw_marker(frame.color, motion_.position_at(exposed_s - start_s_), truth.pose, noise);
-  } else if (p.z() > 0.05) {
+  if (p.z() > 0.05) {
     const Eigen::Vector2d uv = camera.project(p);
-    const double radius_px = camera.fx * options_.diameter_m / 2 / p.norm();
-    if (uv.x() > -radius_px && uv.y() > -radius_px && uv.x() < camera.width + radius_px && uv.y() < camera.height + radius_px) {
-      if (uv.x() >= 0 && uv.y() >= 0 && uv.x() <= camera.width - 1 && uv.y() <= camera.height - 1) truth.pixel_px = uv;
-      constexpr int kShift = 8;  // sub-pixel drawing: 1/256 px
-      const Eigen::Vector2d drawn = (uv + noise) * (1 << kShift);
-      cv::circle(frame.color, cv::Point(int(std::lround(drawn.x())), int(std::lround(drawn.y()))),
-                 int(std::lround(radius_px * (1 << kShift))), cv::Scalar(0, 0, 255), cv::FILLED, cv::LINE_AA, kShift);
+    if (uv.x() >= 0 && uv.y() >= 0 && uv.x() <= camera.width - 1 && uv.y() <= camera.height - 1) truth.pixel_px = uv;
+  }
+  CapturedFrame frame;
+  frame.time_s = exposed_s;
+  const cv::Mat background(camera.height, camera.width, CV_8UC3, cv::Scalar(128, 128, 128));
+  const Eigen::Vector2d noise(sim::normal(rng_, options_.detection_sigma_px), sim::normal(rng_, options_.detection_sigma_px));
+  if (options_.exposure_s <= 0.0) {
+    frame.color = background.clone();
+    draw_target(frame.color, exposed_s, truth.pose, noise);
+  } else {
+    // The exposure's motion blur: the mean of the target drawn at five instants across it, each
+    // at the true pose then (the stamp is the exposure's middle).
+    constexpr int kInstants = 5;
+    cv::Mat sum = cv::Mat::zeros(camera.height, camera.width, CV_32FC3);
+    for (int k = 0; k < kInstants; ++k) {
+      const double t = exposed_s + options_.exposure_s * ((k + 0.5) / kInstants - 0.5);
+      cv::Mat layer = background.clone();
+      draw_target(layer, t, poses_.true_angles_at(t), noise);
+      cv::accumulate(layer, sum);
     }
+    sum.convertTo(frame.color, CV_8UC3, 1.0 / kInstants);
   }
   truth_.push_back(truth);
   return frame;
@@ -231,6 +238,24 @@ CapturedFrame SimTargetCamera::grab() {
 Detector SimTargetCamera::detector(const PinholeCamera& camera) const {
   if (options_.marker_id >= 0) return aruco_detector("4X4_50", options_.marker_id, options_.diameter_m, camera);
   return blob_detector(cv::Scalar(0, 0, 150), cv::Scalar(90, 90, 255), options_.diameter_m, camera);
+}
+
+void SimTargetCamera::draw_target(cv::Mat& image, double t_s, const JointAngles& pose, const Eigen::Vector2d& noise_px) const {
+  const Eigen::Vector3d world = motion_.position_at(t_s - start_s_);
+  if (options_.marker_id >= 0) {
+    draw_marker(image, world, pose, noise_px);
+    return;
+  }
+  const PinholeCamera& camera = scenario_.truth.camera;
+  const Eigen::Vector3d p = scenario_.truth.camera_from_world(world, pose.pan_rad, pose.tilt_rad);
+  if (p.z() <= 0.05) return;
+  const Eigen::Vector2d uv = camera.project(p);
+  const double radius_px = camera.fx * options_.diameter_m / 2 / p.norm();
+  if (uv.x() < -radius_px || uv.y() < -radius_px || uv.x() > camera.width + radius_px || uv.y() > camera.height + radius_px) return;
+  constexpr int kShift = 8;  // sub-pixel drawing: 1/256 px
+  const Eigen::Vector2d drawn = (uv + noise_px) * (1 << kShift);
+  cv::circle(image, cv::Point(int(std::lround(drawn.x())), int(std::lround(drawn.y()))),
+             int(std::lround(radius_px * (1 << kShift))), cv::Scalar(0, 0, 255), cv::FILLED, cv::LINE_AA, kShift);
 }
 
 void SimTargetCamera::draw_marker(cv::Mat& image, const Eigen::Vector3d& centre_world, const JointAngles& pose,

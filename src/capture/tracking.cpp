@@ -138,6 +138,19 @@ JointAngles Tracker::pose_at(double t_s) const {
   return angles_moving(model_, pan_.pulse_at(t_s), pan_.direction_at(t_s), tilt_.pulse_at(t_s), tilt_.direction_at(t_s));
 }
 
+JointAngles Tracker::exposure_pose(double t_s) const {
+  if (options_.exposure_s <= 0.0) return pose_at(t_s);
+  // The mean over five instants across the exposure (the stamp is its middle).
+  constexpr int kInstants = 5;
+  JointAngles mean;
+  for (int k = 0; k < kInstants; ++k) {
+    const JointAngles at = pose_at(t_s + options_.exposure_s * ((k + 0.5) / kInstants - 0.5));
+    mean.pan_rad += at.pan_rad / kInstants;
+    mean.tilt_rad += at.tilt_rad / kInstants;
+  }
+  return mean;
+}
+
 std::pair<Eigen::Vector3d, Eigen::Matrix3d> Tracker::world_point(const Detection& seen, double t_s) const {
   const Eigen::Vector3d along = model_.camera.ray(seen.pixel_px).normalized();
   double range_m = options_.default_range_m;
@@ -161,7 +174,7 @@ std::pair<Eigen::Vector3d, Eigen::Matrix3d> Tracker::world_point(const Detection
   const Eigen::Matrix3d on_ray = along * along.transpose();
   const Eigen::Matrix3d camera_covariance = across_sigma_m * across_sigma_m * (Eigen::Matrix3d::Identity() - on_ray) +
                                             along_sigma_m * along_sigma_m * on_ray;
-  const JointAngles at = pose_at(t_s);
+  const JointAngles at = exposure_pose(t_s);
   const Eigen::Vector3d origin = model_.world_from_camera(Eigen::Vector3d::Zero(), at.pan_rad, at.tilt_rad);
   Eigen::Matrix3d rotation;
   for (int k = 0; k < 3; ++k) {

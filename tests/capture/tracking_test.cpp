@@ -153,6 +153,23 @@ TEST(Tracker, KnownLatencyDoesNotGrowTheError) {
   EXPECT_LT(errors[1], 3.0 * errors[0]);
 }
 
+// A 20 ms exposure blurs the disc along its motion (at 30 deg/s, 10 px at half size) and along
+// the camera's own moves within it; the blob's centre is the blur's, which the tracker that knows
+// the exposure takes with the mean pose over it: tracked as well as a sharp one.
+TEST(Tracker, FollowsThroughTheExposuresBlur) {
+  const sim::Scenario s = half_size("paper", 1);
+  const TargetMotion moving = target_motion("constant:30");
+  const double from_s = moving.at_s + 0.5, end_s = moving.stop_s;
+  SimTrackingOptions sharp, blurred;
+  blurred.camera.exposure_s = 0.02;
+  TrackerOptions knows;
+  knows.exposure_s = 0.02;
+  const double a = track(s, moving, end_s, {}, sharp).rms_px(from_s, end_s);
+  const double b = track(s, moving, end_s, {}, blurred, knows).rms_px(from_s, end_s);
+  std::printf("30 deg/s: sharp %.2f px, 20 ms exposure %.2f px\n", a, b);
+  EXPECT_LT(b, a + 1.0);
+}
+
 // An ArUco marker (OpenCV's aruco module) as the target: found in the rendered frames with its
 // range from its pose, and followed as the disc is.
 TEST(Tracker, FollowsAnArucoMarker) {

@@ -106,8 +106,10 @@ TargetMotion target_motion(const std::string& spec);
 
 struct SimTargetOptions {
   double fps = 30.0;
-  /// From the exposure to the frame reaching the host, s.
+  /// From the exposure (its middle: the frame's stamp) to the frame reaching the host, s.
   double latency_s = 0.05;
+  /// How long each frame is exposed, s: a moving target (or camera) blurs over it; 0: instant.
+  double exposure_s = 0.0;
   /// The disc's diameter, or the marker's side, m (its image size gives its range).
   double diameter_m = 0.10;
   /// -1: a red disc; 0 or more: that ArUco marker of the 4X4_50 dictionary (a white margin of
@@ -147,6 +149,7 @@ class SimTargetCamera : public Camera {
   Detector detector(const PinholeCamera& camera) const;
 
  private:
+  void draw_target(cv::Mat& image, double t_s, const JointAngles& pose, const Eigen::Vector2d& noise_px) const;
   void draw_marker(cv::Mat& image, const Eigen::Vector3d& centre_world, const JointAngles& pose, const Eigen::Vector2d& noise_px) const;
   sim::Scenario scenario_;
   TruePoseSource& poses_;

@@ -150,6 +150,9 @@ struct TrackerOptions {
   double slew_us_per_s = 4400.0;
   /// For frames without a time stamp (time_s NaN): exposure to arrival, s.
   double camera_latency_s = 0.05;
+  /// How long a frame is exposed, s: a detection in a frame exposed while a servo moved is where
+  /// the target was on average over the exposure, so its pose is the mean over it (0: instant).
+  double exposure_s = 0.0;
   /// How much the latencies vary, 1 sigma, s: a frame exposed while a servo moves has its pose
   /// known only that well (the pulse's spread over it joins the detection's noise).
   double latency_sigma_s = 0.0;
@@ -181,6 +184,8 @@ class Tracker : public TrackController {
   Eigen::Vector2d pixel_px() const override { return pixel_; }
   /// The pose the tracker believes the rig had at `t_s` (its command history, slew, backlash).
   JointAngles pose_at(double t_s) const;
+  /// The pose a frame stamped `t_s` saw: pose_at, or its mean over the exposure (the options').
+  JointAngles exposure_pose(double t_s) const;
   const TargetFilter& filter() const { return filter_; }
   /// The world point a detection in a frame exposed at `t_s` is, and its covariance.
   std::pair<Eigen::Vector3d, Eigen::Matrix3d> world_point(const Detection& seen, double t_s) const;
