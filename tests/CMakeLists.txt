@@ -165,7 +165,7 @@ if(TARGET pantilt_python AND PANTILT_BUILD_APPS)
       COMMAND ${PANTILT_PYTHON3} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/module/test_${suite}.py)
     set_tests_properties(Python.${suite} PROPERTIES ENVIRONMENT "${python_environment}")
   endforeach()
-  set_tests_properties(Python.calibrate_images Python.live PROPERTIES LABELS slow)
+  set_tests_properties(Python.calibrate_images Python.live Python.track PROPERTIES LABELS slow)
   set_tests_properties(Python.stub PROPERTIES LABELS packaging)
   add_dependencies(pantilt_python pt_aim pt_sim pt_calibrate pt_check)
 endif()
@@ -228,6 +228,11 @@ pantilt_add_test(capture_render_test
 pantilt_add_test(capture_tracking_test
   SOURCES capture/tracking_test.cpp
   LIBRARIES pantilt::capture pantilt::sim)
+
+pantilt_add_test(capture_tracking_sim_test
+  SOURCES capture/tracking_sim_test.cpp
+  LIBRARIES pantilt::capture pantilt::sim
+  LABELS slow)
 
 pantilt_add_test(eval_test
   SOURCES eval/targeting_test.cpp
