@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
   app.add_option("--motion", c.motion, "Simulated target's path")->capture_default_str();
   app.add_option("--target", c.target, "What to follow: blob or aruco[:ID] (in the camera's images), or json (lines on stdin)")
       ->capture_default_str();
-  app.add_option("--dictionary", c.dictionary, "aruco: 4X4_50, 5X5_100, 6X6_250 or ARUCO_ORIGINAL")->capture_default_str();
+  app.add_option("--dictionary", c.dictionary, "aruco: 4X4_50, 5X5_100, 6X6_250, ARUCO_ORIGINAL, or AprilTag's APRILTAG_16h5, APRILTAG_25h9, APRILTAG_36h11")->capture_default_str();
   app.add_option("--blob-low", c.blob_low, "The blob's colour range, lower B,G,R")->capture_default_str();
   app.add_option("--blob-high", c.blob_high, "The blob's colour range, upper B,G,R")->capture_default_str();
   app.add_option("--diameter", c.diameter_m, "The blob's diameter or the marker's side, m (its range from its size)")

@@ -6,9 +6,6 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#ifdef PANTILT_HAVE_ARUCO
-#include <opencv2/aruco.hpp>
-#endif
 
 #include "pantilt/capture/targets.hpp"
 #include "pantilt/core/error.hpp"
@@ -260,12 +257,8 @@ void SimTargetCamera::draw_target(cv::Mat& image, double t_s, const JointAngles&
 
 void SimTargetCamera::draw_marker(cv::Mat& image, const Eigen::Vector3d& centre_world, const JointAngles& pose,
                                   const Eigen::Vector2d& noise_px) const {
-#ifdef PANTILT_HAVE_ARUCO
   // The marker (4 x 4 bits and a black border: 6 modules of 20 px) in a white margin of one module.
-  cv::Mat bits, marker;
-  cv::aruco::drawMarker(cv::aruco::getPredefinedDictionary(cv::aruco::DICT_4X4_50), options_.marker_id, 120, bits, 1);
-  cv::copyMakeBorder(bits, marker, 20, 20, 20, 20, cv::BORDER_CONSTANT, cv::Scalar(255));
-  cv::cvtColor(marker, marker, cv::COLOR_GRAY2BGR);
+  const cv::Mat marker = marker_image("4X4_50", options_.marker_id, 120, 20);
   // Facing the camera: its plane across the line of sight, upright in the world.
   const PanTiltModel& truth = scenario_.truth;
   const Eigen::Vector3d eye = truth.world_from_camera(Eigen::Vector3d::Zero(), pose.pan_rad, pose.tilt_rad);
@@ -289,13 +282,6 @@ void SimTargetCamera::draw_marker(cv::Mat& image, const Eigen::Vector3d& centre_
   for (cv::Point2f& p : to) p -= cv::Point2f(float(box.x), float(box.y));
   cv::Mat roi = image(box);
   cv::warpPerspective(marker, roi, cv::getPerspectiveTransform(from, to), box.size(), cv::INTER_LINEAR, cv::BORDER_TRANSPARENT);
-#else
-  (void)image;
-  (void)centre_world;
-  (void)pose;
-  (void)noise_px;
-  throw InputError("the simulated marker needs OpenCV's aruco module (libopencv-contrib-dev): this pantilt was built without it");
-#endif
 }
 
 double pointing_error_rad(const PanTiltModel& truth, const JointAngles& pose, const Eigen::Vector2d& pixel,

@@ -13,6 +13,7 @@
 #ifdef PANTILT_HAVE_ARUCO
 #include <opencv2/aruco.hpp>
 #include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
 #endif
 
 namespace pantilt::capture {
@@ -45,18 +46,48 @@ bool have_aruco() {
 #endif
 }
 
-Detector aruco_detector(const std::string& dictionary, int id, double side_m, const PinholeCamera& camera) {
-  if (!(side_m > 0.0)) throw InputError("marker target: the side must be positive (m)");
 #ifdef PANTILT_HAVE_ARUCO
+namespace {
+/// A dictionary by its name; throws InputError naming the choices.
+cv::Ptr<cv::aruco::Dictionary> dictionary_named(const std::string& dictionary) {
   const std::pair<const char*, cv::aruco::PREDEFINED_DICTIONARY_NAME> names[] = {
       {"4X4_50", cv::aruco::DICT_4X4_50}, {"5X5_100", cv::aruco::DICT_5X5_100}, {"6X6_250", cv::aruco::DICT_6X6_250},
-      {"ARUCO_ORIGINAL", cv::aruco::DICT_ARUCO_ORIGINAL}};
+      {"ARUCO_ORIGINAL", cv::aruco::DICT_ARUCO_ORIGINAL}, {"APRILTAG_16h5", cv::aruco::DICT_APRILTAG_16h5},
+      {"APRILTAG_25h9", cv::aruco::DICT_APRILTAG_25h9}, {"APRILTAG_36h11", cv::aruco::DICT_APRILTAG_36h11}};
   std::optional<cv::aruco::PREDEFINED_DICTIONARY_NAME> chosen;
   for (const auto& [name, value] : names) {
     if (dictionary == name) chosen = value;
   }
-  if (!chosen) throw InputError("marker dictionary '" + dictionary + "': use 4X4_50, 5X5_100, 6X6_250 or ARUCO_ORIGINAL");
-  const cv::Ptr<cv::aruco::Dictionary> dict = cv::aruco::getPredefinedDictionary(*chosen);
+  if (!chosen) {
+    throw InputError("marker dictionary '" + dictionary +
+                     "': use 4X4_50, 5X5_100, 6X6_250, ARUCO_ORIGINAL, APRILTAG_16h5, APRILTAG_25h9 or APRILTAG_36h11");
+  }
+  return cv::aruco::getPredefinedDictionary(*chosen);
+}
+}  // namespace
+#endif
+
+cv::Mat marker_image(const std::string& dictionary, int id, int side_px, int margin_px) {
+#ifdef PANTILT_HAVE_ARUCO
+  if (side_px < 8 || margin_px < 0) throw InputError("marker image: the side must be at least 8 px, the margin at least 0");
+  cv::Mat bits, bgr;
+  cv::aruco::drawMarker(dictionary_named(dictionary), id, side_px, bits, 1);
+  cv::copyMakeBorder(bits, bits, margin_px, margin_px, margin_px, margin_px, cv::BORDER_CONSTANT, cv::Scalar(255));
+  cv::cvtColor(bits, bgr, cv::COLOR_GRAY2BGR);
+  return bgr;
+#else
+  (void)dictionary;
+  (void)id;
+  (void)side_px;
+  (void)margin_px;
+  throw InputError("markers need OpenCV's aruco module (libopencv-contrib-dev): this pantilt was built without it");
+#endif
+}
+
+Detector aruco_detector(const std::string& dictionary, int id, double side_m, const PinholeCamera& camera) {
+  if (!(side_m > 0.0)) throw InputError("marker target: the side must be positive (m)");
+#ifdef PANTILT_HAVE_ARUCO
+  const cv::Ptr<cv::aruco::Dictionary> dict = dictionary_named(dictionary);
   cv::Ptr<cv::aruco::DetectorParameters> parameters = cv::aruco::DetectorParameters::create();
   parameters->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
   const cv::Matx33d k(camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);

@@ -120,6 +120,35 @@ TEST(Tracker, MeasuresTheCommandLatencyToWithinAFrame) {
   EXPECT_LE(m.command_to_motion_s, 0.02 + m.frame_period_s + 1e-9);
 }
 
+// An AprilTag (36h11, through OpenCV's aruco module) printed 15 cm a side, seen 1.5 m away
+// straight ahead: its centre where it is drawn and its range from its pose.
+TEST(MarkerDetector, FindsAnAprilTagAndItsRange) {
+  if (!have_aruco()) GTEST_SKIP() << "built without OpenCV's aruco module";
+  PinholeCamera camera;
+  camera.width = 960;
+  camera.height = 540;
+  camera.fx = camera.fy = 800;
+  camera.cx = 479.5;
+  camera.cy = 269.5;
+  // 15 cm at 1.5 m: 80 px a side, in a white margin of two modules (OpenCV's detector misses a
+  // marker this size with one: 10 px).
+  const cv::Mat tag = marker_image("APRILTAG_36h11", 11, 80, 20);
+  cv::Mat image(camera.height, camera.width, CV_8UC3, cv::Scalar(128, 128, 128));
+  const int x0 = 300, y0 = 200;  // the tag's black square's top left
+  tag.copyTo(image(cv::Rect(x0 - 20, y0 - 20, tag.cols, tag.rows)));
+  CapturedFrame frame;
+  frame.color = image;
+  const std::optional<Detection> found = aruco_detector("APRILTAG_36h11", 11, 0.15, camera)(frame);
+  ASSERT_TRUE(found.has_value());
+  EXPECT_LT((found->pixel_px - Eigen::Vector2d(x0 + 39.5, y0 + 39.5)).norm(), 0.5);
+  ASSERT_TRUE(found->range_m.has_value());
+  // Its centre 1.5 m along the optical axis, off it by the offset from the principal point.
+  const double expected = 1.5 * std::hypot(1.0, std::hypot(x0 + 39.5 - camera.cx, y0 + 39.5 - camera.cy) / 800);
+  EXPECT_NEAR(*found->range_m, expected, 0.02 * expected);
+  EXPECT_FALSE(aruco_detector("APRILTAG_36h11", 12, 0.15, camera)(frame).has_value());  // another id
+  EXPECT_THROW(aruco_detector("APRILTAG_99", 1, 0.15, camera), InputError);
+}
+
 TEST(DetectionLine, ReadsAUsersDetectorAndNamesWhatIsWrong) {
   DetectionLine d = parse_detection_line(R"({"u": 700.5, "v": 300.25, "range_m": 2.1, "time_s": 12.5})", "stdin:1");
   ASSERT_TRUE(d.seen.has_value());

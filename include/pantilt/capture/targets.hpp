@@ -20,12 +20,18 @@ namespace pantilt::capture {
 Detector blob_detector(const cv::Scalar& low_bgr, const cv::Scalar& high_bgr, double diameter_m, const PinholeCamera& camera,
                        double depth_scale_m = 0.001);
 
-/// An ArUco marker (OpenCV's aruco module) of side `side_m`: dictionary "4X4_50", "5X5_100",
-/// "6X6_250" or "ARUCO_ORIGINAL"; `id` the one to follow (-1: the first found). Its centre (where
+/// An ArUco or AprilTag marker (OpenCV's aruco module) of side `side_m` (the black square's):
+/// dictionary "4X4_50", "5X5_100", "6X6_250", "ARUCO_ORIGINAL", "APRILTAG_16h5", "APRILTAG_25h9"
+/// or "APRILTAG_36h11"; `id` the one to follow (-1: the first found). Its centre (where
 /// its diagonals cross) and its range from its pose (solvePnP on its corners with the camera's
 /// intrinsics and distortion). Throws InputError for an unknown dictionary, or when pantilt was
 /// built without the aruco module.
 Detector aruco_detector(const std::string& dictionary, int id, double side_m, const PinholeCamera& camera);
+
+/// A marker to print or render (BGR): its black square `side_px` across, in a white margin of
+/// `margin_px` (a module is side_px / (bits + 2); give two modules: OpenCV's detector misses an
+/// 80 px marker in a margin of one).
+cv::Mat marker_image(const std::string& dictionary, int id, int side_px, int margin_px);
 
 /// Whether this build has OpenCV's aruco module (libopencv-contrib-dev).
 bool have_aruco();
