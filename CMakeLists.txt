@@ -135,6 +135,8 @@ target_include_directories(pantilt_capture PRIVATE ${PROJECT_SOURCE_DIR}/src)
 # sim is public for sim_camera.hpp (the synthetic rig as a camera).
 target_link_libraries(pantilt_capture PUBLIC pantilt_core pantilt_io pantilt_sim pantilt_device ${OpenCV_LIBS}
                                       PRIVATE pantilt_render pantilt_vision)
+# Faces as tracking targets: OpenCV's objdetect (its Haar cascades: Debian's opencv-data).
+target_link_libraries(pantilt_capture PRIVATE opencv_objdetect)
 # ArUco markers as tracking targets: OpenCV's aruco module (Debian's libopencv-dev brings
 # libopencv-contrib-dev), when it is there.
 if(TARGET opencv_aruco)

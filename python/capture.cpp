@@ -500,6 +500,14 @@ void bind_capture(py::module_& m) {
       "camera"_a, "dictionary"_a = "4X4_50", "id"_a = -1, "side_m"_a = 0.1,
       "An ArUco marker (OpenCV's aruco module; id -1: the first found): its centre, its range from its\n"
       "pose (pt_track --target aruco). As aim_closed_loop's find: lambda frame, pan, tilt: d(frame).pixel_px.");
+  m.def(
+      "face_detector",
+      [](const PinholeCamera& camera, const std::string& cascade_file, double face_width_m) {
+        return BuiltinDetector{capture::face_detector(cascade_file, face_width_m, camera)};
+      },
+      "camera"_a, "cascade_file"_a = capture::kFaceCascade, "face_width_m"_a = 0.15,
+      "The largest face (OpenCV's Haar cascade; Debian's opencv-data): its box's centre, its range from\n"
+      "the box's width taken as face_width_m (pt_track --target face).");
   py::class_<capture::TrackCommand>(m, "TrackCommand", "What a controller asked of the board after a frame.")
       .def_readonly("move", &capture::TrackCommand::move)
       .def_readonly("pan_us", &capture::TrackCommand::pan_us)

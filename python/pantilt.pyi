@@ -1185,6 +1185,11 @@ def detect_dataset(directory: os.PathLike[str], method: str = ..., intrinsics: s
     FrameCorners each), .corners (format_corners() writes corners.csv), .source.
     """
 
+def face_detector(camera: PinholeCamera, cascade_file: str = ..., face_width_m: float = ...) -> Detector:
+    """The largest face (OpenCV's Haar cascade; Debian's opencv-data): its box's centre, its range from
+    the box's width taken as face_width_m (pt_track --target face).
+    """
+
 def format_calibration(calibration: Calibration) -> str:
     """The YAML text of a calibration (or a PanTiltModel); numbers read back exactly.
     """

@@ -23,7 +23,8 @@ int main(int argc, char** argv) {
       "--controller pid runs the hobby baseline instead: a PID per axis on the pixel error (--pid).\n\n"
       "Hardware: --device PORT (the board, or pt_fwsim's --link) and --camera SOURCE: a VideoCapture\n"
       "index/path/URL or openni2 with --target blob (a coloured disc or ball of --diameter m) or\n"
-      "--target aruco[:ID] (an ArUco marker of --dictionary, --diameter m a side), or\n"
+      "--target aruco[:ID] (an ArUco or AprilTag marker of --dictionary, --diameter m a side) or\n"
+      "--target face (OpenCV's Haar cascade), or\n"
       "simtarget:PRESET[:SEED] beside pt_fwsim (a rendered disc, or the marker, moving as --motion says,\n"
       "in real time);\n"
       "--target json reads your own detector's lines on stdin instead of a camera: {\"u\": U, \"v\": V}\n"
@@ -41,8 +42,11 @@ int main(int argc, char** argv) {
   app.add_option("--sim", c.sim, "No hardware: the synthetic rig PRESET[:SEED] on a simulated clock");
   app.add_option("--sim-widths", c.sim_widths, "simtarget camera: pt_fwsim's widths file (default: DEVICE.widths)");
   app.add_option("--motion", c.motion, "Simulated target's path")->capture_default_str();
-  app.add_option("--target", c.target, "What to follow: blob or aruco[:ID] (in the camera's images), or json (lines on stdin)")
+  app.add_option("--target", c.target,
+                 "What to follow: blob, aruco[:ID] or face (in the camera's images), or json (lines on stdin)")
       ->capture_default_str();
+  app.add_option("--cascade", c.cascade, "face: OpenCV's Haar cascade (default: opencv-data's frontal face)");
+  app.add_option("--face-width", c.face_width_m, "face: its width, m, for its range")->capture_default_str();
   app.add_option("--dictionary", c.dictionary, "aruco: 4X4_50, 5X5_100, 6X6_250, ARUCO_ORIGINAL, or AprilTag's APRILTAG_16h5, APRILTAG_25h9, APRILTAG_36h11")->capture_default_str();
   app.add_option("--blob-low", c.blob_low, "The blob's colour range, lower B,G,R")->capture_default_str();
   app.add_option("--blob-high", c.blob_high, "The blob's colour range, upper B,G,R")->capture_default_str();

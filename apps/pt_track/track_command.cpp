@@ -144,9 +144,10 @@ void check_options(const TrackCommand& c) {
                                    : "--sim runs on a simulated board: leave out --device");
   }
   if (!c.sim.empty() && !c.camera.empty()) throw InputError("--sim renders its own camera: leave out --camera");
-  if (c.target != "blob" && c.target != "json" && c.target.rfind("aruco", 0) != 0) {
-    throw InputError("--target must be blob, aruco[:ID] or json, not '" + c.target + "'");
+  if (c.target != "blob" && c.target != "json" && c.target != "face" && c.target.rfind("aruco", 0) != 0) {
+    throw InputError("--target must be blob, aruco[:ID], face or json, not '" + c.target + "'");
   }
+  if (c.target == "face" && !c.sim.empty()) throw InputError("--target face needs a camera that sees faces: --sim renders a disc or a marker");
   if (!c.device.empty() && c.camera.empty() && c.target != "json") {
     throw InputError("--device needs --camera SOURCE (or --target json: the detections on stdin)");
   }
@@ -248,6 +249,9 @@ int run_track(const TrackCommand& command, std::istream& in, std::ostream& out, 
           camera = capture::open_camera(command.camera, options).camera;
           link = device::open_serial_link(command.device, serial);
         }
+      }
+      if (!detect && command.target == "face") {
+        detect = capture::face_detector(command.cascade.empty() ? capture::kFaceCascade : command.cascade, command.face_width_m, calibrated);
       }
       if (!detect && marker) detect = capture::aruco_detector(command.dictionary, *marker, command.diameter_m, calibrated);
       if (!detect) detect = capture::blob_detector(low, high, command.diameter_m, calibrated);

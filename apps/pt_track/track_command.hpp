@@ -16,7 +16,9 @@ struct TrackCommand {
   std::string sim;           ///< --sim PRESET[:SEED]: the synthetic rig, a simulated board and clock, no hardware
   std::string sim_widths;    ///< simtarget: pt_fwsim's widths file (default DEVICE.widths)
   std::string motion = "random";  ///< sim targets: the target's path (capture::target_motion)
-  std::string target = "blob";    ///< blob, aruco[:ID] or json (the user's detector on stdin)
+  std::string target = "blob";    ///< blob, aruco[:ID], face or json (the user's detector on stdin)
+  std::string cascade;            ///< face: the Haar cascade (default: opencv-data's frontal face)
+  double face_width_m = 0.15;     ///< face: its width, for its range
   std::string dictionary = "4X4_50";  ///< aruco targets
   std::string blob_low = "0,0,150";     ///< B,G,R
   std::string blob_high = "90,90,255";  ///< B,G,R

@@ -2,6 +2,7 @@
 #include "pantilt/capture/targets.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <map>
@@ -9,6 +10,11 @@
 #include "pantilt/core/error.hpp"
 #include "pantilt/io/number_format.hpp"
 #include "pantilt/vision/blob.hpp"
+
+#include <filesystem>
+#include <memory>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/objdetect.hpp>
 
 #ifdef PANTILT_HAVE_ARUCO
 #include <opencv2/aruco.hpp>
@@ -34,6 +40,30 @@ Detector blob_detector(const cv::Scalar& low_bgr, const cv::Scalar& high_bgr, do
     } else {
       d.range_m = vision::range_from_diameter(diameter_m, blob->diameter_px, focal_px);
     }
+    return d;
+  };
+}
+
+Detector face_detector(const std::string& cascade_file, double face_width_m, const PinholeCamera& camera) {
+  if (!(face_width_m > 0.0)) throw InputError("face target: the face's width must be positive (m)");
+  auto cascade = std::make_shared<cv::CascadeClassifier>();
+  if (!std::filesystem::exists(cascade_file) || !cascade->load(cascade_file)) {
+    throw InputError("face target: cannot read the cascade " + cascade_file +
+                     (std::filesystem::exists(cascade_file) ? std::string(" (not an OpenCV cascade)")
+                                                            : std::string(" (Debian's opencv-data installs them: sudo apt install opencv-data)")));
+  }
+  const double focal_px = 0.5 * (camera.fx + camera.fy);
+  return [cascade, face_width_m, focal_px](const CapturedFrame& frame) -> std::optional<Detection> {
+    cv::Mat grey;
+    cv::cvtColor(frame.color, grey, cv::COLOR_BGR2GRAY);
+    cv::equalizeHist(grey, grey);
+    std::vector<cv::Rect> faces;
+    cascade->detectMultiScale(grey, faces, 1.1, 5, 0, cv::Size(24, 24));
+    if (faces.empty()) return std::nullopt;
+    const cv::Rect& face = *std::max_element(faces.begin(), faces.end(), [](const cv::Rect& a, const cv::Rect& b) { return a.area() < b.area(); });
+    Detection d;
+    d.pixel_px = Eigen::Vector2d(face.x + 0.5 * face.width - 0.5, face.y + 0.5 * face.height - 0.5);
+    d.range_m = focal_px * face_width_m / face.width;
     return d;
   };
 }

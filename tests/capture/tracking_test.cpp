@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
 
 #include "pantilt/capture/sim_tracking.hpp"
 #include "pantilt/capture/targets.hpp"
@@ -147,6 +149,38 @@ TEST(MarkerDetector, FindsAnAprilTagAndItsRange) {
   EXPECT_NEAR(*found->range_m, expected, 0.02 * expected);
   EXPECT_FALSE(aruco_detector("APRILTAG_36h11", 12, 0.15, camera)(frame).has_value());  // another id
   EXPECT_THROW(aruco_detector("APRILTAG_99", 1, 0.15, camera), InputError);
+}
+
+// A face (OpenCV's frontal-face Haar cascade, Debian's opencv-data) in a real photograph: Grace
+// Hopper's portrait, which Debian's python-matplotlib-data ships (scripts/setup installs both).
+// Her face's box is 222 px wide at (155, 105) in the 512 x 600 image (OpenCV's own detector, the
+// same cascade and scale step, run once in Python).
+TEST(FaceDetector, FindsAFaceInAPhotographAndTellsAMissingCascade) {
+  const std::string photo = "/usr/share/matplotlib/mpl-data/sample_data/grace_hopper.jpg";
+  ASSERT_TRUE(std::filesystem::exists(photo)) << photo << " is missing (python-matplotlib-data: scripts/setup installs it)";
+  ASSERT_TRUE(std::filesystem::exists(kFaceCascade)) << kFaceCascade << " is missing (opencv-data: scripts/setup installs it)";
+  CapturedFrame frame;
+  frame.color = cv::imread(photo, cv::IMREAD_COLOR);
+  ASSERT_FALSE(frame.color.empty());
+  PinholeCamera camera;
+  camera.width = 512;
+  camera.height = 600;
+  camera.fx = camera.fy = 600;
+  camera.cx = 255.5;
+  camera.cy = 299.5;
+  const std::optional<Detection> face = face_detector(kFaceCascade, 0.15, camera)(frame);
+  ASSERT_TRUE(face.has_value());
+  EXPECT_LT((face->pixel_px - Eigen::Vector2d(155 + 110.5, 105 + 110.5)).norm(), 15.0) << face->pixel_px.transpose();
+  ASSERT_TRUE(face->range_m.has_value());
+  EXPECT_NEAR(*face->range_m, 600 * 0.15 / 222, 0.1 * 600 * 0.15 / 222);
+  frame.color.setTo(cv::Scalar(128, 128, 128));
+  EXPECT_FALSE(face_detector(kFaceCascade, 0.15, camera)(frame).has_value());
+  try {
+    face_detector("/no/such/cascade.xml", 0.15, camera);
+    ADD_FAILURE() << "a missing cascade was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("opencv-data"), std::string::npos) << e.what();
+  }
 }
 
 TEST(DetectionLine, ReadsAUsersDetectorAndNamesWhatIsWrong) {

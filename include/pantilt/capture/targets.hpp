@@ -28,6 +28,14 @@ Detector blob_detector(const cv::Scalar& low_bgr, const cv::Scalar& high_bgr, do
 /// built without the aruco module.
 Detector aruco_detector(const std::string& dictionary, int id, double side_m, const PinholeCamera& camera);
 
+/// Debian's opencv-data puts OpenCV's face cascades here.
+inline constexpr const char* kFaceCascade = "/usr/share/opencv4/haarcascades/haarcascade_frontalface_default.xml";
+
+/// A face (OpenCV's Haar cascade in `cascade_file`; Debian's opencv-data has them): the largest
+/// one found, its box's centre, its range from the box's width taken as `face_width_m` (about
+/// 0.15 m for an adult's face across the cheeks). Throws InputError when the cascade cannot be read.
+Detector face_detector(const std::string& cascade_file, double face_width_m, const PinholeCamera& camera);
+
 /// A marker to print or render (BGR): its black square `side_px` across, in a white margin of
 /// `margin_px` (a module is side_px / (bits + 2); give two modules: OpenCV's detector misses an
 /// 80 px marker in a margin of one).

@@ -134,3 +134,18 @@ def test_the_tracker_on_its_own_puts_a_seen_point_in_the_world(rig):
     command = tracker.step(seen, 0.0, 0.05)
     assert command.move and command.state == "restarted"
     assert np.allclose(tracker.target_at(0.0), target, atol=1e-9)
+
+
+def test_a_face_as_the_target():
+    """OpenCV's Haar cascade (opencv-data) on a real photograph (Grace Hopper's, from
+    python-matplotlib-data): the face's centre and a range from its width."""
+    import cv2
+    photo = "/usr/share/matplotlib/mpl-data/sample_data/grace_hopper.jpg"
+    camera = pantilt.PinholeCamera()
+    camera.width, camera.height, camera.fx, camera.fy, camera.cx, camera.cy = 512, 600, 600.0, 600.0, 255.5, 299.5
+    found = pantilt.face_detector(camera)(pantilt.Frame(cv2.imread(photo)))
+    assert found is not None
+    assert np.linalg.norm(found.pixel_px - np.array([265.5, 215.5])) < 15
+    assert found.range_m == pytest.approx(600 * 0.15 / 222, rel=0.1)
+    with pytest.raises(pantilt.InputError, match="opencv-data"):
+        pantilt.face_detector(camera, cascade_file="/no/such.xml")
