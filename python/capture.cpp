@@ -65,6 +65,36 @@ Frame frame_of(const capture::CapturedFrame& f, double depth_scale_m) {
   return frame;
 }
 
+/// A Python Frame as the library's: the colour copied, depth in steps of depth_scale_m (0: none);
+/// `who` names the camera in errors.
+capture::CapturedFrame captured_of(const Frame& frame, double depth_scale_m, const std::string& who) {
+  const py::buffer_info c = frame.color.request();
+  if (c.ndim != 3 || c.shape[2] != 3) {
+    throw InputError(who + ": Frame.color must be H x W x 3 (BGR, uint8), not of " + std::to_string(c.ndim) +
+                     " dimensions");
+  }
+  capture::CapturedFrame out;
+  out.time_s = frame.time_s;
+  const int rows = int(c.shape[0]);
+  const int cols = int(c.shape[1]);
+  out.color = cv::Mat(rows, cols, CV_8UC3, c.ptr).clone();
+  if (frame.depth_m) {
+    const py::buffer_info d = frame.depth_m->request();
+    if (d.ndim != 2 || d.shape[0] != rows || d.shape[1] != cols) {
+      throw InputError(who + ": Frame.depth_m must be H x W, the colour image's size");
+    }
+    out.depth = cv::Mat(rows, cols, CV_16UC1);
+    const double* metres = static_cast<const double*>(d.ptr);
+    for (int r = 0; r < rows; ++r) {
+      for (int k = 0; k < cols; ++k) {
+        const double z = metres[std::size_t(r) * std::size_t(cols) + std::size_t(k)] / depth_scale_m;
+        out.depth.at<std::uint16_t>(r, k) = std::isfinite(z) && z > 0.5 && z < 65535.5 ? std::uint16_t(std::lround(z)) : 0;
+      }
+    }
+  }
+  return out;
+}
+
 /// pantilt.Camera: a user's camera. grab() (required) returns a Frame; has_depth() and
 /// description() may be overridden; depth is stored in steps of depth_scale_m, as rig.yaml's.
 class PythonCamera : public capture::Camera {
@@ -81,7 +111,7 @@ class PythonCamera : public capture::Camera {
       throw InputError(description() + ".grab() returned " + std::string(py::str(py::type::of(returned).attr("__name__"))) +
                        ", not a pantilt.Frame");
     }
-    return converted(returned.cast<const Frame&>());
+    return captured_of(returned.cast<const Frame&>(), depth_scale_m_, description());
   }
   bool has_depth() const override {
     py::gil_scoped_acquire gil;
@@ -103,33 +133,6 @@ class PythonCamera : public capture::Camera {
   double depth_scale_m() const { return depth_scale_m_; }
 
  private:
-  capture::CapturedFrame converted(const Frame& frame) const {
-    const py::buffer_info c = frame.color.request();
-    if (c.ndim != 3 || c.shape[2] != 3) {
-      throw InputError(description() + ": Frame.color must be H x W x 3 (BGR, uint8), not of " + std::to_string(c.ndim) +
-                       " dimensions");
-    }
-    capture::CapturedFrame out;
-    out.time_s = frame.time_s;
-    const int rows = int(c.shape[0]);
-    const int cols = int(c.shape[1]);
-    out.color = cv::Mat(rows, cols, CV_8UC3, c.ptr).clone();
-    if (frame.depth_m) {
-      const py::buffer_info d = frame.depth_m->request();
-      if (d.ndim != 2 || d.shape[0] != rows || d.shape[1] != cols) {
-        throw InputError(description() + ": Frame.depth_m must be H x W, the colour image's size");
-      }
-      out.depth = cv::Mat(rows, cols, CV_16UC1);
-      const double* metres = static_cast<const double*>(d.ptr);
-      for (int r = 0; r < rows; ++r) {
-        for (int k = 0; k < cols; ++k) {
-          const double z = metres[std::size_t(r) * std::size_t(cols) + std::size_t(k)] / depth_scale_m_;
-          out.depth.at<std::uint16_t>(r, k) = std::isfinite(z) && z > 0.5 && z < 65535.5 ? std::uint16_t(std::lround(z)) : 0;
-        }
-      }
-    }
-    return out;
-  }
   double depth_scale_m_;
 };
 
@@ -475,13 +478,12 @@ void bind_capture(py::module_& m) {
       .def_readwrite("depth_m", &capture::Detection::depth_m)
       .def_readwrite("range_m", &capture::Detection::range_m);
   py::class_<BuiltinDetector>(m, "Detector", "A built-in detector (blob_detector()); track() takes it or a callable.")
-      .def("__call__", [](const BuiltinDetector& d, const Frame& frame) {
-        capture::CapturedFrame f;
-        f.time_s = frame.time_s;
-        const py::buffer_info c = frame.color.request();
-        f.color = cv::Mat(int(c.shape[0]), int(c.shape[1]), CV_8UC3, c.ptr).clone();
-        return d.detect(f);
-      });
+      .def(
+          "__call__",
+          [](const BuiltinDetector& d, const Frame& frame, double depth_scale_m) {
+            return d.detect(captured_of(frame, depth_scale_m, "the frame given to a Detector"));
+          },
+          "frame"_a, "depth_scale_m"_a = 0.001);
   m.def(
       "blob_detector",
       [](const PinholeCamera& camera, const std::tuple<double, double, double>& low_bgr,

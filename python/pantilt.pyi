@@ -397,7 +397,7 @@ class Detection:
 class Detector:
     """A built-in detector (blob_detector()); track() takes it or a callable.
     """
-    def __call__(self, arg0: Frame) -> Optional[Detection]: ...
+    def __call__(self, frame: Frame, depth_scale_m: float = ...) -> Optional[Detection]: ...
 
 class FitSummary:
     """How the calibration was made (the file's fit: section).

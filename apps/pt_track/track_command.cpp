@@ -357,9 +357,7 @@ int run_track(const TrackCommand& command, std::istream& in, std::ostream& out, 
         out << line;
       }
       out << "\n";
-      if (link->firmware() != "simulated slewing board") {
-        link->move(model.pan_servo.rest_us(), model.tilt_servo.rest_us());
-      }
+      link->move(model.pan_servo.rest_us(), model.tilt_servo.rest_us());  // back to rest
       series.push_back(std::move(s));
       if (interrupted) break;
     }

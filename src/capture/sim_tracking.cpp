@@ -32,9 +32,8 @@ SimSlewingBoard::SimSlewingBoard(const sim::Scenario& scenario, double slew_us_p
   tilt_settles_.push_back(Settle{-inf, scenario.tilt_behaviour.backlash_us / 2});
 }
 
-void SimSlewingBoard::command(const ServoMap& map, const sim::ServoBehaviour& behaviour, SlewingServo& servo,
-                              std::vector<Settle>& settles, double pulse_us) {
-  (void)map;
+void SimSlewingBoard::command(const sim::ServoBehaviour& behaviour, SlewingServo& servo, std::vector<Settle>& settles,
+                              double pulse_us) {
   if (pulse_us == servo.commanded_us()) return;  // a servo not moved holds
   servo.command(pulse_us, clock_s_);
   const double offset_us = sim::uniform(rng_, -behaviour.deadband_us / 2, behaviour.deadband_us / 2) + sim::normal(rng_, behaviour.jitter_us);
@@ -48,8 +47,8 @@ void SimSlewingBoard::move(double pan_us, double tilt_us) {
                               io::shortest_decimal(tilt_us) + " us: outside its limits");
   }
   const double pan_before = pan_.commanded_us(), tilt_before = tilt_.commanded_us();
-  command(scenario_.truth.pan_servo, scenario_.pan_behaviour, pan_, pan_settles_, quantise_pulse_us(pan_us));
-  command(scenario_.truth.tilt_servo, scenario_.tilt_behaviour, tilt_, tilt_settles_, quantise_pulse_us(tilt_us));
+  command(scenario_.pan_behaviour, pan_, pan_settles_, quantise_pulse_us(pan_us));
+  command(scenario_.tilt_behaviour, tilt_, tilt_settles_, quantise_pulse_us(tilt_us));
   if (pan_.commanded_us() != pan_before || tilt_.commanded_us() != tilt_before) ++moves_;
 }
 
@@ -78,8 +77,8 @@ void SimSlewingBoard::wait_s(double seconds) {
   if (seconds > 0.0) clock_s_ += seconds;
 }
 
-double SimSlewingBoard::true_angle(const ServoMap& map, const SlewingServo& servo, const std::vector<Settle>& settles,
-                                   double t_s) const {
+double SimSlewingBoard::true_angle(const ServoMap& map, const sim::ServoBehaviour& behaviour, const SlewingServo& servo,
+                                   const std::vector<Settle>& settles, double t_s) const {
   double offset_us = settles.front().offset_us;
   for (auto s = settles.rbegin(); s != settles.rend(); ++s) {
     if (s->start_s <= t_s) {
@@ -87,13 +86,12 @@ double SimSlewingBoard::true_angle(const ServoMap& map, const SlewingServo& serv
       break;
     }
   }
-  const double backlash_us = &map == &scenario_.truth.pan_servo ? scenario_.pan_behaviour.backlash_us : scenario_.tilt_behaviour.backlash_us;
-  return map.angle_rad(servo.pulse_at(t_s) - servo.direction_at(t_s) * backlash_us / 2 + offset_us);
+  return map.angle_rad(servo.pulse_at(t_s) - servo.direction_at(t_s) * behaviour.backlash_us / 2 + offset_us);
 }
 
 JointAngles SimSlewingBoard::true_angles_at(double t_s) {
-  return JointAngles{true_angle(scenario_.truth.pan_servo, pan_, pan_settles_, t_s),
-                     true_angle(scenario_.truth.tilt_servo, tilt_, tilt_settles_, t_s)};
+  return JointAngles{true_angle(scenario_.truth.pan_servo, scenario_.pan_behaviour, pan_, pan_settles_, t_s),
+                     true_angle(scenario_.truth.tilt_servo, scenario_.tilt_behaviour, tilt_, tilt_settles_, t_s)};
 }
 
 // --- the target ----------------------------------------------------------------------------

@@ -57,9 +57,9 @@ class SimSlewingBoard : public device::ServoLink, public TruePoseSource {
     double start_s;
     double offset_us;  ///< where this move settles from its pulse (backlash, deadband, jitter)
   };
-  double true_angle(const ServoMap& map, const SlewingServo& servo, const std::vector<Settle>& settles, double t_s) const;
-  void command(const ServoMap& map, const sim::ServoBehaviour& behaviour, SlewingServo& servo, std::vector<Settle>& settles,
-               double pulse_us);
+  double true_angle(const ServoMap& map, const sim::ServoBehaviour& behaviour, const SlewingServo& servo,
+                    const std::vector<Settle>& settles, double t_s) const;
+  void command(const sim::ServoBehaviour& behaviour, SlewingServo& servo, std::vector<Settle>& settles, double pulse_us);
   sim::Scenario scenario_;
   SlewingServo pan_;
   SlewingServo tilt_;
