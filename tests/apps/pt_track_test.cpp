@@ -167,7 +167,12 @@ TEST_F(PtTrackLive, FollowsAUsersDetectionsAndTheRenderedTargetThroughTheFirmwar
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   const double error = rms_after(read_log(live).at("pantilt"), "true_error_px", 1.5);
   std::printf("sinusoid 5 deg through pt_fwsim: %.2f px rms (latency measured %.0f ms)\n", error, latency_ms);
-  EXPECT_LT(error, 12.0);  // ~4 px on this machine; the real-time pacing varies
+  // What this run shows is that the loop closes through the firmware in real time: its accuracy is
+  // the machine's pacing (~4 px on an idle machine, 15.6 px once in CI beside other tests), which the
+  // --sim tests above measure on a simulated clock. A rig held still would leave the 5 deg swing at
+  // the desk's fx 905 px: 905 tan(5 deg) / sqrt(2) = 56 px rms.
+  const double held_still_px = 905.0 * std::tan(5.0 * M_PI / 180.0) / std::sqrt(2.0);
+  EXPECT_LT(error, 0.5 * held_still_px);
 }
 
 }  // namespace
