@@ -55,7 +55,7 @@ int run_eval(const EvalCommand& command, std::ostream& out, std::ostream& err) {
     if (command.stations > 0) options.stations = command.stations;
     if (command.tilt_stations < -1) throw InputError("--tilt-stations must be at least 0");
     if (command.tilt_stations >= 0) options.tilt_stations = command.tilt_stations;
-    options.straight_servos = command.straight_servos;
+    options.servo_shape = command.straight_servos ? sim::ServoShape::straight : sim::servo_shape_from_string(command.servos);
     std::vector<std::string> presets = command.presets;
     if (presets.empty() && command.datasets.empty()) presets.push_back("paper");
     for (const std::string& preset : presets) {  // checked before the work

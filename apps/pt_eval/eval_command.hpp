@@ -18,7 +18,8 @@ struct EvalCommand {
   std::string targets = "board";    ///< board, wide or full (eval::TargetSet)
   int stations = 0;                 ///< the presets' board stations; 0: each preset's own
   int tilt_stations = -1;           ///< further stations turned about tilt; -1: each preset's own
-  bool straight_servos = false;     ///< the presets' servos without their bend
+  bool straight_servos = false;     ///< the presets' servos without their bend (--servos straight)
+  std::string servos = "preset";    ///< the presets' true servo maps: preset, straight or s-shaped
   std::string out_dir;              ///< optional: NAME.md, NAME.csv and NAME.png written here (NAME: the preset or the dataset's folder)
   unsigned threads = 0;
 };

@@ -52,8 +52,11 @@ int main(int argc, char** argv) {
   app.add_option("--tilt-stations", c.tilt_stations,
                  "Further board stations turned about the tilt axis, above then below (pt_sim --tilt-stations): what "
                  "covers tilt's range");
-  app.add_flag("--straight-servos", c.straight_servos,
-               "The presets' true servo maps without their bend (straight lines at their gain at rest)");
+  app.add_option("--servos", c.servos,
+                 "The presets' true servo maps: preset (each preset's own bend), straight (lines at their gain at "
+                 "rest) or s-shaped (S-shaped bends over the travel, which a sweep of the centre barely sees)")
+      ->capture_default_str();
+  app.add_flag("--straight-servos", c.straight_servos, "The same as --servos straight");
   app.add_option("--out-dir", c.out_dir, "Also write NAME.md, NAME.csv and NAME.png here");
   app.add_option("--threads", c.threads, "Seeds run in parallel (0: one per core)")->capture_default_str();
   if (const auto exit_code = pantilt::apps::parse_or_exit_code(app, argc, argv)) return *exit_code;

@@ -163,7 +163,11 @@ void servo_maps(const Input& input, const RigidStart& start, const FitCovariance
       curve.coefficients_rad = joint.curve;
       map = servo_map(input, joint.view, gain, prior.backlash ? joint.servo[1] : 0.0, curve);
       uncertainty.gain_pct = 100 * std::sqrt(covariance.kept_block(&joint.servo[0])(0, 0) * factor) / gain;
-      if (!curve.empty()) bend_uncertainty(map, covariance.kept_block(joint.curve.data()) * factor, uncertainty);
+      if (!curve.empty()) {
+        const Eigen::MatrixXd curve_covariance = covariance.kept_block(joint.curve.data()) * factor;
+        map = with_fitted_beyond_slopes(map, curve_covariance);
+        bend_uncertainty(map, curve_covariance, uncertainty);
+      }
     }
     fit.moves[j] = joint.moves;
   }

@@ -407,7 +407,7 @@ ServoFit fit_joint_map(const Input& input, const JointView& view, Moves& moves, 
   if (into_model) {
     ServoMap& map = servo == 0 ? result.model.pan_servo : result.model.tilt_servo;
     JointUncertainty& uncertainty = servo == 0 ? result.pan : result.tilt;
-    map = servo_map(input, view, fit.gain, fit.backlash_us, fit.curve);
+    map = with_fitted_beyond_slopes(servo_map(input, view, fit.gain, fit.backlash_us, fit.curve), fit.curve_covariance);
     uncertainty.gain_pct = 100 * fit.gain_sigma / fit.gain;
     bend_uncertainty(map, fit.curve_covariance, uncertainty);
   }
@@ -420,6 +420,29 @@ ServoMap servo_map(const Input& input, const JointView& joint, double gain, doub
   return ServoMap(nominal.rest_us(), gain, nominal.min_us(), nominal.max_us(), std::max(0.0, backlash_us))
       .with_calibrated_range(low, high)
       .with_curve(curve);
+}
+
+ServoMap with_fitted_beyond_slopes(const ServoMap& map, const Eigen::MatrixXd& curve_covariance) {
+  const ServoCurve& curve = map.curve();
+  if (curve.empty()) return map;
+  const double low_x = map.calibrated_low_us() - map.rest_us(), high_x = map.calibrated_high_us() - map.rest_us();
+  if (!(high_x > low_x)) return map;
+  const Eigen::Index terms = Eigen::Index(curve.coefficients_rad.size());
+  const double chord = map.mean_slope_rad_per_us();
+  const auto beyond = [&](double end_x) {
+    // d = bend'(end) - (bend(high) - bend(low)) / (high - low): its gradient in the coefficients.
+    Eigen::VectorXd gradient(terms);
+    for (Eigen::Index k = 0; k < terms; ++k) {
+      const double degree = double(k + 2);
+      gradient[k] = degree * std::pow(end_x / curve.scale_us, degree - 1) / curve.scale_us -
+                    (std::pow(high_x / curve.scale_us, degree) - std::pow(low_x / curve.scale_us, degree)) / (high_x - low_x);
+    }
+    const double d = map.gain_rad_per_us() + curve.bend_slope_rad_per_us(end_x) - chord;
+    const double variance = gradient.dot(curve_covariance * gradient);
+    const double kept = d * d + variance > 0.0 ? d * d / (d * d + variance) : 1.0;
+    return chord + kept * d;
+  };
+  return map.with_beyond_slopes(beyond(low_x), beyond(high_x));
 }
 
 void bend_uncertainty(const ServoMap& map, const Eigen::MatrixXd& curve_covariance, JointUncertainty& uncertainty) {

@@ -128,6 +128,16 @@ ServoFit fit_joint_map(const Input& input, const JointView& view, Moves& moves, 
 /// servo model has no negative play).
 ServoMap servo_map(const Input& input, const JointView& joint, double gain, double backlash_us, const ServoCurve& curve);
 
+/// A bending map's slopes beyond its calibrated range, from the sweep: at each end the chord
+/// (the mean slope over the range, ServoMap::mean_slope_rad_per_us) plus the end slope's
+/// difference from it, shrunk by how well the sweep determined that difference d:
+/// chord + d * d^2 / (d^2 + var d), var d from the curve coefficients' covariance (d is linear in
+/// them; the gain cancels). The end slope is the least determined part of a fitted polynomial;
+/// continued far beyond the sweep, its noise grows with the distance: where the sweep tells it
+/// well the map follows its trend, where not it goes on as a straight map fitted to the sweep
+/// would. (docs/aiming.md, "Beyond the sweep", measures it.) A line is returned as it is.
+ServoMap with_fitted_beyond_slopes(const ServoMap& map, const Eigen::MatrixXd& curve_covariance);
+
 /// The map's bend where it is largest (ServoMap::bend_extreme) and its 1-sigma from the
 /// curve coefficients' covariance, deg, into the joint's uncertainty (0 for a line).
 void bend_uncertainty(const ServoMap& map, const Eigen::MatrixXd& curve_covariance, JointUncertainty& uncertainty);

@@ -316,14 +316,14 @@ Experiment run_experiment(const std::string& preset, const ExperimentOptions& op
       if (*options.tilt_stations < 0) throw InputError("the tilt stations cannot be fewer than none");
       scenario.tilt_stations = *options.tilt_stations;
     }
-    return options.straight_servos ? sim::with_straight_servos(scenario) : scenario;
+    return sim::with_servo_shape(scenario, options.servo_shape);
   };
   const sim::Scenario first = scenario_of(options.seeds.front());
   experiment.has_depth = first.sensor.has_depth;
   experiment.targets = options.targets == TargetSet::board ? first.board.corner_count() : kRangeTargets;
   experiment.target_set = options.targets;
   experiment.stations = sim::station_count(first);
-  experiment.straight_servos = options.straight_servos;
+  experiment.servo_shape = options.servo_shape;
   std::vector<std::vector<MethodRun>> per_seed(options.seeds.size());
   parallel_for(
       options.seeds.size(), options.threads,
@@ -400,7 +400,9 @@ std::string format_markdown(const Experiment& experiment) {
       << (experiment.has_depth ? "RGB-D" : experiment.target_set == TargetSet::board ? "RGB only, 3D by PnP" : "RGB only")
       << "): " << experiment.targets << " targets x " << seeds << " seed" << (seeds == 1 ? "" : "s") << " (" << set
       << "; " << experiment.stations << " board station" << (experiment.stations == 1 ? "" : "s")
-      << (experiment.straight_servos ? "; straight servos" : "")
+      << (experiment.servo_shape == sim::ServoShape::straight   ? "; straight servos"
+          : experiment.servo_shape == sim::ServoShape::s_shaped ? "; S-shaped servos"
+                                                                  : "")
       << (seeds == 1 ? ").\n\n" : "), mean +- sd over the seeds.\n\n");
   out << "| method | RMSE px | MAE X px | MAE Y px | RMSE mm | MAE X mm | MAE Y mm | MAE Z mm |"
       << (pantilt ? " RMSE mm / pantilt |" : "") << (oracle ? " RMSE mm / oracle |" : "") << " failed |\n";

@@ -89,7 +89,14 @@ ServoMap read_servo(const YamlReader& reader, const YAML::Node& joint, const std
   }
   curve.coefficients_rad = reader.numbers(curve_node, curve_name, "coefficients_rad", coefficients.size());
   try {
-    return calibrated.with_curve(curve);
+    const ServoMap bent = calibrated.with_curve(curve);
+    if (!curve_node["beyond_slopes_rad_per_us"]) return bent;  // older files: the end slopes
+    const std::vector<double> beyond = reader.numbers(curve_node, curve_name, "beyond_slopes_rad_per_us", 2);
+    if (!(beyond[0] > 0.0 && beyond[1] > 0.0)) {
+      reader.fail(curve_node["beyond_slopes_rad_per_us"], curve_name + ".beyond_slopes_rad_per_us",
+                  "must be two positive slopes (below and above the calibrated range: the map rises)");
+    }
+    return bent.with_beyond_slopes(beyond[0], beyond[1]);
   } catch (const InputError& e) {
     const std::string what = e.what();
     const std::string prefix = "ServoMap: ";
@@ -122,7 +129,11 @@ void emit_joint(YAML::Emitter& out, const char* name, const RotationAxis& axis, 
     out << YAML::Key << "scale_us" << YAML::Value << shortest_decimal(servo.curve().scale_us);
     out << YAML::Key << "coefficients_rad" << YAML::Value << YAML::Flow << YAML::BeginSeq;
     for (const double c : servo.curve().coefficients_rad) out << shortest_decimal(c);
-    out << YAML::EndSeq << YAML::EndMap;
+    out << YAML::EndSeq;
+    const auto [below, above] = servo.beyond_slopes_rad_per_us();
+    out << YAML::Key << "beyond_slopes_rad_per_us" << YAML::Value << YAML::Flow << YAML::BeginSeq << shortest_decimal(below)
+        << shortest_decimal(above) << YAML::EndSeq;
+    out << YAML::EndMap;
   }
   if (estimate) {
     const auto optional_number = [&](const char* key, double value) {

@@ -166,6 +166,48 @@ Scenario with_straight_servos(Scenario s) {
   return s;
 }
 
+Scenario with_s_shaped_servos(Scenario s) {
+  Rng rng = stream(s.seed, 98);
+  for (ServoMap* map : {&s.truth.pan_servo, &s.truth.tilt_servo}) {
+    const double sign = uniform(rng, 0, 1) < 0.5 ? -1.0 : 1.0;
+    ServoCurve curve;
+    // The terms' sizes at 0.6 of the larger half-travel (pt_eval's full targets reach that far).
+    curve.scale_us = 0.6 * std::max(map->rest_us() - map->min_us(), map->max_us() - map->rest_us());
+    for (const double term_deg : {0.0, sign * uniform(rng, 0.8, 2.0), 0.0, -sign * uniform(rng, 0.3, 0.8)}) {
+      curve.coefficients_rad.push_back(deg_to_rad(term_deg));
+    }
+    const ServoMap line(map->rest_us(), map->gain_rad_per_us(), map->min_us(), map->max_us(), map->backlash_us());
+    *map = line.with_calibrated_range(line.min_us(), line.max_us()).with_curve(curve);
+  }
+  return s;
+}
+
+const char* to_string(ServoShape shape) {
+  switch (shape) {
+    case ServoShape::preset: return "preset";
+    case ServoShape::straight: return "straight";
+    case ServoShape::s_shaped: return "s-shaped";
+  }
+  return "?";
+}
+
+ServoShape servo_shape_from_string(const std::string& name) {
+  for (const ServoShape shape : {ServoShape::preset, ServoShape::straight, ServoShape::s_shaped}) {
+    if (name == to_string(shape)) return shape;
+  }
+  throw InputError("the servos' shape must be preset, straight or s-shaped, not '" + name + "'" +
+                   detail::did_you_mean(name, {"preset", "straight", "s-shaped"}));
+}
+
+Scenario with_servo_shape(Scenario s, ServoShape shape) {
+  switch (shape) {
+    case ServoShape::preset: return s;
+    case ServoShape::straight: return with_straight_servos(std::move(s));
+    case ServoShape::s_shaped: return with_s_shaped_servos(std::move(s));
+  }
+  return s;
+}
+
 const char* to_string(DepthNoise law) {
   switch (law) {
     case DepthNoise::kinect_v2: return "kinect";

@@ -117,7 +117,7 @@ TEST(Aim, NewtonHitsEveryReachableTargetOnRandomRigsThroughAnyPixel) {
 }
 
 /// The model with both servo maps bent by up to ~2 deg over a random calibrated range (the
-/// end slopes beyond it), and backlash.
+/// chord slope beyond it), and backlash.
 PanTiltModel bent_model(std::uint64_t seed, std::mt19937_64& rng) {
   PanTiltModel model = sim::random_model(seed);
   for (ServoMap* map : {&model.pan_servo, &model.tilt_servo}) {

@@ -98,9 +98,10 @@ TEST(ServoMap, RejectsBrokenInvariants) {
   EXPECT_THROW(ServoMap(NAN, 0.001, 500, 2500), InputError);
 }
 
-// A bending map over random curves: the curve holds over the calibrated range, the end slopes
-// beyond it (value and slope continuous), gain stays the slope at rest, and pulse_us inverts
-// angle_rad to 1e-9 us over the limits and past them.
+// A bending map over random curves: the curve holds over the calibrated range, beyond it a line
+// from its end (value continuous) of its end slope, or of the slopes given (with_beyond_slopes),
+// gain stays the slope at rest, and pulse_us inverts angle_rad to 1e-9 us over the limits and
+// past them.
 TEST(ServoMap, ACurveBendsOverTheCalibratedRangeAndInvertsExactly) {
   std::mt19937_64 rng(17);
   for (int trial = 0; trial < 200; ++trial) {
@@ -120,13 +121,23 @@ TEST(ServoMap, ACurveBendsOverTheCalibratedRangeAndInvertsExactly) {
       }
       return sum;
     };
+    const double chord = gain + (bend(high) - bend(low)) / (high - low);
+    EXPECT_NEAR(map.mean_slope_rad_per_us(), chord, 1e-15);
+    const double below = sim::uniform(rng, 0.5, 1.5) * gain, above = sim::uniform(rng, 0.5, 1.5) * gain;
+    const ServoMap given = map.with_beyond_slopes(below, above);
+    EXPECT_EQ(given.with_backlash(2).beyond_slopes_rad_per_us(), std::make_pair(below, above));
+    EXPECT_NE(given.with_curve(curve).beyond_slopes_rad_per_us(), std::make_pair(below, above));  // a new curve: its own ends
     for (double pulse = 400; pulse <= 2600; pulse += 7.3) {
       const double inside = std::clamp(pulse, low, high);
-      const double end_slope = (bend(inside + 1e-3) - bend(inside - 1e-3)) / 2e-3;
-      const double expected = gain * (pulse - rest) + bend(inside) + end_slope * (pulse - inside);
+      const double end_slope = gain + (bend(inside + 1e-3) - bend(inside - 1e-3)) / 2e-3;
+      const double expected = gain * (inside - rest) + bend(inside) + end_slope * (pulse - inside);
       ASSERT_NEAR(map.angle_rad(pulse), expected, 1e-9) << trial << " at " << pulse;
-      ASSERT_NEAR(map.slope_rad_per_us(pulse), gain + end_slope, 1e-9);
+      ASSERT_NEAR(map.slope_rad_per_us(pulse), end_slope, 1e-9);
       ASSERT_NEAR(map.pulse_us(map.angle_rad(pulse)), pulse, 1e-9) << trial << " at " << pulse;
+      const double slope_given = pulse < low ? below : pulse > high ? above : end_slope;
+      ASSERT_NEAR(given.angle_rad(pulse), gain * (inside - rest) + bend(inside) + slope_given * (pulse - inside), 1e-9);
+      ASSERT_NEAR(given.slope_rad_per_us(pulse), slope_given, 1e-9);
+      ASSERT_NEAR(given.pulse_us(given.angle_rad(pulse)), pulse, 1e-9) << trial << " at " << pulse;
     }
     EXPECT_NEAR(map.slope_rad_per_us(rest), gain, 1e-15);
     EXPECT_DOUBLE_EQ(map.angle_rad(rest), 0.0);
@@ -156,6 +167,10 @@ TEST(ServoMap, RefusesACurveThatTurnsBackOrHasNoRange) {
   bad_scale.scale_us = 0;
   EXPECT_THROW(line.with_calibrated_range(1300, 1700).with_curve(bad_scale), InputError);
   EXPECT_TRUE(line.with_curve({}).curve().empty());
+  // Slopes beyond the range: only a bending map has them, and they rise.
+  EXPECT_THROW(line.with_beyond_slopes(0.001, 0.001), InputError);
+  EXPECT_THROW(narrow.with_beyond_slopes(0.0, 0.001), InputError);
+  EXPECT_THROW(narrow.with_beyond_slopes(0.001, NAN), InputError);
 }
 
 }  // namespace

@@ -135,10 +135,12 @@ TEST(CalibrationFile, AServoCurveRoundTripsExactlyAndABadOneIsRefused) {
   ServoCurve curve;
   curve.scale_us = 612.5;
   curve.coefficients_rad = {0.0123456789012345, -0.00711, 0.0031};
-  calibration.model.pan_servo = calibration.model.pan_servo.with_calibrated_range(863.5, 2153).with_curve(curve);
+  calibration.model.pan_servo =
+      calibration.model.pan_servo.with_calibrated_range(863.5, 2153).with_curve(curve).with_beyond_slopes(0.0015, 0.00162);
   calibration.pan = JointEstimate{0.01, 0.2, 0.3, 0.734, 0.021};
   const std::string text = format_calibration(calibration);
-  EXPECT_NE(text.find("  curve:\n    scale_us: 612.5\n    coefficients_rad: [0.0123456789012345, -0.00711, 0.0031]\n"),
+  EXPECT_NE(text.find("  curve:\n    scale_us: 612.5\n    coefficients_rad: [0.0123456789012345, -0.00711, 0.0031]\n"
+                      "    beyond_slopes_rad_per_us: [0.0015, 0.00162]\n"),
             std::string::npos)
       << text;
   EXPECT_NE(text.find("  bend_deg: 0.734\n  sigma_bend_deg: 0.021\n"), std::string::npos) << text;
@@ -148,6 +150,11 @@ TEST(CalibrationFile, AServoCurveRoundTripsExactlyAndABadOneIsRefused) {
   for (double pulse = 500; pulse <= 2500; pulse += 50) {
     EXPECT_EQ(read.model.pan_servo.angle_rad(pulse), calibration.model.pan_servo.angle_rad(pulse));
   }
+  // A file from before the slopes beyond were written: the curve's end slopes.
+  std::string older = text;
+  older.erase(older.find("    beyond_slopes_rad_per_us"), std::string("    beyond_slopes_rad_per_us: [0.0015, 0.00162]\n").size());
+  EXPECT_EQ(parse_calibration(older, "test.yaml").model.pan_servo.slope_rad_per_us(2400),
+            calibration.model.pan_servo.with_curve(curve).slope_rad_per_us(2153));
   EXPECT_EQ(read.pan->bend_deg, 0.734);
   EXPECT_EQ(read.pan->sigma_bend_deg, 0.021);
   EXPECT_TRUE(read.model.tilt_servo.curve().empty());
@@ -167,6 +174,8 @@ TEST(CalibrationFile, AServoCurveRoundTripsExactlyAndABadOneIsRefused) {
   refused("scale_us: 612.5", "scale_us: -1", "test.yaml:\\d+: pan.curve.scale_us");
   refused("[0.0123456789012345, -0.00711, 0.0031]", "[]", "test.yaml:\\d+: pan.curve.coefficients_rad: must be a list");
   refused("[0.0123456789012345, -0.00711, 0.0031]", "[0.01, x]", "test.yaml:\\d+: pan.curve.coefficients_rad");
+  refused("[0.0015, 0.00162]", "[0.0015, -0.001]", "test.yaml:\\d+: pan.curve.beyond_slopes_rad_per_us: must be two positive");
+  refused("[0.0015, 0.00162]", "[0.0015]", "test.yaml:\\d+: pan.curve.beyond_slopes_rad_per_us");
 }
 
 TEST(CalibrationFile, WritesAtomicallyAndReadsBack) {

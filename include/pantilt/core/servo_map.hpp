@@ -2,9 +2,14 @@
 /// The map between a hobby servo's pulse width and the joint angle: a line,
 ///   angle_rad = gain_rad_per_us * (pulse_us - rest_us),
 /// or (a calibration that saw the servo bend) that line plus a curve over the calibrated
-/// pulses [calibrated_low_us, calibrated_high_us], extended beyond them by its end slopes:
+/// pulses [calibrated_low_us, calibrated_high_us]:
 ///   angle_rad = gain_rad_per_us * x + sum_k c_k (x / scale_us)^(k + 2),   x = pulse_us - rest_us
-/// (ServoCurve; c_k in rad, k from 0), so gain_rad_per_us stays the slope at rest. The map
+/// (ServoCurve; c_k in rad, k from 0), so gain_rad_per_us stays the slope at rest. Beyond the
+/// calibrated pulses the map goes on from the curve's end along a straight line: by default of
+/// the curve's end slope there; a calibration sets each end's slope (with_beyond_slopes) between
+/// that and the curve's mean slope over the range (its chord, mean_slope_rad_per_us: what a
+/// straight map fitted to the sweep goes on with) by how well the sweep determined the end slope
+/// (calib's servo-map fit): the end slope is the least determined part of a fitted polynomial. The map
 /// rises strictly over the limits; pulse_us inverts it to 1e-9 us. With the servo's limits in
 /// microseconds (and so in radians), and quantisation to the firmware's 0.5 us step. rest_us
 /// defines angle zero, i.e. the world (rest) frame.
@@ -208,10 +213,35 @@ class ServoMap {
     ServoMap map = *this;
     map.calibrated_low_us_ = low_us;
     map.calibrated_high_us_ = high_us;
+    map.beyond_given_ = false;
     return map.checked();
   }
   /// The bend over the calibrated range (empty: a line).
   const ServoCurve& curve() const { return curve_; }
+  /// A curve's mean slope over the calibrated range (its chord, rad/us); the gain for a line.
+  double mean_slope_rad_per_us() const { return curve_.empty() ? gain_rad_per_us_ : mean_slope_; }
+  /// The slopes the map goes on with below and above its calibrated range (rad/us): the gain
+  /// for a line; a curve's end slopes unless with_beyond_slopes set others.
+  std::pair<double, double> beyond_slopes_rad_per_us() const {
+    if (curve_.empty()) return {gain_rad_per_us_, gain_rad_per_us_};
+    return {beyond_low_, beyond_high_};
+  }
+  /// A copy of a bending map that goes on with these slopes beyond its calibrated range.
+  /// Throws InputError unless the map bends and both slopes are positive and finite.
+  ServoMap with_beyond_slopes(double low_rad_per_us, double high_rad_per_us) const {
+    if (curve_.empty()) throw InputError("ServoMap: only a bending map has slopes of its own beyond its calibrated range");
+    if (!(low_rad_per_us > 0.0 && high_rad_per_us > 0.0 && std::isfinite(low_rad_per_us) && std::isfinite(high_rad_per_us))) {
+      std::ostringstream problem;
+      problem << "ServoMap: the slopes beyond the calibrated range (" << low_rad_per_us << ", " << high_rad_per_us
+              << " rad/us) must be positive: the map rises";
+      throw InputError(problem.str());
+    }
+    ServoMap map = *this;
+    map.beyond_given_ = true;
+    map.beyond_low_ = low_rad_per_us;
+    map.beyond_high_ = high_rad_per_us;
+    return map.checked();
+  }
   /// Where over the calibrated range the map departs furthest from its tangent at rest (us),
   /// and by how much (rad, signed); {rest_us, 0} for a line.
   std::pair<double, double> bend_extreme() const {
@@ -224,6 +254,7 @@ class ServoMap {
   ServoMap with_curve(ServoCurve curve) const {
     ServoMap map = *this;
     map.curve_ = std::move(curve);
+    map.beyond_given_ = false;
     if (map.curve_.empty()) return map.checked();
     if (!std::isfinite(calibrated_low_us_)) throw InputError("ServoMap: a curve needs the calibrated range it covers");
     if (!(map.curve_.scale_us > 0.0 && std::isfinite(map.curve_.scale_us))) {
@@ -296,8 +327,17 @@ class ServoMap {
     const ServoCurve::SlopeProfile profile = curve_profile();
     if (const std::string problem = curve_violation(profile, rest_us_); !problem.empty()) throw InputError("ServoMap: " + problem);
     double slope = 0.0;
-    map.min_rad_ = angle_and_slope(min_us_, slope);
-    map.max_rad_ = angle_and_slope(max_us_, slope);
+    const double low_x = calibrated_low_us_ - rest_us_;
+    const double high_x = calibrated_high_us_ - rest_us_;
+    map.mean_slope_ = high_x > low_x ? (gain_rad_per_us_ * (high_x - low_x) + curve_.bend_rad(high_x) - curve_.bend_rad(low_x)) /
+                                           (high_x - low_x)
+                                     : gain_rad_per_us_ + curve_.bend_slope_rad_per_us(low_x);
+    if (!beyond_given_) {
+      map.beyond_low_ = gain_rad_per_us_ + curve_.bend_slope_rad_per_us(low_x);
+      map.beyond_high_ = gain_rad_per_us_ + curve_.bend_slope_rad_per_us(high_x);
+    }
+    map.min_rad_ = map.angle_and_slope(min_us_, slope);
+    map.max_rad_ = map.angle_and_slope(max_us_, slope);
     // Newton's error bound from the curve's largest |f''| (widened by half for what the
     // samples miss) over its least slope.
     map.newton_constant_ = 1.5 * profile.most_curvature / (2 * profile.least_slope);
@@ -305,15 +345,19 @@ class ServoMap {
   }
 
   /// A bending map's angle at `pulse_us`, and its slope there: the curve inside the
-  /// calibrated range, its end slopes beyond.
+  /// calibrated range, beyond it a line of the beyond slope from its end.
   double angle_and_slope(double pulse_us, double& slope) const {
     const double x = pulse_us - rest_us_;
     const double inside = std::clamp(x, calibrated_low_us_ - rest_us_, calibrated_high_us_ - rest_us_);
     double bend = 0.0;
     double bend_slope = 0.0;
     curve_.evaluate(inside, bend, bend_slope);
-    slope = gain_rad_per_us_ + bend_slope;
-    return gain_rad_per_us_ * x + bend + bend_slope * (x - inside);
+    if (x == inside) {
+      slope = gain_rad_per_us_ + bend_slope;
+      return gain_rad_per_us_ * x + bend;
+    }
+    slope = x < inside ? beyond_low_ : beyond_high_;
+    return gain_rad_per_us_ * inside + bend + slope * (x - inside);
   }
 
   /// The curve's slope profile over the calibrated range.
@@ -322,7 +366,7 @@ class ServoMap {
   }
 
   /// The curve must keep the map rising: its slope, sampled finely over the calibrated range
-  /// (beyond it the end slopes hold), stays positive.
+  /// (beyond it the beyond slopes, positive, hold), stays positive.
   static std::string curve_violation(const ServoCurve::SlopeProfile& profile, double rest_us) {
     if (profile.least_slope > 0.0 && std::isfinite(profile.least_slope)) return {};
     std::ostringstream problem;
@@ -339,6 +383,10 @@ class ServoMap {
   double calibrated_low_us_ = std::numeric_limits<double>::quiet_NaN();
   double calibrated_high_us_ = std::numeric_limits<double>::quiet_NaN();
   ServoCurve curve_;
+  double mean_slope_ = 0.0;  ///< a curve's chord slope over the calibrated range (checked())
+  bool beyond_given_ = false;  ///< with_beyond_slopes set them; else the end slopes (checked())
+  double beyond_low_ = 0.0;
+  double beyond_high_ = 0.0;
   double min_rad_ = 0.0;  ///< a curve's angles at the limits (checked() keeps them)
   double max_rad_ = 0.0;
   double newton_constant_ = 0.0;  ///< pulse_us's bound on Newton's error, 1/us

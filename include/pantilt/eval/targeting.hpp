@@ -134,8 +134,8 @@ struct ExperimentOptions {
   std::optional<int> stations;
   /// Further stations turned about tilt (sim::Scenario::tilt_stations); empty: the preset's.
   std::optional<int> tilt_stations;
-  /// The presets' servos without their bend (sim::with_straight_servos).
-  bool straight_servos = false;
+  /// The presets' true servo maps: their own bend, straight or S-shaped (sim::with_servo_shape).
+  sim::ServoShape servo_shape = sim::ServoShape::preset;
   std::optional<Eigen::Vector2d> pixel;
   /// The options pantilt's methods calibrate with (their method and curves are each method's).
   calib::Options fit;
@@ -164,7 +164,7 @@ struct Experiment {
   int targets = 0;  ///< per run
   TargetSet target_set = TargetSet::board;
   int stations = 1;  ///< of the sweep the methods calibrated from (both kinds)
-  bool straight_servos = false;
+  sim::ServoShape servo_shape = sim::ServoShape::preset;
   std::vector<MethodRun> runs;          ///< seed-major, methods in the options' order
   std::vector<MethodSummary> summary;   ///< per method, in the options' order
 };

@@ -151,6 +151,20 @@ Scenario random_scenario(std::uint64_t seed);
 /// not bend, for the methods that fit lines and for comparing curves against lines.
 Scenario with_straight_servos(Scenario scenario);
 
+/// The scenario's true servo maps bent by S-shapes over their travel instead of their preset's
+/// bend: terms of degree 3 and 5 of opposite signs (0.8-2 deg and 0.3-0.8 deg at 0.6 of the
+/// larger half-travel, signs drawn from the scenario's seed), so each map's slope turns one way
+/// near rest and back towards the ends; a sweep over the centre sees the start of it.
+/// What aiming beyond the sweep is measured on (docs/aiming.md, "Beyond the sweep").
+Scenario with_s_shaped_servos(Scenario scenario);
+
+/// The true servo maps' form a benchmark or pt_eval runs on: each preset's own bend, straight
+/// (with_straight_servos) or S-shaped (with_s_shaped_servos).
+enum class ServoShape { preset, straight, s_shaped };
+const char* to_string(ServoShape shape);
+ServoShape servo_shape_from_string(const std::string& name);  ///< preset, straight or s-shaped; throws InputError
+Scenario with_servo_shape(Scenario scenario, ServoShape shape);
+
 /// `name` is paper, desk, webcam or random; throws InputError otherwise.
 Scenario scenario_by_name(const std::string& name, std::uint64_t seed);
 
