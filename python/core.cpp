@@ -133,6 +133,8 @@ void bind_core(py::module_& m) {
       .def_property_readonly("bend_coefficients_rad", [](const ServoMap& s) { return s.curve().coefficients_rad; },
                              "The curve's coefficients (rad) of degree 2, 3, ... in (pulse - rest) / scale; empty: a line.")
       .def_property_readonly("bend_scale_us", [](const ServoMap& s) { return s.curve().scale_us; })
+      .def_property_readonly("beyond_slopes_rad_per_us", &ServoMap::beyond_slopes_rad_per_us,
+                             "The slopes (rad/us) the map goes on with below and above its calibrated range.")
       .def("angle_rad", &ServoMap::angle_rad, "pulse_us"_a, "The angle (rad) a pulse (us) turns the servo to.")
       .def("pulse_us", &ServoMap::pulse_us, "angle_rad"_a, "The pulse (us) for an angle (rad), not quantised.")
       .def("quantised_pulse_us", &ServoMap::quantised_pulse_us, "angle_rad"_a,
@@ -228,6 +230,31 @@ void bind_core(py::module_& m) {
                ", camera=" + camera_text(model.camera) + ")";
       });
 
+  py::class_<JointSigma>(m, "JointSigma", "1-sigma uncertainties of one joint, as a calibration gives them.")
+      .def(py::init<>())
+      .def_readwrite("direction_rad", &JointSigma::direction_rad, "Of the axis direction (an angle).")
+      .def_readwrite("point_m", &JointSigma::point_m, "Of the axis point, across the axis.")
+      .def_readwrite("gain_rel", &JointSigma::gain_rel, "Of the gain, relative.")
+      .def_readwrite("bend_rad", &JointSigma::bend_rad, "Of a bending map's largest departure over the calibrated range.")
+      .def_readwrite("settle_rad", &JointSigma::settle_rad, "The servo's own scatter about its map, move to move.");
+  py::class_<CameraSigma>(m, "CameraSigma", "1-sigma uncertainties of the camera's intrinsics (0 when given).")
+      .def(py::init<>())
+      .def_readwrite("focal_px", &CameraSigma::focal_px)
+      .def_readwrite("principal_px", &CameraSigma::principal_px);
+  py::class_<ModelUncertainty>(m, "ModelUncertainty",
+                               "A calibration's uncertainties, from which aim() predicts its error\n"
+                               "(model_uncertainty(read_calibration(path)) reads them).")
+      .def(py::init<>())
+      .def_readwrite("pan", &ModelUncertainty::pan)
+      .def_readwrite("tilt", &ModelUncertainty::tilt)
+      .def_readwrite("camera", &ModelUncertainty::camera);
+  py::class_<PointingError>(m, "PointingError", "An aim's predicted 1-sigma pointing error at the target.")
+      .def_readonly("sigma_mm", &PointingError::sigma_mm, "Across the line of sight at the target (mm).")
+      .def_readonly("sigma_px", &PointingError::sigma_px, "In the image, at the chosen pixel (px).")
+      .def("__repr__", [](const PointingError& e) {
+        return "PointingError(sigma_mm=" + io::shortest_decimal(e.sigma_mm) + ", sigma_px=" + io::shortest_decimal(e.sigma_px) + ")";
+      });
+
   py::class_<AimResult>(m, "AimResult", "What aim() found; `status` is 'ok' or why not, `message` says more.")
       .def_property_readonly("status", [](const AimResult& r) { return std::string(to_string(r.status)); },
                              "'ok', 'unreachable', 'out_of_limits' or 'no_convergence'.")
@@ -240,6 +267,8 @@ void bind_core(py::module_& m) {
       .def_readonly("iterations", &AimResult::iterations)
       .def_readonly("message", &AimResult::message, "Why, when status is not 'ok'.")
       .def_readonly("warning", &AimResult::warning, "With 'ok': a pulse beyond what the calibration saw.")
+      .def_readonly("predicted_error", &AimResult::predicted_error,
+                    "With 'ok' and an uncertainty: the predicted 1-sigma PointingError, else None.")
       .def("__repr__", [](const AimResult& r) {
         return std::string("AimResult(status='") + to_string(r.status) + "', pan_us=" + io::shortest_decimal(r.pan_us) +
                ", tilt_us=" + io::shortest_decimal(r.tilt_us) + ")";
@@ -248,19 +277,23 @@ void bind_core(py::module_& m) {
   m.def(
       "aim",
       [](const PanTiltModel& model, const py::object& target_m, const py::object& pixel, const std::string& solver,
-         const py::object& from, double tolerance_m, int max_iterations) {
+         const py::object& from, double tolerance_m, int max_iterations, const std::optional<ModelUncertainty>& uncertainty) {
         const Eigen::Vector3d target = numbers_argument<3>(target_m, "target_m", "x, y, z in metres, world frame");
         std::optional<Eigen::Vector2d> at;
         if (!pixel.is_none()) at = numbers_argument<2>(pixel, "pixel", "u, v in pixels");
-        return aim(model, target, aim_options(at, solver, from, tolerance_m, max_iterations));
+        AimOptions options = aim_options(at, solver, from, tolerance_m, max_iterations);
+        options.uncertainty = uncertainty;
+        return aim(model, target, options);
       },
       "model"_a, "target_m"_a, "pixel"_a = py::none(), "solver"_a = "newton", "from_"_a = py::none(),
       "tolerance_m"_a = AimOptions{}.tolerance_m, "max_iterations"_a = AimOptions{}.max_iterations,
+      "uncertainty"_a = py::none(),
       "The servo angles and pulses that put target_m (world, m) on `pixel` (default: the principal\n"
       "point, the optical axis).\n\n"
       "solver: 'newton' (default), 'jacobian-transpose' (the paper's Algorithm 1) or 'ideal' (axes\n"
       "through the optical centre). from_: the current pose, a JointAngles or (pan_rad, tilt_rad);\n"
-      "of several solutions the nearest is chosen. Returns an AimResult; a target that cannot be\n"
+      "of several solutions the nearest is chosen. uncertainty: a ModelUncertainty, so that the\n"
+      "result predicts its error (predicted_error). Returns an AimResult; a target that cannot be\n"
       "reached is a status, not an exception (docs/aiming.md).");
 
   py::class_<TrackResult>(m, "TrackResult", "track(): the world point seen, and the aim at it.")

@@ -28,7 +28,9 @@ void bind_io(py::module_& m) {
       .def_readwrite("sigma_gain_pct", &io::JointEstimate::sigma_gain_pct, "NaN when the gain was not estimated.")
       .def_readwrite("bend_deg", &io::JointEstimate::bend_deg,
                      "A bending map's largest departure from its tangent at rest (signed); NaN for a line.")
-      .def_readwrite("sigma_bend_deg", &io::JointEstimate::sigma_bend_deg);
+      .def_readwrite("sigma_bend_deg", &io::JointEstimate::sigma_bend_deg)
+      .def_readwrite("sigma_settle_deg", &io::JointEstimate::sigma_settle_deg,
+                     "The servo's own scatter about its map, move to move; NaN when not estimated.");
 
   py::class_<io::CameraEstimate>(m, "CameraEstimate", "Where the intrinsics came from, and their 1-sigma when fitted.")
       .def(py::init<>())
@@ -73,6 +75,10 @@ void bind_io(py::module_& m) {
       .def_readwrite("tilt", &io::Calibration::tilt)
       .def_readwrite("fit", &io::Calibration::fit);
   py::implicitly_convertible<PanTiltModel, io::Calibration>();
+
+  m.def("model_uncertainty", &io::model_uncertainty, "calibration"_a,
+        "The calibration's uncertainties as aim(..., uncertainty=) predicts its error from them; None\n"
+        "when the file has none (a nominal or hand-written model).");
 
   m.def("read_calibration", &io::read_calibration, "path"_a,
         "Reads a calibration file (docs/calibration-file.md). Raises FileError when it cannot be read,\n"

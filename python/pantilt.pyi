@@ -47,6 +47,10 @@ class AimResult:
         """The pulse for pan_rad, landing from below (not quantised).
         """
     @property
+    def predicted_error(self) -> Optional[PointingError]:
+        """With 'ok' and an uncertainty: the predicted 1-sigma PointingError, else None.
+        """
+    @property
     def range_m(self) -> float:
         """The distance from the optical centre to the target along the ray.
         """
@@ -213,6 +217,13 @@ class CameraEstimate:
     source: str
     """given, refined, estimated or nominal
     """
+
+class CameraSigma:
+    """1-sigma uncertainties of the camera's intrinsics (0 when given).
+    """
+    def __init__(self) -> None: ...
+    focal_px: float
+    principal_px: float
 
 class CameraUncertainty:
     """The intrinsics' 1-sigma when the fit refined them.
@@ -544,6 +555,29 @@ class JointEstimate:
     """NaN when the gain was not estimated.
     """
     sigma_point_mm: float
+    sigma_settle_deg: float
+    """The servo's own scatter about its map, move to move; NaN when not estimated.
+    """
+
+class JointSigma:
+    """1-sigma uncertainties of one joint, as a calibration gives them.
+    """
+    def __init__(self) -> None: ...
+    bend_rad: float
+    """Of a bending map's largest departure over the calibrated range.
+    """
+    direction_rad: float
+    """Of the axis direction (an angle).
+    """
+    gain_rel: float
+    """Of the gain, relative.
+    """
+    point_m: float
+    """Of the axis point, across the axis.
+    """
+    settle_rad: float
+    """The servo's own scatter about its map, move to move.
+    """
 
 class JointUncertainty:
     """One joint's 1-sigma uncertainties.
@@ -602,6 +636,15 @@ class Look:
     def pan_us(self) -> float: ...
     @property
     def tilt_us(self) -> float: ...
+
+class ModelUncertainty:
+    """A calibration's uncertainties, from which aim() predicts its error
+    (model_uncertainty(read_calibration(path)) reads them).
+    """
+    def __init__(self) -> None: ...
+    camera: CameraSigma
+    pan: JointSigma
+    tilt: JointSigma
 
 class NoiseComponents:
     """The learned noise model's parts, each a sigma: lateral (lateral_px z / fx)^2 +
@@ -698,6 +741,19 @@ class PinholeCamera:
         """The camera-frame point at depth z_m (along the optical axis) seen at a pixel.
         """
     width: int
+
+class PointingError:
+    """An aim's predicted 1-sigma pointing error at the target.
+    """
+    def __repr__(self) -> str: ...
+    @property
+    def sigma_mm(self) -> float:
+        """Across the line of sight at the target (mm).
+        """
+    @property
+    def sigma_px(self) -> float:
+        """In the image, at the chosen pixel (px).
+        """
 
 class ProgressBar:
     """A one-line progress bar for calibrate_dataset(progress=...): the frames searched, then
@@ -875,6 +931,10 @@ class ServoMap:
         """
     @property
     def bend_scale_us(self) -> float: ...
+    @property
+    def beyond_slopes_rad_per_us(self) -> Tuple[float, float]:
+        """The slopes (rad/us) the map goes on with below and above its calibrated range.
+        """
     @property
     def calibrated_high_us(self) -> float: ...
     @property
@@ -1094,13 +1154,14 @@ class ViewResult:
         """The frames saved ('s'), in order.
         """
 
-def aim(model: PanTiltModel, target_m: object, pixel: object = ..., solver: str = ..., from_: object = ..., tolerance_m: float = ..., max_iterations: int = ...) -> AimResult:
+def aim(model: PanTiltModel, target_m: object, pixel: object = ..., solver: str = ..., from_: object = ..., tolerance_m: float = ..., max_iterations: int = ..., uncertainty: Optional[ModelUncertainty] = ...) -> AimResult:
     """The servo angles and pulses that put target_m (world, m) on `pixel` (default: the principal
     point, the optical axis).
 
     solver: 'newton' (default), 'jacobian-transpose' (the paper's Algorithm 1) or 'ideal' (axes
     through the optical centre). from_: the current pose, a JointAngles or (pan_rad, tilt_rad);
-    of several solutions the nearest is chosen. Returns an AimResult; a target that cannot be
+    of several solutions the nearest is chosen. uncertainty: a ModelUncertainty, so that the
+    result predicts its error (predicted_error). Returns an AimResult; a target that cannot be
     reached is a status, not an exception (docs/aiming.md).
     """
 
@@ -1224,6 +1285,11 @@ def frame_image_name(folder: str, frame: int) -> str:
 def measure_latency(camera: Camera, board: object, step_us: float = ..., timeout_s: float = ...) -> LatencyMeasurement:
     """From a command to the image moving (pt_track --measure-latency): the command latency to give
     track(); the scene must be still.
+    """
+
+def model_uncertainty(calibration: Calibration) -> Optional[ModelUncertainty]:
+    """The calibration's uncertainties as aim(..., uncertainty=) predicts its error from them; None
+    when the file has none (a nominal or hand-written model).
     """
 
 def open_serial_link(port: str, banner_timeout_s: float = ..., reply_timeout_s: float = ..., attempts: int = ...) -> ServoLink:

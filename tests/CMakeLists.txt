@@ -34,7 +34,7 @@ endfunction()
 # geometry_test runs the kernel with ceres::Jet too (Ceres' headers only).
 pantilt_add_test(core_test
   SOURCES core/rotation_axis_test.cpp core/servo_map_test.cpp core/pinhole_camera_test.cpp
-          core/pan_tilt_model_test.cpp core/aim_test.cpp core/geometry_test.cpp
+          core/pan_tilt_model_test.cpp core/aim_test.cpp core/geometry_test.cpp core/pointing_error_test.cpp
   LIBRARIES pantilt::core pantilt::sim Ceres::ceres)
 
 pantilt_add_test(io_test GLUE

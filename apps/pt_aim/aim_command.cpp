@@ -61,7 +61,10 @@ void print_json(const AimResult* r, AimSolver solver, std::ostream& out, const s
       << ", \"residual_m\": " << number(r != nullptr ? r->residual_m : 0, r != nullptr)
       << ", \"iterations\": " << (r != nullptr ? r->iterations : 0) << ", \"solver\": " << json_string(to_string(solver))
       << ", \"message\": " << json_string(!error.empty() ? error : r != nullptr ? r->message : "")
-      << ", \"warning\": " << json_string(r != nullptr ? r->warning : "") << "}\n";
+      << ", \"warning\": " << json_string(r != nullptr ? r->warning : "");
+  const bool predicted = aimed && r->predicted_error.has_value();
+  out << ", \"predicted_sigma_mm\": " << number(predicted ? r->predicted_error->sigma_mm : 0, predicted)
+      << ", \"predicted_sigma_px\": " << number(predicted ? r->predicted_error->sigma_px : 0, predicted) << "}\n";
 }
 
 /// A failed aim prints its status and why, and no pulses (none would be right).
@@ -85,6 +88,11 @@ void print_text(const AimResult& r, AimSolver solver, std::ostream& out) {
   out << line;
   std::snprintf(line, sizeof line, "iterations  %d (%s)\n", r.iterations, to_string(solver));
   out << line;
+  if (r.predicted_error) {
+    std::snprintf(line, sizeof line, "predicted   %.2f mm, %.2f px  (1-sigma pointing error at the target)\n",
+                  r.predicted_error->sigma_mm, r.predicted_error->sigma_px);
+    out << line;
+  }
 }
 
 /// The board, opened once for the run: its limits are read before anything is planned.
@@ -186,7 +194,8 @@ int run_aim(const AimCommand& command, std::ostream& out, std::ostream& err) {
     if (command.calibration_path.empty() || command.target.empty()) {
       throw InputError("--calib and --target are needed to aim (or --device with --pulses to move)");
     }
-    calibrated = io::read_calibration(command.calibration_path).model;
+    const io::Calibration calibration = io::read_calibration(command.calibration_path);
+    calibrated = calibration.model;
     if (command.device) {
       // The board's limits first: the aim is planned inside them.
       try {
@@ -203,6 +212,7 @@ int run_aim(const AimCommand& command, std::ostream& out, std::ostream& err) {
     const std::vector<double> target = parse_numbers(command.target, 3, "--target");
     AimOptions options;
     options.solver = command.solver;
+    options.uncertainty = io::model_uncertainty(calibration);
     if (command.pixel) {
       const std::vector<double> pixel = parse_numbers(*command.pixel, 2, "--pixel");
       options.pixel = Eigen::Vector2d(pixel[0], pixel[1]);

@@ -196,4 +196,17 @@ Result calibrate(const Input& input, const Options& options) {
   return detail::bundle_with_learned_noise(learned, sweeps, options, rigid);
 }
 
+ModelUncertainty model_uncertainty(const Result& result) {
+  const auto joint = [](const JointUncertainty& u) {
+    return JointSigma{deg_to_rad(u.direction_deg), u.point_mm / 1e3, u.gain_pct / 100, deg_to_rad(u.bend_sigma_deg),
+                      deg_to_rad(u.settle_deg)};
+  };
+  ModelUncertainty u{joint(result.pan), joint(result.tilt), {}};
+  if (result.camera) {
+    u.camera.focal_px = (result.camera->fx_px + result.camera->fy_px) / 2;
+    u.camera.principal_px = std::hypot(result.camera->cx_px, result.camera->cy_px) / std::sqrt(2.0);
+  }
+  return u;
+}
+
 }  // namespace pantilt::calib

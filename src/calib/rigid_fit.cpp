@@ -163,6 +163,7 @@ void servo_maps(const Input& input, const RigidStart& start, const FitCovariance
       curve.coefficients_rad = joint.curve;
       map = servo_map(input, joint.view, gain, prior.backlash ? joint.servo[1] : 0.0, curve);
       uncertainty.gain_pct = 100 * std::sqrt(covariance.kept_block(&joint.servo[0])(0, 0) * factor) / gain;
+      uncertainty.settle_deg = rad_to_deg(prior.sigma_rad);
       if (!curve.empty()) {
         const Eigen::MatrixXd curve_covariance = covariance.kept_block(joint.curve.data()) * factor;
         map = with_fitted_beyond_slopes(map, curve_covariance);

@@ -409,6 +409,7 @@ ServoFit fit_joint_map(const Input& input, const JointView& view, Moves& moves, 
     JointUncertainty& uncertainty = servo == 0 ? result.pan : result.tilt;
     map = with_fitted_beyond_slopes(servo_map(input, view, fit.gain, fit.backlash_us, fit.curve), fit.curve_covariance);
     uncertainty.gain_pct = 100 * fit.gain_sigma / fit.gain;
+    uncertainty.settle_deg = rad_to_deg(std::sqrt(fit.servo_variance));
     bend_uncertainty(map, fit.curve_covariance, uncertainty);
   }
   return fit;

@@ -415,6 +415,12 @@ std::string extrapolation_warning(const PanTiltModel& model, const AimResult& re
                   warning.empty() ? "" : "; ", name, pulse_us, map->calibrated_low_us(), map->calibrated_high_us());
     warning += text;
   }
+  if (!warning.empty() && result.predicted_error) {
+    char text[120];
+    std::snprintf(text, sizeof text, " (predicted error %.3g mm, %.3g px at 1 sigma)", result.predicted_error->sigma_mm,
+                  result.predicted_error->sigma_px);
+    warning += text;
+  }
   return warning;
 }
 
@@ -457,7 +463,14 @@ AimResult aim(const PanTiltModel& model, const Eigen::Vector3d& target_world_m,
       result = aim_detail::aim_newton(model, ray, target_world_m, options);
       break;
   }
-  if (result.status == AimStatus::ok) result.warning = extrapolation_warning(model, result);
+  if (result.status == AimStatus::ok) {
+    if (options.uncertainty) {
+      result.predicted_error = predicted_pointing_error(model, *options.uncertainty, result.pan_rad, result.tilt_rad,
+                                                        result.pan_us, result.tilt_us, result.range_m,
+                                                        options.pixel.value_or(model.camera.principal_point()));
+    }
+    result.warning = extrapolation_warning(model, result);
+  }
   return result;
 }
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iomanip>
 #include <sstream>
 
 #include "pantilt/core/detail/nearest_name.hpp"
@@ -90,6 +91,7 @@ Metrics metrics_of(const std::vector<TargetOutcome>& outcomes) {
   Metrics m;
   double sum_px2 = 0.0;
   double sum_mm2 = 0.0;
+  double sum_across2 = 0.0, sum_predicted_mm2 = 0.0, sum_predicted_px2 = 0.0;
   for (const TargetOutcome& o : outcomes) {
     if (o.status != AimStatus::ok) {
       ++m.failed;
@@ -104,9 +106,17 @@ Metrics metrics_of(const std::vector<TargetOutcome>& outcomes) {
     m.mae_x_mm += std::abs(error_mm.x());
     m.mae_y_mm += std::abs(error_mm.y());
     m.mae_z_mm += std::abs(error_mm.z());
+    sum_across2 += o.across_mm * o.across_mm;
+    if (o.predicted) {
+      sum_predicted_mm2 += o.predicted->sigma_mm * o.predicted->sigma_mm;
+      sum_predicted_px2 += o.predicted->sigma_px * o.predicted->sigma_px;
+    }
   }
   if (m.targets == 0) return m;
   const double n = double(m.targets);
+  m.across_rmse_mm = std::sqrt(sum_across2 / n);
+  m.predicted_mm = std::sqrt(sum_predicted_mm2 / n);
+  m.predicted_px = std::sqrt(sum_predicted_px2 / n);
   m.rmse_px = std::sqrt(sum_px2 / n);
   m.rmse_mm = std::sqrt(sum_mm2 / n);
   for (double Metrics::*mae : {&Metrics::mae_x_px, &Metrics::mae_y_px, &Metrics::mae_x_mm, &Metrics::mae_y_mm,
@@ -129,6 +139,7 @@ std::vector<TargetOutcome> run_targeting(const sim::Scenario& scenario, const Pa
   AimOptions aim_options;
   aim_options.solver = options.solver;
   aim_options.pixel = options.pixel;
+  aim_options.uncertainty = options.uncertainty;
   double pan_us = model.pan_servo.rest_us();  // power-on: both servos at rest
   double tilt_us = model.tilt_servo.rest_us();
   std::vector<TargetOutcome> outcomes;
@@ -138,6 +149,7 @@ std::vector<TargetOutcome> run_targeting(const sim::Scenario& scenario, const Pa
     aim_options.from = model.angles_from_pulses(pan_us, tilt_us);
     const AimResult aimed = aim(model, targets_world_m[i], aim_options);
     outcome.status = aimed.status;
+    outcome.predicted = aimed.predicted_error;
     if (aimed.status == AimStatus::ok) {
       // A model with backlash lands arriving from below: take up the play first when coming
       // from above.
@@ -159,6 +171,7 @@ std::vector<TargetOutcome> run_targeting(const sim::Scenario& scenario, const Pa
         outcome.pixel_error_px = seen.pixel - requested;
         outcome.error_m = seen.camera_m - aimed.range_m * ray;
       }
+      outcome.across_mm = (outcome.error_m - outcome.error_m.dot(ray) * ray).norm() * 1e3;
     }
     outcomes.push_back(outcome);
   }
@@ -236,7 +249,8 @@ MethodModel method_model(Method method, const sim::Scenario& scenario, const cal
       calib::Options options = fit;
       options.method = calib::Method::refined;
       options.servo_curves = method == Method::pantilt;
-      return {calib::calibrate(input, options).model, AimSolver::newton};
+      const calib::Result result = calib::calibrate(input, options);
+      return {result.model, AimSolver::newton, calib::model_uncertainty(result)};
     }
     case Method::oracle:
       return {sim::true_calibration(scenario), AimSolver::newton};
@@ -260,6 +274,7 @@ MethodRun run_method(const sim::Scenario& scenario, Method method, const MethodM
     targeting.solver = m.solver;
     targeting.pixel = options.pixel;
     targeting.board_corners = options.targets == TargetSet::board;
+    targeting.uncertainty = m.uncertainty;
     return {method, scenario.seed, metrics_of(run_targeting(scenario, m.model, targets, targeting))};
   } catch (const Error& e) {
     throw Error(label + " seed " + std::to_string(scenario.seed) + ", method " + to_string(method) + ": " + e.what());
@@ -384,6 +399,31 @@ Experiment run_experiment_on_dataset(const std::filesystem::path& directory, con
   return experiment;
 }
 
+std::optional<PredictionCheck> prediction_check(const Experiment& experiment, Method method) {
+  std::vector<double> mm, px, observed_mm, predicted_mm, observed_px, predicted_px;
+  for (const MethodRun& run : experiment.runs) {
+    if (run.method != method || !(run.metrics.predicted_mm > 0.0)) continue;
+    mm.push_back(run.metrics.across_rmse_mm / run.metrics.predicted_mm);
+    px.push_back(run.metrics.rmse_px / run.metrics.predicted_px);
+    observed_mm.push_back(run.metrics.across_rmse_mm);
+    predicted_mm.push_back(run.metrics.predicted_mm);
+    observed_px.push_back(run.metrics.rmse_px);
+    predicted_px.push_back(run.metrics.predicted_px);
+  }
+  if (mm.empty()) return std::nullopt;
+  PredictionCheck check;
+  check.seeds = int(mm.size());
+  check.observed_mm = mean(observed_mm);
+  check.predicted_mm = mean(predicted_mm);
+  check.observed_px = mean(observed_px);
+  check.predicted_px = mean(predicted_px);
+  check.mm_mean = mean(mm);
+  check.mm_sd = standard_deviation(mm);
+  check.px_mean = mean(px);
+  check.px_sd = standard_deviation(px);
+  return check;
+}
+
 std::string format_markdown(const Experiment& experiment) {
   const MethodSummary* pantilt = nullptr;
   const MethodSummary* oracle = nullptr;
@@ -421,12 +461,25 @@ std::string format_markdown(const Experiment& experiment) {
     }
     out << " " << s.failed << " |\n";
   }
+  for (const MethodSummary& s : experiment.summary) {
+    const std::optional<PredictionCheck> check = prediction_check(experiment, s.method);
+    if (!check) continue;
+    std::snprintf(cell, sizeof cell, "%.2f +- %.2f", check->mm_mean, check->mm_sd);
+    out << "\n" << to_string(s.method) << "'s predicted 1-sigma errors against the observed (RMS over RMS, 1 is honest): "
+        << cell;
+    std::snprintf(cell, sizeof cell, "%.2f +- %.2f", check->px_mean, check->px_sd);
+    out << " across the ray (observed " << std::fixed << std::setprecision(2) << check->observed_mm << " mm, predicted "
+        << check->predicted_mm << " mm), " << cell << " in the image (observed " << check->observed_px << " px, predicted "
+        << check->predicted_px << " px).\n";
+    out.unsetf(std::ios::floatfield);
+  }
   return out.str();
 }
 
 std::string format_csv(const Experiment& experiment) {
   std::ostringstream out;
-  out << "preset,method,seed,targets,failed,rmse_px,mae_x_px,mae_y_px,rmse_mm,mae_x_mm,mae_y_mm,mae_z_mm,target_set,stations\n";
+  out << "preset,method,seed,targets,failed,rmse_px,mae_x_px,mae_y_px,rmse_mm,mae_x_mm,mae_y_mm,mae_z_mm,target_set,stations,"
+         "across_rmse_mm,predicted_mm,predicted_px\n";
   char cell[32];
   for (const MethodRun& run : experiment.runs) {
     out << experiment.preset << "," << to_string(run.method) << "," << run.seed << "," << run.metrics.targets << ","
@@ -436,6 +489,10 @@ std::string format_csv(const Experiment& experiment) {
       out << cell;
     }
     out << "," << to_string(experiment.target_set) << "," << experiment.stations;
+    for (const double v : {run.metrics.across_rmse_mm, run.metrics.predicted_mm, run.metrics.predicted_px}) {
+      std::snprintf(cell, sizeof cell, ",%.6g", v);
+      out << cell;
+    }
     out << "\n";
   }
   return out.str();

@@ -146,6 +146,7 @@ void emit_joint(YAML::Emitter& out, const char* name, const RotationAxis& axis, 
       optional_number("bend_deg", estimate->bend_deg);
       optional_number("sigma_bend_deg", estimate->sigma_bend_deg);
     }
+    optional_number("sigma_settle_deg", estimate->sigma_settle_deg);
   }
   out << YAML::EndMap;
 }
@@ -163,6 +164,7 @@ std::optional<JointEstimate> read_estimate(const YamlReader& reader, const YAML:
   e.sigma_gain_pct = optional_number("sigma_gain_pct");
   e.bend_deg = optional_number("bend_deg");
   e.sigma_bend_deg = optional_number("sigma_bend_deg");
+  e.sigma_settle_deg = optional_number("sigma_settle_deg");
   return e;
 }
 
@@ -271,6 +273,28 @@ std::string utc_timestamp() {
   char text[32];
   std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
   return text;
+}
+
+std::optional<ModelUncertainty> model_uncertainty(const Calibration& calibration) {
+  if (!calibration.pan && !calibration.tilt) return std::nullopt;
+  const auto or_zero = [](double v) { return std::isfinite(v) ? v : 0.0; };
+  const auto joint = [&](const std::optional<JointEstimate>& e) {
+    JointSigma s;
+    if (!e) return s;
+    s.direction_rad = deg_to_rad(or_zero(e->sigma_direction_deg));
+    s.point_m = or_zero(e->sigma_point_mm) / 1e3;
+    s.gain_rel = or_zero(e->sigma_gain_pct) / 100;
+    s.bend_rad = deg_to_rad(or_zero(e->sigma_bend_deg));
+    s.settle_rad = deg_to_rad(or_zero(e->sigma_settle_deg));
+    return s;
+  };
+  ModelUncertainty u{joint(calibration.pan), joint(calibration.tilt), {}};
+  if (calibration.camera && calibration.camera->sigma) {
+    const std::array<double, 9>& s = *calibration.camera->sigma;
+    u.camera.focal_px = (or_zero(s[0]) + or_zero(s[1])) / 2;
+    u.camera.principal_px = std::hypot(or_zero(s[2]), or_zero(s[3])) / std::sqrt(2.0);
+  }
+  return u;
 }
 
 Calibration read_calibration(const std::filesystem::path& path) {

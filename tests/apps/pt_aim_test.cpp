@@ -64,6 +64,38 @@ TEST_F(PtAim, JsonAimPutsTheTargetOnTheOpticalAxis) {
   EXPECT_GE(json_value(r.out, "iterations"), 1);
 }
 
+// A calibration with its uncertainty: each aim's predicted 1-sigma error in the text and the
+// JSON, larger for a target beyond the calibrated pulses, whose warning says by how much; a
+// file without uncertainty predicts nothing (null).
+TEST_F(PtAim, EachAimPredictsItsErrorFromTheCalibrationsUncertainty) {
+  const Eigen::Vector3d inside = model_.world_from_camera(Eigen::Vector3d(0, 0, 2.0), 0.1, 0.0);
+  ToolRun r = run("--calib " + calib_.string() + " " + target_arg(inside) + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"predicted_sigma_mm\": null, \"predicted_sigma_px\": null"), std::string::npos) << r.out;
+  io::Calibration calibration{model_};
+  calibration.model.pan_servo = model_.pan_servo.with_calibrated_range(1250, 1750);
+  calibration.model.tilt_servo = model_.tilt_servo.with_calibrated_range(1350, 1650);
+  calibration.pan = io::JointEstimate{0.004, 0.5, 0.06, NAN, NAN, 0.02};
+  calibration.tilt = io::JointEstimate{0.009, 2.2, 0.16, NAN, NAN, 0.02};
+  io::write_calibration(calib_, calibration);
+  r = run("--calib " + calib_.string() + " " + target_arg(inside) + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const double near_mm = json_value(r.out, "predicted_sigma_mm"), near_px = json_value(r.out, "predicted_sigma_px");
+  // 0.02 deg of settling and the 0.5 us step on each servo at 2 m: about 1 mm, 0.5 px.
+  EXPECT_GT(near_mm, 0.7);
+  EXPECT_LT(near_mm, 2.0);
+  EXPECT_NEAR(near_px, near_mm / 2000 * model_.camera.fx, 0.01 * near_px);
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+  const Eigen::Vector3d beyond = model_.world_from_camera(Eigen::Vector3d(0, 0, 2.0), 0.8, 0.0);
+  r = run("--calib " + calib_.string() + " " + target_arg(beyond));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("predicted "), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("its map is extrapolated there"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(predicted error "), std::string::npos) << r.err;
+  r = run("--calib " + calib_.string() + " " + target_arg(beyond) + " --json");
+  EXPECT_GT(json_value(r.out, "predicted_sigma_mm"), 3 * near_mm);
+}
+
 TEST_F(PtAim, AnyPixelAndCurrentPose) {
   const Eigen::Vector2d pixel(400, 300);
   const Eigen::Vector3d target = model_.world_from_camera(1.7 * model_.camera.ray(pixel), -0.5, 0.3);

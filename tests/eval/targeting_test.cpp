@@ -22,9 +22,9 @@ namespace {
 
 TEST(Targeting, MetricsAreThePapersRmseAndMae) {
   std::vector<TargetOutcome> outcomes(3);
-  outcomes[0] = {0, AimStatus::ok, 1500, 1500, Eigen::Vector2d(3, 4), Eigen::Vector3d(1e-3, -2e-3, 2e-3)};
-  outcomes[1] = {1, AimStatus::ok, 1500, 1500, Eigen::Vector2d(0, -1), Eigen::Vector3d(0, 0, -1e-3)};
-  outcomes[2] = {2, AimStatus::out_of_limits, 0, 0, Eigen::Vector2d(100, 100), Eigen::Vector3d(1, 1, 1)};
+  outcomes[0] = {0, AimStatus::ok, 1500, 1500, Eigen::Vector2d(3, 4), Eigen::Vector3d(1e-3, -2e-3, 2e-3), PointingError{2.0, 1.0}, 3.0};
+  outcomes[1] = {1, AimStatus::ok, 1500, 1500, Eigen::Vector2d(0, -1), Eigen::Vector3d(0, 0, -1e-3), PointingError{1.0, 2.0}, 1.0};
+  outcomes[2] = {2, AimStatus::out_of_limits, 0, 0, Eigen::Vector2d(100, 100), Eigen::Vector3d(1, 1, 1), std::nullopt, 0.0};
   const Metrics m = metrics_of(outcomes);
   EXPECT_EQ(m.targets, 2);
   EXPECT_EQ(m.failed, 1);
@@ -35,6 +35,10 @@ TEST(Targeting, MetricsAreThePapersRmseAndMae) {
   EXPECT_NEAR(m.mae_x_mm, 0.5, 1e-9);
   EXPECT_NEAR(m.mae_y_mm, 1.0, 1e-9);
   EXPECT_NEAR(m.mae_z_mm, 1.5, 1e-9);
+  // The predictions' and the errors across the ray's RMS over the aimed targets.
+  EXPECT_NEAR(m.across_rmse_mm, std::sqrt((9.0 + 1.0) / 2), 1e-12);
+  EXPECT_NEAR(m.predicted_mm, std::sqrt((4.0 + 1.0) / 2), 1e-12);
+  EXPECT_NEAR(m.predicted_px, std::sqrt((1.0 + 4.0) / 2), 1e-12);
 }
 
 /// A scenario whose servos and sensor are perfect, so that only the firmware's 0.5 us step

@@ -53,9 +53,47 @@ TEST(Targeting, OnStraightServosCurvesAimAsWellAsLines) {
   options.seeds = {1, 2, 3};
   options.methods = {Method::pantilt_line, Method::pantilt};
   options.targets = TargetSet::wide;
-  options.straight_servos = true;
+  options.servo_shape = sim::ServoShape::straight;
   const Experiment e = run_experiment("paper", options);
   EXPECT_LT(rmse_mm_of(e, Method::pantilt), 1.05 * rmse_mm_of(e, Method::pantilt_line));
+}
+
+// Beyond the sweep (one board: the paper rig's sweep reaches about +-22 deg of pan, the targets
+// +-55 deg): the map goes on with the slope the sweep determines (with_fitted_beyond_slopes),
+// which on bending servos aims no worse than a straight map, on S-shaped ones too (8 seeds x 3
+// presets, docs/aiming.md: paper 7.49 against 9.36 mm, S-shaped 22.6 against 24.6).
+TEST(Targeting, BeyondTheSweepTheMapAimsNoWorseThanALine) {
+  ExperimentOptions options;
+  options.seeds = {1, 2, 3, 4};
+  options.methods = {Method::pantilt_line, Method::pantilt};
+  options.targets = TargetSet::full;
+  for (const sim::ServoShape shape : {sim::ServoShape::preset, sim::ServoShape::s_shaped}) {
+    options.servo_shape = shape;
+    const Experiment e = run_experiment("paper", options);
+    EXPECT_LT(rmse_mm_of(e, Method::pantilt), rmse_mm_of(e, Method::pantilt_line)) << sim::to_string(shape);
+  }
+}
+
+// Every aim predicts its error (AimResult::predicted_error from calib::model_uncertainty): over
+// seeds the observed RMS across the ray and in the image over the predicted RMS is within
+// 0.7-1.3, inside the swept range and over the working range beyond it (6 seeds x 4 presets,
+// docs/aiming.md: inside 0.97-1.17; beyond 0.84-1.19, the desk rig 1.56).
+TEST(Targeting, ThePredictedErrorMatchesTheObservedInsideAndBeyondTheSweep) {
+  ExperimentOptions options;
+  options.seeds = {1, 2, 3, 4, 5, 6};
+  options.methods = {Method::pantilt};
+  for (const TargetSet set : {TargetSet::wide, TargetSet::full}) {
+    options.targets = set;
+    const Experiment e = run_experiment("paper", options);
+    const std::optional<PredictionCheck> check = prediction_check(e, Method::pantilt);
+    ASSERT_TRUE(check.has_value());
+    EXPECT_EQ(check->seeds, 6);
+    EXPECT_GT(check->mm_mean, 0.7) << to_string(set);
+    EXPECT_LT(check->mm_mean, 1.3) << to_string(set);
+    EXPECT_GT(check->px_mean, 0.7) << to_string(set);
+    EXPECT_LT(check->px_mean, 1.3) << to_string(set);
+    EXPECT_NE(format_markdown(e).find("pantilt's predicted 1-sigma errors against the observed"), std::string::npos);
+  }
 }
 
 }  // namespace

@@ -137,7 +137,7 @@ TEST(CalibrationFile, AServoCurveRoundTripsExactlyAndABadOneIsRefused) {
   curve.coefficients_rad = {0.0123456789012345, -0.00711, 0.0031};
   calibration.model.pan_servo =
       calibration.model.pan_servo.with_calibrated_range(863.5, 2153).with_curve(curve).with_beyond_slopes(0.0015, 0.00162);
-  calibration.pan = JointEstimate{0.01, 0.2, 0.3, 0.734, 0.021};
+  calibration.pan = JointEstimate{0.01, 0.2, 0.3, 0.734, 0.021, 0.034};
   const std::string text = format_calibration(calibration);
   EXPECT_NE(text.find("  curve:\n    scale_us: 612.5\n    coefficients_rad: [0.0123456789012345, -0.00711, 0.0031]\n"
                       "    beyond_slopes_rad_per_us: [0.0015, 0.00162]\n"),
@@ -157,6 +157,14 @@ TEST(CalibrationFile, AServoCurveRoundTripsExactlyAndABadOneIsRefused) {
             calibration.model.pan_servo.with_curve(curve).slope_rad_per_us(2153));
   EXPECT_EQ(read.pan->bend_deg, 0.734);
   EXPECT_EQ(read.pan->sigma_bend_deg, 0.021);
+  EXPECT_EQ(read.pan->sigma_settle_deg, 0.034);
+  const std::optional<ModelUncertainty> u = model_uncertainty(read);
+  ASSERT_TRUE(u.has_value());
+  EXPECT_NEAR(u->pan.settle_rad, deg_to_rad(0.034), 1e-15);
+  EXPECT_NEAR(u->pan.gain_rel, 0.003, 1e-15);
+  EXPECT_NEAR(u->pan.point_m, 0.0002, 1e-15);
+  EXPECT_EQ(u->tilt.settle_rad, 0.0);  // the file has no tilt estimate
+  EXPECT_FALSE(model_uncertainty(Calibration{sim::paper_model()}).has_value());
   EXPECT_TRUE(read.model.tilt_servo.curve().empty());
   const auto refused = [&](const std::string& from, const std::string& to, const std::string& message) {
     std::string bad = text;

@@ -13,6 +13,7 @@
 #include "pantilt/calib/diagnostics.hpp"
 #include "pantilt/calib/noise_model.hpp"
 #include "pantilt/core/pan_tilt_model.hpp"
+#include "pantilt/core/pointing_error.hpp"
 
 namespace pantilt::calib {
 
@@ -29,6 +30,10 @@ struct JointUncertainty {
   /// (ServoMap::bend_extreme), signed, and its 1-sigma; 0 for a straight map.
   double bend_deg = 0.0;
   double bend_sigma_deg = 0.0;
+  /// The servo's own scatter about its map, move to move (deadband, jitter: the moves'
+  /// residuals less the angles' estimation variance, at least the latter); rigid, refined and
+  /// bundle; 0 for linear and joint.
+  double settle_deg = 0.0;
 };
 
 /// 1-sigma uncertainties of the camera's intrinsics (bundle with refined intrinsics).
@@ -120,5 +125,8 @@ struct Result {
   std::array<std::vector<ServoSample>, 2> servo_samples;
   int iterations = 0;
 };
+
+/// The result's uncertainties as aiming predicts its error from them (AimOptions::uncertainty).
+ModelUncertainty model_uncertainty(const Result& result);
 
 }  // namespace pantilt::calib

@@ -25,6 +25,7 @@
 #include <string>
 
 #include "pantilt/core/pan_tilt_model.hpp"
+#include "pantilt/core/pointing_error.hpp"
 
 namespace pantilt {
 
@@ -60,6 +61,9 @@ struct AimOptions {
   double tolerance_m = 1e-9;
   /// newton: Newton steps allowed from each start.
   int max_iterations = 30;
+  /// The calibration's uncertainty (io::model_uncertainty, calib::model_uncertainty): when
+  /// given, each aim predicts its error (AimResult::predicted_error).
+  std::optional<ModelUncertainty> uncertainty;
 };
 
 struct AimResult {
@@ -83,8 +87,12 @@ struct AimResult {
   /// Why, when status is not ok.
   std::string message;
   /// With status ok: a pulse lies outside the pulses the calibration saw that servo at
-  /// (ServoMap::pulse_calibrated), where its map is extrapolated; empty otherwise.
+  /// (ServoMap::pulse_calibrated), where its map is extrapolated, with the predicted error
+  /// when known; empty otherwise.
   std::string warning;
+  /// With status ok and AimOptions::uncertainty: the predicted 1-sigma pointing error at the
+  /// target (predicted_pointing_error), larger beyond the calibrated range.
+  std::optional<PointingError> predicted_error;
 };
 
 /// Throws InputError for a target that is not a finite point, or a requested pixel outside

@@ -70,6 +70,10 @@ struct TargetOutcome {
   double tilt_us = 0.0;
   Eigen::Vector2d pixel_error_px = Eigen::Vector2d::Zero();  ///< detected corner - requested pixel
   Eigen::Vector3d error_m = Eigen::Vector3d::Zero();         ///< measured target - predicted point
+  /// The aim's predicted 1-sigma error (AimResult::predicted_error), when the method has an
+  /// uncertainty; and the observed error across the requested ray, to compare with it.
+  std::optional<PointingError> predicted;
+  double across_mm = 0.0;
 };
 
 /// The paper's figures of merit over the targets that were aimed (status ok): RMSE of the L2
@@ -84,6 +88,12 @@ struct Metrics {
   double mae_x_mm = 0.0;
   double mae_y_mm = 0.0;
   double mae_z_mm = 0.0;
+  /// The RMS of the observed error across the ray (mm), and of the predicted 1-sigma errors
+  /// (mm, px; 0 without predictions): observed RMS over predicted RMS is within 0.7-1.3 when
+  /// the predictions are honest (docs/aiming.md, "Predicted error").
+  double across_rmse_mm = 0.0;
+  double predicted_mm = 0.0;
+  double predicted_px = 0.0;
 };
 Metrics metrics_of(const std::vector<TargetOutcome>& outcomes);
 
@@ -94,6 +104,8 @@ struct TargetingOptions {
   /// Target i is the board's corner i, measured as the camera detects it; off, the targets are
   /// points, each measured by sim::observe_point.
   bool board_corners = true;
+  /// When given, each aim predicts its error (TargetOutcome::predicted).
+  std::optional<ModelUncertainty> uncertainty;
 };
 
 /// Aims the scenario's true rig, from power-on (servo randomness from kTargetingServoStream),
@@ -118,6 +130,8 @@ std::vector<Eigen::Vector3d> targets_of(TargetSet set, const sim::Scenario& scen
 struct MethodModel {
   PanTiltModel model;
   AimSolver solver = AimSolver::newton;
+  /// pantilt's methods: the calibration's uncertainty, so each aim predicts its error.
+  std::optional<ModelUncertainty> uncertainty;
 };
 /// `fit`: the options pantilt's methods calibrate with (their method and curves are each
 /// method's own).
@@ -179,6 +193,18 @@ Experiment run_experiment(const std::string& preset, const ExperimentOptions& op
 /// (render/truth.hpp: read_truth) is aimed. `options.seeds` vary only the targeting's servo and
 /// sensor draws. `experiment.preset` is the dataset's path.
 Experiment run_experiment_on_dataset(const std::filesystem::path& dataset, const ExperimentOptions& options = {});
+
+/// How honest a method's predicted errors were (Metrics::predicted_mm): per run, the observed
+/// RMS over the predicted RMS, across the ray (mm) and in the image (px); mean and sd over the
+/// runs. Empty when the method predicted none.
+struct PredictionCheck {
+  int seeds = 0;
+  double observed_mm = 0.0, predicted_mm = 0.0;  ///< means over the runs of their RMS
+  double observed_px = 0.0, predicted_px = 0.0;
+  double mm_mean = 0.0, mm_sd = 0.0;
+  double px_mean = 0.0, px_sd = 0.0;
+};
+std::optional<PredictionCheck> prediction_check(const Experiment& experiment, Method method);
 
 /// The summary as a Markdown table (mean +- sd over the seeds), with ratio columns of each
 /// method's RMSE in mm against pantilt's and the oracle's (when they were run).

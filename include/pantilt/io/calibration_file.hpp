@@ -12,6 +12,7 @@
 #include <string>
 
 #include "pantilt/core/pan_tilt_model.hpp"
+#include "pantilt/core/pointing_error.hpp"
 
 namespace pantilt::io {
 
@@ -26,6 +27,9 @@ struct JointEstimate {
   /// (ServoMap::bend_extreme), signed, and its 1-sigma; NaN for a straight map.
   double bend_deg = std::numeric_limits<double>::quiet_NaN();
   double sigma_bend_deg = std::numeric_limits<double>::quiet_NaN();
+  /// The servo's own scatter about its map, move to move (calib::JointUncertainty::settle_deg);
+  /// NaN when not estimated.
+  double sigma_settle_deg = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Where the camera's intrinsics came from: given (rig.yaml or a camera file), refined (given,
@@ -104,6 +108,11 @@ Calibration parse_calibration(const std::string& yaml_text, const std::string& s
 
 /// The YAML text of a calibration (doubles written so they read back exactly).
 std::string format_calibration(const Calibration& calibration);
+
+/// The calibration's uncertainties as aiming predicts its error from them
+/// (AimOptions::uncertainty); empty when the file has none (a nominal or hand-written model).
+/// Values the file leaves out count as 0.
+std::optional<ModelUncertainty> model_uncertainty(const Calibration& calibration);
 
 /// Writes atomically; throws FileError on failure, leaving any earlier file untouched.
 void write_calibration(const std::filesystem::path& path, const Calibration& calibration);

@@ -60,6 +60,27 @@ def test_aim_equals_pt_aim_to_the_last_digit(paper_calibration, arguments):
             assert getattr(got, field) == expected[field], field
 
 
+def test_aim_predicts_its_error_as_pt_aim_does(paper_calibration, tmp_path):
+    calibration = pantilt.read_calibration(paper_calibration)
+    assert pantilt.model_uncertainty(calibration) is None  # the example file has no sigmas
+    for name in ("pan", "tilt"):
+        estimate = pantilt.JointEstimate()
+        estimate.sigma_direction_deg, estimate.sigma_point_mm, estimate.sigma_gain_pct = 0.01, 1.0, 0.1
+        estimate.sigma_settle_deg = 0.02
+        setattr(calibration, name, estimate)
+    path = tmp_path / "calib.yaml"
+    pantilt.write_calibration(str(path), calibration)
+    read = pantilt.read_calibration(str(path))
+    uncertainty = pantilt.model_uncertainty(read)
+    assert uncertainty.pan.settle_rad == pytest.approx(math.radians(0.02), rel=1e-12)
+    target = [0.4, -0.3, 2.0]
+    expected = pt_aim_json(str(path), "--target=" + ",".join(repr(v) for v in target))
+    got = pantilt.aim(read.model, target, uncertainty=uncertainty)
+    assert got.predicted_error.sigma_mm == expected["predicted_sigma_mm"]
+    assert got.predicted_error.sigma_px == expected["predicted_sigma_px"]
+    assert pantilt.aim(read.model, target).predicted_error is None
+
+
 def test_aim_from_a_pose_chooses_the_nearest_solution_and_takes_pairs_or_joint_angles(paper_calibration):
     model = pantilt.read_calibration(paper_calibration).model
     target = [0.4, -0.3, 2.0]

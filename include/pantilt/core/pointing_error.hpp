@@ -1,0 +1,60 @@
+/// @file pointing_error.hpp
+/// The 1-sigma pointing error an aim should expect, predicted from the calibration's own
+/// uncertainty and the servos' settling scatter (docs/aiming.md, "Predicted error").
+///
+/// First order, the terms independent: each joint's angle is off by its settling scatter, by the
+/// firmware's pulse step (the aim's pulse is rounded to it) and by its map's uncertainty at the
+/// aimed pulse (the gain's, the bend's, and beyond the calibrated
+/// range what the sweep could not tell: the beyond slope's error and the slope's change that the
+/// map's own variation over the range suggests, both growing with the distance); each angle error
+/// moves the target across the ray by the rig's own lever (the derivative of the target's camera
+/// position); an axis direction off by s turns the camera by |angle| s, an axis point off by s
+/// moves it by 2 |sin(angle / 2)| s; the camera's focal length and principal point turn the
+/// chosen ray. The result is the root of the summed variances: the RMS of the 2D error across
+/// the line of sight at the target (mm) and in the image (px).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "pantilt/core/pan_tilt_model.hpp"
+
+namespace pantilt {
+
+/// 1-sigma uncertainties of one joint, as a calibration gives them.
+struct JointSigma {
+  double direction_rad = 0.0;  ///< of the axis direction (an angle)
+  double point_m = 0.0;        ///< of the axis point (across the axis)
+  double gain_rel = 0.0;       ///< of the gain, relative
+  double bend_rad = 0.0;       ///< of a bending map's largest departure over the calibrated range
+  double settle_rad = 0.0;     ///< the servo's own scatter about its map, move to move
+};
+
+/// 1-sigma uncertainties of the camera's intrinsics (0 when given).
+struct CameraSigma {
+  double focal_px = 0.0;
+  double principal_px = 0.0;
+};
+
+struct ModelUncertainty {
+  JointSigma pan;
+  JointSigma tilt;
+  CameraSigma camera;
+};
+
+/// A servo map's 1-sigma angle error at `pulse_us` (rad): the gain's and the bend's inside the
+/// calibrated range, growing beyond it (see the file comment). Without a calibrated range, the
+/// gain's alone.
+double map_angle_sigma_rad(const ServoMap& map, const JointSigma& sigma, double pulse_us);
+
+struct PointingError {
+  double sigma_mm = 0.0;  ///< across the line of sight at the target
+  double sigma_px = 0.0;  ///< in the image, at the chosen pixel
+};
+
+/// The predicted error of an aim at (pan_rad, tilt_rad) reached by (pan_us, tilt_us), the target
+/// at `range_m` along the ray through `pixel` (the model's camera).
+PointingError predicted_pointing_error(const PanTiltModel& model, const ModelUncertainty& uncertainty, double pan_rad,
+                                       double tilt_rad, double pan_us, double tilt_us, double range_m,
+                                       const Eigen::Vector2d& pixel);
+
+}  // namespace pantilt

@@ -1,0 +1,99 @@
+// The predicted pointing error (pointing_error.hpp): first-order propagation of the calibration's
+// 1-sigma uncertainties and the servos' settling scatter to the target.
+#include "pantilt/core/pointing_error.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pantilt {
+namespace {
+
+double square(double v) { return v * v; }
+
+/// How much a hobby servo's slope may change over its half-travel, relative (1 sigma): its map
+/// departs from a line by a degree or two towards the ends of its travel, a 4 % change of slope
+/// for a bow of 2 deg over 90. A prior, not a measurement: a sweep cannot see beyond itself, so a
+/// servo that stays straight there is predicted too large an error, one that bends more too small
+/// (docs/aiming.md, "Predicted error", measures both).
+constexpr double kServoSlopeChange = 0.04;
+
+/// How fast a bending map's slope varies over its calibrated range (rad/us^2): its largest
+/// departure from the chord's slope over the half-width of the range; 0 for a line.
+double slope_variation(const ServoMap& map) {
+  if (map.curve().empty()) return 0.0;
+  const double low = map.calibrated_low_us(), high = map.calibrated_high_us();
+  if (!(high > low)) return 0.0;
+  const double chord = map.mean_slope_rad_per_us();
+  double most = 0.0;
+  constexpr int kSamples = 64;
+  for (int i = 0; i <= kSamples; ++i) {
+    const double pulse = low + (high - low) * i / kSamples;
+    most = std::max(most, std::abs(map.slope_rad_per_us(pulse) - chord));
+  }
+  return most / ((high - low) / 2);
+}
+
+/// The part of `v` across the unit direction `d`.
+Eigen::Vector3d across(const Eigen::Vector3d& v, const Eigen::Vector3d& d) { return v - v.dot(d) * d; }
+
+}  // namespace
+
+double map_angle_sigma_rad(const ServoMap& map, const JointSigma& sigma, double pulse_us) {
+  const double low = map.calibrated_low_us(), high = map.calibrated_high_us();
+  if (!std::isfinite(low)) return std::abs(sigma.gain_rel * map.angle_rad(pulse_us));
+  const double rest = map.rest_us();
+  const double inside = std::clamp(pulse_us, low, high);
+  const double reach = std::max({std::abs(low - rest), std::abs(high - rest), 1.0});
+  const double u = (inside - rest) / reach;
+  // The bend's sigma is of its largest departure, which a curve through rest reaches near the
+  // range's far end: about quadratic in the distance from rest.
+  double variance = square(sigma.gain_rel * map.angle_rad(inside)) + square(sigma.bend_rad * u * u);
+  if (pulse_us == inside) return std::sqrt(variance);
+  const double beyond_us = std::abs(pulse_us - inside);
+  const auto [below, above] = map.beyond_slopes_rad_per_us();
+  const double slope = pulse_us < inside ? below : above;
+  const double slope_sigma = sigma.gain_rel * slope + 2 * sigma.bend_rad / reach;
+  // What the sweep cannot see: how the slope changes beyond it. As fast as it changed over the
+  // range, and at least as a hobby servo's does (kServoSlopeChange over its half-travel).
+  const double half_travel_us = std::max(map.rest_us() - map.min_us(), map.max_us() - map.rest_us());
+  const double variation = std::max(slope_variation(map), kServoSlopeChange * slope / half_travel_us);
+  variance += square(slope_sigma * beyond_us) + square(0.5 * variation * beyond_us * beyond_us);
+  return std::sqrt(variance);
+}
+
+PointingError predicted_pointing_error(const PanTiltModel& model, const ModelUncertainty& uncertainty, double pan_rad,
+                                       double tilt_rad, double pan_us, double tilt_us, double range_m,
+                                       const Eigen::Vector2d& pixel) {
+  const Eigen::Vector3d ray = model.camera.ray(pixel);
+  const Eigen::Vector3d target = model.world_from_camera(range_m * ray, pan_rad, tilt_rad);
+  // Each joint's lever: how far the target moves across the ray per radian of that joint.
+  constexpr double kStep_rad = 1e-6;
+  const auto lever = [&](double d_pan, double d_tilt) {
+    const Eigen::Vector3d moved = model.camera_from_world(target, pan_rad + d_pan, tilt_rad + d_tilt);
+    return across(moved - range_m * ray, ray).norm() / kStep_rad;
+  };
+  const double pan_lever_m = lever(kStep_rad, 0.0), tilt_lever_m = lever(0.0, kStep_rad);
+  // Each angle: the servo's settling scatter, the firmware's pulse step (uniform over one step),
+  // and the map's uncertainty at the pulse the servo lands by (the pulse less half its backlash).
+  const auto angle_sigma = [](const ServoMap& map, const JointSigma& sigma, double pulse_us) {
+    const double landing_us = pulse_us - map.backlash_us() / 2;
+    const double step_rad = map.slope_rad_per_us(landing_us) * kPulseStep_us / std::sqrt(12.0);
+    return std::sqrt(square(sigma.settle_rad) + square(step_rad) + square(map_angle_sigma_rad(map, sigma, landing_us)));
+  };
+  const double pan_angle_sigma = angle_sigma(model.pan_servo, uncertainty.pan, pan_us);
+  const double tilt_angle_sigma = angle_sigma(model.tilt_servo, uncertainty.tilt, tilt_us);
+  double variance_m2 = square(pan_lever_m * pan_angle_sigma) + square(tilt_lever_m * tilt_angle_sigma);
+  for (const auto& [angle, sigma] : {std::pair{pan_rad, uncertainty.pan}, std::pair{tilt_rad, uncertainty.tilt}}) {
+    variance_m2 += square(range_m * std::abs(angle) * sigma.direction_rad) + square(2 * std::sin(std::abs(angle) / 2) * sigma.point_m);
+  }
+  const PinholeCamera& camera = model.camera;
+  const double focal_px = (camera.fx + camera.fy) / 2;
+  const double off_centre_px = (pixel - camera.principal_point()).norm();
+  const double ray_sigma_rad = std::hypot(off_centre_px * uncertainty.camera.focal_px / (focal_px * focal_px),
+                                          std::sqrt(2.0) * uncertainty.camera.principal_px / focal_px);
+  variance_m2 += square(range_m * ray_sigma_rad);
+  const double sigma_m = std::sqrt(variance_m2);
+  return {sigma_m * 1e3, focal_px * sigma_m / range_m};
+}
+
+}  // namespace pantilt

@@ -1,0 +1,102 @@
+// The predicted pointing error (pointing_error.hpp) against Monte Carlo: random rigs whose true
+// axes, gains and settling differ from the model by draws of the stated 1-sigma, aimed by the
+// model; the RMS miss across the ray against the prediction. And the map's sigma beyond the
+// calibrated range grows with the distance.
+#include "pantilt/core/pointing_error.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "pantilt/core/aim.hpp"
+#include "pantilt/sim/presets.hpp"
+#include "pantilt/sim/random.hpp"
+
+namespace pantilt {
+namespace {
+
+/// The axis turned and moved by draws of its sigmas (per degree of freedom: the sigma over
+/// sqrt 2, so the total's RMS is the sigma).
+RotationAxis perturbed(const RotationAxis& axis, const JointSigma& sigma, std::mt19937_64& rng) {
+  const Eigen::Vector3d n = axis.direction();
+  const Eigen::Vector3d u = n.unitOrthogonal(), v = n.cross(u);
+  const double per_dof = 1 / std::sqrt(2.0);
+  const Eigen::Vector3d turned =
+      n + sim::normal(rng, sigma.direction_rad * per_dof) * u + sim::normal(rng, sigma.direction_rad * per_dof) * v;
+  const Eigen::Vector3d moved =
+      axis.point() + sim::normal(rng, sigma.point_m * per_dof) * u + sim::normal(rng, sigma.point_m * per_dof) * v;
+  return RotationAxis(turned, moved);
+}
+
+TEST(PointingError, MatchesTheMissOfRigsDrawnFromTheUncertainty) {
+  std::mt19937_64 rng(5);
+  double predicted2 = 0.0, observed2 = 0.0, predicted_px2 = 0.0, observed_px2 = 0.0;
+  int aims = 0;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    PanTiltModel model = sim::random_model(seed);
+    model.pan_servo = model.pan_servo.with_backlash(0);
+    model.tilt_servo = model.tilt_servo.with_backlash(0);
+    ModelUncertainty u;
+    u.pan = {deg_to_rad(sim::uniform(rng, 0.01, 0.1)), sim::uniform(rng, 0.5, 3) * 1e-3, sim::uniform(rng, 0.001, 0.005), 0.0,
+             deg_to_rad(sim::uniform(rng, 0.01, 0.05))};
+    u.tilt = {deg_to_rad(sim::uniform(rng, 0.01, 0.1)), sim::uniform(rng, 0.5, 3) * 1e-3, sim::uniform(rng, 0.001, 0.005), 0.0,
+              deg_to_rad(sim::uniform(rng, 0.01, 0.05))};
+    for (int t = 0; t < 5; ++t) {
+      const double range_m = sim::uniform(rng, 1.0, 3.0);
+      const Eigen::Vector3d target = model.world_from_camera(Eigen::Vector3d(0, 0, range_m), deg_to_rad(sim::uniform(rng, -40, 40)),
+                                                             deg_to_rad(sim::uniform(rng, -20, 20)));
+      AimOptions options;
+      options.uncertainty = u;
+      const AimResult aimed = aim(model, target, options);
+      ASSERT_EQ(aimed.status, AimStatus::ok);
+      ASSERT_TRUE(aimed.predicted_error.has_value());
+      double miss2 = 0.0, miss_px2 = 0.0;
+      constexpr int kDraws = 300;
+      for (int k = 0; k < kDraws; ++k) {
+        PanTiltModel truth = model;
+        truth.pan_axis = perturbed(model.pan_axis, u.pan, rng);
+        truth.tilt_axis = perturbed(model.tilt_axis, u.tilt, rng);
+        const double pan = (1 + sim::normal(rng, u.pan.gain_rel)) * model.pan_servo.angle_rad(quantise_pulse_us(aimed.pan_us)) +
+                           sim::normal(rng, u.pan.settle_rad);
+        const double tilt = (1 + sim::normal(rng, u.tilt.gain_rel)) * model.tilt_servo.angle_rad(quantise_pulse_us(aimed.tilt_us)) +
+                            sim::normal(rng, u.tilt.settle_rad);
+        const Eigen::Vector3d seen = truth.camera_from_world(target, pan, tilt);
+        miss2 += Eigen::Vector2d(seen.x(), seen.y()).squaredNorm();
+        miss_px2 += (model.camera.project(seen) - model.camera.principal_point()).squaredNorm();
+      }
+      const double observed = std::sqrt(miss2 / kDraws) * 1e3, predicted = aimed.predicted_error->sigma_mm;
+      EXPECT_GT(observed / predicted, 0.6) << "seed " << seed;
+      EXPECT_LT(observed / predicted, 1.5) << "seed " << seed;
+      observed2 += observed * observed;
+      predicted2 += predicted * predicted;
+      observed_px2 += miss_px2 / kDraws;
+      predicted_px2 += aimed.predicted_error->sigma_px * aimed.predicted_error->sigma_px;
+      ++aims;
+    }
+  }
+  const double ratio = std::sqrt(observed2 / predicted2), ratio_px = std::sqrt(observed_px2 / predicted_px2);
+  std::printf("observed / predicted over %d aims: %.3f (mm), %.3f (px)\n", aims, ratio, ratio_px);
+  EXPECT_NEAR(ratio, 1.0, 0.15);
+  EXPECT_NEAR(ratio_px, 1.0, 0.15);
+}
+
+// The map's sigma: the gain's inside the calibrated range, growing beyond it faster than
+// linearly; a map without a calibrated range: the gain's alone.
+TEST(PointingError, TheMapsSigmaGrowsBeyondTheCalibratedRange) {
+  const ServoMap nominal(1500, deg_to_rad(0.09), 500, 2500);
+  JointSigma sigma;
+  sigma.gain_rel = 0.002;
+  EXPECT_NEAR(map_angle_sigma_rad(nominal, sigma, 2000), 0.002 * nominal.angle_rad(2000), 1e-15);
+  const ServoMap calibrated = nominal.with_calibrated_range(1250, 1750);
+  EXPECT_NEAR(map_angle_sigma_rad(calibrated, sigma, 1700), 0.002 * calibrated.angle_rad(1700), 1e-15);
+  const double at_end = map_angle_sigma_rad(calibrated, sigma, 1750);
+  const double near = map_angle_sigma_rad(calibrated, sigma, 1850) - at_end;
+  const double far = map_angle_sigma_rad(calibrated, sigma, 2150) - at_end;
+  EXPECT_GT(near, 0.0);
+  EXPECT_GT(far, 4 * near);  // the slope's change beyond the sweep grows with the distance squared
+  EXPECT_NEAR(map_angle_sigma_rad(calibrated, sigma, 1150), map_angle_sigma_rad(calibrated, sigma, 1850), 1e-12);
+}
+
+}  // namespace
+}  // namespace pantilt
