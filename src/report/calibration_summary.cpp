@@ -100,6 +100,10 @@ std::string format_summary(const calib::Result& r, const calib::Input& input) {
     if (std::isfinite(u.gain_pct)) {
       std::snprintf(line, sizeof line, " (1-sigma %.3f %%), backlash %.2f us", u.gain_pct, servo.backlash_us());
       s << line;
+      if (u.settle_deg > 0.0) {
+        std::snprintf(line, sizeof line, ", settles within %.3f deg (1-sigma, move to move)", u.settle_deg);
+        s << line;
+      }
       if (!servo.curve().empty()) {
         const double at_us = servo.bend_extreme().first;
         std::snprintf(line, sizeof line, "\n      bends from a line by %.3f deg (1-sigma %.3f) at %.0f us: a %zu-term curve over %.0f..%.0f us",

@@ -31,11 +31,16 @@ TEST_F(PtEval, PrintsTheTableAndWritesCsvAndChart) {
   EXPECT_NE(r.out.find("Targeting on `desk` (RGB only, 3D by PnP): 54 targets x 2 seeds"), std::string::npos);
   EXPECT_NE(r.out.find("| ideal |"), std::string::npos);
   EXPECT_EQ(r.out.find("| oracle |"), std::string::npos);  // only the methods asked for
+  // pantilt predicts each aim's error; the table's note compares it with the observed.
+  EXPECT_NE(r.out.find("pantilt's predicted 1-sigma errors against the observed"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("ideal's predicted"), std::string::npos);
   EXPECT_NE(r.out.find(slurp(out / "paper.md")), std::string::npos);
   std::istringstream csv(slurp(out / "desk.csv"));
   std::string line;
   std::getline(csv, line);
-  EXPECT_EQ(line, "preset,method,seed,targets,failed,rmse_px,mae_x_px,mae_y_px,rmse_mm,mae_x_mm,mae_y_mm,mae_z_mm,target_set,stations");
+  EXPECT_EQ(line,
+            "preset,method,seed,targets,failed,rmse_px,mae_x_px,mae_y_px,rmse_mm,mae_x_mm,mae_y_mm,mae_z_mm,target_set,stations,"
+            "across_rmse_mm,predicted_mm,predicted_px");
   int runs = 0;
   while (std::getline(csv, line)) {
     EXPECT_EQ(line.rfind("desk,", 0), 0u) << line;
