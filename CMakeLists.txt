@@ -44,7 +44,7 @@ find_package(yaml-cpp REQUIRED)
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/pantilt/version.hpp @ONLY)
 
 # --- pantilt::core: kinematics and aiming, Eigen only --------------------------------------
-add_library(pantilt_core src/core/aim.cpp src/core/pointing_error.cpp)
+add_library(pantilt_core src/core/aim.cpp src/core/pointing_error.cpp src/core/projection_uncertainty.cpp)
 add_library(pantilt::core ALIAS pantilt_core)
 set_target_properties(pantilt_core PROPERTIES EXPORT_NAME core OUTPUT_NAME pantilt_core)
 target_include_directories(pantilt_core PUBLIC

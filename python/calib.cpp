@@ -201,7 +201,13 @@ void bind_calib(py::module_& m) {
       .def_readonly("fy_px", &calib::CameraUncertainty::fy_px)
       .def_readonly("cx_px", &calib::CameraUncertainty::cx_px)
       .def_readonly("cy_px", &calib::CameraUncertainty::cy_px)
-      .def_readonly("distortion", &calib::CameraUncertainty::distortion, "k1, k2, p1, p2, k3 (0 when held).");
+      .def_readonly("distortion", &calib::CameraUncertainty::distortion, "k1, k2, p1, p2, k3 (0 when held).")
+      .def_property_readonly(
+          "projection_sigma_px", [](const calib::CameraUncertainty& u) { return u.projection.sigma_px; },
+          "The projection's 1-sigma (px) over a 33 x 19 grid of the image: [row j, column i] at pixel\n"
+          "(width * i / 32, height * j / 18).")
+      .def_property_readonly("projection_rms_px", [](const calib::CameraUncertainty& u) { return u.projection.rms_px; })
+      .def_property_readonly("projection_max_px", [](const calib::CameraUncertainty& u) { return u.projection.max_px; });
   py::class_<calib::FrameResidual>(m, "FrameResidual", "One frame's residuals against the fitted rig.")
       .def_readonly("frame", &calib::FrameResidual::frame)
       .def_readonly("rms_mm", &calib::FrameResidual::rms_mm)

@@ -36,7 +36,10 @@ void bind_io(py::module_& m) {
       .def(py::init<>())
       .def_readwrite("source", &io::CameraEstimate::source, "given, refined, estimated or nominal")
       .def_readwrite("sigma", &io::CameraEstimate::sigma,
-                     "1-sigma of fx, fy, cx, cy (px), k1, k2, p1, p2, k3 (0: held), or None.");
+                     "1-sigma of fx, fy, cx, cy (px), k1, k2, p1, p2, k3 (0: held), or None.")
+      .def_readwrite("sigma_projection_rms_px", &io::CameraEstimate::sigma_projection_rms_px,
+                     "The projection's 1-sigma over the image, RMS (px); NaN when not known.")
+      .def_readwrite("sigma_projection_max_px", &io::CameraEstimate::sigma_projection_max_px);
 
   py::class_<io::LearnedNoise>(m, "LearnedNoise", "The learned noise model's components (mm) and their 1-sigma.")
       .def(py::init<>())

@@ -214,6 +214,10 @@ class CameraEstimate:
     sigma: Optional[List[float]]
     """1-sigma of fx, fy, cx, cy (px), k1, k2, p1, p2, k3 (0: held), or None.
     """
+    sigma_projection_max_px: float
+    sigma_projection_rms_px: float
+    """The projection's 1-sigma over the image, RMS (px); NaN when not known.
+    """
     source: str
     """given, refined, estimated or nominal
     """
@@ -240,6 +244,15 @@ class CameraUncertainty:
     def fx_px(self) -> float: ...
     @property
     def fy_px(self) -> float: ...
+    @property
+    def projection_max_px(self) -> float: ...
+    @property
+    def projection_rms_px(self) -> float: ...
+    @property
+    def projection_sigma_px(self) -> numpy.typing.NDArray[numpy.float64]:
+        """The projection's 1-sigma (px) over a 33 x 19 grid of the image: [row j, column i] at pixel
+        (width * i / 32, height * j / 18).
+        """
 
 class CheckResult:
     """check_aim()'s outcome: each target, and the figures over them.

@@ -232,7 +232,7 @@ MethodModel method_model(Method method, const sim::Scenario& scenario, const cal
       // Only the sense in which each servo turns is taken from the rig (the user knows it).
       const PanTiltModel believed{scenario.truth.pan_axis, scenario.truth.tilt_axis, input.rig.pan_servo,
                                    input.rig.tilt_servo, input.rig.camera};
-      return {ideal_counterpart(believed), AimSolver::ideal};
+      return {ideal_counterpart(believed), AimSolver::ideal, std::nullopt};
     }
     case Method::paper: {
       // The paper's estimator fits one board placement: station 0's frames.
@@ -242,7 +242,7 @@ MethodModel method_model(Method method, const sim::Scenario& scenario, const cal
                                one_station.frames.end());
       calib::Options options;
       options.method = calib::Method::linear;
-      return {calib::calibrate(one_station, options).model, AimSolver::jacobian_transpose};
+      return {calib::calibrate(one_station, options).model, AimSolver::jacobian_transpose, std::nullopt};
     }
     case Method::pantilt:
     case Method::pantilt_line: {
@@ -253,7 +253,7 @@ MethodModel method_model(Method method, const sim::Scenario& scenario, const cal
       return {result.model, AimSolver::newton, calib::model_uncertainty(result)};
     }
     case Method::oracle:
-      return {sim::true_calibration(scenario), AimSolver::newton};
+      return {sim::true_calibration(scenario), AimSolver::newton, std::nullopt};
   }
   throw InputError("unknown method");
 }

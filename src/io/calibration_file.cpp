@@ -186,6 +186,8 @@ std::optional<CameraEstimate> read_camera_estimate(const YamlReader& reader, con
     std::array<double, 9> sigma{};
     for (std::size_t i = 0; i < sigma.size(); ++i) sigma[i] = reader.number(camera, "camera", kCameraSigmaKeys[i]);
     estimate.sigma = sigma;
+    if (camera["sigma_projection_rms_px"]) estimate.sigma_projection_rms_px = reader.number(camera, "camera", "sigma_projection_rms_px");
+    if (camera["sigma_projection_max_px"]) estimate.sigma_projection_max_px = reader.number(camera, "camera", "sigma_projection_max_px");
   }
   return estimate;
 }
@@ -314,6 +316,10 @@ std::string format_calibration(const Calibration& calibration) {
   std::vector<std::pair<std::string, double>> sigmas;
   if (calibration.camera && calibration.camera->sigma) {
     for (std::size_t i = 0; i < kCameraSigmaKeys.size(); ++i) sigmas.emplace_back(kCameraSigmaKeys[i], (*calibration.camera->sigma)[i]);
+    for (const auto& [key, value] : {std::pair{"sigma_projection_rms_px", calibration.camera->sigma_projection_rms_px},
+                                     std::pair{"sigma_projection_max_px", calibration.camera->sigma_projection_max_px}}) {
+      if (std::isfinite(value)) sigmas.emplace_back(key, value);
+    }
   }
   emit_camera(out, model.camera, sigmas, calibration.camera ? calibration.camera->source : "");
   emit_joint(out, "pan", model.pan_axis, model.pan_servo, calibration.pan);

@@ -318,6 +318,8 @@ io::Calibration calibration_record(const DatasetCalibration& calibration, const 
     const calib::CameraUncertainty& u = *result.camera;
     camera.sigma = std::array<double, 9>{u.fx_px,         u.fy_px,         u.cx_px,         u.cy_px,        u.distortion[0],
                                          u.distortion[1], u.distortion[2], u.distortion[3], u.distortion[4]};
+    camera.sigma_projection_rms_px = u.projection.rms_px;
+    camera.sigma_projection_max_px = u.projection.max_px;
   }
   record.camera = camera;
   record.fit = io::FitSummary{calib::to_string(result.method), calibration.dataset.directory.string(), date_utc, tool,

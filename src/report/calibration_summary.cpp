@@ -127,6 +127,13 @@ std::string format_summary(const calib::Result& r, const calib::Input& input) {
       std::snprintf(line, sizeof line, " (refined; 1-sigma fx %.2f, fy %.2f, cx %.2f, cy %.2f px)", r.camera->fx_px,
                     r.camera->fy_px, r.camera->cx_px, r.camera->cy_px);
       s << line;
+      const ProjectionUncertainty& p = r.camera->projection;
+      if (std::isfinite(p.rms_px)) {
+        std::snprintf(line, sizeof line,
+                      "\n      projection uncertainty %.3f px RMS over the image, %.3f px at worst (%.0f, %.0f)", p.rms_px,
+                      p.max_px, p.worst_pixel.x(), p.worst_pixel.y());
+        s << line;
+      }
     } else {
       s << " (as given)";
     }

@@ -126,7 +126,10 @@ TEST(Calibrate, BendingMapsGainAndBendSigmasMatchTheSpreadOverSeeds) {
 }
 
 // The bundle fit on the wide webcam's pixels (0.05 px), its camera refined from the truth:
-// the reported sigmas of the axes and of fx and cx match their spread over the seeds.
+// the reported sigmas of the axes and of fx and cx match their spread over the seeds, and so
+// does the projection uncertainty over the image (CameraUncertainty::projection, mrcal's
+// measure): the RMS over seeds and the 33 x 19 grid of the projection difference against the
+// true lens over the reported RMS.
 TEST(Calibrate, BundleSigmasOfAxesAndIntrinsicsMatchTheSpreadOverSeeds) {
   constexpr int kSeeds = 40;
   Spread direction, point, fx, cx;
@@ -134,6 +137,7 @@ TEST(Calibrate, BundleSigmasOfAxesAndIntrinsicsMatchTheSpreadOverSeeds) {
   double bundle_pan_z_mm = 0.0;
   double rigid_pan_z_mm = 0.0;
   double pan_point_sigma_mm = 0.0;
+  double projection_miss2 = 0.0, projection_reported2 = 0.0;
   for (int seed = 0; seed < kSeeds; ++seed) {
     const sim::Scenario s = sim::webcam_scenario(std::uint64_t(3000 + seed));
     const Input input = input_from(s, sim::observe_sweep(s));
@@ -145,6 +149,16 @@ TEST(Calibrate, BundleSigmasOfAxesAndIntrinsicsMatchTheSpreadOverSeeds) {
     add_axes(r, s, &direction, point);
     fx.add(r.model.camera.fx - s.truth.camera.fx, r.camera->fx_px);
     cx.add(r.model.camera.cx - s.truth.camera.cx, r.camera->cx_px);
+    const PinholeCamera& truth = s.truth.camera;
+    double miss2 = 0.0;
+    for (int i = 0; i <= 32; ++i) {
+      for (int j = 0; j <= 18; ++j) {
+        const Eigen::Vector2d pixel(std::min(truth.width * i / 32.0, truth.width - 0.5), std::min(truth.height * j / 18.0, truth.height - 0.5));
+        miss2 += (r.model.camera.project(truth.unproject(pixel, 1.0)) - pixel).squaredNorm() / (33 * 19);
+      }
+    }
+    projection_miss2 += miss2 / kSeeds;
+    projection_reported2 += r.camera->projection.rms_px * r.camera->projection.rms_px / kSeeds;
     Options held = options;
     held.intrinsics = Intrinsics::fixed;
     const Result fixed = calibrate(input, held);
@@ -164,6 +178,10 @@ TEST(Calibrate, BundleSigmasOfAxesAndIntrinsicsMatchTheSpreadOverSeeds) {
             << fixed_point.mean_reported() << ")\nrigid (PnP corners): point rms " << rigid_point.rms() << " mm (reported " << rigid_point.mean_reported()
             << "); mean pan point z error: bundle " << bundle_pan_z_mm << " mm, rigid " << rigid_pan_z_mm
             << " mm (bundle's pan point sigma " << pan_point_sigma_mm << " mm)\n";
+  const double projection_ratio = std::sqrt(projection_miss2 / projection_reported2);
+  std::cout << "projection difference against the true lens " << std::sqrt(projection_miss2) << " px RMS, reported "
+            << std::sqrt(projection_reported2) << " px: " << projection_ratio << "\n";
+  EXPECT_NEAR(projection_ratio, 1.0, 0.3);
   // 80 axis estimates (40 for fx and cx: to about 11 %): the reported sigma within 30 %.
   EXPECT_NEAR(direction.rms() / direction.mean_reported(), 1.0, 0.3);
   EXPECT_NEAR(point.rms() / point.mean_reported(), 1.0, 0.3);

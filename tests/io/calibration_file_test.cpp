@@ -47,12 +47,15 @@ TEST(CalibrationFile, RoundTripIsExact) {
 // files without them (older ones, or the model alone) still read.
 TEST(CalibrationFile, TheCameraSourceAndItsSigmasRoundTrip) {
   Calibration calibration{sim::paper_model()};
-  calibration.camera = CameraEstimate{"refined", std::array<double, 9>{0.25, 0.24, 0.09, 0.16, 6.7e-5, 4e-5, 1e-6, 2e-6, 0}};
+  calibration.camera =
+      CameraEstimate{"refined", std::array<double, 9>{0.25, 0.24, 0.09, 0.16, 6.7e-5, 4e-5, 1e-6, 2e-6, 0}, 0.31, 0.87};
   calibration.fit = FitSummary{"bundle", "d", "2026-12-15T00:00:00Z", "t", 32, 1728, 0, 0, 0.28, 0.037, "rgbd", std::nullopt};
   const Calibration read = parse_calibration(format_calibration(calibration), "test.yaml");
   ASSERT_TRUE(read.camera && read.camera->sigma);
   EXPECT_EQ(read.camera->source, "refined");
   EXPECT_EQ(*read.camera->sigma, *calibration.camera->sigma);
+  EXPECT_EQ(read.camera->sigma_projection_rms_px, 0.31);
+  EXPECT_EQ(read.camera->sigma_projection_max_px, 0.87);
   ASSERT_TRUE(read.fit && read.fit->rms_residual_px);
   EXPECT_EQ(*read.fit->rms_residual_px, 0.037);
   calibration.camera = CameraEstimate{};  // given

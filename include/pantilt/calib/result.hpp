@@ -14,6 +14,7 @@
 #include "pantilt/calib/noise_model.hpp"
 #include "pantilt/core/pan_tilt_model.hpp"
 #include "pantilt/core/pointing_error.hpp"
+#include "pantilt/core/projection_uncertainty.hpp"
 
 namespace pantilt::calib {
 
@@ -43,6 +44,9 @@ struct CameraUncertainty {
   double cx_px = 0.0;
   double cy_px = 0.0;
   std::array<double, 5> distortion{};  ///< k1, k2, p1, p2, k3 (0 when held)
+  /// Their covariance's effect on projecting a world point (projection_uncertainty.hpp), over a
+  /// 33 x 19 grid of the image: the 1-sigma map, its RMS and its worst pixel.
+  ProjectionUncertainty projection;
 };
 
 struct FrameResidual {

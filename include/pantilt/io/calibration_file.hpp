@@ -49,6 +49,10 @@ struct CameraEstimate {
   /// When the calibration fitted them: 1-sigma of fx, fy, cx, cy (px) and of k1, k2, p1, p2,
   /// k3 (0: held).
   std::optional<std::array<double, 9>> sigma;
+  /// Then also the projection's 1-sigma over the image (calib::CameraUncertainty::projection):
+  /// its RMS and its largest (px); NaN when not known.
+  double sigma_projection_rms_px = std::numeric_limits<double>::quiet_NaN();
+  double sigma_projection_max_px = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// How the calibration was made (the `fit:` section).
