@@ -198,14 +198,10 @@ Result calibrate(const Input& input, const Options& options) {
 
 ModelUncertainty model_uncertainty(const Result& result) {
   const auto joint = [](const JointUncertainty& u) {
-    return JointSigma{deg_to_rad(u.direction_deg), u.point_mm / 1e3, u.gain_pct / 100, deg_to_rad(u.bend_sigma_deg),
-                      deg_to_rad(u.settle_deg)};
+    return joint_sigma(u.direction_deg, u.point_mm, u.gain_pct, u.bend_sigma_deg, u.settle_deg);
   };
   ModelUncertainty u{joint(result.pan), joint(result.tilt), {}};
-  if (result.camera) {
-    u.camera.focal_px = (result.camera->fx_px + result.camera->fy_px) / 2;
-    u.camera.principal_px = std::hypot(result.camera->cx_px, result.camera->cy_px) / std::sqrt(2.0);
-  }
+  if (const std::optional<CameraUncertainty>& c = result.camera) u.camera = camera_sigma(c->fx_px, c->fy_px, c->cx_px, c->cy_px);
   return u;
 }
 

@@ -423,21 +423,36 @@ ServoMap servo_map(const Input& input, const JointView& joint, double gain, doub
       .with_curve(curve);
 }
 
+namespace {
+
+/// The bend is linear in the curve's coefficients c: bend(x) = terms(x) . c, bend'(x) =
+/// slope_terms(x) . c (x = pulse - rest): its gradients in them.
+Eigen::VectorXd curve_terms(const ServoCurve& curve, double x_us) {
+  Eigen::VectorXd terms(Eigen::Index(curve.coefficients_rad.size()));
+  for (Eigen::Index k = 0; k < terms.size(); ++k) terms[k] = std::pow(x_us / curve.scale_us, double(k + 2));
+  return terms;
+}
+
+Eigen::VectorXd curve_slope_terms(const ServoCurve& curve, double x_us) {
+  Eigen::VectorXd terms(Eigen::Index(curve.coefficients_rad.size()));
+  for (Eigen::Index k = 0; k < terms.size(); ++k) {
+    terms[k] = double(k + 2) * std::pow(x_us / curve.scale_us, double(k + 1)) / curve.scale_us;
+  }
+  return terms;
+}
+
+}  // namespace
+
 ServoMap with_fitted_beyond_slopes(const ServoMap& map, const Eigen::MatrixXd& curve_covariance) {
   const ServoCurve& curve = map.curve();
   if (curve.empty()) return map;
   const double low_x = map.calibrated_low_us() - map.rest_us(), high_x = map.calibrated_high_us() - map.rest_us();
   if (!(high_x > low_x)) return map;
-  const Eigen::Index terms = Eigen::Index(curve.coefficients_rad.size());
   const double chord = map.mean_slope_rad_per_us();
+  const Eigen::VectorXd chord_terms = (curve_terms(curve, high_x) - curve_terms(curve, low_x)) / (high_x - low_x);
   const auto beyond = [&](double end_x) {
     // d = bend'(end) - (bend(high) - bend(low)) / (high - low): its gradient in the coefficients.
-    Eigen::VectorXd gradient(terms);
-    for (Eigen::Index k = 0; k < terms; ++k) {
-      const double degree = double(k + 2);
-      gradient[k] = degree * std::pow(end_x / curve.scale_us, degree - 1) / curve.scale_us -
-                    (std::pow(high_x / curve.scale_us, degree) - std::pow(low_x / curve.scale_us, degree)) / (high_x - low_x);
-    }
+    const Eigen::VectorXd gradient = curve_slope_terms(curve, end_x) - chord_terms;
     const double d = map.gain_rad_per_us() + curve.bend_slope_rad_per_us(end_x) - chord;
     const double variance = gradient.dot(curve_covariance * gradient);
     const double kept = d * d + variance > 0.0 ? d * d / (d * d + variance) : 1.0;
@@ -450,11 +465,7 @@ void bend_uncertainty(const ServoMap& map, const Eigen::MatrixXd& curve_covarian
   const ServoCurve& curve = map.curve();
   if (curve.empty()) return;
   const auto [at_us, bend_rad] = map.bend_extreme();
-  // The bend is linear in the coefficients: its gradient is the curve's terms there.
-  Eigen::VectorXd gradient(Eigen::Index(curve.coefficients_rad.size()));
-  for (Eigen::Index k = 0; k < gradient.size(); ++k) {
-    gradient[k] = std::pow((at_us - map.rest_us()) / curve.scale_us, double(k + 2));
-  }
+  const Eigen::VectorXd gradient = curve_terms(curve, at_us - map.rest_us());
   uncertainty.bend_deg = rad_to_deg(bend_rad);
   uncertainty.bend_sigma_deg = rad_to_deg(std::sqrt(gradient.dot(curve_covariance * gradient)));
 }

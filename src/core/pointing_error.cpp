@@ -38,6 +38,17 @@ Eigen::Vector3d across(const Eigen::Vector3d& v, const Eigen::Vector3d& d) { ret
 
 }  // namespace
 
+JointSigma joint_sigma(double direction_deg, double point_mm, double gain_pct, double bend_sigma_deg, double settle_deg) {
+  const auto known = [](double v) { return std::isfinite(v) ? v : 0.0; };
+  return {deg_to_rad(known(direction_deg)), known(point_mm) / 1e3, known(gain_pct) / 100, deg_to_rad(known(bend_sigma_deg)),
+          deg_to_rad(known(settle_deg))};
+}
+
+CameraSigma camera_sigma(double fx_px, double fy_px, double cx_px, double cy_px) {
+  const auto known = [](double v) { return std::isfinite(v) ? v : 0.0; };
+  return {(known(fx_px) + known(fy_px)) / 2, std::hypot(known(cx_px), known(cy_px)) / std::sqrt(2.0)};
+}
+
 double map_angle_sigma_rad(const ServoMap& map, const JointSigma& sigma, double pulse_us) {
   const double low = map.calibrated_low_us(), high = map.calibrated_high_us();
   if (!std::isfinite(low)) return std::abs(sigma.gain_rel * map.angle_rad(pulse_us));

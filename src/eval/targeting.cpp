@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <iomanip>
 #include <sstream>
 
 #include "pantilt/core/detail/nearest_name.hpp"
@@ -464,14 +463,14 @@ std::string format_markdown(const Experiment& experiment) {
   for (const MethodSummary& s : experiment.summary) {
     const std::optional<PredictionCheck> check = prediction_check(experiment, s.method);
     if (!check) continue;
-    std::snprintf(cell, sizeof cell, "%.2f +- %.2f", check->mm_mean, check->mm_sd);
-    out << "\n" << to_string(s.method) << "'s predicted 1-sigma errors against the observed (RMS over RMS, 1 is honest): "
-        << cell;
-    std::snprintf(cell, sizeof cell, "%.2f +- %.2f", check->px_mean, check->px_sd);
-    out << " across the ray (observed " << std::fixed << std::setprecision(2) << check->observed_mm << " mm, predicted "
-        << check->predicted_mm << " mm), " << cell << " in the image (observed " << check->observed_px << " px, predicted "
-        << check->predicted_px << " px).\n";
-    out.unsetf(std::ios::floatfield);
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "\n%s's predicted 1-sigma errors against the observed (RMS over RMS, 1 is honest): %.2f +- %.2f across "
+                  "the ray (observed %.2f mm, predicted %.2f mm), %.2f +- %.2f in the image (observed %.2f px, predicted "
+                  "%.2f px).\n",
+                  to_string(s.method), check->mm_mean, check->mm_sd, check->observed_mm, check->predicted_mm, check->px_mean,
+                  check->px_sd, check->observed_px, check->predicted_px);
+    out << text;
   }
   return out.str();
 }

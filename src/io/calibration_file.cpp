@@ -279,22 +279,14 @@ std::string utc_timestamp() {
 
 std::optional<ModelUncertainty> model_uncertainty(const Calibration& calibration) {
   if (!calibration.pan && !calibration.tilt) return std::nullopt;
-  const auto or_zero = [](double v) { return std::isfinite(v) ? v : 0.0; };
-  const auto joint = [&](const std::optional<JointEstimate>& e) {
-    JointSigma s;
-    if (!e) return s;
-    s.direction_rad = deg_to_rad(or_zero(e->sigma_direction_deg));
-    s.point_m = or_zero(e->sigma_point_mm) / 1e3;
-    s.gain_rel = or_zero(e->sigma_gain_pct) / 100;
-    s.bend_rad = deg_to_rad(or_zero(e->sigma_bend_deg));
-    s.settle_rad = deg_to_rad(or_zero(e->sigma_settle_deg));
-    return s;
+  const auto joint = [](const std::optional<JointEstimate>& e) {
+    if (!e) return JointSigma{};
+    return joint_sigma(e->sigma_direction_deg, e->sigma_point_mm, e->sigma_gain_pct, e->sigma_bend_deg, e->sigma_settle_deg);
   };
   ModelUncertainty u{joint(calibration.pan), joint(calibration.tilt), {}};
   if (calibration.camera && calibration.camera->sigma) {
     const std::array<double, 9>& s = *calibration.camera->sigma;
-    u.camera.focal_px = (or_zero(s[0]) + or_zero(s[1])) / 2;
-    u.camera.principal_px = std::hypot(or_zero(s[2]), or_zero(s[3])) / std::sqrt(2.0);
+    u.camera = camera_sigma(s[0], s[1], s[2], s[3]);
   }
   return u;
 }

@@ -30,13 +30,18 @@ ServoMap with_gain(const ServoMap& map, double gain_rad_per_us) {
 }
 
 /// The map bent over its whole travel by a curve of the given terms (deg, degree 2, 3, ...,
-/// on the larger half of the travel: each term's size at that end): a hobby servo's
+/// on `reach` of the larger half of the travel: each term's size there): a hobby servo's
 /// potentiometer and gears.
-ServoMap bent(const ServoMap& map, std::vector<double> terms_deg) {
+ServoMap bent(const ServoMap& map, std::vector<double> terms_deg, double reach = 1.0) {
   ServoCurve curve;
-  curve.scale_us = std::max(map.rest_us() - map.min_us(), map.max_us() - map.rest_us());
+  curve.scale_us = reach * std::max(map.rest_us() - map.min_us(), map.max_us() - map.rest_us());
   for (const double term : terms_deg) curve.coefficients_rad.push_back(deg_to_rad(term));
   return map.with_calibrated_range(map.min_us(), map.max_us()).with_curve(curve);
+}
+
+/// The map without its bend: the line of its gain at rest, its limits and backlash kept.
+ServoMap straight(const ServoMap& map) {
+  return ServoMap(map.rest_us(), map.gain_rad_per_us(), map.min_us(), map.max_us(), map.backlash_us());
 }
 
 }  // namespace
@@ -160,9 +165,7 @@ Scenario random_scenario(std::uint64_t seed) {
 }
 
 Scenario with_straight_servos(Scenario s) {
-  for (ServoMap* map : {&s.truth.pan_servo, &s.truth.tilt_servo}) {
-    *map = ServoMap(map->rest_us(), map->gain_rad_per_us(), map->min_us(), map->max_us(), map->backlash_us());
-  }
+  for (ServoMap* map : {&s.truth.pan_servo, &s.truth.tilt_servo}) *map = straight(*map);
   return s;
 }
 
@@ -170,14 +173,8 @@ Scenario with_s_shaped_servos(Scenario s) {
   Rng rng = stream(s.seed, 98);
   for (ServoMap* map : {&s.truth.pan_servo, &s.truth.tilt_servo}) {
     const double sign = uniform(rng, 0, 1) < 0.5 ? -1.0 : 1.0;
-    ServoCurve curve;
     // The terms' sizes at 0.6 of the larger half-travel (pt_eval's full targets reach that far).
-    curve.scale_us = 0.6 * std::max(map->rest_us() - map->min_us(), map->max_us() - map->rest_us());
-    for (const double term_deg : {0.0, sign * uniform(rng, 0.8, 2.0), 0.0, -sign * uniform(rng, 0.3, 0.8)}) {
-      curve.coefficients_rad.push_back(deg_to_rad(term_deg));
-    }
-    const ServoMap line(map->rest_us(), map->gain_rad_per_us(), map->min_us(), map->max_us(), map->backlash_us());
-    *map = line.with_calibrated_range(line.min_us(), line.max_us()).with_curve(curve);
+    *map = bent(straight(*map), {0.0, sign * uniform(rng, 0.8, 2.0), 0.0, -sign * uniform(rng, 0.3, 0.8)}, 0.6);
   }
   return s;
 }

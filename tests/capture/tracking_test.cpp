@@ -122,16 +122,22 @@ TEST(Tracker, MeasuresTheCommandLatencyToWithinAFrame) {
   EXPECT_LE(m.command_to_motion_s, 0.02 + m.frame_period_s + 1e-9);
 }
 
+/// A camera without distortion, its principal point at the image's centre.
+PinholeCamera centred_camera(int width, int height, double focal_px) {
+  PinholeCamera camera;
+  camera.width = width;
+  camera.height = height;
+  camera.fx = camera.fy = focal_px;
+  camera.cx = (width - 1) / 2.0;
+  camera.cy = (height - 1) / 2.0;
+  return camera;
+}
+
 // An AprilTag (36h11, through OpenCV's aruco module) printed 15 cm a side, seen 1.5 m away
 // straight ahead: its centre where it is drawn and its range from its pose.
 TEST(MarkerDetector, FindsAnAprilTagAndItsRange) {
   if (!have_aruco()) GTEST_SKIP() << "built without OpenCV's aruco module";
-  PinholeCamera camera;
-  camera.width = 960;
-  camera.height = 540;
-  camera.fx = camera.fy = 800;
-  camera.cx = 479.5;
-  camera.cy = 269.5;
+  const PinholeCamera camera = centred_camera(960, 540, 800);
   // 15 cm at 1.5 m: 80 px a side, in a white margin of two modules (OpenCV's detector misses a
   // marker this size with one: 10 px).
   const cv::Mat tag = marker_image("APRILTAG_36h11", 11, 80, 20);
@@ -162,12 +168,7 @@ TEST(FaceDetector, FindsAFaceInAPhotographAndTellsAMissingCascade) {
   CapturedFrame frame;
   frame.color = cv::imread(photo, cv::IMREAD_COLOR);
   ASSERT_FALSE(frame.color.empty());
-  PinholeCamera camera;
-  camera.width = 512;
-  camera.height = 600;
-  camera.fx = camera.fy = 600;
-  camera.cx = 255.5;
-  camera.cy = 299.5;
+  const PinholeCamera camera = centred_camera(512, 600, 600);
   const std::optional<Detection> face = face_detector(kFaceCascade, 0.15, camera)(frame);
   ASSERT_TRUE(face.has_value());
   EXPECT_LT((face->pixel_px - Eigen::Vector2d(155 + 110.5, 105 + 110.5)).norm(), 15.0) << face->pixel_px.transpose();

@@ -41,6 +41,12 @@ struct ModelUncertainty {
   CameraSigma camera;
 };
 
+/// The sigmas from the units calibrations report them in (calib::JointUncertainty,
+/// io::JointEstimate: deg, mm, %); a value that is not a number (not estimated) counts as 0.
+JointSigma joint_sigma(double direction_deg, double point_mm, double gain_pct, double bend_sigma_deg, double settle_deg);
+/// focal: the mean of fx's and fy's; principal: the RMS of cx's and cy's (px).
+CameraSigma camera_sigma(double fx_px, double fy_px, double cx_px, double cy_px);
+
 /// A servo map's 1-sigma angle error at `pulse_us` (rad): the gain's and the bend's inside the
 /// calibrated range, growing beyond it (see the file comment). Without a calibrated range, the
 /// gain's alone.
