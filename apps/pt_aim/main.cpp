@@ -12,7 +12,9 @@ int main(int argc, char** argv) {
   CLI::App app{
       "pt_aim: the pan and tilt that put a 3D target on the camera's optical axis (or on any\n"
       "pixel) of a calibrated pan-tilt rig. Prints the angles in degrees and the servo pulses\n"
-      "in microseconds, the range along the ray, the residual and the solver's iterations.\n"
+      "in microseconds, the range along the ray, the residual and the solver's iterations, and,\n"
+      "when the calibration has its uncertainty (pt_calibrate writes it), the aim's predicted\n"
+      "1-sigma error at the target in mm and px, larger beyond the pulses the sweep saw.\n"
       "When the calibration has a servo's backlash, its pulse is the one that lands arriving\n"
       "from below. Without --device this is a dry run. With --device PORT the pulses (rounded\n"
       "to the firmware's 0.5 us step) go to the board, after a take-up move below them for a\n"
@@ -41,7 +43,8 @@ int main(int argc, char** argv) {
       ->option_text("newton|jacobian-transpose|ideal");
   app.add_flag("--json", command.json,
                "Print one JSON object: status, pan_rad, tilt_rad, pan_us, tilt_us, range_m, residual_m, "
-               "iterations, solver, message");
+               "iterations, solver, message, warning, predicted_sigma_mm, predicted_sigma_px (the aim's 1-sigma "
+               "error from the calibration's uncertainty; null when the file has none)");
   app.add_option("--device", command.device,
                  "Serial port of the board (e.g. /dev/ttyACM0, or pt_fwsim's pty): send the pulses");
   app.add_option("--pulses", command.pulses, "With --device: move to PAN_US,TILT_US without aiming");

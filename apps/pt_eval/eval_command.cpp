@@ -55,7 +55,11 @@ int run_eval(const EvalCommand& command, std::ostream& out, std::ostream& err) {
     if (command.stations > 0) options.stations = command.stations;
     if (command.tilt_stations < -1) throw InputError("--tilt-stations must be at least 0");
     if (command.tilt_stations >= 0) options.tilt_stations = command.tilt_stations;
-    options.servo_shape = command.straight_servos ? sim::ServoShape::straight : sim::servo_shape_from_string(command.servos);
+    try {
+      options.servo_shape = command.straight_servos ? sim::ServoShape::straight : sim::servo_shape_from_string(command.servos);
+    } catch (const InputError& e) {
+      throw InputError(std::string("--servos: ") + e.what());
+    }
     std::vector<std::string> presets = command.presets;
     if (presets.empty() && command.datasets.empty()) presets.push_back("paper");
     for (const std::string& preset : presets) {  // checked before the work

@@ -26,7 +26,8 @@ int main(int argc, char** argv) {
       "point is (its pixel, and its 3D from depth; an RGB-only rig's 3D is its true position).\n"
       "--stations N sweeps N board placements (pt_sim --stations): what covers the full range.\n"
       "Prints a Markdown table per preset or dataset: RMSE of the L2 norms and the mean absolute\n"
-      "error per axis, in px and mm, mean +- sd over the seeds. --out-dir also writes NAME.md,\n"
+      "error per axis, in px and mm, mean +- sd over the seeds; under it, how pantilt's predicted\n"
+      "1-sigma errors compare with the observed (RMS over RMS). --out-dir also writes NAME.md,\n"
       "NAME.csv (every run) and NAME.png (a bar chart like the paper's Figure 4), NAME the preset\n"
       "or the dataset's folder.\n"
       "Exit codes: 0 done; 2 bad input or a failure (the reason on stderr).",

@@ -151,20 +151,26 @@ void emit_joint(YAML::Emitter& out, const char* name, const RotationAxis& axis, 
   out << YAML::EndMap;
 }
 
+/// A 1-sigma value: a number, never below 0 (aiming squares it into its predicted error, so a
+/// sign typed by mistake would pass unseen).
+double sigma_value(const YamlReader& reader, const YAML::Node& parent, const std::string& name, const char* key) {
+  return reader.number_within(parent, name, key, 0.0, HUGE_VAL, "a 1-sigma is not negative");
+}
+
 std::optional<JointEstimate> read_estimate(const YamlReader& reader, const YAML::Node& joint, const std::string& name) {
   if (!joint["sigma_direction_deg"] && !joint["sigma_point_mm"] && !joint["sigma_gain_pct"]) {
     return std::nullopt;
   }
   JointEstimate e;
-  const auto optional_number = [&](const char* key) {
-    return joint[key] ? reader.number(joint, name, key) : std::nan("");
+  const auto optional_sigma = [&](const char* key) {
+    return joint[key] ? sigma_value(reader, joint, name, key) : std::nan("");
   };
-  e.sigma_direction_deg = optional_number("sigma_direction_deg");
-  e.sigma_point_mm = optional_number("sigma_point_mm");
-  e.sigma_gain_pct = optional_number("sigma_gain_pct");
-  e.bend_deg = optional_number("bend_deg");
-  e.sigma_bend_deg = optional_number("sigma_bend_deg");
-  e.sigma_settle_deg = optional_number("sigma_settle_deg");
+  e.sigma_direction_deg = optional_sigma("sigma_direction_deg");
+  e.sigma_point_mm = optional_sigma("sigma_point_mm");
+  e.sigma_gain_pct = optional_sigma("sigma_gain_pct");
+  e.bend_deg = joint["bend_deg"] ? reader.number(joint, name, "bend_deg") : std::nan("");  // signed
+  e.sigma_bend_deg = optional_sigma("sigma_bend_deg");
+  e.sigma_settle_deg = optional_sigma("sigma_settle_deg");
   return e;
 }
 
@@ -184,10 +190,12 @@ std::optional<CameraEstimate> read_camera_estimate(const YamlReader& reader, con
   }
   if (camera["sigma_fx_px"]) {
     std::array<double, 9> sigma{};
-    for (std::size_t i = 0; i < sigma.size(); ++i) sigma[i] = reader.number(camera, "camera", kCameraSigmaKeys[i]);
+    for (std::size_t i = 0; i < sigma.size(); ++i) sigma[i] = sigma_value(reader, camera, "camera", kCameraSigmaKeys[i]);
     estimate.sigma = sigma;
-    if (camera["sigma_projection_rms_px"]) estimate.sigma_projection_rms_px = reader.number(camera, "camera", "sigma_projection_rms_px");
-    if (camera["sigma_projection_max_px"]) estimate.sigma_projection_max_px = reader.number(camera, "camera", "sigma_projection_max_px");
+    for (const auto& [key, value] : {std::pair{"sigma_projection_rms_px", &estimate.sigma_projection_rms_px},
+                                     std::pair{"sigma_projection_max_px", &estimate.sigma_projection_max_px}}) {
+      if (camera[key]) *value = sigma_value(reader, camera, "camera", key);
+    }
   }
   return estimate;
 }

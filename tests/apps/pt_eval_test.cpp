@@ -81,6 +81,7 @@ TEST_F(PtEval, BadInputExitsTwoNamingIt) {
       {"--preset papr", "unknown preset 'papr' (did you mean 'paper'?)"},
       {"--targets ful", "unknown target set 'ful' (did you mean 'full'?)"},
       {"--seds 1", "unknown option --seds: did you mean --seeds?"},
+      {"--servos s-shape", "--servos: the servos' shape must be preset, straight or s-shaped, not 's-shape' (did you mean 's-shaped'?)"},
   };
   for (const auto& [arguments, message] : cases) {
     const ToolRun r = run(arguments);

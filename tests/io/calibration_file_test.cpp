@@ -168,6 +168,19 @@ TEST(CalibrationFile, AServoCurveRoundTripsExactlyAndABadOneIsRefused) {
   EXPECT_NEAR(u->pan.point_m, 0.0002, 1e-15);
   EXPECT_EQ(u->tilt.settle_rad, 0.0);  // the file has no tilt estimate
   EXPECT_FALSE(model_uncertainty(Calibration{sim::paper_model()}).has_value());
+  // A sigma below 0 (a sign typed by mistake) is refused, naming the key; a bend is signed.
+  std::string negative = text;
+  negative.replace(negative.find("sigma_settle_deg: 0.034"), 23, "sigma_settle_deg: -0.034");
+  try {
+    parse_calibration(negative, "test.yaml");
+    ADD_FAILURE() << "a negative sigma was accepted";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(std::regex_search(e.what(), std::regex("test.yaml:\\d+: pan.sigma_settle_deg: is -0.034; .*not negative")))
+        << e.what();
+  }
+  std::string bent_down = text;
+  bent_down.replace(bent_down.find("bend_deg: 0.734"), 15, "bend_deg: -0.734");
+  EXPECT_EQ(parse_calibration(bent_down, "test.yaml").pan->bend_deg, -0.734);
   EXPECT_TRUE(read.model.tilt_servo.curve().empty());
   const auto refused = [&](const std::string& from, const std::string& to, const std::string& message) {
     std::string bad = text;
