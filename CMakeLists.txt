@@ -102,7 +102,8 @@ target_link_libraries(pantilt_calib PUBLIC pantilt_core PRIVATE Ceres::ceres)
 
 # --- pantilt::pipeline: a dataset (or a simulated sweep) to the calibrator's input and on to a
 # calibration, the one way pt_calibrate, pt_eval and the live session go -----------------------
-add_library(pantilt_pipeline src/pipeline/calibration_input.cpp src/pipeline/calibrate_dataset.cpp src/pipeline/diagnostics.cpp)
+add_library(pantilt_pipeline src/pipeline/calibration_input.cpp src/pipeline/calibrate_dataset.cpp src/pipeline/diagnostics.cpp
+            src/pipeline/placement_forecast.cpp)
 add_library(pantilt::pipeline ALIAS pantilt_pipeline)
 set_target_properties(pantilt_pipeline PROPERTIES EXPORT_NAME pipeline OUTPUT_NAME pantilt_pipeline)
 target_link_libraries(pantilt_pipeline PUBLIC pantilt_calib pantilt_io pantilt_sim pantilt_vision PRIVATE pantilt_render)

@@ -18,19 +18,27 @@ int main(int argc, char** argv) {
       "  desk    a webcam rig: 1280x720, 9 x 6 corners of 25 mm at 0.7 m, RGB only;\n"
       "  webcam  desk with a wide lens: about 90 deg across, strong barrel distortion (k1 -0.27),\n"
       "          9 x 6 corners of 30 mm at 0.6 m, 8 diagonal poses, RGB only;\n"
-      "  random  a random plausible rig for the seed.\n"
+      "  random  a random plausible rig for the seed;\n"
+      "  random-webcam  a random webcam with a strong lens for the seed: fx 560-760 on 1280x720,\n"
+      "          k1 -0.30 to -0.18 with k2 and tangential terms, a random board at 0.35-1.2 m\n"
+      "          turned up to 25 deg, 8 diagonal poses, RGB only (with --no-intrinsics: a webcam\n"
+      "          nobody calibrated).\n"
       "Unset options keep the preset's value. Exit codes: 0 written; 2 bad input or a failed write\n"
       "(nothing is left behind).",
       "pt_sim"};
   app.set_version_flag("--version", std::string("pt_sim (pantilt) ") + pantilt::kVersion);
-  app.add_option("--preset", c.preset, "paper, desk, webcam or random")
+  app.add_option("--preset", c.preset, "paper, desk, webcam, random or random-webcam")
       ->required()
-      ->check(pantilt::apps::one_of({"paper", "desk", "webcam", "random"}));
+      ->check(pantilt::apps::one_of({"paper", "desk", "webcam", "random", "random-webcam"}));
   app.add_option("--seed", c.seed, "Seed of every random part (same seed, same bytes): 0 to 2^64-1")
       ->check(pantilt::apps::kNotNegative)
       ->capture_default_str();
   app.add_option("--out", c.out, "Dataset directory to create (must not exist, or be empty)")->required();
   app.add_flag("--no-images", c.no_images, "Write corners.csv but no images (fast)");
+  app.add_flag("--no-intrinsics", c.no_intrinsics,
+               "rig.yaml gives only the image size, not fx, fy, cx, cy and the distortion (truth.yaml has them): "
+               "a camera nobody calibrated, whose sweep must estimate it. Without depth there are no 3D corners "
+               "then (PnP needs the camera): no corners.csv, and the images are needed");
   app.add_option("--threads", c.threads, "Frames rendered in parallel (0: one per core)")->capture_default_str();
   auto* frames = app.add_option_group("frames");
   frames->add_option("--pan-frames", c.pan_frames, "Frames in the pan sweep (paper 28, desk 21)");

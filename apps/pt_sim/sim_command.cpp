@@ -123,6 +123,7 @@ int run_sim(const SimCommand& command, std::ostream& out, std::ostream& err) {
     const bool terminal = ::isatty(STDERR_FILENO) != 0;
     render::DatasetWriteOptions options;
     options.images = !command.no_images;
+    options.intrinsics = !command.no_intrinsics;
     options.threads = command.threads;
     if (terminal) {
       options.progress = [&err](int done, int total) {
@@ -137,6 +138,7 @@ int run_sim(const SimCommand& command, std::ostream& out, std::ostream& err) {
       out << ", " << scenario.truth.camera.width << " x " << scenario.truth.camera.height << " images"
           << (scenario.sensor.has_depth ? " with depth" : " (RGB only)");
     }
+    if (command.no_intrinsics) out << "; rig.yaml gives no intrinsics";
     out << "; the truth is in truth.yaml\n";
     return kExitOk;
   } catch (const std::exception& e) {

@@ -13,6 +13,7 @@ struct SimCommand {
   std::uint64_t seed = 1;
   std::string out;
   bool no_images = false;
+  bool no_intrinsics = false;
   unsigned threads = 0;
   // Overrides of the preset's values (unset: the preset's own).
   std::optional<int> pan_frames;

@@ -9,6 +9,7 @@
 #include "pantilt/core/detail/nearest_name.hpp"
 #include "pantilt/core/error.hpp"
 #include "pantilt/io/camera_file.hpp"
+#include "pantilt/pipeline/placement_forecast.hpp"
 
 namespace pantilt::pipeline {
 namespace {
@@ -286,6 +287,7 @@ DatasetCalibration calibrate_dataset(const std::filesystem::path& directory, con
                        "): the sweep's frames do not tell the camera; give its intrinsics (rig.yaml or " +
                        option_name(Option::camera_file, given.interface) + ") or add diagonal poses and placements");
     }
+    calibration.result.camera->with_placements = forecast_placements(calibration.input.input, calibration.result, fit);
   }
   if (given.strict) {
     const std::vector<std::string> found = pipeline::warnings(calibration.result, given.interface);

@@ -75,6 +75,11 @@ void write_dataset(const Scenario& s, const std::filesystem::path& directory, co
   }
   const fs::path parent = directory.has_parent_path() ? directory.parent_path() : fs::path(".");
   if (!fs::is_directory(parent)) throw FileError(parent.string() + ": no such directory");
+  const bool writes_corners = options.intrinsics || s.sensor.has_depth;
+  if (!writes_corners && !options.images) {
+    throw InputError("a dataset without intrinsics and without depth needs its images: its corners' 3D positions "
+                     "(PnP) need the camera");
+  }
   const fs::path temporary = directory.string() + ".partial-" + std::to_string(::getpid());
   remove_stale_partials(directory);
   fs::remove_all(temporary);
@@ -82,12 +87,14 @@ void write_dataset(const Scenario& s, const std::filesystem::path& directory, co
     fs::create_directories(temporary);
     const std::vector<FrameObservation> frames = observe_sweep(s);
 
-    const io::DatasetRig rig = dataset_rig(s);
+    io::DatasetRig rig = dataset_rig(s);
+    rig.intrinsics_given = options.intrinsics;
     std::vector<io::DatasetFrame> rows;
     std::vector<io::DatasetCorner> corners;
     for (const FrameObservation& f : frames) {
       rows.push_back({f.frame, f.pan_us, f.tilt_us, options.images ? io::frame_image_name("color", f.frame) : "",
                       options.images && s.sensor.has_depth ? io::frame_image_name("depth", f.frame) : "", f.station});
+      if (!writes_corners) continue;
       const vision::Corners3d measured = measured_corners(s, f);
       for (std::size_t i = 0; i < f.corners.size(); ++i) {
         corners.push_back({f.frame, f.corners[i].row, f.corners[i].col, measured.camera_m[i]});
@@ -95,7 +102,7 @@ void write_dataset(const Scenario& s, const std::filesystem::path& directory, co
     }
     write_text(temporary / "rig.yaml", io::format_rig(rig));
     write_text(temporary / "frames.csv", io::format_frames(rows));
-    write_text(temporary / "corners.csv", io::format_corners(corners));
+    if (writes_corners) write_text(temporary / "corners.csv", io::format_corners(corners));
     write_text(temporary / "truth.yaml", format_truth(s, frames));
 
     if (options.images) {

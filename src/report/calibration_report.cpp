@@ -218,7 +218,7 @@ double round_down_125(double x) {
 /// blue, diagonal poses green, rest black) and its residual against the model as a vector
 /// from there, magnified so that the 99th percentile is 3 % of the image's width: a lens or
 /// intrinsics that do not fit show as a pattern (radial, towards the corners), noise as
-/// scatter.
+/// scatter. Under them, a refined camera's projection uncertainty as a shade.
 void draw_coverage(Page& page, const calib::Input& input, const calib::Result& result, const cv::Point& at,
                    double scale) {
   const PinholeCamera& camera = result.model.camera;
@@ -226,6 +226,33 @@ void draw_coverage(Page& page, const calib::Input& input, const calib::Result& r
   const int r = page.region("coverage", area);
   cv::Mat& canvas = page.canvas;
   cv::rectangle(canvas, area, cv::Scalar(235, 235, 235), cv::FILLED);
+  // A refined camera's projection uncertainty (its 1-sigma map over the image) as the shade:
+  // the panel's grey at the map's best, red at its worst; where the corners are thin it shows.
+  const Eigen::MatrixXd* sigma = result.camera && result.camera->projection.sigma_px.size() > 1 &&
+                                         result.camera->projection.max_px > 0
+                                     ? &result.camera->projection.sigma_px
+                                     : nullptr;
+  if (sigma != nullptr) {
+    const Eigen::Index rows = sigma->rows();
+    const Eigen::Index cols = sigma->cols();
+    const double worst = result.camera->projection.max_px;
+    const double best = sigma->minCoeff();
+    for (int y = 0; y < area.height; ++y) {
+      const double gy = double(y) / std::max(1, area.height - 1) * double(rows - 1);
+      const Eigen::Index j = std::min<Eigen::Index>(Eigen::Index(gy), rows - 2);
+      for (int x = 0; x < area.width; ++x) {
+        const double gx = double(x) / std::max(1, area.width - 1) * double(cols - 1);
+        const Eigen::Index i = std::min<Eigen::Index>(Eigen::Index(gx), cols - 2);
+        const double fy = gy - double(j);
+        const double fx = gx - double(i);
+        const double value = (1 - fy) * ((1 - fx) * (*sigma)(j, i) + fx * (*sigma)(j, i + 1)) +
+                             fy * ((1 - fx) * (*sigma)(j + 1, i) + fx * (*sigma)(j + 1, i + 1));
+        const double t = worst > best ? std::clamp((value - best) / (worst - best), 0.0, 1.0) : 0.0;
+        canvas.at<cv::Vec3b>(area.y + y, area.x + x) =
+            cv::Vec3b(cv::saturate_cast<uchar>(235 - 115 * t), cv::saturate_cast<uchar>(235 - 115 * t), 235);
+      }
+    }
+  }
   cv::rectangle(canvas, area, kInk, 1);
   std::vector<double> lengths;
   for (const calib::FrameResidual& f : result.frames) {
@@ -258,6 +285,13 @@ void draw_coverage(Page& page, const calib::Input& input, const calib::Result& r
   caption << "coverage: every corner seen (pan orange, tilt blue, diagonal green, rest black); residuals x" << magnify
           << " (99% below " << p99 << " px)";
   page.text(r, caption.str(), cv::Point(area.x + 8, area.y + area.height - 10), 0.42);
+  if (sigma != nullptr) {
+    std::ostringstream shade;
+    shade.precision(3);
+    shade << "shade: the camera's projection uncertainty (1-sigma), grey " << sigma->minCoeff() << " px to red "
+          << result.camera->projection.max_px << " px (RMS " << result.camera->projection.rms_px << ")";
+    page.text(r, shade.str(), cv::Point(area.x + 8, area.y + area.height - 28), 0.42);
+  }
 }
 
 /// Each servo's map against the pulse, less its straight part (the tangent at rest, the grey

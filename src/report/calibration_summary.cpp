@@ -134,6 +134,18 @@ std::string format_summary(const calib::Result& r, const calib::Input& input) {
                       p.max_px, p.worst_pixel.x(), p.worst_pixel.y());
         s << line;
       }
+      // Advice where more frames would help by more than a third (placement_forecast.hpp).
+      const std::optional<calib::PlacementForecast>& more = r.camera->with_placements;
+      const double point_now_mm = std::hypot(r.pan.point_mm, r.tilt.point_mm) / std::sqrt(2.0);
+      if (more && (more->projection_rms_px < p.rms_px / 1.5 || more->point_mm < point_now_mm / 1.5)) {
+        char advice[512];
+        std::snprintf(advice, sizeof advice,
+                      "\n      from one board placement: three more (nearer, turned 45 deg each way; %d frames: pt_calibrate "
+                      "--placements 3 live, pt_sim --placements %s) would bring it to about %.3f px and the axes' "
+                      "points from %.2f to %.2f mm (1-sigma, forecast from this fit)",
+                      more->frames, more->placements.c_str(), more->projection_rms_px, point_now_mm, more->point_mm);
+        s << advice;
+      }
     } else {
       s << " (as given)";
     }

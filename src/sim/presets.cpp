@@ -164,6 +164,41 @@ Scenario random_scenario(std::uint64_t seed) {
   return s;
 }
 
+Scenario random_webcam_scenario(std::uint64_t seed) {
+  Scenario s = webcam_scenario(seed);
+  s.name = "random-webcam";
+  Rng rng = stream(seed, 97);
+  PinholeCamera& camera = s.truth.camera;
+  camera.fx = uniform(rng, 560.0, 760.0);  // 80..98 deg across 1280 px
+  camera.fy = camera.fx * uniform(rng, 0.996, 1.004);
+  camera.cx = 639.5 + uniform(rng, -20.0, 20.0);
+  camera.cy = 359.5 + uniform(rng, -15.0, 15.0);
+  // Strong barrel distortion with k2 and decentring; drawn again until the radial map's slope
+  // at the image's corner stays above half of its slope at the centre (a lens whose model
+  // was fitted over its image is one-to-one there, with room to spare).
+  const double r2 = std::pow(camera.width / (2 * camera.fx), 2) + std::pow(camera.height / (2 * camera.fy), 2);
+  do {
+    camera.distortion = {uniform(rng, -0.30, -0.18), uniform(rng, 0.02, 0.12), uniform(rng, -0.0015, 0.0015),
+                         uniform(rng, -0.0015, 0.0015), 0.0};
+  } while (1 + 3 * camera.distortion[0] * r2 + 5 * camera.distortion[1] * r2 * r2 < 0.5);
+  // The axes a few centimetres off the lens, as the desk rig's, moved by up to 1.5 cm.
+  for (RotationAxis* axis : {&s.truth.pan_axis, &s.truth.tilt_axis}) {
+    const Eigen::Vector3d moved(uniform(rng, -0.015, 0.015), uniform(rng, -0.015, 0.015), uniform(rng, -0.015, 0.015));
+    *axis = RotationAxis(axis->direction(), axis->point() + moved);
+  }
+  // A board of 6..10 x 4..7 corners at 0.35..1.2 m, 20..40 % of the image across, turned up to
+  // 20 deg about x and 25 about y.
+  const int cols = int(uniform(rng, 6, 11));
+  const int rows = int(uniform(rng, 4, std::min(cols, 8)));
+  const double distance = uniform(rng, 0.35, 1.2);
+  const double square = uniform(rng, 0.2, 0.4) * camera.width / camera.fx * distance / (cols + 1 + 2 * s.board_margin_squares);
+  s.board = Checkerboard{cols, rows, square};
+  s.world_T_board = board_ahead(s.board, distance, uniform(rng, -20.0, 20.0), uniform(rng, -25.0, 25.0));
+  s.background_z_m = distance * 1.6;
+  s.sensor.pixel_sigma_px = uniform(rng, 0.05, 0.15);
+  return s;
+}
+
 Scenario with_straight_servos(Scenario s) {
   for (ServoMap* map : {&s.truth.pan_servo, &s.truth.tilt_servo}) *map = straight(*map);
   return s;
@@ -228,8 +263,10 @@ Scenario scenario_by_name(const std::string& name, std::uint64_t seed) {
   if (name == "desk") return desk_scenario(seed);
   if (name == "webcam") return webcam_scenario(seed);
   if (name == "random") return random_scenario(seed);
-  throw InputError("unknown preset '" + name + "'" + detail::did_you_mean(name, {"paper", "desk", "webcam", "random"}) +
-                   ": use paper, desk, webcam or random");
+  if (name == "random-webcam") return random_webcam_scenario(seed);
+  throw InputError("unknown preset '" + name + "'" +
+                   detail::did_you_mean(name, {"paper", "desk", "webcam", "random", "random-webcam"}) +
+                   ": use paper, desk, webcam, random or random-webcam");
 }
 
 }  // namespace pantilt::sim

@@ -261,8 +261,8 @@ TEST_F(PtCalibrateImages, AWrongFocalLengthIsToldAndTheBundleFitFindsTheRightOne
 
 // A webcam nobody calibrated: rig.yaml gives only the image size. The sweep's corners give the
 // intrinsics (calibrateCamera), the bundle fit refines them with the rig: fx, fy, cx, cy within
-// 3 of their sigmas of the truth, the file says they were estimated; fixed intrinsics are
-// refused, naming rig.yaml.
+// 3 of their sigmas of the truth, the file says they were estimated, the summary forecasts what
+// further placements would do; fixed intrinsics are refused, naming rig.yaml.
 TEST_F(PtCalibrateImages, AWebcamWithoutIntrinsicsIsCalibratedWithItsCamera) {
   const fs::path dataset = copy(render("webcam", 42));
   std::string rig = testing::slurp(dataset / "rig.yaml");
@@ -276,6 +276,9 @@ TEST_F(PtCalibrateImages, AWebcamWithoutIntrinsicsIsCalibratedWithItsCamera) {
   ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --method bundle --out " + calib.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("intrinsics estimated from 40 frames by calibrateCamera"), std::string::npos) << r.out;
+  // Issue 33: from one board placement the summary forecasts what three more would do.
+  EXPECT_NE(r.out.find("from one board placement: three more (nearer, turned 45 deg each way; 120 frames"),
+            std::string::npos) << r.out;
   const io::Calibration result = io::read_calibration(calib);
   const PinholeCamera truth = io::read_calibration(dataset / "truth.yaml").model.camera;
   ASSERT_TRUE(result.camera && result.camera->sigma);

@@ -63,6 +63,27 @@ TEST_F(PtSim, OverridesReachTheDataset) {
   EXPECT_NEAR(truth.pan_servo.gain_rad_per_us() / dataset.rig.pan_servo.gain_rad_per_us(), 0.95, 1e-12);
 }
 
+// Issue 33: a webcam nobody calibrated. rig.yaml gives the image size only, the random lens is
+// in truth.yaml (and the seed's scenario), and there is no corners.csv (PnP needs the camera).
+TEST_F(PtSim, ARandomWebcamWithoutIntrinsicsLeavesTheLensToTheSweep) {
+  const fs::path out = dir_.path() / "w";
+  const ToolRun r = run("--preset random-webcam --seed 5 --no-intrinsics --pan-frames 3 --tilt-frames 2 --mixed-frames 0 --out " +
+                        out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("rig.yaml gives no intrinsics"), std::string::npos) << r.out;
+  const std::string rig = slurp(out / "rig.yaml");
+  for (const char* key : {"fx:", "cx:", "distortion:"}) EXPECT_EQ(rig.find(key), std::string::npos) << key << "\n" << rig;
+  EXPECT_FALSE(fs::exists(out / "corners.csv"));
+  const io::Dataset dataset = io::read_dataset(out);
+  EXPECT_FALSE(dataset.rig.intrinsics_given);
+  EXPECT_EQ(dataset.frames.size(), 6u);
+  const PinholeCamera truth = io::read_calibration(out / "truth.yaml").model.camera;
+  const PinholeCamera lens = sim::random_webcam_scenario(5).truth.camera;
+  EXPECT_DOUBLE_EQ(truth.fx, lens.fx);
+  EXPECT_DOUBLE_EQ(truth.distortion[0], lens.distortion[0]);
+  EXPECT_NE(lens.fx, sim::random_webcam_scenario(6).truth.camera.fx);
+}
+
 TEST_F(PtSim, BadInputExitsTwoAndWritesNothing) {
   std::ofstream(dir_.path() / "taken") << "x";
   fs::create_directory(dir_.path() / "full");
@@ -89,9 +110,11 @@ TEST_F(PtSim, BadInputExitsTwoAndWritesNothing) {
       {"--preset paper --seed -1 --out " + (dir_.path() / "q").string(), "--seed: must be 0 or more, not -1"},
       // Issue 30: misspelt values get "did you mean".
       {"--preset dsk --out " + (dir_.path() / "q").string(),
-       "--preset: must be paper, desk, webcam or random, not 'dsk' (did you mean 'desk'?)"},
+       "--preset: must be paper, desk, webcam, random or random-webcam, not 'dsk' (did you mean 'desk'?)"},
       {"--preset desk --depth-noise knect --out " + (dir_.path() / "q").string(), "not 'knect' (did you mean 'kinect'?)"},
       {"--preset desk --ot " + (dir_.path() / "q").string(), "unknown option --ot: did you mean --out?"},
+      {"--preset random-webcam --no-intrinsics --no-images --out " + (dir_.path() / "q").string(),
+       "a dataset without intrinsics and without depth needs its images"},
   };
   for (const auto& [arguments, expected] : cases) {
     const ToolRun r = run(arguments);

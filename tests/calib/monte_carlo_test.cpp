@@ -1,6 +1,6 @@
 // Calibration on the noisy paper preset, Monte Carlo over seeds: the rigid and refined fits' reported
 // sigmas match their spread, they beat the paper's closed form, the true gains lie within 3 sigma,
-// and its robust loss holds against gross outliers. Labelled slow: run in the dev pass only.
+// and its robust loss holds against gross outliers; the forecast of further board placements. Labelled slow: run in the dev pass only.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -8,7 +8,10 @@
 #include <tuple>
 
 #include "calib/sweep_input.hpp"
+#include "pantilt/core/error.hpp"
+#include "pantilt/core/sweep_plan.hpp"
 #include "pantilt/pipeline/calibration_input.hpp"
+#include "pantilt/pipeline/placement_forecast.hpp"
 #include "pantilt/core/units.hpp"
 #include "pantilt/sim/random.hpp"
 #include "pantilt/sim/scenario.hpp"
@@ -193,6 +196,48 @@ TEST(Calibrate, BundleSigmasOfAxesAndIntrinsicsMatchTheSpreadOverSeeds) {
 // stretched up to 3:1 in a random direction, as blur, obliquity and contrast make them), the
 // pixels drawn from them: the bundle fit that weighs each corner by its covariance beats the
 // one that gives all the same sigma (their RMS), and its sigmas still match its spread.
+// Issue 33: a camera estimated from one board placement is told what further placements would
+// do. The forecast (the fit's own camera, rig and noise swept again in simulation, with the
+// standard placements and without) against the sigmas the fit with those placements reports,
+// over random webcams with strong lenses: projection RMS and the axes' points within 30 %.
+TEST(Calibrate, TheForecastOfFurtherPlacementsMatchesTheFitThatHasThem) {
+  double projection2 = 0.0, forecast_projection2 = 0.0, point2 = 0.0, forecast_point2 = 0.0;
+  int n = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    sim::Scenario s = sim::random_webcam_scenario(seed);
+    Options options;
+    options.method = Method::bundle;
+    options.intrinsics = Intrinsics::refine;
+    const Input input = input_from(s, sim::observe_sweep(s));
+    const Result alone = calibrate(input, options);
+    const std::optional<PlacementForecast> forecast = pipeline::forecast_placements(input, alone, options);
+    s.placements = standard_placements();
+    std::vector<sim::FrameObservation> sweep;
+    try {
+      sweep = sim::observe_sweep(s);
+    } catch (const InputError&) {
+      EXPECT_FALSE(forecast) << seed << ": a placement out of view is no forecast";
+      continue;  // the nearer board would not be wholly in view
+    }
+    ASSERT_TRUE(forecast) << seed;
+    const Result with = calibrate(input_from(s, sweep), options);
+    ASSERT_TRUE(with.camera);
+    EXPECT_EQ(forecast->frames, int(sweep.size() - input.frames.size())) << seed;
+    EXPECT_EQ(forecast->placements, "0.5:0,1:45,1:-45");
+    projection2 += std::pow(with.camera->projection.rms_px, 2);
+    forecast_projection2 += std::pow(forecast->projection_rms_px, 2);
+    point2 += (std::pow(with.pan.point_mm, 2) + std::pow(with.tilt.point_mm, 2)) / 2;
+    forecast_point2 += std::pow(forecast->point_mm, 2);
+    ++n;
+  }
+  ASSERT_GE(n, 3);
+  std::cout << "forecast over " << n << " webcams: projection " << std::sqrt(forecast_projection2 / n) << " px against "
+            << std::sqrt(projection2 / n) << " reported with the placements; points " << std::sqrt(forecast_point2 / n)
+            << " mm against " << std::sqrt(point2 / n) << "\n";
+  EXPECT_NEAR(std::sqrt(forecast_projection2 / projection2), 1.0, 0.3);
+  EXPECT_NEAR(std::sqrt(forecast_point2 / point2), 1.0, 0.3);
+}
+
 TEST(Calibrate, BundleFitWeighsEachCornerByItsPixelCovariance) {
   constexpr int kSeeds = 20;
   Spread weighed;

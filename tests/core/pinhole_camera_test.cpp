@@ -9,6 +9,7 @@
 #include <string>
 
 #include "pantilt/sim/presets.hpp"
+#include "pantilt/sim/scenario.hpp"
 #include "support/eigen_near.hpp"
 
 namespace pantilt {
@@ -58,6 +59,11 @@ TEST(PinholeCamera, ProblemAcceptsRealLensesAndNamesWhatNoLensDoes) {
     const PinholeCamera camera = sim::random_model(seed).camera;
     EXPECT_FALSE(camera.problem()) << seed << ": " << camera.invariant_violation();
     EXPECT_TRUE(camera.try_ray(Vector2d(0, 0)));
+    EXPECT_TRUE(camera.try_ray(Vector2d(camera.width - 1, camera.height - 1)));
+  }
+  for (std::uint64_t seed = 0; seed < 50; ++seed) {  // the random webcams' strong lenses
+    const PinholeCamera camera = sim::random_webcam_scenario(seed).truth.camera;
+    EXPECT_FALSE(camera.problem()) << seed << ": " << camera.invariant_violation();
     EXPECT_TRUE(camera.try_ray(Vector2d(camera.width - 1, camera.height - 1)));
   }
   PinholeCamera wide;  // about 90 deg across, barrel distortion as strong as webcams have

@@ -1,9 +1,11 @@
 // The report's layout: for every preset (and random rigs), and at image sizes from 320x240 to
 // 4000x3000, portrait and wide, with a long summary and a long verdict, no text runs off the
 // page, out of its panel, over another text or across a chart's frame; every chart has ticks
-// on both axes, the per-frame chart the dataset's frame numbers and the outlier frames.
+// on both axes, the per-frame chart the dataset's frame numbers and the outlier frames; a refined
+// camera shades the coverage by its projection uncertainty.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 
 #include "pantilt/calib/calibrate.hpp"
@@ -26,9 +28,9 @@ struct Calibrated {
   calib::Result result;
 };
 
-Calibrated calibrated(const sim::Scenario& scenario) {
+Calibrated calibrated(const sim::Scenario& scenario, const calib::Options& options = {}) {
   Calibrated c{pipeline::input_from_sweep(scenario, sim::observe_sweep(scenario)), {}};
-  c.result = calib::calibrate(c.input);
+  c.result = calib::calibrate(c.input, options);
   return c;
 }
 
@@ -41,9 +43,16 @@ bool has_text(const report::ReportLayout& layout, const std::string& region, con
 
 TEST(ReportLayout, NoTextOverlapsOrIsCutForEveryPresetAndImageSize) {
   int reports = 0;
-  for (const std::string preset : {"paper", "desk", "webcam", "random"}) {
+  calib::Options refined;  // the camera refined: its projection uncertainty shades the coverage
+  refined.method = calib::Method::bundle;
+  refined.intrinsics = calib::Intrinsics::refine;
+  for (const std::string preset : {"paper", "desk", "webcam", "random", "random-webcam"}) {
     for (const std::uint64_t seed : {1u}) {
-      const Calibrated c = calibrated(sim::scenario_by_name(preset, seed));
+      const Calibrated c =
+          preset == "random-webcam" ? calibrated(sim::scenario_by_name(preset, seed), refined) : calibrated(sim::scenario_by_name(preset, seed));
+      if (preset == "random-webcam") {
+        ASSERT_TRUE(c.result.camera);
+      }
       const std::string summary = report::format_summary(c.result, c.input);
       report::ReportLayout layout;
       const cv::Mat page = report::draw_calibration_report(c.input, c.result, cv::Mat(), summary, &layout);
@@ -51,6 +60,10 @@ TEST(ReportLayout, NoTextOverlapsOrIsCutForEveryPresetAndImageSize) {
       EXPECT_TRUE(layout_problems(layout).empty()) << preset << " " << seed << ":\n" << joined(layout_problems(layout));
       // The per-frame chart numbers its bars with the dataset's frame numbers.
       EXPECT_TRUE(has_text(layout, "residuals", std::to_string(c.result.frames.front().frame))) << preset;
+      const bool shaded = std::any_of(layout.texts.begin(), layout.texts.end(), [&](const report::ReportLayout::Text& t) {
+        return layout.regions[std::size_t(t.region)].name == "coverage" && t.text.rfind("shade: the camera's projection", 0) == 0;
+      });
+      EXPECT_EQ(shaded, preset == "random-webcam") << preset;
       ++reports;
       // The same at other image sizes, with a summary line far wider than its column, many
       // lines, and a long warning as the verdict.
@@ -72,7 +85,7 @@ TEST(ReportLayout, NoTextOverlapsOrIsCutForEveryPresetAndImageSize) {
       }
     }
   }
-  EXPECT_EQ(reports, 24);
+  EXPECT_EQ(reports, 30);
 }
 
 TEST(ReportLayout, EveryChartHasTicksOnBothAxes) {

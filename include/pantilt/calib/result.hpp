@@ -38,6 +38,15 @@ struct JointUncertainty {
 };
 
 /// 1-sigma uncertainties of the camera's intrinsics (bundle with refined intrinsics).
+/// What further board placements would make of a camera estimated from one placement,
+/// predicted from the fit's own camera, rig and noise (pipeline::forecast_placements).
+struct PlacementForecast {
+  std::string placements;  ///< as pt_sim --placements takes them, e.g. "0.5:0,1:45,1:-45"
+  int frames = 0;          ///< the frames they would add (each swept as the first)
+  double projection_rms_px = 0.0;  ///< the projection uncertainty's RMS they would leave
+  double point_mm = 0.0;           ///< the axes' points' 1-sigma (RMS of pan and tilt) they would leave
+};
+
 struct CameraUncertainty {
   double fx_px = 0.0;
   double fy_px = 0.0;
@@ -47,6 +56,8 @@ struct CameraUncertainty {
   /// Their covariance's effect on projecting a world point (projection_uncertainty.hpp), over a
   /// 33 x 19 grid of the image: the 1-sigma map, its RMS and its worst pixel.
   ProjectionUncertainty projection;
+  /// Set by the pipeline when the camera came from one placement (calib leaves it empty).
+  std::optional<PlacementForecast> with_placements;
 };
 
 struct FrameResidual {

@@ -17,6 +17,11 @@ struct DatasetWriteOptions {
   std::function<void(int, int)> progress;
   /// Threads that render frames in parallel; 0: the hardware's.
   unsigned threads = 0;
+  /// rig.yaml gives the camera's intrinsics; off, only the image size (a webcam nobody
+  /// calibrated: the sweep must estimate them). Without intrinsics and without depth there are
+  /// no 3D corners to write (PnP needs the camera), so corners.csv is left out and the images
+  /// are needed.
+  bool intrinsics = true;
 };
 
 /// What the rig's user knows of it, as a dataset's rig.yaml holds it: the nominal rig (its
@@ -25,7 +30,7 @@ io::DatasetRig dataset_rig(const sim::Scenario& scenario);
 
 /// Writes the sweep as a dataset in `directory` (created; it must not exist or be empty):
 /// rig.yaml, frames.csv, corners.csv (measured_corners.hpp: RGB-D the observed 3D corners, RGB
-/// only PnP of the noisy pixels), truth.yaml (truth.hpp), and unless told otherwise
+/// only PnP of the noisy pixels; see DatasetWriteOptions::intrinsics), truth.yaml (truth.hpp), and unless told otherwise
 /// color/*.png and depth/*.png. Written into a temporary directory beside it and renamed into
 /// place, so a failure leaves nothing half-written.
 void write_dataset(const sim::Scenario& scenario, const std::filesystem::path& directory,

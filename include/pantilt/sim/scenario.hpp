@@ -147,6 +147,13 @@ Scenario webcam_scenario(std::uint64_t seed = 1);
 /// A random plausible rig (random_model), board and servo errors, with depth.
 Scenario random_scenario(std::uint64_t seed);
 
+/// A random webcam with a strong lens, as nobody calibrated it: the webcam rig (1280 x 720, 8
+/// diagonal poses, RGB only) with fx 560..760, k1 -0.30..-0.18, k2 0.02..0.12 and tangential
+/// terms up to 0.0015 (the radial map one-to-one over the image), the axes moved by up to 1.5
+/// cm, a board of 6..10 x 4..7 corners at 0.35..1.2 m filling 20..40 % of the image across and
+/// turned up to 20 deg about x and 25 about y, 0.05..0.15 px of detector noise.
+Scenario random_webcam_scenario(std::uint64_t seed);
+
 /// The scenario with straight true servo maps (each its gain at rest): a rig whose servos do
 /// not bend, for the methods that fit lines and for comparing curves against lines.
 Scenario with_straight_servos(Scenario scenario);
@@ -165,7 +172,7 @@ const char* to_string(ServoShape shape);
 ServoShape servo_shape_from_string(const std::string& name);  ///< preset, straight or s-shaped; throws InputError
 Scenario with_servo_shape(Scenario scenario, ServoShape shape);
 
-/// `name` is paper, desk, webcam or random; throws InputError otherwise.
+/// `name` is paper, desk, webcam, random or random-webcam; throws InputError otherwise.
 Scenario scenario_by_name(const std::string& name, std::uint64_t seed);
 
 struct CornerObservation {

@@ -1,0 +1,154 @@
+#!/usr/bin/env python3
+"""The sweep's camera against OpenCV's calibrateCamera on the same images, as a user runs both.
+
+For each seed: pt_sim --preset random-webcam --no-intrinsics (a strong lens nobody calibrated;
+rig.yaml gives only the image size), then pt_calibrate --dataset DIR --out calib.yaml with its
+defaults, and OpenCV's findChessboardCorners + cornerSubPix + calibrateCamera (k3 held at 0, as
+pantilt's model) on the same colour images. Each camera's error is its projection difference
+against the true lens (truth.yaml): a 33 x 19 grid of pixels over the image, unprojected with
+the true camera and projected with the estimated one; RMS over the grid and over seeds. The
+axes fitted with the estimated camera against those pt_calibrate fits with the true camera
+given (--camera-file, an OpenCV file of truth.yaml's lens): direction (deg) and point (mm)
+errors against the truth, RMS over both axes and the seeds.
+
+  PYTHONPATH=build/release/python /usr/bin/python3 bench/zhang_images.py --build build/release \
+      [--seeds 8] [--first 1] [--placements 0.5:0,1:45,1:-45]
+"""
+import argparse
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+import cv2
+import numpy as np
+import pantilt
+
+
+def grid_difference(estimate, truth):
+    worst, total, n = 0.0, 0.0, 0
+    for i in range(33):
+        for j in range(19):
+            pixel = np.array([truth.width * i / 32.0, truth.height * j / 18.0])
+            miss = float(np.linalg.norm(estimate.project(truth.unproject(pixel, 1.0)) - pixel))
+            worst, total, n = max(worst, miss), total + miss * miss, n + 1
+    return math.sqrt(total / n), worst
+
+
+def write_opencv_camera(camera, path):
+    """The camera as OpenCV's calibration sample writes it (cv::FileStorage)."""
+    storage = cv2.FileStorage(path, cv2.FILE_STORAGE_WRITE)
+    storage.write("image_width", camera.width)
+    storage.write("image_height", camera.height)
+    storage.write("camera_matrix", np.array([[camera.fx, 0, camera.cx], [0, camera.fy, camera.cy], [0, 0, 1]]))
+    storage.write("distortion_coefficients", np.array(camera.distortion).reshape(1, 5))
+    storage.release()
+
+
+def axis_errors(model, truth):
+    """Both axes' direction (deg) and point (mm) errors, as (squared sums, count)."""
+    direction, point = 0.0, 0.0
+    for axis, true in ((model.pan_axis, truth.pan_axis), (model.tilt_axis, truth.tilt_axis)):
+        cosine = min(1.0, abs(float(np.dot(axis.direction, true.direction))))
+        direction += math.degrees(math.acos(cosine)) ** 2
+        point += (float(np.linalg.norm(axis.point - true.point)) * 1e3) ** 2
+    return direction, point
+
+
+def opencv_camera(dataset, truth):
+    """calibrateCamera (k3 held) on the corners OpenCV finds in the colour images."""
+    board = pantilt.read_dataset(dataset).rig.board
+    object_points = np.zeros((board.rows * board.cols, 3), np.float32)
+    for r in range(board.rows):
+        for c in range(board.cols):
+            object_points[r * board.cols + c] = (c * board.square_m, r * board.square_m, 0)
+    objects, images = [], []
+    for name in sorted(os.listdir(os.path.join(dataset, "color"))):
+        grey = cv2.imread(os.path.join(dataset, "color", name), cv2.IMREAD_GRAYSCALE)
+        found, corners = cv2.findChessboardCorners(
+            grey, (board.cols, board.rows),
+            cv2.CALIB_CB_ADAPTIVE_THRESH | cv2.CALIB_CB_NORMALIZE_IMAGE | cv2.CALIB_CB_FAST_CHECK)
+        if not found:
+            continue
+        spacing = float(np.median(np.linalg.norm(np.diff(corners.reshape(board.rows, board.cols, 2), axis=1), axis=2)))
+        half = int(min(10, max(2, spacing / 4)))
+        corners = cv2.cornerSubPix(grey, corners, (half, half), (-1, -1),
+                                   (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_COUNT, 100, 1e-4))
+        objects.append(object_points)
+        images.append(corners)
+    _, k, distortion, _, _ = cv2.calibrateCamera(objects, images, (truth.width, truth.height), None, None,
+                                                 flags=cv2.CALIB_FIX_K3)
+    camera = pantilt.PinholeCamera()
+    camera.width, camera.height = truth.width, truth.height
+    camera.fx, camera.fy, camera.cx, camera.cy = k[0, 0], k[1, 1], k[0, 2], k[1, 2]
+    camera.distortion = [float(x) for x in distortion.ravel()[:5]]
+    return camera, len(images)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--build", default="build/release", help="the build directory holding apps/pt_sim, apps/pt_calibrate")
+    parser.add_argument("--seeds", type=int, default=8)
+    parser.add_argument("--first", type=int, default=1)
+    parser.add_argument("--placements", default="",
+                        help="pt_sim --placements (e.g. 0.5:0,1:45,1:-45, the standard three); none by default")
+    args = parser.parse_args()
+    tools = os.path.join(args.build, "apps")
+    rows = []
+    with tempfile.TemporaryDirectory() as work:
+        for seed in range(args.first, args.first + args.seeds):
+            dataset = os.path.join(work, "d%d" % seed)
+            extra = ["--placements", args.placements] if args.placements else []
+            subprocess.run([os.path.join(tools, "pt_sim"), "--preset", "random-webcam", "--seed", str(seed),
+                            "--no-intrinsics", "--out", dataset] + extra, check=True, stdout=subprocess.DEVNULL)
+            calibration = os.path.join(work, "c%d.yaml" % seed)
+            run = subprocess.run([os.path.join(tools, "pt_calibrate"), "--dataset", dataset, "--out", calibration],
+                                 capture_output=True, text=True)
+            truth = pantilt.read_calibration(os.path.join(dataset, "truth.yaml")).model.camera
+            opencv, frames = opencv_camera(dataset, truth)
+            zhang = grid_difference(opencv, truth)
+            if run.returncode != 0:
+                print("seed %d: pt_calibrate exit %d: %s" % (seed, run.returncode, run.stderr.strip()), file=sys.stderr)
+                rows.append((seed, zhang, None, frames, None))
+                continue
+            estimated = pantilt.read_calibration(calibration).model
+            ours = grid_difference(estimated.camera, truth)
+            warned = "warning" in run.stderr.lower()
+            lens = os.path.join(work, "lens%d.yaml" % seed)
+            write_opencv_camera(truth, lens)
+            known_file = os.path.join(work, "k%d.yaml" % seed)
+            subprocess.run([os.path.join(tools, "pt_calibrate"), "--dataset", dataset, "--camera-file", lens,
+                            "--out", known_file], check=True, capture_output=True)
+            true_model = pantilt.read_calibration(os.path.join(dataset, "truth.yaml")).model
+            axes = (axis_errors(estimated, true_model), axis_errors(pantilt.read_calibration(known_file).model, true_model))
+            rows.append((seed, zhang, ours, frames, axes))
+            print("seed %d: %d frames, calibrateCamera %.3f px RMS (%.2f max), pantilt %.3f (%.2f)%s; axes, camera "
+                  "estimated / known: direction %.4f / %.4f deg, point %.3f / %.3f mm" %
+                  (seed, frames, zhang[0], zhang[1], ours[0], ours[1], ", warned" if warned else "",
+                   math.sqrt(axes[0][0] / 2), math.sqrt(axes[1][0] / 2), math.sqrt(axes[0][1] / 2),
+                   math.sqrt(axes[1][1] / 2)), flush=True)
+    usable = [r for r in rows if r[2] is not None and r[1][0] < 10]
+    print("\n| seeds | calibrateCamera RMS (px) | pantilt RMS (px) | pantilt / calibrateCamera |")
+    print("|---|---|---|---|")
+    if usable:
+        zhang = math.sqrt(sum(r[1][0] ** 2 for r in usable) / len(usable))
+        ours = math.sqrt(sum(r[2][0] ** 2 for r in usable) / len(usable))
+        print("| %d where calibrateCamera landed within 10 px | %.3f | %.3f | %.2f |" % (len(usable), zhang, ours, ours / zhang))
+    fitted = [r for r in rows if r[2] is not None]
+    if fitted:
+        n = 2 * len(fitted)
+        rms = [math.sqrt(sum(r[4][k][m] for r in fitted) / n) for k in (0, 1) for m in (0, 1)]
+        print("\n| %d seeds, axes | direction RMS (deg) | point RMS (mm) |" % len(fitted))
+        print("|---|---|---|")
+        print("| camera known (truth.yaml's lens, --camera-file) | %.4f | %.3f |" % (rms[2], rms[3]))
+        print("| camera estimated (the defaults) | %.4f | %.3f |" % (rms[0], rms[1]))
+        print("| estimated / known | %.2f | %.2f |" % (rms[0] / rms[2], rms[1] / rms[3]))
+    failed = [r for r in rows if r[1][0] >= 10]
+    if failed:
+        print("| %d where calibrateCamera landed over 10 px off (pantilt: %s) | | | |" %
+              (len(failed), ", ".join("%.3f" % r[2][0] if r[2] else "failed" for r in failed)))
+
+
+if __name__ == "__main__":
+    main()
