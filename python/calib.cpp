@@ -196,6 +196,12 @@ void bind_calib(py::module_& m) {
       .def_readonly("gain_pct", &calib::JointUncertainty::gain_pct, "Of the servo gain, relative (%).")
       .def_readonly("bend_deg", &calib::JointUncertainty::bend_deg, "The map's largest bend from its tangent at rest.")
       .def_readonly("bend_sigma_deg", &calib::JointUncertainty::bend_sigma_deg);
+  py::class_<calib::PlacementForecast>(m, "PlacementForecast",
+                                       "What the three standard placements would make of a camera from one placement.")
+      .def_readonly("placements", &calib::PlacementForecast::placements, "as pt_sim --placements takes them")
+      .def_readonly("frames", &calib::PlacementForecast::frames)
+      .def_readonly("projection_rms_px", &calib::PlacementForecast::projection_rms_px)
+      .def_readonly("point_mm", &calib::PlacementForecast::point_mm);
   py::class_<calib::CameraUncertainty>(m, "CameraUncertainty", "The intrinsics' 1-sigma when the fit refined them.")
       .def_readonly("fx_px", &calib::CameraUncertainty::fx_px)
       .def_readonly("fy_px", &calib::CameraUncertainty::fy_px)
@@ -207,7 +213,11 @@ void bind_calib(py::module_& m) {
           "The projection's 1-sigma (px) over a 33 x 19 grid of the image: [row j, column i] at pixel\n"
           "(width * i / 32, height * j / 18).")
       .def_property_readonly("projection_rms_px", [](const calib::CameraUncertainty& u) { return u.projection.rms_px; })
-      .def_property_readonly("projection_max_px", [](const calib::CameraUncertainty& u) { return u.projection.max_px; });
+      .def_property_readonly("projection_max_px", [](const calib::CameraUncertainty& u) { return u.projection.max_px; })
+      .def_readonly("covariance", &calib::CameraUncertainty::covariance,
+                    "The intrinsics' 9 x 9 covariance (fx, fy, cx, cy, k1, k2, p1, p2, k3; held terms 0).")
+      .def_readonly("with_placements", &calib::CameraUncertainty::with_placements,
+                    "PlacementForecast when pt_calibrate's pipeline forecast further placements, else None.");
   py::class_<calib::FrameResidual>(m, "FrameResidual", "One frame's residuals against the fitted rig.")
       .def_readonly("frame", &calib::FrameResidual::frame)
       .def_readonly("rms_mm", &calib::FrameResidual::rms_mm)

@@ -240,7 +240,10 @@ void bind_core(py::module_& m) {
   py::class_<CameraSigma>(m, "CameraSigma", "1-sigma uncertainties of the camera's intrinsics (0 when given).")
       .def(py::init<>())
       .def_readwrite("focal_px", &CameraSigma::focal_px)
-      .def_readwrite("principal_px", &CameraSigma::principal_px);
+      .def_readwrite("principal_px", &CameraSigma::principal_px)
+      .def_readwrite("covariance", &CameraSigma::covariance,
+                     "The intrinsics' 9 x 9 covariance (fx, fy, cx, cy, k1, k2, p1, p2, k3), or None: with it each\n"
+                     "pixel's ray takes the projection uncertainty there.");
   py::class_<ModelUncertainty>(m, "ModelUncertainty",
                                "A calibration's uncertainties, from which aim() predicts its error\n"
                                "(model_uncertainty(read_calibration(path)) reads them).")

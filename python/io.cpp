@@ -39,7 +39,9 @@ void bind_io(py::module_& m) {
                      "1-sigma of fx, fy, cx, cy (px), k1, k2, p1, p2, k3 (0: held), or None.")
       .def_readwrite("sigma_projection_rms_px", &io::CameraEstimate::sigma_projection_rms_px,
                      "The projection's 1-sigma over the image, RMS (px); NaN when not known.")
-      .def_readwrite("sigma_projection_max_px", &io::CameraEstimate::sigma_projection_max_px);
+      .def_readwrite("sigma_projection_max_px", &io::CameraEstimate::sigma_projection_max_px)
+      .def_readwrite("covariance", &io::CameraEstimate::covariance,
+                     "The intrinsics' 9 x 9 covariance (fx, fy, cx, cy, k1, k2, p1, p2, k3), or None.");
 
   py::class_<io::LearnedNoise>(m, "LearnedNoise", "The learned noise model's components (mm) and their 1-sigma.")
       .def(py::init<>())

@@ -211,6 +211,9 @@ class CameraEstimate:
     """Where the intrinsics came from, and their 1-sigma when fitted.
     """
     def __init__(self) -> None: ...
+    covariance: Optional[numpy.typing.NDArray[numpy.float64]]
+    """The intrinsics' 9 x 9 covariance (fx, fy, cx, cy, k1, k2, p1, p2, k3), or None.
+    """
     sigma: Optional[List[float]]
     """1-sigma of fx, fy, cx, cy (px), k1, k2, p1, p2, k3 (0: held), or None.
     """
@@ -226,12 +229,20 @@ class CameraSigma:
     """1-sigma uncertainties of the camera's intrinsics (0 when given).
     """
     def __init__(self) -> None: ...
+    covariance: Optional[numpy.typing.NDArray[numpy.float64]]
+    """The intrinsics' 9 x 9 covariance (fx, fy, cx, cy, k1, k2, p1, p2, k3), or None: with it each
+    pixel's ray takes the projection uncertainty there.
+    """
     focal_px: float
     principal_px: float
 
 class CameraUncertainty:
     """The intrinsics' 1-sigma when the fit refined them.
     """
+    @property
+    def covariance(self) -> numpy.typing.NDArray[numpy.float64]:
+        """The intrinsics' 9 x 9 covariance (fx, fy, cx, cy, k1, k2, p1, p2, k3; held terms 0).
+        """
     @property
     def cx_px(self) -> float: ...
     @property
@@ -252,6 +263,10 @@ class CameraUncertainty:
     def projection_sigma_px(self) -> numpy.typing.NDArray[numpy.float64]:
         """The projection's 1-sigma (px) over a 33 x 19 grid of the image: [row j, column i] at pixel
         (width * i / 32, height * j / 18).
+        """
+    @property
+    def with_placements(self) -> Optional[PlacementForecast]:
+        """PlacementForecast when pt_calibrate's pipeline forecast further placements, else None.
         """
 
 class CheckResult:
@@ -754,6 +769,20 @@ class PinholeCamera:
         """The camera-frame point at depth z_m (along the optical axis) seen at a pixel.
         """
     width: int
+
+class PlacementForecast:
+    """What the three standard placements would make of a camera from one placement.
+    """
+    @property
+    def frames(self) -> int: ...
+    @property
+    def placements(self) -> str:
+        """as pt_sim --placements takes them
+        """
+    @property
+    def point_mm(self) -> float: ...
+    @property
+    def projection_rms_px(self) -> float: ...
 
 class PointingError:
     """An aim's predicted 1-sigma pointing error at the target.

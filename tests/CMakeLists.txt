@@ -324,8 +324,8 @@ if(PANTILT_CLANGXX AND PANTILT_BUILD_SLOW_TESTS)
   foreach(file atomic_file calibration_file camera_file csv_reader dataset image_info yaml_reader)
     list(APPEND reader_sources ${PROJECT_SOURCE_DIR}/src/io/${file}.cpp)
   endforeach()
-  # The core's compiled part the calibration reader calls (its uncertainty in SI units).
-  list(APPEND reader_sources ${PROJECT_SOURCE_DIR}/src/core/pointing_error.cpp)
+  # The core's compiled parts the calibration reader calls (its uncertainty in SI units).
+  list(APPEND reader_sources ${PROJECT_SOURCE_DIR}/src/core/pointing_error.cpp ${PROJECT_SOURCE_DIR}/src/core/projection_uncertainty.cpp)
   add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/file_readers_fuzzer
     COMMAND ${PANTILT_CLANGXX} -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -DEIGEN_MALLOC_ALREADY_ALIGNED=1
             -I${PROJECT_SOURCE_DIR}/include -I${PROJECT_BINARY_DIR}/include -I${PROJECT_SOURCE_DIR}/src/io -I/usr/include/eigen3

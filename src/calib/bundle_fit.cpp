@@ -290,7 +290,7 @@ BundleFit calibrate_bundle(const Input& input, const SweepSplit& sweeps, const O
   if (camera_dof > 0) {
     const Eigen::Matrix<double, 9, 9> camera_covariance = covariance.kept_block(x.camera.data()) * factor;
     const Eigen::VectorXd sigma = camera_covariance.diagonal().cwiseSqrt();
-    result.camera = CameraUncertainty{sigma[0], sigma[1], sigma[2], sigma[3], {sigma[4], sigma[5], sigma[6], sigma[7], sigma[8]}, {}, std::nullopt};
+    result.camera = CameraUncertainty{sigma[0], sigma[1], sigma[2], sigma[3], {sigma[4], sigma[5], sigma[6], sigma[7], sigma[8]}, {}, camera_covariance, std::nullopt};
     result.camera->projection = projection_uncertainty(result.model.camera, camera_covariance);
     for (std::size_t i = 0; i < 9; ++i) fit.camera_sigma[i] = sigma[Eigen::Index(i)];
   }

@@ -201,7 +201,10 @@ ModelUncertainty model_uncertainty(const Result& result) {
     return joint_sigma(u.direction_deg, u.point_mm, u.gain_pct, u.bend_sigma_deg, u.settle_deg);
   };
   ModelUncertainty u{joint(result.pan), joint(result.tilt), {}};
-  if (const std::optional<CameraUncertainty>& c = result.camera) u.camera = camera_sigma(c->fx_px, c->fy_px, c->cx_px, c->cy_px);
+  if (const std::optional<CameraUncertainty>& c = result.camera) {
+    u.camera = camera_sigma(c->fx_px, c->fy_px, c->cx_px, c->cy_px);
+    u.camera.covariance = c->covariance;
+  }
   return u;
 }
 

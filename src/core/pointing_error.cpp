@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pantilt/core/projection_uncertainty.hpp"
+
 namespace pantilt {
 namespace {
 
@@ -46,7 +48,7 @@ JointSigma joint_sigma(double direction_deg, double point_mm, double gain_pct, d
 
 CameraSigma camera_sigma(double fx_px, double fy_px, double cx_px, double cy_px) {
   const auto known = [](double v) { return std::isfinite(v) ? v : 0.0; };
-  return {(known(fx_px) + known(fy_px)) / 2, std::hypot(known(cx_px), known(cy_px)) / std::sqrt(2.0)};
+  return {(known(fx_px) + known(fy_px)) / 2, std::hypot(known(cx_px), known(cy_px)) / std::sqrt(2.0), std::nullopt};
 }
 
 double map_angle_sigma_rad(const ServoMap& map, const JointSigma& sigma, double pulse_us) {
@@ -100,8 +102,11 @@ PointingError predicted_pointing_error(const PanTiltModel& model, const ModelUnc
   const PinholeCamera& camera = model.camera;
   const double focal_px = (camera.fx + camera.fy) / 2;
   const double off_centre_px = (pixel - camera.principal_point()).norm();
-  const double ray_sigma_rad = std::hypot(off_centre_px * uncertainty.camera.focal_px / (focal_px * focal_px),
-                                          std::sqrt(2.0) * uncertainty.camera.principal_px / focal_px);
+  const double ray_sigma_rad =
+      uncertainty.camera.covariance
+          ? projection_sigma_px(camera, *uncertainty.camera.covariance, pixel) / focal_px
+          : std::hypot(off_centre_px * uncertainty.camera.focal_px / (focal_px * focal_px),
+                       std::sqrt(2.0) * uncertainty.camera.principal_px / focal_px);
   variance_m2 += square(range_m * ray_sigma_rad);
   const double sigma_m = std::sqrt(variance_m2);
   return {sigma_m * 1e3, focal_px * sigma_m / range_m};

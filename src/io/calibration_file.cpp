@@ -197,6 +197,27 @@ std::optional<CameraEstimate> read_camera_estimate(const YamlReader& reader, con
       if (camera[key]) *value = sigma_value(reader, camera, "camera", key);
     }
   }
+  if (camera["covariance"]) {
+    const std::vector<double> numbers = reader.numbers(camera, "camera", "covariance", 81);
+    const Eigen::Matrix<double, 9, 9> covariance = Eigen::Map<const Eigen::Matrix<double, 9, 9, Eigen::RowMajor>>(numbers.data());
+    // A covariance: symmetric, no negative variance (each checked against the diagonal's scale).
+    for (Eigen::Index i = 0; i < 9; ++i) {
+      if (!(covariance(i, i) >= 0)) {
+        reader.fail(camera["covariance"], "camera.covariance",
+                    "its diagonal entry " + std::to_string(i + 1) + " is below 0: a variance cannot be");
+      }
+      for (Eigen::Index j = 0; j < i; ++j) {
+        const double scale = std::sqrt(covariance(i, i) * covariance(j, j));
+        if (!(std::abs(covariance(i, j) - covariance(j, i)) <= 1e-9 * scale + 1e-300) ||
+            !(std::abs(covariance(i, j)) <= scale * (1 + 1e-9) + 1e-300)) {
+          reader.fail(camera["covariance"], "camera.covariance",
+                      "rows " + std::to_string(j + 1) + " and " + std::to_string(i + 1) +
+                          " are not those of a covariance (it must be symmetric, each correlation within -1..1)");
+        }
+      }
+    }
+    estimate.covariance = covariance;
+  }
   return estimate;
 }
 
@@ -295,6 +316,7 @@ std::optional<ModelUncertainty> model_uncertainty(const Calibration& calibration
   if (calibration.camera && calibration.camera->sigma) {
     const std::array<double, 9>& s = *calibration.camera->sigma;
     u.camera = camera_sigma(s[0], s[1], s[2], s[3]);
+    u.camera.covariance = calibration.camera->covariance;
   }
   return u;
 }
@@ -321,7 +343,12 @@ std::string format_calibration(const Calibration& calibration) {
       if (std::isfinite(value)) sigmas.emplace_back(key, value);
     }
   }
-  emit_camera(out, model.camera, sigmas, calibration.camera ? calibration.camera->source : "");
+  std::vector<std::pair<std::string, std::vector<double>>> sequences;
+  if (calibration.camera && calibration.camera->covariance) {
+    const Eigen::Matrix<double, 9, 9, Eigen::RowMajor> rows = *calibration.camera->covariance;
+    sequences.emplace_back("covariance", std::vector<double>(rows.data(), rows.data() + 81));
+  }
+  emit_camera(out, model.camera, sigmas, calibration.camera ? calibration.camera->source : "", sequences);
   emit_joint(out, "pan", model.pan_axis, model.pan_servo, calibration.pan);
   emit_joint(out, "tilt", model.tilt_axis, model.tilt_servo, calibration.tilt);
   if (calibration.fit) {

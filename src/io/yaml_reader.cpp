@@ -249,7 +249,8 @@ PinholeCamera read_camera(const YamlReader& reader, const YAML::Node& root, cons
 }
 
 void emit_camera(YAML::Emitter& out, const PinholeCamera& camera,
-                 const std::vector<std::pair<std::string, double>>& extra, const std::string& source) {
+                 const std::vector<std::pair<std::string, double>>& extra, const std::string& source,
+                 const std::vector<std::pair<std::string, std::vector<double>>>& sequences) {
   out << YAML::BeginMap;
   out << YAML::Key << "width" << YAML::Value << camera.width;
   out << YAML::Key << "height" << YAML::Value << camera.height;
@@ -262,6 +263,11 @@ void emit_camera(YAML::Emitter& out, const PinholeCamera& camera,
   out << YAML::EndSeq;
   if (!source.empty()) out << YAML::Key << "source" << YAML::Value << source;
   for (const auto& [name, value] : extra) out << YAML::Key << name << YAML::Value << shortest_decimal(value);
+  for (const auto& [name, values] : sequences) {
+    out << YAML::Key << name << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (const double v : values) out << shortest_decimal(v);
+    out << YAML::EndSeq;
+  }
   out << YAML::EndMap;
 }
 

@@ -58,10 +58,11 @@ class YamlReader {
 PinholeCamera read_camera(const YamlReader& reader, const YAML::Node& root, const std::string& key = "camera",
                           bool distortion_optional = false);
 
-/// Emits that map, followed by `source` (when not empty) and the `extra` keys (name, value)
-/// inside it.
+/// Emits that map, followed by `source` (when not empty), the `extra` keys (name, value) and
+/// the `sequences` (name, numbers: a flow sequence each) inside it.
 void emit_camera(YAML::Emitter& out, const PinholeCamera& camera,
-                 const std::vector<std::pair<std::string, double>>& extra, const std::string& source = "");
+                 const std::vector<std::pair<std::string, double>>& extra, const std::string& source = "",
+                 const std::vector<std::pair<std::string, std::vector<double>>>& sequences = {});
 
 /// The largest image side a camera may declare (px): 2.8x a 50-megapixel sensor's 8688 px, so
 /// that a mistyped size is refused before a gigabyte-sized image is decoded.

@@ -322,6 +322,7 @@ io::Calibration calibration_record(const DatasetCalibration& calibration, const 
                                          u.distortion[1], u.distortion[2], u.distortion[3], u.distortion[4]};
     camera.sigma_projection_rms_px = u.projection.rms_px;
     camera.sigma_projection_max_px = u.projection.max_px;
+    camera.covariance = u.covariance;
   }
   record.camera = camera;
   record.fit = io::FitSummary{calib::to_string(result.method), calibration.dataset.directory.string(), date_utc, tool,

@@ -83,6 +83,34 @@ TEST(PointingError, MatchesTheMissOfRigsDrawnFromTheUncertainty) {
 
 // The map's sigma: the gain's inside the calibrated range, growing beyond it faster than
 // linearly; a map without a calibrated range: the gain's alone.
+// The intrinsics' covariance (issue 33) takes the chosen ray's uncertainty from the projection
+// uncertainty at the pixel: for a lens without distortion and independent fx, fy, cx, cy it is
+// the focal and principal sigmas' own; a distortion term's variance widens it towards the
+// image's corners and not at its centre.
+TEST(PointingError, TheIntrinsicsCovarianceGivesEachPixelsRay) {
+  PanTiltModel model = sim::paper_model();
+  model.camera.distortion = {0, 0, 0, 0, 0};
+  ModelUncertainty plain;
+  plain.camera = camera_sigma(0.8, 0.8, 0.5, 0.5);
+  ModelUncertainty full = plain;
+  Eigen::Matrix<double, 9, 9> covariance = Eigen::Matrix<double, 9, 9>::Zero();
+  covariance.diagonal().head<4>() << 0.64, 0.64, 0.25, 0.25;
+  full.camera.covariance = covariance;
+  const PinholeCamera& c = model.camera;
+  for (const Eigen::Vector2d& pixel : {Eigen::Vector2d(c.cx, c.cy), Eigen::Vector2d(100, 900), Eigen::Vector2d(1800, 50)}) {
+    const PointingError a = predicted_pointing_error(model, plain, 0.2, -0.1, 1700, 1400, 2.0, pixel);
+    const PointingError b = predicted_pointing_error(model, full, 0.2, -0.1, 1700, 1400, 2.0, pixel);
+    EXPECT_NEAR(b.sigma_mm / a.sigma_mm, 1.0, 1e-6) << pixel.transpose();
+    EXPECT_NEAR(b.sigma_px / a.sigma_px, 1.0, 1e-6) << pixel.transpose();
+  }
+  full.camera.covariance->diagonal()[4] = 1e-6;  // k1's sigma 0.001
+  const Eigen::Vector2d centre(c.cx, c.cy), corner(20, 20);
+  EXPECT_NEAR(predicted_pointing_error(model, full, 0.2, -0.1, 1700, 1400, 2.0, centre).sigma_px,
+              predicted_pointing_error(model, plain, 0.2, -0.1, 1700, 1400, 2.0, centre).sigma_px, 1e-9);
+  EXPECT_GT(predicted_pointing_error(model, full, 0.2, -0.1, 1700, 1400, 2.0, corner).sigma_px,
+            predicted_pointing_error(model, plain, 0.2, -0.1, 1700, 1400, 2.0, corner).sigma_px * 1.05);
+}
+
 TEST(PointingError, TheMapsSigmaGrowsBeyondTheCalibratedRange) {
   const ServoMap nominal(1500, deg_to_rad(0.09), 500, 2500);
   JointSigma sigma;

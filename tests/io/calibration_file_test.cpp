@@ -48,7 +48,12 @@ TEST(CalibrationFile, RoundTripIsExact) {
 TEST(CalibrationFile, TheCameraSourceAndItsSigmasRoundTrip) {
   Calibration calibration{sim::paper_model()};
   calibration.camera =
-      CameraEstimate{"refined", std::array<double, 9>{0.25, 0.24, 0.09, 0.16, 6.7e-5, 4e-5, 1e-6, 2e-6, 0}, 0.31, 0.87};
+      CameraEstimate{"refined", std::array<double, 9>{0.25, 0.24, 0.09, 0.16, 6.7e-5, 4e-5, 1e-6, 2e-6, 0}, 0.31, 0.87, std::nullopt};
+  // The intrinsics' covariance (issue 33): a random symmetric positive one, k3 held.
+  Eigen::Matrix<double, 9, 9> root = Eigen::Matrix<double, 9, 9>::Random();
+  root.row(8).setZero();
+  const Eigen::Matrix<double, 9, 9> covariance = root * root.transpose() * 1e-3;
+  calibration.camera->covariance = covariance;
   calibration.fit = FitSummary{"bundle", "d", "2026-12-15T00:00:00Z", "t", 32, 1728, 0, 0, 0.28, 0.037, "rgbd", std::nullopt};
   const Calibration read = parse_calibration(format_calibration(calibration), "test.yaml");
   ASSERT_TRUE(read.camera && read.camera->sigma);
@@ -56,6 +61,21 @@ TEST(CalibrationFile, TheCameraSourceAndItsSigmasRoundTrip) {
   EXPECT_EQ(*read.camera->sigma, *calibration.camera->sigma);
   EXPECT_EQ(read.camera->sigma_projection_rms_px, 0.31);
   EXPECT_EQ(read.camera->sigma_projection_max_px, 0.87);
+  ASSERT_TRUE(read.camera->covariance);
+  EXPECT_EQ(*read.camera->covariance, covariance);  // to the last bit (shortest round-trip decimals)
+  // Not a covariance: refused, naming the key.
+  for (const auto& [entry, value, expected] :
+       {std::tuple{0, -1.0, "its diagonal entry 1 is below 0"}, std::tuple{1, 5.0, "rows 1 and 2 are not those of a covariance"}}) {
+    Calibration broken = calibration;
+    (*broken.camera->covariance)(0, entry) = value;
+    try {
+      parse_calibration(format_calibration(broken), "test.yaml");
+      FAIL() << "accepted " << expected;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("camera.covariance")), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  }
   ASSERT_TRUE(read.fit && read.fit->rms_residual_px);
   EXPECT_EQ(*read.fit->rms_residual_px, 0.037);
   calibration.camera = CameraEstimate{};  // given

@@ -56,6 +56,9 @@ struct CameraUncertainty {
   /// Their covariance's effect on projecting a world point (projection_uncertainty.hpp), over a
   /// 33 x 19 grid of the image: the 1-sigma map, its RMS and its worst pixel.
   ProjectionUncertainty projection;
+  /// The intrinsics' 9 x 9 covariance (OpenCV's order; rows and columns of held terms zero), the
+  /// one behind the sigmas and the projection uncertainty.
+  Eigen::Matrix<double, 9, 9> covariance = Eigen::Matrix<double, 9, 9>::Zero();
   /// Set by the pipeline when the camera came from one placement (calib leaves it empty).
   std::optional<PlacementForecast> with_placements;
 };

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 
 #include "pantilt/core/pan_tilt_model.hpp"
 
@@ -29,10 +30,15 @@ struct JointSigma {
   double settle_rad = 0.0;     ///< the servo's own scatter about its map, move to move
 };
 
-/// 1-sigma uncertainties of the camera's intrinsics (0 when given).
+/// 1-sigma uncertainties of the camera's intrinsics (0 when given). With the intrinsics' full
+/// covariance (fx, fy, cx, cy, k1, k2, p1, p2, k3 in OpenCV's order, px and unitless) the chosen
+/// ray's uncertainty is the projection uncertainty at the pixel (projection_uncertainty.hpp:
+/// distortion and correlations included); without it, from the focal length's and the
+/// principal point's sigmas.
 struct CameraSigma {
   double focal_px = 0.0;
   double principal_px = 0.0;
+  std::optional<Eigen::Matrix<double, 9, 9>> covariance;
 };
 
 struct ModelUncertainty {

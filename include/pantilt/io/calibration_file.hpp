@@ -53,6 +53,10 @@ struct CameraEstimate {
   /// its RMS and its largest (px); NaN when not known.
   double sigma_projection_rms_px = std::numeric_limits<double>::quiet_NaN();
   double sigma_projection_max_px = std::numeric_limits<double>::quiet_NaN();
+  /// And the intrinsics' covariance behind them (`covariance`: 81 numbers, row by row, in
+  /// OpenCV's order fx, fy, cx, cy, k1, k2, p1, p2, k3; px^2, px and unitless), which aiming uses
+  /// for each pixel's ray (pointing_error.hpp); older files have none.
+  std::optional<Eigen::Matrix<double, 9, 9>> covariance;
 };
 
 /// How the calibration was made (the `fit:` section).
