@@ -100,8 +100,11 @@ def main():
         for seed in range(args.first, args.first + args.seeds):
             dataset = os.path.join(work, "d%d" % seed)
             extra = ["--placements", args.placements] if args.placements else []
-            subprocess.run([os.path.join(tools, "pt_sim"), "--preset", "random-webcam", "--seed", str(seed),
-                            "--no-intrinsics", "--out", dataset] + extra, check=True, stdout=subprocess.DEVNULL)
+            made = subprocess.run([os.path.join(tools, "pt_sim"), "--preset", "random-webcam", "--seed", str(seed),
+                                   "--no-intrinsics", "--out", dataset] + extra, capture_output=True, text=True)
+            if made.returncode != 0:  # e.g. a nearer board that would not be wholly in view
+                print("seed %d: skipped: %s" % (seed, made.stderr.strip()), flush=True)
+                continue
             calibration = os.path.join(work, "c%d.yaml" % seed)
             run = subprocess.run([os.path.join(tools, "pt_calibrate"), "--dataset", dataset, "--out", calibration],
                                  capture_output=True, text=True)
@@ -135,6 +138,10 @@ def main():
         zhang = math.sqrt(sum(r[1][0] ** 2 for r in usable) / len(usable))
         ours = math.sqrt(sum(r[2][0] ** 2 for r in usable) / len(usable))
         print("| %d where calibrateCamera landed within 10 px | %.3f | %.3f | %.2f |" % (len(usable), zhang, ours, ours / zhang))
+    failed = [r for r in rows if r[1][0] >= 10]
+    if failed:
+        print("| %d where calibrateCamera landed over 10 px off (pantilt: %s) | | | |" %
+              (len(failed), ", ".join("%.3f" % r[2][0] if r[2] else "failed" for r in failed)))
     fitted = [r for r in rows if r[2] is not None]
     if fitted:
         n = 2 * len(fitted)
@@ -144,10 +151,6 @@ def main():
         print("| camera known (truth.yaml's lens, --camera-file) | %.4f | %.3f |" % (rms[2], rms[3]))
         print("| camera estimated (the defaults) | %.4f | %.3f |" % (rms[0], rms[1]))
         print("| estimated / known | %.2f | %.2f |" % (rms[0] / rms[2], rms[1] / rms[3]))
-    failed = [r for r in rows if r[1][0] >= 10]
-    if failed:
-        print("| %d where calibrateCamera landed over 10 px off (pantilt: %s) | | | |" %
-              (len(failed), ", ".join("%.3f" % r[2][0] if r[2] else "failed" for r in failed)))
 
 
 if __name__ == "__main__":

@@ -199,6 +199,7 @@ void bind_calib(py::module_& m) {
   py::class_<calib::PlacementForecast>(m, "PlacementForecast",
                                        "What the three standard placements would make of a camera from one placement.")
       .def_readonly("placements", &calib::PlacementForecast::placements, "as pt_sim --placements takes them")
+      .def_readonly("count", &calib::PlacementForecast::count)
       .def_readonly("frames", &calib::PlacementForecast::frames)
       .def_readonly("projection_rms_px", &calib::PlacementForecast::projection_rms_px)
       .def_readonly("point_mm", &calib::PlacementForecast::point_mm);

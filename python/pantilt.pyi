@@ -774,6 +774,8 @@ class PlacementForecast:
     """What the three standard placements would make of a camera from one placement.
     """
     @property
+    def count(self) -> int: ...
+    @property
     def frames(self) -> int: ...
     @property
     def placements(self) -> str:

@@ -85,22 +85,39 @@ std::optional<calib::PlacementForecast> forecast_placements(const calib::Input& 
     frames = int(sweep.size());
     return calib::calibrate(input_from_sweep(t, sweep, SweepCorners::truth), fit);
   };
+  // The standard placements; where the board cannot come to half its distance wholly in view
+  // (a large board, near already), as near as 0.7 of it, else the two turns alone.
+  std::vector<std::vector<BoardPlacement>> candidates{standard_placements()};
+  candidates.push_back(standard_placements());
+  candidates.back().front().distance_factor = 0.7;
+  candidates.push_back({standard_placements().begin() + 1, standard_placements().end()});
   try {
     int alone_frames = 0;
     int with_frames = 0;
     const calib::Result alone = sweep_fit({}, alone_frames);
-    const calib::Result with = sweep_fit(standard_placements(), with_frames);
-    if (!alone.camera || !with.camera || !(alone.camera->projection.rms_px > 0) || !(point_mm(alone) > 0)) return std::nullopt;
+    std::optional<calib::Result> with;
+    std::vector<BoardPlacement> chosen;
+    for (const std::vector<BoardPlacement>& placements : candidates) {
+      try {
+        with = sweep_fit(placements, with_frames);
+        chosen = placements;
+        break;
+      } catch (const InputError&) {
+        continue;  // a placement out of view: the next candidate
+      }
+    }
+    if (!with || !alone.camera || !with->camera || !(alone.camera->projection.rms_px > 0) || !(point_mm(alone) > 0)) {
+      return std::nullopt;
+    }
     calib::PlacementForecast forecast;
     std::ostringstream names;
-    for (const BoardPlacement& p : standard_placements()) {
-      names << (names.tellp() > 0 ? "," : "") << p.distance_factor << ":" << p.turn_deg;
-    }
+    for (const BoardPlacement& p : chosen) names << (names.tellp() > 0 ? "," : "") << p.distance_factor << ":" << p.turn_deg;
     forecast.placements = names.str();
     forecast.frames = with_frames - alone_frames;
+    forecast.count = int(chosen.size());
     forecast.projection_rms_px =
-        result.camera->projection.rms_px * with.camera->projection.rms_px / alone.camera->projection.rms_px;
-    forecast.point_mm = point_mm(result) * point_mm(with) / point_mm(alone);
+        result.camera->projection.rms_px * with->camera->projection.rms_px / alone.camera->projection.rms_px;
+    forecast.point_mm = point_mm(result) * point_mm(*with) / point_mm(alone);
     return forecast;
   } catch (const Error&) {
     return std::nullopt;  // advice only: a placement out of view, a fit that fails

@@ -140,10 +140,11 @@ std::string format_summary(const calib::Result& r, const calib::Input& input) {
       if (more && (more->projection_rms_px < p.rms_px / 1.5 || more->point_mm < point_now_mm / 1.5)) {
         char advice[512];
         std::snprintf(advice, sizeof advice,
-                      "\n      from one board placement: three more (nearer, turned 45 deg each way; %d frames: pt_calibrate "
-                      "--placements 3 live, pt_sim --placements %s) would bring it to about %.3f px and the axes' "
-                      "points from %.2f to %.2f mm (1-sigma, forecast from this fit)",
-                      more->frames, more->placements.c_str(), more->projection_rms_px, point_now_mm, more->point_mm);
+                      "\n      from one board placement: %d more (distance factor:turn deg %s, %d frames; live: "
+                      "pt_calibrate --placements %d, the board as near as it fits) would bring it to about %.3f px "
+                      "and the axes' points from %.2f to %.2f mm (1-sigma, forecast from this fit)",
+                      more->count, more->placements.c_str(), more->frames, more->count, more->projection_rms_px,
+                      point_now_mm, more->point_mm);
         s << advice;
       }
     } else {

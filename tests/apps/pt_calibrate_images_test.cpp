@@ -277,7 +277,7 @@ TEST_F(PtCalibrateImages, AWebcamWithoutIntrinsicsIsCalibratedWithItsCamera) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("intrinsics estimated from 40 frames by calibrateCamera"), std::string::npos) << r.out;
   // Issue 33: from one board placement the summary forecasts what three more would do.
-  EXPECT_NE(r.out.find("from one board placement: three more (nearer, turned 45 deg each way; 120 frames"),
+  EXPECT_NE(r.out.find("from one board placement: 3 more (distance factor:turn deg 0.5:0,1:45,1:-45, 120 frames"),
             std::string::npos) << r.out;
   const io::Calibration result = io::read_calibration(calib);
   const PinholeCamera truth = io::read_calibration(dataset / "truth.yaml").model.camera;

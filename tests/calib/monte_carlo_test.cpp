@@ -192,18 +192,15 @@ TEST(Calibrate, BundleSigmasOfAxesAndIntrinsicsMatchTheSpreadOverSeeds) {
   EXPECT_NEAR(cx.rms() / cx.mean_reported(), 1.0, 0.3);
 }
 
-// Corners located unequally well (each its own pixel covariance: sigmas of 0.05 to 0.6 px,
-// stretched up to 3:1 in a random direction, as blur, obliquity and contrast make them), the
-// pixels drawn from them: the bundle fit that weighs each corner by its covariance beats the
-// one that gives all the same sigma (their RMS), and its sigmas still match its spread.
 // Issue 33: a camera estimated from one board placement is told what further placements would
 // do. The forecast (the fit's own camera, rig and noise swept again in simulation, with the
 // standard placements and without) against the sigmas the fit with those placements reports,
-// over random webcams with strong lenses: projection RMS and the axes' points within 30 %.
+// over random webcams with strong lenses (seed 7's board cannot come nearer in view: the turns
+// alone): projection RMS and the axes' points within 30 %.
 TEST(Calibrate, TheForecastOfFurtherPlacementsMatchesTheFitThatHasThem) {
   double projection2 = 0.0, forecast_projection2 = 0.0, point2 = 0.0, forecast_point2 = 0.0;
   int n = 0;
-  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
     sim::Scenario s = sim::random_webcam_scenario(seed);
     Options options;
     options.method = Method::bundle;
@@ -211,26 +208,36 @@ TEST(Calibrate, TheForecastOfFurtherPlacementsMatchesTheFitThatHasThem) {
     const Input input = input_from(s, sim::observe_sweep(s));
     const Result alone = calibrate(input, options);
     const std::optional<PlacementForecast> forecast = pipeline::forecast_placements(input, alone, options);
-    s.placements = standard_placements();
-    std::vector<sim::FrameObservation> sweep;
-    try {
-      sweep = sim::observe_sweep(s);
-    } catch (const InputError&) {
-      EXPECT_FALSE(forecast) << seed << ": a placement out of view is no forecast";
-      continue;  // the nearer board would not be wholly in view
-    }
     ASSERT_TRUE(forecast) << seed;
+    // The placements it forecast: the standard ones, or where the board cannot come to half
+    // its distance in view, 0.7 of it.
+    std::vector<BoardPlacement> nearer_0_7 = standard_placements();
+    nearer_0_7.front().distance_factor = 0.7;
+    const std::vector<BoardPlacement> turns(standard_placements().begin() + 1, standard_placements().end());
+    std::vector<sim::FrameObservation> sweep;
+    for (const auto& [placements, name] : {std::pair{standard_placements(), "0.5:0,1:45,1:-45"},
+                                           std::pair{nearer_0_7, "0.7:0,1:45,1:-45"}, std::pair{turns, "1:45,1:-45"}}) {
+      s.placements = placements;
+      try {
+        sweep = sim::observe_sweep(s);
+      } catch (const InputError&) {
+        continue;
+      }
+      EXPECT_EQ(forecast->placements, name) << seed;
+      EXPECT_EQ(forecast->count, int(placements.size())) << seed;
+      break;
+    }
+    ASSERT_FALSE(sweep.empty()) << seed << ": " << forecast->placements;
     const Result with = calibrate(input_from(s, sweep), options);
     ASSERT_TRUE(with.camera);
     EXPECT_EQ(forecast->frames, int(sweep.size() - input.frames.size())) << seed;
-    EXPECT_EQ(forecast->placements, "0.5:0,1:45,1:-45");
     projection2 += std::pow(with.camera->projection.rms_px, 2);
     forecast_projection2 += std::pow(forecast->projection_rms_px, 2);
     point2 += (std::pow(with.pan.point_mm, 2) + std::pow(with.tilt.point_mm, 2)) / 2;
     forecast_point2 += std::pow(forecast->point_mm, 2);
     ++n;
   }
-  ASSERT_GE(n, 3);
+  ASSERT_EQ(n, 8);
   std::cout << "forecast over " << n << " webcams: projection " << std::sqrt(forecast_projection2 / n) << " px against "
             << std::sqrt(projection2 / n) << " reported with the placements; points " << std::sqrt(forecast_point2 / n)
             << " mm against " << std::sqrt(point2 / n) << "\n";
@@ -238,6 +245,10 @@ TEST(Calibrate, TheForecastOfFurtherPlacementsMatchesTheFitThatHasThem) {
   EXPECT_NEAR(std::sqrt(forecast_point2 / point2), 1.0, 0.3);
 }
 
+// Corners located unequally well (each its own pixel covariance: sigmas of 0.05 to 0.6 px,
+// stretched up to 3:1 in a random direction, as blur, obliquity and contrast make them), the
+// pixels drawn from them: the bundle fit that weighs each corner by its covariance beats the
+// one that gives all the same sigma (their RMS), and its sigmas still match its spread.
 TEST(Calibrate, BundleFitWeighsEachCornerByItsPixelCovariance) {
   constexpr int kSeeds = 20;
   Spread weighed;

@@ -42,6 +42,7 @@ struct JointUncertainty {
 /// predicted from the fit's own camera, rig and noise (pipeline::forecast_placements).
 struct PlacementForecast {
   std::string placements;  ///< as pt_sim --placements takes them, e.g. "0.5:0,1:45,1:-45"
+  int count = 0;           ///< how many placements that is
   int frames = 0;          ///< the frames they would add (each swept as the first)
   double projection_rms_px = 0.0;  ///< the projection uncertainty's RMS they would leave
   double point_mm = 0.0;           ///< the axes' points' 1-sigma (RMS of pan and tilt) they would leave

@@ -1,7 +1,8 @@
 /// @file placement_forecast.hpp
 /// What further board placements would make of a camera the sweep estimated from one
 /// placement (issue 33): the fit's own camera, rig, board and noise, swept again in simulation
-/// noise-free, alone and with the standard placements (nearer, turned 45 deg each way), each
+/// noise-free, alone and with the standard placements (nearer, turned 45 deg each way; a board
+/// that cannot come to half its distance wholly in view at 0.7 of it, else the turns alone), each
 /// fitted by the bundle method with its camera refined; the ratio of their uncertainties
 /// (projection RMS, axes' points) scales the fit's own. A forecast, not a measurement: the
 /// simulated sweep is planned as pt_sim and a live session plan it, not as the dataset's was.
@@ -14,8 +15,8 @@
 namespace pantilt::pipeline {
 
 /// The forecast for `result`, the bundle fit of `input` with its camera refined (empty when
-/// the camera was not refined, the input saw more than one placement, or the placements
-/// cannot be simulated: a board that would not be wholly in view, a fit that fails).
+/// the camera was not refined, the input saw more than one placement, or no placements can be
+/// simulated: a board that would not be wholly in view, a fit that fails).
 std::optional<calib::PlacementForecast> forecast_placements(const calib::Input& input, const calib::Result& result,
                                                             const calib::Options& options);
 
