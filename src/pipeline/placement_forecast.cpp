@@ -119,8 +119,10 @@ std::optional<calib::PlacementForecast> forecast_placements(const calib::Input& 
         result.camera->projection.rms_px * with->camera->projection.rms_px / alone.camera->projection.rms_px;
     forecast.point_mm = point_mm(result) * point_mm(*with) / point_mm(alone);
     return forecast;
-  } catch (const Error&) {
-    return std::nullopt;  // advice only: a placement out of view, a fit that fails
+  } catch (const Cancelled&) {
+    throw;  // the caller's stop, not a forecast that failed
+  } catch (const std::exception&) {
+    return std::nullopt;  // advice only: a fit that fails costs the calibration nothing
   }
 }
 
