@@ -66,13 +66,19 @@ std::map<int, std::array<double, 6>> board_poses(const Input& input, const World
 }
 
 /// Every board corner in the world, from each station's solved pose.
+/// A board pose (angle-axis, translation) as the isometry it stands for.
+Eigen::Isometry3d board_isometry(const std::array<double, 6>& board) {
+  const Eigen::Vector3d w(board[0], board[1], board[2]);
+  Eigen::Isometry3d world_T_board = Eigen::Isometry3d::Identity();
+  world_T_board.translation() = Eigen::Vector3d(board[3], board[4], board[5]);
+  if (w.norm() > 0.0) world_T_board.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+  return world_T_board;
+}
+
 WorldCorners board_corners(const Input& input, const std::map<int, std::array<double, 6>>& boards) {
   WorldCorners world;
   for (const auto& [station, board] : boards) {
-    const Eigen::Vector3d w(board[0], board[1], board[2]);
-    Eigen::Isometry3d world_T_board = Eigen::Isometry3d::Identity();
-    world_T_board.translation() = Eigen::Vector3d(board[3], board[4], board[5]);
-    if (w.norm() > 0.0) world_T_board.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+    const Eigen::Isometry3d world_T_board = board_isometry(board);
     for (int row = 0; row < input.rig.board.rows; ++row) {
       for (int col = 0; col < input.rig.board.cols; ++col) {
         world[{station, row, col}] = world_T_board * input.rig.board.corner_m(row, col);
@@ -299,6 +305,7 @@ BundleFit calibrate_bundle(const Input& input, const SweepSplit& sweeps, const O
     fit.moves[j] = joints[j].moves;
     std::copy(joints[j].line, joints[j].line + 6, fit.lines[j].begin());
   }
+  result.world_T_board = board_isometry(x.boards.at(0));
   fit.boards = x.boards;
   fit.camera = x.camera;
   fit.board_scale = x.board_scale;

@@ -2,41 +2,17 @@
 // (placement_forecast.hpp).
 #include "pantilt/pipeline/placement_forecast.hpp"
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "pantilt/core/error.hpp"
 #include "pantilt/core/sweep_plan.hpp"
+#include "pantilt/core/sweeps.hpp"
 #include "pantilt/pipeline/calibration_input.hpp"
 #include "pantilt/sim/scenario.hpp"
 
 namespace pantilt::pipeline {
-namespace {
-
-/// The board's pose at rest from the rest frame's 3D corners (Umeyama, no scale); empty without
-/// a rest frame of three corners or more.
-std::optional<Eigen::Isometry3d> board_at_rest(const calib::Input& input) {
-  for (const calib::Frame& f : input.frames) {
-    if (f.station != 0 || f.pan_us != input.rig.pan_servo.rest_us() || f.tilt_us != input.rig.tilt_servo.rest_us() ||
-        f.corners.size() < 3) {
-      continue;
-    }
-    Eigen::Matrix3Xd model(3, Eigen::Index(f.corners.size()));
-    Eigen::Matrix3Xd measured(3, Eigen::Index(f.corners.size()));
-    for (std::size_t i = 0; i < f.corners.size(); ++i) {
-      model.col(Eigen::Index(i)) = input.rig.board.corner_m(f.corners[i].row, f.corners[i].col);
-      measured.col(Eigen::Index(i)) = f.corners[i].camera_m;
-    }
-    return Eigen::Isometry3d(Eigen::umeyama(model, measured, false));
-  }
-  return std::nullopt;
-}
-
-double point_mm(const calib::Result& r) { return std::hypot(r.pan.point_mm, r.tilt.point_mm) / std::sqrt(2.0); }
-
-}  // namespace
 
 std::optional<calib::PlacementForecast> forecast_placements(const calib::Input& input, const calib::Result& result,
                                                             const calib::Options& options) {
@@ -44,8 +20,8 @@ std::optional<calib::PlacementForecast> forecast_placements(const calib::Input& 
   if (std::any_of(input.frames.begin(), input.frames.end(), [](const calib::Frame& f) { return f.station != 0; })) {
     return std::nullopt;
   }
-  const std::optional<Eigen::Isometry3d> board = board_at_rest(input);
-  if (!board) return std::nullopt;
+  if (!result.world_T_board) return std::nullopt;
+  const Eigen::Isometry3d& board = *result.world_T_board;
   sim::Scenario s;
   s.name = "forecast";
   s.truth = result.model;
@@ -53,26 +29,16 @@ std::optional<calib::PlacementForecast> forecast_placements(const calib::Input& 
   s.tilt_nominal = input.rig.tilt_servo;
   s.pan_behaviour = s.tilt_behaviour = {};
   s.board = input.rig.board;
-  s.world_T_board = *board;
-  s.background_z_m = 1.6 * board->translation().z();
+  s.world_T_board = board;
+  s.background_z_m = 1.6 * board.translation().z();
   s.sensor.has_depth = false;
   s.sensor.holes_per_frame = 0;
   s.sensor.pixel_sigma_px = result.learned_noise ? result.learned_noise->components.lateral_px : input.noise.pixel_sigma_px;
   // The sweep's shape: its frames that turned pan alone, tilt alone, and both.
-  s.pan_frames = s.tilt_frames = s.mixed_frames = 0;
-  for (const calib::Frame& f : input.frames) {
-    const bool pan = f.pan_us != input.rig.pan_servo.rest_us();
-    const bool tilt = f.tilt_us != input.rig.tilt_servo.rest_us();
-    if (pan && tilt) {
-      ++s.mixed_frames;
-    } else if (pan) {
-      ++s.pan_frames;
-    } else if (tilt) {
-      ++s.tilt_frames;
-    }
-  }
-  s.pan_frames = std::max(s.pan_frames, 2);
-  s.tilt_frames = std::max(s.tilt_frames, 2);
+  const SweepSplit sweeps = split_sweeps(input.frames, input.rig.pan_servo.rest_us(), input.rig.tilt_servo.rest_us());
+  s.pan_frames = std::max(int(sweeps.pan.size()), 2);
+  s.tilt_frames = std::max(int(sweeps.tilt.size()), 2);
+  s.mixed_frames = int(sweeps.mixed.size());
   calib::Options fit = options;
   fit.method = calib::Method::bundle;
   fit.intrinsics = calib::Intrinsics::refine;
@@ -106,7 +72,7 @@ std::optional<calib::PlacementForecast> forecast_placements(const calib::Input& 
         continue;  // a placement out of view: the next candidate
       }
     }
-    if (!with || !alone.camera || !with->camera || !(alone.camera->projection.rms_px > 0) || !(point_mm(alone) > 0)) {
+    if (!with || !alone.camera || !with->camera || !(alone.camera->projection.rms_px > 0) || !(calib::point_sigma_mm(alone) > 0)) {
       return std::nullopt;
     }
     calib::PlacementForecast forecast;
@@ -117,7 +83,7 @@ std::optional<calib::PlacementForecast> forecast_placements(const calib::Input& 
     forecast.count = int(chosen.size());
     forecast.projection_rms_px =
         result.camera->projection.rms_px * with->camera->projection.rms_px / alone.camera->projection.rms_px;
-    forecast.point_mm = point_mm(result) * point_mm(*with) / point_mm(alone);
+    forecast.point_mm = calib::point_sigma_mm(result) * calib::point_sigma_mm(*with) / calib::point_sigma_mm(alone);
     return forecast;
   } catch (const Cancelled&) {
     throw;  // the caller's stop, not a forecast that failed

@@ -136,7 +136,7 @@ std::string format_summary(const calib::Result& r, const calib::Input& input) {
       }
       // Advice where more frames would help by more than a third (placement_forecast.hpp).
       const std::optional<calib::PlacementForecast>& more = r.camera->with_placements;
-      const double point_now_mm = std::hypot(r.pan.point_mm, r.tilt.point_mm) / std::sqrt(2.0);
+      const double point_now_mm = calib::point_sigma_mm(r);
       if (more && (more->projection_rms_px < p.rms_px / 1.5 || more->point_mm < point_now_mm / 1.5)) {
         char advice[512];
         std::snprintf(advice, sizeof advice,

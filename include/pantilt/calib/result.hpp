@@ -5,7 +5,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -126,6 +128,8 @@ struct Result {
   double rms_residual_px = 0.0;
   /// bundle with refined intrinsics: their 1-sigma.
   std::optional<CameraUncertainty> camera;
+  /// bundle: the board at rest (station 0's) as the fit placed it in the world.
+  std::optional<Eigen::Isometry3d> world_T_board;
   /// rigid, refined, bundle: the whitened residuals' chi-square over their degrees of freedom
   /// at the solution; about 1 when the model and the noise model fit the data.
   double reduced_chi_square = 0.0;
@@ -144,6 +148,11 @@ struct Result {
   std::array<std::vector<ServoSample>, 2> servo_samples;
   int iterations = 0;
 };
+
+/// Both axes' points' 1-sigma as one number: the RMS of pan's and tilt's (mm).
+inline double point_sigma_mm(const Result& result) {
+  return std::hypot(result.pan.point_mm, result.tilt.point_mm) / std::sqrt(2.0);
+}
 
 /// The result's uncertainties as aiming predicts its error from them (AimOptions::uncertainty).
 ModelUncertainty model_uncertainty(const Result& result);
