@@ -1,7 +1,8 @@
 // detect_board(): the classic detector with a fast rejection of frames without a board, then
 // the sector-based detector, both on the image reduced to at most 960 px; the corners of
-// either refined at full resolution with a window sized from the corner spacing; corners too
-// near the border for the refinement count as a board cut off. board_in_view(): the
+// either refined at full resolution with a window sized from the corner spacing, by cornerSubPix
+// and then by fit_corner's model of the window; corners too near the border for the refinement
+// count as a board cut off. board_in_view(): the
 // sector-based detector's board of any size, for telling the user the size in view.
 #include "pantilt/vision/board_detection.hpp"
 
@@ -12,6 +13,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -128,6 +130,135 @@ Eigen::Matrix2d corner_covariance(const cv::Mat& grey, const Eigen::Vector2d& co
   return covariance;
 }
 
+CornerFit fit_corner(const cv::Mat& grey, const Eigen::Vector2d& start, const Eigen::Vector2d& along,
+                     const Eigen::Vector2d& down, int half_window) {
+  CornerFit fit;
+  fit.pixel = start;
+  // The window's pixels (centres at integer coordinates), a disc about the start; saturated
+  // pixels tell only a bound, so they are left out.
+  std::vector<Eigen::Vector2d> xs;
+  std::vector<double> values;
+  const int u0 = int(std::lround(start.x()));
+  const int v0 = int(std::lround(start.y()));
+  const double radius2 = double(half_window) * half_window;
+  for (int v = v0 - half_window; v <= v0 + half_window; ++v) {
+    for (int u = u0 - half_window; u <= u0 + half_window; ++u) {
+      if (u < 0 || v < 0 || u >= grey.cols || v >= grey.rows) return fit;
+      if ((Eigen::Vector2d(u, v) - start).squaredNorm() > radius2) continue;
+      const int value = grey.at<std::uint8_t>(v, u);
+      if (value == 0 || value == 255) continue;
+      xs.emplace_back(u, v);
+      values.push_back(value);
+    }
+  }
+  const int n = int(xs.size());
+  if (n < 20) return fit;
+  // Parameters: corner (2), the two edges' normal angles, blur, mean, amplitude.
+  using Params = Eigen::Matrix<double, 7, 1>;
+  Params p;
+  p << start.x(), start.y(), std::atan2(along.x(), -along.y()), std::atan2(down.x(), -down.y()), 1.0, 0.0, 0.0;
+  const auto edges = [&](const Params& q, int i, double& e1, double& e2, double& d1, double& d2) {
+    const Eigen::Vector2d x = xs[std::size_t(i)] - q.head<2>();
+    d1 = std::cos(q(2)) * x.x() + std::sin(q(2)) * x.y();
+    d2 = std::cos(q(3)) * x.x() + std::sin(q(3)) * x.y();
+    const double k = 1.0 / (std::sqrt(2.0) * q(4));
+    e1 = std::erf(k * d1);
+    e2 = std::erf(k * d2);
+  };
+  // The start's mean and amplitude: linear given the rest.
+  {
+    Eigen::Matrix2d ata = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d aty = Eigen::Vector2d::Zero();
+    for (int i = 0; i < n; ++i) {
+      double e1, e2, d1, d2;
+      edges(p, i, e1, e2, d1, d2);
+      const Eigen::Vector2d row(1.0, e1 * e2);
+      ata += row * row.transpose();
+      aty += row * values[std::size_t(i)];
+    }
+    if (std::abs(ata.determinant()) < 1e-9) return fit;
+    p.tail<2>() = ata.ldlt().solve(aty);
+  }
+  const auto cost_of = [&](const Params& q) {
+    double cost = 0.0;
+    for (int i = 0; i < n; ++i) {
+      double e1, e2, d1, d2;
+      edges(q, i, e1, e2, d1, d2);
+      const double r = q(5) + q(6) * e1 * e2 - values[std::size_t(i)];
+      cost += r * r;
+    }
+    return cost;
+  };
+  const double two_over_root_pi = 2.0 / std::sqrt(kPi);
+  const auto normal_equations = [&](const Params& q, Eigen::Matrix<double, 7, 7>& h, Params& g) {
+    h.setZero();
+    g.setZero();
+    const double k = 1.0 / (std::sqrt(2.0) * q(4));
+    const Eigen::Vector2d n1(std::cos(q(2)), std::sin(q(2)));
+    const Eigen::Vector2d n2(std::cos(q(3)), std::sin(q(3)));
+    for (int i = 0; i < n; ++i) {
+      double e1, e2, d1, d2;
+      edges(q, i, e1, e2, d1, d2);
+      const Eigen::Vector2d x = xs[std::size_t(i)] - q.head<2>();
+      // d erf(k d) / d d and / d s.
+      const double g1 = two_over_root_pi * k * std::exp(-k * k * d1 * d1);
+      const double g2 = two_over_root_pi * k * std::exp(-k * k * d2 * d2);
+      Params j;
+      j.head<2>() = -q(6) * (g1 * e2 * n1 + g2 * e1 * n2);
+      j(2) = q(6) * g1 * e2 * (-n1.y() * x.x() + n1.x() * x.y());
+      j(3) = q(6) * g2 * e1 * (-n2.y() * x.x() + n2.x() * x.y());
+      j(4) = -q(6) * (g1 * d1 * e2 + g2 * d2 * e1) / q(4);
+      j(5) = 1.0;
+      j(6) = e1 * e2;
+      const double r = q(5) + q(6) * e1 * e2 - values[std::size_t(i)];
+      h += j * j.transpose();
+      g += j * r;
+    }
+  };
+  // Levenberg-Marquardt from the start.
+  double cost = cost_of(p);
+  double lambda = 1e-3;
+  Eigen::Matrix<double, 7, 7> h;
+  Params g;
+  for (int iteration = 0; iteration < 50 && !fit.converged; ++iteration) {
+    normal_equations(p, h, g);
+    bool improved = false;
+    for (int attempt = 0; attempt < 12 && !improved; ++attempt) {
+      Eigen::Matrix<double, 7, 7> damped = h;
+      damped.diagonal() *= 1.0 + lambda;
+      const Params step = -damped.ldlt().solve(g);
+      const Params q = p + step;
+      if (!(q(4) > 0.05)) {
+        lambda *= 10;
+        continue;
+      }
+      const double next = cost_of(q);
+      if (next <= cost) {
+        improved = true;
+        fit.converged = step.head<2>().norm() < 1e-5 && cost - next <= 1e-10 * cost + 1e-12;
+        p = q;
+        cost = next;
+        lambda = std::max(lambda * 0.3, 1e-9);
+      } else {
+        lambda *= 10;
+      }
+    }
+    if (!improved) fit.converged = lambda > 1e6;  // at the minimum to the cost's precision
+  }
+  // A corner that wandered from the start, an edge wider than the window or without contrast
+  // is not this model's to locate.
+  if (!fit.converged || (p.head<2>() - start).norm() > 0.5 || p(4) > half_window || std::abs(p(6)) < 5.0) {
+    fit.converged = false;
+    return fit;
+  }
+  normal_equations(p, h, g);
+  const Eigen::Matrix<double, 7, 7> inverse = h.ldlt().solve(Eigen::Matrix<double, 7, 7>::Identity());
+  fit.pixel = p.head<2>();
+  fit.covariance = inverse.topLeftCorner<2, 2>();
+  fit.blur_px = p(4);
+  return fit;
+}
+
 namespace {
 
 /// The image in grey.
@@ -189,9 +320,25 @@ BoardDetection detect_board(const cv::Mat& image, int cols, int rows) {
   }
   cv::cornerSubPix(grey, corners, cv::Size(half, half), cv::Size(-1, -1),
                    cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 100, 1e-4));
-  for (std::size_t i = 0; i < corners.size(); ++i) {
-    detection.pixels[i] = Eigen::Vector2d(corners[i].x, corners[i].y);
-    detection.covariances.push_back(corner_covariance(grey, detection.pixels[i], half));
+  for (std::size_t i = 0; i < corners.size(); ++i) detection.pixels[i] = Eigen::Vector2d(corners[i].x, corners[i].y);
+  // Then each corner by the model of its window (fit_corner), started from cornerSubPix's and
+  // the edges' directions to its neighbours; where the model does not fit, cornerSubPix's.
+  const std::vector<Eigen::Vector2d> started = detection.pixels;
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      const std::size_t i = std::size_t(r * cols + c);
+      const Eigen::Vector2d along = c + 1 < cols ? started[i + 1] - started[i] : started[i] - started[i - 1];
+      const Eigen::Vector2d down = r + 1 < rows ? started[i + std::size_t(cols)] - started[i]
+                                                : started[i] - started[i - std::size_t(cols)];
+      const CornerFit fit = fit_corner(grey, started[i], along, down, half);
+      if (fit.converged) {
+        detection.pixels[i] = fit.pixel;
+        detection.covariances.push_back(fit.covariance);
+      } else {
+        detection.covariances.push_back(corner_covariance(grey, started[i], half));
+        ++detection.classic_corners;
+      }
+    }
   }
   detection.image_noise = board_image_noise(grey, detection.pixels, cols, rows);
   detection.found = true;

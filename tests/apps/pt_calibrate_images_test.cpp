@@ -110,14 +110,15 @@ TEST_F(PtCalibrateImages, RgbdImagesOfThePaperRigCalibrateWithinTheirSigmas) {
   EXPECT_NE(r.out.find("corners from the images (rgbd, depth): board found in 39 of 39 frames, 2730 corners"),
             std::string::npos)
       << r.out;
-  // The pixel fit learned its own noise: cornerSubPix's on these renders (0.022 px, below
-  // the 0.1 px --pixel-sigma given) and the plane fits' depths (0.04 mm).
-  EXPECT_NE(r.out.find("noise: learned from the pixel fit's residuals (2 fits)"), std::string::npos) << r.out;
+  // The pixel fit learned its own noise: the corner model's on these renders (seed 41: 0.0061
+  // px, where the images' noise predicts 0.0043 px and cornerSubPix's was 0.022; far below the
+  // 0.1 px --pixel-sigma given) and the plane fits' depths (0.04 mm).
+  EXPECT_NE(r.out.find("noise: learned from the pixel fit's residuals ("), std::string::npos) << r.out;
   const io::Calibration fitted = io::read_calibration(calib);
   ASSERT_TRUE(fitted.fit && fitted.fit->learned_noise);
   EXPECT_EQ(fitted.fit->noise, "learned");
-  EXPECT_GT(fitted.fit->learned_noise->lateral_px, 0.01);
-  EXPECT_LT(fitted.fit->learned_noise->lateral_px, 0.05);
+  EXPECT_GT(fitted.fit->learned_noise->lateral_px, 0.003);
+  EXPECT_LT(fitted.fit->learned_noise->lateral_px, 0.015);
   EXPECT_EQ(fitted.fit->learned_noise->lateral_mm, 0.0);
   EXPECT_GT(fitted.fit->learned_noise->depth_mm, 0.01);
   EXPECT_LT(fitted.fit->learned_noise->depth_mm, 0.2);
@@ -165,9 +166,9 @@ TEST_F(PtCalibrateImages, WebcamImagesOfTheDeskRigCalibrateByTheirPixels) { cali
 // (docs/benchmarks.md). This seed's tilt point is off by 3.04 of its sigma: 4 sigma here.
 TEST_F(PtCalibrateImages, WebcamImagesOfTheDeskRigCalibrateByPnp) {
   const ToolRun r = calibrates_rgb_only("desk", "rigid", 4.0);
-  // The PnP corners' pixel noise, from the poses' reprojection (seed 42: 0.026 px), their
-  // covariances' scale; no depth.
-  EXPECT_NE(r.out.find("noise: own covariances (PnP), their pixel noise learned from the poses' reprojection: 0.02"),
+  // The PnP corners' pixel noise, from the poses' reprojection (seed 42: 0.0075 px; 0.026 from
+  // cornerSubPix's corners), their covariances' scale; no depth.
+  EXPECT_NE(r.out.find("noise: own covariances (PnP), their pixel noise learned from the poses' reprojection: 0.00"),
             std::string::npos)
       << r.out;
   const io::Calibration result = io::read_calibration(dir_.path() / "deskrigid-calib.yaml");

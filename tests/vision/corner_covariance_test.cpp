@@ -1,14 +1,17 @@
-// corner_covariance() against the spread of cornerSubPix's own corners: rendered frames of the
-// wide-lens webcam and the paper rig (rest, the pan sweep's end, a diagonal pose, so corners
-// seen straight on, obliquely and through strong distortion), noise-free once, then detected
-// again and again under fresh image noise. Each corner's predicted covariance (the image's
-// noise variance times corner_covariance) must match the spread of its detections.
+// The detector's corners (fit_corner's model of each window, started from cornerSubPix's) on
+// rendered frames of the wide-lens webcam and the paper rig (rest, the pan sweep's end, a
+// diagonal pose, so corners seen straight on, obliquely and through strong distortion):
+// against the truth, noise-free, they must be well inside cornerSubPix's own error; and under
+// fresh image noise each corner's predicted covariance (the image's noise variance times the
+// detection's covariance) must match the spread of its detections.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "pantilt/render/render.hpp"
 #include "pantilt/vision/board_detection.hpp"
@@ -27,7 +30,69 @@ struct CornerSpread {
   }
 };
 
-TEST(CornerCovariance, MatchesTheSpreadOfCornerSubPixUnderImageNoise) {
+/// Each detected corner matched to the nearest true projection: the distances.
+std::vector<double> errors_to_truth(const std::vector<Eigen::Vector2d>& pixels, const sim::FrameObservation& frame) {
+  std::vector<double> errors;
+  for (const Eigen::Vector2d& p : pixels) {
+    double best = HUGE_VAL;
+    for (const sim::CornerObservation& c : frame.corners) best = std::min(best, (c.true_pixel - p).norm());
+    errors.push_back(best);
+  }
+  return errors;
+}
+
+double rms(const std::vector<double>& values) {
+  double sum = 0.0;
+  for (const double v : values) sum += v * v;
+  return std::sqrt(sum / double(values.size()));
+}
+
+TEST(CornerFit, NoiseFreeCornersLieFarCloserToTheTruthThanCornerSubPixs) {
+  // Random strong lenses and the three presets' cameras, every fourth frame of the sweep
+  // (straight on, turned, through the lens's edge). Noise-free, what is left is the method's
+  // own error: cornerSubPix's is about 0.03 px on these renders (bilinear resampling of the
+  // gradients); the model's comes from the renderer's 32 samples per edge pixel, 8-bit levels
+  // and the edges' curvature through the lens, about 0.01 px.
+  std::vector<sim::Scenario> scenarios = {sim::paper_scenario(1), sim::desk_scenario(1), sim::webcam_scenario(1)};
+  for (const std::uint64_t seed : {1, 2, 3}) scenarios.push_back(sim::random_webcam_scenario(seed));
+  for (sim::Scenario s : scenarios) {
+    s.sensor.image_noise_sigma = 0.0;
+    s.sensor.pixel_sigma_px = 0.0;
+    s.sensor.lateral_sigma_px = 0.0;
+    const std::vector<sim::FrameObservation> sweep = sim::observe_sweep(s);
+    const render::RayMap rays(s.truth.camera);
+    std::vector<double> model;
+    std::vector<double> classic;
+    for (std::size_t k = 0; k < sweep.size(); k += 4) {
+      const cv::Mat color = render::render_frame(s, sweep[k], rays).color;
+      const BoardDetection d = detect_board(color, s.board.cols, s.board.rows);
+      ASSERT_TRUE(d.found) << s.name << " frame " << k << ": " << d.reason;
+      EXPECT_EQ(d.classic_corners, 0) << s.name << " frame " << k;
+      const std::vector<double> e = errors_to_truth(d.pixels, sweep[k]);
+      model.insert(model.end(), e.begin(), e.end());
+      // cornerSubPix alone, as detect_board calls it (the same window), from the model's corners.
+      cv::Mat grey;
+      cv::extractChannel(color, grey, 0);
+      const int half = std::clamp(int(corner_spacing_px(d.pixels, s.board.cols, s.board.rows) / 4), 2, 10);
+      std::vector<cv::Point2f> points;
+      for (const Eigen::Vector2d& p : d.pixels) points.emplace_back(float(p.x()), float(p.y()));
+      cv::cornerSubPix(grey, points, cv::Size(half, half), cv::Size(-1, -1),
+                       cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 100, 1e-4));
+      std::vector<Eigen::Vector2d> by_cornersubpix;
+      for (const cv::Point2f& p : points) by_cornersubpix.emplace_back(p.x, p.y);
+      const std::vector<double> c = errors_to_truth(by_cornersubpix, sweep[k]);
+      classic.insert(classic.end(), c.begin(), c.end());
+    }
+    std::cout << s.name << ": noise-free corners " << rms(model) << " px RMS from the truth (cornerSubPix "
+              << rms(classic) << ") over " << model.size() << " corners, worst "
+              << *std::max_element(model.begin(), model.end()) << " px\n";
+    EXPECT_LT(rms(model), 0.02) << s.name;
+    EXPECT_LT(rms(model), 0.5 * rms(classic)) << s.name;
+    EXPECT_LT(*std::max_element(model.begin(), model.end()), 0.05) << s.name;
+  }
+}
+
+TEST(CornerCovariance, MatchesTheSpreadOfTheDetectedCornersUnderImageNoise) {
   constexpr double kNoise = 2.0;  // grey levels, the renderer's
   constexpr int kDraws = 120;
   std::vector<double> ratios;       // each corner's spread over its prediction, per axis of the prediction
@@ -56,6 +121,7 @@ TEST(CornerCovariance, MatchesTheSpreadOfCornerSubPixUnderImageNoise) {
         const BoardDetection d = detect_board(noisy, s.board.cols, s.board.rows);
         ASSERT_TRUE(d.found) << s.name << " frame " << k << ": " << d.reason;
         ASSERT_EQ(d.covariances.size(), d.pixels.size());
+        EXPECT_EQ(d.classic_corners, 0) << s.name << " frame " << k << ": the model fits every corner";
         if (spread.empty()) spread.resize(d.pixels.size());
         // The detector's order can differ between draws: match each corner to the first draw's.
         for (std::size_t i = 0; i < d.pixels.size(); ++i) {

@@ -3,8 +3,10 @@
 /// CALIB_CB_FAST_CHECK (a frame without a board costs milliseconds), falling back to
 /// findChessboardCornersSB when it fails, both on the image scaled to at most 960 px (which
 /// bounds a frame's search to about a second at full HD, even with a board of another size in
-/// view); the corners refined by cornerSubPix at full resolution. The corners come in the
-/// detector's own order; corner_order.hpp makes it the same on every frame.
+/// view); the corners refined by cornerSubPix at full resolution, then by fit_corner (a model of
+/// the corner's window fitted to its pixels), cornerSubPix's kept where the model does not fit.
+/// The corners come in the detector's own order; corner_order.hpp makes it the same on every
+/// frame.
 #pragma once
 
 #include <Eigen/Core>
@@ -22,8 +24,8 @@ struct BoardDetection {
   /// cols x rows sub-pixel corners, in rows of `cols` (the detector's order).
   std::vector<Eigen::Vector2d> pixels;
   /// Each pixel's covariance per unit image noise (px^2 per grey level^2: times the image's
-  /// noise variance, it is the corner's), corner_covariance's; empty when the detector gives
-  /// none (then every corner weighs the same).
+  /// noise variance, it is the corner's): fit_corner's, or corner_covariance's for a corner
+  /// cornerSubPix located; empty when the detector gives none (then every corner weighs the same).
   std::vector<Eigen::Matrix2d> covariances;
   /// The image's grey-level noise (board_image_noise): times `covariances`, each corner's own.
   double image_noise = std::numeric_limits<double>::quiet_NaN();
@@ -31,7 +33,34 @@ struct BoardDetection {
   std::string detector;
   /// Why not, when not found: "no board" or "cut off at the image border".
   std::string reason;
+  /// How many corners the window's model (fit_corner) did not fit: those are cornerSubPix's.
+  int classic_corners = 0;
 };
+
+/// A corner located by fit_corner.
+struct CornerFit {
+  /// False when the model did not converge near the start, or fitted no edge: then `pixel` is
+  /// the start and nothing else is set.
+  bool converged = false;
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
+  /// Per unit noise variance of the grey levels, px^2 (as corner_covariance's).
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+  /// The edges' fitted blur (the sigma of a Gaussian spread), px.
+  double blur_px = 0.0;
+};
+
+/// The corner where two straight edges of a checkerboard cross, fitted to the window's grey
+/// levels: I(x) = m + a erf(n1 . (x - c) / (sqrt2 s)) erf(n2 . (x - c) / (sqrt2 s)) over the
+/// pixels within `half_window` of `start` (saturated ones left out), by Levenberg-Marquardt in
+/// the corner c, the edges' normal angles, the blur s, m and a, from `start` and the edges'
+/// directions `along` and `down` (to neighbouring corners). An ideal corner seen through any
+/// point-symmetric spread (lens blur, the pixel's area, demosaicing) is point-symmetric about c,
+/// and so is the model wherever its blur's shape is wrong, so the misfit does not move c; the
+/// edges' own angles take up perspective. cornerSubPix's estimate, from bilinearly resampled
+/// gradients, is off by 0.03 px on noise-free renders; this one by 0.009 px (bench_vision).
+/// The covariance is the fit's, (J^T J)^-1 of the corner, per unit grey-level variance.
+CornerFit fit_corner(const cv::Mat& grey, const Eigen::Vector2d& start, const Eigen::Vector2d& along,
+                     const Eigen::Vector2d& down, int half_window);
 
 /// `image`: 8-bit grey or BGR. cols x rows inner corners.
 BoardDetection detect_board(const cv::Mat& image, int cols, int rows);
