@@ -13,11 +13,12 @@ namespace {
 double square(double v) { return v * v; }
 
 /// How much a hobby servo's slope may change over its half-travel, relative (1 sigma): its map
-/// departs from a line by a degree or two towards the ends of its travel, a 4 % change of slope
-/// for a bow of 2 deg over 90. A prior, not a measurement: a sweep cannot see beyond itself, so a
-/// servo that stays straight there is predicted too large an error, one that bends more too small
-/// (docs/aiming.md, "Predicted error", measures both).
-constexpr double kServoSlopeChange = 0.04;
+/// departs from a line by up to a degree or two towards the ends of its travel; 2.5 % is the
+/// slope's change of a bow of 1.1 deg over 90 (the synthetic rigs' bows are 0.7 deg RMS on the
+/// random preset, 1.1 on the paper's pan, 1.3 on the desk's). A prior, not a measurement: a sweep
+/// cannot see beyond itself, so a servo that stays straight there is predicted too large an
+/// error, one that bends more too small (docs/aiming.md, "Predicted error", measures both).
+constexpr double kServoSlopeChange = 0.025;
 
 /// How fast a bending map's slope varies over its calibrated range (rad/us^2): its largest
 /// departure from the chord's slope over the half-width of the range; 0 for a line.
@@ -67,10 +68,18 @@ double map_angle_sigma_rad(const ServoMap& map, const JointSigma& sigma, double 
   const double slope = pulse_us < inside ? below : above;
   const double slope_sigma = sigma.gain_rel * slope + 2 * sigma.bend_rad / reach;
   // What the sweep cannot see: how the slope changes beyond it. As fast as it changed over the
-  // range, and at least as a hobby servo's does (kServoSlopeChange over its half-travel).
+  // range, and at least as a hobby servo's does (kServoSlopeChange over its half-travel). A
+  // curve follows the bend to the range's end, so what it misses beyond grows from there,
+  // 0.5 v d^2 at d us beyond; a line may hide a bend over the range too small to tell, and goes on
+  // with the chord's slope, so a bow v departs from it from rest: 0.5 v (x^2 - a^2) at x us from
+  // rest, a the range's end (a line on the desk rig's bending servos missed 1.5x its prediction
+  // with 0.5 v d^2).
   const double half_travel_us = std::max(map.rest_us() - map.min_us(), map.max_us() - map.rest_us());
   const double variation = std::max(slope_variation(map), kServoSlopeChange * slope / half_travel_us);
-  variance += square(slope_sigma * beyond_us) + square(0.5 * variation * beyond_us * beyond_us);
+  const double edge_us = std::abs(inside - rest), far_us = std::abs(pulse_us - rest);
+  const double unseen = map.curve().empty() ? 0.5 * variation * (far_us * far_us - edge_us * edge_us)
+                                            : 0.5 * variation * beyond_us * beyond_us;
+  variance += square(slope_sigma * beyond_us) + square(unseen);
   return std::sqrt(variance);
 }
 

@@ -126,5 +126,23 @@ TEST(PointingError, TheMapsSigmaGrowsBeyondTheCalibratedRange) {
   EXPECT_NEAR(map_angle_sigma_rad(calibrated, sigma, 1150), map_angle_sigma_rad(calibrated, sigma, 1850), 1e-12);
 }
 
+TEST(PointingError, ALinesUnseenBendGrowsFromRestACurvesFromTheRangesEnd) {
+  // With the calibrated slope exact, what is left beyond the range is the prior's bow v (2.5 %
+  // of the slope over the half-travel of 1000 us): a line, whose range may hide a bend, departs
+  // from the servo by 0.5 v (x^2 - a^2) at x us from rest (a = 250 us, the range's end); a curve,
+  // which followed the bend to the range's end, by 0.5 v d^2 at d us beyond it.
+  const ServoMap line = ServoMap(1500, deg_to_rad(0.09), 500, 2500).with_calibrated_range(1250, 1750);
+  ServoCurve nearly_straight;
+  nearly_straight.scale_us = 1000;
+  nearly_straight.coefficients_rad = {1e-12};
+  const ServoMap curve = line.with_curve(nearly_straight);
+  const JointSigma exact;  // no gain, bend or settling sigma
+  const double v = 0.025 * deg_to_rad(0.09) / 1000;
+  EXPECT_NEAR(map_angle_sigma_rad(line, exact, 2150), 0.5 * v * (650.0 * 650.0 - 250.0 * 250.0), 1e-9);
+  EXPECT_NEAR(map_angle_sigma_rad(curve, exact, 2150), 0.5 * v * 400.0 * 400.0, 1e-9);
+  EXPECT_NEAR(map_angle_sigma_rad(line, exact, 850), map_angle_sigma_rad(line, exact, 2150), 1e-12);
+  EXPECT_EQ(map_angle_sigma_rad(line, exact, 1750), 0.0);
+}
+
 }  // namespace
 }  // namespace pantilt

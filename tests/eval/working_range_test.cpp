@@ -77,7 +77,7 @@ TEST(Targeting, BeyondTheSweepTheMapAimsNoWorseThanALine) {
 // Every aim predicts its error (AimResult::predicted_error from calib::model_uncertainty): over
 // seeds the observed RMS across the ray and in the image over the predicted RMS is within
 // 0.7-1.3, inside the swept range and over the working range beyond it (6 seeds x 4 presets,
-// docs/aiming.md: inside 0.97-1.17; beyond 0.84-1.19, the desk rig 1.56).
+// docs/aiming.md: inside 0.97-1.17; beyond 0.70-1.21).
 TEST(Targeting, ThePredictedErrorMatchesTheObservedInsideAndBeyondTheSweep) {
   ExperimentOptions options;
   options.seeds = {1, 2, 3, 4, 5, 6};
