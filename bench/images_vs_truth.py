@@ -48,7 +48,7 @@ def main():
                 point = float(np.linalg.norm(axis.point - true.point)) * 1e3
                 row += [direction, point]
                 ratio += [direction / estimate.sigma_direction_deg, point / estimate.sigma_point_mm]
-            learned = result.fit.learned_noise if result.fit else None
+            learned = result.fit.noise_learned if result.fit else None
             pixel = learned.lateral_px if learned else float("nan")
             errors.append(row)
             ratios.append(ratio)

@@ -180,10 +180,10 @@ TEST_F(PtCalibrateImages, WebcamImagesOfTheDeskRigCalibrateByPnp) {
 
 // A wide webcam lens with strong barrel distortion (k1 -0.27), its intrinsics given: the
 // bundle fit calibrates the rig within the desk lens's bounds. Its sigmas hold for independent
-// detector noise; here cornerSubPix's own error at the strongly distorted corners is most of
-// it (0.031 px RMS on noise-free renders) and alike in neighbouring frames, so the pan point's
-// error runs 0.4-3.7 of its sigma over seeds 42 and 51-60 (RMS 2.0; the tilt's 0.1-1.9), both
-// methods alike (docs/benchmarks.md): 5 sigma here.
+// detector noise; here the corners' own error on the renders (0.008 px RMS noise-free, about the
+// learned pixel noise) is alike on every seed of this one rig and in neighbouring frames, so the
+// pan point's error runs 2.1-5.5 of its sigma over seeds 51-60 (0.064 mm RMS; seed 42: 3.1,
+// 0.048 mm), the tilt's 0.3-2.7 (docs/benchmarks.md): 5 sigma here.
 TEST_F(PtCalibrateImages, AWideDistortingWebcamLensWithItsIntrinsicsCalibratesByItsPixels) {
   const ToolRun r = calibrates_rgb_only("webcam", "", 5.0);
   EXPECT_NE(r.out.find("board found in 40 of 40 frames"), std::string::npos) << r.out;
