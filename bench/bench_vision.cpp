@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
     std::vector<cv::Point2f> corners;
     cv::findChessboardCornersSB(grey, pattern, corners, 0);
   });
-  std::printf("| detect_board (findChessboardCorners at 960 px + cornerSubPix at full size) | %.1f | %.3f |\n", classic, classic / sb);
+  std::printf("| detect_board (findChessboardCorners at 960 px + cornerSubPix and the corner model at full size) | %.1f | %.3f |\n", classic, classic / sb);
   std::printf("| findChessboardCornersSB, full resolution (baseline) | %.1f | 1.000 |\n", sb);
   const double no_board = median_ms(repeats, [&] { vision::detect_board(blank, s.board.cols, s.board.rows); });
   const double no_board_slow = median_ms(std::min(repeats, 3), [&] {
