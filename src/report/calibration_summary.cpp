@@ -36,6 +36,9 @@ std::string format_summary(const calib::Result& r, const calib::Input& input) {
     }
     s << "\n";
   }
+  const bool depths = std::any_of(input.frames.begin(), input.frames.end(), [](const calib::Frame& f) {
+    return std::any_of(f.corners.begin(), f.corners.end(), [](const calib::CornerMeasurement& m) { return std::isfinite(m.depth_m); });
+  });
   const calib::NoiseWeighting noise = calib::noise_weighting(input, r);
   s << "noise: " << calib::to_string(noise);
   if (r.learned_noise && noise == calib::NoiseWeighting::own_covariances) {
@@ -53,9 +56,6 @@ std::string format_summary(const calib::Result& r, const calib::Input& input) {
       std::snprintf(line, sizeof line, " (the images' noise predicts %.4f px)", input.image_pixel_sigma_px);
       s << line;
     }
-    const bool depths = std::any_of(input.frames.begin(), input.frames.end(), [](const calib::Frame& f) {
-      return std::any_of(f.corners.begin(), f.corners.end(), [](const calib::CornerMeasurement& m) { return std::isfinite(m.depth_m); });
-    });
     if (depths) {
       std::snprintf(line, sizeof line, ", depth %.3f +- %.3f mm and %.3f +- %.3f mm/m^2 z^2", c.depth_m * 1e3, e.depth_m * 1e3,
                     c.depth_per_m2 * 1e3, e.depth_per_m2 * 1e3);
@@ -74,6 +74,16 @@ std::string format_summary(const calib::Result& r, const calib::Input& input) {
     s << " (their scale from the residuals)";
   }
   s << "\n";
+  if (!depths && std::isfinite(input.image_pixel_sigma_px)) {
+    // Without depth the images tell the rig's shape, not its size: a board twice as large
+    // twice as far looks the same. What the fit cannot test, it says it rests on. (Corners
+    // from corners.csv do not say whether a depth camera measured them: no line.)
+    std::snprintf(line, sizeof line,
+                  "scale: from rig.yaml's board.square_m (%.2f mm) alone: without depth nothing measures it, and the "
+                  "axes' offsets and every distance scale with it (measure the printed squares)\n",
+                  input.rig.board.square_m * 1e3);
+    s << line;
+  }
   const auto joint = [&](const char* name, const RotationAxis& axis, const ServoMap& servo, const ServoMap& nominal,
                          const calib::JointUncertainty& u, const Eigen::Vector3d& ideal) {
     const Eigen::Vector3d& n = axis.direction();

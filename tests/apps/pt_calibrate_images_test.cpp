@@ -72,6 +72,8 @@ class PtCalibrateImages : public ::testing::Test {
     EXPECT_EQ(r.exit_code, 0) << r.err;
     if (r.exit_code != 0) return r;
     EXPECT_NE(r.out.find("corners from the images (rgb, PnP)"), std::string::npos) << r.out;
+    // Without depth nothing measures the scale: the summary says what it rests on.
+    EXPECT_NE(r.out.find("scale: from rig.yaml's board.square_m ("), std::string::npos) << r.out;
     const io::Calibration result = io::read_calibration(calib);
     EXPECT_EQ(result.fit->method, method.empty() ? "bundle" : method);
     const AxisErrors e = errors(result, io::read_calibration(dataset / "truth.yaml"));
@@ -110,6 +112,7 @@ TEST_F(PtCalibrateImages, RgbdImagesOfThePaperRigCalibrateWithinTheirSigmas) {
   EXPECT_NE(r.out.find("corners from the images (rgbd, depth): board found in 39 of 39 frames, 2730 corners"),
             std::string::npos)
       << r.out;
+  EXPECT_EQ(r.out.find("scale: "), std::string::npos) << "the depths measure the scale:\n" << r.out;
   // The pixel fit learned its own noise: the corner model's on these renders (seed 41: 0.0061
   // px, where the images' noise predicts 0.0043 px and cornerSubPix's was 0.022; far below the
   // 0.1 px --pixel-sigma given) and the plane fits' depths (0.04 mm).

@@ -32,7 +32,7 @@ struct CornerMeasurement {
   /// fits next to the pixel; NaN without depth (RGB only, PnP).
   double depth_m = std::numeric_limits<double>::quiet_NaN();
   /// The pixel's own covariance (px^2), e.g. from the detector's structure
-  /// (vision::corner_covariance); zero: the NoiseModel's pixel sigma on each axis.
+  /// (vision::fit_corner's); zero: the NoiseModel's pixel sigma on each axis.
   Eigen::Matrix2d pixel_covariance_px2 = Eigen::Matrix2d::Zero();
 };
 

@@ -45,7 +45,8 @@ struct CornerOptions {
   /// corners' pixel covariances are scaled to it (their mean variance per axis is its square).
   double pixel_sigma_px = 0.1;
   /// Each corner's pixel covariance shaped by the detector's own (BoardDetection::covariances,
-  /// cornerSubPix's structure); false, or a detector that gives none: every corner the same.
+  /// the corner model's fit, vision::fit_corner); false, or a detector that gives none: every
+  /// corner the same.
   bool corner_covariances = true;
   unsigned threads = 0;                      ///< 0: one per core
   /// Finds the board in one colour image; detect_board when empty. A place for another
@@ -81,7 +82,7 @@ struct DatasetCorners {
   int dropped_corners = 0;
   std::vector<std::string> warnings;   ///< the skipped frames' warnings
   /// The pixel noise the images themselves predict for the corners (px, the RMS over them):
-  /// each frame's grey-level noise through its corners' cornerSubPix covariance, before the
+  /// each frame's grey-level noise through its corners' detector covariance, before the
   /// covariances are scaled to the detector's sigma. NaN without covariances.
   double image_pixel_sigma_px = std::numeric_limits<double>::quiet_NaN();
 
