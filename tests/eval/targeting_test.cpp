@@ -205,6 +205,27 @@ TEST(Targeting, OnADatasetTheRigComesBackFromTruthYaml) {
   EXPECT_THROW(run_experiment_on_dataset(dir.path() / "nothing"), InputError);
 }
 
+// A dataset whose rig.yaml gives the image size only (pt_sim --no-intrinsics): the targets and
+// the methods' corners would come through calibrateCamera's estimate, which can be hundreds of
+// pixels off; refused, naming rig.yaml's camera, rather than a table of such figures.
+TEST(Targeting, ADatasetWithoutIntrinsicsIsRefusedNamingTheCamera) {
+  const sim::Scenario s = sim::random_webcam_scenario(5);
+  const pantilt::testing::TempDir dir;
+  render::DatasetWriteOptions write;
+  write.intrinsics = false;
+  render::write_dataset(s, dir.path() / "d", write);
+  ExperimentOptions options;
+  options.seeds = {1};
+  options.methods = {Method::oracle};
+  try {
+    run_experiment_on_dataset(dir.path() / "d", options);
+    FAIL() << "a dataset without intrinsics was evaluated";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("rig.yaml: camera: gives the image size only"), std::string::npos) << message;
+  }
+}
+
 // The sensor's depth noise law comes back from truth.yaml too (pt_sim --depth-noise); a law
 // the file format does not know is refused, naming the key.
 TEST(Targeting, TruthYamlKeepsTheDepthNoiseLaw) {
