@@ -203,6 +203,13 @@ void bind_calib(py::module_& m) {
       .def_readonly("frames", &calib::PlacementForecast::frames)
       .def_readonly("projection_rms_px", &calib::PlacementForecast::projection_rms_px)
       .def_readonly("point_mm", &calib::PlacementForecast::point_mm);
+  py::class_<calib::DiagonalForecast>(m, "DiagonalForecast",
+                                      "What more diagonal poses at the one placement would make of the camera "
+                                      "(pipeline's forecast from the fit's own camera, rig and noise).")
+      .def_readonly("poses", &calib::DiagonalForecast::poses, "the diagonal poses of the forecast sweep (live: --mixed-frames)")
+      .def_readonly("frames", &calib::DiagonalForecast::frames)
+      .def_readonly("projection_rms_px", &calib::DiagonalForecast::projection_rms_px)
+      .def_readonly("point_mm", &calib::DiagonalForecast::point_mm);
   py::class_<calib::CameraUncertainty>(m, "CameraUncertainty", "The intrinsics' 1-sigma when the fit refined them.")
       .def_readonly("fx_px", &calib::CameraUncertainty::fx_px)
       .def_readonly("fy_px", &calib::CameraUncertainty::fy_px)
@@ -218,7 +225,9 @@ void bind_calib(py::module_& m) {
       .def_readonly("covariance", &calib::CameraUncertainty::covariance,
                     "The intrinsics' 9 x 9 covariance (fx, fy, cx, cy, k1, k2, p1, p2, k3; held terms 0).")
       .def_readonly("with_placements", &calib::CameraUncertainty::with_placements,
-                    "PlacementForecast when pt_calibrate's pipeline forecast further placements, else None.");
+                    "PlacementForecast when pt_calibrate's pipeline forecast further placements, else None.")
+      .def_readonly("with_diagonals", &calib::CameraUncertainty::with_diagonals,
+                    "DiagonalForecast when pt_calibrate's pipeline forecast more diagonal poses, else None.");
   py::class_<calib::FrameResidual>(m, "FrameResidual", "One frame's residuals against the fitted rig.")
       .def_readonly("frame", &calib::FrameResidual::frame)
       .def_readonly("rms_mm", &calib::FrameResidual::rms_mm)

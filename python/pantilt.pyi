@@ -265,6 +265,10 @@ class CameraUncertainty:
         (width * i / 32, height * j / 18).
         """
     @property
+    def with_diagonals(self) -> Optional[DiagonalForecast]:
+        """DiagonalForecast when pt_calibrate's pipeline forecast more diagonal poses, else None.
+        """
+    @property
     def with_placements(self) -> Optional[PlacementForecast]:
         """PlacementForecast when pt_calibrate's pipeline forecast further placements, else None.
         """
@@ -437,6 +441,20 @@ class Detector:
     """A built-in detector (blob_detector()); track() takes it or a callable.
     """
     def __call__(self, frame: Frame, depth_scale_m: float = ...) -> Optional[Detection]: ...
+
+class DiagonalForecast:
+    """What more diagonal poses at the one placement would make of the camera (pipeline's forecast from the fit's own camera, rig and noise).
+    """
+    @property
+    def frames(self) -> int: ...
+    @property
+    def point_mm(self) -> float: ...
+    @property
+    def poses(self) -> int:
+        """the diagonal poses of the forecast sweep (live: --mixed-frames)
+        """
+    @property
+    def projection_rms_px(self) -> float: ...
 
 class FitSummary:
     """How the calibration was made (the file's fit: section).

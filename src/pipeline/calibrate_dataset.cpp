@@ -288,6 +288,7 @@ DatasetCalibration calibrate_dataset(const std::filesystem::path& directory, con
                        option_name(Option::camera_file, given.interface) + ") or add diagonal poses and placements");
     }
     calibration.result.camera->with_placements = forecast_placements(calibration.input.input, calibration.result, fit);
+    calibration.result.camera->with_diagonals = forecast_diagonals(calibration.input.input, calibration.result, fit);
   }
   if (given.strict) {
     const std::vector<std::string> found = pipeline::warnings(calibration.result, given.interface);

@@ -1,5 +1,5 @@
-// What further board placements would make of a camera estimated from one placement
-// (placement_forecast.hpp).
+// What further board placements, or more diagonal poses, would make of a camera estimated from
+// one placement (placement_forecast.hpp).
 #include "pantilt/pipeline/placement_forecast.hpp"
 
 #include <algorithm>
@@ -13,16 +13,25 @@
 #include "pantilt/sim/scenario.hpp"
 
 namespace pantilt::pipeline {
+namespace {
 
-std::optional<calib::PlacementForecast> forecast_placements(const calib::Input& input, const calib::Result& result,
-                                                            const calib::Options& options) {
+/// The fit's own rig, camera, board at rest, learned noise and sweep shape as a scenario, and the
+/// fit that forecasts use; empty under the header's conditions.
+struct ForecastBase {
+  sim::Scenario scenario;
+  calib::Options fit;
+};
+
+std::optional<ForecastBase> forecast_base(const calib::Input& input, const calib::Result& result,
+                                          const calib::Options& options) {
   if (!result.camera || !std::isfinite(result.camera->projection.rms_px)) return std::nullopt;
   if (std::any_of(input.frames.begin(), input.frames.end(), [](const calib::Frame& f) { return f.station != 0; })) {
     return std::nullopt;
   }
   if (!result.world_T_board) return std::nullopt;
   const Eigen::Isometry3d& board = *result.world_T_board;
-  sim::Scenario s;
+  ForecastBase base;
+  sim::Scenario& s = base.scenario;
   s.name = "forecast";
   s.truth = result.model;
   s.pan_nominal = input.rig.pan_servo;
@@ -39,18 +48,38 @@ std::optional<calib::PlacementForecast> forecast_placements(const calib::Input& 
   s.pan_frames = std::max(int(sweeps.pan.size()), 2);
   s.tilt_frames = std::max(int(sweeps.tilt.size()), 2);
   s.mixed_frames = int(sweeps.mixed.size());
-  calib::Options fit = options;
-  fit.method = calib::Method::bundle;
-  fit.intrinsics = calib::Intrinsics::refine;
-  fit.scale_by_residuals = false;  // noise-free corners: the sigmas from the noise model alone
-  fit.learn_noise = false;
-  const auto sweep_fit = [&](const std::vector<BoardPlacement>& placements, int& frames) {
-    sim::Scenario t = s;
-    t.placements = placements;
-    const std::vector<sim::FrameObservation> sweep = sim::observe_sweep(t);
-    frames = int(sweep.size());
-    return calib::calibrate(input_from_sweep(t, sweep, SweepCorners::truth), fit);
-  };
+  base.fit = options;
+  base.fit.method = calib::Method::bundle;
+  base.fit.intrinsics = calib::Intrinsics::refine;
+  base.fit.scale_by_residuals = false;  // noise-free corners: the sigmas from the noise model alone
+  base.fit.learn_noise = false;
+  return base;
+}
+
+/// The base's sweep in simulation, noise-free, fitted as the base says; `frames`: its count.
+calib::Result sweep_fit(const ForecastBase& base, const sim::Scenario& s, int& frames) {
+  const std::vector<sim::FrameObservation> sweep = sim::observe_sweep(s);
+  frames = int(sweep.size());
+  return calib::calibrate(input_from_sweep(s, sweep, SweepCorners::truth), base.fit);
+}
+
+/// The ratio of two fits' projection RMS and axes' point sigmas, which scale the fit's own;
+/// false when either fit has none.
+bool forecast_ratios(const calib::Result& alone, const calib::Result& with, double& projection, double& point) {
+  if (!alone.camera || !with.camera || !(alone.camera->projection.rms_px > 0) || !(calib::point_sigma_mm(alone) > 0)) {
+    return false;
+  }
+  projection = with.camera->projection.rms_px / alone.camera->projection.rms_px;
+  point = calib::point_sigma_mm(with) / calib::point_sigma_mm(alone);
+  return true;
+}
+
+}  // namespace
+
+std::optional<calib::PlacementForecast> forecast_placements(const calib::Input& input, const calib::Result& result,
+                                                            const calib::Options& options) {
+  const std::optional<ForecastBase> base = forecast_base(input, result, options);
+  if (!base) return std::nullopt;
   // The standard placements; where the board cannot come to half its distance wholly in view
   // (a large board, near already), as near as 0.7 of it, else the two turns alone.
   std::vector<std::vector<BoardPlacement>> candidates{standard_placements()};
@@ -60,35 +89,61 @@ std::optional<calib::PlacementForecast> forecast_placements(const calib::Input& 
   try {
     int alone_frames = 0;
     int with_frames = 0;
-    const calib::Result alone = sweep_fit({}, alone_frames);
+    const calib::Result alone = sweep_fit(*base, base->scenario, alone_frames);
     std::optional<calib::Result> with;
     std::vector<BoardPlacement> chosen;
     for (const std::vector<BoardPlacement>& placements : candidates) {
       try {
-        with = sweep_fit(placements, with_frames);
+        sim::Scenario s = base->scenario;
+        s.placements = placements;
+        with = sweep_fit(*base, s, with_frames);
         chosen = placements;
         break;
       } catch (const InputError&) {
         continue;  // a placement out of view: the next candidate
       }
     }
-    if (!with || !alone.camera || !with->camera || !(alone.camera->projection.rms_px > 0) || !(calib::point_sigma_mm(alone) > 0)) {
-      return std::nullopt;
-    }
+    double projection = 0.0, point = 0.0;
+    if (!with || !forecast_ratios(alone, *with, projection, point)) return std::nullopt;
     calib::PlacementForecast forecast;
     std::ostringstream names;
     for (const BoardPlacement& p : chosen) names << (names.tellp() > 0 ? "," : "") << p.distance_factor << ":" << p.turn_deg;
     forecast.placements = names.str();
     forecast.frames = with_frames - alone_frames;
     forecast.count = int(chosen.size());
-    forecast.projection_rms_px =
-        result.camera->projection.rms_px * with->camera->projection.rms_px / alone.camera->projection.rms_px;
-    forecast.point_mm = calib::point_sigma_mm(result) * calib::point_sigma_mm(*with) / calib::point_sigma_mm(alone);
+    forecast.projection_rms_px = result.camera->projection.rms_px * projection;
+    forecast.point_mm = calib::point_sigma_mm(result) * point;
     return forecast;
   } catch (const Cancelled&) {
     throw;  // the caller's stop, not a forecast that failed
   } catch (const std::exception&) {
     return std::nullopt;  // advice only: a fit that fails costs the calibration nothing
+  }
+}
+
+std::optional<calib::DiagonalForecast> forecast_diagonals(const calib::Input& input, const calib::Result& result,
+                                                          const calib::Options& options) {
+  const std::optional<ForecastBase> base = forecast_base(input, result, options);
+  if (!base) return std::nullopt;
+  try {
+    int alone_frames = 0;
+    int with_frames = 0;
+    const calib::Result alone = sweep_fit(*base, base->scenario, alone_frames);
+    sim::Scenario s = base->scenario;
+    s.mixed_frames = std::max(8, 2 * s.mixed_frames);
+    const calib::Result with = sweep_fit(*base, s, with_frames);
+    double projection = 0.0, point = 0.0;
+    if (!forecast_ratios(alone, with, projection, point)) return std::nullopt;
+    calib::DiagonalForecast forecast;
+    forecast.poses = s.mixed_frames;
+    forecast.frames = with_frames - alone_frames;
+    forecast.projection_rms_px = result.camera->projection.rms_px * projection;
+    forecast.point_mm = calib::point_sigma_mm(result) * point;
+    return forecast;
+  } catch (const Cancelled&) {
+    throw;
+  } catch (const std::exception&) {
+    return std::nullopt;
   }
 }
 

@@ -157,6 +157,16 @@ std::string format_summary(const calib::Result& r, const calib::Input& input) {
                       point_now_mm, more->point_mm);
         s << advice;
       }
+      const std::optional<calib::DiagonalForecast>& diagonal = r.camera->with_diagonals;
+      if (diagonal && (diagonal->projection_rms_px < p.rms_px / 1.5 || diagonal->point_mm < point_now_mm / 1.5)) {
+        char advice[512];
+        std::snprintf(advice, sizeof advice,
+                      "\n      or at this placement: %d diagonal poses (%d frames more; live: pt_calibrate --mixed-frames "
+                      "%d) would bring it to about %.3f px and the axes' points from %.2f to %.2f mm",
+                      diagonal->poses, diagonal->frames, diagonal->poses, diagonal->projection_rms_px, point_now_mm,
+                      diagonal->point_mm);
+        s << advice;
+      }
     } else {
       s << " (as given)";
     }

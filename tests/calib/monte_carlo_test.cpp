@@ -245,6 +245,40 @@ TEST(Calibrate, TheForecastOfFurtherPlacementsMatchesTheFitThatHasThem) {
   EXPECT_NEAR(std::sqrt(forecast_point2 / point2), 1.0, 0.3);
 }
 
+// Likewise for more diagonal poses at the one placement: the forecast (twice the sweep's diagonal
+// poses, at least 8) against the sigmas the fit of that sweep reports, over random webcams
+// with strong lenses: projection RMS and the axes' points within 30 %.
+TEST(Calibrate, TheForecastOfMoreDiagonalPosesMatchesTheFitThatHasThem) {
+  double projection2 = 0.0, forecast_projection2 = 0.0, point2 = 0.0, forecast_point2 = 0.0;
+  int n = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    sim::Scenario s = sim::random_webcam_scenario(seed);
+    Options options;
+    options.method = Method::bundle;
+    options.intrinsics = Intrinsics::refine;
+    const Input input = input_from(s, sim::observe_sweep(s));
+    const Result alone = calibrate(input, options);
+    const std::optional<DiagonalForecast> forecast = pipeline::forecast_diagonals(input, alone, options);
+    ASSERT_TRUE(forecast) << seed;
+    EXPECT_EQ(forecast->poses, std::max(8, 2 * s.mixed_frames)) << seed;
+    s.mixed_frames = forecast->poses;
+    const std::vector<sim::FrameObservation> sweep = sim::observe_sweep(s);
+    const Result with = calibrate(input_from(s, sweep), options);
+    ASSERT_TRUE(with.camera);
+    EXPECT_EQ(forecast->frames, int(sweep.size() - input.frames.size())) << seed;
+    projection2 += std::pow(with.camera->projection.rms_px, 2);
+    forecast_projection2 += std::pow(forecast->projection_rms_px, 2);
+    point2 += (std::pow(with.pan.point_mm, 2) + std::pow(with.tilt.point_mm, 2)) / 2;
+    forecast_point2 += std::pow(forecast->point_mm, 2);
+    ++n;
+  }
+  std::cout << "diagonal forecast over " << n << " webcams: projection " << std::sqrt(forecast_projection2 / n)
+            << " px against " << std::sqrt(projection2 / n) << " reported with them; points "
+            << std::sqrt(forecast_point2 / n) << " mm against " << std::sqrt(point2 / n) << "\n";
+  EXPECT_NEAR(std::sqrt(forecast_projection2 / projection2), 1.0, 0.3);
+  EXPECT_NEAR(std::sqrt(forecast_point2 / point2), 1.0, 0.3);
+}
+
 // Corners located unequally well (each its own pixel covariance: sigmas of 0.05 to 0.6 px,
 // stretched up to 3:1 in a random direction, as blur, obliquity and contrast make them), the
 // pixels drawn from them: the bundle fit that weighs each corner by its covariance beats the

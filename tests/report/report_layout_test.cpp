@@ -41,6 +41,30 @@ bool has_text(const report::ReportLayout& layout, const std::string& region, con
   return false;
 }
 
+// The summary tells a forecast only where it would help by more than a third: the camera's
+// projection uncertainty or the axes' points (placement_forecast.hpp).
+TEST(Summary, AForecastIsToldOnlyWhereItWouldHelpByMoreThanAThird) {
+  calib::Options refined;
+  refined.method = calib::Method::bundle;
+  refined.intrinsics = calib::Intrinsics::refine;
+  Calibrated c = calibrated(sim::random_webcam_scenario(5), refined);
+  ASSERT_TRUE(c.result.camera);
+  const double rms_px = c.result.camera->projection.rms_px;
+  const double point_mm = calib::point_sigma_mm(c.result);
+  const std::string line = "or at this placement: 16 diagonal poses (8 frames more; live: pt_calibrate --mixed-frames 16)";
+  c.result.camera->with_diagonals = calib::DiagonalForecast{16, 8, 0.9 * rms_px, 0.9 * point_mm};
+  EXPECT_EQ(report::format_summary(c.result, c.input).find("or at this placement"), std::string::npos);
+  c.result.camera->with_diagonals = calib::DiagonalForecast{16, 8, 0.9 * rms_px, 0.6 * point_mm};
+  EXPECT_NE(report::format_summary(c.result, c.input).find(line), std::string::npos) << report::format_summary(c.result, c.input);
+  c.result.camera->with_diagonals = calib::DiagonalForecast{16, 8, 0.5 * rms_px, 0.9 * point_mm};
+  EXPECT_NE(report::format_summary(c.result, c.input).find(line), std::string::npos);
+  c.result.camera->with_placements = calib::PlacementForecast{"0.5:0,1:45,1:-45", 3, 120, 0.9 * rms_px, 0.9 * point_mm};
+  EXPECT_EQ(report::format_summary(c.result, c.input).find("from one board placement"), std::string::npos);
+  c.result.camera->with_placements->point_mm = 0.5 * point_mm;
+  EXPECT_NE(report::format_summary(c.result, c.input).find("from one board placement: 3 more (distance factor:turn deg 0.5:0,1:45,1:-45, 120 frames"),
+            std::string::npos);
+}
+
 TEST(ReportLayout, NoTextOverlapsOrIsCutForEveryPresetAndImageSize) {
   int reports = 0;
   calib::Options refined;  // the camera refined: its projection uncertainty shades the coverage

@@ -50,6 +50,16 @@ struct PlacementForecast {
   double point_mm = 0.0;           ///< the axes' points' 1-sigma (RMS of pan and tilt) they would leave
 };
 
+/// What more diagonal poses (both servos off rest, towards the image's corners) would make of a
+/// camera estimated from one placement, predicted as PlacementForecast is
+/// (pipeline::forecast_diagonals).
+struct DiagonalForecast {
+  int poses = 0;   ///< the diagonal poses the forecast sweep has (live: pt_calibrate --mixed-frames)
+  int frames = 0;  ///< the frames that adds to the sweep
+  double projection_rms_px = 0.0;  ///< the projection uncertainty's RMS they would leave
+  double point_mm = 0.0;           ///< the axes' points' 1-sigma (RMS of pan and tilt) they would leave
+};
+
 struct CameraUncertainty {
   double fx_px = 0.0;
   double fy_px = 0.0;
@@ -64,6 +74,8 @@ struct CameraUncertainty {
   Eigen::Matrix<double, 9, 9> covariance = Eigen::Matrix<double, 9, 9>::Zero();
   /// Set by the pipeline when the camera came from one placement (calib leaves it empty).
   std::optional<PlacementForecast> with_placements;
+  /// Likewise, of more diagonal poses at the same placement.
+  std::optional<DiagonalForecast> with_diagonals;
 };
 
 struct FrameResidual {

@@ -1,6 +1,6 @@
 /// @file placement_forecast.hpp
-/// What further board placements would make of a camera the sweep estimated from one
-/// placement (issue 33): the fit's own camera, rig, board and noise, swept again in simulation
+/// What further board placements, or more diagonal poses, would make of a camera the sweep
+/// estimated from one placement (issue 33): the fit's own camera, rig, board and noise, swept again in simulation
 /// noise-free, alone and with the standard placements (nearer, turned 45 deg each way; a board
 /// that cannot come to half its distance wholly in view at 0.7 of it, else the turns alone), each
 /// fitted by the bundle method with its camera refined; the ratio of their uncertainties
@@ -19,5 +19,10 @@ namespace pantilt::pipeline {
 /// simulated: a board that would not be wholly in view, a fit that fails).
 std::optional<calib::PlacementForecast> forecast_placements(const calib::Input& input, const calib::Result& result,
                                                             const calib::Options& options);
+
+/// Likewise for more diagonal poses at the one placement: the sweep with twice its diagonal
+/// poses, at least 8 (empty under forecast_placements' conditions).
+std::optional<calib::DiagonalForecast> forecast_diagonals(const calib::Input& input, const calib::Result& result,
+                                                          const calib::Options& options);
 
 }  // namespace pantilt::pipeline
