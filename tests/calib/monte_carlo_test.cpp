@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <iostream>
+#include <string>
 #include <tuple>
 
 #include "calib/sweep_input.hpp"
@@ -192,22 +194,57 @@ TEST(Calibrate, BundleSigmasOfAxesAndIntrinsicsMatchTheSpreadOverSeeds) {
   EXPECT_NEAR(cx.rms() / cx.mean_reported(), 1.0, 0.3);
 }
 
+/// A forecast's projection RMS and axes' point sigma against those the fit it forecast
+/// reports, over seeds: RMS ratios.
+struct ForecastTally {
+  double projection2 = 0.0, forecast_projection2 = 0.0, point2 = 0.0, forecast_point2 = 0.0;
+  int n = 0;
+  void add(const Result& with, double forecast_projection_px, double forecast_point_mm) {
+    ASSERT_TRUE(with.camera);
+    projection2 += std::pow(with.camera->projection.rms_px, 2);
+    forecast_projection2 += std::pow(forecast_projection_px, 2);
+    point2 += (std::pow(with.pan.point_mm, 2) + std::pow(with.tilt.point_mm, 2)) / 2;
+    forecast_point2 += std::pow(forecast_point_mm, 2);
+    ++n;
+  }
+  /// Prints the RMS figures and expects both ratios within 30 % of 1.
+  void expect_within_30_percent(const std::string& what) const {
+    std::cout << what << " forecast over " << n << " webcams: projection " << std::sqrt(forecast_projection2 / n)
+              << " px against " << std::sqrt(projection2 / n) << " reported by the fit that has them; points "
+              << std::sqrt(forecast_point2 / n) << " mm against " << std::sqrt(point2 / n) << "\n";
+    EXPECT_NEAR(std::sqrt(forecast_projection2 / projection2), 1.0, 0.3) << what;
+    EXPECT_NEAR(std::sqrt(forecast_point2 / point2), 1.0, 0.3) << what;
+  }
+};
+
+/// A random webcam's one-placement sweep, fitted by the bundle method with its camera refined.
+struct OnePlacement {
+  Options options;
+  Input input;
+  Result alone;
+};
+
+OnePlacement one_placement(const sim::Scenario& s) {
+  OnePlacement one;
+  one.options.method = Method::bundle;
+  one.options.intrinsics = Intrinsics::refine;
+  one.input = input_from(s, sim::observe_sweep(s));
+  one.alone = calibrate(one.input, one.options);
+  return one;
+}
+
 // Issue 33: a camera estimated from one board placement is told what further placements would
 // do. The forecast (the fit's own camera, rig and noise swept again in simulation, with the
 // standard placements and without) against the sigmas the fit with those placements reports,
 // over random webcams with strong lenses (seed 7's board cannot come nearer in view: the turns
 // alone): projection RMS and the axes' points within 30 %.
 TEST(Calibrate, TheForecastOfFurtherPlacementsMatchesTheFitThatHasThem) {
-  double projection2 = 0.0, forecast_projection2 = 0.0, point2 = 0.0, forecast_point2 = 0.0;
-  int n = 0;
+  ForecastTally tally;
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
     sim::Scenario s = sim::random_webcam_scenario(seed);
-    Options options;
-    options.method = Method::bundle;
-    options.intrinsics = Intrinsics::refine;
-    const Input input = input_from(s, sim::observe_sweep(s));
-    const Result alone = calibrate(input, options);
-    const std::optional<PlacementForecast> forecast = pipeline::forecast_placements(input, alone, options);
+    const OnePlacement one = one_placement(s);
+    const Input& input = one.input;
+    const std::optional<PlacementForecast> forecast = pipeline::forecast_placements(input, one.alone, one.options);
     ASSERT_TRUE(forecast) << seed;
     // The placements it forecast: the standard ones, or where the board cannot come to half
     // its distance in view, 0.7 of it.
@@ -228,55 +265,31 @@ TEST(Calibrate, TheForecastOfFurtherPlacementsMatchesTheFitThatHasThem) {
       break;
     }
     ASSERT_FALSE(sweep.empty()) << seed << ": " << forecast->placements;
-    const Result with = calibrate(input_from(s, sweep), options);
-    ASSERT_TRUE(with.camera);
     EXPECT_EQ(forecast->frames, int(sweep.size() - input.frames.size())) << seed;
-    projection2 += std::pow(with.camera->projection.rms_px, 2);
-    forecast_projection2 += std::pow(forecast->projection_rms_px, 2);
-    point2 += (std::pow(with.pan.point_mm, 2) + std::pow(with.tilt.point_mm, 2)) / 2;
-    forecast_point2 += std::pow(forecast->point_mm, 2);
-    ++n;
+    tally.add(calibrate(input_from(s, sweep), one.options), forecast->projection_rms_px, forecast->point_mm);
   }
-  ASSERT_EQ(n, 8);
-  std::cout << "forecast over " << n << " webcams: projection " << std::sqrt(forecast_projection2 / n) << " px against "
-            << std::sqrt(projection2 / n) << " reported with the placements; points " << std::sqrt(forecast_point2 / n)
-            << " mm against " << std::sqrt(point2 / n) << "\n";
-  EXPECT_NEAR(std::sqrt(forecast_projection2 / projection2), 1.0, 0.3);
-  EXPECT_NEAR(std::sqrt(forecast_point2 / point2), 1.0, 0.3);
+  ASSERT_EQ(tally.n, 8);
+  tally.expect_within_30_percent("placement");
 }
 
 // Likewise for more diagonal poses at the one placement: the forecast (twice the sweep's diagonal
 // poses, at least 8) against the sigmas the fit of that sweep reports, over random webcams
 // with strong lenses: projection RMS and the axes' points within 30 %.
 TEST(Calibrate, TheForecastOfMoreDiagonalPosesMatchesTheFitThatHasThem) {
-  double projection2 = 0.0, forecast_projection2 = 0.0, point2 = 0.0, forecast_point2 = 0.0;
-  int n = 0;
+  ForecastTally tally;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     sim::Scenario s = sim::random_webcam_scenario(seed);
-    Options options;
-    options.method = Method::bundle;
-    options.intrinsics = Intrinsics::refine;
-    const Input input = input_from(s, sim::observe_sweep(s));
-    const Result alone = calibrate(input, options);
-    const std::optional<DiagonalForecast> forecast = pipeline::forecast_diagonals(input, alone, options);
+    const OnePlacement one = one_placement(s);
+    const std::optional<DiagonalForecast> forecast = pipeline::forecast_diagonals(one.input, one.alone, one.options);
     ASSERT_TRUE(forecast) << seed;
     EXPECT_EQ(forecast->poses, std::max(8, 2 * s.mixed_frames)) << seed;
     s.mixed_frames = forecast->poses;
     const std::vector<sim::FrameObservation> sweep = sim::observe_sweep(s);
-    const Result with = calibrate(input_from(s, sweep), options);
-    ASSERT_TRUE(with.camera);
-    EXPECT_EQ(forecast->frames, int(sweep.size() - input.frames.size())) << seed;
-    projection2 += std::pow(with.camera->projection.rms_px, 2);
-    forecast_projection2 += std::pow(forecast->projection_rms_px, 2);
-    point2 += (std::pow(with.pan.point_mm, 2) + std::pow(with.tilt.point_mm, 2)) / 2;
-    forecast_point2 += std::pow(forecast->point_mm, 2);
-    ++n;
+    EXPECT_EQ(forecast->frames, int(sweep.size() - one.input.frames.size())) << seed;
+    tally.add(calibrate(input_from(s, sweep), one.options), forecast->projection_rms_px, forecast->point_mm);
   }
-  std::cout << "diagonal forecast over " << n << " webcams: projection " << std::sqrt(forecast_projection2 / n)
-            << " px against " << std::sqrt(projection2 / n) << " reported with them; points "
-            << std::sqrt(forecast_point2 / n) << " mm against " << std::sqrt(point2 / n) << "\n";
-  EXPECT_NEAR(std::sqrt(forecast_projection2 / projection2), 1.0, 0.3);
-  EXPECT_NEAR(std::sqrt(forecast_point2 / point2), 1.0, 0.3);
+  ASSERT_EQ(tally.n, 6);
+  tally.expect_within_30_percent("diagonal");
 }
 
 // Corners located unequally well (each its own pixel covariance: sigmas of 0.05 to 0.6 px,
