@@ -369,19 +369,18 @@ Experiment run_experiment_on_dataset(const std::filesystem::path& directory, con
                                                                                               : pipeline::NoiseChoice::automatic;
   input_options.noise.pixel_sigma_px = std::max(truth.sensor.pixel_sigma_px, 0.01);
   input_options.threads = options.threads;
-  const pipeline::DatasetInput found = pipeline::dataset_input(dataset, input_options);
-  if (found.camera_source == io::CameraSource::estimated) {
+  if (!dataset.rig.intrinsics_given) {
     // The methods fit 3D corners (refined, not pt_calibrate's bundle fit of the pixels) and the
     // targets are measured through the camera: with calibrateCamera's estimate in its place
     // both are as far off as it is (on random strong lenses it lands up to 700 px off), and
-    // the oracle with them. Not a result to print.
+    // the oracle with them. Not a result to print; told before the images are searched.
     throw InputError((directory / "rig.yaml").string() +
                      ": camera: gives the image size only; pt_eval --dataset measures the targets and fits the "
                      "methods through the camera's intrinsics, so rig.yaml must give them (fx, fy, cx, cy, "
                      "distortion: e.g. those pt_calibrate estimated for this dataset, or pt_sim without "
                      "--no-intrinsics)");
   }
-  const calib::Input& input = found.input;
+  const calib::Input input = pipeline::dataset_input(dataset, input_options).input;
   const std::string label = directory.string();
   std::vector<MethodModel> models;
   for (const Method method : options.methods) models.push_back(model_or_error(method, truth, input, label, options.fit));

@@ -209,10 +209,11 @@ TEST(Targeting, OnADatasetTheRigComesBackFromTruthYaml) {
 // the methods' corners would come through calibrateCamera's estimate, which can be hundreds of
 // pixels off; refused, naming rig.yaml's camera, rather than a table of such figures.
 TEST(Targeting, ADatasetWithoutIntrinsicsIsRefusedNamingTheCamera) {
-  const sim::Scenario s = sim::random_webcam_scenario(5);
+  const sim::Scenario s = sim::paper_scenario(5);  // corners.csv from depth: no images to render
   const pantilt::testing::TempDir dir;
   render::DatasetWriteOptions write;
   write.intrinsics = false;
+  write.images = false;
   render::write_dataset(s, dir.path() / "d", write);
   ExperimentOptions options;
   options.seeds = {1};
