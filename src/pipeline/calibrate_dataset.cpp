@@ -287,8 +287,9 @@ DatasetCalibration calibrate_dataset(const std::filesystem::path& directory, con
                        "): the sweep's frames do not tell the camera; give its intrinsics (rig.yaml or " +
                        option_name(Option::camera_file, given.interface) + ") or add diagonal poses and placements");
     }
-    calibration.result.camera->with_placements = forecast_placements(calibration.input.input, calibration.result, fit);
-    calibration.result.camera->with_diagonals = forecast_diagonals(calibration.input.input, calibration.result, fit);
+    FrameForecasts forecasts = forecast_frames(calibration.input.input, calibration.result, fit);
+    calibration.result.camera->with_placements = std::move(forecasts.placements);
+    calibration.result.camera->with_diagonals = std::move(forecasts.diagonals);
   }
   if (given.strict) {
     const std::vector<std::string> found = pipeline::warnings(calibration.result, given.interface);

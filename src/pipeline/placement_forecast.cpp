@@ -76,75 +76,83 @@ bool forecast_ratios(const calib::Result& alone, const calib::Result& with, doub
 
 }  // namespace
 
-std::optional<calib::PlacementForecast> forecast_placements(const calib::Input& input, const calib::Result& result,
-                                                            const calib::Options& options) {
-  const std::optional<ForecastBase> base = forecast_base(input, result, options);
-  if (!base) return std::nullopt;
-  // The standard placements; where the board cannot come to half its distance wholly in view
-  // (a large board, near already), as near as 0.7 of it, else the two turns alone.
+namespace {
+
+/// The standard placements after `alone`; where the board cannot come to half its distance
+/// wholly in view (a large board, near already), as near as 0.7 of it, else the two turns alone.
+std::optional<calib::PlacementForecast> placements_after(const ForecastBase& base, const calib::Result& alone,
+                                                         int alone_frames, const calib::Result& result) {
   std::vector<std::vector<BoardPlacement>> candidates{standard_placements()};
   candidates.push_back(standard_placements());
   candidates.back().front().distance_factor = 0.7;
   candidates.push_back({standard_placements().begin() + 1, standard_placements().end()});
-  try {
-    int alone_frames = 0;
-    int with_frames = 0;
-    const calib::Result alone = sweep_fit(*base, base->scenario, alone_frames);
-    std::optional<calib::Result> with;
-    std::vector<BoardPlacement> chosen;
-    for (const std::vector<BoardPlacement>& placements : candidates) {
-      try {
-        sim::Scenario s = base->scenario;
-        s.placements = placements;
-        with = sweep_fit(*base, s, with_frames);
-        chosen = placements;
-        break;
-      } catch (const InputError&) {
-        continue;  // a placement out of view: the next candidate
-      }
+  int with_frames = 0;
+  std::optional<calib::Result> with;
+  std::vector<BoardPlacement> chosen;
+  for (const std::vector<BoardPlacement>& placements : candidates) {
+    try {
+      sim::Scenario s = base.scenario;
+      s.placements = placements;
+      with = sweep_fit(base, s, with_frames);
+      chosen = placements;
+      break;
+    } catch (const InputError&) {
+      continue;  // a placement out of view: the next candidate
     }
-    double projection = 0.0, point = 0.0;
-    if (!with || !forecast_ratios(alone, *with, projection, point)) return std::nullopt;
-    calib::PlacementForecast forecast;
-    std::ostringstream names;
-    for (const BoardPlacement& p : chosen) names << (names.tellp() > 0 ? "," : "") << p.distance_factor << ":" << p.turn_deg;
-    forecast.placements = names.str();
-    forecast.frames = with_frames - alone_frames;
-    forecast.count = int(chosen.size());
-    forecast.projection_rms_px = result.camera->projection.rms_px * projection;
-    forecast.point_mm = calib::point_sigma_mm(result) * point;
-    return forecast;
-  } catch (const Cancelled&) {
-    throw;  // the caller's stop, not a forecast that failed
-  } catch (const std::exception&) {
-    return std::nullopt;  // advice only: a fit that fails costs the calibration nothing
   }
+  double projection = 0.0, point = 0.0;
+  if (!with || !forecast_ratios(alone, *with, projection, point)) return std::nullopt;
+  calib::PlacementForecast forecast;
+  std::ostringstream names;
+  for (const BoardPlacement& p : chosen) names << (names.tellp() > 0 ? "," : "") << p.distance_factor << ":" << p.turn_deg;
+  forecast.placements = names.str();
+  forecast.frames = with_frames - alone_frames;
+  forecast.count = int(chosen.size());
+  forecast.projection_rms_px = result.camera->projection.rms_px * projection;
+  forecast.point_mm = calib::point_sigma_mm(result) * point;
+  return forecast;
 }
 
-std::optional<calib::DiagonalForecast> forecast_diagonals(const calib::Input& input, const calib::Result& result,
-                                                          const calib::Options& options) {
+/// Twice the sweep's diagonal poses (at least 8) after `alone`.
+std::optional<calib::DiagonalForecast> diagonals_after(const ForecastBase& base, const calib::Result& alone,
+                                                       int alone_frames, const calib::Result& result) {
+  sim::Scenario s = base.scenario;
+  s.mixed_frames = std::max(8, 2 * s.mixed_frames);
+  int with_frames = 0;
+  const calib::Result with = sweep_fit(base, s, with_frames);
+  double projection = 0.0, point = 0.0;
+  if (!forecast_ratios(alone, with, projection, point)) return std::nullopt;
+  calib::DiagonalForecast forecast;
+  forecast.poses = s.mixed_frames;
+  forecast.frames = with_frames - alone_frames;
+  forecast.projection_rms_px = result.camera->projection.rms_px * projection;
+  forecast.point_mm = calib::point_sigma_mm(result) * point;
+  return forecast;
+}
+
+}  // namespace
+
+FrameForecasts forecast_frames(const calib::Input& input, const calib::Result& result, const calib::Options& options) {
+  FrameForecasts forecasts;
   const std::optional<ForecastBase> base = forecast_base(input, result, options);
-  if (!base) return std::nullopt;
-  try {
-    int alone_frames = 0;
-    int with_frames = 0;
-    const calib::Result alone = sweep_fit(*base, base->scenario, alone_frames);
-    sim::Scenario s = base->scenario;
-    s.mixed_frames = std::max(8, 2 * s.mixed_frames);
-    const calib::Result with = sweep_fit(*base, s, with_frames);
-    double projection = 0.0, point = 0.0;
-    if (!forecast_ratios(alone, with, projection, point)) return std::nullopt;
-    calib::DiagonalForecast forecast;
-    forecast.poses = s.mixed_frames;
-    forecast.frames = with_frames - alone_frames;
-    forecast.projection_rms_px = result.camera->projection.rms_px * projection;
-    forecast.point_mm = calib::point_sigma_mm(result) * point;
-    return forecast;
-  } catch (const Cancelled&) {
-    throw;
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
+  if (!base) return forecasts;
+  // The sweep as it was, once; each forecast is advice: a fit that fails costs the calibration
+  // nothing (that forecast stays empty), but a caller's Cancelled stops it.
+  std::optional<calib::Result> alone;
+  int alone_frames = 0;
+  const auto advice = [&](const auto& forecast) -> decltype(forecast(*base, *alone, alone_frames, result)) {
+    try {
+      if (!alone) alone = sweep_fit(*base, base->scenario, alone_frames);
+      return forecast(*base, *alone, alone_frames, result);
+    } catch (const Cancelled&) {
+      throw;
+    } catch (const std::exception&) {
+      return std::nullopt;
+    }
+  };
+  forecasts.placements = advice(placements_after);
+  forecasts.diagonals = advice(diagonals_after);
+  return forecasts;
 }
 
 }  // namespace pantilt::pipeline

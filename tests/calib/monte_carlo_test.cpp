@@ -244,7 +244,7 @@ TEST(Calibrate, TheForecastOfFurtherPlacementsMatchesTheFitThatHasThem) {
     sim::Scenario s = sim::random_webcam_scenario(seed);
     const OnePlacement one = one_placement(s);
     const Input& input = one.input;
-    const std::optional<PlacementForecast> forecast = pipeline::forecast_placements(input, one.alone, one.options);
+    const std::optional<PlacementForecast> forecast = pipeline::forecast_frames(input, one.alone, one.options).placements;
     ASSERT_TRUE(forecast) << seed;
     // The placements it forecast: the standard ones, or where the board cannot come to half
     // its distance in view, 0.7 of it.
@@ -280,7 +280,7 @@ TEST(Calibrate, TheForecastOfMoreDiagonalPosesMatchesTheFitThatHasThem) {
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     sim::Scenario s = sim::random_webcam_scenario(seed);
     const OnePlacement one = one_placement(s);
-    const std::optional<DiagonalForecast> forecast = pipeline::forecast_diagonals(one.input, one.alone, one.options);
+    const std::optional<DiagonalForecast> forecast = pipeline::forecast_frames(one.input, one.alone, one.options).diagonals;
     ASSERT_TRUE(forecast) << seed;
     EXPECT_EQ(forecast->poses, std::max(8, 2 * s.mixed_frames)) << seed;
     s.mixed_frames = forecast->poses;

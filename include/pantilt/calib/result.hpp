@@ -41,7 +41,7 @@ struct JointUncertainty {
 
 /// 1-sigma uncertainties of the camera's intrinsics (bundle with refined intrinsics).
 /// What further board placements would make of a camera estimated from one placement,
-/// predicted from the fit's own camera, rig and noise (pipeline::forecast_placements).
+/// predicted from the fit's own camera, rig and noise (pipeline::forecast_frames).
 struct PlacementForecast {
   std::string placements;  ///< as pt_sim --placements takes them, e.g. "0.5:0,1:45,1:-45"
   int count = 0;           ///< how many placements that is
@@ -52,7 +52,7 @@ struct PlacementForecast {
 
 /// What more diagonal poses (both servos off rest, towards the image's corners) would make of a
 /// camera estimated from one placement, predicted as PlacementForecast is
-/// (pipeline::forecast_diagonals).
+/// (pipeline::forecast_frames).
 struct DiagonalForecast {
   int poses = 0;   ///< the diagonal poses the forecast sweep has (live: pt_calibrate --mixed-frames)
   int frames = 0;  ///< the frames that adds to the sweep

@@ -14,15 +14,15 @@
 
 namespace pantilt::pipeline {
 
-/// The forecast for `result`, the bundle fit of `input` with its camera refined (empty when
-/// the camera was not refined, the input saw more than one placement, or no placements can be
-/// simulated: a board that would not be wholly in view, a fit that fails).
-std::optional<calib::PlacementForecast> forecast_placements(const calib::Input& input, const calib::Result& result,
-                                                            const calib::Options& options);
-
-/// Likewise for more diagonal poses at the one placement: the sweep with twice its diagonal
-/// poses, at least 8 (empty under forecast_placements' conditions).
-std::optional<calib::DiagonalForecast> forecast_diagonals(const calib::Input& input, const calib::Result& result,
-                                                          const calib::Options& options);
+/// The forecasts for `result`, the bundle fit of `input` with its camera refined: of further
+/// placements, and of more diagonal poses at the one placement (twice the sweep's, at least 8),
+/// both against one simulated sweep as it was. Both empty when the camera was not refined or the
+/// input saw more than one placement; either empty when it cannot be simulated (a board that
+/// would not be wholly in view, a fit that fails).
+struct FrameForecasts {
+  std::optional<calib::PlacementForecast> placements;
+  std::optional<calib::DiagonalForecast> diagonals;
+};
+FrameForecasts forecast_frames(const calib::Input& input, const calib::Result& result, const calib::Options& options);
 
 }  // namespace pantilt::pipeline

@@ -57,7 +57,8 @@ struct CornerFit {
 /// point-symmetric spread (lens blur, the pixel's area, demosaicing) is point-symmetric about c,
 /// and so is the model wherever its blur's shape is wrong, so the misfit does not move c; the
 /// edges' own angles take up perspective. cornerSubPix's estimate, from bilinearly resampled
-/// gradients, is off by 0.03 px on noise-free renders; this one by 0.009 px (bench_vision).
+/// gradients, is off by 0.03 px on noise-free renders; this one by 0.007-0.008 px
+/// (CornerFit.NoiseFreeCornersLieFarCloserToTheTruthThanCornerSubPixs).
 /// The covariance is the fit's, (J^T J)^-1 of the corner, per unit grey-level variance.
 CornerFit fit_corner(const cv::Mat& grey, const Eigen::Vector2d& start, const Eigen::Vector2d& along,
                      const Eigen::Vector2d& down, int half_window);
