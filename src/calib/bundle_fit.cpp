@@ -296,7 +296,14 @@ BundleFit calibrate_bundle(const Input& input, const SweepSplit& sweeps, const O
   if (camera_dof > 0) {
     const Eigen::Matrix<double, 9, 9> camera_covariance = covariance.kept_block(x.camera.data()) * factor;
     const Eigen::VectorXd sigma = camera_covariance.diagonal().cwiseSqrt();
-    result.camera = CameraUncertainty{sigma[0], sigma[1], sigma[2], sigma[3], {sigma[4], sigma[5], sigma[6], sigma[7], sigma[8]}, {}, camera_covariance, std::nullopt};
+    CameraUncertainty camera;
+    camera.fx_px = sigma[0];
+    camera.fy_px = sigma[1];
+    camera.cx_px = sigma[2];
+    camera.cy_px = sigma[3];
+    camera.distortion = {sigma[4], sigma[5], sigma[6], sigma[7], sigma[8]};
+    camera.covariance = camera_covariance;
+    result.camera = camera;
     result.camera->projection = projection_uncertainty(result.model.camera, camera_covariance);
     for (std::size_t i = 0; i < 9; ++i) fit.camera_sigma[i] = sigma[Eigen::Index(i)];
   }

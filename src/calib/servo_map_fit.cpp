@@ -450,12 +450,15 @@ ServoMap with_fitted_beyond_slopes(const ServoMap& map, const Eigen::MatrixXd& c
   if (!(high_x > low_x)) return map;
   const double chord = map.mean_slope_rad_per_us();
   const Eigen::VectorXd chord_terms = (curve_terms(curve, high_x) - curve_terms(curve, low_x)) / (high_x - low_x);
+  // A typical bow's departure of the end slope from the chord over this range: its slope
+  // changing by kServoSlopeChange over the half-travel, over the half-width of the range.
+  const double typical = kServoSlopeChange * chord / map.half_travel_us() * (high_x - low_x) / 2;
   const auto beyond = [&](double end_x) {
     // d = bend'(end) - (bend(high) - bend(low)) / (high - low): its gradient in the coefficients.
     const Eigen::VectorXd gradient = curve_slope_terms(curve, end_x) - chord_terms;
     const double d = map.gain_rad_per_us() + curve.bend_slope_rad_per_us(end_x) - chord;
     const double variance = gradient.dot(curve_covariance * gradient);
-    const double kept = d * d + variance > 0.0 ? d * d / (d * d + variance) : 1.0;
+    const double kept = typical * typical / (typical * typical + variance);
     return chord + kept * d;
   };
   return map.with_beyond_slopes(beyond(low_x), beyond(high_x));

@@ -130,12 +130,16 @@ ServoMap servo_map(const Input& input, const JointView& joint, double gain, doub
 
 /// A bending map's slopes beyond its calibrated range, from the sweep: at each end the chord
 /// (the mean slope over the range, ServoMap::mean_slope_rad_per_us) plus the end slope's
-/// difference from it, shrunk by how well the sweep determined that difference d:
-/// chord + d * d^2 / (d^2 + var d), var d from the curve coefficients' covariance (d is linear in
-/// them; the gain cancels). The end slope is the least determined part of a fitted polynomial;
-/// continued far beyond the sweep, its noise grows with the distance: where the sweep tells it
-/// well the map follows its trend, where not it goes on as a straight map fitted to the sweep
-/// would. (docs/aiming.md, "Beyond the sweep", measures it.) A line is returned as it is.
+/// difference d from it, shrunk as a prior on d says: d * t^2 / (t^2 + var d), the posterior
+/// mean of a difference drawn from N(0, t^2) and seen with var d (from the curve coefficients'
+/// covariance: d is linear in them; the gain cancels), t the difference a typical hobby servo's
+/// bow makes over this range (kServoSlopeChange). The end slope is the least determined part
+/// of a fitted polynomial, and a curve chosen at all is one whose fit ran high: shrunk by d's
+/// own size (d^2 / (d^2 + var d)) a curve found by chance on a straight servo kept 90 % of a
+/// 3.5-sigma slope and missed at 55 deg by 9x the oracle. Where the sweep tells d far better
+/// than a typical bow is (var d << t^2) the map follows its trend, where not it goes on as a
+/// straight map fitted to the sweep would. (docs/aiming.md, "Beyond the sweep", measures it.)
+/// A line is returned as it is.
 ServoMap with_fitted_beyond_slopes(const ServoMap& map, const Eigen::MatrixXd& curve_covariance);
 
 /// The map's bend where it is largest (ServoMap::bend_extreme) and its 1-sigma from the

@@ -12,14 +12,6 @@ namespace {
 
 double square(double v) { return v * v; }
 
-/// How much a hobby servo's slope may change over its half-travel, relative (1 sigma): its map
-/// departs from a line by up to a degree or two towards the ends of its travel; 2.5 % is the
-/// slope's change of a bow of 1.1 deg over 90 (the synthetic rigs' bows are 0.7 deg RMS on the
-/// random preset, 1.1 on the paper's pan, 1.3 on the desk's). A prior, not a measurement: a sweep
-/// cannot see beyond itself, so a servo that stays straight there is predicted too large an
-/// error, one that bends more too small (docs/aiming.md, "Predicted error", measures both).
-constexpr double kServoSlopeChange = 0.025;
-
 /// How fast a bending map's slope varies over its calibrated range (rad/us^2): its largest
 /// departure from the chord's slope over the half-width of the range; 0 for a line.
 double slope_variation(const ServoMap& map) {
@@ -74,8 +66,7 @@ double map_angle_sigma_rad(const ServoMap& map, const JointSigma& sigma, double 
   // with the chord's slope, so a bow v departs from it from rest: 0.5 v (x^2 - a^2) at x us from
   // rest, a the range's end (a line on the desk rig's bending servos missed 1.5x its prediction
   // with 0.5 v d^2).
-  const double half_travel_us = std::max(map.rest_us() - map.min_us(), map.max_us() - map.rest_us());
-  const double variation = std::max(slope_variation(map), kServoSlopeChange * slope / half_travel_us);
+  const double variation = std::max(slope_variation(map), kServoSlopeChange * slope / map.half_travel_us());
   const double edge_us = std::abs(inside - rest), far_us = std::abs(pulse_us - rest);
   const double unseen = map.curve().empty() ? 0.5 * variation * (far_us * far_us - edge_us * edge_us)
                                             : 0.5 * variation * beyond_us * beyond_us;

@@ -59,9 +59,10 @@ TEST(Targeting, OnStraightServosCurvesAimAsWellAsLines) {
 }
 
 // Beyond the sweep (one board: the paper rig's sweep reaches about +-22 deg of pan, the targets
-// +-55 deg): the map goes on with the slope the sweep determines (with_fitted_beyond_slopes),
-// which on bending servos aims no worse than a straight map, on S-shaped ones too (8 seeds x 3
-// presets, docs/aiming.md: paper 7.49 against 9.36 mm, S-shaped 22.6 against 24.6).
+// +-55 deg): the map goes on with the slope the sweep determines against a typical servo's bow
+// (with_fitted_beyond_slopes), which on bending servos aims no worse than a straight map, on
+// S-shaped ones too (48 seeds x 3 presets, docs/aiming.md: paper 8.27 against 9.49 mm, S-shaped
+// 22.2 against 23.2).
 TEST(Targeting, BeyondTheSweepTheMapAimsNoWorseThanALine) {
   ExperimentOptions options;
   options.seeds = {1, 2, 3, 4};
@@ -94,6 +95,25 @@ TEST(Targeting, ThePredictedErrorMatchesTheObservedInsideAndBeyondTheSweep) {
     EXPECT_LT(check->px_mean, 1.3) << to_string(set);
     EXPECT_NE(format_markdown(e).find("pantilt's predicted 1-sigma errors against the observed"), std::string::npos);
   }
+}
+
+
+// A curve found by chance: desk seed 23's straight pan servo, whose sweep (22 moves, 0.07 deg
+// settling scatter) chose a curve of three terms bending 0.21 deg at 4.5 of its sigmas. Shrunk
+// by the end slope's own size its beyond slopes kept 90 % of a slope 7 % off the gain, and the
+// full-range aim missed by 9x the straight map's (16.9 against 1.9 mm); shrunk by a typical
+// bow, whose end-slope change the sweep cannot tell from its noise there, 2.0x (what is left is
+// the curve's own error at the range's end).
+TEST(Targeting, ACurveFoundByChanceIsNotFollowedFarBeyondTheSweep) {
+  ExperimentOptions options;
+  options.seeds = {23};
+  options.methods = {Method::pantilt_line, Method::pantilt};
+  options.targets = TargetSet::full;
+  options.servo_shape = sim::ServoShape::straight;
+  const Experiment e = run_experiment("desk", options);
+  const double line = rmse_mm_of(e, Method::pantilt_line), curve = rmse_mm_of(e, Method::pantilt);
+  ASSERT_GT(curve, 1.2 * line) << "the seed's sweep no longer chooses a curve: the test needs another";
+  EXPECT_LT(curve, 2.5 * line);
 }
 
 }  // namespace

@@ -9,7 +9,8 @@
 /// the curve's end slope there; a calibration sets each end's slope (with_beyond_slopes) between
 /// that and the curve's mean slope over the range (its chord, mean_slope_rad_per_us: what a
 /// straight map fitted to the sweep goes on with) by how well the sweep determined the end slope
-/// (calib's servo-map fit): the end slope is the least determined part of a fitted polynomial. The map
+/// against a typical servo's bow (kServoSlopeChange; calib's servo-map fit): the end slope is the
+/// least determined part of a fitted polynomial. The map
 /// rises strictly over the limits; pulse_us inverts it to 1e-9 us. With the servo's limits in
 /// microseconds (and so in radians), and quantisation to the firmware's 0.5 us step. rest_us
 /// defines angle zero, i.e. the world (rest) frame.
@@ -53,6 +54,15 @@ inline constexpr double kHobbyMax_us = 2500.0;
 inline double quantise_pulse_us(double pulse_us) {
   return std::round(pulse_us / kPulseStep_us) * kPulseStep_us;
 }
+
+/// How much a hobby servo's slope may change over its half-travel, relative (1 sigma): its map
+/// departs from a line by up to a degree or two towards the ends of its travel; 2.5 % is the
+/// slope's change of a bow of 1.1 deg over 90 (the synthetic rigs' bows are 0.7 deg RMS on the
+/// random preset, 1.1 on the paper's pan, 1.3 on the desk's). A prior, not a measurement: what
+/// a sweep cannot tell about a servo's bend, the predicted error beyond the sweep
+/// (pointing_error.hpp) and the slope a calibrated map goes on with there (calib's servo-map
+/// fit) take from it (docs/aiming.md measures both).
+inline constexpr double kServoSlopeChange = 0.025;
 
 /// A servo map's bend away from its tangent at rest (see the file comment): the terms of
 /// degree 2, 3, ... of a polynomial in (pulse_us - rest_us) / scale_us.
@@ -276,6 +286,9 @@ class ServoMap {
     map.max_us_ = max_us;
     return map.checked();
   }
+
+  /// The larger of its two half-travels: from rest to the farther limit (us).
+  double half_travel_us() const { return std::max(rest_us_ - min_us_, max_us_ - rest_us_); }
 
   /// Whether the map was calibrated at `pulse_us` (true when the range is unknown).
   bool pulse_calibrated(double pulse_us) const {
