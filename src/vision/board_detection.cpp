@@ -157,71 +157,77 @@ CornerFit fit_corner(const cv::Mat& grey, const Eigen::Vector2d& start, const Ei
   using Params = Eigen::Matrix<double, 7, 1>;
   Params p;
   p << start.x(), start.y(), std::atan2(along.x(), -along.y()), std::atan2(down.x(), -down.y()), 1.0, 0.0, 0.0;
-  const auto edges = [&](const Params& q, int i, double& e1, double& e2, double& d1, double& d2) {
-    const Eigen::Vector2d x = xs[std::size_t(i)] - q.head<2>();
-    d1 = std::cos(q(2)) * x.x() + std::sin(q(2)) * x.y();
-    d2 = std::cos(q(3)) * x.x() + std::sin(q(3)) * x.y();
-    const double k = 1.0 / (std::sqrt(2.0) * q(4));
-    e1 = std::erf(k * d1);
-    e2 = std::erf(k * d2);
+  // The model's edge terms at every pixel for one parameter vector (the normals' cos and sin
+  // once; per pixel the distances to the edges and their erf): what the cost and the normal
+  // equations share, so that a step's accepted evaluation serves the next iteration's Jacobian.
+  struct AtPixels {
+    Eigen::VectorXd d1, d2, e1, e2;
+    double cost = 0.0;
   };
+  const auto evaluate = [&](const Params& q, AtPixels& at) {
+    const Eigen::Vector2d n1(std::cos(q(2)), std::sin(q(2))), n2(std::cos(q(3)), std::sin(q(3)));
+    const double k = 1.0 / (std::sqrt(2.0) * q(4));
+    at.d1.resize(n);
+    at.d2.resize(n);
+    at.e1.resize(n);
+    at.e2.resize(n);
+    at.cost = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector2d x = xs[std::size_t(i)] - q.head<2>();
+      at.d1[i] = n1.dot(x);
+      at.d2[i] = n2.dot(x);
+      at.e1[i] = std::erf(k * at.d1[i]);
+      at.e2[i] = std::erf(k * at.d2[i]);
+      const double r = q(5) + q(6) * at.e1[i] * at.e2[i] - values[std::size_t(i)];
+      at.cost += r * r;
+    }
+  };
+  AtPixels current, trial;
+  evaluate(p, current);
   // The start's mean and amplitude: linear given the rest.
   {
     Eigen::Matrix2d ata = Eigen::Matrix2d::Zero();
     Eigen::Vector2d aty = Eigen::Vector2d::Zero();
     for (int i = 0; i < n; ++i) {
-      double e1, e2, d1, d2;
-      edges(p, i, e1, e2, d1, d2);
-      const Eigen::Vector2d row(1.0, e1 * e2);
+      const Eigen::Vector2d row(1.0, current.e1[i] * current.e2[i]);
       ata += row * row.transpose();
       aty += row * values[std::size_t(i)];
     }
     if (std::abs(ata.determinant()) < 1e-9) return fit;
     p.tail<2>() = ata.ldlt().solve(aty);
+    evaluate(p, current);
   }
-  const auto cost_of = [&](const Params& q) {
-    double cost = 0.0;
-    for (int i = 0; i < n; ++i) {
-      double e1, e2, d1, d2;
-      edges(q, i, e1, e2, d1, d2);
-      const double r = q(5) + q(6) * e1 * e2 - values[std::size_t(i)];
-      cost += r * r;
-    }
-    return cost;
-  };
   const double two_over_root_pi = 2.0 / std::sqrt(kPi);
-  const auto normal_equations = [&](const Params& q, Eigen::Matrix<double, 7, 7>& h, Params& g) {
-    h.setZero();
-    g.setZero();
+  // The Jacobian's rows and the residuals, kept between calls: J^T J in one product.
+  Eigen::Matrix<double, Eigen::Dynamic, 7> jacobian(n, 7);
+  Eigen::VectorXd residuals(n);
+  const auto normal_equations = [&](const Params& q, const AtPixels& at, Eigen::Matrix<double, 7, 7>& h, Params& g) {
+    const Eigen::Vector2d n1(std::cos(q(2)), std::sin(q(2))), n2(std::cos(q(3)), std::sin(q(3)));
     const double k = 1.0 / (std::sqrt(2.0) * q(4));
-    const Eigen::Vector2d n1(std::cos(q(2)), std::sin(q(2)));
-    const Eigen::Vector2d n2(std::cos(q(3)), std::sin(q(3)));
     for (int i = 0; i < n; ++i) {
-      double e1, e2, d1, d2;
-      edges(q, i, e1, e2, d1, d2);
+      const double d1 = at.d1[i], d2 = at.d2[i], e1 = at.e1[i], e2 = at.e2[i];
       const Eigen::Vector2d x = xs[std::size_t(i)] - q.head<2>();
       // d erf(k d) / d d and / d s.
       const double g1 = two_over_root_pi * k * std::exp(-k * k * d1 * d1);
       const double g2 = two_over_root_pi * k * std::exp(-k * k * d2 * d2);
-      Params j;
-      j.head<2>() = -q(6) * (g1 * e2 * n1 + g2 * e1 * n2);
+      auto j = jacobian.row(i);
+      j.head<2>() = -q(6) * (g1 * e2 * n1 + g2 * e1 * n2).transpose();
       j(2) = q(6) * g1 * e2 * (-n1.y() * x.x() + n1.x() * x.y());
       j(3) = q(6) * g2 * e1 * (-n2.y() * x.x() + n2.x() * x.y());
       j(4) = -q(6) * (g1 * d1 * e2 + g2 * d2 * e1) / q(4);
       j(5) = 1.0;
       j(6) = e1 * e2;
-      const double r = q(5) + q(6) * e1 * e2 - values[std::size_t(i)];
-      h += j * j.transpose();
-      g += j * r;
+      residuals[i] = q(5) + q(6) * e1 * e2 - values[std::size_t(i)];
     }
+    h.noalias() = jacobian.transpose() * jacobian;
+    g.noalias() = jacobian.transpose() * residuals;
   };
   // Levenberg-Marquardt from the start.
-  double cost = cost_of(p);
   double lambda = 1e-3;
   Eigen::Matrix<double, 7, 7> h;
   Params g;
   for (int iteration = 0; iteration < 50 && !fit.converged; ++iteration) {
-    normal_equations(p, h, g);
+    normal_equations(p, current, h, g);
     bool improved = false;
     for (int attempt = 0; attempt < 12 && !improved; ++attempt) {
       Eigen::Matrix<double, 7, 7> damped = h;
@@ -232,12 +238,12 @@ CornerFit fit_corner(const cv::Mat& grey, const Eigen::Vector2d& start, const Ei
         lambda *= 10;
         continue;
       }
-      const double next = cost_of(q);
-      if (next <= cost) {
+      evaluate(q, trial);
+      if (trial.cost <= current.cost) {
         improved = true;
-        fit.converged = step.head<2>().norm() < 1e-5 && cost - next <= 1e-10 * cost + 1e-12;
+        fit.converged = step.head<2>().norm() < 1e-5 && current.cost - trial.cost <= 1e-10 * current.cost + 1e-12;
         p = q;
-        cost = next;
+        std::swap(current, trial);
         lambda = std::max(lambda * 0.3, 1e-9);
       } else {
         lambda *= 10;
@@ -251,7 +257,7 @@ CornerFit fit_corner(const cv::Mat& grey, const Eigen::Vector2d& start, const Ei
     fit.converged = false;
     return fit;
   }
-  normal_equations(p, h, g);
+  normal_equations(p, current, h, g);
   const Eigen::Matrix<double, 7, 7> inverse = h.ldlt().solve(Eigen::Matrix<double, 7, 7>::Identity());
   fit.pixel = p.head<2>();
   fit.covariance = inverse.topLeftCorner<2, 2>();
