@@ -1423,7 +1423,7 @@ def sim_camera(scenario: Scenario, board: object) -> Camera:
     """
 
 def standard_placements() -> List[BoardPlacement]:
-    """The placements a live session asks for: half the distance, then turned 45 deg either way.
+    """The placements a live session asks for: half the distance (or as near as the board fits in view), then turned 45 deg either way.
     """
 
 def track(model: PanTiltModel, current: object, pixel: object, z_m: float, aim_pixel: object = ..., solver: str = ...) -> TrackResult:

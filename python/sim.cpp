@@ -27,7 +27,7 @@ void bind_sim(py::module_& m) {
       .def_readwrite("distance_factor", &BoardPlacement::distance_factor)
       .def_readwrite("turn_deg", &BoardPlacement::turn_deg);
   m.def("standard_placements", &standard_placements,
-        "The placements a live session asks for: half the distance, then turned 45 deg either way.");
+        "The placements a live session asks for: half the distance (or as near as the board fits in view), then turned 45 deg either way.");
 
   py::class_<sim::ServoBehaviour>(m, "ServoBehaviour", "What a simulated hobby servo does beyond its true map.")
       .def(py::init<>())

@@ -147,7 +147,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   live->add_option("--placements", c.placements,
                    "Board placements after the stations (0..3), each asked for in turn: nearer (about half the "
-                   "distance), then turned about 45 deg one way and the other, each swept from rest as the "
+                   "distance, or as near as the board at rest shows it can come wholly in view; 1.5x farther "
+                   "where that is not nearer than 0.8), then turned about 45 deg one way and the other, each swept from rest as the "
                    "first. What --intrinsics estimate needs to tell the focal length from the board's distance: "
                    "with all three the axes come within 1.2x of their error with the camera known")
       ->capture_default_str();

@@ -422,13 +422,15 @@ SessionResult run_session(device::ServoLink& link, Camera& camera, const io::Dat
   for (int k = 0; k < options.placements; ++k) {
     station = options.stations + k;
     if (keep_complete_station()) continue;
-    const BoardPlacement& placement = standard_placements()[std::size_t(k)];
+    BoardPlacement placement = standard_placements()[std::size_t(k)];
     char instruction[320];
     if (placement.turn_deg == 0.0) {
+      // As near as the board at rest shows it can come wholly in view, or farther.
+      placement.distance_factor = distance_placement_factor(rest.pixels, rig.board.cols, rig.camera.width, rig.camera.height);
       std::snprintf(instruction, sizeof instruction,
-                    "place the board for station %d nearer, at about %.1f of its first distance, facing the camera "
+                    "place the board for station %d %s, at about %.2f of its first distance, facing the camera "
                     "where it sees all of it at the rest pose",
-                    station, placement.distance_factor);
+                    station, placement.distance_factor < 1.0 ? "nearer" : "farther", placement.distance_factor);
     } else {
       std::snprintf(instruction, sizeof instruction,
                     "place the board for station %d back at its first distance, turned about %.0f deg about its "

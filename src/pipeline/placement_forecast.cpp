@@ -78,13 +78,19 @@ bool forecast_ratios(const calib::Result& alone, const calib::Result& with, doub
 
 namespace {
 
-/// The standard placements after `alone`; where the board cannot come to half its distance
-/// wholly in view (a large board, near already), as near as 0.7 of it, else the two turns alone.
+/// The standard placements after `alone`, the first at the distance a live session asks for
+/// (distance_placement_factor of the board as the fit sees it at rest); should one still not be
+/// wholly in view, the two turns alone.
 std::optional<calib::PlacementForecast> placements_after(const ForecastBase& base, const calib::Result& alone,
                                                          int alone_frames, const calib::Result& result) {
+  const sim::Scenario& s0 = base.scenario;
+  std::vector<Eigen::Vector2d> at_rest;
+  for (int r = 0; r < s0.board.rows; ++r) {
+    for (int c = 0; c < s0.board.cols; ++c) at_rest.push_back(s0.truth.camera.project(s0.world_T_board * s0.board.corner_m(r, c)));
+  }
   std::vector<std::vector<BoardPlacement>> candidates{standard_placements()};
-  candidates.push_back(standard_placements());
-  candidates.back().front().distance_factor = 0.7;
+  candidates.back().front().distance_factor =
+      distance_placement_factor(at_rest, s0.board.cols, s0.truth.camera.width, s0.truth.camera.height);
   candidates.push_back({standard_placements().begin() + 1, standard_placements().end()});
   int with_frames = 0;
   std::optional<calib::Result> with;

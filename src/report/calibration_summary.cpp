@@ -151,7 +151,7 @@ std::string format_summary(const calib::Result& r, const calib::Input& input) {
         char advice[512];
         std::snprintf(advice, sizeof advice,
                       "\n      from one board placement: %d more (distance factor:turn deg %s, %d frames; live: "
-                      "pt_calibrate --placements %d, the board as near as it fits) would bring it to about %.3f px "
+                      "pt_calibrate --placements %d, which says how near) would bring it to about %.3f px "
                       "and the axes' points from %.2f to %.2f mm (1-sigma, forecast from this fit)",
                       more->count, more->placements.c_str(), more->frames, more->count, more->projection_rms_px,
                       point_now_mm, more->point_mm);

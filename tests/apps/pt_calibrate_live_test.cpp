@@ -187,7 +187,7 @@ TEST_F(PtCalibrateLive, ASecondBoardStationIsFoundAndSwept) {
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.err.find("place the board for station 1 to the right"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("station 1: pan"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("place the board for station 2 nearer, at about 0.5 of its first distance"), std::string::npos)
+  EXPECT_NE(r.err.find("place the board for station 2 nearer, at about 0.50 of its first distance"), std::string::npos)
       << r.err;
   // Progress and prompts on stderr, the summary alone on stdout (issue 30).
   EXPECT_EQ(r.out.find("pt_calibrate: frame "), std::string::npos) << r.out;

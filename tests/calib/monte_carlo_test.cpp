@@ -7,6 +7,7 @@
 #include <cmath>
 #include <iostream>
 #include <string>
+#include <sstream>
 #include <tuple>
 
 #include "calib/sweep_input.hpp"
@@ -236,39 +237,42 @@ OnePlacement one_placement(const sim::Scenario& s) {
 // Issue 33: a camera estimated from one board placement is told what further placements would
 // do. The forecast (the fit's own camera, rig and noise swept again in simulation, with the
 // standard placements and without) against the sigmas the fit with those placements reports,
-// over random webcams with strong lenses (seed 7's board cannot come nearer in view: the turns
-// alone): projection RMS and the axes' points within 30 %.
+// over random webcams with strong lenses: projection RMS and the axes' points within 30 %. The
+// first placement is at the distance a live session asks for (distance_placement_factor), as
+// the true board at rest gives it to 0.05 (seeds 2 and 7: 0.55 and 0.75; seed 7's forecast fell
+// back to the turns alone before).
 TEST(Calibrate, TheForecastOfFurtherPlacementsMatchesTheFitThatHasThem) {
   ForecastTally tally;
+  int nearer_than_half = 0;
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
     sim::Scenario s = sim::random_webcam_scenario(seed);
     const OnePlacement one = one_placement(s);
     const Input& input = one.input;
     const std::optional<PlacementForecast> forecast = pipeline::forecast_frames(input, one.alone, one.options).placements;
     ASSERT_TRUE(forecast) << seed;
-    // The placements it forecast: the standard ones, or where the board cannot come to half
-    // its distance in view, 0.7 of it.
-    std::vector<BoardPlacement> nearer_0_7 = standard_placements();
-    nearer_0_7.front().distance_factor = 0.7;
-    const std::vector<BoardPlacement> turns(standard_placements().begin() + 1, standard_placements().end());
-    std::vector<sim::FrameObservation> sweep;
-    for (const auto& [placements, name] : {std::pair{standard_placements(), "0.5:0,1:45,1:-45"},
-                                           std::pair{nearer_0_7, "0.7:0,1:45,1:-45"}, std::pair{turns, "1:45,1:-45"}}) {
-      s.placements = placements;
-      try {
-        sweep = sim::observe_sweep(s);
-      } catch (const InputError&) {
-        continue;
-      }
-      EXPECT_EQ(forecast->placements, name) << seed;
-      EXPECT_EQ(forecast->count, int(placements.size())) << seed;
-      break;
+    // The placements it names ("F:D,F:D,..."), swept on the true rig.
+    std::vector<BoardPlacement> named;
+    std::istringstream list(forecast->placements);
+    for (std::string item; std::getline(list, item, ',');) {
+      const std::size_t colon = item.find(':');
+      named.push_back({std::stod(item.substr(0, colon)), std::stod(item.substr(colon + 1))});
     }
-    ASSERT_FALSE(sweep.empty()) << seed << ": " << forecast->placements;
+    ASSERT_EQ(forecast->count, int(named.size())) << seed;
+    const std::vector<sim::FrameObservation> at_rest = sim::observe_sweep(s);
+    std::vector<Eigen::Vector2d> rest_corners;
+    for (const sim::CornerObservation& c : at_rest.front().corners) rest_corners.push_back(c.true_pixel);
+    const double expected = distance_placement_factor(rest_corners, s.board.cols, s.truth.camera.width, s.truth.camera.height);
+    if (named.size() == 3) {
+      EXPECT_NEAR(named.front().distance_factor, expected, 0.051) << seed;
+      nearer_than_half += expected > 0.5;
+    }
+    s.placements = named;
+    const std::vector<sim::FrameObservation> sweep = sim::observe_sweep(s);
     EXPECT_EQ(forecast->frames, int(sweep.size() - input.frames.size())) << seed;
     tally.add(calibrate(input_from(s, sweep), one.options), forecast->projection_rms_px, forecast->point_mm);
   }
   ASSERT_EQ(tally.n, 8);
+  EXPECT_GT(nearer_than_half, 0) << "no seed's board is too large for half its distance: the rule is not exercised";
   tally.expect_within_30_percent("placement");
 }
 

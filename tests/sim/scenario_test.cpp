@@ -7,6 +7,8 @@
 #include <array>
 #include <cmath>
 
+#include "pantilt/core/error.hpp"
+#include "pantilt/core/sweep_plan.hpp"
 #include "pantilt/core/units.hpp"
 #include "support/eigen_near.hpp"
 
@@ -204,6 +206,43 @@ TEST(Scenario, PlacementsMoveAndTurnTheBoardAndAreSweptAboutRest) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("board placement 1 (0.2 of the distance, turned 0 deg)"), std::string::npos) << e.what();
   }
+}
+
+// The nearer placement a live session asks for (distance_placement_factor, from the corners at
+// rest alone) is wholly in view where the synthetic rig puts it (the board with its margin,
+// perspective and lens), and not much farther than the nearest that is (a scan in 0.05 steps):
+// over random rigs and webcams, boards turned up to 25 deg, some of which cannot come to half
+// their distance in view.
+TEST(Scenario, TheNearerPlacementIsAsNearAsTheBoardFitsInView) {
+  int nearer_than_half = 0, cases = 0;
+  for (std::uint64_t seed = 1; seed <= 16; ++seed) {
+    for (const Scenario& s : {random_scenario(seed), random_webcam_scenario(seed)}) {
+      const std::vector<FrameObservation> at_rest = observe_sweep(s);
+      std::vector<Eigen::Vector2d> corners;
+      for (const CornerObservation& c : at_rest.front().corners) corners.push_back(c.true_pixel);
+      ASSERT_EQ(int(corners.size()), s.board.corner_count()) << s.name << " " << seed;
+      const double asked = distance_placement_factor(corners, s.board.cols, s.truth.camera.width, s.truth.camera.height);
+      const auto in_view = [&](double factor) {
+        Scenario placed = s;
+        placed.placements = {{factor, 0.0}};
+        try {
+          observe_sweep(placed);
+          return true;
+        } catch (const InputError&) {
+          return false;
+        }
+      };
+      EXPECT_TRUE(in_view(asked)) << s.name << " seed " << seed << ": asked " << asked;
+      if (asked > 1.0) continue;  // farther: the board nearly fills the view
+      double nearest = 0.5;
+      while (nearest < 1.0 && !in_view(nearest)) nearest += 0.05;
+      EXPECT_LE(asked, nearest + 0.151) << s.name << " seed " << seed;
+      nearer_than_half += asked > 0.5;
+      ++cases;
+    }
+  }
+  EXPECT_GE(cases, 24);
+  EXPECT_GE(nearer_than_half, 2) << "too few boards that cannot come to half their distance: the rule is not exercised";
 }
 
 TEST(Scenario, ServosSettleWithBacklashAgainstTheDirectionOfApproach) {

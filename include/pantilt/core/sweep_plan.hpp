@@ -16,6 +16,9 @@
 /// in tilt), as the sweeps' first poses do.
 #pragma once
 
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <utility>
 #include <vector>
 
@@ -41,10 +44,79 @@ struct BoardPlacement {
 
 /// The placements a live session asks for, in order: nearer (half the distance), then
 /// turned 45 deg one way and the other. With all three a camera calibrated from the sweep
-/// comes within 1.2x of its axes' error with the camera known (docs/benchmarks.md).
+/// comes within 1.2x of its axes' error with the camera known (docs/benchmarks.md). Where the
+/// board cannot come to half its distance wholly in view, the first is as near as it can, or
+/// farther (distance_placement_factor).
 inline const std::vector<BoardPlacement>& standard_placements() {
   static const std::vector<BoardPlacement> placements{{0.5, 0.0}, {1.0, 45.0}, {1.0, -45.0}};
   return placements;
+}
+
+/// How near the board can come with all of it in view, as a factor of its distance: of the
+/// board seen at `corners_px` (its inner corners at rest, row-major, `cols` a row, in an image
+/// `width` x `height`), the smallest factor down to the standard nearer placement's at which
+/// every corner, with the 2 corner spacings beyond it that its outer squares and their white
+/// border need, stays inside the image. A board brought along its line of sight to `f` of its
+/// distance grows about its centre's pixel: a corner at depth rho times the centre's by
+/// rho / (rho - 1 + f), rho from the corner spacings (the mean's over the corner's own: a
+/// board turned towards the camera grows most at its nearer edge). 1 or more: it cannot come
+/// nearer.
+inline double nearest_placement_factor(const std::vector<Eigen::Vector2d>& corners_px, int cols, int width, int height) {
+  const double standard = standard_placements().front().distance_factor;
+  const int n = int(corners_px.size());
+  if (cols < 2 || n < 2 * cols || n % cols != 0) return standard;
+  const int rows = n / cols;
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  for (const Eigen::Vector2d& c : corners_px) centre += c / double(n);
+  // Each corner's spacing: the mean distance to its neighbours along its row and column.
+  std::vector<double> spacing(std::size_t(n), 0.0);
+  double mean_spacing = 0.0;
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      const Eigen::Vector2d& p = corners_px[std::size_t(r * cols + c)];
+      double sum = 0.0;
+      int count = 0;
+      for (const auto& [dr, dc] : {std::pair{0, 1}, std::pair{0, -1}, std::pair{1, 0}, std::pair{-1, 0}}) {
+        if (r + dr < 0 || r + dr >= rows || c + dc < 0 || c + dc >= cols) continue;
+        sum += (corners_px[std::size_t((r + dr) * cols + c + dc)] - p).norm();
+        ++count;
+      }
+      spacing[std::size_t(r * cols + c)] = sum / count;
+      mean_spacing += sum / count / n;
+    }
+  }
+  if (!(mean_spacing > 0.0)) return standard;
+  const double size[2] = {double(width), double(height)};
+  const auto fits = [&](double f) {
+    for (int i = 0; i < n; ++i) {
+      const double rho = mean_spacing / spacing[std::size_t(i)];
+      const double growth = rho / (rho - 1 + f);
+      if (!(growth > 0.0)) return false;
+      for (int axis = 0; axis < 2; ++axis) {
+        const double offset = corners_px[std::size_t(i)][axis] - centre[axis];
+        const double reach = (std::abs(offset) + 2.0 * spacing[std::size_t(i)]) * growth;
+        const double room = offset >= 0 ? size[axis] - 1 - centre[axis] : centre[axis];
+        if (reach > room) return false;
+      }
+    }
+    return true;
+  };
+  if (fits(standard)) return standard;
+  if (!fits(1.0)) return 1.0;
+  double low = standard, high = 1.0;  // low does not fit, high does
+  for (int k = 0; k < 30; ++k) (fits((low + high) / 2) ? high : low) = (low + high) / 2;
+  return high;
+}
+
+/// The distance factor of the placement that tells the focal length from the board's distance
+/// (the standard placements' first): as near as the board fits wholly in view
+/// (nearest_placement_factor), down to the standard 0.5; where it cannot come nearer than 0.8 of
+/// its distance (a large board, near already), 1.5 times farther instead: a board that fills
+/// most of the view has squares of tens of pixels, still found at two thirds of their size.
+/// Rounded up to 0.05, as a user would measure it.
+inline double distance_placement_factor(const std::vector<Eigen::Vector2d>& corners_px, int cols, int width, int height) {
+  const double nearest = std::ceil(nearest_placement_factor(corners_px, cols, width, height) / 0.05 - 1e-9) * 0.05;
+  return nearest <= 0.8 + 1e-9 ? nearest : 1.5;
 }
 
 struct MixedPoses {
