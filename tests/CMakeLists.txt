@@ -245,7 +245,7 @@ pantilt_add_test(eval_check_test
 
 pantilt_add_test(eval_working_range_test
   SOURCES eval/working_range_test.cpp
-  LIBRARIES pantilt::eval
+  LIBRARIES pantilt::eval pantilt::render
   LABELS slow)
 
 pantilt_add_test(sim_test

@@ -38,7 +38,9 @@ int main(int argc, char** argv) {
   app.add_option("--dataset", c.datasets,
                  "A dataset with truth.yaml (pt_sim's, or a live session's with a sim: camera): each method calibrates "
                  "from it (its images, or corners.csv), then the rig truth.yaml describes is aimed; --seeds vary the "
-                 "targeting's draws only; its rig.yaml must give the camera's intrinsics. Repeat for several");
+                 "targeting's draws only. Where its rig.yaml gives no intrinsics (pt_sim --no-intrinsics), pantilt and "
+                 "pantilt-line fit the camera with the rig from the images as pt_calibrate does, with --targets wide "
+                 "or full and --methods from pantilt, pantilt-line, oracle. Repeat for several");
   app.add_option("--seeds", c.seeds, "Number of seeds (rigs' noise and servo draws) per preset")->capture_default_str();
   app.add_option("--first-seed", c.first_seed, "The first seed; the others follow it")
       ->check(pantilt::apps::kNotNegative)

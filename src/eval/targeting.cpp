@@ -369,21 +369,55 @@ Experiment run_experiment_on_dataset(const std::filesystem::path& directory, con
                                                                                               : pipeline::NoiseChoice::automatic;
   input_options.noise.pixel_sigma_px = std::max(truth.sensor.pixel_sigma_px, 0.01);
   input_options.threads = options.threads;
-  if (!dataset.rig.intrinsics_given) {
-    // The methods fit 3D corners (refined, not pt_calibrate's bundle fit of the pixels) and the
-    // targets are measured through the camera: with calibrateCamera's estimate in its place
-    // both are as far off as it is (on random strong lenses it lands up to 700 px off), and
-    // the oracle with them. Not a result to print; told before the images are searched.
-    throw InputError((directory / "rig.yaml").string() +
-                     ": camera: gives the image size only; pt_eval --dataset measures the targets and fits the "
-                     "methods through the camera's intrinsics, so rig.yaml must give them (fx, fy, cx, cy, "
-                     "distortion: e.g. those pt_calibrate estimated for this dataset, or pt_sim without "
-                     "--no-intrinsics)");
-  }
-  const calib::Input input = pipeline::dataset_input(dataset, input_options).input;
   const std::string label = directory.string();
+  calib::Input input;
   std::vector<MethodModel> models;
-  for (const Method method : options.methods) models.push_back(model_or_error(method, truth, input, label, options.fit));
+  if (!dataset.rig.intrinsics_given) {
+    // A camera nobody calibrated: pantilt fits it with the rig as pt_calibrate does (the bundle
+    // fit of the corners' pixels, the camera refined from the estimate), and the targets are
+    // points the true rig's camera sees. The board's corners as targets and the methods that
+    // fit 3D corners need the camera first (with calibrateCamera's estimate in its place they
+    // are as far off as it is: up to 700 px on random strong lenses); told before the images
+    // are searched.
+    const std::string rig_yaml = (directory / "rig.yaml").string();
+    if (options.targets == TargetSet::board) {
+      throw InputError(rig_yaml + ": camera: gives the image size only; the board's corners as targets are measured "
+                       "through the camera's intrinsics: use --targets wide or full, or give the intrinsics in rig.yaml");
+    }
+    for (const Method method : options.methods) {
+      if (method != Method::pantilt && method != Method::pantilt_line && method != Method::oracle) {
+        throw InputError(rig_yaml + ": camera: gives the image size only; method " + to_string(method) +
+                         " needs the camera's intrinsics (ideal aims through rig.yaml's camera, paper fits 3D corners "
+                         "measured through it): with a camera to estimate, --methods pantilt, pantilt-line and oracle");
+      }
+    }
+    const pipeline::DatasetInput found = pipeline::dataset_input(dataset, input_options);
+    if (!found.from_images) {
+      throw InputError(rig_yaml + ": camera: gives the image size only, and " + directory.string() +
+                       " has no images: a camera to estimate is fitted to the corners' pixels, which only the images "
+                       "give (corners.csv holds 3D corners)");
+    }
+    input = found.input;
+    for (const Method method : options.methods) {
+      if (method == Method::oracle) {
+        models.push_back(model_or_error(method, truth, input, label, options.fit));
+        continue;
+      }
+      calib::Options fit = options.fit;
+      fit.method = calib::Method::bundle;
+      fit.intrinsics = calib::Intrinsics::refine;
+      fit.servo_curves = method == Method::pantilt;
+      try {
+        const calib::Result result = calib::calibrate(input, fit);
+        models.push_back({result.model, AimSolver::newton, calib::model_uncertainty(result)});
+      } catch (const Error& e) {
+        throw Error(label + ", method " + to_string(method) + ": " + e.what());
+      }
+    }
+  } else {
+    input = pipeline::dataset_input(dataset, input_options).input;
+    for (const Method method : options.methods) models.push_back(model_or_error(method, truth, input, label, options.fit));
+  }
   const std::vector<Eigen::Vector3d> targets = targets_of(options.targets, truth, input);
 
   Experiment experiment;

@@ -205,26 +205,37 @@ TEST(Targeting, OnADatasetTheRigComesBackFromTruthYaml) {
   EXPECT_THROW(run_experiment_on_dataset(dir.path() / "nothing"), InputError);
 }
 
-// A dataset whose rig.yaml gives the image size only (pt_sim --no-intrinsics): the targets and
-// the methods' corners would come through calibrateCamera's estimate, which can be hundreds of
-// pixels off; refused, naming rig.yaml's camera, rather than a table of such figures.
-TEST(Targeting, ADatasetWithoutIntrinsicsIsRefusedNamingTheCamera) {
+// A dataset whose rig.yaml gives no intrinsics (pt_sim --no-intrinsics) can be evaluated only
+// as pt_calibrate calibrates it, the camera fitted to the images' pixels with the rig: the
+// board's corners as targets (measured through the camera), the methods that need the camera
+// first (ideal, paper) and a dataset without images (corners.csv: 3D corners only) are refused
+// before any fit, each naming rig.yaml's camera. (With images, working_range_test measures it.)
+TEST(Targeting, ADatasetWithoutIntrinsicsIsRefusedWhereItNeedsTheCamera) {
   const sim::Scenario s = sim::paper_scenario(5);  // corners.csv from depth: no images to render
   const pantilt::testing::TempDir dir;
   render::DatasetWriteOptions write;
   write.intrinsics = false;
   write.images = false;
   render::write_dataset(s, dir.path() / "d", write);
-  ExperimentOptions options;
-  options.seeds = {1};
-  options.methods = {Method::oracle};
-  try {
-    run_experiment_on_dataset(dir.path() / "d", options);
-    FAIL() << "a dataset without intrinsics was evaluated";
-  } catch (const InputError& e) {
-    const std::string message = e.what();
-    EXPECT_NE(message.find("rig.yaml: camera: gives the image size only"), std::string::npos) << message;
-  }
+  const auto refusal = [&](TargetSet targets, std::vector<Method> methods) {
+    ExperimentOptions options;
+    options.seeds = {1};
+    options.targets = targets;
+    options.methods = std::move(methods);
+    try {
+      run_experiment_on_dataset(dir.path() / "d", options);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("evaluated");
+  };
+  const std::string board = refusal(TargetSet::board, {Method::oracle});
+  EXPECT_NE(board.find("rig.yaml: camera: gives the image size only"), std::string::npos) << board;
+  EXPECT_NE(board.find("use --targets wide or full"), std::string::npos) << board;
+  const std::string paper = refusal(TargetSet::full, {Method::paper, Method::oracle});
+  EXPECT_NE(paper.find("method paper needs the camera's intrinsics"), std::string::npos) << paper;
+  const std::string corners = refusal(TargetSet::full, {Method::pantilt, Method::oracle});
+  EXPECT_NE(corners.find("has no images"), std::string::npos) << corners;
 }
 
 // The sensor's depth noise law comes back from truth.yaml too (pt_sim --depth-noise); a law

@@ -5,6 +5,10 @@
 
 #include "pantilt/eval/targeting.hpp"
 
+#include "pantilt/render/dataset_writer.hpp"
+#include "pantilt/sim/scenario.hpp"
+#include "support/temp_dir.hpp"
+
 namespace pantilt::eval {
 namespace {
 
@@ -114,6 +118,34 @@ TEST(Targeting, ACurveFoundByChanceIsNotFollowedFarBeyondTheSweep) {
   const double line = rmse_mm_of(e, Method::pantilt_line), curve = rmse_mm_of(e, Method::pantilt);
   ASSERT_GT(curve, 1.2 * line) << "the seed's sweep no longer chooses a curve: the test needs another";
   EXPECT_LT(curve, 2.5 * line);
+}
+
+// A camera nobody calibrated (pt_sim --no-intrinsics: rig.yaml gives the image size alone) on
+// the webcam rig (its strong lens) with 8 diagonal poses: pt_eval --dataset fits it with the rig
+// as pt_calibrate does (the bundle fit of the images' corners, the camera refined), and the
+// true rig's camera sees where each aim lands. Over 4 seeds of the targeting draws over the
+// working range, pantilt comes within 1.5x of the oracle (measured 1.21x) and its predicted
+// 1-sigma error, which carries the estimated camera's covariance, matches the observed error
+// to 0.7-1.3 (measured 1.15; 0.95-1.35 on three random webcams, docs/aiming.md).
+TEST(Targeting, WithACameraToEstimateThePredictedErrorMatchesTheObserved) {
+  const pantilt::testing::TempDir dir;
+  sim::Scenario s = sim::webcam_scenario(3);
+  s.mixed_frames = 8;
+  render::DatasetWriteOptions write;
+  write.intrinsics = false;
+  render::write_dataset(s, dir.path() / "d", write);
+  ExperimentOptions options;
+  options.seeds = {1, 2, 3, 4};
+  options.methods = {Method::pantilt, Method::oracle};
+  options.targets = TargetSet::full;
+  const Experiment e = run_experiment_on_dataset(dir.path() / "d", options);
+  EXPECT_LT(rmse_mm_of(e, Method::pantilt), 1.5 * rmse_mm_of(e, Method::oracle));
+  const std::optional<PredictionCheck> check = prediction_check(e, Method::pantilt);
+  ASSERT_TRUE(check);
+  EXPECT_GT(check->mm_mean, 0.7);
+  EXPECT_LT(check->mm_mean, 1.3);
+  EXPECT_GT(check->px_mean, 0.7);
+  EXPECT_LT(check->px_mean, 1.3);
 }
 
 }  // namespace
