@@ -246,7 +246,7 @@ MethodModel method_model(Method method, const sim::Scenario& scenario, const cal
     case Method::pantilt:
     case Method::pantilt_line: {
       calib::Options options = fit;
-      options.method = calib::Method::refined;
+      options.method = fit.intrinsics == calib::Intrinsics::refine ? calib::Method::bundle : calib::Method::refined;
       options.servo_curves = method == Method::pantilt;
       const calib::Result result = calib::calibrate(input, options);
       return {result.model, AimSolver::newton, calib::model_uncertainty(result)};
@@ -398,22 +398,9 @@ Experiment run_experiment_on_dataset(const std::filesystem::path& directory, con
                        "give (corners.csv holds 3D corners)");
     }
     input = found.input;
-    for (const Method method : options.methods) {
-      if (method == Method::oracle) {
-        models.push_back(model_or_error(method, truth, input, label, options.fit));
-        continue;
-      }
-      calib::Options fit = options.fit;
-      fit.method = calib::Method::bundle;
-      fit.intrinsics = calib::Intrinsics::refine;
-      fit.servo_curves = method == Method::pantilt;
-      try {
-        const calib::Result result = calib::calibrate(input, fit);
-        models.push_back({result.model, AimSolver::newton, calib::model_uncertainty(result)});
-      } catch (const Error& e) {
-        throw Error(label + ", method " + to_string(method) + ": " + e.what());
-      }
-    }
+    calib::Options fit = options.fit;
+    fit.intrinsics = calib::Intrinsics::refine;
+    for (const Method method : options.methods) models.push_back(model_or_error(method, truth, input, label, fit));
   } else {
     input = pipeline::dataset_input(dataset, input_options).input;
     for (const Method method : options.methods) models.push_back(model_or_error(method, truth, input, label, options.fit));

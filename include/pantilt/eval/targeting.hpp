@@ -133,8 +133,9 @@ struct MethodModel {
   /// pantilt's methods: the calibration's uncertainty, so each aim predicts its error.
   std::optional<ModelUncertainty> uncertainty;
 };
-/// `fit`: the options pantilt's methods calibrate with (their method and curves are each
-/// method's own).
+/// `fit`: the options pantilt's methods calibrate with (their curves are each method's own;
+/// their method refined on the 3D corners, or with `fit.intrinsics` refine, the camera to be
+/// fitted with the rig, the bundle fit of the corners' pixels as pt_calibrate's).
 MethodModel method_model(Method method, const sim::Scenario& scenario, const calib::Input& input,
                          const calib::Options& fit = {});
 
