@@ -370,16 +370,16 @@ Experiment run_experiment_on_dataset(const std::filesystem::path& directory, con
   input_options.noise.pixel_sigma_px = std::max(truth.sensor.pixel_sigma_px, 0.01);
   input_options.threads = options.threads;
   const std::string label = directory.string();
-  calib::Input input;
-  std::vector<MethodModel> models;
-  if (!dataset.rig.intrinsics_given) {
-    // A camera nobody calibrated: pantilt fits it with the rig as pt_calibrate does (the bundle
-    // fit of the corners' pixels, the camera refined from the estimate), and the targets are
-    // points the true rig's camera sees. The board's corners as targets and the methods that
-    // fit 3D corners need the camera first (with calibrateCamera's estimate in its place they
-    // are as far off as it is: up to 700 px on random strong lenses); told before the images
-    // are searched.
-    const std::string rig_yaml = (directory / "rig.yaml").string();
+  // A camera nobody calibrated: pantilt fits it with the rig as pt_calibrate does (the bundle
+  // fit of the corners' pixels, the camera refined from the estimate), and the targets are
+  // points the true rig's camera sees. The board's corners as targets and the methods that
+  // fit 3D corners need the camera first (with calibrateCamera's estimate in its place they
+  // are as far off as it is: up to 700 px on random strong lenses); told before the images
+  // are searched.
+  const bool camera_to_estimate = !dataset.rig.intrinsics_given;
+  const std::string rig_yaml = (directory / "rig.yaml").string();
+  calib::Options fit = options.fit;
+  if (camera_to_estimate) {
     if (options.targets == TargetSet::board) {
       throw InputError(rig_yaml + ": camera: gives the image size only; the board's corners as targets are measured "
                        "through the camera's intrinsics: use --targets wide or full, or give the intrinsics in rig.yaml");
@@ -391,20 +391,17 @@ Experiment run_experiment_on_dataset(const std::filesystem::path& directory, con
                          "measured through it): with a camera to estimate, --methods pantilt, pantilt-line and oracle");
       }
     }
-    const pipeline::DatasetInput found = pipeline::dataset_input(dataset, input_options);
-    if (!found.from_images) {
-      throw InputError(rig_yaml + ": camera: gives the image size only, and " + directory.string() +
-                       " has no images: a camera to estimate is fitted to the corners' pixels, which only the images "
-                       "give (corners.csv holds 3D corners)");
-    }
-    input = found.input;
-    calib::Options fit = options.fit;
     fit.intrinsics = calib::Intrinsics::refine;
-    for (const Method method : options.methods) models.push_back(model_or_error(method, truth, input, label, fit));
-  } else {
-    input = pipeline::dataset_input(dataset, input_options).input;
-    for (const Method method : options.methods) models.push_back(model_or_error(method, truth, input, label, options.fit));
   }
+  const pipeline::DatasetInput found = pipeline::dataset_input(dataset, input_options);
+  if (camera_to_estimate && !found.from_images) {
+    throw InputError(rig_yaml + ": camera: gives the image size only, and " + directory.string() +
+                     " has no images: a camera to estimate is fitted to the corners' pixels, which only the images "
+                     "give (corners.csv holds 3D corners)");
+  }
+  const calib::Input& input = found.input;
+  std::vector<MethodModel> models;
+  for (const Method method : options.methods) models.push_back(model_or_error(method, truth, input, label, fit));
   const std::vector<Eigen::Vector3d> targets = targets_of(options.targets, truth, input);
 
   Experiment experiment;
