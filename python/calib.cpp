@@ -195,7 +195,13 @@ void bind_calib(py::module_& m) {
       .def_readonly("point_mm", &calib::JointUncertainty::point_mm, "Of the axis' point nearest the origin.")
       .def_readonly("gain_pct", &calib::JointUncertainty::gain_pct, "Of the servo gain, relative (%).")
       .def_readonly("bend_deg", &calib::JointUncertainty::bend_deg, "The map's largest bend from its tangent at rest.")
-      .def_readonly("bend_sigma_deg", &calib::JointUncertainty::bend_sigma_deg);
+      .def_readonly("bend_sigma_deg", &calib::JointUncertainty::bend_sigma_deg)
+      .def_readonly("sweep_bow_deg", &calib::JointUncertainty::sweep_bow_deg,
+                    "The sweep's own bow, whatever the map: its term of degree 2 at the farthest move.")
+      .def_readonly("sweep_bow_sigma_deg", &calib::JointUncertainty::sweep_bow_sigma_deg)
+      .def_readonly("sweep_s_bend_deg", &calib::JointUncertainty::sweep_s_bend_deg,
+                    "The sweep's own S-bend, whatever the map: its term of degree 3 at the farthest move.")
+      .def_readonly("sweep_s_bend_sigma_deg", &calib::JointUncertainty::sweep_s_bend_sigma_deg);
   py::class_<calib::PlacementForecast>(m, "PlacementForecast",
                                        "What the three standard placements would make of a camera from one placement.")
       .def_readonly("placements", &calib::PlacementForecast::placements, "as pt_sim --placements takes them")

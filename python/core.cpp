@@ -230,13 +230,23 @@ void bind_core(py::module_& m) {
                ", camera=" + camera_text(model.camera) + ")";
       });
 
+  py::class_<SweepBends>(m, "SweepBends",
+                         "What a sweep's moves tell of their servo's bend, whatever map was chosen: the terms of\n"
+                         "degree 2 (a bow) and 3 (an S) of a map with both, at the farthest move from rest, with\n"
+                         "their 1-sigma (rad); all 0 when not measured.")
+      .def(py::init<>())
+      .def_readwrite("bow_rad", &SweepBends::bow_rad)
+      .def_readwrite("bow_sigma_rad", &SweepBends::bow_sigma_rad)
+      .def_readwrite("s_bend_rad", &SweepBends::s_bend_rad)
+      .def_readwrite("s_bend_sigma_rad", &SweepBends::s_bend_sigma_rad);
   py::class_<JointSigma>(m, "JointSigma", "1-sigma uncertainties of one joint, as a calibration gives them.")
       .def(py::init<>())
       .def_readwrite("direction_rad", &JointSigma::direction_rad, "Of the axis direction (an angle).")
       .def_readwrite("point_m", &JointSigma::point_m, "Of the axis point, across the axis.")
       .def_readwrite("gain_rel", &JointSigma::gain_rel, "Of the gain, relative.")
       .def_readwrite("bend_rad", &JointSigma::bend_rad, "Of a bending map's largest departure over the calibrated range.")
-      .def_readwrite("settle_rad", &JointSigma::settle_rad, "The servo's own scatter about its map, move to move.");
+      .def_readwrite("settle_rad", &JointSigma::settle_rad, "The servo's own scatter about its map, move to move.")
+      .def_readwrite("sweep", &JointSigma::sweep, "What the sweep's moves tell of the bend beyond them.");
   py::class_<CameraSigma>(m, "CameraSigma", "1-sigma uncertainties of the camera's intrinsics (0 when given).")
       .def(py::init<>())
       .def_readwrite("focal_px", &CameraSigma::focal_px)

@@ -30,7 +30,13 @@ void bind_io(py::module_& m) {
                      "A bending map's largest departure from its tangent at rest (signed); NaN for a line.")
       .def_readwrite("sigma_bend_deg", &io::JointEstimate::sigma_bend_deg)
       .def_readwrite("sigma_settle_deg", &io::JointEstimate::sigma_settle_deg,
-                     "The servo's own scatter about its map, move to move; NaN when not estimated.");
+                     "The servo's own scatter about its map, move to move; NaN when not estimated.")
+      .def_readwrite("sweep_bow_deg", &io::JointEstimate::sweep_bow_deg,
+                     "The sweep's own bow (its term of degree 2 at the farthest move); NaN when not measured.")
+      .def_readwrite("sigma_sweep_bow_deg", &io::JointEstimate::sigma_sweep_bow_deg)
+      .def_readwrite("sweep_s_bend_deg", &io::JointEstimate::sweep_s_bend_deg,
+                     "The sweep's own S-bend (its term of degree 3 at the farthest move); NaN when not measured.")
+      .def_readwrite("sigma_sweep_s_bend_deg", &io::JointEstimate::sigma_sweep_s_bend_deg);
 
   py::class_<io::CameraEstimate>(m, "CameraEstimate", "Where the intrinsics came from, and their 1-sigma when fitted.")
       .def(py::init<>())

@@ -604,6 +604,14 @@ class JointEstimate:
     sigma_settle_deg: float
     """The servo's own scatter about its map, move to move; NaN when not estimated.
     """
+    sigma_sweep_bow_deg: float
+    sigma_sweep_s_bend_deg: float
+    sweep_bow_deg: float
+    """The sweep's own bow (its term of degree 2 at the farthest move); NaN when not measured.
+    """
+    sweep_s_bend_deg: float
+    """The sweep's own S-bend (its term of degree 3 at the farthest move); NaN when not measured.
+    """
 
 class JointSigma:
     """1-sigma uncertainties of one joint, as a calibration gives them.
@@ -623,6 +631,9 @@ class JointSigma:
     """
     settle_rad: float
     """The servo's own scatter about its map, move to move.
+    """
+    sweep: SweepBends
+    """What the sweep's moves tell of the bend beyond them.
     """
 
 class JointUncertainty:
@@ -644,6 +655,18 @@ class JointUncertainty:
     def point_mm(self) -> float:
         """Of the axis' point nearest the origin.
         """
+    @property
+    def sweep_bow_deg(self) -> float:
+        """The sweep's own bow, whatever the map: its term of degree 2 at the farthest move.
+        """
+    @property
+    def sweep_bow_sigma_deg(self) -> float: ...
+    @property
+    def sweep_s_bend_deg(self) -> float:
+        """The sweep's own S-bend, whatever the map: its term of degree 3 at the farthest move.
+        """
+    @property
+    def sweep_s_bend_sigma_deg(self) -> float: ...
 
 class LatencyMeasurement:
     """measure_latency()'s outcome.
@@ -1095,6 +1118,17 @@ class SimTargetCamera(Camera):
     def true_pixels(self) -> List[Optional[numpy.typing.NDArray[numpy.float64]]]:
         """Where the target really was in each frame grabbed (None: out of view).
         """
+
+class SweepBends:
+    """What a sweep's moves tell of their servo's bend, whatever map was chosen: the terms of
+    degree 2 (a bow) and 3 (an S) of a map with both, at the farthest move from rest, with
+    their 1-sigma (rad); all 0 when not measured.
+    """
+    def __init__(self) -> None: ...
+    bow_rad: float
+    bow_sigma_rad: float
+    s_bend_rad: float
+    s_bend_sigma_rad: float
 
 class TargetOutcome:
     """One target of the check: where its corner landed.

@@ -198,7 +198,9 @@ Result calibrate(const Input& input, const Options& options) {
 
 ModelUncertainty model_uncertainty(const Result& result) {
   const auto joint = [](const JointUncertainty& u) {
-    return joint_sigma(u.direction_deg, u.point_mm, u.gain_pct, u.bend_sigma_deg, u.settle_deg);
+    JointSigma sigma = joint_sigma(u.direction_deg, u.point_mm, u.gain_pct, u.bend_sigma_deg, u.settle_deg);
+    sigma.sweep = sweep_bends(u.sweep_bow_deg, u.sweep_bow_sigma_deg, u.sweep_s_bend_deg, u.sweep_s_bend_sigma_deg);
+    return sigma;
   };
   ModelUncertainty u{joint(result.pan), joint(result.tilt), {}};
   if (const std::optional<CameraUncertainty>& c = result.camera) {

@@ -150,7 +150,8 @@ void servo_maps(const Input& input, const RigidStart& start, const FitCovariance
     JointFit& joint = joints[j];
     const ServoFit servo = fit_joint_map(input, joint.view, joint.moves, j, angles, first_angle[j], factor, options,
                                          !start.refine, result);
-    fit.servo_priors[j] = {servo.gain, servo.backlash_us, servo.both_ways, servo.curve, std::sqrt(servo.servo_variance), {}};
+    fit.servo_priors[j] = {servo.gain,  servo.backlash_us, servo.both_ways, servo.curve, std::sqrt(servo.servo_variance),
+                           {},          servo.sweep_bends};
     for (std::size_t i = 0; i < joint.moves.moves.size(); ++i) {
       if (joint.moves.moves[i].off_map) fit.servo_priors[j].off_map.push_back(i);
     }
@@ -164,6 +165,7 @@ void servo_maps(const Input& input, const RigidStart& start, const FitCovariance
       map = servo_map(input, joint.view, gain, prior.backlash ? joint.servo[1] : 0.0, curve);
       uncertainty.gain_pct = 100 * std::sqrt(covariance.kept_block(&joint.servo[0])(0, 0) * factor) / gain;
       uncertainty.settle_deg = rad_to_deg(prior.sigma_rad);
+      sweep_bend_uncertainty(prior.sweep_bends, uncertainty);
       if (!curve.empty()) {
         const Eigen::MatrixXd curve_covariance = covariance.kept_block(joint.curve.data()) * factor;
         map = with_fitted_beyond_slopes(map, curve_covariance);

@@ -26,6 +26,9 @@ struct ServoPrior {
   ServoCurve curve;
   double sigma_rad = 0.0;
   std::vector<std::size_t> off_map;
+  /// What the free angles told of the bend (ServoFit::sweep_bends): the refinement's angles lean
+  /// on the map it is given, so the refined result keeps the free angles' account.
+  SweepBends sweep_bends;
 };
 
 /// The rigid fit and what a refinement would start its servo maps from.

@@ -248,6 +248,35 @@ std::optional<std::size_t> farthest_off_map(const Moves& all, const MapChoice& c
   return std::nullopt;
 }
 
+/// The covariance of a map's parameters over the choice's moves (`a`: its Jacobian there): the
+/// angles' estimation covariance times the variance factor, whose off-diagonal part (errors
+/// shared through the board's corners) the residuals cannot show, and the servo's own scatter.
+Eigen::MatrixXd parameter_covariance(const MapChoice& choice, const Eigen::MatrixXd& a, const AngleCovariance& covariance,
+                                     Eigen::Index first_angle, double variance_factor, double servo_variance) {
+  const Eigen::MatrixXd ata_inverse = (a.transpose() * a).inverse();
+  Eigen::MatrixXd a_of_all_angles = Eigen::MatrixXd::Zero(covariance.variances.size(), a.cols());
+  for (Eigen::Index i = 0; i < a.rows(); ++i) a_of_all_angles.row(first_angle + choice.angle_row[std::size_t(i)]) = a.row(i);
+  return ata_inverse * (variance_factor * covariance.quadratic(a_of_all_angles) + servo_variance * a.transpose() * a) *
+         ata_inverse;
+}
+
+/// What the moves tell of the bend (ServoFit::sweep_bends), whatever map was chosen for them:
+/// the map with terms of degree 2 and 3 (scaled to the farthest move), with the same covariance
+/// as the chosen map's parameters. Not asked of fewer than 3 moves beyond that map's parameters
+/// (all 0 then).
+SweepBends measure_sweep_bends(const MapChoice& choice, const Moves& all, double rest_us, const AngleCovariance& covariance,
+                               Eigen::Index first_angle, double variance_factor, double servo_variance) {
+  double scale_us = 0.0;
+  for (const Move* m : choice.free) scale_us = std::max(scale_us, std::abs(m->pulse_us - rest_us));
+  const MapModel probe(choice.free, rest_us, ran_both_ways(all.moves), all.offset_stations, 2, std::max(scale_us, 1.0));
+  if (int(choice.free.size()) < probe.parameters() + 3) return {};
+  const MapSolution solution = probe.solve(choice.solution.x[0]);
+  const Eigen::MatrixXd x_covariance =
+      parameter_covariance(choice, solution.jacobian, covariance, first_angle, variance_factor, servo_variance);
+  const Eigen::Index bow = probe.curve_column(), s_bend = bow + 1;
+  return {solution.x[bow], std::sqrt(x_covariance(bow, bow)), solution.x[s_bend], std::sqrt(x_covariance(s_bend, s_bend))};
+}
+
 /// A diagnostic of each move left out of a servo's map, and of a map the moves do not fit.
 void diagnose_moves_off_map(Result& result, Servo servo, const ServoFit& fit) {
   for (const MoveOffMap& m : fit.off_map) {
@@ -353,21 +382,13 @@ ServoFit fit_servo(Moves& all, double rest_us, const AngleCovariance& covariance
   const int parameters = model.parameters();
   const Eigen::MatrixXd& a = solution.jacobian;
   const Eigen::VectorXd& x = solution.x;
-  const Eigen::MatrixXd ata_inverse = (a.transpose() * a).inverse();
   const double rss = solution.residuals.squaredNorm();
   const double scatter = n > parameters ? rss / double(n - parameters) : 0.0;
-  Eigen::MatrixXd a_of_all_angles = Eigen::MatrixXd::Zero(angle_variances.size(), parameters);
   double angle_variance = 0.0;  // the mean over the map's moves
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const Eigen::Index row = first_angle + choice.angle_row[std::size_t(i)];
-    a_of_all_angles.row(row) = a.row(i);
-    angle_variance += angle_variances[row] / double(n);
-  }
+  for (Eigen::Index i = 0; i < n; ++i) angle_variance += angle_variances[first_angle + choice.angle_row[std::size_t(i)]] / double(n);
   const double servo_variance = std::max(0.0, scatter - variance_factor * angle_variance);
   const Eigen::MatrixXd x_covariance =
-      ata_inverse *
-      (variance_factor * covariance.quadratic(a_of_all_angles) + servo_variance * a.transpose() * a) *
-      ata_inverse;
+      parameter_covariance(choice, a, covariance, first_angle, variance_factor, servo_variance);
   ServoFit fit;
   fit.gain = x[0];
   fit.gain_sigma = std::sqrt(x_covariance(0, 0));
@@ -393,6 +414,7 @@ ServoFit fit_servo(Moves& all, double rest_us, const AngleCovariance& covariance
   // would otherwise give a zero sigma).
   fit.servo_variance = std::max(servo_variance, angle_variance);
   test_rest(choice, rest_us, covariance, first_angle, variance_factor, angle_variance, fit);
+  fit.sweep_bends = measure_sweep_bends(choice, all, rest_us, covariance, first_angle, variance_factor, servo_variance);
   return fit;
 }
 
@@ -411,6 +433,7 @@ ServoFit fit_joint_map(const Input& input, const JointView& view, Moves& moves, 
     uncertainty.gain_pct = 100 * fit.gain_sigma / fit.gain;
     uncertainty.settle_deg = rad_to_deg(std::sqrt(fit.servo_variance));
     bend_uncertainty(map, fit.curve_covariance, uncertainty);
+    sweep_bend_uncertainty(fit.sweep_bends, uncertainty);
   }
   return fit;
 }
@@ -462,6 +485,13 @@ ServoMap with_fitted_beyond_slopes(const ServoMap& map, const Eigen::MatrixXd& c
     return chord + kept * d;
   };
   return map.with_beyond_slopes(beyond(low_x), beyond(high_x));
+}
+
+void sweep_bend_uncertainty(const SweepBends& bends, JointUncertainty& uncertainty) {
+  uncertainty.sweep_bow_deg = rad_to_deg(bends.bow_rad);
+  uncertainty.sweep_bow_sigma_deg = rad_to_deg(bends.bow_sigma_rad);
+  uncertainty.sweep_s_bend_deg = rad_to_deg(bends.s_bend_rad);
+  uncertainty.sweep_s_bend_sigma_deg = rad_to_deg(bends.s_bend_sigma_rad);
 }
 
 void bend_uncertainty(const ServoMap& map, const Eigen::MatrixXd& curve_covariance, JointUncertainty& uncertainty) {

@@ -29,6 +29,7 @@
 
 #include "moves.hpp"
 #include "pantilt/calib/calibrate.hpp"
+#include "pantilt/core/pointing_error.hpp"
 
 namespace pantilt::calib::detail {
 
@@ -80,6 +81,13 @@ struct ServoFit {
   double rest_explained = 0.0;  ///< the share of the map's residuals freeing it takes up
   double rest_shift_us = 0.0;
   double rest_shift_sigma_us = 0.0;
+  /// What the moves tell of the bend whatever map was chosen (SweepBends, core
+  /// pointing_error.hpp): the terms of degree 2 and 3 of a map with both over the same moves,
+  /// scaled to the farthest, with their sigmas from the same covariance as the chosen map's
+  /// (the angles' estimation covariance and the servo's scatter about the chosen map). Beyond
+  /// the moves a bow grows as the square of the distance from rest, an S as its cube: the
+  /// predicted error there takes both from it.
+  SweepBends sweep_bends;
 };
 
 /// A rest pulse is named when its test is beyond kRestPulseLimit (chi-square(1) at 1 - 1e-4),
@@ -145,5 +153,7 @@ ServoMap with_fitted_beyond_slopes(const ServoMap& map, const Eigen::MatrixXd& c
 /// The map's bend where it is largest (ServoMap::bend_extreme) and its 1-sigma from the
 /// curve coefficients' covariance, deg, into the joint's uncertainty (0 for a line).
 void bend_uncertainty(const ServoMap& map, const Eigen::MatrixXd& curve_covariance, JointUncertainty& uncertainty);
+/// The sweep's bends (ServoFit::sweep_bends), deg, into the joint's uncertainty.
+void sweep_bend_uncertainty(const SweepBends& bends, JointUncertainty& uncertainty);
 
 }  // namespace pantilt::calib::detail

@@ -36,7 +36,12 @@ Eigen::Vector3d across(const Eigen::Vector3d& v, const Eigen::Vector3d& d) { ret
 JointSigma joint_sigma(double direction_deg, double point_mm, double gain_pct, double bend_sigma_deg, double settle_deg) {
   const auto known = [](double v) { return std::isfinite(v) ? v : 0.0; };
   return {deg_to_rad(known(direction_deg)), known(point_mm) / 1e3, known(gain_pct) / 100, deg_to_rad(known(bend_sigma_deg)),
-          deg_to_rad(known(settle_deg))};
+          deg_to_rad(known(settle_deg)), {}};
+}
+
+SweepBends sweep_bends(double bow_deg, double bow_sigma_deg, double s_bend_deg, double s_bend_sigma_deg) {
+  const auto known = [](double v) { return std::isfinite(v) ? deg_to_rad(v) : 0.0; };
+  return {known(bow_deg), known(bow_sigma_deg), known(s_bend_deg), known(s_bend_sigma_deg)};
 }
 
 CameraSigma camera_sigma(double fx_px, double fy_px, double cx_px, double cy_px) {
@@ -60,17 +65,37 @@ double map_angle_sigma_rad(const ServoMap& map, const JointSigma& sigma, double 
   const double slope = pulse_us < inside ? below : above;
   const double slope_sigma = sigma.gain_rel * slope + 2 * sigma.bend_rad / reach;
   // What the sweep cannot see: how the slope changes beyond it. As fast as it changed over the
-  // range, and at least as a hobby servo's does (kServoSlopeChange over its half-travel). A
-  // curve follows the bend to the range's end, so what it misses beyond grows from there,
-  // 0.5 v d^2 at d us beyond; a line may hide a bend over the range too small to tell, and goes on
-  // with the chord's slope, so a bow v departs from it from rest: 0.5 v (x^2 - a^2) at x us from
-  // rest, a the range's end (a line on the desk rig's bending servos missed 1.5x its prediction
-  // with 0.5 v d^2).
-  const double variation = std::max(slope_variation(map), kServoSlopeChange * slope / map.half_travel_us());
+  // range, and at least as a bow v does: a hobby servo's prior (kServoSlopeChange over its
+  // half-travel) weighed against the sweep's own bow (SweepBends: its term of degree 2, b +- s at
+  // the range's farther end, where the prior's is t = 0.5 v a^2): v times the RMS of that term's
+  // posterior under N(0, t^2) over t, sqrt((w b)^2 + w s^2) / t with w = t^2 / (t^2 + s^2). A
+  // sweep that cannot tell (s >> t) leaves the prior; one that shows no bow where it could
+  // lowers it, one that shows a bow raises it. A curve follows the bend to the range's end, so
+  // what it misses beyond grows from there, 0.5 v d^2 at d us beyond; a line may hide a bend over
+  // the range too small to tell, and goes on with the chord's slope, so a bow v departs from it
+  // from rest: 0.5 v (x^2 - a^2) at x us from rest, a the range's end (a line on the desk rig's
+  // bending servos missed 1.5x its prediction with 0.5 v d^2).
+  double bow = kServoSlopeChange * slope / map.half_travel_us();
+  const SweepBends& sweep = sigma.sweep;
+  if (const double t = 0.5 * bow * reach * reach; sweep.bow_sigma_rad > 0.0 && t > 0.0) {
+    const double w = square(t) / (square(t) + square(sweep.bow_sigma_rad));
+    bow *= std::sqrt(square(w * sweep.bow_rad) + w * square(sweep.bow_sigma_rad)) / t;
+  }
+  const double variation = std::max(slope_variation(map), bow);
   const double edge_us = std::abs(inside - rest), far_us = std::abs(pulse_us - rest);
   const double unseen = map.curve().empty() ? 0.5 * variation * (far_us * far_us - edge_us * edge_us)
                                             : 0.5 * variation * beyond_us * beyond_us;
-  variance += square(slope_sigma * beyond_us) + square(unseen);
+  // An S-bend (the sweep's term of degree 3, c +- s at the range's farther end) grows as the cube
+  // of the distance from rest, c (x / a)^3, of which the straight line the map goes on with takes
+  // about the part c x / a: beyond the range it departs from that line by the growth of
+  // c (u^3 - u) since the range's end, u = x / a. No prior: hobby servos are not known to bend
+  // as an S, but some do (by a degree over their travel), and a sweep of the centre barely sees
+  // it: c^2 is taken as its unbiased estimate c^2 - s^2 (0 where negative), which over many
+  // servos predicts their mean square and a threshold of evidence would drop.
+  const double s_bend = std::sqrt(std::max(0.0, square(sweep.s_bend_rad) - square(sweep.s_bend_sigma_rad)));
+  const auto cubic = [&](double x_us) { return std::pow(x_us / reach, 3) - x_us / reach; };
+  const double unseen_s = s_bend * std::abs(cubic(far_us) - cubic(edge_us));
+  variance += square(slope_sigma * beyond_us) + square(unseen) + square(unseen_s);
   return std::sqrt(variance);
 }
 

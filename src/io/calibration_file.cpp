@@ -147,6 +147,12 @@ void emit_joint(YAML::Emitter& out, const char* name, const RotationAxis& axis, 
       optional_number("sigma_bend_deg", estimate->sigma_bend_deg);
     }
     optional_number("sigma_settle_deg", estimate->sigma_settle_deg);
+    if (estimate->sigma_sweep_bow_deg > 0.0 && estimate->sigma_sweep_s_bend_deg > 0.0) {
+      optional_number("sweep_bow_deg", estimate->sweep_bow_deg);
+      optional_number("sigma_sweep_bow_deg", estimate->sigma_sweep_bow_deg);
+      optional_number("sweep_s_bend_deg", estimate->sweep_s_bend_deg);
+      optional_number("sigma_sweep_s_bend_deg", estimate->sigma_sweep_s_bend_deg);
+    }
   }
   out << YAML::EndMap;
 }
@@ -171,6 +177,11 @@ std::optional<JointEstimate> read_estimate(const YamlReader& reader, const YAML:
   e.bend_deg = joint["bend_deg"] ? reader.number(joint, name, "bend_deg") : std::nan("");  // signed
   e.sigma_bend_deg = optional_sigma("sigma_bend_deg");
   e.sigma_settle_deg = optional_sigma("sigma_settle_deg");
+  const auto optional_bend = [&](const char* key) { return joint[key] ? reader.number(joint, name, key) : std::nan(""); };
+  e.sweep_bow_deg = optional_bend("sweep_bow_deg");  // signed
+  e.sigma_sweep_bow_deg = optional_sigma("sigma_sweep_bow_deg");
+  e.sweep_s_bend_deg = optional_bend("sweep_s_bend_deg");
+  e.sigma_sweep_s_bend_deg = optional_sigma("sigma_sweep_s_bend_deg");
   return e;
 }
 
@@ -310,7 +321,10 @@ std::optional<ModelUncertainty> model_uncertainty(const Calibration& calibration
   if (!calibration.pan && !calibration.tilt) return std::nullopt;
   const auto joint = [](const std::optional<JointEstimate>& e) {
     if (!e) return JointSigma{};
-    return joint_sigma(e->sigma_direction_deg, e->sigma_point_mm, e->sigma_gain_pct, e->sigma_bend_deg, e->sigma_settle_deg);
+    JointSigma sigma =
+        joint_sigma(e->sigma_direction_deg, e->sigma_point_mm, e->sigma_gain_pct, e->sigma_bend_deg, e->sigma_settle_deg);
+    sigma.sweep = sweep_bends(e->sweep_bow_deg, e->sigma_sweep_bow_deg, e->sweep_s_bend_deg, e->sigma_sweep_s_bend_deg);
+    return sigma;
   };
   ModelUncertainty u{joint(calibration.pan), joint(calibration.tilt), {}};
   if (calibration.camera && calibration.camera->sigma) {

@@ -310,7 +310,10 @@ io::Calibration calibration_record(const DatasetCalibration& calibration, const 
   io::Calibration record;
   record.model = result.model;
   const auto estimate = [](const calib::JointUncertainty& u) {
-    return io::JointEstimate{u.direction_deg, u.point_mm, u.gain_pct, u.bend_deg, u.bend_sigma_deg, u.settle_deg};
+    return io::JointEstimate{u.direction_deg, u.point_mm,         u.gain_pct,
+                             u.bend_deg,      u.bend_sigma_deg,   u.settle_deg,
+                             u.sweep_bow_deg, u.sweep_bow_sigma_deg, u.sweep_s_bend_deg,
+                             u.sweep_s_bend_sigma_deg};
   };
   record.pan = estimate(result.pan);
   record.tilt = estimate(result.tilt);

@@ -121,6 +121,23 @@ std::string format_summary(const calib::Result& r, const calib::Input& input) {
                       servo.calibrated_high_us());
         s << line;
       }
+      // An S-bend beyond 3 of its sigmas: the map goes on straight beyond the sweep, the servo
+      // does not.
+      if (u.sweep_s_bend_sigma_deg > 0.0 && std::abs(u.sweep_s_bend_deg) > 3 * u.sweep_s_bend_sigma_deg &&
+          std::isfinite(servo.calibrated_low_us())) {
+        const double far_us = servo.rest_us() - servo.calibrated_low_us() > servo.calibrated_high_us() - servo.rest_us()
+                                  ? servo.calibrated_low_us()
+                                  : servo.calibrated_high_us();
+        std::snprintf(line, sizeof line,
+                      "\n      its sweep shows an S-bend of %.3f deg (1-sigma %.3f) at %.0f us, which grows as the cube of the",
+                      std::abs(u.sweep_s_bend_deg), u.sweep_s_bend_sigma_deg, far_us);
+        s << line;
+        std::snprintf(line, sizeof line,
+                      "\n      distance from rest: aims beyond %.0f..%.0f us may miss by far more than a bow would (their"
+                      "\n      predicted error counts it; a board station there measures it)",
+                      servo.calibrated_low_us(), servo.calibrated_high_us());
+        s << line;
+      }
     } else {
       s << " (not estimated: the " << calib::to_string(r.method) << " method takes the angles as commanded)";
     }

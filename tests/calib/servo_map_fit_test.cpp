@@ -88,6 +88,38 @@ TEST(ServoMapFit, AStraightServoMostlyGetsALineAndItsGainWithinItsSigma) {
   EXPECT_NEAR(std::sqrt(z_squares / kTrials), 1.0, 0.3);
 }
 
+TEST(ServoMapFit, TheSweepsOwnBendsAreMeasuredWhateverTheMapWithHonestSigmas) {
+  // The true map's terms of degree 3 and 2 are bend_deg and -0.3 bend_deg at the sweep's
+  // farthest pulse (400 us from rest): the sweep's bends are them within 3 of their sigmas,
+  // the same whether the map may bend or is held to a line (held, its scatter takes up the bend
+  // the line leaves, so the sigmas are no smaller).
+  sim::Rng rng(33);
+  for (int trial = 0; trial < 20; ++trial) {
+    Sweep s = sweep(rng, 0.1, deg_to_rad(0.01), 0.0);
+    Sweep line = s;
+    const SweepBends bending = fit(s).sweep_bends, straight = fit(line, false).sweep_bends;
+    EXPECT_NEAR(rad_to_deg(bending.s_bend_rad), 0.1, 3 * rad_to_deg(bending.s_bend_sigma_rad)) << "trial " << trial;
+    EXPECT_NEAR(rad_to_deg(bending.bow_rad), -0.03, 3 * rad_to_deg(bending.bow_sigma_rad)) << "trial " << trial;
+    EXPECT_NEAR(straight.s_bend_rad, bending.s_bend_rad, 1e-12) << "trial " << trial;
+    EXPECT_GE(straight.s_bend_sigma_rad, bending.s_bend_sigma_rad) << "trial " << trial;
+  }
+  // On a straight servo each is its noise: over 400 sweeps (backlash 3 us) their standardised
+  // values have unit RMS within 10 % (a sigma 30 % short would make the prediction's S-bend,
+  // its square less its variance, show in a third more of them).
+  double bow_squares = 0.0, s_squares = 0.0;
+  constexpr int kStraight = 400;
+  for (int trial = 0; trial < kStraight; ++trial) {
+    Sweep s = sweep(rng, 0.0, deg_to_rad(0.01), 3.0);
+    const SweepBends b = fit(s).sweep_bends;
+    bow_squares += std::pow(b.bow_rad / b.bow_sigma_rad, 2);
+    s_squares += std::pow(b.s_bend_rad / b.s_bend_sigma_rad, 2);
+  }
+  EXPECT_NEAR(std::sqrt(bow_squares / kStraight), 1.0, 0.1);
+  EXPECT_NEAR(std::sqrt(s_squares / kStraight), 1.0, 0.1);
+  std::printf("straight servo: the sweep's bow and S-bend at %.2f and %.2f of their sigmas (RMS)\n",
+              std::sqrt(bow_squares / kStraight), std::sqrt(s_squares / kStraight));
+}
+
 TEST(ServoMapFit, ABendingServoGetsACurveThatFollowsItsBend) {
   sim::Rng rng(32);
   for (int trial = 0; trial < 20; ++trial) {

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <random>
+#include <utility>
 
 #include "pantilt/core/aim.hpp"
 #include "pantilt/sim/presets.hpp"
@@ -39,9 +40,9 @@ TEST(PointingError, MatchesTheMissOfRigsDrawnFromTheUncertainty) {
     model.tilt_servo = model.tilt_servo.with_backlash(0);
     ModelUncertainty u;
     u.pan = {deg_to_rad(sim::uniform(rng, 0.01, 0.1)), sim::uniform(rng, 0.5, 3) * 1e-3, sim::uniform(rng, 0.001, 0.005), 0.0,
-             deg_to_rad(sim::uniform(rng, 0.01, 0.05))};
+             deg_to_rad(sim::uniform(rng, 0.01, 0.05)), {}};
     u.tilt = {deg_to_rad(sim::uniform(rng, 0.01, 0.1)), sim::uniform(rng, 0.5, 3) * 1e-3, sim::uniform(rng, 0.001, 0.005), 0.0,
-              deg_to_rad(sim::uniform(rng, 0.01, 0.05))};
+              deg_to_rad(sim::uniform(rng, 0.01, 0.05)), {}};
     for (int t = 0; t < 5; ++t) {
       const double range_m = sim::uniform(rng, 1.0, 3.0);
       const Eigen::Vector3d target = model.world_from_camera(Eigen::Vector3d(0, 0, range_m), deg_to_rad(sim::uniform(rng, -40, 40)),
@@ -142,6 +143,51 @@ TEST(PointingError, ALinesUnseenBendGrowsFromRestACurvesFromTheRangesEnd) {
   EXPECT_NEAR(map_angle_sigma_rad(curve, exact, 2150), 0.5 * v * 400.0 * 400.0, 1e-9);
   EXPECT_NEAR(map_angle_sigma_rad(line, exact, 850), map_angle_sigma_rad(line, exact, 2150), 1e-12);
   EXPECT_EQ(map_angle_sigma_rad(line, exact, 1750), 0.0);
+}
+
+TEST(PointingError, BeyondTheSweepItsOwnBowWeighsAgainstThePriorAndItsSBendGrowsAsTheCube) {
+  // The range 1200..1750 us (a = 300 us, the farther end from rest), the prior's bow v (2.5 % of
+  // the slope over the half-travel of 1000 us), whose term at a is t = 0.5 v a^2.
+  const ServoMap line = ServoMap(1500, deg_to_rad(0.09), 500, 2500).with_calibrated_range(1200, 1750);
+  const double v = 0.025 * deg_to_rad(0.09) / 1000;
+  const double t = 0.5 * v * 300 * 300;
+  const JointSigma prior;  // no sweep bends: the prior alone
+  const auto bow_only = [&](double scale, double pulse) {
+    const double far = std::abs(pulse - 1500), edge = pulse > 1500 ? 250.0 : 300.0;
+    return 0.5 * scale * v * (far * far - edge * edge);
+  };
+  EXPECT_NEAR(map_angle_sigma_rad(line, prior, 2150), bow_only(1.0, 2150), 1e-12);
+  // A sweep that measured no bow with a sigma of t: the posterior's RMS sqrt(w s^2) = t / sqrt 2
+  // (w = 1/2); one that measured 3t with that sigma: sqrt((1.5 t)^2 + t^2 / 2) = 1.58 t.
+  JointSigma flat;
+  flat.sweep.bow_sigma_rad = t;
+  EXPECT_NEAR(map_angle_sigma_rad(line, flat, 2150), bow_only(std::sqrt(0.5), 2150), 1e-12);
+  JointSigma bowed = flat;
+  bowed.sweep.bow_rad = -3 * t;
+  EXPECT_NEAR(map_angle_sigma_rad(line, bowed, 800), bow_only(std::sqrt(2.25 + 0.5), 800), 1e-12);
+  // A sweep that cannot tell (its sigma 100 t) leaves the prior, within 0.01 %.
+  JointSigma blind;
+  blind.sweep.bow_sigma_rad = 100 * t;
+  EXPECT_NEAR(map_angle_sigma_rad(line, blind, 2150), bow_only(1.0, 2150), 1e-4 * bow_only(1.0, 2150));
+  // An S-bend of c = 0.1 deg +- 0.06 at a: c^2 - s^2 = (0.08 deg)^2 grows beyond the range as
+  // 0.08 deg |(u^3 - u) - (u_e^3 - u_e)|, u = x / a, in quadrature with the bow; nothing inside
+  // the range; one within its sigma (c^2 < s^2) adds nothing.
+  JointSigma s_bent = flat;
+  s_bent.sweep.s_bend_rad = deg_to_rad(0.1);
+  s_bent.sweep.s_bend_sigma_rad = deg_to_rad(0.06);
+  const auto cubic = [](double x_us) { return std::pow(x_us / 300, 3) - x_us / 300; };
+  for (const auto& [pulse, edge] : {std::pair{2150.0, 250.0}, std::pair{800.0, 300.0}}) {
+    const double far = std::abs(pulse - 1500);
+    const double s = deg_to_rad(0.08) * std::abs(cubic(far) - cubic(edge));
+    EXPECT_NEAR(map_angle_sigma_rad(line, s_bent, pulse), std::hypot(bow_only(std::sqrt(0.5), pulse), s), 1e-9) << pulse;
+  }
+  EXPECT_EQ(map_angle_sigma_rad(line, s_bent, 1700), 0.0);
+  JointSigma within = flat;
+  within.sweep.s_bend_rad = deg_to_rad(0.05);
+  within.sweep.s_bend_sigma_rad = deg_to_rad(0.06);
+  EXPECT_EQ(map_angle_sigma_rad(line, within, 2150), map_angle_sigma_rad(line, flat, 2150));
+  // At 0.6 of the half-travel (2100 us) that S-bend is 0.50 deg, 2x the flat sweep's bow.
+  EXPECT_GT(map_angle_sigma_rad(line, s_bent, 2100), 2 * map_angle_sigma_rad(line, flat, 2100));
 }
 
 }  // namespace

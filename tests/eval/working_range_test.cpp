@@ -81,18 +81,19 @@ TEST(Targeting, BeyondTheSweepTheMapAimsNoWorseThanALine) {
 
 // Every aim predicts its error (AimResult::predicted_error from calib::model_uncertainty): over
 // seeds the observed RMS across the ray and in the image over the predicted RMS is within
-// 0.7-1.3, inside the swept range and over the working range beyond it (6 seeds x 4 presets,
-// docs/aiming.md: inside 0.97-1.17; beyond 0.70-1.21).
+// 0.7-1.3, inside the swept range and over the working range beyond it (docs/aiming.md: inside
+// 0.97-1.17 over 6 seeds x 4 presets; beyond 0.79-1.16 over 48, where the sweep's own bends
+// make each seed's prediction spread by 0.25-0.47: 12 seeds here, 0.91 on the paper rig).
 TEST(Targeting, ThePredictedErrorMatchesTheObservedInsideAndBeyondTheSweep) {
   ExperimentOptions options;
-  options.seeds = {1, 2, 3, 4, 5, 6};
+  options.seeds = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};
   options.methods = {Method::pantilt};
   for (const TargetSet set : {TargetSet::wide, TargetSet::full}) {
     options.targets = set;
     const Experiment e = run_experiment("paper", options);
     const std::optional<PredictionCheck> check = prediction_check(e, Method::pantilt);
     ASSERT_TRUE(check.has_value());
-    EXPECT_EQ(check->seeds, 6);
+    EXPECT_EQ(check->seeds, 12);
     EXPECT_GT(check->mm_mean, 0.7) << to_string(set);
     EXPECT_LT(check->mm_mean, 1.3) << to_string(set);
     EXPECT_GT(check->px_mean, 0.7) << to_string(set);
@@ -101,6 +102,27 @@ TEST(Targeting, ThePredictedErrorMatchesTheObservedInsideAndBeyondTheSweep) {
   }
 }
 
+// S-shaped servos (terms of degree 3 and 5 of opposite signs, 0.5-1.2 deg at 0.6 of the travel)
+// bend beyond the sweep by 2-4x a hobby servo's prior bow, and a sweep of the centre sees their
+// S only at 1-5 of its sigmas. Their predicted error counts the S-bend the sweep showed (its
+// square less its variance, growing as the cube of the distance from rest): over 24 paper seeds
+// observed over predicted 0.96 across the ray (2.38 with the prior alone; per seed 0.3-2.6).
+TEST(Targeting, OnSShapedServosThePredictionBeyondTheSweepCountsTheSBendItShowed) {
+  ExperimentOptions options;
+  options.seeds.clear();
+  for (unsigned seed = 1; seed <= 24; ++seed) options.seeds.push_back(seed);
+  options.methods = {Method::pantilt};
+  options.targets = TargetSet::full;
+  options.servo_shape = sim::ServoShape::s_shaped;
+  const Experiment e = run_experiment("paper", options);
+  const std::optional<PredictionCheck> check = prediction_check(e, Method::pantilt);
+  ASSERT_TRUE(check.has_value());
+  EXPECT_EQ(check->seeds, 24);
+  EXPECT_GT(check->mm_mean, 0.7);
+  EXPECT_LT(check->mm_mean, 1.3);
+  EXPECT_GT(check->px_mean, 0.7);
+  EXPECT_LT(check->px_mean, 1.3);
+}
 
 // A curve found by chance: desk seed 23's straight pan servo, whose sweep (22 moves, 0.07 deg
 // settling scatter) chose a curve of three terms bending 0.21 deg at 4.5 of its sigmas. Shrunk

@@ -198,6 +198,34 @@ TEST(CalibrationFile, AServoCurveRoundTripsExactlyAndABadOneIsRefused) {
     EXPECT_TRUE(std::regex_search(e.what(), std::regex("test.yaml:\\d+: pan.sigma_settle_deg: is -0.034; .*not negative")))
         << e.what();
   }
+  // The sweep's own bends: written with their sigmas, read into the model's uncertainty (a
+  // bend signed, a sigma below 0 refused); absent (older files) they count as 0.
+  EXPECT_EQ(text.find("sweep_"), std::string::npos) << text;
+  EXPECT_EQ(u->pan.sweep.s_bend_sigma_rad, 0.0);
+  Calibration bends = calibration;
+  bends.pan->sweep_bow_deg = -0.031;
+  bends.pan->sigma_sweep_bow_deg = 0.012;
+  bends.pan->sweep_s_bend_deg = 0.094;
+  bends.pan->sigma_sweep_s_bend_deg = 0.02;
+  const std::string bends_text = format_calibration(bends);
+  EXPECT_NE(bends_text.find("  sigma_settle_deg: 0.034\n  sweep_bow_deg: -0.031\n  sigma_sweep_bow_deg: 0.012\n"
+                            "  sweep_s_bend_deg: 0.094\n  sigma_sweep_s_bend_deg: 0.02\n"),
+            std::string::npos)
+      << bends_text;
+  const SweepBends read_bends = model_uncertainty(parse_calibration(bends_text, "test.yaml"))->pan.sweep;
+  EXPECT_NEAR(read_bends.bow_rad, deg_to_rad(-0.031), 1e-15);
+  EXPECT_NEAR(read_bends.bow_sigma_rad, deg_to_rad(0.012), 1e-15);
+  EXPECT_NEAR(read_bends.s_bend_rad, deg_to_rad(0.094), 1e-15);
+  EXPECT_NEAR(read_bends.s_bend_sigma_rad, deg_to_rad(0.02), 1e-15);
+  std::string negative_bend_sigma = bends_text;
+  negative_bend_sigma.replace(negative_bend_sigma.find("sigma_sweep_s_bend_deg: 0.02"), 28, "sigma_sweep_s_bend_deg: -0.02");
+  try {
+    parse_calibration(negative_bend_sigma, "test.yaml");
+    ADD_FAILURE() << "a negative sigma was accepted";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(std::regex_search(e.what(), std::regex("test.yaml:\\d+: pan.sigma_sweep_s_bend_deg: is -0.02; .*not negative")))
+        << e.what();
+  }
   std::string bent_down = text;
   bent_down.replace(bent_down.find("bend_deg: 0.734"), 15, "bend_deg: -0.734");
   EXPECT_EQ(parse_calibration(bent_down, "test.yaml").pan->bend_deg, -0.734);

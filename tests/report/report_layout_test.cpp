@@ -65,6 +65,21 @@ TEST(Summary, AForecastIsToldOnlyWhereItWouldHelpByMoreThanAThird) {
             std::string::npos);
 }
 
+// The summary names an S-bend the sweep shows beyond 3 of its sigmas, where the servo's miss
+// beyond the sweep grows as the cube of the distance; within them it says nothing.
+TEST(Summary, AnSBendTheSweepShowsIsToldWithWhereItGrows) {
+  Calibrated c = calibrated(sim::paper_scenario(1));
+  const std::string told = "its sweep shows an S-bend of 0.150 deg (1-sigma 0.040) at ";
+  c.result.pan.sweep_s_bend_deg = -0.15;
+  c.result.pan.sweep_s_bend_sigma_deg = 0.04;
+  const std::string summary = report::format_summary(c.result, c.input);
+  EXPECT_NE(summary.find(told), std::string::npos) << summary;
+  EXPECT_EQ(summary.find(told), summary.rfind("its sweep shows an S-bend")) << "told of one servo only";
+  EXPECT_NE(summary.find("which grows as the cube of the\n      distance from rest: aims beyond "), std::string::npos) << summary;
+  c.result.pan.sweep_s_bend_sigma_deg = 0.06;
+  EXPECT_EQ(report::format_summary(c.result, c.input).find("S-bend"), std::string::npos);
+}
+
 TEST(ReportLayout, NoTextOverlapsOrIsCutForEveryPresetAndImageSize) {
   int reports = 0;
   calib::Options refined;  // the camera refined: its projection uncertainty shades the coverage

@@ -37,6 +37,16 @@ struct JointUncertainty {
   /// residuals less the angles' estimation variance, at least the latter); rigid, refined and
   /// bundle; 0 for linear and joint.
   double settle_deg = 0.0;
+  /// What the sweep's moves tell of the bend, whatever map was chosen (core SweepBends): the
+  /// terms of degree 2 (a bow) and 3 (an S) of a map with both over the same moves, at their
+  /// farthest pulse from rest (signed), and their 1-sigma; the predicted error beyond the sweep
+  /// takes both (a bow grows as the square of the distance from rest, an S as its cube). Rigid,
+  /// refined and bundle; 0 for linear and joint, and where under 3 moves are left beyond the
+  /// map's parameters.
+  double sweep_bow_deg = 0.0;
+  double sweep_bow_sigma_deg = 0.0;
+  double sweep_s_bend_deg = 0.0;
+  double sweep_s_bend_sigma_deg = 0.0;
 };
 
 /// 1-sigma uncertainties of the camera's intrinsics (bundle with refined intrinsics).

@@ -21,6 +21,18 @@
 
 namespace pantilt {
 
+/// What a sweep's moves tell of their servo's bend, whatever map was chosen for them (calib's
+/// servo-map fit): the terms of degree 2 (a bow) and 3 (an S) of a map with both, fitted to the
+/// same moves, each at the moves' farthest pulse from rest (rad, signed), with their 1-sigma;
+/// all 0 where not measured (too few moves, a file from before 2026-12-22). Beyond the sweep a
+/// bow grows as the square of the distance from rest, an S as its cube.
+struct SweepBends {
+  double bow_rad = 0.0;
+  double bow_sigma_rad = 0.0;
+  double s_bend_rad = 0.0;
+  double s_bend_sigma_rad = 0.0;
+};
+
 /// 1-sigma uncertainties of one joint, as a calibration gives them.
 struct JointSigma {
   double direction_rad = 0.0;  ///< of the axis direction (an angle)
@@ -28,6 +40,7 @@ struct JointSigma {
   double gain_rel = 0.0;       ///< of the gain, relative
   double bend_rad = 0.0;       ///< of a bending map's largest departure over the calibrated range
   double settle_rad = 0.0;     ///< the servo's own scatter about its map, move to move
+  SweepBends sweep;            ///< what the sweep's moves tell of the bend beyond them
 };
 
 /// 1-sigma uncertainties of the camera's intrinsics (0 when given). With the intrinsics' full
@@ -50,6 +63,8 @@ struct ModelUncertainty {
 /// The sigmas from the units calibrations report them in (calib::JointUncertainty,
 /// io::JointEstimate: deg, mm, %); a value that is not a number (not estimated) counts as 0.
 JointSigma joint_sigma(double direction_deg, double point_mm, double gain_pct, double bend_sigma_deg, double settle_deg);
+/// The same for the sweep's bends (calib::JointUncertainty::sweep_*, io::JointEstimate: deg).
+SweepBends sweep_bends(double bow_deg, double bow_sigma_deg, double s_bend_deg, double s_bend_sigma_deg);
 /// focal: the mean of fx's and fy's; principal: the RMS of cx's and cy's (px).
 CameraSigma camera_sigma(double fx_px, double fy_px, double cx_px, double cy_px);
 

@@ -30,6 +30,13 @@ struct JointEstimate {
   /// The servo's own scatter about its map, move to move (calib::JointUncertainty::settle_deg);
   /// NaN when not estimated.
   double sigma_settle_deg = std::numeric_limits<double>::quiet_NaN();
+  /// What the sweep's moves told of the bend (calib::JointUncertainty::sweep_*): its terms of
+  /// degree 2 and 3 at the farthest move from rest (signed) and their 1-sigma; NaN when not
+  /// measured (a file from before 2026-12-22). The predicted error beyond the sweep takes them.
+  double sweep_bow_deg = std::numeric_limits<double>::quiet_NaN();
+  double sigma_sweep_bow_deg = std::numeric_limits<double>::quiet_NaN();
+  double sweep_s_bend_deg = std::numeric_limits<double>::quiet_NaN();
+  double sigma_sweep_s_bend_deg = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Where the camera's intrinsics came from: given (rig.yaml or a camera file), refined (given,
