@@ -148,7 +148,7 @@ TEST(Targeting, ACurveFoundByChanceIsNotFollowedFarBeyondTheSweep) {
 // true rig's camera sees where each aim lands. Over 4 seeds of the targeting draws over the
 // working range, pantilt comes within 1.5x of the oracle (measured 1.21x) and its predicted
 // 1-sigma error, which carries the estimated camera's covariance, matches the observed error
-// to 0.7-1.3 (measured 1.15; 0.95-1.35 on three random webcams, docs/aiming.md).
+// to 0.7-1.3 (measured 0.98 over 6 seeds; 0.96-1.59 on three random webcams, docs/aiming.md).
 TEST(Targeting, WithACameraToEstimateThePredictedErrorMatchesTheObserved) {
   const pantilt::testing::TempDir dir;
   sim::Scenario s = sim::webcam_scenario(3);
