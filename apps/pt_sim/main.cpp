@@ -79,6 +79,11 @@ int main(int argc, char** argv) {
   servo->add_option("--backlash-us", c.backlash_us, "Backlash of both servos, us (paper 3, desk 4)");
   servo->add_option("--deadband-us", c.deadband_us, "Deadband of both servos, us (paper 1, desk 2)");
   servo->add_option("--jitter-us", c.jitter_us, "Pulse jitter of both servos, us (paper 0.3, desk 0.5)");
+  servo->add_option("--servos", c.servos,
+                    "The true servo maps' shape: preset (the preset's own bend), straight (lines at their gain at\n"
+                    "rest, after --*-gain-error-pct) or s-shaped (S-shaped bends over the travel, which a sweep of\n"
+                    "the centre barely sees; as pt_eval --servos)")
+      ->capture_default_str();
   if (const auto exit_code = pantilt::apps::parse_or_exit_code(app, argc, argv)) return *exit_code;
   return pantilt::apps::run_sim(c, std::cout, std::cerr);
 }

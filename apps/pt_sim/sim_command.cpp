@@ -5,10 +5,12 @@
 
 #include <cmath>
 #include <ostream>
+#include <utility>
 
 #include "common/parse.hpp"
 #include "pantilt/core/error.hpp"
 #include "pantilt/render/dataset_writer.hpp"
+#include "pantilt/sim/scenario.hpp"
 
 namespace pantilt::apps {
 namespace {
@@ -98,6 +100,7 @@ void apply_overrides(const SimCommand& c, sim::Scenario& s) {
   };
   if (c.pan_gain_error_pct) s.truth.pan_servo = gain(s.pan_nominal, *c.pan_gain_error_pct);
   if (c.tilt_gain_error_pct) s.truth.tilt_servo = gain(s.tilt_nominal, *c.tilt_gain_error_pct);
+  s = sim::with_servo_shape(std::move(s), sim::servo_shape_from_string(c.servos));
   for (sim::ServoBehaviour* b : {&s.pan_behaviour, &s.tilt_behaviour}) {
     if (c.backlash_us) {
       check(*c.backlash_us >= 0 && *c.backlash_us <= 100, "--backlash-us must be 0..100");

@@ -36,6 +36,7 @@ struct SimCommand {
   std::optional<double> backlash_us;
   std::optional<double> deadband_us;
   std::optional<double> jitter_us;
+  std::string servos = "preset";  // the true maps' shape: preset, straight or s-shaped (sim::ServoShape)
   bool noise_free = false;
 };
 

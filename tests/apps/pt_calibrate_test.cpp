@@ -141,6 +141,29 @@ TEST_F(PtCalibrate, EveryMethodRunsAndTheDeskRigCalibratesFromPnpCorners) {
   EXPECT_LT((result.tilt_axis.point() - truth.tilt_axis.point()).norm() * 1e3, 5.0);
 }
 
+// S-shaped servos (pt_sim --servos s-shaped): paper seed 2's pan sweep shows its S at 4 of its
+// sigmas; the summary says so with where it grows, and the file carries the sweep's bends. A
+// shape pt_sim does not know is refused naming the three.
+TEST_F(PtCalibrate, AnSBendTheSweepShowsIsToldAndKeptInTheFile) {
+  const fs::path dataset = dir_.path() / "s-shaped";
+  ASSERT_EQ(run(PT_SIM_PATH, "--preset paper --seed 2 --servos s-shaped --no-images --out " + dataset.string()).exit_code, 0);
+  const fs::path out = dir_.path() / "s.yaml";
+  const ToolRun r = run(PT_CALIBRATE_PATH, "--dataset " + dataset.string() + " --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::size_t told = r.out.find("its sweep shows an S-bend of ");
+  ASSERT_NE(told, std::string::npos) << r.out;
+  EXPECT_LT(told, r.out.find("\ntilt ")) << "pan's, not tilt's: " << r.out;
+  EXPECT_NE(r.out.find("which grows as the cube of the\n      distance from rest"), std::string::npos) << r.out;
+  const io::Calibration c = io::read_calibration(out);
+  ASSERT_TRUE(c.pan.has_value());
+  EXPECT_GT(std::abs(c.pan->sweep_s_bend_deg), 3 * c.pan->sigma_sweep_s_bend_deg);
+  const ToolRun bad = run(PT_SIM_PATH, "--preset paper --servos s-shape --no-images --out " + (dir_.path() / "bad").string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("must be preset, straight or s-shaped, not 's-shape' (did you mean 's-shaped'?)"), std::string::npos)
+      << bad.err;
+  EXPECT_FALSE(fs::exists(dir_.path() / "bad"));
+}
+
 // Three board stations of the paper rig, whose pan servo bends by 1.8 deg at its ends: the
 // calibration file carries pan's curve with its bend and 1-sigma, and the curve follows the
 // true map over the calibrated pulses far closer than the line --servo-maps line gives.
