@@ -5,8 +5,10 @@
 /// First order, the terms independent: each joint's angle is off by its settling scatter, by the
 /// firmware's pulse step (the aim's pulse is rounded to it) and by its map's uncertainty at the
 /// aimed pulse (the gain's, the bend's, and beyond the calibrated
-/// range what the sweep could not tell: the beyond slope's error and the slope's change that the
-/// map's own variation over the range suggests, both growing with the distance); each angle error
+/// range what the sweep could not tell: the beyond slope's error, the slope's change that the
+/// map's own variation over the range and a hobby servo's bow weighed against the sweep's own
+/// suggest, and the sweep's S-bend grown as the cube of the distance from rest, all growing with
+/// the distance); each angle error
 /// moves the target across the ray by the rig's own lever (the derivative of the target's camera
 /// position); an axis direction off by s turns the camera by |angle| s, an axis point off by s
 /// moves it by 2 |sin(angle / 2)| s; the camera's focal length and principal point turn the
