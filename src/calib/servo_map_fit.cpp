@@ -47,6 +47,12 @@ class MapModel {
     moved.rest_us_ = rest_us;
     return moved;
   }
+  /// The same moves, backlash, offsets and scale with `terms` curve terms.
+  MapModel with_terms(int terms) const {
+    MapModel other = *this;
+    other.terms_ = terms;
+    return other;
+  }
   /// The residuals and the Jacobian at `x`.
   MapSolution evaluated(const Eigen::VectorXd& x) const {
     MapSolution at;
@@ -261,14 +267,12 @@ Eigen::MatrixXd parameter_covariance(const MapChoice& choice, const Eigen::Matri
 }
 
 /// What the moves tell of the bend (ServoFit::sweep_bends), whatever map was chosen for them:
-/// the map with terms of degree 2 and 3 (scaled to the farthest move), with the same covariance
-/// as the chosen map's parameters. Not asked of fewer than 3 moves beyond that map's parameters
-/// (all 0 then).
-SweepBends measure_sweep_bends(const MapChoice& choice, const Moves& all, double rest_us, const AngleCovariance& covariance,
-                               Eigen::Index first_angle, double variance_factor, double servo_variance) {
-  double scale_us = 0.0;
-  for (const Move* m : choice.free) scale_us = std::max(scale_us, std::abs(m->pulse_us - rest_us));
-  const MapModel probe(choice.free, rest_us, ran_both_ways(all.moves), all.offset_stations, 2, std::max(scale_us, 1.0));
+/// the chosen map's model with terms of degree 2 and 3 (scaled, as it is, to the farthest move),
+/// with the same covariance as the chosen map's parameters. Not asked of fewer than 3 moves
+/// beyond that map's parameters (all 0 then).
+SweepBends measure_sweep_bends(const MapChoice& choice, const AngleCovariance& covariance, Eigen::Index first_angle,
+                               double variance_factor, double servo_variance) {
+  const MapModel probe = choice.model->with_terms(2);
   if (int(choice.free.size()) < probe.parameters() + 3) return {};
   const MapSolution solution = probe.solve(choice.solution.x[0]);
   const Eigen::MatrixXd x_covariance =
@@ -414,7 +418,7 @@ ServoFit fit_servo(Moves& all, double rest_us, const AngleCovariance& covariance
   // would otherwise give a zero sigma).
   fit.servo_variance = std::max(servo_variance, angle_variance);
   test_rest(choice, rest_us, covariance, first_angle, variance_factor, angle_variance, fit);
-  fit.sweep_bends = measure_sweep_bends(choice, all, rest_us, covariance, first_angle, variance_factor, servo_variance);
+  fit.sweep_bends = measure_sweep_bends(choice, covariance, first_angle, variance_factor, servo_variance);
   return fit;
 }
 
