@@ -9,7 +9,10 @@ against the true lens (truth.yaml): a 33 x 19 grid of pixels over the image, unp
 the true camera and projected with the estimated one; RMS over the grid and over seeds. The
 axes fitted with the estimated camera against those pt_calibrate fits with the true camera
 given (--camera-file, an OpenCV file of truth.yaml's lens): direction (deg) and point (mm)
-errors against the truth, RMS over both axes and the seeds.
+errors against the truth, RMS over both axes and the seeds; and the estimated camera's axes
+again, turned by the rotation that best turns its rays onto the true rays of the same pixels
+(the frame its intrinsics define is turned by its principal point's error: aiming, which
+projects through the same camera, does not see that turn).
 
   PYTHONPATH=build/release/python /usr/bin/python3 bench/zhang_images.py --build build/release \
       [--seeds 8] [--first 1] [--placements 0.5:0,1:45,1:-45]
@@ -46,13 +49,29 @@ def write_opencv_camera(camera, path):
     storage.release()
 
 
-def axis_errors(model, truth):
-    """Both axes' direction (deg) and point (mm) errors, as (squared sums, count)."""
+def ray_turn(estimate, truth):
+    """The rotation that best turns the estimated camera's rays onto the true camera's rays of the
+    same pixels (Kabsch, over the 33 x 19 grid): how the frame the estimated intrinsics define
+    (its principal point above all) is turned from the true camera's."""
+    covariance = np.zeros((3, 3))
+    for i in range(33):
+        for j in range(19):
+            pixel = np.array([truth.width * i / 32.0, truth.height * j / 18.0])
+            true_ray = np.asarray(truth.unproject(pixel, 1.0), float)
+            estimated_ray = np.asarray(estimate.unproject(pixel, 1.0), float)
+            covariance += np.outer(true_ray / np.linalg.norm(true_ray), estimated_ray / np.linalg.norm(estimated_ray))
+    u, _, vt = np.linalg.svd(covariance)
+    return u @ np.diag([1.0, 1.0, np.linalg.det(u @ vt)]) @ vt
+
+
+def axis_errors(model, truth, turn=np.eye(3)):
+    """Both axes' direction (deg) and point (mm) errors, as (squared sums, count), each axis
+    first turned by `turn` (about the optical centre)."""
     direction, point = 0.0, 0.0
     for axis, true in ((model.pan_axis, truth.pan_axis), (model.tilt_axis, truth.tilt_axis)):
-        cosine = min(1.0, abs(float(np.dot(axis.direction, true.direction))))
+        cosine = min(1.0, abs(float(np.dot(turn @ np.asarray(axis.direction), true.direction))))
         direction += math.degrees(math.acos(cosine)) ** 2
-        point += (float(np.linalg.norm(axis.point - true.point)) * 1e3) ** 2
+        point += (float(np.linalg.norm(turn @ np.asarray(axis.point) - true.point)) * 1e3) ** 2
     return direction, point
 
 
@@ -124,13 +143,17 @@ def main():
             subprocess.run([os.path.join(tools, "pt_calibrate"), "--dataset", dataset, "--camera-file", lens,
                             "--out", known_file], check=True, capture_output=True)
             true_model = pantilt.read_calibration(os.path.join(dataset, "truth.yaml")).model
-            axes = (axis_errors(estimated, true_model), axis_errors(pantilt.read_calibration(known_file).model, true_model))
+            turn = ray_turn(estimated.camera, truth)
+            axes = (axis_errors(estimated, true_model), axis_errors(pantilt.read_calibration(known_file).model, true_model),
+                    axis_errors(estimated, true_model, turn))
             rows.append((seed, zhang, ours, frames, axes))
             print("seed %d: %d frames, calibrateCamera %.3f px RMS (%.2f max), pantilt %.3f (%.2f)%s; axes, camera "
-                  "estimated / known: direction %.4f / %.4f deg, point %.3f / %.3f mm" %
+                  "estimated / known: direction %.4f / %.4f deg, point %.3f / %.3f mm; in the estimated rays' frame "
+                  "(turned %.4f deg): direction %.4f deg, point %.3f mm" %
                   (seed, frames, zhang[0], zhang[1], ours[0], ours[1], ", warned" if warned else "",
                    math.sqrt(axes[0][0] / 2), math.sqrt(axes[1][0] / 2), math.sqrt(axes[0][1] / 2),
-                   math.sqrt(axes[1][1] / 2)), flush=True)
+                   math.sqrt(axes[1][1] / 2), math.degrees(math.acos(min(1.0, (np.trace(turn) - 1) / 2))),
+                   math.sqrt(axes[2][0] / 2), math.sqrt(axes[2][1] / 2)), flush=True)
     usable = [r for r in rows if r[2] is not None and r[1][0] < 10]
     print("\n| seeds | calibrateCamera RMS (px) | pantilt RMS (px) | pantilt / calibrateCamera |")
     print("|---|---|---|---|")
@@ -145,12 +168,14 @@ def main():
     fitted = [r for r in rows if r[2] is not None]
     if fitted:
         n = 2 * len(fitted)
-        rms = [math.sqrt(sum(r[4][k][m] for r in fitted) / n) for k in (0, 1) for m in (0, 1)]
+        rms = [math.sqrt(sum(r[4][k][m] for r in fitted) / n) for k in (0, 1, 2) for m in (0, 1)]
         print("\n| %d seeds, axes | direction RMS (deg) | point RMS (mm) |" % len(fitted))
         print("|---|---|---|")
         print("| camera known (truth.yaml's lens, --camera-file) | %.4f | %.3f |" % (rms[2], rms[3]))
         print("| camera estimated (the defaults) | %.4f | %.3f |" % (rms[0], rms[1]))
         print("| estimated / known | %.2f | %.2f |" % (rms[0] / rms[2], rms[1] / rms[3]))
+        print("| camera estimated, in the frame its rays define (turned onto the true rays) | %.4f | %.3f |" % (rms[4], rms[5]))
+        print("| that / known | %.2f | %.2f |" % (rms[4] / rms[2], rms[5] / rms[3]))
 
 
 if __name__ == "__main__":
