@@ -12,7 +12,8 @@ given (--camera-file, an OpenCV file of truth.yaml's lens): direction (deg) and 
 errors against the truth, RMS over both axes and the seeds; and the estimated camera's axes
 again, turned by the rotation that best turns its rays onto the true rays of the same pixels
 (the frame its intrinsics define is turned by its principal point's error: aiming, which
-projects through the same camera, does not see that turn).
+projects through the same camera, does not see that turn); and the directions' reported sigmas,
+estimated and known.
 
   PYTHONPATH=build/release/python /usr/bin/python3 bench/zhang_images.py --build build/release \
       [--seeds 8] [--first 1] [--placements 0.5:0,1:45,1:-45]
@@ -143,17 +144,21 @@ def main():
             subprocess.run([os.path.join(tools, "pt_calibrate"), "--dataset", dataset, "--camera-file", lens,
                             "--out", known_file], check=True, capture_output=True)
             true_model = pantilt.read_calibration(os.path.join(dataset, "truth.yaml")).model
+            estimated_file = pantilt.read_calibration(calibration)
+            known = pantilt.read_calibration(known_file)
+            sigmas = tuple(math.sqrt((c.pan.sigma_direction_deg ** 2 + c.tilt.sigma_direction_deg ** 2) / 2)
+                           for c in (estimated_file, known))
             turn = ray_turn(estimated.camera, truth)
-            axes = (axis_errors(estimated, true_model), axis_errors(pantilt.read_calibration(known_file).model, true_model),
-                    axis_errors(estimated, true_model, turn))
+            axes = (axis_errors(estimated, true_model), axis_errors(known.model, true_model),
+                    axis_errors(estimated, true_model, turn), sigmas)
             rows.append((seed, zhang, ours, frames, axes))
             print("seed %d: %d frames, calibrateCamera %.3f px RMS (%.2f max), pantilt %.3f (%.2f)%s; axes, camera "
                   "estimated / known: direction %.4f / %.4f deg, point %.3f / %.3f mm; in the estimated rays' frame "
-                  "(turned %.4f deg): direction %.4f deg, point %.3f mm" %
+                  "(turned %.4f deg): direction %.4f deg, point %.3f mm; reported direction sigmas %.4f / %.4f deg" %
                   (seed, frames, zhang[0], zhang[1], ours[0], ours[1], ", warned" if warned else "",
                    math.sqrt(axes[0][0] / 2), math.sqrt(axes[1][0] / 2), math.sqrt(axes[0][1] / 2),
                    math.sqrt(axes[1][1] / 2), math.degrees(math.acos(min(1.0, (np.trace(turn) - 1) / 2))),
-                   math.sqrt(axes[2][0] / 2), math.sqrt(axes[2][1] / 2)), flush=True)
+                   math.sqrt(axes[2][0] / 2), math.sqrt(axes[2][1] / 2), sigmas[0], sigmas[1]), flush=True)
     usable = [r for r in rows if r[2] is not None and r[1][0] < 10]
     print("\n| seeds | calibrateCamera RMS (px) | pantilt RMS (px) | pantilt / calibrateCamera |")
     print("|---|---|---|---|")
@@ -176,6 +181,9 @@ def main():
         print("| estimated / known | %.2f | %.2f |" % (rms[0] / rms[2], rms[1] / rms[3]))
         print("| camera estimated, in the frame its rays define (turned onto the true rays) | %.4f | %.3f |" % (rms[4], rms[5]))
         print("| that / known | %.2f | %.2f |" % (rms[4] / rms[2], rms[5] / rms[3]))
+        reported = [math.sqrt(sum(r[4][3][k] ** 2 for r in fitted) / len(fitted)) for k in (0, 1)]
+        print("\nReported direction sigmas (RMS over both axes and the seeds): %.4f deg estimated, %.4f known (%.2fx)" %
+              (reported[0], reported[1], reported[0] / reported[1]))
 
 
 if __name__ == "__main__":
