@@ -167,6 +167,11 @@ if(TARGET pantilt_python AND PANTILT_BUILD_APPS)
   endforeach()
   set_tests_properties(Python.calibrate_images Python.live Python.track PROPERTIES LABELS slow)
   set_tests_properties(Python.stub PROPERTIES LABELS packaging)
+  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=address")
+    # The asan pass's longest (58 and 31 s on 2 cores, 6 and 7 s in dev), and declared last: ctest
+    # starts the costliest first, so that they do not run alone at the pass's end (~25 s of it).
+    set_tests_properties(Python.examples Python.calibrate PROPERTIES COST 1000)
+  endif()
   add_dependencies(pantilt_python pt_aim pt_sim pt_calibrate pt_check)
 endif()
 
