@@ -11,9 +11,9 @@ axes fitted with the estimated camera against those pt_calibrate fits with the t
 given (--camera-file, an OpenCV file of truth.yaml's lens): direction (deg) and point (mm)
 errors against the truth, RMS over both axes and the seeds; and the estimated camera's axes
 again, turned by the rotation that best turns its rays onto the true rays of the same pixels
-(the frame its intrinsics define is turned by its principal point's error: aiming, which
-projects through the same camera, does not see that turn); and the directions' reported sigmas,
-estimated and known.
+(whether their error is the turn of the frame the estimated intrinsics define, which aiming,
+projecting through the same camera, would not see: on the benchmarks.md seeds it is not); and
+the directions' reported sigmas, estimated and known.
 
   PYTHONPATH=build/release/python /usr/bin/python3 bench/zhang_images.py --build build/release \
       [--seeds 8] [--first 1] [--placements 0.5:0,1:45,1:-45]
@@ -30,13 +30,18 @@ import numpy as np
 import pantilt
 
 
-def grid_difference(estimate, truth):
-    worst, total, n = 0.0, 0.0, 0
+def grid_pixels(camera):
+    """A 33 x 19 grid of pixels over the camera's image, its edges included."""
     for i in range(33):
         for j in range(19):
-            pixel = np.array([truth.width * i / 32.0, truth.height * j / 18.0])
-            miss = float(np.linalg.norm(estimate.project(truth.unproject(pixel, 1.0)) - pixel))
-            worst, total, n = max(worst, miss), total + miss * miss, n + 1
+            yield np.array([camera.width * i / 32.0, camera.height * j / 18.0])
+
+
+def grid_difference(estimate, truth):
+    worst, total, n = 0.0, 0.0, 0
+    for pixel in grid_pixels(truth):
+        miss = float(np.linalg.norm(estimate.project(truth.unproject(pixel, 1.0)) - pixel))
+        worst, total, n = max(worst, miss), total + miss * miss, n + 1
     return math.sqrt(total / n), worst
 
 
@@ -55,12 +60,10 @@ def ray_turn(estimate, truth):
     same pixels (Kabsch, over the 33 x 19 grid): how the frame the estimated intrinsics define
     (its principal point above all) is turned from the true camera's."""
     covariance = np.zeros((3, 3))
-    for i in range(33):
-        for j in range(19):
-            pixel = np.array([truth.width * i / 32.0, truth.height * j / 18.0])
-            true_ray = np.asarray(truth.unproject(pixel, 1.0), float)
-            estimated_ray = np.asarray(estimate.unproject(pixel, 1.0), float)
-            covariance += np.outer(true_ray / np.linalg.norm(true_ray), estimated_ray / np.linalg.norm(estimated_ray))
+    for pixel in grid_pixels(truth):
+        true_ray = np.asarray(truth.unproject(pixel, 1.0), float)
+        estimated_ray = np.asarray(estimate.unproject(pixel, 1.0), float)
+        covariance += np.outer(true_ray / np.linalg.norm(true_ray), estimated_ray / np.linalg.norm(estimated_ray))
     u, _, vt = np.linalg.svd(covariance)
     return u @ np.diag([1.0, 1.0, np.linalg.det(u @ vt)]) @ vt
 
@@ -128,14 +131,16 @@ def main():
             calibration = os.path.join(work, "c%d.yaml" % seed)
             run = subprocess.run([os.path.join(tools, "pt_calibrate"), "--dataset", dataset, "--out", calibration],
                                  capture_output=True, text=True)
-            truth = pantilt.read_calibration(os.path.join(dataset, "truth.yaml")).model.camera
+            true_model = pantilt.read_calibration(os.path.join(dataset, "truth.yaml")).model
+            truth = true_model.camera
             opencv, frames = opencv_camera(dataset, truth)
             zhang = grid_difference(opencv, truth)
             if run.returncode != 0:
                 print("seed %d: pt_calibrate exit %d: %s" % (seed, run.returncode, run.stderr.strip()), file=sys.stderr)
-                rows.append((seed, zhang, None, frames, None))
+                rows.append((seed, zhang, None, frames, None, None))
                 continue
-            estimated = pantilt.read_calibration(calibration).model
+            estimated_file = pantilt.read_calibration(calibration)
+            estimated = estimated_file.model
             ours = grid_difference(estimated.camera, truth)
             warned = "warning" in run.stderr.lower()
             lens = os.path.join(work, "lens%d.yaml" % seed)
@@ -143,15 +148,13 @@ def main():
             known_file = os.path.join(work, "k%d.yaml" % seed)
             subprocess.run([os.path.join(tools, "pt_calibrate"), "--dataset", dataset, "--camera-file", lens,
                             "--out", known_file], check=True, capture_output=True)
-            true_model = pantilt.read_calibration(os.path.join(dataset, "truth.yaml")).model
-            estimated_file = pantilt.read_calibration(calibration)
             known = pantilt.read_calibration(known_file)
             sigmas = tuple(math.sqrt((c.pan.sigma_direction_deg ** 2 + c.tilt.sigma_direction_deg ** 2) / 2)
                            for c in (estimated_file, known))
             turn = ray_turn(estimated.camera, truth)
             axes = (axis_errors(estimated, true_model), axis_errors(known.model, true_model),
-                    axis_errors(estimated, true_model, turn), sigmas)
-            rows.append((seed, zhang, ours, frames, axes))
+                    axis_errors(estimated, true_model, turn))
+            rows.append((seed, zhang, ours, frames, axes, sigmas))
             print("seed %d: %d frames, calibrateCamera %.3f px RMS (%.2f max), pantilt %.3f (%.2f)%s; axes, camera "
                   "estimated / known: direction %.4f / %.4f deg, point %.3f / %.3f mm; in the estimated rays' frame "
                   "(turned %.4f deg): direction %.4f deg, point %.3f mm; reported direction sigmas %.4f / %.4f deg" %
@@ -181,7 +184,7 @@ def main():
         print("| estimated / known | %.2f | %.2f |" % (rms[0] / rms[2], rms[1] / rms[3]))
         print("| camera estimated, in the frame its rays define (turned onto the true rays) | %.4f | %.3f |" % (rms[4], rms[5]))
         print("| that / known | %.2f | %.2f |" % (rms[4] / rms[2], rms[5] / rms[3]))
-        reported = [math.sqrt(sum(r[4][3][k] ** 2 for r in fitted) / len(fitted)) for k in (0, 1)]
+        reported = [math.sqrt(sum(r[5][k] ** 2 for r in fitted) / len(fitted)) for k in (0, 1)]
         print("\nReported direction sigmas (RMS over both axes and the seeds): %.4f deg estimated, %.4f known (%.2fx)" %
               (reported[0], reported[1], reported[0] / reported[1]))
 
