@@ -285,7 +285,7 @@ pantilt_add_test(calib_internal_test
 # sweeps say nothing: a culprit search a case; the dev pass only.
 pantilt_add_test(calib_diagnosis_test
   SOURCES calib/diagnosis_test.cpp
-  LIBRARIES pantilt::calib pantilt::pipeline pantilt::sim
+  LIBRARIES pantilt::calib pantilt::pipeline pantilt::sim pantilt::vision
   LABELS slow)
 
 pantilt_add_test(calib_monte_carlo_test

@@ -180,8 +180,10 @@ Result calibrate(const Input& input, const Options& options) {
   detail::RigidStart start;
   start.lines = {pan, tilt};
   // The rigid fit is the pixel fit's start: with intrinsics far off (a poor calibrateCamera
-  // estimate to be refined) it may stop short of converging, and the pixel fit goes on.
-  start.only_a_start = options.method == Method::bundle && options.intrinsics == Intrinsics::refine;
+  // estimate to be refined, or given ones that are wrong: an fx 10 % long alone) it may stop
+  // short of converging, and the pixel fit goes on, which tests the held intrinsics and names
+  // the one that is off.
+  start.only_a_start = options.method == Method::bundle;
   const detail::RigidFit rigid = detail::rigid_with_learned_noise(input, sweeps, options, start, learned, estimate);
   if (options.method == Method::rigid) return rigid.result;
   if (options.method == Method::refined) {

@@ -204,7 +204,8 @@ RigidFit calibrate_rigid(const Input& input, const SweepSplit& sweeps, const Opt
   // 3. The solution.
   SolveSettings settings = SolveSettings::corner_fit(options);
   settings.must_converge = !start.only_a_start;
-  const int iterations = solve(problem, settings, "rigid fit").iterations;
+  const SolveOutcome outcome = solve(problem, settings, "rigid fit");
+  const int iterations = outcome.iterations;
 
   // 4. Uncertainty from the Jacobian at the solution (covariance.hpp), scaled by the reduced
   // chi-square of the whitened residuals, so that a noise model that is right up to a factor
@@ -223,6 +224,7 @@ RigidFit calibrate_rigid(const Input& input, const SweepSplit& sweeps, const Opt
   Result& result = fit.result;
   result.method = start.refine ? Method::refined : Method::rigid;
   result.iterations = iterations;
+  fit.converged = outcome.converged;
   result.model = model_from(input, lines[0], lines[1], input.rig.pan_servo, input.rig.tilt_servo);
   const std::vector<JointAngles> angles = frame_angles(input, joints);
   int servo_parameters = 0;

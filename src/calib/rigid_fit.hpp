@@ -42,6 +42,9 @@ struct RigidFit {
   /// A learned noise model's residual rows (each corner's across, across, along its ray), for
   /// the next estimate of its components.
   std::vector<ComponentRow> component_rows;
+  /// Whether the solve converged; false only for a fit that was only a start (RigidStart), which
+  /// may not stand as a result on its own.
+  bool converged = true;
 };
 
 /// Where a rigid fit starts and what it is.
@@ -50,8 +53,9 @@ struct RigidStart {
   std::array<Line, 2> lines;
   /// The refinement: the maps start here and are fitted with everything else.
   std::optional<std::array<ServoPrior, 2>> refine;
-  /// Only a start for another fit (the bundle's with the camera refined): stopping short of
-  /// converging is accepted, as intrinsics far off (a poor first estimate) may need.
+  /// Only a start for another fit (the bundle's): stopping short of converging is accepted, as
+  /// intrinsics far off may need (a poor first estimate to be refined, or given intrinsics that
+  /// are wrong, whose misfit the bundle fit's held-quantity tests then name).
   bool only_a_start = false;
   /// An earlier fit of the same input (other weights) whose lines, angles and corners to start
   /// from instead; nullptr: the closed form's.

@@ -26,27 +26,35 @@ std::string frame_name(const Frame& f) { return "frame " + std::to_string(f.fram
 
 /// The mean vector between neighbouring corners along the columns and along the rows, and
 /// the median spacing, of one frame.
+/// Which way a frame's board runs: summed steps to the next column and row, in 3D and, where
+/// the detector's pixels are known, in the image.
 struct BoardAxes {
   Eigen::Vector3d along_cols = Eigen::Vector3d::Zero();
   Eigen::Vector3d along_rows = Eigen::Vector3d::Zero();
+  Eigen::Vector2d along_cols_px = Eigen::Vector2d::Zero();
+  Eigen::Vector2d along_rows_px = Eigen::Vector2d::Zero();
+  bool has_pixels = true;
   double median_spacing_m = 0.0;
 };
 
 BoardAxes board_axes(const Frame& frame) {
-  std::map<std::pair<int, int>, Eigen::Vector3d> at;
-  for (const CornerMeasurement& c : frame.corners) at[{c.row, c.col}] = c.camera_m;
+  std::map<std::pair<int, int>, const CornerMeasurement*> at;
+  for (const CornerMeasurement& c : frame.corners) at[{c.row, c.col}] = &c;
   BoardAxes axes;
   std::vector<double> spacing;
-  for (const auto& [index, p] : at) {
+  for (const auto& [index, c] : at) {
+    axes.has_pixels = axes.has_pixels && c->pixel.allFinite();
     const auto right = at.find({index.first, index.second + 1});
     const auto below = at.find({index.first + 1, index.second});
     if (right != at.end()) {
-      axes.along_cols += right->second - p;
-      spacing.push_back((right->second - p).norm());
+      axes.along_cols += right->second->camera_m - c->camera_m;
+      axes.along_cols_px += right->second->pixel - c->pixel;
+      spacing.push_back((right->second->camera_m - c->camera_m).norm());
     }
     if (below != at.end()) {
-      axes.along_rows += below->second - p;
-      spacing.push_back((below->second - p).norm());
+      axes.along_rows += below->second->camera_m - c->camera_m;
+      axes.along_rows_px += below->second->pixel - c->pixel;
+      spacing.push_back((below->second->camera_m - c->camera_m).norm());
     }
   }
   if (!spacing.empty()) axes.median_spacing_m = pantilt::detail::median(spacing);
@@ -266,8 +274,18 @@ SweepSplit split_and_validate(const Input& input) {
       throw InputError(message.str());
     }
     if (axes.along_cols.dot(rest_axes.along_cols) < 0.0 || axes.along_rows.dot(rest_axes.along_rows) < 0.0) {
-      throw InputError(frame_name(f) + ": the corner order is flipped against " +
-                       (f.station == 0 ? std::string("the rest frame") : "station " + std::to_string(f.station) + "'s first frame") +
+      const std::string reference =
+          f.station == 0 ? std::string("the rest frame") : "station " + std::to_string(f.station) + "'s first frame";
+      // In the image the corners run as the reference's: their 3D positions are wrong, not their
+      // numbering (a pose PnP turned over, as intrinsics far off make it).
+      if (axes.has_pixels && rest_axes.has_pixels && axes.along_cols_px.dot(rest_axes.along_cols_px) > 0.0 &&
+          axes.along_rows_px.dot(rest_axes.along_rows_px) > 0.0) {
+        throw InputError(frame_name(f) + ": its corners run the same way as " + reference +
+                         "'s in the image, but their 3D positions turn the board over against it: the 3D corners are "
+                         "wrong, not their order (placed by PnP, the camera's intrinsics are far off: check fx, fy, cx, "
+                         "cy and the distortion in rig.yaml or the camera file; from depth, the depth images)");
+      }
+      throw InputError(frame_name(f) + ": the corner order is flipped against " + reference +
                        " (its rows or columns run the other way); every frame must number the corners the same way");
     }
   }

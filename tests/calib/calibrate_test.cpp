@@ -1,6 +1,7 @@
 // Calibration against the synthetic rig's truth: a station that cannot be tied is refused; the
 // bundle fit on noisy pixels stays within its sigmas; the backlash's approach across left-out
-// frames; each bad input refused with its message. (Noise-free recovery over many rigs:
+// frames; each bad input refused with its message (3D corners turned over against their
+// pixels blamed on the 3D, not the numbering). (Noise-free recovery over many rigs:
 // recovery_test.cpp.)
 #include "pantilt/calib/calibrate.hpp"
 
@@ -9,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <map>
 #include <regex>
 #include <tuple>
 #include <utility>
@@ -291,6 +293,19 @@ TEST_F(CalibrateBadInput, CornerOrderFlipped) {
     c.col = scenario_.board.cols - 1 - c.col;
   }
   expect("frame 12: the corner order is flipped against the rest frame");
+}
+
+// The pixels run as the rest frame's, the 3D corners turned over (a pose PnP flipped with
+// intrinsics far off): the 3D corners are blamed, not the numbering.
+TEST_F(CalibrateBadInput, CornersTurnedOverIn3dButNotInTheImage) {
+  std::map<std::pair<int, int>, Eigen::Vector3d> at;
+  for (const CornerMeasurement& c : frame(12).corners) at[{c.row, c.col}] = c.camera_m;
+  for (CornerMeasurement& c : frame(12).corners) {
+    ASSERT_TRUE(c.pixel.allFinite());
+    c.camera_m = at.at({scenario_.board.rows - 1 - c.row, scenario_.board.cols - 1 - c.col});
+  }
+  expect("frame 12: its corners run the same way as the rest frame's in the image, but their 3D positions turn the "
+         "board over against it: the 3D corners are wrong, not their order \\(placed by PnP, the camera's intrinsics");
 }
 
 TEST_F(CalibrateBadInput, PointsThatAreNotTheBoard) {

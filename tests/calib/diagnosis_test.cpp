@@ -2,18 +2,22 @@
 // with their measured pixels and depths, the bundle fit with its noise learned (pt_calibrate's
 // default for images): a focal length 5 % off, the lens' distortion left out, the board's squares
 // 2 % and 10 % off in rig.yaml each end in a warning of the misfit and one naming the held
-// quantity with the value the data give it; correct sweeps of every preset give no warning, and
+// quantity with the value the data give it (fx alone 10.5 % long too, where the rigid fit on
+// the PnP corners does not converge); correct sweeps of every preset give no warning, and
 // the held quantities' score tests are calibrated there (each beyond its 95 % quantile about 5 %
 // of the time). Labelled slow: a bundle fit and a culprit search a case.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <map>
+#include <optional>
 
 #include "calib/sweep_input.hpp"
 #include "pantilt/calib/calibrate.hpp"
 #include "pantilt/sim/scenario.hpp"
+#include "pantilt/vision/corners_3d.hpp"
 
 namespace pantilt::calib {
 namespace {
@@ -25,15 +29,34 @@ Result bundle_of(const Input& input) {
 }
 
 /// The input as a user with a wrong rig.yaml or camera file would give it: `camera` in place of
-/// the true one, the 3D corners of RGB-D frames unprojected with it (what the depth path does).
-Input with_camera(Input input, const PinholeCamera& camera) {
+/// the true one, the 3D corners of RGB-D frames unprojected with it (what the depth path does)
+/// and those of RGB-only frames placed by PnP with it (what the images' path does).
+Input with_camera(Input input, const PinholeCamera& camera, double pixel_sigma_px) {
   input.rig.camera = camera;
   for (Frame& f : input.frames) {
+    if (!f.corners.empty() && !std::isfinite(f.corners[0].depth_m)) {
+      std::vector<Eigen::Vector2d> pixels(std::size_t(input.rig.board.corner_count()));
+      for (const CornerMeasurement& c : f.corners) pixels[std::size_t(input.rig.board.index(c.row, c.col))] = c.pixel;
+      EXPECT_EQ(f.corners.size(), pixels.size()) << "frame " << f.frame << ": PnP needs the whole board";
+      const std::optional<vision::Corners3d> pnp = vision::corners_from_pnp(pixels, input.rig.board, camera, pixel_sigma_px);
+      EXPECT_TRUE(pnp) << "frame " << f.frame;
+      if (!pnp) continue;
+      for (CornerMeasurement& c : f.corners) {
+        const std::size_t i = std::size_t(input.rig.board.index(c.row, c.col));
+        c.camera_m = pnp->camera_m[i];
+        c.covariance_m2 = pnp->covariance_m2[i];
+      }
+      continue;
+    }
     for (CornerMeasurement& c : f.corners) {
       if (std::isfinite(c.depth_m)) c.camera_m = camera.unproject(c.pixel, c.depth_m);
     }
   }
   return input;
+}
+
+Input with_camera(const sim::Scenario& s, const PinholeCamera& camera) {
+  return with_camera(input_from(s, sim::observe_sweep(s)), camera, std::max(s.sensor.pixel_sigma_px, 0.01));
 }
 
 /// The diagnostic naming a held quantity, or none.
@@ -57,7 +80,7 @@ TEST(Diagnosis, AFocalLengthFivePercentLongIsNamedWithTheDataValue) {
     PinholeCamera wrong = s.truth.camera;
     wrong.fx *= 1.05;
     wrong.fy *= 1.05;
-    const Result r = bundle_of(with_camera(input_from(s, sim::observe_sweep(s)), wrong));
+    const Result r = bundle_of(with_camera(s, wrong));
     // With depth the pixels cannot follow a wrong focal length: far beyond the images' noise.
     // Without, the servo gains and the board's distance take up most of it, and the focal
     // length's own test tells (it would take up three quarters of what is left).
@@ -71,12 +94,30 @@ TEST(Diagnosis, AFocalLengthFivePercentLongIsNamedWithTheDataValue) {
   }
 }
 
+// fx alone 10.5 % long on an RGB-only rig (a rig.yaml's fx mistyped, fy right): the PnP corners
+// the rigid fit is given are so far off that it does not converge; it is only the bundle fit's
+// start, so the bundle fit goes on and names the focal length, fx from the data within 1 %,
+// instead of stopping with "the rigid fit did not converge".
+TEST(Diagnosis, AFocalLengthTenPercentLongAloneIsNamedNotAFailedFit) {
+  for (const sim::Scenario& s : {sim::desk_scenario(3), sim::webcam_scenario(2)}) {
+    SCOPED_TRACE(s.name + " seed " + std::to_string(s.seed));
+    PinholeCamera wrong = s.truth.camera;
+    wrong.fx *= 1.105;
+    const Result r = bundle_of(with_camera(s, wrong));
+    const Diagnostic* d = named(r);
+    ASSERT_NE(d, nullptr) << (r.warnings.empty() ? "no warning" : r.warnings[0]);
+    EXPECT_EQ(d->quantity, HeldQuantity::focal_length) << describe(*d);
+    EXPECT_NEAR(d->suggested[0] / s.truth.camera.fx, 1.0, 0.01) << describe(*d);
+    EXPECT_NEAR(d->suggested[1] / s.truth.camera.fy, 1.0, 0.01) << describe(*d);
+  }
+}
+
 TEST(Diagnosis, DistortionLeftOutIsNamedWithTheDataValue) {
   for (const sim::Scenario& s : {sim::desk_scenario(4), sim::desk_scenario(9), sim::webcam_scenario(2)}) {
     SCOPED_TRACE(s.name + " seed " + std::to_string(s.seed));
     PinholeCamera wrong = s.truth.camera;
     wrong.distortion = {0, 0, 0, 0, 0};
-    const Result r = bundle_of(with_camera(input_from(s, sim::observe_sweep(s)), wrong));
+    const Result r = bundle_of(with_camera(s, wrong));
     const Diagnostic* d = named(r);
     ASSERT_NE(d, nullptr) << (r.warnings.empty() ? "no warning" : r.warnings[0]);
     EXPECT_EQ(d->quantity, HeldQuantity::radial_distortion) << describe(*d);
