@@ -208,14 +208,16 @@ void bind_calib(py::module_& m) {
       .def_readonly("count", &calib::PlacementForecast::count)
       .def_readonly("frames", &calib::PlacementForecast::frames)
       .def_readonly("projection_rms_px", &calib::PlacementForecast::projection_rms_px)
-      .def_readonly("point_mm", &calib::PlacementForecast::point_mm);
+      .def_readonly("point_mm", &calib::PlacementForecast::point_mm)
+      .def_readonly("direction_deg", &calib::PlacementForecast::direction_deg);
   py::class_<calib::DiagonalForecast>(m, "DiagonalForecast",
                                       "What more diagonal poses at the one placement would make of the camera "
                                       "(pipeline's forecast from the fit's own camera, rig and noise).")
       .def_readonly("poses", &calib::DiagonalForecast::poses, "the diagonal poses of the forecast sweep (live: --mixed-frames)")
       .def_readonly("frames", &calib::DiagonalForecast::frames)
       .def_readonly("projection_rms_px", &calib::DiagonalForecast::projection_rms_px)
-      .def_readonly("point_mm", &calib::DiagonalForecast::point_mm);
+      .def_readonly("point_mm", &calib::DiagonalForecast::point_mm)
+      .def_readonly("direction_deg", &calib::DiagonalForecast::direction_deg);
   py::class_<calib::CameraUncertainty>(m, "CameraUncertainty", "The intrinsics' 1-sigma when the fit refined them.")
       .def_readonly("fx_px", &calib::CameraUncertainty::fx_px)
       .def_readonly("fy_px", &calib::CameraUncertainty::fy_px)

@@ -63,15 +63,31 @@ calib::Result sweep_fit(const ForecastBase& base, const sim::Scenario& s, int& f
   return calib::calibrate(input_from_sweep(s, sweep, SweepCorners::truth), base.fit);
 }
 
-/// The ratio of two fits' projection RMS and axes' point sigmas, which scale the fit's own;
-/// false when either fit has none.
-bool forecast_ratios(const calib::Result& alone, const calib::Result& with, double& projection, double& point) {
-  if (!alone.camera || !with.camera || !(alone.camera->projection.rms_px > 0) || !(calib::point_sigma_mm(alone) > 0)) {
-    return false;
+/// The ratios of two fits' projection RMS and axes' point and direction sigmas, which scale the
+/// fit's own.
+struct Ratios {
+  double projection = 0.0;
+  double point = 0.0;
+  double direction = 0.0;
+};
+
+/// Empty when either fit has none of them.
+std::optional<Ratios> forecast_ratios(const calib::Result& alone, const calib::Result& with) {
+  if (!alone.camera || !with.camera || !(alone.camera->projection.rms_px > 0) || !(calib::point_sigma_mm(alone) > 0) ||
+      !(calib::direction_sigma_deg(alone) > 0)) {
+    return std::nullopt;
   }
-  projection = with.camera->projection.rms_px / alone.camera->projection.rms_px;
-  point = calib::point_sigma_mm(with) / calib::point_sigma_mm(alone);
-  return true;
+  return Ratios{with.camera->projection.rms_px / alone.camera->projection.rms_px,
+                calib::point_sigma_mm(with) / calib::point_sigma_mm(alone),
+                calib::direction_sigma_deg(with) / calib::direction_sigma_deg(alone)};
+}
+
+/// A forecast's uncertainties: the fit's own scaled by the ratios.
+template <typename Forecast>
+void scale_forecast(const calib::Result& result, const Ratios& ratios, Forecast& forecast) {
+  forecast.projection_rms_px = result.camera->projection.rms_px * ratios.projection;
+  forecast.point_mm = calib::point_sigma_mm(result) * ratios.point;
+  forecast.direction_deg = calib::direction_sigma_deg(result) * ratios.direction;
 }
 
 }  // namespace
@@ -106,16 +122,16 @@ std::optional<calib::PlacementForecast> placements_after(const ForecastBase& bas
       continue;  // a placement out of view: the next candidate
     }
   }
-  double projection = 0.0, point = 0.0;
-  if (!with || !forecast_ratios(alone, *with, projection, point)) return std::nullopt;
+  if (!with) return std::nullopt;
+  const std::optional<Ratios> ratios = forecast_ratios(alone, *with);
+  if (!ratios) return std::nullopt;
   calib::PlacementForecast forecast;
   std::ostringstream names;
   for (const BoardPlacement& p : chosen) names << (names.tellp() > 0 ? "," : "") << p.distance_factor << ":" << p.turn_deg;
   forecast.placements = names.str();
   forecast.frames = with_frames - alone_frames;
   forecast.count = int(chosen.size());
-  forecast.projection_rms_px = result.camera->projection.rms_px * projection;
-  forecast.point_mm = calib::point_sigma_mm(result) * point;
+  scale_forecast(result, *ratios, forecast);
   return forecast;
 }
 
@@ -126,13 +142,12 @@ std::optional<calib::DiagonalForecast> diagonals_after(const ForecastBase& base,
   s.mixed_frames = std::max(8, 2 * s.mixed_frames);
   int with_frames = 0;
   const calib::Result with = sweep_fit(base, s, with_frames);
-  double projection = 0.0, point = 0.0;
-  if (!forecast_ratios(alone, with, projection, point)) return std::nullopt;
+  const std::optional<Ratios> ratios = forecast_ratios(alone, with);
+  if (!ratios) return std::nullopt;
   calib::DiagonalForecast forecast;
   forecast.poses = s.mixed_frames;
   forecast.frames = with_frames - alone_frames;
-  forecast.projection_rms_px = result.camera->projection.rms_px * projection;
-  forecast.point_mm = calib::point_sigma_mm(result) * point;
+  scale_forecast(result, *ratios, forecast);
   return forecast;
 }
 

@@ -164,24 +164,31 @@ std::string format_summary(const calib::Result& r, const calib::Input& input) {
       // Advice where more frames would help by more than a third (placement_forecast.hpp).
       const std::optional<calib::PlacementForecast>& more = r.camera->with_placements;
       const double point_now_mm = calib::point_sigma_mm(r);
-      if (more && (more->projection_rms_px < p.rms_px / 1.5 || more->point_mm < point_now_mm / 1.5)) {
-        char advice[512];
+      const double direction_now_deg = calib::direction_sigma_deg(r);
+      const auto helps = [&](const auto& forecast) {
+        return forecast->projection_rms_px < p.rms_px / 1.5 || forecast->point_mm < point_now_mm / 1.5 ||
+               forecast->direction_deg < direction_now_deg / 1.5;
+      };
+      if (more && helps(more)) {
+        char advice[640];
         std::snprintf(advice, sizeof advice,
                       "\n      from one board placement: %d more (distance factor:turn deg %s, %d frames; live: "
-                      "pt_calibrate --placements %d, which says how near) would bring it to about %.3f px "
-                      "and the axes' points from %.2f to %.2f mm (1-sigma, forecast from this fit)",
+                      "pt_calibrate --placements %d, which says how near) would bring it to about %.3f px, "
+                      "the axes' points from %.2f to %.2f mm and their directions from %.4f to %.4f deg (1-sigma, "
+                      "forecast from this fit)",
                       more->count, more->placements.c_str(), more->frames, more->count, more->projection_rms_px,
-                      point_now_mm, more->point_mm);
+                      point_now_mm, more->point_mm, direction_now_deg, more->direction_deg);
         s << advice;
       }
       const std::optional<calib::DiagonalForecast>& diagonal = r.camera->with_diagonals;
-      if (diagonal && (diagonal->projection_rms_px < p.rms_px / 1.5 || diagonal->point_mm < point_now_mm / 1.5)) {
-        char advice[512];
+      if (diagonal && helps(diagonal)) {
+        char advice[640];
         std::snprintf(advice, sizeof advice,
                       "\n      or at this placement: %d diagonal poses (%d frames more; live: pt_calibrate --mixed-frames "
-                      "%d) would bring it to about %.3f px and the axes' points from %.2f to %.2f mm",
+                      "%d) would bring it to about %.3f px, the axes' points from %.2f to %.2f mm and their "
+                      "directions from %.4f to %.4f deg",
                       diagonal->poses, diagonal->frames, diagonal->poses, diagonal->projection_rms_px, point_now_mm,
-                      diagonal->point_mm);
+                      diagonal->point_mm, direction_now_deg, diagonal->direction_deg);
         s << advice;
       }
     } else {

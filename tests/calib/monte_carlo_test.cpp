@@ -195,26 +195,32 @@ TEST(Calibrate, BundleSigmasOfAxesAndIntrinsicsMatchTheSpreadOverSeeds) {
   EXPECT_NEAR(cx.rms() / cx.mean_reported(), 1.0, 0.3);
 }
 
-/// A forecast's projection RMS and axes' point sigma against those the fit it forecast
-/// reports, over seeds: RMS ratios.
+/// A forecast's projection RMS and axes' point and direction sigmas against those the fit it
+/// forecast reports, over seeds: RMS ratios.
 struct ForecastTally {
   double projection2 = 0.0, forecast_projection2 = 0.0, point2 = 0.0, forecast_point2 = 0.0;
+  double direction2 = 0.0, forecast_direction2 = 0.0;
   int n = 0;
-  void add(const Result& with, double forecast_projection_px, double forecast_point_mm) {
+  template <typename Forecast>
+  void add(const Result& with, const Forecast& forecast) {
     ASSERT_TRUE(with.camera);
     projection2 += std::pow(with.camera->projection.rms_px, 2);
-    forecast_projection2 += std::pow(forecast_projection_px, 2);
-    point2 += (std::pow(with.pan.point_mm, 2) + std::pow(with.tilt.point_mm, 2)) / 2;
-    forecast_point2 += std::pow(forecast_point_mm, 2);
+    forecast_projection2 += std::pow(forecast.projection_rms_px, 2);
+    point2 += std::pow(point_sigma_mm(with), 2);
+    forecast_point2 += std::pow(forecast.point_mm, 2);
+    direction2 += std::pow(direction_sigma_deg(with), 2);
+    forecast_direction2 += std::pow(forecast.direction_deg, 2);
     ++n;
   }
-  /// Prints the RMS figures and expects both ratios within 30 % of 1.
+  /// Prints the RMS figures and expects the three ratios within 30 % of 1.
   void expect_within_30_percent(const std::string& what) const {
     std::cout << what << " forecast over " << n << " webcams: projection " << std::sqrt(forecast_projection2 / n)
               << " px against " << std::sqrt(projection2 / n) << " reported by the fit that has them; points "
-              << std::sqrt(forecast_point2 / n) << " mm against " << std::sqrt(point2 / n) << "\n";
+              << std::sqrt(forecast_point2 / n) << " mm against " << std::sqrt(point2 / n) << "; directions "
+              << std::sqrt(forecast_direction2 / n) << " deg against " << std::sqrt(direction2 / n) << "\n";
     EXPECT_NEAR(std::sqrt(forecast_projection2 / projection2), 1.0, 0.3) << what;
     EXPECT_NEAR(std::sqrt(forecast_point2 / point2), 1.0, 0.3) << what;
+    EXPECT_NEAR(std::sqrt(forecast_direction2 / direction2), 1.0, 0.3) << what;
   }
 };
 
@@ -237,10 +243,10 @@ OnePlacement one_placement(const sim::Scenario& s) {
 // Issue 33: a camera estimated from one board placement is told what further placements would
 // do. The forecast (the fit's own camera, rig and noise swept again in simulation, with the
 // standard placements and without) against the sigmas the fit with those placements reports,
-// over random webcams with strong lenses: projection RMS and the axes' points within 30 %. The
-// first placement is at the distance a live session asks for (distance_placement_factor), as
-// the true board at rest gives it to 0.05 (seeds 2 and 7: 0.55 and 0.75; seed 7's forecast fell
-// back to the turns alone before).
+// over random webcams with strong lenses: projection RMS and the axes' points and directions
+// within 30 %. The first placement is at the distance a live session asks for
+// (distance_placement_factor), as the true board at rest gives it to 0.05 (seeds 2 and 7: 0.55
+// and 0.75; seed 7's forecast fell back to the turns alone before).
 TEST(Calibrate, TheForecastOfFurtherPlacementsMatchesTheFitThatHasThem) {
   ForecastTally tally;
   int nearer_than_half = 0;
@@ -269,7 +275,7 @@ TEST(Calibrate, TheForecastOfFurtherPlacementsMatchesTheFitThatHasThem) {
     s.placements = named;
     const std::vector<sim::FrameObservation> sweep = sim::observe_sweep(s);
     EXPECT_EQ(forecast->frames, int(sweep.size() - input.frames.size())) << seed;
-    tally.add(calibrate(input_from(s, sweep), one.options), forecast->projection_rms_px, forecast->point_mm);
+    tally.add(calibrate(input_from(s, sweep), one.options), *forecast);
   }
   ASSERT_EQ(tally.n, 8);
   EXPECT_GT(nearer_than_half, 0) << "no seed's board is too large for half its distance: the rule is not exercised";
@@ -278,7 +284,7 @@ TEST(Calibrate, TheForecastOfFurtherPlacementsMatchesTheFitThatHasThem) {
 
 // Likewise for more diagonal poses at the one placement: the forecast (twice the sweep's diagonal
 // poses, at least 8) against the sigmas the fit of that sweep reports, over random webcams
-// with strong lenses: projection RMS and the axes' points within 30 %.
+// with strong lenses: projection RMS and the axes' points and directions within 30 %.
 TEST(Calibrate, TheForecastOfMoreDiagonalPosesMatchesTheFitThatHasThem) {
   ForecastTally tally;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
@@ -290,7 +296,7 @@ TEST(Calibrate, TheForecastOfMoreDiagonalPosesMatchesTheFitThatHasThem) {
     s.mixed_frames = forecast->poses;
     const std::vector<sim::FrameObservation> sweep = sim::observe_sweep(s);
     EXPECT_EQ(forecast->frames, int(sweep.size() - one.input.frames.size())) << seed;
-    tally.add(calibrate(input_from(s, sweep), one.options), forecast->projection_rms_px, forecast->point_mm);
+    tally.add(calibrate(input_from(s, sweep), one.options), *forecast);
   }
   ASSERT_EQ(tally.n, 6);
   tally.expect_within_30_percent("diagonal");

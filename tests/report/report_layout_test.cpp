@@ -42,7 +42,7 @@ bool has_text(const report::ReportLayout& layout, const std::string& region, con
 }
 
 // The summary tells a forecast only where it would help by more than a third: the camera's
-// projection uncertainty or the axes' points (placement_forecast.hpp).
+// projection uncertainty, the axes' points or their directions (placement_forecast.hpp).
 TEST(Summary, AForecastIsToldOnlyWhereItWouldHelpByMoreThanAThird) {
   calib::Options refined;
   refined.method = calib::Method::bundle;
@@ -51,18 +51,28 @@ TEST(Summary, AForecastIsToldOnlyWhereItWouldHelpByMoreThanAThird) {
   ASSERT_TRUE(c.result.camera);
   const double rms_px = c.result.camera->projection.rms_px;
   const double point_mm = calib::point_sigma_mm(c.result);
+  const double direction_deg = calib::direction_sigma_deg(c.result);
+  ASSERT_GT(direction_deg, 0.0);
   const std::string line = "or at this placement: 16 diagonal poses (8 frames more; live: pt_calibrate --mixed-frames 16)";
-  c.result.camera->with_diagonals = calib::DiagonalForecast{16, 8, 0.9 * rms_px, 0.9 * point_mm};
+  c.result.camera->with_diagonals = calib::DiagonalForecast{16, 8, 0.9 * rms_px, 0.9 * point_mm, 0.9 * direction_deg};
   EXPECT_EQ(report::format_summary(c.result, c.input).find("or at this placement"), std::string::npos);
-  c.result.camera->with_diagonals = calib::DiagonalForecast{16, 8, 0.9 * rms_px, 0.6 * point_mm};
+  c.result.camera->with_diagonals = calib::DiagonalForecast{16, 8, 0.9 * rms_px, 0.6 * point_mm, 0.9 * direction_deg};
   EXPECT_NE(report::format_summary(c.result, c.input).find(line), std::string::npos) << report::format_summary(c.result, c.input);
-  c.result.camera->with_diagonals = calib::DiagonalForecast{16, 8, 0.5 * rms_px, 0.9 * point_mm};
+  c.result.camera->with_diagonals = calib::DiagonalForecast{16, 8, 0.5 * rms_px, 0.9 * point_mm, 0.9 * direction_deg};
   EXPECT_NE(report::format_summary(c.result, c.input).find(line), std::string::npos);
-  c.result.camera->with_placements = calib::PlacementForecast{"0.5:0,1:45,1:-45", 3, 120, 0.9 * rms_px, 0.9 * point_mm};
+  c.result.camera->with_diagonals = calib::DiagonalForecast{16, 8, 0.9 * rms_px, 0.9 * point_mm, 0.6 * direction_deg};
+  EXPECT_NE(report::format_summary(c.result, c.input).find(line), std::string::npos);
+  c.result.camera->with_placements =
+      calib::PlacementForecast{"0.5:0,1:45,1:-45", 3, 120, 0.9 * rms_px, 0.9 * point_mm, 0.9 * direction_deg};
   EXPECT_EQ(report::format_summary(c.result, c.input).find("from one board placement"), std::string::npos);
-  c.result.camera->with_placements->point_mm = 0.5 * point_mm;
-  EXPECT_NE(report::format_summary(c.result, c.input).find("from one board placement: 3 more (distance factor:turn deg 0.5:0,1:45,1:-45, 120 frames"),
-            std::string::npos);
+  c.result.camera->with_placements->direction_deg = 0.5 * direction_deg;
+  const std::string summary = report::format_summary(c.result, c.input);
+  EXPECT_NE(summary.find("from one board placement: 3 more (distance factor:turn deg 0.5:0,1:45,1:-45, 120 frames"),
+            std::string::npos)
+      << summary;
+  char directions[128];
+  std::snprintf(directions, sizeof directions, "their directions from %.4f to %.4f deg", direction_deg, 0.5 * direction_deg);
+  EXPECT_NE(summary.find(directions), std::string::npos) << summary;
 }
 
 // The summary names an S-bend the sweep shows beyond 3 of its sigmas, where the servo's miss

@@ -58,6 +58,7 @@ struct PlacementForecast {
   int frames = 0;          ///< the frames they would add (each swept as the first)
   double projection_rms_px = 0.0;  ///< the projection uncertainty's RMS they would leave
   double point_mm = 0.0;           ///< the axes' points' 1-sigma (RMS of pan and tilt) they would leave
+  double direction_deg = 0.0;      ///< the axes' directions' 1-sigma (RMS of pan and tilt) they would leave
 };
 
 /// What more diagonal poses (both servos off rest, towards the image's corners) would make of a
@@ -68,6 +69,7 @@ struct DiagonalForecast {
   int frames = 0;  ///< the frames that adds to the sweep
   double projection_rms_px = 0.0;  ///< the projection uncertainty's RMS they would leave
   double point_mm = 0.0;           ///< the axes' points' 1-sigma (RMS of pan and tilt) they would leave
+  double direction_deg = 0.0;      ///< the axes' directions' 1-sigma (RMS of pan and tilt) they would leave
 };
 
 struct CameraUncertainty {
@@ -174,6 +176,11 @@ struct Result {
 /// Both axes' points' 1-sigma as one number: the RMS of pan's and tilt's (mm).
 inline double point_sigma_mm(const Result& result) {
   return std::hypot(result.pan.point_mm, result.tilt.point_mm) / std::sqrt(2.0);
+}
+
+/// Both axes' directions' 1-sigma as one number: the RMS of pan's and tilt's (deg).
+inline double direction_sigma_deg(const Result& result) {
+  return std::hypot(result.pan.direction_deg, result.tilt.direction_deg) / std::sqrt(2.0);
 }
 
 /// The result's uncertainties as aiming predicts its error from them (AimOptions::uncertainty).

@@ -44,7 +44,8 @@ struct BoardPlacement {
 
 /// The placements a live session asks for, in order: nearer (half the distance), then
 /// turned 45 deg one way and the other. With all three a camera calibrated from the sweep
-/// comes within 1.2x of its axes' error with the camera known (docs/benchmarks.md). Where the
+/// gives the axes' points within the error they have with the camera known, their directions
+/// about 2.4x it (docs/benchmarks.md, bench/zhang_images.py). Where the
 /// board cannot come to half its distance wholly in view, the first is as near as it can, or
 /// farther (distance_placement_factor).
 inline const std::vector<BoardPlacement>& standard_placements() {

@@ -4,7 +4,7 @@
 /// noise-free, alone and with the standard placements (nearer, turned 45 deg each way; a board
 /// that cannot come to half its distance wholly in view at 0.7 of it, else the turns alone), each
 /// fitted by the bundle method with its camera refined; the ratio of their uncertainties
-/// (projection RMS, axes' points) scales the fit's own. A forecast, not a measurement: the
+/// (projection RMS, axes' points and directions) scales the fit's own. A forecast, not a measurement: the
 /// simulated sweep is planned as pt_sim and a live session plan it, not as the dataset's was.
 #pragma once
 
