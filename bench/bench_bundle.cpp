@@ -7,7 +7,9 @@
 //     of pixels unprojected with the true camera and projected with the estimated one) and
 //     the fx, fy errors; the axes with the camera estimated against the camera known.
 //     1b: the same with further board placements (nearer, turned), which tell the focal
-//     length from the board's distance.
+//     length from the board's distance. 1c: what the frames can tell at all: the sigmas the
+//     fit reports with the camera refined against held, on random webcams, as placements and
+//     diagonal poses are added.
 //  2. desk (RGB only, PnP): the pan point's mean error along z over seeds, in its sigma, for
 //     the bundle fit and for rigid on the PnP corners.
 //  3. paper (RGB-D, its detector 3x better than the --pixel-sigma given; two depth noise laws):
@@ -15,7 +17,8 @@
 //     the true one, against rigid on the 3D corners; the sigmas each reports.
 //  4. Speed: the paper-sized fit, bundle against rigid.
 //
-//   build/release/bench/bench_bundle [seeds=40] [speed: part 4 alone]
+//   build/release/bench/bench_bundle [seeds=40] [speed: part 4 alone | information: part 1c alone, on
+//   that many webcams (seeds / 5 otherwise)]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -25,6 +28,8 @@
 #include <vector>
 
 #include "pantilt/calib/calibrate.hpp"
+#include "pantilt/core/error.hpp"
+#include "pantilt/core/sweep_plan.hpp"
 #include "pantilt/core/units.hpp"
 #include "pantilt/pipeline/calibration_input.hpp"
 #include "pantilt/sim/scenario.hpp"
@@ -98,12 +103,79 @@ void speed() {
               rigid_ms, fixed_ms, fixed_ms / rigid_ms, learned_ms, learned_ms / rigid_ms);
 }
 
+/// 1c. What the frames can tell at all: on `webcams` random webcams with strong lenses (the
+/// random-webcam preset, seeds 1-), noise-free sweeps, the sigmas the bundle fit reports from
+/// its noise model alone with the camera refined against held, as placements and diagonal
+/// poses are added. The axes' directions with the camera estimated can come no closer to the
+/// known camera's than this ratio, whatever the estimator.
+void information(int webcams) {
+  std::printf("\n1c. random-webcam preset, %d seeds (1-), noise-free: the fit's own sigmas, camera refined / camera "
+              "known\n\n| sweep | frames | seeds (the board in view) | direction sigma ratio (RMS) | point sigma ratio (RMS) "
+              "|\n|---|---|---|---|---|\n",
+              webcams);
+  const std::vector<BoardPlacement> five{{0.5, 0.0}, {1.0, 45.0}, {1.0, -45.0}, {0.7, 30.0}, {0.7, -30.0}};
+  std::vector<BoardPlacement> seven = five;
+  seven.insert(seven.end(), {{1.4, 30.0}, {1.4, -30.0}});
+  struct Frames {
+    const char* name;
+    std::vector<BoardPlacement> placements;
+    int mixed;  // diagonal poses; -1: the preset's
+  };
+  for (const Frames& frames : {Frames{"one placement (baseline)", {}, -1}, Frames{"standard_placements", standard_placements(), -1},
+                               Frames{"standard_placements, 16 diagonal poses", standard_placements(), 16},
+                               Frames{"standard_placements, 32 diagonal poses", standard_placements(), 32},
+                               Frames{"five placements (and 0.7:30, 0.7:-30)", five, -1},
+                               Frames{"seven placements (and 1.4:30, 1.4:-30)", seven, -1}}) {
+    Rms direction, point;
+    std::size_t count = 0;
+    int used = 0;
+    for (int seed = 1; seed <= webcams; ++seed) {
+      sim::Scenario s = sim::random_webcam_scenario(std::uint64_t(seed));
+      if (!frames.placements.empty()) {
+        // The nearer placement where a live session asks for it (half the distance, or as near
+        // as the board stays wholly in view).
+        std::vector<Eigen::Vector2d> at_rest;
+        for (const sim::CornerObservation& c : sim::observe_sweep(s).front().corners) at_rest.push_back(c.true_pixel);
+        s.placements = frames.placements;
+        s.placements.front().distance_factor =
+            distance_placement_factor(at_rest, s.board.cols, s.truth.camera.width, s.truth.camera.height);
+      }
+      if (frames.mixed >= 0) s.mixed_frames = frames.mixed;
+      std::vector<sim::FrameObservation> sweep;
+      try {
+        sweep = sim::observe_sweep(s);
+      } catch (const InputError&) {
+        continue;  // a placement the board cannot take wholly in view: this seed sits it out
+      }
+      count = sweep.size();
+      ++used;
+      const calib::Input input = pipeline::input_from_sweep(s, sweep, pipeline::SweepCorners::truth);
+      calib::Options options;
+      options.method = calib::Method::bundle;
+      options.scale_by_residuals = false;  // noise-free corners: the sigmas from the noise model alone
+      options.learn_noise = false;
+      options.intrinsics = calib::Intrinsics::refine;
+      const calib::Result refined = calib::calibrate(input, options);
+      options.intrinsics = calib::Intrinsics::fixed;
+      const calib::Result held = calib::calibrate(input, options);
+      direction.add(calib::direction_sigma_deg(refined) / calib::direction_sigma_deg(held));
+      point.add(calib::point_sigma_mm(refined) / calib::point_sigma_mm(held));
+    }
+    std::printf("| %s | %zu | %d of %d | %.2f | %.2f |\n", frames.name, count, used, webcams, direction.value(),
+                point.value());
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const int seeds = argc > 1 ? std::max(2, std::atoi(argv[1])) : 40;
   if (argc > 2 && std::string(argv[2]) == "speed") {
     speed();
+    return 0;
+  }
+  if (argc > 2 && std::string(argv[2]) == "information") {
+    information(seeds);
     return 0;
   }
 
@@ -188,6 +260,8 @@ int main(int argc, char** argv) {
                 std::sqrt(reported_sum / (2.0 * seeds)), held.point(), refined.point() / held.point(), gain_refined.value(),
                 gain_held.value());
   }
+
+  information(std::max(2, seeds / 5));
 
   // 2. The desk: the pan point's mean error along z, in its sigma.
   struct Bias {
