@@ -159,7 +159,14 @@ TEST(Calibrate, AMistypedPulseIsLeftOutOfTheServoMapNamingItsFrame) {
     }
     return named;
   };
-  for (int seed = 0; seed < 8; ++seed) {
+  // Seeds 0-3 take both presets and both servos; 4-7 are further draws, which the sanitizers
+  // (looking for memory errors, at 14x the time) need not repeat.
+#if defined(__SANITIZE_ADDRESS__)
+  const int seeds = 4;
+#else
+  const int seeds = 8;
+#endif
+  for (int seed = 0; seed < seeds; ++seed) {
     const sim::Scenario s = seed % 2 == 0 ? sim::paper_scenario(std::uint64_t(500 + seed))
                                           : sim::random_scenario(std::uint64_t(500 + seed));
     const Input clean = input_from(s, sim::observe_sweep(s));
