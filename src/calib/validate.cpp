@@ -2,7 +2,9 @@
 // no rest frame; a rest frame without every corner; corners missing (under half) or
 // non-finite; a corner index off the board; a sweep of fewer than 5 frames or under 10 deg;
 // a sweep whose frames show the board where the rest frame does (a servo that did not turn
-// the camera, a camera whose image did not change); two frames of different pulses with the
+// the camera, a camera whose image did not change); three or more of a sweep's frames in a
+// row whose board stays put while their pulses step on (a servo that stopped following its
+// pulses partway); two frames of different pulses with the
 // very same corners (a repeated image); a board whose corner order flips against the rest
 // frame (another station's: against that station's first frame); corners spaced unlike the
 // board; a rest frame not at station 0; a station whose pulses, for either servo, overlap no
@@ -130,6 +132,44 @@ void check_sweep_moves(const Input& input, const std::vector<int>& sweep, int re
   throw InputError(message.str());
 }
 
+/// A servo that stopped following its pulses partway (stalled, at its mechanical stop, or
+/// unpowered): three or more of its sweep's frames in a row, in capture order, whose corners
+/// stay within a tenth of what the nominal turn from the first of them would move them. (One
+/// frame so is a move off the map, which the map's fit leaves out, as is a mistyped pulse
+/// between two frames that did move; a step lost to backlash where the sweep turns back
+/// moves the corners by most of the nominal turn.)
+void check_sweep_follows(const Input& input, const std::vector<int>& sweep, int rest, const char* name,
+                         const ServoMap& servo, bool pan) {
+  const Frame& rest_frame = input.frames[std::size_t(rest)];
+  double range_m = 0.0;
+  for (const CornerMeasurement& c : rest_frame.corners) range_m += c.camera_m.norm() / double(rest_frame.corners.size());
+  const auto frame_at = [&](std::size_t i) -> const Frame& { return input.frames[std::size_t(sweep[i])]; };
+  const auto pulse_at = [&](std::size_t i) { return pan ? frame_at(i).pan_us : frame_at(i).tilt_us; };
+  const auto nominal_m = [&](std::size_t i, std::size_t j) {
+    return std::abs(servo.angle_rad(pulse_at(j)) - servo.angle_rad(pulse_at(i))) * range_m;
+  };
+  for (std::size_t first = 0; first + 2 < sweep.size(); ++first) {
+    std::size_t last = first;
+    double moved_m = 0.0;
+    for (std::size_t j = first + 1; j < sweep.size() && frame_at(j).station == frame_at(first).station; ++j) {
+      const auto [distance_m, shared] = corner_distance(frame_at(first), frame_at(j));
+      if (shared < 3 || !(distance_m < 0.1 * nominal_m(first, j))) break;
+      last = j;
+      moved_m = std::max(moved_m, distance_m);
+    }
+    if (last - first < 2) continue;
+    std::ostringstream message;
+    message << std::fixed << std::setprecision(1) << "the " << name << " servo stopped following its pulses: from "
+            << frame_name(frame_at(first)) << " to " << frame_name(frame_at(last)) << " (" << last - first + 1 << " frames, "
+            << pulse_at(first) << " to " << pulse_at(last) << " us) the board's corners stay within " << std::setprecision(2)
+            << moved_m * 1e3 << std::setprecision(1) << " mm of the first's, where the nominal turn would move them about "
+            << nominal_m(first, last) * 1e3
+            << " mm; a servo at its mechanical stop, stalled or without power: sweep a range it follows "
+               "(frames.csv's pulses, or a live session's limits), or check the servo and its supply";
+    throw InputError(message.str());
+  }
+}
+
 /// Two frames whose pulses differ but whose corners are the same to the last digit: no servo
 /// settles so exactly, and no detector repeats itself on another view; the image was repeated.
 void check_repeated_frames(const Input& input) {
@@ -253,6 +293,8 @@ SweepSplit split_and_validate(const Input& input) {
   check_sweep(input, at_rest_station(sweeps.tilt), "tilt", input.rig.tilt_servo, false);
   check_sweep_moves(input, at_rest_station(sweeps.pan), sweeps.rest, "pan", input.rig.pan_servo, true);
   check_sweep_moves(input, at_rest_station(sweeps.tilt), sweeps.rest, "tilt", input.rig.tilt_servo, false);
+  check_sweep_follows(input, at_rest_station(sweeps.pan), sweeps.rest, "pan", input.rig.pan_servo, true);
+  check_sweep_follows(input, at_rest_station(sweeps.tilt), sweeps.rest, "tilt", input.rig.tilt_servo, false);
   check_repeated_frames(input);
 
   if (rest.station != 0) {

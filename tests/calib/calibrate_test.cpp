@@ -215,6 +215,41 @@ TEST(Calibrate, AMistypedPulseIsLeftOutOfTheServoMapNamingItsFrame) {
   }
 }
 
+// The servos' channels swapped (frames.csv's pan and tilt pulses exchanged, as wiring pan's
+// servo to tilt's channel gives): the pan axis comes out along the camera's x axis and the tilt
+// along its y, which is told with the angles and with whether diagonal poses test the chain
+// (none on the paper preset's cross); the untouched sweep says nothing of it.
+TEST(Calibrate, CrossedAxesAreToldWithWhetherDiagonalPosesTestThem) {
+  const sim::Scenario s = sim::paper_scenario(5);
+  const Input clean = input_from(s, sim::observe_sweep(s));
+  Input swapped = clean;
+  std::swap(swapped.rig.pan_servo, swapped.rig.tilt_servo);
+  for (Frame& f : swapped.frames) {
+    std::swap(f.pan_us, f.tilt_us);
+    std::swap(f.pan_from_us, f.tilt_from_us);
+  }
+  const auto crossed = [](const Result& r) -> const Diagnostic* {
+    for (const Diagnostic& d : r.diagnostics) {
+      if (d.code == Diagnostic::Code::axes_crossed) return &d;
+    }
+    return nullptr;
+  };
+  for (const Method method : {Method::linear, Method::rigid}) {
+    Options options;
+    options.method = method;
+    SCOPED_TRACE(to_string(method));
+    EXPECT_EQ(crossed(calibrate(clean, options)), nullptr);
+    const Result r = calibrate(swapped, options);
+    const Diagnostic* d = crossed(r);
+    ASSERT_NE(d, nullptr) << (r.warnings.empty() ? "no warning" : r.warnings[0]);
+    EXPECT_GT(d->suggested[0], 80.0);
+    EXPECT_GT(d->suggested[1], 80.0);
+    EXPECT_EQ(d->count, 0);
+    EXPECT_NE(describe(*d).find("and without diagonal poses (both servos off rest) nothing here tests that"), std::string::npos)
+        << describe(*d);
+  }
+}
+
 // Away and back at a left-out frame: the pulse is the same as the frame before, but the servo
 // moved, and it arrived from above.
 TEST(Calibrate, AServoThatWentAwayAndBackAtALeftOutFrameArrivesFromThere) {
@@ -264,6 +299,30 @@ TEST_F(CalibrateBadInput, TooFewFramesInASweep) {
 TEST_F(CalibrateBadInput, SweepUnderTenDegrees) {
   for (int k = 1; k <= 28; ++k) frame(k).pan_us = 1500 + (k - 14) * 2.0 + (k == 14 ? 0.5 : 0.0);
   expect("the pan sweep covers [0-9.]+ deg \\(nominal\\); at least 10 deg");
+}
+
+// The tilt servo stops following its pulses at frame 34 (a mechanical stop, a stall): frames
+// 35-38 see the board where 34 did, up to the sensor's noise, while their pulses step on; the
+// frames and pulses are named. One frame so (the last, 38 as 37) is a move off the map, left to
+// the map's fit.
+TEST_F(CalibrateBadInput, AServoThatStopsFollowingItsPulsesPartwayIsNamed) {
+  ASSERT_EQ(frame(34).pan_us, 1500.0);
+  ASSERT_EQ(frame(38).pan_us, 1500.0);
+  const Input clean = input_;
+  const auto stick = [&](int from, int to) {
+    input_ = clean;
+    for (int k = from + 1; k <= to; ++k) {
+      frame(k).corners = frame(from).corners;
+      for (std::size_t i = 0; i < frame(k).corners.size(); ++i) {
+        frame(k).corners[i].camera_m += 2e-4 * Eigen::Vector3d(std::sin(double(7 * k + i)), std::cos(double(3 * k + i)), 0.0);
+      }
+    }
+  };
+  stick(34, 38);
+  expect("the tilt servo stopped following its pulses: from frame 34 to frame 38 \\(5 frames, [0-9.]+ to [0-9.]+ us\\) the "
+         "board's corners stay within 0.[0-9]+ mm of the first's, where the nominal turn would move them about [0-9.]+ mm");
+  stick(37, 38);
+  EXPECT_EQ(error_of(input_).find("stopped following"), std::string::npos) << error_of(input_);
 }
 
 TEST_F(CalibrateBadInput, NonFiniteCorner) {
