@@ -283,11 +283,16 @@ BundleFit calibrate_bundle(const Input& input, const SweepSplit& sweeps, const O
   line_uncertainty(covariance, joints[0].line, factor, false, {}, result.pan);
   line_uncertainty(covariance, joints[1].line, factor, false, {}, result.tilt);
   // The held quantities' tests, of a fit that frees none (a culprit search's refits are asked
-  // their cost only).
+  // their cost only). Trimming can leave a frame without rows (every corner far off the model:
+  // a misfit its own diagnostics tell), whose angle the test then cannot eliminate: no tests.
   if (!freed.any()) {
-    result.held_tests = test_held_quantities(problem, FitCovariance(problem, free_angles, kept, FitCovariance::Rows::trimmed),
-                                             held_quantities(options), {x.camera.data(), &x.board_scale, input.rig.board.square_m},
-                                             factor, row_frame);
+    try {
+      result.held_tests = test_held_quantities(problem, FitCovariance(problem, free_angles, kept, FitCovariance::Rows::trimmed),
+                                               held_quantities(options), {x.camera.data(), &x.board_scale, input.rig.board.square_m},
+                                               factor, row_frame);
+    } catch (const Error&) {
+      result.held_tests.clear();
+    }
   }
   fit.cost = Eigen::Map<const Eigen::VectorXd>(covariance.residuals().data(), Eigen::Index(covariance.residuals().size())).squaredNorm();
 

@@ -149,7 +149,25 @@ void check_options(const Options& options) {
 
 }  // namespace detail
 
-Result calibrate(const Input& input, const Options& options) {
+namespace {
+
+/// The axes_crossed diagnostic, when both axes lie over 45 deg from where a pan-tilt rig has
+/// them (diagnostics.hpp).
+void tell_crossed_axes(const Input& input, Result& result) {
+  const auto from_deg = [](const RotationAxis& axis, const Eigen::Vector3d& nominal) {
+    return rad_to_deg(std::acos(std::min(1.0, std::abs(axis.direction().dot(nominal)))));
+  };
+  const double pan_deg = from_deg(result.model.pan_axis, Eigen::Vector3d::UnitY());
+  const double tilt_deg = from_deg(result.model.tilt_axis, Eigen::Vector3d::UnitX());
+  if (!(pan_deg > 45.0 && tilt_deg > 45.0)) return;
+  Diagnostic d;
+  d.code = Diagnostic::Code::axes_crossed;
+  d.suggested = {pan_deg, tilt_deg};
+  d.count = int(split_sweeps(input.frames, input.rig.pan_servo.rest_us(), input.rig.tilt_servo.rest_us()).mixed.size());
+  detail::add_diagnostic(result, d);
+}
+
+Result calibrate_by_method(const Input& input, const Options& options) {
   detail::check_options(options);
   const SweepSplit all = detail::split_and_validate(input);
   // The closed-form starts and the measured turn angles come from the rest frame's board
@@ -196,6 +214,14 @@ Result calibrate(const Input& input, const Options& options) {
     return refined;
   }
   return detail::bundle_with_learned_noise(learned, sweeps, options, rigid);
+}
+
+}  // namespace
+
+Result calibrate(const Input& input, const Options& options) {
+  Result result = calibrate_by_method(input, options);
+  tell_crossed_axes(input, result);
+  return result;
 }
 
 ModelUncertainty model_uncertainty(const Result& result) {

@@ -129,6 +129,15 @@ std::string describe(const Diagnostic& d) {
                     "wrongly?)",
                     to_string(d.servo), d.ratio, d.count);
       break;
+    case Diagnostic::Code::axes_crossed:
+      std::snprintf(text, sizeof text,
+                    "the pan axis lies %.0f deg from the camera's y axis and the tilt axis %.0f deg from its x axis: the "
+                    "camera is mounted on its side, or the servos' channels are swapped (the pan pulses turning the servo "
+                    "that carries the camera); the model takes the pan servo to carry the tilt one, %s",
+                    d.suggested.size() > 0 ? d.suggested[0] : 0.0, d.suggested.size() > 1 ? d.suggested[1] : 0.0,
+                    d.count > 0 ? "which the diagonal poses test (their moves off the map or a misfit say the channels are swapped)"
+                                : "and without diagonal poses (both servos off rest) nothing here tests that");
+      break;
     case Diagnostic::Code::held_camera_did_not_converge:
       if (!d.detail.empty()) {
         return d.detail + "; with the camera held, so this is the rigid fit's result (3D corners)";

@@ -74,6 +74,8 @@ std::string phrase(const calib::Diagnostic& d, Interface interface) {
       }
       return finding + ": check the camera's intrinsics (rig.yaml, " + name(Option::camera_file) + "), or try " +
              set(Option::intrinsics, "refine") + " to fit them with the rig";
+    case calib::Diagnostic::Code::axes_crossed:
+      return finding + ": if the channels are swapped, swap the servos' wiring (or the firmware's channels) and sweep again";
     case calib::Diagnostic::Code::move_off_map:
     case calib::Diagnostic::Code::map_still_off:
       break;

@@ -3,7 +3,7 @@
 // default for images): a focal length 5 % off, the lens' distortion left out, the board's squares
 // 2 % and 10 % off in rig.yaml each end in a warning of the misfit and one naming the held
 // quantity with the value the data give it (fx alone 10.5 % long too, where the rigid fit on
-// the PnP corners does not converge); correct sweeps of every preset give no warning, and
+// the PnP corners does not converge; the servos' channels swapped); correct sweeps of every preset give no warning, and
 // the held quantities' score tests are calibrated there (each beyond its 95 % quantile about 5 %
 // of the time). Labelled slow: a bundle fit and a culprit search a case.
 #include <gtest/gtest.h>
@@ -110,6 +110,29 @@ TEST(Diagnosis, AFocalLengthTenPercentLongAloneIsNamedNotAFailedFit) {
     EXPECT_NEAR(d->suggested[0] / s.truth.camera.fx, 1.0, 0.01) << describe(*d);
     EXPECT_NEAR(d->suggested[1] / s.truth.camera.fy, 1.0, 0.01) << describe(*d);
   }
+}
+
+// The servos' channels swapped on a rig with diagonal poses (the webcam's 8): the bundle fit
+// runs (its diagonal poses' corners all far off the model left the held quantities' trimmed
+// test without a row for their angles: "an angle is not determined" before), the crossed axes
+// are told with the diagonal poses that test the chain, and those poses' moves are off the map.
+TEST(Diagnosis, SwappedChannelsWithDiagonalPosesAreToldNotAFailedCovariance) {
+  const sim::Scenario s = sim::webcam_scenario(2);
+  Input input = input_from(s, sim::observe_sweep(s));
+  std::swap(input.rig.pan_servo, input.rig.tilt_servo);
+  for (Frame& f : input.frames) {
+    std::swap(f.pan_us, f.tilt_us);
+    std::swap(f.pan_from_us, f.tilt_from_us);
+  }
+  const Result r = bundle_of(input);
+  const Diagnostic* crossed = nullptr;
+  for (const Diagnostic& d : r.diagnostics) {
+    if (d.code == Diagnostic::Code::axes_crossed) crossed = &d;
+  }
+  ASSERT_NE(crossed, nullptr) << (r.warnings.empty() ? "no warning" : r.warnings[0]);
+  EXPECT_EQ(crossed->count, s.mixed_frames);
+  EXPECT_NE(describe(*crossed).find("which the diagonal poses test"), std::string::npos) << describe(*crossed);
+  EXPECT_TRUE(has(r, Diagnostic::Code::move_off_map) || has(r, Diagnostic::Code::misfit_frames)) << r.warnings.size();
 }
 
 TEST(Diagnosis, DistortionLeftOutIsNamedWithTheDataValue) {

@@ -59,6 +59,12 @@ struct Diagnostic {
     /// pulse: `servo`'s, `ratio` of its map's residuals, `miss_rad` the angle every move is off
     /// the map through the rest pulse by.
     held_quantity_off,
+    /// The pan axis lies `suggested[0]` deg from the camera's y axis and the tilt axis
+    /// `suggested[1]` deg from its x axis, both over 45: a camera mounted on its side, or the
+    /// servos' channels swapped (the pan pulses turning the servo that carries the camera).
+    /// The model takes the pan servo to carry the tilt one; `count` diagonal poses (both servos
+    /// off rest) test that, none without them.
+    axes_crossed,
   };
   Code code = Code::misfit;
   Servo servo = Servo::pan;
