@@ -50,11 +50,19 @@ std::string held_quantity_off(const Diagnostic& d) {
   const auto sigma = [&](std::size_t i) { return i < d.sigma.size() ? d.sigma[i] : 0.0; };
   switch (d.quantity) {
     case HeldQuantity::focal_length: {
-      const double change = 100 * (given(0) / value(0) - 1);
+      // The larger of fx's and fy's changes; where they differ, which one (a mistyped value).
+      const double change_x = 100 * (given(0) / value(0) - 1);
+      const double change_y = 100 * (given(1) / value(1) - 1);
+      const bool y = std::abs(change_y) > std::abs(change_x);
+      const double change = y ? change_y : change_x;
+      const double other = std::abs(y ? change_x : change_y);
+      const char* which = std::abs(change_x - change_y) < 0.5 ? ""
+                          : other < 0.5 ? (y ? " (fy; fx about as the data give it)" : " (fx; fy about as the data give it)")
+                                        : (y ? " (fy; fx less)" : " (fx; fy less)");
       std::snprintf(text, sizeof text,
-                    "the focal length looks %.1f %% %s: the data give fx %.1f, fy %.1f px where the camera has %.1f, %.1f "
+                    "the focal length looks %.1f %% %s%s: the data give fx %.1f, fy %.1f px where the camera has %.1f, %.1f "
                     "(freed, it takes up %.0f %% of the residuals)",
-                    std::abs(change), change > 0 ? "long" : "short", value(0), value(1), given(0), given(1), share);
+                    std::abs(change), change > 0 ? "long" : "short", which, value(0), value(1), given(0), given(1), share);
       break;
     }
     case HeldQuantity::principal_point:

@@ -96,8 +96,8 @@ TEST(Diagnosis, AFocalLengthFivePercentLongIsNamedWithTheDataValue) {
 
 // fx alone 10.5 % long on an RGB-only rig (a rig.yaml's fx mistyped, fy right): the PnP corners
 // the rigid fit is given are so far off that it does not converge; it is only the bundle fit's
-// start, so the bundle fit goes on and names the focal length, fx from the data within 1 %,
-// instead of stopping with "the rigid fit did not converge".
+// start, so the bundle fit goes on and names the focal length, fx from the data within 1 %, and
+// that it is fx, instead of stopping with "the rigid fit did not converge".
 TEST(Diagnosis, AFocalLengthTenPercentLongAloneIsNamedNotAFailedFit) {
   for (const sim::Scenario& s : {sim::desk_scenario(3), sim::webcam_scenario(2)}) {
     SCOPED_TRACE(s.name + " seed " + std::to_string(s.seed));
@@ -109,6 +109,8 @@ TEST(Diagnosis, AFocalLengthTenPercentLongAloneIsNamedNotAFailedFit) {
     EXPECT_EQ(d->quantity, HeldQuantity::focal_length) << describe(*d);
     EXPECT_NEAR(d->suggested[0] / s.truth.camera.fx, 1.0, 0.01) << describe(*d);
     EXPECT_NEAR(d->suggested[1] / s.truth.camera.fy, 1.0, 0.01) << describe(*d);
+    EXPECT_NE(describe(*d).find(" % long (fx; fy about as the data give it): the data give fx"), std::string::npos)
+        << describe(*d);
   }
 }
 
