@@ -224,8 +224,8 @@ BundleFit calibrate_bundle(const Input& input, const SweepSplit& sweeps, const O
   try {
     outcome = solve(problem, settings, "bundle fit");
   } catch (const Error& e) {
-    // Without a converged rigid fit there is no result to fall back to.
     if (camera_dof > 0) throw;
+    // Without a converged rigid fit there is no result to fall back to.
     if (!rigid.converged) {
       throw Error(std::string(e.what()) + "; nor did the rigid fit it started from, with the camera as given: check the "
                   "camera's intrinsics (fx, fy, cx, cy, the distortion) and the board's squares");
