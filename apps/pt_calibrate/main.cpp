@@ -150,7 +150,7 @@ int main(int argc, char** argv) {
                    "distance, or as near as the board at rest shows it can come wholly in view; 1.5x farther "
                    "where that is not nearer than 0.8), then turned about 45 deg one way and the other, each swept from rest as the "
                    "first. What --intrinsics estimate needs to tell the focal length from the board's distance: "
-                   "with all three the axes come within 1.2x of their error with the camera known")
+                   "with all three the axes' points come within 1.2x of their error with the camera known")
       ->capture_default_str();
   live->add_flag("--yes", c.yes, "Do not wait for Enter before each further station (scripts; sim cameras move their own board)");
   live->add_option("--settle", c.settle_s, "Seconds to wait after the board reports a move settled")->capture_default_str();
