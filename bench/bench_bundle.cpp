@@ -131,15 +131,10 @@ void information(int webcams) {
     int used = 0;
     for (int seed = 1; seed <= webcams; ++seed) {
       sim::Scenario s = sim::random_webcam_scenario(std::uint64_t(seed));
-      if (!frames.placements.empty()) {
-        // The nearer placement where a live session asks for it (half the distance, or as near
-        // as the board stays wholly in view).
-        std::vector<Eigen::Vector2d> at_rest;
-        for (const sim::CornerObservation& c : sim::observe_sweep(s).front().corners) at_rest.push_back(c.true_pixel);
-        s.placements = frames.placements;
-        s.placements.front().distance_factor =
-            distance_placement_factor(at_rest, s.board.cols, s.truth.camera.width, s.truth.camera.height);
-      }
+      s.placements = frames.placements;
+      // The nearer placement where a live session asks for it (half the distance, or as near
+      // as the board stays wholly in view).
+      if (!s.placements.empty()) s.placements.front().distance_factor = sim::nearer_placement_factor(s);
       if (frames.mixed >= 0) s.mixed_frames = frames.mixed;
       std::vector<sim::FrameObservation> sweep;
       try {

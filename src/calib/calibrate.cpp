@@ -154,11 +154,8 @@ namespace {
 /// The axes_crossed diagnostic, when both axes lie over 45 deg from where a pan-tilt rig has
 /// them (diagnostics.hpp).
 void tell_crossed_axes(const Input& input, Result& result) {
-  const auto from_deg = [](const RotationAxis& axis, const Eigen::Vector3d& nominal) {
-    return rad_to_deg(std::acos(std::min(1.0, std::abs(axis.direction().dot(nominal)))));
-  };
-  const double pan_deg = from_deg(result.model.pan_axis, Eigen::Vector3d::UnitY());
-  const double tilt_deg = from_deg(result.model.tilt_axis, Eigen::Vector3d::UnitX());
+  const double pan_deg = rad_to_deg(line_angle_rad(result.model.pan_axis, Eigen::Vector3d::UnitY()));
+  const double tilt_deg = rad_to_deg(line_angle_rad(result.model.tilt_axis, Eigen::Vector3d::UnitX()));
   if (!(pan_deg > 45.0 && tilt_deg > 45.0)) return;
   Diagnostic d;
   d.code = Diagnostic::Code::axes_crossed;

@@ -101,6 +101,14 @@ std::pair<double, int> corner_distance(const Frame& a, const Frame& b) {
   return {shared > 0 ? std::sqrt(squares / shared) : 0.0, shared};
 }
 
+/// The corners' mean distance from the camera (m): what a turn's angle scales to their move,
+/// an axis passing near the camera.
+double mean_range_m(const Frame& frame) {
+  double range_m = 0.0;
+  for (const CornerMeasurement& c : frame.corners) range_m += c.camera_m.norm() / double(frame.corners.size());
+  return range_m;
+}
+
 /// A servo that did not turn the camera, or a camera whose image did not change: over its
 /// sweep, the corners stay where the rest frame sees them. Their largest move is compared with
 /// what the nominal turn would give them (the angle times their range: an axis passes near the
@@ -108,8 +116,7 @@ std::pair<double, int> corner_distance(const Frame& a, const Frame& b) {
 void check_sweep_moves(const Input& input, const std::vector<int>& sweep, int rest, const char* name,
                        const ServoMap& servo, bool pan) {
   const Frame& rest_frame = input.frames[std::size_t(rest)];
-  double range_m = 0.0;
-  for (const CornerMeasurement& c : rest_frame.corners) range_m += c.camera_m.norm() / double(rest_frame.corners.size());
+  const double range_m = mean_range_m(rest_frame);
   double moved_m = 0.0;
   double expected_m = 0.0;
   double low_us = HUGE_VAL;
@@ -140,9 +147,7 @@ void check_sweep_moves(const Input& input, const std::vector<int>& sweep, int re
 /// moves the corners by most of the nominal turn.)
 void check_sweep_follows(const Input& input, const std::vector<int>& sweep, int rest, const char* name,
                          const ServoMap& servo, bool pan) {
-  const Frame& rest_frame = input.frames[std::size_t(rest)];
-  double range_m = 0.0;
-  for (const CornerMeasurement& c : rest_frame.corners) range_m += c.camera_m.norm() / double(rest_frame.corners.size());
+  const double range_m = mean_range_m(input.frames[std::size_t(rest)]);
   const auto frame_at = [&](std::size_t i) -> const Frame& { return input.frames[std::size_t(sweep[i])]; };
   const auto pulse_at = [&](std::size_t i) { return pan ? frame_at(i).pan_us : frame_at(i).tilt_us; };
   const auto nominal_m = [&](std::size_t i, std::size_t j) {

@@ -99,14 +99,8 @@ namespace {
 /// wholly in view, the two turns alone.
 std::optional<calib::PlacementForecast> placements_after(const ForecastBase& base, const calib::Result& alone,
                                                          int alone_frames, const calib::Result& result) {
-  const sim::Scenario& s0 = base.scenario;
-  std::vector<Eigen::Vector2d> at_rest;
-  for (int r = 0; r < s0.board.rows; ++r) {
-    for (int c = 0; c < s0.board.cols; ++c) at_rest.push_back(s0.truth.camera.project(s0.world_T_board * s0.board.corner_m(r, c)));
-  }
   std::vector<std::vector<BoardPlacement>> candidates{standard_placements()};
-  candidates.back().front().distance_factor =
-      distance_placement_factor(at_rest, s0.board.cols, s0.truth.camera.width, s0.truth.camera.height);
+  candidates.back().front().distance_factor = sim::nearer_placement_factor(base.scenario);
   candidates.push_back({standard_placements().begin() + 1, standard_placements().end()});
   int with_frames = 0;
   std::optional<calib::Result> with;

@@ -87,7 +87,7 @@ std::string format_summary(const calib::Result& r, const calib::Input& input) {
   const auto joint = [&](const char* name, const RotationAxis& axis, const ServoMap& servo, const ServoMap& nominal,
                          const calib::JointUncertainty& u, const Eigen::Vector3d& ideal) {
     const Eigen::Vector3d& n = axis.direction();
-    const double from_ideal = rad_to_deg(std::acos(std::min(1.0, std::abs(n.dot(ideal)))));
+    const double from_ideal = rad_to_deg(line_angle_rad(axis, ideal));
     const bool estimated = std::isfinite(u.direction_deg);
     std::snprintf(line, sizeof line, "%-5s direction (%+.5f, %+.5f, %+.5f), %.3f deg from the camera's %s axis", name, n.x(),
                   n.y(), n.z(), from_ideal, ideal.x() != 0 ? "x" : "y");

@@ -135,6 +135,15 @@ Eigen::Isometry3d board_of_station(const Scenario& s, const SweepRange& pan_rang
 
 int station_count(const Scenario& s) { return turned_station_count(s) + int(s.placements.size()); }
 
+double nearer_placement_factor(const Scenario& s) {
+  // At rest the camera's frame is the world's.
+  std::vector<Eigen::Vector2d> at_rest;
+  for (int r = 0; r < s.board.rows; ++r) {
+    for (int c = 0; c < s.board.cols; ++c) at_rest.push_back(s.truth.camera.project(s.world_T_board * s.board.corner_m(r, c)));
+  }
+  return distance_placement_factor(at_rest, s.board.cols, s.truth.camera.width, s.truth.camera.height);
+}
+
 std::vector<StationTurn> station_turns(const Scenario& s) {
   std::vector<StationTurn> turns{StationTurn{}};
   if (station_count(s) <= 1) return turns;

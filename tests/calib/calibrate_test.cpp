@@ -222,12 +222,7 @@ TEST(Calibrate, AMistypedPulseIsLeftOutOfTheServoMapNamingItsFrame) {
 TEST(Calibrate, CrossedAxesAreToldWithWhetherDiagonalPosesTestThem) {
   const sim::Scenario s = sim::paper_scenario(5);
   const Input clean = input_from(s, sim::observe_sweep(s));
-  Input swapped = clean;
-  std::swap(swapped.rig.pan_servo, swapped.rig.tilt_servo);
-  for (Frame& f : swapped.frames) {
-    std::swap(f.pan_us, f.tilt_us);
-    std::swap(f.pan_from_us, f.tilt_from_us);
-  }
+  const Input swapped = with_channels_swapped(clean);
   const auto crossed = [](const Result& r) -> const Diagnostic* {
     for (const Diagnostic& d : r.diagnostics) {
       if (d.code == Diagnostic::Code::axes_crossed) return &d;

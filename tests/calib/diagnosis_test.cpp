@@ -120,13 +120,7 @@ TEST(Diagnosis, AFocalLengthTenPercentLongAloneIsNamedNotAFailedFit) {
 // are told with the diagonal poses that test the chain, and those poses' moves are off the map.
 TEST(Diagnosis, SwappedChannelsWithDiagonalPosesAreToldNotAFailedCovariance) {
   const sim::Scenario s = sim::webcam_scenario(2);
-  Input input = input_from(s, sim::observe_sweep(s));
-  std::swap(input.rig.pan_servo, input.rig.tilt_servo);
-  for (Frame& f : input.frames) {
-    std::swap(f.pan_us, f.tilt_us);
-    std::swap(f.pan_from_us, f.tilt_from_us);
-  }
-  const Result r = bundle_of(input);
+  const Result r = bundle_of(with_channels_swapped(input_from(s, sim::observe_sweep(s))));
   const Diagnostic* crossed = nullptr;
   for (const Diagnostic& d : r.diagnostics) {
     if (d.code == Diagnostic::Code::axes_crossed) crossed = &d;

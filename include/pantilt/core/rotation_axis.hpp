@@ -97,6 +97,12 @@ inline double direction_difference_rad(const RotationAxis& a, const RotationAxis
   return std::acos(std::clamp(a.direction().dot(b.direction()), -1.0, 1.0));
 }
 
+/// The angle between an axis' line and a unit direction, either way along it (rad, 0 to pi/2):
+/// how far an axis lies from the camera axis it nominally turns about.
+inline double line_angle_rad(const RotationAxis& axis, const Eigen::Vector3d& direction) {
+  return std::acos(std::min(1.0, std::abs(axis.direction().dot(direction))));
+}
+
 /// The distance between two axes' canonical points (m).
 inline double point_distance_m(const RotationAxis& a, const RotationAxis& b) { return (a.point() - b.point()).norm(); }
 

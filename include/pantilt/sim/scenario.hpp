@@ -281,6 +281,9 @@ std::vector<StationTurn> station_turns(const Scenario& scenario);
 Eigen::Isometry3d station_board(const Scenario& scenario, int station);
 /// The scenario with its board at `station`.
 Scenario at_station(const Scenario& scenario, int station);
+/// The distance factor a live session asks the nearer placement at (distance_placement_factor
+/// of the board's corners as the true camera sees them at rest, noise-free).
+double nearer_placement_factor(const Scenario& scenario);
 
 /// Runs the sweep on the true rig: settles the servos (behaviour drawn from the seed) and
 /// observes the board. Deterministic for the scenario's seed.
